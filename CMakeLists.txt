@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.25)
+project(swashplate VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Exact kinematics and inverse dynamics of the flybar-less swashplate")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SWASHPLATE_BUILD_TESTS "Build the tests" ON)
+option(SWASHPLATE_BUILD_TOOLS "Build the swash command line" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# ---------------------------------------------------------------- the library
+# The real-time core: templated on the scalar, explicitly instantiated for
+# double and float in src/, no heap allocation, no exceptions.
+add_library(swashplate
+  src/status.cpp
+  src/params.cpp
+  src/model.cpp
+  src/tilt.cpp
+  src/nr_kinematics.cpp
+  src/nr_direct.cpp
+  src/assembly_modes.cpp
+  src/r_kinematics.cpp
+  src/mixer.cpp
+)
+add_library(swashplate::swashplate ALIAS swashplate)
+target_include_directories(swashplate PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(swashplate PUBLIC Eigen3::Eigen)
+target_compile_features(swashplate PUBLIC cxx_std_20)
+target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# ---------------------------------------------------------------- install + package
+install(TARGETS swashplate EXPORT swashplateTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/swashplate DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT swashplateTargets NAMESPACE swashplate::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swashplate)
+configure_package_config_file(cmake/swashplateConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/swashplateConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swashplate)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/swashplateConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/swashplateConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/swashplateConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swashplate)
+
+# ---------------------------------------------------------------- command line
+if(SWASHPLATE_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+
+# ---------------------------------------------------------------- tests
+if(SWASHPLATE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,102 @@
+// Pitch command -> plate pose -> servo angles, closed form in both variants.
+#include "swashplate/mixer.hpp"
+
+#include <cmath>
+
+#include "swashplate/geometry.hpp"
+#include "swashplate/nr_kinematics.hpp"
+
+namespace swashplate {
+
+namespace {
+
+// The closure of blade 1 at a known pitch theta written for the direction m of
+// D from O' (|m| = 1) in the blade plane: with P = E - O' =
+// L_R cos(theta) e_r + (H_R - h + L_R sin(theta)) e_y,
+//   |P - r_R m|^2 = l_ED^2  <=>  P . m = (|P|^2 + r_R^2 - l_ED^2) / (2 r_R).
+// Returns the coefficients A (along e_r), B (along e_y) and K.
+template <class T>
+void horn_terms(const Model<T>& m, T h, T ct, T st, T& A, T& B, T& K) noexcept {
+  A = m.L_R * ct;
+  B = m.H_R - h + m.L_R * st;
+  K = (A * A + B * B + m.r_R * m.r_R - m.l_ED * m.l_ED) / (T(2) * m.r_R);
+}
+
+template <class T>
+T horn_mismatch(const Model<T>& m, T A, T B) noexcept {
+  // |P - r_R m| over unit m in the plane ranges over | |P| -+ r_R |.
+  const T P2 = A * A + B * B, rho = std::sqrt(P2);
+  return geom::rod_mismatch(m.l_ED, P2 + m.r_R * m.r_R - T(2) * m.r_R * rho,
+                            P2 + m.r_R * m.r_R + T(2) * m.r_R * rho);
+}
+
+}  // namespace
+
+template <class T>
+Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, PlatePose<T>& out,
+                     PoseTrig<T>* trig) noexcept {
+  if (!m.valid) return Status<T>::fail(Error::invalid_model);
+  if (!std::isfinite(cmd.collective)) return Status<T>::fail(Error::non_finite_input, 1);
+  if (!std::isfinite(cmd.az0)) return Status<T>::fail(Error::non_finite_input, 2);
+  if (!std::isfinite(cmd.az90)) return Status<T>::fail(Error::non_finite_input, 3);
+
+  // eq. 26-27: level plate, h = L_R sin t0 + H_R - sqrt(l^2 - (r_R - L_R cos t0)^2).
+  const T c0 = std::cos(cmd.collective), s0 = std::sin(cmd.collective);
+  const T dx = m.r_R - m.L_R * c0;
+  const T q = m.l_ED * m.l_ED - dx * dx;
+  if (!(q >= T(0))) return Status<T>::fail(Error::command_unreachable, 1, std::abs(dx) - m.l_ED);
+  const T h = m.L_R * s0 + m.H_R - std::sqrt(q);
+
+  // alpha from the pitch at azimuth 0: m = (cos a, sin a, 0), so
+  // A cos a + B sin a = K (eq. 28 for sigma_Z, exact in both variants).
+  T A, B, K, ca, sa, cb, sb;
+  horn_terms(m, h, std::cos(cmd.az0), std::sin(cmd.az0), A, B, K);
+  if (!(geom::solve_harmonic(A, B, K, T(-1), ca, sa) >= T(0)))
+    return Status<T>::fail(Error::command_unreachable, 2, horn_mismatch(m, A, B));
+
+  horn_terms(m, h, std::cos(cmd.az90), std::sin(cmd.az90), A, B, K);
+  if (v == Variant::paper) {
+    // eq. 28: planar m = (cos sX, sin sX) in the blade plane at azimuth 90 deg,
+    // then eq. 20: tan b = tan sX cos a.
+    T cx, sx;
+    if (!(geom::solve_harmonic(A, B, K, T(-1), cx, sx) >= T(0)))
+      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B));
+    const T sg = cx < T(0) ? T(-1) : T(1);
+    const T nb = std::sqrt(cx * cx + sx * sx * ca * ca);
+    cb = sg * cx / nb;
+    sb = sg * sx * ca / nb;
+  } else {
+    // Exact: at azimuth 90 deg, m = R_NR e_r = (-sin a sin b, cos a sin b, -cos b),
+    // whose components along e_r = -e_z and e_y are (cos b, cos a sin b), so
+    // A cos b + (B cos a) sin b = K. The out-of-plane part -sin a sin b is
+    // orthogonal to P and drops out.
+    if (!(geom::solve_harmonic(A, B * ca, K, T(-1), cb, sb) >= T(0)))
+      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B * ca));
+  }
+  out = {h, std::atan2(sa, ca), std::atan2(sb, cb)};
+  if (trig) *trig = {h, ca, sa, cb, sb};
+  return Status<T>::success();
+}
+
+template <class T>
+Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, ServoAngles<T>& out,
+              PlatePose<T>* pose) noexcept {
+  PlatePose<T> x;
+  PoseTrig<T> t;
+  const Status<T> s = plate_pose(m, cmd, v, x, &t);
+  if (!s) return s;
+  const Status<T> s2 = servo_angles(m, t, out);
+  if (s2 && pose) *pose = x;
+  return s2;
+}
+
+#define SWASHPLATE_INSTANTIATE(T)                                                                \
+  template Status<T> plate_pose(const Model<T>&, const PitchCommand<T>&, Variant, PlatePose<T>&, \
+                                PoseTrig<T>*) noexcept;                                          \
+  template Status<T> mix(const Model<T>&, const PitchCommand<T>&, Variant, ServoAngles<T>&,      \
+                         PlatePose<T>*) noexcept;
+
+SWASHPLATE_INSTANTIATE(double)
+SWASHPLATE_INSTANTIATE(float)
+
+}  // namespace swashplate
