@@ -32,6 +32,8 @@ add_library(swashplate
   src/assembly_modes.cpp
   src/r_kinematics.cpp
   src/mixer.cpp
+  src/dynamics.cpp
+  src/scenario.cpp
 )
 add_library(swashplate::swashplate ALIAS swashplate)
 target_include_directories(swashplate PUBLIC

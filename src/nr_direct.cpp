@@ -36,7 +36,7 @@ void rocker_tips(const Model<T>& m, const ServoAngles<T>& phi, Vec3<T> C[3]) noe
 
 template <class T>
 Status<T> newton(const Model<T>& m, const Vec3<T> C[3], PlatePose<T>& x, int max_it, int* its) noexcept {
-  const T tol = Tolerance<T>::newton * T(10) * m.l_BC;
+  const T tol = Tolerance<T>::newton * T(2) * m.l_BC;
   Vec3<T> r = Vec3<T>::Zero();
   Mat3<T> M, Minv;
   T cond = 0;

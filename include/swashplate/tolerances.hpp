@@ -22,7 +22,7 @@ struct Tolerance<double> {
 
 template <>
 struct Tolerance<float> {
-  static constexpr float newton = 2e-7f;
+  static constexpr float newton = 1e-6f;
   static constexpr float condition = 1e4f;
   static constexpr float tangent = 1e-4f;
 };
