@@ -29,6 +29,11 @@ Model<T>::Model(const Params& p) {
     A[i] = Vec3<T>(T(bx[i] + g.L), T(0), T(bz[i]));
   }
 
+  for (int i = 0; i < 3; ++i) {
+    servo_min[i] = T(p.servo[i].min);
+    servo_max[i] = T(p.servo[i].max);
+  }
+
   const MassData& md = p.mass;
   for (int i = 0; i < 3; ++i) {
     rocker_mass[i] = T(md.rocker[i].mass);

@@ -102,6 +102,13 @@ std::vector<ParamIssue> validate(const Params& p) {
   c.inertia("mass.blade_inertia", m.blade_inertia);
   c.non_negative("mass.lower_rod_mass", m.lower_rod_mass);
   c.non_negative("mass.upper_rod_mass", m.upper_rod_mass);
+  for (int i = 0; i < 3; ++i) {
+    const std::string f = "servo" + std::to_string(i + 1);
+    const bool ok = c.finite(f + ".min", p.servo[i].min) && c.finite(f + ".max", p.servo[i].max);
+    if (ok && !(p.servo[i].min < 0 && p.servo[i].max > 0))
+      c.add(f, "travel [" + num(p.servo[i].min) + ", " + num(p.servo[i].max) +
+                   "] rad must contain the reference angle 0 strictly inside");
+  }
   c.non_negative("gravity", p.gravity);
   return c.issues;
 }

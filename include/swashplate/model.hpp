@@ -22,6 +22,9 @@ struct Model {
   T L, r, H, l_BC, H_R, L_R, r_R, l_ED;
   T gravity;
 
+  // Servo travel (rad).
+  T servo_min[3], servo_max[3];
+
   // Constant points (MODEL.md "Non-rotating submodule").
   Vec3<T> B_plate[3];  // lower balls in the plate frame
   Vec3<T> A[3];        // rocker pivots in {0}
@@ -51,6 +54,8 @@ struct Model {
       o.rocker_mass[i] = U(rocker_mass[i]);
       o.rocker_com[i] = U(rocker_com[i]);
       o.rocker_Iz[i] = U(rocker_Iz[i]);
+      o.servo_min[i] = U(servo_min[i]);
+      o.servo_max[i] = U(servo_max[i]);
     }
     auto body = [](const BodyMass<T>& b) {
       return BodyMass<U>{U(b.mass), b.com.template cast<U>(), b.inertia.template cast<U>()};

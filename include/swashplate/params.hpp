@@ -55,9 +55,18 @@ struct MassData {
   double upper_rod_mass = 0.0;  // each of D_iE_i; uniform slender bar
 };
 
+// Travel of one servo (rocker angle phi_i), radians. Not in Table 1: the
+// default +-60 deg is a common hobby/industrial servo travel. Must contain 0
+// (the reference configuration).
+struct ServoRange {
+  double min = -1.0471975511965976;
+  double max = 1.0471975511965976;
+};
+
 struct Params {
   Geometry geometry;
   MassData mass;
+  ServoRange servo[3];
   double gravity = 9.81;  // m/s^2, along -Y0
 
   // Table 1 of the paper in SI (the default-constructed value).
