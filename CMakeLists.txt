@@ -18,6 +18,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 
 # ---------------------------------------------------------------- the library
 # The real-time core: templated on the scalar, explicitly instantiated for
@@ -39,7 +40,7 @@ add_library(swashplate::swashplate ALIAS swashplate)
 target_include_directories(swashplate PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(swashplate PUBLIC Eigen3::Eigen)
+target_link_libraries(swashplate PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_features(swashplate PUBLIC cxx_std_20)
 target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

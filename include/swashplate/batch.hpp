@@ -1,0 +1,83 @@
+// Many independent evaluations on all cores (design sweeps, load envelopes):
+// a static split of the index range over plain std::threads. Each worker calls
+// the real-time core only, so the threads share nothing but the constant Model
+// and write disjoint output slots.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <span>
+#include <thread>
+#include <vector>
+
+#include "swashplate/dynamics.hpp"
+#include "swashplate/mixer.hpp"
+#include "swashplate/nr_direct.hpp"
+
+namespace swashplate {
+
+struct BatchOptions {
+  unsigned threads = 0;  // 0: std::thread::hardware_concurrency()
+};
+
+inline unsigned batch_threads(const BatchOptions& o, std::size_t n) {
+  unsigned t = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  return unsigned(std::min<std::size_t>(t, std::max<std::size_t>(n, 1)));
+}
+
+// Calls f(i) for i in [0, n) over the threads; contiguous blocks per thread.
+template <class F>
+void parallel_for(std::size_t n, const BatchOptions& o, F&& f) {
+  const unsigned t = batch_threads(o, n);
+  if (t <= 1) {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(t);
+  for (unsigned k = 0; k < t; ++k) {
+    const std::size_t b = n * k / t, e = n * (k + 1) / t;
+    pool.emplace_back([&f, b, e] {
+      for (std::size_t i = b; i < e; ++i) f(i);
+    });
+  }
+  for (std::thread& th : pool) th.join();
+}
+
+// Inverse dynamics of independent states. Each state's plate pose is found by
+// continuation from the reference (direct_kinematics) unless `seeds` is given
+// (then tracking from seeds[i]). Returns the number of failed states; their
+// status[i] says why and out[i] is left default.
+template <class T>
+std::size_t batch_inverse_dynamics(const Model<T>& m, std::span<const MechanismState<T>> states,
+                                   std::span<const BladeMoments<T>> loads, Variant v,
+                                   std::span<InverseDynamics<T>> out, std::span<Status<T>> status,
+                                   const BatchOptions& o = {}, std::span<const PlatePose<T>> seeds = {}) {
+  const std::size_t n = states.size();
+  parallel_for(n, o, [&](std::size_t i) {
+    PlatePose<T> seed{};
+    if (!seeds.empty()) {
+      seed = seeds[i];
+    } else {
+      ServoAngles<T> phi;
+      phi.phi = states[i].q.template head<3>();
+      const Status<T> s = direct_kinematics(m, phi, seed);
+      if (!s) {
+        status[i] = s;
+        return;
+      }
+    }
+    status[i] = inverse_dynamics(m, states[i], loads.empty() ? BladeMoments<T>{} : loads[i], v, out[i], seed);
+  });
+  return std::size_t(std::count_if(status.begin(), status.begin() + n, [](const Status<T>& s) { return !s.ok(); }));
+}
+
+// The mixer over many commands.
+template <class T>
+std::size_t batch_mix(const Model<T>& m, std::span<const PitchCommand<T>> cmds, Variant v,
+                      std::span<ServoAngles<T>> out, std::span<Status<T>> status, const BatchOptions& o = {}) {
+  parallel_for(cmds.size(), o, [&](std::size_t i) { status[i] = mix(m, cmds[i], v, out[i]); });
+  return std::size_t(std::count_if(status.begin(), status.begin() + cmds.size(), [](const Status<T>& s) { return !s.ok(); }));
+}
+
+}  // namespace swashplate
