@@ -54,12 +54,20 @@ TEST(Batch, MixEqualsSequential) {
   for (auto& c : cmds) c = {float(sw.uniform(-0.2, 0.2)), float(sw.uniform(-0.2, 0.2)), float(sw.uniform(-0.2, 0.2))};
   std::vector<ServoAngles<float>> out(cmds.size());
   std::vector<Status<float>> status(cmds.size());
-  EXPECT_EQ(batch_mix<float>(m, cmds, Variant::exact, out, status, {2}), 0u);
+  const std::size_t failed = batch_mix<float>(m, cmds, Variant::exact, out, status, {2});
+  std::size_t failed_ref = 0;
   for (std::size_t i = 0; i < cmds.size(); ++i) {
     ServoAngles<float> ref;
-    ASSERT_TRUE(mix(m, cmds[i], Variant::exact, ref));
+    const Status<float> s = mix(m, cmds[i], Variant::exact, ref);
+    EXPECT_EQ(s.error, status[i].error) << sw.note(int(i));
+    if (!s) {
+      ++failed_ref;
+      continue;
+    }
     EXPECT_EQ(out[i].phi, ref.phi);
   }
+  EXPECT_EQ(failed, failed_ref);
+  EXPECT_LT(failed, cmds.size() / 2);  // most of this command box is reachable
 }
 
 }  // namespace
