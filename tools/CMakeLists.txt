@@ -1,1 +1,16 @@
+# The swash command line: one executable, one source file per command family
+# (cmd_*.cpp), sharing the parsing/output helpers in cli_common.*.
+find_package(CLI11 CONFIG REQUIRED)
 
+add_executable(swash
+  swash.cpp
+  cli_common.cpp
+  cmd_kinematics.cpp
+)
+target_link_libraries(swash PRIVATE swashplate::swashplate CLI11::CLI11)
+target_compile_definitions(swash PRIVATE SWASH_VERSION="${PROJECT_VERSION}")
+target_compile_options(swash PRIVATE -Wall -Wextra -Wpedantic)
+# Find libswashplate.so next to the installed tool when built shared.
+set_target_properties(swash PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+install(TARGETS swash RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,90 @@
+// What every swash subcommand shares: the exit-code contract, strict parsing
+// of numbers and lists, the model-variant option, and the one-line
+// description of a failed Status.
+//
+// Contract (docs/cli.md): on success the JSON result goes to stdout in one
+// piece; on failure stdout stays empty and stderr gets exactly one line
+// "swash <command>: error: <message>", with exit code
+//   2  usage error: malformed, missing or non-finite number, unknown name,
+//      wrong count in a list;
+//   3  the mechanism cannot do it: unreachable command, singular pose,
+//      no convergence (the message names the rod/blade/command and by how much);
+//   1  internal error (a bug: a result that cannot be printed).
+#pragma once
+
+#include <array>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "swashplate/model.hpp"
+#include "swashplate/status.hpp"
+#include "swashplate/types.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace swash {
+
+enum Exit : int { exit_ok = 0, exit_internal = 1, exit_usage = 2, exit_unreachable = 3 };
+
+// Thrown by the helpers below and by commands; main() turns it into the one
+// stderr line and the exit code. (The real-time core never throws; this tool
+// is not real-time, and an exception keeps every command's code linear.)
+struct Failure : std::runtime_error {
+  int code;
+  Failure(int exit_code, const std::string& message) : std::runtime_error(message), code(exit_code) {}
+};
+
+[[noreturn]] void usage_error(const std::string& message);
+
+// A token as it may appear in a one-line message: control characters
+// replaced, long tokens shortened, so that the message stays one line.
+std::string printable(std::string_view token);
+
+// Strict number: the whole token must be a decimal floating-point number
+// (an optional sign, digits, '.', exponent) and finite. `what` names the
+// option in the message, e.g. "--az0".
+double parse_number(std::string_view what, std::string_view token);
+
+// Exactly `count` comma-separated strict numbers, e.g. --phi 0.1,-0.2,0.
+std::vector<double> parse_list(std::string_view what, std::string_view token, std::size_t count);
+
+template <std::size_t N>
+std::array<double, N> parse_array(std::string_view what, std::string_view token) {
+  const std::vector<double> v = parse_list(what, token, N);
+  std::array<double, N> a{};
+  for (std::size_t i = 0; i < N; ++i) a[i] = v[i];
+  return a;
+}
+
+// --model exact|paper (the rotating-submodule closure, MODEL.md).
+swashplate::Variant parse_model(std::string_view token);
+const char* model_name(swashplate::Variant v);
+// Adds "--model" to a subcommand, bound to `text` (default "exact").
+void add_model_option(CLI::App& sub, std::string& text);
+
+// One line naming the cause of a failed Status: the error's name, which
+// rod/blade/command/rocker and by how much (lengths in mm).
+std::string describe(const swashplate::Status<double>& s);
+// The exit code that goes with it (2 for bad input, 3 for the mechanism).
+int exit_code(swashplate::Error e);
+// Throws the Failure for a failed Status; does nothing on success.
+void check(const swashplate::Status<double>& s);
+
+// The model every command computes with: Table 1 of the paper for now
+// (a later --params option will read a parameter file here).
+const swashplate::Model<double>& model();
+
+// A subcommand: its CLI11 app and what it does once parsed. run() returns the
+// complete stdout text; it is printed only if run() returns normally.
+struct Command {
+  CLI::App* app;
+  std::function<std::string()> run;
+};
+using Registry = std::vector<Command>;
+
+}  // namespace swash

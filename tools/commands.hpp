@@ -1,0 +1,19 @@
+// The subcommands of swash. Each family lives in its own cmd_<family>.cpp and
+// adds its subcommands to the root app and the registry; swash.cpp calls
+// every register function in the table below. A new family (id, simulate,
+// validate, params, ...) is one more file and one more line here.
+#pragma once
+
+#include "cli_common.hpp"
+
+namespace swash {
+
+// ik, servo, fk (cmd_kinematics.cpp).
+void register_kinematics(CLI::App& root, Registry& registry);
+
+using RegisterFn = void (*)(CLI::App&, Registry&);
+inline constexpr RegisterFn command_families[] = {
+    register_kinematics,
+};
+
+}  // namespace swash

@@ -1,0 +1,89 @@
+// swash: the command line of the swashplate library.
+//
+// main() owns the output contract of cli_common.hpp: the result is printed
+// only after the command succeeded, in one write; any failure prints one
+// line on stderr and nothing on stdout.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "commands.hpp"
+
+#ifndef SWASH_VERSION
+#define SWASH_VERSION "unknown"
+#endif
+
+namespace {
+
+// "swash" or "swash ik": the deepest subcommand the parser reached, so that
+// an error names the command it belongs to.
+std::string command_path(const CLI::App& root) {
+  std::string path = root.get_name();
+  const CLI::App* app = &root;
+  for (;;) {
+    const auto subs = app->get_subcommands();
+    if (subs.empty()) break;
+    app = subs.front();
+    path += " " + app->get_name();
+  }
+  return path;
+}
+
+int fail(const std::string& where, const std::string& message, int code) {
+  std::string line = message;
+  // One line, whatever the message: CLI11 sometimes wraps.
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  std::fprintf(stderr, "%s: error: %s\n", where.c_str(), line.c_str());
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swash: exact kinematics of the flybar-less swashplate (SI units, radians, JSON on stdout)", "swash"};
+  app.set_version_flag("--version", SWASH_VERSION);
+  app.require_subcommand(1);
+  swash::Registry registry;
+  for (const swash::RegisterFn add : swash::command_families) add(app, registry);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);  // help of the selected subcommand, on stdout, exit 0
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 reports "swash foo" as a missing subcommand; name the typo instead.
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+      std::string known;
+      for (const swash::Command& cmd : registry) known += (known.empty() ? "" : ", ") + cmd.app->get_name();
+      return fail("swash", "unknown command '" + swash::printable(argv[1]) + "' (expected one of: " + known + ")",
+                  swash::exit_usage);
+    }
+    return fail(command_path(app), e.what(), swash::exit_usage);
+  }
+
+  for (const swash::Command& cmd : registry) {
+    if (!cmd.app->parsed()) continue;
+    const std::string where = command_path(app);
+    std::string out;
+    try {
+      out = cmd.run();
+    } catch (const swash::Failure& f) {
+      return fail(where, f.what(), f.code);
+    } catch (const std::exception& e) {
+      return fail(where, std::string("internal error: ") + e.what(), swash::exit_internal);
+    }
+    out += '\n';
+    if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0)
+      return fail(where, "cannot write the result to stdout", swash::exit_internal);
+    return swash::exit_ok;
+  }
+  return fail("swash", "no command given", swash::exit_usage);  // unreachable: require_subcommand(1)
+}
