@@ -19,3 +19,6 @@ swashplate_add_test(test_r_kinematics test_r_kinematics.cpp)
 swashplate_add_test(test_mixer test_mixer.cpp)
 swashplate_add_test(test_nr_direct test_nr_direct.cpp)
 swashplate_add_test(test_realtime test_realtime.cpp)
+
+# Command line and install/package tests.
+add_subdirectory(cli)

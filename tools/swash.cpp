@@ -50,6 +50,19 @@ int main(int argc, char** argv) {
   swash::Registry registry;
   for (const swash::RegisterFn add : swash::command_families) add(app, registry);
 
+  // CLI11 reads "--opt=" (nothing after '=') as "take the next argument",
+  // which swallows the next option and blames it; refuse it by name instead.
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a.size() > 3 && a.starts_with("--") && a.back() == '=' && a.find('=') == a.size() - 1) {
+      std::string where = "swash";
+      for (const swash::Command& cmd : registry)
+        if (cmd.app->get_name() == argv[1]) where += " " + cmd.app->get_name();
+      return fail(where,
+                  a.substr(0, a.size() - 1) + ": expected a value after '='", swash::exit_usage);
+    }
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

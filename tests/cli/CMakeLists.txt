@@ -1,0 +1,21 @@
+# Tests of the swash command line and of the installed package.
+find_package(Python COMPONENTS Interpreter REQUIRED)
+
+if(TARGET swash)
+  # The CLI contract of docs/cli.md, black-box: runs the built swash.
+  add_test(NAME cli.swash
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_swash.py $<TARGET_FILE:swash>)
+  set_tests_properties(cli.swash PROPERTIES LABELS cli TIMEOUT 300)
+
+  # install -> find_package from a fresh project -> run (needs swash for the cross-check).
+  add_test(NAME install.consumer
+           COMMAND ${CMAKE_COMMAND}
+                   -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
+                   -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                   -DBINDIR=${CMAKE_INSTALL_BINDIR}
+                   -DCXX=${CMAKE_CXX_COMPILER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+  set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
+endif()
