@@ -46,6 +46,8 @@ int fail(const std::string& where, const std::string& message, int code) {
 int main(int argc, char** argv) {
   CLI::App app{"swash: exact kinematics of the flybar-less swashplate (SI units, radians, JSON on stdout)", "swash"};
   app.set_version_flag("--version", SWASH_VERSION);
+  app.footer("Exit status: 0 success, 2 usage error, 3 the mechanism cannot do it, 1 internal error.\n"
+             "Failures print nothing on stdout and one line on stderr. Reference: docs/cli.md");
   app.require_subcommand(1);
   swash::Registry registry;
   for (const swash::RegisterFn add : swash::command_families) add(app, registry);

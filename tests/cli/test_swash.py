@@ -185,6 +185,16 @@ class SwashTest(unittest.TestCase):
             for m in modes[1:]:
                 self.assertGreater(max(abs(m[k] - f[k]) for k in MODE_KEYS), 1e-6, "%s: duplicate %r" % (phi, m))
 
+    def test_negative_values_as_separate_tokens(self):
+        # "--az0 -0.05" must read -0.05 as the value, not as an option.
+        a = self.ok("ik", "--collective", "-0.1", "--az0", "-0.05", "--az90", "-.02", keys=IK_KEYS)
+        b = self.ik(-0.1, -0.05, -0.02)
+        self.assertEqual(a, b)
+        f = self.ok("fk", "--phi", "-0.1,-0.2,-0.05", "--azimuth", "-1", keys=FK_KEYS)
+        g = self.ok("fk", "--phi=-0.1,-0.2,-0.05", "--azimuth=-1", keys=FK_KEYS)
+        self.assertEqual(f, g)
+        self.ok("fk", "--phi", "+0.1,0,0", keys=FK_KEYS)  # an explicit '+' is a number too
+
     def test_help(self):
         for sub, options in (("ik", ["--collective", "--az0", "--az90", "--model"]),
                              ("servo", ["--h", "--alpha", "--beta"]),
