@@ -7,6 +7,12 @@ if(TARGET swash)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_swash.py $<TARGET_FILE:swash>)
   set_tests_properties(cli.swash PROPERTIES LABELS cli TIMEOUT 300)
 
+  # The examples in README.md and docs/cli.md are real runs of swash.
+  add_test(NAME cli.docs
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>
+                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/cli.md)
+  set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 120)
+
   # install -> find_package from a fresh project -> run (needs swash for the cross-check).
   add_test(NAME install.consumer
            COMMAND ${CMAKE_COMMAND}
