@@ -21,3 +21,6 @@ swashplate_add_test(test_nr_direct test_nr_direct.cpp)
 swashplate_add_test(test_realtime test_realtime.cpp)
 swashplate_add_test(test_dynamics test_dynamics.cpp)
 swashplate_add_test(test_batch test_batch.cpp)
+
+# Command line and install/package tests.
+add_subdirectory(cli)
