@@ -22,10 +22,13 @@ void horn_terms(const Model<T>& m, T h, T ct, T st, T& A, T& B, T& K) noexcept {
   K = (A * A + B * B + m.r_R * m.r_R - m.l_ED * m.l_ED) / (T(2) * m.r_R);
 }
 
+// Rod-length mismatch when A cos t + Bm sin t = K has no solution: over the
+// reachable directions m, P . m ranges over +-rho with rho = sqrt(A^2 + Bm^2),
+// so |P - r_R m|^2 = |P|^2 + r_R^2 - 2 r_R P.m ranges over |P|^2 + r_R^2 -+ 2 r_R rho
+// (|P|^2 = A^2 + B^2 with the in-plane B, which differs from Bm at azimuth 90).
 template <class T>
-T horn_mismatch(const Model<T>& m, T A, T B) noexcept {
-  // |P - r_R m| over unit m in the plane ranges over | |P| -+ r_R |.
-  const T P2 = A * A + B * B, rho = std::sqrt(P2);
+T horn_mismatch(const Model<T>& m, T A, T B, T Bm) noexcept {
+  const T P2 = A * A + B * B, rho = std::sqrt(A * A + Bm * Bm);
   return geom::rod_mismatch(m.l_ED, P2 + m.r_R * m.r_R - T(2) * m.r_R * rho,
                             P2 + m.r_R * m.r_R + T(2) * m.r_R * rho);
 }
@@ -44,7 +47,8 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
   const T c0 = std::cos(cmd.collective), s0 = std::sin(cmd.collective);
   const T dx = m.r_R - m.L_R * c0;
   const T q = m.l_ED * m.l_ED - dx * dx;
-  if (!(q >= T(0))) return Status<T>::fail(Error::command_unreachable, 1, std::abs(dx) - m.l_ED);
+  // A level plate needs |r_R - L_R cos t0| <= l_ED: the rod is too short by the excess.
+  if (!(q >= T(0))) return Status<T>::fail(Error::command_unreachable, 1, m.l_ED - std::abs(dx));
   const T h = m.L_R * s0 + m.H_R - std::sqrt(q);
 
   // alpha from the pitch at azimuth 0: m = (cos a, sin a, 0), so
@@ -52,7 +56,7 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
   T A, B, K, ca, sa, cb, sb;
   horn_terms(m, h, std::cos(cmd.az0), std::sin(cmd.az0), A, B, K);
   if (!(geom::solve_harmonic(A, B, K, T(-1), ca, sa) >= T(0)))
-    return Status<T>::fail(Error::command_unreachable, 2, horn_mismatch(m, A, B));
+    return Status<T>::fail(Error::command_unreachable, 2, horn_mismatch(m, A, B, B));
 
   horn_terms(m, h, std::cos(cmd.az90), std::sin(cmd.az90), A, B, K);
   if (v == Variant::paper) {
@@ -60,7 +64,7 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
     // then eq. 20: tan b = tan sX cos a.
     T cx, sx;
     if (!(geom::solve_harmonic(A, B, K, T(-1), cx, sx) >= T(0)))
-      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B));
+      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B, B));
     const T sg = cx < T(0) ? T(-1) : T(1);
     const T nb = std::sqrt(cx * cx + sx * sx * ca * ca);
     cb = sg * cx / nb;
@@ -71,7 +75,7 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
     // A cos b + (B cos a) sin b = K. The out-of-plane part -sin a sin b is
     // orthogonal to P and drops out.
     if (!(geom::solve_harmonic(A, B * ca, K, T(-1), cb, sb) >= T(0)))
-      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B * ca));
+      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B, B * ca));
   }
   out = {h, std::atan2(sa, ca), std::atan2(sb, cb)};
   if (trig) *trig = {h, ca, sa, cb, sb};
@@ -85,8 +89,16 @@ Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, ServoAng
   PoseTrig<T> t;
   const Status<T> s = plate_pose(m, cmd, v, x, &t);
   if (!s) return s;
-  const Status<T> s2 = servo_angles(m, t, out);
-  if (s2 && pose) *pose = x;
+  ServoAngles<T> phi;
+  const Status<T> s2 = servo_angles(m, t, phi);
+  if (!s2) return s2;
+  // A command is reachable only within the servos' travel.
+  for (int i = 0; i < 3; ++i) {
+    if (phi[i] > m.servo_max[i]) return Status<T>::fail(Error::servo_travel_exceeded, i + 1, phi[i] - m.servo_max[i]);
+    if (phi[i] < m.servo_min[i]) return Status<T>::fail(Error::servo_travel_exceeded, i + 1, phi[i] - m.servo_min[i]);
+  }
+  out = phi;
+  if (pose) *pose = x;
   return s2;
 }
 

@@ -17,6 +17,7 @@ const char* to_string(Error e) noexcept {
     case Error::not_converged: return "iteration did not converge";
     case Error::invalid_argument: return "invalid argument";
     case Error::degenerate: return "degenerate elimination";
+    case Error::servo_travel_exceeded: return "servo travel exceeded";
   }
   return "unknown error";
 }

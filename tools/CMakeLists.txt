@@ -6,6 +6,8 @@ add_executable(swash
   swash.cpp
   cli_common.cpp
   cmd_kinematics.cpp
+  cmd_dynamics.cpp
+  atomic_file.cpp
 )
 target_link_libraries(swash PRIVATE swashplate::swashplate CLI11::CLI11)
 target_compile_definitions(swash PRIVATE SWASH_VERSION="${PROJECT_VERSION}")

@@ -83,10 +83,10 @@ std::string mm(double metres) {
   return buf;
 }
 
-// " by 1.23 mm", or nothing when the core could not size the miss (amount 0).
-std::string by(double metres) {
+// The core's signed rod mismatch (status.hpp): > 0 too long, < 0 too short.
+std::string too(double metres) {
   if (!(std::abs(metres) > 0) || !std::isfinite(metres)) return "";
-  return " by " + mm(metres);
+  return std::string(metres > 0 ? ", too long by " : ", too short by ") + mm(metres);
 }
 
 std::string general(double v) {
@@ -119,14 +119,14 @@ std::string describe(const swashplate::Status<double>& s) {
       if (s.index > 0) m += ": input " + i;
       break;
     case Error::lower_rod_unreachable:
-      m += ": rod " + i + " (B" + i + "C" + i + ") misses its rocker circle" + by(s.amount);
+      m += ": rod " + i + " (B" + i + "C" + i + ") cannot span to its rocker circle" + too(s.amount);
       break;
     case Error::upper_rod_unreachable:
-      m += ": the rod of blade " + i + " (D" + i + "E" + i + ") misses its pitch-horn circle" + by(s.amount);
+      m += ": the rod of blade " + i + " (D" + i + "E" + i + ") cannot span to its pitch-horn circle" + too(s.amount);
       break;
     case Error::command_unreachable:
       m += std::string(": ") + command_input(s.index) + " is out of reach: no pose puts the upper rod on its pitch-horn circle" +
-           (by(s.amount).empty() ? std::string() : ", it misses" + by(s.amount));
+           too(s.amount);
       break;
     case Error::rocker_singular:
       m += ": rocker " + i + " (|cos| = " + general(s.amount) + ")";
@@ -137,6 +137,13 @@ std::string describe(const swashplate::Status<double>& s) {
     case Error::blade_singular:
       m += ": blade " + i;
       break;
+    case Error::servo_travel_exceeded: {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, ": servo %s would need %.3g deg %s its travel", i.c_str(),
+                    std::abs(s.amount) * 180 / 3.14159265358979323846, s.amount > 0 ? "beyond the top of" : "below the bottom of");
+      m += buf;
+      break;
+    }
     case Error::not_converged:
       if (std::isfinite(s.amount) && s.amount < 1.0) m += ": residual " + mm(s.amount);
       else m += ": diverged";

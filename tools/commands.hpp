@@ -11,9 +11,13 @@ namespace swash {
 // ik, servo, fk (cmd_kinematics.cpp).
 void register_kinematics(CLI::App& root, Registry& registry);
 
+// id, simulate (cmd_dynamics.cpp).
+void register_dynamics(CLI::App& root, Registry& registry);
+
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {
     register_kinematics,
+    register_dynamics,
 };
 
 }  // namespace swash

@@ -19,7 +19,7 @@ namespace swash::json {
 inline std::string number(double v) {
   if (!std::isfinite(v)) throw std::domain_error("non-finite number in the output");
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::snprintf(buf, sizeof buf, "%.17g", v + 0.0);  // + 0.0: print -0 as 0
   return buf;
 }
 

@@ -118,14 +118,14 @@ inline T solve_harmonic(T a, T b, T k, T sigma, T& c, T& s) noexcept {
 }
 
 // A rod of length l must span distances in [sqrt(d2min), sqrt(d2max)] (the
-// nearest and farthest points of a circle); returns by how much it is too
-// long (l > max) or too short (l < min), in metres.
+// nearest and farthest points of a circle). Returns the signed mismatch in
+// metres: > 0 the rod is too long by that much, < 0 too short (Status::amount).
 template <class T>
 inline T rod_mismatch(T l, T d2min, T d2max) noexcept {
   using std::sqrt;
   const T lo = sqrt(d2min > T(0) ? d2min : T(0));
   const T hi = sqrt(d2max > T(0) ? d2max : T(0));
-  return l > hi ? l - hi : (l < lo ? lo - l : T(0));
+  return l > hi ? l - hi : (l < lo ? l - lo : T(0));
 }
 
 template <class T>

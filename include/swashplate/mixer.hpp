@@ -26,6 +26,7 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
                      PoseTrig<T>* trig = nullptr) noexcept;
 
 // The full mixer: pitch command -> servo angles (and the pose, if asked).
+// Fails with servo_travel_exceeded when an angle leaves Params::servo travel.
 template <class T>
 Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, ServoAngles<T>& out,
               PlatePose<T>* pose = nullptr) noexcept;

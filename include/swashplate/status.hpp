@@ -15,13 +15,14 @@ enum class Error : std::uint8_t {
   // The model was built from parameters that fail validate().
   invalid_model,
   // Lower rod B_iC_i cannot span between its plate ball and the rocker circle.
-  // index: rod i (1..3); amount: by how much the rod is too long or too short (m).
+  // index: rod i (1..3); amount: signed length mismatch (m), > 0 the rod is
+  // too long by that much, < 0 too short.
   lower_rod_unreachable,
   // Upper rod D_iE_i cannot span between the ring ball and the pitch-horn circle.
-  // index: blade i (1..2); amount: length mismatch (m).
+  // index: blade i (1..2); amount: signed length mismatch (m), as above.
   upper_rod_unreachable,
   // A pitch command has no pose: index 1 collective, 2 az0, 3 az90;
-  // amount: length mismatch of the upper rod (m).
+  // amount: signed length mismatch of the upper rod (m), as above.
   command_unreachable,
   // The rocker i is tangent to its rod (serial singularity, paper: A_iC_i x C_iB_i
   // has no component on the rocker axis). index: rocker i; amount: |cos| of the angle.
@@ -38,6 +39,9 @@ enum class Error : std::uint8_t {
   // The all-modes solver met a degenerate elimination (resultant vanishes
   // identically), so completeness cannot be proved.
   degenerate,
+  // The mixer's servo angle lies outside the servo's travel (Params::servo).
+  // index: servo i (1..3); amount: signed excess (rad), > 0 above the maximum.
+  servo_travel_exceeded,
 };
 
 // Human-readable name of an error code (static storage, real-time safe).

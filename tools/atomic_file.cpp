@@ -1,0 +1,93 @@
+// AtomicFile: write-to-temporary, fsync, rename (POSIX).
+#include "atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "cli_common.hpp"
+
+namespace swash {
+
+namespace {
+
+// The temporary being written, for the signal handler (one at a time in swash).
+char g_tmp[4096];
+std::atomic<bool> g_has_tmp{false};
+
+extern "C" void remove_tmp_and_die(int sig) {
+  if (g_has_tmp.load()) ::unlink(g_tmp);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+std::string directory_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash + 1);
+}
+
+std::string error_text(const std::string& what, const std::string& path) {
+  return what + " '" + printable(path) + "': " + std::strerror(errno);
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
+  if (target_.empty()) usage_error("--out: empty file name");
+  std::string templ = target_ + ".tmp-XXXXXX";
+  std::vector<char> buf(templ.begin(), templ.end());
+  buf.push_back('\0');
+  fd_ = ::mkstemp(buf.data());
+  if (fd_ < 0) throw Failure(exit_usage, error_text("--out: cannot create a file in", directory_of(target_)));
+  tmp_ = buf.data();
+  if (tmp_.size() < sizeof g_tmp) {
+    std::memcpy(g_tmp, tmp_.c_str(), tmp_.size() + 1);
+    g_has_tmp.store(true);
+    std::signal(SIGINT, remove_tmp_and_die);
+    std::signal(SIGTERM, remove_tmp_and_die);
+    std::signal(SIGHUP, remove_tmp_and_die);
+  }
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_ && !tmp_.empty()) ::unlink(tmp_.c_str());
+  g_has_tmp.store(false);
+}
+
+void AtomicFile::write(std::string_view data) {
+  while (!data.empty()) {
+    const ssize_t n = ::write(fd_, data.data(), data.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Failure(exit_internal, error_text("cannot write", tmp_));
+    }
+    data.remove_prefix(std::size_t(n));
+  }
+}
+
+void AtomicFile::commit() {
+  // The mode of a new file as the umask allows (mkstemp creates 0600).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd_, 0666 & ~mask);
+  if (::fsync(fd_) != 0) throw Failure(exit_internal, error_text("cannot flush", tmp_));
+  if (::close(fd_) != 0) {
+    fd_ = -1;
+    throw Failure(exit_internal, error_text("cannot close", tmp_));
+  }
+  fd_ = -1;
+  if (::rename(tmp_.c_str(), target_.c_str()) != 0)
+    throw Failure(exit_internal, error_text("cannot rename the result to", target_));
+  committed_ = true;
+  g_has_tmp.store(false);
+}
+
+}  // namespace swash
