@@ -7,6 +7,11 @@ if(TARGET swash)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_swash.py $<TARGET_FILE:swash>)
   set_tests_properties(cli.swash PROPERTIES LABELS cli TIMEOUT 300)
 
+  # id and simulate: contracts, bad input, atomic output (a killed run).
+  add_test(NAME cli.dynamics
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_dynamics_cli.py $<TARGET_FILE:swash>)
+  set_tests_properties(cli.dynamics PROPERTIES LABELS cli TIMEOUT 300)
+
   # The examples in README.md and docs/cli.md are real runs of swash.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>
