@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SWASHPLATE_BUILD_TESTS "Build the tests" ON)
 option(SWASHPLATE_BUILD_TOOLS "Build the swash command line" ON)
+option(SWASHPLATE_BUILD_BENCH "Build the benchmarks (not run by the tests)" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -65,6 +66,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/swashplateConfig.cmake
 # ---------------------------------------------------------------- command line
 if(SWASHPLATE_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+
+# ---------------------------------------------------------------- benchmarks
+if(SWASHPLATE_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()
 
 # ---------------------------------------------------------------- tests

@@ -1,0 +1,121 @@
+// Google Benchmark suite of the real-time core, double and float.
+// Results are read as ratios against baselines measured in the same run
+// (bench/README.md); `scripts/bench` runs it and prints the ratios.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "ops.hpp"
+#include "swashplate/batch.hpp"
+
+namespace swashplate::bench {
+namespace {
+
+template <class T>
+const Inputs<T>& inputs() {
+  static const Inputs<T> in;
+  return in;
+}
+
+template <class T, class F>
+void loop(benchmark::State& state, F&& f) {
+  int k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f(k));
+    k = (k + 1) & (kRing - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+template <class T>
+void BM_ServoAngles(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.servo_angles_op(k); });
+}
+template <class T, Variant V>
+void BM_Mix(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.mix_op(k, V); });
+}
+template <class T, Variant V>
+void BM_BladePitch(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.blade_pitch_op(k, V); });
+}
+template <class T>
+void BM_TrackPose(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.track_op(k); });
+}
+template <class T>
+void BM_AssemblyModes(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.assembly_modes_op(k); });
+}
+template <class T>
+void BM_NrJacobian(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.nr_jacobian_op(k); });
+}
+template <class T>
+void BM_NrBias(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.nr_bias_op(k); });
+}
+template <class T, Variant V>
+void BM_InverseDynamics(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.inverse_dynamics_op(k, V); });
+}
+template <class T, Variant V>
+void BM_PaperExample(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  for (auto _ : s) benchmark::DoNotOptimize(op.paper_example_op(V));
+  s.SetItemsProcessed(s.iterations() * Scenario::paper().samples());
+}
+
+// Batch throughput: independent states (continuation DK + inverse dynamics
+// each) over 1 and 2 threads; items/s gives the scaling.
+void BM_BatchInverseDynamics(benchmark::State& s) {
+  const Inputs<double>& in = inputs<double>();
+  const std::size_t n = 4096;
+  std::vector<MechanismState<double>> st(n);
+  std::vector<BladeMoments<double>> ld(n);
+  for (std::size_t i = 0; i < n; ++i) st[i] = in.state[i % kRing], ld[i] = in.loads[i % kRing];
+  std::vector<InverseDynamics<double>> out(n);
+  std::vector<Status<double>> status(n);
+  const BatchOptions o{unsigned(s.range(0))};
+  for (auto _ : s) {
+    benchmark::DoNotOptimize(batch_inverse_dynamics<double>(in.model, st, ld, Variant::exact, out, status, o));
+  }
+  s.SetItemsProcessed(s.iterations() * n);
+}
+
+using exact_t = std::integral_constant<Variant, Variant::exact>;
+
+#define SWP_BENCH_T(fn)                \
+  BENCHMARK_TEMPLATE(fn, double);      \
+  BENCHMARK_TEMPLATE(fn, float);
+#define SWP_BENCH_TV(fn)                               \
+  BENCHMARK_TEMPLATE(fn, double, Variant::exact);      \
+  BENCHMARK_TEMPLATE(fn, double, Variant::paper);      \
+  BENCHMARK_TEMPLATE(fn, float, Variant::exact);       \
+  BENCHMARK_TEMPLATE(fn, float, Variant::paper);
+
+SWP_BENCH_T(BM_ServoAngles)
+SWP_BENCH_TV(BM_Mix)
+SWP_BENCH_TV(BM_BladePitch)
+SWP_BENCH_T(BM_TrackPose)
+SWP_BENCH_T(BM_AssemblyModes)
+SWP_BENCH_T(BM_NrJacobian)
+SWP_BENCH_T(BM_NrBias)
+SWP_BENCH_TV(BM_InverseDynamics)
+BENCHMARK_TEMPLATE(BM_PaperExample, double, Variant::exact)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperExample, double, Variant::paper)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperExample, float, Variant::exact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BatchInverseDynamics)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace swashplate::bench
+
+BENCHMARK_MAIN();

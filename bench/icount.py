@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""Instructions per call of each real-time operation, under callgrind.
+
+Usage: icount.py PATH/TO/swashplate_icount [--json FILE] [--ops a,b,...]
+
+Each operation runs N1 and N2 times in two callgrind runs; the difference of
+the instruction counts divided by N2 - N1 is the cost of one call, free of the
+shared set-up. Instruction counts do not depend on machine load (same binary,
+inputs and environment give the same count), unlike times.
+"""
+import json
+import re
+import subprocess
+import sys
+import tempfile
+
+# operation: (N1, N2) - fewer repetitions for the expensive ones
+OPS = {
+    "none": (1000, 5000),
+    "servo_angles": (1000, 5000),
+    "mix_paper": (1000, 5000),
+    "mix_exact": (1000, 5000),
+    "blade_pitch_exact": (1000, 5000),
+    "blade_pitch_paper": (1000, 5000),
+    "track_pose": (1000, 5000),
+    "nr_jacobian": (1000, 5000),
+    "nr_bias": (1000, 5000),
+    "inverse_dynamics_exact": (500, 2500),
+    "inverse_dynamics_paper": (500, 2500),
+    "assembly_modes": (20, 100),
+    "paper_example": (1, 3),
+}
+
+
+def count(exe, op, scalar, n):
+    with tempfile.NamedTemporaryFile(suffix=".cg") as out:
+        p = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out.name, exe, op, scalar, str(n)],
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            raise SystemExit("icount %s %s %d failed: %s" % (op, scalar, n, p.stderr[-500:]))
+        m = re.search(r"refs:\s*([\d,]+)", p.stderr)
+        if not m:
+            raise SystemExit("no instruction count in callgrind's output for %s" % op)
+        return int(m.group(1).replace(",", ""))
+
+
+def main():
+    args = sys.argv[1:]
+    if not args:
+        sys.stderr.write(__doc__)
+        return 2
+    exe = args.pop(0)
+    out_json = None
+    ops = list(OPS)
+    while args:
+        a = args.pop(0)
+        if a == "--json":
+            out_json = args.pop(0)
+        elif a == "--ops":
+            ops = args.pop(0).split(",")
+        else:
+            raise SystemExit("unknown argument " + a)
+    result = {}
+    print("| operation | double (instr/call) | float (instr/call) |")
+    print("|---|---:|---:|")
+    for op in ops:
+        n1, n2 = OPS[op]
+        row = {}
+        for scalar in ("double", "float"):
+            c1, c2 = count(exe, op, scalar, n1), count(exe, op, scalar, n2)
+            row[scalar] = (c2 - c1) / (n2 - n1)
+        result[op] = row
+        print("| %s | %.0f | %.0f |" % (op, row["double"], row["float"]), flush=True)
+    if out_json:
+        with open(out_json, "w") as f:
+            json.dump(result, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
