@@ -14,32 +14,33 @@ using namespace swashplate::bench;
 
 namespace {
 
+template <class T, class F>
+int repeat(long n, F&& f) {
+  volatile T sink = 0;
+  for (long i = 0; i < n; ++i) sink = sink + f(int(i & (kRing - 1)));
+  return 0;
+}
+
 template <class T>
 int run(const std::string& op, long n) {
   static const Inputs<T> in;
   const Ops<T> o{in};
-  volatile T sink = 0;
-  for (long i = 0; i < n; ++i) {
-    const int k = int(i & (kRing - 1));
-    if (op == "servo_angles") sink = sink + o.servo_angles_op(k);
-    else if (op == "mix_exact") sink = sink + o.mix_op(k, Variant::exact);
-    else if (op == "mix_paper") sink = sink + o.mix_op(k, Variant::paper);
-    else if (op == "blade_pitch_exact") sink = sink + o.blade_pitch_op(k, Variant::exact);
-    else if (op == "blade_pitch_paper") sink = sink + o.blade_pitch_op(k, Variant::paper);
-    else if (op == "track_pose") sink = sink + o.track_op(k);
-    else if (op == "assembly_modes") sink = sink + o.assembly_modes_op(k);
-    else if (op == "nr_jacobian") sink = sink + o.nr_jacobian_op(k);
-    else if (op == "nr_bias") sink = sink + o.nr_bias_op(k);
-    else if (op == "inverse_dynamics_exact") sink = sink + o.inverse_dynamics_op(k, Variant::exact);
-    else if (op == "inverse_dynamics_paper") sink = sink + o.inverse_dynamics_op(k, Variant::paper);
-    else if (op == "paper_example") sink = sink + o.paper_example_op(Variant::exact);
-    else if (op == "none") sink = sink + T(k);
-    else {
-      std::fprintf(stderr, "icount: unknown operation '%s'\n", op.c_str());
-      return 2;
-    }
-  }
-  return 0;
+  // Dispatch once, outside the counted loop.
+  if (op == "servo_angles") return repeat<T>(n, [&](int k) { return o.servo_angles_op(k); });
+  if (op == "mix_exact") return repeat<T>(n, [&](int k) { return o.mix_op(k, Variant::exact); });
+  if (op == "mix_paper") return repeat<T>(n, [&](int k) { return o.mix_op(k, Variant::paper); });
+  if (op == "blade_pitch_exact") return repeat<T>(n, [&](int k) { return o.blade_pitch_op(k, Variant::exact); });
+  if (op == "blade_pitch_paper") return repeat<T>(n, [&](int k) { return o.blade_pitch_op(k, Variant::paper); });
+  if (op == "track_pose") return repeat<T>(n, [&](int k) { return o.track_op(k); });
+  if (op == "assembly_modes") return repeat<T>(n, [&](int k) { return o.assembly_modes_op(k); });
+  if (op == "nr_jacobian") return repeat<T>(n, [&](int k) { return o.nr_jacobian_op(k); });
+  if (op == "nr_bias") return repeat<T>(n, [&](int k) { return o.nr_bias_op(k); });
+  if (op == "inverse_dynamics_exact") return repeat<T>(n, [&](int k) { return o.inverse_dynamics_op(k, Variant::exact); });
+  if (op == "inverse_dynamics_paper") return repeat<T>(n, [&](int k) { return o.inverse_dynamics_op(k, Variant::paper); });
+  if (op == "paper_example") return repeat<T>(n, [&](int) { return o.paper_example_op(Variant::exact); });
+  if (op == "none") return repeat<T>(n, [&](int k) { return T(k); });
+  std::fprintf(stderr, "icount: unknown operation '%s'\n", op.c_str());
+  return 2;
 }
 
 }  // namespace

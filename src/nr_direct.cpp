@@ -34,14 +34,38 @@ void rocker_tips(const Model<T>& m, const ServoAngles<T>& phi, Vec3<T> C[3]) noe
   for (int i = 0; i < 3; ++i) C[i] = geom::rocker_tip(m, i, std::cos(phi[i]), std::sin(phi[i]));
 }
 
+// Rotate (c, s) = (cos a, sin a) to the angle a + d. Newton's late steps are
+// tiny, so a short Taylor series replaces sincos: for |d| < 1e-2 the omitted
+// terms are below d^7/5040 < 2e-18. Larger steps recompute from the angle.
+template <class T>
+inline bool rotate_small(T& c, T& s, T d) noexcept {
+  if (!(std::abs(d) < T(1e-2))) return false;
+  const T d2 = d * d;
+  const T sd = d * (T(1) - d2 / T(6) * (T(1) - d2 / T(20)));
+  const T cd = T(1) - d2 / T(2) * (T(1) - d2 / T(12) * (T(1) - d2 / T(30)));
+  const T c2 = c * cd - s * sd;
+  s = s * cd + c * sd;
+  c = c2;
+  return true;
+}
+
+// Step size below which the iterate is accepted without another residual
+// evaluation: Newton converges quadratically, so the error after such a step
+// is of order (step)^2 ~ 1e-18 rad (double) / 1e-8 rad (float).
+template <class T>
+constexpr T accept_step() noexcept {
+  return sizeof(T) >= 8 ? T(1e-9) : T(1e-4);
+}
+
 template <class T>
 Status<T> newton(const Model<T>& m, const Vec3<T> C[3], PlatePose<T>& x, int max_it, int* its) noexcept {
   const T tol = Tolerance<T>::newton * T(2) * m.l_BC;
   Vec3<T> r = Vec3<T>::Zero();
   Mat3<T> M, Minv;
   T cond = 0;
+  PoseTrig<T> t = geom::trig(x);
   for (int k = 0; k <= max_it; ++k) {
-    closure(m, geom::trig(x), C, r, M);
+    closure(m, t, C, r, M);
     const T res = r.cwiseAbs().maxCoeff();
     if (!(res == res)) return Status<T>::fail(Error::not_converged, 0, std::numeric_limits<T>::max());
     if (res <= tol) {
@@ -55,6 +79,13 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[3], PlatePose<T>& x, int max
     x.h -= dx[0];
     x.alpha -= dx[1];
     x.beta -= dx[2];
+    t.h = x.h;
+    if (!rotate_small(t.ca, t.sa, -dx[1]) | !rotate_small(t.cb, t.sb, -dx[2])) t = geom::trig(x);
+    const T step = std::max(std::abs(dx[0]) / m.l_BC, std::max(std::abs(dx[1]), std::abs(dx[2])));
+    if (step < accept_step<T>() && res < T(1e3) * accept_step<T>() * m.l_BC) {
+      if (its) *its = k + 1;
+      return Status<T>::success();
+    }
   }
   return Status<T>::fail(Error::not_converged, 0, r.cwiseAbs().maxCoeff());
 }
