@@ -42,6 +42,31 @@ target_compile_features(swashplate PUBLIC cxx_std_20)
 target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
+# ---------------------------------------------------------------- Simbody reference
+# An independent multibody model of the mechanism (issue 4), for the tests and
+# comparisons only: not installed, not part of the real-time core.
+find_package(Simbody CONFIG QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(SWASHPLATE_WITH_SIMBODY "Build the Simbody reference model (swashplate_reference)" ON
+                       "Simbody_FOUND" OFF)
+if(SWASHPLATE_WITH_SIMBODY)
+  # It reads only swashplate::Params (a plain header), so it does not link the
+  # core library: nothing of the project's kinematics can leak into it.
+  # Simbody 3.7's index types make operator== ambiguous under C++20's
+  # reversed candidates, so this one target is compiled as C++17.
+  add_library(swashplate_reference src/reference/simbody_mechanism.cpp)
+  target_include_directories(swashplate_reference PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  target_include_directories(swashplate_reference SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+  target_link_libraries(swashplate_reference PRIVATE ${Simbody_LIBRARIES})
+  set_target_properties(swashplate_reference PROPERTIES CXX_STANDARD 17)
+  target_compile_options(swashplate_reference PRIVATE -Wall -Wextra)
+  # Debian's Simbody is built without NDEBUG and its headers change with it
+  # (a State copy crashes when mixed): compile what includes them with -UNDEBUG.
+  set_source_files_properties(src/reference/simbody_mechanism.cpp PROPERTIES COMPILE_OPTIONS -UNDEBUG)
+  message(STATUS "swashplate: Simbody ${Simbody_VERSION} reference model enabled")
+endif()
+
 # ---------------------------------------------------------------- install + package
 install(TARGETS swashplate EXPORT swashplateTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
