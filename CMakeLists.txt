@@ -74,7 +74,9 @@ install(TARGETS swashplate EXPORT swashplateTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/swashplate DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# reference.hpp belongs to swashplate_reference (Simbody, tests only), which is not installed.
+install(DIRECTORY include/swashplate DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN "reference.hpp" EXCLUDE)
 install(EXPORT swashplateTargets NAMESPACE swashplate::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swashplate)
 configure_package_config_file(cmake/swashplateConfig.cmake.in

@@ -20,3 +20,9 @@ swashplate_add_test(test_mixer test_mixer.cpp)
 swashplate_add_test(test_nr_direct test_nr_direct.cpp)
 swashplate_add_test(test_realtime test_realtime.cpp)
 swashplate_add_test(test_dynamics test_dynamics.cpp)
+
+# The Simbody reference (issue 4): only when it is built.
+if(TARGET swashplate_reference)
+  swashplate_add_test(test_reference test_reference.cpp)
+  target_link_libraries(test_reference PRIVATE swashplate_reference)
+endif()

@@ -28,6 +28,12 @@ using SimTK::Vec3;
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Largest closure-rate residuals evaluate() accepts (the velocity and
+// acceleration constraints are linear: Simbody meets them to round-off,
+// ~1e-16 m/s and ~1e-13 m/s^2 along the paper's motion).
+constexpr double kVelocityTolerance = 1e-10;      // m/s
+constexpr double kAccelerationTolerance = 1e-7;  // m/s^2
+
 // The values the prescribed Motions and the blade-moment force read: the
 // state being evaluated (q = phi_1..3, theta_t; MODEL.md "Inverse dynamics").
 struct Drive {
@@ -143,8 +149,10 @@ struct SimbodyMechanism::Impl {
     for (int k = 0; k < 4; ++k) drive.q[k] = st.q[k], drive.qd[k] = st.qd[k], drive.qdd[k] = st.qdd[k];
     drive.Mb[0] = st.Mb1, drive.Mb[1] = st.Mb2;
   }
-  // Velocity residuals only once s is realized to Velocity.
-  void closure_errors(const SimTK::State& s, double& pos, double& vel) const;
+  // Closure residuals from the bodies' station kinematics (not from
+  // Simbody's constraint errors): distance (m), its first and second time
+  // derivatives (m/s, m/s^2), the latter two once s is realized that far.
+  void closure_errors(const SimTK::State& s, double& pos, double& vel, double& acc) const;
   bool working_mode(const SimTK::State& s, std::string* error) const;
 };
 
@@ -273,21 +281,26 @@ void SimbodyMechanism::Impl::build() {
   state = reference_state;
 }
 
-void SimbodyMechanism::Impl::closure_errors(const SimTK::State& s, double& pos, double& vel) const {
-  pos = vel = 0;
-  const bool with_velocity = s.getSystemStage() >= Stage::Velocity;
+void SimbodyMechanism::Impl::closure_errors(const SimTK::State& s, double& pos, double& vel, double& acc) const {
+  pos = vel = acc = 0;
+  const Stage stage = s.getSystemStage();
   for (const Closure& c : closures) {
-    const Vec3 pa = c.a.findStationLocationInGround(s, c.pa), pb = c.b.findStationLocationInGround(s, c.pb);
-    Vec3 v(0);
-    if (with_velocity) v = c.b.findStationVelocityInGround(s, c.pb) - c.a.findStationVelocityInGround(s, c.pa);
-    const Vec3 d = pb - pa;
+    const Vec3 d = c.b.findStationLocationInGround(s, c.pb) - c.a.findStationLocationInGround(s, c.pa);
+    Vec3 v(0), a(0);
+    if (stage >= Stage::Velocity)
+      v = c.b.findStationVelocityInGround(s, c.pb) - c.a.findStationVelocityInGround(s, c.pa);
+    if (stage >= Stage::Acceleration)
+      a = c.b.findStationAccelerationInGround(s, c.pb) - c.a.findStationAccelerationInGround(s, c.pa);
     if (c.length > 0) {
+      // |d| = l, d.v = 0, d.a + v.v = 0 (each divided by |d|).
       const double n = d.norm();
       pos = std::max(pos, std::abs(n - c.length));
       vel = std::max(vel, std::abs(SimTK::dot(d, v) / n));
+      acc = std::max(acc, std::abs((SimTK::dot(d, a) + SimTK::dot(v, v)) / n));
     } else {
       pos = std::max(pos, d.norm());
       vel = std::max(vel, v.norm());
+      acc = std::max(acc, a.norm());
     }
   }
 }
@@ -338,8 +351,8 @@ bool SimbodyMechanism::Impl::assemble_positions(SimTK::State& s, std::string* er
     system.projectQ(s, no_estimate, opt, res);
   }
   system.realize(s, Stage::Position);
-  double pos = 0, vel = 0;
-  closure_errors(s, pos, vel);
+  double pos = 0, vel = 0, acc = 0;
+  closure_errors(s, pos, vel, acc);
   const double tol = 1e-12 * std::max(p.geometry.l_BC, p.geometry.l_ED);
   if (!(pos <= tol)) {
     if (error) {
@@ -365,6 +378,16 @@ bool SimbodyMechanism::Impl::assemble(SimTK::State& s, std::string* error) {
   SimTK::ProjectResults res;
   SimTK::Vector no_estimate;
   system.projectU(s, no_estimate, opt, res);
+  // Simbody 3.7 (Debian) keeps some cache entry stale when a State that was
+  // realized to Acceleration is projected again and re-realized: with the
+  // previous sample's State reused, the accelerations solved a stale
+  // constraint system (Simbody's own acceleration errors looked zero, yet
+  // udot differed from a fresh State with the same t, q and u by up to
+  // 40 rad/s^2; only the Rod constraints were affected; invalidating down to
+  // Instance before the projections did not help). evaluate() therefore
+  // starts every sample from a fresh copy of the default State (only the
+  // previous q are carried over), and closure_errors() checks the
+  // accelerations independently of Simbody's constraint machinery.
   system.realize(s, Stage::Acceleration);
   return true;
 }
@@ -393,7 +416,10 @@ bool SimbodyMechanism::evaluate(const State& st, Result& out, std::string* error
   }
   Impl& m = *impl_;
   try {
-    SimTK::State s = guess == Guess::previous ? m.state : m.reference_state;
+    // Always a fresh State (see assemble()); Guess::previous only lends it
+    // the previous sample's q as the starting point of the projection.
+    SimTK::State s = m.reference_state;
+    if (guess == Guess::previous) s.updQ() = m.state.getQ();
     if (guess == Guess::reference) {
       // The reference configuration with the rotor at theta_t is assembled
       // exactly (level plate: theta_b = 0 for every azimuth, MODEL.md); then
@@ -441,10 +467,16 @@ bool SimbodyMechanism::evaluate(const State& st, Result& out, std::string* error
     // theta_t drives both mobilizers: delta W = (tau_hub + tau_ring) delta theta_t.
     out.tau_t = out.tau_hub + out.tau_ring;
 
-    m.closure_errors(s, out.position_error, out.velocity_error);
-    out.acceleration_error = 0;
-    const SimTK::Vector& ae = s.getUDotErr();
-    for (int k = 0; k < ae.size(); ++k) out.acceleration_error = std::max(out.acceleration_error, std::abs(ae[k]));
+    m.closure_errors(s, out.position_error, out.velocity_error, out.acceleration_error);
+    if (!(out.velocity_error <= kVelocityTolerance && out.acceleration_error <= kAccelerationTolerance)) {
+      if (error) {
+        std::ostringstream o;
+        o << "closure rates not satisfied: velocity " << out.velocity_error << " m/s, acceleration "
+          << out.acceleration_error << " m/s^2";
+        *error = o.str();
+      }
+      return false;
+    }
 
     m.state = s;
     return true;
