@@ -324,16 +324,24 @@ TEST(Reference, PowerBalanceAlongPaperMotion) {
 
 // ------------------------------------------------------------------ (d) dynamics
 
+// Relative differences: servo torques against the largest of the three at
+// that state, the shaft torque against its own size (both floored at 1e-6 N m
+// so that a torque crossing zero is measured absolutely); plus the absolute ones.
 struct TorqueDiff {
-  double max_rel = 0;  // |d tau| / max(|tau_1..3|), |d tau_t| / |tau_t| scale
-  double servo = 0, shaft = 0;
+  double max_rel = 0;
+  double servo = 0, shaft = 0;          // relative
+  double servo_abs = 0, shaft_abs = 0;  // N m
 };
 
 void compare_torques(const Result& r, const Torques<double>& t, TorqueDiff& d) {
   const double ss = std::max({std::abs(t.tau[0]), std::abs(t.tau[1]), std::abs(t.tau[2]), 1e-6});
-  for (int i = 0; i < 3; ++i) d.servo = std::max(d.servo, std::abs(r.tau[i] - t.tau[i]) / ss);
+  for (int i = 0; i < 3; ++i) {
+    d.servo = std::max(d.servo, std::abs(r.tau[i] - t.tau[i]) / ss);
+    d.servo_abs = std::max(d.servo_abs, std::abs(r.tau[i] - t.tau[i]));
+  }
   const double st = std::max(std::abs(t.tau_t), 1e-6);
   d.shaft = std::max(d.shaft, std::abs(r.tau_t - t.tau_t) / st);
+  d.shaft_abs = std::max(d.shaft_abs, std::abs(r.tau_t - t.tau_t));
   d.max_rel = std::max(d.servo, d.shaft);
 }
 
@@ -356,9 +364,10 @@ void dynamics_at_random_states(const Params& P, bool moments, const char* label)
     ASSERT_TRUE(inverse_dynamics(m, ours(s), L, Variant::paper, ip).ok()) << sw.note(k);
     compare_torques(r, ip.total, paper);
   }
-  std::printf("[ reference ] %s, random states: exact max rel servo %.2e shaft %.2e; paper variant servo %.2e "
-              "shaft %.2e\n",
-              label, exact.servo, exact.shaft, paper.servo, paper.shaft);
+  std::printf("[ reference ] %s, random states: exact max rel servo %.2e shaft %.2e (abs %.1e, %.1e N m); "
+              "paper variant max rel servo %.2e shaft %.2e (abs %.2e, %.2e N m)\n",
+              label, exact.servo, exact.shaft, exact.servo_abs, exact.shaft_abs, paper.servo, paper.shaft,
+              paper.servo_abs, paper.shaft_abs);
 }
 
 TEST(Reference, TorquesMatchInverseDynamicsTable1) { dynamics_at_random_states(Params::table1(), false, "Table 1"); }
@@ -397,9 +406,10 @@ void dynamics_along_paper_motion(const Params& P, double amplitude, const char* 
     paper_abs_shaft = std::max(paper_abs_shaft, std::abs(smp.result.tau_t - ip.total.tau_t));
     peak_shaft = std::max(peak_shaft, std::abs(smp.result.tau_t));
   }
-  std::printf("[ reference ] %s, paper motion (%zu samples): exact max rel servo %.2e shaft %.2e; paper variant "
-              "max |d tau| %.3e N m (peak |tau| %.3e), max |d tau_t| %.3e N m (peak %.3e)\n",
-              label, run.size(), exact.servo, exact.shaft, paper_abs_servo, peak_servo, paper_abs_shaft, peak_shaft);
+  std::printf("[ reference ] %s, paper motion (%zu samples): exact max rel servo %.2e shaft %.2e (abs %.1e, %.1e "
+              "N m); paper variant max |d tau| %.3e N m (peak |tau| %.3e), max |d tau_t| %.3e N m (peak %.3e)\n",
+              label, run.size(), exact.servo, exact.shaft, exact.servo_abs, exact.shaft_abs, paper_abs_servo,
+              peak_servo, paper_abs_shaft, peak_shaft);
 }
 
 TEST(Reference, TorquesMatchInverseDynamicsAlongPaperMotion) {
@@ -410,6 +420,30 @@ TEST(Reference, TorquesMatchInverseDynamicsAlongPaperMotionInertiaOnly) {
 }
 TEST(Reference, TorquesMatchInverseDynamicsAlongPaperMotionHeavy) {
   dynamics_along_paper_motion(heavy_params(), 0.6, "heavy, A_m = 0.6");
+}
+
+// ------------------------------------------------------------------ guesses
+
+// Starting from the previous sample or from the reference configuration gives
+// the same answer (regression: a reused Simbody State once gave stale
+// accelerations, see simbody_mechanism.cpp).
+TEST(Reference, PreviousGuessGivesTheSameAnswer) {
+  for (const Params& P : {Params::table1(), heavy_params()}) {
+    SimbodyMechanism a(P), b(P);
+    const reference::PaperMotion pm;
+    Result ra, rb;
+    std::string why;
+    ASSERT_TRUE(a.evaluate(pm.at(0.5), ra, &why, Guess::reference)) << why;
+    ASSERT_TRUE(a.evaluate(pm.at(0.51), ra, &why, Guess::previous)) << why;
+    ASSERT_TRUE(b.evaluate(pm.at(0.51), rb, &why, Guess::reference)) << why;
+    EXPECT_NEAR(ra.h, rb.h, 1e-15);
+    EXPECT_NEAR(ra.alpha, rb.alpha, 1e-14);
+    EXPECT_NEAR(ra.beta, rb.beta, 1e-14);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(ra.x_ddot[k], rb.x_ddot[k], 1e-10) << k;
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(ra.pitch_ddot[i], rb.pitch_ddot[i], 1e-10) << i;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(ra.tau[i], rb.tau[i], 1e-14) << i;
+    EXPECT_NEAR(ra.tau_t, rb.tau_t, 1e-14);
+  }
 }
 
 // ------------------------------------------------------------------ failures

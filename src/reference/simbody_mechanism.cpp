@@ -3,9 +3,11 @@
 // Every body, joint and closure is taken from MODEL.md; nothing of the
 // project's closed-form kinematics is used here (only swashplate::Params).
 //
-// Build note: Debian's Simbody is compiled without NDEBUG, and its inline
-// header code changes layout with NDEBUG (a State copy then crashes), so this
-// file is compiled with -UNDEBUG (CMakeLists.txt).
+// Build notes (CMakeLists.txt): Debian's Simbody is compiled without NDEBUG
+// and objects that include its headers with -DNDEBUG are known to crash when
+// a State is copied, so this file is compiled with -UNDEBUG; and Simbody
+// 3.7's index types make operator== ambiguous under C++20, so the target is
+// C++17 (this file needs nothing newer).
 #include "swashplate/reference.hpp"
 
 #include <Simbody.h>
@@ -30,7 +32,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Largest closure-rate residuals evaluate() accepts (the velocity and
 // acceleration constraints are linear: Simbody meets them to round-off,
-// ~1e-16 m/s and ~1e-13 m/s^2 along the paper's motion).
+// measured along the paper's motion: <= 7e-16 m/s and <= 2.1e-12 m/s^2).
 constexpr double kVelocityTolerance = 1e-10;      // m/s
 constexpr double kAccelerationTolerance = 1e-7;  // m/s^2
 
@@ -136,7 +138,7 @@ struct SimbodyMechanism::Impl {
   std::vector<Closure> closures;
   std::vector<std::pair<std::string, MobilizedBody>> named;
 
-  SimTK::State reference_state;  // phi = 0 <=> x = 0, realized to Model
+  SimTK::State reference_state;  // the default State: phi = 0 <=> x = 0, all q = 0
   SimTK::State state;            // the last assembled state
   double accuracy = 1e-15;
 
