@@ -24,3 +24,9 @@ swashplate_add_test(test_batch test_batch.cpp)
 
 # Command line and install/package tests.
 add_subdirectory(cli)
+
+# The Simbody reference (issue 4): only when it is built.
+if(TARGET swashplate_reference)
+  swashplate_add_test(test_reference test_reference.cpp)
+  target_link_libraries(test_reference PRIVATE swashplate_reference)
+endif()
