@@ -7,9 +7,15 @@ add_executable(swash
   cli_common.cpp
   cmd_kinematics.cpp
   cmd_dynamics.cpp
+  cmd_validate.cpp
   atomic_file.cpp
 )
 target_link_libraries(swash PRIVATE swashplate::swashplate CLI11::CLI11)
+# swash validate needs the Simbody reference; without it the command says so.
+if(TARGET swashplate_reference)
+  target_link_libraries(swash PRIVATE swashplate_reference)
+  target_compile_definitions(swash PRIVATE SWASH_HAVE_REFERENCE=1)
+endif()
 target_compile_definitions(swash PRIVATE SWASH_VERSION="${PROJECT_VERSION}")
 target_compile_options(swash PRIVATE -Wall -Wextra -Wpedantic)
 # Find libswashplate.so next to the installed tool when built shared.

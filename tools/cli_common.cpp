@@ -168,8 +168,13 @@ void check(const swashplate::Status<double>& s) {
   if (!s.ok()) throw Failure(exit_code(s.error), describe(s));
 }
 
+const swashplate::Params& params() {
+  static const swashplate::Params p = swashplate::Params::table1();
+  return p;
+}
+
 const swashplate::Model<double>& model() {
-  static const swashplate::Model<double> m{swashplate::Params::table1()};
+  static const swashplate::Model<double> m{params()};
   return m;
 }
 

@@ -78,6 +78,8 @@ void check(const swashplate::Status<double>& s);
 // The model every command computes with: Table 1 of the paper for now
 // (a later --params option will read a parameter file here).
 const swashplate::Model<double>& model();
+// The parameters behind model().
+const swashplate::Params& params();
 
 // A subcommand: its CLI11 app and what it does once parsed. run() returns the
 // complete stdout text; it is printed only if run() returns normally.

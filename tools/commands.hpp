@@ -14,10 +14,14 @@ void register_kinematics(CLI::App& root, Registry& registry);
 // id, simulate (cmd_dynamics.cpp).
 void register_dynamics(CLI::App& root, Registry& registry);
 
+// validate (cmd_validate.cpp): against the Simbody reference.
+void register_validate(CLI::App& root, Registry& registry);
+
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {
     register_kinematics,
     register_dynamics,
+    register_validate,
 };
 
 }  // namespace swash

@@ -176,6 +176,44 @@ class DynamicsCli(unittest.TestCase):
                 self.assertEqual(f.read(), "previous good result\n")
             self.assertEqual(os.listdir(d), ["keep.csv"], "the temporary was not removed")
 
+    # ------------------------------------------------------------ validate
+    def validate(self, *args):
+        code, out, err = run("validate", *args, timeout=300)
+        if code == 2 and "without the Simbody reference" in err:
+            self.skipTest("built without the Simbody reference")
+        self.assertEqual(code, 0, err)
+        return out
+
+    def test_validate_exact_agrees_with_reference(self):
+        obj = json.loads(self.validate("--t-end", "0.5"))
+        self.assertEqual(obj["samples"], 501)
+        # The exact model against Simbody: near machine precision (1e-9 asked).
+        for key in ("phi_from_ik", "pose", "theta_b", "tau"):
+            for w in obj[key]:
+                self.assertLess(w["rel"], 1e-9, (key, w))
+        self.assertLess(obj["tau_t"]["rel"], 1e-9)
+        # The simplified model (blade loads only) is a few percent off.
+        for w in obj["tau_simplified"]:
+            self.assertGreater(w["rel"], 1e-3)
+
+    def test_validate_paper_variant_error_is_reported(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "v.csv")
+            obj = json.loads(self.validate("--model", "paper", "--out", path))
+            with open(path) as f:
+                rows = f.read().rstrip("\n").split("\n")
+            self.assertEqual(len(rows), 2002)
+        worst_pitch_deg = max(w["abs"] for w in obj["theta_b"]) * 180 / 3.141592653589793
+        # MODEL.md: the planar closure differs by up to about 0.36 deg along this motion.
+        self.assertGreater(worst_pitch_deg, 0.3)
+        self.assertLess(worst_pitch_deg, 0.4)
+
+    def test_validate_table_for_people(self):
+        out = self.validate("--t-end", "0.1", "--table")
+        self.assertIn("deg", out)
+        self.assertIn("N mm", out)
+        self.fails(2, "validate", "--dt", "-1")
+
     def test_help(self):
         for sub, opts in (("id", ["--q", "--qd", "--qdd", "--moments", "--model"]),
                           ("simulate", ["--scenario", "--t-end", "--dt", "--am", "--model", "--out"])):
