@@ -50,8 +50,10 @@ struct Workspace {
   NrLoops<T> nr;
   RotorLoops<T> rl;
   Mat24<T> JR;
+  Mat3<T> Minv;                   // M^-1 of the NR-SM constraint rows
   Vec3<T> phi, phid, phidd;
   T theta, td, tdd;  // theta_t and its rates
+  T ct, st;          // cos, sin theta_t
 };
 
 // Generalized forces of one body, split into inertia and gravity.
@@ -81,25 +83,43 @@ Vec3<T> inertia_torque(const Mat3<T>& R, const Vec3<T>& I, const Vec3<T>& w, con
   return R * (-I.cwiseProduct(wdb) - wb.cross(Iw));
 }
 
-// Grip or blade i: a body of the blade frame R_bi = Ry(psi_i) Rz(theta_bi) turning
-// with w = theta_t_dot e_y + theta_b_dot u_i about the hub centre Q (MODEL.md).
+// Motion of the blade frame R_bi = Ry(psi_i) Rz(theta_bi) about the hub
+// centre Q (MODEL.md): w = theta_t_dot e_y + theta_b_dot u_i. Shared by the
+// grip and the blade of that side.
 template <class T>
-void add_blade_body(BodyForces<T>& out, const Model<T>& m, const BodyMass<T>& body, const BladeLoop<T>& b,
-                    int i, T td, T tdd, T thd, T thdd, const Vec3<T>& g) {
-  if (body.mass == T(0) && body.inertia.isZero()) return;
-  const Vec3<T> u = geom::feathering_axis(b.cpsi, b.spsi);
-  const Mat3<T> R = geom::blade_rotation(b.cpsi, b.spsi, b.cth, b.sth);
-  const Vec3<T> rho = R * body.com;
+struct BladeFrame {
+  Mat3<T> R;
+  Vec3<T> u, w, wd;
+  int i;
+};
+
+template <class T>
+BladeFrame<T> blade_frame(const BladeLoop<T>& b, int i, T td, T tdd, T thd, T thdd) {
+  BladeFrame<T> f;
+  f.i = i;
+  // Ry(psi) Rz(theta) written out.
+  f.R << b.cpsi * b.cth, -b.cpsi * b.sth, b.spsi,  //
+      b.sth, b.cth, T(0),                           //
+      -b.spsi * b.cth, b.spsi * b.sth, b.cpsi;
+  f.u = geom::feathering_axis(b.cpsi, b.spsi);
   const Vec3<T> ey = geom::ey<T>();
-  const Vec3<T> w = td * ey + thd * u;
-  const Vec3<T> wd = tdd * ey + thdd * u + thd * td * ey.cross(u);
-  const Vec3<T> a = wd.cross(rho) + w.cross(w.cross(rho));
-  const Vec3<T> n = inertia_torque(R, body.inertia, w, wd);
-  const Index k[2] = {kT, Index(kB + i)};
-  const Vec3<T> Jv[2] = {ey.cross(rho), u.cross(rho)};
-  const Vec3<T> Jw[2] = {ey, u};
+  f.w = td * ey + thd * f.u;
+  f.wd = tdd * ey + thdd * f.u + thd * td * ey.cross(f.u);
+  return f;
+}
+
+// Grip or blade: CoM at Q + R_bi com, turning with the blade frame (eq. 64-70).
+template <class T>
+void add_blade_body(BodyForces<T>& out, const BodyMass<T>& body, const BladeFrame<T>& f, const Vec3<T>& g) {
+  if (body.mass == T(0) && body.inertia.isZero()) return;
+  const Vec3<T> rho = f.R * body.com;
+  const Vec3<T> ey = geom::ey<T>();
+  const Vec3<T> a = f.wd.cross(rho) + f.w.cross(f.w.cross(rho));
+  const Vec3<T> n = inertia_torque(f.R, body.inertia, f.w, f.wd);
+  const Index k[2] = {kT, Index(kB + f.i)};
+  const Vec3<T> Jv[2] = {ey.cross(rho), f.u.cross(rho)};
+  const Vec3<T> Jw[2] = {ey, f.u};
   add_rigid(out, k, Jv, Jw, body.mass, g, a, n);
-  (void)m;
 }
 
 // A uniform slender rod between points P and S: its kinetic energy is
@@ -125,8 +145,7 @@ void accumulate(const Model<T>& m, const Workspace<T>& w, const DependentMotion<
   // Rockers: w = -phi_dot e_z (the rocker axis is -Z0, MODEL.md), CoM at
   // A_i + c_i (-cos phi, sin phi, 0). eq. 59-62.
   for (int i = 0; i < 3; ++i) {
-    const T c = std::cos(w.phi[i]), s = std::sin(w.phi[i]);
-    const Vec3<T> rho = m.rocker_com[i] * Vec3<T>(-c, s, T(0));
+    const Vec3<T> rho = m.rocker_com[i] * Vec3<T>(-nr.cphi[i], nr.sphi[i], T(0));
     const Vec3<T> t = -ez.cross(rho);
     const Vec3<T> a = w.phidd[i] * t - w.phid[i] * w.phid[i] * rho;
     const Vec3<T> n = m.rocker_Iz[i] * w.phidd[i] * ez;  // -I w_dot with w_dot = -phi_ddot e_z
@@ -150,9 +169,8 @@ void accumulate(const Model<T>& m, const Workspace<T>& w, const DependentMotion<
 
   // Ring: R_R = R_NR Ry(theta_t), w_R = w_NR + theta_t_dot n (MODEL.md, eq. 23).
   {
-    const T ct = std::cos(w.theta), st = std::sin(w.theta);
     Mat3<T> Ry;
-    Ry << ct, T(0), st, T(0), T(1), T(0), -st, T(0), ct;
+    Ry << w.ct, T(0), w.st, T(0), T(1), T(0), -w.st, T(0), w.ct;
     const Mat3<T> RR = nr.R * Ry;
     const Vec3<T> wr = wn + w.td * nr.n;
     const Vec3<T> wrd = wnd + w.tdd * nr.n + w.td * wn.cross(nr.n);
@@ -166,9 +184,9 @@ void accumulate(const Model<T>& m, const Workspace<T>& w, const DependentMotion<
 
   // Blade grips and blades (eq. 64-70).
   for (int i = 0; i < 2; ++i) {
-    const BladeLoop<T>& b = w.rl.blade[i];
-    add_blade_body(parts[int(Part::grips)], m, m.grip, b, i, w.td, w.tdd, dm.pitch_dot[i], dm.pitch_ddot[i], g);
-    add_blade_body(parts[int(Part::blades)], m, m.blade, b, i, w.td, w.tdd, dm.pitch_dot[i], dm.pitch_ddot[i], g);
+    const BladeFrame<T> f = blade_frame(w.rl.blade[i], i, w.td, w.tdd, dm.pitch_dot[i], dm.pitch_ddot[i]);
+    add_blade_body(parts[int(Part::grips)], m.grip, f, g);
+    add_blade_body(parts[int(Part::blades)], m.blade, f, g);
   }
 
   // Lower rods B_i C_i (beyond the paper): ends on the plate and the rocker tip.
@@ -231,47 +249,69 @@ Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Variant v,
   w.td = s.qd[3];
   w.tdd = s.qdd[3];
 
+  // Every sine and cosine once: servo angles, rotor azimuth, then the pose's
+  // come out of the tracking.
+  Vec3<T> cphi, sphi;
+  for (int i = 0; i < 3; ++i) cphi[i] = std::cos(w.phi[i]), sphi[i] = std::sin(w.phi[i]);
+  w.ct = std::cos(w.theta);
+  w.st = std::sin(w.theta);
+
   // Plate pose: tracking from the seed, else continuation from the reference.
-  ServoAngles<T> phi;
-  phi.phi = w.phi;
   DependentMotion<T> dm;
-  if (!track_pose(m, phi, seed, dm.pose)) {
+  PoseTrig<T> x;
+  if (!track_pose(m, cphi, sphi, seed, dm.pose, x)) {
+    ServoAngles<T> phi;
+    phi.phi = w.phi;
     const Status<T> st = direct_kinematics(m, phi, dm.pose);
     if (!st) return st;
+    x = geom::trig(dm.pose);
   }
-  const PoseTrig<T> x = geom::trig(dm.pose);
-  evaluate_loops(m, x, phi, w.nr);
-  Status<T> st = nr_pose_accelerations(w.nr, w.phid, w.phidd, dm.x_dot, dm.x_ddot);
+  evaluate_loops(m, x, cphi, sphi, w.nr);
+  Status<T> st = nr_pose_accelerations(w.nr, w.phid, w.phidd, dm.x_dot, dm.x_ddot, &w.Minv);
   if (!st) return st;
 
   // Blade pitches, rates (eq. 44-47) and accelerations (eq. 52).
-  st = blade_pitch(m, x, std::cos(w.theta), std::sin(w.theta), v, dm.pitch, &w.rl);
+  st = blade_pitch(m, x, w.ct, w.st, v, dm.pitch, &w.rl);
   if (!st) return st;
   st = rotor_jacobian(w.rl, w.JR);
-  if (!st) return st;
-  Vec2<T> xi;
-  st = rotor_bias(m, w.rl, dm.x_dot, w.td, xi);
   if (!st) return st;
   Vec4<T> qd, qdd;
   qd << dm.x_dot, w.td;
   qdd << dm.x_ddot, w.tdd;
   dm.pitch_dot = w.JR * qd;
+  Vec2<T> xi;
+  st = rotor_bias(m, w.rl, dm.x_dot, w.td, xi, &dm.pitch_dot);
+  if (!st) return st;
   dm.pitch_ddot = w.JR * qdd + xi;
   out = dm;
   return Status<T>::success();
 }
 
-// Map generalized forces on y onto the actuators and the shaft (eq. 58, 63, 71):
-// tau = -(Q_phi + K^T (Q_x + J_Rx^T Q_b)), K = J_NR^-1 = M^-1 diag(delta),
-// tau_t = -(Q_t + J_Rt^T Q_b).
+// The linear map from generalized forces on y to the actuators and the shaft
+// (eq. 58, 63, 71): tau = -(Q_phi + A (Q_x + J_Rx^T Q_b)) with A = K^T,
+// K = J_NR^-1 = M^-1 diag(delta); tau_t = -(Q_t + J_Rt^T Q_b). Built once,
+// applied to every body's forces.
 template <class T>
-Torques<T> to_actuators(const Workspace<T>& w, const Mat3<T>& MinvT, const VecY<T>& Q) noexcept {
-  const Vec2<T> Qb = Q.template segment<2>(kB);
-  const Vec3<T> Qx = Q.template segment<3>(kX) + w.JR.template leftCols<3>().transpose() * Qb;
-  Torques<T> t;
-  t.tau = -(Q.template segment<3>(kPhi) + w.nr.delta.cwiseProduct(MinvT * Qx));
-  t.tau_t = -(Q[kT] + w.JR.col(3).dot(Qb));
-  return t;
+Eigen::Matrix<T, 4, kY> actuator_map(const Workspace<T>& w) noexcept {
+  const Mat3<T> A = w.nr.delta.asDiagonal() * w.Minv.transpose();
+  Eigen::Matrix<T, 4, kY> G = Eigen::Matrix<T, 4, kY>::Zero();
+  G.template block<3, 3>(0, kPhi) = -Mat3<T>::Identity();
+  G.template block<3, 3>(0, kX) = -A;
+  G.template block<3, 2>(0, kB) = -A * w.JR.template leftCols<3>().transpose();
+  G(3, kT) = T(-1);
+  G.template block<1, 2>(3, kB) = -w.JR.col(3).transpose();
+  return G;
+}
+
+template <class T>
+Torques<T> to_actuators(const Eigen::Matrix<T, 4, kY>& G, const VecY<T>& Q) noexcept {
+  // Massless parts (rods by default) and the loads' gravity are exactly zero.
+  if ((Q.array() == T(0)).all()) return Torques<T>{};
+  const Vec4<T> t = G * Q;
+  Torques<T> r;
+  r.tau = t.template head<3>();
+  r.tau_t = t[3];
+  return r;
 }
 
 }  // namespace
@@ -296,21 +336,17 @@ Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const 
   BodyForces<T> parts[kPartCount];
   accumulate(m, w, dm, loads, parts);
 
-  // M^-T (M was checked non-singular by nr_pose_accelerations).
-  Mat3<T> Minv = Mat3<T>::Zero();
-  T cond = T(0);
-  if (!linalg::inverse3(w.nr.M, Minv, cond)) return Status<T>::fail(Error::plate_singular, 0, cond);
-  const Mat3<T> MinvT = Minv.transpose();
+  const Eigen::Matrix<T, 4, kY> G = actuator_map(w);
   InverseDynamics<T> r;
+  VecY<T> sum = VecY<T>::Zero();
   for (int p = 0; p < kPartCount; ++p) {
-    r.inertia[p] = to_actuators(w, MinvT, parts[p].inertia);
-    r.gravity[p] = to_actuators(w, MinvT, parts[p].gravity);
-    r.total += r.inertia[p];
-    r.total += r.gravity[p];
+    r.inertia[p] = to_actuators(G, parts[p].inertia);
+    r.gravity[p] = to_actuators(G, parts[p].gravity);
+    sum += parts[p].inertia + parts[p].gravity;
   }
+  r.total = to_actuators(G, sum);
   r.motion = dm;
-  if (!r.total.tau.allFinite() || !std::isfinite(r.total.tau_t))
-    return Status<T>::fail(Error::plate_singular, 0, cond);
+  if (!r.total.tau.allFinite() || !std::isfinite(r.total.tau_t)) return Status<T>::fail(Error::plate_singular);
   out = r;
   return Status<T>::success();
 }

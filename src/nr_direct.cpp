@@ -58,7 +58,8 @@ constexpr T accept_step() noexcept {
 }
 
 template <class T>
-Status<T> newton(const Model<T>& m, const Vec3<T> C[3], PlatePose<T>& x, int max_it, int* its) noexcept {
+Status<T> newton(const Model<T>& m, const Vec3<T> C[3], PlatePose<T>& x, int max_it, int* its,
+                 PoseTrig<T>* trig_out = nullptr) noexcept {
   const T tol = Tolerance<T>::newton * T(2) * m.l_BC;
   Vec3<T> r = Vec3<T>::Zero();
   Mat3<T> M, Minv;
@@ -70,6 +71,7 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[3], PlatePose<T>& x, int max
     if (!(res == res)) return Status<T>::fail(Error::not_converged, 0, std::numeric_limits<T>::max());
     if (res <= tol) {
       if (its) *its = k;
+      if (trig_out) *trig_out = t;
       return Status<T>::success();
     }
     if (k == max_it) return Status<T>::fail(Error::not_converged, 0, res);
@@ -84,6 +86,7 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[3], PlatePose<T>& x, int max
     const T step = std::max(std::abs(dx[0]) / m.l_BC, std::max(std::abs(dx[1]), std::abs(dx[2])));
     if (step < accept_step<T>() && res < T(1e3) * accept_step<T>() * m.l_BC) {
       if (its) *its = k + 1;
+      if (trig_out) *trig_out = t;
       return Status<T>::success();
     }
   }
@@ -116,6 +119,21 @@ Status<T> track_pose(const Model<T>& m, const ServoAngles<T>& phi, const PlatePo
 }
 
 template <class T>
+Status<T> track_pose(const Model<T>& m, const Vec3<T>& cphi, const Vec3<T>& sphi, const PlatePose<T>& seed,
+                     PlatePose<T>& out, PoseTrig<T>& trig, int max_it) noexcept {
+  if (!m.valid) return Status<T>::fail(Error::invalid_model);
+  if (!cphi.allFinite() || !sphi.allFinite()) return Status<T>::fail(Error::non_finite_input, 1);
+  if (!all_finite(seed)) return Status<T>::fail(Error::non_finite_input, 4);
+  Vec3<T> C[3];
+  for (int i = 0; i < 3; ++i) C[i] = geom::rocker_tip(m, i, cphi[i], sphi[i]);
+  PlatePose<T> x = seed;
+  PoseTrig<T> t;
+  const Status<T> s = newton(m, C, x, max_it, nullptr, &t);
+  if (s) out = x, trig = t;
+  return s;
+}
+
+template <class T>
 Status<T> direct_kinematics(const Model<T>& m, const ServoAngles<T>& phi, PlatePose<T>& out) noexcept {
   if (!m.valid) return Status<T>::fail(Error::invalid_model);
   if (!phi.phi.allFinite()) return Status<T>::fail(Error::non_finite_input, 1);
@@ -140,7 +158,9 @@ Status<T> direct_kinematics(const Model<T>& m, const ServoAngles<T>& phi, PlateP
   template Vec3<T> closure_residual(const Model<T>&, const PlatePose<T>&, const ServoAngles<T>&) noexcept; \
   template Status<T> track_pose(const Model<T>&, const ServoAngles<T>&, const PlatePose<T>&,        \
                                 PlatePose<T>&, int, int*) noexcept;                                 \
-  template Status<T> direct_kinematics(const Model<T>&, const ServoAngles<T>&, PlatePose<T>&) noexcept;
+  template Status<T> direct_kinematics(const Model<T>&, const ServoAngles<T>&, PlatePose<T>&) noexcept; \
+  template Status<T> track_pose(const Model<T>&, const Vec3<T>&, const Vec3<T>&, const PlatePose<T>&,  \
+                                PlatePose<T>&, PoseTrig<T>&, int) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)
 SWASHPLATE_INSTANTIATE(float)

@@ -32,13 +32,26 @@ Vec3<T> plate_point_bias(const PoseTrig<T>& x, const Vec3<T>& xd, const Vec3<T>&
 template <class T>
 void evaluate_loops(const Model<T>& m, const PoseTrig<T>& x, const ServoAngles<T>& phi,
                     NrLoops<T>& o) noexcept {
+  Vec3<T> c, s;
+  for (int i = 0; i < 3; ++i) c[i] = std::cos(phi[i]), s[i] = std::sin(phi[i]);
+  evaluate_loops(m, x, c, s, o);
+}
+
+template <class T>
+void evaluate_loops(const Model<T>& m, const PoseTrig<T>& x, const Vec3<T>& cphi, const Vec3<T>& sphi,
+                    NrLoops<T>& o) noexcept {
   o.pose = x;
+  o.cphi = cphi;
+  o.sphi = sphi;
+  o.r = m.r;
+  o.l = m.l_BC;
+  o.L = m.L;
   o.R = geom::plate_rotation(x);
   o.n = geom::plate_normal(x);
   o.u_beta = geom::beta_axis(x);
   const Vec3<T> O = geom::plate_centre(m, x.h);
   for (int i = 0; i < 3; ++i) {
-    const T c = std::cos(phi[i]), s = std::sin(phi[i]);
+    const T c = cphi[i], s = sphi[i];
     o.p[i] = o.R * m.B_plate[i];
     o.B[i] = O + o.p[i];
     o.C[i] = geom::rocker_tip(m, i, c, s);
@@ -93,32 +106,33 @@ namespace {
 // columns by the plate radius, so every entry is dimensionless; Frobenius
 // estimate ||S|| ||S^-1||. Also returns M^-1.
 template <class T>
-bool plate_condition(const NrLoops<T>& L, T r, T l, Mat3<T>& Minv, T& cond) noexcept {
+bool plate_condition(const NrLoops<T>& L, Mat3<T>& Minv, T& cond) noexcept {
+  const T r = L.r, l = L.l;
   Mat3<T> S = L.M / l;
   S.col(1) /= r;
   S.col(2) /= r;
   Mat3<T> Sinv;
-  if (!linalg::inverse3(S, Sinv, cond)) return false;
+  T cond2;
+  const bool inv = linalg::inverse3_sq(S, Sinv, cond2);
+  cond = std::sqrt(cond2);
+  if (!inv) return false;
   // Minv = diag(1, 1/r, 1/r) Sinv / l
   Minv = Sinv / l;
   Minv.row(1) /= r;
   Minv.row(2) /= r;
-  return cond <= Tolerance<T>::condition;
+  return cond2 <= Tolerance<T>::condition * Tolerance<T>::condition;
 }
 
+// |cos| of the angle between rod i and its rocker tip's velocity: at an
+// assembled state |e_i| = l_BC and |dC_i| = L, so the scale is a constant.
 template <class T>
 Status<T> check_rockers(const NrLoops<T>& L) noexcept {
+  const T scale = L.l * L.L;
   for (int i = 0; i < 3; ++i) {
-    const T scale = L.e[i].norm() * L.dC[i].norm();
     if (!(std::abs(L.delta[i]) > Tolerance<T>::tangent * scale))
       return Status<T>::fail(Error::rocker_singular, i + 1, std::abs(L.delta[i]) / scale);
   }
   return Status<T>::success();
-}
-
-template <class T>
-T rod_length(const NrLoops<T>& L) noexcept {
-  return L.e[0].norm();
 }
 
 }  // namespace
@@ -132,8 +146,7 @@ Status<T> nr_jacobian(const NrLoops<T>& L, Mat3<T>& J, T* condition) noexcept {
   J = res;
   Mat3<T> Minv;
   T cond;
-  const T r = (L.p[0]).norm();
-  const bool ok = plate_condition(L, r, rod_length(L), Minv, cond);
+  const bool ok = plate_condition(L, Minv, cond);
   if (condition) *condition = cond;
   // J is well defined even at a parallel singularity; the status says it
   // cannot be inverted.
@@ -152,10 +165,11 @@ Status<T> nr_jacobian(const Model<T>& m, const PlatePose<T>& x, const ServoAngle
   return nr_jacobian(L, J, condition);
 }
 
+namespace {
+
+// The bias without the checks (the caller has made them).
 template <class T>
-Status<T> nr_bias(const NrLoops<T>& L, const Vec3<T>& xd, Vec3<T>& xi) noexcept {
-  const Status<T> st = check_rockers(L);
-  if (!st) return st;
+Vec3<T> bias_unchecked(const NrLoops<T>& L, const Vec3<T>& xd) noexcept {
   Vec3<T> res;
   for (int i = 0; i < 3; ++i) {
     // Differentiate |B_i - C_i|^2 = l^2 twice (eq. 48-49):
@@ -165,6 +179,18 @@ Status<T> nr_bias(const NrLoops<T>& L, const Vec3<T>& xd, Vec3<T>& xi) noexcept 
     const Vec3<T> Bb = plate_point_bias(L.pose, xd, L.p[i]);
     res[i] = (ed.squaredNorm() + L.e[i].dot(Bb) - L.e[i].dot(L.d2C[i]) * phid * phid) / L.delta[i];
   }
+  return res;
+}
+
+}  // namespace
+
+template <class T>
+Status<T> nr_bias(const NrLoops<T>& L, const Vec3<T>& xd, Vec3<T>& xi) noexcept {
+  if (!xd.allFinite()) return Status<T>::fail(Error::non_finite_input, 1);
+  const Status<T> st = check_rockers(L);
+  if (!st) return st;
+  const Vec3<T> res = bias_unchecked(L, xd);
+  if (!res.allFinite()) return Status<T>::fail(Error::non_finite_result);
   xi = res;
   return Status<T>::success();
 }
@@ -183,30 +209,34 @@ Status<T> nr_bias(const Model<T>& m, const PlatePose<T>& x, const ServoAngles<T>
 
 template <class T>
 Status<T> nr_pose_rates(const NrLoops<T>& L, const Vec3<T>& phid, Vec3<T>& xd) noexcept {
+  if (!phid.allFinite()) return Status<T>::fail(Error::non_finite_input, 1);
   Status<T> st = check_rockers(L);
   if (!st) return st;
   Mat3<T> Minv;
   T cond;
-  if (!plate_condition(L, L.p[0].norm(), rod_length(L), Minv, cond))
-    return Status<T>::fail(Error::plate_singular, 0, cond);
-  xd = Minv * L.delta.cwiseProduct(phid);
+  if (!plate_condition(L, Minv, cond)) return Status<T>::fail(Error::plate_singular, 0, cond);
+  const Vec3<T> v = Minv * L.delta.cwiseProduct(phid);
+  if (!v.allFinite()) return Status<T>::fail(Error::non_finite_result);
+  xd = v;
   return Status<T>::success();
 }
 
 template <class T>
 Status<T> nr_pose_accelerations(const NrLoops<T>& L, const Vec3<T>& phid, const Vec3<T>& phidd,
-                                Vec3<T>& xd, Vec3<T>& xdd) noexcept {
+                                Vec3<T>& xd, Vec3<T>& xdd, Mat3<T>* Minv_out) noexcept {
+  if (!phid.allFinite()) return Status<T>::fail(Error::non_finite_input, 1);
+  if (!phidd.allFinite()) return Status<T>::fail(Error::non_finite_input, 4);
   Status<T> st = check_rockers(L);
   if (!st) return st;
   Mat3<T> Minv;
   T cond;
-  if (!plate_condition(L, L.p[0].norm(), rod_length(L), Minv, cond))
-    return Status<T>::fail(Error::plate_singular, 0, cond);
+  if (!plate_condition(L, Minv, cond)) return Status<T>::fail(Error::plate_singular, 0, cond);
   const Vec3<T> v = Minv * L.delta.cwiseProduct(phid);
-  Vec3<T> xi;
-  nr_bias(L, v, xi);
-  xdd = Minv * L.delta.cwiseProduct(phidd - xi);
+  const Vec3<T> a = Minv * L.delta.cwiseProduct(phidd - bias_unchecked(L, v));
+  if (!v.allFinite() || !a.allFinite()) return Status<T>::fail(Error::non_finite_result);
   xd = v;
+  xdd = a;
+  if (Minv_out) *Minv_out = Minv;
   return Status<T>::success();
 }
 
@@ -215,6 +245,8 @@ Status<T> nr_pose_accelerations(const NrLoops<T>& L, const Vec3<T>& phid, const 
   template Vec3<T> plate_omega_bias(const PoseTrig<T>&, const Vec3<T>&) noexcept;                  \
   template Vec3<T> plate_point_bias(const PoseTrig<T>&, const Vec3<T>&, const Vec3<T>&) noexcept;  \
   template void evaluate_loops(const Model<T>&, const PoseTrig<T>&, const ServoAngles<T>&,         \
+                               NrLoops<T>&) noexcept;                                              \
+  template void evaluate_loops(const Model<T>&, const PoseTrig<T>&, const Vec3<T>&, const Vec3<T>&, \
                                NrLoops<T>&) noexcept;                                              \
   template Status<T> servo_angles(const Model<T>&, const PoseTrig<T>&, ServoAngles<T>&) noexcept;  \
   template Status<T> servo_angles(const Model<T>&, const PlatePose<T>&, ServoAngles<T>&) noexcept; \
@@ -226,7 +258,7 @@ Status<T> nr_pose_accelerations(const NrLoops<T>& L, const Vec3<T>& phid, const 
                              const Vec3<T>&, Vec3<T>&) noexcept;                                   \
   template Status<T> nr_pose_rates(const NrLoops<T>&, const Vec3<T>&, Vec3<T>&) noexcept;          \
   template Status<T> nr_pose_accelerations(const NrLoops<T>&, const Vec3<T>&, const Vec3<T>&,      \
-                                           Vec3<T>&, Vec3<T>&) noexcept;
+                                           Vec3<T>&, Vec3<T>&, Mat3<T>*) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)
 SWASHPLATE_INSTANTIATE(float)

@@ -67,10 +67,13 @@ Status<T> solve_pitch(const Model<T>& m, int blade, BladeLoop<T>& b) noexcept {
   return Status<T>::success();
 }
 
+// |cos| of the angle between the upper rod and the horn tip's velocity.
 template <class T>
 Status<T> check_blades(const RotorLoops<T>& L) noexcept {
   for (int i = 0; i < 2; ++i) {
     const BladeLoop<T>& b = L.blade[i];
+    // |dE/dtheta_b| = L_R exactly; |e| = l_ED in the exact closure (the
+    // paper's planar D sits at that distance too).
     const T scale = b.e.norm() * b.dE_pitch.norm();
     if (!(std::abs(b.delta) > Tolerance<T>::tangent * scale))
       return Status<T>::fail(Error::blade_singular, i + 1, std::abs(b.delta) / scale);
@@ -175,7 +178,7 @@ Vec3<T> horn_ball_bias(const Model<T>& m, const BladeLoop<T>& b, T thd, T psid) 
 
 template <class T>
 Status<T> rotor_bias(const Model<T>& m, const RotorLoops<T>& L, const Vec3<T>& xd, T psid,
-                     Vec2<T>& xi) noexcept {
+                     Vec2<T>& xi, const Vec2<T>* pitch_rate) noexcept {
   const Status<T> s = check_blades(L);
   if (!s) return s;
   Vec4<T> qd;
@@ -185,12 +188,13 @@ Status<T> rotor_bias(const Model<T>& m, const RotorLoops<T>& L, const Vec3<T>& x
     // Differentiate |E - D|^2 = l^2 twice (eq. 51-52):
     // delta th_ddot = J_R q_ddot + [e . (D_bias - E_bias) - |e_dot|^2] / delta.
     const BladeLoop<T>& b = L.blade[i];
-    const T thd = jacobian_row(b).dot(qd);
+    const T thd = pitch_rate ? (*pitch_rate)[i] : jacobian_row(b).dot(qd);
     const Vec3<T> ed = b.dE_pitch * thd + b.dE_psi * psid - b.dD * qd;
     const Vec3<T> Db = ring_ball_bias(m, L, i, xd, psid);
     const Vec3<T> Eb = horn_ball_bias(m, b, thd, psid);
     res[i] = (b.e.dot(Db - Eb) - ed.squaredNorm()) / b.delta;
   }
+  if (!res.allFinite()) return Status<T>::fail(Error::non_finite_result);
   xi = res;
   return Status<T>::success();
 }
@@ -216,7 +220,8 @@ Status<T> rotor_bias(const Model<T>& m, const PlatePose<T>& x, T azimuth, Varian
   template Status<T> rotor_jacobian(const Model<T>&, const PlatePose<T>&, T, Variant, Mat24<T>&) noexcept; \
   template Vec3<T> ring_ball_bias(const Model<T>&, const RotorLoops<T>&, int, const Vec3<T>&, T) noexcept; \
   template Vec3<T> horn_ball_bias(const Model<T>&, const BladeLoop<T>&, T, T) noexcept;              \
-  template Status<T> rotor_bias(const Model<T>&, const RotorLoops<T>&, const Vec3<T>&, T, Vec2<T>&) noexcept; \
+  template Status<T> rotor_bias(const Model<T>&, const RotorLoops<T>&, const Vec3<T>&, T, Vec2<T>&,      \
+                                const Vec2<T>*) noexcept;                                              \
   template Status<T> rotor_bias(const Model<T>&, const PlatePose<T>&, T, Variant, const Vec3<T>&, T, Vec2<T>&) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)

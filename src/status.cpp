@@ -18,6 +18,7 @@ const char* to_string(Error e) noexcept {
     case Error::invalid_argument: return "invalid argument";
     case Error::degenerate: return "degenerate elimination";
     case Error::servo_travel_exceeded: return "servo travel exceeded";
+    case Error::non_finite_result: return "result overflowed (inputs far beyond physical range)";
   }
   return "unknown error";
 }

@@ -114,6 +114,7 @@ std::string describe(const swashplate::Status<double>& s) {
     case Error::invalid_model:
     case Error::invalid_argument:
     case Error::degenerate:
+    case Error::non_finite_result:
       break;
     case Error::non_finite_input:
       if (s.index > 0) m += ": input " + i;

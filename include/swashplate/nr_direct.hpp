@@ -20,6 +20,12 @@ template <class T>
 Status<T> track_pose(const Model<T>& m, const ServoAngles<T>& phi, const PlatePose<T>& seed,
                      PlatePose<T>& out, int max_iterations = 20, int* iterations = nullptr) noexcept;
 
+// Tracking from the sines and cosines of the servo angles; `trig` receives
+// those of the solved pose (the dynamics' path: no trigonometry repeated).
+template <class T>
+Status<T> track_pose(const Model<T>& m, const Vec3<T>& cphi, const Vec3<T>& sphi, const PlatePose<T>& seed,
+                     PlatePose<T>& out, PoseTrig<T>& trig, int max_iterations = 20) noexcept;
+
 // The working assembly mode (the branch of the reference configuration).
 template <class T>
 Status<T> direct_kinematics(const Model<T>& m, const ServoAngles<T>& phi, PlatePose<T>& out) noexcept;

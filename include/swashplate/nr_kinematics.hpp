@@ -14,6 +14,7 @@ struct NrLoops {
   PoseTrig<T> pose;
   Mat3<T> R;            // R_NR
   Vec3<T> n, u_beta;    // plate normal, axis of beta in {0}
+  Vec3<T> cphi, sphi;   // cos, sin of the servo angles
   Vec3<T> B[3], C[3];   // lower balls, rocker tips
   Vec3<T> p[3];         // B_i - O'
   Vec3<T> e[3];         // rod vectors B_i - C_i
@@ -22,11 +23,16 @@ struct NrLoops {
   Mat3<T> dB[3];        // dB_i/dx, columns (h, alpha, beta)
   Mat3<T> M;            // row i: e_i . dB_i/dx (the paper's right-hand matrix, eq. 39)
   Vec3<T> delta;        // e_i . dC_i/dphi_i (the paper's diagonal, eq. 39)
+  T r, l, L;            // plate radius, rod length, rocker length (scales of the checks)
 };
 
 // Fill NrLoops (no closure check: the caller provides a consistent state).
 template <class T>
 void evaluate_loops(const Model<T>& m, const PoseTrig<T>& x, const ServoAngles<T>& phi,
+                    NrLoops<T>& out) noexcept;
+// Same from the sines and cosines of the servo angles.
+template <class T>
+void evaluate_loops(const Model<T>& m, const PoseTrig<T>& x, const Vec3<T>& cphi, const Vec3<T>& sphi,
                     NrLoops<T>& out) noexcept;
 
 // NR-SM inverse kinematics (paper eq. 7, 12), closed form, reference branch:
@@ -60,9 +66,11 @@ Status<T> nr_bias(const NrLoops<T>& loops, const Vec3<T>& x_dot, Vec3<T>& xi) no
 // accelerations), the pose rates (and accelerations).
 template <class T>
 Status<T> nr_pose_rates(const NrLoops<T>& loops, const Vec3<T>& phi_dot, Vec3<T>& x_dot) noexcept;
+// `M_inv` (optional) receives the inverse of the constraint matrix M.
 template <class T>
 Status<T> nr_pose_accelerations(const NrLoops<T>& loops, const Vec3<T>& phi_dot,
-                                const Vec3<T>& phi_ddot, Vec3<T>& x_dot, Vec3<T>& x_ddot) noexcept;
+                                const Vec3<T>& phi_ddot, Vec3<T>& x_dot, Vec3<T>& x_ddot,
+                                Mat3<T>* M_inv = nullptr) noexcept;
 
 // Acceleration of a point rigidly attached to the plate at offset p from O',
 // with x_ddot = 0 (the velocity-product part of B_ddot): used by eq. 48 and 51.

@@ -58,9 +58,11 @@ Status<T> rotor_jacobian(const Model<T>& m, const PlatePose<T>& x, T azimuth, Va
 
 // Rotor acceleration bias: theta_b_ddot = J_R (x_ddot, theta_t_ddot) + xi (eq. 51-53),
 // for pose rates x_dot and rotor speed theta_t_dot.
+// `pitch_rate` (optional): the blade pitch rates J_R (x_dot, theta_t_dot) if
+// already known.
 template <class T>
 Status<T> rotor_bias(const Model<T>& m, const RotorLoops<T>& loops, const Vec3<T>& x_dot,
-                     T azimuth_rate, Vec2<T>& xi) noexcept;
+                     T azimuth_rate, Vec2<T>& xi, const Vec2<T>* pitch_rate = nullptr) noexcept;
 template <class T>
 Status<T> rotor_bias(const Model<T>& m, const PlatePose<T>& x, T azimuth, Variant v,
                      const Vec3<T>& x_dot, T azimuth_rate, Vec2<T>& xi) noexcept;

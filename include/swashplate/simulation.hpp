@@ -36,7 +36,12 @@ Status<T> run_scenario(const Model<T>& m, const Scenario& sc, Variant v, F&& on_
       if (failed_index) *failed_index = k;
       return s;
     }
-    seed = r.dynamics.motion.pose;
+    // Seed the next tracking with the pose extrapolated over one step
+    // (x + x_dot dt + x_ddot dt^2 / 2): one Newton iteration fewer.
+    const DependentMotion<T>& dm = r.dynamics.motion;
+    const T dt = T(sc.dt);
+    const Vec3<T> next = dm.pose.vec() + dt * dm.x_dot + (dt * dt / T(2)) * dm.x_ddot;
+    seed = next.allFinite() ? PlatePose<T>::from(next) : dm.pose;
     if (!on_sample(static_cast<const SampleResult<T>&>(r))) break;
   }
   return Status<T>::success();

@@ -42,6 +42,9 @@ enum class Error : std::uint8_t {
   // The mixer's servo angle lies outside the servo's travel (Params::servo).
   // index: servo i (1..3); amount: signed excess (rad), > 0 above the maximum.
   servo_travel_exceeded,
+  // Finite inputs so far beyond any physical range that a result overflowed
+  // (e.g. rates of 1e154 rad/s squared in a bias term). Never returned as ok.
+  non_finite_result,
 };
 
 // Human-readable name of an error code (static storage, real-time safe).

@@ -1,0 +1,63 @@
+// Baseline (b) of issue 6: the Simbody reference computing the servo torques
+// of the same states and of the same whole scenario as bench_core.cpp, so the
+// speed-up of the closed form is a ratio measured in one run.
+#include <benchmark/benchmark.h>
+
+#include "ops.hpp"
+#include "swashplate/reference.hpp"
+
+namespace swashplate::bench {
+namespace {
+
+const Inputs<double>& inputs_d() {
+  static const Inputs<double> in;
+  return in;
+}
+
+reference::State to_reference(const MechanismState<double>& s, const BladeMoments<double>& l) {
+  reference::State r;
+  for (int k = 0; k < 4; ++k) r.q[k] = s.q[k], r.qd[k] = s.qd[k], r.qdd[k] = s.qdd[k];
+  r.Mb1 = l.b1;
+  r.Mb2 = l.b2;
+  return r;
+}
+
+// One state, assembled from the previous sample (as our tracking is).
+void BM_SimbodyInverseDynamics(benchmark::State& s) {
+  const Inputs<double>& in = inputs_d();
+  reference::SimbodyMechanism ref{Params::table1()};
+  reference::Result r;
+  int k = 0;
+  for (auto _ : s) {
+    ref.evaluate(to_reference(in.state[k], in.loads[k]), r);
+    benchmark::DoNotOptimize(r.tau[0]);
+    k = (k + 1) & (kRing - 1);
+    if (k == 0) ref.reset();  // the ring wraps: start the series again
+  }
+  s.SetItemsProcessed(s.iterations());
+}
+
+// The whole paper example (2001 samples), each from the previous.
+void BM_SimbodyPaperExample(benchmark::State& s) {
+  const Scenario sc = Scenario::paper();
+  for (auto _ : s) {
+    reference::SimbodyMechanism ref{Params::table1()};
+    reference::Result r;
+    double acc = 0;
+    for (long k = 0; k < sc.samples(); ++k) {
+      MechanismState<double> st;
+      BladeMoments<double> l;
+      sample(sc, sc.time(k), st, l);
+      ref.evaluate(to_reference(st, l), r);
+      acc += r.tau[0];
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  s.SetItemsProcessed(s.iterations() * sc.samples());
+}
+
+BENCHMARK(BM_SimbodyInverseDynamics)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SimbodyPaperExample)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace swashplate::bench
