@@ -1,0 +1,187 @@
+// An independent re-statement of the geometry of MODEL.md, for tests only.
+//
+// Everything here is written from /work/shared/spec/MODEL.md directly: the
+// rotations Rx, Ry, Rz as printed there, the points A_i, B_i, C_i, O', Q, D_i,
+// E_i, the slope phi_t of eq. 17 and the paper's planar closure of eq. 24.
+// It deliberately does NOT include swashplate/geometry.hpp (nor anything
+// under src/), so the tests compare the core against a second derivation,
+// not against itself. Only Params (plain input data) is shared.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "swashplate/params.hpp"
+
+namespace swashplate::ref {
+
+using V3 = Eigen::Vector3d;
+using M3 = Eigen::Matrix3d;
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+// MODEL.md "Frames and rotations".
+inline M3 Rx(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  M3 R;
+  R << 1, 0, 0, 0, c, -s, 0, s, c;
+  return R;
+}
+inline M3 Ry(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  M3 R;
+  R << c, 0, s, 0, 1, 0, -s, 0, c;
+  return R;
+}
+inline M3 Rz(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  M3 R;
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
+  return R;
+}
+
+// Derivatives of Rx and Rz with respect to their angle.
+inline M3 dRx(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  M3 R;
+  R << 0, 0, 0, 0, -s, -c, 0, c, -s;
+  return R;
+}
+inline M3 dRz(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  M3 R;
+  R << -s, -c, 0, c, -s, 0, 0, 0, 0;
+  return R;
+}
+
+// The mechanism of MODEL.md for one parameter set.
+struct Mech {
+  double L, r, H, l, HR, LR, rR, lED;
+
+  explicit Mech(const Params& p = Params::table1())
+      : L(p.geometry.L), r(p.geometry.r), H(p.geometry.H), l(p.geometry.l_BC), HR(p.geometry.H_R),
+        LR(p.geometry.L_R), rR(p.geometry.r_R), lED(p.geometry.l_ED) {}
+
+  // ---------------------------------------------------------------- NR-SM
+  // B_i in the plate frame: B1 = (r,0,0), B2 = (-r sin30, 0, r cos30), B3 = (-r sin30, 0, -r cos30).
+  V3 B_plate(int i) const {
+    const double s30 = 0.5, c30 = std::sqrt(3.0) / 2;
+    if (i == 0) return {r, 0, 0};
+    if (i == 1) return {-r * s30, 0, r * c30};
+    return {-r * s30, 0, -r * c30};
+  }
+  // A1 = (L + r, 0, 0), A2 = (L - r sin30, 0, r cos30), A3 = (L - r sin30, 0, -r cos30).
+  V3 A(int i) const {
+    const double s30 = 0.5, c30 = std::sqrt(3.0) / 2;
+    if (i == 0) return {L + r, 0, 0};
+    if (i == 1) return {L - r * s30, 0, r * c30};
+    return {L - r * s30, 0, -r * c30};
+  }
+  V3 O(double h) const { return {0, H + h, 0}; }
+  static M3 R_NR(double alpha, double beta) { return Rz(alpha) * Rx(beta); }
+  V3 B(int i, double h, double alpha, double beta) const { return O(h) + R_NR(alpha, beta) * B_plate(i); }
+  // C_i = A_i + L (-cos phi_i, sin phi_i, 0).
+  V3 C(int i, double phi) const { return A(i) + L * V3(-std::cos(phi), std::sin(phi), 0); }
+  // dC_i/dphi_i, used only to identify the branch (sign of e . dC/dphi).
+  V3 dC(double phi) const { return L * V3(std::sin(phi), std::cos(phi), 0); }
+
+  // Cosine between rod i and its rocker tip's velocity: e_i . dC_i / (|e_i| |dC_i|).
+  // 1 at the reference configuration, 0 where the rocker is tangent to the rod
+  // (the edge of the rod's reach). The derivatives of phi(x) grow like powers
+  // of its inverse, so finite-difference steps and tolerances are scaled by it.
+  double rocker_cos(int i, double h, double alpha, double beta, double phi) const {
+    const V3 e = B(i, h, alpha, beta) - C(i, phi), d = dC(phi);
+    return e.dot(d) / (e.norm() * d.norm());
+  }
+
+  // |B_i - C_i| - l_BC (m).
+  double rod_error(int i, double h, double alpha, double beta, double phi) const {
+    return (B(i, h, alpha, beta) - C(i, phi)).norm() - l;
+  }
+
+  // The three closures f_i(x) = (|B_i(x) - C_i|^2 - l^2) / (2 l) (m) at x = (h, alpha, beta)
+  // and their Jacobian df/dx, for an independent Newton solver.
+  void closures(const V3& x, const double phi[3], V3& f, M3& J) const {
+    const M3 R = R_NR(x[1], x[2]), Ra = dRz(x[1]) * Rx(x[2]), Rb = Rz(x[1]) * dRx(x[2]);
+    for (int i = 0; i < 3; ++i) {
+      const V3 e = O(x[0]) + R * B_plate(i) - C(i, phi[i]);
+      f[i] = (e.squaredNorm() - l * l) / (2 * l);
+      J(i, 0) = e[1] / l;
+      J(i, 1) = e.dot(Ra * B_plate(i)) / l;
+      J(i, 2) = e.dot(Rb * B_plate(i)) / l;
+    }
+  }
+
+  // ---------------------------------------------------------------- R-SM
+  V3 Q() const { return {0, H + HR, 0}; }
+  // Exact: D1 = O' + R_NR Ry(theta_t) (r_R, 0, 0), D2 = O' + R_NR Ry(theta_t) (-r_R, 0, 0).
+  V3 D_exact(int blade, double h, double alpha, double beta, double theta_t) const {
+    const double sgn = blade == 0 ? 1.0 : -1.0;
+    return O(h) + R_NR(alpha, beta) * Ry(theta_t) * V3(sgn * rR, 0, 0);
+  }
+  // E_i = Q + Ry(theta_t + (i-1) pi) Rz(theta_bi) (L_R, 0, 0).
+  V3 E(int blade, double theta_t, double theta_b) const {
+    return Q() + Ry(theta_t + blade * kPi) * Rz(theta_b) * V3(LR, 0, 0);
+  }
+  double upper_rod_error(int blade, double h, double alpha, double beta, double theta_t, double theta_b) const {
+    return (E(blade, theta_t, theta_b) - D_exact(blade, h, alpha, beta, theta_t)).norm() - lED;
+  }
+
+  // Paper eq. 17: phi_t(psi) = atan((cos psi cos b sin a + sin psi sin b) / (cos b cos a)).
+  static double slope(double alpha, double beta, double psi) {
+    return std::atan((std::cos(psi) * std::cos(beta) * std::sin(alpha) + std::sin(psi) * std::sin(beta)) /
+                     (std::cos(beta) * std::cos(alpha)));
+  }
+  // Paper eq. 24 in the blade plane of blade i (azimuth psi = theta_t + (i-1) pi):
+  // x_D = r_R cos phi_t, y_D = r_R sin phi_t + h, x_E = L_R cos th, y_E = L_R sin th + H_R.
+  // Returns the planar rod length minus l_ED (m).
+  double paper_rod_error(int blade, double h, double alpha, double beta, double theta_t, double theta_b) const {
+    const double pt = slope(alpha, beta, theta_t + blade * kPi);
+    const double xD = rR * std::cos(pt), yD = rR * std::sin(pt) + h;
+    const double xE = LR * std::cos(theta_b), yE = LR * std::sin(theta_b) + HR;
+    return std::hypot(xE - xD, yE - yD) - lED;
+  }
+};
+
+// Smallest and largest value of f over a full turn [0, 2 pi): dense sampling,
+// then golden-section refinement around the best samples. For the point-to-
+// circle distances of the "unreachable" tests (a brute-force reference for the
+// mismatch amounts, independent of the core's closed forms).
+struct Range {
+  double lo, hi;
+};
+inline Range range_over_circle(const std::function<double(double)>& f, int samples = 3600) {
+  const double step = 2 * kPi / samples;
+  int imin = 0, imax = 0;
+  double vmin = f(0), vmax = vmin;
+  for (int k = 1; k < samples; ++k) {
+    const double v = f(k * step);
+    if (v < vmin) vmin = v, imin = k;
+    if (v > vmax) vmax = v, imax = k;
+  }
+  auto golden = [&](double a, double b, double sgn) {
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    double c = b - g * (b - a), d = a + g * (b - a);
+    double fc = sgn * f(c), fd = sgn * f(d);
+    for (int it = 0; it < 200 && b - a > 1e-15; ++it) {
+      if (fc < fd) {
+        b = d, d = c, fd = fc, c = b - g * (b - a), fc = sgn * f(c);
+      } else {
+        a = c, c = d, fc = fd, d = a + g * (b - a), fd = sgn * f(d);
+      }
+    }
+    return f((a + b) / 2);
+  };
+  const double lo = std::min(vmin, golden((imin - 1) * step, (imin + 1) * step, 1.0));
+  const double hi = std::max(vmax, golden((imax - 1) * step, (imax + 1) * step, -1.0));
+  return {lo, hi};
+}
+
+// How much a rod of length l misses the distance range [lo, hi] (m), 0 if it fits.
+inline double mismatch(double l, Range d) { return l > d.hi ? l - d.hi : (l < d.lo ? d.lo - l : 0.0); }
+
+inline double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+}  // namespace swashplate::ref
