@@ -125,6 +125,13 @@ struct Mech {
   V3 E(int blade, double theta_t, double theta_b) const {
     return Q() + Ry(theta_t + blade * kPi) * Rz(theta_b) * V3(LR, 0, 0);
   }
+  // Cosine between rod D_iE_i and the horn ball's velocity dE_i/dtheta_b (1 at
+  // the reference configuration, 0 where the horn is tangent to its rod).
+  double horn_cos(int blade, double h, double alpha, double beta, double theta_t, double theta_b) const {
+    const V3 e = E(blade, theta_t, theta_b) - D_exact(blade, h, alpha, beta, theta_t);
+    const V3 d = Ry(theta_t + blade * kPi) * dRz(theta_b) * V3(LR, 0, 0);
+    return e.dot(d) / (e.norm() * d.norm());
+  }
   double upper_rod_error(int blade, double h, double alpha, double beta, double theta_t, double theta_b) const {
     return (E(blade, theta_t, theta_b) - D_exact(blade, h, alpha, beta, theta_t)).norm() - lED;
   }
@@ -142,6 +149,13 @@ struct Mech {
     const double xD = rR * std::cos(pt), yD = rR * std::sin(pt) + h;
     const double xE = LR * std::cos(theta_b), yE = LR * std::sin(theta_b) + HR;
     return std::hypot(xE - xD, yE - yD) - lED;
+  }
+  // The same cosine as horn_cos in the planar model: rod (x_E - x_D, y_E - y_D)
+  // against dE/dtheta = L_R (-sin th, cos th).
+  double paper_horn_cos(int blade, double h, double alpha, double beta, double theta_t, double theta_b) const {
+    const double pt = slope(alpha, beta, theta_t + blade * kPi);
+    const double ex = LR * std::cos(theta_b) - rR * std::cos(pt), ey = LR * std::sin(theta_b) + HR - rR * std::sin(pt) - h;
+    return (-ex * std::sin(theta_b) + ey * std::cos(theta_b)) / std::hypot(ex, ey);
   }
 };
 
