@@ -22,12 +22,19 @@ void horn_terms(const Model<T>& m, T h, T ct, T st, T& A, T& B, T& K) noexcept {
   K = (A * A + B * B + m.r_R * m.r_R - m.l_ED * m.l_ED) / (T(2) * m.r_R);
 }
 
+// |P - r_R m|^2 = |P|^2 + r_R^2 - 2 r_R P.m with P = A e_r + B e_y: over
+// the circle of m the rod spans |P|^2 + r_R^2 -+ 2 r_R rho, where P.m ranges
+// over [-rho, rho]. rho = |P| when m turns in the plane of P (az0, paper
+// az90); rho = sqrt(A^2 + (B cos a)^2) for the exact az90 circle.
 template <class T>
-T horn_mismatch(const Model<T>& m, T A, T B) noexcept {
-  // |P - r_R m| over unit m in the plane ranges over | |P| -+ r_R |.
-  const T P2 = A * A + B * B, rho = std::sqrt(P2);
+T horn_mismatch(const Model<T>& m, T A, T B, T rho) noexcept {
+  const T P2 = A * A + B * B;
   return geom::rod_mismatch(m.l_ED, P2 + m.r_R * m.r_R - T(2) * m.r_R * rho,
                             P2 + m.r_R * m.r_R + T(2) * m.r_R * rho);
+}
+template <class T>
+T horn_mismatch(const Model<T>& m, T A, T B) noexcept {
+  return horn_mismatch(m, A, B, std::sqrt(A * A + B * B));
 }
 
 }  // namespace
@@ -71,7 +78,8 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
     // A cos b + (B cos a) sin b = K. The out-of-plane part -sin a sin b is
     // orthogonal to P and drops out.
     if (!(geom::solve_harmonic(A, B * ca, K, T(-1), cb, sb) >= T(0)))
-      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B * ca));
+      return Status<T>::fail(Error::command_unreachable, 3,
+                             horn_mismatch(m, A, B, std::sqrt(A * A + B * B * ca * ca)));
   }
   out = {h, std::atan2(sa, ca), std::atan2(sb, cb)};
   if (trig) *trig = {h, ca, sa, cb, sb};
