@@ -176,6 +176,7 @@ Vec3<T> horn_ball_bias(const Model<T>& m, const BladeLoop<T>& b, T thd, T psid) 
 template <class T>
 Status<T> rotor_bias(const Model<T>& m, const RotorLoops<T>& L, const Vec3<T>& xd, T psid,
                      Vec2<T>& xi) noexcept {
+  if (!m.valid) return Status<T>::fail(Error::invalid_model);
   const Status<T> s = check_blades(L);
   if (!s) return s;
   Vec4<T> qd;
