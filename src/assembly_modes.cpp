@@ -218,19 +218,28 @@ Status<double> modes_double(const Model<double>& m, const ServoAngles<double>& p
       PlatePose<double> seed{h * m.l_BC, alphas[a], 0.0};
       if (std::abs(det) > 1e-10) {
         const double cb = (R2 * S3 - R3 * S2) / det, sb = (L.P[0] * R3 - L.P[1] * R2) / det;
-        if (std::abs(std::hypot(cb, sb) - 1) > 1e-2) continue;  // the other root of G
-        seed.beta = std::atan2(sb, cb);
-        add_mode(seed);
-      } else {
-        // Loops 2 and 3 coincide in (cos b, sin b): both branches of loop 2.
+        if (std::abs(std::hypot(cb, sb) - 1) <= 1e-2) {
+          seed.beta = std::atan2(sb, cb);
+          add_mode(seed);
+          continue;
+        }
+        // Off the unit circle: either the other root of G, or loops 2 and 3
+        // nearly coincide because two modes share this alpha (a double root
+        // of Res, e.g. the mirror pair (h, alpha, +-beta) whenever
+        // phi2 = phi3, phi = 0 included). There alpha and h are only known to
+        // ~sqrt(eps), det is ~1e-8 and Cramer is noise: fall through to the
+        // branch seeds below. Newton keeps only true modes near their seed.
+      }
+      // Loops 2 and 3 (nearly) coincide in (cos b, sin b): both branches of each.
+      const double Sj[2] = {S2, S3}, Rj[2] = {R2, R3};
+      for (int j = 0; j < 2; ++j)
         for (double sg : {1.0, -1.0}) {
           double cb, sb;
-          if (geom::solve_harmonic(L.P[0], S2, R2, sg, cb, sb) >= 0) {
+          if (geom::solve_harmonic(L.P[j], Sj[j], Rj[j], sg, cb, sb) >= 0) {
             seed.beta = std::atan2(sb, cb);
             add_mode(seed);
           }
         }
-      }
     }
   }
   return Status<double>::success();
