@@ -210,7 +210,7 @@ TEST(NrDirect, AssemblyModesAreComplete) {
       bool listed = false;
       for (int k = 0; k < am.count; ++k) listed = listed || dist(am.mode[k], x) < 1e-8;
       EXPECT_TRUE(listed) << "assembly_modes missed the mode (h " << x[0] << ", alpha " << x[1] << ", beta " << x[2]
-                          << ") found by multistart (seed " << i << "); it lists " << am.count;
+                          << ") found by multistart; it lists " << am.count << " " << s.note(i);
     }
     EXPECT_GT(converged, 2500);
     std::cout << "[ measured ] " << show(phi) << ": assembly_modes lists " << am.count << " (degree "

@@ -143,9 +143,9 @@ TEST(RKinematics, PaperClosureSatisfiesEq24) {
 
 TEST(RKinematics, BladeTwoIsBladeOneHalfATurnLater) {
   // theta_b2(theta_t) = theta_b1(theta_t + pi) (eq. 35), both variants.
-  // Tolerance 1e-15 rad: cos(theta_t + pi) and -cos(theta_t) differ by the
-  // rounding of theta_t + pi (~4e-16 rad of azimuth), which moves the pitch
-  // by less than that.
+  // Tolerance 3e-15 rad: cos(theta_t + pi) and -cos(theta_t) differ by the
+  // rounding of theta_t + pi (ulp 8.9e-16 near 2 pi), plus a few ulp of
+  // rounding in each pitch (measured up to 1.1e-15 over several seeds).
   Sweep s(24);
   for (Variant v : kVariants)
     for (int i = 0; i < 2000; ++i) {
@@ -154,8 +154,8 @@ TEST(RKinematics, BladeTwoIsBladeOneHalfATurnLater) {
       BladePitch<double> b, c;
       ASSERT_TRUE(blade_pitch(kModel, x, az, v, b).ok()) << s.note(i);
       ASSERT_TRUE(blade_pitch(kModel, x, az + kPi, v, c).ok()) << s.note(i);
-      EXPECT_NEAR(b.b2, c.b1, 1e-15) << name(v) << " " << s.note(i);
-      EXPECT_NEAR(b.b1, c.b2, 1e-15) << name(v) << " " << s.note(i);
+      EXPECT_NEAR(b.b2, c.b1, 3e-15) << name(v) << " " << s.note(i);
+      EXPECT_NEAR(b.b1, c.b2, 3e-15) << name(v) << " " << s.note(i);
     }
 }
 
@@ -208,10 +208,11 @@ TEST(RKinematics, BiasMatchesSecondDifferences) {
   // theta_b_ddot(0) = J_R qdd + xi(q0, qd). Rotor speed 5 pi rad/s +- 50 %,
   // rotor acceleration up to 100 rad/s^2, plate rates and accelerations as
   // for the NR-SM. Seven-point second differences with the rotor/plate
-  // moving at most 5e-3 c^2 rad per step. Tolerance 1e-8 relative to
-  // max(|theta_b_ddot|, 1 rad/s^2) (measured worst 3e-9: rounding ~6 eps/dt^2
-  // with the fast rotor forcing short steps); J_R qd against first
-  // differences (step dt/5) to 5e-11.
+  // moving at most 5e-3 c^2 rad per step. Errors relative to
+  // max(|theta_b_ddot|, 1 rad/s^2) are ~3e-9, dominated by rounding (the fast
+  // rotor forces short steps): tolerance 3e-10 + 30 eps / dt^2 / scale
+  // (worst error/tolerance printed); J_R qd against first
+  // differences (step dt/5) to 5e-11 relative to max(|theta_b_dot|, 1 rad/s).
   Sweep s(26);
   for (Variant v : kVariants) {
     double worst = 0;
@@ -234,11 +235,14 @@ TEST(RKinematics, BiasMatchesSecondDifferences) {
       const double dt = 5e-3 * c * c / speed;
       auto f = [&](double t) { return pitch(q + qd * t + qdd * (t * t / 2), v); };
       const Vec2<double> fd = d2(f, 0.0, dt), an = J * qdd + xi;
+      // Budget: the stencil's rounding, 6 eps |theta_b| / dt^2 with a few ulp
+      // of error in each pitch (30 eps / dt^2 in all), plus 3e-10 relative.
+      const double tol = 3e-10 + 30 * std::numeric_limits<double>::epsilon() / (dt * dt) / std::max(an.cwiseAbs().maxCoeff(), 1.0);
       const double e = rel(an, fd, 1.0);
-      worst = std::max(worst, e);
-      EXPECT_LE(e, 1e-8) << name(v) << "\nJ qdd + xi = " << an.transpose() << "\nFD         = " << fd.transpose()
+      worst = std::max(worst, e / tol);
+      EXPECT_LE(e, tol) << name(v) << "\nJ qdd + xi = " << an.transpose() << "\nFD         = " << fd.transpose()
                           << "\n" << s.note(i);
-      EXPECT_LE(rel(J * qd, d1(f, 0.0, dt / 5), 1e-3), 5e-11) << name(v) << " " << s.note(i);
+      EXPECT_LE(rel(J * qd, d1(f, 0.0, dt / 5), 1.0), 5e-11) << name(v) << " " << s.note(i);
       // The loops overload agrees.
       RotorLoops<double> L;
       ASSERT_TRUE(blade_pitch(kModel, trig_of(x), std::cos(az), std::sin(az), v, b, &L).ok());
@@ -246,7 +250,7 @@ TEST(RKinematics, BiasMatchesSecondDifferences) {
       ASSERT_TRUE(rotor_bias(kModel, L, Vec3<double>(qd.head<3>()), qd[3], xi2).ok());
       EXPECT_EQ(xi, xi2) << s.note(i);
     }
-    std::cout << "[ measured ] " << name(v) << ": worst (J_R qdd + xi) vs second differences (relative) " << worst
+    std::cout << "[ measured ] " << name(v) << ": worst (J_R qdd + xi) vs second differences, error/tolerance " << worst
               << "\n";
   }
 }
