@@ -34,15 +34,27 @@ add_library(swashplate
   src/mixer.cpp
   src/dynamics.cpp
   src/scenario.cpp
+  # issue 8, for flight controllers
+  src/kinematic_model.cpp
+  src/limiter.cpp
+  src/linear_mixer.cpp
+  src/pitch_curve.cpp
+  src/mixer_comparison.cpp
+  src/workspace.cpp
+  src/servo_sizing.cpp
 )
 add_library(swashplate::swashplate ALIAS swashplate)
 target_include_directories(swashplate PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(swashplate PUBLIC Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(swashplate PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
 target_compile_features(swashplate PUBLIC cxx_std_20)
 target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# ---------------------------------------------------------------- C API (issue 8)
+add_subdirectory(capi)
 
 # ---------------------------------------------------------------- install + package
 install(TARGETS swashplate EXPORT swashplateTargets
@@ -70,4 +82,11 @@ endif()
 if(SWASHPLATE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The Cortex-M4F cross build of the C API (firmware/), when the toolchain is there.
+  find_program(SWASHPLATE_ARM_GXX arm-none-eabi-g++)
+  if(SWASHPLATE_ARM_GXX)
+    add_test(NAME firmware_cross_build
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/firmware-build ${CMAKE_CURRENT_BINARY_DIR}/build-arm)
+    set_tests_properties(firmware_cross_build PROPERTIES LABELS firmware TIMEOUT 600)
+  endif()
 endif()

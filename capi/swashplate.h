@@ -1,0 +1,131 @@
+/* swashplate C API: the exact mixer, the reachable-set limiter and the blade
+ * pitch of the flybar-less swashplate for flight-controller firmware.
+ *
+ * C99, no C++ in this header. Implemented in swashplate_c.cpp over the
+ * library's single-precision (float) core: no heap, no exceptions, no I/O,
+ * bounded time. Angles in radians, lengths in metres (docs/flight.md).
+ *
+ * Every function returns an int status: SWP_OK (0) or one of SWP_E_*, whose
+ * values are those of swashplate::Error (status.hpp). On failure the output
+ * arguments are left untouched (a controller keeps its last good output);
+ * on success they are finite (never NaN).
+ */
+#ifndef SWASHPLATE_C_H
+#define SWASHPLATE_C_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Status codes (= swashplate::Error). */
+#define SWP_OK 0
+#define SWP_E_NON_FINITE_INPUT 1      /* an input was NaN or infinite */
+#define SWP_E_INVALID_MODEL 2         /* swp_init rejected the parameters (or was not called) */
+#define SWP_E_LOWER_ROD_UNREACHABLE 3 /* a lower rod cannot reach */
+#define SWP_E_UPPER_ROD_UNREACHABLE 4 /* an upper rod cannot reach */
+#define SWP_E_COMMAND_UNREACHABLE 5   /* no plate pose gives this pitch command */
+#define SWP_E_ROCKER_SINGULAR 6
+#define SWP_E_PLATE_SINGULAR 7
+#define SWP_E_BLADE_SINGULAR 8
+#define SWP_E_NOT_CONVERGED 9         /* swp_track_pose: Newton did not converge */
+#define SWP_E_INVALID_ARGUMENT 10     /* null pointer, unknown variant, ... */
+#define SWP_E_DEGENERATE 11
+
+/* Rotating-closure variant (swashplate::Variant). */
+#define SWP_VARIANT_EXACT 0 /* the 3-D closure (default) */
+#define SWP_VARIANT_PAPER 1 /* the paper's planar closure */
+
+/* Limits a command can meet (swashplate::Constraint). */
+#define SWP_LIMIT_NONE 0
+#define SWP_LIMIT_SERVO_MIN 1 /* index: servo 1..3 */
+#define SWP_LIMIT_SERVO_MAX 2 /* index: servo 1..3 */
+#define SWP_LIMIT_LOWER_ROD 3 /* index: rod 1..3 */
+#define SWP_LIMIT_UPPER_ROD 4 /* index: 1 collective, 2 az0, 3 az90 */
+#define SWP_LIMIT_OTHER 5
+
+/* Kinematic parameters (MODEL.md "Lengths"; m, rad). */
+typedef struct swp_params {
+  float L;    /* rocker length |A_i C_i| */
+  float r;    /* plate radius to the lower balls */
+  float H;    /* reference plate height */
+  float l_BC; /* lower rod length (must equal H) */
+  float H_R;  /* hub centre above the reference plate centre */
+  float L_R;  /* pitch-horn radius */
+  float r_R;  /* ring radius */
+  float l_ED; /* upper rod length (must equal hypot(L_R - r_R, H_R)) */
+  float servo_min[3]; /* servo travel, rad: min < 0 < max */
+  float servo_max[3];
+} swp_params;
+
+/* The model: opaque storage for the float core's model, filled by swp_init.
+ * Plain memory (static, stack or a struct member), no allocation. */
+#define SWP_MODEL_WORDS 128
+typedef struct swp_model {
+  float storage[SWP_MODEL_WORDS];
+} swp_model;
+
+/* The paper's pitch command (rad): collective, blade 1's pitch at azimuth 0
+ * and at azimuth 90 deg. Cyclic vector: (az0 - collective, az90 - collective). */
+typedef struct swp_command {
+  float collective;
+  float az0;
+  float az90;
+} swp_command;
+
+/* Plate pose: height h (m) from the reference, tilts alpha, beta (rad). */
+typedef struct swp_pose {
+  float h;
+  float alpha;
+  float beta;
+} swp_pose;
+
+/* What swp_limit did. */
+typedef struct swp_limit_info {
+  int limited;            /* 1 if the command was changed */
+  int collective_clamped; /* 1 if the collective alone was out of reach */
+  int active;             /* SWP_LIMIT_*: constraint at the returned boundary point */
+  int index;              /* its servo / rod / input index */
+  float collective_scale; /* collective out / in */
+  float cyclic_scale;     /* cyclic vector out / in */
+} swp_limit_info;
+
+/* Table 1 of the paper (SI) with +-60 deg servo travel. */
+void swp_default_params(swp_params* p);
+
+/* Build the model from p (NULL: the defaults). SWP_E_INVALID_MODEL if the
+ * parameters describe no mechanism (the model is then marked invalid and
+ * every call on it returns SWP_E_INVALID_MODEL); SWP_E_INVALID_ARGUMENT if m
+ * is NULL. */
+int swp_init(swp_model* m, const swp_params* p);
+
+/* The exact mixer: pitch command -> servo angles phi_1..3 (rad). */
+int swp_mix(const swp_model* m, const swp_command* cmd, int variant, float servo[3]);
+
+/* Pitch command -> plate pose (the mixer's first half). */
+int swp_plate_pose(const swp_model* m, const swp_command* cmd, int variant, swp_pose* pose);
+
+/* Bring any command into the reachable set (servo travel and rods): kept if
+ * feasible; else the collective is clamped first (if needed) and the cyclic
+ * vector scaled along its ray to the boundary, by a fixed 24-step bisection
+ * (at most 50 mixer evaluations). out and servo receive the reachable
+ * command and its servo angles; info (may be NULL) what was done. */
+int swp_limit(const swp_model* m, const swp_command* in, int variant, swp_command* out, float servo[3],
+              swp_limit_info* info);
+
+/* Blade pitches (theta_b1, theta_b2) (rad) at rotor azimuth (rad) for a
+ * plate pose (from swp_plate_pose or swp_track_pose). */
+int swp_blade_pitch(const swp_model* m, const swp_pose* pose, float azimuth, int variant, float pitch[2]);
+
+/* Measured servo angles -> plate pose by Newton from the previous pose:
+ * pose is the seed on input and the result on output (start from a zeroed
+ * pose, the reference). At most max_iterations steps (<= 0: 10). */
+int swp_track_pose(const swp_model* m, const float servo[3], int max_iterations, swp_pose* pose);
+
+/* Name of a status code (static string). */
+const char* swp_status_string(int status);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SWASHPLATE_C_H */
