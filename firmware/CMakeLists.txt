@@ -1,0 +1,58 @@
+# Freestanding Cortex-M4F build of the C API and the float core it needs:
+#   scripts/firmware-build   (configures build-arm with toolchain-cortex-m4f.cmake)
+# A standalone project: the host project's tests, tools and double-precision
+# offline code (params.cpp validate(), dynamics, sizing, ...) are not built.
+cmake_minimum_required(VERSION 3.25)
+project(swashplate_firmware LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE MinSizeRel CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+
+get_filename_component(SWP_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
+
+# Eigen is header-only: take the host's headers (and only them, never /usr/include).
+find_path(SWP_EIGEN3_INCLUDE_DIR Eigen/Core
+  PATHS /usr/include/eigen3 /usr/local/include/eigen3
+  NO_CMAKE_FIND_ROOT_PATH NO_DEFAULT_PATH)
+if(NOT SWP_EIGEN3_INCLUDE_DIR)
+  message(FATAL_ERROR "Eigen 3 headers not found; set SWP_EIGEN3_INCLUDE_DIR")
+endif()
+
+# The float core the C API calls. Not model.cpp (Model(Params) runs
+# validate(), std::string and the heap): the C API builds its model with
+# build_kinematic_model<float> (kinematic_model.cpp).
+add_library(swashplate_fw STATIC
+  ${SWP_ROOT}/capi/swashplate_c.cpp
+  ${SWP_ROOT}/src/kinematic_model.cpp
+  ${SWP_ROOT}/src/status.cpp
+  ${SWP_ROOT}/src/tilt.cpp
+  ${SWP_ROOT}/src/nr_kinematics.cpp
+  ${SWP_ROOT}/src/nr_direct.cpp
+  ${SWP_ROOT}/src/r_kinematics.cpp
+  ${SWP_ROOT}/src/mixer.cpp
+  ${SWP_ROOT}/src/limiter.cpp
+)
+target_include_directories(swashplate_fw PUBLIC ${SWP_ROOT}/capi PRIVATE ${SWP_ROOT}/include ${SWP_ROOT}/src)
+target_include_directories(swashplate_fw SYSTEM PRIVATE ${SWP_EIGEN3_INCLUDE_DIR})
+# Eigen freestanding: fixed-size types only (EIGEN_NO_MALLOC turns any heap
+# use into an assertion), no iostream, scalar code paths (the M4 has no SIMD
+# unit Eigen knows), no static over-alignment.
+target_compile_definitions(swashplate_fw PRIVATE
+  EIGEN_NO_MALLOC EIGEN_NO_IO EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=0 NDEBUG)
+target_compile_options(swashplate_fw PRIVATE -Wall -Wextra -Wdouble-promotion)
+
+# The demonstration firmware: the whole API in a loop, and the mixer alone.
+foreach(flavour full mix_only)
+  add_executable(swashplate_fw_${flavour}.elf main.c)
+  target_link_libraries(swashplate_fw_${flavour}.elf PRIVATE swashplate_fw m)
+  set_target_properties(swashplate_fw_${flavour}.elf PROPERTIES LINKER_LANGUAGE CXX)
+  target_link_options(swashplate_fw_${flavour}.elf PRIVATE
+    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/swashplate_fw_${flavour}.map)
+  target_compile_options(swashplate_fw_${flavour}.elf PRIVATE -Wall -Wextra -pedantic)
+endforeach()
+target_compile_definitions(swashplate_fw_mix_only.elf PRIVATE SWP_FW_MIX_ONLY)
