@@ -20,7 +20,8 @@ const char* to_string(Constraint c) noexcept {
 }
 
 template <class T>
-bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, ServoAngles<T>* phi_out,
+bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Variant v,
+                      ServoAngles<std::type_identity_t<T>>* phi_out,
                       ActiveConstraint* why) noexcept {
   ActiveConstraint w;
   ServoAngles<T> phi;

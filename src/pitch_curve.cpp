@@ -11,7 +11,8 @@
 namespace swashplate {
 
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, T* theta, PitchHarmonics<T>& out,
+Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type_identity_t<T>* theta,
+                      PitchHarmonics<T>& out,
                       Variant closure) noexcept {
   if (!m.valid) return Status<T>::fail(Error::invalid_model);
   if (!all_finite(x)) return Status<T>::fail(Error::non_finite_input, first_non_finite(x));
@@ -61,7 +62,8 @@ Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, T* theta,
 }
 
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int N, T* theta, PitchHarmonics<T>& out,
+Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int N, std::type_identity_t<T>* theta,
+                      PitchHarmonics<T>& out,
                       Variant mixer, Variant closure) noexcept {
   PlatePose<T> x;
   const Status<T> s = plate_pose(m, cmd, mixer, x);

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "swashplate/model.hpp"
 #include "swashplate/status.hpp"
@@ -41,13 +42,14 @@ struct ActiveConstraint {
   std::int8_t index = 0;
 };
 
-// Feasibility of one command. `phi` receives the servo angles whenever the
+// Feasibility of one command (`phi` and `why` may be nullptr). `phi` receives the servo angles whenever the
 // mixer succeeds (even if they violate the travel), `why` the violated
 // constraint (none when feasible). When several servos are out of travel,
 // the one furthest out is named. Non-finite inputs and an invalid model are
 // infeasible with Constraint::other.
 template <class T>
-bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, ServoAngles<T>* phi = nullptr,
+bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Variant v,
+                      ServoAngles<std::type_identity_t<T>>* phi = nullptr,
                       ActiveConstraint* why = nullptr) noexcept;
 
 // The command with its cyclic vector scaled by s (collective kept).

@@ -19,6 +19,8 @@
 // sample buffer), closed form per sample (N blade_pitch calls).
 #pragma once
 
+#include <type_traits>
+
 #include "swashplate/model.hpp"
 #include "swashplate/status.hpp"
 
@@ -45,12 +47,14 @@ struct PitchHarmonics {
 // pitch (the mechanism: exact by default). invalid_argument for N < 4;
 // the closure's error otherwise (out untouched).
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int samples, T* theta, PitchHarmonics<T>& out,
+Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int samples, std::type_identity_t<T>* theta,
+                      PitchHarmonics<T>& out,
                       Variant closure = Variant::exact) noexcept;
 
 // The same for a command: pose by the exact mixer in variant `mixer`.
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int samples, T* theta, PitchHarmonics<T>& out,
+Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int samples, std::type_identity_t<T>* theta,
+                      PitchHarmonics<T>& out,
                       Variant mixer = Variant::exact, Variant closure = Variant::exact) noexcept;
 
 }  // namespace swashplate
