@@ -12,7 +12,7 @@ namespace swashplate {
 
 template <class T>
 Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type_identity_t<T>* theta,
-                      PitchHarmonics<T>& out,
+                      std::type_identity_t<T>* theta2, PitchHarmonics<T>& out,
                       Variant closure) noexcept {
   if (!m.valid) return Status<T>::fail(Error::invalid_model);
   if (!all_finite(x)) return Status<T>::fail(Error::non_finite_input, first_non_finite(x));
@@ -30,6 +30,7 @@ Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type
     if (!s) return s;
     const T th = tb.b1;
     if (theta) theta[k] = th;
+    if (theta2) theta2[k] = tb.b2;
     if (k == 0 || th < r.min) r.min = th;
     if (k == 0 || th > r.max) r.max = th;
     a[0] += th;
@@ -63,17 +64,17 @@ Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type
 
 template <class T>
 Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int N, std::type_identity_t<T>* theta,
-                      PitchHarmonics<T>& out,
+                      std::type_identity_t<T>* theta2, PitchHarmonics<T>& out,
                       Variant mixer, Variant closure) noexcept {
   PlatePose<T> x;
   const Status<T> s = plate_pose(m, cmd, mixer, x);
   if (!s) return s;
-  return pitch_curve(m, x, N, theta, out, closure);
+  return pitch_curve(m, x, N, theta, theta2, out, closure);
 }
 
 #define SWASHPLATE_INSTANTIATE(T)                                                                        \
-  template Status<T> pitch_curve(const Model<T>&, const PlatePose<T>&, int, T*, PitchHarmonics<T>&, Variant) noexcept; \
-  template Status<T> pitch_curve(const Model<T>&, const PitchCommand<T>&, int, T*, PitchHarmonics<T>&, Variant, \
+  template Status<T> pitch_curve(const Model<T>&, const PlatePose<T>&, int, T*, T*, PitchHarmonics<T>&, Variant) noexcept; \
+  template Status<T> pitch_curve(const Model<T>&, const PitchCommand<T>&, int, T*, T*, PitchHarmonics<T>&, Variant, \
                                  Variant) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)

@@ -22,3 +22,9 @@ swashplate_add_test(test_realtime test_realtime.cpp)
 swashplate_add_test(test_dynamics test_dynamics.cpp)
 swashplate_add_test(test_flight test_flight.cpp)
 swashplate_add_test(test_servo_sizing test_servo_sizing.cpp)
+
+# The measured numbers of docs/flight.md (not a check: prints JSON).
+add_executable(flight_report flight_report.cpp)
+target_link_libraries(flight_report PRIVATE swashplate::swashplate)
+add_test(NAME flight_report COMMAND flight_report)
+set_tests_properties(flight_report PROPERTIES LABELS report)

@@ -505,8 +505,8 @@ TEST(RealTime, FlightCallsDoNotAllocate) {
     ok &= bool(linearize(md, Variant::exact, ld));
     ok &= bool(linear_mix(ld, PitchCommand<double>{0.1, 0.2, 0.1}, ArmCorrection::asin_sin, pd));
     ok &= bool(linear_mix(lf, PitchCommand<float>{0.1f, 0.2f, 0.1f}, ArmCorrection::asin, pf));
-    ok &= bool(pitch_curve(md, PitchCommand<double>{0.1, 0.2, 0.1}, 64, buf, hd));
-    ok &= bool(pitch_curve(mf, PitchCommand<float>{0.1f, 0.2f, 0.1f}, 64, buff, hf));
+    ok &= bool(pitch_curve(md, PitchCommand<double>{0.1, 0.2, 0.1}, 64, buf, nullptr, hd));
+    ok &= bool(pitch_curve(mf, PitchCommand<float>{0.1f, 0.2f, 0.1f}, 64, nullptr, buff, hf));
     ok &= bool(build_kinematic_model(KinematicParams<float>{}, k));
     count = scope.count();
     EXPECT_TRUE(ok);
@@ -519,15 +519,17 @@ TEST(RealTime, FlightCallsDoNotAllocate) {
 TEST(PitchCurve, SamplesAreTheBladePitchAndHitTheCommandAtZeroAndNinety) {
   const Model<double> m;
   const PitchCommand<double> c{0.08, 0.2, -0.04};
-  double th[48];
+  double th[48], th2[48];
   PitchHarmonics<double> h;
-  ASSERT_TRUE(pitch_curve(m, c, 48, th, h));
+  ASSERT_TRUE(pitch_curve(m, c, 48, th, th2, h));
   PlatePose<double> x;
   ASSERT_TRUE(plate_pose(m, c, Variant::exact, x));
   for (int k = 0; k < 48; ++k) {
     BladePitch<double> b;
     ASSERT_TRUE(blade_pitch(m, x, 2 * M_PI * k / 48, Variant::exact, b));
     EXPECT_NEAR(th[k], b.b1, 1e-14);
+    EXPECT_NEAR(th2[k], b.b2, 1e-14);
+    EXPECT_NEAR(th2[k], th[(k + 24) % 48], 1e-13);  // theta_b2(psi) = theta_b1(psi + pi)
   }
   EXPECT_NEAR(th[0], c.az0, 1e-13);
   EXPECT_NEAR(th[12], c.az90, 1e-13);
@@ -540,7 +542,7 @@ TEST(PitchCurve, SamplesAreTheBladePitchAndHitTheCommandAtZeroAndNinety) {
 TEST(PitchCurve, ALevelPlateGivesAConstantPitch) {
   const Model<double> m;
   PitchHarmonics<double> h;
-  ASSERT_TRUE(pitch_curve(m, PitchCommand<double>{0.15, 0.15, 0.15}, 32, nullptr, h));
+  ASSERT_TRUE(pitch_curve(m, PitchCommand<double>{0.15, 0.15, 0.15}, 32, nullptr, nullptr, h));
   EXPECT_NEAR(h.collective, 0.15, 1e-14);
   EXPECT_LE(h.cyclic_amplitude, 1e-14);
   EXPECT_LE(h.higher_rms, 1e-14);
@@ -555,7 +557,7 @@ TEST(PitchCurve, HarmonicsOfAPureCommandMatchItToFirstOrder) {
       // Collective e/2, cyclic e at 30 deg.
       const double t0 = 0.5 * e, a = e, psi = M_PI / 6;
       PitchHarmonics<double> h;
-      ASSERT_TRUE(pitch_curve(m, cyclic_command(t0, a, psi), 64, nullptr, h, v, v));
+      ASSERT_TRUE(pitch_curve(m, cyclic_command(t0, a, psi), 64, nullptr, nullptr, h, v, v));
       const double err = std::max({std::abs(h.collective - t0), std::abs(h.cyclic_cos - a * std::cos(psi)),
                                    std::abs(h.cyclic_sin - a * std::sin(psi))});
       EXPECT_LT(err, 0.5 * e * e);  // O(e^2): first-order agreement
@@ -576,16 +578,16 @@ TEST(PitchCurve, FloatAgreesAndArgumentsAreChecked) {
   const Model<float> mf = md.cast<float>();
   PitchHarmonics<double> hd;
   PitchHarmonics<float> hf;
-  ASSERT_TRUE(pitch_curve(md, PitchCommand<double>{0.1, 0.25, 0.0}, 36, nullptr, hd));
-  ASSERT_TRUE(pitch_curve(mf, PitchCommand<float>{0.1f, 0.25f, 0.0f}, 36, nullptr, hf));
+  ASSERT_TRUE(pitch_curve(md, PitchCommand<double>{0.1, 0.25, 0.0}, 36, nullptr, nullptr, hd));
+  ASSERT_TRUE(pitch_curve(mf, PitchCommand<float>{0.1f, 0.25f, 0.0f}, 36, nullptr, nullptr, hf));
   EXPECT_NEAR(hf.collective, hd.collective, 1e-6);
   EXPECT_NEAR(hf.cyclic_amplitude, hd.cyclic_amplitude, 1e-6);
   EXPECT_NEAR(hf.amplitude[2], hd.amplitude[2], 1e-6);
   hd.samples = -5;
-  EXPECT_EQ(pitch_curve(md, PitchCommand<double>{}, 3, nullptr, hd).error, Error::invalid_argument);
+  EXPECT_EQ(pitch_curve(md, PitchCommand<double>{}, 3, nullptr, nullptr, hd).error, Error::invalid_argument);
   EXPECT_EQ(hd.samples, -5);
-  EXPECT_EQ(pitch_curve(md, PlatePose<double>{0, NAN, 0}, 8, nullptr, hd).error, Error::non_finite_input);
-  EXPECT_EQ(pitch_curve(md, PitchCommand<double>{1.5707963, -1.5707963, 0}, 8, nullptr, hd).error,
+  EXPECT_EQ(pitch_curve(md, PlatePose<double>{0, NAN, 0}, 8, nullptr, nullptr, hd).error, Error::non_finite_input);
+  EXPECT_EQ(pitch_curve(md, PitchCommand<double>{1.5707963, -1.5707963, 0}, 8, nullptr, nullptr, hd).error,
             Error::command_unreachable);
 }
 

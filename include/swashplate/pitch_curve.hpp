@@ -42,19 +42,20 @@ struct PitchHarmonics {
   T min = T(0), max = T(0);  // extremes of the samples
 };
 
-// theta_b1 at N = `samples` azimuths (N >= 4) written to `theta` (may be
-// null: harmonics only). `closure` is the rotating closure used for the
-// pitch (the mechanism: exact by default). invalid_argument for N < 4;
-// the closure's error otherwise (out untouched).
+// theta_b1 (and theta_b2) at the N = `samples` azimuths (N >= 4) written to
+// `theta_b1` (and `theta_b2`); either may be null (harmonics only).
+// `closure` is the rotating closure used for the pitch (the mechanism: exact
+// by default). invalid_argument for N < 4; the closure's error otherwise
+// (out untouched; the buffers may be partly written).
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int samples, std::type_identity_t<T>* theta,
-                      PitchHarmonics<T>& out,
+Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int samples, std::type_identity_t<T>* theta_b1,
+                      std::type_identity_t<T>* theta_b2, PitchHarmonics<T>& out,
                       Variant closure = Variant::exact) noexcept;
 
 // The same for a command: pose by the exact mixer in variant `mixer`.
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int samples, std::type_identity_t<T>* theta,
-                      PitchHarmonics<T>& out,
-                      Variant mixer = Variant::exact, Variant closure = Variant::exact) noexcept;
+Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int samples, std::type_identity_t<T>* theta_b1,
+                      std::type_identity_t<T>* theta_b2, PitchHarmonics<T>& out, Variant mixer = Variant::exact,
+                      Variant closure = Variant::exact) noexcept;
 
 }  // namespace swashplate
