@@ -107,8 +107,9 @@ int swp_plate_pose(const swp_model* m, const swp_command* cmd, int variant, swp_
 /* Bring any command into the reachable set (servo travel and rods): kept if
  * feasible; else the collective is clamped first (if needed) and the cyclic
  * vector scaled along its ray to the boundary, by a fixed 24-step bisection
- * (at most 50 mixer evaluations). out and servo receive the reachable
- * command and its servo angles; info (may be NULL) what was done. */
+ * (at most 52 mixer evaluations; 1 when the command is inside). out and
+ * servo receive the reachable command and its servo angles; info (may be
+ * NULL) what was done. */
 int swp_limit(const swp_model* m, const swp_command* in, int variant, swp_command* out, float servo[3],
               swp_limit_info* info);
 

@@ -93,7 +93,7 @@ struct LimitedCommand {
 // the other end of the final bracket is infeasible. Along rays that cross the
 // boundary once (every ray of the Table 1 mechanism, tests/test_flight.cpp)
 // that is the point where the ray leaves the reachable set.
-// Costs at most 2 + 2 * iterations mixer calls. Errors: non_finite_input,
+// Costs at most 4 + 2 * iterations mixer calls (inside: 1). Errors: non_finite_input,
 // invalid_model, or the reference command's failure if even (0, 0, 0) is
 // infeasible (only possible for an inconsistent model); `out` is then untouched.
 template <class T>
