@@ -36,6 +36,14 @@ add_library(swashplate
   src/mixer.cpp
   src/dynamics.cpp
   src/scenario.cpp
+  # issue 8, for flight controllers
+  src/kinematic_model.cpp
+  src/limiter.cpp
+  src/linear_mixer.cpp
+  src/pitch_curve.cpp
+  src/mixer_comparison.cpp
+  src/workspace.cpp
+  src/servo_sizing.cpp
 )
 add_library(swashplate::swashplate ALIAS swashplate)
 target_include_directories(swashplate PUBLIC
@@ -104,4 +112,11 @@ endif()
 if(SWASHPLATE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The Cortex-M4F cross build of the C API (firmware/), when the toolchain is there.
+  find_program(SWASHPLATE_ARM_GXX arm-none-eabi-g++)
+  if(SWASHPLATE_ARM_GXX)
+    add_test(NAME firmware_cross_build
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/firmware-build ${CMAKE_CURRENT_BINARY_DIR}/build-arm)
+    set_tests_properties(firmware_cross_build PROPERTIES LABELS firmware TIMEOUT 600)
+  endif()
 endif()
