@@ -13,11 +13,38 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SWASHPLATE_BUILD_TESTS "Build the tests" ON)
 option(SWASHPLATE_BUILD_TOOLS "Build the swash command line" ON)
+option(SWASHPLATE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus 3 REQUIRED)
+
+# toml++ is compiled into src/params_file.cpp alone, header-only and without
+# exceptions, instead of linking Debian's libtomlplusplus.so:
+#  - that .so is built with exceptions (toml::v3::ex ABI), so the non-throwing
+#    parser API does not exist in it;
+#  - a static libswashplate that links it PRIVATE still exports it as a
+#    link dependency, so every consumer would need toml++ installed;
+#  - the fuzz build instruments the parser together with our reader.
+# Only its include directory is borrowed from the imported target, and only in
+# the build tree: the exported swashplate::swashplate knows nothing of toml++.
+get_target_property(SWASHPLATE_TOML_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+add_library(swashplate_toml INTERFACE)
+target_include_directories(swashplate_toml SYSTEM INTERFACE ${SWASHPLATE_TOML_INCLUDE})
+target_compile_definitions(swashplate_toml INTERFACE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
+
+if(SWASHPLATE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SWASHPLATE_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14, see scripts/fuzz")
+  endif()
+  # Everything, the library included, gets coverage instrumentation and the
+  # sanitizers; only the fuzz targets link libFuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---------------------------------------------------------------- the library
 # The real-time core: templated on the scalar, explicitly instantiated for
@@ -34,12 +61,15 @@ add_library(swashplate
   src/mixer.cpp
   src/dynamics.cpp
   src/scenario.cpp
+  src/params_schema.cpp
+  src/params_file.cpp
+  src/parse.cpp
 )
 add_library(swashplate::swashplate ALIAS swashplate)
 target_include_directories(swashplate PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(swashplate PUBLIC Eigen3::Eigen)
+target_link_libraries(swashplate PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:swashplate_toml>)
 target_compile_features(swashplate PUBLIC cxx_std_20)
 target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -64,6 +94,11 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/swashplateConfig.cmake
 # ---------------------------------------------------------------- command line
 if(SWASHPLATE_BUILD_TOOLS)
   add_subdirectory(tools)
+endif()
+
+# ---------------------------------------------------------------- fuzzing
+if(SWASHPLATE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # ---------------------------------------------------------------- tests

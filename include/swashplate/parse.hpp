@@ -1,0 +1,28 @@
+// Strict parsing of numbers on a command line (shared by the swash tools).
+//
+// A typo in a command-line number must be an error, not a silent 0 (atof) or
+// a truncated value (strtod stopping at "1.5x"). Locale-independent.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace swashplate {
+
+// The whole token is one finite decimal number: an optional sign, digits with
+// an optional fraction, an optional exponent ("1e-3", "-0.5", "+2", ".5",
+// "5."). Rejected: the empty string, surrounding white space or any trailing
+// character ("1.5x", "1,5", "1e"), "nan", "inf", hexadecimal ("0x1p3"), and
+// values beyond the range of double: "1e400", and "1e-400", which would
+// silently become 0 (subnormals such as 1e-310 are kept). Returns false and
+// leaves `out` unchanged on rejection.
+bool parse_number(std::string_view token, double& out);
+
+// A comma-separated list of exactly `expected_count` numbers, "P1,P2,P3".
+// Spaces and tabs around an item are allowed ("0.1, 0.2, 0.3" when quoted);
+// each item must pass parse_number. On failure `why` says which item and why
+// (e.g. "item 2 of 3 ('1.5x') is not a finite number") and `out` is left
+// unchanged; `out` must have room for expected_count values.
+bool parse_list(std::string_view text, int expected_count, double* out, std::string& why);
+
+}  // namespace swashplate
