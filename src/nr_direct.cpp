@@ -91,7 +91,7 @@ Status<T> direct_kinematics(const Model<T>& m, const ServoAngles<T>& phi, PlateP
   // Continuation phi(s) = s phi, s = 0..1, from the reference pose x = 0. Steps
   // of at most 0.05 rad per servo keep every Newton start inside its basin.
   const T span = phi.phi.cwiseAbs().maxCoeff();
-  const int steps = std::min(200, std::max(1, int(std::ceil(span / T(0.05)))));
+  const int steps = int(std::min(T(200), std::max(T(1), std::ceil(span / T(0.05)))));  // clamp before converting: span / 0.05 may exceed int
   PlatePose<T> x;
   Vec3<T> C[3];
   for (int k = 1; k <= steps; ++k) {
