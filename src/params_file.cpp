@@ -326,14 +326,97 @@ void sort_errors(std::vector<ParamsFileError>& e) {
   });
 }
 
-bool parse_impl(std::string_view text, const std::string& name, Params& out,
+// toml++ 3.3.0 (Debian's) reaches __builtin_unreachable() on some non-ASCII
+// input, e.g. "\xcc\xaa" or a non-ASCII character after a line-ending
+// backslash in a multi-line string (marzer/tomlplusplus#295, #190; found here
+// by fuzz_params_file under UBSan): undefined behaviour. TOML allows
+// non-ASCII characters only in comments and strings, and no value of our
+// schema is a string, so the parser is only ever shown ASCII: after checking
+// the UTF-8 here, every non-ASCII code point becomes one '?'. That keeps the
+// document valid exactly where it was (both are legal only inside comments
+// and strings) and keeps toml++'s columns, which count code points.
+struct AsciiText {
+  std::string text;
+  struct Replaced {
+    int line, column;
+    char32_t code_point;
+  };
+  std::vector<Replaced> replaced;
+};
+
+// False (with the position and reason) on malformed UTF-8.
+bool to_ascii(std::string_view in, AsciiText& out, Pos& bad, std::string& why) {
+  if (in.substr(0, 3) == "\xEF\xBB\xBF") in.remove_prefix(3);  // a byte-order mark, as toml++ allows
+  out.text.clear();
+  out.text.reserve(in.size());
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < in.size();) {
+    const unsigned char c = static_cast<unsigned char>(in[i]);
+    if (c < 0x80) {
+      out.text += char(c);
+      ++i;
+      if (c == '\n') ++line, column = 1;
+      else ++column;
+      continue;
+    }
+    // Length and minimum of the sequence (rejects overlong forms).
+    int n;
+    char32_t cp, min;
+    if (c >= 0xC2 && c <= 0xDF) n = 2, cp = c & 0x1F, min = 0x80;
+    else if (c >= 0xE0 && c <= 0xEF) n = 3, cp = c & 0x0F, min = 0x800;
+    else if (c >= 0xF0 && c <= 0xF4) n = 4, cp = c & 0x07, min = 0x10000;
+    else n = 0, cp = 0, min = 0;
+    bool ok = n > 0 && i + std::size_t(n) <= in.size();
+    for (int k = 1; ok && k < n; ++k) {
+      const unsigned char d = static_cast<unsigned char>(in[i + std::size_t(k)]);
+      ok = (d & 0xC0) == 0x80;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    ok = ok && cp >= min && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF);
+    if (!ok) {
+      bad = {line, column};
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "invalid UTF-8 (byte 0x%02X)", unsigned(c));
+      why = buf;
+      return false;
+    }
+    out.replaced.push_back({line, column, cp});
+    out.text += '?';
+    i += std::size_t(n);
+    ++column;
+  }
+  return true;
+}
+
+std::string code_point_name(char32_t cp) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "U+%04X", unsigned(cp));
+  return buf;
+}
+
+bool parse_impl(std::string_view original, const std::string& name, Params& out,
                 std::vector<ParamsFileError>& errors, const ParamsReadOptions& opt) {
   errors.clear();
-  toml::parse_result res = toml::parse(text, std::string_view(name));
+  AsciiText ascii;
+  {
+    Pos bad;
+    std::string why;
+    if (!to_ascii(original, ascii, bad, why)) {
+      errors.push_back({name, bad.line, bad.column, "", "TOML syntax error: " + why});
+      return false;
+    }
+  }
+  toml::parse_result res = toml::parse(ascii.text, std::string_view(name));
   if (!res) {
     const toml::parse_error& e = res.error();
     const Pos p = pos_of(e.source());
-    errors.push_back({name, p.line, p.column, "", "TOML syntax error: " + std::string(e.description())});
+    std::string msg = "TOML syntax error: " + std::string(e.description());
+    // The '?' toml++ complains about was a non-ASCII character: say so.
+    for (const AsciiText::Replaced& r : ascii.replaced)
+      if (r.line == p.line && r.column == p.column)
+        msg = "TOML syntax error: character " + code_point_name(r.code_point) +
+              " is not allowed here (non-ASCII characters belong in comments and strings)";
+    errors.push_back({name, p.line, p.column, "", msg});
     return false;
   }
   Params work = out;

@@ -335,9 +335,45 @@ TEST(ParamsFileErrors, DuplicateKeyIsASyntaxError) {
 }
 
 TEST(ParamsFileErrors, InvalidUtf8IsASyntaxError) {
-  const auto e = only_error(default_text() + "# \xff\xfe\n");
-  EXPECT_GT(e.line, 0);
-  EXPECT_CONTAINS(e.message, "TOML syntax error");
+  const std::string t = default_text() + "# \xff\xfe\n";
+  const auto e = only_error(t);
+  EXPECT_EQ(e.line, line_of(t, "# \xff"));
+  EXPECT_EQ(e.column, 3);
+  EXPECT_EQ(e.message, "TOML syntax error: invalid UTF-8 (byte 0xFF)");
+  // Overlong form, surrogate, truncated sequence.
+  for (const char* bad : {"# \xc0\xaf\n", "# \xed\xa0\x80\n", "# \xe2\x80"})
+    EXPECT_CONTAINS(only_error(default_text() + bad).message, "invalid UTF-8");
+}
+
+TEST(ParamsFile, NonAsciiCommentsAndByteOrderMarkAreAccepted) {
+  const std::string t = "\xef\xbb\xbf# Caf\xc3\xa9 \xe2\x80\x94 I in kg\xc2\xb7m\xc2\xb2 \xf0\x9f\x9a\x81\n" +
+                        edit(default_text(), "geometry", "L", "L = 0.025 # \xc2\xb1 0.1 mm");
+  const Parsed r = parse(t);
+  ASSERT_TRUE(r.ok) << r.errors.front().what();
+  EXPECT_TRUE(same_bits(r.p, Params::table1()));
+}
+
+TEST(ParamsFileErrors, NonAsciiOutsideCommentsNamesTheCharacter) {
+  // A no-break space pasted between a key and '='.
+  int at = 0;
+  const auto e = only_error(edit(default_text(), "geometry", "H", "H\xc2\xa0= 0.06", &at));
+  EXPECT_EQ(e.line, at);
+  EXPECT_EQ(e.column, 2);
+  EXPECT_EQ(e.message,
+            "TOML syntax error: character U+00A0 is not allowed here (non-ASCII characters belong in comments and "
+            "strings)");
+}
+
+TEST(ParamsFileErrors, TomlPlusPlusUnicodeBugsAreNotReached) {
+  // Inputs that make toml++ 3.3.0 execute __builtin_unreachable()
+  // (marzer/tomlplusplus#295 and #190); the reader never shows the parser a
+  // non-ASCII byte. Under UBSan (scripts/fuzz) these used to abort.
+  EXPECT_CONTAINS(only_error("\xcc\xaa").message, "character U+032A is not allowed here");
+  const Parsed r = parse("s = \"\"\"\\\n\xc2\xa7\"\"\"\n");
+  EXPECT_FALSE(r.ok);
+  ASSERT_FALSE(r.errors.empty());
+  EXPECT_EQ(r.errors.front().message, "unknown key 's' at the top level (expected one of: gravity, geometry, mass, "
+                                      "servo1, servo2, servo3)");
 }
 
 TEST(ParamsFileErrors, UnknownKeySuggestsTheClosest) {
