@@ -23,3 +23,5 @@ swashplate_add_test(test_dynamics test_dynamics.cpp)
 swashplate_add_test(test_params_file test_params_file.cpp)
 swashplate_add_test(test_parse test_parse.cpp)
 swashplate_add_test(test_core_regressions test_core_regressions.cpp)
+# test_params_file checks that docs/params.md shows the current template.
+target_compile_definitions(test_params_file PRIVATE SWASHPLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

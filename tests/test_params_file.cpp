@@ -195,6 +195,15 @@ TEST(ParamsFile, TemplateDocumentsEveryKeyWithItsUnit) {
   EXPECT_CONTAINS(t, "lower = 0.0");
 }
 
+TEST(ParamsFile, DocumentationShowsTheCurrentTemplate) {
+  std::ifstream f(std::string(SWASHPLATE_SOURCE_DIR) + "/docs/params.md", std::ios::binary);
+  ASSERT_TRUE(f.good());
+  std::stringstream ss;
+  ss << f.rdbuf();
+  EXPECT_NE(ss.str().find("```toml\n" + default_text() + "```"), std::string::npos)
+      << "docs/params.md: paste params_to_toml(Params::table1()) into its Template section";
+}
+
 // A random parameter set that passes validate(): every value perturbed,
 // the closures and the inertia inequalities kept.
 Params random_valid(test::Sweep& s) {
