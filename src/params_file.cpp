@@ -133,6 +133,14 @@ class Reader {
   void walk(std::string_view path, const toml::table& t) {
     table_pos_.emplace(std::string(path), pos_of(t.source()));
     for (auto&& [k, v] : t) {
+      // A quoted key may contain a dot ("geometry.L" = 1): that is one key of
+      // this table, not a path, and no key of the schema has a dot.
+      if (k.str().find('.') != std::string_view::npos) {
+        add(pos_of(k.source()), join(path, "\"" + std::string(k.str()) + "\""),
+            "unknown key '" + std::string(k.str()) + "' " + table_label(path) +
+                " (a quoted key with a dot is a single key, not a path: write the table and the key apart)");
+        continue;
+      }
       const std::string child = join(path, k.str());
       present_.insert(child);
       if (const ParamKey* key = find_param_key(child)) {

@@ -101,6 +101,7 @@ Parsed parse(const std::string& text, ParamsReadOptions opt = {}) {
 ParamsFileError only_error(const std::string& text, ParamsReadOptions opt = {}) {
   const Parsed r = parse(text, opt);
   EXPECT_FALSE(r.ok);
+  for (const auto& e : r.errors) EXPECT_EQ(e.file, "test.toml");
   if (r.errors.size() != 1) {
     std::string all;
     for (const auto& e : r.errors) all += "  " + e.what() + "\n";
@@ -405,6 +406,16 @@ TEST(ParamsFileErrors, UnknownKeyFarFromAnyListsTheKnownOnes) {
   EXPECT_EQ(e.line, at + 1);
   EXPECT_EQ(e.key, "mass.rods.colour");
   EXPECT_EQ(e.message, "unknown key 'colour' in [mass.rods] (expected one of: lower, upper)");
+}
+
+TEST(ParamsFileErrors, QuotedKeyWithADotIsNotAPath) {
+  // "geometry.L" is one key of the root table; reading it as geometry.L
+  // would let it silently override [geometry] L.
+  const std::string t = "\"geometry.L\" = 0.03\n" + default_text();
+  const auto e = only_error(t);
+  EXPECT_EQ(e.line, 1);
+  EXPECT_EQ(e.key, "\"geometry.L\"");
+  EXPECT_CONTAINS(e.message, "a quoted key with a dot is a single key");
 }
 
 TEST(ParamsFileErrors, TopLevelKeyAfterATableHeader) {
