@@ -283,6 +283,8 @@ Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Variant v,
   st = rotor_bias(m, w.rl, dm.x_dot, w.td, xi, &dm.pitch_dot);
   if (!st) return st;
   dm.pitch_ddot = w.JR * qdd + xi;
+  // Finite inputs far beyond any physical range can still overflow.
+  if (!dm.pitch_dot.allFinite() || !dm.pitch_ddot.allFinite()) return Status<T>::fail(Error::non_finite_result);
   out = dm;
   return Status<T>::success();
 }

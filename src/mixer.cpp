@@ -71,6 +71,9 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
       return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B));
     const T sg = cx < T(0) ? T(-1) : T(1);
     const T nb = std::sqrt(cx * cx + sx * sx * ca * ca);
+    // tan b = tan sX cos a is undefined with cos sX = cos a = 0 (a plate
+    // tilted 90 deg): no pose of the paper's model gives this command.
+    if (!(nb > T(0))) return Status<T>::fail(Error::command_unreachable, 3);
     cb = sg * cx / nb;
     sb = sg * sx * ca / nb;
   } else {
