@@ -8,7 +8,8 @@
 
 namespace swashplate {
 
-bool parse_number(std::string_view s, double& out) {
+bool parse_number(std::string_view s, double& out, NumberError& why) {
+  why = NumberError::malformed;
   // from_chars takes no '+' (strtod does); allow one in front of a digit or a
   // point, so "+2" works but "+-2" and "++2" do not.
   if (!s.empty() && s.front() == '+') {
@@ -19,10 +20,34 @@ bool parse_number(std::string_view s, double& out) {
   double v = 0;
   // chars_format::general: decimal only, so "0x1p3" stops at the 'x'.
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::general);
-  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return false;
-  if (!std::isfinite(v)) return false;  // "nan", "inf", "infinity"
+  if (r.ptr != s.data() + s.size() || r.ec == std::errc::invalid_argument) return false;
+  if (r.ec == std::errc::result_out_of_range) {
+    why = NumberError::out_of_range;
+    return false;
+  }
+  if (r.ec != std::errc()) return false;
+  if (!std::isfinite(v)) {  // "nan", "inf", "infinity"
+    why = NumberError::not_finite;
+    return false;
+  }
+  why = NumberError::none;
   out = v;
   return true;
+}
+
+bool parse_number(std::string_view s, double& out) {
+  NumberError why;
+  return parse_number(s, out, why);
+}
+
+const char* to_string(NumberError e) noexcept {
+  switch (e) {
+    case NumberError::none: return "";
+    case NumberError::malformed: return "not a number";
+    case NumberError::out_of_range: return "out of the range of a double";
+    case NumberError::not_finite: return "not finite";
+  }
+  return "not a number";
 }
 
 namespace {
@@ -31,6 +56,18 @@ std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   return s;
+}
+
+// An item as it may appear in a one-line message.
+std::string quoted(std::string_view item) {
+  constexpr std::size_t max_len = 40;
+  std::string q = "'";
+  for (const char c : item.substr(0, max_len)) {
+    const auto u = static_cast<unsigned char>(c);
+    q += (u < 0x20 || u == 0x7f) ? '?' : c;
+  }
+  if (item.size() > max_len) q += "...";
+  return q + "'";
 }
 
 }  // namespace
@@ -60,8 +97,9 @@ bool parse_list(std::string_view text, int n, double* out, std::string& why) {
       why = where + " is empty";
       return false;
     }
-    if (!parse_number(item, dst[i])) {
-      why = where + " ('" + std::string(item) + "') is not a finite number";
+    NumberError e;
+    if (!parse_number(item, dst[i], e)) {
+      why = where + " (" + quoted(item) + ") is " + to_string(e);
       return false;
     }
     rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);

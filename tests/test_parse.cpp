@@ -44,6 +44,32 @@ TEST(ParseNumber, RejectsAnythingElseAndLeavesTheOutputAlone) {
   EXPECT_EQ(v, 42);
 }
 
+TEST(ParseNumber, SaysWhy) {
+  struct Case {
+    const char* text;
+    NumberError why;
+  } cases[] = {
+      {"1.5", NumberError::none},          {"", NumberError::malformed},
+      {"1.5x", NumberError::malformed},    {"0x10", NumberError::malformed},
+      {"+inf", NumberError::malformed},    {" 1", NumberError::malformed},
+      {"1e400", NumberError::out_of_range}, {"-1e400", NumberError::out_of_range},
+      {"1e-400", NumberError::out_of_range}, {"nan", NumberError::not_finite},
+      {"-inf", NumberError::not_finite},   {"Infinity", NumberError::not_finite},
+  };
+  for (const Case& c : cases) {
+    double v = 42;
+    NumberError why = NumberError::none;
+    const bool ok = parse_number(c.text, v, why);
+    EXPECT_EQ(ok, c.why == NumberError::none) << c.text;
+    EXPECT_EQ(int(why), int(c.why)) << c.text;
+    double w = 42;
+    EXPECT_EQ(parse_number(c.text, w), ok) << "the two overloads agree: " << c.text;
+    if (!ok) EXPECT_EQ(v, 42) << c.text;
+  }
+  EXPECT_STREQ(to_string(NumberError::none), "");
+  EXPECT_STREQ(to_string(NumberError::malformed), "not a number");
+}
+
 TEST(ParseList, ThreeNumbers) {
   double out[3] = {};
   std::string why;
@@ -68,9 +94,14 @@ TEST(ParseList, SaysWhatIsWrong) {
       {"1,2,3,", "expected 3 comma-separated numbers, got 4 items"},
       {"", "item 1 of 3 is empty"},  // counted as 1 item first
       {"1,,3", "item 2 of 3 is empty"},
-      {"1,1.5x,3", "item 2 of 3 ('1.5x') is not a finite number"},
-      {"1,2,nan", "item 3 of 3 ('nan') is not a finite number"},
-      {"a,b,c", "item 1 of 3 ('a') is not a finite number"},
+      {"1,1.5x,3", "item 2 of 3 ('1.5x') is not a number"},
+      {"1,2,nan", "item 3 of 3 ('nan') is not finite"},
+      {"1,-inf,3", "item 2 of 3 ('-inf') is not finite"},
+      {"1e400,2,3", "item 1 of 3 ('1e400') is out of the range of a double"},
+      {"a,b,c", "item 1 of 3 ('a') is not a number"},
+      {"1,\x1b[31m,3", "item 2 of 3 ('?[31m') is not a number"},
+      {"1,2,xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx",
+       "item 3 of 3 ('xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...') is not a number"},
   };
   for (const Case& c : cases) {
     double out[3] = {9, 9, 9};

@@ -18,11 +18,26 @@ namespace swashplate {
 // leaves `out` unchanged on rejection.
 bool parse_number(std::string_view token, double& out);
 
+// Why parse_number rejected a token, for messages that say more than "bad".
+enum class NumberError {
+  none,          // accepted
+  malformed,     // not a decimal number at all ("", "1.5x", "0x10", " 1", "+inf")
+  out_of_range,  // a decimal number beyond the range of double ("1e400", "1e-400")
+  not_finite,    // "nan", "inf", "infinity" (any case, optional '-')
+};
+// parse_number that says why: `why` is NumberError::none exactly when it
+// returns true. The same grammar and the same accepted values.
+bool parse_number(std::string_view token, double& out, NumberError& why);
+// "not a number", "out of the range of a double", "not finite" ("" for none).
+const char* to_string(NumberError e) noexcept;
+
 // A comma-separated list of exactly `expected_count` numbers, "P1,P2,P3".
 // Spaces and tabs around an item are allowed ("0.1, 0.2, 0.3" when quoted);
 // each item must pass parse_number. On failure `why` says which item and why
-// (e.g. "item 2 of 3 ('1.5x') is not a finite number") and `out` is left
-// unchanged; `out` must have room for expected_count values.
+// (e.g. "item 2 of 3 ('1.5x') is not a number"; the item is quoted with
+// control characters as '?' and shortened past 40 characters, so `why` stays
+// one short line) and `out` is left unchanged; `out` must have room for
+// expected_count values.
 bool parse_list(std::string_view text, int expected_count, double* out, std::string& why);
 
 }  // namespace swashplate
