@@ -8,6 +8,7 @@ add_executable(swash
   cmd_kinematics.cpp
   cmd_dynamics.cpp
   cmd_validate.cpp
+  cmd_params.cpp
   atomic_file.cpp
 )
 target_link_libraries(swash PRIVATE swashplate::swashplate CLI11::CLI11)

@@ -3,10 +3,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <system_error>
+#include <memory>
+
+#include "swashplate/params_file.hpp"
+#include "swashplate/parse.hpp"
 
 namespace swash {
 
@@ -26,36 +28,24 @@ std::string printable(std::string_view token) {
 }
 
 double parse_number(std::string_view what, std::string_view token) {
-  std::string_view t = token;
-  // from_chars takes no leading '+', a user may well write one.
-  if (t.size() > 1 && t.front() == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
   double v = 0;
-  const char* end = t.data() + t.size();
-  const auto [ptr, ec] = std::from_chars(t.data(), end, v, std::chars_format::general);
+  swashplate::NumberError why;
+  if (swashplate::parse_number(token, v, why)) return v;
   const std::string got = "'" + printable(token) + "'";
-  if (t.empty() || ec == std::errc::invalid_argument || ptr != end)
-    usage_error(std::string(what) + ": expected a number, got " + got);
-  if (ec == std::errc::result_out_of_range)
-    usage_error(std::string(what) + ": number out of range, got " + got);
-  if (!std::isfinite(v)) usage_error(std::string(what) + ": expected a finite number, got " + got);
-  return v;
+  switch (why) {
+    case swashplate::NumberError::out_of_range:
+      usage_error(std::string(what) + ": number out of range, got " + got);
+    case swashplate::NumberError::not_finite:
+      usage_error(std::string(what) + ": expected a finite number, got " + got);
+    default:
+      usage_error(std::string(what) + ": expected a number, got " + got);
+  }
 }
 
 std::vector<double> parse_list(std::string_view what, std::string_view token, std::size_t count) {
-  std::vector<std::string_view> items;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = token.find(',', start);
-    items.push_back(token.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  if (items.size() != count)
-    usage_error(std::string(what) + ": expected " + std::to_string(count) + " comma-separated numbers, got " +
-                std::to_string(items.size()) + " in '" + printable(token) + "'");
-  std::vector<double> out;
-  for (std::size_t i = 0; i < items.size(); ++i)
-    out.push_back(parse_number(std::string(what) + " (item " + std::to_string(i + 1) + ")", items[i]));
+  std::vector<double> out(count);
+  std::string why;
+  if (!swashplate::parse_list(token, int(count), out.data(), why)) usage_error(std::string(what) + ": " + why);
   return out;
 }
 
@@ -169,14 +159,53 @@ void check(const swashplate::Status<double>& s) {
   if (!s.ok()) throw Failure(exit_code(s.error), describe(s));
 }
 
-const swashplate::Params& params() {
-  static const swashplate::Params p = swashplate::Params::table1();
-  return p;
+namespace {
+
+// The mechanism of this run: Table 1 until load_params() replaces it.
+struct Mechanism {
+  std::string file;
+  swashplate::Params params = swashplate::Params::table1();
+  std::unique_ptr<swashplate::Model<double>> model;
+};
+
+Mechanism& mechanism() {
+  static Mechanism m;
+  return m;
 }
 
+}  // namespace
+
+void load_params(const std::string& path) {
+  swashplate::Params p = swashplate::Params::table1();
+  swashplate::ParamsFileError err;
+  // Strict: a parameter file is the complete description of a mechanism, a
+  // forgotten key must not silently become Table 1's value.
+  if (!swashplate::read_params_file(path, p, err)) throw Failure(exit_usage, err.what());
+  Mechanism& m = mechanism();
+  m.file = path;
+  m.params = p;
+  m.model.reset();
+}
+
+const std::string& params_file() { return mechanism().file; }
+
+const swashplate::Params& params() { return mechanism().params; }
+
 const swashplate::Model<double>& model() {
-  static const swashplate::Model<double> m{params()};
-  return m;
+  Mechanism& m = mechanism();
+  if (!m.model) m.model = std::make_unique<swashplate::Model<double>>(m.params);
+  return *m.model;
+}
+
+void add_common_options(Registry& registry, std::string& params_path) {
+  for (Command& cmd : registry) {
+    if (cmd.app->get_option_no_throw("--params") != nullptr) continue;  // a command that has its own
+    cmd.app
+        ->add_option("--params", params_path,
+                     "mechanism parameter file (TOML, SI units; every key required, see `swash params "
+                     "--default`); default: Table 1 of the paper")
+        ->type_name("FILE");
+  }
 }
 
 }  // namespace swash

@@ -45,12 +45,14 @@ struct Failure : std::runtime_error {
 // replaced, long tokens shortened, so that the message stays one line.
 std::string printable(std::string_view token);
 
-// Strict number: the whole token must be a decimal floating-point number
-// (an optional sign, digits, '.', exponent) and finite. `what` names the
-// option in the message, e.g. "--az0".
+// Strict number, by the library's parser (swashplate/parse.hpp): the whole
+// token must be a decimal floating-point number (an optional sign, digits,
+// '.', exponent), finite and in the range of a double. `what` names the
+// option in the message, e.g. "--az0: expected a number, got 'x'".
 double parse_number(std::string_view what, std::string_view token);
 
-// Exactly `count` comma-separated strict numbers, e.g. --phi 0.1,-0.2,0.
+// Exactly `count` comma-separated strict numbers, e.g. --phi 0.1,-0.2,0
+// (swashplate::parse_list: spaces around an item are allowed).
 std::vector<double> parse_list(std::string_view what, std::string_view token, std::size_t count);
 
 template <std::size_t N>
@@ -75,11 +77,18 @@ int exit_code(swashplate::Error e);
 // Throws the Failure for a failed Status; does nothing on success.
 void check(const swashplate::Status<double>& s);
 
-// The model every command computes with: Table 1 of the paper for now
-// (a later --params option will read a parameter file here).
+// The mechanism every command computes with: the file given with --params
+// (read strictly: every key required, see docs/params.md), or Table 1 of the
+// paper without it.
 const swashplate::Model<double>& model();
 // The parameters behind model().
 const swashplate::Params& params();
+// Reads FILE into params()/model() (main() calls it before run() when
+// --params is given). Throws the Failure (exit 2) "FILE:LINE:COL: KEY: message"
+// for a file that cannot be read or does not describe a valid mechanism.
+void load_params(const std::string& path);
+// The --params FILE in effect, empty for Table 1.
+const std::string& params_file();
 
 // A subcommand: its CLI11 app and what it does once parsed. run() returns the
 // complete stdout text; it is printed only if run() returns normally.
@@ -88,5 +97,10 @@ struct Command {
   std::function<std::string()> run;
 };
 using Registry = std::vector<Command>;
+
+// Options every subcommand has, added by main() to each registered command
+// after all families are registered, so a new command gets them without a
+// line of its own: --params FILE. `path` receives the file name.
+void add_common_options(Registry& registry, std::string& params_path);
 
 }  // namespace swash

@@ -89,6 +89,8 @@ void add_id(CLI::App& root, Registry& registry) {
 }
 
 // ------------------------------------------------------------- simulate
+constexpr long kMaxStdoutSamples = 1000000;
+
 struct SimOptions {
   std::string scenario = "paper", t_begin, t_end, dt, am, nu, rotor_speed, rotor_phase, model, out;
   std::vector<std::string> terms[3];
@@ -101,7 +103,10 @@ sw::WaveTerm parse_term(const std::string& what, const std::string& token) {
   std::vector<double> v;
   const std::size_t commas = std::size_t(std::count(token.begin(), token.end(), ','));
   if (commas == 2) v = parse_list(what, token, 3);
-  else v = parse_list(what, token, 5);
+  else if (commas == 4) v = parse_list(what, token, 5);
+  else
+    usage_error(what + ": expected 3 or 5 comma-separated numbers A,W1,W2[,P1,P2], got " + std::to_string(commas + 1) +
+                " items in '" + printable(token) + "'");
   sw::WaveTerm w;
   w.amplitude = v[0], w.w1 = v[1], w.w2 = v[2];
   if (v.size() == 5) w.p1 = v[3], w.p2 = v[4];
@@ -195,6 +200,11 @@ void add_simulate(CLI::App& root, Registry& registry) {
     const sw::Variant v = parse_model(o->model);
 
     const long n = sc.samples();
+    // Without --out the whole CSV is held in memory until it is complete (a
+    // failed run must print nothing): about 1 kB a row.
+    if (o->out.empty() && n > kMaxStdoutSamples)
+      usage_error("scenario: " + std::to_string(n) + " samples, more than " + std::to_string(kMaxStdoutSamples) +
+                  " on stdout: use --out FILE");
     const bool progress = !o->quiet && (o->progress || n > 20000);
     std::unique_ptr<AtomicFile> file;
     if (!o->out.empty()) file = std::make_unique<AtomicFile>(o->out);  // throws Failure on error

@@ -46,6 +46,24 @@ struct ValidateOptions {
   bool table = false;
 };
 
+constexpr long kMaxValidateSamples = 1000000;
+
+// The request, checked the same way whether or not the reference is built.
+sw::Scenario parse_scenario(const ValidateOptions& o) {
+  if (o.scenario != "paper") usage_error("--scenario: unknown scenario '" + printable(o.scenario) + "' (expected: paper)");
+  sw::Scenario sc = sw::Scenario::paper();
+  if (!o.t_end.empty()) sc.t_end = parse_number("--t-end", o.t_end);
+  if (!o.dt.empty()) sc.dt = parse_number("--dt", o.dt);
+  if (!o.am.empty()) sc.moment_amplitude = parse_number("--am", o.am);
+  if (const char* why = sc.check(); why[0] != '\0') usage_error(std::string("scenario: ") + why);
+  // The reference costs a Simbody realization per sample: refuse runs that
+  // would take hours rather than start them.
+  if (const long n = sc.samples(); n > kMaxValidateSamples)
+    usage_error("scenario: " + std::to_string(n) + " samples, more than " + std::to_string(kMaxValidateSamples) +
+                " (the reference is slow)");
+  return sc;
+}
+
 #ifdef SWASH_HAVE_REFERENCE
 struct Table {
   Worst phi[3], pose[3], pitch[2], tau[3], tau_t, simplified[3];
@@ -81,18 +99,8 @@ json::Object worst_json(const Worst& w) {
   return json::Object().add("abs", w.abs).add("rel", w.rel()).add("peak", w.peak).add("t", w.at);
 }
 
-std::string run_validate(const ValidateOptions& o) {
-  if (o.scenario != "paper") usage_error("--scenario: unknown scenario '" + printable(o.scenario) + "' (expected: paper)");
-  sw::Scenario sc = sw::Scenario::paper();
-  if (!o.t_end.empty()) sc.t_end = parse_number("--t-end", o.t_end);
-  if (!o.dt.empty()) sc.dt = parse_number("--dt", o.dt);
-  if (!o.am.empty()) sc.moment_amplitude = parse_number("--am", o.am);
-  if (const char* why = sc.check(); why[0] != '\0') usage_error(std::string("scenario: ") + why);
-  const sw::Variant v = parse_model(o.model);
-
-  std::unique_ptr<AtomicFile> file;
-  if (!o.out.empty()) {
-    file = std::make_unique<AtomicFile>(o.out);
+std::string run_validate(const ValidateOptions& o, const sw::Scenario& sc, sw::Variant v, AtomicFile* file) {
+  if (file) {
     file->write(
         "t,phi1,phi2,phi3,phi1_ik,phi2_ik,phi3_ik,h_ref,alpha_ref,beta_ref,h,alpha,beta,"
         "theta_b1_ref,theta_b2_ref,theta_b1,theta_b2,tau1_ref,tau2_ref,tau3_ref,tau_t_ref,"
@@ -189,9 +197,14 @@ void register_validate(CLI::App& root, Registry& registry) {
   sub->add_option("--out", o->out, "write the time series as CSV to FILE (atomically)")->type_name("FILE");
   sub->add_flag("--table", o->table, "print a table for people (degrees, N mm) instead of JSON");
   registry.push_back({sub, [o] {
+    const sw::Scenario sc = parse_scenario(*o);
+    const sw::Variant v = parse_model(o->model);
+    std::unique_ptr<AtomicFile> file;  // an unwritable --out is refused before any work
+    if (!o->out.empty()) file = std::make_unique<AtomicFile>(o->out);
 #ifdef SWASH_HAVE_REFERENCE
-    return run_validate(*o);
+    return run_validate(*o, sc, v, file.get());
 #else
+    (void)sc, (void)v;
     usage_error("this swash was built without the Simbody reference (install libsimbody-dev and rebuild)");
     return std::string();
 #endif

@@ -17,11 +17,15 @@ void register_dynamics(CLI::App& root, Registry& registry);
 // validate (cmd_validate.cpp): against the Simbody reference.
 void register_validate(CLI::App& root, Registry& registry);
 
+// params (cmd_params.cpp): parameter-file template, check, show.
+void register_params(CLI::App& root, Registry& registry);
+
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {
     register_kinematics,
     register_dynamics,
     register_validate,
+    register_params,
 };
 
 }  // namespace swash

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   swash::Registry registry;
   for (const swash::RegisterFn add : swash::command_families) add(app, registry);
+  // --params FILE on every command, whichever family registered it.
+  std::string params_path;
+  swash::add_common_options(registry, params_path);
 
   // CLI11 reads "--opt=" (nothing after '=') as "take the next argument",
   // which swallows the next option and blames it; refuse it by name instead.
@@ -89,6 +92,10 @@ int main(int argc, char** argv) {
     const std::string where = command_path(app);
     std::string out;
     try {
+      // The mechanism first: every command computes with it, and a bad file
+      // is reported even by a command that would fail on its options anyway.
+      if (const CLI::Option* p = cmd.app->get_option_no_throw("--params"); p != nullptr && p->count() > 0)
+        swash::load_params(params_path);
       out = cmd.run();
     } catch (const swash::Failure& f) {
       return fail(where, f.what(), f.code);

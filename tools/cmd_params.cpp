@@ -1,0 +1,109 @@
+// params: the mechanism parameter files of docs/params.md.
+//   swash params --default         the commented template (Table 1), TOML
+//   swash params --check FILE      {"ok":true}, or exit 2 naming file:line:col: key
+//   swash params --show [FILE]     the parsed values as JSON (SI); Table 1 without a file
+// FILE may also be given as --params FILE, the option every command has.
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "json.hpp"
+#include "swashplate/params_file.hpp"
+#include "swashplate/params_schema.hpp"
+
+namespace swash {
+
+namespace sw = swashplate;
+
+namespace {
+
+struct ParamsOptions {
+  bool print_default = false, check = false, show = false;
+  std::string file;
+};
+
+// One JSON object per table of the file, "mass.*" nested under "mass", keys
+// in file order: the same shape as the TOML.
+json::Object table_json(const sw::Params& p, std::string_view table) {
+  json::Object o;
+  for (const sw::ParamKey& k : sw::param_keys()) {
+    if (k.table != table) continue;
+    if (k.size == 1) {
+      o.add(k.name, k.get(p));
+    } else {
+      json::Array a;
+      for (int e = 0; e < k.size; ++e) a.add(k.get(p, e));
+      o.add(k.name, a);
+    }
+  }
+  return o;
+}
+
+std::string params_json(const sw::Params& p) {
+  json::Object root = table_json(p, "");
+  std::string group;  // the parent being filled ("mass"), empty when none
+  json::Object group_obj;
+  auto flush = [&] {
+    if (!group.empty()) root.add(group, group_obj);
+    group.clear();
+    group_obj = json::Object();
+  };
+  for (const sw::ParamTable& t : sw::param_tables()) {
+    const std::size_t dot = t.name.find('.');
+    if (dot == std::string_view::npos) {
+      flush();
+      root.add(t.name, table_json(p, t.name));
+      continue;
+    }
+    const std::string parent(t.name.substr(0, dot));
+    if (parent != group) {
+      flush();
+      group = parent;
+    }
+    group_obj.add(t.name.substr(dot + 1), table_json(p, t.name));
+  }
+  flush();
+  return root.str();
+}
+
+}  // namespace
+
+void register_params(CLI::App& root, Registry& registry) {
+  auto o = std::make_shared<ParamsOptions>();
+  CLI::App* sub = root.add_subcommand(
+      "params", "Mechanism parameter files (TOML, docs/params.md): print the template, check or show a file");
+  CLI::Option* def = sub->add_flag("--default", o->print_default,
+                                   "print the commented template: Table 1 of the paper, every key with its unit");
+  CLI::Option* check = sub->add_flag("--check", o->check, "check FILE: {\"ok\":true}, or exit 2 naming the line and key");
+  CLI::Option* show = sub->add_flag("--show", o->show, "print the values of FILE (Table 1 without one) as JSON, SI units");
+  def->excludes(check)->excludes(show);
+  check->excludes(show);
+  sub->add_option("file", o->file, "the parameter file (for --check and --show; or give it as --params FILE)")
+      ->type_name("FILE");
+  registry.push_back({sub, [o, sub] {
+    const bool has_file = !o->file.empty();
+    const bool has_params = sub->get_option("--params")->count() > 0;
+    if (!o->print_default && !o->check && !o->show)
+      usage_error("expected one of --default, --check FILE, --show [FILE]");
+    if (o->print_default) {
+      if (has_file || has_params) usage_error("--default prints Table 1's template and takes no file");
+      std::string t = sw::params_to_toml(sw::Params::table1());
+      t.pop_back();  // main() adds the final newline
+      return t;
+    }
+    if (has_file && has_params) usage_error("give the file once: as FILE or as --params FILE");
+    // main() has already read --params FILE into params(); a positional FILE
+    // is read the same way (strict).
+    if (has_file) load_params(o->file);
+    if (o->check) {
+      if (!has_file && !has_params) usage_error("--check: expected a FILE to check");
+      return std::string("{\"ok\":true}");
+    }
+    return params_json(params());
+  }});
+}
+
+}  // namespace swash
