@@ -41,6 +41,16 @@ std::string error_text(const std::string& what, const std::string& path) {
 
 AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
   if (target_.empty()) usage_error("--out: empty file name");
+  // The result replaces the target by rename(2), which would put a regular
+  // file in place of a directory entry of another kind: refuse those before
+  // any work (for a directory the rename would only fail at the very end).
+  struct stat st {};
+  if (::stat(target_.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) usage_error("--out: '" + printable(target_) + "' is a directory");
+    if (!S_ISREG(st.st_mode))
+      usage_error("--out: '" + printable(target_) +
+                  "' is not a regular file (it would be replaced by one; omit --out to write to stdout)");
+  }
   std::string templ = target_ + ".tmp-XXXXXX";
   std::vector<char> buf(templ.begin(), templ.end());
   buf.push_back('\0');

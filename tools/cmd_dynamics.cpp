@@ -176,7 +176,8 @@ void add_simulate(CLI::App& root, Registry& registry) {
       ->type_name("FILE");
   sub->add_flag("--progress", o->progress, "report progress on stderr (default: runs over 20000 samples)");
   sub->add_flag("--quiet", o->quiet, "no progress report");
-  registry.push_back({sub, [o] {
+  registry.push_back({sub, [o, sub] {
+    if (sub->get_option("--out")->count() > 0 && o->out.empty()) usage_error("--out: empty file name");
     if (o->scenario != "paper") usage_error("--scenario: unknown scenario '" + printable(o->scenario) + "' (expected: paper)");
     sw::Scenario sc = sw::Scenario::paper();
     if (!o->t_begin.empty()) sc.t_begin = parse_number("--t-begin", o->t_begin);

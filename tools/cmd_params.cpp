@@ -84,7 +84,7 @@ void register_params(CLI::App& root, Registry& registry) {
   sub->add_option("file", o->file, "the parameter file (for --check and --show; or give it as --params FILE)")
       ->type_name("FILE");
   registry.push_back({sub, [o, sub] {
-    const bool has_file = !o->file.empty();
+    const bool has_file = sub->get_option("file")->count() > 0;  // "" too: then it cannot be opened
     const bool has_params = sub->get_option("--params")->count() > 0;
     if (!o->print_default && !o->check && !o->show)
       usage_error("expected one of --default, --check FILE, --show [FILE]");

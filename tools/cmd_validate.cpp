@@ -196,7 +196,8 @@ void register_validate(CLI::App& root, Registry& registry) {
   add_model_option(*sub, o->model);
   sub->add_option("--out", o->out, "write the time series as CSV to FILE (atomically)")->type_name("FILE");
   sub->add_flag("--table", o->table, "print a table for people (degrees, N mm) instead of JSON");
-  registry.push_back({sub, [o] {
+  registry.push_back({sub, [o, sub] {
+    if (sub->get_option("--out")->count() > 0 && o->out.empty()) usage_error("--out: empty file name");
     const sw::Scenario sc = parse_scenario(*o);
     const sw::Variant v = parse_model(o->model);
     std::unique_ptr<AtomicFile> file;  // an unwritable --out is refused before any work

@@ -12,6 +12,12 @@ if(TARGET swash)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_dynamics_cli.py $<TARGET_FILE:swash>)
   set_tests_properties(cli.dynamics PROPERTIES LABELS cli TIMEOUT 300)
 
+  # Bad input for every subcommand, table-driven: exit status, one stderr
+  # line naming the cause, empty stdout, no crash; prints the case count.
+  add_test(NAME cli.bad_input
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.py $<TARGET_FILE:swash>)
+  set_tests_properties(cli.bad_input PROPERTIES LABELS cli TIMEOUT 900)
+
   # The examples in README.md and docs/cli.md are real runs of swash.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>

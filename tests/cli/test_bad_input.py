@@ -1,0 +1,489 @@
+#!/usr/bin/python3
+"""Bad input for every swash subcommand, table-driven (docs/cli.md, "Robustness").
+
+Usage: test_bad_input.py PATH/TO/swash [-v]
+
+Every case runs swash once and checks:
+  - the exit status: 2 (usage: the request is not valid) or 3 (the mechanism
+    cannot do it), never a signal (a crash, a sanitizer abort) nor 0/1;
+  - stdout is empty (no partial result);
+  - stderr is exactly one line, "swash <command>: error: <message>", and the
+    message contains every expected mention (the option, the file:line, the
+    key, which rod or loop and by how much).
+Cases per command: malformed, missing, non-finite and out-of-range numbers;
+commands the mechanism cannot reach; singular states; scenario arguments that
+make no sense; bad parameter files (--params) of every kind; unwritable --out.
+A command that swash lists but this table does not know (one added later) is
+still checked for the common options: --params in its --help and every bad
+parameter file refused the same way when it needs no other option.
+
+Prints the number of cases per command and in total, then "N passed, M failed".
+Standard library only.
+"""
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+SWASH = None
+VERBOSE = False
+
+# A valid invocation of each command (its required options), to which one bad
+# thing at a time is done. simulate/validate are kept short.
+VALID = {
+    "ik": ["--collective", "0.1", "--az0", "0.05", "--az90", "-0.03"],
+    "servo": ["--h", "0.002", "--alpha", "0.05", "--beta", "-0.1"],
+    "fk": ["--phi", "0.1,-0.2,0.05"],
+    "id": ["--q", "0.1,-0.05,0.2,0.3", "--qd", "1,2,-1,15.7", "--qdd", "10,-5,3,0.5"],
+    "simulate": ["--t-end", "0.005"],
+    "validate": ["--t-end", "0.005"],
+    "params": ["--show"],
+}
+
+MALFORMED = ["abc", "", "0.1x", "1..2", "0x10", "1e", " 0.1", "0.1 ", "1,5", "+-1", "--", "0.1\n", "\x1b[31m1"]
+NON_FINITE = ["nan", "-nan", "NaN", "inf", "-inf", "infinity"]
+BEYOND_DOUBLE = ["1e999", "-1e400", "1e-400"]
+LIST_ITEMS_BAD = ["a", "nan", "1e999", ""]
+
+# The singular state of rocker 1..3 in pure heave: the rod is tangent to the
+# rocker circle (|C - B| . dC/dphi = 0) at this angle, to the last bit.
+PHI_TANGENT = "1.2722641256100202"
+
+
+def run(args, timeout=120):
+    p = subprocess.run([SWASH, *args], capture_output=True, timeout=timeout)
+    return p.returncode, p.stdout.decode("utf-8", "replace"), p.stderr.decode("utf-8", "replace")
+
+
+class Case:
+    def __init__(self, command, args, code, mentions=(), what="", needs_reference=False):
+        self.command, self.args, self.code = command, list(args), code
+        self.mentions, self.what = list(mentions), what
+        self.needs_reference = needs_reference
+
+
+def replace_value(args, option, value):
+    """args with option's value replaced (as --opt=value, so any value is one token)."""
+    out, k = [], 0
+    while k < len(args):
+        if args[k] == option:
+            out.append("%s=%s" % (option, value))
+            k += 2
+        else:
+            out.append(args[k])
+            k += 1
+    if not any(a.startswith(option + "=") for a in out):
+        out.append("%s=%s" % (option, value))
+    return out
+
+
+def without(args, option):
+    out, k = [], 0
+    while k < len(args):
+        if args[k] == option:
+            k += 2
+        else:
+            out.append(args[k])
+            k += 1
+    return out
+
+
+# ------------------------------------------------------------------ parameter files
+def template():
+    code, out, err = run(["params", "--default"])
+    assert code == 0 and err == "", "swash params --default failed: %r" % err
+    return out
+
+
+def line_of(text, regex):
+    for k, line in enumerate(text.split("\n"), 1):
+        if re.search(regex, line):
+            return k
+    raise AssertionError("no line matches %r in the template" % regex)
+
+
+def edit(text, regex, replacement):
+    new, n = re.subn(regex, replacement, text, count=1, flags=re.M)
+    assert n == 1, "template edit %r matched nothing" % regex
+    return new
+
+
+def param_files(tmp):
+    """(name, path, mentions, what) for every kind of bad parameter file."""
+    t = template()
+    files = []
+
+    def add(name, text, mentions, what):
+        path = os.path.join(tmp, name + ".toml")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text)
+        files.append((name, path, [path + ":"] + mentions, what))
+
+    ln = line_of(t, r"^r = ")
+    add("syntax", edit(t, r"^r = 0\.0445", "r = 0.0445.1"), [":%d:" % ln, "TOML syntax error"], "TOML syntax error")
+    add("unterminated_table", edit(t, r"^\[mass\.plate\]", "[mass.plate"), ["TOML syntax error"], "unterminated table header")
+    ln = line_of(t, r"^l_BC = ")
+    add("unknown_key", edit(t, r"^l_BC =", "l_bc ="), [":%d:1:" % ln, "geometry.l_bc", "unknown key", "l_BC"],
+        "unknown key (a typo)")
+    add("unknown_table", edit(t, r"^\[geometry\]", "[geometri]"), ["geometri", "unknown table"], "unknown table")
+    ln = line_of(t, r"^\[mass\.grip\]")
+    add("missing_key", edit(t, r"^com_z = 0\.05474.*\n", ""), [":%d:1:" % ln, "mass.grip.com_z", "missing key"],
+        "missing key")
+    add("missing_table", edit(t, r"^\[servo2\]\n.*\n.*\n", ""), ["servo2", "missing table"], "missing table")
+    add("empty", "", ["gravity", "missing"], "empty file (every key missing)")
+    ln = line_of(t, r"^r_R = ")
+    add("wrong_type", edit(t, r"^r_R = 0\.03", 'r_R = "0.03"'), [":%d:7:" % ln, "geometry.r_R", "must be a number"],
+        "a string where a number belongs")
+    ln = line_of(t, r"^upper = ")
+    add("nan_value", edit(t, r"^upper = 0\.0", "upper = nan"), [":%d:" % ln, "mass.rods.upper", "finite"],
+        "non-finite value")
+    ln = line_of(t, r"^r = ")
+    add("negative_length", edit(t, r"^r = 0\.0445", "r = -0.0445"), [":%d:" % ln, "geometry.r", "positive"],
+        "negative length")
+    ln = line_of(t, r"^mass = 0\.001702 ")
+    add("negative_mass", edit(t, r"^mass = 0\.001702 ", "mass = -0.001 "), [":%d:" % ln, "mass.rocker2.mass", "negative"],
+        "negative mass")
+    ln = line_of(t, r"^inertia = \[2\.3282e-05")
+    add("impossible_inertia", edit(t, r"^inertia = \[2\.3282e-05, 2\.678e-05, 6\.316e-06\]",
+                                   "inertia = [2.3282e-05, 2.678e-05, 6.316e-05]"),
+        [":%d:" % ln, "mass.grip.inertia", "triangle inequality"], "inertia breaking the triangle inequality")
+    add("inertia_count", edit(t, r"^inertia = \[9\.462e-06, 1\.9117e-05, 9\.793e-06\]", "inertia = [9.462e-06, 1.9117e-05]"),
+        ["mass.ring.inertia", "3 numbers"], "inertia with 2 elements")
+    ln = line_of(t, r"^l_BC = ")
+    add("not_closing", edit(t, r"^l_BC = 0\.06", "l_BC = 0.07"), [":%d:1:" % ln, "geometry.l_BC", "does not close"],
+        "reference configuration does not close (lower rod)")
+    ln = line_of(t, r"^l_ED = ")
+    add("not_closing_upper", edit(t, r"^l_ED = 0\.06", "l_ED = 0.05"), [":%d:" % ln, "geometry.l_ED", "does not close"],
+        "reference configuration does not close (upper rod)")
+    add("servo_travel", edit(t, r"^min = -1\.0471975511965976", "min = 0.1"), ["servo1", "strictly inside"],
+        "servo travel without 0")
+    add("gravity_after_table", t.replace("gravity = 9.81", "") + "\ngravity = 9.81\n", ["gravity", "top-level"],
+        "top-level key after a table")
+    path = os.path.join(tmp, "binary.toml")
+    with open(path, "wb") as f:
+        f.write(b"gravity = 9.81\n\xff\xfe\x00\n")
+    files.append(("binary", path, [path + ":2:", "invalid UTF-8"], "invalid UTF-8 (binary)"))
+    missing = os.path.join(tmp, "no-such-file.toml")
+    files.append(("nonexistent", missing, [missing + ":", "cannot open"], "nonexistent path"))
+    files.append(("directory", tmp, [tmp + ":", "directory"], "a directory"))
+    files.append(("device", "/dev/zero", ["/dev/zero", "larger than"], "a device that never ends"))
+    files.append(("empty_name", "", ["cannot open"], "empty file name"))
+    if os.geteuid() != 0:  # root reads a mode-000 file all the same
+        path = os.path.join(tmp, "unreadable.toml")
+        with open(path, "w") as f:
+            f.write(t)
+        os.chmod(path, 0)
+        files.append(("unreadable", path, [path + ":", "Permission denied"], "unreadable file"))
+    return files, t
+
+
+# ------------------------------------------------------------------ the table
+def number_cases(cmd, options):
+    """Malformed, non-finite, beyond-double and missing values of scalar options."""
+    cases = []
+    for opt in options:
+        for bad in MALFORMED:
+            cases.append(Case(cmd, replace_value(VALID[cmd], opt, bad), 2, [opt], "malformed %s %r" % (opt, bad)))
+        for bad in NON_FINITE:
+            cases.append(Case(cmd, replace_value(VALID[cmd], opt, bad), 2, [opt, "finite"], "non-finite %s %r" % (opt, bad)))
+        for bad in BEYOND_DOUBLE:
+            cases.append(Case(cmd, replace_value(VALID[cmd], opt, bad), 2, [opt, "range"], "beyond double %s %r" % (opt, bad)))
+        cases.append(Case(cmd, VALID[cmd] + [opt], 2, [opt], "%s without its value" % opt))
+        cases.append(Case(cmd, VALID[cmd] + [opt + "="], 2, [opt], "%s= with nothing after '='" % opt))
+    return cases
+
+
+def list_cases(cmd, opt, count):
+    cases = []
+    good = ["0"] * count
+    for n in (count - 1, count + 1, 1 if count > 2 else 4):
+        if n == count:
+            continue
+        cases.append(Case(cmd, replace_value(VALID[cmd], opt, ",".join(["0"] * n)), 2, [opt, str(count)],
+                          "%s with %d items" % (opt, n)))
+    cases.append(Case(cmd, replace_value(VALID[cmd], opt, ",".join(good) + ","), 2, [opt], "%s trailing comma" % opt))
+    for k in (0, count - 1):
+        for bad in LIST_ITEMS_BAD:
+            items = list(good)
+            items[k] = bad
+            cases.append(Case(cmd, replace_value(VALID[cmd], opt, ",".join(items)), 2, [opt, "item %d" % (k + 1)],
+                              "%s item %d = %r" % (opt, k + 1, bad)))
+    cases.append(Case(cmd, VALID[cmd] + [opt], 2, [opt], "%s without its value" % opt))
+    return cases
+
+
+def missing_cases(cmd, required):
+    return [Case(cmd, without(VALID[cmd], opt), 2, [opt], "missing %s" % opt) for opt in required]
+
+
+def common_cases(cmd, base):
+    return [
+        Case(cmd, base + ["--bogus"], 2, ["--bogus"], "unknown option"),
+        Case(cmd, base + ["--params"], 2, ["--params"], "--params without its value"),
+        Case(cmd, base + ["--model", "fast"], 2, ["--model"], "unknown --model")
+        if cmd in ("ik", "fk", "id", "simulate", "validate") else None,
+    ]
+
+
+def params_file_cases(cmd, base, files):
+    return [Case(cmd, base + ["--params", path], 2, mentions, "--params: " + what) for _, path, mentions, what in files]
+
+
+def build_cases(tmp):
+    files, t = param_files(tmp)
+    cases = []
+
+    def path_of(text, name):
+        p = os.path.join(tmp, name + ".toml")
+        with open(p, "w") as f:
+            f.write(text)
+        return p
+
+    # ik
+    cases += number_cases("ik", ["--collective", "--az0", "--az90"])
+    cases += missing_cases("ik", ["--collective", "--az0", "--az90"])
+    cases += [
+        Case("ik", ["--collective", "0", "--collective", "0.1", "--az0", "0", "--az90", "0"], 2, ["--collective"],
+             "option given twice"),
+        Case("ik", ["--collective", "1.5", "--az0", "0", "--az90", "0"], 3,
+             ["lower rod cannot reach", "rod 2 (B2C2)", "too short by 57.4 mm"],
+             "unreachable: collective beyond the rockers"),
+        Case("ik", ["--collective", "-1", "--az0", "0.8", "--az90", "0"], 3, ["az0", "pitch-horn", "mm"],
+             "unreachable: az0 no upper rod can give"),
+        Case("ik", ["--collective", "0.2", "--az0", "0.2", "--az90", "0.2",
+                    "--params", path_of(edit(t, r"^max = 1\.0471975511965976", "max = 0.2"), "narrow_servo1")], 3,
+             ["servo travel exceeded", "servo 1", "deg beyond the top"], "servo travel of a --params mechanism"),
+    ]
+    # servo
+    cases += number_cases("servo", ["--h", "--alpha", "--beta"])
+    cases += missing_cases("servo", ["--h", "--alpha", "--beta"])
+    cases += [
+        Case("servo", ["--h", "0.2", "--alpha", "0", "--beta", "0"], 3, ["rod 1 (B1C1)", "too short by", "mm"],
+             "unreachable: 0.2 m up"),
+        Case("servo", ["--h", "-0.2", "--alpha", "0", "--beta", "0"], 3, ["rod 1", "mm"], "unreachable: 0.2 m down"),
+        Case("servo", ["--h", "0", "--alpha", "0", "--beta", "1.5"], 3, ["rod 3 (B3C3)", "mm"], "unreachable: tilt 1.5 rad"),
+        Case("servo", ["--h", "1e300", "--alpha", "0", "--beta", "0"], 3, ["cannot reach"], "out of range: h 1e300"),
+    ]
+    # fk
+    cases += list_cases("fk", "--phi", 3)
+    cases += number_cases("fk", ["--azimuth"])
+    cases += missing_cases("fk", ["--phi"])
+    cases += [
+        Case("fk", ["--phi", "0,0,0", "--all", "--azimuth", "1"], 2, ["--all"], "--all with --azimuth"),
+        Case("fk", ["--phi", "0,0,0", "--all", "--model", "paper"], 2, ["--all"], "--all with --model"),
+        Case("fk", ["--phi=-3,-3,0"], 3, ["upper rod cannot reach", "blade 1 (D1E1)", "mm"],
+             "unreachable: upper rod of blade 1"),
+        Case("fk", ["--phi=-1.7004,-0.467301,-2.82576", "--azimuth=-1.67"], 3, ["blade 2 (D2E2)", "mm"],
+             "unreachable: upper rod of blade 2"),
+        Case("fk", ["--phi=-3,1.5,0"], 3, ["did not converge"], "continuation does not converge"),
+        Case("fk", ["--phi=-2.19381,2.0846,1.58265"], 3, ["did not converge", "residual", "mm"],
+             "not converged, with its residual"),
+    ]
+    # id
+    for opt, n in (("--q", 4), ("--qd", 4), ("--qdd", 4)):
+        cases += list_cases("id", opt, n)
+    cases += list_cases("id", "--moments", 2)
+    cases += missing_cases("id", ["--q", "--qd", "--qdd"])
+    tangent = ",".join([PHI_TANGENT] * 3)
+    cases += [
+        Case("id", ["--q", tangent + ",0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"], 3,
+             ["serial singularity", "rocker 1"], "singular: rocker 1 tangent to its rod"),
+        Case("id", ["--q=-3,1.5,0,0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"], 3, ["did not converge"],
+             "no working assembly mode"),
+        Case("id", ["--q=-3,-3,0,0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"], 3, ["blade 1", "mm"],
+             "unreachable: upper rod of blade 1"),
+        Case("id", ["--q", "0,0,0,0", "--qd", "0,0,0,1e300", "--qdd", "0,0,0,0"], 3, ["overflowed"],
+             "out of range: rotor speed 1e300"),
+        Case("id", ["--q", "0,0,0,0", "--qd", "1e200,0,0,0", "--qdd", "0,0,0,0"], 3, ["overflowed"],
+             "out of range: servo rate 1e200"),
+    ]
+    # simulate
+    sim_scalars = ["--t-begin", "--t-end", "--dt", "--am", "--moment-frequency", "--rotor-speed", "--rotor-phase",
+                   "--phi1-offset"]
+    cases += number_cases("simulate", sim_scalars)
+    sim = VALID["simulate"]
+    cases += [
+        Case("simulate", sim + ["--dt", "-0.001"], 2, ["step", "positive"], "negative step"),
+        Case("simulate", sim + ["--dt", "0"], 2, ["step", "positive"], "zero step"),
+        Case("simulate", ["--t-begin", "1", "--t-end", "0.5"], 2, ["before"], "end before start"),
+        Case("simulate", ["--t-end=-0.001"], 2, ["before"], "end before the default start"),
+        Case("simulate", ["--dt", "1e-12"], 2, ["1e8 samples"], "absurd sample count (2e12)"),
+        Case("simulate", ["--t-begin", "1e308", "--t-end", "1.7e308"], 2, ["1e8 samples"], "absurd time span"),
+        Case("simulate", ["--t-begin=-1.7e308", "--t-end", "1.7e308"], 2, ["samples"], "time span beyond double"),
+        Case("simulate", ["--dt", "1e-7"], 2, ["on stdout", "--out"], "2e7 samples to stdout"),
+        Case("simulate", sim + ["--phi1", "0.1,2"], 2, ["--phi1", "3 or 5"], "trajectory term with 2 items"),
+        Case("simulate", sim + ["--phi2", "0.1,2,3,4"], 2, ["--phi2", "3 or 5"], "trajectory term with 4 items"),
+        Case("simulate", sim + ["--phi3", "0.1,nan,3"], 2, ["--phi3", "finite"], "non-finite trajectory term"),
+        Case("simulate", sim + ["--phi1", "0.1,x,3,0,0"], 2, ["--phi1", "item 2"], "malformed trajectory term"),
+        Case("simulate", sim + sum((["--phi1", "0.1,1,1"] for _ in range(5)), []), 2, ["--phi1", "at most 4 terms"],
+             "too many trajectory terms"),
+        Case("simulate", sim + ["--scenario", "hover"], 2, ["--scenario", "hover"], "unknown scenario"),
+        Case("simulate", ["--t-end", "1", "--phi1", "4,3,0"], 3, ["t = 0.258 s (sample 258)", "did not converge"],
+             "trajectory leaving the working mode (which sample)"),
+        Case("simulate", ["--t-end", "0.5", "--params", path_of(edit(t, r"^L = 0\.025", "L = 0.2"), "long_rockers")], 3,
+             ["t = 0.053 s (sample 53)", "upper rod cannot reach", "blade 2 (D2E2)", "mm"],
+             "paper motion unreachable by a --params mechanism (which sample, which rod, how much)"),
+        Case("simulate", ["--t-end", "0", "--phi1-offset", PHI_TANGENT, "--phi2-offset", PHI_TANGENT,
+                          "--phi3-offset", PHI_TANGENT, "--phi1", "0,0,0", "--phi2", "0,0,0", "--phi3", "0,0,0"], 3,
+             ["t = 0 s (sample 0)", "serial singularity", "rocker 1"], "singular state at t = 0"),
+        Case("simulate", ["--t-end", "0.01", "--rotor-speed", "1e300"], 3, ["t = ", "overflowed"],
+             "out of range: rotor speed 1e300"),
+        Case("simulate", sim + ["--out", "/nonexistent-dir/x.csv"], 2, ["--out", "No such file"],
+             "--out in a missing directory"),
+        Case("simulate", sim + ["--out", "/proc/version"], 2, ["--out", "/proc/"], "--out where nothing can be created"),
+        Case("simulate", sim + ["--out", tmp], 2, ["--out", "is a directory"], "--out is a directory"),
+        Case("simulate", sim + ["--out", "/dev/null"], 2, ["--out", "not a regular file"], "--out is a device"),
+        Case("simulate", sim + ["--out="], 2, ["--out"], "--out= with no name"),
+        Case("simulate", sim + ["--out", ""], 2, ["--out", "empty file name"], "--out ''"),
+    ]
+    # validate: the request is checked before the reference is needed, so
+    # these hold in a build without Simbody too.
+    cases += number_cases("validate", ["--t-end", "--dt", "--am"])
+    val = VALID["validate"]
+    cases += [
+        Case("validate", val + ["--dt", "-1"], 2, ["step", "positive"], "negative step"),
+        Case("validate", val + ["--dt", "0"], 2, ["step"], "zero step"),
+        Case("validate", ["--t-end=-1"], 2, ["before"], "end before start"),
+        Case("validate", ["--dt", "1e-12"], 2, ["1e8 samples"], "absurd sample count"),
+        Case("validate", ["--dt", "1e-6"], 2, ["samples", "reference is slow"], "2e6 samples of the reference"),
+        Case("validate", val + ["--scenario", "hover"], 2, ["--scenario"], "unknown scenario"),
+        Case("validate", val + ["--out", "/nonexistent-dir/v.csv"], 2, ["--out"], "--out in a missing directory"),
+        Case("validate", val + ["--out", tmp], 2, ["--out", "is a directory"], "--out is a directory"),
+        Case("validate", val + ["--out", "/dev/null"], 2, ["--out", "not a regular file"], "--out is a device"),
+        # Rockers 8 times as long: the paper's servo motion tilts the plate
+        # beyond what the upper rods can follow (the reference notices first).
+        Case("validate", ["--t-end", "0.5", "--params", os.path.join(tmp, "long_rockers.toml")], 3,
+             ["t = ", "horn 2"], "paper motion unreachable by a --params mechanism", needs_reference=True),
+    ]
+    # params
+    good = path_of(t, "good")
+    cases += [
+        Case("params", [], 2, ["--default", "--check", "--show"], "no mode"),
+        Case("params", ["--default", "--check", good], 2, ["--default", "--check"], "--default with --check"),
+        Case("params", ["--check", "--show", good], 2, ["--check", "--show"], "--check with --show"),
+        Case("params", ["--default", good], 2, ["--default"], "--default with a file"),
+        Case("params", ["--default", "--params", good], 2, ["--default"], "--default with --params"),
+        Case("params", ["--check"], 2, ["--check", "FILE"], "--check without a file"),
+        Case("params", ["--check", good, "--params", good], 2, ["once"], "two files"),
+        Case("params", ["--check", good, good], 2, [], "two positional files"),
+    ]
+    for _, path, mentions, what in files:
+        cases.append(Case("params", ["--check", path], 2, mentions, "--check: " + what))
+        cases.append(Case("params", ["--show", path], 2, mentions, "--show: " + what))
+
+    # Every bad parameter file through every command's --params, and the
+    # common options: the table of known commands ...
+    for cmd in ("ik", "servo", "fk", "id", "simulate", "validate", "params"):
+        cases += params_file_cases(cmd, VALID[cmd], files)
+        cases += [c for c in common_cases(cmd, VALID[cmd]) if c]
+    return cases, files
+
+
+def listed_commands():
+    code, out, _ = run(["--help"])
+    assert code == 0
+    cmds, in_subs = [], False
+    for line in out.split("\n"):
+        if line.strip().lower().startswith("subcommands"):
+            in_subs = True
+            continue
+        if in_subs:
+            m = re.match(r"^\s+([a-z][a-z0-9_-]*)\s", line)
+            if m:
+                cmds.append(m.group(1))
+            elif line.strip() == "":
+                in_subs = False
+    return cmds
+
+
+def check(case, has_reference):
+    if case.needs_reference and not has_reference:
+        return None  # skipped
+    code, out, err = run(case.args if case.command is None else [case.command, *case.args])
+    what = "swash %s %s (%s)" % (case.command, " ".join(repr(a) if (" " in a or a == "") else a for a in case.args),
+                                 case.what)
+    problems = []
+    if code < 0:
+        problems.append("killed by signal %d (a crash)" % -code)
+    elif code != case.code:
+        problems.append("exit %d, want %d" % (code, case.code))
+    if out != "":
+        problems.append("stdout not empty: %r" % out[:200])
+    if not (err.endswith("\n") and err.count("\n") == 1):
+        problems.append("stderr is not exactly one line: %r" % err[:600])
+    prefix = "swash %s: error: " % case.command
+    if not err.startswith(prefix):
+        problems.append("stderr does not start with %r: %r" % (prefix, err[:300]))
+    elif len(err.strip()) <= len(prefix):
+        problems.append("empty message")
+    for m in case.mentions:
+        if m not in err:
+            problems.append("message does not mention %r: %r" % (m, err.strip()[:400]))
+    if VERBOSE:
+        print("%s  %s\n      -> [%d] %s" % ("FAIL" if problems else "ok  ", what, code, err.strip()[:300]))
+    return (what, problems)
+
+
+def main():
+    global SWASH, VERBOSE
+    if len(sys.argv) < 2:
+        sys.stderr.write("usage: test_bad_input.py PATH/TO/swash [-v]\n")
+        return 2
+    SWASH = sys.argv[1]
+    VERBOSE = "-v" in sys.argv[2:]
+    tmp = tempfile.mkdtemp(prefix="swash-bad-input-")
+    try:
+        code, _, err = run(["validate", "--t-end", "0"])
+        has_reference = not (code == 2 and "without the Simbody reference" in err)
+        cases, files = build_cases(tmp)
+
+        # Commands swash lists that the table does not know: the options every
+        # command has (--params in --help; a bad file refused when the command
+        # runs with no other option). Known commands must all be listed.
+        listed = listed_commands()
+        failures, counts, passed, skipped = [], {}, 0, 0
+        for cmd in VALID:
+            if cmd not in listed:
+                failures.append(("swash --help", ["does not list %r" % cmd]))
+        for cmd in listed:
+            code, out, err = run([cmd, "--help"])
+            if code != 0 or "--params" not in out:
+                failures.append(("swash %s --help" % cmd, ["no --params option (exit %d)" % code]))
+            if cmd not in VALID:
+                print("note: %r is not in the bad-input table; checking its common options only" % cmd)
+                cases += [Case(cmd, ["--bogus"], 2, ["--bogus"], "unknown option")]
+                cases += [Case(cmd, ["--params", path], 2, mentions, "--params: " + what)
+                          for _, path, mentions, what in files
+                          if run([cmd])[0] == 0]  # only if it runs without options
+        for case in cases:
+            r = check(case, has_reference)
+            if r is None:
+                skipped += 1
+                continue
+            counts[case.command] = counts.get(case.command, 0) + 1
+            what, problems = r
+            if problems:
+                failures.append((what, problems))
+            else:
+                passed += 1
+        # Nothing left behind by the --out cases.
+        leftovers = [n for n in os.listdir(tmp) if ".tmp-" in n]
+        if leftovers:
+            failures.append(("--out cases", ["temporaries left behind: %r" % leftovers]))
+
+        for what, problems in failures:
+            print("FAIL %s\n     %s" % (what, "\n     ".join(problems)))
+        total = sum(counts.values())
+        print("bad-input cases: %d (%s)%s" % (total, ", ".join("%s %d" % kv for kv in counts.items()),
+                                              ", %d skipped (no Simbody reference)" % skipped if skipped else ""))
+        print("%d passed, %d failed" % (passed, len(failures)))
+        return 1 if failures else 0
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
