@@ -17,8 +17,10 @@ Standard library only. Checks, for ik, servo and fk:
 
 import json
 import math
+import os
 import subprocess
 import sys
+import tempfile
 import unittest
 
 SWASH = None  # set from argv in main
@@ -207,6 +209,48 @@ class SwashTest(unittest.TestCase):
         self.assertEqual((code, err), (0, ""))
         for sub in ("ik", "servo", "fk"):
             self.assertIn(sub, out)
+
+    # ---------------------------------------------------------------- parameter files
+    def test_params_default_round_trip(self):
+        # swash params --default > f.toml; swash CMD --params f.toml ... gives
+        # exactly the output of the built-in Table 1, for every command.
+        code, template, err = run("params", "--default")
+        self.assertEqual((code, err), (0, ""))
+        self.assertTrue(template.startswith("# Mechanism parameters"), template[:80])
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "f.toml")
+            with open(path, "w") as f:
+                f.write(template)
+            for args in (["ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03"],
+                         ["ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03", "--model", "paper"],
+                         ["servo", "--h", "0.002", "--alpha", "0.05", "--beta", "-0.1"],
+                         ["fk", "--phi", "0.1,-0.2,0.05", "--azimuth", "0.3"],
+                         ["fk", "--phi", "0,0,0", "--all"],
+                         ["id", "--q", "0.1,-0.05,0.2,0.3", "--qd", "1,2,-1,15.7", "--qdd", "10,-5,3,0.5"],
+                         ["simulate", "--t-end", "0.02"],
+                         ["params", "--show"]):
+                a = run(*args)
+                b = run(*args, "--params", path)
+                self.assertEqual(a[0], 0, (args, a[2]))
+                self.assertEqual(a, b, "swash %s: --params of the default template changes the output" % args)
+            self.assertEqual(run("params", "--check", path), (0, '{"ok":true}\n', ""))
+            self.assertEqual(run("params", "--check", "--params", path), (0, '{"ok":true}\n', ""))
+            self.assertEqual(run("params", "--show", path), run("params", "--show"))
+
+    def test_params_change_the_mechanism(self):
+        # A different mechanism gives a different answer: --params is used.
+        code, template, _ = run("params", "--default")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "long.toml")
+            with open(path, "w") as f:
+                f.write(template.replace("L = 0.025 ", "L = 0.03  ", 1))
+            show = json.loads(run("params", "--show", path)[1])
+            self.assertEqual(show["geometry"]["L"], 0.03)
+            self.assertEqual(list(show), ["gravity", "geometry", "mass", "servo1", "servo2", "servo3"])
+            a = self.ok("servo", "--h", "0.002", "--alpha", "0", "--beta", "0", keys=SERVO_KEYS)
+            b = self.ok("servo", "--h", "0.002", "--alpha", "0", "--beta", "0", "--params", path, keys=SERVO_KEYS)
+            for x, y in zip(a["phi"], b["phi"]):
+                self.assertLess(y, x)  # a longer rocker needs a smaller angle for the same lift
 
     # ---------------------------------------------------------------- usage errors (exit 2)
     def test_malformed_numbers(self):
