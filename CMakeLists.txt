@@ -17,6 +17,21 @@ option(SWASHPLATE_BUILD_BENCH "Build the benchmarks (not run by the tests)" ON)
 
 option(SWASHPLATE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz)" OFF)
 
+# Sanitizer build (scripts/test-sanitizers): e.g. -DSWASHPLATE_SANITIZE=address,undefined.
+# Everything built here is instrumented, no report is recoverable (a finding
+# aborts the process, so a test fails), and the library carries the option in
+# its link interface: a program linking an instrumented libswashplate needs
+# the sanitizer runtimes (the install test's consumer does).
+set(SWASHPLATE_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for every target (empty: none)")
+if(SWASHPLATE_SANITIZE)
+  if(SWASHPLATE_FUZZ)
+    message(FATAL_ERROR "SWASHPLATE_SANITIZE and SWASHPLATE_FUZZ are separate builds (the fuzz build has its own sanitizers)")
+  endif()
+  add_compile_options(-fsanitize=${SWASHPLATE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=${SWASHPLATE_SANITIZE})
+  message(STATUS "swashplate: sanitizers ${SWASHPLATE_SANITIZE}")
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -84,6 +99,9 @@ target_link_libraries(swashplate PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $
 target_compile_features(swashplate PUBLIC cxx_std_20)
 target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+if(SWASHPLATE_SANITIZE)
+  target_link_options(swashplate INTERFACE -fsanitize=${SWASHPLATE_SANITIZE})
+endif()
 
 # ---------------------------------------------------------------- Simbody reference
 # An independent multibody model of the mechanism (issue 4), for the tests and
@@ -149,8 +167,9 @@ if(SWASHPLATE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
   # The Cortex-M4F cross build of the C API (firmware/), when the toolchain is there.
+  # Not in a sanitizer build: it is its own toolchain's build, the same as in the normal one.
   find_program(SWASHPLATE_ARM_GXX arm-none-eabi-g++)
-  if(SWASHPLATE_ARM_GXX)
+  if(SWASHPLATE_ARM_GXX AND NOT SWASHPLATE_SANITIZE)
     add_test(NAME firmware_cross_build
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/firmware-build ${CMAKE_CURRENT_BINARY_DIR}/build-arm)
     set_tests_properties(firmware_cross_build PROPERTIES LABELS firmware TIMEOUT 600)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -187,6 +188,18 @@ TEST(Realtime, AllocationCounterSeesAllocations) {
     count = scope.count();
   }
   EXPECT_GE(count, 2u);
+  // C allocations too (Eigen's aligned_malloc, libc): volatile so that the
+  // compiler cannot drop the pair.
+  {
+    NoAllocScope scope;
+    void* volatile p = std::malloc(24);
+    std::free(p);
+    void* volatile q = std::calloc(3, 8);
+    q = std::realloc(q, 4096);
+    std::free(q);
+    count = scope.count();
+  }
+  EXPECT_GE(count, 3u);
 }
 
 TEST(Realtime, FloatAgreesWithDouble) {
