@@ -71,3 +71,22 @@ if(SWASHPLATE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# ---------------------------------------------------------------- Python module
+# pybind11 module `swashplate` (python/, docs/python.md), built into
+# build/python/swashplate/ and installed under SWASHPLATE_PYTHON_INSTALL_DIR.
+find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
+find_package(pybind11 CONFIG QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(SWASHPLATE_PYTHON "Build the Python module (pybind11)" ON
+                       "Python_FOUND;pybind11_FOUND" OFF)
+if(SWASHPLATE_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# ---------------------------------------------------------------- examples
+# Numbered C++/Python pairs (examples/0*), built and compared by ctest.
+option(SWASHPLATE_BUILD_EXAMPLES "Build the numbered examples" ON)
+if(SWASHPLATE_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,1 @@
+# Numbered C++/Python example pairs (filled in by the examples commit).

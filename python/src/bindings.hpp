@@ -1,0 +1,12 @@
+// The parts of the _swashplate module, one source file each.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace swashplate::python {
+
+void bind_params(pybind11::module_& m);      // Params, Model, errors
+void bind_kinematics(pybind11::module_& m);  // NR-SM, R-SM, mixer, tilt
+void bind_dynamics(pybind11::module_& m);    // inverse dynamics, Scenario, simulate
+
+}  // namespace swashplate::python

@@ -1,0 +1,121 @@
+"""Exact kinematics and inverse dynamics of the flybar-less swashplate.
+
+Python interface of the swashplate C++ library (Liu et al., Symmetry 2020, 12,
+1849; conventions of MODEL.md). SI units and radians everywhere. Every function
+takes single values or whole batches: inputs broadcast over their leading
+dimensions (numpy rules) and the loop runs in C++. Failures raise
+:class:`KinematicsError` (a ``ValueError``) naming the cause, the failing row
+and the amount; ``errors="mask"`` returns ``(result, ok)`` instead, with the
+failing rows left at zero. No function ever returns NaN.
+
+See docs/python.md for the reference and examples.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._swashplate import (
+    PARTS,
+    Error,
+    Geometry,
+    Inertia,
+    KinematicsError,
+    MassData,
+    Model,
+    Params,
+    ParamsError,
+    RockerMass,
+    Scenario,
+    ServoRange,
+    ServoTrajectory,
+    WaveTerm,
+    __version__,
+    assembly_modes,
+    assembly_resultant,
+    blade_pitch,
+    closure_residual,
+    dependent_motion,
+    direct_kinematics,
+    euler_from_tilt,
+    inverse_dynamics,
+    mix,
+    nr_bias,
+    nr_jacobian,
+    nr_pose_accelerations,
+    nr_pose_rates,
+    plate_pose,
+    rotor_bias,
+    rotor_jacobian,
+    servo_angles,
+    simulate,
+    slope,
+    tilt_angles,
+    track_pose,
+)
+
+#: The rotating-submodule closures every ``variant=`` argument accepts.
+VARIANTS = ("exact", "paper")
+
+
+def stack_parts(by_part, parts=PARTS):
+    """Stack a ``{part: {"tau", "tau_t"}}`` dict (``result["parts"]``,
+    ``["inertia"]`` or ``["gravity"]``) into one array of shape
+    ``(..., len(parts), 4)`` whose last axis is (tau_1, tau_2, tau_3, tau_t)."""
+    rows = []
+    for name in parts:
+        t = by_part[name]
+        rows.append(np.concatenate([np.asarray(t["tau"]), np.asarray(t["tau_t"])[..., None]], axis=-1))
+    return np.stack(rows, axis=-2)
+
+
+def reference_available():
+    """True when this build has the Simbody reference (``swashplate.reference``)."""
+    try:
+        from . import _reference  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+__all__ = [
+    "PARTS",
+    "VARIANTS",
+    "Error",
+    "Geometry",
+    "Inertia",
+    "KinematicsError",
+    "MassData",
+    "Model",
+    "Params",
+    "ParamsError",
+    "RockerMass",
+    "Scenario",
+    "ServoRange",
+    "ServoTrajectory",
+    "WaveTerm",
+    "__version__",
+    "assembly_modes",
+    "assembly_resultant",
+    "blade_pitch",
+    "closure_residual",
+    "dependent_motion",
+    "direct_kinematics",
+    "euler_from_tilt",
+    "inverse_dynamics",
+    "mix",
+    "nr_bias",
+    "nr_jacobian",
+    "nr_pose_accelerations",
+    "nr_pose_rates",
+    "plate_pose",
+    "reference_available",
+    "rotor_bias",
+    "rotor_jacobian",
+    "servo_angles",
+    "simulate",
+    "slope",
+    "stack_parts",
+    "tilt_angles",
+    "track_pose",
+]
