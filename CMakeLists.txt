@@ -111,7 +111,6 @@ endif()
 # build/python/swashplate/ and installed under SWASHPLATE_PYTHON_INSTALL_DIR.
 find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
 find_package(pybind11 CONFIG QUIET)
-include(CMakeDependentOption)
 cmake_dependent_option(SWASHPLATE_PYTHON "Build the Python module (pybind11)" ON
                        "Python_FOUND;pybind11_FOUND" OFF)
 if(SWASHPLATE_PYTHON)

@@ -40,6 +40,12 @@ std::string row_text(py::ssize_t row, const Shape& shape) {
   return "at index " + shape_text(idx) + ": ";
 }
 
+// The core's signed rod mismatch (> 0: the rod is too long).
+std::string mismatch(double metres) {
+  if (!(metres != 0)) return "length mismatch";
+  return std::string(metres > 0 ? "too long by " : "too short by ") + mm(metres);
+}
+
 const char* command_input(int index) {
   switch (index) {
     case 1: return "the collective (theta_0)";
@@ -81,9 +87,10 @@ void register_errors(py::module_& m) {
     g_kinematics_error = PyErr_NewExceptionWithDoc(
         "swashplate.KinematicsError",
         "The mechanism cannot do what was asked (a failed swashplate::Status).\n\n"
-        "Attributes: code (swashplate.Error), index (the core's index: rod, blade, rocker or\n"
-        "input, 1-based; 0 when it has none), amount (how much: metres for a rod, a condition\n"
-        "number, a residual), row (the failing row of a batch in C order, None for a single\n"
+        "Attributes: code (swashplate.Error), index (the core's index: rod, blade, rocker, servo\n"
+        "or input, 1-based; 0 when it has none), amount (how much: the signed length mismatch\n"
+        "of a rod in m, > 0 too long; the signed servo excess in rad, > 0 above the maximum;\n"
+        "a condition number; a residual), row (the failing row of a batch in C order, None for a single\n"
         "evaluation).",
         PyExc_ValueError, nullptr);
     if (!g_kinematics_error) throw py::error_already_set();
@@ -94,6 +101,12 @@ void register_errors(py::module_& m) {
     cls.attr("row") = py::none();
   }
   m.attr("KinematicsError") = py::handle(g_kinematics_error);
+}
+
+void import_errors() {
+  if (g_kinematics_error) return;
+  py::object cls = py::module_::import("swashplate._swashplate").attr("KinematicsError");
+  g_kinematics_error = cls.release().ptr();  // kept, as the one register_errors() made
 }
 
 std::string describe(const Status<double>& s, const std::vector<std::string>& inputs) {
@@ -110,14 +123,18 @@ std::string describe(const Status<double>& s, const std::vector<std::string>& in
         m += ": " + (std::size_t(s.index) <= inputs.size() ? inputs[std::size_t(s.index) - 1] : "input " + i);
       break;
     case Error::lower_rod_unreachable:
-      m = "lower rod " + i + " cannot reach: its length is off by " + mm(s.amount);
+      m = "lower rod " + i + " cannot reach: " + mismatch(s.amount);
       break;
     case Error::upper_rod_unreachable:
-      m = "upper rod of blade " + i + " cannot reach: its length is off by " + mm(s.amount);
+      m = "upper rod of blade " + i + " cannot reach: " + mismatch(s.amount);
       break;
     case Error::command_unreachable:
-      m = "pitch command unreachable: no pose gives " + std::string(command_input(s.index)) +
-          " (the upper rod's length is off by " + mm(s.amount) + ")";
+      m = "pitch command unreachable: no pose gives " + std::string(command_input(s.index)) + " (the upper rod is " +
+          mismatch(s.amount) + ")";
+      break;
+    case Error::servo_travel_exceeded:
+      m = "servo " + i + " travel exceeded: " + fmt("%.4g rad", std::abs(s.amount)) +
+          (s.amount > 0 ? " above its maximum" : " below its minimum");
       break;
     case Error::rocker_singular:
       m = "rocker " + i + " tangent to its rod (serial singularity, |cos| = " + fmt("%.3g", s.amount) + ")";

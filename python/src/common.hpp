@@ -41,8 +41,10 @@ Variant parse_variant(const std::string& v);
 enum class ErrorMode { raise, mask };
 ErrorMode parse_errors(const std::string& e);
 
-// The exception classes, created by register_errors() in the module.
+// The exception classes, created by register_errors() in _swashplate; another
+// extension module (_reference) calls import_errors() to raise the same class.
 void register_errors(py::module_& m);
+void import_errors();
 
 // Words for a failed status. `inputs` names the inputs in the order of the
 // core's 1-based non_finite_input index (e.g. {"h", "alpha", "beta"}).

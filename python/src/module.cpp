@@ -23,7 +23,8 @@ PYBIND11_MODULE(_swashplate, m) {
       .value("blade_singular", Error::blade_singular)
       .value("not_converged", Error::not_converged)
       .value("invalid_argument", Error::invalid_argument)
-      .value("degenerate", Error::degenerate);
+      .value("degenerate", Error::degenerate)
+      .value("servo_travel_exceeded", Error::servo_travel_exceeded);
 
   swashplate::python::bind_params(m);
   swashplate::python::bind_kinematics(m);

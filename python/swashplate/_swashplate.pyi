@@ -31,6 +31,7 @@ class Error:
     not_converged: ClassVar[Error]
     invalid_argument: ClassVar[Error]
     degenerate: ClassVar[Error]
+    servo_travel_exceeded: ClassVar[Error]
     __members__: ClassVar[dict[str, Error]]
     def __init__(self, value: int) -> None: ...
     def __eq__(self, other: object) -> bool: ...
@@ -45,8 +46,9 @@ class Error:
 
 class KinematicsError(ValueError):
     """A failed core status. code: the Error; index: the core's 1-based rod,
-    blade, rocker or input number (0: none); amount: how much (m for rods, a
-    condition number, a residual); row: the failing row of a batch (C order),
+    blade, rocker, servo or input number (0: none); amount: how much (the
+    signed rod mismatch in m, > 0 too long; the signed servo excess in rad;
+    a condition number; a residual); row: the failing row of a batch (C order),
     None for a single evaluation."""
 
     code: Error | None
