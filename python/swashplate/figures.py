@@ -1,0 +1,320 @@
+"""The paper's Figures 7-11 for its numerical example (MODEL.md, last section).
+
+    python3 -m swashplate.figures [--out DIR] [--formats png,svg] [--dt 1e-3] [--no-reference]
+
+writes fig07_servo_angles, fig08_blade_pitch, fig09_servo_torques,
+fig10_inertia_gravity and fig11_body_shares as PNG and SVG:
+
+ 7. servo angles prescribed vs recovered by inverse kinematics from the plate
+    pose (the library's tracked pose, and Simbody's), with relative errors;
+ 8. blade pitches, exact closure vs the paper's planar closure (vs Simbody);
+ 9. servo torques, complete model and simplified model (vs Simbody);
+10. servo torques from inertia and gravity alone (A_m = 0);
+11. each body's share of each servo's torque.
+
+The Simbody reference curves are drawn when the build has
+``swashplate.reference`` (CMake target swashplate_reference); otherwise the
+figures say that they are omitted. The computations use SI units and
+radians; only the axes show degrees and N mm.
+
+The functions build figures with ``matplotlib.figure.Figure`` (no pyplot, no
+global backend change), so they can also be used from a notebook:
+``fig = figure9(compute())``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from . import Model, PARTS, Scenario, servo_angles, simulate, stack_parts
+
+#: File names (without extension) of the figures, in the paper's order.
+NAMES = ("fig07_servo_angles", "fig08_blade_pitch", "fig09_servo_torques", "fig10_inertia_gravity",
+         "fig11_body_shares")
+
+NMM = 1e3  # N m -> N mm
+SCENARIO_TEXT = (r"paper example: $\varphi_1 = 0.4\,\sin 13t\,\cos 12t$, $\varphi_2 = 0.5\,\sin 15t\,\cos 11t$, "
+                 r"$\varphi_3 = 0.3\,\sin 7t$ rad, rotor 150 rpm, Table 1 data")
+NO_REFERENCE = "Simbody reference not available in this build (swashplate.reference): its curves are omitted"
+REFERENCE_OFF = "Simbody reference curves omitted on request (--no-reference)"
+COLORS = ("tab:red", "tab:green", "tab:blue")
+PART_LABELS = {"rockers": "rockers", "plate": "non-rotating plate", "ring": "rotating ring",
+               "grips": "blade grips", "blades": "blades (inertia)", "lower_rods": "lower rods",
+               "upper_rods": "upper rods", "loads": r"blade loads $M_b$"}
+
+
+def _load_reference():
+    try:
+        from . import reference
+    except ImportError:
+        return None
+    return reference
+
+
+def compute(scenario: Scenario | None = None, model: Model | None = None, reference: bool = True) -> dict:
+    """Everything the figures draw, for `scenario` (the paper's example when
+    None) and its twin with A_m = 0. Keys: scenario, exact, paper, inertia
+    (simulate results), phi_ik (servo angles from the exact poses), and, when
+    the Simbody reference is available and asked for, ref, ref_inertia and
+    ref_phi_ik (else None, and reference_note says why)."""
+    sc = Scenario.paper() if scenario is None else scenario.copy()
+    zero = sc.copy()
+    zero.moment_amplitude = 0.0
+    data = {
+        "scenario": sc,
+        "exact": simulate(sc, "exact", model=model),
+        "paper": simulate(sc, "paper", model=model),
+        "inertia": simulate(zero, "exact", model=model),
+    }
+    data["phi_ik"] = servo_angles(data["exact"]["pose"], model=model)
+    data["ref"] = data["ref_inertia"] = data["ref_phi_ik"] = None
+    ref = _load_reference() if reference else None
+    data["reference_note"] = None if ref is not None else NO_REFERENCE if reference else REFERENCE_OFF
+    if ref is not None:
+        params = None if model is None else model.params
+        data["ref"] = ref.simulate(sc, params=params)
+        data["ref_inertia"] = ref.simulate(zero, params=params)
+        data["ref_phi_ik"] = servo_angles(data["ref"]["pose"], model=model)
+    return data
+
+
+def _figure(rows, title, height=2.6, cols=1, **grid):
+    fig = Figure(figsize=(9.0 if cols == 1 else 12.0, 1.3 + height * rows), layout="constrained")
+    axes = fig.subplots(rows, cols, sharex="col", squeeze=False, **grid)
+    fig.suptitle(title + "\n" + SCENARIO_TEXT, fontsize=11)
+    return fig, axes
+
+
+def _note(fig, data, text=None):
+    if text is None and data["ref"] is not None:
+        return
+    fig.supxlabel(text or data["reference_note"], fontsize=8, color="0.35", style="italic")
+
+
+def _headroom(ax, fraction=0.35):
+    """Room above the curves for a legend in the upper corner."""
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, hi + fraction * (hi - lo))
+
+
+def _floor(x):
+    # log axes: exact zeros drawn at the bottom of the axis instead of dropped
+    return np.maximum(np.abs(x), 1e-18)
+
+
+def figure7(data: dict) -> Figure:
+    """Servo angles: prescribed vs recovered by inverse kinematics from the
+    plate pose (tracked by the library's direct kinematics; and Simbody's),
+    with the relative errors."""
+    r = data["exact"]
+    t, phi = r["t"], r["phi"]
+    fig, ax = _figure(2, "Figure 7 - servo angles: prescribed vs recovered by inverse kinematics from the plate pose")
+    a, b = ax[0, 0], ax[1, 0]
+    scale = np.abs(phi).max(axis=0)
+    for i in range(3):
+        a.plot(t, np.degrees(phi[:, i]), color=COLORS[i], lw=1.6, label=rf"$\varphi_{i + 1}$ prescribed")
+        a.plot(t[::40], np.degrees(data["phi_ik"][::40, i]), "o", ms=3.5, mfc="none", color=COLORS[i],
+               label=rf"$\varphi_{i + 1}$ IK of the tracked pose")
+        b.semilogy(t, _floor(data["phi_ik"][:, i] - phi[:, i]) / scale[i], color=COLORS[i], lw=0.8,
+                   label=rf"$\varphi_{i + 1}$, IK of the library's pose")
+        if data["ref_phi_ik"] is not None:
+            a.plot(t[20::40], np.degrees(data["ref_phi_ik"][20::40, i]), "x", ms=4, color=COLORS[i],
+                   label=rf"$\varphi_{i + 1}$ IK of Simbody's pose")
+            b.semilogy(t, _floor(data["ref_phi_ik"][:, i] - phi[:, i]) / scale[i], color=COLORS[i], lw=0.8,
+                       ls=":", label=rf"$\varphi_{i + 1}$, IK of Simbody's pose")
+    a.set_ylabel("servo angle (deg)")
+    a.set_title("(a) prescribed motion and the angles recovered from the plate pose", fontsize=10)
+    _headroom(a, 0.45)
+    a.legend(ncol=3, fontsize=7, loc="upper right")
+    b.set_ylabel(r"$|\varphi_{IK} - \varphi| \,/\, \max|\varphi_i|$")
+    b.set_xlabel("time t (s)")
+    b.set_ylim(1e-18, 1e-10)
+    b.set_title("(b) relative errors (exact zeros drawn at 1e-18)", fontsize=10)
+    b.legend(ncol=3, fontsize=7, loc="upper right")
+    _note(fig, data)
+    return fig
+
+
+def figure8(data: dict) -> Figure:
+    """Blade pitches: exact closure vs the paper's planar closure (eq. 24),
+    and the Simbody reference."""
+    ex, pa, ref = data["exact"], data["paper"], data["ref"]
+    t = ex["t"]
+    fig, ax = _figure(3, "Figure 8 - blade pitch: exact 3-D closure vs the paper's planar closure"
+                         + (" vs Simbody" if ref is not None else ""), height=2.3)
+    a, b, c = ax[:, 0]
+    for i, col in enumerate(("tab:red", "tab:blue")):
+        a.plot(t, np.degrees(ex["theta_b"][:, i]), color=col, lw=1.6, label=rf"$\theta_{{b{i + 1}}}$ exact")
+        a.plot(t, np.degrees(pa["theta_b"][:, i]), color=col, lw=1.0, ls="--", label=rf"$\theta_{{b{i + 1}}}$ paper")
+        b.plot(t, np.degrees(pa["theta_b"][:, i] - ex["theta_b"][:, i]), color=col, lw=1.0,
+               label=rf"$\theta_{{b{i + 1}}}$: paper $-$ exact")
+        if ref is not None:
+            a.plot(t[::40], np.degrees(ref["theta_b"][::40, i]), "x", ms=4, color="k",
+                   label="Simbody" if i == 0 else None)
+            c.semilogy(t, _floor(np.degrees(ref["theta_b"][:, i] - ex["theta_b"][:, i])), color=col, lw=0.8,
+                       label=rf"$\theta_{{b{i + 1}}}$: |Simbody $-$ exact|")
+    a.set_ylabel("blade pitch (deg)")
+    a.set_title("(a) pitch of the two blades", fontsize=10)
+    _headroom(a, 0.25)
+    a.legend(ncol=5, fontsize=7, loc="upper right")
+    b.set_ylabel("difference (deg)")
+    worst = np.degrees(np.abs(pa["theta_b"] - ex["theta_b"]).max())
+    b.set_title(f"(b) the planar closure's error: up to {worst:.3f} deg", fontsize=10)
+    b.legend(fontsize=7, loc="upper right")
+    c.set_ylabel("|difference| (deg)")
+    c.set_xlabel("time t (s)")
+    if ref is not None:
+        worst = np.degrees(np.abs(ref["theta_b"] - ex["theta_b"]).max())
+        c.set_title(f"(c) exact closure vs Simbody: up to {worst:.1e} deg", fontsize=10)
+        c.set_ylim(1e-18, 1e-8)
+        c.legend(fontsize=7, loc="upper right")
+    else:
+        c.set_title("(c) exact closure vs Simbody", fontsize=10)
+        c.set_yticks([])
+        c.text(0.5, 0.5, data["reference_note"], transform=c.transAxes, ha="center", va="center", fontsize=9,
+               color="0.35")
+    _note(fig, data)
+    return fig
+
+
+def figure9(data: dict) -> Figure:
+    """Servo torques: the complete model (every body, gravity, the blade
+    loads) and the simplified model (the loads only), vs Simbody."""
+    ex, pa, ref = data["exact"], data["paper"], data["ref"]
+    t = ex["t"]
+    am = data["scenario"].moment_amplitude * NMM
+    fig, ax = _figure(3, f"Figure 9 - servo torques, A_m = {am:g} N mm: complete vs simplified model"
+                         + (" vs Simbody" if ref is not None else ""), height=2.3)
+    for i in range(3):
+        a = ax[i, 0]
+        a.plot(t, ex["tau"][:, i] * NMM, color="tab:red", lw=1.6, label="complete (exact closure)")
+        a.plot(t, pa["tau"][:, i] * NMM, color="tab:orange", lw=0.9, ls="--", label="complete (paper closure)")
+        a.plot(t, ex["simplified"]["tau"][:, i] * NMM, color="tab:blue", lw=1.2, label="simplified (blade loads only)")
+        if ref is not None:
+            a.plot(t[::25], ref["tau"][::25, i] * NMM, "k.", ms=3, label="Simbody (complete)")
+        a.set_ylabel(rf"$\tau_{i + 1}$ (N mm)")
+        a.set_title(f"actuator {i + 1}", fontsize=10)
+    _headroom(ax[0, 0], 0.2)
+    ax[0, 0].legend(ncol=4, fontsize=7, loc="upper right")
+    ax[2, 0].set_xlabel("time t (s)")
+    if ref is not None:
+        d = np.abs(ref["tau"] - ex["tau"]).max() * NMM
+        _note(fig, data, f"largest |Simbody - complete (exact)| = {d:.1e} N mm")
+    else:
+        _note(fig, data)
+    return fig
+
+
+def figure10(data: dict) -> Figure:
+    """Servo torques from inertia and gravity alone (A_m = 0)."""
+    z, ref = data["inertia"], data["ref_inertia"]
+    t = z["t"]
+    fig, ax = _figure(1, "Figure 10 - servo torques from inertia and gravity only (A_m = 0)"
+                         + (", vs Simbody" if ref is not None else ""), height=3.6)
+    a = ax[0, 0]
+    for i in range(3):
+        a.plot(t, z["tau"][:, i] * NMM, color=COLORS[i], lw=1.4, label=rf"$\tau_{i + 1}$")
+    if ref is not None:
+        for i in range(3):
+            a.plot(t[::25], ref["tau"][::25, i] * NMM, ".", color="k", ms=3, label="Simbody" if i == 0 else None)
+    _headroom(a, 0.15)
+    a.set_ylabel("torque (N mm)")
+    a.set_xlabel("time t (s)")
+    full = np.abs(data["exact"]["tau"]).max() * NMM
+    a.set_title(f"peak {np.abs(z['tau']).max() * NMM:.1f} N mm, vs {full:.0f} N mm with the blade loads "
+                f"(Figure 9)", fontsize=10)
+    a.legend(ncol=4, fontsize=8, loc="upper right")
+    _note(fig, data)
+    return fig
+
+
+def figure11(data: dict) -> Figure:
+    """Each body's share of each servo's torque (inertia + gravity per body,
+    and the blade loads), as time series and as RMS values."""
+    r = data["exact"]
+    t = r["t"]
+    shares = stack_parts(r["parts"]) * NMM  # (N, parts, 4)
+    used = [k for k, p in enumerate(PARTS) if np.abs(shares[:, k, :3]).max() > 0]
+    unused = [PART_LABELS[PARTS[k]] for k in range(len(PARTS)) if k not in used]
+    bodies = [k for k in used if PARTS[k] != "loads"]
+    loads = PARTS.index("loads")
+    cmap = {"rockers": "tab:brown", "plate": "tab:purple", "ring": "tab:cyan", "grips": "tab:green",
+            "blades": "tab:olive", "lower_rods": "tab:gray", "upper_rods": "tab:pink", "loads": "tab:red"}
+    fig, ax = _figure(3, "Figure 11 - each body's share of each servo's torque (complete model, exact closure)",
+                      height=2.4, cols=3, width_ratios=[2.2, 2.2, 1.3])
+    fig.set_size_inches(15.0, fig.get_size_inches()[1])
+    rms = np.sqrt(np.mean(shares[:, :, :3] ** 2, axis=0))  # (parts, 3)
+    for i in range(3):
+        a, b, bar = ax[i]
+        a.plot(t, r["tau"][:, i] * NMM, color="k", lw=1.4, label="total")
+        a.plot(t, shares[:, loads, i], color=cmap["loads"], lw=1.0, label=PART_LABELS["loads"])
+        a.set_ylabel(rf"$\tau_{i + 1}$ (N mm)")
+        a.set_title(f"({'abc'[i]}) actuator {i + 1}: total and the blade loads' share", fontsize=10)
+        for k in bodies:
+            b.plot(t, shares[:, k, i], color=cmap[PARTS[k]], lw=1.0, label=PART_LABELS[PARTS[k]])
+        b.axhline(0, color="0.6", lw=0.5)
+        b.set_ylabel("share (N mm)")
+        b.set_title(f"actuator {i + 1}: each body's share (inertia + gravity)", fontsize=10)
+        bar.barh([PART_LABELS[PARTS[k]] for k in used], [rms[k, i] for k in used],
+                 color=[cmap[PARTS[k]] for k in used])
+        bar.set_xscale("log")
+        bar.invert_yaxis()
+        bar.tick_params(axis="y", labelsize=7)
+        bar.set_title(f"RMS share of $\\tau_{i + 1}$ (log scale)", fontsize=10)
+    _headroom(ax[0, 0], 0.25)
+    ax[0, 0].legend(ncol=2, fontsize=7, loc="upper right")
+    _headroom(ax[0, 1], 0.6)
+    ax[0, 1].legend(ncol=3, fontsize=7, loc="upper right")
+    for a in ax[2, :2]:
+        a.set_xlabel("time t (s)")
+    ax[2, 2].set_xlabel("RMS (N mm)")
+    if unused:
+        _note(fig, data, "zero in Table 1 (massless, as in the paper), not drawn: " + ", ".join(unused))
+    return fig
+
+
+FIGURES = (figure7, figure8, figure9, figure10, figure11)
+
+
+def write_all(out_dir: str, formats=("png", "svg"), data: dict | None = None, reference: bool = True,
+              dpi: int = 130) -> list:
+    """Write every figure into out_dir in each format; returns the paths."""
+    data = compute(reference=reference) if data is None else data
+    os.makedirs(out_dir, exist_ok=True)
+    paths = []
+    for name, make in zip(NAMES, FIGURES):
+        fig = make(data)
+        for ext in formats:
+            path = os.path.join(out_dir, f"{name}.{ext}")
+            fig.savefig(path, dpi=dpi)
+            paths.append(path)
+    return paths
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python3 -m swashplate.figures", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", default=".", help="output directory (created if needed; default: .)")
+    ap.add_argument("--formats", default="png,svg", help="comma-separated file formats (default: png,svg)")
+    ap.add_argument("--dt", type=float, default=None, help="sample step in s (default: the paper's 1e-3)")
+    ap.add_argument("--no-reference", action="store_true", help="omit the Simbody reference curves")
+    a = ap.parse_args(argv)
+    sc = Scenario.paper()
+    if a.dt is not None:
+        sc.dt = a.dt
+    if sc.check():
+        ap.error(sc.check())
+    data = compute(sc, reference=not a.no_reference)
+    if data["reference_note"]:
+        print("note: " + data["reference_note"], file=sys.stderr)
+    for p in write_all(a.out, [f for f in a.formats.split(",") if f], data=data):
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
