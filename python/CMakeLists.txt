@@ -6,7 +6,7 @@ set(SWASHPLATE_PY_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/swashplate)
 
 execute_process(
   COMMAND ${Python_EXECUTABLE} -c
-          "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '.', 'base': '.'})[2:])"
+          "import os, sysconfig; v = {'platbase': '/P', 'base': '/P'}; print(os.path.relpath(sysconfig.get_path('platlib', 'posix_prefix', vars=v), '/P'))"
   OUTPUT_VARIABLE _swashplate_py_site OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT _swashplate_py_site)
   set(_swashplate_py_site "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages")
@@ -82,4 +82,9 @@ if(SWASHPLATE_BUILD_TESTS)
   add_test(NAME figures
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_figures.py)
   set_tests_properties(pytest figures PROPERTIES ENVIRONMENT "${_swashplate_py_env}" LABELS python)
+  # cmake --install into a scratch prefix, then import from there only.
+  add_test(NAME python.install
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_install.py ${CMAKE_COMMAND}
+                   ${PROJECT_BINARY_DIR} ${SWASHPLATE_PYTHON_INSTALL_DIR})
+  set_tests_properties(python.install PROPERTIES LABELS "python;install" TIMEOUT 300)
 endif()
