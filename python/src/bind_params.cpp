@@ -123,9 +123,9 @@ void bind_params(py::module_& m) {
                       "The constant model built from Params (Table 1 when None). Raises\n"
                       "swashplate.ParamsError when the parameters fail validate().")
       .def(py::init([](const py::object& p) {
-             const Params params = p.is_none() ? Params::table1() : p.cast<Params>();
-             const std::vector<ParamIssue> issues = validate(params);
-             if (!issues.empty()) {
+             PyModel pm(p.is_none() ? Params::table1() : p.cast<Params>());
+             if (!pm.model.valid) {  // Model<double> ran validate(): ask again only for the words
+               const std::vector<ParamIssue> issues = validate(pm.params);
                std::string msg = "invalid parameters:";
                py::list list;
                for (const ParamIssue& i : issues) {
@@ -138,7 +138,7 @@ void bind_params(py::module_& m) {
                PyErr_SetObject(cls.ptr(), e.ptr());
                throw py::error_already_set();
              }
-             return PyModel(params);
+             return pm;
            }),
            py::arg("params") = py::none())
       .def_property_readonly("params", [](const PyModel& pm) { return pm.params; },

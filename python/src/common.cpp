@@ -146,7 +146,10 @@ std::string describe(const Status<double>& s, const std::vector<std::string>& in
       m = "pitch horn of blade " + i + " tangent to its rod (singular, |cos| = " + fmt("%.3g", s.amount) + ")";
       break;
     case Error::not_converged:
-      m += ", residual " + fmt("%.3g", s.amount) + " m";
+      if (std::isfinite(s.amount) && s.amount < 1.0)
+        m += ", residual " + fmt("%.3g", s.amount) + " m";
+      else
+        m += ", diverged";
       break;
   }
   return m;
