@@ -22,15 +22,19 @@ void horn_terms(const Model<T>& m, T h, T ct, T st, T& A, T& B, T& K) noexcept {
   K = (A * A + B * B + m.r_R * m.r_R - m.l_ED * m.l_ED) / (T(2) * m.r_R);
 }
 
-// Rod-length mismatch when A cos t + Bm sin t = K has no solution: over the
-// reachable directions m, P . m ranges over +-rho with rho = sqrt(A^2 + Bm^2),
-// so |P - r_R m|^2 = |P|^2 + r_R^2 - 2 r_R P.m ranges over |P|^2 + r_R^2 -+ 2 r_R rho
-// (|P|^2 = A^2 + B^2 with the in-plane B, which differs from Bm at azimuth 90).
+// |P - r_R m|^2 = |P|^2 + r_R^2 - 2 r_R P.m with P = A e_r + B e_y: over
+// the circle of m the rod spans |P|^2 + r_R^2 -+ 2 r_R rho, where P.m ranges
+// over [-rho, rho]. rho = |P| when m turns in the plane of P (az0, paper
+// az90); rho = sqrt(A^2 + (B cos a)^2) for the exact az90 circle.
 template <class T>
-T horn_mismatch(const Model<T>& m, T A, T B, T Bm) noexcept {
-  const T P2 = A * A + B * B, rho = std::sqrt(A * A + Bm * Bm);
+T horn_mismatch(const Model<T>& m, T A, T B, T rho) noexcept {
+  const T P2 = A * A + B * B;
   return geom::rod_mismatch(m.l_ED, P2 + m.r_R * m.r_R - T(2) * m.r_R * rho,
                             P2 + m.r_R * m.r_R + T(2) * m.r_R * rho);
+}
+template <class T>
+T horn_mismatch(const Model<T>& m, T A, T B) noexcept {
+  return horn_mismatch(m, A, B, std::sqrt(A * A + B * B));
 }
 
 }  // namespace
@@ -56,7 +60,7 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
   T A, B, K, ca, sa, cb, sb;
   horn_terms(m, h, std::cos(cmd.az0), std::sin(cmd.az0), A, B, K);
   if (!(geom::solve_harmonic(A, B, K, T(-1), ca, sa) >= T(0)))
-    return Status<T>::fail(Error::command_unreachable, 2, horn_mismatch(m, A, B, B));
+    return Status<T>::fail(Error::command_unreachable, 2, horn_mismatch(m, A, B));
 
   horn_terms(m, h, std::cos(cmd.az90), std::sin(cmd.az90), A, B, K);
   if (v == Variant::paper) {
@@ -64,7 +68,7 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
     // then eq. 20: tan b = tan sX cos a.
     T cx, sx;
     if (!(geom::solve_harmonic(A, B, K, T(-1), cx, sx) >= T(0)))
-      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B, B));
+      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B));
     const T sg = cx < T(0) ? T(-1) : T(1);
     const T nb = std::sqrt(cx * cx + sx * sx * ca * ca);
     cb = sg * cx / nb;
@@ -75,7 +79,8 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
     // A cos b + (B cos a) sin b = K. The out-of-plane part -sin a sin b is
     // orthogonal to P and drops out.
     if (!(geom::solve_harmonic(A, B * ca, K, T(-1), cb, sb) >= T(0)))
-      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B, B * ca));
+      return Status<T>::fail(Error::command_unreachable, 3,
+                             horn_mismatch(m, A, B, std::sqrt(A * A + B * B * ca * ca)));
   }
   out = {h, std::atan2(sa, ca), std::atan2(sb, cb)};
   if (trig) *trig = {h, ca, sa, cb, sb};
