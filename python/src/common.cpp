@@ -117,6 +117,7 @@ std::string describe(const Status<double>& s, const std::vector<std::string>& in
     case Error::invalid_model:
     case Error::invalid_argument:
     case Error::degenerate:
+    case Error::non_finite_result:
       break;
     case Error::non_finite_input:
       if (s.index > 0)

@@ -24,7 +24,8 @@ PYBIND11_MODULE(_swashplate, m) {
       .value("not_converged", Error::not_converged)
       .value("invalid_argument", Error::invalid_argument)
       .value("degenerate", Error::degenerate)
-      .value("servo_travel_exceeded", Error::servo_travel_exceeded);
+      .value("servo_travel_exceeded", Error::servo_travel_exceeded)
+      .value("non_finite_result", Error::non_finite_result);
 
   swashplate::python::bind_params(m);
   swashplate::python::bind_kinematics(m);

@@ -32,6 +32,7 @@ class Error:
     invalid_argument: ClassVar[Error]
     degenerate: ClassVar[Error]
     servo_travel_exceeded: ClassVar[Error]
+    non_finite_result: ClassVar[Error]
     __members__: ClassVar[dict[str, Error]]
     def __init__(self, value: int) -> None: ...
     def __eq__(self, other: object) -> bool: ...

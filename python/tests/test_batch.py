@@ -94,10 +94,12 @@ def test_simulate_equals_a_time_series_batch():
     r = sp.simulate(sc)
     s = sc.sample(sc.times())
     b = sp.inverse_dynamics(s["q"], s["qd"], s["qdd"], s["moments"])  # seed=None: tracked row to row
-    np.testing.assert_array_equal(r["tau"], b["tau"])
-    np.testing.assert_array_equal(r["tau_t"], b["tau_t"])
-    np.testing.assert_array_equal(r["simplified"]["tau"], b["simplified"]["tau"])
-    np.testing.assert_array_equal(r["pose"], b["motion"]["pose"])
+    # The same states and loads; run_scenario seeds each Newton with the pose
+    # extrapolated over dt, the batch with the previous pose: equal to round-off.
+    for key in ("tau", "tau_t"):
+        np.testing.assert_allclose(r[key], b[key], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(r["simplified"]["tau"], b["simplified"]["tau"], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(r["pose"], b["motion"]["pose"], rtol=0, atol=1e-14)
     np.testing.assert_array_equal(r["phi"], s["q"][:, :3])
     np.testing.assert_array_equal(r["t"], sc.times())
     assert r["pose"] is r["motion"]["pose"] and r["theta_b"] is r["motion"]["theta_b"]

@@ -109,7 +109,7 @@ def test_paper_closure_differs_a_little_along_the_paper_motion(paper_run):
     theta_t = r["q"][:, 3]
     ex = sp.blade_pitch(r["pose"], theta_t)
     pa = sp.blade_pitch(r["pose"], theta_t, variant="paper")
-    np.testing.assert_array_equal(ex, r["theta_b"])
+    np.testing.assert_allclose(ex, r["theta_b"], rtol=0, atol=1e-14)  # the dynamics' own pitch, to round-off
     worst = np.degrees(np.abs(pa - ex).max())
     assert 0.3 < worst < 0.4, worst
 
