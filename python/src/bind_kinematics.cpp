@@ -57,6 +57,45 @@ S phi_for(const Model<double>& m, const PlatePose<double>& x, const double* give
   return servo_angles(m, x, phi);
 }
 
+// The NR-SM functions of a pose, some rates (..., 3) and optional servo
+// angles: inputs (pose, rates..., [phi]). Row k's loops are evaluated once,
+// from the given phi or, when phi is None, from the pose's inverse kinematics.
+struct NrBatch {
+  Batch b;
+  bool given;
+  std::vector<std::string> inputs;  // as the core numbers them: pose 1-3, phi 4-6, rates 7...
+  int rates;
+
+  NrBatch(const py::object& pose, std::vector<Arg> rate_args, const py::object& phi)
+      : given(!phi.is_none()), inputs(names_of(rate_args)), rates(int(rate_args.size())) {
+    std::vector<Arg> args{{pose, 3, "pose"}};
+    args.insert(args.end(), rate_args.begin(), rate_args.end());
+    if (given) args.push_back({phi, 3, "phi"});
+    b = broadcast(args);
+  }
+
+  const double* rate(int j, py::ssize_t k) const { return b.row(std::size_t(1 + j), k); }
+
+  S loops(const Model<double>& m, py::ssize_t k, NrLoops<double>& L) const {
+    const double* p = b.row(0, k);
+    S s = check_finite(p, 3, 1);
+    if (s && given) s = check_finite(b.row(std::size_t(1 + rates), k), 3, 4);
+    for (int j = 0; s && j < rates; ++j) s = check_finite(rate(j, k), 3, 7 + 3 * j);
+    const PlatePose<double> x = pose_at(p);
+    ServoAngles<double> ph;
+    if (s) s = phi_for(m, x, given ? b.row(std::size_t(1 + rates), k) : nullptr, ph);
+    if (s) evaluate_loops(m, geom::trig(x), ph, L);
+    return s;
+  }
+
+ private:
+  static std::vector<std::string> names_of(const std::vector<Arg>& rate_args) {
+    std::vector<std::string> n = names({kPose, kPhi});
+    for (const Arg& a : rate_args) n.insert(n.end(), 3, a.name);
+    return n;
+  }
+};
+
 // (collective, az0, az90) as one (..., 3) argument or three broadcast ones.
 Batch command_batch(const py::object& collective, const py::object& az0, const py::object& az90) {
   if (az0.is_none() != az90.is_none())
@@ -231,21 +270,19 @@ void bind_kinematics(py::module_& m) {
          bool return_condition) {
         const Model<double>& md = resolve_model(model);
         const ErrorMode mode = parse_errors(errors);
-        const bool given = !phi.is_none();
-        const Batch b = given ? broadcast({{pose, 3, "pose"}, {phi, 3, "phi"}}) : broadcast({{pose, 3, "pose"}});
-        Array out = b.zeros({3, 3});
-        Array cond = b.zeros();
+        const NrBatch nb(pose, {}, phi);
+        Array out = nb.b.zeros({3, 3});
+        Array cond = nb.b.zeros();
         double* o = out.mutable_data();
         double* c = cond.mutable_data();
         Mask ok;
-        run_rows(b, mode, names({kPose, {"phi"}}), [&](py::ssize_t k) {
-          const PlatePose<double> x = pose_at(b.row(0, k));
-          ServoAngles<double> ph;
-          S s = phi_for(md, x, given ? b.row(1, k) : nullptr, ph);
+        run_rows(nb.b, mode, nb.inputs, [&](py::ssize_t k) {
+          NrLoops<double> L;
+          S s = nb.loops(md, k, L);
           if (!s) return s;
           Mat3<double> J;
           double kappa = 0;
-          s = nr_jacobian(md, x, ph, J, &kappa);
+          s = nr_jacobian(L, J, &kappa);
           if (s) {
             for (int i = 0; i < 3; ++i)
               for (int j = 0; j < 3; ++j) o[9 * k + 3 * i + j] = J(i, j);
@@ -254,7 +291,7 @@ void bind_kinematics(py::module_& m) {
           return s;
         }, &ok);
         py::object result = out;
-        if (return_condition) result = py::make_tuple(out, cond);
+        if (return_condition) result = py::make_tuple(out, scalar_or_array(cond));
         return finish(result, mode, ok);
       },
       arg("pose"), arg("phi") = py::none(), py::kw_only(), arg("model") = py::none(), arg("errors") = "raise",
@@ -269,19 +306,15 @@ void bind_kinematics(py::module_& m) {
          const std::string& errors) {
         const Model<double>& md = resolve_model(model);
         const ErrorMode mode = parse_errors(errors);
-        const bool given = !phi.is_none();
-        const Batch b = given ? broadcast({{pose, 3, "pose"}, {x_dot, 3, "x_dot"}, {phi, 3, "phi"}})
-                              : broadcast({{pose, 3, "pose"}, {x_dot, 3, "x_dot"}});
-        Array out = b.zeros({3});
+        const NrBatch nb(pose, {{x_dot, 3, "x_dot"}}, phi);
+        Array out = nb.b.zeros({3});
         double* o = out.mutable_data();
         Mask ok;
-        run_rows(b, mode, names({kPose, kPhi, {"x_dot"}}), [&](py::ssize_t k) {
-          const PlatePose<double> x = pose_at(b.row(0, k));
-          ServoAngles<double> ph;
-          S s = phi_for(md, x, given ? b.row(2, k) : nullptr, ph);
-          if (!s) return s;
+        run_rows(nb.b, mode, nb.inputs, [&](py::ssize_t k) {
+          NrLoops<double> L;
+          S s = nb.loops(md, k, L);
           Vec3<double> xi;
-          s = nr_bias(md, x, ph, vec3_at(b.row(1, k)), xi);
+          if (s) s = nr_bias(L, vec3_at(nb.rate(0, k)), xi);
           if (s) put(o + 3 * k, xi);
           return s;
         }, &ok);
@@ -298,24 +331,15 @@ void bind_kinematics(py::module_& m) {
          const std::string& errors) {
         const Model<double>& md = resolve_model(model);
         const ErrorMode mode = parse_errors(errors);
-        const bool given = !phi.is_none();
-        const Batch b = given ? broadcast({{pose, 3, "pose"}, {phi_dot, 3, "phi_dot"}, {phi, 3, "phi"}})
-                              : broadcast({{pose, 3, "pose"}, {phi_dot, 3, "phi_dot"}});
-        Array out = b.zeros({3});
+        const NrBatch nb(pose, {{phi_dot, 3, "phi_dot"}}, phi);
+        Array out = nb.b.zeros({3});
         double* o = out.mutable_data();
         Mask ok;
-        run_rows(b, mode, names({kPose, kPhi, {"phi_dot", "phi_dot", "phi_dot"}}), [&](py::ssize_t k) {
-          const PlatePose<double> x = pose_at(b.row(0, k));
-          S s = check_finite(b.row(0, k), 3, 1);
-          if (s && given) s = check_finite(b.row(2, k), 3, 4);
-          if (s) s = check_finite(b.row(1, k), 3, 7);
-          ServoAngles<double> ph;
-          if (s) s = phi_for(md, x, given ? b.row(2, k) : nullptr, ph);
-          if (!s) return s;
+        run_rows(nb.b, mode, nb.inputs, [&](py::ssize_t k) {
           NrLoops<double> L;
-          evaluate_loops(md, geom::trig(x), ph, L);
+          S s = nb.loops(md, k, L);
           Vec3<double> xd;
-          s = nr_pose_rates(L, vec3_at(b.row(1, k)), xd);
+          if (s) s = nr_pose_rates(L, vec3_at(nb.rate(0, k)), xd);
           if (s) put(o + 3 * k, xd);
           return s;
         }, &ok);
@@ -331,36 +355,22 @@ void bind_kinematics(py::module_& m) {
          const py::object& model, const std::string& errors) {
         const Model<double>& md = resolve_model(model);
         const ErrorMode mode = parse_errors(errors);
-        const bool given = !phi.is_none();
-        const Batch b = given ? broadcast({{pose, 3, "pose"}, {phi_dot, 3, "phi_dot"}, {phi_ddot, 3, "phi_ddot"},
-                                           {phi, 3, "phi"}})
-                              : broadcast({{pose, 3, "pose"}, {phi_dot, 3, "phi_dot"}, {phi_ddot, 3, "phi_ddot"}});
-        Array xd_out = b.zeros({3}), xdd_out = b.zeros({3});
+        const NrBatch nb(pose, {{phi_dot, 3, "phi_dot"}, {phi_ddot, 3, "phi_ddot"}}, phi);
+        Array xd_out = nb.b.zeros({3}), xdd_out = nb.b.zeros({3});
         double* o1 = xd_out.mutable_data();
         double* o2 = xdd_out.mutable_data();
         Mask ok;
-        run_rows(b, mode,
-                 names({kPose, kPhi, {"phi_dot", "phi_dot", "phi_dot", "phi_ddot", "phi_ddot", "phi_ddot"}}),
-                 [&](py::ssize_t k) {
-                   const PlatePose<double> x = pose_at(b.row(0, k));
-                   S s = check_finite(b.row(0, k), 3, 1);
-                   if (s && given) s = check_finite(b.row(3, k), 3, 4);
-                   if (s) s = check_finite(b.row(1, k), 3, 7);
-                   if (s) s = check_finite(b.row(2, k), 3, 10);
-                   ServoAngles<double> ph;
-                   if (s) s = phi_for(md, x, given ? b.row(3, k) : nullptr, ph);
-                   if (!s) return s;
-                   NrLoops<double> L;
-                   evaluate_loops(md, geom::trig(x), ph, L);
-                   Vec3<double> xd, xdd;
-                   s = nr_pose_accelerations(L, vec3_at(b.row(1, k)), vec3_at(b.row(2, k)), xd, xdd);
-                   if (s) {
-                     put(o1 + 3 * k, xd);
-                     put(o2 + 3 * k, xdd);
-                   }
-                   return s;
-                 },
-                 &ok);
+        run_rows(nb.b, mode, nb.inputs, [&](py::ssize_t k) {
+          NrLoops<double> L;
+          S s = nb.loops(md, k, L);
+          Vec3<double> xd, xdd;
+          if (s) s = nr_pose_accelerations(L, vec3_at(nb.rate(0, k)), vec3_at(nb.rate(1, k)), xd, xdd);
+          if (s) {
+            put(o1 + 3 * k, xd);
+            put(o2 + 3 * k, xdd);
+          }
+          return s;
+        }, &ok);
         return finish(py::make_tuple(xd_out, xdd_out), mode, ok);
       },
       arg("pose"), arg("phi_dot"), arg("phi_ddot"), arg("phi") = py::none(), py::kw_only(),

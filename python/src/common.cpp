@@ -193,7 +193,7 @@ Array Batch::zeros(std::initializer_list<py::ssize_t> core) const {
   return a;
 }
 
-Batch broadcast(std::initializer_list<Arg> args) {
+Batch broadcast(const std::vector<Arg>& args) {
   Batch b;
   std::vector<Shape> leads;
   for (const Arg& a : args) {

@@ -80,7 +80,8 @@ struct Batch {
   Array zeros(std::initializer_list<py::ssize_t> core = {}) const;
 };
 
-Batch broadcast(std::initializer_list<Arg> args);
+Batch broadcast(const std::vector<Arg>& args);
+inline Batch broadcast(std::initializer_list<Arg> args) { return broadcast(std::vector<Arg>(args)); }
 
 // Rows that failed under errors="mask" are false.
 using Mask = py::array_t<bool>;
