@@ -54,6 +54,7 @@ endif()
 # double and float in src/, no heap allocation, no exceptions.
 add_library(swashplate
   src/status.cpp
+  src/describe.cpp
   src/params.cpp
   src/model.cpp
   src/tilt.cpp

@@ -37,6 +37,19 @@ T horn_mismatch(const Model<T>& m, T A, T B) noexcept {
   return horn_mismatch(m, A, B, std::sqrt(A * A + B * B));
 }
 
+// The blade loop has two assembly modes for a given D; the direct kinematics
+// (r_kinematics.cpp, solve_pitch) takes the branch of the reference
+// configuration. A pose found from a commanded pitch theta reproduces it only
+// if theta lies on that branch: with w = Q - D = (H_R - h) e_y - r_R m and
+// a = w.e_r, b = w.e_y, the branch is sign(a sin theta - b cos theta) < 0
+// (that expression is sigma S of geom::solve_harmonic). m_r, m_y: the
+// components of the unit vector from O' to D along e_r and e_y.
+template <class T>
+bool on_working_branch(const Model<T>& m, T h, T m_r, T m_y, T ct, T st) noexcept {
+  const T a = -m.r_R * m_r, b = m.H_R - h - m.r_R * m_y;
+  return a * st - b * ct < T(0);
+}
+
 }  // namespace
 
 template <class T>
@@ -54,15 +67,20 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
   // A level plate needs |r_R - L_R cos t0| <= l_ED: the rod is too short by the excess.
   if (!(q >= T(0))) return Status<T>::fail(Error::command_unreachable, 1, m.l_ED - std::abs(dx));
   const T h = m.L_R * s0 + m.H_R - std::sqrt(q);
+  // The level plate puts D at m = e_r.
+  if (!on_working_branch(m, h, T(1), T(0), c0, s0)) return Status<T>::fail(Error::command_off_branch, 1);
 
   // alpha from the pitch at azimuth 0: m = (cos a, sin a, 0), so
   // A cos a + B sin a = K (eq. 28 for sigma_Z, exact in both variants).
   T A, B, K, ca, sa, cb, sb;
-  horn_terms(m, h, std::cos(cmd.az0), std::sin(cmd.az0), A, B, K);
+  const T c1 = std::cos(cmd.az0), s1 = std::sin(cmd.az0);
+  horn_terms(m, h, c1, s1, A, B, K);
   if (!(geom::solve_harmonic(A, B, K, T(-1), ca, sa) >= T(0)))
     return Status<T>::fail(Error::command_unreachable, 2, horn_mismatch(m, A, B));
+  if (!on_working_branch(m, h, ca, sa, c1, s1)) return Status<T>::fail(Error::command_off_branch, 2);
 
-  horn_terms(m, h, std::cos(cmd.az90), std::sin(cmd.az90), A, B, K);
+  const T c2 = std::cos(cmd.az90), s2 = std::sin(cmd.az90);
+  horn_terms(m, h, c2, s2, A, B, K);
   if (v == Variant::paper) {
     // eq. 28: planar m = (cos sX, sin sX) in the blade plane at azimuth 90 deg,
     // then eq. 20: tan b = tan sX cos a.
@@ -74,6 +92,7 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
     // tan b = tan sX cos a is undefined with cos sX = cos a = 0 (a plate
     // tilted 90 deg): no pose of the paper's model gives this command.
     if (!(nb > T(0))) return Status<T>::fail(Error::command_unreachable, 3);
+    if (!on_working_branch(m, h, cx, sx, c2, s2)) return Status<T>::fail(Error::command_off_branch, 3);
     cb = sg * cx / nb;
     sb = sg * sx * ca / nb;
   } else {
@@ -84,6 +103,7 @@ Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, P
     if (!(geom::solve_harmonic(A, B * ca, K, T(-1), cb, sb) >= T(0)))
       return Status<T>::fail(Error::command_unreachable, 3,
                              horn_mismatch(m, A, B, std::sqrt(A * A + B * B * ca * ca)));
+    if (!on_working_branch(m, h, cb, ca * sb, c2, s2)) return Status<T>::fail(Error::command_off_branch, 3);
   }
   out = {h, std::atan2(sa, ca), std::atan2(sb, cb)};
   if (trig) *trig = {h, ca, sa, cb, sb};

@@ -19,6 +19,7 @@ const char* to_string(Error e) noexcept {
     case Error::degenerate: return "degenerate elimination";
     case Error::servo_travel_exceeded: return "servo travel exceeded";
     case Error::non_finite_result: return "result overflowed (inputs far beyond physical range)";
+    case Error::command_off_branch: return "pitch command past the pitch horn's dead point";
   }
   return "unknown error";
 }

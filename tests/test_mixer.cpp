@@ -258,12 +258,21 @@ TEST(Mixer, UnreachableCommandNamesInputAndMismatch) {
         // alpha of the pose (verified by PoseReproducesTheCommands): from a
         // command with the same theta_0 and theta_az0 and a reachable az90.
         PlatePose<double> x;
-        bool found = false;
-        for (double az90 : {0.0, cmd.az0, -cmd.az0, 0.5, -0.5, 1.0, -1.0})
-          if (plate_pose(kModel, PitchCommand<double>{cmd.collective, cmd.az0, az90}, v, x).ok()) {
+        bool found = false, az0_off_branch = false;
+        for (double az90 : {0.0, cmd.az0, -cmd.az0, 0.5, -0.5, 1.0, -1.0}) {
+          const Status<double> st = plate_pose(kModel, PitchCommand<double>{cmd.collective, cmd.az0, az90}, v, x);
+          if (st.ok()) {
             found = true;
             break;
           }
+          az0_off_branch |= st.error == Error::command_off_branch && st.index <= 2;
+        }
+        if (az0_off_branch) {
+          // Past the horn's dead point (Mixer.AcceptedCommandsAreOnTheWorkingBranch):
+          // only far from neutral.
+          EXPECT_GT(std::max(std::abs(cmd.collective), std::abs(cmd.az0)), 45 * kDeg) << s.note(i);
+          continue;
+        }
         ASSERT_TRUE(found) << s.note(i);
         const ref::V3 E90 = kRef.E(0, kPi / 2, cmd.az90);
         const ref::V3 er90 = ref::Ry(kPi / 2) * ref::V3(1, 0, 0);
@@ -280,6 +289,12 @@ TEST(Mixer, UnreachableCommandNamesInputAndMismatch) {
       ++count[expect_index];
       PlatePose<double> x;
       const Status<double> st = plate_pose(kModel, cmd, v, x);
+      if (st.error == Error::command_off_branch) {
+        // A blade loop closes but past the horn's dead point: only far from neutral.
+        const double th[3] = {cmd.collective, cmd.az0, cmd.az90};
+        EXPECT_GT(std::abs(th[st.index - 1]), 45 * kDeg) << s.note(i);
+        continue;
+      }
       if (expect_index == 0) {
         EXPECT_TRUE(st.ok()) << st << " " << name(v) << " " << s.note(i);
         continue;
@@ -349,3 +364,44 @@ TEST(Mixer, NonFiniteCommand) {
         EXPECT_EQ(st.index, k + 1);
       }
 }
+
+namespace swashplate {
+namespace {
+
+// Over a wide command box (+-100 deg, far past any real blade), every command
+// the mixer accepts is reproduced by the direct kinematics of the same
+// variant (the blade takes the commanded pitch), and every refused one says
+// why. Before the branch check, theta_az0 = 2.0 rad came back as 1.426 rad.
+TEST(Mixer, AcceptedCommandsAreOnTheWorkingBranch) {
+  const Model<double> m;
+  Sweep s(41);
+  int accepted = 0, off_branch = 0;
+  for (Variant v : {Variant::exact, Variant::paper}) {
+    for (int i = 0; i < 4000; ++i) {
+      const PitchCommand<double> cmd{s.uniform(-1.75, 1.75), s.uniform(-1.75, 1.75), s.uniform(-1.75, 1.75)};
+      PlatePose<double> x;
+      const Status<double> st = plate_pose(m, cmd, v, x);
+      if (!st) {
+        EXPECT_TRUE(st.error == Error::command_unreachable || st.error == Error::command_off_branch) << to_string(st.error);
+        off_branch += st.error == Error::command_off_branch;
+        continue;
+      }
+      ++accepted;
+      BladePitch<double> b0, b90, lvl;
+      if (!blade_pitch(m, x, 0.0, v, b0) || !blade_pitch(m, x, 1.5707963267948966, v, b90)) continue;  // rod limits
+      ASSERT_TRUE(blade_pitch(m, PlatePose<double>{x.h, 0, 0}, 0.3, v, lvl)) << s.note(i);
+      EXPECT_NEAR(lvl.b1, cmd.collective, 1e-12) << s.note(i);
+      EXPECT_NEAR(b0.b1, cmd.az0, 1e-12) << s.note(i);
+      EXPECT_NEAR(b90.b1, cmd.az90, 1e-12) << s.note(i);
+    }
+  }
+  EXPECT_GT(accepted, 1000);
+  EXPECT_GT(off_branch, 10);
+  PlatePose<double> x;
+  const Status<double> st = plate_pose(m, PitchCommand<double>{0, 2.0, 0}, Variant::exact, x);
+  EXPECT_EQ(st.error, Error::command_off_branch);
+  EXPECT_EQ(st.index, 2);
+}
+
+}  // namespace
+}  // namespace swashplate

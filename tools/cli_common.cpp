@@ -138,6 +138,10 @@ std::string describe(const swashplate::Status<double>& s) {
     case Error::blade_singular:
       m += ": blade " + i;
       break;
+    case Error::command_off_branch:
+      m += std::string(": ") + command_input(s.index) +
+           " would put that blade's horn past its dead point (the other assembly mode of the blade loop)";
+      break;
     case Error::servo_travel_exceeded: {
       char buf[96];
       std::snprintf(buf, sizeof buf, ": servo %s would need %.3g deg %s its travel", i.c_str(),

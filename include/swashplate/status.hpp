@@ -45,6 +45,10 @@ enum class Error : std::uint8_t {
   // Finite inputs so far beyond any physical range that a result overflowed
   // (e.g. rates of 1e154 rad/s squared in a bias term). Never returned as ok.
   non_finite_result,
+  // A pitch command past the pitch horn's dead point: a pose closes that
+  // blade loop, but in its other assembly mode, so the blade would not take
+  // the commanded pitch. index: 1 collective, 2 az0, 3 az90.
+  command_off_branch,
 };
 
 // Human-readable name of an error code (static storage, real-time safe).

@@ -1,6 +1,8 @@
 // Shared machinery of the Python bindings (see common.hpp).
 #include "common.hpp"
 
+#include "swashplate/describe.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -13,14 +15,6 @@ namespace {
 // Created once by register_errors(); deliberately leaked (they live as long
 // as the interpreter, and must not be released after it is gone).
 PyObject* g_kinematics_error = nullptr;
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-std::string mm(double metres) { return fmt("%.4g mm", std::abs(metres) * 1e3); }
 
 std::string shape_text(const Shape& s) {
   std::string t = "(";
@@ -38,21 +32,6 @@ std::string row_text(py::ssize_t row, const Shape& shape) {
     k /= shape[d];
   }
   return "at index " + shape_text(idx) + ": ";
-}
-
-// The core's signed rod mismatch (> 0: the rod is too long).
-std::string mismatch(double metres) {
-  if (!(metres != 0)) return "length mismatch";
-  return std::string(metres > 0 ? "too long by " : "too short by ") + mm(metres);
-}
-
-const char* command_input(int index) {
-  switch (index) {
-    case 1: return "the collective (theta_0)";
-    case 2: return "az0 (theta_az0)";
-    case 3: return "az90 (theta_az90)";
-  }
-  return "a pitch input";
 }
 
 }  // namespace
@@ -110,50 +89,8 @@ void import_errors() {
 }
 
 std::string describe(const Status<double>& s, const std::vector<std::string>& inputs) {
-  const std::string i = std::to_string(int(s.index));
-  std::string m = to_string(s.error);
-  switch (s.error) {
-    case Error::none:
-    case Error::invalid_model:
-    case Error::invalid_argument:
-    case Error::degenerate:
-    case Error::non_finite_result:
-      break;
-    case Error::non_finite_input:
-      if (s.index > 0)
-        m += ": " + (std::size_t(s.index) <= inputs.size() ? inputs[std::size_t(s.index) - 1] : "input " + i);
-      break;
-    case Error::lower_rod_unreachable:
-      m = "lower rod " + i + " cannot reach: " + mismatch(s.amount);
-      break;
-    case Error::upper_rod_unreachable:
-      m = "upper rod of blade " + i + " cannot reach: " + mismatch(s.amount);
-      break;
-    case Error::command_unreachable:
-      m = "pitch command unreachable: no pose gives " + std::string(command_input(s.index)) + " (the upper rod is " +
-          mismatch(s.amount) + ")";
-      break;
-    case Error::servo_travel_exceeded:
-      m = "servo " + i + " travel exceeded: " + fmt("%.4g rad", std::abs(s.amount)) +
-          (s.amount > 0 ? " above its maximum" : " below its minimum");
-      break;
-    case Error::rocker_singular:
-      m = "rocker " + i + " tangent to its rod (serial singularity, |cos| = " + fmt("%.3g", s.amount) + ")";
-      break;
-    case Error::plate_singular:
-      m += ", condition number " + fmt("%.3g", s.amount);
-      break;
-    case Error::blade_singular:
-      m = "pitch horn of blade " + i + " tangent to its rod (singular, |cos| = " + fmt("%.3g", s.amount) + ")";
-      break;
-    case Error::not_converged:
-      if (std::isfinite(s.amount) && s.amount < 1.0)
-        m += ", residual " + fmt("%.3g", s.amount) + " m";
-      else
-        m += ", diverged";
-      break;
-  }
-  return m;
+  // The library's one describer (swashplate/describe.hpp).
+  return swashplate::describe(s, std::span<const std::string>(inputs));
 }
 
 void raise_error(Error code, const std::string& message, int index, double amount, py::ssize_t row,

@@ -18,11 +18,11 @@ def test_unreachable_pose_raises_with_code_index_and_amount():
     assert err.row is None
     # signed mismatch: > 0 too long, < 0 too short (here the rod is 0.4756 m too short)
     assert err.amount == pytest.approx(-0.4755577579518457)
-    assert str(err) == "lower rod 1 cannot reach: too short by 475.6 mm"
+    assert str(err) == "lower rod 1 (B1C1) cannot reach its rocker: too short by 475.6 mm"
 
 
 def test_too_long_rod_says_so():
-    with pytest.raises(sp.KinematicsError, match=r"lower rod 1 cannot reach: too long by [0-9.]+ mm") as e:
+    with pytest.raises(sp.KinematicsError, match=r"lower rod 1 \(B1C1\) cannot reach its rocker: too long by [0-9.]+ mm") as e:
         sp.servo_angles([-0.05, 0, 0])
     assert e.value.amount > 0
 
@@ -30,7 +30,7 @@ def test_too_long_rod_says_so():
 def test_batch_failure_names_the_row():
     poses = np.zeros((5, 3))
     poses[3, 2] = -1.2  # beta = -69 deg swings ball 2 far from its rocker (ball 1 stays)
-    with pytest.raises(sp.KinematicsError, match=r"^row 3: lower rod 2 cannot reach") as e:
+    with pytest.raises(sp.KinematicsError, match=r"^row 3: lower rod 2 \(B2C2\) cannot reach") as e:
         sp.servo_angles(poses)
     assert e.value.row == 3 and e.value.index == 2
     grid = np.zeros((2, 3, 3))
@@ -75,7 +75,7 @@ def test_non_finite_inputs_are_named():
 
 
 def test_rotating_side_failures():
-    with pytest.raises(sp.KinematicsError, match=r"upper rod of blade 1 cannot reach: too short by 24.02 mm") as e:
+    with pytest.raises(sp.KinematicsError, match=r"upper rod of blade 1 \(D1E1\) cannot reach its pitch horn: too short by 24.02 mm") as e:
         sp.blade_pitch([-0.05, 0, 0], 0.3)  # the plate 50 mm down: the horns cannot follow
     assert e.value.code == sp.Error.upper_rod_unreachable
     with pytest.raises(sp.KinematicsError, match=r"pitch command unreachable: no pose gives az0 \(theta_az0\) "
@@ -87,7 +87,7 @@ def test_rotating_side_failures():
 def test_servo_travel_is_enforced_by_the_mixer():
     p = sp.Params()
     p.servo = [sp.ServoRange(-0.05, 0.05)] * 3
-    with pytest.raises(sp.KinematicsError, match=r"servo 1 travel exceeded: [0-9.]+ rad above its maximum") as e:
+    with pytest.raises(sp.KinematicsError, match=r"servo 1 travel exceeded: [0-9.]+ rad \([0-9.]+ deg\) above its maximum") as e:
         sp.mix(0.2, 0.2, 0.2, model=sp.Model(p))
     assert e.value.code == sp.Error.servo_travel_exceeded and e.value.amount > 0
 
