@@ -161,12 +161,18 @@ endif()
 # ---------------------------------------------------------------- Python module
 # pybind11 module `swashplate` (python/, docs/python.md), built into
 # build/python/swashplate/ and installed under SWASHPLATE_PYTHON_INSTALL_DIR.
-find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
-find_package(pybind11 CONFIG QUIET)
-cmake_dependent_option(SWASHPLATE_PYTHON "Build the Python module (pybind11)" ON
-                       "Python_FOUND;pybind11_FOUND" OFF)
+# -DSWASHPLATE_PYTHON=OFF skips even looking for Python and pybind11 (the fuzz
+# and sanitizer builds do).
+option(SWASHPLATE_PYTHON "Build the Python module (pybind11) when Python and pybind11 are found" ON)
 if(SWASHPLATE_PYTHON)
-  add_subdirectory(python)
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "swashplate: Python module not built (Python ${Python_FOUND}, pybind11 ${pybind11_FOUND})")
+    set(SWASHPLATE_PYTHON OFF)
+  endif()
 endif()
 
 # ---------------------------------------------------------------- examples
