@@ -37,6 +37,11 @@ void BM_Mix(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
   loop<T>(s, [&](int k) { return op.mix_op(k, V); });
 }
+template <class T, ArmCorrection A>
+void BM_LinearMix(benchmark::State& s) {
+  const Ops<T> op{inputs<T>()};
+  loop<T>(s, [&](int k) { return op.linear_mix_op(k, A); });
+}
 template <class T, Variant V>
 void BM_BladePitch(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
@@ -104,6 +109,10 @@ using exact_t = std::integral_constant<Variant, Variant::exact>;
 
 SWP_BENCH_T(BM_ServoAngles)
 SWP_BENCH_TV(BM_Mix)
+BENCHMARK_TEMPLATE(BM_LinearMix, double, ArmCorrection::none);
+BENCHMARK_TEMPLATE(BM_LinearMix, double, ArmCorrection::asin);
+BENCHMARK_TEMPLATE(BM_LinearMix, float, ArmCorrection::none);
+BENCHMARK_TEMPLATE(BM_LinearMix, float, ArmCorrection::asin);
 SWP_BENCH_TV(BM_BladePitch)
 SWP_BENCH_T(BM_TrackPose)
 SWP_BENCH_T(BM_AssemblyModes)

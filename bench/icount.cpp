@@ -29,6 +29,8 @@ int run(const std::string& op, long n) {
   if (op == "servo_angles") return repeat<T>(n, [&](int k) { return o.servo_angles_op(k); });
   if (op == "mix_exact") return repeat<T>(n, [&](int k) { return o.mix_op(k, Variant::exact); });
   if (op == "mix_paper") return repeat<T>(n, [&](int k) { return o.mix_op(k, Variant::paper); });
+  if (op == "linear_mix") return repeat<T>(n, [&](int k) { return o.linear_mix_op(k, ArmCorrection::none); });
+  if (op == "linear_mix_asin") return repeat<T>(n, [&](int k) { return o.linear_mix_op(k, ArmCorrection::asin); });
   if (op == "blade_pitch_exact") return repeat<T>(n, [&](int k) { return o.blade_pitch_op(k, Variant::exact); });
   if (op == "blade_pitch_paper") return repeat<T>(n, [&](int k) { return o.blade_pitch_op(k, Variant::paper); });
   if (op == "track_pose") return repeat<T>(n, [&](int k) { return o.track_op(k); });

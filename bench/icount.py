@@ -18,6 +18,8 @@ import tempfile
 OPS = {
     "none": (1000, 5000),
     "servo_angles": (1000, 5000),
+    "linear_mix": (1000, 5000),
+    "linear_mix_asin": (1000, 5000),
     "mix_paper": (1000, 5000),
     "mix_exact": (1000, 5000),
     "blade_pitch_exact": (1000, 5000),

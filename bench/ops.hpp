@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "swashplate/dynamics.hpp"
+#include "swashplate/linear_mixer.hpp"
 #include "swashplate/mixer.hpp"
 #include "swashplate/nr_direct.hpp"
 #include "swashplate/nr_kinematics.hpp"
@@ -32,8 +33,10 @@ struct Inputs {
   std::array<MechanismState<T>, kRing> state;  // consecutive samples of the paper motion
   std::array<BladeMoments<T>, kRing> loads;
   std::array<PlatePose<T>, kRing> prev_pose;  // pose of the previous sample (tracking seed)
+  LinearMixer<T> linear;                      // baseline (a): the flight stacks' linear law
 
   Inputs() {
+    linearize(model, Variant::exact, linear);
     const Scenario sc = Scenario::paper();
     PlatePose<double> prev{};
     const Model<double> md;
@@ -78,6 +81,13 @@ struct Ops {
   T mix_op(int k, Variant v) const {
     ServoAngles<T> out;
     swashplate::mix(in.model, in.cmd[k], v, out);
+    return out.phi[1];
+  }
+  // Baseline (a) of issue 6: collective plus cyclic times per-servo factors,
+  // optionally with the per-servo arcsine arm correction (linear_mixer.hpp).
+  T linear_mix_op(int k, ArmCorrection arm) const {
+    ServoAngles<T> out;
+    swashplate::linear_mix(in.linear, in.cmd[k], arm, out);
     return out.phi[1];
   }
   T blade_pitch_op(int k, Variant v) const {
