@@ -83,7 +83,9 @@ target_include_directories(swashplate PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(swashplate PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:swashplate_toml>)
 target_compile_features(swashplate PUBLIC cxx_std_20)
-target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic)
+# -fno-math-errno: the core never reads errno, so sqrt and friends inline
+# without their errno fallback path.
+target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 # ---------------------------------------------------------------- Simbody reference
