@@ -69,6 +69,7 @@ endif()
 # double and float in src/, no heap allocation, no exceptions.
 add_library(swashplate
   src/status.cpp
+  src/describe.cpp
   src/params.cpp
   src/model.cpp
   src/tilt.cpp
@@ -97,7 +98,9 @@ target_include_directories(swashplate PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(swashplate PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:swashplate_toml>)
 target_compile_features(swashplate PUBLIC cxx_std_20)
-target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic)
+# -fno-math-errno: the core never reads errno, so sqrt and friends inline
+# without their errno fallback path.
+target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 if(SWASHPLATE_SANITIZE)
   target_link_options(swashplate INTERFACE -fsanitize=${SWASHPLATE_SANITIZE})
@@ -174,4 +177,28 @@ if(SWASHPLATE_BUILD_TESTS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/firmware-build ${CMAKE_CURRENT_BINARY_DIR}/build-arm)
     set_tests_properties(firmware_cross_build PROPERTIES LABELS firmware TIMEOUT 600)
   endif()
+endif()
+
+# ---------------------------------------------------------------- Python module
+# pybind11 module `swashplate` (python/, docs/python.md), built into
+# build/python/swashplate/ and installed under SWASHPLATE_PYTHON_INSTALL_DIR.
+# -DSWASHPLATE_PYTHON=OFF skips even looking for Python and pybind11 (the fuzz
+# and sanitizer builds do).
+option(SWASHPLATE_PYTHON "Build the Python module (pybind11) when Python and pybind11 are found" ON)
+if(SWASHPLATE_PYTHON)
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "swashplate: Python module not built (Python ${Python_FOUND}, pybind11 ${pybind11_FOUND})")
+    set(SWASHPLATE_PYTHON OFF)
+  endif()
+endif()
+
+# ---------------------------------------------------------------- examples
+# Numbered C++/Python pairs (examples/0*), built and compared by ctest.
+option(SWASHPLATE_BUILD_EXAMPLES "Build the numbered examples" ON)
+if(SWASHPLATE_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
