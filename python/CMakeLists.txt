@@ -46,6 +46,20 @@ file(RELATIVE_PATH _swashplate_py_rpath
      ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
 set_target_properties(${SWASHPLATE_PY_EXTENSIONS} PROPERTIES INSTALL_RPATH "$ORIGIN/${_swashplate_py_rpath}")
 
+# swash --plot and swash figures run this package (tools/python_module.hpp):
+# from the build tree when swash is the build tree's, else from the install,
+# found relative to the installed swash.
+if(TARGET swash)
+  file(RELATIVE_PATH _swash_python_from_bindir
+       ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+       ${CMAKE_INSTALL_PREFIX}/${SWASHPLATE_PYTHON_INSTALL_DIR})
+  target_compile_definitions(swash PRIVATE
+    SWASH_PYTHON_BUILD_DIR="${PROJECT_BINARY_DIR}/python"
+    SWASH_BUILD_TREE="${PROJECT_BINARY_DIR}"
+    SWASH_PYTHON_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/${SWASHPLATE_PYTHON_INSTALL_DIR}"
+    SWASH_PYTHON_FROM_BINDIR="${_swash_python_from_bindir}")
+endif()
+
 # ---------------------------------------------------------------- pure Python
 set(SWASHPLATE_PY_FILES
   __init__.py
@@ -54,6 +68,7 @@ set(SWASHPLATE_PY_FILES
   _reference.pyi
   reference.py
   figures.py
+  flight_plots.py
   py.typed
 )
 set(_swashplate_py_outputs)

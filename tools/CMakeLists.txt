@@ -8,7 +8,10 @@ add_executable(swash
   cmd_kinematics.cpp
   cmd_dynamics.cpp
   cmd_validate.cpp
+  cmd_flight.cpp
+  cmd_figures.cpp
   atomic_file.cpp
+  python_module.cpp
 )
 target_link_libraries(swash PRIVATE swashplate::swashplate CLI11::CLI11)
 # swash validate needs the Simbody reference; without it the command says so.
@@ -17,6 +20,15 @@ if(TARGET swashplate_reference)
   target_compile_definitions(swash PRIVATE SWASH_HAVE_REFERENCE=1)
 endif()
 target_compile_definitions(swash PRIVATE SWASH_VERSION="${PROJECT_VERSION}")
+# --plot and `swash figures` run python3 -m swashplate.<module>
+# (python_module.hpp): the interpreter the build was configured with; the
+# package's locations are added by python/CMakeLists.txt when it is built.
+if(Python_EXECUTABLE)
+  set(_swash_python "${Python_EXECUTABLE}")
+else()
+  set(_swash_python "/usr/bin/python3")
+endif()
+target_compile_definitions(swash PRIVATE SWASH_PYTHON_EXECUTABLE="${_swash_python}")
 target_compile_options(swash PRIVATE -Wall -Wextra -Wpedantic)
 # Find libswashplate.so next to the installed tool when built shared.
 set_target_properties(swash PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

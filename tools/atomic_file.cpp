@@ -18,12 +18,15 @@ namespace swash {
 
 namespace {
 
-// The temporary being written, for the signal handler (one at a time in swash).
-char g_tmp[4096];
-std::atomic<bool> g_has_tmp{false};
+// The temporaries being written, for the signal handler (a command may
+// write a few at once, e.g. --out and --plot).
+constexpr int kSlots = 4;
+char g_tmp[kSlots][4096];
+std::atomic<bool> g_has_tmp[kSlots];
 
 extern "C" void remove_tmp_and_die(int sig) {
-  if (g_has_tmp.load()) ::unlink(g_tmp);
+  for (int k = 0; k < kSlots; ++k)
+    if (g_has_tmp[k].load()) ::unlink(g_tmp[k]);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -39,27 +42,30 @@ std::string error_text(const std::string& what, const std::string& path) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
-  if (target_.empty()) usage_error("--out: empty file name");
+AtomicFile::AtomicFile(std::string target, const std::string& what) : target_(std::move(target)) {
+  if (target_.empty()) usage_error(what + ": empty file name");
   std::string templ = target_ + ".tmp-XXXXXX";
   std::vector<char> buf(templ.begin(), templ.end());
   buf.push_back('\0');
   fd_ = ::mkstemp(buf.data());
-  if (fd_ < 0) throw Failure(exit_usage, error_text("--out: cannot create a file in", directory_of(target_)));
+  if (fd_ < 0) throw Failure(exit_usage, error_text(what + ": cannot create a file in", directory_of(target_)));
   tmp_ = buf.data();
-  if (tmp_.size() < sizeof g_tmp) {
-    std::memcpy(g_tmp, tmp_.c_str(), tmp_.size() + 1);
-    g_has_tmp.store(true);
+  for (int k = 0; k < kSlots && tmp_.size() < sizeof g_tmp[k]; ++k) {
+    if (g_has_tmp[k].load()) continue;
+    std::memcpy(g_tmp[k], tmp_.c_str(), tmp_.size() + 1);
+    g_has_tmp[k].store(true);
+    slot_ = k;
     std::signal(SIGINT, remove_tmp_and_die);
     std::signal(SIGTERM, remove_tmp_and_die);
     std::signal(SIGHUP, remove_tmp_and_die);
+    break;
   }
 }
 
 AtomicFile::~AtomicFile() {
   if (fd_ >= 0) ::close(fd_);
   if (!committed_ && !tmp_.empty()) ::unlink(tmp_.c_str());
-  g_has_tmp.store(false);
+  if (slot_ >= 0) g_has_tmp[slot_].store(false);
 }
 
 void AtomicFile::write(std::string_view data) {
@@ -87,7 +93,8 @@ void AtomicFile::commit() {
   if (::rename(tmp_.c_str(), target_.c_str()) != 0)
     throw Failure(exit_internal, error_text("cannot rename the result to", target_));
   committed_ = true;
-  g_has_tmp.store(false);
+  if (slot_ >= 0) g_has_tmp[slot_].store(false);
+  slot_ = -1;
 }
 
 }  // namespace swash

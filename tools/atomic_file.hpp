@@ -11,7 +11,8 @@ namespace swash {
 
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string target);  // throws Failure (exit 2) if it cannot be created
+  // Throws Failure (exit 2) if it cannot be created; `what` names the option in that message.
+  explicit AtomicFile(std::string target, const std::string& what = "--out");
   ~AtomicFile();                            // removes the temporary unless committed
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -25,6 +26,7 @@ class AtomicFile {
   std::string target_, tmp_;
   int fd_ = -1;
   bool committed_ = false;
+  int slot_ = -1;  // of the signal handler's list
 };
 
 }  // namespace swash

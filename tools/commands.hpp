@@ -17,11 +17,20 @@ void register_dynamics(CLI::App& root, Registry& registry);
 // validate (cmd_validate.cpp): against the Simbody reference.
 void register_validate(CLI::App& root, Registry& registry);
 
+// compare-mixers, workspace, pitch-curve, servo-loads (cmd_flight.cpp):
+// the flight-controller tools of docs/flight.md, with --plot.
+void register_flight(CLI::App& root, Registry& registry);
+
+// figures (cmd_figures.cpp): the paper's Figures 7-11, by the Python package.
+void register_figures(CLI::App& root, Registry& registry);
+
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {
     register_kinematics,
     register_dynamics,
     register_validate,
+    register_flight,
+    register_figures,
 };
 
 }  // namespace swash

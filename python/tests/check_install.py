@@ -16,7 +16,8 @@ def main(cmake, build, site):
     try:
         subprocess.run([cmake, "--install", build, "--prefix", prefix], check=True, capture_output=True)
         pkg = os.path.join(prefix, site, "swashplate")
-        for f in ("__init__.py", "__init__.pyi", "_swashplate.pyi", "py.typed", "figures.py", "reference.py"):
+        for f in ("__init__.py", "__init__.pyi", "_swashplate.pyi", "py.typed", "figures.py", "flight_plots.py",
+                  "reference.py"):
             if not os.path.isfile(os.path.join(pkg, f)):
                 print(f"not installed: {f}")
                 return 1

@@ -1,0 +1,40 @@
+// Running a module of the swashplate Python package from swash (the plots of
+// the flight commands, `swash figures`): python3 -m swashplate.<module> with
+// PYTHONPATH pointing at the package.
+//
+// The interpreter: $SWASHPLATE_PYTHON, else the one the build was configured
+// with (SWASH_PYTHON_EXECUTABLE, /usr/bin/python3 by default).
+// The package directory, the first of these that holds swashplate/<module>.py:
+//   $SWASHPLATE_PYTHONPATH (taken as given, not checked);
+//   the build tree's python/ when this swash is the build tree's;
+//   the install location relative to this swash (<prefix>/bin -> <prefix>/<python site dir>);
+//   the configured install prefix's, then the build tree's.
+// MPLBACKEND=Agg and PYTHONDONTWRITEBYTECODE=1 are set for the child.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace swash {
+
+struct PythonResult {
+  int status = 0;            // exit status of the interpreter (128 + signal if killed)
+  std::string out, err;      // its stdout and stderr
+};
+
+// Runs `python3 -m swashplate.<module> args...`, feeding `input` on its
+// stdin, and returns what it printed. Throws Failure (exit 2) when the
+// interpreter cannot be started or the package cannot be found; `what`
+// names the option or command in those messages ("--plot", "figures").
+PythonResult run_python_module(const std::string& what, const std::string& module,
+                               const std::vector<std::string>& args, const std::string& input = "");
+
+// The last non-empty line of a child's stderr (the exception of a Python
+// traceback), shortened to one printable line.
+std::string last_line(const std::string& text);
+
+// True when the text says a Python module is missing (numpy, matplotlib, the
+// swashplate extension): the environment, not a bug.
+bool missing_python_module(const std::string& err);
+
+}  // namespace swash
