@@ -134,14 +134,16 @@ class Csv {
 
 struct Output {
   std::string format = "json", out, plot;
+  CLI::Option *out_option = nullptr, *plot_option = nullptr;  // to tell --out '' from no --out
 };
 
 void add_output_options(CLI::App* sub, Output& o, const std::string& plot_what) {
   sub->add_option("--format", o.format, "output format: json (default) or csv")->type_name("json|csv");
-  sub->add_option("--out", o.out, "write the output to FILE (atomically) and a JSON summary to stdout")
-      ->type_name("FILE");
-  sub->add_option("--plot", o.plot, "also draw " + plot_what + " into FILE (.png or .svg; needs python3-matplotlib)")
-      ->type_name("FILE.png|FILE.svg");
+  o.out_option = sub->add_option("--out", o.out, "write the output to FILE (atomically) and a JSON summary to stdout")
+                     ->type_name("FILE");
+  o.plot_option =
+      sub->add_option("--plot", o.plot, "also draw " + plot_what + " into FILE (.png or .svg; needs python3-matplotlib)")
+          ->type_name("FILE.png|FILE.svg");
 }
 
 // The plot file's format from its name.
@@ -169,6 +171,8 @@ struct Result {
 class Emitter {
  public:
   Emitter(const Output& o, const char* kind) : o_(o), kind_(kind) {
+    if (o.out_option->count() > 0 && o.out.empty()) usage_error("--out: empty file name");
+    if (o.plot_option->count() > 0 && o.plot.empty()) usage_error("--plot: empty file name");
     if (o.format != "json" && o.format != "csv")
       usage_error("--format: unknown format '" + printable(o.format) + "' (expected json or csv)");
     if (!o.plot.empty()) plot_ext_ = plot_format(o.plot);

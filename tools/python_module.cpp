@@ -66,7 +66,6 @@ std::string package_dir(const std::string& module, std::string& looked) {
   if (!self.empty() && std::strlen(SWASH_PYTHON_FROM_BINDIR) > 0)
     candidates.push_back(self + "/" + SWASH_PYTHON_FROM_BINDIR);
   if (std::strlen(SWASH_PYTHON_INSTALL_DIR) > 0) candidates.push_back(SWASH_PYTHON_INSTALL_DIR);
-  if (!build.empty()) candidates.push_back(build);
   for (const std::string& c : candidates) {
     if (is_file(c + "/swashplate/" + module + ".py")) return c;
     if (looked.find(c) == std::string::npos) looked += (looked.empty() ? "" : ", ") + c;

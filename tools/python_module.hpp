@@ -8,7 +8,8 @@
 //   $SWASHPLATE_PYTHONPATH (taken as given, not checked);
 //   the build tree's python/ when this swash is the build tree's;
 //   the install location relative to this swash (<prefix>/bin -> <prefix>/<python site dir>);
-//   the configured install prefix's, then the build tree's.
+//   the configured install prefix's.
+// (An installed swash never falls back to the build tree's package.)
 // MPLBACKEND=Agg and PYTHONDONTWRITEBYTECODE=1 are set for the child.
 #pragma once
 

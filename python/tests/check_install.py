@@ -1,5 +1,6 @@
 """ctest `python.install`: install the build into a scratch prefix and import
-the package from there alone (no build tree on the path).
+the package from there alone (no build tree on the path); the installed swash
+draws a --plot with it.
 
     python3 check_install.py <cmake> <build dir> <site dir relative to the prefix>
 """
@@ -34,7 +35,23 @@ def main(cmake, build, site):
         run = subprocess.run([sys.executable, "-c", code, prefix], env=env, cwd=prefix, capture_output=True, text=True)
         sys.stdout.write(run.stdout)
         sys.stderr.write(run.stderr)
-        return run.returncode
+        if run.returncode != 0:
+            return run.returncode
+        # The installed swash plots with the installed package (found relative to bin/, never the build's).
+        swash = os.path.join(prefix, "bin", "swash")
+        if os.path.isfile(swash):
+            env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "SWASHPLATE_PYTHONPATH")}
+            png = os.path.join(prefix, "pitch.png")
+            run = subprocess.run([swash, "pitch-curve", "--samples", "16", "--plot", png], env=env, cwd=prefix,
+                                 capture_output=True, text=True)
+            if run.returncode == 2 and "matplotlib" in run.stderr:
+                print("installed swash --plot not checked: no matplotlib")
+                return 0
+            if run.returncode != 0 or not os.path.isfile(png) or os.path.getsize(png) < 10_000:
+                print(f"installed swash --plot failed ({run.returncode}): {run.stderr.strip()}")
+                return 1
+            print(f"installed swash --plot OK: {png} ({os.path.getsize(png)} bytes)")
+        return 0
     finally:
         shutil.rmtree(prefix, ignore_errors=True)
 

@@ -12,6 +12,13 @@ if(TARGET swash)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_dynamics_cli.py $<TARGET_FILE:swash>)
   set_tests_properties(cli.dynamics PROPERTIES LABELS cli TIMEOUT 300)
 
+  # compare-mixers, workspace, pitch-curve, servo-loads (--plot, --out) and
+  # figures; the numbers against flight_report (docs/flight.md "Measured").
+  add_test(NAME cli.flight
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_flight_cli.py $<TARGET_FILE:swash>
+                   $<TARGET_FILE:flight_report>)
+  set_tests_properties(cli.flight PROPERTIES LABELS cli TIMEOUT 300)
+
   # The examples in README.md and docs/cli.md are real runs of swash.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>
