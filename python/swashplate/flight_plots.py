@@ -382,8 +382,8 @@ def pitch_curve(data: dict):
         f"commanded \u03b80 = {cmd['collective'] * DEG:.3f}\u00b0, cyclic {cmd['cyclic'] * DEG:.3f}\u00b0 toward "
         f"{cmd['direction'] * DEG:.2f}\u00b0   \u2192   delivered \u03b80 = {h['collective'] * DEG:.3f}\u00b0, "
         f"cyclic {h['cyclic_amplitude'] * DEG:.3f}\u00b0 toward {h['cyclic_phase'] * DEG:.2f}\u00b0"
-        + (f"  (errors {err['collective'] * DEG:+.3f}\u00b0, {err['cyclic_amplitude'] * DEG:+.3f}\u00b0, "
-           f"{err['cyclic_phase'] * DEG:+.3f}\u00b0)" if err else ""),
+        + (f"\ndelivered \u2212 commanded: collective {err['collective'] * DEG:+.3f}\u00b0, cyclic "
+           f"{err['cyclic_amplitude'] * DEG:+.3f}\u00b0, phase {err['cyclic_phase'] * DEG:+.3f}\u00b0" if err else ""),
         fontsize=12)
     return fig
 

@@ -19,10 +19,11 @@ if(TARGET swash)
                    $<TARGET_FILE:flight_report>)
   set_tests_properties(cli.flight PROPERTIES LABELS cli TIMEOUT 300)
 
-  # The examples in README.md and docs/cli.md are real runs of swash.
+  # The examples in README.md, docs/cli.md and docs/flight.md are real runs of swash.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>
-                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/cli.md)
+                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/cli.md
+                   ${PROJECT_SOURCE_DIR}/docs/flight.md)
   set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 120)
 
   # install -> find_package from a fresh project -> run (needs swash for the cross-check).
