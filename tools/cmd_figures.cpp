@@ -62,7 +62,11 @@ void register_figures(CLI::App& root, Registry& registry) {
       ->type_name("png,svg");
   sub->add_option("--dt", o->dt, "sample step of the example (s; default the paper's 0.001)")->type_name("S");
   sub->add_flag("--no-reference", o->no_reference, "omit the Simbody reference curves");
-  registry.push_back({sub, [o] {
+  registry.push_back({sub, [o, sub] {
+    // Every command may get --params FILE from main() (cli_common); these
+    // figures are the paper's example on Table 1 and would silently ignore it.
+    if (const CLI::Option* p = sub->get_option_no_throw("--params"); p != nullptr && p->count() > 0)
+      usage_error("--params: the paper's figures are drawn for its own mechanism (Table 1); they take no parameter file");
     if (o->out.empty()) usage_error("--out: empty directory name");
     std::size_t start = 0, n = 0;
     for (;;) {

@@ -140,7 +140,10 @@ PythonResult run_python_module(const std::string& what, const std::string& modul
   posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
   posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
   pid_t pid = 0;
-  const int rc = ::posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), envp.data());
+  // A bare name ("python3") is looked up on PATH, a path is taken as it is.
+  const int rc = python.find('/') == std::string::npos
+                     ? ::posix_spawnp(&pid, python.c_str(), &actions, nullptr, argv.data(), envp.data())
+                     : ::posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   ::close(in_pipe[0]);
   ::close(out_pipe[1]);
