@@ -38,8 +38,12 @@ void first_crossing(F&& feasible, const WorkspaceOptions& o, double& boundary, b
     active = ActiveConstraint{};
     return;
   }
-  while (hi - lo > o.tolerance) {
+  // Bisection, bounded: a tolerance below the spacing of doubles near the
+  // boundary would otherwise never be met (mid == lo or hi). 200 halvings
+  // take any bracket below the smallest double spacing.
+  for (int it = 0; it < 200 && hi - lo > o.tolerance; ++it) {
     const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
     ActiveConstraint w;
     if (feasible(mid, w)) {
       lo = mid;

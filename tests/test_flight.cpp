@@ -593,3 +593,22 @@ TEST(PitchCurve, FloatAgreesAndArgumentsAreChecked) {
 
 }  // namespace
 }  // namespace swashplate
+
+namespace swashplate {
+namespace {
+
+// A tolerance below the double spacing must not hang the bisection.
+TEST(Workspace, TinyToleranceTerminates) {
+  const Model<double> m;
+  WorkspaceOptions o;
+  o.tolerance = 1e-300;
+  CyclicLimit lim;
+  ASSERT_TRUE(cyclic_limit(m, 0.0, 0.0, o, lim));
+  WorkspaceOptions ref;
+  CyclicLimit lim_ref;
+  ASSERT_TRUE(cyclic_limit(m, 0.0, 0.0, ref, lim_ref));
+  EXPECT_NEAR(lim.max_cyclic, lim_ref.max_cyclic, 2 * ref.tolerance);
+}
+
+}  // namespace
+}  // namespace swashplate
