@@ -18,10 +18,18 @@ if(TARGET swash)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.py $<TARGET_FILE:swash>)
   set_tests_properties(cli.bad_input PROPERTIES LABELS cli TIMEOUT 900)
 
-  # The examples in README.md and docs/cli.md are real runs of swash.
+  # compare-mixers, workspace, pitch-curve, servo-loads (--plot, --out) and
+  # figures; the numbers against flight_report (docs/flight.md "Measured").
+  add_test(NAME cli.flight
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_flight_cli.py $<TARGET_FILE:swash>
+                   $<TARGET_FILE:flight_report>)
+  set_tests_properties(cli.flight PROPERTIES LABELS cli TIMEOUT 300)
+
+  # The examples in README.md, docs/cli.md and docs/flight.md are real runs of swash.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>
-                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/cli.md)
+                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/cli.md
+                   ${PROJECT_SOURCE_DIR}/docs/flight.md)
   set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 120)
 
   # install -> find_package from a fresh project -> run (needs swash for the cross-check).
