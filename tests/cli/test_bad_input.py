@@ -53,8 +53,11 @@ LIST_ITEMS_BAD = ["a", "nan", "1e999", ""]
 PHI_TANGENT = "1.2722641256100202"
 
 
+WORKDIR = None  # every run happens here (a command may write files into its cwd)
+
+
 def run(args, timeout=120):
-    p = subprocess.run([SWASH, *args], capture_output=True, timeout=timeout)
+    p = subprocess.run([SWASH, *args], capture_output=True, timeout=timeout, cwd=WORKDIR)
     return p.returncode, p.stdout.decode("utf-8", "replace"), p.stderr.decode("utf-8", "replace")
 
 
@@ -436,9 +439,12 @@ def main():
     if len(sys.argv) < 2:
         sys.stderr.write("usage: test_bad_input.py PATH/TO/swash [-v]\n")
         return 2
-    SWASH = sys.argv[1]
+    global WORKDIR
+    SWASH = os.path.abspath(sys.argv[1])
     VERBOSE = "-v" in sys.argv[2:]
     tmp = tempfile.mkdtemp(prefix="swash-bad-input-")
+    WORKDIR = os.path.join(tmp, "cwd")
+    os.mkdir(WORKDIR)
     try:
         code, _, err = run(["validate", "--t-end", "0"])
         has_reference = not (code == 2 and "without the Simbody reference" in err)
@@ -459,9 +465,13 @@ def main():
             if cmd not in VALID:
                 print("note: %r is not in the bad-input table; checking its common options only" % cmd)
                 cases += [Case(cmd, ["--bogus"], 2, ["--bogus"], "unknown option")]
-                cases += [Case(cmd, ["--params", path], 2, mentions, "--params: " + what)
-                          for _, path, mentions, what in files
-                          if run([cmd])[0] == 0]  # only if it runs without options
+                # A bad file is refused before the command does any work, so
+                # this probe has no side effect; it tells whether the command
+                # gets that far without options of its own (none required).
+                _, path, _, _ = files[0]
+                if path in run([cmd, "--params", path])[2]:
+                    cases += [Case(cmd, ["--params", path], 2, mentions, "--params: " + what)
+                              for _, path, mentions, what in files]
         for case in cases:
             r = check(case, has_reference)
             if r is None:
@@ -473,8 +483,8 @@ def main():
                 failures.append((what, problems))
             else:
                 passed += 1
-        # Nothing left behind by the --out cases.
-        leftovers = [n for n in os.listdir(tmp) if ".tmp-" in n]
+        # Nothing left behind by the --out cases, nothing written by a failed run.
+        leftovers = [n for n in os.listdir(tmp) if ".tmp-" in n] + os.listdir(WORKDIR)
         if leftovers:
             failures.append(("--out cases", ["temporaries left behind: %r" % leftovers]))
 
