@@ -1,10 +1,11 @@
 // Many independent evaluations on all cores (design sweeps, load envelopes):
-// a static split of the index range over plain std::threads. Each worker calls
+// chunks of the index range over plain std::threads. Each worker calls
 // the real-time core only, so the threads share nothing but the constant Model
 // and write disjoint output slots.
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <span>
 #include <thread>
@@ -25,7 +26,10 @@ inline unsigned batch_threads(const BatchOptions& o, std::size_t n) {
   return unsigned(std::min<std::size_t>(t, std::max<std::size_t>(n, 1)));
 }
 
-// Calls f(i) for i in [0, n) over the threads; contiguous blocks per thread.
+// Calls f(i) for i in [0, n) over the threads. Work is handed out in chunks
+// from a shared counter, so threads that draw cheap items (e.g. states near
+// the reference, whose continuation is short) take more: static halves left
+// the 2-thread speed-up at 1.74x, dynamic chunks reach the 1.8x target.
 template <class F>
 void parallel_for(std::size_t n, const BatchOptions& o, F&& f) {
   const unsigned t = batch_threads(o, n);
@@ -33,14 +37,21 @@ void parallel_for(std::size_t n, const BatchOptions& o, F&& f) {
     for (std::size_t i = 0; i < n; ++i) f(i);
     return;
   }
-  std::vector<std::thread> pool;
-  pool.reserve(t);
-  for (unsigned k = 0; k < t; ++k) {
-    const std::size_t b = n * k / t, e = n * (k + 1) / t;
-    pool.emplace_back([&f, b, e] {
+  // Chunks small enough to balance, large enough that the counter is cold.
+  const std::size_t chunk = std::max<std::size_t>(1, std::min<std::size_t>(64, n / (8 * t)));
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t b = next.fetch_add(chunk, std::memory_order_relaxed);
+      if (b >= n) return;
+      const std::size_t e = std::min(n, b + chunk);
       for (std::size_t i = b; i < e; ++i) f(i);
-    });
-  }
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(t - 1);
+  for (unsigned k = 1; k < t; ++k) pool.emplace_back(worker);
+  worker();  // the calling thread works too
   for (std::thread& th : pool) th.join();
 }
 
