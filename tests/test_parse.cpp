@@ -64,7 +64,9 @@ TEST(ParseNumber, SaysWhy) {
     EXPECT_EQ(int(why), int(c.why)) << c.text;
     double w = 42;
     EXPECT_EQ(parse_number(c.text, w), ok) << "the two overloads agree: " << c.text;
-    if (!ok) EXPECT_EQ(v, 42) << c.text;
+    if (!ok) {
+      EXPECT_EQ(v, 42) << c.text;
+    }
   }
   EXPECT_STREQ(to_string(NumberError::none), "");
   EXPECT_STREQ(to_string(NumberError::malformed), "not a number");

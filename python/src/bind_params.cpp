@@ -5,8 +5,30 @@
 
 #include "bindings.hpp"
 #include "common.hpp"
+#include "swashplate/params_file.hpp"
 
 namespace swashplate::python {
+
+namespace {
+
+// ParamsError for a parameter file: .issues are (key, message) pairs, the
+// message lists every problem as file:line:col: key: message.
+[[noreturn]] void raise_params_file_error(const std::vector<ParamsFileError>& errs) {
+  std::string msg = "invalid parameter file:";
+  py::list list;
+  for (const ParamsFileError& e : errs) {
+    msg += "\n  " + e.what();
+    list.append(py::make_tuple(e.key, e.what()));
+  }
+  py::object cls = py::module_::import("swashplate._swashplate").attr("ParamsError");
+  py::object ex = cls(msg);
+  ex.attr("issues") = list;
+  PyErr_SetObject(cls.ptr(), ex.ptr());
+  throw py::error_already_set();
+}
+
+}  // namespace
+
 
 namespace {
 
@@ -112,6 +134,31 @@ void bind_params(py::module_& m) {
             return out;
           },
           "Every problem found, as (field, message) pairs; empty when the mechanism exists.")
+      .def_static(
+          "from_file",
+          [](const std::string& path, bool allow_missing) {
+            Params p;
+            std::vector<ParamsFileError> errs;
+            if (!read_params_file(path, p, errs, ParamsReadOptions{allow_missing})) raise_params_file_error(errs);
+            return p;
+          },
+          py::arg("path"), py::arg("allow_missing") = false,
+          "Read a TOML parameter file (docs/params.md), the file `swash --params FILE` takes.\n"
+          "Strict by default: a missing key is an error; allow_missing=True keeps Table 1 for\n"
+          "the keys the file leaves out. Raises ParamsError naming file:line:column: key.")
+      .def_static(
+          "from_toml",
+          [](const std::string& text, bool allow_missing) {
+            Params p;
+            std::vector<ParamsFileError> errs;
+            if (!parse_params(text, "<string>", p, errs, ParamsReadOptions{allow_missing})) raise_params_file_error(errs);
+            return p;
+          },
+          py::arg("text"), py::arg("allow_missing") = false, "Parse parameter-file text (see from_file).")
+      .def(
+          "to_toml", [](const Params& p, bool comments) { return params_to_toml(p, comments); },
+          py::arg("comments") = true,
+          "The parameters as a TOML file that from_file reads back bit for bit (swash params --default).")
       .def("__repr__", [](const Params& p) {
         return "<swashplate.Params L=" + num(p.geometry.L) + " m, r=" + num(p.geometry.r) +
                " m, H=" + num(p.geometry.H) + " m, plate " + num(p.mass.plate_mass) + " kg" +

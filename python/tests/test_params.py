@@ -116,3 +116,33 @@ def test_model_argument_changes_results():
     assert np.array_equal(sp.servo_angles(pose, model=sp.Model()), a)
     with pytest.raises(TypeError, match="swashplate.Model"):
         sp.servo_angles(pose, model=p)
+
+
+# ---------------------------------------------------------------- parameter files
+def test_params_file_round_trip(tmp_path):
+    p = sp.Params.table1()
+    p.geometry.L = 0.027
+    p.mass.plate_mass = 0.061
+    path = tmp_path / "heli.toml"
+    path.write_text(p.to_toml())
+    q = sp.Params.from_file(str(path))
+    assert q.geometry.L == 0.027 and q.mass.plate_mass == 0.061
+    assert q.to_toml() == p.to_toml()
+    # the same model as swash --params would build
+    m = sp.Model(q)
+    assert m.L == 0.027
+
+
+def test_params_file_errors_name_file_line_and_key(tmp_path):
+    text = sp.Params.table1().to_toml().replace("l_BC = 0.06", "l_BCC = 0.06")
+    path = tmp_path / "typo.toml"
+    path.write_text(text)
+    with pytest.raises(sp.ParamsError, match=r"typo\.toml:[0-9]+:[0-9]+: geometry\.l_BCC: .*did you mean") as e:
+        sp.Params.from_file(str(path))
+    assert any(k == "geometry.l_BCC" for k, _ in e.value.issues)
+    with pytest.raises(sp.ParamsError, match="geometry"):
+        sp.Params.from_toml("[geometry]\nL = 0.025\n")  # missing keys, strict
+    partial = sp.Params.from_toml("[geometry]\nL = 0.03\n", allow_missing=True)
+    assert partial.geometry.L == 0.03 and partial.geometry.r == sp.Params.table1().geometry.r
+    with pytest.raises(sp.ParamsError):
+        sp.Params.from_file(str(tmp_path / "missing.toml"))
