@@ -1,6 +1,8 @@
 // Shared parsing, status description and model of the swash subcommands.
 #include "cli_common.hpp"
 
+#include "swashplate/describe.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -65,88 +67,6 @@ void add_model_option(CLI::App& sub, std::string& text) {
       ->capture_default_str();
 }
 
-namespace {
-
-std::string mm(double metres) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g mm", std::abs(metres) * 1e3);
-  return buf;
-}
-
-// The core's signed rod mismatch (status.hpp): > 0 too long, < 0 too short.
-std::string too(double metres) {
-  if (!(std::abs(metres) > 0) || !std::isfinite(metres)) return "";
-  return std::string(metres > 0 ? ", too long by " : ", too short by ") + mm(metres);
-}
-
-std::string general(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-
-const char* command_input(int index) {
-  switch (index) {
-    case 1: return "collective (theta_0)";
-    case 2: return "az0 (theta_az0)";
-    case 3: return "az90 (theta_az90)";
-  }
-  return "a pitch input";
-}
-
-}  // namespace
-
-std::string describe(const swashplate::Status<double>& s) {
-  std::string m = swashplate::to_string(s.error);
-  const std::string i = std::to_string(int(s.index));
-  switch (s.error) {
-    case Error::none:
-    case Error::invalid_model:
-    case Error::invalid_argument:
-    case Error::degenerate:
-    case Error::non_finite_result:
-      break;
-    case Error::non_finite_input:
-      if (s.index > 0) m += ": input " + i;
-      break;
-    case Error::lower_rod_unreachable:
-      m += ": rod " + i + " (B" + i + "C" + i + ") cannot span to its rocker circle" + too(s.amount);
-      break;
-    case Error::upper_rod_unreachable:
-      m += ": the rod of blade " + i + " (D" + i + "E" + i + ") cannot span to its pitch-horn circle" + too(s.amount);
-      break;
-    case Error::command_unreachable:
-      m += std::string(": ") + command_input(s.index) + " is out of reach: no pose puts the upper rod on its pitch-horn circle" +
-           too(s.amount);
-      break;
-    case Error::rocker_singular:
-      m += ": rocker " + i + " (|cos| = " + general(s.amount) + ")";
-      break;
-    case Error::plate_singular:
-      m += ": condition estimate " + general(s.amount);
-      break;
-    case Error::blade_singular:
-      m += ": blade " + i;
-      break;
-    case Error::command_off_branch:
-      m += std::string(": ") + command_input(s.index) +
-           " would put that blade's horn past its dead point (the other assembly mode of the blade loop)";
-      break;
-    case Error::servo_travel_exceeded: {
-      char buf[96];
-      std::snprintf(buf, sizeof buf, ": servo %s would need %.3g deg %s its travel", i.c_str(),
-                    std::abs(s.amount) * 180 / 3.14159265358979323846, s.amount > 0 ? "beyond the top of" : "below the bottom of");
-      m += buf;
-      break;
-    }
-    case Error::not_converged:
-      if (std::isfinite(s.amount) && s.amount < 1.0) m += ": residual " + mm(s.amount);
-      else m += ": diverged";
-      break;
-  }
-  return m;
-}
-
 int exit_code(Error e) {
   switch (e) {
     case Error::none: return exit_ok;
@@ -160,7 +80,7 @@ int exit_code(Error e) {
 }
 
 void check(const swashplate::Status<double>& s) {
-  if (!s.ok()) throw Failure(exit_code(s.error), describe(s));
+  if (!s.ok()) throw Failure(exit_code(s.error), swashplate::describe(s));
 }
 
 namespace {

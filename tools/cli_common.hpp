@@ -69,9 +69,6 @@ const char* model_name(swashplate::Variant v);
 // Adds "--model" to a subcommand, bound to `text` (default "exact").
 void add_model_option(CLI::App& sub, std::string& text);
 
-// One line naming the cause of a failed Status: the error's name, which
-// rod/blade/command/rocker and by how much (lengths in mm).
-std::string describe(const swashplate::Status<double>& s);
 // The exit code that goes with it (2 for bad input, 3 for the mechanism).
 int exit_code(swashplate::Error e);
 // Throws the Failure for a failed Status; does nothing on success.

@@ -12,6 +12,7 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "json.hpp"
+#include "swashplate/describe.hpp"
 #include "swashplate/dynamics.hpp"
 #include "swashplate/nr_direct.hpp"
 #include "swashplate/simulation.hpp"
@@ -233,7 +234,7 @@ void add_simulate(CLI::App& root, Registry& registry) {
     if (!st) {
       char where[64];
       std::snprintf(where, sizeof where, "at t = %.9g s (sample %ld): ", sc.time(failed), failed);
-      throw Failure(exit_code(st.error), where + describe(st));
+      throw Failure(exit_code(st.error), where + swashplate::describe(st));
     }
     if (!file) {
       csv.pop_back();  // main() adds the final newline

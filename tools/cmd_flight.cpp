@@ -19,6 +19,7 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "json.hpp"
+#include "swashplate/describe.hpp"
 #include "python_module.hpp"
 #include "swashplate/limiter.hpp"
 #include "swashplate/linear_mixer.hpp"
@@ -752,7 +753,7 @@ std::string loads_json(const sw::ServoSizing& r, const Breakdown* b) {
                          .add("unreachable_commands", double(r.unreachable_commands))
                          .add("states", double(r.states))
                          .add("failed", double(r.failed)))
-      .add_raw("first_failure", r.failed > 0 ? json::quoted(describe(r.first_failure)) : std::string("null"))
+      .add_raw("first_failure", r.failed > 0 ? json::quoted(swashplate::describe(r.first_failure)) : std::string("null"))
       .add("servos", servos);
   if (b) {
     json::Array by_rpm, by_moment;

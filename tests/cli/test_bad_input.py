@@ -252,9 +252,9 @@ def build_cases(tmp):
         Case("ik", ["--collective", "0", "--collective", "0.1", "--az0", "0", "--az90", "0"], 2, ["--collective"],
              "option given twice"),
         Case("ik", ["--collective", "1.5", "--az0", "0", "--az90", "0"], 3,
-             ["lower rod cannot reach", "rod 2 (B2C2)", "too short by 57.4 mm"],
+             ["cannot reach its rocker", "rod 2 (B2C2)", "too short by 57.45 mm"],
              "unreachable: collective beyond the rockers"),
-        Case("ik", ["--collective", "-1", "--az0", "0.8", "--az90", "0"], 3, ["az0", "pitch-horn", "mm"],
+        Case("ik", ["--collective", "-1", "--az0", "0.8", "--az90", "0"], 3, ["az0", "no pose gives", "mm"],
              "unreachable: az0 no upper rod can give"),
         Case("ik", ["--collective", "0", "--az0", "2", "--az90", "0"], 3, ["dead point", "az0 (theta_az0)"],
              "az0 past the pitch horn's dead point"),
@@ -262,7 +262,7 @@ def build_cases(tmp):
              "az90 past the pitch horn's dead point"),
         Case("ik", ["--collective", "0.2", "--az0", "0.2", "--az90", "0.2",
                     "--params", path_of(edit(t, r"^max = 1\.0471975511965976", "max = 0.2"), "narrow_servo1")], 3,
-             ["servo travel exceeded", "servo 1", "deg beyond the top"], "servo travel of a --params mechanism"),
+             ["travel exceeded", "servo 1", "above its maximum"], "servo travel of a --params mechanism"),
     ]
     # servo
     cases += number_cases("servo", ["--h", "--alpha", "--beta"])
@@ -281,7 +281,7 @@ def build_cases(tmp):
     cases += [
         Case("fk", ["--phi", "0,0,0", "--all", "--azimuth", "1"], 2, ["--all"], "--all with --azimuth"),
         Case("fk", ["--phi", "0,0,0", "--all", "--model", "paper"], 2, ["--all"], "--all with --model"),
-        Case("fk", ["--phi=-3,-3,0"], 3, ["upper rod cannot reach", "blade 1 (D1E1)", "mm"],
+        Case("fk", ["--phi=-3,-3,0"], 3, ["cannot reach its pitch horn", "blade 1 (D1E1)", "mm"],
              "unreachable: upper rod of blade 1"),
         Case("fk", ["--phi=-1.7004,-0.467301,-2.82576", "--azimuth=-1.67"], 3, ["blade 2 (D2E2)", "mm"],
              "unreachable: upper rod of blade 2"),
@@ -331,7 +331,7 @@ def build_cases(tmp):
         Case("simulate", ["--t-end", "1", "--phi1", "4,3,0"], 3, ["t = 0.258 s (sample 258)", "did not converge"],
              "trajectory leaving the working mode (which sample)"),
         Case("simulate", ["--t-end", "0.5", "--params", path_of(edit(t, r"^L = 0\.025", "L = 0.2"), "long_rockers")], 3,
-             ["t = 0.053 s (sample 53)", "upper rod cannot reach", "blade 2 (D2E2)", "mm"],
+             ["t = 0.053 s (sample 53)", "cannot reach its pitch horn", "blade 2 (D2E2)", "mm"],
              "paper motion unreachable by a --params mechanism (which sample, which rod, how much)"),
         Case("simulate", ["--t-end", "0", "--phi1-offset", PHI_TANGENT, "--phi2-offset", PHI_TANGENT,
                           "--phi3-offset", PHI_TANGENT, "--phi1", "0,0,0", "--phi2", "0,0,0", "--phi3", "0,0,0"], 3,

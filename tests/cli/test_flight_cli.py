@@ -327,7 +327,7 @@ class FlightCli(unittest.TestCase):
         self.assertEqual((o["servos"]["within_travel"], o["servos"]["constraint"], o["servos"]["index"]),
                          (False, "servo_max", 1))
         # the rods cannot assemble it: like swash ik, exit 3
-        self.fails(3, "pitch-curve", "--collective", "1.5", mentions=["lower rod cannot reach", "rod 1"])
+        self.fails(3, "pitch-curve", "--collective", "1.5", mentions=["cannot reach its rocker", "rod 1"])
 
     # ---------------------------------------------------------- servo-loads
     def test_servo_loads_default_grid(self):
