@@ -207,14 +207,28 @@ Status<T> nr_bias(const Model<T>& m, const PlatePose<T>& x, const ServoAngles<T>
   return nr_bias(L, xd, xi);
 }
 
+namespace {
+
+// The inverse velocity problem's precondition, shared by pose rates and
+// accelerations: no rocker tangent to its rod, and M^-1 within the
+// condition bound.
+template <class T>
+Status<T> invert_constraints(const NrLoops<T>& L, Mat3<T>& Minv) noexcept {
+  const Status<T> st = check_rockers(L);
+  if (!st) return st;
+  T cond;
+  if (!plate_condition(L, Minv, cond)) return Status<T>::fail(Error::plate_singular, 0, cond);
+  return Status<T>::success();
+}
+
+}  // namespace
+
 template <class T>
 Status<T> nr_pose_rates(const NrLoops<T>& L, const Vec3<T>& phid, Vec3<T>& xd) noexcept {
   if (!phid.allFinite()) return Status<T>::fail(Error::non_finite_input, 1);
-  Status<T> st = check_rockers(L);
-  if (!st) return st;
   Mat3<T> Minv;
-  T cond;
-  if (!plate_condition(L, Minv, cond)) return Status<T>::fail(Error::plate_singular, 0, cond);
+  const Status<T> st = invert_constraints(L, Minv);
+  if (!st) return st;
   const Vec3<T> v = Minv * L.delta.cwiseProduct(phid);
   if (!v.allFinite()) return Status<T>::fail(Error::non_finite_result);
   xd = v;
@@ -226,11 +240,9 @@ Status<T> nr_pose_accelerations(const NrLoops<T>& L, const Vec3<T>& phid, const 
                                 Vec3<T>& xd, Vec3<T>& xdd, Mat3<T>* Minv_out) noexcept {
   if (!phid.allFinite()) return Status<T>::fail(Error::non_finite_input, 1);
   if (!phidd.allFinite()) return Status<T>::fail(Error::non_finite_input, 4);
-  Status<T> st = check_rockers(L);
-  if (!st) return st;
   Mat3<T> Minv;
-  T cond;
-  if (!plate_condition(L, Minv, cond)) return Status<T>::fail(Error::plate_singular, 0, cond);
+  const Status<T> st = invert_constraints(L, Minv);
+  if (!st) return st;
   const Vec3<T> v = Minv * L.delta.cwiseProduct(phid);
   const Vec3<T> a = Minv * L.delta.cwiseProduct(phidd - bias_unchecked(L, v));
   if (!v.allFinite() || !a.allFinite()) return Status<T>::fail(Error::non_finite_result);
