@@ -39,7 +39,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 
-# toml++ is compiled into src/params_file.cpp alone, header-only and without
+# toml++ is compiled into src/io/params_file.cpp alone, header-only and without
 # exceptions, instead of linking Debian's libtomlplusplus.so:
 #  - that .so is built with exceptions (toml::v3::ex ABI), so the non-throwing
 #    parser API does not exist in it;
@@ -65,80 +65,47 @@ if(SWASHPLATE_FUZZ)
 endif()
 
 # ---------------------------------------------------------------- the library
-# The real-time core: templated on the scalar, explicitly instantiated for
-# double and float in src/, no heap allocation, no exceptions.
-add_library(swashplate
-  src/status.cpp
-  src/describe.cpp
-  src/params.cpp
-  src/model.cpp
-  src/tilt.cpp
-  src/nr_kinematics.cpp
-  src/nr_direct.cpp
-  src/assembly_modes.cpp
-  src/r_kinematics.cpp
-  src/mixer.cpp
-  src/dynamics.cpp
-  src/scenario.cpp
-  # issue 8, for flight controllers
-  src/kinematic_model.cpp
-  src/limiter.cpp
-  src/linear_mixer.cpp
-  src/pitch_curve.cpp
-  src/mixer_comparison.cpp
-  src/workspace.cpp
-  src/servo_sizing.cpp
-  src/params_schema.cpp
-  src/params_file.cpp
-  src/parse.cpp
-)
+# Layers, each its own target and folder (README.md "Layout"):
+#   swashplate::core      src/core, include/swashplate/core: the real-time
+#                         core, templated on the scalar, no heap, no exceptions
+#   swashplate::io        src/io: parameter files, schema, number parsing, status
+#                         descriptions (the edges: strings, exceptions allowed)
+#   swashplate::analysis  src/analysis: offline sweeps, workspace, servo sizing,
+#                         mixer comparison, scenarios, the one thread pool
+#   swashplate::c         bindings/c: the C API over the float core
+#   swashplate::swashplate  all of the C++ layers (what most programs link)
+# Each layer depends only on the ones above it in this list.
+set(SWASHPLATE_WARNINGS -Wall -Wextra -Wpedantic)
+add_subdirectory(src/core)
+add_subdirectory(src/io)
+add_subdirectory(src/analysis)
+
+add_library(swashplate INTERFACE)
 add_library(swashplate::swashplate ALIAS swashplate)
-target_include_directories(swashplate PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(swashplate PUBLIC Eigen3::Eigen Threads::Threads PRIVATE $<BUILD_INTERFACE:swashplate_toml>)
-target_compile_features(swashplate PUBLIC cxx_std_20)
-# -fno-math-errno: the core never reads errno, so sqrt and friends inline
-# without their errno fallback path.
-target_compile_options(swashplate PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
-set_target_properties(swashplate PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-if(SWASHPLATE_SANITIZE)
-  target_link_options(swashplate INTERFACE -fsanitize=${SWASHPLATE_SANITIZE})
-endif()
+target_link_libraries(swashplate INTERFACE swashplate_core swashplate_io swashplate_analysis)
 
 # ---------------------------------------------------------------- Simbody reference
-# An independent multibody model of the mechanism (issue 4), for the tests and
-# comparisons only: not installed, not part of the real-time core.
+# An independent multibody model of the mechanism, for the tests and
+# comparisons only: not installed, not part of the library (src/reference).
 find_package(Simbody CONFIG QUIET)
 include(CMakeDependentOption)
 cmake_dependent_option(SWASHPLATE_WITH_SIMBODY "Build the Simbody reference model (swashplate_reference)" ON
                        "Simbody_FOUND" OFF)
 if(SWASHPLATE_WITH_SIMBODY)
-  # It reads only swashplate::Params (a plain header), so it does not link the
-  # core library: nothing of the project's kinematics can leak into it.
-  # Simbody 3.7's index types make operator== ambiguous under C++20's
-  # reversed candidates, so this one target is compiled as C++17.
-  add_library(swashplate_reference src/reference/simbody_mechanism.cpp)
-  target_include_directories(swashplate_reference PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-  target_include_directories(swashplate_reference SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
-  target_link_libraries(swashplate_reference PRIVATE ${Simbody_LIBRARIES})
-  set_target_properties(swashplate_reference PROPERTIES CXX_STANDARD 17)
-  target_compile_options(swashplate_reference PRIVATE -Wall -Wextra)
-  # Debian's Simbody is built without NDEBUG and its headers change with it
-  # (a State copy crashes when mixed): compile what includes them with -UNDEBUG.
-  set_source_files_properties(src/reference/simbody_mechanism.cpp PROPERTIES COMPILE_OPTIONS -UNDEBUG)
-  message(STATUS "swashplate: Simbody ${Simbody_VERSION} reference model enabled")
+  add_subdirectory(src/reference)
 endif()
 
+# ---------------------------------------------------------------- C API
+add_subdirectory(bindings/c)
+
 # ---------------------------------------------------------------- install + package
-install(TARGETS swashplate EXPORT swashplateTargets
+install(TARGETS swashplate swashplate_core swashplate_io swashplate_analysis EXPORT swashplateTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# reference.hpp belongs to swashplate_reference (Simbody, tests only), which is not installed.
+# The library's public headers; the Simbody reference's are not installed.
 install(DIRECTORY include/swashplate DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        PATTERN "reference.hpp" EXCLUDE)
+        PATTERN "reference" EXCLUDE)
 install(EXPORT swashplateTargets NAMESPACE swashplate::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swashplate)
 configure_package_config_file(cmake/swashplateConfig.cmake.in
@@ -162,7 +129,7 @@ endif()
 
 # ---------------------------------------------------------------- fuzzing
 if(SWASHPLATE_FUZZ)
-  add_subdirectory(fuzz)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---------------------------------------------------------------- tests
@@ -180,7 +147,7 @@ if(SWASHPLATE_BUILD_TESTS)
 endif()
 
 # ---------------------------------------------------------------- Python module
-# pybind11 module `swashplate` (python/, docs/python.md), built into
+# pybind11 module `swashplate` (bindings/python/, docs/python.md), built into
 # build/python/swashplate/ and installed under SWASHPLATE_PYTHON_INSTALL_DIR.
 # -DSWASHPLATE_PYTHON=OFF skips even looking for Python and pybind11 (the fuzz
 # and sanitizer builds do).
@@ -189,7 +156,7 @@ if(SWASHPLATE_PYTHON)
   find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
   find_package(pybind11 CONFIG QUIET)
   if(Python_FOUND AND pybind11_FOUND)
-    add_subdirectory(python)
+    add_subdirectory(bindings/python)
   else()
     message(STATUS "swashplate: Python module not built (Python ${Python_FOUND}, pybind11 ${pybind11_FOUND})")
     set(SWASHPLATE_PYTHON OFF)

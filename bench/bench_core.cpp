@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "ops.hpp"
-#include "swashplate/batch.hpp"
+#include "swashplate/analysis/batch.hpp"
 
 namespace swashplate::bench {
 namespace {

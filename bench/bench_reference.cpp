@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "ops.hpp"
-#include "swashplate/reference.hpp"
+#include "swashplate/reference/simbody_model.hpp"
 
 namespace swashplate::bench {
 namespace {

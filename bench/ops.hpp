@@ -8,14 +8,14 @@
 #include <string_view>
 #include <vector>
 
-#include "swashplate/dynamics.hpp"
-#include "swashplate/linear_mixer.hpp"
-#include "swashplate/mixer.hpp"
-#include "swashplate/nr_direct.hpp"
-#include "swashplate/nr_kinematics.hpp"
-#include "swashplate/r_kinematics.hpp"
-#include "swashplate/scenario.hpp"
-#include "swashplate/simulation.hpp"
+#include "swashplate/core/dynamics.hpp"
+#include "swashplate/analysis/mixer_comparison.hpp"
+#include "swashplate/core/mixer.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
+#include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/analysis/scenario.hpp"
+#include "swashplate/analysis/simulation.hpp"
 
 namespace swashplate::bench {
 

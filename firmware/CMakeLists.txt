@@ -23,21 +23,14 @@ if(NOT SWP_EIGEN3_INCLUDE_DIR)
   message(FATAL_ERROR "Eigen 3 headers not found; set SWP_EIGEN3_INCLUDE_DIR")
 endif()
 
-# The float core the C API calls. Not model.cpp (Model(Params) runs
-# validate(), std::string and the heap): the C API builds its model with
-# build_kinematic_model<float> (kinematic_model.cpp).
-add_library(swashplate_fw STATIC
-  ${SWP_ROOT}/capi/swashplate_c.cpp
-  ${SWP_ROOT}/src/kinematic_model.cpp
-  ${SWP_ROOT}/src/status.cpp
-  ${SWP_ROOT}/src/tilt.cpp
-  ${SWP_ROOT}/src/nr_kinematics.cpp
-  ${SWP_ROOT}/src/nr_direct.cpp
-  ${SWP_ROOT}/src/r_kinematics.cpp
-  ${SWP_ROOT}/src/mixer.cpp
-  ${SWP_ROOT}/src/limiter.cpp
-)
-target_include_directories(swashplate_fw PUBLIC ${SWP_ROOT}/capi PRIVATE ${SWP_ROOT}/include ${SWP_ROOT}/src)
+# The float core the C API calls: every source of src/core (the core target's
+# own glob), less the two that build a Model from double-precision Params
+# with validate()'s strings (the C API builds its model with
+# build_kinematic_model<float>).
+file(GLOB SWP_CORE_SOURCES ${SWP_ROOT}/src/core/*.cpp)
+list(FILTER SWP_CORE_SOURCES EXCLUDE REGEX "/(model|params)\\.cpp$")
+add_library(swashplate_fw STATIC ${SWP_ROOT}/bindings/c/swashplate_c.cpp ${SWP_CORE_SOURCES})
+target_include_directories(swashplate_fw PUBLIC ${SWP_ROOT}/bindings/c PRIVATE ${SWP_ROOT}/include)
 target_include_directories(swashplate_fw SYSTEM PRIVATE ${SWP_EIGEN3_INCLUDE_DIR})
 # Eigen freestanding: fixed-size types only (EIGEN_NO_MALLOC turns any heap
 # use into an assertion), no iostream, scalar code paths (the M4 has no SIMD

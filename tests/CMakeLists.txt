@@ -1,47 +1,53 @@
+# Every test of the project, one folder per layer or interface, one binary
+# per concept (README.md "Tests"):
+#   core/ io/ analysis/ reference/   GoogleTest, one test_<concept>.cpp each
+#   c/                               the C API, as strict C99
+#   cli/                             the swash command line, black-box (Python)
+#   python/                          the Python package (pytest; bindings/python adds it)
+#   fuzz/                            libFuzzer targets (their own clang build, scripts/fuzz)
+#   support/                         shared helpers (allocation counter, finite differences, ...)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test binary per concern, beside the source it checks (MuJoCo-style).
 add_library(swashplate_test_support STATIC support/alloc_counter.cpp)
 target_include_directories(swashplate_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swashplate_test_support PUBLIC swashplate::swashplate GTest::gtest GTest::gtest_main)
 
-function(swashplate_add_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE swashplate_test_support)
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# swashplate_add_tests(DIR): one GoogleTest binary per DIR/test_*.cpp.
+function(swashplate_add_tests dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
+  foreach(src IN LISTS sources)
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE swashplate_test_support ${ARGN})
+    target_compile_options(${name} PRIVATE -Wall -Wextra)
+    target_compile_definitions(${name} PRIVATE SWASHPLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${dir}")
+  endforeach()
 endfunction()
 
-swashplate_add_test(test_params test_params.cpp)
-swashplate_add_test(test_nr_kinematics test_nr_kinematics.cpp)
-swashplate_add_test(test_r_kinematics test_r_kinematics.cpp)
-swashplate_add_test(test_mixer test_mixer.cpp)
-swashplate_add_test(test_nr_direct test_nr_direct.cpp)
-swashplate_add_test(test_realtime test_realtime.cpp)
-swashplate_add_test(test_dynamics test_dynamics.cpp)
-swashplate_add_test(test_params_file test_params_file.cpp)
-swashplate_add_test(test_parse test_parse.cpp)
-swashplate_add_test(test_core_regressions test_core_regressions.cpp)
-# test_params_file checks that docs/params.md shows the current template.
-target_compile_definitions(test_params_file PRIVATE SWASHPLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
-swashplate_add_test(test_flight test_flight.cpp)
-swashplate_add_test(test_servo_sizing test_servo_sizing.cpp)
+swashplate_add_tests(core)
+swashplate_add_tests(io)
+swashplate_add_tests(analysis)
+if(TARGET swashplate_reference)
+  swashplate_add_tests(reference swashplate_reference)
+endif()
 
 # The measured numbers of docs/flight.md (not a check: prints JSON).
-add_executable(flight_report flight_report.cpp)
+add_executable(flight_report analysis/flight_report.cpp)
 target_link_libraries(flight_report PRIVATE swashplate::swashplate)
 add_test(NAME flight_report COMMAND flight_report)
 set_tests_properties(flight_report PROPERTIES LABELS report)
 
-swashplate_add_test(test_batch test_batch.cpp)
+# The C API: test_capi.c is strict C99; test_capi_ref.cpp computes the same
+# results with the C++ float core for comparison.
+enable_language(C)
+add_executable(test_capi c/test_capi.c c/test_capi_ref.cpp)
+set_source_files_properties(c/test_capi.c PROPERTIES COMPILE_OPTIONS "-std=c99;-Wall;-Wextra;-pedantic;-Werror")
+set_target_properties(test_capi PROPERTIES LINKER_LANGUAGE CXX C_STANDARD 99 C_EXTENSIONS OFF)
+target_link_libraries(test_capi PRIVATE swashplate::c swashplate_core m)
+add_test(NAME c.api COMMAND test_capi)
+set_tests_properties(c.api PROPERTIES LABELS "unit;c")
 
 # Command line and install/package tests.
 add_subdirectory(cli)
-
-# The Simbody reference (issue 4): only when it is built.
-if(TARGET swashplate_reference)
-  swashplate_add_test(test_reference test_reference.cpp)
-  target_link_libraries(test_reference PRIVATE swashplate_reference)
-endif()

@@ -1,7 +1,7 @@
 // Shared parsing, status description and model of the swash subcommands.
 #include "cli_common.hpp"
 
-#include "swashplate/describe.hpp"
+#include "swashplate/io/describe.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "swashplate/params_file.hpp"
-#include "swashplate/parse.hpp"
+#include "swashplate/io/params_file.hpp"
+#include "swashplate/io/parse.hpp"
 
 namespace swash {
 

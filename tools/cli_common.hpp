@@ -19,9 +19,9 @@
 #include <string_view>
 #include <vector>
 
-#include "swashplate/model.hpp"
-#include "swashplate/status.hpp"
-#include "swashplate/types.hpp"
+#include "swashplate/core/model.hpp"
+#include "swashplate/core/status.hpp"
+#include "swashplate/core/types.hpp"
 
 namespace CLI {
 class App;
@@ -45,7 +45,7 @@ struct Failure : std::runtime_error {
 // replaced, long tokens shortened, so that the message stays one line.
 std::string printable(std::string_view token);
 
-// Strict number, by the library's parser (swashplate/parse.hpp): the whole
+// Strict number, by the library's parser (swashplate/io/parse.hpp): the whole
 // token must be a decimal floating-point number (an optional sign, digits,
 // '.', exponent), finite and in the range of a double. `what` names the
 // option in the message, e.g. "--az0: expected a number, got 'x'".

@@ -12,10 +12,10 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "json.hpp"
-#include "swashplate/describe.hpp"
-#include "swashplate/dynamics.hpp"
-#include "swashplate/nr_direct.hpp"
-#include "swashplate/simulation.hpp"
+#include "swashplate/io/describe.hpp"
+#include "swashplate/core/dynamics.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/analysis/simulation.hpp"
 
 namespace swash {
 

@@ -19,14 +19,14 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "json.hpp"
-#include "swashplate/describe.hpp"
+#include "swashplate/io/describe.hpp"
 #include "python_module.hpp"
-#include "swashplate/limiter.hpp"
-#include "swashplate/linear_mixer.hpp"
-#include "swashplate/mixer.hpp"
-#include "swashplate/pitch_curve.hpp"
-#include "swashplate/servo_sizing.hpp"
-#include "swashplate/workspace.hpp"
+#include "swashplate/core/limiter.hpp"
+#include "swashplate/analysis/mixer_comparison.hpp"
+#include "swashplate/core/mixer.hpp"
+#include "swashplate/core/pitch_curve.hpp"
+#include "swashplate/analysis/servo_sizing.hpp"
+#include "swashplate/analysis/cyclic_workspace.hpp"
 
 namespace swash {
 

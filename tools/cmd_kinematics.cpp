@@ -6,11 +6,11 @@
 
 #include "commands.hpp"
 #include "json.hpp"
-#include "swashplate/mixer.hpp"
-#include "swashplate/nr_direct.hpp"
-#include "swashplate/nr_kinematics.hpp"
-#include "swashplate/r_kinematics.hpp"
-#include "swashplate/tilt.hpp"
+#include "swashplate/core/mixer.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
+#include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/core/tilt.hpp"
 
 namespace swash {
 

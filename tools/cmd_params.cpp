@@ -11,8 +11,8 @@
 
 #include "commands.hpp"
 #include "json.hpp"
-#include "swashplate/params_file.hpp"
-#include "swashplate/params_schema.hpp"
+#include "swashplate/io/params_file.hpp"
+#include "swashplate/io/params_schema.hpp"
 
 namespace swash {
 

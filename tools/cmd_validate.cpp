@@ -15,11 +15,11 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "json.hpp"
-#include "swashplate/nr_kinematics.hpp"
-#include "swashplate/simulation.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
+#include "swashplate/analysis/simulation.hpp"
 
 #ifdef SWASH_HAVE_REFERENCE
-#include "swashplate/reference.hpp"
+#include "swashplate/reference/simbody_model.hpp"
 #endif
 
 namespace swash {

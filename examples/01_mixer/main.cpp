@@ -2,7 +2,7 @@
 // theta_az90) -> plate pose -> servo angles, with both rotating closures.
 // Prints one JSON line per command and variant; main.py does the same in
 // Python and ctest checks that they agree.
-#include <swashplate/mixer.hpp>
+#include <swashplate/core/mixer.hpp>
 
 #include "../json_lines.hpp"
 

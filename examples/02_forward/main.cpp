@@ -1,9 +1,9 @@
 // Example 02: forward kinematics. Servo angles -> plate pose (the working
 // assembly mode), its tilt angles, then the blade pitches over one rotor
 // revolution in both rotating closures. JSON lines, as main.py.
-#include <swashplate/nr_direct.hpp>
-#include <swashplate/r_kinematics.hpp>
-#include <swashplate/tilt.hpp>
+#include <swashplate/core/direct_kinematics.hpp>
+#include <swashplate/core/rotor_kinematics.hpp>
+#include <swashplate/core/tilt.hpp>
 
 #include <cmath>
 #include <cstdio>

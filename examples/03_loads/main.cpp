@@ -2,7 +2,7 @@
 // every 50 ms: the complete model, the simplified model (blade loads only),
 // inertia and gravity alone, and a summary of each body's RMS share. JSON
 // lines, as main.py.
-#include <swashplate/simulation.hpp>
+#include <swashplate/analysis/simulation.hpp>
 
 #include <cmath>
 #include <cstdio>

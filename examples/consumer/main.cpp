@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include <swashplate/mixer.hpp>
+#include <swashplate/core/mixer.hpp>
 
 int main(int argc, char** argv) {
   swashplate::PitchCommand<double> cmd{0.1, 0.05, -0.03};

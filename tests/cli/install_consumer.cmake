@@ -26,7 +26,7 @@ endfunction()
 
 step("install" ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 
-foreach(f include/swashplate/mixer.hpp
+foreach(f include/swashplate/core/mixer.hpp
           ${LIBDIR}/cmake/swashplate/swashplateConfig.cmake
           ${LIBDIR}/cmake/swashplate/swashplateConfigVersion.cmake
           ${LIBDIR}/cmake/swashplate/swashplateTargets.cmake

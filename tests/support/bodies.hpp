@@ -10,10 +10,10 @@
 #include <cmath>
 #include <vector>
 
-#include "swashplate/dynamics.hpp"
-#include "swashplate/nr_direct.hpp"
-#include "swashplate/params.hpp"
-#include "swashplate/r_kinematics.hpp"
+#include "swashplate/core/dynamics.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/params.hpp"
+#include "swashplate/core/rotor_kinematics.hpp"
 
 namespace swashplate::test {
 

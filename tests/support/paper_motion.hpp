@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "swashplate/types.hpp"
+#include "swashplate/core/types.hpp"
 
 namespace swashplate::test {
 

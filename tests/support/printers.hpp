@@ -3,8 +3,8 @@
 
 #include <ostream>
 
-#include "swashplate/status.hpp"
-#include "swashplate/types.hpp"
+#include "swashplate/core/status.hpp"
+#include "swashplate/core/types.hpp"
 
 namespace swashplate {
 

@@ -3,7 +3,7 @@
 // Everything here is written from /work/shared/spec/MODEL.md directly: the
 // rotations Rx, Ry, Rz as printed there, the points A_i, B_i, C_i, O', Q, D_i,
 // E_i, the slope phi_t of eq. 17 and the paper's planar closure of eq. 24.
-// It deliberately does NOT include swashplate/geometry.hpp (nor anything
+// It deliberately does NOT include swashplate/core/geometry.hpp (nor anything
 // under src/), so the tests compare the core against a second derivation,
 // not against itself. Only Params (plain input data) is shared.
 #pragma once
@@ -13,7 +13,7 @@
 #include <cmath>
 #include <functional>
 
-#include "swashplate/params.hpp"
+#include "swashplate/core/params.hpp"
 
 namespace swashplate::ref {
 

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "swashplate/model.hpp"
+#include "swashplate/core/model.hpp"
 
 namespace swashplate::test {
 

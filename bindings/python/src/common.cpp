@@ -1,0 +1,213 @@
+// Shared machinery of the Python bindings (see common.hpp).
+#include "common.hpp"
+
+#include "swashplate/io/describe.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace swashplate::python {
+
+namespace {
+
+// Created once by register_errors(); deliberately leaked (they live as long
+// as the interpreter, and must not be released after it is gone).
+PyObject* g_kinematics_error = nullptr;
+
+std::string shape_text(const Shape& s) {
+  std::string t = "(";
+  for (std::size_t i = 0; i < s.size(); ++i) t += (i ? ", " : "") + std::to_string(s[i]);
+  return t + (s.size() == 1 ? ",)" : ")");
+}
+
+std::string row_text(py::ssize_t row, const Shape& shape) {
+  if (row < 0) return "";
+  if (shape.size() <= 1) return "row " + std::to_string(row) + ": ";
+  Shape idx(shape.size());
+  py::ssize_t k = row;
+  for (std::size_t d = shape.size(); d-- > 0;) {
+    idx[d] = k % shape[d];
+    k /= shape[d];
+  }
+  return "at index " + shape_text(idx) + ": ";
+}
+
+}  // namespace
+
+const Model<double>& resolve_model(const py::object& model) {
+  if (model.is_none()) {
+    static const PyModel* table1 = new PyModel(Params::table1());  // never destroyed: outlives the interpreter
+    return table1->model;
+  }
+  try {
+    return model.cast<const PyModel&>().model;
+  } catch (const py::cast_error&) {
+    throw py::type_error("model must be a swashplate.Model or None, got " +
+                         std::string(py::str(py::type::handle_of(model).attr("__name__"))));
+  }
+}
+
+Variant parse_variant(const std::string& v) {
+  if (v == "exact") return Variant::exact;
+  if (v == "paper") return Variant::paper;
+  throw py::value_error("variant must be 'exact' or 'paper', got '" + v + "'");
+}
+
+ErrorMode parse_errors(const std::string& e) {
+  if (e == "raise") return ErrorMode::raise;
+  if (e == "mask") return ErrorMode::mask;
+  throw py::value_error("errors must be 'raise' or 'mask', got '" + e + "'");
+}
+
+void register_errors(py::module_& m) {
+  if (!g_kinematics_error) {
+    g_kinematics_error = PyErr_NewExceptionWithDoc(
+        "swashplate.KinematicsError",
+        "The mechanism cannot do what was asked (a failed swashplate::Status).\n\n"
+        "Attributes: code (swashplate.Error), index (the core's index: rod, blade, rocker, servo\n"
+        "or input, 1-based; 0 when it has none), amount (how much: the signed length mismatch\n"
+        "of a rod in m, > 0 too long; the signed servo excess in rad, > 0 above the maximum;\n"
+        "a condition number; a residual), row (the failing row of a batch in C order, None for a single\n"
+        "evaluation).",
+        PyExc_ValueError, nullptr);
+    if (!g_kinematics_error) throw py::error_already_set();
+    py::handle cls(g_kinematics_error);
+    cls.attr("code") = py::none();
+    cls.attr("index") = 0;
+    cls.attr("amount") = 0.0;
+    cls.attr("row") = py::none();
+  }
+  m.attr("KinematicsError") = py::handle(g_kinematics_error);
+}
+
+void import_errors() {
+  if (g_kinematics_error) return;
+  py::object cls = py::module_::import("swashplate._swashplate").attr("KinematicsError");
+  g_kinematics_error = cls.release().ptr();  // kept, as the one register_errors() made
+}
+
+std::string describe(const Status<double>& s, const std::vector<std::string>& inputs) {
+  // The library's one describer (swashplate/io/describe.hpp).
+  return swashplate::describe(s, std::span<const std::string>(inputs));
+}
+
+void raise_error(Error code, const std::string& message, int index, double amount, py::ssize_t row,
+                 const Shape& shape) {
+  py::handle cls(g_kinematics_error);
+  py::object e = cls(row_text(row, shape) + message);
+  e.attr("code") = py::cast(code);
+  e.attr("index") = index;
+  e.attr("amount") = amount;
+  e.attr("row") = row < 0 ? py::object(py::none()) : py::object(py::int_(row));
+  PyErr_SetObject(g_kinematics_error, e.ptr());
+  throw py::error_already_set();
+}
+
+void raise_status(const Status<double>& s, const std::vector<std::string>& inputs, py::ssize_t row,
+                  const Shape& shape) {
+  raise_error(s.error, describe(s, inputs), int(s.index), double(s.amount), row, shape);
+}
+
+std::string num(double v) {
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// ---------------------------------------------------------------- batches
+
+Shape with_core(const Shape& lead, std::initializer_list<py::ssize_t> core) {
+  Shape s = lead;
+  s.insert(s.end(), core.begin(), core.end());
+  return s;
+}
+
+Array Batch::zeros(std::initializer_list<py::ssize_t> core) const {
+  Array a(with_core(shape, core));
+  std::fill(a.mutable_data(), a.mutable_data() + a.size(), 0.0);
+  return a;
+}
+
+Batch broadcast(const std::vector<Arg>& args) {
+  Batch b;
+  std::vector<Shape> leads;
+  for (const Arg& a : args) {
+    Array arr = Array::ensure(a.obj);
+    if (!arr) throw py::type_error(std::string(a.name) + " must be an array of numbers");
+    Shape s(arr.shape(), arr.shape() + arr.ndim());
+    if (a.width > 0) {
+      if (s.empty() || s.back() != a.width)
+        throw py::value_error(std::string(a.name) + " must have a last dimension of " + std::to_string(a.width) +
+                              ", got shape " + shape_text(s));
+      s.pop_back();
+    }
+    leads.push_back(s);
+    b.in.push_back(std::move(arr));
+    b.width.push_back(a.width);
+  }
+  // numpy's broadcasting rules over the leading dimensions.
+  std::size_t nd = 0;
+  for (const Shape& s : leads) nd = std::max(nd, s.size());
+  b.shape.assign(nd, 1);
+  std::size_t k = 0;
+  for (const Arg& a : args) {
+    const Shape& s = leads[k++];
+    for (std::size_t d = 0; d < s.size(); ++d) {
+      py::ssize_t& t = b.shape[nd - s.size() + d];
+      if (s[d] == t || s[d] == 1) continue;
+      if (t == 1) {
+        t = s[d];
+        continue;
+      }
+      std::string names;
+      std::size_t j = 0;
+      for (const Arg& o : args) {
+        names += (j ? ", " : "") + std::string(o.name) + " " + shape_text(leads[j]);
+        ++j;
+      }
+      throw py::value_error("the leading dimensions of the inputs do not broadcast: " + names +
+                            std::string(" (argument ") + a.name + ")");
+    }
+  }
+  b.rows = 1;
+  for (py::ssize_t n : b.shape) b.rows *= n;
+  py::module_ np = py::module_::import("numpy");
+  for (std::size_t i = 0; i < b.in.size(); ++i) {
+    if (leads[i] == b.shape) continue;
+    Shape full = b.shape;
+    if (b.width[i] > 0) full.push_back(b.width[i]);
+    py::tuple t(full.size());
+    for (std::size_t d = 0; d < full.size(); ++d) t[d] = full[d];
+    b.in[i] = Array::ensure(np.attr("ascontiguousarray")(np.attr("broadcast_to")(b.in[i], t)));
+  }
+  return b;
+}
+
+py::object scalar_or_array(py::object a) {
+  if (py::isinstance<py::array>(a) && a.cast<py::array>().ndim() == 0) return py::float_(a);
+  return a;
+}
+
+py::object finish(py::object result, ErrorMode mode, const Mask& ok) {
+  result = scalar_or_array(std::move(result));
+  if (mode == ErrorMode::mask) {
+    py::object mask = ok.ndim() == 0 ? py::object(py::bool_(*ok.data())) : py::object(ok);
+    return py::make_tuple(std::move(result), mask);
+  }
+  return result;
+}
+
+py::object view_last(const Array& base, py::ssize_t offset, py::ssize_t count) {
+  const py::ssize_t nd = base.ndim();
+  if (nd == 1 && count == 0) return py::float_(base.data()[offset]);
+  Shape shape(base.shape(), base.shape() + nd - 1), strides(base.strides(), base.strides() + nd - 1);
+  if (count > 0) {
+    shape.push_back(count);
+    strides.push_back(base.strides()[nd - 1]);
+  }
+  return py::array(py::dtype::of<double>(), shape, strides, base.data() + offset, base);
+}
+
+}  // namespace swashplate::python

@@ -1,0 +1,167 @@
+// Shared machinery of the Python bindings: the model argument, the variant
+// and errors= options, numpy broadcasting of batched inputs, the loop that
+// runs a core function over every row (without the GIL), and the translation
+// of a failed swashplate::Status into a swashplate.KinematicsError.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <initializer_list>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "swashplate/core/model.hpp"
+#include "swashplate/core/params.hpp"
+#include "swashplate/core/status.hpp"
+#include "swashplate/core/types.hpp"
+
+namespace swashplate::python {
+
+namespace py = pybind11;
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using Shape = std::vector<py::ssize_t>;
+
+// The Python `Model`: the parameters it was built from and the core model.
+struct PyModel {
+  Params params;
+  Model<double> model;
+  explicit PyModel(const Params& p) : params(p), model(p) {}
+};
+
+// `model=None` means the Table 1 model, built once.
+const Model<double>& resolve_model(const py::object& model);
+
+Variant parse_variant(const std::string& v);
+
+// errors="raise" (default): the first failing row raises KinematicsError.
+// errors="mask": failing rows are left at zero and a boolean `ok` array is
+// returned beside the result.
+enum class ErrorMode { raise, mask };
+ErrorMode parse_errors(const std::string& e);
+
+// The exception classes, created by register_errors() in _swashplate; another
+// extension module (_reference) calls import_errors() to raise the same class.
+void register_errors(py::module_& m);
+void import_errors();
+
+// Words for a failed status. `inputs` names the inputs in the order of the
+// core's 1-based non_finite_input index (e.g. {"h", "alpha", "beta"}).
+std::string describe(const Status<double>& s, const std::vector<std::string>& inputs);
+
+// Raise swashplate.KinematicsError for `s` (row < 0: a single evaluation).
+[[noreturn]] void raise_status(const Status<double>& s, const std::vector<std::string>& inputs, py::ssize_t row = -1,
+                               const Shape& shape = {});
+
+// Raise swashplate.KinematicsError with a given code and message.
+[[noreturn]] void raise_error(Error code, const std::string& message, int index = 0, double amount = 0,
+                              py::ssize_t row = -1, const Shape& shape = {});
+
+// ---------------------------------------------------------------- batches
+// One argument of a batched call: any array-like whose trailing dimension is
+// `width` (0: one number per row).
+struct Arg {
+  py::handle obj;
+  int width;
+  const char* name;
+};
+
+// Inputs broadcast against each other over their leading dimensions
+// (numpy rules) and made C-contiguous doubles.
+struct Batch {
+  Shape shape;          // the broadcast leading shape ({} for a single evaluation)
+  py::ssize_t rows = 1;  // product of shape
+  std::vector<Array> in;
+  std::vector<int> width;
+
+  const double* row(std::size_t i, py::ssize_t k) const { return in[i].data() + k * (width[i] ? width[i] : 1); }
+  // A zero-filled result of shape shape + core.
+  Array zeros(std::initializer_list<py::ssize_t> core = {}) const;
+};
+
+Batch broadcast(const std::vector<Arg>& args);
+inline Batch broadcast(std::initializer_list<Arg> args) { return broadcast(std::vector<Arg>(args)); }
+
+// Rows that failed under errors="mask" are false.
+using Mask = py::array_t<bool>;
+
+// Runs f(k) -> Status<double> for k = 0..rows-1 without the GIL. f must write
+// its outputs only when it succeeds. raise: stops at the first failure and
+// raises; mask: records it in `ok` and goes on.
+template <class F>
+void run_rows(const Batch& b, ErrorMode mode, const std::vector<std::string>& inputs, F&& f, Mask* ok = nullptr) {
+  std::vector<unsigned char> good(mode == ErrorMode::mask ? std::size_t(b.rows) : 0, 1);
+  Status<double> first = Status<double>::success();
+  py::ssize_t first_row = -1;
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t k = 0; k < b.rows; ++k) {
+      const Status<double> s = f(k);
+      if (s) continue;
+      if (mode == ErrorMode::raise) {
+        first = s;
+        first_row = k;
+        break;
+      }
+      good[std::size_t(k)] = 0;
+    }
+  }
+  if (first_row >= 0) raise_status(first, inputs, b.shape.empty() ? -1 : first_row, b.shape);
+  if (mode == ErrorMode::mask && ok) {
+    *ok = Mask(b.shape);
+    bool* p = ok->mutable_data();
+    for (py::ssize_t k = 0; k < b.rows; ++k) p[k] = good[std::size_t(k)] != 0;
+  }
+}
+
+// The value to return: `result`, or (result, ok) under errors="mask".
+// A single evaluation's 0-d array result becomes a Python float (bool for ok).
+py::object finish(py::object result, ErrorMode mode, const Mask& ok);
+py::object scalar_or_array(py::object a);
+
+// A view of `base` (shape lead + (..., inner)) selecting `count` consecutive
+// items at `offset` of its last axis (count 0: one item, axis dropped; a
+// float when nothing is left).
+py::object view_last(const Array& base, py::ssize_t offset, py::ssize_t count);
+
+// The shortest text that reads back as v (as Python's repr).
+std::string num(double v);
+
+// Shape helpers.
+Shape with_core(const Shape& lead, std::initializer_list<py::ssize_t> core);
+
+// ---------------------------------------------------------------- classes
+// A fixed C array of structs (Params::servo, MassData::rocker) seen from
+// Python as a list of 3 live references into the owner, assignable from any
+// sequence of 3 items.
+template <class Owner, class Item, std::size_t N>
+void def_array(py::class_<Owner>& cls, const char* name, Item (Owner::*member)[N], const char* doc) {
+  cls.def_property(
+      name,
+      [member](py::object self) {
+        Owner& o = self.cast<Owner&>();
+        py::list out;
+        for (std::size_t i = 0; i < N; ++i)
+          out.append(py::cast(&(o.*member)[i], py::return_value_policy::reference_internal, self));
+        return out;
+      },
+      [member, name](Owner& o, const py::sequence& items) {
+        if (py::len(items) != N)
+          throw py::value_error(std::string(name) + " needs " + std::to_string(N) + " items, got " +
+                                std::to_string(py::len(items)));
+        Item copy[N];
+        for (std::size_t i = 0; i < N; ++i) copy[i] = items[i].cast<Item>();
+        for (std::size_t i = 0; i < N; ++i) (o.*member)[i] = copy[i];
+      },
+      doc);
+}
+
+template <class T>
+void def_copy(py::class_<T>& cls) {
+  cls.def("copy", [](const T& t) { return T(t); }, "An independent copy.");
+  cls.def("__copy__", [](const T& t) { return T(t); });
+  cls.def("__deepcopy__", [](const T& t, py::dict) { return T(t); }, py::arg("memo"));
+}
+
+}  // namespace swashplate::python

@@ -1,0 +1,11 @@
+# swashplate::analysis: offline computations over the core: sweeps, the
+# cyclic workspace, servo sizing, mixer comparison, scenarios and the one
+# thread pool (include/swashplate/analysis/thread_pool.hpp). Double
+# precision, std::vector allowed.
+file(GLOB SWASHPLATE_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(swashplate_analysis ${SWASHPLATE_ANALYSIS_SOURCES})
+add_library(swashplate::analysis ALIAS swashplate_analysis)
+set_target_properties(swashplate_analysis PROPERTIES EXPORT_NAME analysis
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(swashplate_analysis PUBLIC swashplate_core Threads::Threads)
+target_compile_options(swashplate_analysis PRIVATE ${SWASHPLATE_WARNINGS})
