@@ -68,15 +68,8 @@ void add_model_option(CLI::App& sub, std::string& text) {
 }
 
 int exit_code(Error e) {
-  switch (e) {
-    case Error::none: return exit_ok;
-    case Error::non_finite_input:
-    case Error::invalid_argument:
-    case Error::invalid_model:
-      return exit_usage;
-    default:
-      return exit_unreachable;
-  }
+  if (e == Error::none) return exit_ok;
+  return swashplate::error_class(e) == swashplate::ErrorClass::input ? exit_usage : exit_unreachable;
 }
 
 void check(const swashplate::Status<double>& s) {

@@ -19,6 +19,7 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "json.hpp"
+#include "swashplate/core/constants.hpp"
 #include "swashplate/io/describe.hpp"
 #include "python_module.hpp"
 #include "swashplate/core/limiter.hpp"
@@ -31,11 +32,11 @@
 namespace swash {
 
 namespace sw = swashplate;
+using swashplate::kDeg;
+using swashplate::kPi;
 
 namespace {
 
-constexpr double kDeg = 0.017453292519943295;  // the library's own degree (bit-identical defaults)
-constexpr double kPi = 3.14159265358979323846;
 
 // ------------------------------------------------------------ parsing
 
@@ -66,27 +67,8 @@ int count_in(const std::string& what, const std::string& token, int lo, int hi) 
 
 const char* boolean(bool b) { return b ? "true" : "false"; }
 
-// The Error enumerator's name (status.hpp), for machine output.
-const char* error_id(sw::Error e) {
-  switch (e) {
-    case sw::Error::none: return "ok";
-    case sw::Error::non_finite_input: return "non_finite_input";
-    case sw::Error::invalid_model: return "invalid_model";
-    case sw::Error::lower_rod_unreachable: return "lower_rod_unreachable";
-    case sw::Error::upper_rod_unreachable: return "upper_rod_unreachable";
-    case sw::Error::command_unreachable: return "command_unreachable";
-    case sw::Error::rocker_singular: return "rocker_singular";
-    case sw::Error::plate_singular: return "plate_singular";
-    case sw::Error::blade_singular: return "blade_singular";
-    case sw::Error::not_converged: return "not_converged";
-    case sw::Error::invalid_argument: return "invalid_argument";
-    case sw::Error::degenerate: return "degenerate";
-    case sw::Error::servo_travel_exceeded: return "servo_travel_exceeded";
-    case sw::Error::non_finite_result: return "non_finite_result";
-    case sw::Error::command_off_branch: return "command_off_branch";
-  }
-  return "unknown";
-}
+// The status for machine output: "ok", or the code's id (core/errors.def).
+const char* status_id(sw::Error e) { return e == sw::Error::none ? "ok" : sw::error_id(e); }
 
 json::Array cmd3(const sw::PitchCommand<double>& c) { return {c.collective, c.az0, c.az90}; }
 json::Array pose3(const sw::PlatePose<double>& x) { return {x.h, x.alpha, x.beta}; }
@@ -259,7 +241,7 @@ json::Object law_summary_json(const sw::MixerComparison& c, const sw::LawSummary
 
 json::Object law_row_json(const sw::LawResult& r) {
   return json::Object()
-      .add("status", error_id(r.status.error))
+      .add("status", status_id(r.status.error))
       .add_raw("within_travel", boolean(r.within_travel))
       .add("phi", vec3(r.phi.phi))
       .add("pose", pose3(r.pose))
@@ -327,7 +309,7 @@ std::string compare_csv(const sw::MixerComparison& c) {
     for (int k = 0; k < 4; ++k) {
       const sw::LawResult& l = law_of(r, k);
       csv.num(r.command.collective).num(r.command.az0).num(r.command.az90).num(r.cyclic).num(r.direction);
-      csv.flag(r.reachable).field(kLaws[k]).field(error_id(l.status.error)).flag(l.within_travel);
+      csv.flag(r.reachable).field(kLaws[k]).field(status_id(l.status.error)).flag(l.within_travel);
       for (int i = 0; i < 3; ++i) csv.num(l.phi[i]);
       csv.num(l.pose.h).num(l.pose.alpha).num(l.pose.beta);
       csv.num(l.delivered.collective).num(l.delivered.az0).num(l.delivered.az90);

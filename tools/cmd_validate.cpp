@@ -15,6 +15,7 @@
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "json.hpp"
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/analysis/simulation.hpp"
 
@@ -73,7 +74,7 @@ std::string render_table(const Table& w, sw::Variant v, long n) {
   // For people: degrees and N mm, labelled.
   std::string s;
   char buf[256];
-  const double deg = 180 / 3.14159265358979323846;
+  const double deg = 1 / swashplate::kDeg;
   std::snprintf(buf, sizeof buf, "Model '%s' vs Simbody reference, %ld samples: worst |ours - reference|\n",
                 model_name(v), n);
   s += buf;

@@ -6,7 +6,7 @@
  * bounded time. Angles in radians, lengths in metres (docs/flight.md).
  *
  * Every function returns an int status: SWP_OK (0) or one of SWP_E_*, whose
- * values are those of swashplate::Error (status.hpp). On failure the output
+ * values are those of swashplate::Error (core/errors.def). On failure the output
  * arguments are left untouched (a controller keeps its last good output);
  * on success they are finite (never NaN).
  */
@@ -17,19 +17,28 @@
 extern "C" {
 #endif
 
-/* Status codes (= swashplate::Error). */
+/* Status codes: the table swashplate/core/errors.def, one line each (the
+ * build fails if this list and the table differ: swashplate_c.cpp). What
+ * Status::index and ::amount carry in C++ is in the table; here the index
+ * says which servo, blade or input where it matters (swp_status_string
+ * names the code). */
 #define SWP_OK 0
 #define SWP_E_NON_FINITE_INPUT 1      /* an input was NaN or infinite */
 #define SWP_E_INVALID_MODEL 2         /* swp_init rejected the parameters (or was not called) */
-#define SWP_E_LOWER_ROD_UNREACHABLE 3 /* a lower rod cannot reach */
-#define SWP_E_UPPER_ROD_UNREACHABLE 4 /* an upper rod cannot reach */
+#define SWP_E_LOWER_ROD_UNREACHABLE 3 /* a servo's pushrod cannot reach between its ball and its arm */
+#define SWP_E_UPPER_ROD_UNREACHABLE 4 /* a pitch link cannot reach between its ring ball and its horn */
 #define SWP_E_COMMAND_UNREACHABLE 5   /* no plate pose gives this pitch command */
-#define SWP_E_ROCKER_SINGULAR 6
-#define SWP_E_PLATE_SINGULAR 7
-#define SWP_E_BLADE_SINGULAR 8
+#define SWP_E_ROCKER_SINGULAR 6       /* a servo arm is tangent to its pushrod (serial singularity) */
+#define SWP_E_PLATE_SINGULAR 7        /* the plate's constraints are singular (parallel singularity) */
+#define SWP_E_BLADE_SINGULAR 8        /* a pitch horn is tangent to its link */
 #define SWP_E_NOT_CONVERGED 9         /* swp_track_pose: Newton did not converge */
 #define SWP_E_INVALID_ARGUMENT 10     /* null pointer, unknown variant, ... */
-#define SWP_E_DEGENERATE 11
+#define SWP_E_DEGENERATE 11           /* all-modes elimination degenerate (not returned by this API) */
+#define SWP_E_SERVO_TRAVEL_EXCEEDED 12 /* swp_mix: a servo angle beyond its travel (servo_min/max) */
+#define SWP_E_NON_FINITE_RESULT 13    /* finite inputs so large that a result overflowed */
+#define SWP_E_COMMAND_OFF_BRANCH 14   /* a pitch command past the pitch horn's dead point */
+#define SWP_E_MODE_LOST 15            /* tracking jumped to another assembly mode */
+#define SWP_STATUS_COUNT 16           /* number of codes: 0 .. SWP_STATUS_COUNT - 1 */
 
 /* Rotating-closure variant (swashplate::Variant). */
 #define SWP_VARIANT_EXACT 0 /* the 3-D closure (default) */

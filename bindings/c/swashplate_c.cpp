@@ -18,18 +18,13 @@ using swashplate::Model;
 using swashplate::Status;
 using swashplate::Variant;
 
-static_assert(SWP_OK == int(Error::none));
-static_assert(SWP_E_NON_FINITE_INPUT == int(Error::non_finite_input));
-static_assert(SWP_E_INVALID_MODEL == int(Error::invalid_model));
-static_assert(SWP_E_LOWER_ROD_UNREACHABLE == int(Error::lower_rod_unreachable));
-static_assert(SWP_E_UPPER_ROD_UNREACHABLE == int(Error::upper_rod_unreachable));
-static_assert(SWP_E_COMMAND_UNREACHABLE == int(Error::command_unreachable));
-static_assert(SWP_E_ROCKER_SINGULAR == int(Error::rocker_singular));
-static_assert(SWP_E_PLATE_SINGULAR == int(Error::plate_singular));
-static_assert(SWP_E_BLADE_SINGULAR == int(Error::blade_singular));
-static_assert(SWP_E_NOT_CONVERGED == int(Error::not_converged));
-static_assert(SWP_E_INVALID_ARGUMENT == int(Error::invalid_argument));
-static_assert(SWP_E_DEGENERATE == int(Error::degenerate));
+// The C codes are the table's (core/errors.def): a code missing from
+// swashplate.h fails to compile here, a wrong value or count fails the assert.
+#define SWASHPLATE_ERROR(id, C_ID, value, exit_class, name, meaning) \
+  static_assert(SWP_##C_ID == int(Error::id), "swashplate.h: SWP_" #C_ID " differs from core/errors.def");
+#include "swashplate/core/errors.def"
+#undef SWASHPLATE_ERROR
+static_assert(SWP_STATUS_COUNT == swashplate::kErrorCount, "swashplate.h: SWP_STATUS_COUNT differs from core/errors.def");
 static_assert(SWP_VARIANT_EXACT == int(Variant::exact) && SWP_VARIANT_PAPER == int(Variant::paper));
 static_assert(SWP_LIMIT_NONE == int(swashplate::Constraint::none));
 static_assert(SWP_LIMIT_SERVO_MIN == int(swashplate::Constraint::servo_min));
@@ -164,7 +159,7 @@ int swp_track_pose(const swp_model* m, const float servo[3], int max_iterations,
 }
 
 const char* swp_status_string(int status) {
-  if (status < 0 || status > int(Error::degenerate)) return "unknown status";
+  if (status < 0 || status >= SWP_STATUS_COUNT) return "unknown status";
   return swashplate::to_string(Error(status));
 }
 

@@ -1,4 +1,5 @@
 // The true cyclic limit by scan and bisection with the exact mixer (workspace.hpp).
+#include "swashplate/core/constants.hpp"
 #include "swashplate/analysis/cyclic_workspace.hpp"
 
 #include <cmath>
@@ -7,7 +8,6 @@ namespace swashplate {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 bool check(const WorkspaceOptions& o) {
   return std::isfinite(o.search_max) && o.search_max > 0 && std::isfinite(o.scan_step) && o.scan_step > 0 &&

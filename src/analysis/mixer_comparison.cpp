@@ -2,6 +2,7 @@
 // mechanism over the command grid (analysis/mixer_comparison.hpp). Offline, double.
 #include <cmath>
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
 #include "swashplate/core/limiter.hpp"
 #include "swashplate/analysis/mixer_comparison.hpp"
@@ -13,7 +14,6 @@ namespace swashplate {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 bool within_travel(const Model<double>& m, const ServoAngles<double>& phi) {
   for (int i = 0; i < 3; ++i)

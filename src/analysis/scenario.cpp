@@ -1,4 +1,5 @@
 // The paper's example and trajectories of the same family, with exact derivatives.
+#include "swashplate/core/constants.hpp"
 #include "swashplate/analysis/scenario.hpp"
 
 #include <cmath>
@@ -73,7 +74,7 @@ void sample(const Scenario& s, double t, MechanismState<T>& st, BladeMoments<T>&
   st.qdd[3] = T(0);
   const double nu = s.moment_frequency;
   loads.b1 = T(s.moment_amplitude * std::sin(nu * t) * std::cos(nu * t));
-  loads.b2 = T(s.moment_amplitude * std::sin(nu * t - 3.14159265358979323846) * std::cos(nu * t));
+  loads.b2 = T(s.moment_amplitude * std::sin(nu * t - kPi) * std::cos(nu * t));
 }
 
 template void sample(const Scenario&, double, MechanismState<double>&, BladeMoments<double>&) noexcept;

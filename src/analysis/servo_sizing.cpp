@@ -1,5 +1,6 @@
 // Worst servo torque over a grid of steady states, split over std::threads
 // (servo_sizing.hpp).
+#include "swashplate/core/constants.hpp"
 #include "swashplate/analysis/servo_sizing.hpp"
 
 #include <algorithm>
@@ -14,7 +15,6 @@ namespace swashplate {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 double grid(double lo, double hi, int n, int i) { return n == 1 ? lo : lo + (hi - lo) * double(i) / double(n - 1); }
 

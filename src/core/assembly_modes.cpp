@@ -21,6 +21,7 @@
 #include <complex>
 
 #include "linalg.hpp"
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 
@@ -30,7 +31,6 @@ namespace {
 
 constexpr int kDegree = 16;        // degree bound of Res(alpha)
 constexpr int kSamples = 40;       // > 2 * kDegree, so the DFT is exact
-constexpr double kPi = 3.14159265358979323846;
 
 // Polynomials in h modulo G = h^2 + g1 h + g0, stored as u h + v.
 struct ModG {

@@ -1,5 +1,10 @@
-// describe(Status): the messages of the edges, in one place.
+// describe(Status): the messages of the edges, in one place. Every code of
+// core/errors.def has its case below: a new code that is not described here
+// fails the build (-Werror=switch).
+#include "swashplate/core/constants.hpp"
 #include "swashplate/io/describe.hpp"
+
+#pragma GCC diagnostic error "-Wswitch"
 
 #include <cmath>
 #include <cstdio>
@@ -63,7 +68,7 @@ std::string describe(const Status<double>& s, std::span<const std::string> input
       break;
     case Error::servo_travel_exceeded:
       m = "servo " + i + " travel exceeded: " + fmt("%.4g rad", std::abs(s.amount)) + " (" +
-          fmt("%.3g deg", std::abs(s.amount) * 57.29577951308232) +
+          fmt("%.3g deg", std::abs(s.amount) * (1 / kDeg)) +
           (s.amount > 0 ? ") above its maximum" : ") below its minimum");
       break;
     case Error::rocker_singular:
@@ -74,6 +79,11 @@ std::string describe(const Status<double>& s, std::span<const std::string> input
       break;
     case Error::blade_singular:
       m = "pitch horn of blade " + i + " tangent to its rod (singular, |cos| = " + fmt("%.3g", s.amount) + ")";
+      break;
+    case Error::mode_lost:
+      m = "tracking lost the working assembly mode (the plate pose jumped";
+      if (std::isfinite(s.amount) && s.amount > 0) m += " by " + fmt("%.3g", s.amount);
+      m += "): use the continuation from the reference, fk without a seed";
       break;
     case Error::not_converged:
       if (std::isfinite(s.amount) && s.amount < 1.0)

@@ -28,6 +28,7 @@ using SimTK::Stage;
 using SimTK::Transform;
 using SimTK::Vec3;
 
+// Its own pi: the reference shares no code with the library, constants included.
 constexpr double kPi = 3.14159265358979323846;
 
 // Largest closure-rate residuals evaluate() accepts (the velocity and

@@ -15,7 +15,6 @@
 using namespace swashplate;
 
 namespace {
-constexpr double kDeg = 0.017453292519943295;
 double deg(double r) { return r / kDeg; }
 
 void law(const char* name, const LawSummary& s, const MixerComparison& c, bool last) {

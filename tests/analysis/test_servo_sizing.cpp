@@ -11,7 +11,6 @@
 namespace swashplate {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 SizingGrid small_grid() {
   SizingGrid g;

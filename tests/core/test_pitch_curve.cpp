@@ -12,7 +12,6 @@
 namespace swashplate {
 namespace {
 
-[[maybe_unused]] constexpr double kDeg = 0.017453292519943295;
 
 [[maybe_unused]] PitchCommand<double> cyclic_command(double t0, double a, double psi) {
   return {t0, t0 + a * std::cos(psi), t0 + a * std::sin(psi)};

@@ -15,6 +15,7 @@
 #include "support/paper_motion.hpp"
 #include "support/printers.hpp"
 #include "support/test_util.hpp"
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
@@ -23,10 +24,10 @@
 using namespace swashplate;
 using swashplate::test::NoAllocScope;
 using swashplate::test::Sweep;
+using swashplate::kPi;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 template <class T>
 PoseTrig<T> trig_of(const PlatePose<T>& x) {

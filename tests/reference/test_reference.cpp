@@ -34,7 +34,6 @@ namespace {
 using reference::Guess;
 using reference::Result;
 using reference::SimbodyMechanism;
-constexpr double kPi = 3.14159265358979323846;
 
 // Table 1 with every optional mass switched on, so each body is exercised.
 Params heavy_params() {

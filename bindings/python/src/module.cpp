@@ -11,21 +11,12 @@ PYBIND11_MODULE(_swashplate, m) {
       "inputs broadcast over their leading dimensions and loop in C++.";
   m.attr("__version__") = SWASHPLATE_VERSION_STRING;
 
-  py::enum_<Error>(m, "Error", "Failure codes of the core (swashplate::Error).")
-      .value("none", Error::none)
-      .value("non_finite_input", Error::non_finite_input)
-      .value("invalid_model", Error::invalid_model)
-      .value("lower_rod_unreachable", Error::lower_rod_unreachable)
-      .value("upper_rod_unreachable", Error::upper_rod_unreachable)
-      .value("command_unreachable", Error::command_unreachable)
-      .value("rocker_singular", Error::rocker_singular)
-      .value("plate_singular", Error::plate_singular)
-      .value("blade_singular", Error::blade_singular)
-      .value("not_converged", Error::not_converged)
-      .value("invalid_argument", Error::invalid_argument)
-      .value("degenerate", Error::degenerate)
-      .value("servo_travel_exceeded", Error::servo_travel_exceeded)
-      .value("non_finite_result", Error::non_finite_result);
+  // One value per entry of the core's table (core/errors.def), with its meaning.
+  py::enum_<Error> error(m, "Error", "Failure codes of the core (swashplate::Error, core/errors.def).");
+  for (int k = 0; k < swashplate::kErrorCount; ++k) {
+    const Error e = Error(k);
+    error.value(swashplate::error_id(e), e, swashplate::error_meaning(e));
+  }
 
   swashplate::python::bind_params(m);
   swashplate::python::bind_kinematics(m);

@@ -33,6 +33,8 @@ class Error:
     degenerate: ClassVar[Error]
     servo_travel_exceeded: ClassVar[Error]
     non_finite_result: ClassVar[Error]
+    command_off_branch: ClassVar[Error]
+    mode_lost: ClassVar[Error]
     __members__: ClassVar[dict[str, Error]]
     def __init__(self, value: int) -> None: ...
     def __eq__(self, other: object) -> bool: ...

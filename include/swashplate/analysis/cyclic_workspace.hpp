@@ -14,16 +14,17 @@
 
 #include <vector>
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/limiter.hpp"
 
 namespace swashplate {
 
 struct WorkspaceOptions {
-  double collective_max = 12.0 * 0.017453292519943295;  // grid theta_0 in [-max, max]
+  double collective_max = 12.0 * kDeg;  // grid theta_0 in [-max, max]
   int collective_steps = 9;
   int directions = 72;                                   // psi = 2 pi k / directions
-  double search_max = 90.0 * 0.017453292519943295;       // largest magnitude tried (rad)
-  double scan_step = 0.25 * 0.017453292519943295;        // coarse scan step (rad)
+  double search_max = 90.0 * kDeg;       // largest magnitude tried (rad)
+  double scan_step = 0.25 * kDeg;        // coarse scan step (rad)
   double tolerance = 1e-10;                              // bisection width (rad)
   Variant variant = Variant::exact;
 };

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/linear_mixer.hpp"
 
 namespace swashplate {
@@ -15,9 +16,9 @@ namespace swashplate {
 // (cyclic_steps values, both ends), direction psi = 2 pi k / directions;
 // cmd = (theta_0, theta_0 + a cos psi, theta_0 + a sin psi) (limiter.hpp).
 struct CompareOptions {
-  double collective_max = 12.0 * 0.017453292519943295;
+  double collective_max = 12.0 * kDeg;
   int collective_steps = 9;  // odd: includes theta_0 = 0
-  double cyclic_max = 10.0 * 0.017453292519943295;
+  double cyclic_max = 10.0 * kDeg;
   int cyclic_steps = 11;
   int directions = 24;
   Variant variant = Variant::exact;  // closure of the exact mixer and of the coefficients

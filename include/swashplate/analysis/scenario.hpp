@@ -3,6 +3,7 @@
 // rates and accelerations, plus the blade-moment law.
 #pragma once
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/dynamics.hpp"
 
 namespace swashplate {
@@ -24,11 +25,11 @@ struct ServoTrajectory {
 
 struct Scenario {
   ServoTrajectory servo[3];
-  double rotor_speed = 5 * 3.14159265358979323846;  // theta_t_dot, rad/s (150 rpm)
+  double rotor_speed = 5 * kPi;  // theta_t_dot, rad/s (150 rpm)
   double rotor_phase = 0;                            // theta_t(0), rad
   // Blade moments M_b1 = A_m sin(nu t) cos(nu t), M_b2 = A_m sin(nu t - pi) cos(nu t).
   double moment_amplitude = 0.6;                      // A_m, N m
-  double moment_frequency = 3.14159265358979323846;   // nu, rad/s
+  double moment_frequency = kPi;   // nu, rad/s
   double t_begin = 0, t_end = 2, dt = 1e-3;           // s
 
   // The paper's example: phi1 = 0.4 sin(13t) cos(12t), phi2 = 0.5 sin(15t) cos(11t),

@@ -23,6 +23,7 @@
 // occurrence of the maximum). A general batch API is a separate issue.
 #pragma once
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/limiter.hpp"
 
@@ -35,9 +36,9 @@ inline constexpr double kNewtonMetrePerKgCm = 0.0980665;  // 1 kg cm = 0.0980665
 // are 1000-2000 rpm; collective +-12 deg and cyclic up to 10 deg, the usual
 // 3-D flight setup; blade pitching moments up to the paper's A_m = 0.6 N m.
 struct SizingGrid {
-  double collective_max = 12.0 * 0.017453292519943295;
+  double collective_max = 12.0 * kDeg;
   int collective_steps = 5;   // -12, -6, 0, 6, 12 deg
-  double cyclic_max = 10.0 * 0.017453292519943295;
+  double cyclic_max = 10.0 * kDeg;
   int cyclic_steps = 3;       // 0, 5, 10 deg
   int directions = 8;         // every 45 deg
   double rpm_min = 1000, rpm_max = 2000;

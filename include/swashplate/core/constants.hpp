@@ -1,8 +1,26 @@
-// Per-scalar tolerances of the core (Sophus-style): one place, so double and
-// float differ only here.
+// The constants of the library, one place per scalar (Sophus-style): pi and
+// the degree (from <numbers>), and the core's tolerances, so double and float
+// differ only here.
 #pragma once
 
+#include <numbers>
+
 namespace swashplate {
+
+template <class T>
+struct Constants {
+  static constexpr T pi = std::numbers::pi_v<T>;
+  static constexpr T two_pi = T(2) * std::numbers::pi_v<T>;
+  static constexpr T half_pi = std::numbers::pi_v<T> / T(2);
+  // One degree in radians, and one radian in degrees: for what people type
+  // and read (the API itself is in radians).
+  static constexpr T deg = std::numbers::pi_v<T> / T(180);
+  static constexpr T rad_to_deg = T(180) / std::numbers::pi_v<T>;
+};
+
+// Double-precision shorthands for the offline layers and the edges.
+inline constexpr double kPi = Constants<double>::pi;
+inline constexpr double kDeg = Constants<double>::deg;
 
 template <class T>
 struct Tolerance;

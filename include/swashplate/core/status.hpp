@@ -1,58 +1,41 @@
 // Status values of the real-time core (ruckig-style): every call returns one,
 // nothing throws, and a failure names its cause instead of producing NaN.
+// The codes and their meanings are the table core/errors.def.
 #pragma once
 
 #include <cstdint>
 
 namespace swashplate {
 
-// What went wrong. `Status::index` and `Status::amount` say where and how much;
-// their meaning per code is documented on each enumerator.
+// What went wrong. `Status::index` and `Status::amount` say where and how
+// much; their meaning per code is in core/errors.def (and docs/cli.md).
 enum class Error : std::uint8_t {
-  none = 0,
-  // An input was NaN or infinite. index: position of the first bad input (1-based).
-  non_finite_input,
-  // The model was built from parameters that fail validate().
-  invalid_model,
-  // Lower rod B_iC_i cannot span between its plate ball and the rocker circle.
-  // index: rod i (1..3); amount: signed length mismatch (m), > 0 the rod is
-  // too long by that much, < 0 too short.
-  lower_rod_unreachable,
-  // Upper rod D_iE_i cannot span between the ring ball and the pitch-horn circle.
-  // index: blade i (1..2); amount: signed length mismatch (m), as above.
-  upper_rod_unreachable,
-  // A pitch command has no pose: index 1 collective, 2 az0, 3 az90;
-  // amount: signed length mismatch of the upper rod (m), as above.
-  command_unreachable,
-  // The rocker i is tangent to its rod (serial singularity, paper: A_iC_i x C_iB_i
-  // has no component on the rocker axis). index: rocker i; amount: |cos| of the angle.
-  rocker_singular,
-  // The plate's constraint matrix is singular (parallel singularity of the NR-SM).
-  // amount: condition-number estimate.
-  plate_singular,
-  // The horn of blade i is tangent to its upper rod. index: blade i.
-  blade_singular,
-  // An iterative solve did not converge. amount: final residual (m).
-  not_converged,
-  // A time series or grid argument makes no sense (non-positive step, ...).
-  invalid_argument,
-  // The all-modes solver met a degenerate elimination (resultant vanishes
-  // identically), so completeness cannot be proved.
-  degenerate,
-  // The mixer's servo angle lies outside the servo's travel (Params::servo).
-  // index: servo i (1..3); amount: signed excess (rad), > 0 above the maximum.
-  servo_travel_exceeded,
-  // Finite inputs so far beyond any physical range that a result overflowed
-  // (e.g. rates of 1e154 rad/s squared in a bias term). Never returned as ok.
-  non_finite_result,
-  // A pitch command past the pitch horn's dead point: a pose closes that
-  // blade loop, but in its other assembly mode, so the blade would not take
-  // the commanded pitch. index: 1 collective, 2 az0, 3 az90.
-  command_off_branch,
+#define SWASHPLATE_ERROR(id, C_ID, value, exit_class, name, meaning) id = value,
+#include "swashplate/core/errors.def"
+#undef SWASHPLATE_ERROR
 };
 
-// Human-readable name of an error code (static storage, real-time safe).
+// How many codes there are (values 0 .. kErrorCount - 1, all used).
+inline constexpr int kErrorCount = 0
+#define SWASHPLATE_ERROR(id, C_ID, value, exit_class, name, meaning) +1
+#include "swashplate/core/errors.def"
+#undef SWASHPLATE_ERROR
+    ;
+
+// Whose fault a failure is: the input's (a caller's mistake) or the
+// mechanism's (it cannot do what was asked). The command line maps them to
+// exit statuses 2 and 3.
+enum class ErrorClass : std::uint8_t { input, mechanism };
+
+// Short human-readable name of a code ("lower rod cannot reach"; static
+// storage, real-time safe).
 const char* to_string(Error e) noexcept;
+// The enumerator's identifier ("lower_rod_unreachable"): the name used by the
+// command line's machine output, the Python enum and the documentation.
+const char* error_id(Error e) noexcept;
+// What the code means, with the meaning of index and amount.
+const char* error_meaning(Error e) noexcept;
+ErrorClass error_class(Error e) noexcept;
 
 template <class T>
 struct Status {
