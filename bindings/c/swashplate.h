@@ -38,7 +38,9 @@ extern "C" {
 #define SWP_E_NON_FINITE_RESULT 13    /* finite inputs so large that a result overflowed */
 #define SWP_E_COMMAND_OFF_BRANCH 14   /* a pitch command past the pitch horn's dead point */
 #define SWP_E_MODE_LOST 15            /* tracking jumped to another assembly mode */
-#define SWP_STATUS_COUNT 16           /* number of codes: 0 .. SWP_STATUS_COUNT - 1 */
+#define SWP_E_CLOSURE_UNSUPPORTED 16  /* the paper closure on a rotor that is not the paper's */
+#define SWP_E_NO_MASS_DATA 17         /* dynamics on a model without mass data */
+#define SWP_STATUS_COUNT 18           /* number of codes: 0 .. SWP_STATUS_COUNT - 1 */
 
 /* Rotating-closure variant (swashplate::Variant). */
 #define SWP_VARIANT_EXACT 0 /* the 3-D closure (default) */

@@ -1,20 +1,19 @@
-// Inverse dynamics by virtual work (paper section 2.3; MODEL.md "Inverse dynamics").
+// Inverse dynamics by virtual work (docs/model.md, section 5).
 //
-// Intermediate coordinates y = (phi_1..3, h, alpha, beta, theta_t, theta_b1, theta_b2).
-// Every body's CoM velocity and angular velocity are linear in y_dot with simple
-// partial velocities (cross products below), so its wrench
-//   f = m g - m a_cm,   n = -I w_dot - w x (I w)                         (eq. 54)
-// contributes the generalized force Q_y = (dv/dy_dot)^T f + (dw/dy_dot)^T n.
-// The constraints are eliminated by mapping y onto q = (phi, theta_t) with the
-// kinematic Jacobians (eq. 55-58): x_dot = J_NR^-1 phi_dot,
-// theta_b_dot = J_Rx x_dot + J_Rt theta_t_dot.
+// Intermediate coordinates y = (phi_1..4, h, alpha, beta, theta_t, theta_1..8)
+// (the model's n servos and n_b blades used). Every body's CoM velocity and
+// angular velocity are linear in y_dot with simple partial velocities
+// (cross products below), so its wrench
+//   f = m g - m a_cm,   n = -I w_dot - w x (I w)                      (eq. 5.1)
+// contributes the generalised force Q_y = (dv/dy_dot)^T f + (dw/dy_dot)^T n.
+// The constraints are eliminated with the kinematic Jacobians (eq. 5.2):
+// phi_dot = J x_dot, theta_dot = J_Rx x_dot + J_Rt theta_t_dot.
 #include "swashplate/core/dynamics.hpp"
 
 #include <cmath>
 
 #include "linalg.hpp"
 #include "swashplate/core/geometry.hpp"
-#include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
 
@@ -22,7 +21,7 @@ namespace swashplate {
 
 const char* to_string(Part p) noexcept {
   switch (p) {
-    case Part::rockers: return "rockers";
+    case Part::arms: return "arms";
     case Part::plate: return "plate";
     case Part::ring: return "ring";
     case Part::grips: return "grips";
@@ -39,24 +38,23 @@ namespace {
 
 using Index = int;
 // Positions of the coordinates in y.
-constexpr Index kPhi = 0, kX = 3, kT = 6, kB = 7, kY = 9;
+constexpr Index kPhi = 0, kX = 4, kT = 7, kB = 8, kY = 16;
 
 template <class T>
 using VecY = Eigen::Matrix<T, kY, 1>;
 
 // Everything the dynamics needs at one state, evaluated once.
 template <class T>
-struct Workspace {
-  NrLoops<T> nr;
-  RotorLoops<T> rl;
-  Mat24<T> JR;
-  Mat3<T> Minv;                   // M^-1 of the NR-SM constraint rows
-  Vec3<T> phi, phid, phidd;
-  T theta, td, tdd;  // theta_t and its rates
-  T ct, st;          // cos, sin theta_t
+struct StateEvaluation {
+  PlateLoops<T> plate;
+  RotorLoops<T> rotor;
+  RotorJacobian<T> JR;
+  Eigen::Matrix<T, 3, 4> Minv;  // x_dot = Minv diag(delta) phi_dot
+  ServoVector<T> phid, phidd;
+  T td, tdd;  // theta_t rates
 };
 
-// Generalized forces of one body, split into inertia and gravity.
+// Generalised forces of one body, split into inertia and gravity.
 template <class T>
 struct BodyForces {
   VecY<T> inertia = VecY<T>::Zero();
@@ -66,8 +64,8 @@ struct BodyForces {
 // Adds the virtual work of a rigid body whose CoM velocity is sum_k Jv_k y_dot_k
 // and angular velocity sum_k Jw_k y_dot_k over the listed coordinates k.
 template <class T, int N>
-void add_rigid(BodyForces<T>& out, const Index (&k)[N], const Vec3<T> (&Jv)[N], const Vec3<T> (&Jw)[N],
-               T mass, const Vec3<T>& g, const Vec3<T>& a, const Vec3<T>& n) {
+void add_rigid(BodyForces<T>& out, const Index (&k)[N], const Vec3<T> (&Jv)[N], const Vec3<T> (&Jw)[N], T mass,
+               const Vec3<T>& g, const Vec3<T>& a, const Vec3<T>& n) {
   const Vec3<T> fi = -mass * a, fg = mass * g;
   for (int j = 0; j < N; ++j) {
     out.inertia[k[j]] += Jv[j].dot(fi) + Jw[j].dot(n);
@@ -75,48 +73,44 @@ void add_rigid(BodyForces<T>& out, const Index (&k)[N], const Vec3<T> (&Jv)[N], 
   }
 }
 
-// Inertia torque -I w_dot - w x (I w) of a body with principal moments `I` in frame R.
+// Inertia torque -I w_dot - w x (I w) of a body whose tensor `Ib` (about its
+// CoM, body frame) is turned into {G} by R.
 template <class T>
-Vec3<T> inertia_torque(const Mat3<T>& R, const Vec3<T>& I, const Vec3<T>& w, const Vec3<T>& wd) {
+Vec3<T> inertia_torque(const Mat3<T>& R, const Mat3<T>& Ib, const Vec3<T>& w, const Vec3<T>& wd) {
   const Vec3<T> wb = R.transpose() * w, wdb = R.transpose() * wd;
-  const Vec3<T> Iw = I.cwiseProduct(wb);
-  return R * (-I.cwiseProduct(wdb) - wb.cross(Iw));
+  return R * (-(Ib * wdb) - wb.cross(Ib * wb));
 }
 
-// Motion of the blade frame R_bi = Ry(psi_i) Rz(theta_bi) about the hub
-// centre Q (MODEL.md): w = theta_t_dot e_y + theta_b_dot u_i. Shared by the
-// grip and the blade of that side.
+// Motion of the grip frame R_bk = Ry(psi_k) Rot(u, theta_k) about the hub
+// centre Q: w = theta_t_dot e_y + theta_dot u_k. Shared by grip and blade.
 template <class T>
-struct BladeFrame {
+struct GripFrame {
   Mat3<T> R;
   Vec3<T> u, w, wd;
-  int i;
+  int k;
 };
 
 template <class T>
-BladeFrame<T> blade_frame(const BladeLoop<T>& b, int i, T td, T tdd, T thd, T thdd) {
-  BladeFrame<T> f;
-  f.i = i;
-  // Ry(psi) Rz(theta) written out.
-  f.R << b.cpsi * b.cth, -b.cpsi * b.sth, b.spsi,  //
-      b.sth, b.cth, T(0),                           //
-      -b.spsi * b.cth, b.spsi * b.sth, b.cpsi;
-  f.u = geom::feathering_axis(b.cpsi, b.spsi);
+GripFrame<T> grip_frame(const RotorModel<T>& r, const BladeLoop<T>& b, int k, T td, T tdd, T thd, T thdd) {
+  GripFrame<T> f;
+  f.k = k;
+  f.R = geom::grip_rotation(r, b.cpsi, b.spsi, b.cth, b.sth);
+  f.u = b.axis;
   const Vec3<T> ey = geom::ey<T>();
   f.w = td * ey + thd * f.u;
   f.wd = tdd * ey + thdd * f.u + thd * td * ey.cross(f.u);
   return f;
 }
 
-// Grip or blade: CoM at Q + R_bi com, turning with the blade frame (eq. 64-70).
+// Grip or blade: CoM at Q + R_bk com, turning with the grip frame.
 template <class T>
-void add_blade_body(BodyForces<T>& out, const BodyMass<T>& body, const BladeFrame<T>& f, const Vec3<T>& g) {
-  if (body.mass == T(0) && body.inertia.isZero()) return;
+void add_blade_body(BodyForces<T>& out, const BodyInertia<T>& body, const GripFrame<T>& f, const Vec3<T>& g) {
+  if (body.empty()) return;
   const Vec3<T> rho = f.R * body.com;
   const Vec3<T> ey = geom::ey<T>();
   const Vec3<T> a = f.wd.cross(rho) + f.w.cross(f.w.cross(rho));
-  const Vec3<T> n = inertia_torque(f.R, body.inertia, f.w, f.wd);
-  const Index k[2] = {kT, Index(kB + f.i)};
+  const Vec3<T> n = inertia_torque(f.R, body.tensor, f.w, f.wd);
+  const Index k[2] = {kT, Index(kB + f.k)};
   const Vec3<T> Jv[2] = {ey.cross(rho), f.u.cross(rho)};
   const Vec3<T> Jw[2] = {ey, f.u};
   add_rigid(out, k, Jv, Jw, body.mass, g, a, n);
@@ -126,162 +120,189 @@ void add_blade_body(BodyForces<T>& out, const BodyMass<T>& body, const BladeFram
 // m/6 (|v_P|^2 + v_P.v_S + |v_S|^2), so the inertia force on delta P is
 // -m/3 a_P - m/6 a_S (and symmetrically), gravity m g / 2 at each end.
 template <class T>
-void rod_end_forces(T mass, const Vec3<T>& g, const Vec3<T>& aP, const Vec3<T>& aS, Vec3<T>& fiP,
-                    Vec3<T>& fiS, Vec3<T>& fg) {
+void rod_end_forces(T mass, const Vec3<T>& g, const Vec3<T>& aP, const Vec3<T>& aS, Vec3<T>& fiP, Vec3<T>& fiS,
+                    Vec3<T>& fg) {
   fiP = -mass * (aP / T(3) + aS / T(6));
   fiS = -mass * (aP / T(6) + aS / T(3));
   fg = mass * g / T(2);
 }
 
 template <class T>
-void accumulate(const Model<T>& m, const Workspace<T>& w, const DependentMotion<T>& dm, const BladeMoments<T>& loads,
-                BodyForces<T> (&parts)[kPartCount]) {
-  const NrLoops<T>& nr = w.nr;
+void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentMotion<T>& dm,
+                const BladeMoments<T>& loads, BodyForces<T> (&parts)[kPartCount]) {
+  const PlateLoops<T>& pl = w.plate;
+  const RotorLoops<T>& rl = w.rotor;
   const Vec3<T> g(T(0), -m.gravity, T(0));
   const Vec3<T> ez = geom::ez<T>(), ey = geom::ey<T>();
   const Vec3<T>& xd = dm.x_dot;
   const Vec3<T>& xdd = dm.x_ddot;
+  const int n = m.servo_count, nb = m.rotor.blades;
 
-  // Rockers: w = -phi_dot e_z (the rocker axis is -Z0, MODEL.md), CoM at
-  // A_i + c_i (-cos phi, sin phi, 0). eq. 59-62.
-  for (int i = 0; i < 3; ++i) {
-    const Vec3<T> rho = m.rocker_com[i] * Vec3<T>(-nr.cphi[i], nr.sphi[i], T(0));
-    const Vec3<T> t = -ez.cross(rho);
+  // Servo arms: w = phi_dot a_i, CoM at K_m + cos(phi) u_m + sin(phi) w_m.
+  for (int i = 0; i < n; ++i) {
+    const ServoModel<T>& s = m.servo[i];
+    if (s.mass == T(0) && s.inertia == T(0)) continue;
+    const Vec3<T> rho = pl.cphi[i] * s.u_m + pl.sphi[i] * s.w_m;
+    const Vec3<T> t = s.axis.cross(rho);
     const Vec3<T> a = w.phidd[i] * t - w.phid[i] * w.phid[i] * rho;
-    const Vec3<T> n = m.rocker_Iz[i] * w.phidd[i] * ez;  // -I w_dot with w_dot = -phi_ddot e_z
+    const Vec3<T> nt = -s.inertia * w.phidd[i] * s.axis;  // -I w_dot, w_dot = phi_ddot a
     const Index k[1] = {Index(kPhi + i)};
     const Vec3<T> Jv[1] = {t};
-    const Vec3<T> Jw[1] = {-ez};
-    add_rigid(parts[int(Part::rockers)], k, Jv, Jw, m.rocker_mass[i], g, a, n);
+    const Vec3<T> Jw[1] = {s.axis};
+    add_rigid(parts[int(Part::arms)], k, Jv, Jw, s.mass, g, a, nt);
   }
 
   // Plate: CoM O' (velocity h_dot e_y), w_NR = alpha_dot e_z + beta_dot u_beta.
-  const Vec3<T> wn = plate_omega(nr.pose, xd);
-  const Vec3<T> wnd = plate_omega(nr.pose, xdd) + plate_omega_bias(nr.pose, xd);
-  {
+  const Vec3<T> wn = plate_omega(pl.pose, xd);
+  const Vec3<T> wnd = plate_omega(pl.pose, xdd) + plate_omega_bias(pl.pose, xd);
+  if (!m.plate.empty()) {
     const Vec3<T> a = xdd[0] * ey;
-    const Vec3<T> n = inertia_torque(nr.R, m.plate.inertia, wn, wnd);
+    const Vec3<T> nt = inertia_torque(pl.R, m.plate.tensor, wn, wnd);
     const Index k[3] = {kX, kX + 1, kX + 2};
     const Vec3<T> Jv[3] = {ey, Vec3<T>::Zero(), Vec3<T>::Zero()};
-    const Vec3<T> Jw[3] = {Vec3<T>::Zero(), ez, nr.u_beta};
-    add_rigid(parts[int(Part::plate)], k, Jv, Jw, m.plate.mass, g, a, n);
+    const Vec3<T> Jw[3] = {Vec3<T>::Zero(), ez, pl.beta_axis};
+    add_rigid(parts[int(Part::plate)], k, Jv, Jw, m.plate.mass, g, a, nt);
   }
 
-  // Ring: R_R = R_NR Ry(theta_t), w_R = w_NR + theta_t_dot n (MODEL.md, eq. 23).
-  {
-    Mat3<T> Ry;
-    Ry << w.ct, T(0), w.st, T(0), T(1), T(0), -w.st, T(0), w.ct;
-    const Mat3<T> RR = nr.R * Ry;
-    const Vec3<T> wr = wn + w.td * nr.n;
-    const Vec3<T> wrd = wnd + w.tdd * nr.n + w.td * wn.cross(nr.n);
+  // Ring: same centre, its own spin (eq. 3.3).
+  if (!m.rotor.ring.empty()) {
+    const Vec3<T> wr = ring_omega(rl, xd, w.td);
+    const Vec3<T> wrd = ring_omega(rl, xdd, w.tdd) + ring_omega_bias(rl, xd, w.td);
     const Vec3<T> a = xdd[0] * ey;
-    const Vec3<T> n = inertia_torque(RR, m.ring.inertia, wr, wrd);
+    const Vec3<T> nt = inertia_torque(rl.ring_R, m.rotor.ring.tensor, wr, wrd);
     const Index k[4] = {kX, kX + 1, kX + 2, kT};
     const Vec3<T> Jv[4] = {ey, Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero()};
-    const Vec3<T> Jw[4] = {Vec3<T>::Zero(), ez, nr.u_beta, nr.n};
-    add_rigid(parts[int(Part::ring)], k, Jv, Jw, m.ring.mass, g, a, n);
+    const Vec3<T> Jw[4] = {Vec3<T>::Zero(), rl.ring_W.col(1), rl.ring_W.col(2), rl.ring_W.col(3)};
+    add_rigid(parts[int(Part::ring)], k, Jv, Jw, m.rotor.ring.mass, g, a, nt);
   }
 
-  // Blade grips and blades (eq. 64-70).
-  for (int i = 0; i < 2; ++i) {
-    const BladeFrame<T> f = blade_frame(w.rl.blade[i], i, w.td, w.tdd, dm.pitch_dot[i], dm.pitch_ddot[i]);
-    add_blade_body(parts[int(Part::grips)], m.grip, f, g);
-    add_blade_body(parts[int(Part::blades)], m.blade, f, g);
-  }
-
-  // Lower rods B_i C_i (beyond the paper): ends on the plate and the rocker tip.
-  if (m.lower_rod_mass > T(0)) {
-    BodyForces<T>& P = parts[int(Part::lower_rods)];
-    for (int i = 0; i < 3; ++i) {
-      const Vec3<T> aB = nr.dB[i] * xdd + plate_point_bias(nr.pose, xd, nr.p[i]);
-      const Vec3<T> aC = nr.dC[i] * w.phidd[i] + nr.d2C[i] * w.phid[i] * w.phid[i];
-      Vec3<T> fB, fC, fg;
-      rod_end_forces(m.lower_rod_mass, g, aB, aC, fB, fC, fg);
-      P.inertia.template segment<3>(kX) += nr.dB[i].transpose() * fB;
-      P.gravity.template segment<3>(kX) += nr.dB[i].transpose() * fg;
-      P.inertia[kPhi + i] += nr.dC[i].dot(fC);
-      P.gravity[kPhi + i] += nr.dC[i].dot(fg);
+  // Blade grips and blades.
+  if (!m.rotor.grip.empty() || !m.rotor.blade.empty()) {
+    for (int k = 0; k < nb; ++k) {
+      const GripFrame<T> f = grip_frame(m.rotor, rl.blade[k], k, w.td, w.tdd, dm.pitch_dot[k], dm.pitch_ddot[k]);
+      add_blade_body(parts[int(Part::grips)], m.rotor.grip, f, g);
+      add_blade_body(parts[int(Part::blades)], m.rotor.blade, f, g);
     }
   }
 
-  // Upper rods D_i E_i: ends on the ring ball (of the variant's closure) and the horn.
-  if (m.upper_rod_mass > T(0)) {
+  // Pushrods B_i C_i: ends on the plate and the arm ball.
+  for (int i = 0; i < n; ++i) {
+    const T mass = m.servo[i].rod_mass;
+    if (!(mass > T(0))) continue;
+    BodyForces<T>& P = parts[int(Part::lower_rods)];
+    const Vec3<T> aB = pl.dB[i] * xdd + plate_point_bias(pl.pose, xd, pl.p[i]);
+    const Vec3<T> aC = pl.dC[i] * w.phidd[i] + pl.d2C[i] * w.phid[i] * w.phid[i];
+    Vec3<T> fB, fC, fg;
+    rod_end_forces(mass, g, aB, aC, fB, fC, fg);
+    P.inertia.template segment<3>(kX) += pl.dB[i].transpose() * fB;
+    P.gravity.template segment<3>(kX) += pl.dB[i].transpose() * fg;
+    P.inertia[kPhi + i] += pl.dC[i].dot(fC);
+    P.gravity[kPhi + i] += pl.dC[i].dot(fg);
+  }
+
+  // Pitch links D_k E_k: ends on the ring ball (of the closure) and the horn.
+  if (m.rotor.link_mass > T(0)) {
     BodyForces<T>& P = parts[int(Part::upper_rods)];
     Vec4<T> qdd;
     qdd << xdd, w.tdd;
-    for (int i = 0; i < 2; ++i) {
-      const BladeLoop<T>& b = w.rl.blade[i];
-      const Vec3<T> aD = b.dD * qdd + ring_ball_bias(m, w.rl, i, xd, w.td);
-      const Vec3<T> aE = b.dE_pitch * dm.pitch_ddot[i] + b.dE_psi * w.tdd +
-                         horn_ball_bias(m, b, dm.pitch_dot[i], w.td);
+    for (int k = 0; k < nb; ++k) {
+      const BladeLoop<T>& b = rl.blade[k];
+      const Vec3<T> aD = b.dD * qdd + ring_ball_bias(m, rl, k, xd, w.td);
+      const Vec3<T> aE = b.dE_pitch * dm.pitch_ddot[k] + b.dE_psi * w.tdd + horn_ball_bias(b, dm.pitch_dot[k], w.td);
       Vec3<T> fD, fE, fg;
-      rod_end_forces(m.upper_rod_mass, g, aD, aE, fD, fE, fg);
-      const Eigen::Matrix<T, 4, 1> qD = b.dD.transpose() * fD, qDg = b.dD.transpose() * fg;
+      rod_end_forces(m.rotor.link_mass, g, aD, aE, fD, fE, fg);
+      const Vec4<T> qD = b.dD.transpose() * fD, qDg = b.dD.transpose() * fg;
       P.inertia.template segment<3>(kX) += qD.template head<3>();
       P.gravity.template segment<3>(kX) += qDg.template head<3>();
       P.inertia[kT] += qD[3] + b.dE_psi.dot(fE);
       P.gravity[kT] += qDg[3] + b.dE_psi.dot(fg);
-      P.inertia[kB + i] += b.dE_pitch.dot(fE);
-      P.gravity[kB + i] += b.dE_pitch.dot(fg);
+      P.inertia[kB + k] += b.dE_pitch.dot(fE);
+      P.gravity[kB + k] += b.dE_pitch.dot(fg);
     }
   }
 
-  // Blade hinge moments about +u_i do virtual work M_bi delta theta_bi.
-  parts[int(Part::loads)].inertia[kB] += loads.b1;
-  parts[int(Part::loads)].inertia[kB + 1] += loads.b2;
+  // Blade moments about +u_k do virtual work M_bk delta theta_k.
+  for (int k = 0; k < nb; ++k) parts[int(Part::loads)].inertia[kB + k] += loads[k];
+}
+
+// The plate pose at a state: tracking from the seed (with the mode-jump
+// check), else continuation from the design pose.
+template <class T>
+Status<T> solve_pose(const Model<T>& m, const MechanismState<T>& s, const ServoVector<T>& cphi,
+                     const ServoVector<T>& sphi, const TrackingSeed<T>* seed, PlatePose<T>& x, PoseTrig<T>& t) noexcept {
+  ServoAngles<T> phi;
+  phi.phi = s.phi;
+  if (seed) {
+    // Fast path: one Newton from the guess, kept when the servos moved by
+    // less than a continuation step and the pose did not jump.
+    T dphi = 0;
+    for (int i = 0; i < m.servo_count; ++i) dphi = std::max(dphi, std::abs(s.phi[i] - seed->phi[i]));
+    if (dphi <= kContinuationStep<T> && track_pose(m, cphi, sphi, seed->guess, x, t)) {
+      const T jump = std::max(std::abs(x.h - seed->pose.h) / m.scale_rod,
+                              std::max(std::abs(x.alpha - seed->pose.alpha), std::abs(x.beta - seed->pose.beta)));
+      if (jump <= T(0.3)) return Status<T>::success();
+    }
+    const Status<T> st = follow_pose(m, seed->phi, seed->pose, phi, x, &seed->guess);
+    if (!st) return st;
+  } else {
+    const Status<T> st = direct_kinematics(m, phi, x);
+    if (!st) return st;
+  }
+  t = geom::trig(x);
+  return Status<T>::success();
 }
 
 // Solve the dependent motion at a state and keep the evaluated loops.
 template <class T>
-Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Variant v, const PlatePose<T>& seed,
-                       Workspace<T>& w, DependentMotion<T>& out) noexcept {
+Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Closure c, const TrackingSeed<T>* seed,
+                       StateEvaluation<T>& w, DependentMotion<T>& out) noexcept {
   if (!m.valid) return Status<T>::fail(Error::invalid_model);
-  for (int k = 0; k < 4; ++k) {
-    if (!std::isfinite(s.q[k])) return Status<T>::fail(Error::non_finite_input, 1 + k);
-    if (!std::isfinite(s.qd[k])) return Status<T>::fail(Error::non_finite_input, 5 + k);
-    if (!std::isfinite(s.qdd[k])) return Status<T>::fail(Error::non_finite_input, 9 + k);
+  const int n = m.servo_count;
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(s.phi[i])) return Status<T>::fail(Error::non_finite_input, 1 + i);
+    if (!std::isfinite(s.phi_dot[i])) return Status<T>::fail(Error::non_finite_input, 1 + (n + 1) + i);
+    if (!std::isfinite(s.phi_ddot[i])) return Status<T>::fail(Error::non_finite_input, 1 + 2 * (n + 1) + i);
   }
-  if (!all_finite(seed)) return Status<T>::fail(Error::non_finite_input, 13);
-  w.phi = s.q.template head<3>();
-  w.phid = s.qd.template head<3>();
-  w.phidd = s.qdd.template head<3>();
-  w.theta = s.q[3];
-  w.td = s.qd[3];
-  w.tdd = s.qdd[3];
+  if (!std::isfinite(s.azimuth)) return Status<T>::fail(Error::non_finite_input, 1 + n);
+  if (!std::isfinite(s.azimuth_rate)) return Status<T>::fail(Error::non_finite_input, 1 + (n + 1) + n);
+  if (!std::isfinite(s.azimuth_accel)) return Status<T>::fail(Error::non_finite_input, 1 + 2 * (n + 1) + n);
+  if (seed && (!all_finite(seed->pose) || !all_finite(seed->guess) || !seed->phi.phi.allFinite()))
+    return Status<T>::fail(Error::non_finite_input, 1 + 3 * (n + 1));
+  w.phid = s.phi_dot;
+  w.phidd = s.phi_ddot;
+  w.td = s.azimuth_rate;
+  w.tdd = s.azimuth_accel;
 
-  // Every sine and cosine once: servo angles, rotor azimuth, then the pose's
-  // come out of the tracking.
-  Vec3<T> cphi, sphi;
-  for (int i = 0; i < 3; ++i) cphi[i] = std::cos(w.phi[i]), sphi[i] = std::sin(w.phi[i]);
-  w.ct = std::cos(w.theta);
-  w.st = std::sin(w.theta);
+  // Every sine and cosine once: servo angles, rotor azimuth, then the pose's.
+  ServoVector<T> cphi = ServoVector<T>::Zero(), sphi = ServoVector<T>::Zero();
+  for (int i = 0; i < n; ++i) cphi[i] = std::cos(s.phi[i]), sphi[i] = std::sin(s.phi[i]);
+  const T ct = std::cos(s.azimuth), st = std::sin(s.azimuth);
 
-  // Plate pose: tracking from the seed, else continuation from the reference.
   DependentMotion<T> dm;
   PoseTrig<T> x;
-  if (!track_pose(m, cphi, sphi, seed, dm.pose, x)) {
+  Status<T> r = solve_pose(m, s, cphi, sphi, seed, dm.pose, x);
+  if (!r) return r;
+  evaluate_loops(m, x, cphi, sphi, w.plate);
+  r = pose_accelerations(w.plate, m, w.phid, w.phidd, dm.x_dot, dm.x_ddot, &w.Minv);
+  if (!r) return r;
+  if (n == 4) {
     ServoAngles<T> phi;
-    phi.phi = w.phi;
-    const Status<T> st = direct_kinematics(m, phi, dm.pose);
-    if (!st) return st;
-    x = geom::trig(dm.pose);
+    phi.phi = s.phi;
+    dm.binding = binding(m, dm.pose, phi);
   }
-  evaluate_loops(m, x, cphi, sphi, w.nr);
-  Status<T> st = nr_pose_accelerations(w.nr, w.phid, w.phidd, dm.x_dot, dm.x_ddot, &w.Minv);
-  if (!st) return st;
 
-  // Blade pitches, rates (eq. 44-47) and accelerations (eq. 52).
-  st = blade_pitch(m, x, w.ct, w.st, v, dm.pitch, &w.rl);
-  if (!st) return st;
-  st = rotor_jacobian(w.rl, w.JR);
-  if (!st) return st;
+  // Blade pitches, rates and accelerations (eq. 3.6-3.7).
+  r = blade_pitch(m, x, ct, st, c, dm.pitch, &w.rotor);
+  if (!r) return r;
+  r = rotor_jacobian(w.rotor, w.JR);
+  if (!r) return r;
   Vec4<T> qd, qdd;
   qd << dm.x_dot, w.td;
   qdd << dm.x_ddot, w.tdd;
   dm.pitch_dot = w.JR * qd;
-  Vec2<T> xi;
-  st = rotor_bias(m, w.rl, dm.x_dot, w.td, xi, &dm.pitch_dot);
-  if (!st) return st;
+  BladeVector<T> xi;
+  r = rotor_bias(m, w.rotor, dm.x_dot, w.td, xi, &dm.pitch_dot);
+  if (!r) return r;
   dm.pitch_ddot = w.JR * qdd + xi;
   // Finite inputs far beyond any physical range can still overflow.
   if (!dm.pitch_dot.allFinite() || !dm.pitch_ddot.allFinite()) return Status<T>::fail(Error::non_finite_result);
@@ -289,56 +310,78 @@ Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Variant v,
   return Status<T>::success();
 }
 
-// The linear map from generalized forces on y to the actuators and the shaft
-// (eq. 58, 63, 71): tau = -(Q_phi + A (Q_x + J_Rx^T Q_b)) with A = K^T,
-// K = J_NR^-1 = M^-1 diag(delta); tau_t = -(Q_t + J_Rt^T Q_b). Built once,
-// applied to every body's forces.
+// The linear maps from generalised forces on y to the pose force
+// Q_x(total) = J^T Q_phi + Q_x + J_Rx^T Q_b (3 x kY) and to the actuators
+// (eq. 5.3-5.4), built once and applied to every body's forces:
+//   tau   = -A Q_x(total), A = J (J^T J)^-1 = diag(delta) Minv^T
+//           (3 servos: A J^T = I, so tau = -(Q_phi + A (Q_x + J_Rx^T Q_b)));
+//   tau_t = -(Q_t + J_Rt^T Q_b).
 template <class T>
-Eigen::Matrix<T, 4, kY> actuator_map(const Workspace<T>& w) noexcept {
-  const Mat3<T> A = w.nr.delta.asDiagonal() * w.Minv.transpose();
-  Eigen::Matrix<T, 4, kY> G = Eigen::Matrix<T, 4, kY>::Zero();
-  G.template block<3, 3>(0, kPhi) = -Mat3<T>::Identity();
-  G.template block<3, 3>(0, kX) = -A;
-  G.template block<3, 2>(0, kB) = -A * w.JR.template leftCols<3>().transpose();
-  G(3, kT) = T(-1);
-  G.template block<1, 2>(3, kB) = -w.JR.col(3).transpose();
+struct ActuatorMap {
+  Eigen::Matrix<T, 3, kY> pose;      // Q_y -> Q_x(total)
+  Eigen::Matrix<T, 5, kY> torques;   // Q_y -> (tau_1..4, tau_t)
+};
+
+template <class T>
+ActuatorMap<T> actuator_map(const Model<T>& m, const StateEvaluation<T>& w) noexcept {
+  const int n = m.servo_count, nb = m.rotor.blades;
+  Eigen::Matrix<T, 4, 3> A = Eigen::Matrix<T, 4, 3>::Zero();
+  Eigen::Matrix<T, 4, 3> J = Eigen::Matrix<T, 4, 3>::Zero();
+  for (int i = 0; i < n; ++i) {
+    A.row(i) = w.plate.delta[i] * w.Minv.col(i).transpose();
+    J.row(i) = w.plate.M.row(i) / w.plate.delta[i];
+  }
+  ActuatorMap<T> G;
+  G.pose.setZero();
+  G.torques.setZero();
+  G.pose.template block<3, 4>(0, kPhi) = J.transpose();
+  G.pose.template block<3, 3>(0, kX) = Mat3<T>::Identity();
+  for (int k = 0; k < nb; ++k) G.pose.col(kB + k) = w.JR.row(k).template head<3>().transpose();
+  // tau = -A Q_x(total); for 3 servos the phi block is exactly -I.
+  G.torques.template topRows<4>() = -A * G.pose;
+  if (n == 3) G.torques.template block<3, 3>(0, kPhi) = -Mat3<T>::Identity();
+  G.torques(4, kT) = T(-1);
+  for (int k = 0; k < nb; ++k) G.torques(4, kB + k) = -w.JR(k, 3);
   return G;
 }
 
 template <class T>
-Torques<T> to_actuators(const Eigen::Matrix<T, 4, kY>& G, const VecY<T>& Q) noexcept {
+Torques<T> to_actuators(const ActuatorMap<T>& G, const VecY<T>& Q) noexcept {
   // Massless parts (rods by default) and the loads' gravity are exactly zero.
   if ((Q.array() == T(0)).all()) return Torques<T>{};
-  const Vec4<T> t = G * Q;
+  const Eigen::Matrix<T, 5, 1> t = G.torques * Q;
   Torques<T> r;
-  r.tau = t.template head<3>();
-  r.tau_t = t[3];
+  r.tau = t.template head<4>();
+  r.tau_t = t[4];
+  r.pose_force = G.pose * Q;
   return r;
 }
 
 }  // namespace
 
 template <class T>
-Status<T> dependent_motion(const Model<T>& m, const MechanismState<T>& s, Variant v, DependentMotion<T>& out,
-                           const PlatePose<T>& seed) noexcept {
-  Workspace<T> w;
-  return solve_motion(m, s, v, seed, w, out);
+Status<T> dependent_motion(const Model<T>& m, const MechanismState<T>& s, Closure c, DependentMotion<T>& out,
+                           const TrackingSeed<T>* seed) noexcept {
+  StateEvaluation<T> w;
+  return solve_motion(m, s, c, seed, w, out);
 }
 
 template <class T>
-Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const BladeMoments<T>& loads,
-                           Variant v, InverseDynamics<T>& out, const PlatePose<T>& seed) noexcept {
-  if (!std::isfinite(loads.b1)) return Status<T>::fail(Error::non_finite_input, 14);
-  if (!std::isfinite(loads.b2)) return Status<T>::fail(Error::non_finite_input, 15);
-  Workspace<T> w;
+Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const BladeMoments<T>& loads, Closure c,
+                           InverseDynamics<T>& out, const TrackingSeed<T>* seed) noexcept {
+  if (!m.valid) return Status<T>::fail(Error::invalid_model);
+  if (!m.has_mass_data) return Status<T>::fail(Error::no_mass_data);
+  for (int k = 0; k < m.rotor.blades; ++k)
+    if (!std::isfinite(loads[k])) return Status<T>::fail(Error::non_finite_input, 2 + 3 * (m.servo_count + 1) + k);
+  StateEvaluation<T> w;
   DependentMotion<T> dm;
-  const Status<T> st = solve_motion(m, s, v, seed, w, dm);
+  const Status<T> st = solve_motion(m, s, c, seed, w, dm);
   if (!st) return st;
 
   BodyForces<T> parts[kPartCount];
   accumulate(m, w, dm, loads, parts);
 
-  const Eigen::Matrix<T, 4, kY> G = actuator_map(w);
+  const ActuatorMap<T> G = actuator_map(m, w);
   InverseDynamics<T> r;
   VecY<T> sum = VecY<T>::Zero();
   for (int p = 0; p < kPartCount; ++p) {
@@ -353,11 +396,11 @@ Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const 
   return Status<T>::success();
 }
 
-#define SWASHPLATE_INSTANTIATE(T)                                                                   \
-  template Status<T> dependent_motion(const Model<T>&, const MechanismState<T>&, Variant,            \
-                                      DependentMotion<T>&, const PlatePose<T>&) noexcept;            \
-  template Status<T> inverse_dynamics(const Model<T>&, const MechanismState<T>&, const BladeMoments<T>&, \
-                                      Variant, InverseDynamics<T>&, const PlatePose<T>&) noexcept;
+#define SWASHPLATE_INSTANTIATE(T)                                                                              \
+  template Status<T> dependent_motion(const Model<T>&, const MechanismState<T>&, Closure, DependentMotion<T>&,  \
+                                      const TrackingSeed<T>*) noexcept;                                        \
+  template Status<T> inverse_dynamics(const Model<T>&, const MechanismState<T>&, const BladeMoments<T>&, Closure, \
+                                      InverseDynamics<T>&, const TrackingSeed<T>*) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)
 SWASHPLATE_INSTANTIATE(float)

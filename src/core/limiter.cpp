@@ -21,7 +21,7 @@ const char* to_string(Constraint c) noexcept {
 }
 
 template <class T>
-bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Variant v,
+bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Closure v,
                       ServoAngles<std::type_identity_t<T>>* phi_out,
                       ActiveConstraint* why) noexcept {
   ActiveConstraint w;
@@ -44,8 +44,8 @@ bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Variant v,
     // its stop is on the boundary, and the limiter only returns points that
     // are strictly feasible).
     T worst = T(0);
-    for (int i = 0; i < 3; ++i) {
-      const T below = m.servo_min[i] - phi[i], above = phi[i] - m.servo_max[i];
+    for (int i = 0; i < m.servo_count; ++i) {
+      const T below = m.servo[i].travel_min - phi[i], above = phi[i] - m.servo[i].travel_max;
       const bool low = below >= above;
       const T excess = low ? below : above;
       if (excess >= T(0) && (w.kind == Constraint::none || excess > worst)) {
@@ -59,7 +59,7 @@ bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Variant v,
 }
 
 template <class T>
-Status<T> limit_command(const Model<T>& m, const PitchCommand<T>& in, Variant v, LimitedCommand<T>& out,
+Status<T> limit_command(const Model<T>& m, const PitchCommand<T>& in, Closure v, LimitedCommand<T>& out,
                         int iterations) noexcept {
   if (!m.valid) return Status<T>::fail(Error::invalid_model);
   if (!std::isfinite(in.collective)) return Status<T>::fail(Error::non_finite_input, 1);
@@ -142,9 +142,9 @@ Status<T> limit_command(const Model<T>& m, const PitchCommand<T>& in, Variant v,
 }
 
 #define SWASHPLATE_INSTANTIATE(T)                                                                 \
-  template bool command_feasible(const Model<T>&, const PitchCommand<T>&, Variant, ServoAngles<T>*, \
+  template bool command_feasible(const Model<T>&, const PitchCommand<T>&, Closure, ServoAngles<T>*, \
                                  ActiveConstraint*) noexcept;                                     \
-  template Status<T> limit_command(const Model<T>&, const PitchCommand<T>&, Variant, LimitedCommand<T>&, \
+  template Status<T> limit_command(const Model<T>&, const PitchCommand<T>&, Closure, LimitedCommand<T>&, \
                                    int) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)

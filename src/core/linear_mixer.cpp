@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "linalg.hpp"
+#include "rotor_detail.hpp"
 #include "swashplate/core/geometry.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
@@ -15,22 +16,30 @@ namespace {
 
 // Row 1 of the rotor Jacobian (blade 1) at a pose and azimuth, columns (h, alpha, beta).
 template <class T>
-Status<T> blade1_row(const Model<T>& m, const PoseTrig<T>& x, T c, T s, Variant v, Vec3<T>& row) noexcept {
+Status<T> blade1_row(const Model<T>& m, const PoseTrig<T>& x, T c, T s, Closure v, Vec3<T>& row) noexcept {
   RotorLoops<T> L;
-  BladePitch<T> tb;
-  Status<T> st = blade_pitch(m, x, c, s, v, tb, &L);
+  const Status<T> st = detail::blade_loop(m, x, c, s, v, 0, L);
   if (!st) return st;
-  Mat24<T> J;
-  st = rotor_jacobian(L, J);
-  if (!st) return st;
-  row = J.row(0).template head<3>().transpose();
+  row = detail::pitch_gradient(L.blade[0]).template head<3>().transpose();
   return Status<T>::success();
 }
 
 }  // namespace
 
 template <class T>
-Status<T> linearize(const Model<T>& m, Variant v, LinearMixer<T>& out, const PitchCommand<T>& about) noexcept {
+PitchCommand<T> design_command(const Model<T>& m) noexcept {
+  T theta = T(0);
+  if (!level_pitch(m, T(0), theta)) return PitchCommand<T>{};
+  return {theta, theta, theta};
+}
+
+template <class T>
+Status<T> linearize(const Model<T>& m, Closure v, LinearMixer<T>& out) noexcept {
+  return linearize(m, v, out, design_command(m));
+}
+
+template <class T>
+Status<T> linearize(const Model<T>& m, Closure v, LinearMixer<T>& out, const PitchCommand<T>& about) noexcept {
   PlatePose<T> x;
   PoseTrig<T> xt;
   Status<T> st = plate_pose(m, about, v, x, &xt);
@@ -42,10 +51,10 @@ Status<T> linearize(const Model<T>& m, Variant v, LinearMixer<T>& out, const Pit
   // G = d(theta_0, theta_az0, theta_az90) / d(h, alpha, beta).
   Mat3<T> G = Mat3<T>::Zero();
   Vec3<T> row;
-  const PoseTrig<T> level{xt.h, T(1), T(0), T(1), T(0)};
-  st = blade1_row(m, level, T(1), T(0), v, row);
+  T theta0, dtheta0;
+  st = level_pitch(m, xt.h, theta0, &dtheta0);
   if (!st) return st;
-  G(0, 0) = row[0];  // d theta_level / dh; a level plate's pitch depends on h only
+  G(0, 0) = dtheta0;  // a level plate's pitch depends on h only
   st = blade1_row(m, xt, T(1), T(0), v, row);
   if (!st) return st;
   G.row(1) = row.transpose();
@@ -56,19 +65,20 @@ Status<T> linearize(const Model<T>& m, Variant v, LinearMixer<T>& out, const Pit
   T cond;
   if (!linalg::inverse3(G, Ginv, cond)) return Status<T>::fail(Error::blade_singular, 0, T(0));
 
-  NrLoops<T> loops;
+  PlateLoops<T> loops;
   evaluate_loops(m, xt, phi, loops);
-  Mat3<T> J;
-  st = nr_jacobian(loops, J);
-  // J_NR is well defined at a parallel singularity (only its inverse is not).
+  ServoJacobian<T> J;
+  st = servo_jacobian(loops, m, J);
+  // J is well defined at a parallel singularity (only its inverse is not).
   if (!st && st.error != Error::plate_singular) return st;
 
   LinearMixer<T> r;
-  r.variant = v;
+  r.closure = v;
   r.about = about;
   r.phi_about = phi;
+  r.servo_count = m.servo_count;
   r.k = J * Ginv;
-  r.L = m.L;
+  for (int i = 0; i < m.servo_count; ++i) r.arm[i] = std::sqrt(m.servo[i].radius2);
   if (!r.k.allFinite()) return Status<T>::fail(Error::blade_singular, 0, T(0));
   out = r;
   return Status<T>::success();
@@ -81,7 +91,7 @@ Status<T> linear_mix(const LinearMixer<T>& law, const PitchCommand<T>& cmd, ArmC
   if (!std::isfinite(cmd.az0)) return Status<T>::fail(Error::non_finite_input, 2);
   if (!std::isfinite(cmd.az90)) return Status<T>::fail(Error::non_finite_input, 3);
   const Vec3<T> d(cmd.collective - law.about.collective, cmd.az0 - law.about.az0, cmd.az90 - law.about.az90);
-  const Vec3<T> lin = law.phi_about.phi + law.k * d;
+  const ServoVector<T> lin = law.phi_about.phi + law.k * d;
   ServoAngles<T> r;
   if (arm == ArmCorrection::none) {
     r.phi = lin;
@@ -94,13 +104,13 @@ Status<T> linear_mix(const LinearMixer<T>& law, const PitchCommand<T>& cmd, ArmC
       const T c0[3] = {law.about.collective, law.about.az0, law.about.az90};
       for (int j = 0; j < 3; ++j) dl[j] = (std::sin(c[j]) - std::sin(c0[j])) / std::cos(c0[j]);
     }
-    const Vec3<T> inc = law.k * dl;
-    for (int i = 0; i < 3; ++i) {
-      // y / L = sin(phi*) + cos(phi*) (phi_lin - phi*): the linearized tip height.
+    const ServoVector<T> inc = law.k * dl;
+    for (int i = 0; i < law.servo_count; ++i) {
+      // y / rho = sin(phi*) + cos(phi*) (phi_lin - phi*): the linearized ball height.
       const T p0 = law.phi_about[i];
       const T y = std::sin(p0) + std::cos(p0) * inc[i];
       if (!(std::abs(y) <= T(1)))
-        return Status<T>::fail(Error::lower_rod_unreachable, i + 1, std::isfinite(y) ? (std::abs(y) - T(1)) * law.L : T(0));
+        return Status<T>::fail(Error::lower_rod_unreachable, i + 1, std::isfinite(y) ? (std::abs(y) - T(1)) * law.arm[i] : T(0));
       r.phi[i] = std::asin(y);
     }
   }
@@ -110,7 +120,9 @@ Status<T> linear_mix(const LinearMixer<T>& law, const PitchCommand<T>& cmd, ArmC
 }
 
 #define SWASHPLATE_INSTANTIATE(T)                                                                       \
-  template Status<T> linearize(const Model<T>&, Variant, LinearMixer<T>&, const PitchCommand<T>&) noexcept; \
+  template Status<T> linearize(const Model<T>&, Closure, LinearMixer<T>&, const PitchCommand<T>&) noexcept; \
+  template Status<T> linearize(const Model<T>&, Closure, LinearMixer<T>&) noexcept;                     \
+  template PitchCommand<T> design_command(const Model<T>&) noexcept;                                    \
   template Status<T> linear_mix(const LinearMixer<T>&, const PitchCommand<T>&, ArmCorrection, ServoAngles<T>&) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)

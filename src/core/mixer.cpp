@@ -1,8 +1,12 @@
-// Pitch command -> plate pose -> servo angles, closed form in both variants.
+// Pitch command -> plate pose -> servo angles (docs/model.md, section 4).
 #include "swashplate/core/mixer.hpp"
 
 #include <cmath>
 
+#include "linalg.hpp"
+#include "mixer_detail.hpp"
+#include "rotor_detail.hpp"
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 
@@ -10,131 +14,405 @@ namespace swashplate {
 
 namespace {
 
-// The closure of blade 1 at a known pitch theta written for the direction m of
-// D from O' (|m| = 1) in the blade plane: with P = E - O' =
-// L_R cos(theta) e_r + (H_R - h + L_R sin(theta)) e_y,
-//   |P - r_R m|^2 = l_ED^2  <=>  P . m = (|P|^2 + r_R^2 - l_ED^2) / (2 r_R).
-// Returns the coefficients A (along e_r), B (along e_y) and K.
+// The blade loop has two assembly modes for a given ring ball D; the direct
+// kinematics take the working branch (rotor_kinematics.cpp). A pose found
+// from a commanded pitch (c, s) reproduces it only if (c, s) lies on that
+// branch: with w = Q - D + Ry(psi) horn_par, a = w . Ry(psi) horn_u,
+// b = w . Ry(psi) horn_w, the branch is sign(a s - b c) (eq. 3.5).
 template <class T>
-void horn_terms(const Model<T>& m, T h, T ct, T st, T& A, T& B, T& K) noexcept {
-  A = m.L_R * ct;
-  B = m.H_R - h + m.L_R * st;
-  K = (A * A + B * B + m.r_R * m.r_R - m.l_ED * m.l_ED) / (T(2) * m.r_R);
+bool on_working_branch(const Model<T>& m, const Vec3<T>& D, T cpsi, T spsi, T c, T s) noexcept {
+  const RotorModel<T>& r = m.rotor;
+  const Vec3<T> w = geom::hub_centre(m) - D + geom::rotate_y(r.horn_par, cpsi, spsi);
+  const T a = w.dot(geom::rotate_y(r.horn_u, cpsi, spsi)), b = w.dot(geom::rotate_y(r.horn_w, cpsi, spsi));
+  return detail::on_branch(a, b, c, s, r.branch);
 }
 
-// |P - r_R m|^2 = |P|^2 + r_R^2 - 2 r_R P.m with P = A e_r + B e_y: over
-// the circle of m the rod spans |P|^2 + r_R^2 -+ 2 r_R rho, where P.m ranges
-// over [-rho, rho]. rho = |P| when m turns in the plane of P (az0, paper
-// az90); rho = sqrt(A^2 + (B cos a)^2) for the exact az90 circle.
+// The horn ball E - O' of blade 1 at azimuth (cpsi, spsi) with pitch (c, s).
 template <class T>
-T horn_mismatch(const Model<T>& m, T A, T B, T rho) noexcept {
-  const T P2 = A * A + B * B;
-  return geom::rod_mismatch(m.l_ED, P2 + m.r_R * m.r_R - T(2) * m.r_R * rho,
-                            P2 + m.r_R * m.r_R + T(2) * m.r_R * rho);
-}
-template <class T>
-T horn_mismatch(const Model<T>& m, T A, T B) noexcept {
-  return horn_mismatch(m, A, B, std::sqrt(A * A + B * B));
+Vec3<T> horn_from_plate(const Model<T>& m, T h, T cpsi, T spsi, T c, T s) noexcept {
+  return Vec3<T>(T(0), m.rotor.hub_height - h, T(0)) + geom::horn_offset(m.rotor, cpsi, spsi, c, s);
 }
 
-// The blade loop has two assembly modes for a given D; the direct kinematics
-// (r_kinematics.cpp, solve_pitch) takes the branch of the reference
-// configuration. A pose found from a commanded pitch theta reproduces it only
-// if theta lies on that branch: with w = Q - D = (H_R - h) e_y - r_R m and
-// a = w.e_r, b = w.e_y, the branch is sign(a sin theta - b cos theta) < 0
-// (that expression is sigma S of geom::solve_harmonic). m_r, m_y: the
-// components of the unit vector from O' to D along e_r and e_y.
+// eq. 4.2: a level plate at height h puts D at O' + Ry(psi) D^R, so with
+// P = Rot(u, theta_0) E^0 - D^R, (H_R - h + P_y)^2 + P_x^2 + P_z^2 = l_R^2.
 template <class T>
-bool on_working_branch(const Model<T>& m, T h, T m_r, T m_y, T ct, T st) noexcept {
-  const T a = -m.r_R * m_r, b = m.H_R - h - m.r_R * m_y;
-  return a * st - b * ct < T(0);
+Status<T> collective_height(const Model<T>& m, T c0, T s0, T& h) noexcept {
+  const RotorModel<T>& r = m.rotor;
+  const Vec3<T> P = r.horn_par + c0 * r.horn_u + s0 * r.horn_w - r.ring_ball;
+  const T q = r.link2 - P[0] * P[0] - P[2] * P[2];
+  // A level plate needs a horizontal reach within l_R: the link is too short by the excess.
+  if (!(q >= T(0))) return Status<T>::fail(Error::command_unreachable, 1, r.link - std::hypot(P[0], P[2]));
+  h = r.hub_height + P[1] + r.level_root * std::sqrt(q);
+  // The branch test in blade 1's frame (azimuth plays no part for a level plate).
+  const Vec3<T> w = Vec3<T>(T(0), r.hub_height - h, T(0)) - r.ring_ball + r.horn_par;
+  if (!detail::on_branch(w.dot(r.horn_u), w.dot(r.horn_w), c0, s0, r.branch))
+    return Status<T>::fail(Error::command_off_branch, 1);
+  return Status<T>::success();
+}
+
+// Blade 1's azimuth in {G} at theta_t = 0 and 90 deg.
+template <class T>
+void command_azimuths(const Model<T>& m, T& c1, T& s1, T& c2, T& s2) noexcept {
+  c1 = m.rotor.offset_c[0];
+  s1 = m.rotor.offset_s[0];
+  c2 = -s1;
+  s2 = c1;
+}
+
+// Closed form for a separable mechanism (eq. 4.3-4.4). Returns (ca, sa, cb, sb).
+template <class T>
+Status<T> separable_tilt(const Model<T>& m, T h, T ca0, T sa0, T ca9, T sa9, T az0_sign, T az90_sign, T& ca, T& sa,
+                         T& cb, T& sb, bool check_branch) noexcept {
+  const RotorModel<T>& r = m.rotor;
+  T c1, s1, c2, s2;
+  command_azimuths(m, c1, s1, c2, s2);
+  const Vec3<T> O = geom::plate_centre(m, h);
+  // az0: D = O' + lambda (cos a, sin a, 0), independent of beta.
+  {
+    const T lam = geom::rotate_y(r.ring_ball, c1, s1)[0];
+    const Vec3<T> P = horn_from_plate(m, h, c1, s1, ca0, sa0);
+    const T P2 = P.squaredNorm();
+    const T A = lam * P[0], B = lam * P[1], K = (P2 + lam * lam - r.link2) * T(0.5);
+    if (!(detail::solve_harmonic(A, B, K, az0_sign, ca, sa) >= T(0))) {
+      const T q = T(2) * std::abs(lam) * std::hypot(P[0], P[1]);
+      return Status<T>::fail(Error::command_unreachable, 2,
+                             detail::rod_mismatch(r.link, P2 + lam * lam - q, P2 + lam * lam + q));
+    }
+    if (check_branch && !on_working_branch(m, Vec3<T>(O + lam * Vec3<T>(ca, sa, T(0))), c1, s1, ca0, sa0))
+      return Status<T>::fail(Error::command_off_branch, 2);
+  }
+  // az90 with alpha known: p~ = Rz(-a) P, p~ . Rx(b) v = K' is harmonic in b.
+  const Vec3<T> v = geom::rotate_y(r.ring_ball, c2, s2);
+  const Vec3<T> P = horn_from_plate(m, h, c2, s2, ca9, sa9);
+  const Vec3<T> pt(ca * P[0] + sa * P[1], -sa * P[0] + ca * P[1], P[2]);
+  const T A = pt[1] * v[1] + pt[2] * v[2], B = pt[2] * v[1] - pt[1] * v[2];
+  const T base = P.squaredNorm() + v.squaredNorm() - T(2) * pt[0] * v[0];
+  const T K = (base - r.link2) * T(0.5);
+  if (!(detail::solve_harmonic(A, B, K, az90_sign, cb, sb) >= T(0))) {
+    const T q = T(2) * std::hypot(A, B);
+    return Status<T>::fail(Error::command_unreachable, 3, detail::rod_mismatch(r.link, base - q, base + q));
+  }
+  if (check_branch) {
+    const Vec3<T> D = O + geom::rz_rx(ca, sa, cb, sb) * v;
+    if (!on_working_branch(m, D, c2, s2, ca9, sa9)) return Status<T>::fail(Error::command_off_branch, 3);
+  }
+  return Status<T>::success();
+}
+
+// The paper's planar closure at one azimuth: the slope (c, s) of the plane
+// through O' and the blade's radial in which D = O' + r_R (c e_r + s e_y)
+// (the paper's eq. 28).
+template <class T>
+Status<T> planar_slope(const Model<T>& m, T h, T cpsi, T spsi, T cth, T sth, int index, T& c, T& s) noexcept {
+  const RotorModel<T>& r = m.rotor;
+  const T A = r.paper_horn * cth, B = r.hub_height - h + r.paper_horn * sth;
+  const T K = (A * A + B * B + r.paper_ring * r.paper_ring - r.link2) / (T(2) * r.paper_ring);
+  if (!(detail::solve_harmonic(A, B, K, T(-1), c, s) >= T(0))) {
+    const T P2 = A * A + B * B, q = T(2) * r.paper_ring * std::sqrt(P2);
+    const T rr = r.paper_ring * r.paper_ring;
+    return Status<T>::fail(Error::command_unreachable, index, detail::rod_mismatch(r.link, P2 + rr - q, P2 + rr + q));
+  }
+  const Vec3<T> D = geom::plate_centre(m, h) + r.paper_ring * (c * geom::radial(cpsi, spsi) + s * geom::ey<T>());
+  if (!on_working_branch(m, D, cpsi, spsi, cth, sth)) return Status<T>::fail(Error::command_off_branch, index);
+  return Status<T>::success();
+}
+
+// General exact closure: Newton on (alpha, beta) at fixed h (eq. 4.5). The
+// residual is sin(theta - theta_cmd) (no atan2; the same root), its gradient
+// cos(theta - theta_cmd) times blade 1's pitch gradient.
+template <class T>
+struct AzimuthResidual {
+  T g[2];
+  Mat2<T> J;
+};
+
+template <class T>
+Status<T> azimuth_residual(const Model<T>& m, const PoseTrig<T>& x, const T (&cth)[2], const T (&sth)[2],
+                           AzimuthResidual<T>& out) noexcept {
+  T c[2], s[2];
+  command_azimuths(m, c[0], s[0], c[1], s[1]);
+  // theta_t = 0 and 90 deg: (cos, sin) = (1, 0) and (0, 1).
+  const T ct[2] = {T(1), T(0)}, st[2] = {T(0), T(1)};
+  for (int j = 0; j < 2; ++j) {
+    RotorLoops<T> L;
+    const Status<T> st_ = detail::blade_loop(m, x, ct[j], st[j], Closure::exact, 0, L);
+    if (!st_) return Status<T>::fail(Error::command_unreachable, 2 + j, st_.amount);
+    const BladeLoop<T>& b = L.blade[0];
+    out.g[j] = b.sth * cth[j] - b.cth * sth[j];
+    const T cosd = b.cth * cth[j] + b.sth * sth[j];
+    const Eigen::Matrix<T, 1, 4> gr = detail::pitch_gradient(b);
+    out.J(j, 0) = cosd * gr[1];
+    out.J(j, 1) = cosd * gr[2];
+  }
+  return Status<T>::success();
+}
+
+template <class T>
+Status<T> newton_tilt(const Model<T>& m, T h, const PitchCommand<T>& cmd, T c0, T s0, PoseTrig<T>& out) noexcept {
+  const T cth[2] = {std::cos(cmd.az0), std::cos(cmd.az90)};
+  const T sth[2] = {std::sin(cmd.az0), std::sin(cmd.az90)};
+  // Linearised start at the level pose, where blade 1's pitch is theta_0 at
+  // every azimuth: x_1 = -J(level)^-1 g(level).
+  PoseTrig<T> x{h, T(1), T(0), T(1), T(0)};
+  AzimuthResidual<T> r;
+  Status<T> st = azimuth_residual(m, x, cth, sth, r);
+  if (!st) return st;
+  (void)c0;
+  (void)s0;
+  T alpha = T(0), beta = T(0);
+  const T tol = sizeof(T) >= 8 ? T(1e-13) : T(2e-6);
+  for (int it = 0; it < 16; ++it) {
+    const T det = r.J(0, 0) * r.J(1, 1) - r.J(0, 1) * r.J(1, 0);
+    if (!(std::abs(det) > T(0))) return Status<T>::fail(Error::plate_singular);
+    T da = (r.J(1, 1) * r.g[0] - r.J(0, 1) * r.g[1]) / det;
+    T db = (r.J(0, 0) * r.g[1] - r.J(1, 0) * r.g[0]) / det;
+    // Damped where a full step leaves the reachable set.
+    AzimuthResidual<T> next;
+    PoseTrig<T> xn;
+    bool ok = false;
+    for (int half = 0; half < 8; ++half) {
+      xn = {h, std::cos(alpha - da), std::sin(alpha - da), std::cos(beta - db), std::sin(beta - db)};
+      if (azimuth_residual(m, xn, cth, sth, next)) {
+        ok = true;
+        break;
+      }
+      da *= T(0.5);
+      db *= T(0.5);
+    }
+    if (!ok) return azimuth_residual(m, xn, cth, sth, next);
+    alpha -= da;
+    beta -= db;
+    x = xn;
+    r = next;
+    if (std::abs(da) < tol && std::abs(db) < tol) {
+      out = x;
+      return Status<T>::success();
+    }
+  }
+  return Status<T>::fail(Error::not_converged, 0, std::max(std::abs(r.g[0]), std::abs(r.g[1])));
+}
+
+template <class T>
+Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, PoseTrig<T>& x) noexcept {
+  if (!m.valid) return Status<T>::fail(Error::invalid_model);
+  if (!std::isfinite(cmd.collective)) return Status<T>::fail(Error::non_finite_input, 1);
+  if (!std::isfinite(cmd.az0)) return Status<T>::fail(Error::non_finite_input, 2);
+  if (!std::isfinite(cmd.az90)) return Status<T>::fail(Error::non_finite_input, 3);
+  if (c != Closure::exact && c != Closure::paper) return Status<T>::fail(Error::invalid_argument);
+  if (c == Closure::paper && !m.rotor.paper_topology) return Status<T>::fail(Error::closure_unsupported);
+  const T c0 = std::cos(cmd.collective), s0 = std::sin(cmd.collective);
+  T h;
+  Status<T> st = collective_height(m, c0, s0, h);
+  if (!st) return st;
+  const T ca0 = std::cos(cmd.az0), sa0 = std::sin(cmd.az0);
+  const T ca9 = std::cos(cmd.az90), sa9 = std::sin(cmd.az90);
+  if (c == Closure::paper) {
+    T c1, s1, c2, s2, cz, sz, cx, sx;
+    command_azimuths(m, c1, s1, c2, s2);
+    st = planar_slope(m, h, c1, s1, ca0, sa0, 2, cz, sz);
+    if (!st) return st;
+    st = planar_slope(m, h, c2, s2, ca9, sa9, 3, cx, sx);
+    if (!st) return st;
+    // The normal with slopes sigma_z along the nose and sigma_x along the
+    // left: (-tan sz, 1, tan sx) in {0}, scaled by cos sz cos sx (eq. 2.6).
+    Vec3<T> n0(-sz * cx, cz * cx, sx * cz);
+    if (n0[1] < T(0)) n0 = -n0;
+    const Vec3<T> n = geom::rotate_y(n0, m.guide_c, -m.guide_s);
+    const T nn = n.norm(), nh = std::hypot(n[0], n[1]);
+    // A plate tilted 90 deg has no pose of this form.
+    if (!(nh > T(0)) || !(nn > T(0))) return Status<T>::fail(Error::command_unreachable, 3);
+    x = {h, n[1] / nh, -n[0] / nh, nh / nn, n[2] / nn};
+    return Status<T>::success();
+  }
+  const RotorModel<T>& r = m.rotor;
+  if (r.separable) {
+    T ca, sa, cb, sb;
+    st = separable_tilt(m, h, ca0, sa0, ca9, sa9, r.az0_sign, r.az90_sign, ca, sa, cb, sb, true);
+    if (!st) return st;
+    x = {h, ca, sa, cb, sb};
+    return Status<T>::success();
+  }
+  return newton_tilt(m, h, cmd, c0, s0, x);
+}
+
+template <class T>
+Status<T> check_travel(const Model<T>& m, const ServoAngles<T>& phi) noexcept {
+  for (int i = 0; i < m.servo_count; ++i) {
+    const ServoModel<T>& s = m.servo[i];
+    if (phi[i] > s.travel_max) return Status<T>::fail(Error::servo_travel_exceeded, i + 1, phi[i] - s.travel_max);
+    if (phi[i] < s.travel_min) return Status<T>::fail(Error::servo_travel_exceeded, i + 1, phi[i] - s.travel_min);
+  }
+  return Status<T>::success();
+}
+
+template <class T>
+PlatePose<T> angles(const PoseTrig<T>& x) noexcept {
+  return {x.h, std::atan2(x.sa, x.ca), std::atan2(x.sb, x.cb)};
+}
+
+// eq. 4.6: blade 1's pitch at N azimuths, its mean and first harmonic, and
+// their derivatives with respect to (h, alpha, beta).
+template <class T>
+Status<T> harmonics(const Model<T>& m, const PoseTrig<T>& x, Closure c, Vec3<T>& f, Mat3<T>& J) noexcept {
+  constexpr int N = kHarmonicSamples;
+  f.setZero();
+  J.setZero();
+  for (int j = 0; j < N; ++j) {
+    const T psi = Constants<T>::two_pi * T(j) / T(N);
+    const T cp = std::cos(psi), sp = std::sin(psi);
+    RotorLoops<T> L;
+    const Status<T> s = detail::blade_loop(m, x, cp, sp, c, 0, L);
+    if (!s) return s;
+    const BladeLoop<T>& b = L.blade[0];
+    const T th = std::atan2(b.sth, b.cth);
+    const Eigen::Matrix<T, 1, 4> g = detail::pitch_gradient(b);
+    const Vec3<T> w(T(1) / T(N), T(2) * cp / T(N), T(2) * sp / T(N));
+    f += w * th;
+    J += w * g.template head<3>();
+  }
+  return Status<T>::success();
 }
 
 }  // namespace
 
 template <class T>
-Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, PlatePose<T>& out,
-                     PoseTrig<T>* trig) noexcept {
-  if (!m.valid) return Status<T>::fail(Error::invalid_model);
-  if (!std::isfinite(cmd.collective)) return Status<T>::fail(Error::non_finite_input, 1);
-  if (!std::isfinite(cmd.az0)) return Status<T>::fail(Error::non_finite_input, 2);
-  if (!std::isfinite(cmd.az90)) return Status<T>::fail(Error::non_finite_input, 3);
-
-  // eq. 26-27: level plate, h = L_R sin t0 + H_R - sqrt(l^2 - (r_R - L_R cos t0)^2).
-  const T c0 = std::cos(cmd.collective), s0 = std::sin(cmd.collective);
-  const T dx = m.r_R - m.L_R * c0;
-  const T q = m.l_ED * m.l_ED - dx * dx;
-  // A level plate needs |r_R - L_R cos t0| <= l_ED: the rod is too short by the excess.
-  if (!(q >= T(0))) return Status<T>::fail(Error::command_unreachable, 1, m.l_ED - std::abs(dx));
-  const T h = m.L_R * s0 + m.H_R - std::sqrt(q);
-  // The level plate puts D at m = e_r.
-  if (!on_working_branch(m, h, T(1), T(0), c0, s0)) return Status<T>::fail(Error::command_off_branch, 1);
-
-  // alpha from the pitch at azimuth 0: m = (cos a, sin a, 0), so
-  // A cos a + B sin a = K (eq. 28 for sigma_Z, exact in both variants).
-  T A, B, K, ca, sa, cb, sb;
-  const T c1 = std::cos(cmd.az0), s1 = std::sin(cmd.az0);
-  horn_terms(m, h, c1, s1, A, B, K);
-  if (!(geom::solve_harmonic(A, B, K, T(-1), ca, sa) >= T(0)))
-    return Status<T>::fail(Error::command_unreachable, 2, horn_mismatch(m, A, B));
-  if (!on_working_branch(m, h, ca, sa, c1, s1)) return Status<T>::fail(Error::command_off_branch, 2);
-
-  const T c2 = std::cos(cmd.az90), s2 = std::sin(cmd.az90);
-  horn_terms(m, h, c2, s2, A, B, K);
-  if (v == Variant::paper) {
-    // eq. 28: planar m = (cos sX, sin sX) in the blade plane at azimuth 90 deg,
-    // then eq. 20: tan b = tan sX cos a.
-    T cx, sx;
-    if (!(geom::solve_harmonic(A, B, K, T(-1), cx, sx) >= T(0)))
-      return Status<T>::fail(Error::command_unreachable, 3, horn_mismatch(m, A, B));
-    const T sg = cx < T(0) ? T(-1) : T(1);
-    const T nb = std::sqrt(cx * cx + sx * sx * ca * ca);
-    // tan b = tan sX cos a is undefined with cos sX = cos a = 0 (a plate
-    // tilted 90 deg): no pose of the paper's model gives this command.
-    if (!(nb > T(0))) return Status<T>::fail(Error::command_unreachable, 3);
-    if (!on_working_branch(m, h, cx, sx, c2, s2)) return Status<T>::fail(Error::command_off_branch, 3);
-    cb = sg * cx / nb;
-    sb = sg * sx * ca / nb;
-  } else {
-    // Exact: at azimuth 90 deg, m = R_NR e_r = (-sin a sin b, cos a sin b, -cos b),
-    // whose components along e_r = -e_z and e_y are (cos b, cos a sin b), so
-    // A cos b + (B cos a) sin b = K. The out-of-plane part -sin a sin b is
-    // orthogonal to P and drops out.
-    if (!(geom::solve_harmonic(A, B * ca, K, T(-1), cb, sb) >= T(0)))
-      return Status<T>::fail(Error::command_unreachable, 3,
-                             horn_mismatch(m, A, B, std::sqrt(A * A + B * B * ca * ca)));
-    if (!on_working_branch(m, h, cb, ca * sb, c2, s2)) return Status<T>::fail(Error::command_off_branch, 3);
+void detail::choose_mixer_branches(Model<T>& m) noexcept {
+  RotorModel<T>& r = m.rotor;
+  if (!r.separable) return;
+  // The design command: blade 1's pitch at the design pose (level, h = 0).
+  T theta = 0;
+  const bool valid = m.valid;
+  m.valid = true;
+  if (!level_pitch(m, T(0), theta)) {
+    m.valid = valid;
+    return;
   }
-  out = {h, std::atan2(sa, ca), std::atan2(sb, cb)};
-  if (trig) *trig = {h, ca, sa, cb, sb};
+  m.valid = valid;
+  const T c = std::cos(theta), s = std::sin(theta);
+  // The branch of each closed-form step that gives back alpha = 0 (then beta = 0).
+  T best0 = T(10), best9 = T(10);
+  for (const T sg0 : {T(1), T(-1)})
+    for (const T sg9 : {T(1), T(-1)}) {
+      T ca, sa, cb, sb;
+      if (!separable_tilt(m, T(0), c, s, c, s, sg0, sg9, ca, sa, cb, sb, false)) continue;
+      const T a = std::abs(std::atan2(sa, ca)), b = std::abs(std::atan2(sb, cb));
+      if (a < best0 - T(1e-9) || (std::abs(a - best0) <= T(1e-9) && b < best9)) {
+        best0 = a, best9 = b;
+        r.az0_sign = sg0, r.az90_sign = sg9;
+      }
+    }
+}
+
+template <class T>
+Status<T> level_pitch(const Model<T>& m, T h, T& theta, T* dtheta_dh) noexcept {
+  if (!m.valid) return Status<T>::fail(Error::invalid_model);
+  if (!std::isfinite(h)) return Status<T>::fail(Error::non_finite_input, 1);
+  const RotorModel<T>& r = m.rotor;
+  const Vec3<T> w = Vec3<T>(T(0), r.hub_height - h, T(0)) - r.ring_ball + r.horn_par;
+  const T a = w.dot(r.horn_u), b = w.dot(r.horn_w), w2 = w.squaredNorm();
+  const T k = (r.link2 - w2 - r.horn_radius2) * T(0.5);
+  T c, s;
+  if (!(detail::solve_harmonic(a, b, k, r.branch, c, s) >= T(0)))
+    return Status<T>::fail(Error::upper_rod_unreachable, 1, detail::circle_mismatch(r.link, w2, r.horn_radius2, a, b));
+  theta = std::atan2(s, c);
+  if (dtheta_dh) {
+    // F = |e|^2 - l^2 with e = w + c u + s w_h: d theta / dh = (e . e_y) / (e . dE/dtheta).
+    const Vec3<T> e = w + c * r.horn_u + s * r.horn_w;
+    *dtheta_dh = e[1] / e.dot(Vec3<T>(c * r.horn_w - s * r.horn_u));
+  }
   return Status<T>::success();
 }
 
 template <class T>
-Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, ServoAngles<T>& out,
+Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, PlatePose<T>& out,
+                     PoseTrig<T>* trig) noexcept {
+  PoseTrig<T> x;
+  const Status<T> s = command_pose(m, cmd, c, x);
+  if (!s) return s;
+  out = angles(x);
+  if (trig) *trig = x;
+  return Status<T>::success();
+}
+
+template <class T>
+Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, ServoAngles<T>& out,
+              PlatePose<T>* pose) noexcept {
+  PoseTrig<T> x;
+  const Status<T> s = command_pose(m, cmd, c, x);
+  if (!s) return s;
+  ServoAngles<T> phi;
+  const Status<T> s2 = servo_angles(m, x, phi);
+  if (!s2) return s2;
+  // A command is reachable only within the servos' travel.
+  const Status<T> s3 = check_travel(m, phi);
+  if (!s3) return s3;
+  out = phi;
+  // The pose's angles only when asked for (two atan2 fewer per mix).
+  if (pose) *pose = angles(x);
+  return s2;
+}
+
+template <class T>
+Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, PlatePose<T>& out,
+                     PoseTrig<T>* trig) noexcept {
+  if (!std::isfinite(cmd.lateral)) return Status<T>::fail(Error::non_finite_input, 2);
+  if (!std::isfinite(cmd.longitudinal)) return Status<T>::fail(Error::non_finite_input, 3);
+  // Start: the three-point command with the same first-order content.
+  const PitchCommand<T> three{cmd.collective, cmd.collective + cmd.lateral, cmd.collective + cmd.longitudinal};
+  PlatePose<T> x;
+  PoseTrig<T> t;
+  Status<T> s = plate_pose(m, three, c, x, &t);
+  if (!s) return s;
+  const Vec3<T> target(cmd.collective, cmd.lateral, cmd.longitudinal);
+  const T tol = sizeof(T) >= 8 ? T(1e-13) : T(2e-6);
+  for (int it = 0; it < 20; ++it) {
+    Vec3<T> f;
+    Mat3<T> J, Jinv;
+    s = harmonics(m, t, c, f, J);
+    if (!s) return s;
+    T cond;
+    if (!linalg::inverse3(J, Jinv, cond)) return Status<T>::fail(Error::plate_singular, 0, cond);
+    const Vec3<T> dx = Jinv * (f - target);
+    x.h -= dx[0];
+    x.alpha -= dx[1];
+    x.beta -= dx[2];
+    t = geom::trig(x);
+    if (std::abs(dx[0]) < tol * m.scale_rod && std::abs(dx[1]) < tol && std::abs(dx[2]) < tol) {
+      x.alpha = detail::wrap_angle(x.alpha);
+      x.beta = detail::wrap_angle(x.beta);
+      out = x;
+      if (trig) *trig = t;
+      return Status<T>::success();
+    }
+  }
+  return Status<T>::fail(Error::not_converged);
+}
+
+template <class T>
+Status<T> mix(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, ServoAngles<T>& out,
               PlatePose<T>* pose) noexcept {
   PlatePose<T> x;
   PoseTrig<T> t;
-  const Status<T> s = plate_pose(m, cmd, v, x, &t);
+  const Status<T> s = plate_pose(m, cmd, c, x, &t);
   if (!s) return s;
   ServoAngles<T> phi;
   const Status<T> s2 = servo_angles(m, t, phi);
   if (!s2) return s2;
-  // A command is reachable only within the servos' travel.
-  for (int i = 0; i < 3; ++i) {
-    if (phi[i] > m.servo_max[i]) return Status<T>::fail(Error::servo_travel_exceeded, i + 1, phi[i] - m.servo_max[i]);
-    if (phi[i] < m.servo_min[i]) return Status<T>::fail(Error::servo_travel_exceeded, i + 1, phi[i] - m.servo_min[i]);
-  }
+  const Status<T> s3 = check_travel(m, phi);
+  if (!s3) return s3;
   out = phi;
   if (pose) *pose = x;
   return s2;
 }
 
-#define SWASHPLATE_INSTANTIATE(T)                                                                \
-  template Status<T> plate_pose(const Model<T>&, const PitchCommand<T>&, Variant, PlatePose<T>&, \
-                                PoseTrig<T>*) noexcept;                                          \
-  template Status<T> mix(const Model<T>&, const PitchCommand<T>&, Variant, ServoAngles<T>&,      \
-                         PlatePose<T>*) noexcept;
+#define SWASHPLATE_INSTANTIATE(T)                                                                                  \
+  template void detail::choose_mixer_branches(Model<T>&) noexcept;                                                 \
+  template Status<T> level_pitch(const Model<T>&, T, T&, T*) noexcept;                                             \
+  template Status<T> plate_pose(const Model<T>&, const PitchCommand<T>&, Closure, PlatePose<T>&, PoseTrig<T>*) noexcept; \
+  template Status<T> mix(const Model<T>&, const PitchCommand<T>&, Closure, ServoAngles<T>&, PlatePose<T>*) noexcept;  \
+  template Status<T> plate_pose(const Model<T>&, const HarmonicCommand<T>&, Closure, PlatePose<T>&,                \
+                                PoseTrig<T>*) noexcept;                                                            \
+  template Status<T> mix(const Model<T>&, const HarmonicCommand<T>&, Closure, ServoAngles<T>&, PlatePose<T>*) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)
 SWASHPLATE_INSTANTIATE(float)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "linalg.hpp"
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
@@ -11,9 +12,8 @@
 namespace swashplate {
 
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type_identity_t<T>* theta,
-                      std::type_identity_t<T>* theta2, PitchHarmonics<T>& out,
-                      Variant closure) noexcept {
+Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type_identity_t<T>* pitches,
+                      PitchHarmonics<T>& out, Closure closure) noexcept {
   if (!m.valid) return Status<T>::fail(Error::invalid_model);
   if (!all_finite(x)) return Status<T>::fail(Error::non_finite_input, first_non_finite(x));
   if (N < 4) return Status<T>::fail(Error::invalid_argument, 1, T(N));
@@ -22,15 +22,16 @@ Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type
   r.harmonics = (N - 1) / 2 < kMaxHarmonics ? (N - 1) / 2 : kMaxHarmonics;
   const PoseTrig<T> xt = geom::trig(x);
   T a[kMaxHarmonics + 1] = {}, b[kMaxHarmonics + 1] = {};
-  const T two_pi = T(6.283185307179586476925);
+  const T two_pi = Constants<T>::two_pi;
+  const int nb = m.rotor.blades;
   for (int k = 0; k < N; ++k) {
     const T psi = two_pi * T(k) / T(N);
     BladePitch<T> tb;
     const Status<T> s = blade_pitch(m, xt, std::cos(psi), std::sin(psi), closure, tb);
     if (!s) return s;
-    const T th = tb.b1;
-    if (theta) theta[k] = th;
-    if (theta2) theta2[k] = tb.b2;
+    const T th = tb[0];
+    if (pitches)
+      for (int j = 0; j < nb; ++j) pitches[k * nb + j] = tb[j];
     if (k == 0 || th < r.min) r.min = th;
     if (k == 0 || th > r.max) r.max = th;
     a[0] += th;
@@ -63,19 +64,18 @@ Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type
 }
 
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int N, std::type_identity_t<T>* theta,
-                      std::type_identity_t<T>* theta2, PitchHarmonics<T>& out,
-                      Variant mixer, Variant closure) noexcept {
+Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int N, std::type_identity_t<T>* pitches,
+                      PitchHarmonics<T>& out, Closure mixer, Closure closure) noexcept {
   PlatePose<T> x;
   const Status<T> s = plate_pose(m, cmd, mixer, x);
   if (!s) return s;
-  return pitch_curve(m, x, N, theta, theta2, out, closure);
+  return pitch_curve(m, x, N, pitches, out, closure);
 }
 
 #define SWASHPLATE_INSTANTIATE(T)                                                                        \
-  template Status<T> pitch_curve(const Model<T>&, const PlatePose<T>&, int, T*, T*, PitchHarmonics<T>&, Variant) noexcept; \
-  template Status<T> pitch_curve(const Model<T>&, const PitchCommand<T>&, int, T*, T*, PitchHarmonics<T>&, Variant, \
-                                 Variant) noexcept;
+  template Status<T> pitch_curve(const Model<T>&, const PlatePose<T>&, int, T*, PitchHarmonics<T>&, Closure) noexcept; \
+  template Status<T> pitch_curve(const Model<T>&, const PitchCommand<T>&, int, T*, PitchHarmonics<T>&, Closure, \
+                                 Closure) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)
 SWASHPLATE_INSTANTIATE(float)

@@ -1,8 +1,9 @@
-// Slope phi_t and tilt-angle conversions (paper eq. 17-20).
+// Slope phi_t and tilt-angle conversions (docs/model.md, eq. 2.6; the paper's eq. 17-20).
 #include "swashplate/core/tilt.hpp"
 
 #include <cmath>
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
 
 namespace swashplate {
@@ -39,23 +40,30 @@ PQ<T> pq(const PoseTrig<T>& x, T cp, T sp) noexcept {
 }  // namespace
 
 template <class T>
-T slope(const PlatePose<T>& x, T psi) noexcept {
+T slope(const Model<T>& m, const PlatePose<T>& x, T psi) noexcept {
+  // The slope is a property of the normal: along radial(psi) in {0} it is
+  // the slope along radial(psi - psi_g) in {G}.
   const PoseTrig<T> t = geom::trig(x);
-  const PQ<T> v = pq(t, std::cos(psi), std::sin(psi));
+  const T c = std::cos(psi), s = std::sin(psi);
+  const PQ<T> v = pq(t, c * m.guide_c + s * m.guide_s, s * m.guide_c - c * m.guide_s);
   return std::atan(v.P / v.Q);
 }
 
 template <class T>
-TiltAngles<T> tilt_angles(const PlatePose<T>& x) noexcept {
-  // eq. 18: phi_t(0) = alpha; eq. 19 with psi = 90 deg: atan(sin b / (cos b cos a)).
-  const PoseTrig<T> t = geom::trig(x);
-  return {std::atan(t.sa / t.ca), std::atan(t.sb / (t.cb * t.ca))};
+TiltAngles<T> tilt_angles(const Model<T>& m, const PlatePose<T>& x) noexcept {
+  // eq. 2.6: sigma_z = phi_t(0), sigma_x = phi_t(90 deg), in {0}.
+  return {slope(m, x, T(0)), slope(m, x, Constants<T>::half_pi)};
 }
 
 template <class T>
-void euler_from_tilt(const TiltAngles<T>& s, T& alpha, T& beta) noexcept {
-  alpha = s.sigma_z;
-  beta = std::atan(std::tan(s.sigma_x) * std::cos(s.sigma_z));
+void pose_from_tilt(const Model<T>& m, const TiltAngles<T>& s, T& alpha, T& beta) noexcept {
+  // The normal in {0} with those slopes is (-tan sigma_z, 1, tan sigma_x);
+  // in {G} it is (-sin a cos b, cos a cos b, sin b) (eq. 2.2). With psi_g = 0
+  // this is the paper's eq. 20, alpha = sigma_z, tan b = tan sigma_x cos sigma_z.
+  const Vec3<T> n0(-std::tan(s.sigma_z), T(1), std::tan(s.sigma_x));
+  const Vec3<T> n = geom::rotate_y(n0, m.guide_c, -m.guide_s);
+  alpha = std::atan2(-n[0], n[1]);
+  beta = std::atan2(n[2], std::sqrt(n[0] * n[0] + n[1] * n[1]));
 }
 
 template <class T>
@@ -84,9 +92,9 @@ T slope_second_order(const PoseTrig<T>& x, T cp, T sp, const Vec3<T>& w) noexcep
 }
 
 #define SWASHPLATE_INSTANTIATE(T)                                                              \
-  template T slope(const PlatePose<T>&, T) noexcept;                                           \
-  template TiltAngles<T> tilt_angles(const PlatePose<T>&) noexcept;                            \
-  template void euler_from_tilt(const TiltAngles<T>&, T&, T&) noexcept;                        \
+  template T slope(const Model<T>&, const PlatePose<T>&, T) noexcept;                          \
+  template TiltAngles<T> tilt_angles(const Model<T>&, const PlatePose<T>&) noexcept;           \
+  template void pose_from_tilt(const Model<T>&, const TiltAngles<T>&, T&, T&) noexcept;        \
   template SlopeDerivatives<T> slope_derivatives(const PoseTrig<T>&, T, T) noexcept;           \
   template T slope_second_order(const PoseTrig<T>&, T, T, const Vec3<T>&) noexcept;
 

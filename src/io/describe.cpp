@@ -80,6 +80,10 @@ std::string describe(const Status<double>& s, std::span<const std::string> input
     case Error::blade_singular:
       m = "pitch horn of blade " + i + " tangent to its rod (singular, |cos| = " + fmt("%.3g", s.amount) + ")";
       break;
+    case Error::closure_unsupported:
+    case Error::no_mass_data:
+      m = error_meaning(s.error);
+      break;
     case Error::mode_lost:
       m = "tracking lost the working assembly mode (the plate pose jumped";
       if (std::isfinite(s.amount) && s.amount > 0) m += " by " + fmt("%.3g", s.amount);

@@ -35,6 +35,8 @@ class Error:
     non_finite_result: ClassVar[Error]
     command_off_branch: ClassVar[Error]
     mode_lost: ClassVar[Error]
+    closure_unsupported: ClassVar[Error]
+    no_mass_data: ClassVar[Error]
     __members__: ClassVar[dict[str, Error]]
     def __init__(self, value: int) -> None: ...
     def __eq__(self, other: object) -> bool: ...

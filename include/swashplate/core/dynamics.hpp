@@ -1,60 +1,77 @@
 // Inverse dynamics of the whole mechanism by the principle of virtual work
-// (paper section 2.3, eq. 54-71; MODEL.md "Inverse dynamics").
+// (docs/model.md, section 5).
 //
-// Generalized coordinates q = (phi_1, phi_2, phi_3, theta_t). Every body's
-// velocity is linear in the rates of y = (phi, x, theta_t, theta_b); its
+// Generalised coordinates q = (phi_1..phi_n, theta_t). Every body's velocity
+// is linear in the rates of y = (phi, x, theta_t, theta_1..theta_nb); its
 // applied-plus-inertia wrench (f = m g - m a, n = -I w_dot - w x I w) does
 // virtual work Q_y . delta_y, which the kinematic Jacobians map onto q:
-//   tau   = -(Q_phi + J_NR^-T (Q_x + J_Rx^T Q_b))
-//   tau_t = -(Q_t + J_Rt^T Q_b)
+//   Q_x(total) = J^T Q_phi + Q_x + J_Rx^T Q_b   (the generalised force on the pose)
+//   tau        = -J (J^T J)^-1 Q_x(total)       (= -(Q_phi + J^-T (Q_x + J_Rx^T Q_b)) for 3 servos)
+//   tau_t      = -(Q_t + J_Rt^T Q_b)
 // so each body's share of the torques comes out of the same computation.
-// `paper` differs from `exact` only in the rotating closure (theta_b and its
-// derivatives); the virtual work is the same exact computation in both.
+// With 4 servos the actuation is redundant: every tau with J^T tau = -Q_x
+// balances, and the one reported is the minimum-norm one (least sum tau_i^2);
+// Q_x is reported too, so a caller can apply another distribution.
+// The paper closure differs only in the rotating closure; the ring body keeps
+// the paper's frame and the pitch links run from E_k to the planar D_k.
 #pragma once
 
+#include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/model.hpp"
-#include "swashplate/core/status.hpp"
 
 namespace swashplate {
 
-// Motion of the generalized coordinates (phi_1..3, theta_t) and their rates.
+// The motion of the generalised coordinates.
 template <class T>
 struct MechanismState {
-  Vec4<T> q = Vec4<T>::Zero();
-  Vec4<T> qd = Vec4<T>::Zero();
-  Vec4<T> qdd = Vec4<T>::Zero();
+  ServoVector<T> phi = ServoVector<T>::Zero();       // servo angles (rad)
+  ServoVector<T> phi_dot = ServoVector<T>::Zero();   // rad/s
+  ServoVector<T> phi_ddot = ServoVector<T>::Zero();  // rad/s^2
+  T azimuth = T(0);        // theta_t (rad)
+  T azimuth_rate = T(0);   // theta_t_dot (rad/s; < 0 for a rotor turning clockwise seen from above)
+  T azimuth_accel = T(0);  // rad/s^2
 };
 
-// Blade pitching moments about +u_i (along +theta_b), N m.
+// Blade pitching moments about +u_k (along +theta_k), N m.
 template <class T>
 struct BladeMoments {
-  T b1 = T(0);
-  T b2 = T(0);
+  BladeVector<T> moment = BladeVector<T>::Zero();
+  T& operator[](int k) { return moment[k]; }
+  const T& operator[](int k) const { return moment[k]; }
 };
 
-// The bodies of MODEL.md (and the blade loads), in the order of Figure 11.
+// The bodies (and the blade loads), in the order of the paper's Figure 11.
 enum class Part : unsigned char {
-  rockers = 0,
+  arms = 0,    // the servo arms
   plate,
   ring,
   grips,
   blades,
-  lower_rods,
-  upper_rods,
-  loads,  // the blade moments M_b1, M_b2
+  lower_rods,  // the pushrods B_i C_i
+  upper_rods,  // the pitch links D_k E_k
+  loads,       // the blade moments M_b1..M_bn_b
   count
 };
 inline constexpr int kPartCount = static_cast<int>(Part::count);
 const char* to_string(Part p) noexcept;
 
-// Torques on the actuators (tau_1..3) and the shaft (tau_t) from one cause.
+// Torques on the servos (tau_1..n) and the shaft (tau_t) from one cause, and
+// that cause's generalised force on the pose Q_x (so J^T tau = -Q_x).
 template <class T>
 struct Torques {
-  Vec3<T> tau = Vec3<T>::Zero();
+  ServoVector<T> tau = ServoVector<T>::Zero();
   T tau_t = T(0);
+  Vec3<T> pose_force = Vec3<T>::Zero();
   Torques& operator+=(const Torques& o) {
     tau += o.tau;
     tau_t += o.tau_t;
+    pose_force += o.pose_force;
+    return *this;
+  }
+  Torques& operator-=(const Torques& o) {
+    tau -= o.tau;
+    tau_t -= o.tau_t;
+    pose_force -= o.pose_force;
     return *this;
   }
 };
@@ -65,7 +82,8 @@ struct DependentMotion {
   PlatePose<T> pose;
   Vec3<T> x_dot = Vec3<T>::Zero(), x_ddot = Vec3<T>::Zero();
   BladePitch<T> pitch;
-  Vec2<T> pitch_dot = Vec2<T>::Zero(), pitch_ddot = Vec2<T>::Zero();
+  BladeVector<T> pitch_dot = BladeVector<T>::Zero(), pitch_ddot = BladeVector<T>::Zero();
+  T binding = T(0);  // with 4 servos: the largest rod mismatch at the pose (m)
 };
 
 template <class T>
@@ -85,28 +103,38 @@ struct InverseDynamics {
   }
   // The paper's `simplified` model: blade loads only.
   Torques<T> simplified() const { return part(Part::loads); }
-  // Figure 10: inertia and gravity only (the torques with M_b = 0).
+  // The paper's Figure 10: inertia and gravity only (the torques with M_b = 0).
   Torques<T> without_loads() const {
     Torques<T> t = total;
-    t.tau -= part(Part::loads).tau;
-    t.tau_t -= part(Part::loads).tau_t;
+    t -= part(Part::loads);
     return t;
   }
 };
 
-// Inverse dynamics at a state. The plate pose is found by the tracking direct
-// kinematics from `seed` (the previous sample; the reference pose x = 0 by
-// default). Failures: those of the kinematics (unreachable, singular, not
-// converged) and non_finite_input; never NaN.
+// Where the plate's direct kinematics starts: the previous sample of a time
+// series (its pose and servo angles, on the working mode) and a first guess
+// for Newton (e.g. the pose extrapolated by its rates).
 template <class T>
-Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const BladeMoments<T>& loads,
-                           Variant v, InverseDynamics<T>& out,
-                           const PlatePose<T>& seed = PlatePose<T>{}) noexcept;
+struct TrackingSeed {
+  PlatePose<T> pose;
+  ServoAngles<T> phi;
+  PlatePose<T> guess;
+};
+
+// Inverse dynamics at a state. The plate pose: with `seed`, by tracking from
+// it (follow_pose: a jump to another assembly mode is detected and
+// recovered); without, by continuation from the design pose
+// (direct_kinematics). Failures: those of the kinematics (unreachable,
+// singular, not converged, mode_lost), non_finite_input, no_mass_data;
+// never NaN.
+template <class T>
+Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const BladeMoments<T>& loads, Closure c,
+                           InverseDynamics<T>& out, const TrackingSeed<T>* seed = nullptr) noexcept;
 
 // The dependent motion alone (pose, pose rates and accelerations, blade
 // pitches, rates, accelerations) at a state.
 template <class T>
-Status<T> dependent_motion(const Model<T>& m, const MechanismState<T>& s, Variant v,
-                           DependentMotion<T>& out, const PlatePose<T>& seed = PlatePose<T>{}) noexcept;
+Status<T> dependent_motion(const Model<T>& m, const MechanismState<T>& s, Closure c, DependentMotion<T>& out,
+                           const TrackingSeed<T>* seed = nullptr) noexcept;
 
 }  // namespace swashplate

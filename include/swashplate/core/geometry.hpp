@@ -1,5 +1,6 @@
-// The one place that owns the point formulas of MODEL.md: every position the
-// kinematics and dynamics use is built here, from sines and cosines.
+// The one owner of rotations and point formulas (docs/model.md, sections 2-3):
+// every position the kinematics and dynamics use is built here from sines
+// and cosines, in the guide frame {G} of core/model.hpp.
 #pragma once
 
 #include <cmath>
@@ -19,26 +20,57 @@ inline PoseTrig<T> trig(const PlatePose<T>& x) noexcept {
   return {x.h, cos(x.alpha), sin(x.alpha), cos(x.beta), sin(x.beta)};
 }
 
-// R_NR = Rz(alpha) Rx(beta) (MODEL.md "Non-rotating submodule").
+// Rz(a) Rx(b) from (cos, sin) pairs: the plate's orientation in {G} (eq. 2.2).
 template <class T>
-inline Mat3<T> plate_rotation(const PoseTrig<T>& p) noexcept {
+inline Mat3<T> rz_rx(T ca, T sa, T cb, T sb) noexcept {
   Mat3<T> R;
-  R << p.ca, -p.sa * p.cb, p.sa * p.sb,  //
-      p.sa, p.ca * p.cb, -p.ca * p.sb,   //
-      T(0), p.sb, p.cb;
+  R << ca, -sa * cb, sa * sb,  //
+      sa, ca * cb, -ca * sb,   //
+      T(0), sb, cb;
   return R;
 }
+template <class T>
+inline Mat3<T> plate_rotation(const PoseTrig<T>& p) noexcept {
+  return rz_rx(p.ca, p.sa, p.cb, p.sb);
+}
 
-// Plate normal n = R_NR e_y = (-sin a cos b, cos a cos b, sin b).
+// Plate normal n = R_NR e_y = (-sin a cos b, cos a cos b, sin b) in {G}.
 template <class T>
 inline Vec3<T> plate_normal(const PoseTrig<T>& p) noexcept {
   return {-p.sa * p.cb, p.ca * p.cb, p.sb};
 }
 
-// Axis of the beta rotation in {0}: Rz(alpha) e_x. The alpha axis is e_z.
+// Axis of the beta rotation in {G}: Rz(alpha) e_x. The alpha axis is e_z.
 template <class T>
 inline Vec3<T> beta_axis(const PoseTrig<T>& p) noexcept {
   return {p.ca, p.sa, T(0)};
+}
+
+// Ry(a) v for a = atan2(s, c).
+template <class T>
+inline Vec3<T> rotate_y(const Vec3<T>& v, T c, T s) noexcept {
+  return {c * v[0] + s * v[2], v[1], -s * v[0] + c * v[2]};
+}
+template <class T>
+inline Mat3<T> ry(T c, T s) noexcept {
+  Mat3<T> R;
+  R << c, T(0), s, T(0), T(1), T(0), -s, T(0), c;
+  return R;
+}
+
+// Rot(u, t) v = v_par + cos t v_perp + sin t (u x v_perp) (Rodrigues), with
+// the split of v along the unit axis u given.
+template <class T>
+inline Mat3<T> axis_rotation(const Vec3<T>& u, T c, T s) noexcept {
+  Mat3<T> K;
+  K << T(0), -u[2], u[1], u[2], T(0), -u[0], -u[1], u[0], T(0);
+  return Mat3<T>::Identity() + s * K + (T(1) - c) * (K * K);
+}
+
+// {G} -> {0}: Ry(psi_g) v.
+template <class T>
+inline Vec3<T> to_world(const Model<T>& m, const Vec3<T>& v) noexcept {
+  return rotate_y(v, m.guide_c, m.guide_s);
 }
 
 // Plate centre O' = (0, H + h, 0).
@@ -50,23 +82,22 @@ inline Vec3<T> plate_centre(const Model<T>& m, T h) noexcept {
 // Hub centre Q = (0, H + H_R, 0).
 template <class T>
 inline Vec3<T> hub_centre(const Model<T>& m) noexcept {
-  return {T(0), m.H + m.H_R, T(0)};
+  return {T(0), m.H + m.rotor.hub_height, T(0)};
 }
 
-// Rocker tip C_i = A_i + L (-cos phi, sin phi, 0).
+// Servo arm ball C_i = K_i + cos(phi) u_i + sin(phi) w_i (eq. 2.4), and its
+// first and second derivatives in phi.
 template <class T>
-inline Vec3<T> rocker_tip(const Model<T>& m, int i, T cphi, T sphi) noexcept {
-  return m.A[i] + m.L * Vec3<T>(-cphi, sphi, T(0));
-}
-
-// dC_i/dphi_i and d2C_i/dphi_i^2.
-template <class T>
-inline Vec3<T> rocker_tip_d1(const Model<T>& m, T cphi, T sphi) noexcept {
-  return m.L * Vec3<T>(sphi, cphi, T(0));
+inline Vec3<T> arm_ball(const ServoModel<T>& s, T cphi, T sphi) noexcept {
+  return s.centre + cphi * s.u + sphi * s.w;
 }
 template <class T>
-inline Vec3<T> rocker_tip_d2(const Model<T>& m, T cphi, T sphi) noexcept {
-  return m.L * Vec3<T>(cphi, -sphi, T(0));
+inline Vec3<T> arm_ball_d1(const ServoModel<T>& s, T cphi, T sphi) noexcept {
+  return cphi * s.w - sphi * s.u;
+}
+template <class T>
+inline Vec3<T> arm_ball_d2(const ServoModel<T>& s, T cphi, T sphi) noexcept {
+  return -(cphi * s.u + sphi * s.w);
 }
 
 // Radial direction of azimuth psi: e_r = Ry(psi) e_x = (cos psi, 0, -sin psi).
@@ -75,62 +106,24 @@ inline Vec3<T> radial(T cpsi, T spsi) noexcept {
   return {cpsi, T(0), -spsi};
 }
 
-// Feathering axis of the blade at azimuth psi: Ry(psi) e_z = (sin psi, 0, cos psi).
+// (cos, sin) of theta_t + offset_k: blade k's azimuth in {G}.
 template <class T>
-inline Vec3<T> feathering_axis(T cpsi, T spsi) noexcept {
-  return {spsi, T(0), cpsi};
+inline void blade_azimuth(const Model<T>& m, int k, T ct, T st, T& c, T& s) noexcept {
+  c = ct * m.rotor.offset_c[k] - st * m.rotor.offset_s[k];
+  s = st * m.rotor.offset_c[k] + ct * m.rotor.offset_s[k];
 }
 
-// Pitch-horn ball of the blade at azimuth psi with pitch theta:
-// E = Q + Ry(psi) Rz(theta) (L_R, 0, 0) = Q + L_R (cos theta e_r + sin theta e_y).
+// Blade k's horn relative to Q at azimuth psi (cos, sin) and pitch theta:
+// Ry(psi) (horn_par + cos(theta) horn_u + sin(theta) horn_w)   (eq. 3.2).
 template <class T>
-inline Vec3<T> horn_ball(const Model<T>& m, const Vec3<T>& e_r, T cth, T sth) noexcept {
-  return hub_centre(m) + m.L_R * (cth * e_r + sth * ey<T>());
+inline Vec3<T> horn_offset(const RotorModel<T>& r, T cpsi, T spsi, T cth, T sth) noexcept {
+  return rotate_y(Vec3<T>(r.horn_par + cth * r.horn_u + sth * r.horn_w), cpsi, spsi);
 }
 
-// Blade frame R_b = Ry(psi) Rz(theta) for the blade whose azimuth is psi
-// (blade 1: psi = theta_t, blade 2: psi = theta_t + pi).
+// Grip frame R_bk = Ry(psi) Rot(u, theta).
 template <class T>
-inline Mat3<T> blade_rotation(T cpsi, T spsi, T cth, T sth) noexcept {
-  Mat3<T> Ry, Rz;
-  Ry << cpsi, T(0), spsi, T(0), T(1), T(0), -spsi, T(0), cpsi;
-  Rz << cth, -sth, T(0), sth, cth, T(0), T(0), T(0), T(1);
-  return Ry * Rz;
-}
-
-// Solve a cos t + b sin t = k for (cos t, sin t) without trigonometry:
-// cos t = (a k - sigma b S) / rho^2, sin t = (b k + sigma a S) / rho^2 with
-// S = sqrt(rho^2 - k^2). sigma = +1 or -1 picks the branch. Returns
-// rho^2 - k^2 (negative: no real solution, and c = s = 0).
-template <class T>
-inline T solve_harmonic(T a, T b, T k, T sigma, T& c, T& s) noexcept {
-  const T rho2 = a * a + b * b;
-  const T disc = rho2 - k * k;
-  if (!(disc >= T(0)) || !(rho2 > T(0))) {
-    c = s = T(0);
-    return disc < T(0) ? disc : T(-1);
-  }
-  const T S = sigma * std::sqrt(disc);
-  const T inv = T(1) / rho2;
-  c = (a * k - b * S) * inv;
-  s = (b * k + a * S) * inv;
-  return disc;
-}
-
-// A rod of length l must span distances in [sqrt(d2min), sqrt(d2max)] (the
-// nearest and farthest points of a circle). Returns the signed mismatch in
-// metres: > 0 the rod is too long by that much, < 0 too short (Status::amount).
-template <class T>
-inline T rod_mismatch(T l, T d2min, T d2max) noexcept {
-  using std::sqrt;
-  const T lo = sqrt(d2min > T(0) ? d2min : T(0));
-  const T hi = sqrt(d2max > T(0) ? d2max : T(0));
-  return l > hi ? l - hi : (l < lo ? l - lo : T(0));
-}
-
-template <class T>
-inline bool finite(T v) noexcept {
-  return std::isfinite(v);
+inline Mat3<T> grip_rotation(const RotorModel<T>& r, T cpsi, T spsi, T cth, T sth) noexcept {
+  return ry(cpsi, spsi) * axis_rotation(r.axis, cth, sth);
 }
 
 }  // namespace swashplate::geom

@@ -1,11 +1,11 @@
 // The reachable set of pitch commands and a real-time limiter that brings any
-// command back into it (issue 8).
+// command back into it (docs/flight.md).
 //
 // A command (theta_0, theta_az0, theta_az90) is *feasible* when the exact
 // mixer (mixer.hpp, in the chosen variant) finds a pose for it (the upper
 // rods reach: no command_unreachable), the lower rods reach (no
 // lower_rod_unreachable), and every servo angle lies in its travel
-// [servo_min_i, servo_max_i] (Model, from Params::servo).
+// [travel_min_i, travel_max_i] (the servo descriptions).
 //
 // Cyclic is measured relative to the collective: a command is split into
 //   collective theta_0 and the cyclic vector c = (theta_az0 - theta_0, theta_az90 - theta_0),
@@ -28,9 +28,9 @@ namespace swashplate {
 // Which limit a command meets (or violates).
 enum class Constraint : std::uint8_t {
   none = 0,
-  servo_min,  // servo `index` (1..3) at or below its servo_min
-  servo_max,  // servo `index` (1..3) at or above its servo_max
-  lower_rod,  // lower rod `index` (1..3) cannot reach (Error::lower_rod_unreachable)
+  servo_min,  // servo `index` (1..n) at or below its servo_min
+  servo_max,  // servo `index` (1..n) at or above its servo_max
+  lower_rod,  // pushrod `index` (1..n) cannot reach (Error::lower_rod_unreachable)
   upper_rod,  // an upper rod cannot reach: no pose has this pitch
               // (Error::command_unreachable; index 1 collective, 2 az0, 3 az90)
   other,      // any other mixer failure (not expected for a valid model)
@@ -48,7 +48,7 @@ struct ActiveConstraint {
 // the one furthest out is named. Non-finite inputs and an invalid model are
 // infeasible with Constraint::other.
 template <class T>
-bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Variant v,
+bool command_feasible(const Model<T>& m, const PitchCommand<T>& cmd, Closure v,
                       ServoAngles<std::type_identity_t<T>>* phi = nullptr,
                       ActiveConstraint* why = nullptr) noexcept;
 
@@ -91,13 +91,13 @@ struct LimitedCommand {
 // its feasible end, so the output is always feasible and lies within
 // 2^-iterations (of the ray from the centre to the input) of a boundary point:
 // the other end of the final bracket is infeasible. Along rays that cross the
-// boundary once (every ray of the Table 1 mechanism, tests/test_flight.cpp)
+// boundary once (every ray of the Table 1 mechanism, tests/core/test_limiter.cpp)
 // that is the point where the ray leaves the reachable set.
 // Costs at most 4 + 2 * iterations mixer calls (inside: 1). Errors: non_finite_input,
 // invalid_model, or the reference command's failure if even (0, 0, 0) is
 // infeasible (only possible for an inconsistent model); `out` is then untouched.
 template <class T>
-Status<T> limit_command(const Model<T>& m, const PitchCommand<T>& in, Variant v, LimitedCommand<T>& out,
+Status<T> limit_command(const Model<T>& m, const PitchCommand<T>& in, Closure v, LimitedCommand<T>& out,
                         int iterations = kLimiterIterations<T>) noexcept;
 
 }  // namespace swashplate

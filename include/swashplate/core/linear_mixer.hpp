@@ -1,23 +1,25 @@
-// Linear mixing, the law flight stacks use, built from the exact mechanism,
-// and its comparison with the exact mixer over the command space (issue 8).
+// Linear mixing, the law flight stacks use, built from the exact mechanism
+// (docs/flight.md): the first-order expansion of the exact mixer.
 //
 // The law (paper inputs, as mixer.hpp takes them):
 //   phi_i = phi*_i + k_c,i (theta_0 - theta_0*) + k_0,i (theta_az0 - theta_az0*)
 //                  + k_90,i (theta_az90 - theta_az90*)
 // with the coefficients the exact Jacobian d phi / d command at the
-// linearization command cmd* (neutral, cmd* = 0 and phi* = 0, by default).
+// linearization command cmd* (by default the design command: blade 1's pitch
+// at the design pose for all three inputs, where phi* = phi_ref; for Table 1
+// cmd* = 0 and phi* = 0).
 //
 // How the Jacobian is computed (composition of the mixer's derivatives, no
 // finite differences): the mixer inverts the map pose -> command
 //   g(x) = (theta_level(h), theta_b1(x, psi = 0), theta_b1(x, psi = 90 deg)),
 // where theta_level(h) is the pitch a level plate at height h gives (the
 // definition of theta_0) and theta_b1(x, psi) the rotating closure of the
-// chosen variant (r_kinematics.hpp). Its Jacobian G = dg/dx has rows
-//   (d theta_b1/dh at the level pose (h, 0, 0), 0, 0),
+// chosen closure (rotor_kinematics.hpp). Its Jacobian G = dg/dx has rows
+//   (d theta_level/dh, 0, 0) (mixer.hpp, level_pitch),
 //   rotor_jacobian row 1 at (x*, psi = 0), columns (h, alpha, beta),
 //   rotor_jacobian row 1 at (x*, psi = 90 deg), columns (h, alpha, beta),
-// so d x / d cmd = G^-1 and d phi / d cmd = J_NR(x*, phi*) G^-1 (nr_jacobian).
-// tests/test_flight.cpp checks it against 4th-order central differences of mix().
+// so d x / d cmd = G^-1 and d phi / d cmd = J(x*, phi*) G^-1 (servo_jacobian).
+// tests/core/test_linear_mixer.cpp checks it against central differences of mix().
 //
 // Flight stacks write the same law as collective plus cyclic:
 //   phi = phi* + k_coll (theta_0 - ...) + k_0 c_0 + k_90 c_90,
@@ -26,12 +28,12 @@
 // (flight_coefficients()).
 //
 // Arm correction (ArduPilot's H_SW_LIN_SVO is this form with its own scaling):
-// the linear law is read as a law for the rocker-tip height above the pivot,
-// y_i = L sin(phi_i), linearized at phi*_i,
-//   y_i = L sin(phi*_i) + L cos(phi*_i) (phi_lin,i - phi*_i),
-// and the servo angle is the one that puts the tip at that height,
-//   phi_i = asin(y_i / L)   (at neutral: phi_i = asin(phi_lin,i)).
-// It corrects the rocker's own sine; the rest of the mechanism stays linearized.
+// the linear law is read as a law for the arm ball's height along the arm's
+// swing, y_i = rho_i sin(phi_i) (rho_i the arm radius), linearized at phi*_i,
+//   y_i = rho_i sin(phi*_i) + rho_i cos(phi*_i) (phi_lin,i - phi*_i),
+// and the servo angle is the one that puts the ball there,
+//   phi_i = asin(y_i / rho_i)   (at neutral: phi_i = asin(phi_lin,i)).
+// It corrects the arm's own sine; the rest of the mechanism stays linearized.
 //
 // Arm and horn correction (ArmCorrection::asin_sin, our addition): the pitch
 // horns have the same sine as the rockers (the horn ball rises by
@@ -53,28 +55,36 @@ namespace swashplate {
 
 template <class T>
 struct LinearMixer {
-  Variant variant = Variant::exact;  // closure the coefficients were taken from
+  Closure closure = Closure::exact;  // closure the coefficients were taken from
   PitchCommand<T> about;             // linearization command cmd*
   ServoAngles<T> phi_about;          // phi* = mix(cmd*)
+  int servo_count = 3;
   // Columns: d phi / d theta_0, d phi / d theta_az0, d phi / d theta_az90
-  // (rad/rad), at cmd* with the other two paper inputs held.
-  Mat3<T> k = Mat3<T>::Zero();
-  T L = T(0);  // rocker length (the arm correction's scale; cancels at neutral)
+  // (rad/rad), at cmd* with the other two paper inputs held; rows: servos.
+  Eigen::Matrix<T, 4, 3> k = Eigen::Matrix<T, 4, 3>::Zero();
+  ServoVector<T> arm = ServoVector<T>::Zero();  // arm radii rho_i (the arm correction's scale)
 
   // Columns for (theta_0, c_0, c_90): k_c + k_0 + k_90, k_0, k_90.
-  Mat3<T> flight_coefficients() const noexcept {
-    Mat3<T> f = k;
+  Eigen::Matrix<T, 4, 3> flight_coefficients() const noexcept {
+    Eigen::Matrix<T, 4, 3> f = k;
     f.col(0) = k.col(0) + k.col(1) + k.col(2);
     return f;
   }
 };
 
-// The exact Jacobian at `about` (neutral by default). Fails with the mixer's
-// error at `about`, or with rocker_singular / plate_singular / blade_singular
-// if the Jacobian cannot be inverted there.
+// The exact Jacobian at `about`. Fails with the mixer's error at `about`, or
+// with rocker_singular / plate_singular / blade_singular if the Jacobian
+// cannot be inverted there.
 template <class T>
-Status<T> linearize(const Model<T>& m, Variant v, LinearMixer<T>& out,
-                    const PitchCommand<T>& about = PitchCommand<T>{}) noexcept;
+Status<T> linearize(const Model<T>& m, Closure v, LinearMixer<T>& out, const PitchCommand<T>& about) noexcept;
+// At the design command (design_command()).
+template <class T>
+Status<T> linearize(const Model<T>& m, Closure v, LinearMixer<T>& out) noexcept;
+
+// The design command: blade 1's pitch at the design pose, as collective, az0
+// and az90 (a level plate gives the same pitch at every azimuth).
+template <class T>
+PitchCommand<T> design_command(const Model<T>& m) noexcept;
 
 enum class ArmCorrection : unsigned char {
   none = 0,      // phi = phi_lin

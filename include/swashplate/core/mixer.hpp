@@ -1,34 +1,60 @@
-// R-SM inverse kinematics and the servo mixer a flight controller calls each
-// cycle: pitch command (theta_0, theta_az0, theta_az90) -> plate pose -> servo
-// angles (MODEL.md "Pitch commands"; paper eq. 26-28, then eq. 7 and 12).
+// The servo mixer a flight controller calls each cycle: pitch command ->
+// plate pose -> servo angles (docs/model.md, section 4).
 //
-// Both variants are closed form:
-//  - h from the collective (eq. 27, smaller root), the same in both, because
-//    a level plate puts D in the blade plane;
-//  - alpha from theta_az0: at azimuth 0 the exact D lies in the plane z = 0, so
-//    the exact and planar closures coincide and alpha = sigma_Z (eq. 28);
-//  - beta: `paper` solves eq. 28 for sigma_X and applies eq. 20; `exact`
-//    solves the exact closure at azimuth 90 deg, which with alpha known is
-//    again of the form A cos(beta) + B sin(beta) = K: no iteration is needed
-//    (MODEL.md suggests a Newton solve; this is its closed-form limit).
+// Three-point command (theta_0, theta_az0, theta_az90):
+//  - h from the collective: the pitch a level plate at height h gives blade 1
+//    is one quadratic in h (eq. 4.2), its working root fixed at the design pose;
+//  - (alpha, beta) at that h so that blade 1 has pitch theta_az0 at rotor
+//    azimuth 0 and theta_az90 at 90 deg. Closed form where the mechanism
+//    allows it (a relative ring whose blade-1 ball lies on the guide's
+//    radial, e.g. Table 1: theta_az0 then fixes alpha alone, eq. 4.3-4.4),
+//    otherwise a 2 x 2 Newton solve from the linearised solution (eq. 4.5);
+//    the paper closure: the slopes (sigma_z, sigma_x) in closed form (the
+//    paper's eq. 28), then the pose with those slopes (eq. 2.6).
+// First-harmonic command (theta_0, theta_1c, theta_1s): the pose whose blade-1
+// pitch over one revolution has exactly that mean and first harmonic (eq. 4.6),
+// by Newton on its discrete Fourier coefficients.
 #pragma once
 
 #include "swashplate/core/model.hpp"
-#include "swashplate/core/status.hpp"
 
 namespace swashplate {
 
 // Pitch command -> pose. `trig` (optional) receives the pose's sines and
-// cosines, computed without trigonometric calls. command_unreachable names
-// the input that has no solution (1 collective, 2 az0, 3 az90).
+// cosines. command_unreachable names the input that has no solution (1
+// collective, 2 az0, 3 az90; amount: the link's length mismatch where known),
+// command_off_branch a command past the horn's dead point, closure_unsupported
+// the paper closure on another rotor.
 template <class T>
-Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, PlatePose<T>& out,
+Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, PlatePose<T>& out,
                      PoseTrig<T>* trig = nullptr) noexcept;
 
 // The full mixer: pitch command -> servo angles (and the pose, if asked).
-// Fails with servo_travel_exceeded when an angle leaves Params::servo travel.
+// Fails with servo_travel_exceeded when an angle leaves its travel.
 template <class T>
-Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Variant v, ServoAngles<T>& out,
+Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, ServoAngles<T>& out,
               PlatePose<T>* pose = nullptr) noexcept;
+
+// The first-harmonic command: blade 1's pitch theta_b1(theta_t) over one
+// revolution, sampled at kHarmonicSamples azimuths, has mean `collective`
+// and first-harmonic coefficients (lateral, longitudinal) of
+// (cos theta_t, sin theta_t). Newton from the three-point command
+// (theta_0, theta_0 + theta_1c, theta_0 + theta_1s); not_converged if it fails.
+template <class T>
+Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, PlatePose<T>& out,
+                     PoseTrig<T>* trig = nullptr) noexcept;
+template <class T>
+Status<T> mix(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, ServoAngles<T>& out,
+              PlatePose<T>* pose = nullptr) noexcept;
+
+// Samples per revolution of the harmonic command's Fourier coefficients: the
+// pitch curve's harmonics n >= 23 (which alias onto the first) are below
+// double rounding for cyclic up to 20 deg.
+inline constexpr int kHarmonicSamples = 24;
+
+// The blade-1 pitch at rotor azimuth theta_t for a level plate at height h
+// (the definition of the collective), and its derivative in h.
+template <class T>
+Status<T> level_pitch(const Model<T>& m, T h, T& theta, T* dtheta_dh = nullptr) noexcept;
 
 }  // namespace swashplate

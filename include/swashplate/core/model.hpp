@@ -1,74 +1,230 @@
-// The constant model (pinocchio-style): parameters cast to the working scalar
-// plus the constant points of MODEL.md, built once, shared by every call.
+// The constant model (pinocchio-style): a mechanism description turned, once,
+// into the vectors every real-time call needs, in the working scalar T.
+//
+// Every point and direction is stored in the *guide frame* {G}: {0} turned by
+// -psi_g about Y0, so that the anti-rotation guide sits at azimuth 0 and the
+// plate's orientation is Rz(alpha) Rx(beta) there (docs/model.md, eq. 2.2).
+// Heights, the pose, servo angles, blade pitches and every generalised force
+// are the same in both frames; geometry::to_world() turns a {G} vector back.
 #pragma once
 
 #include "swashplate/core/params.hpp"
-#include "swashplate/core/types.hpp"
+#include "swashplate/core/status.hpp"
 
 namespace swashplate {
 
+// One servo, precomputed from its description (docs/model.md, eq. 2.3-2.4):
+// C(phi) = centre + cos(phi) u + sin(phi) w, with u the arm's part normal to
+// the axis and w = axis x u.
 template <class T>
-struct BodyMass {
+struct ServoModel {
+  Vec3<T> pivot, axis;   // A_i, a_i
+  Vec3<T> centre;        // K_i = A_i + (a_i . c_i) a_i: the centre of the arm ball's circle
+  Vec3<T> u, w;          // the circle's radius vectors at phi = 0 and 90 deg
+  T radius2;             // |u|^2
+  Vec3<T> ball;          // b_i: the plate's ball in the plate frame of {G}
+  T rod, rod2;           // l_i, l_i^2
+  T branch;              // +1 or -1: the working solution of the closure (docs/model.md, eq. 2.5)
+  T travel_min, travel_max;
+  T phi_ref;             // the working angle at the design pose
+  // Mass data: CoM = centre_m + cos(phi) u_m + sin(phi) w_m.
+  T mass, inertia;       // mass, moment about the CoM parallel to the axis
+  Vec3<T> centre_m, u_m, w_m;
+  T rod_mass;
+};
+
+// Body inertia as a symmetric tensor in the frame the body's rotation matrix
+// maps from (principal moments turned into {G} conventions at build time).
+template <class T>
+struct BodyInertia {
   T mass = T(0);
-  Vec3<T> com = Vec3<T>::Zero();      // in the body frame, from the frame origin
-  Vec3<T> inertia = Vec3<T>::Zero();  // principal moments about the CoM, body frame
+  Vec3<T> com = Vec3<T>::Zero();  // in the body frame
+  Mat3<T> tensor = Mat3<T>::Zero();  // about the CoM, body frame
+  bool empty() const { return mass == T(0) && tensor.isZero(); }
+};
+
+template <class T>
+struct RotorModel {
+  int blades = 2;
+  T hub_height;            // H_R
+  RingYaw ring_yaw = RingYaw::relative;
+  // Blade k's azimuth in {G} is theta_t + offset_k: offset_k = 2 pi (k-1)/n_b - psi_g.
+  T offset_c[kMaxBlades], offset_s[kMaxBlades];
+  // The ring's ball of blade k: relative: D_k = O' + R_NR Ry(theta_t + offset_k) ring_ball;
+  // driver: D_k = O' + Ry(theta_t + driver_offset) Rz(a) Rx(b) driver_ball[k].
+  Vec3<T> ring_ball;
+  Vec3<T> driver_ball[kMaxBlades];
+  T driver_c, driver_s;    // cos, sin of driver_offset = psi_d - psi_g
+  // Blade 1's horn at theta_t = 0 split along its feathering axis:
+  // Rot(u, theta) E^0 = horn_par + cos(theta) horn_u + sin(theta) horn_w.
+  Vec3<T> axis;            // u
+  Vec3<T> horn_par, horn_u, horn_w;
+  T horn_radius2;          // |horn_u|^2
+  T link, link2;           // l_R, l_R^2
+  T branch;                // +1 or -1: the working solution of the blade closure
+  T level_root;            // +1 or -1: which root of the collective's quadratic in h is the working one
+  // True for the paper's rotor topology (2 blades, u = e_z, horn and ring ball
+  // along the blade's radial at theta_t = 0): the `paper` closure applies.
+  bool paper_topology = false;
+  T paper_horn, paper_ring;  // L_R, r_R of that topology
+  // The mixer's closed form applies (relative ring, blade 1's ring ball on the
+  // guide's radial): theta_az0 then fixes alpha alone.
+  bool separable = false;
+  T az0_sign, az90_sign;   // branches of that closed form
+  // Mass data.
+  BodyInertia<T> ring, grip, blade;
+  T link_mass;
 };
 
 struct ModelNoInit {};
 
 template <class T>
 struct Model {
-  // Geometry (MODEL.md "Lengths").
-  T L, r, H, l_BC, H_R, L_R, r_R, l_ED;
+  int servo_count = 3;
+  ServoModel<T> servo[kMaxServos];
+  T H;                       // plate centre height at the design pose
+  T guide_c = T(1), guide_s = T(0);  // cos, sin of psi_g ({G} -> {0})
+  BodyInertia<T> plate;
+  RotorModel<T> rotor;
   T gravity;
-
-  // Servo travel (rad).
-  T servo_min[3], servo_max[3];
-
-  // Constant points (MODEL.md "Non-rotating submodule").
-  Vec3<T> B_plate[3];  // lower balls in the plate frame
-  Vec3<T> A[3];        // rocker pivots in {0}
-
-  // Mass data (MODEL.md "Bodies and mass data").
-  T rocker_mass[3], rocker_com[3], rocker_Iz[3];
-  BodyMass<T> plate, ring, grip, blade;
-  T lower_rod_mass, upper_rod_mass;
-
-  // False when the parameters failed validate(): every call then returns
+  // Scales of the singularity checks: the shortest pushrod, arm and plate radius.
+  T scale_rod, scale_arm, scale_plate;
+  ServoAngles<T> phi_ref;    // the working servo angles at the design pose
+  bool has_mass_data = true;
+  // False when the description failed its checks: every call then returns
   // Error::invalid_model instead of computing with impossible data.
   bool valid = false;
 
   Model() : Model(Params{}) {}
+  // Built in double, then cast (a float model keeps the accuracy of the
+  // double construction). Check `valid`; build_model() says why not.
   explicit Model(const Params& p);
+  explicit Model(ModelNoInit) noexcept {}
 
   // The same model in another scalar (no validation, no allocation).
   template <class U>
-  Model<U> cast() const noexcept {
-    Model<U> o(ModelNoInit{});
-    o.L = U(L), o.r = U(r), o.H = U(H), o.l_BC = U(l_BC);
-    o.H_R = U(H_R), o.L_R = U(L_R), o.r_R = U(r_R), o.l_ED = U(l_ED);
-    o.gravity = U(gravity);
-    for (int i = 0; i < 3; ++i) {
-      o.B_plate[i] = B_plate[i].template cast<U>();
-      o.A[i] = A[i].template cast<U>();
-      o.rocker_mass[i] = U(rocker_mass[i]);
-      o.rocker_com[i] = U(rocker_com[i]);
-      o.rocker_Iz[i] = U(rocker_Iz[i]);
-      o.servo_min[i] = U(servo_min[i]);
-      o.servo_max[i] = U(servo_max[i]);
-    }
-    auto body = [](const BodyMass<T>& b) {
-      return BodyMass<U>{U(b.mass), b.com.template cast<U>(), b.inertia.template cast<U>()};
-    };
-    o.plate = body(plate), o.ring = body(ring), o.grip = body(grip), o.blade = body(blade);
-    o.lower_rod_mass = U(lower_rod_mass);
-    o.upper_rod_mass = U(upper_rod_mass);
-    o.valid = valid;
-    return o;
-  }
-
-  explicit Model(ModelNoInit) noexcept {}
+  Model<U> cast() const noexcept;
 };
+
+// What is wrong with a description (build_model's findings). `key` is an
+// entry of ParamKey (core/param_keys.def); `index` the servo number (1..4)
+// for servo keys, else 0; `component` 0..2 for one element of a vector key
+// (-1: the whole key); `amount` a signed amount where one exists (a rod's
+// length mismatch in m, > 0 too long; a vector's norm; a count).
+enum class ParamKey : std::uint8_t {
+#define SWASHPLATE_PARAM_KEY(id, table, name, kind, unit, meaning) id,
+#include "swashplate/core/param_keys.def"
+#undef SWASHPLATE_PARAM_KEY
+};
+
+enum class ParamProblem : std::uint8_t {
+  not_finite,        // NaN or infinite
+  not_positive,      // must be > 0
+  negative,          // must be >= 0
+  not_unit,          // a direction that is not a unit vector (amount: its norm)
+  parallel,          // a lever along its own axis (amount: |normal part| / |lever|)
+  count,             // a count out of range (amount: the count)
+  unreachable,       // a rod or link that cannot reach at the design pose (amount: signed mismatch, m)
+  travel_order,      // travel_min >= travel_max
+  travel_excludes,   // the travel does not contain the reference angle strictly (amount: phi_ref)
+  inertia_sign,      // principal moments not all positive (or all zero)
+  inertia_triangle,  // principal moments that break I_a + I_b >= I_c
+  singular,          // the design pose is singular (amount: |cos| or condition number)
+};
+
+struct ParamIssue {
+  ParamKey key;
+  std::int8_t index = 0;
+  std::int8_t component = -1;
+  ParamProblem problem;
+  double amount = 0;
+};
+
+struct ParamIssues {
+  static constexpr int capacity = 48;
+  int count = 0;
+  int dropped = 0;  // issues found beyond the capacity
+  ParamIssue issue[capacity];
+  void add(ParamKey k, int index, int component, ParamProblem p, double amount = 0) noexcept {
+    if (count < capacity)
+      issue[count++] = {k, std::int8_t(index), std::int8_t(component), p, amount};
+    else
+      ++dropped;
+  }
+  bool empty() const noexcept { return count == 0 && dropped == 0; }
+};
+
+// The one model construction. Checks the description (every key in the
+// issues above: finite numbers, positive lengths, unit axes, levers not along
+// their axes, counts, the design pose reachable and not singular, travels
+// containing phi_ref, physical inertias) and precomputes the model in T. On
+// failure `out` is still written but marked invalid and the status is
+// invalid_model (index: 1 + the first issue's ParamKey); `issues` (optional)
+// receives every finding. No heap, no exceptions (the C API builds its float
+// model with this).
+template <class T>
+Status<T> build_model(const BasicParams<T>& p, Model<T>& out, ParamIssues* issues = nullptr) noexcept;
+
+template <class T>
+template <class U>
+Model<U> Model<T>::cast() const noexcept {
+  Model<U> o{ModelNoInit{}};
+  auto v = [](const Vec3<T>& x) { return x.template cast<U>(); };
+  auto body = [&](const BodyInertia<T>& b) {
+    return BodyInertia<U>{U(b.mass), v(b.com), b.tensor.template cast<U>()};
+  };
+  o.servo_count = servo_count;
+  for (int i = 0; i < kMaxServos; ++i) {
+    const ServoModel<T>& s = servo[i];
+    o.servo[i] = {v(s.pivot), v(s.axis), v(s.centre), v(s.u), v(s.w), U(s.radius2), v(s.ball), U(s.rod),
+                  U(s.rod2), U(s.branch), U(s.travel_min), U(s.travel_max), U(s.phi_ref), U(s.mass),
+                  U(s.inertia), v(s.centre_m), v(s.u_m), v(s.w_m), U(s.rod_mass)};
+  }
+  o.H = U(H);
+  o.guide_c = U(guide_c);
+  o.guide_s = U(guide_s);
+  o.plate = body(plate);
+  const RotorModel<T>& r = rotor;
+  RotorModel<U>& q = o.rotor;
+  q.blades = r.blades;
+  q.hub_height = U(r.hub_height);
+  q.ring_yaw = r.ring_yaw;
+  for (int k = 0; k < kMaxBlades; ++k) {
+    q.offset_c[k] = U(r.offset_c[k]);
+    q.offset_s[k] = U(r.offset_s[k]);
+    q.driver_ball[k] = v(r.driver_ball[k]);
+  }
+  q.ring_ball = v(r.ring_ball);
+  q.driver_c = U(r.driver_c);
+  q.driver_s = U(r.driver_s);
+  q.axis = v(r.axis);
+  q.horn_par = v(r.horn_par);
+  q.horn_u = v(r.horn_u);
+  q.horn_w = v(r.horn_w);
+  q.horn_radius2 = U(r.horn_radius2);
+  q.link = U(r.link);
+  q.link2 = U(r.link2);
+  q.branch = U(r.branch);
+  q.level_root = U(r.level_root);
+  q.paper_topology = r.paper_topology;
+  q.paper_horn = U(r.paper_horn);
+  q.paper_ring = U(r.paper_ring);
+  q.separable = r.separable;
+  q.az0_sign = U(r.az0_sign);
+  q.az90_sign = U(r.az90_sign);
+  q.ring = body(r.ring);
+  q.grip = body(r.grip);
+  q.blade = body(r.blade);
+  q.link_mass = U(r.link_mass);
+  o.gravity = U(gravity);
+  o.scale_rod = U(scale_rod);
+  o.scale_arm = U(scale_arm);
+  o.scale_plate = U(scale_plate);
+  o.phi_ref.phi = phi_ref.phi.template cast<U>();
+  o.has_mass_data = has_mass_data;
+  o.valid = valid;
+  return o;
+}
 
 extern template struct Model<double>;
 extern template struct Model<float>;

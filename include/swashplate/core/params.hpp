@@ -1,90 +1,140 @@
-// Mechanism parameters: geometry and mass data of MODEL.md, Table 1 defaults in SI.
+// The description of a mechanism (docs/model.md, section 2): any single-rotor
+// swashplate with 3 or 4 servos anywhere, pushrods of their own lengths, an
+// anti-rotation guide and a ring driver at their own azimuths, and 1 to 8
+// equally spaced blades. Plain data in the scalar S (double for what a user
+// writes in a file; float for the C API's freestanding model), in {0}
+// (origin on the shaft at the servo platform, X0 to the nose, Y0 up the
+// shaft, Z0 to the right) and SI units.
 //
-// These are plain data in double precision (what a user writes in a file).
-// The real-time core works on a Model<T> built from them (model.hpp).
+// The real-time core works on a Model<T> built from it (core/model.hpp).
+// Table 1 of the paper (docs/model.md, section 1) is typed once, in
+// table1_params(); BasicParams<S>{} is that machine.
 #pragma once
 
-#include <string>
-#include <vector>
+#include <cstdint>
+
+#include "swashplate/core/types.hpp"
 
 namespace swashplate {
 
-// Lengths of MODEL.md ("Lengths"), metres. Table 1 of the paper gives mm.
-struct Geometry {
-  double L = 25e-3;     // rocker length |A_i C_i|
-  double r = 44.5e-3;   // plate radius to the lower balls B_i
-  double H = 60e-3;     // reference plate height above the platform
-  double l_BC = 60e-3;  // lower rod length |B_i C_i|
-  double H_R = 60e-3;   // hub centre Q above the reference plate centre
-  double L_R = 30e-3;   // pitch-horn radius |Q E_i| (projected on the blade frame x axis)
-  double r_R = 30e-3;   // ring radius to the upper balls D_i
-  double l_ED = 60e-3;  // upper rod length |E_i D_i|
+// Capacities of the fixed-size core (no heap): every array is this long and
+// the first servo_count / blades entries are used.
+inline constexpr int kMaxServos = 4;
+inline constexpr int kMaxBlades = 8;
+
+// How the rotating ring's yaw is set (docs/model.md, eq. 2.9 and 2.10).
+enum class RingYaw : std::uint8_t {
+  relative = 0,  // R_R = R_NR Ry(theta_t): the ring turns by theta_t relative to the plate (the paper's eq. 23)
+  driver = 1,    // a driver pin at azimuth psi_d keeps the ring's radial(psi_d) in the shaft plane at theta_t + psi_d
 };
 
-// Principal moments of inertia about the centre of mass, in the body frame (kg m^2).
-struct Inertia {
-  double xx = 0, yy = 0, zz = 0;
+// One servo (docs/model.md, eq. 2.3). The arm's ball is
+// C_i(phi_i) = pivot + Rot(axis, phi_i) arm; phi_i > 0 turns right-handed about `axis`.
+template <class S>
+struct ServoDescription {
+  Vec3<S> pivot = Vec3<S>::Zero();  // A_i: a point on the output axis (m)
+  Vec3<S> axis = Vec3<S>::Zero();   // a_i: unit vector of the output axis
+  Vec3<S> arm = Vec3<S>::Zero();    // c_i: from A_i to the arm's ball at phi_i = 0 (m)
+  Vec3<S> ball = Vec3<S>::Zero();   // B_i^p: the plate's ball in the plate frame, from O' (m)
+  S rod = S(0);                     // l_i: pushrod length |B_i - C_i| (m)
+  S travel_min = S(0), travel_max = S(0);  // [phi_min, phi_max] (rad); must contain phi_ref strictly
+  // Mass data (used by the dynamics only).
+  S mass = S(0);                    // arm mass (kg)
+  Vec3<S> com = Vec3<S>::Zero();    // c_i^m: arm centre of mass from A_i at phi_i = 0 (m)
+  S inertia = S(0);                 // arm moment of inertia about its CoM, parallel to a_i (kg m^2)
+  S rod_mass = S(0);                // pushrod mass, a uniform slender bar (kg)
 };
 
-// One rocker (input lever). Table 1: mass and CoM distance from the pivot A_i.
-struct RockerMass {
-  double mass = 0;          // kg
-  double com = 0;           // c_i: CoM distance from A_i along the rocker (m)
-  double inertia_z = 0;     // about the CoM, parallel to the rocker axis (kg m^2)
+template <class S>
+struct PlateDescription {
+  S height = S(0);         // H: plate centre O' above the origin at the design pose (m)
+  S guide_azimuth = S(0);  // psi_g: azimuth of the anti-rotation guide (rad)
+  S mass = S(0);           // kg, at O'
+  Vec3<S> inertia = Vec3<S>::Zero();  // principal moments about O' in the plate frame (kg m^2)
 };
 
-// Mass data of MODEL.md, "Bodies and mass data" (Table 1 converted to SI).
-struct MassData {
-  RockerMass rocker[3] = {
-      {1.776e-3, 12.02e-3, 1.776e-3 * 25e-3 * 25e-3 / 12.0},
-      {1.702e-3, 11.73e-3, 1.702e-3 * 25e-3 * 25e-3 / 12.0},
-      {1.702e-3, 11.73e-3, 1.702e-3 * 25e-3 * 25e-3 / 12.0},
-  };
-  double plate_mass = 58.53e-3;
-  Inertia plate_inertia{13.403e-6, 26.591e-6, 13.403e-6};  // in R_NR
-  double ring_mass = 52.32e-3;
-  Inertia ring_inertia{9.462e-6, 19.117e-6, 9.793e-6};     // in R_R
-  double grip_mass = 85.56e-3;                             // each blade grip
-  double grip_com_x = 1.68e-3;                             // c_bx in R_bi
-  double grip_com_z = 54.74e-3;                            // c_bz in R_bi
-  Inertia grip_inertia{23.282e-6, 26.780e-6, 6.316e-6};    // in R_bi
-  double blade_mass = 0.0;                                 // not in Table 1
-  double blade_com_z = 0.0;                                // c_b, not in Table 1
-  Inertia blade_inertia{793.943e-6, 794.929e-6, 1.048e-6};  // in R_bi
-  double lower_rod_mass = 0.0;  // each of B_iC_i; uniform slender bar
-  double upper_rod_mass = 0.0;  // each of D_iE_i; uniform slender bar
+// Blade 1 at theta_t = 0, theta_b = 0; blade k is it turned by 2 pi (k - 1) / n_b about +Y0.
+template <class S>
+struct BladeDescription {
+  Vec3<S> feathering_axis = Vec3<S>::Zero();  // u: unit, through the hub centre Q
+  Vec3<S> horn = Vec3<S>::Zero();             // E^0 - Q: the pitch horn's ball (m)
+  Vec3<S> ring_ball = Vec3<S>::Zero();        // D^R: the ring's ball in the ring frame, from O' (m)
+  S link = S(0);                              // l_R: pitch link length |E_k - D_k| (m)
+  // Mass data.
+  S link_mass = S(0);                         // each pitch link, a uniform slender bar (kg)
+  S grip_mass = S(0);
+  Vec3<S> grip_com = Vec3<S>::Zero();         // in the grip frame, from Q (m)
+  Vec3<S> grip_inertia = Vec3<S>::Zero();     // principal moments about the CoM, grip frame
+  S blade_mass = S(0);
+  Vec3<S> blade_com = Vec3<S>::Zero();
+  Vec3<S> blade_inertia = Vec3<S>::Zero();
 };
 
-// Travel of one servo (rocker angle phi_i), radians. Not in Table 1: the
-// default +-60 deg is a common hobby/industrial servo travel. Must contain 0
-// (the reference configuration).
-struct ServoRange {
-  double min = -1.0471975511965976;
-  double max = 1.0471975511965976;
+template <class S>
+struct RotorDescription {
+  int blades = 0;        // n_b, 1..8
+  S hub_height = S(0);   // H_R: hub centre Q above O' at the design pose (m)
+  RingYaw ring_yaw = RingYaw::relative;
+  S driver_azimuth = S(0);  // psi_d (rad), with RingYaw::driver
+  S ring_mass = S(0);
+  Vec3<S> ring_inertia = Vec3<S>::Zero();  // principal moments about O' in the ring frame
+  BladeDescription<S> blade;
 };
 
-struct Params {
-  Geometry geometry;
-  MassData mass;
-  ServoRange servo[3];
-  double gravity = 9.81;  // m/s^2, along -Y0
+struct ParamsNoInit {};
 
-  // Table 1 of the paper in SI (the default-constructed value).
-  static Params table1() { return Params{}; }
+template <class S>
+struct BasicParams {
+  S gravity = S(0);  // m/s^2, along -Y0
+  PlateDescription<S> plate;
+  int servo_count = 0;  // n, 3 or 4
+  ServoDescription<S> servo[kMaxServos];
+  RotorDescription<S> rotor;
+  // False when the description carries no mass data (a file with no mass
+  // keys): the kinematics need none, the dynamics refuse such a model.
+  bool has_mass_data = true;
+
+  // Table 1 of the paper (docs/model.md, section 1).
+  BasicParams();
+  explicit BasicParams(ParamsNoInit) noexcept {}
+  static BasicParams table1() { return BasicParams(); }
+
+  template <class U>
+  BasicParams<U> cast() const noexcept;
 };
 
-// One reason a parameter set is impossible; `field` is the dotted name used in
-// parameter files (e.g. "geometry.l_BC", "mass.plate_inertia.yy").
-struct ParamIssue {
-  std::string field;
-  std::string message;
-};
+using Params = BasicParams<double>;
 
-// Every problem found (empty: the parameters describe a mechanism that exists
-// and assembles in the reference configuration of MODEL.md).
-std::vector<ParamIssue> validate(const Params& p);
+// Table 1 of the paper in SI, in the general form (the one place its values are typed).
+template <class S>
+BasicParams<S> table1_params() noexcept;
 
-// Relative tolerance for the reference-closure checks of validate().
-inline constexpr double kClosureTolerance = 1e-9;
+template <class S>
+BasicParams<S>::BasicParams() : BasicParams(table1_params<S>()) {}
+
+template <class S>
+template <class U>
+BasicParams<U> BasicParams<S>::cast() const noexcept {
+  BasicParams<U> o{ParamsNoInit{}};
+  auto v = [](const Vec3<S>& x) { return x.template cast<U>(); };
+  o.gravity = U(gravity);
+  o.plate = {U(plate.height), U(plate.guide_azimuth), U(plate.mass), v(plate.inertia)};
+  o.servo_count = servo_count;
+  for (int i = 0; i < kMaxServos; ++i) {
+    const ServoDescription<S>& s = servo[i];
+    o.servo[i] = {v(s.pivot), v(s.axis), v(s.arm), v(s.ball), U(s.rod), U(s.travel_min), U(s.travel_max),
+                  U(s.mass), v(s.com), U(s.inertia), U(s.rod_mass)};
+  }
+  const BladeDescription<S>& b = rotor.blade;
+  o.rotor = {rotor.blades, U(rotor.hub_height), rotor.ring_yaw, U(rotor.driver_azimuth), U(rotor.ring_mass),
+             v(rotor.ring_inertia),
+             {v(b.feathering_axis), v(b.horn), v(b.ring_ball), U(b.link), U(b.link_mass), U(b.grip_mass),
+              v(b.grip_com), v(b.grip_inertia), U(b.blade_mass), v(b.blade_com), v(b.blade_inertia)}};
+  o.has_mass_data = has_mass_data;
+  return o;
+}
+
+extern template BasicParams<double> table1_params<double>() noexcept;
+extern template BasicParams<float> table1_params<float>() noexcept;
 
 }  // namespace swashplate

@@ -1,8 +1,8 @@
-// Blade pitch over one rotor revolution and its Fourier content (issue 8).
+// Blade pitch over one rotor revolution and its Fourier content (docs/flight.md).
 //
 // For a plate pose (or a command, through the exact mixer), blade 1's pitch
-// theta_b1(psi) at the N azimuths psi_k = 2 pi k / N, k = 0..N-1 (blade 2
-// follows as theta_b2(psi) = theta_b1(psi + pi), MODEL.md), and its discrete
+// theta_b1(psi) at the N rotor azimuths psi_k = 2 pi k / N, k = 0..N-1 (every
+// blade's pitch there too, on request), and its discrete
 // Fourier series
 //   theta_b1(psi) = a_0 + sum_{n>=1} (a_n cos(n psi) + b_n sin(n psi)),
 //   a_0 = mean, a_n = (2/N) sum theta_k cos(n psi_k), b_n = (2/N) sum theta_k sin(n psi_k)
@@ -42,20 +42,20 @@ struct PitchHarmonics {
   T min = T(0), max = T(0);  // extremes of the samples
 };
 
-// theta_b1 (and theta_b2) at the N = `samples` azimuths (N >= 4) written to
-// `theta_b1` (and `theta_b2`); either may be null (harmonics only).
+// Every blade's pitch at the N = `samples` azimuths (N >= 4) written to
+// `pitches` (N x n_b, sample-major: pitches[k * n_b + j] is blade j + 1 at
+// psi_k), or null (harmonics only). The harmonics are blade 1's.
 // `closure` is the rotating closure used for the pitch (the mechanism: exact
 // by default). invalid_argument for N < 4; the closure's error otherwise
 // (out untouched; the buffers may be partly written).
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int samples, std::type_identity_t<T>* theta_b1,
-                      std::type_identity_t<T>* theta_b2, PitchHarmonics<T>& out,
-                      Variant closure = Variant::exact) noexcept;
+Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int samples, std::type_identity_t<T>* pitches,
+                      PitchHarmonics<T>& out, Closure closure = Closure::exact) noexcept;
 
 // The same for a command: pose by the exact mixer in variant `mixer`.
 template <class T>
-Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int samples, std::type_identity_t<T>* theta_b1,
-                      std::type_identity_t<T>* theta_b2, PitchHarmonics<T>& out, Variant mixer = Variant::exact,
-                      Variant closure = Variant::exact) noexcept;
+Status<T> pitch_curve(const Model<T>& m, const PitchCommand<T>& cmd, int samples, std::type_identity_t<T>* pitches,
+                      PitchHarmonics<T>& out, Closure mixer = Closure::exact,
+                      Closure closure = Closure::exact) noexcept;
 
 }  // namespace swashplate

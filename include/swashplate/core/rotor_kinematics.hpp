@@ -1,78 +1,98 @@
-// Rotating submodule (R-SM): blade pitches from the plate pose and the rotor
-// azimuth, their Jacobian and acceleration bias, in both variants
-// (MODEL.md "Rotating submodule"; paper eq. 23-24, 34-35, 41-53).
+// The rotating side: blade pitches from the plate pose and the rotor azimuth
+// theta_t, their Jacobian and acceleration bias (docs/model.md, section 3).
 //
-// Both variants solve the same closure |E_i - D_i| = l_ED of blade i at its
-// azimuth psi_i = theta_t + (i-1) pi. They differ only in the point D_i:
-//   exact: D_i = O' + r_R R_NR e_r(psi_i), the ring's true ball centre;
-//   paper: D_i = O' + r_R (cos phi_t e_r + sin phi_t e_y), the planar point of
-//          eq. 24, which drops the ball's offset out of the blade plane.
+// Blade k sits at azimuth psi_k = theta_t + 2 pi (k - 1) / n_b. Its closure
+// |E_k - D_k| = l_R reads, with w = Q - D_k + Ry(psi_k) horn_par,
+//   (w . Ry(psi_k) horn_u) cos(theta_k) + (w . Ry(psi_k) horn_w) sin(theta_k)
+//       = (l_R^2 - |w|^2 - |horn_u|^2) / 2                              (eq. 3.4)
+// for both closures; they differ only in the ring ball D_k:
+//   exact: the ring's true ball, its yaw set by RingYaw (eq. 3.1-3.3);
+//   paper: O' + r_R (cos phi_t e_r + sin phi_t e_y), the planar point of the
+//          paper's eq. 24 (phi_t: the plate's slope at psi_k), for the paper's
+//          rotor topology only (otherwise Error::closure_unsupported).
 #pragma once
 
 #include "swashplate/core/model.hpp"
-#include "swashplate/core/status.hpp"
 
 namespace swashplate {
 
 // One blade's closure evaluated at a pose, azimuth and (solved) pitch.
 template <class T>
 struct BladeLoop {
-  T cpsi, spsi;                 // blade azimuth psi_i
-  T cth, sth;                   // pitch theta_bi
-  Vec3<T> e_r, e_t;             // e_r(psi), e_y x e_r (d e_r / d psi)
-  Vec3<T> m;                    // unit vector from O' to D_i (times r_R)
-  Eigen::Matrix<T, 3, 3> dm;    // dm/d(alpha, beta, psi)
-  Vec3<T> D, E, e;              // ring ball, horn ball, rod vector E - D
-  Eigen::Matrix<T, 3, 4> dD;    // dD/d(h, alpha, beta, theta_t)
-  Vec3<T> dE_pitch, dE_psi;     // dE/dtheta_b, dE/dtheta_t
-  T delta;                      // e . dE/dtheta_b (the denominator of eq. 44)
-  T cphi, sphi;                 // paper variant: slope phi_t(psi_i)
+  T cpsi, spsi;                // blade azimuth psi_k in {G}
+  T cth, sth;                  // pitch theta_k
+  Vec3<T> d;                   // D_k - O'
+  Vec3<T> D, E, e;             // ring ball, horn ball, link vector E - D
+  Vec3<T> r;                   // E - Q
+  Vec3<T> axis;                // the feathering axis Ry(psi_k) u
+  Eigen::Matrix<T, 3, 4> dD;   // dD/d(h, alpha, beta, theta_t)
+  Vec3<T> dE_pitch, dE_psi;    // dE/dtheta_k, dE/dtheta_t
+  T delta;                     // e . dE/dtheta_k (the denominator of eq. 3.6)
+  T cphi, sphi;                // paper closure: the slope phi_t(psi_k)
 };
 
 template <class T>
 struct RotorLoops {
-  Variant variant;
+  Closure closure = Closure::exact;
+  int blades = 2;
   PoseTrig<T> pose;
-  Mat3<T> R;
-  Vec3<T> n, u_beta;
-  BladeLoop<T> blade[2];
+  T ct = T(1), st = T(0);      // theta_t
+  Mat3<T> R;                   // the plate's orientation in {G}
+  Vec3<T> normal, beta_axis;
+  // The ring's orientation in {G} and the partials of its angular velocity
+  // with respect to (h_dot, alpha_dot, beta_dot, theta_t_dot) (eq. 3.3).
+  // Under the paper closure the ring body keeps the paper's frame (relative).
+  RingYaw ring_yaw = RingYaw::relative;
+  Mat3<T> ring_R;
+  Eigen::Matrix<T, 3, 4> ring_W;
+  // Driver ring: Ry(Theta) Rz(a) Rx(b) with Theta = theta_t + psi_d - psi_g.
+  T cT = T(1), sT = T(0), ca = T(1), sa = T(0), cb = T(1), sb = T(0);
+  BladeLoop<T> blade[kMaxBlades];
 };
 
-// R-SM direct kinematics: pose + azimuth -> (theta_b1, theta_b2), closed form.
-// Fails with upper_rod_unreachable (which blade, by how much). If `loops` is
-// given it receives the evaluated closures for the Jacobian and bias.
+// The rotor Jacobian J_R (rows k < n_b used): theta_dot = J_R (x_dot, theta_t_dot).
 template <class T>
-Status<T> blade_pitch(const Model<T>& m, const PoseTrig<T>& x, T c_azimuth, T s_azimuth,
-                      Variant v, BladePitch<T>& out, RotorLoops<T>* loops = nullptr) noexcept;
-template <class T>
-Status<T> blade_pitch(const Model<T>& m, const PlatePose<T>& x, T azimuth, Variant v,
-                      BladePitch<T>& out) noexcept;
+using RotorJacobian = Eigen::Matrix<T, 8, 4>;
 
-// Rotor Jacobian: (theta_b1_dot, theta_b2_dot) = J_R (h_dot, alpha_dot, beta_dot, theta_t_dot)
-// (paper eq. 44-47). blade_singular if a horn is tangent to its rod.
+// Blade pitches from a pose and the rotor azimuth, closed form. Fails with
+// upper_rod_unreachable (which blade, by how much) or closure_unsupported.
+// If `loops` is given it receives the evaluated closures for the Jacobian and bias.
 template <class T>
-Status<T> rotor_jacobian(const RotorLoops<T>& loops, Mat24<T>& J_pitch_wrt_xt) noexcept;
+Status<T> blade_pitch(const Model<T>& m, const PoseTrig<T>& x, T c_azimuth, T s_azimuth, Closure c,
+                      BladePitch<T>& out, RotorLoops<T>* loops = nullptr) noexcept;
 template <class T>
-Status<T> rotor_jacobian(const Model<T>& m, const PlatePose<T>& x, T azimuth, Variant v,
-                         Mat24<T>& J_pitch_wrt_xt) noexcept;
+Status<T> blade_pitch(const Model<T>& m, const PlatePose<T>& x, T azimuth, Closure c, BladePitch<T>& out) noexcept;
 
-// Rotor acceleration bias: theta_b_ddot = J_R (x_ddot, theta_t_ddot) + xi (eq. 51-53),
-// for pose rates x_dot and rotor speed theta_t_dot.
-// `pitch_rate` (optional): the blade pitch rates J_R (x_dot, theta_t_dot) if
-// already known.
+// J_R (eq. 3.6). blade_singular if a horn is tangent to its link.
 template <class T>
-Status<T> rotor_bias(const Model<T>& m, const RotorLoops<T>& loops, const Vec3<T>& x_dot,
-                     T azimuth_rate, Vec2<T>& xi, const Vec2<T>* pitch_rate = nullptr) noexcept;
+Status<T> rotor_jacobian(const RotorLoops<T>& loops, RotorJacobian<T>& J) noexcept;
 template <class T>
-Status<T> rotor_bias(const Model<T>& m, const PlatePose<T>& x, T azimuth, Variant v,
-                     const Vec3<T>& x_dot, T azimuth_rate, Vec2<T>& xi) noexcept;
+Status<T> rotor_jacobian(const Model<T>& m, const PlatePose<T>& x, T azimuth, Closure c, RotorJacobian<T>& J) noexcept;
 
-// Second-order (velocity-product) accelerations of D_i and E_i along the
-// motion, used by the bias and by the dynamics of the upper rods.
+// Acceleration bias: theta_ddot = J_R (x_ddot, theta_t_ddot) + xi (eq. 3.7),
+// for pose rates x_dot and rotor speed theta_t_dot (either sign: a rotor
+// turning clockwise seen from above has theta_t_dot < 0). `pitch_rate`
+// (optional): J_R (x_dot, theta_t_dot) if already known.
+template <class T>
+Status<T> rotor_bias(const Model<T>& m, const RotorLoops<T>& loops, const Vec3<T>& x_dot, T azimuth_rate,
+                     BladeVector<T>& xi, const BladeVector<T>* pitch_rate = nullptr) noexcept;
+template <class T>
+Status<T> rotor_bias(const Model<T>& m, const PlatePose<T>& x, T azimuth, Closure c, const Vec3<T>& x_dot,
+                     T azimuth_rate, BladeVector<T>& xi) noexcept;
+
+// The ring's angular velocity and its velocity-product derivative (omega_dot
+// with x_ddot = 0, theta_t_ddot = 0), in {G}.
+template <class T>
+Vec3<T> ring_omega(const RotorLoops<T>& L, const Vec3<T>& x_dot, T azimuth_rate) noexcept;
+template <class T>
+Vec3<T> ring_omega_bias(const RotorLoops<T>& L, const Vec3<T>& x_dot, T azimuth_rate) noexcept;
+
+// Velocity-product accelerations of D_k and E_k along the motion, used by
+// the bias and by the dynamics of the pitch links.
 template <class T>
 Vec3<T> ring_ball_bias(const Model<T>& m, const RotorLoops<T>& L, int blade, const Vec3<T>& x_dot,
                        T azimuth_rate) noexcept;
 template <class T>
-Vec3<T> horn_ball_bias(const Model<T>& m, const BladeLoop<T>& b, T pitch_rate, T azimuth_rate) noexcept;
+Vec3<T> horn_ball_bias(const BladeLoop<T>& b, T pitch_rate, T azimuth_rate) noexcept;
 
 }  // namespace swashplate

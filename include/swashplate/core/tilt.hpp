@@ -1,27 +1,32 @@
-// The paper's tilt angles: the plate slope phi_t(psi) along a horizontal
-// direction (eq. 17) and the conversions (alpha, beta) <-> (sigma_Z, sigma_X)
-// (eq. 18-20, with sigma_X = phi_t(90 deg) as MODEL.md fixes).
+// The paper's tilt angles (docs/model.md, eq. 2.6): the plate's slope
+// phi_t(psi) along a horizontal direction radial(psi) of {0}, and the
+// conversions between the pose (alpha, beta) and (sigma_z, sigma_x) =
+// (phi_t(0), phi_t(90 deg)). With the guide at azimuth 0 these are the
+// paper's eq. 17-20 (sigma_x = phi_t(90 deg), as docs/model.md fixes).
 #pragma once
 
-#include "swashplate/core/types.hpp"
+#include "swashplate/core/model.hpp"
 
 namespace swashplate {
 
-// phi_t(psi) = atan((cos psi cos b sin a + sin psi sin b) / (cos b cos a))   (eq. 17)
+// phi_t(psi) = atan(-(n . radial(psi)) / n_y), n the plate normal in {0}; in
+// {G} with psi' = psi - psi_g:
+// atan((cos psi' cos b sin a + sin psi' sin b) / (cos b cos a))   (eq. 2.6).
 template <class T>
-T slope(const PlatePose<T>& x, T psi) noexcept;
+T slope(const Model<T>& m, const PlatePose<T>& x, T psi) noexcept;
 
-// sigma_Z = phi_t(0) = alpha, sigma_X = phi_t(90 deg) = atan(tan b / cos a) (eq. 18-19).
+// sigma_z = phi_t(0), sigma_x = phi_t(90 deg).
 template <class T>
-TiltAngles<T> tilt_angles(const PlatePose<T>& x) noexcept;
+TiltAngles<T> tilt_angles(const Model<T>& m, const PlatePose<T>& x) noexcept;
 
-// alpha = sigma_Z, beta = atan(tan sigma_X cos sigma_Z)   (eq. 20).
+// The pose with these tilts: the normal (-tan sigma_z, 1, tan sigma_x) in {0}
+// (for psi_g = 0: alpha = sigma_z, beta = atan(tan sigma_x cos sigma_z), eq. 20).
 template <class T>
-void euler_from_tilt(const TiltAngles<T>& s, T& alpha, T& beta) noexcept;
+void pose_from_tilt(const Model<T>& m, const TiltAngles<T>& s, T& alpha, T& beta) noexcept;
 
-// The slope with its gradient with respect to (alpha, beta, psi) and, for
-// rates v = (alpha_dot, beta_dot, psi_dot), the second-order term
-// v^T (d2 phi_t) v. Used by the paper variant of the rotating closure.
+// The slope in {G} (psi: the azimuth in {G}) with its gradient with respect
+// to (alpha, beta, psi) and, for rates v = (alpha_dot, beta_dot, psi_dot),
+// the second-order term v^T (d2 phi_t) v. Used by the paper closure.
 template <class T>
 struct SlopeDerivatives {
   T phi;             // phi_t

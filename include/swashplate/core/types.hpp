@@ -1,5 +1,5 @@
 // Small value types of the API: named fields instead of raw arrays.
-// All angles in radians, lengths in metres (MODEL.md).
+// All angles in radians, lengths in metres (docs/model.md).
 #pragma once
 
 #include <Eigen/Core>
@@ -10,18 +10,23 @@ namespace swashplate {
 template <class T> using Vec2 = Eigen::Matrix<T, 2, 1>;
 template <class T> using Vec3 = Eigen::Matrix<T, 3, 1>;
 template <class T> using Vec4 = Eigen::Matrix<T, 4, 1>;
+template <class T> using Mat2 = Eigen::Matrix<T, 2, 2>;
 template <class T> using Mat3 = Eigen::Matrix<T, 3, 3>;
-template <class T> using Mat24 = Eigen::Matrix<T, 2, 4>;
 
-// Which rotating-submodule closure to use (MODEL.md "Exact model vs paper model").
-enum class Variant : unsigned char {
-  exact = 0,  // the 3-D closure |E_i - D_i| = l_ED, closed form
-  paper = 1,  // the paper's planar closure, eq. 24 and 34
+// One entry per servo (capacity 4; the model's servo_count are used, the
+// rest are zero) and one per blade (capacity 8; the model's blade count).
+template <class T> using ServoVector = Eigen::Matrix<T, 4, 1>;
+template <class T> using BladeVector = Eigen::Matrix<T, 8, 1>;
+
+// Which closure of the rotating side to use (docs/model.md, section 3.3).
+enum class Closure : unsigned char {
+  exact = 0,  // the 3-D closure |E_k - D_k| = l_R, closed form
+  paper = 1,  // the paper's planar closure (its eq. 24 and 34); only for the paper's rotor topology
 };
 
-// Plate pose x = (h, alpha, beta): centre O' = (0, H + h, 0), R_NR = Rz(alpha) Rx(beta).
-// Vectors of pose rates and Jacobian columns use this order (the paper writes
-// (h, beta, alpha)).
+// Plate pose x = (h, alpha, beta): centre O' = (0, H + h, 0) and
+// R_NR = Ry(psi_g) Rz(alpha) Rx(beta) Ry(-psi_g) (psi_g: the guide's azimuth).
+// Vectors of pose rates and Jacobian columns use this order.
 template <class T>
 struct PlatePose {
   T h = T(0);
@@ -39,31 +44,42 @@ struct PoseTrig {
   T h, ca, sa, cb, sb;
 };
 
-// Rocker angles phi_1..3 (phi > 0 raises the rocker tip C_i).
+// Servo angles phi_1..phi_n (phi_i > 0 turns servo i's arm right-handed about its axis).
 template <class T>
 struct ServoAngles {
-  Vec3<T> phi = Vec3<T>::Zero();
+  ServoVector<T> phi = ServoVector<T>::Zero();
   T& operator[](int i) { return phi[i]; }
   const T& operator[](int i) const { return phi[i]; }
 };
 
-// The paper's three pitch inputs (MODEL.md "Pitch commands").
+// The paper's three-point pitch command (docs/model.md, section 4.1).
 template <class T>
 struct PitchCommand {
-  T collective = T(0);  // theta_0: pitch a level plate at the same height gives
-  T az0 = T(0);         // theta_az0: pitch of blade 1 at azimuth 0
-  T az90 = T(0);        // theta_az90: pitch of blade 1 at azimuth 90 deg
+  T collective = T(0);  // theta_0: blade-1 pitch a level plate at the same height gives
+  T az0 = T(0);         // theta_az0: pitch of blade 1 at rotor azimuth 0
+  T az90 = T(0);        // theta_az90: pitch of blade 1 at rotor azimuth 90 deg
 };
 
-// Blade pitches (theta_b1, theta_b2) about the feathering axes, > 0 raises the horn.
+// The first-harmonic command of flight controllers (docs/model.md, section 4.2):
+// blade 1's pitch over one revolution has mean `collective` and first
+// harmonic lateral cos(theta_t) + longitudinal sin(theta_t) (theta_t from the nose X0).
+template <class T>
+struct HarmonicCommand {
+  T collective = T(0);    // theta_0
+  T lateral = T(0);       // theta_1c: coefficient of cos(theta_t)
+  T longitudinal = T(0);  // theta_1s: coefficient of sin(theta_t)
+};
+
+// Blade pitches theta_b1..theta_bn_b about the feathering axes (> 0 right-handed about u_k).
 template <class T>
 struct BladePitch {
-  T b1 = T(0);
-  T b2 = T(0);
-  T operator[](int i) const { return i == 0 ? b1 : b2; }
+  BladeVector<T> theta = BladeVector<T>::Zero();
+  T& operator[](int k) { return theta[k]; }
+  const T& operator[](int k) const { return theta[k]; }
 };
 
-// The paper's tilt angles (eq. 18-20).
+// The paper's tilt angles (docs/model.md, eq. 2.6): the plate's slope along
+// the nose direction (sigma_z) and along the left (sigma_x), in {0}.
 template <class T>
 struct TiltAngles {
   T sigma_z = T(0);
