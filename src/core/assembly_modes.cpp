@@ -255,7 +255,8 @@ Status<double> modes_at(const Model<double>& m, const ServoAngles<double>& phi, 
     if (!track_pose(m, phi, seed, x, 40)) return;
     x.alpha = wrap(x.alpha);
     x.beta = wrap(x.beta);
-    if (pose_distance(x, seed, l) > 2e-2) return;  // polished away to another mode
+    // A converged Newton is a mode, even far from its seed (the seeds of
+    // ill-conditioned roots are rough); duplicates are dropped below.
     for (int k = 0; k < out.count; ++k)
       if (pose_distance(out.mode[k], x, l) < 1e-8) return;
     if (out.count < AssemblyModes<double>::capacity) out.mode[out.count++] = x;
@@ -322,7 +323,6 @@ Status<double> modes_of_three(const Model<double>& m, const ServoAngles<double>&
     if (!track_pose(m, phi, moved.mode[k], x, 40)) continue;
     x.alpha = wrap(x.alpha);
     x.beta = wrap(x.beta);
-    if (pose_distance(x, moved.mode[k], l) > 5e-2) continue;
     bool known = false;
     for (int j = 0; j < out.count && !known; ++j) known = pose_distance(out.mode[j], x, l) < 1e-8;
     if (!known && out.count < AssemblyModes<double>::capacity) out.mode[out.count++] = x;

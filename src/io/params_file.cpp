@@ -1,4 +1,5 @@
-// Parameter files in TOML: reader with positioned errors, commented writer.
+// Parameter files in TOML: reader with positioned errors, commented writer
+// (params_file.hpp, docs/params.md).
 //
 // toml++ is compiled into this one translation unit (header-only mode, no
 // exceptions; see CMakeLists.txt), so nothing of it shows in the public
@@ -18,7 +19,10 @@
 
 #include <toml++/toml.h>
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/io/params_schema.hpp"
+#include "swashplate/io/parse.hpp"
+#include "swashplate/io/validate.hpp"
 
 namespace swashplate {
 namespace {
@@ -84,45 +88,46 @@ std::string join(std::string_view table, std::string_view key) {
   return s;
 }
 
-// The schema seen as a tree of tables: the ParamTables plus their implicit
-// parents ("mass").
-struct Tree {
-  std::set<std::string, std::less<>> tables;  // every table path, "" = root
-  Tree() {
-    tables.insert("");
-    for (const ParamTable& t : param_tables()) {
-      std::string_view n = t.name;
-      for (std::size_t dot = n.find('.'); dot != std::string_view::npos; dot = n.find('.', dot + 1))
-        tables.insert(std::string(n.substr(0, dot)));
-      tables.insert(std::string(n));
-    }
-  }
-  bool is_table(std::string_view path) const { return tables.find(path) != tables.end(); }
-  // Names directly under `table` (keys and sub-tables), in schema order.
-  std::vector<std::string> children(std::string_view table) const {
-    std::vector<std::string> out;
-    for (const ParamKey& k : param_keys())
-      if (k.table == table) out.emplace_back(k.name);
-    for (const std::string& t : tables) {
-      if (t.empty() || t == table) continue;
-      std::string_view rest = t;
-      if (!table.empty()) {
-        if (!(rest.size() > table.size() && rest.starts_with(table) && rest[table.size()] == '.')) continue;
-        rest.remove_prefix(table.size() + 1);
-      }
-      if (rest.find('.') == std::string_view::npos) out.emplace_back(rest);
-    }
-    return out;
-  }
-};
-
-const Tree& tree() {
-  static const Tree t;
-  return t;
+// The tables of the file and the keys each holds.
+std::vector<std::string> children(std::string_view table) {
+  std::vector<std::string> out;
+  for (const ParamKeyInfo& k : param_keys())
+    if (k.table == table && k.kind != ParamKind::tables) out.emplace_back(k.name);
+  if (table.empty()) out.insert(out.end(), {"plate", "servo", "rotor"});
+  if (table == "rotor") out.emplace_back("blade");
+  return out;
 }
 
-std::string table_label(std::string_view table) {
-  return table.empty() ? std::string("at the top level") : "in [" + std::string(table) + "]";
+std::string table_label(std::string_view table, int servo) {
+  if (table.empty()) return "at the top level";
+  if (table == "servo") return "in [[servo]] " + std::to_string(servo);
+  return "in [" + std::string(table) + "]";
+}
+
+// The units a value may carry, as factors to SI, by the key's SI unit.
+struct Unit {
+  std::string_view name;
+  double factor;
+};
+constexpr Unit kLength[] = {{"m", 1.0}, {"cm", 1e-2}, {"mm", 1e-3}};
+constexpr Unit kAngle[] = {{"rad", 1.0}, {"deg", kDeg}};
+constexpr Unit kMass[] = {{"kg", 1.0}, {"g", 1e-3}};
+constexpr Unit kInertia[] = {{"kg m^2", 1.0}, {"g mm^2", 1e-9}, {"g cm^2", 1e-7}, {"kg mm^2", 1e-6}};
+constexpr Unit kAcceleration[] = {{"m/s^2", 1.0}};
+
+std::span<const Unit> units_of(std::string_view si) {
+  if (si == "m") return kLength;
+  if (si == "rad") return kAngle;
+  if (si == "kg") return kMass;
+  if (si == "kg m^2") return kInertia;
+  if (si == "m/s^2") return kAcceleration;
+  return {};
+}
+
+std::string unit_list(std::span<const Unit> u) {
+  std::string s;
+  for (const Unit& x : u) s += (s.empty() ? "" : ", ") + std::string(x.name);
+  return s;
 }
 
 class Reader {
@@ -130,106 +135,85 @@ class Reader {
   Reader(const std::string& name, Params& work, std::vector<ParamsFileError>& errors)
       : name_(name), work_(work), errors_(errors) {}
 
-  void walk(std::string_view path, const toml::table& t) {
-    table_pos_.emplace(std::string(path), pos_of(t.source()));
-    for (auto&& [k, v] : t) {
-      // A quoted key may contain a dot ("geometry.L" = 1): that is one key of
-      // this table, not a path, and no key of the schema has a dot.
-      if (k.str().find('.') != std::string_view::npos) {
-        add(pos_of(k.source()), join(path, "\"" + std::string(k.str()) + "\""),
-            "unknown key '" + std::string(k.str()) + "' " + table_label(path) +
-                " (a quoted key with a dot is a single key, not a path: write the table and the key apart)");
-        continue;
-      }
-      const std::string child = join(path, k.str());
-      present_.insert(child);
-      if (const ParamKey* key = find_param_key(child)) {
-        read_key(*key, v, pos_of(k.source()));
-      } else if (tree().is_table(child)) {
-        if (const toml::table* sub = v.as_table())
-          walk(child, *sub);
-        else
-          add(pos_of(v.source()), child,
-              "must be a table (write [" + child + "]), got " + type_name(v.type()));
-      } else {
-        unknown(path, k.str(), v.is_table(), pos_of(k.source()));
-      }
-    }
+  void read(const toml::table& root) {
+    table_pos_[""] = pos_of(root.source());
+    walk("", root, 0);
+    check_missing();
   }
 
-  void check_missing(const ParamsReadOptions& opt) {
-    if (opt.allow_missing) return;
-    std::set<std::string> reported_tables;
-    for (const ParamKey& k : param_keys()) {
-      // Present (even with a wrong type), or explained by a typo already
-      // reported ("l_bc: did you mean 'l_BC'?"): no second error.
-      if (seen_.count(k.path()) || suggested_.count(k.path()) || explained(k.table)) continue;
-      const auto tp = table_pos_.find(k.table);
-      if (tp == table_pos_.end()) {
-        // The whole table is absent: one error, not one per key.
-        if (reported_tables.insert(std::string(k.table)).second) {
-          std::string keys;
-          for (const std::string& c : tree().children(k.table)) keys += (keys.empty() ? "" : ", ") + c;
-          add({}, std::string(k.table), "missing table [" + std::string(k.table) + "] (keys: " + keys + ")");
-        }
-        continue;
-      }
-      // Position of the table header that should hold the key (top level: none).
-      const Pos p = k.table.empty() ? Pos{} : tp->second;
-      add(p, k.path(),
-          "missing key '" + std::string(k.name) + "' " + table_label(k.table) + ": " +
-              std::string(k.meaning) + ", in " + std::string(k.unit));
-    }
-  }
-
-  // True when an error already reported accounts for the absence of `table`:
-  // it or a parent is not a table ([[mass.plate]], mass = 1) or was misspelt
-  // ([geometri]: did you mean 'geometry'?).
-  bool explained(std::string_view table) const {
-    if (table.empty()) return false;
-    for (std::size_t end = table.find('.');; end = table.find('.', end + 1)) {
-      const std::string prefix(table.substr(0, end));
-      if (suggested_.count(prefix)) return true;
-      if (present_.count(prefix) && table_pos_.find(prefix) == table_pos_.end()) return true;
-      if (end == std::string_view::npos) return false;
-    }
-  }
-
-  // validate()'s issues, placed on the key (or array element) they concern.
-  void check_valid() {
-    for (const ParamIssue& is : validate(work_)) {
-      const IssueLocation loc = locate_issue(is.field);
-      Pos p;
-      std::string msg = is.message;
-      if (loc.key) {
-        const std::string path = loc.key->path();
-        const auto kp = key_pos_.find(path);
-        if (kp != key_pos_.end()) {
-          p = kp->second;
-          if (loc.element >= 0) {
-            const auto ep = elem_pos_.find(path);
-            if (ep != elem_pos_.end()) p = ep->second[loc.element];
-          }
-        } else {
-          msg += " (the file does not set it: value kept from the defaults)";
-        }
-        if (loc.element >= 0) msg = std::string(kInertiaElements[loc.element]) + ": " + msg;
-      } else if (loc.table) {
-        const auto tp = table_pos_.find(loc.table->name);
-        if (tp != table_pos_.end()) p = tp->second;
-      }
-      add(p, loc.path, msg);
-    }
+  // Where each key was read, for validate()'s messages.
+  Pos key_pos(ParamKey k, int servo, int component) const {
+    const auto it = pos_.find({int(k), servo, component});
+    if (it != pos_.end()) return it->second;
+    const auto it2 = pos_.find({int(k), servo, -1});
+    return it2 != pos_.end() ? it2->second : Pos{};
   }
 
  private:
+  using Where = std::array<int, 3>;  // key, servo (1-based or 0), component (-1 for the key)
+
   void add(Pos p, std::string key, std::string msg) {
     errors_.push_back({name_, p.line, p.column, std::move(key), std::move(msg)});
   }
 
-  // A number of the file: integers are accepted (TOML writes 0, not 0.0, for
-  // zero), infinities and NaN are not.
-  bool number(const toml::node& v, const std::string& path, std::string_view what, std::string_view unit,
+  void walk(std::string_view path, const toml::table& t, int servo) {
+    for (auto&& [k, v] : t) {
+      const std::string_view key = k.str();
+      const Pos kp = pos_of(k.source());
+      if (key.find('.') != std::string_view::npos) {
+        add(kp, join(path, "\"" + std::string(key) + "\""),
+            "unknown key '" + std::string(key) + "' " + table_label(path, servo) +
+                " (a quoted key with a dot is a single key, not a path: write the table and the key apart)");
+        continue;
+      }
+      const std::string child = join(path, key);
+      if (path.empty() && key == "servo") {
+        read_servos(v, kp);
+        continue;
+      }
+      if ((path.empty() && (key == "plate" || key == "rotor")) || (path == "rotor" && key == "blade")) {
+        if (const toml::table* sub = v.as_table()) {
+          table_pos_[child] = pos_of(sub->source());
+          walk(child, *sub, 0);
+        } else {
+          add(pos_of(v.source()), child, "must be a table (write [" + child + "]), got " + type_name(v.type()));
+          bad_tables_.insert(child);
+        }
+        continue;
+      }
+      if (const ParamKeyInfo* info = find_param_key(path, key)) {
+        read_key(*info, v, kp, servo);
+        continue;
+      }
+      unknown(path, key, v.is_table(), kp, servo);
+    }
+  }
+
+  void read_servos(const toml::node& v, Pos kp) {
+    const toml::array* a = v.as_array();
+    if (!a || !a->is_array_of_tables()) {
+      add(pos_of(v.source()), "servo",
+          "must be an array of tables: write one [[servo]] header per servo, got " + std::string(type_name(v.type())));
+      bad_tables_.insert("servo");
+      return;
+    }
+    servo_pos_ = kp;
+    const int n = int(a->size());
+    if (n < 3 || n > kMaxServos) {
+      add(kp, "servo", "there must be 3 or 4 [[servo]] tables, got " + std::to_string(n));
+      bad_tables_.insert("servo");
+    }
+    work_.servo_count = n;
+    for (int i = 0; i < n && i < kMaxServos; ++i) {
+      const toml::table* t = (*a)[std::size_t(i)].as_table();
+      servo_table_pos_[i + 1] = pos_of(t->source());
+      walk("servo", *t, i + 1);
+    }
+  }
+
+  // A number of the file, optionally with a unit ("55.2 mm"): integers are
+  // accepted (TOML writes 0, not 0.0, for zero), infinities and NaN are not.
+  bool number(const toml::node& v, const std::string& key, std::string_view what, std::string_view unit,
               double& out) {
     if (const auto* i = v.as_integer()) {
       out = double(i->get());
@@ -238,92 +222,198 @@ class Reader {
     if (const auto* f = v.as_floating_point()) {
       out = f->get();
       if (std::isfinite(out)) return true;
-      add(pos_of(v.source()), path, std::string(what) + "must be a finite number, got " + format_number(out));
+      add(pos_of(v.source()), key, std::string(what) + "must be a finite number, got " + format_number(out));
       return false;
     }
-    add(pos_of(v.source()), path,
-        std::string(what) + "must be a number (" + std::string(unit) + "), got " + type_name(v.type()));
+    const std::span<const Unit> units = units_of(unit);
+    if (const auto* s = v.as_string(); s && !units.empty()) {
+      const std::string_view text = s->get();
+      const std::size_t sp = text.find(' ');
+      double x = 0;
+      if (sp != std::string_view::npos && parse_number(text.substr(0, sp), x)) {
+        std::string_view u = text.substr(sp + 1);
+        while (!u.empty() && u.front() == ' ') u.remove_prefix(1);
+        for (const Unit& cand : units)
+          if (u == cand.name) {
+            out = x * cand.factor;
+            return true;
+          }
+        add(pos_of(v.source()), key,
+            std::string(what) + "unknown unit '" + std::string(u) + "' (expected one of: " + unit_list(units) + ")");
+        return false;
+      }
+      add(pos_of(v.source()), key,
+          std::string(what) + "'" + std::string(text) + "' is not a number with a unit (e.g. \"55.2 " +
+              std::string(units.size() > 1 ? units[1].name : units[0].name) + "\")");
+      return false;
+    }
+    add(pos_of(v.source()), key,
+        std::string(what) + "must be a number" + (unit.empty() ? std::string() : " (" + std::string(unit) + ")") +
+            ", got " + type_name(v.type()));
     return false;
   }
 
-  void read_key(const ParamKey& key, const toml::node& v, Pos key_pos) {
-    const std::string path = key.path();
-    seen_.insert(path);
-    key_pos_[path] = key_pos;
-    if (key.size == 1) {
-      double x;
-      if (number(v, path, "", key.unit, x)) key.set(work_, 0, x);
-      return;
-    }
-    const toml::array* a = v.as_array();
-    if (!a || a->size() != 3) {
-      add(pos_of(v.source()), path,
-          "must be an array of 3 numbers [xx, yy, zz] (" + std::string(key.unit) + "), got " +
-              (a ? "an array of " + std::to_string(a->size()) : std::string(type_name(v.type()))));
-      return;
-    }
-    auto& ep = elem_pos_[path];
-    for (int j = 0; j < 3; ++j) {
-      const toml::node& e = (*a)[std::size_t(j)];
-      ep[j] = pos_of(e.source());
-      double x;
-      if (number(e, path, std::string(kInertiaElements[j]) + ": ", key.unit, x)) key.set(work_, j, x);
+  void read_key(const ParamKeyInfo& k, const toml::node& v, Pos kp, int servo) {
+    const std::string key = param_key_path(k.key, servo);
+    seen_.insert({int(k.key), servo});
+    pos_[{int(k.key), servo, -1}] = kp;
+    const int si = servo > 0 ? servo - 1 : 0;
+    switch (k.kind) {
+      case ParamKind::number: {
+        double x;
+        if (number(v, key, "", k.unit, x)) set_param_value(work_, k.key, si, 0, x);
+        return;
+      }
+      case ParamKind::vector:
+      case ParamKind::range: {
+        const int n = k.size();
+        const toml::array* a = v.as_array();
+        if (!a || int(a->size()) != n) {
+          add(pos_of(v.source()), key,
+              "must be an array of " + std::to_string(n) + " numbers" +
+                  (k.unit.empty() ? std::string() : " (" + std::string(k.unit) + ")") + ", got " +
+                  (a ? "an array of " + std::to_string(a->size()) : std::string(type_name(v.type()))));
+          return;
+        }
+        for (int j = 0; j < n; ++j) {
+          const toml::node& e = (*a)[std::size_t(j)];
+          pos_[{int(k.key), servo, j}] = pos_of(e.source());
+          double x;
+          if (number(e, key, "[" + std::to_string(j) + "]: ", k.unit, x)) set_param_value(work_, k.key, si, j, x);
+        }
+        return;
+      }
+      case ParamKind::count: {
+        const auto* i = v.as_integer();
+        if (!i) {
+          add(pos_of(v.source()), key, "must be a whole number, got " + std::string(type_name(v.type())));
+          return;
+        }
+        const long long n = i->get();
+        if (n < 1 || n > kMaxBlades) {
+          add(pos_of(v.source()), key, "blades must be 1 to 8, got " + std::to_string(n));
+          return;
+        }
+        work_.rotor.blades = int(n);
+        return;
+      }
+      case ParamKind::choice: {
+        const auto* s = v.as_string();
+        if (s && s->get() == "relative") {
+          work_.rotor.ring_yaw = RingYaw::relative;
+        } else if (s && s->get() == "driver") {
+          work_.rotor.ring_yaw = RingYaw::driver;
+        } else {
+          add(pos_of(v.source()), key,
+              std::string("must be \"relative\" or \"driver\", got ") +
+                  (s ? "\"" + std::string(s->get()) + "\"" : std::string(type_name(v.type()))));
+        }
+        return;
+      }
+      case ParamKind::tables:
+        return;
     }
   }
 
-  void unknown(std::string_view table, std::string_view name, bool is_table, Pos p) {
-    const std::string path = join(table, name);
+  void unknown(std::string_view table, std::string_view name, bool is_table, Pos p, int servo) {
+    const std::string path = table == "servo" ? "servo[" + std::to_string(servo) + "]." + std::string(name)
+                                              : join(table, name);
     std::string msg = std::string(is_table ? "unknown table '" : "unknown key '") + std::string(name) + "' " +
-                      table_label(table);
-    // Closest sibling: a typo of a key that belongs here.
-    const std::vector<std::string> sib = tree().children(table);
+                      table_label(table, servo);
+    const std::vector<std::string> sib = children(table);
     std::string best;
     int best_d = 1 << 30;
     for (const std::string& c : sib) {
-      // Exact-but-for-case beats any other candidate at distance 0.
       const int d = edit_distance(name, c) * 2 + (c == name ? 0 : 1);
       if (d < best_d) best_d = d, best = c;
     }
     const int limit = std::max<int>(1, int(std::min(name.size(), best.size())) / 3);
-    const IssueLocation as_issue = locate_issue(path);
     if (!best.empty() && best_d / 2 <= limit) {
       msg += "; did you mean '" + best + "'?";
-      suggested_.insert(join(table, best));
-    } else if (as_issue.key) {
-      // validate()'s name of a field ("mass.plate_mass") written as a key.
-      msg += "; write it as '" + std::string(as_issue.key->name) + "' in [" + std::string(as_issue.key->table) + "]";
-      suggested_.insert(as_issue.key->path());
+      if (const ParamKeyInfo* k = find_param_key(table, best)) suggested_.insert({int(k->key), servo});
     } else {
-      // A key of another table: often a key written after the wrong header
-      // (a top-level key must come before the first [table]).
-      // Only a name that one key of the schema has is a clear hint ("mass"
-      // is in eight tables).
-      const ParamKey* other = nullptr;
+      // A key of another table: often a key written after the wrong header.
+      const ParamKeyInfo* other = nullptr;
       int matches = 0;
-      for (const ParamKey& k : param_keys())
-        if (edit_distance(name, k.name) == 0) other = &k, ++matches;
-      std::string elsewhere;
-      if (matches == 1 && other->table != table) {
-        suggested_.insert(other->path());
-        elsewhere = other->table.empty()
-                        ? "it is a top-level key: write it before the first [table]"
-                        : "'" + std::string(other->name) + "' belongs in [" + std::string(other->table) + "]";
-      }
+      for (const ParamKeyInfo& k : param_keys())
+        if (k.name == name && k.kind != ParamKind::tables) other = &k, ++matches;
       std::string list;
       for (const std::string& c : sib) list += (list.empty() ? "" : ", ") + c;
-      msg += elsewhere.empty() ? " (expected one of: " + list + ")" : "; " + elsewhere;
+      if (matches == 1 && other->table != table)
+        msg += other->table.empty() ? "; it is a top-level key: write it before the first [table]"
+                                    : "; '" + std::string(other->name) + "' belongs " +
+                                          (other->table == "servo" ? std::string("in each [[servo]]")
+                                                                   : "in [" + std::string(other->table) + "]");
+      else
+        msg += " (expected one of: " + list + ")";
     }
     add(p, path, msg);
+  }
+
+  void check_missing() {
+    // The mass data: all or none.
+    bool any_mass = false;
+    for (const auto& s : seen_)
+      if (param_key(ParamKey(s.first)).mass_data) any_mass = true;
+    work_.has_mass_data = any_mass;
+    if (!any_mass) clear_mass_data();
+    std::set<std::string> reported_tables;
+    const int n = std::clamp(work_.servo_count, 0, kMaxServos);
+    for (const ParamKeyInfo& k : param_keys()) {
+      if (k.kind == ParamKind::tables) {
+        if (bad_tables_.count("servo") == 0 && servo_pos_.line == 0)
+          add({}, "servo", "missing the [[servo]] tables: 3 or 4 of them, servo 1 first");
+        continue;
+      }
+      if (k.mass_data && !any_mass) continue;
+      const bool per_servo = k.table == "servo";
+      for (int s = per_servo ? 1 : 0; s <= (per_servo ? n : 0); ++s) {
+        if (seen_.count({int(k.key), s}) || suggested_.count({int(k.key), s})) continue;
+        const std::string table(k.table);
+        if (bad_tables_.count(table) || (table == "rotor.blade" && bad_tables_.count("rotor"))) continue;
+        const bool table_present = per_servo ? servo_table_pos_.count(s) > 0 : table_pos_.count(table) > 0;
+        if (!table_present) {
+          if (reported_tables.insert(table).second) {
+            std::string keys;
+            for (const std::string& c : children(k.table)) keys += (keys.empty() ? "" : ", ") + c;
+            add({}, table, "missing table [" + table + "] (keys: " + keys + ")");
+          }
+          continue;
+        }
+        const Pos p = per_servo ? servo_table_pos_[s] : (table.empty() ? Pos{} : table_pos_[table]);
+        std::string msg = "missing key '" + std::string(k.name) + "' " + table_label(k.table, s) + ": " +
+                          std::string(k.meaning) + (k.unit.empty() ? "" : ", in " + std::string(k.unit));
+        if (k.mass_data) msg += " (the mass data is all or nothing: leave every mass key out for a kinematic-only file)";
+        add(p, param_key_path(k.key, s), msg);
+      }
+    }
+  }
+
+  void clear_mass_data() {
+    work_.gravity = 9.81;
+    Params z{ParamsNoInit{}};
+    for (int i = 0; i < kMaxServos; ++i) {
+      ServoDescription<double>& s = work_.servo[i];
+      s.mass = 0, s.com.setZero(), s.inertia = 0, s.rod_mass = 0;
+    }
+    work_.plate.mass = 0, work_.plate.inertia.setZero();
+    RotorDescription<double>& r = work_.rotor;
+    r.ring_mass = 0, r.ring_inertia.setZero();
+    BladeDescription<double>& b = r.blade;
+    b.link_mass = b.grip_mass = b.blade_mass = 0;
+    b.grip_com.setZero(), b.grip_inertia.setZero(), b.blade_com.setZero(), b.blade_inertia.setZero();
+    (void)z;
   }
 
   const std::string& name_;
   Params& work_;
   std::vector<ParamsFileError>& errors_;
-  std::set<std::string> seen_;       // keys read (whatever their value)
-  std::set<std::string> present_;    // every path the file names
-  std::set<std::string> suggested_;  // keys an unknown-key error proposed
-  std::map<std::string, Pos, std::less<>> table_pos_, key_pos_;
-  std::map<std::string, std::array<Pos, 3>> elem_pos_;
+  std::set<std::pair<int, int>> seen_, suggested_;
+  std::set<std::string> bad_tables_;
+  std::map<std::string, Pos, std::less<>> table_pos_;
+  std::map<int, Pos> servo_table_pos_;
+  Pos servo_pos_;
+  std::map<Where, Pos> pos_;
 };
 
 void sort_errors(std::vector<ParamsFileError>& e) {
@@ -403,8 +493,9 @@ std::string code_point_name(char32_t cp) {
 }
 
 bool parse_impl(std::string_view original, const std::string& name, Params& out,
-                std::vector<ParamsFileError>& errors, const ParamsReadOptions& opt) {
+                std::vector<ParamsFileError>& errors, std::vector<ParamsFileError>* warnings) {
   errors.clear();
+  if (warnings) warnings->clear();
   AsciiText ascii;
   {
     Pos bad;
@@ -419,7 +510,6 @@ bool parse_impl(std::string_view original, const std::string& name, Params& out,
     const toml::parse_error& e = res.error();
     const Pos p = pos_of(e.source());
     std::string msg = "TOML syntax error: " + std::string(e.description());
-    // The '?' toml++ complains about was a non-ASCII character: say so.
     for (const AsciiText::Replaced& r : ascii.replaced)
       if (r.line == p.line && r.column == p.column)
         msg = "TOML syntax error: character " + code_point_name(r.code_point) +
@@ -427,13 +517,27 @@ bool parse_impl(std::string_view original, const std::string& name, Params& out,
     errors.push_back({name, p.line, p.column, "", msg});
     return false;
   }
-  Params work = out;
+  // Unset keys stay out of the result: the work copy starts empty.
+  Params work{ParamsNoInit{}};
+  work.servo_count = 0;
+  work.rotor.blades = 0;
   Reader r(name, work, errors);
-  r.walk("", res.table());
-  r.check_missing(opt);
-  // validate() only sees a complete, well-typed parameter set: its messages
+  r.read(res.table());
+  // validate() only sees a complete, well-typed description: its messages
   // about a half-read file would only confuse.
-  if (errors.empty()) r.check_valid();
+  if (errors.empty()) {
+    ParamIssues issues;
+    Model<double> m{ModelNoInit{}};
+    build_model(work, m, &issues);
+    for (int k = 0; k < issues.count; ++k) {
+      const ParamIssue& is = issues.issue[k];
+      const ParamMessage msg = describe_issue(is);
+      const Pos p = r.key_pos(is.key, is.index, is.component);
+      errors.push_back({name, p.line, p.column, msg.key, msg.message});
+    }
+    if (warnings && issues.count == 0)
+      for (const ParamMessage& w : plausibility(work)) warnings->push_back({name, 0, 0, w.key, w.message});
+  }
   sort_errors(errors);
   if (!errors.empty()) return false;
   out = work;
@@ -490,19 +594,29 @@ bool read_file(const std::string& path, std::string& text, std::vector<ParamsFil
 
 // ---------------------------------------------------------------- writer
 
-void write_table(std::string& s, std::string_view table, const Params& p, bool comments) {
-  std::vector<std::pair<std::string, const ParamKey*>> lines;
-  std::size_t width = 0;
-  for (const ParamKey& k : param_keys()) {
-    if (k.table != table) continue;
-    std::string l = std::string(k.name) + " = ";
-    if (k.size == 1) {
-      l += format_number(k.get(p));
-    } else {
-      l += '[';
-      for (int j = 0; j < k.size; ++j) l += (j ? ", " : "") + format_number(k.get(p, j));
-      l += ']';
+std::string value_text(const Params& p, const ParamKeyInfo& k, int servo) {
+  switch (k.kind) {
+    case ParamKind::number: return format_number(param_value(p, k.key, servo, 0));
+    case ParamKind::vector:
+    case ParamKind::range: {
+      std::string s = "[";
+      for (int j = 0; j < k.size(); ++j) s += (j ? ", " : "") + format_number(param_value(p, k.key, servo, j));
+      return s + "]";
     }
+    case ParamKind::count: return std::to_string(p.rotor.blades);
+    case ParamKind::choice: return p.rotor.ring_yaw == RingYaw::driver ? "\"driver\"" : "\"relative\"";
+    case ParamKind::tables: break;
+  }
+  return "";
+}
+
+void write_table(std::string& s, std::string_view table, const Params& p, int servo, bool comments) {
+  std::vector<std::pair<std::string, const ParamKeyInfo*>> lines;
+  std::size_t width = 0;
+  for (const ParamKeyInfo& k : param_keys()) {
+    if (k.table != table || k.kind == ParamKind::tables) continue;
+    if (k.mass_data && !p.has_mass_data) continue;
+    std::string l = std::string(k.name) + " = " + value_text(p, k, servo);
     width = std::max(width, l.size());
     lines.emplace_back(std::move(l), &k);
   }
@@ -510,10 +624,25 @@ void write_table(std::string& s, std::string_view table, const Params& p, bool c
     s += l;
     if (comments) {
       s.append(width - l.size() + 2, ' ');
-      s += "# " + std::string(k->unit) + ": " + std::string(k->meaning);
+      s += "# ";
+      if (!k->unit.empty()) s.append(k->unit).append(": ");
+      s += k->meaning;
     }
     s += '\n';
   }
+}
+
+std::string comment_lines(std::string_view text) {
+  std::string s;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = text.find('\n', start);
+    const std::string_view line = text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+    s += line.empty() ? "#\n" : "# " + std::string(line) + "\n";
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  return s;
 }
 
 }  // namespace
@@ -527,53 +656,68 @@ std::string ParamsFileError::what() const {
   return s;
 }
 
-bool parse_params(std::string_view text, const std::string& name, Params& out,
-                  std::vector<ParamsFileError>& errors, const ParamsReadOptions& options) {
-  return guarded(name, errors, [&] { return parse_impl(text, name, out, errors, options); });
+bool parse_params(std::string_view text, const std::string& name, Params& out, std::vector<ParamsFileError>& errors,
+                  std::vector<ParamsFileError>* warnings) {
+  return guarded(name, errors, [&] { return parse_impl(text, name, out, errors, warnings); });
 }
 
-bool parse_params(std::string_view text, const std::string& name, Params& out, ParamsFileError& err,
-                  const ParamsReadOptions& options) {
+bool parse_params(std::string_view text, const std::string& name, Params& out, ParamsFileError& err) {
   std::vector<ParamsFileError> all;
-  return first_error(parse_params(text, name, out, all, options), all, err);
+  return first_error(parse_params(text, name, out, all), all, err);
 }
 
 bool read_params_file(const std::string& path, Params& out, std::vector<ParamsFileError>& errors,
-                      const ParamsReadOptions& options) {
+                      std::vector<ParamsFileError>* warnings) {
   return guarded(path, errors, [&] {
     std::string text;
-    return read_file(path, text, errors) && parse_impl(text, path, out, errors, options);
+    return read_file(path, text, errors) && parse_impl(text, path, out, errors, warnings);
   });
 }
 
-bool read_params_file(const std::string& path, Params& out, ParamsFileError& err,
-                      const ParamsReadOptions& options) {
+bool read_params_file(const std::string& path, Params& out, ParamsFileError& err) {
   std::vector<ParamsFileError> all;
-  return first_error(read_params_file(path, out, all, options), all, err);
+  return first_error(read_params_file(path, out, all), all, err);
 }
 
-std::string params_to_toml(const Params& p, bool with_comments) {
+std::string params_to_toml(const Params& p, bool with_comments, std::string_view header) {
   std::string s;
   if (with_comments) {
-    s +=
-        "# Mechanism parameters of the flybar-less swashplate (docs/params.md).\n"
-        "# Geometry and mass data of MODEL.md; the defaults are Table 1 of Liu et al.,\n"
-        "# Symmetry 2020, 12, 1849, converted to SI. Every value is in SI units\n"
-        "# (m, kg, kg m^2, rad, m/s^2): Table 1's mm, g and 1e-6 kg m^2 must be\n"
-        "# converted. Every key is required unless the reader is told to accept a\n"
-        "# partial file (then a missing key keeps its default).\n"
-        "# Inertias are principal moments about the centre of mass, in the body's\n"
-        "# frame; they must be all zero or all positive with I_a + I_b >= I_c.\n\n";
-  }
-  write_table(s, "", p, with_comments);
-  for (const ParamTable& t : param_tables()) {
+    if (!header.empty()) s += comment_lines(header) + "#\n";
+    s += comment_lines(
+        "A swashplate mechanism (docs/params.md, docs/model.md section 2). SI units:\n"
+        "m, kg, kg m^2, rad, m/s^2; a value may also be a string with a unit, e.g.\n"
+        "rod = \"55.2 mm\" or travel = [\"-60 deg\", \"60 deg\"]. Frame {0}: origin on the\n"
+        "shaft at the servo platform, X0 to the nose, Y0 up the shaft, Z0 to the right;\n"
+        "azimuths counter-clockwise from the nose seen from above. The mass data\n"
+        "(gravity and every mass, centre-of-mass and inertia key) may be left out\n"
+        "as a whole for a kinematic-only description.");
     s += '\n';
-    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict, PR 105329)
-    // about "literal" + std::string temporaries here.
-    if (with_comments) s.append("# ").append(t.meaning).append("\n");
-    s.append("[").append(t.name).append("]\n");
-    write_table(s, t.name, p, with_comments);
   }
+  write_table(s, "", p, 0, with_comments);
+  s += '\n';
+  if (with_comments) s += "# The non-rotating plate; the guide keeps it from turning about the shaft.\n";
+  s += "[plate]\n";
+  write_table(s, "plate", p, 0, with_comments);
+  for (int i = 0; i < p.servo_count && i < kMaxServos; ++i) {
+    s += '\n';
+    if (with_comments) {
+      const Vec3<double>& b = p.servo[i].ball;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "# Servo %d, its ball at azimuth %.4g deg.\n", i + 1,
+                    std::atan2(-b[2], b[0]) / kDeg + 0.0);
+      s += buf;
+    }
+    s += "[[servo]]\n";
+    write_table(s, "servo", p, i, with_comments);
+  }
+  s += '\n';
+  if (with_comments) s += "# The rotating ring and the hub.\n";
+  s += "[rotor]\n";
+  write_table(s, "rotor", p, 0, with_comments);
+  s += '\n';
+  if (with_comments) s += "# Blade 1 at theta_t = 0, theta_b = 0; the others are it turned about +Y0.\n";
+  s += "[rotor.blade]\n";
+  write_table(s, "rotor.blade", p, 0, with_comments);
   return s;
 }
 

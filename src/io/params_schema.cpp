@@ -1,161 +1,125 @@
-// The key table of parameter files. Meanings follow MODEL.md's wording.
+// The key table of parameter files (params_schema.hpp), from core/param_keys.def.
 #include "swashplate/io/params_schema.hpp"
 
 namespace swashplate {
+
 namespace {
 
-// Accessors as captureless lambdas (they decay to the function pointer of
-// ParamKey::ref). An array key picks its element by index.
-#define SP_SCALAR(expr) [](Params& p, int) -> double& { return p.expr; }
-#define SP_INERTIA(expr) \
-  [](Params& p, int k) -> double& { return k == 0 ? p.expr.xx : k == 1 ? p.expr.yy : p.expr.zz; }
+constexpr bool is_mass_key(ParamKey k) {
+  switch (k) {
+    case ParamKey::gravity:
+    case ParamKey::plate_mass:
+    case ParamKey::plate_inertia:
+    case ParamKey::servo_mass:
+    case ParamKey::servo_com:
+    case ParamKey::servo_inertia:
+    case ParamKey::servo_rod_mass:
+    case ParamKey::rotor_ring_mass:
+    case ParamKey::rotor_ring_inertia:
+    case ParamKey::blade_link_mass:
+    case ParamKey::blade_grip_mass:
+    case ParamKey::blade_grip_com:
+    case ParamKey::blade_grip_inertia:
+    case ParamKey::blade_blade_mass:
+    case ParamKey::blade_blade_com:
+    case ParamKey::blade_blade_inertia:
+      return true;
+    default:
+      return false;
+  }
+}
 
-#define SP_ROCKER(i)                                                                                \
-  ParamKey{"mass.rocker" #i, "mass", 1, "kg", "mass of rocker " #i, "mass.rocker" #i ".mass",       \
-           SP_SCALAR(mass.rocker[i - 1].mass)},                                                    \
-      ParamKey{"mass.rocker" #i, "com", 1, "m",                                                     \
-               "c_" #i ": centre of mass distance from the pivot A_" #i " along the rocker",        \
-               "mass.rocker" #i ".com", SP_SCALAR(mass.rocker[i - 1].com)},                         \
-      ParamKey{"mass.rocker" #i, "inertia_z", 1, "kg m^2",                                          \
-               "I_z about the centre of mass, parallel to the rocker axis (not in Table 1: m L^2/12)", \
-               "mass.rocker" #i ".inertia_z", SP_SCALAR(mass.rocker[i - 1].inertia_z)}
-
-#define SP_SERVO(i)                                                                               \
-  ParamKey{"servo" #i, "min", 1, "rad", "lower end of the travel of phi_" #i, "servo" #i ".min",  \
-           SP_SCALAR(servo[i - 1].min)},                                                          \
-      ParamKey{"servo" #i, "max", 1, "rad", "upper end of the travel of phi_" #i, "servo" #i ".max", \
-               SP_SCALAR(servo[i - 1].max)}
-
-const ParamKey kKeys[] = {
-    {"", "gravity", 1, "m/s^2", "gravitational acceleration, along -Y0", "gravity", SP_SCALAR(gravity)},
-
-    {"geometry", "L", 1, "m", "rocker length |A_i C_i|", "geometry.L", SP_SCALAR(geometry.L)},
-    {"geometry", "r", 1, "m", "plate radius to the lower balls B_i", "geometry.r", SP_SCALAR(geometry.r)},
-    {"geometry", "H", 1, "m", "reference plate height above the platform", "geometry.H",
-     SP_SCALAR(geometry.H)},
-    {"geometry", "l_BC", 1, "m", "lower rod length |B_i C_i| (must equal H)", "geometry.l_BC",
-     SP_SCALAR(geometry.l_BC)},
-    {"geometry", "H_R", 1, "m", "hub centre Q above the reference plate centre", "geometry.H_R",
-     SP_SCALAR(geometry.H_R)},
-    {"geometry", "L_R", 1, "m", "pitch-horn radius |Q E_i|", "geometry.L_R", SP_SCALAR(geometry.L_R)},
-    {"geometry", "r_R", 1, "m", "ring radius to the upper balls D_i", "geometry.r_R", SP_SCALAR(geometry.r_R)},
-    {"geometry", "l_ED", 1, "m", "upper rod length |E_i D_i| (must equal sqrt((L_R - r_R)^2 + H_R^2))",
-     "geometry.l_ED", SP_SCALAR(geometry.l_ED)},
-
-    SP_ROCKER(1),
-    SP_ROCKER(2),
-    SP_ROCKER(3),
-
-    {"mass.plate", "mass", 1, "kg", "mass of the non-rotating plate", "mass.plate_mass",
-     SP_SCALAR(mass.plate_mass)},
-    {"mass.plate", "inertia", 3, "kg m^2", "principal moments [xx, yy, zz] about O', in R_NR",
-     "mass.plate_inertia", SP_INERTIA(mass.plate_inertia)},
-
-    {"mass.ring", "mass", 1, "kg", "mass of the rotating ring", "mass.ring_mass", SP_SCALAR(mass.ring_mass)},
-    {"mass.ring", "inertia", 3, "kg m^2", "principal moments [xx, yy, zz] about O', in R_R",
-     "mass.ring_inertia", SP_INERTIA(mass.ring_inertia)},
-
-    {"mass.grip", "mass", 1, "kg", "mass of each blade grip", "mass.grip_mass", SP_SCALAR(mass.grip_mass)},
-    {"mass.grip", "com_x", 1, "m", "c_bx: centre of mass Q + R_bi (c_bx, 0, c_bz)", "mass.grip_com_x",
-     SP_SCALAR(mass.grip_com_x)},
-    {"mass.grip", "com_z", 1, "m", "c_bz: centre of mass Q + R_bi (c_bx, 0, c_bz)", "mass.grip_com_z",
-     SP_SCALAR(mass.grip_com_z)},
-    {"mass.grip", "inertia", 3, "kg m^2", "principal moments [xx, yy, zz] about the centre of mass, in R_bi",
-     "mass.grip_inertia", SP_INERTIA(mass.grip_inertia)},
-
-    {"mass.blade", "mass", 1, "kg", "mass of each blade (not in Table 1; moves only the shaft torque)",
-     "mass.blade_mass", SP_SCALAR(mass.blade_mass)},
-    {"mass.blade", "com_z", 1, "m", "c_b: centre of mass Q + R_bi (0, 0, c_b) (not in Table 1)",
-     "mass.blade_com_z", SP_SCALAR(mass.blade_com_z)},
-    {"mass.blade", "inertia", 3, "kg m^2", "principal moments [xx, yy, zz] about the centre of mass, in R_bi",
-     "mass.blade_inertia", SP_INERTIA(mass.blade_inertia)},
-
-    {"mass.rods", "lower", 1, "kg", "mass of each lower rod B_i C_i (uniform slender bar; 0: neglected)",
-     "mass.lower_rod_mass", SP_SCALAR(mass.lower_rod_mass)},
-    {"mass.rods", "upper", 1, "kg", "mass of each upper rod D_i E_i (uniform slender bar; 0: neglected)",
-     "mass.upper_rod_mass", SP_SCALAR(mass.upper_rod_mass)},
-
-    SP_SERVO(1),
-    SP_SERVO(2),
-    SP_SERVO(3),
+constexpr ParamKeyInfo kKeys[] = {
+#define SWASHPLATE_PARAM_KEY(id, table, name, kind, unit, meaning) \
+  {ParamKey::id, table, name, ParamKind::kind, unit, meaning, is_mass_key(ParamKey::id)},
+#include "swashplate/core/param_keys.def"
+#undef SWASHPLATE_PARAM_KEY
 };
 
-#undef SP_SCALAR
-#undef SP_INERTIA
-#undef SP_ROCKER
-#undef SP_SERVO
-
-const ParamTable kTables[] = {
-    {"geometry", "lengths of MODEL.md (Table 1: mm; here m)"},
-    {"mass.rocker1", "rocker 1, the input lever of actuator 1 (towards +X0)"},
-    {"mass.rocker2", "rocker 2, the input lever of actuator 2"},
-    {"mass.rocker3", "rocker 3, the input lever of actuator 3"},
-    {"mass.plate", "non-rotating plate: centre of mass at O'"},
-    {"mass.ring", "rotating ring: centre of mass at O'"},
-    {"mass.grip", "each blade grip (Table 1)"},
-    {"mass.blade", "each blade (mass and centre of mass not in Table 1)"},
-    {"mass.rods", "the rods, neglected in the paper"},
-    {"servo1", "travel of servo 1 (rocker angle phi_1); must contain 0 strictly inside"},
-    {"servo2", "travel of servo 2 (rocker angle phi_2); must contain 0 strictly inside"},
-    {"servo3", "travel of servo 3 (rocker angle phi_3); must contain 0 strictly inside"},
-};
+// A reference to the double behind a number/vector/range key.
+double* slot(Params& p, ParamKey k, int servo, int j) noexcept {
+  ServoDescription<double>& s = p.servo[servo < 0 ? 0 : (servo < kMaxServos ? servo : kMaxServos - 1)];
+  RotorDescription<double>& r = p.rotor;
+  BladeDescription<double>& b = r.blade;
+  switch (k) {
+    case ParamKey::gravity: return &p.gravity;
+    case ParamKey::plate_height: return &p.plate.height;
+    case ParamKey::plate_guide_azimuth: return &p.plate.guide_azimuth;
+    case ParamKey::plate_mass: return &p.plate.mass;
+    case ParamKey::plate_inertia: return &p.plate.inertia[j];
+    case ParamKey::servo_pivot: return &s.pivot[j];
+    case ParamKey::servo_axis: return &s.axis[j];
+    case ParamKey::servo_arm: return &s.arm[j];
+    case ParamKey::servo_ball: return &s.ball[j];
+    case ParamKey::servo_rod: return &s.rod;
+    case ParamKey::servo_travel: return j == 0 ? &s.travel_min : &s.travel_max;
+    case ParamKey::servo_mass: return &s.mass;
+    case ParamKey::servo_com: return &s.com[j];
+    case ParamKey::servo_inertia: return &s.inertia;
+    case ParamKey::servo_rod_mass: return &s.rod_mass;
+    case ParamKey::rotor_hub_height: return &r.hub_height;
+    case ParamKey::rotor_driver_azimuth: return &r.driver_azimuth;
+    case ParamKey::rotor_ring_mass: return &r.ring_mass;
+    case ParamKey::rotor_ring_inertia: return &r.ring_inertia[j];
+    case ParamKey::blade_feathering_axis: return &b.feathering_axis[j];
+    case ParamKey::blade_horn: return &b.horn[j];
+    case ParamKey::blade_ring_ball: return &b.ring_ball[j];
+    case ParamKey::blade_link: return &b.link;
+    case ParamKey::blade_link_mass: return &b.link_mass;
+    case ParamKey::blade_grip_mass: return &b.grip_mass;
+    case ParamKey::blade_grip_com: return &b.grip_com[j];
+    case ParamKey::blade_grip_inertia: return &b.grip_inertia[j];
+    case ParamKey::blade_blade_mass: return &b.blade_mass;
+    case ParamKey::blade_blade_com: return &b.blade_com[j];
+    case ParamKey::blade_blade_inertia: return &b.blade_inertia[j];
+    case ParamKey::servo_tables:
+    case ParamKey::rotor_blades:
+    case ParamKey::rotor_ring_yaw:
+      break;
+  }
+  return nullptr;
+}
 
 }  // namespace
 
-std::string ParamKey::path() const {
+std::string ParamKeyInfo::path() const {
   if (table.empty()) return std::string(name);
-  std::string s(table);
-  s += '.';
-  s += name;
+  return std::string(table) + "." + std::string(name);
+}
+
+std::span<const ParamKeyInfo> param_keys() noexcept { return kKeys; }
+
+const ParamKeyInfo& param_key(ParamKey k) noexcept { return kKeys[int(k)]; }
+
+const ParamKeyInfo* find_param_key(std::string_view table, std::string_view name) noexcept {
+  for (const ParamKeyInfo& k : kKeys)
+    if (k.table == table && k.name == name) return &k;
+  return nullptr;
+}
+
+double param_value(const Params& p, ParamKey k, int servo, int j) noexcept {
+  const double* v = slot(const_cast<Params&>(p), k, servo, j);
+  return v ? *v : 0.0;
+}
+
+void set_param_value(Params& p, ParamKey k, int servo, int j, double v) noexcept {
+  if (double* s = slot(p, k, servo, j)) *s = v;
+}
+
+std::string param_key_path(ParamKey k, int index, int component) {
+  const ParamKeyInfo& i = param_key(k);
+  std::string s;
+  if (i.table == "servo") {
+    s = "servo";
+    if (index > 0) s += "[" + std::to_string(index) + "]";
+    s += "." + std::string(i.name);
+  } else if (k == ParamKey::servo_tables) {
+    s = "servo";
+  } else {
+    s = i.path();
+  }
+  if (component >= 0) s += "[" + std::to_string(component) + "]";
   return s;
-}
-
-std::span<const ParamKey> param_keys() noexcept { return kKeys; }
-std::span<const ParamTable> param_tables() noexcept { return kTables; }
-
-const ParamKey* find_param_key(std::string_view path) noexcept {
-  for (const ParamKey& k : kKeys) {
-    const bool top = k.table.empty();
-    if (top ? path == k.name
-            : path.size() == k.table.size() + 1 + k.name.size() && path.starts_with(k.table) &&
-                  path[k.table.size()] == '.' && path.ends_with(k.name))
-      return &k;
-  }
-  return nullptr;
-}
-
-const ParamTable* find_param_table(std::string_view path) noexcept {
-  for (const ParamTable& t : kTables)
-    if (t.name == path) return &t;
-  return nullptr;
-}
-
-IssueLocation locate_issue(std::string_view field) {
-  IssueLocation loc;
-  for (const ParamKey& k : kKeys) {
-    if (field == k.issue) {
-      loc.key = &k;
-      break;
-    }
-    // Array elements: "<issue>.xx" etc.
-    if (k.size == 3 && field.size() > k.issue.size() && field.starts_with(k.issue) &&
-        field[k.issue.size()] == '.') {
-      const std::string_view e = field.substr(k.issue.size() + 1);
-      for (int j = 0; j < 3; ++j)
-        if (e == kInertiaElements[j]) {
-          loc.key = &k;
-          loc.element = j;
-        }
-      if (loc.key) break;
-    }
-  }
-  if (loc.key) {
-    loc.path = loc.key->path();
-    return loc;
-  }
-  loc.table = find_param_table(field);
-  loc.path = std::string(field);
-  return loc;
 }
 
 }  // namespace swashplate

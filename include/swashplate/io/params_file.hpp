@@ -1,9 +1,18 @@
-// Mechanism parameter files in TOML (docs/params.md).
+// Mechanism parameter files in TOML (docs/params.md): the general description
+// of docs/model.md, section 2, with the keys of core/param_keys.def.
 //
 // Not real-time: these allocate. Nothing throws out of them; a failure is
 // reported as a ParamsFileError naming the file, line, column, key and reason.
 // The TOML parser is an implementation detail: users of this header do not
 // need toml++.
+//
+// Values are SI numbers, or strings with a unit where a person prefers one:
+// rod = "55.2 mm", travel = ["-60 deg", "60 deg"], mass = "58.5 g"
+// (units: m, cm, mm; rad, deg; kg, g; kg m^2, g mm^2, g cm^2; m/s^2).
+// The mass data (gravity and every mass, centre of mass and inertia key) may
+// be left out as a whole: the description is then kinematic only
+// (Params::has_mass_data = false), which the kinematics accept and the
+// dynamics refuse.
 #pragma once
 
 #include <string>
@@ -17,7 +26,7 @@ namespace swashplate {
 struct ParamsFileError {
   std::string file;
   int line = 0, column = 0;  // 1-based; 0: no position (a missing key, an unreadable file)
-  std::string key;           // dotted key ("geometry.l_BC"); empty for a syntax error
+  std::string key;           // "servo[2].rod"; empty for a syntax error
   std::string message;
 
   // "file:line:col: key: message"; the position is left out when line is 0
@@ -25,29 +34,21 @@ struct ParamsFileError {
   std::string what() const;
 };
 
-struct ParamsReadOptions {
-  // false (default): every key of the schema must be present, so that a file
-  // fully describes its mechanism. true: a key the file leaves out keeps the
-  // value the output Params had on entry (Params{} is Table 1), so a file can
-  // override a few keys.
-  bool allow_missing = false;
-};
-
 // Parse `text` (the file's contents; `name` is the file name used in errors).
 // On success `out` receives the parameters, which pass validate(); on failure
-// `out` is left unchanged and `err` describes the first problem in file order.
-bool parse_params(std::string_view text, const std::string& name, Params& out, ParamsFileError& err,
-                  const ParamsReadOptions& options = {});
-// Same, reporting every problem found (sorted by position, missing keys last).
-// A TOML syntax error stops the parse, so it is then the only error.
-bool parse_params(std::string_view text, const std::string& name, Params& out,
-                  std::vector<ParamsFileError>& errors, const ParamsReadOptions& options = {});
+// `out` is left unchanged and `errors` lists every problem found (sorted by
+// position, missing keys last; a TOML syntax error stops the parse, so it is
+// then the only error). `warnings` (optional) receives plausibility()'s
+// findings placed on their keys.
+bool parse_params(std::string_view text, const std::string& name, Params& out, std::vector<ParamsFileError>& errors,
+                  std::vector<ParamsFileError>* warnings = nullptr);
+// The first problem only.
+bool parse_params(std::string_view text, const std::string& name, Params& out, ParamsFileError& err);
 
-// Read and parse a file (at most kMaxParamsFileSize bytes).
-bool read_params_file(const std::string& path, Params& out, ParamsFileError& err,
-                      const ParamsReadOptions& options = {});
+// Read and parse a file (a regular file of at most kMaxParamsFileSize bytes).
 bool read_params_file(const std::string& path, Params& out, std::vector<ParamsFileError>& errors,
-                      const ParamsReadOptions& options = {});
+                      std::vector<ParamsFileError>* warnings = nullptr);
+bool read_params_file(const std::string& path, Params& out, ParamsFileError& err);
 
 // A parameter file is a few kilobytes; refuse anything far larger (a device,
 // a wrong path) instead of reading it into memory.
@@ -56,7 +57,9 @@ inline constexpr std::size_t kMaxParamsFileSize = 1 << 20;
 // The parameters as a TOML file that parse_params reads back bit for bit.
 // Numbers are written in the shortest form that round-trips exactly (at most
 // 17 significant digits). With comments, every key carries its unit and
-// meaning: `swash params --default` prints params_to_toml(Params::table1()).
-std::string params_to_toml(const Params& p, bool with_comments = true);
+// meaning and every servo its azimuth; `header` (optional) is written first
+// as comment lines. A description without mass data is written without
+// the mass keys.
+std::string params_to_toml(const Params& p, bool with_comments = true, std::string_view header = {});
 
 }  // namespace swashplate
