@@ -32,7 +32,7 @@ void BM_ServoAngles(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
   loop<T>(s, [&](int k) { return op.servo_angles_op(k); });
 }
-template <class T, Variant V>
+template <class T, Closure V>
 void BM_Mix(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
   loop<T>(s, [&](int k) { return op.mix_op(k, V); });
@@ -42,7 +42,7 @@ void BM_LinearMix(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
   loop<T>(s, [&](int k) { return op.linear_mix_op(k, A); });
 }
-template <class T, Variant V>
+template <class T, Closure V>
 void BM_BladePitch(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
   loop<T>(s, [&](int k) { return op.blade_pitch_op(k, V); });
@@ -58,21 +58,21 @@ void BM_AssemblyModes(benchmark::State& s) {
   loop<T>(s, [&](int k) { return op.assembly_modes_op(k); });
 }
 template <class T>
-void BM_NrJacobian(benchmark::State& s) {
+void BM_ServoJacobian(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
-  loop<T>(s, [&](int k) { return op.nr_jacobian_op(k); });
+  loop<T>(s, [&](int k) { return op.servo_jacobian_op(k); });
 }
 template <class T>
-void BM_NrBias(benchmark::State& s) {
+void BM_ServoBias(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
-  loop<T>(s, [&](int k) { return op.nr_bias_op(k); });
+  loop<T>(s, [&](int k) { return op.servo_bias_op(k); });
 }
-template <class T, Variant V>
+template <class T, Closure V>
 void BM_InverseDynamics(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
   loop<T>(s, [&](int k) { return op.inverse_dynamics_op(k, V); });
 }
-template <class T, Variant V>
+template <class T, Closure V>
 void BM_PaperExample(benchmark::State& s) {
   const Ops<T> op{inputs<T>()};
   for (auto _ : s) benchmark::DoNotOptimize(op.paper_example_op(V));
@@ -91,21 +91,21 @@ void BM_BatchInverseDynamics(benchmark::State& s) {
   std::vector<Status<double>> status(n);
   const BatchOptions o{unsigned(s.range(0))};
   for (auto _ : s) {
-    benchmark::DoNotOptimize(batch_inverse_dynamics<double>(in.model, st, ld, Variant::exact, out, status, o));
+    benchmark::DoNotOptimize(batch_inverse_dynamics<double>(in.model, st, ld, Closure::exact, out, status, o));
   }
   s.SetItemsProcessed(s.iterations() * n);
 }
 
-using exact_t = std::integral_constant<Variant, Variant::exact>;
+using exact_t = std::integral_constant<Closure, Closure::exact>;
 
 #define SWP_BENCH_T(fn)                \
   BENCHMARK_TEMPLATE(fn, double);      \
   BENCHMARK_TEMPLATE(fn, float);
 #define SWP_BENCH_TV(fn)                               \
-  BENCHMARK_TEMPLATE(fn, double, Variant::exact);      \
-  BENCHMARK_TEMPLATE(fn, double, Variant::paper);      \
-  BENCHMARK_TEMPLATE(fn, float, Variant::exact);       \
-  BENCHMARK_TEMPLATE(fn, float, Variant::paper);
+  BENCHMARK_TEMPLATE(fn, double, Closure::exact);      \
+  BENCHMARK_TEMPLATE(fn, double, Closure::paper);      \
+  BENCHMARK_TEMPLATE(fn, float, Closure::exact);       \
+  BENCHMARK_TEMPLATE(fn, float, Closure::paper);
 
 SWP_BENCH_T(BM_ServoAngles)
 SWP_BENCH_TV(BM_Mix)
@@ -116,12 +116,12 @@ BENCHMARK_TEMPLATE(BM_LinearMix, float, ArmCorrection::asin);
 SWP_BENCH_TV(BM_BladePitch)
 SWP_BENCH_T(BM_TrackPose)
 SWP_BENCH_T(BM_AssemblyModes)
-SWP_BENCH_T(BM_NrJacobian)
-SWP_BENCH_T(BM_NrBias)
+SWP_BENCH_T(BM_ServoJacobian)
+SWP_BENCH_T(BM_ServoBias)
 SWP_BENCH_TV(BM_InverseDynamics)
-BENCHMARK_TEMPLATE(BM_PaperExample, double, Variant::exact)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_PaperExample, double, Variant::paper)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_PaperExample, float, Variant::exact)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperExample, double, Closure::exact)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperExample, double, Closure::paper)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_PaperExample, float, Closure::exact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchInverseDynamics)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

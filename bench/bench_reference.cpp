@@ -1,4 +1,4 @@
-// Baseline (b) of issue 6: the Simbody reference computing the servo torques
+// Baseline (b): the Simbody reference computing the servo torques
 // of the same states and of the same whole scenario as bench_core.cpp, so the
 // speed-up of the closed form is a ratio measured in one run.
 #include <benchmark/benchmark.h>
@@ -16,9 +16,10 @@ const Inputs<double>& inputs_d() {
 
 reference::State to_reference(const MechanismState<double>& s, const BladeMoments<double>& l) {
   reference::State r;
-  for (int k = 0; k < 4; ++k) r.q[k] = s.q[k], r.qd[k] = s.qd[k], r.qdd[k] = s.qdd[k];
-  r.Mb1 = l.b1;
-  r.Mb2 = l.b2;
+  for (int k = 0; k < 3; ++k) r.q[k] = s.phi[k], r.qd[k] = s.phi_dot[k], r.qdd[k] = s.phi_ddot[k];
+  r.q[3] = s.azimuth, r.qd[3] = s.azimuth_rate, r.qdd[3] = s.azimuth_accel;
+  r.Mb1 = l[0];
+  r.Mb2 = l[1];
   return r;
 }
 
@@ -47,7 +48,7 @@ void BM_SimbodyPaperExample(benchmark::State& s) {
     for (long k = 0; k < sc.samples(); ++k) {
       MechanismState<double> st;
       BladeMoments<double> l;
-      sample(sc, sc.time(k), st, l);
+      sample(sc, sc.time(k), 2, st, l);
       ref.evaluate(to_reference(st, l), r);
       acc += r.tau[0];
     }

@@ -30,40 +30,74 @@ struct Inputs {
   std::array<PlatePose<T>, kRing> pose;
   std::array<ServoAngles<T>, kRing> phi;  // servo angles of `pose`
   std::array<T, kRing> azimuth;
-  std::array<MechanismState<T>, kRing> state;  // consecutive samples of the paper motion
+  std::array<MechanismState<T>, kRing> state;  // consecutive samples of a motion
   std::array<BladeMoments<T>, kRing> loads;
-  std::array<PlatePose<T>, kRing> prev_pose;  // pose of the previous sample (tracking seed)
+  std::array<TrackingSeed<T>, kRing> seed;    // the previous sample (1 ms earlier)
   LinearMixer<T> linear;                      // baseline (a): the flight stacks' linear law
 
-  Inputs() {
-    linearize(model, Variant::exact, linear);
+  // Table 1: the paper's motion. Another mechanism (`params`): the states of
+  // the exact mixer along a smooth command history (the paper's servo motion
+  // may not fit it), the same commands in both cases.
+  explicit Inputs(const Params& params = Params{}, bool table1 = true) {
+    const Model<double> md(params);
+    model = md.template cast<T>();
+    linearize(model, Closure::exact, linear);
     const Scenario sc = Scenario::paper();
-    PlatePose<double> prev{};
-    const Model<double> md;
+    auto command = [](double s) {
+      return PitchCommand<double>{0.12 * std::sin(6.283 * s), 0.15 * std::cos(3 * 6.283 * s),
+                                  -0.1 * std::sin(5 * 6.283 * s)};
+    };
+    auto state_at = [&](double t, MechanismState<double>& st, BladeMoments<double>& ld) {
+      if (table1) {
+        sample(sc, t, md.rotor.blades, st, ld);
+        return;
+      }
+      // phi(t) = mix(command(t / 2)); rates by central differences of the mixer (bench inputs only).
+      const double h = 1e-5;
+      ServoAngles<double> a, b, c;
+      mix(md, command(t / 2), Closure::exact, b);
+      mix(md, command((t - h) / 2), Closure::exact, a);
+      mix(md, command((t + h) / 2), Closure::exact, c);
+      st = MechanismState<double>{};
+      st.phi = b.phi;
+      st.phi_dot = (c.phi - a.phi) / (2 * h);
+      st.phi_ddot = (c.phi - 2 * b.phi + a.phi) / (h * h);
+      st.azimuth = sc.rotor_speed * t;
+      st.azimuth_rate = sc.rotor_speed;
+      ld = BladeMoments<double>{};
+      for (int k = 0; k < md.rotor.blades; ++k) ld[k] = 0.3 * std::sin(3 * t + k);
+    };
     for (int k = 0; k < kRing; ++k) {
       const double s = double(k) / kRing;
-      cmd[k] = {T(0.12 * std::sin(6.283 * s)), T(0.15 * std::cos(3 * 6.283 * s)), T(-0.1 * std::sin(5 * 6.283 * s))};
+      const PitchCommand<double> c = command(s);
+      cmd[k] = {T(c.collective), T(c.az0), T(c.az90)};
       MechanismState<double> st;
       BladeMoments<double> ld;
-      sample(sc, 2.0 * k / kRing, st, ld);
+      state_at(2.0 * k / kRing, st, ld);
       ServoAngles<double> ph;
-      ph.phi = st.q.head<3>();
+      ph.phi = st.phi;
       PlatePose<double> x;
       direct_kinematics(md, ph, x);
       pose[k] = {T(x.h), T(x.alpha), T(x.beta)};
       phi[k].phi = ph.phi.cast<T>();
-      azimuth[k] = T(st.q[3]);
-      state[k].q = st.q.cast<T>();
-      state[k].qd = st.qd.cast<T>();
-      state[k].qdd = st.qdd.cast<T>();
-      loads[k] = {T(ld.b1), T(ld.b2)};
-      // the pose one millisecond earlier: what a 1 kHz loop tracks from
+      azimuth[k] = T(st.azimuth);
+      state[k].phi = st.phi.cast<T>();
+      state[k].phi_dot = st.phi_dot.cast<T>();
+      state[k].phi_ddot = st.phi_ddot.cast<T>();
+      state[k].azimuth = T(st.azimuth);
+      state[k].azimuth_rate = T(st.azimuth_rate);
+      state[k].azimuth_accel = T(st.azimuth_accel);
+      loads[k].moment = ld.moment.cast<T>();
+      // The previous sample one millisecond earlier: what a 1 kHz loop tracks from.
       MechanismState<double> sp;
-      sample(sc, 2.0 * k / kRing - 1e-3, sp, ld);
+      state_at(2.0 * k / kRing - 1e-3, sp, ld);
       ServoAngles<double> pp;
-      pp.phi = sp.q.head<3>();
+      pp.phi = sp.phi;
+      PlatePose<double> prev;
       direct_kinematics(md, pp, prev);
-      prev_pose[k] = {T(prev.h), T(prev.alpha), T(prev.beta)};
+      seed[k].pose = {T(prev.h), T(prev.alpha), T(prev.beta)};
+      seed[k].phi.phi = pp.phi.cast<T>();
+      seed[k].guess = seed[k].pose;
     }
   }
 };
@@ -78,26 +112,26 @@ struct Ops {
     swashplate::servo_angles(in.model, in.pose[k], out);
     return out.phi[0];
   }
-  T mix_op(int k, Variant v) const {
+  T mix_op(int k, Closure v) const {
     ServoAngles<T> out;
     swashplate::mix(in.model, in.cmd[k], v, out);
     return out.phi[1];
   }
-  // Baseline (a) of issue 6: collective plus cyclic times per-servo factors,
+  // Baseline (a): collective plus cyclic times per-servo factors,
   // optionally with the per-servo arcsine arm correction (linear_mixer.hpp).
   T linear_mix_op(int k, ArmCorrection arm) const {
     ServoAngles<T> out;
     swashplate::linear_mix(in.linear, in.cmd[k], arm, out);
     return out.phi[1];
   }
-  T blade_pitch_op(int k, Variant v) const {
+  T blade_pitch_op(int k, Closure v) const {
     BladePitch<T> b;
     swashplate::blade_pitch(in.model, in.pose[k], in.azimuth[k], v, b);
-    return b.b1;
+    return b[0];
   }
   T track_op(int k) const {
     PlatePose<T> x;
-    swashplate::track_pose(in.model, in.phi[k], in.prev_pose[k], x);
+    swashplate::track_pose(in.model, in.phi[k], in.seed[k].pose, x);
     return x.h;
   }
   T assembly_modes_op(int k) const {
@@ -105,24 +139,24 @@ struct Ops {
     swashplate::assembly_modes(in.model, in.phi[k], modes);
     return T(modes.count);
   }
-  T nr_jacobian_op(int k) const {
-    Mat3<T> J;
-    swashplate::nr_jacobian(in.model, in.pose[k], in.phi[k], J);
+  T servo_jacobian_op(int k) const {
+    ServoJacobian<T> J;
+    swashplate::servo_jacobian(in.model, in.pose[k], in.phi[k], J);
     return J(0, 0);
   }
-  T nr_bias_op(int k) const {
-    Vec3<T> xi;
+  T servo_bias_op(int k) const {
+    ServoVector<T> xi;
     const Vec3<T> xd(T(0.01), T(0.5), T(-0.4));
-    swashplate::nr_bias(in.model, in.pose[k], in.phi[k], xd, xi);
+    swashplate::servo_bias(in.model, in.pose[k], in.phi[k], xd, xi);
     return xi[0];
   }
-  T inverse_dynamics_op(int k, Variant v) const {
+  T inverse_dynamics_op(int k, Closure v) const {
     InverseDynamics<T> r;
-    swashplate::inverse_dynamics(in.model, in.state[k], in.loads[k], v, r, in.prev_pose[k]);
+    swashplate::inverse_dynamics(in.model, in.state[k], in.loads[k], v, r, &in.seed[k]);
     return r.total.tau[0];
   }
   // The whole paper example: 2001 samples, tracking + inverse dynamics each.
-  T paper_example_op(Variant v) const {
+  T paper_example_op(Closure v) const {
     T acc = T(0);
     run_scenario(in.model, Scenario::paper(), v, [&](const SampleResult<T>& r) {
       acc += r.dynamics.total.tau[0];

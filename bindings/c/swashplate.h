@@ -3,7 +3,8 @@
  *
  * C99, no C++ in this header. Implemented in swashplate_c.cpp over the
  * library's single-precision (float) core: no heap, no exceptions, no I/O,
- * bounded time. Angles in radians, lengths in metres (docs/flight.md).
+ * bounded time. Angles in radians, lengths in metres (docs/flight.md). Any
+ * mechanism of docs/model.md: 3 or 4 servos, 1 to 8 blades.
  *
  * Every function returns an int status: SWP_OK (0) or one of SWP_E_*, whose
  * values are those of swashplate::Error (core/errors.def). On failure the output
@@ -42,35 +43,58 @@ extern "C" {
 #define SWP_E_NO_MASS_DATA 17         /* dynamics on a model without mass data */
 #define SWP_STATUS_COUNT 18           /* number of codes: 0 .. SWP_STATUS_COUNT - 1 */
 
-/* Rotating-closure variant (swashplate::Variant). */
-#define SWP_VARIANT_EXACT 0 /* the 3-D closure (default) */
-#define SWP_VARIANT_PAPER 1 /* the paper's planar closure */
+/* The rotating side's closure (swashplate::Closure). */
+#define SWP_CLOSURE_EXACT 0 /* the 3-D closure (default) */
+#define SWP_CLOSURE_PAPER 1 /* the paper's planar closure (the paper's rotor topology only) */
+
+/* How the ring's yaw is set (swashplate::RingYaw). */
+#define SWP_RING_RELATIVE 0 /* R_R = R_NR Ry(theta_t) */
+#define SWP_RING_DRIVER 1   /* a driver pin at driver_azimuth */
 
 /* Limits a command can meet (swashplate::Constraint). */
 #define SWP_LIMIT_NONE 0
-#define SWP_LIMIT_SERVO_MIN 1 /* index: servo 1..3 */
-#define SWP_LIMIT_SERVO_MAX 2 /* index: servo 1..3 */
-#define SWP_LIMIT_LOWER_ROD 3 /* index: rod 1..3 */
+#define SWP_LIMIT_SERVO_MIN 1 /* index: servo 1..n */
+#define SWP_LIMIT_SERVO_MAX 2 /* index: servo 1..n */
+#define SWP_LIMIT_LOWER_ROD 3 /* index: pushrod 1..n */
 #define SWP_LIMIT_UPPER_ROD 4 /* index: 1 collective, 2 az0, 3 az90 */
 #define SWP_LIMIT_OTHER 5
 
-/* Kinematic parameters (MODEL.md "Lengths"; m, rad). */
+/* Capacities: arrays of servo angles have SWP_MAX_SERVOS entries (the
+ * model's servo count used, the rest zero), arrays of blade pitches
+ * SWP_MAX_BLADES. */
+#define SWP_MAX_SERVOS 4
+#define SWP_MAX_BLADES 8
+
+/* One servo (docs/model.md, section 2; m, rad, in {0}: X0 to the nose, Y0 up
+ * the shaft, Z0 to the right). The arm's ball is pivot + Rot(axis, phi) arm. */
+typedef struct swp_servo {
+  float pivot[3];  /* A_i: a point on the output axis */
+  float axis[3];   /* a_i: unit vector; phi > 0 turns right-handed about it */
+  float arm[3];    /* c_i: pivot to the arm's ball at phi = 0 */
+  float ball[3];   /* B_i^p: the plate's ball, plate frame, from the plate centre */
+  float rod;       /* l_i: pushrod length */
+  float travel_min, travel_max; /* rad; must contain phi_ref strictly */
+} swp_servo;
+
+/* The kinematic description of a mechanism (the C API needs no mass data). */
 typedef struct swp_params {
-  float L;    /* rocker length |A_i C_i| */
-  float r;    /* plate radius to the lower balls */
-  float H;    /* reference plate height */
-  float l_BC; /* lower rod length (must equal H) */
-  float H_R;  /* hub centre above the reference plate centre */
-  float L_R;  /* pitch-horn radius */
-  float r_R;  /* ring radius */
-  float l_ED; /* upper rod length (must equal hypot(L_R - r_R, H_R)) */
-  float servo_min[3]; /* servo travel, rad: min < 0 < max */
-  float servo_max[3];
+  float plate_height;   /* H */
+  float guide_azimuth;  /* psi_g (rad) */
+  int servo_count;      /* 3 or 4 */
+  swp_servo servo[SWP_MAX_SERVOS];
+  int blades;           /* 1..8 */
+  float hub_height;     /* H_R */
+  int ring_yaw;         /* SWP_RING_* */
+  float driver_azimuth; /* psi_d (rad), with SWP_RING_DRIVER */
+  float feathering_axis[3]; /* blade 1 at theta_t = 0: u (unit) */
+  float horn[3];        /* E^0 - Q */
+  float ring_ball[3];   /* D^R, ring frame from the plate centre */
+  float link;           /* l_R */
 } swp_params;
 
 /* The model: opaque storage for the float core's model, filled by swp_init.
  * Plain memory (static, stack or a struct member), no allocation. */
-#define SWP_MODEL_WORDS 128
+#define SWP_MODEL_WORDS 640
 typedef struct swp_model {
   float storage[SWP_MODEL_WORDS];
 } swp_model;
@@ -83,7 +107,16 @@ typedef struct swp_command {
   float az90;
 } swp_command;
 
-/* Plate pose: height h (m) from the reference, tilts alpha, beta (rad). */
+/* The first-harmonic command (rad): blade 1's pitch over a revolution has
+ * mean `collective` and first harmonic lateral cos(theta_t) + longitudinal
+ * sin(theta_t) (theta_t from the nose). */
+typedef struct swp_harmonic {
+  float collective;
+  float lateral;
+  float longitudinal;
+} swp_harmonic;
+
+/* Plate pose: height h (m) from the design pose, tilts alpha, beta (rad). */
 typedef struct swp_pose {
   float h;
   float alpha;
@@ -109,11 +142,21 @@ void swp_default_params(swp_params* p);
  * is NULL. */
 int swp_init(swp_model* m, const swp_params* p);
 
-/* The exact mixer: pitch command -> servo angles phi_1..3 (rad). */
-int swp_mix(const swp_model* m, const swp_command* cmd, int variant, float servo[3]);
+/* The model's servo and blade counts (0 for an invalid model or NULL). */
+int swp_servo_count(const swp_model* m);
+int swp_blade_count(const swp_model* m);
+
+/* The exact mixer: pitch command -> servo angles (rad). */
+int swp_mix(const swp_model* m, const swp_command* cmd, int closure, float servo[SWP_MAX_SERVOS]);
+
+/* The same for a first-harmonic command. */
+int swp_mix_harmonic(const swp_model* m, const swp_harmonic* cmd, int closure, float servo[SWP_MAX_SERVOS]);
 
 /* Pitch command -> plate pose (the mixer's first half). */
-int swp_plate_pose(const swp_model* m, const swp_command* cmd, int variant, swp_pose* pose);
+int swp_plate_pose(const swp_model* m, const swp_command* cmd, int closure, swp_pose* pose);
+
+/* Plate pose -> servo angles (the mixer's second half; no travel check). */
+int swp_servo_angles(const swp_model* m, const swp_pose* pose, float servo[SWP_MAX_SERVOS]);
 
 /* Bring any command into the reachable set (servo travel and rods): kept if
  * feasible; else the collective is clamped first (if needed) and the cyclic
@@ -121,17 +164,21 @@ int swp_plate_pose(const swp_model* m, const swp_command* cmd, int variant, swp_
  * (at most 52 mixer evaluations; 1 when the command is inside). out and
  * servo receive the reachable command and its servo angles; info (may be
  * NULL) what was done. */
-int swp_limit(const swp_model* m, const swp_command* in, int variant, swp_command* out, float servo[3],
-              swp_limit_info* info);
+int swp_limit(const swp_model* m, const swp_command* in, int closure, swp_command* out,
+              float servo[SWP_MAX_SERVOS], swp_limit_info* info);
 
-/* Blade pitches (theta_b1, theta_b2) (rad) at rotor azimuth (rad) for a
- * plate pose (from swp_plate_pose or swp_track_pose). */
-int swp_blade_pitch(const swp_model* m, const swp_pose* pose, float azimuth, int variant, float pitch[2]);
+/* Blade pitches (rad) at rotor azimuth (rad) for a plate pose (from
+ * swp_plate_pose or swp_track_pose). */
+int swp_blade_pitch(const swp_model* m, const swp_pose* pose, float azimuth, int closure,
+                    float pitch[SWP_MAX_BLADES]);
 
 /* Measured servo angles -> plate pose by Newton from the previous pose:
  * pose is the seed on input and the result on output (start from a zeroed
- * pose, the reference). At most max_iterations steps (<= 0: 10). */
-int swp_track_pose(const swp_model* m, const float servo[3], int max_iterations, swp_pose* pose);
+ * pose, the design pose). At most max_iterations steps (<= 0: 10). With 4
+ * servos the least-squares pose; binding (may be NULL) receives the largest
+ * rod-length mismatch there (m; 0 with 3 servos). */
+int swp_track_pose(const swp_model* m, const float servo[SWP_MAX_SERVOS], int max_iterations, swp_pose* pose,
+                   float* binding);
 
 /* Name of a status code (static string). */
 const char* swp_status_string(int status);

@@ -1,14 +1,16 @@
 // The C API (swashplate.h) over the float core. Freestanding: no heap, no
-// exceptions, no I/O, no double arithmetic, nothing from params.cpp.
+// exceptions, no I/O, no double arithmetic: the model is built in float by
+// the core's one construction, build_model<float>.
 #include "swashplate.h"
 
 #include <cstdint>
 #include <new>
 
-#include "swashplate/core/kinematic_model.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/limiter.hpp"
 #include "swashplate/core/mixer.hpp"
-#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/model.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
 
 namespace {
@@ -16,7 +18,7 @@ namespace {
 using swashplate::Error;
 using swashplate::Model;
 using swashplate::Status;
-using swashplate::Variant;
+using swashplate::Closure;
 
 // The C codes are the table's (core/errors.def): a code missing from
 // swashplate.h fails to compile here, a wrong value or count fails the assert.
@@ -25,7 +27,9 @@ using swashplate::Variant;
 #include "swashplate/core/errors.def"
 #undef SWASHPLATE_ERROR
 static_assert(SWP_STATUS_COUNT == swashplate::kErrorCount, "swashplate.h: SWP_STATUS_COUNT differs from core/errors.def");
-static_assert(SWP_VARIANT_EXACT == int(Variant::exact) && SWP_VARIANT_PAPER == int(Variant::paper));
+static_assert(SWP_CLOSURE_EXACT == int(swashplate::Closure::exact) && SWP_CLOSURE_PAPER == int(swashplate::Closure::paper));
+static_assert(SWP_RING_RELATIVE == int(swashplate::RingYaw::relative) && SWP_RING_DRIVER == int(swashplate::RingYaw::driver));
+static_assert(SWP_MAX_SERVOS == swashplate::kMaxServos && SWP_MAX_BLADES == swashplate::kMaxBlades);
 static_assert(SWP_LIMIT_NONE == int(swashplate::Constraint::none));
 static_assert(SWP_LIMIT_SERVO_MIN == int(swashplate::Constraint::servo_min));
 static_assert(SWP_LIMIT_SERVO_MAX == int(swashplate::Constraint::servo_max));
@@ -40,21 +44,34 @@ struct Impl {
   Impl() noexcept : magic(0), model(swashplate::ModelNoInit{}) {}
 };
 constexpr std::uint32_t kMagic = 0x31505753u;  // "SWP1"
-static_assert(sizeof(Impl) <= sizeof(swp_model), "enlarge SWP_MODEL_WORDS");
-static_assert(alignof(Impl) <= alignof(swp_model), "swp_model storage is under-aligned");
+// The storage is an array of floats (C99 cannot ask for more alignment), so
+// the Impl sits at the first address inside it aligned for Impl.
+static_assert(sizeof(Impl) + alignof(Impl) <= sizeof(swp_model), "enlarge SWP_MODEL_WORDS");
+
+void* aligned_storage(const swp_model* m) noexcept {
+  const std::uintptr_t a = reinterpret_cast<std::uintptr_t>(m->storage);
+  const std::uintptr_t al = alignof(Impl);
+  return reinterpret_cast<void*>((a + al - 1) / al * al);
+}
 
 const Model<float>* model_of(const swp_model* m) noexcept {
   if (!m) return nullptr;
-  const Impl* impl = std::launder(reinterpret_cast<const Impl*>(m->storage));
+  const Impl* impl = std::launder(reinterpret_cast<const Impl*>(aligned_storage(m)));
   return impl->magic == kMagic ? &impl->model : nullptr;
 }
 
 int code(const Status<float>& s) noexcept { return int(s.error); }
 
-bool variant_of(int v, Variant& out) noexcept {
-  if (v != SWP_VARIANT_EXACT && v != SWP_VARIANT_PAPER) return false;
-  out = Variant(v);
+bool closure_of(int v, Closure& out) noexcept {
+  if (v != SWP_CLOSURE_EXACT && v != SWP_CLOSURE_PAPER) return false;
+  out = Closure(v);
   return true;
+}
+
+swashplate::Vec3<float> vec(const float (&v)[3]) noexcept { return {v[0], v[1], v[2]}; }
+
+void put_servos(const Model<float>& m, const swashplate::ServoAngles<float>& phi, float* out) noexcept {
+  for (int i = 0; i < SWP_MAX_SERVOS; ++i) out[i] = i < m.servo_count ? phi[i] : 0.0f;
 }
 
 swashplate::PitchCommand<float> command_of(const swp_command& c) noexcept { return {c.collective, c.az0, c.az90}; }
@@ -65,63 +82,127 @@ extern "C" {
 
 void swp_default_params(swp_params* p) {
   if (!p) return;
-  const swashplate::KinematicParams<float> d;
-  p->L = d.L, p->r = d.r, p->H = d.H, p->l_BC = d.l_BC;
-  p->H_R = d.H_R, p->L_R = d.L_R, p->r_R = d.r_R, p->l_ED = d.l_ED;
-  for (int i = 0; i < 3; ++i) p->servo_min[i] = d.servo_min[i], p->servo_max[i] = d.servo_max[i];
+  const swashplate::BasicParams<float> d = swashplate::table1_params<float>();
+  auto put = [](float (&o)[3], const swashplate::Vec3<float>& v) { o[0] = v[0], o[1] = v[1], o[2] = v[2]; };
+  p->plate_height = d.plate.height;
+  p->guide_azimuth = d.plate.guide_azimuth;
+  p->servo_count = d.servo_count;
+  for (int i = 0; i < SWP_MAX_SERVOS; ++i) {
+    const swashplate::ServoDescription<float>& s = d.servo[i];
+    swp_servo& o = p->servo[i];
+    put(o.pivot, s.pivot), put(o.axis, s.axis), put(o.arm, s.arm), put(o.ball, s.ball);
+    o.rod = s.rod, o.travel_min = s.travel_min, o.travel_max = s.travel_max;
+  }
+  p->blades = d.rotor.blades;
+  p->hub_height = d.rotor.hub_height;
+  p->ring_yaw = int(d.rotor.ring_yaw);
+  p->driver_azimuth = d.rotor.driver_azimuth;
+  put(p->feathering_axis, d.rotor.blade.feathering_axis);
+  put(p->horn, d.rotor.blade.horn);
+  put(p->ring_ball, d.rotor.blade.ring_ball);
+  p->link = d.rotor.blade.link;
 }
 
 int swp_init(swp_model* m, const swp_params* p) {
   if (!m) return SWP_E_INVALID_ARGUMENT;
-  swp_params d;
+  swp_params def;
   if (!p) {
-    swp_default_params(&d);
-    p = &d;
+    swp_default_params(&def);
+    p = &def;
   }
-  swashplate::KinematicParams<float> k;
-  k.L = p->L, k.r = p->r, k.H = p->H, k.l_BC = p->l_BC;
-  k.H_R = p->H_R, k.L_R = p->L_R, k.r_R = p->r_R, k.l_ED = p->l_ED;
-  for (int i = 0; i < 3; ++i) k.servo_min[i] = p->servo_min[i], k.servo_max[i] = p->servo_max[i];
-  Impl* impl = ::new (static_cast<void*>(m->storage)) Impl;
-  const int rc = code(swashplate::build_kinematic_model(k, impl->model));
+  // A kinematic description: no mass data (the C API has no dynamics).
+  swashplate::BasicParams<float> d{swashplate::ParamsNoInit{}};
+  d.gravity = 9.81f;
+  d.plate = {p->plate_height, p->guide_azimuth, 0.0f, swashplate::Vec3<float>::Zero()};
+  d.servo_count = p->servo_count;
+  for (int i = 0; i < SWP_MAX_SERVOS; ++i) {
+    const swp_servo& s = p->servo[i];
+    d.servo[i] = swashplate::ServoDescription<float>{};
+    d.servo[i].pivot = vec(s.pivot), d.servo[i].axis = vec(s.axis), d.servo[i].arm = vec(s.arm);
+    d.servo[i].ball = vec(s.ball);
+    d.servo[i].rod = s.rod, d.servo[i].travel_min = s.travel_min, d.servo[i].travel_max = s.travel_max;
+  }
+  d.rotor = swashplate::RotorDescription<float>{};
+  d.rotor.blades = p->blades;
+  d.rotor.hub_height = p->hub_height;
+  d.rotor.ring_yaw = swashplate::RingYaw(p->ring_yaw < 0 ? 255 : p->ring_yaw > 255 ? 255 : p->ring_yaw);
+  d.rotor.driver_azimuth = p->driver_azimuth;
+  d.rotor.blade.feathering_axis = vec(p->feathering_axis);
+  d.rotor.blade.horn = vec(p->horn);
+  d.rotor.blade.ring_ball = vec(p->ring_ball);
+  d.rotor.blade.link = p->link;
+  d.has_mass_data = false;
+  Impl* impl = ::new (aligned_storage(m)) Impl;
+  const int rc = code(swashplate::build_model(d, impl->model));
   impl->magic = kMagic;  // also when invalid: calls then report SWP_E_INVALID_MODEL through the model
   return rc;
 }
 
-int swp_mix(const swp_model* m, const swp_command* cmd, int variant, float servo[3]) {
+int swp_servo_count(const swp_model* m) {
+  const Model<float>* model = model_of(m);
+  return model && model->valid ? model->servo_count : 0;
+}
+
+int swp_blade_count(const swp_model* m) {
+  const Model<float>* model = model_of(m);
+  return model && model->valid ? model->rotor.blades : 0;
+}
+
+int swp_mix(const swp_model* m, const swp_command* cmd, int closure, float servo[SWP_MAX_SERVOS]) {
   const Model<float>* model = model_of(m);
   if (!model) return SWP_E_INVALID_MODEL;
-  Variant v;
-  if (!cmd || !servo || !variant_of(variant, v)) return SWP_E_INVALID_ARGUMENT;
+  Closure v;
+  if (!cmd || !servo || !closure_of(closure, v)) return SWP_E_INVALID_ARGUMENT;
   swashplate::ServoAngles<float> phi;
   const Status<float> s = swashplate::mix(*model, command_of(*cmd), v, phi);
-  if (s)
-    for (int i = 0; i < 3; ++i) servo[i] = phi[i];
+  if (s) put_servos(*model, phi, servo);
   return code(s);
 }
 
-int swp_plate_pose(const swp_model* m, const swp_command* cmd, int variant, swp_pose* pose) {
+int swp_mix_harmonic(const swp_model* m, const swp_harmonic* cmd, int closure, float servo[SWP_MAX_SERVOS]) {
   const Model<float>* model = model_of(m);
   if (!model) return SWP_E_INVALID_MODEL;
-  Variant v;
-  if (!cmd || !pose || !variant_of(variant, v)) return SWP_E_INVALID_ARGUMENT;
+  Closure v;
+  if (!cmd || !servo || !closure_of(closure, v)) return SWP_E_INVALID_ARGUMENT;
+  swashplate::ServoAngles<float> phi;
+  const Status<float> s =
+      swashplate::mix(*model, swashplate::HarmonicCommand<float>{cmd->collective, cmd->lateral, cmd->longitudinal}, v, phi);
+  if (s) put_servos(*model, phi, servo);
+  return code(s);
+}
+
+int swp_servo_angles(const swp_model* m, const swp_pose* pose, float servo[SWP_MAX_SERVOS]) {
+  const Model<float>* model = model_of(m);
+  if (!model) return SWP_E_INVALID_MODEL;
+  if (!pose || !servo) return SWP_E_INVALID_ARGUMENT;
+  swashplate::ServoAngles<float> phi;
+  const Status<float> s = swashplate::servo_angles(*model, swashplate::PlatePose<float>{pose->h, pose->alpha, pose->beta}, phi);
+  if (s) put_servos(*model, phi, servo);
+  return code(s);
+}
+
+int swp_plate_pose(const swp_model* m, const swp_command* cmd, int closure, swp_pose* pose) {
+  const Model<float>* model = model_of(m);
+  if (!model) return SWP_E_INVALID_MODEL;
+  Closure v;
+  if (!cmd || !pose || !closure_of(closure, v)) return SWP_E_INVALID_ARGUMENT;
   swashplate::PlatePose<float> x;
   const Status<float> s = swashplate::plate_pose(*model, command_of(*cmd), v, x);
   if (s) *pose = swp_pose{x.h, x.alpha, x.beta};
   return code(s);
 }
 
-int swp_limit(const swp_model* m, const swp_command* in, int variant, swp_command* out, float servo[3],
-              swp_limit_info* info) {
+int swp_limit(const swp_model* m, const swp_command* in, int closure, swp_command* out,
+              float servo[SWP_MAX_SERVOS], swp_limit_info* info) {
   const Model<float>* model = model_of(m);
   if (!model) return SWP_E_INVALID_MODEL;
-  Variant v;
-  if (!in || !out || !servo || !variant_of(variant, v)) return SWP_E_INVALID_ARGUMENT;
+  Closure v;
+  if (!in || !out || !servo || !closure_of(closure, v)) return SWP_E_INVALID_ARGUMENT;
   swashplate::LimitedCommand<float> r;
   const Status<float> s = swashplate::limit_command(*model, command_of(*in), v, r);
   if (!s) return code(s);
   *out = swp_command{r.command.collective, r.command.az0, r.command.az90};
-  for (int i = 0; i < 3; ++i) servo[i] = r.servo[i];
+  put_servos(*model, r.servo, servo);
   if (info) {
     info->limited = r.limited ? 1 : 0;
     info->collective_clamped = r.collective_clamped ? 1 : 0;
@@ -133,28 +214,34 @@ int swp_limit(const swp_model* m, const swp_command* in, int variant, swp_comman
   return SWP_OK;
 }
 
-int swp_blade_pitch(const swp_model* m, const swp_pose* pose, float azimuth, int variant, float pitch[2]) {
+int swp_blade_pitch(const swp_model* m, const swp_pose* pose, float azimuth, int closure,
+                    float pitch[SWP_MAX_BLADES]) {
   const Model<float>* model = model_of(m);
   if (!model) return SWP_E_INVALID_MODEL;
-  Variant v;
-  if (!pose || !pitch || !variant_of(variant, v)) return SWP_E_INVALID_ARGUMENT;
+  Closure v;
+  if (!pose || !pitch || !closure_of(closure, v)) return SWP_E_INVALID_ARGUMENT;
   swashplate::BladePitch<float> b;
   const Status<float> s =
       swashplate::blade_pitch(*model, swashplate::PlatePose<float>{pose->h, pose->alpha, pose->beta}, azimuth, v, b);
-  if (s) pitch[0] = b.b1, pitch[1] = b.b2;
+  if (s)
+    for (int k = 0; k < SWP_MAX_BLADES; ++k) pitch[k] = k < model->rotor.blades ? b[k] : 0.0f;
   return code(s);
 }
 
-int swp_track_pose(const swp_model* m, const float servo[3], int max_iterations, swp_pose* pose) {
+int swp_track_pose(const swp_model* m, const float servo[SWP_MAX_SERVOS], int max_iterations, swp_pose* pose,
+                   float* binding) {
   const Model<float>* model = model_of(m);
   if (!model) return SWP_E_INVALID_MODEL;
   if (!servo || !pose) return SWP_E_INVALID_ARGUMENT;
   swashplate::ServoAngles<float> phi;
-  phi.phi = swashplate::Vec3<float>(servo[0], servo[1], servo[2]);
+  for (int i = 0; i < model->servo_count; ++i) phi[i] = servo[i];
   const swashplate::PlatePose<float> seed{pose->h, pose->alpha, pose->beta};
   swashplate::PlatePose<float> x;
   const Status<float> s = swashplate::track_pose(*model, phi, seed, x, max_iterations > 0 ? max_iterations : 10);
-  if (s) *pose = swp_pose{x.h, x.alpha, x.beta};
+  if (s) {
+    *pose = swp_pose{x.h, x.alpha, x.beta};
+    if (binding) *binding = model->servo_count == 4 ? swashplate::binding(*model, x, phi) : 0.0f;
+  }
   return code(s);
 }
 

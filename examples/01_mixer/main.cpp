@@ -15,18 +15,18 @@ int main() {
       {0.0, 0.0, 0.0},    {0.1, 0.1, 0.1},   {0.1, 0.15, 0.05}, {0.05, -0.1, 0.12},
       {-0.05, 0.0, -0.15}, {0.15, 0.25, -0.1}, {0.5, -1.5, 0.0},
   };
-  for (const Variant v : {Variant::exact, Variant::paper}) {
+  for (const Closure v : {Closure::exact, Closure::paper}) {
     for (const PitchCommand<double>& c : commands) {
       ServoAngles<double> phi;
       PlatePose<double> pose;
       const Status<double> s = mix(model, c, v, phi, &pose);
-      const std::string name = example::str(v == Variant::exact ? "exact" : "paper");
+      const std::string name = example::str(v == Closure::exact ? "exact" : "paper");
       const std::string cmd = example::array({c.collective, c.az0, c.az90});
       if (!s) {
-        example::line({{"variant", name}, {"command", cmd}, {"ok", "false"}});
+        example::line({{"closure", name}, {"command", cmd}, {"ok", "false"}});
         continue;
       }
-      example::line({{"variant", name},
+      example::line({{"closure", name},
                      {"command", cmd},
                      {"ok", "true"},
                      {"pose", example::array({pose.h, pose.alpha, pose.beta})},

@@ -21,7 +21,7 @@ int main() {
   long n = 0;
   long failed = -1;
   const Status<double> s = run_scenario(
-      model, sc, Variant::exact,
+      model, sc, Closure::exact,
       [&](const SampleResult<double>& r) {
         const InverseDynamics<double>& d = r.dynamics;
         const Torques<double> simple = d.simplified(), inertial = d.without_loads();

@@ -1,6 +1,7 @@
-// The true cyclic limit by scan and bisection with the exact mixer (workspace.hpp).
-#include "swashplate/core/constants.hpp"
+// The true cyclic limit by scan and bisection with the exact mixer (cyclic_workspace.hpp).
 #include "swashplate/analysis/cyclic_workspace.hpp"
+
+#include "swashplate/analysis/command_grid.hpp"
 
 #include <cmath>
 
@@ -15,44 +16,10 @@ bool check(const WorkspaceOptions& o) {
          std::isfinite(o.collective_max) && o.collective_max >= 0;
 }
 
-// First boundary crossing of feasible(a) for a in [0, search_max], feasible(0) true.
 template <class F>
 void first_crossing(F&& feasible, const WorkspaceOptions& o, double& boundary, bool& unbounded,
                     ActiveConstraint& active) {
-  const long n = long(std::ceil(o.search_max / o.scan_step));
-  double lo = 0, hi = -1;
-  for (long s = 1; s <= n; ++s) {
-    const double a = std::fmin(o.search_max, double(s) * o.scan_step);
-    ActiveConstraint w;
-    if (feasible(a, w)) {
-      lo = a;
-    } else {
-      hi = a;
-      active = w;
-      break;
-    }
-  }
-  unbounded = hi < 0;
-  if (unbounded) {
-    boundary = lo;
-    active = ActiveConstraint{};
-    return;
-  }
-  // Bisection, bounded: a tolerance below the spacing of doubles near the
-  // boundary would otherwise never be met (mid == lo or hi). 200 halvings
-  // take any bracket below the smallest double spacing.
-  for (int it = 0; it < 200 && hi - lo > o.tolerance; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi) break;
-    ActiveConstraint w;
-    if (feasible(mid, w)) {
-      lo = mid;
-    } else {
-      hi = mid;
-      active = w;
-    }
-  }
-  boundary = lo;
+  swashplate::first_crossing(feasible, o.search_max, o.scan_step, o.tolerance, boundary, unbounded, active);
 }
 
 }  // namespace
@@ -65,13 +32,10 @@ Status<double> cyclic_limit(const Model<double>& m, double collective, double di
   CyclicLimit r;
   r.collective = collective;
   r.direction = direction;
-  const double c = std::cos(direction), s = std::sin(direction);
-  r.collective_feasible =
-      command_feasible<double>(m, PitchCommand<double>{collective, collective, collective}, o.variant, nullptr, &r.active);
+  r.collective_feasible = command_feasible<double>(m, cyclic_command(collective, 0, 0), o.closure, nullptr, &r.active);
   if (r.collective_feasible) {
     auto feasible = [&](double a, ActiveConstraint& w) {
-      return command_feasible<double>(m, PitchCommand<double>{collective, collective + a * c, collective + a * s}, o.variant,
-                              nullptr, &w);
+      return command_feasible<double>(m, cyclic_command(collective, a, direction), o.closure, nullptr, &w);
     };
     first_crossing(feasible, o, r.max_cyclic, r.unbounded, r.active);
   }
@@ -87,7 +51,7 @@ Status<double> collective_range(const Model<double>& m, const WorkspaceOptions& 
   for (int sign = -1; sign <= 1; sign += 2) {
     auto feasible = [&](double a, ActiveConstraint& w) {
       const double t = sign * a;
-      return command_feasible<double>(m, PitchCommand<double>{t, t, t}, o.variant, nullptr, &w);
+      return command_feasible<double>(m, cyclic_command(t, 0, 0), o.closure, nullptr, &w);
     };
     double b;
     first_crossing(feasible, o, b, unbounded, sign < 0 ? r.at_min : r.at_max);
@@ -106,9 +70,9 @@ Status<double> cyclic_workspace(const Model<double>& m, const WorkspaceOptions& 
   w.rows.resize(std::size_t(nc) * nd);
   w.zero.resize(std::size_t(nd));
   for (int k = 0; k < nd; ++k) {
-    const double psi = 2 * kPi * double(k) / double(nd);
+    const double psi = grid_direction(nd, k);
     for (int i = 0; i < nc; ++i) {
-      const double t0 = nc == 1 ? -o.collective_max : -o.collective_max + 2 * o.collective_max * double(i) / (nc - 1);
+      const double t0 = grid_value(-o.collective_max, o.collective_max, nc, i);
       st = cyclic_limit(m, t0, psi, o, w.rows[std::size_t(i) * nd + k]);
       if (!st) return st;
     }

@@ -2,6 +2,7 @@
 // mechanism over the command grid (analysis/mixer_comparison.hpp). Offline, double.
 #include <cmath>
 
+#include "swashplate/analysis/command_grid.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
 #include "swashplate/core/limiter.hpp"
@@ -16,8 +17,8 @@ namespace {
 
 
 bool within_travel(const Model<double>& m, const ServoAngles<double>& phi) {
-  for (int i = 0; i < 3; ++i)
-    if (!(phi[i] > m.servo_min[i] && phi[i] < m.servo_max[i])) return false;
+  for (int i = 0; i < m.servo_count; ++i)
+    if (!(phi[i] > m.servo[i].travel_min && phi[i] < m.servo[i].travel_max)) return false;
   return true;
 }
 
@@ -31,15 +32,16 @@ void deliver(const Model<double>& m, const PitchCommand<double>& cmd, const Stat
   r.within_travel = within_travel(m, phi);
   r.status = direct_kinematics(m, phi, r.pose);
   if (!r.status) return;
+  if (m.servo_count == 4) r.binding = binding(m, r.pose, phi);
   const PoseTrig<double> x = geom::trig(r.pose);
-  BladePitch<double> b0, b90, bl;
-  r.status = blade_pitch(m, x, 1.0, 0.0, Variant::exact, b0);
-  if (r.status) r.status = blade_pitch(m, x, 0.0, 1.0, Variant::exact, b90);
-  const PoseTrig<double> level{r.pose.h, 1.0, 0.0, 1.0, 0.0};
-  if (r.status) r.status = blade_pitch(m, level, 1.0, 0.0, Variant::exact, bl);
+  BladePitch<double> b0, b90;
+  double level = 0;
+  r.status = blade_pitch(m, x, 1.0, 0.0, Closure::exact, b0);
+  if (r.status) r.status = blade_pitch(m, x, 0.0, 1.0, Closure::exact, b90);
+  if (r.status) r.status = level_pitch(m, r.pose.h, level);
   if (!r.status) return;
-  r.delivered = {bl.b1, b0.b1, b90.b1};
-  r.error = {bl.b1 - cmd.collective, b0.b1 - cmd.az0, b90.b1 - cmd.az90};
+  r.delivered = {level, b0[0], b90[0]};
+  r.error = {level - cmd.collective, b0[0] - cmd.az0, b90[0] - cmd.az90};
   r.error_max = std::fmax(std::abs(r.error.collective), std::fmax(std::abs(r.error.az0), std::abs(r.error.az90)));
 }
 
@@ -48,8 +50,6 @@ bool counted(const MixerComparisonRow& row, const LawResult& r) { return row.rea
 Vec2<double> cyclic_error(const LawResult& r) {
   return {r.error.az0 - r.error.collective, r.error.az90 - r.error.collective};
 }
-
-double grid(double lo, double hi, int n, int i) { return n == 1 ? lo : lo + (hi - lo) * double(i) / double(n - 1); }
 
 }  // namespace
 
@@ -60,15 +60,15 @@ Status<double> compare_mixers(const Model<double>& m, const CompareOptions& o, M
     return Status<double>::fail(Error::invalid_argument, 2);
   MixerComparison c;
   c.options = o;
-  const Status<double> st = linearize(m, o.variant, c.law);
+  const Status<double> st = linearize(m, o.closure, c.law);
   if (!st) return st;
 
   const int nc = o.collective_steps, na = o.cyclic_steps, nd = o.directions;
   auto evaluate = [&](const PitchCommand<double>& cmd, MixerComparisonRow& row) {
     row.command = cmd;
-    row.reachable = command_feasible(m, cmd, o.variant);
+    row.reachable = command_feasible(m, cmd, o.closure);
     ServoAngles<double> phi;
-    Status<double> s = mix(m, cmd, o.variant, phi);
+    Status<double> s = mix(m, cmd, o.closure, phi);
     deliver(m, cmd, s, phi, row.exact);
     s = linear_mix(c.law, cmd, ArmCorrection::none, phi);
     deliver(m, cmd, s, phi, row.linear);
@@ -77,25 +77,23 @@ Status<double> compare_mixers(const Model<double>& m, const CompareOptions& o, M
     s = linear_mix(c.law, cmd, ArmCorrection::asin_sin, phi);
     deliver(m, cmd, s, phi, row.linear_arm_horn);
   };
-  auto command = [](double t0, double a, double psi) {
-    return PitchCommand<double>{t0, t0 + a * std::cos(psi), t0 + a * std::sin(psi)};
-  };
+  auto command = [](double t0, double a, double psi) { return cyclic_command(t0, a, psi); };
 
   c.rows.resize(std::size_t(nc) * na * nd);
   for (int i = 0; i < nc; ++i)
     for (int j = 0; j < na; ++j)
       for (int k = 0; k < nd; ++k) {
         MixerComparisonRow& row = c.rows[(std::size_t(i) * na + j) * nd + k];
-        row.cyclic = grid(0, o.cyclic_max, na, j);
-        row.direction = 2 * kPi * double(k) / double(nd);
-        evaluate(command(grid(-o.collective_max, o.collective_max, nc, i), row.cyclic, row.direction), row);
+        row.cyclic = grid_value(0, o.cyclic_max, na, j);
+        row.direction = grid_direction(nd, k);
+        evaluate(command(grid_value(-o.collective_max, o.collective_max, nc, i), row.cyclic, row.direction), row);
       }
 
   // Summaries per law.
   int i0 = 0;  // the grid collective nearest zero
   for (int i = 1; i < nc; ++i)
-    if (std::abs(grid(-o.collective_max, o.collective_max, nc, i)) <
-        std::abs(grid(-o.collective_max, o.collective_max, nc, i0)))
+    if (std::abs(grid_value(-o.collective_max, o.collective_max, nc, i)) <
+        std::abs(grid_value(-o.collective_max, o.collective_max, nc, i0)))
       i0 = i;
   auto at = [&](int i, int j, int k) -> const MixerComparisonRow& { return c.rows[(std::size_t(i) * na + j) * nd + k]; };
   auto summarize = [&](LawResult MixerComparisonRow::*law, LawSummary& s) {
@@ -107,6 +105,7 @@ Status<double> compare_mixers(const Model<double>& m, const CompareOptions& o, M
       if (!counted(row, r)) continue;
       ++s.rows;
       if (s.row < 0 || r.error_max > s.error_max) s.error_max = r.error_max, s.row = long(n);
+      s.binding_max = std::fmax(s.binding_max, r.binding);
     }
     for (int i = 0; i < nc; ++i)
       for (int j = 0; j < na; ++j)
@@ -132,13 +131,13 @@ Status<double> compare_mixers(const Model<double>& m, const CompareOptions& o, M
   c.plate_drop.resize(std::size_t(na));
   for (int j = 0; j < na; ++j) {
     PlateDrop& d = c.plate_drop[std::size_t(j)];
-    d.cyclic = grid(0, o.cyclic_max, na, j);
+    d.cyclic = grid_value(0, o.cyclic_max, na, j);
     PlatePose<double> x0;
-    plate_pose(m, PitchCommand<double>{}, o.variant, x0);
+    plate_pose(m, PitchCommand<double>{}, o.closure, x0);
     d.h_exact = x0.h;
     for (int k = 0; k < nd; ++k) {
       MixerComparisonRow row;
-      evaluate(command(0.0, d.cyclic, 2 * kPi * double(k) / double(nd)), row);
+      evaluate(command(0.0, d.cyclic, grid_direction(nd, k)), row);
       if (!row.linear.status || !row.linear_arm.status || !row.linear_arm_horn.status) continue;
       const double hl = row.linear.pose.h, ha = row.linear_arm.pose.h, hh = row.linear_arm_horn.pose.h;
       if (d.samples == 0)

@@ -30,6 +30,7 @@ const char* Scenario::check() const {
   if ((t_end - t_begin) / dt > 1e8) return "more than 1e8 samples";
   if (!std::isfinite(rotor_speed) || !std::isfinite(rotor_phase)) return "rotor speed is not finite";
   if (!std::isfinite(moment_amplitude) || !std::isfinite(moment_frequency)) return "blade moment is not finite";
+  if (driven < 1 || driven > kMaxServos) return "the number of driven servos must be 1 to 4";
   for (const ServoTrajectory& tr : servo) {
     if (tr.count < 0 || tr.count > ServoTrajectory::kMaxTerms) return "too many trajectory terms";
     if (!std::isfinite(tr.offset)) return "trajectory offset is not finite";
@@ -57,27 +58,29 @@ void wave(const WaveTerm& w, double t, double& f, double& fd, double& fdd) {
 }  // namespace
 
 template <class T>
-void sample(const Scenario& s, double t, MechanismState<T>& st, BladeMoments<T>& loads) noexcept {
-  for (int i = 0; i < 3; ++i) {
+void sample(const Scenario& s, double t, int blades, MechanismState<T>& st, BladeMoments<T>& loads) noexcept {
+  st = MechanismState<T>{};
+  for (int i = 0; i < s.driven && i < kMaxServos; ++i) {
     double f = s.servo[i].offset, fd = 0, fdd = 0;
     for (int k = 0; k < s.servo[i].count; ++k) {
       double a, b, c;
       wave(s.servo[i].term[k], t, a, b, c);
       f += a, fd += b, fdd += c;
     }
-    st.q[i] = T(f);
-    st.qd[i] = T(fd);
-    st.qdd[i] = T(fdd);
+    st.phi[i] = T(f);
+    st.phi_dot[i] = T(fd);
+    st.phi_ddot[i] = T(fdd);
   }
-  st.q[3] = T(s.rotor_phase + s.rotor_speed * t);
-  st.qd[3] = T(s.rotor_speed);
-  st.qdd[3] = T(0);
+  st.azimuth = T(s.rotor_phase + s.rotor_speed * t);
+  st.azimuth_rate = T(s.rotor_speed);
+  st.azimuth_accel = T(0);
   const double nu = s.moment_frequency;
-  loads.b1 = T(s.moment_amplitude * std::sin(nu * t) * std::cos(nu * t));
-  loads.b2 = T(s.moment_amplitude * std::sin(nu * t - kPi) * std::cos(nu * t));
+  loads = BladeMoments<T>{};
+  for (int k = 0; k < blades && k < kMaxBlades; ++k)
+    loads[k] = T(s.moment_amplitude * std::sin(nu * t - Constants<double>::two_pi * k / blades) * std::cos(nu * t));
 }
 
-template void sample(const Scenario&, double, MechanismState<double>&, BladeMoments<double>&) noexcept;
-template void sample(const Scenario&, double, MechanismState<float>&, BladeMoments<float>&) noexcept;
+template void sample(const Scenario&, double, int, MechanismState<double>&, BladeMoments<double>&) noexcept;
+template void sample(const Scenario&, double, int, MechanismState<float>&, BladeMoments<float>&) noexcept;
 
 }  // namespace swashplate

@@ -1,22 +1,20 @@
-// Worst servo torque over a grid of steady states, split over std::threads
+// Worst servo torque over a grid of steady states, over the thread pool
 // (servo_sizing.hpp).
-#include "swashplate/core/constants.hpp"
 #include "swashplate/analysis/servo_sizing.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <thread>
 #include <vector>
 
+#include "swashplate/analysis/command_grid.hpp"
+#include "swashplate/analysis/thread_pool.hpp"
+#include "swashplate/core/geometry.hpp"
 #include "swashplate/core/mixer.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
 
 namespace swashplate {
 
 namespace {
-
-
-double grid(double lo, double hi, int n, int i) { return n == 1 ? lo : lo + (hi - lo) * double(i) / double(n - 1); }
 
 struct Command {
   PitchCommand<double> cmd;
@@ -25,142 +23,204 @@ struct Command {
   PlatePose<double> pose;
 };
 
-Status<double> torques(const Model<double>& m, const PlatePose<double>& pose, const SizingState& s, Variant v,
-                       Vec3<double>& tau) {
+// tau with servo 4 unloaded: J_3^T tau_3 = -Q_x.
+Status<double> first_three(const Model<double>& m, const PlatePose<double>& pose, const ServoAngles<double>& phi,
+                           const Vec3<double>& Qx, ServoVector<double>& tau) {
+  ServoJacobian<double> J;
+  const Status<double> st = servo_jacobian(m, pose, phi, J);
+  if (!st) return st;
+  const Mat3<double> J3 = J.topRows<3>();
+  const Vec3<double> t3 = -J3.transpose().fullPivLu().solve(Qx);
+  if (!t3.allFinite()) return Status<double>::fail(Error::plate_singular);
+  tau.setZero();
+  tau.head<3>() = t3;
+  return Status<double>::success();
+}
+
+Status<double> torques(const Model<double>& m, const PlatePose<double>& pose, const SizingState& s,
+                       const SizingGrid& g, ServoVector<double>& tau) {
   MechanismState<double> ms;
-  ms.q << s.phi.phi, s.azimuth;
-  ms.qd << s.servo_rate, s.rpm * 2 * kPi / 60;
-  ms.qdd << s.servo_accel, 0;
+  ms.phi = s.phi.phi;
+  ms.phi_dot = s.servo_rate;
+  ms.phi_ddot = s.servo_accel;
+  ms.azimuth = s.azimuth;
+  ms.azimuth_rate = s.rpm * Constants<double>::two_pi / 60;
   InverseDynamics<double> id;
-  const Status<double> st = inverse_dynamics(m, ms, s.loads, v, id, pose);
-  if (st) tau = id.total.tau;
+  TrackingSeed<double> seed{pose, s.phi, pose};
+  const Status<double> st = inverse_dynamics(m, ms, s.loads, g.closure, id, &seed);
+  if (!st) return st;
+  if (m.servo_count == 4 && g.distribution == SizingGrid::Distribution::first_three)
+    return first_three(m, id.motion.pose, s.phi, id.total.pose_force, tau);
+  tau = id.total.tau;
   return st;
 }
 
 struct Partial {
-  ServoWorst servo[3];
+  ServoWorst servo[kMaxServos];
+  long index[kMaxServos] = {-1, -1, -1, -1};
   long states = 0, failed = 0;
   Status<double> first_failure;
   long first_failure_index = -1;
 };
 
+// The blade-moment patterns of the grid (servo_sizing.hpp).
+std::vector<BladeMoments<double>> moment_patterns(const SizingGrid& g, int blades) {
+  std::vector<BladeMoments<double>> out;
+  const int nm = g.moment_steps;
+  const double M = g.blade_moment_max;
+  if (blades <= 2) {
+    for (int a = 0; a < nm; ++a)
+      for (int b = 0; b < (blades == 2 ? nm : 1); ++b) {
+        BladeMoments<double> l;
+        l[0] = grid_value(-M, M, nm, a);
+        if (blades == 2) l[1] = grid_value(-M, M, nm, b);
+        out.push_back(l);
+      }
+    return out;
+  }
+  for (int a = 0; a < nm; ++a) {
+    BladeMoments<double> l;
+    for (int k = 0; k < blades; ++k) l[k] = grid_value(-M, M, nm, a);
+    out.push_back(l);
+  }
+  if (M > 0)
+    for (int j = 0; j < 8; ++j) {
+      BladeMoments<double> l;
+      for (int k = 0; k < blades; ++k) l[k] = M * std::cos(grid_direction(blades, k) - grid_direction(8, j));
+      out.push_back(l);
+    }
+  return out;
+}
+
 }  // namespace
 
-Status<double> sizing_torques(const Model<double>& m, const SizingState& s, Variant v, Vec3<double>& tau) {
+Status<double> sizing_torques(const Model<double>& m, const SizingState& s, const SizingGrid& g,
+                              ServoVector<double>& tau) {
   SizingState t = s;
   PlatePose<double> pose;
-  const Status<double> st = mix(m, s.command, v, t.phi, &pose);
+  const Status<double> st = mix(m, s.command, g.closure, t.phi, &pose);
   if (!st) return st;
-  return torques(m, pose, t, v, tau);
+  return torques(m, pose, t, g, tau);
 }
 
 Status<double> size_servos(const Model<double>& m, const SizingGrid& g, ServoSizing& out) {
   if (!m.valid) return Status<double>::fail(Error::invalid_model);
+  if (!m.has_mass_data) return Status<double>::fail(Error::no_mass_data);
   if (g.collective_steps < 1 || g.cyclic_steps < 1 || g.directions < 1 || g.rpm_steps < 1 || g.azimuths < 1 ||
       g.moment_steps < 1 || g.threads < 1)
     return Status<double>::fail(Error::invalid_argument, 1);
-  const double ranges[6] = {g.collective_max, g.cyclic_max, g.rpm_min, g.blade_moment_max, g.servo_rate_max,
-                            g.servo_accel_max};
+  const double ranges[5] = {g.collective_max, g.cyclic_max, g.blade_moment_max, g.servo_rate_max, g.servo_accel_max};
   for (double r : ranges)
     if (!(std::isfinite(r) && r >= 0)) return Status<double>::fail(Error::invalid_argument, 2);
-  if (!(std::isfinite(g.rpm_max) && g.rpm_max >= g.rpm_min)) return Status<double>::fail(Error::invalid_argument, 3);
+  if (!(std::isfinite(g.rpm_min) && std::isfinite(g.rpm_max) && g.rpm_max >= g.rpm_min))
+    return Status<double>::fail(Error::invalid_argument, 3);
 
+  const int n = m.servo_count;
   ServoSizing res;
   res.grid = g;
+  res.servo_count = n;
   // The reachable commands (the cyclic 0 row once, not once per direction).
   std::vector<Command> cmds;
   for (int i = 0; i < g.collective_steps; ++i)
     for (int j = 0; j < g.cyclic_steps; ++j)
       for (int k = 0; k < (j == 0 ? 1 : g.directions); ++k) {
         Command c;
-        const double t0 = grid(-g.collective_max, g.collective_max, g.collective_steps, i);
-        c.cyclic = grid(0, g.cyclic_max, g.cyclic_steps, j);
-        c.direction = 2 * kPi * double(k) / double(g.directions);
-        c.cmd = {t0, t0 + c.cyclic * std::cos(c.direction), t0 + c.cyclic * std::sin(c.direction)};
+        c.cyclic = grid_value(0, g.cyclic_max, g.cyclic_steps, j);
+        c.direction = grid_direction(g.directions, k);
+        c.cmd = cyclic_command(grid_value(-g.collective_max, g.collective_max, g.collective_steps, i), c.cyclic,
+                               c.direction);
         ++res.commands;
-        if (!command_feasible(m, c.cmd, g.variant, &c.phi) || !mix(m, c.cmd, g.variant, c.phi, &c.pose)) {
+        if (!command_feasible(m, c.cmd, g.closure, &c.phi) || !mix(m, c.cmd, g.closure, c.phi, &c.pose)) {
           ++res.unreachable_commands;
           continue;
         }
         cmds.push_back(c);
       }
 
-  const int nm = g.moment_steps, nrate = g.servo_rate_max > 0 ? 27 : 1;
-  const long per_cmd = long(g.rpm_steps) * g.azimuths * nm * nm * nrate;
+  const std::vector<BladeMoments<double>> moments = moment_patterns(g, m.rotor.blades);
+  const long nmom = long(moments.size());
+  int nrate = 1;
+  if (g.servo_rate_max > 0)
+    for (int i = 0; i < n; ++i) nrate *= 3;
+  const long per_cmd = long(g.rpm_steps) * g.azimuths * nmom * nrate;
   const long total = long(cmds.size()) * per_cmd;
   const bool accel = g.servo_accel_max > 0;
 
-  auto work = [&](long begin, long end, Partial& p) {
-    for (long f = begin; f < end; ++f) {
-      long r = f;
-      const int ir = int(r % nrate); r /= nrate;
-      const int m2 = int(r % nm); r /= nm;
-      const int m1 = int(r % nm); r /= nm;
-      const int ia = int(r % g.azimuths); r /= g.azimuths;
-      const int iw = int(r % g.rpm_steps); r /= g.rpm_steps;
-      const Command& c = cmds[std::size_t(r)];
-      SizingState s;
-      s.command = c.cmd;
-      s.cyclic = c.cyclic;
-      s.direction = c.direction;
-      s.phi = c.phi;
-      s.rpm = grid(g.rpm_min, g.rpm_max, g.rpm_steps, iw);
-      s.azimuth = 2 * kPi * double(ia) / double(g.azimuths);
-      s.loads = {grid(-g.blade_moment_max, g.blade_moment_max, nm, m1),
-                 grid(-g.blade_moment_max, g.blade_moment_max, nm, m2)};
-      if (nrate > 1)
-        for (int j = 0, q = ir; j < 3; ++j, q /= 3) s.servo_rate[j] = double(q % 3 - 1) * g.servo_rate_max;
-      ++p.states;
-      Vec3<double> tau0;
-      Status<double> st = torques(m, c.pose, s, g.variant, tau0);
-      Mat3<double> M = Mat3<double>::Zero();
-      for (int j = 0; st && accel && j < 3; ++j) {
-        SizingState sj = s;
-        sj.servo_accel[j] = 1;
-        Vec3<double> tj;
-        st = torques(m, c.pose, sj, g.variant, tj);
-        M.col(j) = tj - tau0;
-      }
-      if (!st) {
-        ++p.failed;
-        if (p.first_failure_index < 0) p.first_failure = st, p.first_failure_index = f;
-        continue;
-      }
-      for (int i = 0; i < 3; ++i) {
-        const double sg = tau0[i] < 0 ? -1.0 : 1.0;
-        double mag = std::abs(tau0[i]);
-        SizingState si = s;
-        if (accel)
-          for (int j = 0; j < 3; ++j) {
-            mag += g.servo_accel_max * std::abs(M(i, j));
-            si.servo_accel[j] = g.servo_accel_max * sg * (M(i, j) < 0 ? -1.0 : 1.0);
-          }
-        ServoWorst& w = p.servo[i];
-        if (!w.found || mag > std::abs(w.torque)) {
-          w.found = true;
-          w.torque = sg * mag;
-          w.torque_kgcm = w.torque / kNewtonMetrePerKgCm;
-          w.state = si;
+  ThreadOptions pool;
+  pool.threads = unsigned(g.threads);
+  std::vector<Partial> parts(pool_threads(pool, std::size_t(total)));
+  parallel_for_worker(std::size_t(total), pool, [&](std::size_t flat, unsigned worker) {
+    Partial& p = parts[worker];
+    long r = long(flat);
+    const int ir = int(r % nrate);
+    r /= nrate;
+    const int im = int(r % nmom);
+    r /= nmom;
+    const int ia = int(r % g.azimuths);
+    r /= g.azimuths;
+    const int iw = int(r % g.rpm_steps);
+    r /= g.rpm_steps;
+    const Command& c = cmds[std::size_t(r)];
+    SizingState s;
+    s.command = c.cmd;
+    s.cyclic = c.cyclic;
+    s.direction = c.direction;
+    s.phi = c.phi;
+    s.rpm = grid_value(g.rpm_min, g.rpm_max, g.rpm_steps, iw);
+    s.azimuth = grid_direction(g.azimuths, ia);
+    s.loads = moments[std::size_t(im)];
+    if (nrate > 1)
+      for (int j = 0, q = ir; j < n; ++j, q /= 3) s.servo_rate[j] = double(q % 3 - 1) * g.servo_rate_max;
+    ++p.states;
+    ServoVector<double> tau0;
+    Status<double> st = torques(m, c.pose, s, g, tau0);
+    Eigen::Matrix<double, 4, 4> M = Eigen::Matrix<double, 4, 4>::Zero();
+    for (int j = 0; st && accel && j < n; ++j) {
+      SizingState sj = s;
+      sj.servo_accel[j] = 1;
+      ServoVector<double> tj;
+      st = torques(m, c.pose, sj, g, tj);
+      M.col(j) = tj - tau0;
+    }
+    if (!st) {
+      ++p.failed;
+      if (p.first_failure_index < 0 || long(flat) < p.first_failure_index)
+        p.first_failure = st, p.first_failure_index = long(flat);
+      return;
+    }
+    for (int i = 0; i < n; ++i) {
+      const double sg = tau0[i] < 0 ? -1.0 : 1.0;
+      double mag = std::abs(tau0[i]);
+      SizingState si = s;
+      if (accel)
+        for (int j = 0; j < n; ++j) {
+          mag += g.servo_accel_max * std::abs(M(i, j));
+          si.servo_accel[j] = g.servo_accel_max * sg * (M(i, j) < 0 ? -1.0 : 1.0);
         }
+      ServoWorst& w = p.servo[i];
+      if (!w.found || mag > std::abs(w.torque) || (mag == std::abs(w.torque) && long(flat) < p.index[i])) {
+        w.found = true;
+        w.torque = sg * mag;
+        w.torque_kgcm = w.torque / kNewtonMetrePerKgCm;
+        w.state = si;
+        p.index[i] = long(flat);
       }
     }
-  };
+  });
 
-  const int nt = int(std::min<long>(g.threads, std::max<long>(1, total)));
-  std::vector<Partial> parts(static_cast<std::size_t>(nt));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t)
-    pool.emplace_back(work, total * t / nt, total * (t + 1) / nt, std::ref(parts[std::size_t(t)]));
-  work(0, total / nt, parts[0]);
-  for (std::thread& th : pool) th.join();
-
+  long best_fail = -1;
+  long best_index[kMaxServos] = {-1, -1, -1, -1};
   for (const Partial& p : parts) {
     res.states += p.states;
     res.failed += p.failed;
-    if (res.first_failure.ok() && !p.first_failure.ok()) res.first_failure = p.first_failure;
-    for (int i = 0; i < 3; ++i)
-      if (p.servo[i].found && (!res.servo[i].found || std::abs(p.servo[i].torque) > std::abs(res.servo[i].torque)))
-        res.servo[i] = p.servo[i];
+    if (p.first_failure_index >= 0 && (best_fail < 0 || p.first_failure_index < best_fail))
+      res.first_failure = p.first_failure, best_fail = p.first_failure_index;
+    for (int i = 0; i < n; ++i) {
+      if (!p.servo[i].found) continue;
+      const double a = std::abs(p.servo[i].torque), b = std::abs(res.servo[i].torque);
+      if (!res.servo[i].found || a > b || (a == b && p.index[i] < best_index[i]))
+        res.servo[i] = p.servo[i], best_index[i] = p.index[i];
+    }
   }
   out = res;
   return Status<double>::success();

@@ -1,4 +1,4 @@
-// The numbers of issue 8 on the Table 1 mechanism with the default grids
+// The flight-tool numbers on the Table 1 mechanism with the default grids
 // (docs/flight.md "Measured"): one JSON object on stdout, SI units plus the
 // same angles in degrees where a person reads them. Each block is one
 // library call, as the CLI commands will make it.
@@ -31,15 +31,15 @@ void sizing(const char* name, const ServoSizing& r, bool last) {
   std::printf("  \"%s\": {\"states\": %ld, \"unreachable_commands\": %ld, \"failed\": %ld, "
               "\"rate_max\": %g, \"accel_max\": %g, \"servos\": [\n",
               name, r.states, r.unreachable_commands, r.failed, r.grid.servo_rate_max, r.grid.servo_accel_max);
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < r.servo_count; ++i) {
     const ServoWorst& w = r.servo[i];
     const SizingState& s = w.state;
     std::printf("    {\"servo\": %d, \"torque_Nm\": %.4f, \"torque_kgcm\": %.3f, \"collective_deg\": %.1f, "
                 "\"cyclic_deg\": %.1f, \"direction_deg\": %.0f, \"rpm\": %.0f, \"azimuth_deg\": %.0f, "
                 "\"loads_Nm\": [%.2f, %.2f], \"servo_rate\": [%g, %g, %g], \"servo_accel\": [%g, %g, %g]}%s\n",
                 i + 1, w.torque, w.torque_kgcm, deg(s.command.collective), deg(s.cyclic), deg(s.direction), s.rpm,
-                deg(s.azimuth), s.loads.b1, s.loads.b2, s.servo_rate[0], s.servo_rate[1], s.servo_rate[2],
-                s.servo_accel[0], s.servo_accel[1], s.servo_accel[2], i == 2 ? "" : ",");
+                deg(s.azimuth), s.loads[0], s.loads[1], s.servo_rate[0], s.servo_rate[1], s.servo_rate[2],
+                s.servo_accel[0], s.servo_accel[1], s.servo_accel[2], i == r.servo_count - 1 ? "" : ",");
   }
   std::printf("  ]}%s\n", last ? "" : ",");
 }
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   // swash compare-mixers
   MixerComparison c;
   if (!compare_mixers(m, CompareOptions{}, c)) return 1;
-  const Mat3<double> f = c.law.flight_coefficients();
+  const Eigen::Matrix<double, 4, 3> f = c.law.flight_coefficients();
   std::printf("  \"compare_mixers\": {\n    \"grid_deg\": {\"collective\": %.0f, \"cyclic\": %.0f, \"rows\": %zu},\n",
               deg(c.options.collective_max), deg(c.options.cyclic_max), c.rows.size());
   std::printf("    \"flight_coefficients\": [[%.5f, %.5f, %.5f], [%.5f, %.5f, %.5f], [%.5f, %.5f, %.5f]],\n", f(0, 0),
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   // swash pitch-curve (10 deg collective, 8 deg cyclic at 30 deg)
   const PitchCommand<double> pc{10 * kDeg, 10 * kDeg + 8 * kDeg * std::cos(M_PI / 6), 10 * kDeg + 8 * kDeg * std::sin(M_PI / 6)};
   PitchHarmonics<double> h;
-  if (!pitch_curve(m, pc, 72, nullptr, nullptr, h)) return 1;
+  if (!pitch_curve(m, pc, 72, nullptr, h)) return 1;
   std::printf("  \"pitch_curve\": {\"command_deg\": {\"collective\": 10, \"cyclic\": 8, \"phase\": 30}, "
               "\"delivered_deg\": {\"collective\": %.4f, \"cyclic\": %.4f, \"phase\": %.4f, \"h2\": %.5f, \"h3\": %.5f, "
               "\"higher_rms\": %.5f}},\n",

@@ -22,8 +22,8 @@ TEST(Workspace, CyclicLimitAgreesWithABruteForceScan) {
   const Model<double> m;
   WorkspaceOptions o;
   const double step = 0.01 * kDeg;
-  for (Variant v : {Variant::exact, Variant::paper}) {
-    o.variant = v;
+  for (Closure v : {Closure::exact, Closure::paper}) {
+    o.closure = v;
     for (double t0 : {-12 * kDeg, 0.0, 7 * kDeg})
       for (int k = 0; k < 12; ++k) {
         const double psi = 2 * M_PI * k / 12 + 0.1;
@@ -58,10 +58,10 @@ TEST(Workspace, TableAndCollectiveRange) {
   EXPECT_LT(w.collective.min, -12 * kDeg);
   EXPECT_GT(w.collective.max, 12 * kDeg);
   auto level = [](double t) { return PitchCommand<double>{t, t, t}; };
-  EXPECT_TRUE(command_feasible(m, level(w.collective.max), o.variant));
-  EXPECT_FALSE(command_feasible(m, level(w.collective.max + 1e-9), o.variant));
-  EXPECT_TRUE(command_feasible(m, level(w.collective.min), o.variant));
-  EXPECT_FALSE(command_feasible(m, level(w.collective.min - 1e-9), o.variant));
+  EXPECT_TRUE(command_feasible(m, level(w.collective.max), o.closure));
+  EXPECT_FALSE(command_feasible(m, level(w.collective.max + 1e-9), o.closure));
+  EXPECT_TRUE(command_feasible(m, level(w.collective.min), o.closure));
+  EXPECT_FALSE(command_feasible(m, level(w.collective.min - 1e-9), o.closure));
   EXPECT_NE(w.collective.at_max.kind, Constraint::none);
   double lo = 1e9, hi = 0;
   for (const CyclicLimit& z : w.zero) {

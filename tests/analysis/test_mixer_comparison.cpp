@@ -52,8 +52,8 @@ TEST(LinearMixer, PitchErrorVanishesQuadraticallyWithTheCommand) {
   // A generic geometry (ring radius r_R != horn radius L_R): the error of
   // every linear law is O(e^2), as the Jacobian's definition promises.
   Params p;
-  p.geometry.r_R = 22e-3;
-  p.geometry.l_ED = std::hypot(p.geometry.L_R - p.geometry.r_R, p.geometry.H_R);
+  p.rotor.blade.ring_ball[0] = 22e-3;
+  p.rotor.blade.link = std::hypot(p.rotor.blade.horn[0] - p.rotor.blade.ring_ball[0], p.rotor.hub_height);
   const Model<double> m(p);
   ASSERT_TRUE(m.valid);
   expect_error_order(m, 2.0, 2.0, 0.4);  // observed (linear): 2.38, 2.28, 2.18, 2.11 -> 2

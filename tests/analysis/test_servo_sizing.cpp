@@ -57,11 +57,11 @@ TEST(ServoSizing, WorstCaseDominatesEverySampledStateAndIsAttained) {
   EXPECT_EQ(r.failed, 0);
   EXPECT_EQ(r.commands, 3 * (1 + 4));
   EXPECT_EQ(r.states, r.commands * 2 * 6 * 2 * 2);
-  Vec3<double> seen = Vec3<double>::Zero();
+  ServoVector<double> seen = ServoVector<double>::Zero();
   long n = 0;
   for_each_state(g, [&](const SizingState& s) {
-    Vec3<double> tau;
-    ASSERT_TRUE(sizing_torques(m, s, g.variant, tau));
+    ServoVector<double> tau;
+    ASSERT_TRUE(sizing_torques(m, s, g, tau));
     ++n;
     for (int i = 0; i < 3; ++i) {
       EXPECT_LE(std::abs(tau[i]), std::abs(r.servo[i].torque) + 1e-15);
@@ -73,8 +73,8 @@ TEST(ServoSizing, WorstCaseDominatesEverySampledStateAndIsAttained) {
     ASSERT_TRUE(r.servo[i].found);
     EXPECT_DOUBLE_EQ(std::abs(r.servo[i].torque), seen[i]);
     EXPECT_DOUBLE_EQ(r.servo[i].torque_kgcm, r.servo[i].torque / 0.0980665);
-    Vec3<double> tau;
-    ASSERT_TRUE(sizing_torques(m, r.servo[i].state, g.variant, tau));
+    ServoVector<double> tau;
+    ASSERT_TRUE(sizing_torques(m, r.servo[i].state, g, tau));
     EXPECT_NEAR(tau[i], r.servo[i].torque, 1e-12);
   }
 }
@@ -96,8 +96,8 @@ TEST(ServoSizing, RateAndAccelerationBoundsAreExactWorstCases) {
       EXPECT_EQ(std::abs(s.servo_accel[j]), g.servo_accel_max);
       EXPECT_TRUE(s.servo_rate[j] == 0 || std::abs(s.servo_rate[j]) == g.servo_rate_max);
     }
-    Vec3<double> tau;
-    ASSERT_TRUE(sizing_torques(m, s, g.variant, tau));
+    ServoVector<double> tau;
+    ASSERT_TRUE(sizing_torques(m, s, g, tau));
     EXPECT_NEAR(tau[i], r.servo[i].torque, 1e-10);
   }
   // Random states inside the bounds never exceed it.
@@ -109,13 +109,14 @@ TEST(ServoSizing, RateAndAccelerationBoundsAreExactWorstCases) {
     s.command = {t0, t0 + a * std::cos(psi), t0 + a * std::sin(psi)};
     s.rpm = g.rpm_max;
     s.azimuth = sw.uniform(0, 2 * kPi);
-    s.loads = {g.blade_moment_max * (n % 2 ? 1 : -1), -g.blade_moment_max * (n % 3 ? 1 : -1)};
+    s.loads[0] = g.blade_moment_max * (n % 2 ? 1 : -1);
+    s.loads[1] = -g.blade_moment_max * (n % 3 ? 1 : -1);
     for (int j = 0; j < 3; ++j) {
       s.servo_rate[j] = g.servo_rate_max * double((n + j) % 3 - 1);
       s.servo_accel[j] = sw.uniform(-g.servo_accel_max, g.servo_accel_max);
     }
-    Vec3<double> tau;
-    ASSERT_TRUE(sizing_torques(m, s, g.variant, tau)) << sw.note(n);
+    ServoVector<double> tau;
+    ASSERT_TRUE(sizing_torques(m, s, g, tau)) << sw.note(n);
     // Not on the grid's commands and azimuths: a margin of 20% for those.
     for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(tau[i]), 1.2 * std::abs(r.servo[i].torque)) << sw.note(n);
   }

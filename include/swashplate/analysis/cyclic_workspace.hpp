@@ -1,7 +1,7 @@
 // The true cyclic limit: for each collective and cyclic direction, the
 // largest cyclic magnitude the servos (travel servo_min / servo_max) and the
 // rods (reachability) allow, with the exact mixer as the feasibility test
-// (limiter.hpp defines feasibility and the cyclic vector). Offline (double,
+// (core/limiter.hpp defines feasibility, analysis/command_grid.hpp the cyclic vector). Offline (double,
 // std::vector); the real-time counterpart is limit_command().
 //
 // Along each ray cmd(a) = (theta_0, theta_0 + a cos psi, theta_0 + a sin psi)
@@ -26,7 +26,7 @@ struct WorkspaceOptions {
   double search_max = 90.0 * kDeg;       // largest magnitude tried (rad)
   double scan_step = 0.25 * kDeg;        // coarse scan step (rad)
   double tolerance = 1e-10;                              // bisection width (rad)
-  Variant variant = Variant::exact;
+  Closure closure = Closure::exact;
 };
 
 struct CyclicLimit {

@@ -14,14 +14,14 @@ namespace swashplate {
 // The command grid: collective theta_0 in [-collective_max, collective_max]
 // (collective_steps values, both ends), cyclic magnitude in [0, cyclic_max]
 // (cyclic_steps values, both ends), direction psi = 2 pi k / directions;
-// cmd = (theta_0, theta_0 + a cos psi, theta_0 + a sin psi) (limiter.hpp).
+// cmd = cyclic_command(theta_0, a, psi) (analysis/command_grid.hpp).
 struct CompareOptions {
   double collective_max = 12.0 * kDeg;
   int collective_steps = 9;  // odd: includes theta_0 = 0
   double cyclic_max = 10.0 * kDeg;
   int cyclic_steps = 11;
   int directions = 24;
-  Variant variant = Variant::exact;  // closure of the exact mixer and of the coefficients
+  Closure closure = Closure::exact;  // closure of the exact mixer and of the coefficients
 };
 
 // One law applied to the mechanism: its servo angles drive the exact
@@ -30,12 +30,13 @@ struct CompareOptions {
 // delivered h, az0 / az90 = blade 1's pitch at azimuth 0 / 90 deg.
 struct LawResult {
   Status<double> status;        // of the law itself, then of the direct kinematics / closure
-  bool within_travel = false;   // every servo angle inside [servo_min, servo_max]
+  bool within_travel = false;   // every servo angle inside its travel
   ServoAngles<double> phi;
   PlatePose<double> pose;       // delivered pose
   PitchCommand<double> delivered;
   PitchCommand<double> error;   // delivered - commanded (rad)
   double error_max = 0;         // max |error| over the three (rad)
+  double binding = 0;           // 4 servos: the largest rod mismatch at the delivered pose (m)
 };
 
 struct MixerComparisonRow {
@@ -59,6 +60,7 @@ struct LawSummary {
   // the collective changes), cyclic error = |delivered - commanded cyclic vector|.
   double collective_from_cyclic = 0;
   double cyclic_from_collective = 0;
+  double binding_max = 0;          // 4 servos: the largest binding over those rows (m)
 };
 
 // Plate height at zero collective against the cyclic magnitude (min and max

@@ -1,6 +1,6 @@
-// Prescribed motions: the paper's numerical example (section 3.1, MODEL.md last
-// section) and user-defined trajectories of the same family, with analytic
-// rates and accelerations, plus the blade-moment law.
+// Prescribed motions: the paper's numerical example (docs/model.md, section 6)
+// and user-defined trajectories of the same family, with analytic rates and
+// accelerations, plus the blade-moment law.
 #pragma once
 
 #include "swashplate/core/constants.hpp"
@@ -24,10 +24,16 @@ struct ServoTrajectory {
 };
 
 struct Scenario {
-  ServoTrajectory servo[3];
+  // Trajectories of servos 1..driven; on a 4-servo plate with driven = 3 the
+  // fourth servo follows the plate (its angle, rate and acceleration those of
+  // the pose servos 1-3 set: no binding), as the paper's example is written
+  // for 3 servos.
+  ServoTrajectory servo[kMaxServos];
+  int driven = 3;
   double rotor_speed = 5 * kPi;  // theta_t_dot, rad/s (150 rpm)
   double rotor_phase = 0;                            // theta_t(0), rad
-  // Blade moments M_b1 = A_m sin(nu t) cos(nu t), M_b2 = A_m sin(nu t - pi) cos(nu t).
+  // Blade moments M_bk = A_m sin(nu t - 2 pi (k - 1) / n_b) cos(nu t) (the
+  // paper's M_b1 = A_m sin(nu t) cos(nu t), M_b2 = A_m sin(nu t - pi) cos(nu t)).
   double moment_amplitude = 0.6;                      // A_m, N m
   double moment_frequency = kPi;   // nu, rad/s
   double t_begin = 0, t_end = 2, dt = 1e-3;           // s
@@ -44,8 +50,9 @@ struct Scenario {
   const char* check() const;
 };
 
-// The state and loads of the scenario at time t.
+// The state of the driven servos and the rotor, and the loads of `blades`
+// blades, at time t (servos beyond `driven` are left at zero).
 template <class T>
-void sample(const Scenario& s, double t, MechanismState<T>& state, BladeMoments<T>& loads) noexcept;
+void sample(const Scenario& s, double t, int blades, MechanismState<T>& state, BladeMoments<T>& loads) noexcept;
 
 }  // namespace swashplate

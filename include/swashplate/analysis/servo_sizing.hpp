@@ -1,26 +1,31 @@
 // Servo sizing: the worst actuator torque over a grid of steady flight
-// states, per servo, with the state where it occurs (issue 8). Offline.
+// states, per servo, with the state where it occurs (docs/flight.md). Offline.
 //
 // A state of the grid: a pitch command (collective x cyclic magnitude x
-// direction, the cyclic vector of limiter.hpp), held by the exact mixer
-// (servo angles phi = mix(cmd), the plate still), the rotor turning at a
-// constant speed (rpm) and seen at an azimuth theta_t, and blade pitching
-// moments (M_b1, M_b2) each on a grid in [-M, M]. inverse_dynamics (the
-// complete model: every body, gravity, the loads) gives tau_1..3 there with
-// q = (phi, theta_t), q_dot = (servo rates, Omega), q_ddot = (servo
-// accelerations, 0). Optionally:
+// direction, analysis/command_grid.hpp), held by the exact mixer (servo
+// angles phi = mix(cmd), the plate still), the rotor turning at a constant
+// speed (rpm, either sign: negative for a rotor turning clockwise seen from
+// above) and seen at an azimuth theta_t, and the blade pitching moments: for
+// 1 or 2 blades each on a grid in [-M, M] (moment_steps values each); for
+// more blades, the patterns M_bk = m for m on that grid (every blade alike)
+// and M_bk = M cos(psi_k - 2 pi j / 8), j = 0..7 (a first-harmonic moment
+// around the disc). inverse_dynamics (the complete model: every body,
+// gravity, the loads) gives tau_1..n there with q_dot = (servo rates, Omega),
+// q_ddot = (servo accelerations, 0). Optionally:
 //  - servo_rate_max v > 0: each state is also evaluated with the servo rates
-//    at every pattern in {-v, 0, v}^3 (27 patterns);
+//    at every pattern in {-v, 0, v}^n (27 or 81 patterns);
 //  - servo_accel_max a > 0: the servo accelerations anywhere in the box
 //    |phi_ddot_j| <= a; because tau is affine in q_ddot (tau = tau(0) + M q_ddot),
 //    the worst case is found exactly: |tau_i| <= |tau_i(0)| + a sum_j |M_ij|,
 //    reached at phi_ddot_j = a sign(tau_i(0)) sign(M_ij) (reported in the state).
-// Commands outside the reachable set (limiter.hpp) are skipped and counted.
+// Commands outside the reachable set (core/limiter.hpp) are skipped and counted.
+// With 4 servos the torques are the minimum-norm distribution of the
+// dynamics (core/dynamics.hpp); Distribution::first_three loads servos 1-3
+// alone (tau_4 = 0, J_3^T tau_3 = -Q_x), for comparison.
 //
-// Threads: the flattened grid is split into `threads` contiguous blocks, one
-// plain std::thread each (2 by default); each keeps its own worst case and the
-// blocks are merged in order, so the result is the serial scan's (first
-// occurrence of the maximum). A general batch API is a separate issue.
+// Threads: the flattened grid over the one thread pool (thread_pool.hpp);
+// each worker keeps its own worst case, and ties go to the lowest grid
+// index, so the result is the serial scan's (first occurrence of the maximum).
 #pragma once
 
 #include "swashplate/core/constants.hpp"
@@ -48,7 +53,8 @@ struct SizingGrid {
   int moment_steps = 3;       // M_b1, M_b2 each in {-0.6, 0, 0.6}
   double servo_rate_max = 0;  // rad/s (0: servos still)
   double servo_accel_max = 0; // rad/s^2 (0: no acceleration)
-  Variant variant = Variant::exact;
+  Closure closure = Closure::exact;
+  enum class Distribution : unsigned char { minimum_norm, first_three } distribution = Distribution::minimum_norm;
   int threads = 2;
 };
 
@@ -58,7 +64,7 @@ struct SizingState {
   double rpm = 0, azimuth = 0;       // rotor speed (rpm), theta_t (rad)
   BladeMoments<double> loads;
   ServoAngles<double> phi;           // mix(command)
-  Vec3<double> servo_rate = Vec3<double>::Zero(), servo_accel = Vec3<double>::Zero();
+  ServoVector<double> servo_rate = ServoVector<double>::Zero(), servo_accel = ServoVector<double>::Zero();
 };
 
 struct ServoWorst {
@@ -70,7 +76,8 @@ struct ServoWorst {
 
 struct ServoSizing {
   SizingGrid grid;
-  ServoWorst servo[3];
+  int servo_count = 3;
+  ServoWorst servo[kMaxServos];
   long commands = 0, unreachable_commands = 0;
   long states = 0;   // inverse-dynamics states evaluated (acceleration columns not counted)
   long failed = 0;   // states whose dynamics failed (kinematics singular, ...)
@@ -78,7 +85,8 @@ struct ServoSizing {
 };
 
 // The torques at one state (its `phi` is recomputed from the command).
-Status<double> sizing_torques(const Model<double>& m, const SizingState& s, Variant v, Vec3<double>& tau);
+Status<double> sizing_torques(const Model<double>& m, const SizingState& s, const SizingGrid& g,
+                              ServoVector<double>& tau);
 
 // invalid_argument for a grid with a step count < 1, threads < 1, or
 // negative / non-finite ranges; invalid_model for a model without valid data.

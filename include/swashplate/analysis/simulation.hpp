@@ -1,10 +1,13 @@
-// Running a scenario: at every sample t = t_begin, t_begin + dt, ..., t_end the
-// inverse dynamics of the prescribed state, the plate pose tracked from the
-// previous sample (the way a controller would run it).
+// Running a motion: at every sample the inverse dynamics of the prescribed
+// state, the plate pose tracked from the previous sample (the way a
+// controller would run it; a jump to another assembly mode is detected and
+// recovered, core/direct_kinematics.hpp follow_pose).
 #pragma once
 
-#include "swashplate/core/dynamics.hpp"
 #include "swashplate/analysis/scenario.hpp"
+#include "swashplate/core/dynamics.hpp"
+#include "swashplate/core/geometry.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
 
 namespace swashplate {
 
@@ -17,34 +20,88 @@ struct SampleResult {
   InverseDynamics<T> dynamics;  // complete; .simplified(), .without_loads(), .part()
 };
 
-// Calls on_sample(const SampleResult<T>&) for every sample, in order; stops at
-// the first failure and returns it (`failed_index`, if given, receives the
-// sample index). on_sample may return false to stop early (then ok).
-template <class T, class F>
-Status<T> run_scenario(const Model<T>& m, const Scenario& sc, Variant v, F&& on_sample,
-                       long* failed_index = nullptr) {
-  if (sc.check()[0] != '\0') return Status<T>::fail(Error::invalid_argument);
-  const long n = sc.samples();
+// The servos a motion does not drive (a 4-servo plate moved by 3 servo
+// trajectories) follow the plate: their angle from the pose the driven ones
+// set, their rate and acceleration from J and the bias (no binding).
+// `three` is the model of the driven servos alone; `seed` tracks that pose.
+template <class T>
+Status<T> follow_undriven(const Model<T>& m, const Model<T>& three, int driven, MechanismState<T>& s,
+                          const TrackingSeed<T>* seed) noexcept {
+  if (driven >= m.servo_count) return Status<T>::success();
+  DependentMotion<T> dm;
+  MechanismState<T> s3 = s;
+  for (int i = driven; i < kMaxServos; ++i) s3.phi[i] = s3.phi_dot[i] = s3.phi_ddot[i] = T(0);
+  TrackingSeed<T> seed3;
+  if (seed) {
+    seed3 = *seed;
+    for (int i = driven; i < kMaxServos; ++i) seed3.phi[i] = T(0);
+  }
+  Status<T> st = dependent_motion(three, s3, Closure::exact, dm, seed ? &seed3 : nullptr);
+  if (!st) return st;
+  ServoAngles<T> phi;
+  st = servo_angles(m, dm.pose, phi);
+  if (!st) return st;
+  PlateLoops<T> L;
+  evaluate_loops(m, geom::trig(dm.pose), phi, L);
+  ServoJacobian<T> J;
+  st = servo_jacobian(L, m, J);
+  if (!st && st.error != Error::plate_singular) return st;
+  ServoVector<T> xi;
+  st = servo_bias(L, m, dm.x_dot, xi);
+  if (!st) return st;
+  for (int i = driven; i < m.servo_count; ++i) {
+    s.phi[i] = phi[i];
+    s.phi_dot[i] = J.row(i).dot(dm.x_dot);
+    s.phi_ddot[i] = J.row(i).dot(dm.x_ddot) + xi[i];
+  }
+  return Status<T>::success();
+}
+
+// The motion runner: sample(k, t, state, loads) fills sample k (time t), its
+// inverse dynamics is solved tracking the previous sample, on_sample(const
+// SampleResult<T>&) receives it (return false to stop early). Stops at the
+// first failure and returns it (`failed_index`, if given, receives k).
+template <class T, class S, class F>
+Status<T> run_motion(const Model<T>& m, Closure c, long n, double t0, double dt, int driven, S&& sample,
+                     F&& on_sample, long* failed_index = nullptr) {
   SampleResult<T> r;
-  PlatePose<T> seed{};
+  TrackingSeed<T> seed;
+  bool have_seed = false;
+  Model<T> three = m;
+  three.servo_count = driven < m.servo_count ? driven : m.servo_count;
   for (long k = 0; k < n; ++k) {
     r.index = k;
-    r.t = sc.time(k);
-    sample(sc, r.t, r.state, r.loads);
-    const Status<T> s = inverse_dynamics(m, r.state, r.loads, v, r.dynamics, seed);
+    r.t = t0 + double(k) * dt;
+    sample(k, r.t, r.state, r.loads);
+    Status<T> s = follow_undriven(m, three, driven, r.state, have_seed ? &seed : nullptr);
+    if (s) s = inverse_dynamics(m, r.state, r.loads, c, r.dynamics, have_seed ? &seed : nullptr);
     if (!s) {
       if (failed_index) *failed_index = k;
       return s;
     }
-    // Seed the next tracking with the pose extrapolated over one step
-    // (x + x_dot dt + x_ddot dt^2 / 2): one Newton iteration fewer.
+    // Seed the next tracking with this sample and its pose extrapolated over
+    // one step (x + x_dot dt + x_ddot dt^2 / 2): one Newton iteration fewer.
     const DependentMotion<T>& dm = r.dynamics.motion;
-    const T dt = T(sc.dt);
-    const Vec3<T> next = dm.pose.vec() + dt * dm.x_dot + (dt * dt / T(2)) * dm.x_ddot;
-    seed = next.allFinite() ? PlatePose<T>::from(next) : dm.pose;
+    const T h = T(dt);
+    const Vec3<T> next = dm.pose.vec() + h * dm.x_dot + (h * h / T(2)) * dm.x_ddot;
+    seed.pose = dm.pose;
+    seed.phi.phi = r.state.phi;
+    seed.guess = next.allFinite() ? PlatePose<T>::from(next) : dm.pose;
+    have_seed = true;
     if (!on_sample(static_cast<const SampleResult<T>&>(r))) break;
   }
   return Status<T>::success();
+}
+
+// A scenario: every sample t = t_begin, t_begin + dt, ..., t_end.
+template <class T, class F>
+Status<T> run_scenario(const Model<T>& m, const Scenario& sc, Closure c, F&& on_sample, long* failed_index = nullptr) {
+  if (sc.check()[0] != '\0') return Status<T>::fail(Error::invalid_argument);
+  const int blades = m.rotor.blades;
+  return run_motion<T>(
+      m, c, sc.samples(), sc.t_begin, sc.dt, sc.driven,
+      [&](long, double t, MechanismState<T>& s, BladeMoments<T>& l) { sample(sc, t, blades, s, l); },
+      on_sample, failed_index);
 }
 
 }  // namespace swashplate
