@@ -93,7 +93,7 @@ def test_simulate_equals_a_time_series_batch():
     sc.t_end = 0.5
     r = sp.simulate(sc)
     s = sc.sample(sc.times())
-    b = sp.inverse_dynamics(s["q"], s["qd"], s["qdd"], s["moments"])  # seed=None: tracked row to row
+    b = sp.inverse_dynamics(s["q"], s["qd"], s["qdd"], s["moments"], series=True)  # tracked row to row
     # The same states and loads; run_scenario seeds each Newton with the pose
     # extrapolated over dt, the batch with the previous pose: equal to round-off.
     for key in ("tau", "tau_t"):
@@ -103,6 +103,36 @@ def test_simulate_equals_a_time_series_batch():
     np.testing.assert_array_equal(r["phi"], s["q"][:, :3])
     np.testing.assert_array_equal(r["t"], sc.times())
     assert r["pose"] is r["motion"]["pose"] and r["theta_b"] is r["motion"]["theta_b"]
+
+
+# Two unrelated, reachable states (servo angles of +-0.9 rad): tracked from
+# one to the other as a time series, Newton jumps to another assembly mode and
+# blade 1's pitch link no longer reaches (26.88 mm short); each from the
+# reference, both are fine.
+UNRELATED_Q = np.array([[-0.8910553185365497, 0.7679362844562266, 0.17723379978481335, 5.932877800316785],
+                        [0.7823106816520194, -0.5363160550152177, 0.34988424359421344, 4.903359916353127]])
+
+
+def test_unrelated_rows_are_independent_by_default():
+    q, z = UNRELATED_Q, np.zeros((2, 4))
+    r = sp.inverse_dynamics(q, z, z)
+    m = sp.dependent_motion(q, z, z)
+    # the default is batch_inverse_dynamics's: each row from direct_kinematics
+    seeds = sp.direct_kinematics(q[:, :3])
+    np.testing.assert_array_equal(r["tau"], sp.inverse_dynamics(q, z, z, seed=seeds)["tau"])
+    np.testing.assert_array_equal(m["pose"], seeds)  # the static pose is the direct kinematics
+    for k in range(2):  # and a row does not depend on its neighbours
+        np.testing.assert_array_equal(r["tau"][k], sp.inverse_dynamics(q[k], z[k], z[k])["tau"])
+        np.testing.assert_array_equal(r["tau"][::-1][k], sp.inverse_dynamics(q[::-1], z, z)["tau"][k])
+    np.testing.assert_allclose(sp.closure_residual(r["motion"]["pose"], q[:, :3]), 0, atol=1e-15)
+    # the time series, asked for explicitly, jumps modes (what the default did before)
+    with pytest.raises(sp.KinematicsError, match=r"^row 1: upper rod of blade 1 \(D1E1\) cannot reach") as e:
+        sp.inverse_dynamics(q, z, z, series=True)
+    assert e.value.row == 1 and e.value.code == sp.Error.upper_rod_unreachable
+    with pytest.raises(sp.KinematicsError):
+        sp.dependent_motion(q, z, z, series=True)
+    with pytest.raises(sp.InputError, match="either seed or series"):
+        sp.inverse_dynamics(q, z, z, seed=seeds, series=True)
 
 
 def test_broadcasting(data):

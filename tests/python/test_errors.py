@@ -57,21 +57,72 @@ def test_mask_mode_returns_zeros_and_ok():
 
 
 def test_non_finite_inputs_are_named():
-    with pytest.raises(sp.KinematicsError, match=r"non-finite input: pose \(alpha\)") as e:
+    with pytest.raises(sp.InputError, match=r"non-finite input: pose \(alpha\)") as e:
         sp.servo_angles([0, np.nan, 0])
     assert e.value.code == sp.Error.non_finite_input and e.value.index == 2
-    with pytest.raises(sp.KinematicsError, match=r"row 1: non-finite input: qd \(theta_t\)"):
+    with pytest.raises(sp.InputError, match=r"row 1: non-finite input: qd \(theta_t\)"):
         sp.inverse_dynamics(np.zeros((2, 4)), [[0, 0, 0, 0], [0, 0, 0, np.inf]], np.zeros(4))
-    with pytest.raises(sp.KinematicsError, match=r"moments \(M_b2\)"):
+    with pytest.raises(sp.InputError, match=r"moments \(M_b2\)"):
         sp.inverse_dynamics(np.zeros(4), np.zeros(4), np.zeros(4), [0, np.nan])
-    with pytest.raises(sp.KinematicsError, match="azimuth"):
+    with pytest.raises(sp.InputError, match="azimuth"):
         sp.blade_pitch([0, 0, 0], np.nan)
-    for f, args in ((sp.tilt_angles, ([np.nan, 0, 0],)), (sp.slope, ([0, 0, 0], np.inf)),
-                    (sp.euler_from_tilt, ([0, np.nan],)), (sp.closure_residual, ([0, 0, 0], [np.nan, 0, 0])),
-                    (sp.direct_kinematics, ([0, np.nan, 0],)), (sp.nr_pose_rates, ([0, 0, 0], [np.nan, 0, 0]))):
-        with pytest.raises(sp.KinematicsError) as e:
-            f(*args)
-        assert e.value.code == sp.Error.non_finite_input, f.__name__
+
+
+# One call per public function with a NaN or inf in one of its numeric inputs.
+NON_FINITE_CALLS = {
+    "servo_angles": ([0, np.nan, 0],),
+    "direct_kinematics": ([0, np.nan, 0],),
+    "track_pose": ([0, 0, 0], [np.inf, 0, 0]),
+    "assembly_modes": ([np.nan, 0, 0],),
+    "assembly_resultant": ([0, 0, 0], np.nan),
+    "closure_residual": ([0, 0, 0], [np.nan, 0, 0]),
+    "nr_jacobian": ([0, 0, np.nan],),
+    "nr_bias": ([0, 0, 0], [np.nan, 0, 0]),
+    "nr_pose_rates": ([0, 0, 0], [np.nan, 0, 0]),
+    "nr_pose_accelerations": ([0, 0, 0], [0, 0, 0], [0, np.inf, 0]),
+    "blade_pitch": ([0, 0, 0], np.nan),
+    "rotor_jacobian": ([0, np.nan, 0], 0.0),
+    "rotor_bias": ([0, 0, 0], 0.0, [0, 0, 0], np.inf),
+    "plate_pose": ([np.nan, 0, 0],),
+    "mix": ([0, np.nan, 0],),
+    "inverse_dynamics": (np.zeros(4), [0, 0, 0, np.inf], np.zeros(4)),
+    "dependent_motion": ([np.nan, 0, 0, 0], np.zeros(4), np.zeros(4)),
+    "tilt_angles": ([np.nan, 0, 0],),
+    "euler_from_tilt": ([0, np.nan],),
+    "slope": ([0, 0, 0], np.inf),
+}
+
+
+def numeric_functions():
+    """Public functions that take arrays of numbers (not classes, not helpers)."""
+    helpers = {"stack_parts", "reference_available"}
+    return {n for n in sp.__all__ if callable(getattr(sp, n)) and not isinstance(getattr(sp, n), type)
+            and n not in helpers}
+
+
+def test_non_finite_input_is_an_input_error_everywhere():
+    """NaN or inf anywhere is bad input (the CLI's usage error, exit 2): an
+    InputError with code non_finite_input, never a KinematicsError; every
+    function is listed (a new one fails here until it is)."""
+    assert set(NON_FINITE_CALLS) == numeric_functions() - set(NON_FINITE_EXTRA)
+    for name, args in {**NON_FINITE_CALLS, **NON_FINITE_EXTRA}.items():
+        with pytest.raises(sp.InputError) as e:
+            getattr(sp, name)(*args[0], **args[1]) if name in NON_FINITE_EXTRA else getattr(sp, name)(*args)
+        assert not isinstance(e.value, sp.KinematicsError), name
+        assert e.value.code in (sp.Error.non_finite_input, sp.Error.invalid_argument, None), name
+
+
+def _scenario(**fields):
+    sc = sp.Scenario.paper()
+    for k, v in fields.items():
+        setattr(sc, k, v)
+    return sc
+
+
+# Functions whose inputs are objects or options: (args, kwargs).
+NON_FINITE_EXTRA = {
+    "simulate": ((_scenario(rotor_speed=np.nan),), {}),
+}
 
 
 def test_rotating_side_failures():
@@ -102,9 +153,9 @@ def test_simulate_failure_names_the_sample_and_time():
     assert "t = 0.176 s" in str(e.value)
     sc = sp.Scenario.paper()
     sc.dt = 0
-    with pytest.raises(sp.KinematicsError, match="invalid scenario: the step dt must be positive") as e:
+    with pytest.raises(sp.InputError, match="invalid scenario: the step dt must be positive") as e:
         sp.simulate(sc)
-    assert e.value.code == sp.Error.invalid_argument
+    assert e.value.code == sp.Error.invalid_argument and not isinstance(e.value, sp.KinematicsError)
 
 
 def test_bad_arguments_are_python_errors():
@@ -120,18 +171,22 @@ def test_bad_arguments_are_python_errors():
         sp.servo_angles("abc")
     with pytest.raises(TypeError, match="either one"):
         sp.mix(0.1, 0.2)
-    with pytest.raises(ValueError, match="at most 4 terms"):
+    with pytest.raises(sp.InputError, match="at most 4 terms"):
         sp.ServoTrajectory().terms = [sp.WaveTerm()] * 5
     with pytest.raises(ValueError, match="max_iterations"):
         sp.track_pose([0, 0, 0], max_iterations=0)
     # None of these is a KinematicsError: they are mistakes, not mechanism limits.
-    with pytest.raises(ValueError) as e:
-        sp.blade_pitch([0, 0, 0], 0, variant="planar")
-    assert not isinstance(e.value, sp.KinematicsError)
+    for call in (lambda: sp.blade_pitch([0, 0, 0], 0, variant="planar"), lambda: sp.servo_angles([0, 0, 0, 0]),
+                 lambda: sp.servo_angles([0, 0, 0], errors="nan"), lambda: sp.blade_pitch(np.zeros((3, 3)), np.zeros(4))):
+        with pytest.raises(sp.InputError) as e:
+            call()
+        assert not isinstance(e.value, sp.KinematicsError) and e.value.code is None
 
 
 def test_exception_class_attributes():
     assert issubclass(sp.KinematicsError, ValueError)
     assert issubclass(sp.ParamsError, ValueError)
-    assert sp.KinematicsError.__module__ == "swashplate"
+    assert issubclass(sp.InputError, ValueError) and issubclass(sp.ParamsError, sp.InputError)
+    assert not issubclass(sp.InputError, sp.KinematicsError) and not issubclass(sp.KinematicsError, sp.InputError)
+    assert sp.KinematicsError.__module__ == "swashplate" and sp.InputError.__module__ == "swashplate"
     assert "servo_travel_exceeded" in sp.Error.__members__

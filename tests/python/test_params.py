@@ -1,6 +1,7 @@
 """Params and Model: Table 1 defaults, in-place edits, validate(), ParamsError."""
 
 import copy
+import re
 
 import numpy as np
 import pytest
@@ -114,8 +115,73 @@ def test_model_argument_changes_results():
     b = sp.servo_angles(pose, model=sp.Model(p))
     assert np.all(np.abs(b) < np.abs(a))
     assert np.array_equal(sp.servo_angles(pose, model=sp.Model()), a)
-    with pytest.raises(TypeError, match="swashplate.Model"):
-        sp.servo_angles(pose, model=p)
+    # a Params is as good as the Model built from it, bit for bit
+    assert np.array_equal(sp.servo_angles(pose, model=p), b)
+    with pytest.raises(TypeError, match="swashplate.Model, a swashplate.Params or None"):
+        sp.servo_angles(pose, model="table1")
+
+
+POSE, PHI, Q = [2e-3, 0.05, -0.04], [0.05, -0.02, 0.03], [0.05, -0.02, 0.03, 0.4]
+CMD = [0.05, 0.06, 0.04]
+# One call of every function that takes model= (positional arguments, keywords).
+MODEL_CALLS = {
+    "servo_angles": ((POSE,), {}),
+    "direct_kinematics": ((PHI,), {}),
+    "track_pose": ((PHI,), {}),
+    "assembly_modes": ((PHI,), {}),
+    "assembly_resultant": ((PHI, 0.01), {}),
+    "closure_residual": ((POSE, PHI), {}),
+    "nr_jacobian": ((POSE,), {}),
+    "nr_bias": ((POSE, [0.1, 0.1, 0.1]), {}),
+    "nr_pose_rates": ((POSE, [0.1, 0.1, 0.1]), {}),
+    "nr_pose_accelerations": ((POSE, [0.1, 0.1, 0.1], [1, 1, 1]), {}),
+    "blade_pitch": ((POSE, 0.3), {}),
+    "rotor_jacobian": ((POSE, 0.3), {}),
+    "rotor_bias": ((POSE, 0.3, [0.1, 0.1, 0.1], 15.0), {}),
+    "plate_pose": ((CMD,), {}),
+    "mix": ((CMD,), {}),
+    "inverse_dynamics": ((Q, [1, 1, 1, 15], [1, 1, 1, 0]), {}),
+    "dependent_motion": ((Q, [1, 1, 1, 15], [1, 1, 1, 0]), {}),
+    "simulate": ((), {}),
+}
+
+
+def model_functions():
+    """The public functions whose signature has a model= parameter."""
+    out = set()
+    for name in sp.__all__:
+        f = getattr(sp, name)
+        if callable(f) and not isinstance(f, type) and re.search(r"\bmodel: ", (f.__doc__ or "").split("\n")[0]):
+            out.add(name)
+    return out
+
+
+def test_every_model_argument_takes_params():
+    """Every function with a model= argument (found from the signatures, so a
+    new one fails here until it is listed) gives the same result for a Params
+    as for the Model built from it, and raises ParamsError for bad parameters."""
+    assert model_functions() == set(MODEL_CALLS)
+    p = sp.Params()
+    p.geometry.L = 27e-3
+    bad = sp.Params()
+    bad.geometry.l_BC = -1.0
+    for name, (args, kw) in MODEL_CALLS.items():
+        f = getattr(sp, name)
+        np.testing.assert_equal(_plain(f(*args, **kw, model=p)), _plain(f(*args, **kw, model=sp.Model(p))),
+                                err_msg=name)
+        with pytest.raises(sp.ParamsError, match="l_BC"):
+            f(*args, **kw, model=bad)
+
+
+def _plain(r):
+    """A result as nested lists/dicts of numbers (for assert_equal)."""
+    if isinstance(r, dict):
+        return {k: _plain(v) for k, v in r.items()}
+    if isinstance(r, (list, tuple)):
+        return [_plain(v) for v in r]
+    if isinstance(r, np.ndarray):
+        return r.tolist()
+    return r
 
 
 # ---------------------------------------------------------------- parameter files
@@ -144,5 +210,26 @@ def test_params_file_errors_name_file_line_and_key(tmp_path):
         sp.Params.from_toml("[geometry]\nL = 0.025\n")  # missing keys, strict
     partial = sp.Params.from_toml("[geometry]\nL = 0.03\n", allow_missing=True)
     assert partial.geometry.L == 0.03 and partial.geometry.r == sp.Params.table1().geometry.r
-    with pytest.raises(sp.ParamsError):
+    with pytest.raises(FileNotFoundError, match="missing.toml") as e:
         sp.Params.from_file(str(tmp_path / "missing.toml"))
+    assert e.value.filename == str(tmp_path / "missing.toml")
+    with pytest.raises(FileNotFoundError):
+        sp.Params.from_file(tmp_path / "missing.toml")
+
+
+def test_params_file_takes_any_path_like(tmp_path):
+    p = sp.Params.table1()
+    p.mass.plate_mass = 0.061
+    path = tmp_path / "heli.toml"  # a pathlib.Path
+    path.write_text(p.to_toml())
+    assert sp.Params.from_file(path).mass.plate_mass == 0.061
+
+    class Where:  # any os.PathLike
+        def __fspath__(self):
+            return str(path)
+
+    assert sp.Params.from_file(Where()).mass.plate_mass == 0.061
+    assert sp.Params.from_file(bytes(path)).mass.plate_mass == 0.061
+    with pytest.raises(TypeError):
+        sp.Params.from_file(3)
+    assert issubclass(sp.ParamsError, sp.InputError)

@@ -8,6 +8,7 @@
 
 #include "bindings.hpp"
 #include "common.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/analysis/scenario.hpp"
 #include "swashplate/analysis/simulation.hpp"
@@ -116,6 +117,38 @@ MechanismState<double> state_at(const Batch& b, py::ssize_t k) {
   return s;
 }
 
+// Where each row's plate pose is tracked from: continuation from the
+// reference (direct_kinematics, as batch_inverse_dynamics does: the rows are
+// independent; the default), the row's `seed`, or the previous row's pose
+// (series=True: a time series in C order, the first row from the reference).
+enum class Seeding { independent, given, series };
+
+Seeding seeding(const py::object& seed, bool series) {
+  if (!seed.is_none() && series) raise_input("give either seed or series=True, not both");
+  return !seed.is_none() ? Seeding::given : series ? Seeding::series : Seeding::independent;
+}
+
+// The pose row k starts from (`seed`: row k of the seed argument, or null).
+S start_pose(const Model<double>& m, Seeding how, const double* q, const double* seed, const PlatePose<double>& last,
+             PlatePose<double>& start) {
+  switch (how) {
+    case Seeding::given: start = PlatePose<double>{seed[0], seed[1], seed[2]}; return S::success();
+    case Seeding::series: start = last; return S::success();
+    case Seeding::independent: break;
+  }
+  ServoAngles<double> phi;
+  phi.phi = Vec3<double>(q[0], q[1], q[2]);
+  return direct_kinematics(m, phi, start);
+}
+
+const char* const kSeedDoc =
+    "The plate pose of each row is tracked by Newton from a start: by default the rows are\n"
+    "independent, each started by continuation from the reference configuration\n"
+    "(direct_kinematics, the working assembly mode); `seed` (..., 3) starts each row from\n"
+    "the given pose; series=True treats the rows as a time series (C order), each\n"
+    "started from the previous row's pose, the first from the reference pose (as\n"
+    "simulate does; faster, but only for rows that follow each other closely).";
+
 std::string wave_repr(const WaveTerm& w) {
   return "WaveTerm(amplitude=" + num(w.amplitude) + ", w1=" + num(w.w1) + ", p1=" + num(w.p1) + ", w2=" + num(w.w2) +
          ", p2=" + num(w.p2) + ")";
@@ -133,12 +166,14 @@ void bind_dynamics(py::module_& m) {
   m.def(
       "inverse_dynamics",
       [](const py::object& q, const py::object& qd, const py::object& qdd, const py::object& moments,
-         const std::string& variant, const py::object& model, const py::object& seed, const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+         const std::string& variant, const py::object& model, const py::object& seed, bool series,
+         const std::string& errors) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Variant v = parse_variant(variant);
         const ErrorMode mode = parse_errors(errors);
-        const bool chain = seed.is_none();
-        const Batch b = chain ? broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}, {moments, 2, "moments"}})
+        const Seeding how = seeding(seed, series);
+        const Batch b = how != Seeding::given ? broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}, {moments, 2, "moments"}})
                               : broadcast({{q, 4, "q"},
                                            {qd, 4, "qd"},
                                            {qdd, 4, "qdd"},
@@ -149,9 +184,10 @@ void bind_dynamics(py::module_& m) {
         Mask ok;
         run_rows(b, mode, kStateInputs, [&](py::ssize_t k) {
           const double* mb = b.row(3, k);
-          const PlatePose<double> start = chain ? last : PlatePose<double>{b.row(4, k)[0], b.row(4, k)[1], b.row(4, k)[2]};
+          PlatePose<double> start;
+          S s = start_pose(md, how, b.row(0, k), how == Seeding::given ? b.row(4, k) : nullptr, last, start);
           InverseDynamics<double> r;
-          const S s = inverse_dynamics(md, state_at(b, k), BladeMoments<double>{mb[0], mb[1]}, v, r, start);
+          if (s) s = inverse_dynamics(md, state_at(b, k), BladeMoments<double>{mb[0], mb[1]}, v, r, start);
           if (s) {
             out.write(k, r);
             last = r.motion.pose;
@@ -161,33 +197,34 @@ void bind_dynamics(py::module_& m) {
         return finish(out.dict(), mode, ok);
       },
       arg("q"), arg("qd"), arg("qdd"), arg("moments") = py::make_tuple(0.0, 0.0), py::kw_only(),
-      arg("variant") = "exact", arg("model") = py::none(), arg("seed") = py::none(), arg("errors") = "raise",
-      "Inverse dynamics by virtual work (MODEL.md): q, qd, qdd (..., 4) = (phi_1..3, theta_t)\n"
+      arg("variant") = "exact", arg("model") = py::none(), arg("seed") = py::none(), arg("series") = false,
+      arg("errors") = "raise",
+      (std::string("Inverse dynamics by virtual work (MODEL.md): q, qd, qdd (..., 4) = (phi_1..3, theta_t)\n"
       "and their rates, blade moments (..., 2) = (M_b1, M_b2) in N m about +u_i. Returns a\n"
       "dict: 'tau' (..., 3) actuator torques (N m, + toward increasing phi_i), 'tau_t' (...)\n"
       "shaft torque, 'simplified' and 'without_loads' ({'tau', 'tau_t'}: loads only; inertia\n"
       "and gravity only), 'parts', 'inertia', 'gravity' (per body of PARTS: {'tau', 'tau_t'})\n"
-      "and 'motion' (pose, x_dot, x_ddot, theta_b, theta_b_dot, theta_b_ddot). The plate pose\n"
-      "is tracked from `seed` (..., 3); seed=None treats the rows as a time series (C order),\n"
-      "each tracked from the previous row's pose, the first from the reference pose.");
+      "and 'motion' (pose, x_dot, x_ddot, theta_b, theta_b_dot, theta_b_ddot).\n") + kSeedDoc).c_str());
 
   m.def(
       "dependent_motion",
       [](const py::object& q, const py::object& qd, const py::object& qdd, const std::string& variant,
-         const py::object& model, const py::object& seed, const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+         const py::object& model, const py::object& seed, bool series, const std::string& errors) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Variant v = parse_variant(variant);
         const ErrorMode mode = parse_errors(errors);
-        const bool chain = seed.is_none();
-        const Batch b = chain ? broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}})
+        const Seeding how = seeding(seed, series);
+        const Batch b = how != Seeding::given ? broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}})
                               : broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}, {seed, 3, "seed"}});
         DynamicsArrays out(b, false);
         PlatePose<double> last{};
         Mask ok;
         run_rows(b, mode, kStateInputs, [&](py::ssize_t k) {
-          const PlatePose<double> start = chain ? last : PlatePose<double>{b.row(3, k)[0], b.row(3, k)[1], b.row(3, k)[2]};
+          PlatePose<double> start;
+          S s = start_pose(md, how, b.row(0, k), how == Seeding::given ? b.row(3, k) : nullptr, last, start);
           DependentMotion<double> dm;
-          const S s = dependent_motion(md, state_at(b, k), v, dm, start);
+          if (s) s = dependent_motion(md, state_at(b, k), v, dm, start);
           if (s) {
             out.write_motion(k, dm);
             last = dm.pose;
@@ -197,10 +234,10 @@ void bind_dynamics(py::module_& m) {
         return finish(out.motion(), mode, ok);
       },
       arg("q"), arg("qd"), arg("qdd"), py::kw_only(), arg("variant") = "exact", arg("model") = py::none(),
-      arg("seed") = py::none(), arg("errors") = "raise",
+      arg("seed") = py::none(), arg("series") = false, arg("errors") = "raise",
       "The dependent motion alone at states q, qd, qdd (..., 4): a dict with pose, x_dot,\n"
-      "x_ddot (..., 3) and theta_b, theta_b_dot, theta_b_ddot (..., 2). seed as for\n"
-      "inverse_dynamics.");
+      "x_ddot (..., 3) and theta_b, theta_b_dot, theta_b_ddot (..., 2). seed and series as\n"
+      "for inverse_dynamics.");
 
   // ------------------------------------------------------------ scenario
   py::class_<WaveTerm> wave(m, "WaveTerm", "One term amplitude sin(w1 t + p1) cos(w2 t + p2) of a servo trajectory.");
@@ -232,7 +269,7 @@ void bind_dynamics(py::module_& m) {
           [](ServoTrajectory& t, const py::sequence& items) {
             const py::ssize_t n = py::len(items);
             if (n > ServoTrajectory::kMaxTerms)
-              throw py::value_error("a servo trajectory has at most " + std::to_string(ServoTrajectory::kMaxTerms) +
+              raise_input("a servo trajectory has at most " + std::to_string(ServoTrajectory::kMaxTerms) +
                                     " terms, got " + std::to_string(n));
             WaveTerm copy[ServoTrajectory::kMaxTerms];
             for (py::ssize_t k = 0; k < n; ++k) copy[k] = items[k].cast<WaveTerm>();
@@ -312,7 +349,8 @@ void bind_dynamics(py::module_& m) {
   m.def(
       "simulate",
       [](const py::object& scenario, const std::string& variant, const py::object& model) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Variant v = parse_variant(variant);
         const Scenario s = scenario.is_none() ? Scenario::paper() : scenario.cast<Scenario>();
         if (s.check()[0] != '\0')

@@ -124,7 +124,8 @@ void bind_kinematics(py::module_& m) {
   m.def(
       "servo_angles",
       [](const py::object& pose, const py::object& model, const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const ErrorMode mode = parse_errors(errors);
         const Batch b = broadcast({{pose, 3, "pose"}});
         Array out = b.zeros({3});
@@ -145,7 +146,8 @@ void bind_kinematics(py::module_& m) {
   m.def(
       "direct_kinematics",
       [](const py::object& phi, const py::object& model, const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const ErrorMode mode = parse_errors(errors);
         const Batch b = broadcast({{phi, 3, "phi"}});
         Array out = b.zeros({3});
@@ -167,9 +169,10 @@ void bind_kinematics(py::module_& m) {
       "track_pose",
       [](const py::object& phi, const py::object& seed, const py::object& model, int max_iterations,
          const std::string& errors, bool return_iterations) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const ErrorMode mode = parse_errors(errors);
-        if (max_iterations < 1) throw py::value_error("max_iterations must be at least 1");
+        if (max_iterations < 1) raise_input("max_iterations must be at least 1");
         const bool chain = seed.is_none();
         const Batch b = chain ? broadcast({{phi, 3, "phi"}}) : broadcast({{phi, 3, "phi"}, {seed, 3, "seed"}});
         Array out = b.zeros({3});
@@ -205,7 +208,8 @@ void bind_kinematics(py::module_& m) {
   m.def(
       "assembly_modes",
       [](const py::object& phi, const py::object& model) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Batch b = broadcast({{phi, 3, "phi"}});
         std::vector<AssemblyModes<double>> modes(std::size_t(b.rows));
         run_rows(b, ErrorMode::raise, kPhi,
@@ -231,7 +235,8 @@ void bind_kinematics(py::module_& m) {
   m.def(
       "assembly_resultant",
       [](const py::object& phi, const py::object& alpha, const py::object& model) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Batch b = broadcast({{phi, 3, "phi"}, {alpha, 0, "alpha"}});
         Array out = b.zeros();
         double* o = out.mutable_data();
@@ -249,7 +254,8 @@ void bind_kinematics(py::module_& m) {
   m.def(
       "closure_residual",
       [](const py::object& pose, const py::object& phi, const py::object& model) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Batch b = broadcast({{pose, 3, "pose"}, {phi, 3, "phi"}});
         Array out = b.zeros({3});
         double* o = out.mutable_data();
@@ -268,7 +274,8 @@ void bind_kinematics(py::module_& m) {
       "nr_jacobian",
       [](const py::object& pose, const py::object& phi, const py::object& model, const std::string& errors,
          bool return_condition) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const ErrorMode mode = parse_errors(errors);
         const NrBatch nb(pose, {}, phi);
         Array out = nb.b.zeros({3, 3});
@@ -304,7 +311,8 @@ void bind_kinematics(py::module_& m) {
       "nr_bias",
       [](const py::object& pose, const py::object& x_dot, const py::object& phi, const py::object& model,
          const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const ErrorMode mode = parse_errors(errors);
         const NrBatch nb(pose, {{x_dot, 3, "x_dot"}}, phi);
         Array out = nb.b.zeros({3});
@@ -329,7 +337,8 @@ void bind_kinematics(py::module_& m) {
       "nr_pose_rates",
       [](const py::object& pose, const py::object& phi_dot, const py::object& phi, const py::object& model,
          const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const ErrorMode mode = parse_errors(errors);
         const NrBatch nb(pose, {{phi_dot, 3, "phi_dot"}}, phi);
         Array out = nb.b.zeros({3});
@@ -353,7 +362,8 @@ void bind_kinematics(py::module_& m) {
       "nr_pose_accelerations",
       [](const py::object& pose, const py::object& phi_dot, const py::object& phi_ddot, const py::object& phi,
          const py::object& model, const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const ErrorMode mode = parse_errors(errors);
         const NrBatch nb(pose, {{phi_dot, 3, "phi_dot"}, {phi_ddot, 3, "phi_ddot"}}, phi);
         Array xd_out = nb.b.zeros({3}), xdd_out = nb.b.zeros({3});
@@ -382,7 +392,8 @@ void bind_kinematics(py::module_& m) {
       "blade_pitch",
       [](const py::object& pose, const py::object& azimuth, const std::string& variant, const py::object& model,
          const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Variant v = parse_variant(variant);
         const ErrorMode mode = parse_errors(errors);
         const Batch b = broadcast({{pose, 3, "pose"}, {azimuth, 0, "azimuth"}});
@@ -407,7 +418,8 @@ void bind_kinematics(py::module_& m) {
       "rotor_jacobian",
       [](const py::object& pose, const py::object& azimuth, const std::string& variant, const py::object& model,
          const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Variant v = parse_variant(variant);
         const ErrorMode mode = parse_errors(errors);
         const Batch b = broadcast({{pose, 3, "pose"}, {azimuth, 0, "azimuth"}});
@@ -433,7 +445,8 @@ void bind_kinematics(py::module_& m) {
       "rotor_bias",
       [](const py::object& pose, const py::object& azimuth, const py::object& x_dot, const py::object& azimuth_rate,
          const std::string& variant, const py::object& model, const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Variant v = parse_variant(variant);
         const ErrorMode mode = parse_errors(errors);
         const Batch b = broadcast(
@@ -459,7 +472,8 @@ void bind_kinematics(py::module_& m) {
       "plate_pose",
       [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& variant,
          const py::object& model, const std::string& errors) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Variant v = parse_variant(variant);
         const ErrorMode mode = parse_errors(errors);
         const Batch b = command_batch(collective, az0, az90);
@@ -484,7 +498,8 @@ void bind_kinematics(py::module_& m) {
       "mix",
       [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& variant,
          const py::object& model, const std::string& errors, bool return_pose) {
-        const Model<double>& md = resolve_model(model);
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
         const Variant v = parse_variant(variant);
         const ErrorMode mode = parse_errors(errors);
         const Batch b = command_batch(collective, az0, az90);

@@ -1,7 +1,9 @@
 // Params (mirroring the C++ struct field by field), Model, validate().
 #include <pybind11/stl.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <filesystem>
 
 #include "bindings.hpp"
 #include "common.hpp"
@@ -136,7 +138,16 @@ void bind_params(py::module_& m) {
           "Every problem found, as (field, message) pairs; empty when the mechanism exists.")
       .def_static(
           "from_file",
-          [](const std::string& path, bool allow_missing) {
+          [](const py::object& file, bool allow_missing) {
+            // str, bytes or any os.PathLike, as open() takes
+            const std::string path = py::str(py::module_::import("os").attr("fsdecode")(file));
+            std::error_code ec;
+            if (!std::filesystem::exists(path, ec)) {
+              py::object e = py::reinterpret_borrow<py::object>(PyExc_FileNotFoundError)(
+                  ENOENT, "no such parameter file", path);
+              PyErr_SetObject(PyExc_FileNotFoundError, e.ptr());
+              throw py::error_already_set();
+            }
             Params p;
             std::vector<ParamsFileError> errs;
             if (!read_params_file(path, p, errs, ParamsReadOptions{allow_missing})) raise_params_file_error(errs);
@@ -145,7 +156,8 @@ void bind_params(py::module_& m) {
           py::arg("path"), py::arg("allow_missing") = false,
           "Read a TOML parameter file (docs/params.md), the file `swash --params FILE` takes.\n"
           "Strict by default: a missing key is an error; allow_missing=True keeps Table 1 for\n"
-          "the keys the file leaves out. Raises ParamsError naming file:line:column: key.")
+          "the keys the file leaves out. path: a str or any os.PathLike. Raises\n"
+          "FileNotFoundError for a missing file, ParamsError naming file:line:column: key.")
       .def_static(
           "from_toml",
           [](const std::string& text, bool allow_missing) {
@@ -166,25 +178,12 @@ void bind_params(py::module_& m) {
       });
   def_copy(params);
 
-  py::class_<PyModel>(m, "Model",
+  py::class_<PyModel, std::shared_ptr<PyModel>>(m, "Model",
                       "The constant model built from Params (Table 1 when None). Raises\n"
                       "swashplate.ParamsError when the parameters fail validate().")
       .def(py::init([](const py::object& p) {
-             PyModel pm(p.is_none() ? Params::table1() : p.cast<Params>());
-             if (!pm.model.valid) {  // Model<double> ran validate(): ask again only for the words
-               const std::vector<ParamIssue> issues = validate(pm.params);
-               std::string msg = "invalid parameters:";
-               py::list list;
-               for (const ParamIssue& i : issues) {
-                 msg += "\n  " + i.field + ": " + i.message;
-                 list.append(py::make_tuple(i.field, i.message));
-               }
-               py::object cls = py::module_::import("swashplate._swashplate").attr("ParamsError");
-               py::object e = cls(msg);
-               e.attr("issues") = list;
-               PyErr_SetObject(cls.ptr(), e.ptr());
-               throw py::error_already_set();
-             }
+             auto pm = std::make_shared<PyModel>(p.is_none() ? Params::table1() : p.cast<Params>());
+             if (!pm->model.valid) raise_invalid_params(pm->params);  // Model<double> ran validate()
              return pm;
            }),
            py::arg("params") = py::none())
@@ -210,15 +209,6 @@ void bind_params(py::module_& m) {
                " m>";
       });
 
-  // ParamsError(ValueError) with .issues, raised by Model().
-  PyObject* pe = PyErr_NewExceptionWithDoc("swashplate.ParamsError",
-                                           "Raised by Model(params) when params fail validate(); "
-                                           ".issues lists the (field, message) pairs.",
-                                           PyExc_ValueError, nullptr);
-  if (!pe) throw py::error_already_set();
-  py::object params_error = py::reinterpret_steal<py::object>(pe);
-  params_error.attr("issues") = py::list();
-  m.attr("ParamsError") = params_error;
 }
 
 }  // namespace swashplate::python

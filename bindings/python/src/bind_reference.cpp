@@ -19,7 +19,7 @@ namespace ref = swashplate::reference;
 ref::Guess parse_guess(const std::string& g) {
   if (g == "previous") return ref::Guess::previous;
   if (g == "reference") return ref::Guess::reference;
-  throw py::value_error("guess must be 'previous' or 'reference', got '" + g + "'");
+  raise_input("guess must be 'previous' or 'reference', got '" + g + "'");
 }
 
 // The arrays of a batch of reference results.

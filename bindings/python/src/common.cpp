@@ -15,6 +15,26 @@ namespace {
 // Created once by register_errors(); deliberately leaked (they live as long
 // as the interpreter, and must not be released after it is gone).
 PyObject* g_kinematics_error = nullptr;
+PyObject* g_input_error = nullptr;
+PyObject* g_params_error = nullptr;
+
+const char* const kStatusAttributes =
+    "Attributes: code (swashplate.Error, None when the error is not a core status), index\n"
+    "(the core's index: rod, blade, rocker, servo or input, 1-based; 0 when it has none),\n"
+    "amount (how much: the signed length mismatch of a rod in m, > 0 too long; the signed\n"
+    "servo excess in rad, > 0 above the maximum; a condition number; a residual), row (the\n"
+    "failing row of a batch in C order, None for a single evaluation).";
+
+PyObject* new_error(const char* name, const std::string& doc, PyObject* base) {
+  PyObject* cls = PyErr_NewExceptionWithDoc(name, doc.c_str(), base, nullptr);
+  if (!cls) throw py::error_already_set();
+  py::handle h(cls);
+  h.attr("code") = py::none();
+  h.attr("index") = 0;
+  h.attr("amount") = 0.0;
+  h.attr("row") = py::none();
+  return cls;
+}
 
 std::string shape_text(const Shape& s) {
   std::string t = "(";
@@ -36,56 +56,92 @@ std::string row_text(py::ssize_t row, const Shape& shape) {
 
 }  // namespace
 
-const Model<double>& resolve_model(const py::object& model) {
+ModelArg::ModelArg(const py::object& model) {
   if (model.is_none()) {
-    static const PyModel* table1 = new PyModel(Params::table1());  // never destroyed: outlives the interpreter
-    return table1->model;
+    // never destroyed: outlives the interpreter
+    static const auto* table1 = new std::shared_ptr<const PyModel>(std::make_shared<PyModel>(Params::table1()));
+    held_ = *table1;
+    return;
   }
-  try {
-    return model.cast<const PyModel&>().model;
-  } catch (const py::cast_error&) {
-    throw py::type_error("model must be a swashplate.Model or None, got " +
-                         std::string(py::str(py::type::handle_of(model).attr("__name__"))));
+  if (py::isinstance<PyModel>(model)) {
+    held_ = model.cast<std::shared_ptr<PyModel>>();
+    return;
   }
+  if (py::isinstance<Params>(model)) {
+    auto pm = std::make_shared<PyModel>(model.cast<const Params&>());
+    if (!pm->model.valid) raise_invalid_params(pm->params);
+    held_ = std::move(pm);
+    return;
+  }
+  throw py::type_error("model must be a swashplate.Model, a swashplate.Params or None, got " +
+                       std::string(py::str(py::type::handle_of(model).attr("__name__"))));
+}
+
+void raise_invalid_params(const Params& p) {
+  std::string msg = "invalid parameters:";
+  py::list list;
+  for (const ParamIssue& i : validate(p)) {
+    msg += "\n  " + i.field + ": " + i.message;
+    list.append(py::make_tuple(i.field, i.message));
+  }
+  py::handle cls(g_params_error);
+  py::object e = cls(msg);
+  e.attr("issues") = list;
+  PyErr_SetObject(g_params_error, e.ptr());
+  throw py::error_already_set();
 }
 
 Variant parse_variant(const std::string& v) {
   if (v == "exact") return Variant::exact;
   if (v == "paper") return Variant::paper;
-  throw py::value_error("variant must be 'exact' or 'paper', got '" + v + "'");
+  raise_input("variant must be 'exact' or 'paper', got '" + v + "'");
 }
 
 ErrorMode parse_errors(const std::string& e) {
   if (e == "raise") return ErrorMode::raise;
   if (e == "mask") return ErrorMode::mask;
-  throw py::value_error("errors must be 'raise' or 'mask', got '" + e + "'");
+  raise_input("errors must be 'raise' or 'mask', got '" + e + "'");
 }
 
 void register_errors(py::module_& m) {
   if (!g_kinematics_error) {
-    g_kinematics_error = PyErr_NewExceptionWithDoc(
+    g_kinematics_error = new_error(
         "swashplate.KinematicsError",
-        "The mechanism cannot do what was asked (a failed swashplate::Status).\n\n"
-        "Attributes: code (swashplate.Error), index (the core's index: rod, blade, rocker, servo\n"
-        "or input, 1-based; 0 when it has none), amount (how much: the signed length mismatch\n"
-        "of a rod in m, > 0 too long; the signed servo excess in rad, > 0 above the maximum;\n"
-        "a condition number; a residual), row (the failing row of a batch in C order, None for a single\n"
-        "evaluation).",
-        PyExc_ValueError, nullptr);
-    if (!g_kinematics_error) throw py::error_already_set();
-    py::handle cls(g_kinematics_error);
-    cls.attr("code") = py::none();
-    cls.attr("index") = 0;
-    cls.attr("amount") = 0.0;
-    cls.attr("row") = py::none();
+        std::string("The mechanism cannot do what was asked: a failed swashplate::Status whose\n"
+                    "exit class is `mechanism` (core/errors.def; exit 3 at the command line).\n\n") +
+            kStatusAttributes,
+        PyExc_ValueError);
+    g_input_error = new_error(
+        "swashplate.InputError",
+        std::string("Bad input, the caller's mistake (exit 2, a usage error, at the command line): a\n"
+                    "non-finite number, a wrong shape, an unknown option value, an option out of its\n"
+                    "range, or a failed swashplate::Status whose exit class is `input`\n"
+                    "(core/errors.def: non_finite_input, invalid_model, invalid_argument).\n\n") +
+            kStatusAttributes,
+        PyExc_ValueError);
+    g_params_error = new_error("swashplate.ParamsError",
+                               "Parameters that describe no mechanism (Model(params), a model= Params, a\n"
+                               "parameter file): .issues lists the (field, message) pairs. An InputError.",
+                               g_input_error);
+    py::handle(g_params_error).attr("issues") = py::list();
   }
   m.attr("KinematicsError") = py::handle(g_kinematics_error);
+  m.attr("InputError") = py::handle(g_input_error);
+  m.attr("ParamsError") = py::handle(g_params_error);
 }
 
 void import_errors() {
   if (g_kinematics_error) return;
-  py::object cls = py::module_::import("swashplate._swashplate").attr("KinematicsError");
-  g_kinematics_error = cls.release().ptr();  // kept, as the one register_errors() made
+  py::module_ core = py::module_::import("swashplate._swashplate");
+  // kept, as the ones register_errors() made
+  g_kinematics_error = core.attr("KinematicsError").cast<py::object>().release().ptr();
+  g_input_error = core.attr("InputError").cast<py::object>().release().ptr();
+  g_params_error = core.attr("ParamsError").cast<py::object>().release().ptr();
+}
+
+void raise_input(const std::string& message) {
+  PyErr_SetString(g_input_error, message.c_str());
+  throw py::error_already_set();
 }
 
 std::string describe(const Status<double>& s, const std::vector<std::string>& inputs) {
@@ -93,15 +149,21 @@ std::string describe(const Status<double>& s, const std::vector<std::string>& in
   return swashplate::describe(s, std::span<const std::string>(inputs));
 }
 
-void raise_error(Error code, const std::string& message, int index, double amount, py::ssize_t row,
-                 const Shape& shape) {
-  py::handle cls(g_kinematics_error);
+py::object status_exception(Error code, const std::string& message, int index, double amount, py::ssize_t row,
+                            const Shape& shape) {
+  py::handle cls(error_class(code) == ErrorClass::input ? g_input_error : g_kinematics_error);
   py::object e = cls(row_text(row, shape) + message);
   e.attr("code") = py::cast(code);
   e.attr("index") = index;
   e.attr("amount") = amount;
   e.attr("row") = row < 0 ? py::object(py::none()) : py::object(py::int_(row));
-  PyErr_SetObject(g_kinematics_error, e.ptr());
+  return e;
+}
+
+void raise_error(Error code, const std::string& message, int index, double amount, py::ssize_t row,
+                 const Shape& shape) {
+  py::object e = status_exception(code, message, index, amount, row, shape);
+  PyErr_SetObject(py::type::handle_of(e).ptr(), e.ptr());
   throw py::error_already_set();
 }
 
@@ -139,7 +201,7 @@ Batch broadcast(const std::vector<Arg>& args) {
     Shape s(arr.shape(), arr.shape() + arr.ndim());
     if (a.width > 0) {
       if (s.empty() || s.back() != a.width)
-        throw py::value_error(std::string(a.name) + " must have a last dimension of " + std::to_string(a.width) +
+        raise_input(std::string(a.name) + " must have a last dimension of " + std::to_string(a.width) +
                               ", got shape " + shape_text(s));
       s.pop_back();
     }
@@ -167,7 +229,7 @@ Batch broadcast(const std::vector<Arg>& args) {
         names += (j ? ", " : "") + std::string(o.name) + " " + shape_text(leads[j]);
         ++j;
       }
-      throw py::value_error("the leading dimensions of the inputs do not broadcast: " + names +
+      raise_input("the leading dimensions of the inputs do not broadcast: " + names +
                             std::string(" (argument ") + a.name + ")");
     }
   }

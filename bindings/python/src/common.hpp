@@ -1,13 +1,16 @@
 // Shared machinery of the Python bindings: the model argument, the variant
 // and errors= options, numpy broadcasting of batched inputs, the loop that
 // runs a core function over every row (without the GIL), and the translation
-// of a failed swashplate::Status into a swashplate.KinematicsError.
+// of a failed swashplate::Status into a Python exception: InputError for the
+// codes whose exit class is `input` (core/errors.def: the caller's mistake,
+// exit 2 at the command line), KinematicsError for the mechanism's (exit 3).
 #pragma once
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <initializer_list>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,8 +33,20 @@ struct PyModel {
   explicit PyModel(const Params& p) : params(p), model(p) {}
 };
 
-// `model=None` means the Table 1 model, built once.
-const Model<double>& resolve_model(const py::object& model);
+// A `model=` argument: None (the Table 1 model, built once), a Model, or a
+// Params (a model built for this call; ParamsError when it fails validate()).
+class ModelArg {
+ public:
+  explicit ModelArg(const py::object& model);
+  const Model<double>& get() const { return held_->model; }
+  const Params& params() const { return held_->params; }
+
+ private:
+  std::shared_ptr<const PyModel> held_;
+};
+
+// ParamsError for parameters that fail validate(), with .issues.
+[[noreturn]] void raise_invalid_params(const Params& p);
 
 Variant parse_variant(const std::string& v);
 
@@ -43,18 +58,32 @@ ErrorMode parse_errors(const std::string& e);
 
 // The exception classes, created by register_errors() in _swashplate; another
 // extension module (_reference) calls import_errors() to raise the same class.
+//   InputError(ValueError): bad input (non-finite numbers, wrong shapes, an
+//     unknown option value, a failed Status of exit class `input`);
+//   ParamsError(InputError): parameters that describe no mechanism;
+//   KinematicsError(ValueError): the mechanism cannot do it (a failed Status
+//     of exit class `mechanism`).
 void register_errors(py::module_& m);
 void import_errors();
+
+// Raise swashplate.InputError with a message (code: None).
+[[noreturn]] void raise_input(const std::string& message);
+
+// The exception a failed status becomes, not raised (row < 0: a single
+// evaluation); raise_status() raises it.
+py::object status_exception(Error code, const std::string& message, int index = 0, double amount = 0,
+                            py::ssize_t row = -1, const Shape& shape = {});
 
 // Words for a failed status. `inputs` names the inputs in the order of the
 // core's 1-based non_finite_input index (e.g. {"h", "alpha", "beta"}).
 std::string describe(const Status<double>& s, const std::vector<std::string>& inputs);
 
-// Raise swashplate.KinematicsError for `s` (row < 0: a single evaluation).
+// Raise the exception of `s`: KinematicsError or InputError by the code's
+// exit class (row < 0: a single evaluation).
 [[noreturn]] void raise_status(const Status<double>& s, const std::vector<std::string>& inputs, py::ssize_t row = -1,
                                const Shape& shape = {});
 
-// Raise swashplate.KinematicsError with a given code and message.
+// Raise the exception of a given code (as raise_status) with a message.
 [[noreturn]] void raise_error(Error code, const std::string& message, int index = 0, double amount = 0,
                               py::ssize_t row = -1, const Shape& shape = {});
 
@@ -148,7 +177,7 @@ void def_array(py::class_<Owner>& cls, const char* name, Item (Owner::*member)[N
       },
       [member, name](Owner& o, const py::sequence& items) {
         if (py::len(items) != N)
-          throw py::value_error(std::string(name) + " needs " + std::to_string(N) + " items, got " +
+          raise_input(std::string(name) + " needs " + std::to_string(N) + " items, got " +
                                 std::to_string(py::len(items)));
         Item copy[N];
         for (std::size_t i = 0; i < N; ++i) copy[i] = items[i].cast<Item>();

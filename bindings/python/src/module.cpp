@@ -18,6 +18,17 @@ PYBIND11_MODULE(_swashplate, m) {
     error.value(swashplate::error_id(e), e, swashplate::error_meaning(e));
   }
 
+  // For the tests of the error table (tests/python/test_error_table.py): the
+  // exception a failed Status of `code` becomes (InputError or KinematicsError
+  // by its exit class), with the library's describe() as its message.
+  m.def(
+      "_status_exception",
+      [](Error code, int index, double amount) {
+        const swashplate::Status<double> s = swashplate::Status<double>::fail(code, index, amount);
+        return swashplate::python::status_exception(code, swashplate::python::describe(s, {}), index, amount);
+      },
+      py::arg("code"), py::arg("index") = 0, py::arg("amount") = 0.0);
+
   swashplate::python::bind_params(m);
   swashplate::python::bind_kinematics(m);
   swashplate::python::bind_dynamics(m);

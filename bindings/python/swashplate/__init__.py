@@ -3,23 +3,21 @@
 Python interface of the swashplate C++ library (Liu et al., Symmetry 2020, 12,
 1849; conventions of MODEL.md). SI units and radians everywhere. Every function
 takes single values or whole batches: inputs broadcast over their leading
-dimensions (numpy rules) and the loop runs in C++. Failures raise
-:class:`KinematicsError` (a ``ValueError``) naming the cause, the failing row
-and the amount; ``errors="mask"`` returns ``(result, ok)`` instead, with the
+dimensions (numpy rules) and the loop runs in C++. Failures of the mechanism
+raise :class:`KinematicsError`; bad input (a non-finite number, a wrong shape,
+an unknown option) raises :class:`InputError`; both are ``ValueError`` and name
+the cause, the failing row and the amount; ``errors="mask"`` returns ``(result, ok)`` instead, with the
 failing rows left at zero. No function ever returns NaN.
 
 See docs/python.md for the reference and examples.
 """
-
-from __future__ import annotations
-
-import numpy as np
 
 from ._swashplate import (
     PARTS,
     Error,
     Geometry,
     Inertia,
+    InputError,
     KinematicsError,
     MassData,
     Model,
@@ -62,6 +60,8 @@ def stack_parts(by_part, parts=PARTS):
     """Stack a ``{part: {"tau", "tau_t"}}`` dict (``result["parts"]``,
     ``["inertia"]`` or ``["gravity"]``) into one array of shape
     ``(..., len(parts), 4)`` whose last axis is (tau_1, tau_2, tau_3, tau_t)."""
+    import numpy as np
+
     rows = []
     for name in parts:
         t = by_part[name]
@@ -84,6 +84,7 @@ __all__ = [
     "Error",
     "Geometry",
     "Inertia",
+    "InputError",
     "KinematicsError",
     "MassData",
     "Model",
