@@ -22,6 +22,7 @@ pybind11_add_module(_swashplate MODULE NO_EXTRAS
   src/bind_params.cpp
   src/bind_kinematics.cpp
   src/bind_dynamics.cpp
+  src/bind_flight.cpp
 )
 target_link_libraries(_swashplate PRIVATE swashplate::swashplate)
 target_compile_options(_swashplate PRIVATE -Wall -Wextra)

@@ -96,23 +96,6 @@ struct NrBatch {
   }
 };
 
-// (collective, az0, az90) as one (..., 3) argument or three broadcast ones.
-Batch command_batch(const py::object& collective, const py::object& az0, const py::object& az90) {
-  if (az0.is_none() != az90.is_none())
-    throw py::type_error("give either one (..., 3) array of commands or all of collective, az0, az90");
-  if (az0.is_none()) return broadcast({{collective, 3, "command"}});
-  Batch b = broadcast({{collective, 0, "collective"}, {az0, 0, "az0"}, {az90, 0, "az90"}});
-  return b;
-}
-
-PitchCommand<double> command_at(const Batch& b, py::ssize_t k) {
-  if (b.in.size() == 1) {
-    const double* c = b.row(0, k);
-    return {c[0], c[1], c[2]};
-  }
-  return {*b.row(0, k), *b.row(1, k), *b.row(2, k)};
-}
-
 const std::vector<std::string> kCommand = {"collective", "az0", "az90"};
 
 }  // namespace

@@ -8,5 +8,6 @@ namespace swashplate::python {
 void bind_params(pybind11::module_& m);      // Params, Model, errors
 void bind_kinematics(pybind11::module_& m);  // NR-SM, R-SM, mixer, tilt
 void bind_dynamics(pybind11::module_& m);    // inverse dynamics, Scenario, simulate
+void bind_flight(pybind11::module_& m);      // limiter, linear law, pitch curve, workspace, sizing, comparison
 
 }  // namespace swashplate::python

@@ -97,6 +97,8 @@ Variant parse_variant(const std::string& v) {
   raise_input("variant must be 'exact' or 'paper', got '" + v + "'");
 }
 
+const char* variant_name(Variant v) { return v == Variant::paper ? "paper" : "exact"; }
+
 ErrorMode parse_errors(const std::string& e) {
   if (e == "raise") return ErrorMode::raise;
   if (e == "mask") return ErrorMode::mask;
@@ -245,6 +247,21 @@ Batch broadcast(const std::vector<Arg>& args) {
     b.in[i] = Array::ensure(np.attr("ascontiguousarray")(np.attr("broadcast_to")(b.in[i], t)));
   }
   return b;
+}
+
+Batch command_batch(const py::object& collective, const py::object& az0, const py::object& az90) {
+  if (az0.is_none() != az90.is_none())
+    throw py::type_error("give either one (..., 3) array of commands or all of collective, az0, az90");
+  if (az0.is_none()) return broadcast({{collective, 3, "command"}});
+  return broadcast({{collective, 0, "collective"}, {az0, 0, "az0"}, {az90, 0, "az90"}});
+}
+
+PitchCommand<double> command_at(const Batch& b, py::ssize_t k) {
+  if (b.in.size() == 1) {
+    const double* c = b.row(0, k);
+    return {c[0], c[1], c[2]};
+  }
+  return {*b.row(0, k), *b.row(1, k), *b.row(2, k)};
 }
 
 py::object scalar_or_array(py::object a) {

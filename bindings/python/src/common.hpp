@@ -49,6 +49,7 @@ class ModelArg {
 [[noreturn]] void raise_invalid_params(const Params& p);
 
 Variant parse_variant(const std::string& v);
+const char* variant_name(Variant v);  // "exact" or "paper", as parse_variant reads it
 
 // errors="raise" (default): the first failing row raises KinematicsError.
 // errors="mask": failing rows are left at zero and a boolean `ok` array is
@@ -111,6 +112,11 @@ struct Batch {
 
 Batch broadcast(const std::vector<Arg>& args);
 inline Batch broadcast(std::initializer_list<Arg> args) { return broadcast(std::vector<Arg>(args)); }
+
+// Pitch commands (collective, az0, az90) as one (..., 3) argument (az0 and
+// az90 None) or three broadcast ones; command_at reads row k.
+Batch command_batch(const py::object& collective, const py::object& az0, const py::object& az90);
+PitchCommand<double> command_at(const Batch& b, py::ssize_t k);
 
 // Rows that failed under errors="mask" are false.
 using Mask = py::array_t<bool>;

@@ -32,4 +32,5 @@ PYBIND11_MODULE(_swashplate, m) {
   swashplate::python::bind_params(m);
   swashplate::python::bind_kinematics(m);
   swashplate::python::bind_dynamics(m);
+  swashplate::python::bind_flight(m);
 }

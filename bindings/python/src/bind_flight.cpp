@@ -1,0 +1,871 @@
+// The flight-controller API (docs/flight.md): the limiter (core/limiter.hpp),
+// the linearisation and linear law (core/linear_mixer.hpp), the blade pitch
+// over a revolution (core/pitch_curve.hpp), the cyclic workspace
+// (analysis/cyclic_workspace.hpp), servo sizing (analysis/servo_sizing.hpp)
+// and the comparison of the mixers (analysis/mixer_comparison.hpp).
+//
+// Results are dicts of numpy arrays in SI units and radians; the option
+// structs are bound as classes whose defaults are those of the
+// default-constructed C++ structs. Array lengths (servos, harmonics, rows)
+// are taken from the results, not assumed.
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "common.hpp"
+#include "swashplate/analysis/cyclic_workspace.hpp"
+#include "swashplate/analysis/mixer_comparison.hpp"
+#include "swashplate/analysis/servo_sizing.hpp"
+#include "swashplate/core/limiter.hpp"
+#include "swashplate/core/linear_mixer.hpp"
+#include "swashplate/core/pitch_curve.hpp"
+
+namespace swashplate::python {
+
+namespace {
+
+using S = Status<double>;
+using namespace py::literals;
+
+const std::vector<std::string> kCommandInputs = {"collective", "az0", "az90"};
+
+// ------------------------------------------------------------ small converters
+
+template <class V>
+Array vector_array(const V& v) {
+  Array a(py::ssize_t(v.size()));
+  for (py::ssize_t i = 0; i < a.size(); ++i) a.mutable_data()[i] = v[i];
+  return a;
+}
+
+Array command_array(const PitchCommand<double>& c) { return vector_array(std::vector<double>{c.collective, c.az0, c.az90}); }
+
+PitchCommand<double> command_of(const py::object& c, const char* what) {
+  const Batch b = broadcast({{c, 3, what}});
+  if (!b.shape.empty()) raise_input(std::string(what) + " must be one command (3,), not a batch");
+  const double* p = b.row(0, 0);
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(p[i])) raise_status(S::fail(Error::non_finite_input, i + 1), kCommandInputs);
+  return {p[0], p[1], p[2]};
+}
+
+py::dict constraint_dict(const ActiveConstraint& a) {
+  py::dict d;
+  d["constraint"] = to_string(a.kind);
+  d["index"] = int(a.index);
+  return d;
+}
+
+// The model's servo travel, (n, 2) = [min, max] per servo (rad).
+Array travel(const Model<double>& m) {
+  const py::ssize_t n = py::ssize_t(std::size(m.servo_min));
+  Array a({n, py::ssize_t(2)});
+  for (py::ssize_t i = 0; i < n; ++i) a.mutable_data()[2 * i] = m.servo_min[i], a.mutable_data()[2 * i + 1] = m.servo_max[i];
+  return a;
+}
+
+// Arrays of strings (constraint kinds) and small integers, of a given shape.
+py::object string_array(const std::vector<const char*>& items, const Shape& shape) {
+  py::list l;
+  for (const char* s : items) l.append(s);
+  py::module_ np = py::module_::import("numpy");
+  py::tuple t(shape.size());
+  for (std::size_t d = 0; d < shape.size(); ++d) t[d] = shape[d];
+  return np.attr("array")(l, "dtype"_a = "U").attr("reshape")(t);
+}
+
+template <class Int = int>
+py::array_t<Int> int_array(const Shape& shape) {
+  py::array_t<Int> a(shape);
+  std::fill(a.mutable_data(), a.mutable_data() + a.size(), Int(0));
+  return a;
+}
+
+py::array_t<bool> bool_array(const Shape& shape) { return int_array<bool>(shape); }
+
+// Raise the status unless it succeeded (a single evaluation).
+void check(const S& s, const std::vector<std::string>& inputs = {}) {
+  if (!s) raise_status(s, inputs);
+}
+
+// ------------------------------------------------------------ option classes
+
+// variant as 'exact' / 'paper', as every variant= argument.
+template <class T>
+void def_variant(py::class_<T>& cls, const char* doc) {
+  cls.def_property(
+      "variant", [](const T& t) { return std::string(variant_name(t.variant)); },
+      [](T& t, const std::string& v) { t.variant = parse_variant(v); }, doc);
+}
+
+// repr listing the fields, as the constructor takes them.
+template <class T>
+void def_fields_repr(py::class_<T>& cls, std::vector<std::string> fields) {
+  cls.def("__repr__", [fields](py::object self) {
+    std::string s = std::string(py::str(py::type::handle_of(self).attr("__name__"))) + "(";
+    for (std::size_t i = 0; i < fields.size(); ++i)
+      s += (i ? ", " : "") + fields[i] + "=" + std::string(py::repr(self.attr(fields[i].c_str())));
+    return s + ")";
+  });
+  def_copy(cls);
+}
+
+// Counts and steps must be whole and >= 1 where the C++ struct says so; the
+// library checks that (invalid_argument, an InputError).
+
+void bind_options(py::module_& m) {
+  using py::arg;
+  {
+    const WorkspaceOptions d{};
+    py::class_<WorkspaceOptions> c(m, "WorkspaceOptions",
+                                   "Grid and search of cyclic_workspace / cyclic_limit / collective_range\n"
+                                   "(analysis/cyclic_workspace.hpp). Angles in rad; the defaults are the library's.");
+    c.def(py::init([](double collective_max, int collective_steps, int directions, double search_max,
+                      double scan_step, double tolerance, const std::string& variant) {
+            WorkspaceOptions o;
+            o.collective_max = collective_max, o.collective_steps = collective_steps, o.directions = directions;
+            o.search_max = search_max, o.scan_step = scan_step, o.tolerance = tolerance;
+            o.variant = parse_variant(variant);
+            return o;
+          }),
+          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+          arg("directions") = d.directions, arg("search_max") = d.search_max, arg("scan_step") = d.scan_step,
+          arg("tolerance") = d.tolerance, arg("variant") = std::string(variant_name(d.variant)))
+        .def_readwrite("collective_max", &WorkspaceOptions::collective_max, "grid theta_0 in [-max, max] (rad)")
+        .def_readwrite("collective_steps", &WorkspaceOptions::collective_steps, "collective values, both ends")
+        .def_readwrite("directions", &WorkspaceOptions::directions, "cyclic directions psi = 2 pi k / directions")
+        .def_readwrite("search_max", &WorkspaceOptions::search_max, "largest cyclic magnitude tried (rad)")
+        .def_readwrite("scan_step", &WorkspaceOptions::scan_step, "coarse scan step before the bisection (rad)")
+        .def_readwrite("tolerance", &WorkspaceOptions::tolerance, "bisection width (rad of cyclic magnitude)");
+    def_variant(c, "closure of the exact mixer: 'exact' or 'paper'");
+    def_fields_repr(c, {"collective_max", "collective_steps", "directions", "search_max", "scan_step", "tolerance",
+                        "variant"});
+  }
+  {
+    const CompareOptions d{};
+    py::class_<CompareOptions> c(m, "CompareOptions",
+                                 "Command grid of compare_mixers (analysis/mixer_comparison.hpp): collective in\n"
+                                 "[-collective_max, collective_max], cyclic magnitude in [0, cyclic_max] (both ends),\n"
+                                 "directions 2 pi k / directions. Angles in rad; the defaults are the library's.");
+    c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
+                      int directions, const std::string& variant) {
+            CompareOptions o;
+            o.collective_max = collective_max, o.collective_steps = collective_steps;
+            o.cyclic_max = cyclic_max, o.cyclic_steps = cyclic_steps, o.directions = directions;
+            o.variant = parse_variant(variant);
+            return o;
+          }),
+          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+          arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
+          arg("variant") = std::string(variant_name(d.variant)))
+        .def_readwrite("collective_max", &CompareOptions::collective_max, "rad")
+        .def_readwrite("collective_steps", &CompareOptions::collective_steps, "odd: includes theta_0 = 0")
+        .def_readwrite("cyclic_max", &CompareOptions::cyclic_max, "rad")
+        .def_readwrite("cyclic_steps", &CompareOptions::cyclic_steps, "cyclic magnitudes, both ends")
+        .def_readwrite("directions", &CompareOptions::directions, "cyclic directions");
+    def_variant(c, "closure of the exact mixer and of the coefficients: 'exact' or 'paper'");
+    def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "variant"});
+  }
+  {
+    const SizingGrid d{};
+    py::class_<SizingGrid> c(m, "SizingGrid",
+                             "Grid of steady states of size_servos (analysis/servo_sizing.hpp): commands\n"
+                             "(collective x cyclic x direction), rotor speeds (rpm), azimuths, blade moments\n"
+                             "each in [-blade_moment_max, blade_moment_max] (N m), optional servo rates (rad/s)\n"
+                             "and accelerations (rad/s^2). The defaults are the library's.");
+    c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
+                      int directions, double rpm_min, double rpm_max, int rpm_steps, int azimuths,
+                      double blade_moment_max, int moment_steps, double servo_rate_max, double servo_accel_max,
+                      const std::string& variant, int threads) {
+            SizingGrid g;
+            g.collective_max = collective_max, g.collective_steps = collective_steps;
+            g.cyclic_max = cyclic_max, g.cyclic_steps = cyclic_steps, g.directions = directions;
+            g.rpm_min = rpm_min, g.rpm_max = rpm_max, g.rpm_steps = rpm_steps, g.azimuths = azimuths;
+            g.blade_moment_max = blade_moment_max, g.moment_steps = moment_steps;
+            g.servo_rate_max = servo_rate_max, g.servo_accel_max = servo_accel_max;
+            g.variant = parse_variant(variant);
+            g.threads = threads;
+            return g;
+          }),
+          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+          arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
+          arg("rpm_min") = d.rpm_min, arg("rpm_max") = d.rpm_max, arg("rpm_steps") = d.rpm_steps,
+          arg("azimuths") = d.azimuths, arg("blade_moment_max") = d.blade_moment_max,
+          arg("moment_steps") = d.moment_steps, arg("servo_rate_max") = d.servo_rate_max,
+          arg("servo_accel_max") = d.servo_accel_max, arg("variant") = std::string(variant_name(d.variant)),
+          arg("threads") = d.threads)
+        .def_readwrite("collective_max", &SizingGrid::collective_max, "rad")
+        .def_readwrite("collective_steps", &SizingGrid::collective_steps)
+        .def_readwrite("cyclic_max", &SizingGrid::cyclic_max, "rad")
+        .def_readwrite("cyclic_steps", &SizingGrid::cyclic_steps)
+        .def_readwrite("directions", &SizingGrid::directions)
+        .def_readwrite("rpm_min", &SizingGrid::rpm_min, "rpm")
+        .def_readwrite("rpm_max", &SizingGrid::rpm_max, "rpm")
+        .def_readwrite("rpm_steps", &SizingGrid::rpm_steps)
+        .def_readwrite("azimuths", &SizingGrid::azimuths, "rotor azimuths, every 2 pi / azimuths")
+        .def_readwrite("blade_moment_max", &SizingGrid::blade_moment_max, "N m")
+        .def_readwrite("moment_steps", &SizingGrid::moment_steps, "values of each blade moment, both ends")
+        .def_readwrite("servo_rate_max", &SizingGrid::servo_rate_max, "rad/s (0: servos still)")
+        .def_readwrite("servo_accel_max", &SizingGrid::servo_accel_max, "rad/s^2 (0: no acceleration)")
+        .def_readwrite("threads", &SizingGrid::threads, "worker threads");
+    def_variant(c, "closure: 'exact' or 'paper'");
+    def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "rpm_min",
+                        "rpm_max", "rpm_steps", "azimuths", "blade_moment_max", "moment_steps", "servo_rate_max",
+                        "servo_accel_max", "variant", "threads"});
+  }
+  {
+    py::class_<LinearMixer<double>> c(m, "LinearMixer",
+                                      "The linear law at a command (linearize(), core/linear_mixer.hpp):\n"
+                                      "phi = phi_about + k (command - about).");
+    c.def_property_readonly("variant", [](const LinearMixer<double>& l) { return std::string(variant_name(l.variant)); },
+                            "closure the coefficients were taken from")
+        .def_property_readonly("about", [](const LinearMixer<double>& l) { return command_array(l.about); },
+                               "the linearisation command (collective, az0, az90), rad")
+        .def_property_readonly("phi_about", [](const LinearMixer<double>& l) { return vector_array(l.phi_about.phi); },
+                               "phi* = mix(about), rad")
+        .def_property_readonly(
+            "k",
+            [](const LinearMixer<double>& l) {
+              Array a({py::ssize_t(l.k.rows()), py::ssize_t(l.k.cols())});
+              for (py::ssize_t i = 0; i < a.shape(0); ++i)
+                for (py::ssize_t j = 0; j < a.shape(1); ++j) a.mutable_data()[i * a.shape(1) + j] = l.k(i, j);
+              return a;
+            },
+            "(n, 3): columns d phi / d theta_0, d theta_az0, d theta_az90 (rad/rad)")
+        .def_property_readonly(
+            "flight_coefficients",
+            [](const LinearMixer<double>& l) {
+              const Mat3<double> f = l.flight_coefficients();
+              Array a({py::ssize_t(f.rows()), py::ssize_t(f.cols())});
+              for (py::ssize_t i = 0; i < a.shape(0); ++i)
+                for (py::ssize_t j = 0; j < a.shape(1); ++j) a.mutable_data()[i * a.shape(1) + j] = f(i, j);
+              return a;
+            },
+            "(n, 3): the same law for (theta_0, c_0, c_90), columns k_c + k_0 + k_90, k_0, k_90")
+        .def_readonly("L", &LinearMixer<double>::L, "rocker length (m), the arm correction's scale")
+        .def("__repr__", [](const LinearMixer<double>& l) {
+          return "<swashplate.LinearMixer about (" + num(l.about.collective) + ", " + num(l.about.az0) + ", " +
+                 num(l.about.az90) + ") rad, " + variant_name(l.variant) + ">";
+        });
+    def_copy(c);
+  }
+}
+
+ArmCorrection parse_arm(const std::string& a) {
+  if (a == "none") return ArmCorrection::none;
+  if (a == "asin") return ArmCorrection::asin;
+  if (a == "asin_sin") return ArmCorrection::asin_sin;
+  raise_input("arm must be 'none', 'asin' or 'asin_sin', got '" + a + "'");
+}
+
+// ------------------------------------------------------------ result dicts
+
+// Cyclic limits as arrays of a given shape.
+py::dict limits_dict(const std::vector<CyclicLimit>& rows, const Shape& shape) {
+  Array collective(shape), direction(shape), max_cyclic(shape);
+  py::array_t<bool> feasible = bool_array(shape), unbounded = bool_array(shape);
+  py::array_t<int> index = int_array(shape);
+  std::vector<const char*> kind(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const CyclicLimit& r = rows[k];
+    collective.mutable_data()[k] = r.collective;
+    direction.mutable_data()[k] = r.direction;
+    max_cyclic.mutable_data()[k] = r.max_cyclic;
+    feasible.mutable_data()[k] = r.collective_feasible;
+    unbounded.mutable_data()[k] = r.unbounded;
+    index.mutable_data()[k] = r.active.index;
+    kind[k] = to_string(r.active.kind);
+  }
+  py::dict d;
+  d["collective"] = collective;
+  d["direction"] = direction;
+  d["collective_feasible"] = feasible;
+  d["max_cyclic"] = max_cyclic;
+  d["unbounded"] = unbounded;
+  d["constraint"] = string_array(kind, shape);
+  d["index"] = index;
+  return d;
+}
+
+py::dict collective_range_dict(const CollectiveRange& r) {
+  py::dict d;
+  d["min"] = r.min;
+  d["max"] = r.max;
+  d["at_min"] = constraint_dict(r.at_min);
+  d["at_max"] = constraint_dict(r.at_max);
+  return d;
+}
+
+py::dict extreme_dict(const DirectionExtreme& e) {
+  py::dict d = constraint_dict(e.active);
+  d["max_cyclic"] = e.max_cyclic;
+  d["direction"] = e.direction;
+  return d;
+}
+
+// One law of the comparison over all rows, arrays of shape `shape`.
+py::dict law_rows(const std::vector<MixerComparisonRow>& rows, LawResult MixerComparisonRow::*law, const Shape& shape) {
+  const py::ssize_t n = rows.empty() ? 3 : py::ssize_t((rows[0].*law).phi.phi.size());
+  py::array_t<std::uint8_t> status = int_array<std::uint8_t>(shape);
+  py::array_t<bool> within = bool_array(shape);
+  Array phi(with_core(shape, {n})), pose(with_core(shape, {3})), delivered(with_core(shape, {3})),
+      error(with_core(shape, {3})), error_max(shape);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const LawResult& r = rows[k].*law;
+    status.mutable_data()[k] = std::uint8_t(r.status.error);
+    within.mutable_data()[k] = r.within_travel;
+    for (py::ssize_t i = 0; i < n; ++i) phi.mutable_data()[n * py::ssize_t(k) + i] = r.phi.phi[i];
+    double* p = pose.mutable_data() + 3 * k;
+    p[0] = r.pose.h, p[1] = r.pose.alpha, p[2] = r.pose.beta;
+    double* dl = delivered.mutable_data() + 3 * k;
+    dl[0] = r.delivered.collective, dl[1] = r.delivered.az0, dl[2] = r.delivered.az90;
+    double* e = error.mutable_data() + 3 * k;
+    e[0] = r.error.collective, e[1] = r.error.az0, e[2] = r.error.az90;
+    error_max.mutable_data()[k] = r.error_max;
+  }
+  py::dict d;
+  d["status"] = status;
+  d["within_travel"] = within;
+  d["phi"] = phi;
+  d["pose"] = pose;
+  d["delivered"] = delivered;
+  d["error"] = error;
+  d["error_max"] = error_max;
+  return d;
+}
+
+py::dict law_summary(const LawSummary& s) {
+  py::dict d;
+  d["error_max"] = s.error_max;
+  d["row"] = s.row;
+  d["rows"] = s.rows;
+  d["outside_travel"] = s.outside_travel;
+  d["collective_from_cyclic"] = s.collective_from_cyclic;
+  d["cyclic_from_collective"] = s.cyclic_from_collective;
+  return d;
+}
+
+struct LawMember {
+  const char* name;
+  LawResult MixerComparisonRow::*row;
+  LawSummary MixerComparison::*summary;
+};
+const LawMember kLaws[] = {
+    {"exact", &MixerComparisonRow::exact, &MixerComparison::exact},
+    {"linear", &MixerComparisonRow::linear, &MixerComparison::linear},
+    {"linear_arm", &MixerComparisonRow::linear_arm, &MixerComparison::linear_arm},
+    {"linear_arm_horn", &MixerComparisonRow::linear_arm_horn, &MixerComparison::linear_arm_horn},
+};
+
+py::dict comparison_dict(const MixerComparison& c, const Model<double>& m) {
+  const CompareOptions& o = c.options;
+  const Shape shape{o.collective_steps, o.cyclic_steps, o.directions};
+  Array command(with_core(shape, {3})), cyclic(shape), direction(shape);
+  py::array_t<bool> reachable = bool_array(shape);
+  for (std::size_t k = 0; k < c.rows.size(); ++k) {
+    const MixerComparisonRow& r = c.rows[k];
+    double* p = command.mutable_data() + 3 * k;
+    p[0] = r.command.collective, p[1] = r.command.az0, p[2] = r.command.az90;
+    cyclic.mutable_data()[k] = r.cyclic;
+    direction.mutable_data()[k] = r.direction;
+    reachable.mutable_data()[k] = r.reachable;
+  }
+  py::dict rows, summary;
+  rows["command"] = command;
+  rows["cyclic"] = cyclic;
+  rows["direction"] = direction;
+  rows["reachable"] = reachable;
+  for (const LawMember& l : kLaws) {
+    rows[l.name] = law_rows(c.rows, l.row, shape);
+    summary[l.name] = law_summary(c.*(l.summary));
+  }
+  const py::ssize_t nd = py::ssize_t(c.plate_drop.size());
+  Array dc(Shape{nd}), he(Shape{nd}), hl(Shape{nd, 2}), ha(Shape{nd, 2}), hh(Shape{nd, 2});
+  py::array_t<long> samples = int_array<long>(Shape{nd});
+  for (py::ssize_t k = 0; k < nd; ++k) {
+    const PlateDrop& p = c.plate_drop[std::size_t(k)];
+    dc.mutable_data()[k] = p.cyclic;
+    he.mutable_data()[k] = p.h_exact;
+    hl.mutable_data()[2 * k] = p.h_linear_min, hl.mutable_data()[2 * k + 1] = p.h_linear_max;
+    ha.mutable_data()[2 * k] = p.h_arm_min, ha.mutable_data()[2 * k + 1] = p.h_arm_max;
+    hh.mutable_data()[2 * k] = p.h_arm_horn_min, hh.mutable_data()[2 * k + 1] = p.h_arm_horn_max;
+    samples.mutable_data()[k] = p.samples;
+  }
+  py::dict drop;
+  drop["cyclic"] = dc;
+  drop["h_exact"] = he;
+  drop["h_linear"] = hl;
+  drop["h_arm"] = ha;
+  drop["h_arm_horn"] = hh;
+  drop["samples"] = samples;
+  py::dict d;
+  d["options"] = o;
+  d["law"] = c.law;
+  d["servo_travel"] = travel(m);
+  d["rows"] = rows;
+  d["summary"] = summary;
+  d["plate_drop"] = drop;
+  return d;
+}
+
+py::dict state_arrays(const std::vector<const SizingState*>& states) {
+  const Shape shape{py::ssize_t(states.size())};
+  const py::ssize_t n = states.empty() ? 3 : py::ssize_t(states[0]->phi.phi.size());
+  Array command(with_core(shape, {3})), cyclic(shape), direction(shape), rpm(shape), azimuth(shape),
+      loads(with_core(shape, {2})), phi(with_core(shape, {n})), rate(with_core(shape, {n})), accel(with_core(shape, {n}));
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    const SizingState& s = *states[k];
+    double* c = command.mutable_data() + 3 * k;
+    c[0] = s.command.collective, c[1] = s.command.az0, c[2] = s.command.az90;
+    cyclic.mutable_data()[k] = s.cyclic;
+    direction.mutable_data()[k] = s.direction;
+    rpm.mutable_data()[k] = s.rpm;
+    azimuth.mutable_data()[k] = s.azimuth;
+    loads.mutable_data()[2 * k] = s.loads.b1, loads.mutable_data()[2 * k + 1] = s.loads.b2;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      phi.mutable_data()[n * py::ssize_t(k) + i] = s.phi.phi[i];
+      rate.mutable_data()[n * py::ssize_t(k) + i] = s.servo_rate[i];
+      accel.mutable_data()[n * py::ssize_t(k) + i] = s.servo_accel[i];
+    }
+  }
+  py::dict d;
+  d["command"] = command;
+  d["cyclic"] = cyclic;
+  d["direction"] = direction;
+  d["rpm"] = rpm;
+  d["azimuth"] = azimuth;
+  d["loads"] = loads;
+  d["phi"] = phi;
+  d["servo_rate"] = rate;
+  d["servo_accel"] = accel;
+  return d;
+}
+
+py::dict sizing_dict(const ServoSizing& r) {
+  const std::size_t n = std::size(r.servo);
+  Array torque(Shape{py::ssize_t(n)}), kgcm(Shape{py::ssize_t(n)});
+  py::array_t<bool> found = bool_array(Shape{py::ssize_t(n)});
+  std::vector<const SizingState*> states;
+  for (std::size_t i = 0; i < n; ++i) {
+    torque.mutable_data()[i] = r.servo[i].torque;
+    kgcm.mutable_data()[i] = r.servo[i].torque_kgcm;
+    found.mutable_data()[i] = r.servo[i].found;
+    states.push_back(&r.servo[i].state);
+  }
+  py::dict d;
+  d["grid"] = r.grid;
+  d["found"] = found;
+  d["torque"] = torque;
+  d["torque_kgcm"] = kgcm;
+  d["state"] = state_arrays(states);
+  d["commands"] = r.commands;
+  d["unreachable_commands"] = r.unreachable_commands;
+  d["states"] = r.states;
+  d["failed"] = r.failed;
+  if (r.failed > 0) {
+    d["first_failure"] = status_exception(r.first_failure.error, describe(r.first_failure, {}), r.first_failure.index,
+                                          r.first_failure.amount);
+  } else {
+    d["first_failure"] = py::none();
+  }
+  return d;
+}
+
+py::dict harmonics_dict(const PitchHarmonics<double>& h) {
+  py::dict d;
+  d["samples"] = h.samples;
+  d["harmonics"] = h.harmonics;
+  d["collective"] = h.collective;
+  d["cyclic_cos"] = h.cyclic_cos;
+  d["cyclic_sin"] = h.cyclic_sin;
+  d["cyclic_amplitude"] = h.cyclic_amplitude;
+  d["cyclic_phase"] = h.cyclic_phase;
+  d["amplitude"] = vector_array(std::vector<double>(h.amplitude, h.amplitude + h.harmonics + 1));
+  d["higher_rms"] = h.higher_rms;
+  d["min"] = h.min;
+  d["max"] = h.max;
+  return d;
+}
+
+template <class T>
+T options_or_default(const py::object& o) {
+  return o.is_none() ? T{} : o.cast<T>();
+}
+
+}  // namespace
+
+void bind_flight(py::module_& m) {
+  using py::arg;
+  bind_options(m);
+
+  // ------------------------------------------------------------ limiter
+  m.def(
+      "command_feasible",
+      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& variant,
+         const py::object& model, bool details) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const Variant v = parse_variant(variant);
+        const Batch b = command_batch(collective, az0, az90);
+        const py::ssize_t n = py::ssize_t(std::size(md.servo_min));
+        py::array_t<bool> feasible = bool_array(b.shape);
+        Array phi = b.zeros({n});
+        py::array_t<int> index = int_array(b.shape);
+        std::vector<const char*> kind(std::size_t(b.rows));
+        run_rows(b, ErrorMode::raise, kCommandInputs, [&](py::ssize_t k) {
+          const PitchCommand<double> c = command_at(b, k);
+          const double in[3] = {c.collective, c.az0, c.az90};
+          for (int i = 0; i < 3; ++i)
+            if (!std::isfinite(in[i])) return S::fail(Error::non_finite_input, i + 1);
+          ServoAngles<double> p;
+          ActiveConstraint why;
+          feasible.mutable_data()[k] = command_feasible<double>(md, c, v, &p, &why);
+          for (py::ssize_t i = 0; i < n; ++i) phi.mutable_data()[n * k + i] = p.phi[i];
+          index.mutable_data()[k] = why.index;
+          kind[std::size_t(k)] = to_string(why.kind);
+          return S::success();
+        });
+        if (!details) return b.shape.empty() ? py::object(py::bool_(*feasible.data())) : py::object(feasible);
+        py::dict d;
+        d["feasible"] = b.shape.empty() ? py::object(py::bool_(*feasible.data())) : py::object(feasible);
+        d["phi"] = phi;
+        d["constraint"] = b.shape.empty() ? py::object(py::str(kind[0])) : string_array(kind, b.shape);
+        d["index"] = b.shape.empty() ? py::object(py::int_(*index.data())) : py::object(index);
+        return py::object(d);
+      },
+      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("variant") = "exact",
+      arg("model") = py::none(), arg("details") = false,
+      "Whether the exact mixer reaches each command (core/limiter.hpp): a pose exists, the lower\n"
+      "rods reach and every servo angle is inside its travel. Commands as for plate_pose.\n"
+      "Returns a bool (array); details=True returns a dict with 'feasible', 'phi' (..., n) (the\n"
+      "mixer's servo angles whenever it succeeds, zero otherwise), 'constraint' (the violated\n"
+      "one: 'none', 'servo_min', 'servo_max', 'lower_rod', 'upper_rod', 'other') and 'index'.");
+
+  m.def(
+      "limit_command",
+      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& variant,
+         const py::object& model, int iterations, const std::string& errors) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const Variant v = parse_variant(variant);
+        const ErrorMode mode = parse_errors(errors);
+        if (iterations < 1 || iterations > kLimiterMaxIterations)
+          raise_input("iterations must be in [1, " + std::to_string(kLimiterMaxIterations) + "], got " +
+                      std::to_string(iterations));
+        const Batch b = command_batch(collective, az0, az90);
+        const py::ssize_t n = py::ssize_t(std::size(md.servo_min));
+        Array command = b.zeros({3}), servo = b.zeros({n}), cs = b.zeros(), ys = b.zeros();
+        py::array_t<bool> limited = bool_array(b.shape), clamped = bool_array(b.shape);
+        py::array_t<int> index = int_array(b.shape), cindex = int_array(b.shape);
+        std::vector<const char*> kind(std::size_t(b.rows), "none"), ckind(std::size_t(b.rows), "none");
+        Mask ok;
+        run_rows(b, mode, kCommandInputs, [&](py::ssize_t k) {
+          LimitedCommand<double> r;
+          const S s = limit_command(md, command_at(b, k), v, r, iterations);
+          if (!s) return s;
+          double* c = command.mutable_data() + 3 * k;
+          c[0] = r.command.collective, c[1] = r.command.az0, c[2] = r.command.az90;
+          for (py::ssize_t i = 0; i < n; ++i) servo.mutable_data()[n * k + i] = r.servo.phi[i];
+          cs.mutable_data()[k] = r.collective_scale;
+          ys.mutable_data()[k] = r.cyclic_scale;
+          limited.mutable_data()[k] = r.limited;
+          clamped.mutable_data()[k] = r.collective_clamped;
+          index.mutable_data()[k] = r.active.index;
+          cindex.mutable_data()[k] = r.collective_active.index;
+          kind[std::size_t(k)] = to_string(r.active.kind);
+          ckind[std::size_t(k)] = to_string(r.collective_active.kind);
+          return s;
+        }, &ok);
+        const bool one = b.shape.empty();
+        auto flag = [one](const py::array_t<bool>& a) { return one ? py::object(py::bool_(*a.data())) : py::object(a); };
+        auto whole = [one](const py::array_t<int>& a) { return one ? py::object(py::int_(*a.data())) : py::object(a); };
+        auto kinds = [&](const std::vector<const char*>& v) {
+          return one ? py::object(py::str(v[0])) : string_array(v, b.shape);
+        };
+        py::dict d;
+        d["command"] = command;
+        d["servo"] = servo;
+        d["collective_scale"] = scalar_or_array(cs);
+        d["cyclic_scale"] = scalar_or_array(ys);
+        d["limited"] = flag(limited);
+        d["collective_clamped"] = flag(clamped);
+        d["constraint"] = kinds(kind);
+        d["index"] = whole(index);
+        d["collective_constraint"] = kinds(ckind);
+        d["collective_index"] = whole(cindex);
+        return finish(d, mode, ok);
+      },
+      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("variant") = "exact",
+      arg("model") = py::none(), arg("iterations") = kLimiterIterations<double>, arg("errors") = "raise",
+      "The real-time limiter (core/limiter.hpp): each command brought into the reachable set,\n"
+      "the collective scaled toward 0 if it alone is infeasible, then the cyclic along its ray,\n"
+      "each by `iterations` bisection steps. Commands as for plate_pose. Returns a dict:\n"
+      "'command' (..., 3) the reachable command, 'servo' (..., n) its servo angles,\n"
+      "'collective_scale' and 'cyclic_scale' (out / in), 'limited', 'collective_clamped',\n"
+      "'constraint' and 'index' (the constraint met at the returned boundary point), and\n"
+      "'collective_constraint', 'collective_index' (the collective's, when it was clamped).");
+
+  // ------------------------------------------------------------ linear law
+  m.def(
+      "linearize",
+      [](const std::string& variant, const py::object& about, const py::object& model) {
+        const ModelArg model_arg(model);
+        const Variant v = parse_variant(variant);
+        const PitchCommand<double> at = about.is_none() ? PitchCommand<double>{} : command_of(about, "about");
+        LinearMixer<double> law;
+        check(linearize(model_arg.get(), v, law, at), kCommandInputs);
+        return law;
+      },
+      py::kw_only(), arg("variant") = "exact", arg("about") = py::none(), arg("model") = py::none(),
+      "The linear law flight stacks use, from the exact Jacobian d phi / d command at `about`\n"
+      "(a command (3,); None: neutral, all zero) (core/linear_mixer.hpp). Returns a LinearMixer.");
+
+  m.def(
+      "linear_mix",
+      [](const LinearMixer<double>& law, const py::object& collective, const py::object& az0, const py::object& az90,
+         const std::string& arm, const std::string& errors) {
+        const ArmCorrection a = parse_arm(arm);
+        const ErrorMode mode = parse_errors(errors);
+        const Batch b = command_batch(collective, az0, az90);
+        const py::ssize_t n = py::ssize_t(law.phi_about.phi.size());
+        Array out = b.zeros({n});
+        Mask ok;
+        run_rows(b, mode, kCommandInputs, [&](py::ssize_t k) {
+          const PitchCommand<double> c = command_at(b, k);
+          const double in[3] = {c.collective, c.az0, c.az90};
+          for (int i = 0; i < 3; ++i)
+            if (!std::isfinite(in[i])) return S::fail(Error::non_finite_input, i + 1);
+          ServoAngles<double> phi;
+          const S s = linear_mix(law, c, a, phi);
+          if (s)
+            for (py::ssize_t i = 0; i < n; ++i) out.mutable_data()[n * k + i] = phi.phi[i];
+          return s;
+        }, &ok);
+        return finish(out, mode, ok);
+      },
+      arg("law"), arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(),
+      arg("arm") = "none", arg("errors") = "raise",
+      "Servo angles (..., n) of the linear law `law` (linearize()) for commands as for plate_pose.\n"
+      "arm: 'none' (phi = the linear law), 'asin' (the arm correction: the law read as the rocker\n"
+      "tip height, phi = asin(y / L)) or 'asin_sin' (arm and horn correction). With a correction,\n"
+      "a tip height beyond the rocker fails with lower_rod_unreachable.");
+
+  // ------------------------------------------------------------ pitch curve
+  m.def(
+      "pitch_curve",
+      [](const py::object& command, const py::object& pose, int samples, const std::string& mixer,
+         const std::string& closure, const py::object& model) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const Variant vm = parse_variant(mixer), vc = parse_variant(closure);
+        if (command.is_none() == pose.is_none()) raise_input("give either a command or pose=, not both");
+        if (samples < 4) raise_input("samples must be at least 4, got " + std::to_string(samples));
+        Array b1(Shape{samples}), b2(Shape{samples}), az(Shape{samples});
+        PitchHarmonics<double> h;
+        S s;
+        if (!command.is_none()) {
+          const PitchCommand<double> c = command_of(command, "command");
+          py::gil_scoped_release release;
+          s = pitch_curve(md, c, samples, b1.mutable_data(), b2.mutable_data(), h, vm, vc);
+        } else {
+          const Batch pb = broadcast({{pose, 3, "pose"}});
+          if (!pb.shape.empty()) raise_input("pose must be one pose (3,), not a batch");
+          const double* p = pb.row(0, 0);
+          const PlatePose<double> x{p[0], p[1], p[2]};
+          py::gil_scoped_release release;
+          s = pitch_curve(md, x, samples, b1.mutable_data(), b2.mutable_data(), h, vc);
+        }
+        check(s, command.is_none() ? std::vector<std::string>{"pose (h)", "pose (alpha)", "pose (beta)"}
+                                   : kCommandInputs);
+        for (int k = 0; k < samples; ++k) az.mutable_data()[k] = 2 * kPi * double(k) / double(samples);
+        py::dict d = harmonics_dict(h);
+        d["azimuth"] = az;
+        d["theta_b1"] = b1;
+        d["theta_b2"] = b2;
+        return d;
+      },
+      arg("command") = py::none(), py::kw_only(), arg("pose") = py::none(), arg("samples") = 72,
+      arg("mixer") = "exact", arg("closure") = "exact", arg("model") = py::none(),
+      "Blade pitch over one revolution (core/pitch_curve.hpp) for a command (3,) (pose by the\n"
+      "exact mixer in variant `mixer`) or a plate pose (pose=, (3,)), at `samples` azimuths\n"
+      "2 pi k / samples, through the rotating closure `closure`. Returns a dict: 'azimuth',\n"
+      "'theta_b1', 'theta_b2' (samples,) and blade 1's Fourier content: 'collective' (a_0),\n"
+      "'cyclic_cos' (a_1), 'cyclic_sin' (b_1), 'cyclic_amplitude', 'cyclic_phase', 'amplitude'\n"
+      "(harmonics + 1,), 'higher_rms', 'min', 'max', 'samples', 'harmonics'.");
+
+  // ------------------------------------------------------------ workspace
+  m.def(
+      "cyclic_limit",
+      [](const py::object& collective, const py::object& direction, const py::object& options,
+         const py::object& model) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const WorkspaceOptions o = options_or_default<WorkspaceOptions>(options);
+        const Batch b = broadcast({{collective, 0, "collective"}, {direction, 0, "direction"}});
+        std::vector<CyclicLimit> rows(std::size_t(b.rows));
+        run_rows(b, ErrorMode::raise, {"collective", "direction"}, [&](py::ssize_t k) {
+          return cyclic_limit(md, *b.row(0, k), *b.row(1, k), o, rows[std::size_t(k)]);
+        });
+        py::dict d = limits_dict(rows, b.shape);
+        if (b.shape.empty())
+          for (auto item : d) d[item.first] = py::array(item.second.cast<py::array>()).attr("item")();
+        return d;
+      },
+      arg("collective"), arg("direction"), arg("options") = py::none(), py::kw_only(), arg("model") = py::none(),
+      "The largest cyclic magnitude along each ray (collective theta_0, direction psi; they\n"
+      "broadcast) that the servo travel and the rods allow (analysis/cyclic_workspace.hpp):\n"
+      "a dict of arrays (...): 'collective', 'direction', 'collective_feasible', 'max_cyclic'\n"
+      "(rad), 'unbounded', 'constraint' (violated just beyond the boundary) and 'index'.\n"
+      "options: a WorkspaceOptions (None: the defaults).");
+
+  m.def(
+      "collective_range",
+      [](const py::object& options, const py::object& model) {
+        const ModelArg model_arg(model);
+        const WorkspaceOptions o = options_or_default<WorkspaceOptions>(options);
+        CollectiveRange r;
+        S s;
+        {
+          py::gil_scoped_release release;
+          s = collective_range(model_arg.get(), o, r);
+        }
+        check(s);
+        return collective_range_dict(r);
+      },
+      arg("options") = py::none(), py::kw_only(), arg("model") = py::none(),
+      "The collective range at zero cyclic: a dict with 'min', 'max' (rad) and 'at_min',\n"
+      "'at_max' ({'constraint', 'index'}: what binds there).");
+
+  m.def(
+      "cyclic_workspace",
+      [](const py::object& options, const py::object& model) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const WorkspaceOptions o = options_or_default<WorkspaceOptions>(options);
+        CyclicWorkspace w;
+        S s;
+        {
+          py::gil_scoped_release release;
+          s = cyclic_workspace(md, o, w);
+        }
+        check(s);
+        py::dict d;
+        d["options"] = w.options;
+        d["servo_travel"] = travel(md);
+        d["collective_range"] = collective_range_dict(w.collective);
+        d["rows"] = limits_dict(w.rows, Shape{w.options.collective_steps, w.options.directions});
+        d["zero"] = limits_dict(w.zero, Shape{py::ssize_t(w.zero.size())});
+        d["zero_min"] = extreme_dict(w.zero_min);
+        d["zero_max"] = extreme_dict(w.zero_max);
+        return d;
+      },
+      arg("options") = py::none(), py::kw_only(), arg("model") = py::none(),
+      "The true cyclic limit over the collective grid x directions (analysis/cyclic_workspace.hpp):\n"
+      "a dict with 'options', 'servo_travel' (n, 2), 'collective_range' (as collective_range),\n"
+      "'rows' (the cyclic_limit arrays, shape (collective_steps, directions)), 'zero' (at\n"
+      "theta_0 = 0 exactly, (directions,)) and 'zero_min', 'zero_max' (the smallest and largest\n"
+      "limit over 'zero': 'max_cyclic', 'direction', 'constraint', 'index').");
+
+  // ------------------------------------------------------------ servo sizing
+  m.def(
+      "size_servos",
+      [](const py::object& grid, const py::object& model) {
+        const ModelArg model_arg(model);
+        const SizingGrid g = options_or_default<SizingGrid>(grid);
+        ServoSizing r;
+        S s;
+        {
+          py::gil_scoped_release release;
+          s = size_servos(model_arg.get(), g, r);
+        }
+        check(s);
+        return sizing_dict(r);
+      },
+      arg("grid") = py::none(), py::kw_only(), arg("model") = py::none(),
+      "The worst torque of each servo over a grid of steady states (analysis/servo_sizing.hpp).\n"
+      "grid: a SizingGrid (None: the defaults). Returns a dict: 'grid', per servo (n,): 'found',\n"
+      "'torque' (signed, N m), 'torque_kgcm', 'state' (where it occurs: 'command' (n, 3),\n"
+      "'cyclic', 'direction', 'rpm', 'azimuth', 'loads' (n, 2), 'phi', 'servo_rate',\n"
+      "'servo_accel' (n, n)); the counts 'commands', 'unreachable_commands', 'states', 'failed'\n"
+      "and 'first_failure' (the exception of the first failed state, or None).");
+
+  m.def(
+      "sizing_torques",
+      [](const py::object& command, const py::object& rpm, const py::object& azimuth, const py::object& loads,
+         const py::object& servo_rate, const py::object& servo_accel, const std::string& variant,
+         const py::object& model, const std::string& errors) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const Variant v = parse_variant(variant);
+        const ErrorMode mode = parse_errors(errors);
+        const Batch b = broadcast({{command, 3, "command"},
+                                   {rpm, 0, "rpm"},
+                                   {azimuth, 0, "azimuth"},
+                                   {loads, 2, "loads"},
+                                   {servo_rate, 3, "servo_rate"},
+                                   {servo_accel, 3, "servo_accel"}});
+        Array out = b.zeros({3});
+        Mask ok;
+        const std::vector<std::string> names = {"command", "rpm", "azimuth", "loads", "servo_rate", "servo_accel"};
+        run_rows(b, mode, names, [&](py::ssize_t k) {
+          const int width[6] = {3, 1, 1, 2, 3, 3};
+          for (std::size_t i = 0; i < 6; ++i)
+            for (int j = 0; j < width[i]; ++j)
+              if (!std::isfinite(b.row(i, k)[j])) return S::fail(Error::non_finite_input, int(i) + 1);
+          SizingState st;
+          const double* c = b.row(0, k);
+          st.command = {c[0], c[1], c[2]};
+          st.rpm = *b.row(1, k);
+          st.azimuth = *b.row(2, k);
+          st.loads = {b.row(3, k)[0], b.row(3, k)[1]};
+          st.servo_rate = Vec3<double>(b.row(4, k)[0], b.row(4, k)[1], b.row(4, k)[2]);
+          st.servo_accel = Vec3<double>(b.row(5, k)[0], b.row(5, k)[1], b.row(5, k)[2]);
+          Vec3<double> tau;
+          const S s = sizing_torques(md, st, v, tau);
+          if (s)
+            for (int i = 0; i < 3; ++i) out.mutable_data()[3 * k + i] = tau[i];
+          return s;
+        }, &ok);
+        return finish(out, mode, ok);
+      },
+      arg("command"), arg("rpm"), arg("azimuth"), arg("loads") = py::make_tuple(0.0, 0.0),
+      arg("servo_rate") = py::make_tuple(0.0, 0.0, 0.0), arg("servo_accel") = py::make_tuple(0.0, 0.0, 0.0),
+      py::kw_only(), arg("variant") = "exact", arg("model") = py::none(), arg("errors") = "raise",
+      "The servo torques (..., 3) (N m) at steady states of size_servos: a command (..., 3) held\n"
+      "by the exact mixer, the rotor at `rpm` seen at `azimuth` (rad), blade moments loads\n"
+      "(..., 2) (N m) and servo rates and accelerations (..., 3). Inputs broadcast.");
+
+  // ------------------------------------------------------------ mixer comparison
+  m.def(
+      "compare_mixers",
+      [](const py::object& options, const py::object& model) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const CompareOptions o = options_or_default<CompareOptions>(options);
+        MixerComparison c;
+        S s;
+        {
+          py::gil_scoped_release release;
+          s = compare_mixers(md, o, c);
+        }
+        check(s);
+        return comparison_dict(c, md);
+      },
+      arg("options") = py::none(), py::kw_only(), arg("model") = py::none(),
+      "The linear laws against the exact mixer over the command grid (analysis/mixer_comparison.hpp).\n"
+      "options: a CompareOptions (None: the defaults). Returns a dict: 'options', 'law' (the\n"
+      "LinearMixer at neutral), 'servo_travel' (n, 2), 'rows' (shape (collective_steps,\n"
+      "cyclic_steps, directions): 'command' (..., 3), 'cyclic', 'direction', 'reachable', and per\n"
+      "law ('exact', 'linear', 'linear_arm', 'linear_arm_horn') a dict of 'status' (the Error\n"
+      "values, 0 = ok), 'within_travel', 'phi', 'pose', 'delivered', 'error' (..., 3),\n"
+      "'error_max'), 'summary' (per law: 'error_max', 'row' (flat C-order index into rows, -1:\n"
+      "none), 'rows', 'outside_travel', 'collective_from_cyclic', 'cyclic_from_collective') and\n"
+      "'plate_drop' ('cyclic', 'h_exact' (m,), 'h_linear', 'h_arm', 'h_arm_horn' (m, 2) = [min,\n"
+      "max] over the directions at theta_0 = 0, 'samples').");
+}
+
+}  // namespace swashplate::python
