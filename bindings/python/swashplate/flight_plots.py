@@ -1,24 +1,33 @@
-"""Plots of the flight-controller commands of swash (docs/flight.md), drawn from their JSON alone.
+"""Plots of the flight-controller analyses of swashplate (docs/flight.md).
+
+From Python, each function computes through the library's bindings and returns a
+``matplotlib.figure.Figure`` (no pyplot, no global backend change)::
+
+    from swashplate import flight_plots, WorkspaceOptions
+    fig = flight_plots.workspace(options=WorkspaceOptions(directions=36))
+    fig = flight_plots.workspace(swashplate.cyclic_workspace())   # or a result you have
+
+ compare_mixers  the worst blade-pitch error of each linear law over collective x cyclic
+                 (swashplate.compare_mixers), the plate height at zero collective against
+                 the cyclic, and the collective-cyclic coupling;
+ workspace       polar plot of the largest cyclic in each direction, one curve per
+                 collective, and the zero-collective limit marked with its binding
+                 constraint (swashplate.cyclic_workspace);
+ pitch_curve     theta_b1 and theta_b2 over one revolution with the commanded and the
+                 delivered collective and cyclic, and the harmonics of theta_b1
+                 (swashplate.pitch_curve);
+ servo_loads     the worst torque of each servo (N mm and kg cm) with its state, and the
+                 worst torques against the rotor speed and against the blade-moment
+                 amplitude (swashplate.size_servos).
+
+Each also accepts the JSON object of the matching swash command, which is how
+``swash KIND ... --plot OUT.png`` uses this module:
 
     python3 -m swashplate.flight_plots KIND IN.json OUT.png [--format png|svg] [--dpi 120]
 
-KIND is the swash command whose JSON output IN.json is ('-' reads stdin):
-
- compare-mixers  the worst blade-pitch error of each linear law over collective x cyclic
-                 (needs the rows: ``swash compare-mixers --rows``), the plate height at zero
-                 collective against the cyclic, and the collective-cyclic coupling;
- workspace       polar plot of the largest cyclic in each direction, one curve per
-                 collective, and the zero-collective limit marked with its binding constraint;
- pitch-curve     theta_b1 and theta_b2 over one revolution with the commanded and the
-                 delivered collective and cyclic, and the harmonics of theta_b1;
- servo-loads     the worst torque of each servo (N mm and kg cm) with its state, and, when
-                 the JSON has them (``--breakdown``), the worst torques against the rotor
-                 speed and against the blade-moment amplitude.
-
-``swash KIND ... --plot OUT.png`` runs this module with the command's JSON. The JSON is in SI
-units and radians; the axes show degrees, mm and N mm. Exit status 2 for unusable input or a
-missing matplotlib, 0 on success. The functions return ``matplotlib.figure.Figure`` objects
-(no pyplot, no global backend change): ``fig = workspace(json.load(f))``.
+(KIND: compare-mixers, workspace, pitch-curve, servo-loads; '-' reads stdin). The results
+are in SI units and radians; the axes show degrees, mm and N mm. Exit status 2 for
+unusable input or a missing matplotlib, 0 on success.
 """
 
 from __future__ import annotations
@@ -29,6 +38,8 @@ import math
 import sys
 
 import numpy as np
+
+from . import _swashplate as _sp
 
 DEG = 180.0 / math.pi
 NMM = 1e3  # N m -> N mm
@@ -43,6 +54,7 @@ LAW_LABELS = {
 LAW_COLORS = {"exact": "k", "linear": "tab:red", "linear_arm": "tab:orange", "linear_arm_horn": "tab:blue"}
 SERVO_COLORS = ("tab:red", "tab:green", "tab:blue")
 KINDS = ("compare-mixers", "workspace", "pitch-curve", "servo-loads")
+MOMENT_LEVELS = 5  # the servo-loads breakdown's blade-moment amplitudes 0, M/4, ..., M (as swash's)
 
 
 class InputError(ValueError):
@@ -53,6 +65,11 @@ def _figure(width, height):
     from matplotlib.figure import Figure
 
     return Figure(figsize=(width, height), layout="constrained")
+
+
+def _is_json(result):
+    """A swash command's JSON object (its "command" names the command)."""
+    return isinstance(result.get("command"), str)
 
 
 def _need(data, *keys):
@@ -76,7 +93,7 @@ def _edges(values):
 
 def _travel_text(data):
     t = data.get("servo_travel")
-    if not t:
+    if t is None or not len(t):
         return ""
     lo, hi = {round(a * DEG, 2) for a, _ in t}, {round(b * DEG, 2) for _, b in t}
     if len(lo) == 1 and len(hi) == 1 and -next(iter(lo)) == next(iter(hi)):
@@ -86,38 +103,68 @@ def _travel_text(data):
 
 # ---------------------------------------------------------------- compare-mixers
 
-def _compare_arrays(data):
+def _status_code(sid):
+    """The Error value of a machine-output status id ("ok" or the table's id)."""
+    return 0 if sid == "ok" else int(_sp.Error.__members__[sid].value)
+
+
+def _compare_from_json(data):
+    """The JSON of swash compare-mixers --rows as the result of swashplate.compare_mixers."""
+    _need(data, "grid", "summary", "plate_drop")
+    if "rows" not in data:
+        raise InputError("the compare-mixers JSON has no rows: run swash compare-mixers --rows (--plot adds them)")
     g = data["grid"]
-    nc, na, nd = int(g["collective_steps"]), int(g["cyclic_steps"]), int(g["directions"])
+    shape = (int(g["collective_steps"]), int(g["cyclic_steps"]), int(g["directions"]))
     rows = data["rows"]
-    if len(rows) != nc * na * nd:
-        raise InputError(f"{len(rows)} rows for a {nc} x {na} x {nd} grid")
-    coll = np.array([rows[i * na * nd]["collective"] for i in range(nc)])
-    cyc = np.array([rows[j * nd]["cyclic"] for j in range(na)])
-    out = {"coll": coll, "cyc": cyc, "nc": nc, "na": na, "nd": nd}
+    if len(rows) != shape[0] * shape[1] * shape[2]:
+        raise InputError(f"{len(rows)} rows for a {shape[0]} x {shape[1]} x {shape[2]} grid")
+    arr = lambda f, extra=(): np.array([f(r) for r in rows]).reshape(shape + extra)  # noqa: E731
+    out = {"command": arr(lambda r: (r["collective"], r["az0"], r["az90"]), (3,)),
+           "cyclic": arr(lambda r: r["cyclic"]), "direction": arr(lambda r: r["direction"]),
+           "reachable": arr(lambda r: bool(r["reachable"]))}
     for law in LAWS:
-        err = np.full((nc, na, nd), np.nan)
-        ecoll = np.full((nc, na, nd), np.nan)
-        ecyc = np.full((nc, na, nd, 2), np.nan)
-        for n, r in enumerate(rows):
-            lr = r[law]
-            if not (r["reachable"] and lr["status"] == "ok" and lr["within_travel"]):
-                continue
-            i, rest = divmod(n, na * nd)
-            j, k = divmod(rest, nd)
-            e = lr["error"]
-            err[i, j, k] = lr["error_max"]
-            ecoll[i, j, k] = e[0]
-            ecyc[i, j, k] = (e[1] - e[0], e[2] - e[0])
+        out[law] = {"status": arr(lambda r: _status_code(r[law]["status"])),
+                    "within_travel": arr(lambda r: bool(r[law]["within_travel"])),
+                    "error": arr(lambda r: r[law]["error"], (3,)), "error_max": arr(lambda r: r[law]["error_max"])}
+    pd = data["plate_drop"]
+    drop = {"cyclic": np.array([d["cyclic"] for d in pd]), "h_exact": np.array([d["h_exact"] for d in pd])}
+    for key in ("h_linear", "h_arm", "h_arm_horn"):
+        drop[key] = np.array([d[key] for d in pd], dtype=float).reshape(-1, 2)
+    summary = {law: {"error_max": s["error_max"], "row": int(s["worst_row"]), "outside_travel": s["outside_travel"],
+                     "collective_from_cyclic": s["collective_from_cyclic"],
+                     "cyclic_from_collective": s["cyclic_from_collective"]} for law, s in data["summary"].items()}
+    opts = _sp.CompareOptions(collective_max=g["collective_max"], collective_steps=shape[0],
+                              cyclic_max=g["cyclic_max"], cyclic_steps=shape[1], directions=shape[2],
+                              variant=data.get("model", "exact"))
+    return {"options": opts, "servo_travel": np.array(data.get("servo_travel", []), dtype=float), "rows": out,
+            "summary": summary, "plate_drop": drop}
+
+
+def _compare_arrays(result):
+    rows = result["rows"]
+    nc, na, nd = rows["reachable"].shape
+    out = {"coll": rows["command"][:, 0, 0, 0], "cyc": rows["cyclic"][0, :, 0], "nc": nc, "na": na, "nd": nd}
+    for law in LAWS:
+        lr = rows[law]
+        valid = rows["reachable"] & (lr["status"] == 0) & lr["within_travel"]
+        e = np.asarray(lr["error"], dtype=float)
+        err = np.where(valid, lr["error_max"], np.nan)
+        ecoll = np.where(valid, e[..., 0], np.nan)
+        ecyc = np.where(valid[..., None], e[..., 1:] - e[..., :1], np.nan)
         out[law] = (err, ecoll, ecyc)
     return out
 
 
-def compare_mixers(data: dict):
-    """Error maps of the linear laws, the plate drop and the coupling."""
-    _need(data, "grid", "summary", "plate_drop")
-    if "rows" not in data:
-        raise InputError("the compare-mixers JSON has no rows: run swash compare-mixers --rows (--plot adds them)")
+def compare_mixers(result=None, *, options=None, model=None):
+    """Error maps of the linear laws, the plate drop and the coupling.
+
+    result: what swashplate.compare_mixers returns, or the JSON of swash
+    compare-mixers --rows; None computes swashplate.compare_mixers(options, model=model)."""
+    if result is None:
+        result = _sp.compare_mixers(options, model=model)
+    elif _is_json(result):
+        result = _compare_from_json(result)
+    data = result
     from matplotlib.patches import Rectangle
 
     a = _compare_arrays(data)
@@ -142,15 +189,15 @@ def compare_mixers(data: dict):
                              shading="flat")
         s = data["summary"][law]
         title = LAW_LABELS[law]
-        if s["worst_row"] >= 0:
-            wc = s["worst_command"]
-            i = int(np.argmin(np.abs(a["coll"] - wc[0])))
-            j = int(np.argmin(np.abs(a["cyc"] - s["worst_cyclic"])))
+        if s["row"] >= 0:
+            i, j, k = np.unravel_index(int(s["row"]), (a["nc"], a["na"], a["nd"]))
+            wc = data["rows"]["command"][i, j, k]
             ex, ey = _edges(coll_deg), _edges(cyc_deg)
             ax.add_patch(Rectangle((ex[i], ey[j]), ex[i + 1] - ex[i], ey[j + 1] - ey[j], fill=False, ec="tab:cyan",
                                    lw=2.5, zorder=4))
             title += (f"\nworst {s['error_max'] * DEG:.3f}\u00b0 at \u03b80 = {wc[0] * DEG:.1f}\u00b0, "
-                      f"cyclic {s['worst_cyclic'] * DEG:.1f}\u00b0 toward {s['worst_direction'] * DEG:.0f}\u00b0")
+                      f"cyclic {data['rows']['cyclic'][i, j, k] * DEG:.1f}\u00b0 toward "
+                      f"{data['rows']['direction'][i, j, k] * DEG:.0f}\u00b0")
         if s.get("outside_travel"):
             title += f"\n({s['outside_travel']} commands leave the servo travel)"
         ax.set_title(title, fontsize=10)
@@ -170,12 +217,12 @@ def compare_mixers(data: dict):
 
     # plate height at zero collective against the cyclic
     pd = data["plate_drop"]
-    c = _deg([d["cyclic"] for d in pd])
-    drop_ax.plot(c, [d["h_exact"] * 1e3 for d in pd], color="k", lw=2, label="exact mixer: h(\u03b80) kept")
+    c = _deg(pd["cyclic"])
+    drop_ax.plot(c, np.asarray(pd["h_exact"]) * 1e3, color="k", lw=2, label="exact mixer: h(\u03b80) kept")
     for law, key, ls in (("linear", "h_linear", "-"), ("linear_arm_horn", "h_arm_horn", "-"),
                          ("linear_arm", "h_arm", (0, (4, 3)))):
-        lo = np.array([d[key][0] for d in pd]) * 1e3
-        hi = np.array([d[key][1] for d in pd]) * 1e3
+        lo = np.asarray(pd[key])[:, 0] * 1e3
+        hi = np.asarray(pd[key])[:, 1] * 1e3
         drop_ax.fill_between(c, lo, hi, color=LAW_COLORS[law], alpha=0.2, lw=0)
         drop_ax.plot(c, lo, color=LAW_COLORS[law], lw=1.6, ls=ls, label=LAW_LABELS[law])
         drop_ax.plot(c, hi, color=LAW_COLORS[law], lw=1.6, ls=ls)
@@ -216,11 +263,11 @@ def compare_mixers(data: dict):
     cfc2_ax.legend(fontsize=7.5, loc="upper center", title="worst", title_fontsize=7.5)
     for ax in (drop_ax, cfc_ax, cfc2_ax):
         ax.grid(alpha=0.3)
-    g = data["grid"]
+    g = data["options"]
     fig.suptitle("Linear mixing vs the exact mixer: blade pitch each law delivers on the exact mechanism "
-                 f"(closure: {data.get('model', 'exact')})\n"
-                 f"grid: collective \u00b1{g['collective_max'] * DEG:g}\u00b0 ({g['collective_steps']}) \u00d7 "
-                 f"cyclic 0\u2026{g['cyclic_max'] * DEG:g}\u00b0 ({g['cyclic_steps']}) \u00d7 {g['directions']} "
+                 f"(closure: {g.variant})\n"
+                 f"grid: collective \u00b1{g.collective_max * DEG:g}\u00b0 ({g.collective_steps}) \u00d7 "
+                 f"cyclic 0\u2026{g.cyclic_max * DEG:g}\u00b0 ({g.cyclic_steps}) \u00d7 {g.directions} "
                  f"directions; error = max over (\u03b80, \u03b8az0, \u03b8az90) of |delivered \u2212 commanded|",
                  fontsize=12)
     return fig
@@ -238,47 +285,79 @@ def _constraint_label(kind, index):
     }.get(kind, f"{kind} {index}")
 
 
-def workspace(data: dict):
-    """Polar plot of the true cyclic limit, one curve per collective, and the
-    zero-collective limit marked with its binding constraint."""
-    _need(data, "grid", "rows", "zero_collective", "collective_range")
-    from matplotlib import colormaps, colors
+def _limits_from_json(rows, shape, with_collective=True):
+    """A list of limit objects of the workspace JSON as cyclic_limit arrays."""
+    arr = lambda key, f=float: np.array([f(r[key]) for r in rows]).reshape(shape)  # noqa: E731
+    out = {"direction": arr("direction"), "max_cyclic": arr("max_cyclic"), "constraint": arr("constraint", str),
+           "index": arr("index", int)}
+    if with_collective:
+        out["collective"] = arr("collective")
+    return out
 
+
+def _workspace_from_json(data):
+    """The JSON of swash workspace as the result of swashplate.cyclic_workspace."""
+    _need(data, "grid", "rows", "zero_collective", "collective_range")
     g = data["grid"]
     nc, nd = int(g["collective_steps"]), int(g["directions"])
+    if len(data["rows"]) != nc * nd:
+        raise InputError(f"{len(data['rows'])} rows for a {nc} x {nd} grid")
+    z = data["zero_collective"]
+    extreme = lambda e: {k: e[k] for k in ("max_cyclic", "direction", "constraint", "index")}  # noqa: E731
+    opts = _sp.WorkspaceOptions(collective_max=g["collective_max"], collective_steps=nc, directions=nd,
+                                variant=data.get("model", "exact"))
+    return {"options": opts, "servo_travel": np.array(data.get("servo_travel", []), dtype=float),
+            "collective_range": data["collective_range"], "rows": _limits_from_json(data["rows"], (nc, nd)),
+            "zero": _limits_from_json(z["rows"], (len(z["rows"]),), False), "zero_min": extreme(z["min"]),
+            "zero_max": extreme(z["max"])}
+
+
+def workspace(result=None, *, options=None, model=None):
+    """Polar plot of the true cyclic limit, one curve per collective, and the
+    zero-collective limit marked with its binding constraint.
+
+    result: what swashplate.cyclic_workspace returns, or the JSON of swash
+    workspace; None computes swashplate.cyclic_workspace(options, model=model)."""
+    if result is None:
+        result = _sp.cyclic_workspace(options, model=model)
+    elif _is_json(result):
+        result = _workspace_from_json(result)
+    data = result
+    from matplotlib import colormaps, colors
+
+    g = data["options"]
     rows = data["rows"]
-    if len(rows) != nc * nd:
-        raise InputError(f"{len(rows)} rows for a {nc} x {nd} grid")
+    nc = rows["max_cyclic"].shape[0]
     fig = _figure(15.0, 7.6)
     left = fig.add_subplot(1, 2, 1, projection="polar")
     right = fig.add_subplot(1, 2, 2, projection="polar")
-    cmax = g["collective_max"] * DEG or 1.0
+    cmax = g.collective_max * DEG or 1.0
     norm = colors.Normalize(-cmax, cmax)
     base = colormaps["plasma"]
     cmap = lambda x: base(0.85 * x)  # noqa: E731  (no pale yellow)
+    closed = lambda a, shift=0.0: np.append(a, a[0] + shift)  # noqa: E731
     for i in range(nc):
-        rr = rows[i * nd:(i + 1) * nd]
-        th = np.array([r["direction"] for r in rr] + [rr[0]["direction"] + 2 * math.pi])
-        rad = _deg([r["max_cyclic"] for r in rr] + [rr[0]["max_cyclic"]])
-        t0 = rr[0]["collective"] * DEG
+        th = closed(rows["direction"][i], 2 * math.pi)
+        rad = _deg(closed(rows["max_cyclic"][i]))
+        t0 = rows["collective"][i, 0] * DEG
         left.plot(th, rad, color=cmap(norm(t0)), lw=1.5, label=f"\u03b80 = {t0:+.1f}\u00b0")
-    z = data["zero_collective"]["rows"]
-    th0 = np.array([r["direction"] for r in z] + [z[0]["direction"] + 2 * math.pi])
-    r0 = _deg([r["max_cyclic"] for r in z] + [z[0]["max_cyclic"]])
+    z = data["zero"]
+    th0 = closed(z["direction"], 2 * math.pi)
+    r0 = _deg(closed(z["max_cyclic"]))
     left.plot(th0, r0, "k--", lw=1.4, label="\u03b80 = 0 exactly")
     left.set_title("largest cyclic in each direction, one curve per collective", fontsize=11, pad=18)
     left.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), title="collective", title_fontsize=8)
 
     right.plot(th0, r0, color="0.5", lw=1.0, zorder=1)
     groups = {}
-    for r in z:
-        groups.setdefault((r["constraint"], int(r["index"])), []).append(r)
+    for k in range(len(z["direction"])):
+        groups.setdefault((str(z["constraint"][k]), int(z["index"][k])), []).append(k)
     markers = {"servo_max": "^", "servo_min": "v", "lower_rod": "s", "upper_rod": "D", "none": "o"}
-    for (kind, idx), rr in sorted(groups.items(), key=lambda kv: (kv[0][1], kv[0][0])):
-        color = SERVO_COLORS[idx - 1] if kind.startswith("servo") and 1 <= idx <= 3 else "k"
-        right.scatter([r["direction"] for r in rr], _deg([r["max_cyclic"] for r in rr]), s=22, zorder=3,
+    for (kind, idx), ks in sorted(groups.items(), key=lambda kv: (kv[0][1], kv[0][0])):
+        color = SERVO_COLORS[idx - 1] if kind.startswith("servo") and 1 <= idx <= len(SERVO_COLORS) else "k"
+        right.scatter(z["direction"][ks], _deg(z["max_cyclic"][ks]), s=22, zorder=3,
                       marker=markers.get(kind, "o"), color=color, label=_constraint_label(kind, idx))
-    zmin, zmax = data["zero_collective"]["min"], data["zero_collective"]["max"]
+    zmin, zmax = data["zero_min"], data["zero_max"]
     for e, what in ((zmin, "min"), (zmax, "max")):
         # the label outside the curve, along the ray
         right.annotate(f"{what} {e['max_cyclic'] * DEG:.2f}\u00b0\nat {e['direction'] * DEG:.0f}\u00b0",
@@ -290,8 +369,7 @@ def workspace(data: dict):
     right.set_title("zero collective: the limit and the constraint that binds there", fontsize=11, pad=18)
     right.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), title="binding constraint",
                  title_fontsize=8)
-    rmax = max(float(np.nanmax(r0)),
-               max(float(np.nanmax(_deg([r["max_cyclic"] for r in rows]))), 1e-3)) * 1.08
+    rmax = max(float(np.nanmax(r0)), max(float(np.nanmax(_deg(rows["max_cyclic"]))), 1e-3)) * 1.08
     for ax in (left, right):
         ax.set_ylim(0, rmax)
         ax.set_rlabel_position(112.5)
@@ -300,7 +378,7 @@ def workspace(data: dict):
                       fontsize=9)
     cr = data["collective_range"]
     fig.suptitle("True cyclic limit: the largest cyclic the servos and rods reach, by direction "
-                 f"(exact mixer, closure: {data.get('model', 'exact')}, {_travel_text(data)})\n"
+                 f"(exact mixer, closure: {g.variant}, {_travel_text(data)})\n"
                  f"collective range at zero cyclic: {cr['min'] * DEG:.2f}\u00b0 "
                  f"({_constraint_label(cr['at_min']['constraint'], cr['at_min']['index'])}) to "
                  f"{cr['max'] * DEG:+.2f}\u00b0 "
@@ -310,15 +388,48 @@ def workspace(data: dict):
 
 # ---------------------------------------------------------------- pitch-curve
 
-def pitch_curve(data: dict):
-    """theta_b1, theta_b2 over a revolution with the commanded and delivered
-    collective and cyclic, and the harmonic content of theta_b1."""
+def _pitch_curve_from_json(data):
+    """The JSON of swash pitch-curve as the result of pitch_curve(command=...)'s computation."""
     _need(data, "input", "harmonics", "samples")
     s = data["samples"]
-    psi = np.array([x["azimuth"] for x in s])
-    b1, b2 = np.array([x["theta_b1"] for x in s]), np.array([x["theta_b2"] for x in s])
-    cmd, h = data["input"], data["harmonics"]
-    c0, c90 = cmd["az0"] - cmd["collective"], cmd["az90"] - cmd["collective"]
+    curve = dict(data["harmonics"])
+    curve["amplitude"] = np.array(curve["amplitude"], dtype=float)
+    for key in ("azimuth", "theta_b1", "theta_b2"):
+        curve[key] = np.array([x[key] for x in s], dtype=float)
+    cmd = data["input"]
+    return {"command": np.array([cmd["collective"], cmd["az0"], cmd["az90"]], dtype=float),
+            "mixer": data.get("mixer", "exact"), "closure": data.get("closure", "exact"), "curve": curve}
+
+
+def _wrap(a):
+    return (a + math.pi) % (2 * math.pi) - math.pi if a <= -math.pi or a > math.pi else a
+
+
+def pitch_curve(result=None, *, command=None, samples=72, mixer="exact", closure="exact", model=None):
+    """theta_b1, theta_b2 over a revolution with the commanded and delivered
+    collective and cyclic, and the harmonic content of theta_b1.
+
+    command: (collective, az0, az90) in rad, computed with swashplate.pitch_curve
+    (samples, mixer, closure and model as there); or result: the JSON of swash
+    pitch-curve."""
+    if result is None:
+        if command is None:
+            raise InputError("pitch_curve needs a command (collective, az0, az90) or a result")
+        c = np.asarray(command, dtype=float)
+        result = {"command": c, "mixer": mixer, "closure": closure,
+                  "curve": _sp.pitch_curve(c, samples=samples, mixer=mixer, closure=closure, model=model)}
+    elif _is_json(result):
+        result = _pitch_curve_from_json(result)
+    data = result
+    h = data["curve"]
+    psi, b1, b2 = h["azimuth"], h["theta_b1"], h["theta_b2"]
+    t0, az0, az90 = (float(v) for v in data["command"])
+    c0, c90 = az0 - t0, az90 - t0
+    amp = math.hypot(c0, c90)
+    cmd = {"collective": t0, "az0": az0, "az90": az90, "cyclic": amp, "direction": math.atan2(c90, c0)}
+    err = {"collective": h["collective"] - t0, "cyclic_amplitude": h["cyclic_amplitude"] - amp,
+           "cyclic_phase": _wrap(h["cyclic_phase"] - cmd["direction"]) if amp > 0 and h["cyclic_amplitude"] > 0
+           else 0.0}
     fine = np.linspace(0, 2 * math.pi, 721)
     commanded = cmd["collective"] + c0 * np.cos(fine) + c90 * np.sin(fine)
     delivered = h["collective"] + h["cyclic_cos"] * np.cos(fine) + h["cyclic_sin"] * np.sin(fine)
@@ -375,7 +486,6 @@ def pitch_curve(data: dict):
                   f"{h['higher_rms'] * DEG:.4f}\u00b0", fontsize=10)
     har.grid(alpha=0.3, axis="y")
 
-    err = data.get("error", {})
     fig.suptitle(
         "Blade pitch over one revolution: commanded vs delivered "
         f"(mixer {data.get('mixer', 'exact')}, closure {data.get('closure', 'exact')})\n"
@@ -401,25 +511,86 @@ def _state_text(st):
     return txt
 
 
-def servo_loads(data: dict):
-    """Worst torque per servo (N mm, kg cm) with its state; by rotor speed and
-    by blade-moment amplitude when the JSON has the breakdown."""
+def _servo_loads_from_json(data):
+    """The JSON of swash servo-loads as the result of servo_loads's computation."""
     _need(data, "grid", "counts", "servos")
+    sv = data["servos"]
+    g = data["grid"]
+    grid = _sp.SizingGrid(**{k: g[k] for k in ("collective_max", "cyclic_max", "rpm_min", "rpm_max",
+                                                "blade_moment_max", "servo_rate_max", "servo_accel_max")},
+                          **{k: int(g[k]) for k in ("collective_steps", "cyclic_steps", "directions", "rpm_steps",
+                                                     "azimuths", "moment_steps", "threads")},
+                          variant=data.get("model", "exact"))
+    state = {k: np.array([s["state"][k] for s in sv], dtype=float) for k in sv[0]["state"]} if sv else {}
+    out = {"grid": grid, "found": np.array([bool(s["found"]) for s in sv]),
+           "torque": np.array([s["torque"] for s in sv], dtype=float),
+           "torque_kgcm": np.array([s["torque_kgcm"] for s in sv], dtype=float), "state": state,
+           **{k: data["counts"][k] for k in ("commands", "unreachable_commands", "states", "failed")}}
+    if "by_rpm" in data and "by_moment" in data:
+        out["by_rpm"] = {"rpm": np.array([r["rpm"] for r in data["by_rpm"]], dtype=float),
+                         "torque": np.array([r["torque"] for r in data["by_rpm"]], dtype=float)}
+        out["by_moment"] = {"blade_moment_max": np.array([r["blade_moment_max"] for r in data["by_moment"]],
+                                                         dtype=float),
+                            "torque": np.array([r["torque"] for r in data["by_moment"]], dtype=float)}
+    return out
+
+
+def servo_loads_breakdown(grid=None, *, model=None):
+    """What the worst case is made of: the worst torques with one rotor speed
+    at a time ({'rpm': (k,), 'torque': (k, n)}) and with the blade-moment
+    amplitude scaled 0, M/4, ..., M ({'blade_moment_max', 'torque'}), each by
+    swashplate.size_servos on the grid (None: the defaults) changed so."""
+    g = _sp.SizingGrid() if grid is None else grid
+    rpms = [g.rpm_min] if g.rpm_steps == 1 else list(np.linspace(g.rpm_min, g.rpm_max, g.rpm_steps))
+    by_rpm = []
+    for r in rpms:
+        one = g.copy()
+        one.rpm_min = one.rpm_max = float(r)
+        one.rpm_steps = 1
+        by_rpm.append(_sp.size_servos(one, model=model)["torque"])
+    moments = [g.blade_moment_max * k / (MOMENT_LEVELS - 1) for k in range(MOMENT_LEVELS)]
+    by_moment = []
+    for mm in moments:
+        one = g.copy()
+        one.blade_moment_max = mm
+        if mm == 0:
+            one.moment_steps = 1
+        by_moment.append(_sp.size_servos(one, model=model)["torque"])
+    return {"by_rpm": {"rpm": np.array(rpms, dtype=float), "torque": np.array(by_rpm)},
+            "by_moment": {"blade_moment_max": np.array(moments), "torque": np.array(by_moment)}}
+
+
+def servo_loads(result=None, *, grid=None, model=None, breakdown=True):
+    """Worst torque per servo (N mm, kg cm) with its state; by rotor speed and
+    by blade-moment amplitude when the result has the breakdown.
+
+    result: what swashplate.size_servos returns (with the keys of
+    servo_loads_breakdown() added for the side panels), or the JSON of swash
+    servo-loads; None computes swashplate.size_servos(grid, model=model) and,
+    with breakdown=True, servo_loads_breakdown(grid, model=model)."""
+    if result is None:
+        result = _sp.size_servos(grid, model=model)
+        if breakdown:
+            result.update(servo_loads_breakdown(grid, model=model))
+    elif _is_json(result):
+        result = _servo_loads_from_json(result)
+    data = result
     breakdown = "by_rpm" in data and "by_moment" in data
     fig = _figure(16.0 if breakdown else 8.0, 6.6)
     grid = fig.add_gridspec(1, 3 if breakdown else 1, width_ratios=(1.3, 1, 1) if breakdown else None)
     bars = fig.add_subplot(grid[0, 0])
-    sv = data["servos"]
-    t = np.array([abs(s["torque"]) for s in sv]) * NMM
-    x = np.arange(1, len(sv) + 1)
-    bars.bar(x, t, color=SERVO_COLORS[:len(sv)], width=0.6)
-    for xi, s, ti in zip(x, sv, t):
-        if not s["found"]:
+    n_servos = len(data["torque"])
+    t = np.abs(np.asarray(data["torque"], dtype=float)) * NMM
+    x = np.arange(1, n_servos + 1)
+    bars.bar(x, t, color=[SERVO_COLORS[i % len(SERVO_COLORS)] for i in range(n_servos)], width=0.6)
+    for i, (xi, ti) in enumerate(zip(x, t)):
+        if not data["found"][i]:
             bars.text(xi, 0, "no reachable state", ha="center", va="bottom", fontsize=8)
             continue
-        bars.text(xi, ti * 0.5, f"{ti:.0f} N mm\n= {abs(s['torque_kgcm']):.2f} kg cm", ha="center", va="center",
-                  fontsize=10, color="w", fontweight="bold")
-        bars.text(xi, ti * 1.02, _state_text(s["state"]), ha="center", va="bottom", fontsize=8)
+        bars.text(xi, ti * 0.5, f"{ti:.0f} N mm\n= {abs(data['torque_kgcm'][i]):.2f} kg cm", ha="center",
+                  va="center", fontsize=10, color="w", fontweight="bold")
+        bars.text(xi, ti * 1.02, _state_text({k: v[i] for k, v in data["state"].items()}), ha="center",
+                  va="bottom", fontsize=8)
     bars.set_xticks(x, [f"servo {i}" for i in x])
     bars.set_ylabel("worst |torque| (N mm)")
     top = max(float(t.max()), 1e-9) * 1.6
@@ -430,15 +601,14 @@ def servo_loads(data: dict):
     bars.grid(alpha=0.3, axis="y")
     if breakdown:
         by_rpm, by_m = fig.add_subplot(grid[0, 1]), fig.add_subplot(grid[0, 2])
-        rpm = [r["rpm"] for r in data["by_rpm"]]
-        mom = [r["blade_moment_max"] for r in data["by_moment"]]
-        # the three servos are nearly equal: different dashes and markers keep each visible
+        rpm, mom = data["by_rpm"]["rpm"], data["by_moment"]["blade_moment_max"]
+        # the servos are nearly equal: different dashes and markers keep each visible
         styles = (dict(ls="-", marker="o", ms=7), dict(ls="--", marker="s", ms=5), dict(ls=":", marker="^", ms=5))
-        for i in range(3):
-            by_rpm.plot(rpm, [abs(r["torque"][i]) * NMM for r in data["by_rpm"]], color=SERVO_COLORS[i], lw=1.6,
-                        label=f"servo {i + 1}", **styles[i])
-            by_m.plot(mom, [abs(r["torque"][i]) * NMM for r in data["by_moment"]], color=SERVO_COLORS[i], lw=1.6,
-                      label=f"servo {i + 1}", **styles[i])
+        for i in range(n_servos):
+            style = dict(color=SERVO_COLORS[i % len(SERVO_COLORS)], lw=1.6, label=f"servo {i + 1}",
+                         **styles[i % len(styles)])
+            by_rpm.plot(rpm, np.abs(data["by_rpm"]["torque"][:, i]) * NMM, **style)
+            by_m.plot(mom, np.abs(data["by_moment"]["torque"][:, i]) * NMM, **style)
         by_rpm.set_xlabel("rotor speed (rpm)")
         by_rpm.set_title("worst torque at each rotor speed\n(every command, azimuth and blade moment)", fontsize=10)
         by_m.set_xlabel("blade-moment amplitude M: M_b1, M_b2 in [\u2212M, M] (N m)")
@@ -451,15 +621,15 @@ def servo_loads(data: dict):
             ax.legend(fontsize=8, loc="lower right")
             s2 = ax.secondary_yaxis("right", functions=(lambda v: v / NMM / KGCM, lambda v: v * NMM * KGCM))
             s2.set_ylabel("(kg cm)")
-    g, n = data["grid"], data["counts"]
+    g, n = data["grid"], data
     extra = ""
-    if g["servo_rate_max"] or g["servo_accel_max"]:
-        extra = f", servo rates \u00b1{g['servo_rate_max']:g} rad/s, accelerations \u00b1{g['servo_accel_max']:g} rad/s\u00b2"
+    if g.servo_rate_max or g.servo_accel_max:
+        extra = f", servo rates \u00b1{g.servo_rate_max:g} rad/s, accelerations \u00b1{g.servo_accel_max:g} rad/s\u00b2"
     fig.suptitle(
-        f"Servo sizing: worst servo torque over {n['states']} steady states (closure: {data.get('model', 'exact')})\n"
-        f"collective \u00b1{g['collective_max'] * DEG:g}\u00b0, cyclic 0\u2026{g['cyclic_max'] * DEG:g}\u00b0 "
-        f"\u00d7 {g['directions']} directions, {g['rpm_min']:g}\u2013{g['rpm_max']:g} rpm, "
-        f"{g['azimuths']} azimuths, |M_b| \u2264 {g['blade_moment_max']:g} N m{extra}"
+        f"Servo sizing: worst servo torque over {n['states']} steady states (closure: {g.variant})\n"
+        f"collective \u00b1{g.collective_max * DEG:g}\u00b0, cyclic 0\u2026{g.cyclic_max * DEG:g}\u00b0 "
+        f"\u00d7 {g.directions} directions, {g.rpm_min:g}\u2013{g.rpm_max:g} rpm, "
+        f"{g.azimuths} azimuths, |M_b| \u2264 {g.blade_moment_max:g} N m{extra}"
         + (f"; {n['unreachable_commands']} commands unreachable" if n["unreachable_commands"] else "")
         + (f"; {n['failed']} states failed" if n["failed"] else ""),
         fontsize=12)
@@ -468,10 +638,12 @@ def servo_loads(data: dict):
 
 PLOTS = {"compare-mixers": compare_mixers, "workspace": workspace, "pitch-curve": pitch_curve,
          "servo-loads": servo_loads}
+FROM_JSON = {"compare-mixers": _compare_from_json, "workspace": _workspace_from_json,
+             "pitch-curve": _pitch_curve_from_json, "servo-loads": _servo_loads_from_json}
 
 
 def draw(kind: str, data: dict):
-    """The figure of `kind` (a swash command name) for its JSON `data`."""
+    """The figure of `kind` (a swash command name) for its JSON `data` (what swash --plot passes)."""
     kind = kind.replace("_", "-")
     if kind not in PLOTS:
         raise InputError(f"unknown plot '{kind}' (expected one of: {', '.join(KINDS)})")
@@ -480,7 +652,7 @@ def draw(kind: str, data: dict):
     if data.get("command", kind) != kind:
         raise InputError(f"the JSON is the output of swash {data['command']}, not of swash {kind}")
     try:
-        return PLOTS[kind](data)
+        return PLOTS[kind](FROM_JSON[kind](data))
     except (KeyError, IndexError, TypeError) as e:
         raise InputError(f"the JSON does not have what the {kind} plot needs ({type(e).__name__}: {e})") from e
 
