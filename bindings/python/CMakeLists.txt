@@ -92,12 +92,26 @@ install(FILES ${_swashplate_py_sources} DESTINATION ${SWASHPLATE_PYTHON_INSTALL_
 # ---------------------------------------------------------------- tests
 if(SWASHPLATE_BUILD_TESTS)
   set(_swashplate_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+  # What tests/python compares the module with (each skipped when not built):
+  # swash and flight_report (test_flight.py, test_error_table.py), and the C
+  # API's static libraries with the compilers (test_error_table.py compiles a
+  # tiny C program against swashplate.h).
+  set(_swashplate_pytest_env ${_swashplate_py_env}
+      "SWASHPLATE_C_COMPILER=${CMAKE_C_COMPILER}" "SWASHPLATE_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+      "SWASHPLATE_C_LIBS=$<TARGET_FILE:swashplate_c>:$<TARGET_FILE:swashplate_core>")
+  if(TARGET swash)
+    list(APPEND _swashplate_pytest_env "SWASHPLATE_SWASH=$<TARGET_FILE:swash>")
+  endif()
+  if(TARGET flight_report)
+    list(APPEND _swashplate_pytest_env "SWASHPLATE_FLIGHT_REPORT=$<TARGET_FILE:flight_report>")
+  endif()
   add_test(NAME pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
   # The paper's Figures 7-11, written into a temporary directory and checked.
   add_test(NAME figures
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/check_figures.py)
-  set_tests_properties(pytest figures PROPERTIES ENVIRONMENT "${_swashplate_py_env}" LABELS python)
+  set_tests_properties(figures PROPERTIES ENVIRONMENT "${_swashplate_py_env}" LABELS python)
+  set_tests_properties(pytest PROPERTIES ENVIRONMENT "${_swashplate_pytest_env}" LABELS python)
   # cmake --install into a scratch prefix, then import from there only.
   add_test(NAME python.install
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/check_install.py ${CMAKE_COMMAND}
