@@ -1,9 +1,12 @@
-# Type stubs of the compiled extension swashplate._swashplate (written by hand;
-# python/tests/test_stubs.py checks that every name and parameter is here).
+# Type stubs of the compiled extension swashplate._swashplate (written by hand:
+# mypy's stubgen gives untyped *args/**kwargs for most of this module, see
+# docs/python.md; tests/python/test_stubs.py checks every name, parameter,
+# parameter kind and literal default against the module).
 # SI units and radians. Arrays: (...) is any leading shape, broadcast between
 # the inputs; a single evaluation returns floats where the result is a scalar.
 # errors="mask" returns (result, ok) with failing rows left at zero.
 
+import os
 from typing import Any, ClassVar, Literal, TypedDict, overload
 
 import numpy as np
@@ -12,6 +15,10 @@ from numpy.typing import ArrayLike, NDArray
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 VariantName = Literal["exact", "paper"]
+ArmName = Literal["none", "asin", "asin_sin"]
+ConstraintName = Literal["none", "servo_min", "servo_max", "lower_rod", "upper_rod", "other"]
+StrArray = NDArray[np.str_]
+IntArray = NDArray[np.int32]
 
 __version__: str
 
@@ -48,7 +55,8 @@ class Error:
     def value(self) -> int: ...
 
 class KinematicsError(ValueError):
-    """A failed core status. code: the Error; index: the core's 1-based rod,
+    """The mechanism cannot do it: a failed core status of exit class
+    `mechanism`. code: the Error; index: the core's 1-based rod,
     blade, rocker, servo or input number (0: none); amount: how much (the
     signed rod mismatch in m, > 0 too long; the signed servo excess in rad;
     a condition number; a residual); row: the failing row of a batch (C order),
@@ -59,8 +67,19 @@ class KinematicsError(ValueError):
     amount: float
     row: int | None
 
-class ParamsError(ValueError):
-    """Raised by Model(params) when params fail validate(), and by Params.from_file/from_toml."""
+class InputError(ValueError):
+    """Bad input (the CLI's usage error): a non-finite number, a wrong shape, an
+    unknown option value, or a failed core status of exit class `input`
+    (code: the Error then, else None). Attributes as KinematicsError."""
+
+    code: Error | None
+    index: int
+    amount: float
+    row: int | None
+
+class ParamsError(InputError):
+    """Parameters that fail validate() (Model(params), a model= Params) or a bad
+    parameter file (Params.from_file/from_toml)."""
 
     issues: list[tuple[str, str]]
 
@@ -146,7 +165,7 @@ class Params:
     @staticmethod
     def table1() -> Params: ...
     @staticmethod
-    def from_file(path: str, allow_missing: bool = False) -> Params: ...
+    def from_file(path: str | bytes | os.PathLike[str] | os.PathLike[bytes], allow_missing: bool = False) -> Params: ...
     @staticmethod
     def from_toml(text: str, allow_missing: bool = False) -> Params: ...
     def to_toml(self, comments: bool = True) -> str: ...
@@ -186,26 +205,29 @@ class Model:
     @property
     def servo_max(self) -> FloatArray: ...
 
+#: Every model= argument: a Model, a Params (a model built for the call) or None (Table 1).
+ModelLike = Model | Params | None
+
 # ---------------------------------------------------------------- NR-SM
 
 @overload
-def servo_angles(pose: ArrayLike, *, model: Model | None = None, errors: Literal["raise"] = "raise") -> FloatArray: ...
+def servo_angles(pose: ArrayLike, *, model: ModelLike = None, errors: Literal["raise"] = "raise") -> FloatArray: ...
 @overload
 def servo_angles(
-    pose: ArrayLike, *, model: Model | None = None, errors: Literal["mask"]
+    pose: ArrayLike, *, model: ModelLike = None, errors: Literal["mask"]
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
-def direct_kinematics(phi: ArrayLike, *, model: Model | None = None, errors: Literal["raise"] = "raise") -> FloatArray: ...
+def direct_kinematics(phi: ArrayLike, *, model: ModelLike = None, errors: Literal["raise"] = "raise") -> FloatArray: ...
 @overload
 def direct_kinematics(
-    phi: ArrayLike, *, model: Model | None = None, errors: Literal["mask"]
+    phi: ArrayLike, *, model: ModelLike = None, errors: Literal["mask"]
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
 def track_pose(
     phi: ArrayLike,
     seed: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     max_iterations: int = 20,
     errors: Literal["raise"] = "raise",
     return_iterations: Literal[False] = False,
@@ -215,7 +237,7 @@ def track_pose(
     phi: ArrayLike,
     seed: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     max_iterations: int = 20,
     errors: Literal["raise"] = "raise",
     return_iterations: Literal[True],
@@ -225,7 +247,7 @@ def track_pose(
     phi: ArrayLike,
     seed: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     max_iterations: int = 20,
     errors: Literal["mask"],
     return_iterations: bool = False,
@@ -237,16 +259,16 @@ class AssemblyModesResult(TypedDict):
     polynomial_degree: int
 
 def assembly_modes(
-    phi: ArrayLike, *, model: Model | None = None
+    phi: ArrayLike, *, model: ModelLike = None
 ) -> AssemblyModesResult | list[AssemblyModesResult]: ...
-def assembly_resultant(phi: ArrayLike, alpha: ArrayLike, *, model: Model | None = None) -> FloatArray | float: ...
-def closure_residual(pose: ArrayLike, phi: ArrayLike, *, model: Model | None = None) -> FloatArray: ...
+def assembly_resultant(phi: ArrayLike, alpha: ArrayLike, *, model: ModelLike = None) -> FloatArray | float: ...
+def closure_residual(pose: ArrayLike, phi: ArrayLike, *, model: ModelLike = None) -> FloatArray: ...
 @overload
 def nr_jacobian(
     pose: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
     return_condition: Literal[False] = False,
 ) -> FloatArray: ...
@@ -255,7 +277,7 @@ def nr_jacobian(
     pose: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
     return_condition: Literal[True],
 ) -> tuple[FloatArray, FloatArray | float]: ...
@@ -264,7 +286,7 @@ def nr_jacobian(
     pose: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
     return_condition: bool = False,
 ) -> tuple[Any, BoolArray | bool]: ...
@@ -274,7 +296,7 @@ def nr_bias(
     x_dot: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
 @overload
@@ -283,7 +305,7 @@ def nr_bias(
     x_dot: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
@@ -292,7 +314,7 @@ def nr_pose_rates(
     phi_dot: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
 @overload
@@ -301,7 +323,7 @@ def nr_pose_rates(
     phi_dot: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
@@ -311,7 +333,7 @@ def nr_pose_accelerations(
     phi_ddot: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> tuple[FloatArray, FloatArray]: ...
 @overload
@@ -321,7 +343,7 @@ def nr_pose_accelerations(
     phi_ddot: ArrayLike,
     phi: ArrayLike | None = None,
     *,
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[tuple[FloatArray, FloatArray], BoolArray | bool]: ...
 
@@ -333,7 +355,7 @@ def blade_pitch(
     azimuth: ArrayLike,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
 @overload
@@ -342,7 +364,7 @@ def blade_pitch(
     azimuth: ArrayLike,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
@@ -351,7 +373,7 @@ def rotor_jacobian(
     azimuth: ArrayLike,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
 @overload
@@ -360,7 +382,7 @@ def rotor_jacobian(
     azimuth: ArrayLike,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
@@ -371,7 +393,7 @@ def rotor_bias(
     azimuth_rate: ArrayLike,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
 @overload
@@ -382,7 +404,7 @@ def rotor_bias(
     azimuth_rate: ArrayLike,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 
@@ -395,7 +417,7 @@ def plate_pose(
     az90: ArrayLike | None = None,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
 @overload
@@ -405,7 +427,7 @@ def plate_pose(
     az90: ArrayLike | None = None,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
@@ -415,7 +437,7 @@ def mix(
     az90: ArrayLike | None = None,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
     return_pose: Literal[False] = False,
 ) -> FloatArray: ...
@@ -426,7 +448,7 @@ def mix(
     az90: ArrayLike | None = None,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["raise"] = "raise",
     return_pose: Literal[True],
 ) -> tuple[FloatArray, FloatArray]: ...
@@ -437,7 +459,7 @@ def mix(
     az90: ArrayLike | None = None,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     errors: Literal["mask"],
     return_pose: bool = False,
 ) -> tuple[Any, BoolArray | bool]: ...
@@ -490,8 +512,9 @@ def inverse_dynamics(
     moments: ArrayLike = (0.0, 0.0),
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     seed: ArrayLike | None = None,
+    series: bool = False,
     errors: Literal["raise"] = "raise",
 ) -> DynamicsResult: ...
 @overload
@@ -502,8 +525,9 @@ def inverse_dynamics(
     moments: ArrayLike = (0.0, 0.0),
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     seed: ArrayLike | None = None,
+    series: bool = False,
     errors: Literal["mask"],
 ) -> tuple[DynamicsResult, BoolArray | bool]: ...
 @overload
@@ -513,8 +537,9 @@ def dependent_motion(
     qdd: ArrayLike,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     seed: ArrayLike | None = None,
+    series: bool = False,
     errors: Literal["raise"] = "raise",
 ) -> Motion: ...
 @overload
@@ -524,8 +549,9 @@ def dependent_motion(
     qdd: ArrayLike,
     *,
     variant: VariantName = "exact",
-    model: Model | None = None,
+    model: ModelLike = None,
     seed: ArrayLike | None = None,
+    series: bool = False,
     errors: Literal["mask"],
 ) -> tuple[Motion, BoolArray | bool]: ...
 
@@ -582,5 +608,357 @@ class Scenario:
     def __deepcopy__(self, memo: dict[Any, Any]) -> Scenario: ...
 
 def simulate(
-    scenario: Scenario | None = None, variant: VariantName = "exact", *, model: Model | None = None
+    scenario: Scenario | None = None, variant: VariantName = "exact", *, model: ModelLike = None
 ) -> SimulationResult: ...
+
+# ---------------------------------------------------------------- flight (docs/flight.md)
+# Options: keyword-only constructors whose defaults are the C++ structs' (shown as ...).
+
+class WorkspaceOptions:
+    collective_max: float
+    collective_steps: int
+    directions: int
+    search_max: float
+    scan_step: float
+    tolerance: float
+    variant: VariantName
+    def __init__(
+        self,
+        *,
+        collective_max: float = ...,
+        collective_steps: int = ...,
+        directions: int = ...,
+        search_max: float = ...,
+        scan_step: float = ...,
+        tolerance: float = ...,
+        variant: VariantName = "exact",
+    ) -> None: ...
+    def copy(self) -> WorkspaceOptions: ...
+    def __copy__(self) -> WorkspaceOptions: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> WorkspaceOptions: ...
+
+class CompareOptions:
+    collective_max: float
+    collective_steps: int
+    cyclic_max: float
+    cyclic_steps: int
+    directions: int
+    variant: VariantName
+    def __init__(
+        self,
+        *,
+        collective_max: float = ...,
+        collective_steps: int = ...,
+        cyclic_max: float = ...,
+        cyclic_steps: int = ...,
+        directions: int = ...,
+        variant: VariantName = "exact",
+    ) -> None: ...
+    def copy(self) -> CompareOptions: ...
+    def __copy__(self) -> CompareOptions: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> CompareOptions: ...
+
+class SizingGrid:
+    collective_max: float
+    collective_steps: int
+    cyclic_max: float
+    cyclic_steps: int
+    directions: int
+    rpm_min: float
+    rpm_max: float
+    rpm_steps: int
+    azimuths: int
+    blade_moment_max: float
+    moment_steps: int
+    servo_rate_max: float
+    servo_accel_max: float
+    variant: VariantName
+    threads: int
+    def __init__(
+        self,
+        *,
+        collective_max: float = ...,
+        collective_steps: int = ...,
+        cyclic_max: float = ...,
+        cyclic_steps: int = ...,
+        directions: int = ...,
+        rpm_min: float = ...,
+        rpm_max: float = ...,
+        rpm_steps: int = ...,
+        azimuths: int = ...,
+        blade_moment_max: float = ...,
+        moment_steps: int = ...,
+        servo_rate_max: float = ...,
+        servo_accel_max: float = ...,
+        variant: VariantName = "exact",
+        threads: int = ...,
+    ) -> None: ...
+    def copy(self) -> SizingGrid: ...
+    def __copy__(self) -> SizingGrid: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> SizingGrid: ...
+
+class LinearMixer:
+    @property
+    def variant(self) -> VariantName: ...
+    @property
+    def about(self) -> FloatArray: ...
+    @property
+    def phi_about(self) -> FloatArray: ...
+    @property
+    def k(self) -> FloatArray: ...
+    @property
+    def flight_coefficients(self) -> FloatArray: ...
+    @property
+    def L(self) -> float: ...
+    def copy(self) -> LinearMixer: ...
+    def __copy__(self) -> LinearMixer: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> LinearMixer: ...
+
+class Feasibility(TypedDict):
+    feasible: BoolArray | bool
+    phi: FloatArray
+    constraint: StrArray | ConstraintName
+    index: IntArray | int
+
+@overload
+def command_feasible(
+    collective: ArrayLike,
+    az0: ArrayLike | None = None,
+    az90: ArrayLike | None = None,
+    *,
+    variant: VariantName = "exact",
+    model: ModelLike = None,
+    details: Literal[False] = False,
+) -> BoolArray | bool: ...
+@overload
+def command_feasible(
+    collective: ArrayLike,
+    az0: ArrayLike | None = None,
+    az90: ArrayLike | None = None,
+    *,
+    variant: VariantName = "exact",
+    model: ModelLike = None,
+    details: Literal[True],
+) -> Feasibility: ...
+
+class LimitedCommand(TypedDict):
+    command: FloatArray
+    servo: FloatArray
+    collective_scale: FloatArray | float
+    cyclic_scale: FloatArray | float
+    limited: BoolArray | bool
+    collective_clamped: BoolArray | bool
+    constraint: StrArray | ConstraintName
+    index: IntArray | int
+    collective_constraint: StrArray | ConstraintName
+    collective_index: IntArray | int
+
+@overload
+def limit_command(
+    collective: ArrayLike,
+    az0: ArrayLike | None = None,
+    az90: ArrayLike | None = None,
+    *,
+    variant: VariantName = "exact",
+    model: ModelLike = None,
+    iterations: int = ...,
+    errors: Literal["raise"] = "raise",
+) -> LimitedCommand: ...
+@overload
+def limit_command(
+    collective: ArrayLike,
+    az0: ArrayLike | None = None,
+    az90: ArrayLike | None = None,
+    *,
+    variant: VariantName = "exact",
+    model: ModelLike = None,
+    iterations: int = ...,
+    errors: Literal["mask"],
+) -> tuple[LimitedCommand, BoolArray | bool]: ...
+def linearize(*, variant: VariantName = "exact", about: ArrayLike | None = None, model: ModelLike = None) -> LinearMixer: ...
+@overload
+def linear_mix(
+    law: LinearMixer,
+    collective: ArrayLike,
+    az0: ArrayLike | None = None,
+    az90: ArrayLike | None = None,
+    *,
+    arm: ArmName = "none",
+    errors: Literal["raise"] = "raise",
+) -> FloatArray: ...
+@overload
+def linear_mix(
+    law: LinearMixer,
+    collective: ArrayLike,
+    az0: ArrayLike | None = None,
+    az90: ArrayLike | None = None,
+    *,
+    arm: ArmName = "none",
+    errors: Literal["mask"],
+) -> tuple[FloatArray, BoolArray | bool]: ...
+
+class PitchCurve(TypedDict):
+    azimuth: FloatArray
+    theta_b1: FloatArray
+    theta_b2: FloatArray
+    samples: int
+    harmonics: int
+    collective: float
+    cyclic_cos: float
+    cyclic_sin: float
+    cyclic_amplitude: float
+    cyclic_phase: float
+    amplitude: FloatArray
+    higher_rms: float
+    min: float
+    max: float
+
+def pitch_curve(
+    command: ArrayLike | None = None,
+    *,
+    pose: ArrayLike | None = None,
+    samples: int = 72,
+    mixer: VariantName = "exact",
+    closure: VariantName = "exact",
+    model: ModelLike = None,
+) -> PitchCurve: ...
+
+class ConstraintAt(TypedDict):
+    constraint: ConstraintName
+    index: int
+
+class CyclicLimits(TypedDict, total=False):
+    collective: FloatArray | float  # not in a workspace's 'zero' rows
+    direction: FloatArray | float
+    collective_feasible: BoolArray | bool
+    max_cyclic: FloatArray | float
+    unbounded: BoolArray | bool
+    constraint: StrArray | ConstraintName
+    index: IntArray | int
+
+class CollectiveRange(TypedDict):
+    min: float
+    max: float
+    at_min: ConstraintAt
+    at_max: ConstraintAt
+
+class DirectionExtreme(TypedDict):
+    max_cyclic: float
+    direction: float
+    constraint: ConstraintName
+    index: int
+
+class CyclicWorkspace(TypedDict):
+    options: WorkspaceOptions
+    servo_travel: FloatArray
+    collective_range: CollectiveRange
+    rows: CyclicLimits
+    zero: CyclicLimits
+    zero_min: DirectionExtreme
+    zero_max: DirectionExtreme
+
+def cyclic_limit(
+    collective: ArrayLike, direction: ArrayLike, options: WorkspaceOptions | None = None, *, model: ModelLike = None
+) -> CyclicLimits: ...
+def collective_range(options: WorkspaceOptions | None = None, *, model: ModelLike = None) -> CollectiveRange: ...
+def cyclic_workspace(options: WorkspaceOptions | None = None, *, model: ModelLike = None) -> CyclicWorkspace: ...
+
+class SizingStates(TypedDict):
+    command: FloatArray
+    cyclic: FloatArray
+    direction: FloatArray
+    rpm: FloatArray
+    azimuth: FloatArray
+    loads: FloatArray
+    phi: FloatArray
+    servo_rate: FloatArray
+    servo_accel: FloatArray
+
+class ServoSizing(TypedDict):
+    grid: SizingGrid
+    found: BoolArray
+    torque: FloatArray
+    torque_kgcm: FloatArray
+    state: SizingStates
+    commands: int
+    unreachable_commands: int
+    states: int
+    failed: int
+    first_failure: KinematicsError | InputError | None
+
+def size_servos(grid: SizingGrid | None = None, *, model: ModelLike = None) -> ServoSizing: ...
+@overload
+def sizing_torques(
+    command: ArrayLike,
+    rpm: ArrayLike,
+    azimuth: ArrayLike,
+    loads: ArrayLike = (0.0, 0.0),
+    servo_rate: ArrayLike = (0.0, 0.0, 0.0),
+    servo_accel: ArrayLike = (0.0, 0.0, 0.0),
+    *,
+    variant: VariantName = "exact",
+    model: ModelLike = None,
+    errors: Literal["raise"] = "raise",
+) -> FloatArray: ...
+@overload
+def sizing_torques(
+    command: ArrayLike,
+    rpm: ArrayLike,
+    azimuth: ArrayLike,
+    loads: ArrayLike = (0.0, 0.0),
+    servo_rate: ArrayLike = (0.0, 0.0, 0.0),
+    servo_accel: ArrayLike = (0.0, 0.0, 0.0),
+    *,
+    variant: VariantName = "exact",
+    model: ModelLike = None,
+    errors: Literal["mask"],
+) -> tuple[FloatArray, BoolArray | bool]: ...
+
+class LawRows(TypedDict):
+    status: NDArray[np.uint8]
+    within_travel: BoolArray
+    phi: FloatArray
+    pose: FloatArray
+    delivered: FloatArray
+    error: FloatArray
+    error_max: FloatArray
+
+ComparisonRows = TypedDict(
+    "ComparisonRows",
+    {
+        "command": FloatArray,
+        "cyclic": FloatArray,
+        "direction": FloatArray,
+        "reachable": BoolArray,
+        "exact": LawRows,
+        "linear": LawRows,
+        "linear_arm": LawRows,
+        "linear_arm_horn": LawRows,
+    },
+)
+
+class LawSummary(TypedDict):
+    error_max: float
+    row: int
+    rows: int
+    outside_travel: int
+    collective_from_cyclic: float
+    cyclic_from_collective: float
+
+class PlateDrop(TypedDict):
+    cyclic: FloatArray
+    h_exact: FloatArray
+    h_linear: FloatArray
+    h_arm: FloatArray
+    h_arm_horn: FloatArray
+    samples: NDArray[np.int64]
+
+class MixerComparison(TypedDict):
+    options: CompareOptions
+    law: LinearMixer
+    servo_travel: FloatArray
+    rows: ComparisonRows
+    summary: dict[str, LawSummary]
+    plate_drop: PlateDrop
+
+def compare_mixers(options: CompareOptions | None = None, *, model: ModelLike = None) -> MixerComparison: ...
