@@ -90,6 +90,11 @@ NON_FINITE_CALLS = {
     "tilt_angles": ([np.nan, 0, 0],),
     "euler_from_tilt": ([0, np.nan],),
     "slope": ([0, 0, 0], np.inf),
+    "command_feasible": ([np.nan, 0, 0],),
+    "limit_command": ([0, 0, np.inf],),
+    "pitch_curve": ([0, np.nan, 0],),
+    "cyclic_limit": (np.nan, 0.0),
+    "sizing_torques": ([0, 0, 0], 1500.0, np.nan),
 }
 
 
@@ -122,6 +127,12 @@ def _scenario(**fields):
 # Functions whose inputs are objects or options: (args, kwargs).
 NON_FINITE_EXTRA = {
     "simulate": ((_scenario(rotor_speed=np.nan),), {}),
+    "linearize": ((), {"about": [0, np.nan, 0]}),
+    "linear_mix": ((sp.linearize(), [0, np.nan, 0]), {}),
+    "collective_range": ((sp.WorkspaceOptions(scan_step=np.nan),), {}),
+    "cyclic_workspace": ((sp.WorkspaceOptions(collective_max=np.inf),), {}),
+    "size_servos": ((sp.SizingGrid(rpm_max=np.nan),), {}),
+    "compare_mixers": ((sp.CompareOptions(cyclic_max=np.nan),), {}),
 }
 
 

@@ -143,6 +143,17 @@ MODEL_CALLS = {
     "inverse_dynamics": ((Q, [1, 1, 1, 15], [1, 1, 1, 0]), {}),
     "dependent_motion": ((Q, [1, 1, 1, 15], [1, 1, 1, 0]), {}),
     "simulate": ((), {}),
+    "command_feasible": ((CMD,), {"details": True}),
+    "limit_command": (([0.3, 1.2, 0.1],), {}),
+    "linearize": ((), {}),
+    "pitch_curve": ((CMD,), {}),
+    "cyclic_limit": ((0.0, [0.5, 2.0]), {}),
+    "collective_range": ((sp.WorkspaceOptions(scan_step=0.02),), {}),
+    "cyclic_workspace": ((sp.WorkspaceOptions(collective_steps=1, directions=4, scan_step=0.02),), {}),
+    "size_servos": ((sp.SizingGrid(collective_steps=1, cyclic_steps=1, rpm_steps=1, azimuths=2, moment_steps=1),),
+                    {}),
+    "sizing_torques": ((CMD, 1500.0, 0.3), {}),
+    "compare_mixers": ((sp.CompareOptions(collective_steps=1, cyclic_steps=2, directions=2),), {}),
 }
 
 
@@ -181,6 +192,10 @@ def _plain(r):
         return [_plain(v) for v in r]
     if isinstance(r, np.ndarray):
         return r.tolist()
+    if isinstance(r, sp.LinearMixer):
+        return _plain({"k": r.k, "about": r.about, "phi_about": r.phi_about, "L": r.L})
+    if isinstance(r, (sp.WorkspaceOptions, sp.CompareOptions, sp.SizingGrid)):
+        return repr(r)
     return r
 
 
