@@ -42,15 +42,33 @@ Array vector_array(const V& v) {
   return a;
 }
 
+template <class M>
+Array matrix(const M& k) {
+  Array a({py::ssize_t(k.rows()), py::ssize_t(k.cols())});
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    for (py::ssize_t j = 0; j < a.shape(1); ++j) a.mutable_data()[i * a.shape(1) + j] = k(i, j);
+  return a;
+}
+
 Array command_array(const PitchCommand<double>& c) { return vector_array(std::vector<double>{c.collective, c.az0, c.az90}); }
+
+// non_finite_input (index: 1 collective, 2 az0, 3 az90) for the functions
+// whose core counterpart does not report it.
+S check_finite(const PitchCommand<double>& c) {
+  const double in[3] = {c.collective, c.az0, c.az90};
+  for (int i = 0; i < 3; ++i)
+    if (!std::isfinite(in[i])) return S::fail(Error::non_finite_input, i + 1);
+  return S::success();
+}
 
 PitchCommand<double> command_of(const py::object& c, const char* what) {
   const Batch b = broadcast({{c, 3, what}});
   if (!b.shape.empty()) raise_input(std::string(what) + " must be one command (3,), not a batch");
   const double* p = b.row(0, 0);
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(p[i])) raise_status(S::fail(Error::non_finite_input, i + 1), kCommandInputs);
-  return {p[0], p[1], p[2]};
+  const PitchCommand<double> cmd{p[0], p[1], p[2]};
+  const S s = check_finite(cmd);
+  if (!s) raise_status(s, kCommandInputs);
+  return cmd;
 }
 
 py::dict constraint_dict(const ActiveConstraint& a) {
@@ -227,24 +245,10 @@ void bind_options(py::module_& m) {
                                "the linearisation command (collective, az0, az90), rad")
         .def_property_readonly("phi_about", [](const LinearMixer<double>& l) { return vector_array(l.phi_about.phi); },
                                "phi* = mix(about), rad")
+        .def_property_readonly("k", [](const LinearMixer<double>& l) { return matrix(l.k); },
+                               "(n, 3): columns d phi / d theta_0, d theta_az0, d theta_az90 (rad/rad)")
         .def_property_readonly(
-            "k",
-            [](const LinearMixer<double>& l) {
-              Array a({py::ssize_t(l.k.rows()), py::ssize_t(l.k.cols())});
-              for (py::ssize_t i = 0; i < a.shape(0); ++i)
-                for (py::ssize_t j = 0; j < a.shape(1); ++j) a.mutable_data()[i * a.shape(1) + j] = l.k(i, j);
-              return a;
-            },
-            "(n, 3): columns d phi / d theta_0, d theta_az0, d theta_az90 (rad/rad)")
-        .def_property_readonly(
-            "flight_coefficients",
-            [](const LinearMixer<double>& l) {
-              const Mat3<double> f = l.flight_coefficients();
-              Array a({py::ssize_t(f.rows()), py::ssize_t(f.cols())});
-              for (py::ssize_t i = 0; i < a.shape(0); ++i)
-                for (py::ssize_t j = 0; j < a.shape(1); ++j) a.mutable_data()[i * a.shape(1) + j] = f(i, j);
-              return a;
-            },
+            "flight_coefficients", [](const LinearMixer<double>& l) { return matrix(l.flight_coefficients()); },
             "(n, 3): the same law for (theta_0, c_0, c_90), columns k_c + k_0 + k_90, k_0, k_90")
         .def_readonly("L", &LinearMixer<double>::L, "rocker length (m), the arm correction's scale")
         .def("__repr__", [](const LinearMixer<double>& l) {
@@ -496,6 +500,22 @@ T options_or_default(const py::object& o) {
   return o.is_none() ? T{} : o.cast<T>();
 }
 
+// An offline analysis analysis(model, options, out) run without the GIL;
+// its failure raised.
+template <class Out, class Options>
+Out run_offline(const Model<double>& m, const py::object& options,
+                Status<double> (*analysis)(const Model<double>&, const Options&, Out&)) {
+  const Options o = options_or_default<Options>(options);
+  Out out;
+  S s;
+  {
+    py::gil_scoped_release release;
+    s = analysis(m, o, out);
+  }
+  check(s);
+  return out;
+}
+
 }  // namespace
 
 void bind_flight(py::module_& m) {
@@ -518,9 +538,7 @@ void bind_flight(py::module_& m) {
         std::vector<const char*> kind(std::size_t(b.rows));
         run_rows(b, ErrorMode::raise, kCommandInputs, [&](py::ssize_t k) {
           const PitchCommand<double> c = command_at(b, k);
-          const double in[3] = {c.collective, c.az0, c.az90};
-          for (int i = 0; i < 3; ++i)
-            if (!std::isfinite(in[i])) return S::fail(Error::non_finite_input, i + 1);
+          if (const S f = check_finite(c); !f) return f;
           ServoAngles<double> p;
           ActiveConstraint why;
           feasible.mutable_data()[k] = command_feasible<double>(md, c, v, &p, &why);
@@ -636,9 +654,7 @@ void bind_flight(py::module_& m) {
         Mask ok;
         run_rows(b, mode, kCommandInputs, [&](py::ssize_t k) {
           const PitchCommand<double> c = command_at(b, k);
-          const double in[3] = {c.collective, c.az0, c.az90};
-          for (int i = 0; i < 3; ++i)
-            if (!std::isfinite(in[i])) return S::fail(Error::non_finite_input, i + 1);
+          if (const S f = check_finite(c); !f) return f;
           ServoAngles<double> phi;
           const S s = linear_mix(law, c, a, phi);
           if (s)
@@ -726,15 +742,7 @@ void bind_flight(py::module_& m) {
       "collective_range",
       [](const py::object& options, const py::object& model) {
         const ModelArg model_arg(model);
-        const WorkspaceOptions o = options_or_default<WorkspaceOptions>(options);
-        CollectiveRange r;
-        S s;
-        {
-          py::gil_scoped_release release;
-          s = collective_range(model_arg.get(), o, r);
-        }
-        check(s);
-        return collective_range_dict(r);
+        return collective_range_dict(run_offline(model_arg.get(), options, &collective_range));
       },
       arg("options") = py::none(), py::kw_only(), arg("model") = py::none(),
       "The collective range at zero cyclic: a dict with 'min', 'max' (rad) and 'at_min',\n"
@@ -745,14 +753,7 @@ void bind_flight(py::module_& m) {
       [](const py::object& options, const py::object& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
-        const WorkspaceOptions o = options_or_default<WorkspaceOptions>(options);
-        CyclicWorkspace w;
-        S s;
-        {
-          py::gil_scoped_release release;
-          s = cyclic_workspace(md, o, w);
-        }
-        check(s);
+        const CyclicWorkspace w = run_offline(md, options, &cyclic_workspace);
         py::dict d;
         d["options"] = w.options;
         d["servo_travel"] = travel(md);
@@ -775,15 +776,7 @@ void bind_flight(py::module_& m) {
       "size_servos",
       [](const py::object& grid, const py::object& model) {
         const ModelArg model_arg(model);
-        const SizingGrid g = options_or_default<SizingGrid>(grid);
-        ServoSizing r;
-        S s;
-        {
-          py::gil_scoped_release release;
-          s = size_servos(model_arg.get(), g, r);
-        }
-        check(s);
-        return sizing_dict(r);
+        return sizing_dict(run_offline(model_arg.get(), grid, &size_servos));
       },
       arg("grid") = py::none(), py::kw_only(), arg("model") = py::none(),
       "The worst torque of each servo over a grid of steady states (analysis/servo_sizing.hpp).\n"
@@ -845,15 +838,7 @@ void bind_flight(py::module_& m) {
       [](const py::object& options, const py::object& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
-        const CompareOptions o = options_or_default<CompareOptions>(options);
-        MixerComparison c;
-        S s;
-        {
-          py::gil_scoped_release release;
-          s = compare_mixers(md, o, c);
-        }
-        check(s);
-        return comparison_dict(c, md);
+        return comparison_dict(run_offline(md, options, &compare_mixers), md);
       },
       arg("options") = py::none(), py::kw_only(), arg("model") = py::none(),
       "The linear laws against the exact mixer over the command grid (analysis/mixer_comparison.hpp).\n"
