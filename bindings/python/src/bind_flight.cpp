@@ -801,7 +801,8 @@ void bind_flight(py::module_& m) {
                                    {loads, 2, "loads"},
                                    {servo_rate, 3, "servo_rate"},
                                    {servo_accel, 3, "servo_accel"}});
-        Array out = b.zeros({3});
+        const py::ssize_t n = py::ssize_t(std::size(md.servo_min));
+        Array out = b.zeros({n});
         Mask ok;
         const std::vector<std::string> names = {"command", "rpm", "azimuth", "loads", "servo_rate", "servo_accel"};
         run_rows(b, mode, names, [&](py::ssize_t k) {
@@ -820,7 +821,7 @@ void bind_flight(py::module_& m) {
           Vec3<double> tau;
           const S s = sizing_torques(md, st, v, tau);
           if (s)
-            for (int i = 0; i < 3; ++i) out.mutable_data()[3 * k + i] = tau[i];
+            for (py::ssize_t i = 0; i < n; ++i) out.mutable_data()[n * k + i] = tau[i];
           return s;
         }, &ok);
         return finish(out, mode, ok);
