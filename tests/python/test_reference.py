@@ -54,8 +54,23 @@ def test_reference_gravity_torque_and_energies():
 
 def test_reference_failure_is_a_kinematics_error():
     mech = reference.SimbodyMechanism()
-    with pytest.raises(sp.KinematicsError, match="Simbody reference: non-finite state") as e:
-        mech.evaluate([0, 0, 0, np.nan], np.zeros(4), np.zeros(4))
+    with pytest.raises(sp.KinematicsError, match="Simbody reference: position assembly failed") as e:
+        mech.evaluate([1e6, 0, 0, 0], np.zeros(4), np.zeros(4))  # no assembly there
     assert e.value.code == sp.Error.not_converged
-    with pytest.raises(ValueError, match="guess must be"):
+    with pytest.raises(sp.InputError, match="guess must be"):
         mech.evaluate(np.zeros(4), np.zeros(4), np.zeros(4), guess="nearest")
+
+
+def test_reference_bad_input_is_an_input_error():
+    if not sp.reference_available():
+        pytest.skip("this build has no Simbody reference")
+    from swashplate import reference
+
+    mech = reference.SimbodyMechanism()
+    with pytest.raises(sp.InputError, match=r"row 1: non-finite input: qd \(theta_t\)") as e:
+        mech.evaluate(np.zeros((2, 4)), [[0, 0, 0, 0], [0, 0, 0, np.inf]], np.zeros(4))
+    assert e.value.code == sp.Error.non_finite_input and e.value.index == 8
+    bad = sp.Params()
+    bad.geometry.l_BC = -1.0
+    with pytest.raises(sp.ParamsError, match="l_BC"):
+        reference.SimbodyMechanism(bad)

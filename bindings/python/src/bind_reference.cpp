@@ -99,6 +99,7 @@ PYBIND11_MODULE(_reference, m) {
                                     "The Simbody model of the mechanism built from Params (Table 1 when None).")
       .def(py::init([](const py::object& p) {
              const swashplate::Params params = p.is_none() ? swashplate::Params::table1() : p.cast<swashplate::Params>();
+             if (!swashplate::validate(params).empty()) raise_invalid_params(params);  // as model= does
              return new ref::SimbodyMechanism(params);
            }),
            arg("params") = py::none())
@@ -108,6 +109,21 @@ PYBIND11_MODULE(_reference, m) {
              const py::object& moments, const std::string& guess) {
             const ref::Guess first = parse_guess(guess);
             const Batch b = broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}, {moments, 2, "moments"}});
+            // Non-finite input is bad input (InputError), as everywhere in the package.
+            static const std::vector<std::string> names = {
+                "q (phi_1)",   "q (phi_2)",   "q (phi_3)",   "q (theta_t)",   "qd (phi_1)",     "qd (phi_2)",
+                "qd (phi_3)",  "qd (theta_t)", "qdd (phi_1)", "qdd (phi_2)",  "qdd (phi_3)",    "qdd (theta_t)",
+                "moments (M_b1)", "moments (M_b2)"};
+            for (py::ssize_t k = 0; k < b.rows; ++k) {
+              int index = 0;
+              for (std::size_t a = 0; a < 4; ++a)
+                for (int i = 0; i < (a < 3 ? 4 : 2); ++i) {
+                  ++index;
+                  if (!std::isfinite(b.row(a, k)[i]))
+                    raise_status(swashplate::Status<double>::fail(swashplate::Error::non_finite_input, index), names,
+                                 b.shape.empty() ? -1 : k, b.shape);
+                }
+            }
             Results out(b);
             std::string error;
             py::ssize_t failed = -1;
