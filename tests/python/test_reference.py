@@ -55,7 +55,7 @@ def test_reference_gravity_torque_and_energies():
 def test_reference_failure_is_a_kinematics_error():
     mech = reference.SimbodyMechanism()
     with pytest.raises(sp.KinematicsError, match="Simbody reference: position assembly failed") as e:
-        mech.evaluate([1e6, 0, 0, 0], np.zeros(4), np.zeros(4))  # no assembly there
+        mech.evaluate([1e6, 0, 0, 0], np.zeros(4), np.zeros(4), guess="reference")  # no assembly there
     assert e.value.code == sp.Error.not_converged
     with pytest.raises(sp.InputError, match="guess must be"):
         mech.evaluate(np.zeros(4), np.zeros(4), np.zeros(4), guess="nearest")
