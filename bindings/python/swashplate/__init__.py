@@ -3,24 +3,24 @@
 Python interface of the swashplate C++ library (Liu et al., Symmetry 2020, 12,
 1849; conventions of MODEL.md). SI units and radians everywhere. Every function
 takes single values or whole batches: inputs broadcast over their leading
-dimensions (numpy rules) and the loop runs in C++. Failures raise
-:class:`KinematicsError` (a ``ValueError``) naming the cause, the failing row
-and the amount; ``errors="mask"`` returns ``(result, ok)`` instead, with the
+dimensions (numpy rules) and the loop runs in C++. Failures of the mechanism
+raise :class:`KinematicsError`; bad input (a non-finite number, a wrong shape,
+an unknown option) raises :class:`InputError`; both are ``ValueError`` and name
+the cause, the failing row and the amount; ``errors="mask"`` returns ``(result, ok)`` instead, with the
 failing rows left at zero. No function ever returns NaN.
 
 See docs/python.md for the reference and examples.
 """
 
-from __future__ import annotations
-
-import numpy as np
-
 from ._swashplate import (
     PARTS,
+    CompareOptions,
     Error,
     Geometry,
     Inertia,
+    InputError,
     KinematicsError,
+    LinearMixer,
     MassData,
     Model,
     Params,
@@ -29,26 +29,39 @@ from ._swashplate import (
     Scenario,
     ServoRange,
     ServoTrajectory,
+    SizingGrid,
     WaveTerm,
+    WorkspaceOptions,
     __version__,
     assembly_modes,
     assembly_resultant,
     blade_pitch,
     closure_residual,
+    collective_range,
+    command_feasible,
+    compare_mixers,
+    cyclic_limit,
+    cyclic_workspace,
     dependent_motion,
     direct_kinematics,
     euler_from_tilt,
     inverse_dynamics,
+    limit_command,
+    linear_mix,
+    linearize,
     mix,
     nr_bias,
     nr_jacobian,
     nr_pose_accelerations,
     nr_pose_rates,
+    pitch_curve,
     plate_pose,
     rotor_bias,
     rotor_jacobian,
     servo_angles,
     simulate,
+    size_servos,
+    sizing_torques,
     slope,
     tilt_angles,
     track_pose,
@@ -62,6 +75,8 @@ def stack_parts(by_part, parts=PARTS):
     """Stack a ``{part: {"tau", "tau_t"}}`` dict (``result["parts"]``,
     ``["inertia"]`` or ``["gravity"]``) into one array of shape
     ``(..., len(parts), 4)`` whose last axis is (tau_1, tau_2, tau_3, tau_t)."""
+    import numpy as np
+
     rows = []
     for name in parts:
         t = by_part[name]
@@ -79,41 +94,57 @@ def reference_available():
 
 
 __all__ = [
-    "PARTS",
-    "VARIANTS",
+    "CompareOptions",
     "Error",
     "Geometry",
     "Inertia",
+    "InputError",
     "KinematicsError",
+    "LinearMixer",
     "MassData",
     "Model",
+    "PARTS",
     "Params",
     "ParamsError",
     "RockerMass",
     "Scenario",
     "ServoRange",
     "ServoTrajectory",
+    "SizingGrid",
+    "VARIANTS",
     "WaveTerm",
+    "WorkspaceOptions",
     "__version__",
     "assembly_modes",
     "assembly_resultant",
     "blade_pitch",
     "closure_residual",
+    "collective_range",
+    "command_feasible",
+    "compare_mixers",
+    "cyclic_limit",
+    "cyclic_workspace",
     "dependent_motion",
     "direct_kinematics",
     "euler_from_tilt",
     "inverse_dynamics",
+    "limit_command",
+    "linear_mix",
+    "linearize",
     "mix",
     "nr_bias",
     "nr_jacobian",
     "nr_pose_accelerations",
     "nr_pose_rates",
+    "pitch_curve",
     "plate_pose",
     "reference_available",
     "rotor_bias",
     "rotor_jacobian",
     "servo_angles",
     "simulate",
+    "size_servos",
+    "sizing_torques",
     "slope",
     "stack_parts",
     "tilt_angles",
