@@ -45,7 +45,7 @@ enable_language(C)
 add_executable(test_capi c/test_capi.c c/test_capi_ref.cpp)
 set_source_files_properties(c/test_capi.c PROPERTIES COMPILE_OPTIONS "-std=c99;-Wall;-Wextra;-pedantic;-Werror")
 set_target_properties(test_capi PROPERTIES LINKER_LANGUAGE CXX C_STANDARD 99 C_EXTENSIONS OFF)
-target_link_libraries(test_capi PRIVATE swashplate::c swashplate_core m)
+target_link_libraries(test_capi PRIVATE swashplate::c swashplate_io m)
 add_test(NAME c.api COMMAND test_capi)
 set_tests_properties(c.api PROPERTIES LABELS "unit;c")
 
