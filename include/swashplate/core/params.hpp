@@ -22,7 +22,7 @@ namespace swashplate {
 inline constexpr int kMaxServos = 4;
 inline constexpr int kMaxBlades = 8;
 
-// How the rotating ring's yaw is set (docs/model.md, eq. 2.9 and 2.10).
+// How the rotating ring's yaw is set (docs/model.md, eq. 3.1 and 3.2).
 enum class RingYaw : std::uint8_t {
   relative = 0,  // R_R = R_NR Ry(theta_t): the ring turns by theta_t relative to the plate (the paper's eq. 23)
   driver = 1,    // a driver pin at azimuth psi_d keeps the ring's radial(psi_d) in the shaft plane at theta_t + psi_d
