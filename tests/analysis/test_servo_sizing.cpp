@@ -42,8 +42,8 @@ void for_each_state(const SizingGrid& g, F&& f) {
                 s.command = {t0, t0 + s.cyclic * std::cos(s.direction), t0 + s.cyclic * std::sin(s.direction)};
                 s.rpm = grid(g.rpm_min, g.rpm_max, g.rpm_steps, w);
                 s.azimuth = 2 * kPi * a / g.azimuths;
-                s.loads = {grid(-g.blade_moment_max, g.blade_moment_max, g.moment_steps, m1),
-                           grid(-g.blade_moment_max, g.blade_moment_max, g.moment_steps, m2)};
+                s.loads[0] = grid(-g.blade_moment_max, g.blade_moment_max, g.moment_steps, m1);
+                s.loads[1] = grid(-g.blade_moment_max, g.blade_moment_max, g.moment_steps, m2);
                 f(s);
               }
 }

@@ -4,6 +4,8 @@
 // recovered, core/direct_kinematics.hpp follow_pose).
 #pragma once
 
+#include <vector>
+
 #include "swashplate/analysis/scenario.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/geometry.hpp"
@@ -57,13 +59,14 @@ Status<T> follow_undriven(const Model<T>& m, const Model<T>& three, int driven, 
   return Status<T>::success();
 }
 
-// The motion runner: sample(k, t, state, loads) fills sample k (time t), its
-// inverse dynamics is solved tracking the previous sample, on_sample(const
-// SampleResult<T>&) receives it (return false to stop early). Stops at the
-// first failure and returns it (`failed_index`, if given, receives k).
+// The motion runner: sample(k, t, state, loads) fills sample k (time t =
+// t0 + k dt, or times[k] when `times` is given), its inverse dynamics is
+// solved tracking the previous sample, on_sample(const SampleResult<T>&)
+// receives it (return false to stop early). Stops at the first failure and
+// returns it (`failed_index`, if given, receives k).
 template <class T, class S, class F>
 Status<T> run_motion(const Model<T>& m, Closure c, long n, double t0, double dt, int driven, S&& sample,
-                     F&& on_sample, long* failed_index = nullptr) {
+                     F&& on_sample, long* failed_index = nullptr, const std::vector<double>* times = nullptr) {
   SampleResult<T> r;
   TrackingSeed<T> seed;
   bool have_seed = false;
@@ -71,7 +74,7 @@ Status<T> run_motion(const Model<T>& m, Closure c, long n, double t0, double dt,
   three.servo_count = driven < m.servo_count ? driven : m.servo_count;
   for (long k = 0; k < n; ++k) {
     r.index = k;
-    r.t = t0 + double(k) * dt;
+    r.t = times ? (*times)[std::size_t(k)] : t0 + double(k) * dt;
     sample(k, r.t, r.state, r.loads);
     Status<T> s = follow_undriven(m, three, driven, r.state, have_seed ? &seed : nullptr);
     if (s) s = inverse_dynamics(m, r.state, r.loads, c, r.dynamics, have_seed ? &seed : nullptr);
@@ -82,7 +85,7 @@ Status<T> run_motion(const Model<T>& m, Closure c, long n, double t0, double dt,
     // Seed the next tracking with this sample and its pose extrapolated over
     // one step (x + x_dot dt + x_ddot dt^2 / 2): one Newton iteration fewer.
     const DependentMotion<T>& dm = r.dynamics.motion;
-    const T h = T(dt);
+    const T h = T(times ? (k + 1 < n ? (*times)[std::size_t(k + 1)] - r.t : 0.0) : dt);
     const Vec3<T> next = dm.pose.vec() + h * dm.x_dot + (h * h / T(2)) * dm.x_ddot;
     seed.pose = dm.pose;
     seed.phi.phi = r.state.phi;

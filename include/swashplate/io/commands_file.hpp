@@ -1,0 +1,35 @@
+// Command-history files for `swash simulate --commands` (docs/cli.md): CSV
+// with a header line naming the columns, one row per sample.
+//
+// Columns (any order; names are case-sensitive):
+//   t                         s, strictly increasing (required)
+//   collective, az0, az90     rad (required; or collective_deg, az0_deg,
+//                             az90_deg in degrees)
+//   rotor_speed               rad/s (or rotor_rpm); optional, negative for a
+//                             rotor turning clockwise seen from above
+//   moment1 .. momentN        N m, the blade moments about +u_k; optional,
+//                             one per blade when given
+// Blank lines and lines starting with '#' are skipped.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "swashplate/analysis/commanded_motion.hpp"
+
+namespace swashplate {
+
+struct CommandsFileError {
+  std::string file;
+  int line = 0;  // 1-based; 0: the file as a whole
+  std::string message;
+  std::string what() const;  // "file:line: message"
+};
+
+// Parses `text` into `out` (its t, command, rotor_speed and moments; the
+// other fields are left as they are). `blades` is the mechanism's blade
+// count, which moment columns must match.
+bool parse_commands(std::string_view text, const std::string& name, int blades, CommandHistory& out,
+                    CommandsFileError& err);
+
+}  // namespace swashplate

@@ -1,0 +1,149 @@
+// Command-history CSV files (commands_file.hpp).
+#include "swashplate/io/commands_file.hpp"
+
+#include <cstdio>
+#include <vector>
+
+#include "swashplate/core/constants.hpp"
+#include "swashplate/io/parse.hpp"
+
+namespace swashplate {
+
+namespace {
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  for (;;) {
+    std::size_t end = line.find(',', start);
+    std::string_view f = line.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+    while (!f.empty() && (f.front() == ' ' || f.front() == '\t')) f.remove_prefix(1);
+    while (!f.empty() && (f.back() == ' ' || f.back() == '\t' || f.back() == '\r')) f.remove_suffix(1);
+    out.push_back(f);
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+std::string printable(std::string_view s) {
+  std::string o;
+  for (char c : s.substr(0, 40)) o += (c >= 32 && c < 127) ? c : '?';
+  if (s.size() > 40) o += "...";
+  return o;
+}
+
+}  // namespace
+
+std::string CommandsFileError::what() const {
+  return file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message;
+}
+
+bool parse_commands(std::string_view text, const std::string& name, int blades, CommandHistory& out,
+                    CommandsFileError& err) {
+  auto fail = [&](int line, std::string msg) {
+    err = {name, line, std::move(msg)};
+    return false;
+  };
+  enum Col { t, coll, az0, az90, speed, moment };
+  struct Column {
+    Col what;
+    int blade;
+    double scale;
+  };
+  std::vector<Column> cols;
+  bool have[5] = {};
+  int moments = 0;
+  std::vector<double> tt, speeds;
+  std::vector<PitchCommand<double>> cmd;
+  std::vector<BladeMoments<double>> mom;
+  int line_no = 0;
+  bool header = false;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    const std::string_view line = text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos);
+    pos = end == std::string_view::npos ? text.size() + 1 : end + 1;
+    ++line_no;
+    std::string_view trimmed = line;
+    while (!trimmed.empty() && (trimmed.front() == ' ' || trimmed.front() == '\t')) trimmed.remove_prefix(1);
+    while (!trimmed.empty() && (trimmed.back() == '\r' || trimmed.back() == ' ')) trimmed.remove_suffix(1);
+    if (trimmed.empty() || trimmed.front() == '#') continue;
+    const std::vector<std::string_view> f = split(trimmed);
+    if (!header) {
+      header = true;
+      for (std::string_view n : f) {
+        Column c{t, 0, 1.0};
+        if (n == "t") c.what = t;
+        else if (n == "collective") c.what = coll;
+        else if (n == "collective_deg") c = {coll, 0, kDeg};
+        else if (n == "az0") c.what = az0;
+        else if (n == "az0_deg") c = {az0, 0, kDeg};
+        else if (n == "az90") c.what = az90;
+        else if (n == "az90_deg") c = {az90, 0, kDeg};
+        else if (n == "rotor_speed") c.what = speed;
+        else if (n == "rotor_rpm") c = {speed, 0, Constants<double>::two_pi / 60};
+        else if (n.substr(0, 6) == "moment" && n.size() > 6) {
+          int k = 0;
+          for (char ch : n.substr(6)) k = (ch >= '0' && ch <= '9' && k < 100) ? k * 10 + (ch - '0') : 1000;
+          if (k < 1 || k > blades)
+            return fail(line_no, "column '" + printable(n) + "': the mechanism has blades 1.." + std::to_string(blades));
+          c = {moment, k, 1.0};
+          ++moments;
+        } else {
+          return fail(line_no, "unknown column '" + printable(n) +
+                                   "' (expected t, collective[_deg], az0[_deg], az90[_deg], rotor_speed or rotor_rpm, "
+                                   "moment1..moment" + std::to_string(blades) + ")");
+        }
+        if (c.what != moment) {
+          if (have[c.what]) return fail(line_no, "column '" + printable(n) + "' given twice");
+          have[c.what] = true;
+        }
+        cols.push_back(c);
+      }
+      for (const auto& [k, label] : {std::pair{t, "t"}, std::pair{coll, "collective"}, std::pair{az0, "az0"},
+                                     std::pair{az90, "az90"}})
+        if (!have[k]) return fail(line_no, std::string("missing column '") + label + "'");
+      if (moments != 0 && moments != blades)
+        return fail(line_no, "give a moment column for every blade (moment1..moment" + std::to_string(blades) +
+                                 ") or none");
+      continue;
+    }
+    if (f.size() != cols.size())
+      return fail(line_no, "expected " + std::to_string(cols.size()) + " values, got " + std::to_string(f.size()));
+    PitchCommand<double> c;
+    BladeMoments<double> m;
+    double tv = 0, sv = 0;
+    for (std::size_t j = 0; j < f.size(); ++j) {
+      double v;
+      NumberError why;
+      if (!parse_number(f[j], v, why))
+        return fail(line_no, "value " + std::to_string(j + 1) + " ('" + printable(f[j]) + "'): " + to_string(why));
+      v *= cols[j].scale;
+      switch (cols[j].what) {
+        case t: tv = v; break;
+        case coll: c.collective = v; break;
+        case az0: c.az0 = v; break;
+        case az90: c.az90 = v; break;
+        case speed: sv = v; break;
+        case moment: m[cols[j].blade - 1] = v; break;
+      }
+    }
+    if (!tt.empty() && !(tv > tt.back()))
+      return fail(line_no, "times must increase strictly (t = " + std::to_string(tv) + " after " +
+                               std::to_string(tt.back()) + ")");
+    tt.push_back(tv);
+    cmd.push_back(c);
+    if (have[speed]) speeds.push_back(sv);
+    if (moments) mom.push_back(m);
+  }
+  if (!header) return fail(0, "empty: no header line");
+  if (tt.size() < 4) return fail(0, "at least 4 rows are needed (the spline), got " + std::to_string(tt.size()));
+  out.t = std::move(tt);
+  out.command = std::move(cmd);
+  out.rotor_speed = std::move(speeds);
+  out.moments = std::move(mom);
+  return true;
+}
+
+}  // namespace swashplate
