@@ -54,30 +54,59 @@ struct StateEvaluation {
   T td, tdd;  // theta_t rates
 };
 
-// Generalised forces of one body, split into inertia and gravity.
+// The linear maps from generalised forces on y to the actuators, the shaft
+// and the pose (eq. 5.2-5.4), one column per coordinate of y: rows 0-3 tau
+// (tau = -A Q_x(total), A = J (J^T J)^-1 = diag(delta) Minv^T; for 3 servos
+// A J^T = I, so the phi columns are exactly -I), row 4 tau_t
+// (-(Q_t + J_Rt^T Q_b)), rows 5-7 Q_x(total) = J^T Q_phi + Q_x + J_Rx^T Q_b.
+// Built once per state; every body's generalised force on one coordinate is
+// one column times a scalar, so the split by body and cause costs a few
+// multiplications per coordinate a body moves, and nothing is zeroed but the
+// output.
 template <class T>
-struct BodyForces {
-  VecY<T> inertia = VecY<T>::Zero();
-  VecY<T> gravity = VecY<T>::Zero();
+using ActuatorMap = Eigen::Matrix<T, 8, kY>;
+
+// Adds the generalised forces of one cause of one body to its torques.
+template <class T>
+struct Sink {
+  const ActuatorMap<T>& G;
+  Torques<T>& out;
+  void add(Index k, T q) const {
+    if (q == T(0)) return;
+    out.tau += G.col(k).template head<4>() * q;
+    out.tau_t += G(4, k) * q;
+    out.pose_force += G.col(k).template tail<3>() * q;
+  }
+};
+
+// The inertia and gravity sinks of one part.
+template <class T>
+struct PartSinks {
+  Sink<T> inertia, gravity;
 };
 
 // Adds the virtual work of a rigid body whose CoM velocity is sum_k Jv_k y_dot_k
 // and angular velocity sum_k Jw_k y_dot_k over the listed coordinates k.
 template <class T, int N>
-void add_rigid(BodyForces<T>& out, const Index (&k)[N], const Vec3<T> (&Jv)[N], const Vec3<T> (&Jw)[N], T mass,
+void add_rigid(PartSinks<T> out, const Index (&k)[N], const Vec3<T> (&Jv)[N], const Vec3<T> (&Jw)[N], T mass,
                const Vec3<T>& g, const Vec3<T>& a, const Vec3<T>& n) {
   const Vec3<T> fi = -mass * a, fg = mass * g;
   for (int j = 0; j < N; ++j) {
-    out.inertia[k[j]] += Jv[j].dot(fi) + Jw[j].dot(n);
-    out.gravity[k[j]] += Jv[j].dot(fg);
+    out.inertia.add(k[j], Jv[j].dot(fi) + Jw[j].dot(n));
+    out.gravity.add(k[j], Jv[j].dot(fg));
   }
 }
 
 // Inertia torque -I w_dot - w x (I w) of a body whose tensor `Ib` (about its
 // CoM, body frame) is turned into {G} by R.
 template <class T>
-Vec3<T> inertia_torque(const Mat3<T>& R, const Mat3<T>& Ib, const Vec3<T>& w, const Vec3<T>& wd) {
+Vec3<T> inertia_torque(const Mat3<T>& R, const BodyInertia<T>& body, const Vec3<T>& w, const Vec3<T>& wd) {
   const Vec3<T> wb = R.transpose() * w, wdb = R.transpose() * wd;
+  if (body.diagonal()) {
+    const Vec3<T> I = body.tensor.diagonal();
+    return R * (-I.cwiseProduct(wdb) - wb.cross(I.cwiseProduct(wb)));
+  }
+  const Mat3<T>& Ib = body.tensor;
   return R * (-(Ib * wdb) - wb.cross(Ib * wb));
 }
 
@@ -104,12 +133,12 @@ GripFrame<T> grip_frame(const RotorModel<T>& r, const BladeLoop<T>& b, int k, T 
 
 // Grip or blade: CoM at Q + R_bk com, turning with the grip frame.
 template <class T>
-void add_blade_body(BodyForces<T>& out, const BodyInertia<T>& body, const GripFrame<T>& f, const Vec3<T>& g) {
+void add_blade_body(PartSinks<T> out, const BodyInertia<T>& body, const GripFrame<T>& f, const Vec3<T>& g) {
   if (body.empty()) return;
   const Vec3<T> rho = f.R * body.com;
   const Vec3<T> ey = geom::ey<T>();
   const Vec3<T> a = f.wd.cross(rho) + f.w.cross(f.w.cross(rho));
-  const Vec3<T> n = inertia_torque(f.R, body.tensor, f.w, f.wd);
+  const Vec3<T> n = inertia_torque(f.R, body, f.w, f.wd);
   const Index k[2] = {kT, Index(kB + f.k)};
   const Vec3<T> Jv[2] = {ey.cross(rho), f.u.cross(rho)};
   const Vec3<T> Jw[2] = {ey, f.u};
@@ -129,7 +158,10 @@ void rod_end_forces(T mass, const Vec3<T>& g, const Vec3<T>& aP, const Vec3<T>& 
 
 template <class T>
 void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentMotion<T>& dm,
-                const BladeMoments<T>& loads, BodyForces<T> (&parts)[kPartCount]) {
+                const BladeMoments<T>& loads, const ActuatorMap<T>& G, InverseDynamics<T>& out) {
+  auto part = [&](Part p) {
+    return PartSinks<T>{Sink<T>{G, out.inertia[int(p)]}, Sink<T>{G, out.gravity[int(p)]}};
+  };
   const PlateLoops<T>& pl = w.plate;
   const RotorLoops<T>& rl = w.rotor;
   const Vec3<T> g(T(0), -m.gravity, T(0));
@@ -149,7 +181,7 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
     const Index k[1] = {Index(kPhi + i)};
     const Vec3<T> Jv[1] = {t};
     const Vec3<T> Jw[1] = {s.axis};
-    add_rigid(parts[int(Part::arms)], k, Jv, Jw, s.mass, g, a, nt);
+    add_rigid(part(Part::arms), k, Jv, Jw, s.mass, g, a, nt);
   }
 
   // Plate: CoM O' (velocity h_dot e_y), w_NR = alpha_dot e_z + beta_dot u_beta.
@@ -157,11 +189,11 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
   const Vec3<T> wnd = plate_omega(pl.pose, xdd) + plate_omega_bias(pl.pose, xd);
   if (!m.plate.empty()) {
     const Vec3<T> a = xdd[0] * ey;
-    const Vec3<T> nt = inertia_torque(pl.R, m.plate.tensor, wn, wnd);
+    const Vec3<T> nt = inertia_torque(pl.R, m.plate, wn, wnd);
     const Index k[3] = {kX, kX + 1, kX + 2};
     const Vec3<T> Jv[3] = {ey, Vec3<T>::Zero(), Vec3<T>::Zero()};
     const Vec3<T> Jw[3] = {Vec3<T>::Zero(), ez, pl.beta_axis};
-    add_rigid(parts[int(Part::plate)], k, Jv, Jw, m.plate.mass, g, a, nt);
+    add_rigid(part(Part::plate), k, Jv, Jw, m.plate.mass, g, a, nt);
   }
 
   // Ring: same centre, its own spin (eq. 3.3).
@@ -169,19 +201,19 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
     const Vec3<T> wr = ring_omega(rl, xd, w.td);
     const Vec3<T> wrd = ring_omega(rl, xdd, w.tdd) + ring_omega_bias(rl, xd, w.td);
     const Vec3<T> a = xdd[0] * ey;
-    const Vec3<T> nt = inertia_torque(rl.ring_R, m.rotor.ring.tensor, wr, wrd);
+    const Vec3<T> nt = inertia_torque(ring_rotation(rl), m.rotor.ring, wr, wrd);
     const Index k[4] = {kX, kX + 1, kX + 2, kT};
     const Vec3<T> Jv[4] = {ey, Vec3<T>::Zero(), Vec3<T>::Zero(), Vec3<T>::Zero()};
     const Vec3<T> Jw[4] = {Vec3<T>::Zero(), rl.ring_W.col(1), rl.ring_W.col(2), rl.ring_W.col(3)};
-    add_rigid(parts[int(Part::ring)], k, Jv, Jw, m.rotor.ring.mass, g, a, nt);
+    add_rigid(part(Part::ring), k, Jv, Jw, m.rotor.ring.mass, g, a, nt);
   }
 
   // Blade grips and blades.
   if (!m.rotor.grip.empty() || !m.rotor.blade.empty()) {
     for (int k = 0; k < nb; ++k) {
       const GripFrame<T> f = grip_frame(m.rotor, rl.blade[k], k, w.td, w.tdd, dm.pitch_dot[k], dm.pitch_ddot[k]);
-      add_blade_body(parts[int(Part::grips)], m.rotor.grip, f, g);
-      add_blade_body(parts[int(Part::blades)], m.rotor.blade, f, g);
+      add_blade_body(part(Part::grips), m.rotor.grip, f, g);
+      add_blade_body(part(Part::blades), m.rotor.blade, f, g);
     }
   }
 
@@ -189,20 +221,20 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
   for (int i = 0; i < n; ++i) {
     const T mass = m.servo[i].rod_mass;
     if (!(mass > T(0))) continue;
-    BodyForces<T>& P = parts[int(Part::lower_rods)];
+    const PartSinks<T> P = part(Part::lower_rods);
     const Vec3<T> aB = pl.dB[i] * xdd + plate_point_bias(pl.pose, xd, pl.p[i]);
     const Vec3<T> aC = pl.dC[i] * w.phidd[i] + pl.d2C[i] * w.phid[i] * w.phid[i];
     Vec3<T> fB, fC, fg;
     rod_end_forces(mass, g, aB, aC, fB, fC, fg);
-    P.inertia.template segment<3>(kX) += pl.dB[i].transpose() * fB;
-    P.gravity.template segment<3>(kX) += pl.dB[i].transpose() * fg;
-    P.inertia[kPhi + i] += pl.dC[i].dot(fC);
-    P.gravity[kPhi + i] += pl.dC[i].dot(fg);
+    const Vec3<T> qi = pl.dB[i].transpose() * fB, qg = pl.dB[i].transpose() * fg;
+    for (int j = 0; j < 3; ++j) P.inertia.add(kX + j, qi[j]), P.gravity.add(kX + j, qg[j]);
+    P.inertia.add(kPhi + i, pl.dC[i].dot(fC));
+    P.gravity.add(kPhi + i, pl.dC[i].dot(fg));
   }
 
   // Pitch links D_k E_k: ends on the ring ball (of the closure) and the horn.
   if (m.rotor.link_mass > T(0)) {
-    BodyForces<T>& P = parts[int(Part::upper_rods)];
+    const PartSinks<T> P = part(Part::upper_rods);
     Vec4<T> qdd;
     qdd << xdd, w.tdd;
     for (int k = 0; k < nb; ++k) {
@@ -212,17 +244,23 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
       Vec3<T> fD, fE, fg;
       rod_end_forces(m.rotor.link_mass, g, aD, aE, fD, fE, fg);
       const Vec4<T> qD = b.dD.transpose() * fD, qDg = b.dD.transpose() * fg;
-      P.inertia.template segment<3>(kX) += qD.template head<3>();
-      P.gravity.template segment<3>(kX) += qDg.template head<3>();
-      P.inertia[kT] += qD[3] + b.dE_psi.dot(fE);
-      P.gravity[kT] += qDg[3] + b.dE_psi.dot(fg);
-      P.inertia[kB + k] += b.dE_pitch.dot(fE);
-      P.gravity[kB + k] += b.dE_pitch.dot(fg);
+      for (int j = 0; j < 3; ++j) P.inertia.add(kX + j, qD[j]), P.gravity.add(kX + j, qDg[j]);
+      P.inertia.add(kT, qD[3] + b.dE_psi.dot(fE));
+      P.gravity.add(kT, qDg[3] + b.dE_psi.dot(fg));
+      P.inertia.add(kB + k, b.dE_pitch.dot(fE));
+      P.gravity.add(kB + k, b.dE_pitch.dot(fg));
     }
   }
 
-  // Blade moments about +u_k do virtual work M_bk delta theta_k.
-  for (int k = 0; k < nb; ++k) parts[int(Part::loads)].inertia[kB + k] += loads[k];
+  // The blade moments are external torques M_bk u_k on the blades (the air's):
+  // with the blade's rotation delta theta_t e_y + delta theta_k u_k their
+  // virtual work is M_bk (delta theta_k + (u_k . e_y) delta theta_t); the
+  // second term is zero for a feathering axis in the hub's plane (Table 1).
+  Sink<T> load{G, out.inertia[int(Part::loads)]};
+  for (int k = 0; k < nb; ++k) {
+    load.add(kB + k, loads[k]);
+    load.add(kT, loads[k] * m.rotor.axis[1]);
+  }
 }
 
 // The plate pose at a state: tracking from the seed (with the mode-jump
@@ -310,51 +348,25 @@ Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Closure c,
   return Status<T>::success();
 }
 
-// The linear maps from generalised forces on y to the pose force
-// Q_x(total) = J^T Q_phi + Q_x + J_Rx^T Q_b (3 x kY) and to the actuators
-// (eq. 5.3-5.4), built once and applied to every body's forces:
-//   tau   = -A Q_x(total), A = J (J^T J)^-1 = diag(delta) Minv^T
-//           (3 servos: A J^T = I, so tau = -(Q_phi + A (Q_x + J_Rx^T Q_b)));
-//   tau_t = -(Q_t + J_Rt^T Q_b).
 template <class T>
-struct ActuatorMap {
-  Eigen::Matrix<T, 3, kY> pose;      // Q_y -> Q_x(total)
-  Eigen::Matrix<T, 5, kY> torques;   // Q_y -> (tau_1..4, tau_t)
-};
-
-template <class T>
-ActuatorMap<T> actuator_map(const Model<T>& m, const StateEvaluation<T>& w) noexcept {
+void actuator_map(const Model<T>& m, const StateEvaluation<T>& w, ActuatorMap<T>& G) noexcept {
+  // Only the columns of the model's coordinates are written (and read).
   const int n = m.servo_count, nb = m.rotor.blades;
   Eigen::Matrix<T, 4, 3> A = Eigen::Matrix<T, 4, 3>::Zero();
-  Eigen::Matrix<T, 4, 3> J = Eigen::Matrix<T, 4, 3>::Zero();
+  for (int i = 0; i < n; ++i) A.row(i) = w.plate.delta[i] * w.Minv.col(i).transpose();
+  auto column = [&](Index k, const Vec3<T>& pose, T tau_t) {
+    G.template block<3, 1>(5, k) = pose;
+    G.template block<4, 1>(0, k) = -A * pose;
+    G(4, k) = tau_t;
+  };
   for (int i = 0; i < n; ++i) {
-    A.row(i) = w.plate.delta[i] * w.Minv.col(i).transpose();
-    J.row(i) = w.plate.M.row(i) / w.plate.delta[i];
+    // Q_x(total) column of phi_i: row i of J; tau: -I exactly for 3 servos.
+    column(kPhi + i, (w.plate.M.row(i) / w.plate.delta[i]).transpose(), T(0));
+    if (n == 3) G.template block<4, 1>(0, kPhi + i) = -ServoVector<T>::Unit(i);
   }
-  ActuatorMap<T> G;
-  G.pose.setZero();
-  G.torques.setZero();
-  G.pose.template block<3, 4>(0, kPhi) = J.transpose();
-  G.pose.template block<3, 3>(0, kX) = Mat3<T>::Identity();
-  for (int k = 0; k < nb; ++k) G.pose.col(kB + k) = w.JR.row(k).template head<3>().transpose();
-  // tau = -A Q_x(total); for 3 servos the phi block is exactly -I.
-  G.torques.template topRows<4>() = -A * G.pose;
-  if (n == 3) G.torques.template block<3, 3>(0, kPhi) = -Mat3<T>::Identity();
-  G.torques(4, kT) = T(-1);
-  for (int k = 0; k < nb; ++k) G.torques(4, kB + k) = -w.JR(k, 3);
-  return G;
-}
-
-template <class T>
-Torques<T> to_actuators(const ActuatorMap<T>& G, const VecY<T>& Q) noexcept {
-  // Massless parts (rods by default) and the loads' gravity are exactly zero.
-  if ((Q.array() == T(0)).all()) return Torques<T>{};
-  const Eigen::Matrix<T, 5, 1> t = G.torques * Q;
-  Torques<T> r;
-  r.tau = t.template head<4>();
-  r.tau_t = t[4];
-  r.pose_force = G.pose * Q;
-  return r;
+  for (int j = 0; j < 3; ++j) column(kX + j, Vec3<T>::Unit(j), T(0));
+  column(kT, Vec3<T>::Zero(), T(-1));
+  for (int k = 0; k < nb; ++k) column(kB + k, w.JR.row(k).template head<3>().transpose(), -w.JR(k, 3));
 }
 
 }  // namespace
@@ -378,21 +390,17 @@ Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const 
   const Status<T> st = solve_motion(m, s, c, seed, w, dm);
   if (!st) return st;
 
-  BodyForces<T> parts[kPartCount];
-  accumulate(m, w, dm, loads, parts);
-
-  const ActuatorMap<T> G = actuator_map(m, w);
-  InverseDynamics<T> r;
-  VecY<T> sum = VecY<T>::Zero();
-  for (int p = 0; p < kPartCount; ++p) {
-    r.inertia[p] = to_actuators(G, parts[p].inertia);
-    r.gravity[p] = to_actuators(G, parts[p].gravity);
-    sum += parts[p].inertia + parts[p].gravity;
-  }
-  r.total = to_actuators(G, sum);
-  r.motion = dm;
-  if (!r.total.tau.allFinite() || !std::isfinite(r.total.tau_t)) return Status<T>::fail(Error::plate_singular);
-  out = r;
+  ActuatorMap<T> G;
+  actuator_map(m, w, G);
+  // The output is the only thing written; parts first, then their sum.
+  for (int p = 0; p < kPartCount; ++p) out.inertia[p] = Torques<T>{}, out.gravity[p] = Torques<T>{};
+  accumulate(m, w, dm, loads, G, out);
+  Torques<T> total;
+  for (int p = 0; p < kPartCount; ++p) total += out.inertia[p], total += out.gravity[p];
+  if (!total.tau.allFinite() || !std::isfinite(total.tau_t) || !total.pose_force.allFinite())
+    return Status<T>::fail(Error::plate_singular);
+  out.total = total;
+  out.motion = dm;
   return Status<T>::success();
 }
 

@@ -301,6 +301,8 @@ Status<T> build_model(const BasicParams<T>& p, Model<T>& o, ParamIssues* issues)
   rotor_ok = c.finite(ParamKey::blade_horn, 0, bd.horn) && rotor_ok;
   rotor_ok = c.positive(ParamKey::blade_link, 0, bd.link) && rotor_ok;
   r.axis = u;
+  r.axis_cross << T(0), -u[2], u[1], u[2], T(0), -u[0], -u[1], u[0], T(0);
+  r.axis_cross2 = r.axis_cross * r.axis_cross;
   split(u, bd.horn, r.horn_par, r.horn_u, r.horn_w);
   r.horn_radius2 = r.horn_u.squaredNorm();
   r.link = bd.link;

@@ -23,8 +23,9 @@ bool place_ring(const Model<T>& m, RotorLoops<T>& L) noexcept {
   L.ring_yaw = L.closure == Closure::paper ? RingYaw::relative : r.ring_yaw;
   if (L.ring_yaw == RingYaw::relative) {
     // R_R = R_NR Ry(theta_t - psi_g) in {G}; omega_R = omega_NR + theta_t_dot n.
-    const T c = L.ct * m.guide_c + L.st * m.guide_s, s = L.st * m.guide_c - L.ct * m.guide_s;
-    L.ring_R = L.R * geom::ry(c, s);
+    // The frame itself only when the dynamics ask (ring_rotation()).
+    L.cT = L.ct * m.guide_c + L.st * m.guide_s;
+    L.sT = L.st * m.guide_c - L.ct * m.guide_s;
     L.ring_W.col(1) = geom::ez<T>();
     L.ring_W.col(2) = L.beta_axis;
     L.ring_W.col(3) = L.normal;
@@ -54,7 +55,7 @@ bool place_ring(const Model<T>& m, RotorLoops<T>& L) noexcept {
 // Place the ring ball D of blade k and its derivatives; fills everything of
 // BladeLoop that does not depend on the pitch.
 template <class T>
-void place_ring_ball(const Model<T>& m, const RotorLoops<T>& L, int k, BladeLoop<T>& b) noexcept {
+void place_ring_ball(const Model<T>& m, const RotorLoops<T>& L, int k, BladeLoop<T>& b, bool derivatives) noexcept {
   const RotorModel<T>& r = m.rotor;
   const Vec3<T> O = geom::plate_centre(m, L.pose.h);
   b.dD.col(0) = geom::ey<T>();
@@ -62,7 +63,8 @@ void place_ring_ball(const Model<T>& m, const RotorLoops<T>& L, int k, BladeLoop
     b.d = L.ring_yaw == RingYaw::relative
               ? Vec3<T>(L.R * geom::rotate_y(r.ring_ball, b.cpsi, b.spsi))
               : Vec3<T>(L.ring_R * r.driver_ball[k]);
-    for (int j = 1; j < 4; ++j) b.dD.col(j) = L.ring_W.col(j).cross(b.d);
+    if (derivatives)
+      for (int j = 1; j < 4; ++j) b.dD.col(j) = L.ring_W.col(j).cross(b.d);
     b.cphi = b.sphi = T(0);
   } else {
     // eq. 24 of the paper: D = O' + r_R (cos phi_t e_r + sin phi_t e_y) in the blade plane.
@@ -82,21 +84,23 @@ void place_ring_ball(const Model<T>& m, const RotorLoops<T>& L, int k, BladeLoop
 
 // Solve blade k's closure for its pitch and finish the loop (eq. 3.4).
 template <class T>
-Status<T> solve_pitch(const Model<T>& m, int k, BladeLoop<T>& b) noexcept {
+Status<T> solve_pitch(const Model<T>& m, int k, BladeLoop<T>& b, bool derivatives) noexcept {
   const RotorModel<T>& r = m.rotor;
   const Vec3<T> Q = geom::hub_centre(m);
-  const Vec3<T> hu = geom::rotate_y(r.horn_u, b.cpsi, b.spsi), hw = geom::rotate_y(r.horn_w, b.cpsi, b.spsi);
-  const Vec3<T> hp = geom::rotate_y(r.horn_par, b.cpsi, b.spsi);
-  const Vec3<T> w = Q - b.D + hp;
-  const T a = w.dot(hu), bb = w.dot(hw), w2 = w.squaredNorm();
+  // In blade k's own frame (turned back by its azimuth) the horn vectors are
+  // the model's: one rotation of w instead of three of the horn's.
+  const Vec3<T> wb = geom::rotate_y(Vec3<T>(Q - b.D), b.cpsi, -b.spsi) + r.horn_par;
+  const T a = wb.dot(r.horn_u), bb = wb.dot(r.horn_w), w2 = wb.squaredNorm();
   const T kk = (r.link2 - w2 - r.horn_radius2) * T(0.5);
   if (!(detail::solve_harmonic(a, bb, kk, r.branch, b.cth, b.sth) >= T(0)))
     return Status<T>::fail(Error::upper_rod_unreachable, k + 1,
                            detail::circle_mismatch(r.link, w2, r.horn_radius2, a, bb));
-  b.r = hp + b.cth * hu + b.sth * hw;
+  if (!derivatives) return Status<T>::success();
+  const Vec3<T> rb = r.horn_par + b.cth * r.horn_u + b.sth * r.horn_w;
+  b.r = geom::rotate_y(rb, b.cpsi, b.spsi);
   b.E = Q + b.r;
   b.axis = geom::rotate_y(r.axis, b.cpsi, b.spsi);
-  b.dE_pitch = b.cth * hw - b.sth * hu;
+  b.dE_pitch = geom::rotate_y(Vec3<T>(b.cth * r.horn_w - b.sth * r.horn_u), b.cpsi, b.spsi);
   b.dE_psi = geom::ey<T>().cross(b.r);
   b.e = b.E - b.D;
   b.delta = b.e.dot(b.dE_pitch);
@@ -153,8 +157,8 @@ Status<T> detail::blade_loop(const Model<T>& m, const PoseTrig<T>& x, T ct, T st
   if (!s0) return s0;
   BladeLoop<T>& b = L.blade[k];
   geom::blade_azimuth(m, k, ct, st, b.cpsi, b.spsi);
-  place_ring_ball(m, L, k, b);
-  return solve_pitch(m, k, b);
+  place_ring_ball(m, L, k, b, true);
+  return solve_pitch(m, k, b, true);
 }
 
 template <class T>
@@ -173,8 +177,9 @@ Status<T> blade_pitch(const Model<T>& m, const PoseTrig<T>& x, T ct, T st, Closu
   for (int k = 0; k < L.blades; ++k) {
     BladeLoop<T>& b = L.blade[k];
     geom::blade_azimuth(m, k, ct, st, b.cpsi, b.spsi);
-    place_ring_ball(m, L, k, b);
-    const Status<T> s = solve_pitch(m, k, b);
+    // Without `loops` only the pitch is wanted: no derivatives.
+    place_ring_ball(m, L, k, b, loops != nullptr);
+    const Status<T> s = solve_pitch(m, k, b, loops != nullptr);
     if (!s) return s;
     res[k] = std::atan2(b.sth, b.cth);
   }
@@ -213,6 +218,12 @@ Status<T> rotor_jacobian(const Model<T>& m, const PlatePose<T>& x, T azimuth, Cl
   const Status<T> s = blade_pitch(m, geom::trig(x), std::cos(azimuth), std::sin(azimuth), c, tb, &L);
   if (!s) return s;
   return rotor_jacobian(L, J);
+}
+
+template <class T>
+Mat3<T> ring_rotation(const RotorLoops<T>& L) noexcept {
+  if (L.ring_yaw == RingYaw::relative) return L.R * geom::ry(L.cT, L.sT);
+  return L.ring_R;
 }
 
 template <class T>
@@ -323,6 +334,7 @@ Status<T> rotor_bias(const Model<T>& m, const PlatePose<T>& x, T azimuth, Closur
   template Status<T> blade_pitch(const Model<T>&, const PlatePose<T>&, T, Closure, BladePitch<T>&) noexcept;    \
   template Status<T> rotor_jacobian(const RotorLoops<T>&, RotorJacobian<T>&) noexcept;                          \
   template Status<T> rotor_jacobian(const Model<T>&, const PlatePose<T>&, T, Closure, RotorJacobian<T>&) noexcept; \
+  template Mat3<T> ring_rotation(const RotorLoops<T>&) noexcept;                                                \
   template Vec3<T> ring_omega(const RotorLoops<T>&, const Vec3<T>&, T) noexcept;                                \
   template Vec3<T> ring_omega_bias(const RotorLoops<T>&, const Vec3<T>&, T) noexcept;                           \
   template Vec3<T> ring_ball_bias(const Model<T>&, const RotorLoops<T>&, int, const Vec3<T>&, T) noexcept;      \

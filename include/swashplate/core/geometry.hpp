@@ -120,10 +120,15 @@ inline Vec3<T> horn_offset(const RotorModel<T>& r, T cpsi, T spsi, T cth, T sth)
   return rotate_y(Vec3<T>(r.horn_par + cth * r.horn_u + sth * r.horn_w), cpsi, spsi);
 }
 
-// Grip frame R_bk = Ry(psi) Rot(u, theta).
+// Grip frame R_bk = Ry(psi) Rot(u, theta), with Rot(u, theta) = I + sin K +
+// (1 - cos) K^2 from the model's constant K = [u]x and K^2.
 template <class T>
 inline Mat3<T> grip_rotation(const RotorModel<T>& r, T cpsi, T spsi, T cth, T sth) noexcept {
-  return ry(cpsi, spsi) * axis_rotation(r.axis, cth, sth);
+  Mat3<T> Ru = sth * r.axis_cross + (T(1) - cth) * r.axis_cross2;
+  Ru.diagonal().array() += T(1);
+  Mat3<T> R;
+  for (int j = 0; j < 3; ++j) R.col(j) = rotate_y(Vec3<T>(Ru.col(j)), cpsi, spsi);
+  return R;
 }
 
 }  // namespace swashplate::geom

@@ -41,6 +41,7 @@ struct BodyInertia {
   Vec3<T> com = Vec3<T>::Zero();  // in the body frame
   Mat3<T> tensor = Mat3<T>::Zero();  // about the CoM, body frame
   bool empty() const { return mass == T(0) && tensor.isZero(); }
+  bool diagonal() const { return tensor(0, 1) == T(0) && tensor(0, 2) == T(0) && tensor(1, 2) == T(0); }
 };
 
 template <class T>
@@ -58,6 +59,7 @@ struct RotorModel {
   // Blade 1's horn at theta_t = 0 split along its feathering axis:
   // Rot(u, theta) E^0 = horn_par + cos(theta) horn_u + sin(theta) horn_w.
   Vec3<T> axis;            // u
+  Mat3<T> axis_cross, axis_cross2;  // [u]x and [u]x^2 (the grip's Rodrigues rotation)
   Vec3<T> horn_par, horn_u, horn_w;
   T horn_radius2;          // |horn_u|^2
   T link, link2;           // l_R, l_R^2
@@ -198,6 +200,8 @@ Model<U> Model<T>::cast() const noexcept {
   q.driver_c = U(r.driver_c);
   q.driver_s = U(r.driver_s);
   q.axis = v(r.axis);
+  q.axis_cross = r.axis_cross.template cast<U>();
+  q.axis_cross2 = r.axis_cross2.template cast<U>();
   q.horn_par = v(r.horn_par);
   q.horn_u = v(r.horn_u);
   q.horn_w = v(r.horn_w);

@@ -42,10 +42,12 @@ struct RotorLoops {
   // The ring's orientation in {G} and the partials of its angular velocity
   // with respect to (h_dot, alpha_dot, beta_dot, theta_t_dot) (eq. 3.3).
   // Under the paper closure the ring body keeps the paper's frame (relative).
+  // ring_R is set for the driver ring only (ring_rotation() for either).
   RingYaw ring_yaw = RingYaw::relative;
   Mat3<T> ring_R;
   Eigen::Matrix<T, 3, 4> ring_W;
-  // Driver ring: Ry(Theta) Rz(a) Rx(b) with Theta = theta_t + psi_d - psi_g.
+  // Driver ring: Ry(Theta) Rz(a) Rx(b) with Theta = theta_t + psi_d - psi_g;
+  // relative ring: (cT, sT) of theta_t - psi_g.
   T cT = T(1), sT = T(0), ca = T(1), sa = T(0), cb = T(1), sb = T(0);
   BladeLoop<T> blade[kMaxBlades];
 };
@@ -79,6 +81,10 @@ Status<T> rotor_bias(const Model<T>& m, const RotorLoops<T>& loops, const Vec3<T
 template <class T>
 Status<T> rotor_bias(const Model<T>& m, const PlatePose<T>& x, T azimuth, Closure c, const Vec3<T>& x_dot,
                      T azimuth_rate, BladeVector<T>& xi) noexcept;
+
+// The ring's orientation in {G}.
+template <class T>
+Mat3<T> ring_rotation(const RotorLoops<T>& L) noexcept;
 
 // The ring's angular velocity and its velocity-product derivative (omega_dot
 // with x_ddot = 0, theta_t_ddot = 0), in {G}.
