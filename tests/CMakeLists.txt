@@ -13,13 +13,25 @@ add_library(swashplate_test_support STATIC support/alloc_counter.cpp)
 target_include_directories(swashplate_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swashplate_test_support PUBLIC swashplate::swashplate GTest::gtest GTest::gtest_main)
 
-# swashplate_add_tests(DIR): one GoogleTest binary per DIR/test_*.cpp.
+# The shared test headers with the core alone (no io, no analysis): what the
+# reference tests need, since they check the core against Simbody.
+add_library(swashplate_test_headers INTERFACE)
+target_include_directories(swashplate_test_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swashplate_test_headers INTERFACE swashplate::core GTest::gtest GTest::gtest_main)
+
+# swashplate_add_tests(DIR [SUPPORT lib] [libs...]): one GoogleTest binary per
+# DIR/test_*.cpp, linked with the support library (swashplate_test_support
+# unless SUPPORT says otherwise) and the libs.
 function(swashplate_add_tests dir)
+  cmake_parse_arguments(ARG "" "SUPPORT" "" ${ARGN})
+  if(NOT ARG_SUPPORT)
+    set(ARG_SUPPORT swashplate_test_support)
+  endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
   foreach(src IN LISTS sources)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE swashplate_test_support ${ARGN})
+    target_link_libraries(${name} PRIVATE ${ARG_SUPPORT} ${ARG_UNPARSED_ARGUMENTS})
     target_compile_options(${name} PRIVATE -Wall -Wextra)
     target_compile_definitions(${name} PRIVATE SWASHPLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${dir}")
@@ -30,7 +42,7 @@ swashplate_add_tests(core)
 swashplate_add_tests(io)
 swashplate_add_tests(analysis)
 if(TARGET swashplate_reference)
-  swashplate_add_tests(reference swashplate_reference)
+  swashplate_add_tests(reference SUPPORT swashplate_test_headers swashplate_reference)
 endif()
 
 # The measured numbers of docs/flight.md (not a check: prints JSON).

@@ -1,32 +1,38 @@
-// The Simbody reference (swashplate_reference, issue 4) against itself and
-// against the project:
-//  (a) the static gravity case fixes the torque signs (MODEL.md "Inverse
-//      dynamics": about +0.010 N m per actuator at phi = 0);
-//  (b) its plate pose, blade pitches and their rates and accelerations match
-//      our direct kinematics (nr_direct.hpp), blade_pitch (exact) and
-//      dependent_motion at random states and along the paper's motion;
-//  (c) its static torques are the gradient of its own potential energy
-//      (CoM heights of the Simbody bodies, fourth-order differences), and its
-//      torques satisfy the power balance d(T + V)/dt = tau . qd + M_b . theta_b_dot;
-//  (d) its torques match inverse_dynamics() (dynamics.hpp), exact variant,
-//      with and without rod masses and blade moments; the paper variant's
-//      difference is measured and printed.
+// The Simbody reference (swashplate_reference, docs/reference_simbody.md)
+// against itself and against the core, on Table 1 and on general mechanisms
+// (tests/support/mechanisms.hpp: 3 and 4 servos, radial and tangential arms,
+// unequal rods, guides and ring drivers at other azimuths, 1 to 5 blades,
+// mass on every body):
+//  (a) the static gravity case fixes the torque signs (Table 1: about
+//      +0.010 N m per servo at phi = 0), and the blade moment's;
+//  (b) its design pose, plate pose, blade pitches and their rates and
+//      accelerations match direct_kinematics / blade_pitch (exact) /
+//      dependent_motion at random states and along motions;
+//  (c) its static torques and its pose force are the gradient of its own
+//      potential energy (CoM heights of the Simbody bodies), and its torques
+//      satisfy the power balance d(T + V)/dt = tau . phi_dot + tau_t theta_t_dot
+//      + M . theta_dot along a motion;
+//  (d) its torques (3 servos), its pose force J^T tau (any servo count) and
+//      its tau_t match inverse_dynamics() (exact);
+//  (e) GENERAL.md's claim: the paper closure equals the exact one with a
+//      driver ring at psi_d = 0, and the relative ring differs by ~0.35 deg.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "support/mechanisms.hpp"
+#include "support/paper_motion.hpp"
 #include "support/test_util.hpp"
-#include "swashplate/core/dynamics.hpp"
-#include "swashplate/core/geometry.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
 #include "swashplate/reference/simbody_model.hpp"
-#include "swashplate/analysis/scenario.hpp"
 
 namespace swashplate {
 namespace {
@@ -34,59 +40,102 @@ namespace {
 using reference::Guess;
 using reference::Result;
 using reference::SimbodyMechanism;
+using test::TestMechanism;
 
-// Table 1 with every optional mass switched on, so each body is exercised.
-Params heavy_params() {
-  Params p = Params::table1();
-  p.mass.lower_rod_mass = 4e-3;
-  p.mass.upper_rod_mass = 3e-3;
-  p.mass.blade_mass = 0.12;
-  p.mass.blade_com_z = 0.25;
-  return p;
-}
+constexpr double kPi = 3.14159265358979323846;
 
 // Angle difference folded into (-pi, pi].
 double angle_diff(double a, double b) { return std::remainder(a - b, 2 * kPi); }
 
-// A random state of the working region: a random pose turned into servo
-// angles by our inverse kinematics (the reference only sees q), random rates
-// of the size of the paper's motion, random blade moments.
-reference::State random_state(test::Sweep& sw, const Model<double>& m, bool moments) {
-  reference::State s;
-  ServoAngles<double> phi;
-  for (;;) {
-    if (servo_angles(m, test::random_pose(sw), phi)) break;
-  }
-  for (int i = 0; i < 3; ++i) {
-    s.q[i] = phi[i];
-    s.qd[i] = sw.uniform(-10, 10);
-    s.qdd[i] = sw.uniform(-250, 250);
-  }
-  s.q[3] = sw.uniform(-kPi, kPi);
-  s.qd[3] = sw.uniform(-25, 25);
-  s.qdd[3] = sw.uniform(-50, 50);
-  if (moments) s.Mb1 = sw.uniform(-0.6, 0.6), s.Mb2 = sw.uniform(-0.6, 0.6);
-  return s;
+Model<double> model_of(const Params& P) {
+  Model<double> m;
+  ParamIssues issues;
+  const Status<double> st = build_model(P, m, &issues);
+  EXPECT_TRUE(st.ok()) << "build_model: " << issues.count << " issues, first key "
+                       << (issues.count ? int(issues.issue[0].key) : -1) << " problem "
+                       << (issues.count ? int(issues.issue[0].problem) : -1) << " amount "
+                       << (issues.count ? issues.issue[0].amount : 0.0);
+  return m;
 }
 
 MechanismState<double> ours(const reference::State& s) {
   MechanismState<double> o;
-  for (int k = 0; k < 4; ++k) o.q[k] = s.q[k], o.qd[k] = s.qd[k], o.qdd[k] = s.qdd[k];
+  for (int i = 0; i < kMaxServos; ++i) o.phi[i] = s.phi[i], o.phi_dot[i] = s.phi_dot[i], o.phi_ddot[i] = s.phi_ddot[i];
+  o.azimuth = s.azimuth, o.azimuth_rate = s.azimuth_rate, o.azimuth_accel = s.azimuth_accel;
   return o;
 }
-
+BladeMoments<double> loads_of(const reference::State& s) {
+  BladeMoments<double> L;
+  for (int k = 0; k < kMaxBlades; ++k) L[k] = s.blade_moment[k];
+  return L;
+}
 ServoAngles<double> servo_of(const reference::State& s) {
   ServoAngles<double> phi;
-  phi.phi = Vec3<double>(s.q[0], s.q[1], s.q[2]);
+  for (int i = 0; i < kMaxServos; ++i) phi[i] = s.phi[i];
   return phi;
 }
 
-// Largest differences found by a sweep (printed, and asserted by the caller).
+// With 4 servos the reference drives servos 1-3 and servo 4 follows its rod:
+// the follower's angle, rate and acceleration make the state consistent for
+// the core (where the state's own phi_4 came from our inverse kinematics, the
+// callers check first that it binds by round-off only).
+void adopt_follower(reference::State& s, const Result& r) {
+  if (r.servo_count == 4) s.phi[3] = r.phi[3], s.phi_dot[3] = r.phi_dot[3], s.phi_ddot[3] = r.phi_ddot[3];
+}
+
+// A random state of the working region: a random pose turned into servo
+// angles by our inverse kinematics (the reference only sees phi), random
+// rates, a random rotor azimuth and speed (either sense), random blade
+// moments; retried until our blade pitch exists there too.
+reference::State random_state(test::Sweep& sw, const Model<double>& m, bool moments, double scale = 1) {
+  for (;;) {
+    reference::State s;
+    const PlatePose<double> x = test::random_pose(sw, 8e-3 * scale, 0.2 * scale, 0.2 * scale);
+    ServoAngles<double> phi;
+    if (!servo_angles(m, x, phi)) continue;
+    s.azimuth = sw.uniform(-kPi, kPi);
+    BladePitch<double> bp;
+    if (!blade_pitch(m, x, s.azimuth, Closure::exact, bp)) continue;
+    for (int i = 0; i < m.servo_count; ++i) {
+      s.phi[i] = phi[i];
+      s.phi_dot[i] = sw.uniform(-8, 8);
+      s.phi_ddot[i] = sw.uniform(-200, 200);
+    }
+    s.azimuth_rate = sw.uniform(-25, 25);
+    s.azimuth_accel = sw.uniform(-50, 50);
+    if (moments)
+      for (int k = 0; k < m.rotor.blades; ++k) s.blade_moment[k] = sw.uniform(-0.6, 0.6);
+    return s;
+  }
+}
+
+// A smooth motion about the design pose for any mechanism: servo i swings
+// about phi_ref_i, the rotor turns at 150 rpm (sense `rotor`), blade k's
+// moment is a phase-shifted sine. Servo 4 (if any) follows in the reference.
+reference::State swing(const std::vector<double>& phi_ref, int blades, double t, double rotor = 1,
+                       double amplitude = 1) {
+  static const double a[4] = {0.22, 0.25, 0.18, 0.2}, w[4] = {13, 15, 7, 9}, v[4] = {12, 11, 0, 5};
+  reference::State s;
+  for (std::size_t i = 0; i < phi_ref.size(); ++i) {
+    const double A = amplitude * a[i], sw = std::sin(w[i] * t), cw = std::cos(w[i] * t);
+    const double sv = std::sin(v[i] * t), cv = std::cos(v[i] * t);
+    s.phi[i] = phi_ref[i] + A * sw * cv;
+    s.phi_dot[i] = A * (w[i] * cw * cv - v[i] * sw * sv);
+    s.phi_ddot[i] = A * (-(w[i] * w[i] + v[i] * v[i]) * sw * cv - 2 * w[i] * v[i] * cw * sv);
+  }
+  s.azimuth = rotor * 5 * kPi * t, s.azimuth_rate = rotor * 5 * kPi, s.azimuth_accel = 0;
+  for (int k = 0; k < blades; ++k) s.blade_moment[k] = 0.4 * std::sin(kPi * t + 2 * kPi * k / blades) * std::cos(kPi * t);
+  return s;
+}
+
+// Largest differences found by a sweep (printed, and asserted by the caller):
+// pose (m and rad), pitch (rad), rates (m/s, rad/s) and accelerations
+// (m/s^2, rad/s^2), absolute.
 struct Diff {
   double pose = 0, pitch = 0, rate = 0, accel = 0;
-  void print(const char* what) const {
-    std::printf("[ reference ] %s: max |d pose| %.2e, |d pitch| %.2e rad, |d rates| %.2e, |d accel| %.2e\n", what,
-                pose, pitch, rate, accel);
+  void print(const std::string& what) const {
+    std::printf("[ reference ] %s: max |d pose| %.2e, |d pitch| %.2e rad, |d rates| %.2e, |d accel| %.2e\n",
+                what.c_str(), pose, pitch, rate, accel);
   }
 };
 
@@ -99,19 +148,74 @@ void compare_kinematics(const Model<double>& m, const reference::State& s, const
   ASSERT_TRUE(st.ok()) << note;
   d.pose = std::max({d.pose, std::abs(r.h - x.h), std::abs(r.alpha - x.alpha), std::abs(r.beta - x.beta)});
   BladePitch<double> bp;
-  ASSERT_TRUE(blade_pitch(m, x, s.q[3], Variant::exact, bp).ok()) << note;
-  d.pitch = std::max({d.pitch, std::abs(angle_diff(r.theta_b1, bp.b1)), std::abs(angle_diff(r.theta_b2, bp.b2))});
+  ASSERT_TRUE(blade_pitch(m, x, s.azimuth, Closure::exact, bp).ok()) << note;
+  for (int k = 0; k < m.rotor.blades; ++k) d.pitch = std::max(d.pitch, std::abs(angle_diff(r.pitch[k], bp[k])));
 
   DependentMotion<double> dm;
-  ASSERT_TRUE(dependent_motion(m, ours(s), Variant::exact, dm, x).ok()) << note;
+  ASSERT_TRUE(dependent_motion(m, ours(s), Closure::exact, dm).ok()) << note;
   for (int k = 0; k < 3; ++k) {
     d.rate = std::max(d.rate, std::abs(r.x_dot[k] - dm.x_dot[k]));
     d.accel = std::max(d.accel, std::abs(r.x_ddot[k] - dm.x_ddot[k]));
   }
-  for (int i = 0; i < 2; ++i) {
-    d.rate = std::max(d.rate, std::abs(r.pitch_dot[i] - dm.pitch_dot[i]));
-    d.accel = std::max(d.accel, std::abs(r.pitch_ddot[i] - dm.pitch_ddot[i]));
+  for (int k = 0; k < m.rotor.blades; ++k) {
+    d.rate = std::max(d.rate, std::abs(r.pitch_dot[k] - dm.pitch_dot[k]));
+    d.accel = std::max(d.accel, std::abs(r.pitch_ddot[k] - dm.pitch_ddot[k]));
   }
+}
+
+// Relative differences of the torques: servo torques against the largest of
+// them at that state, the pose force likewise (its h component times the
+// plate radius, so all three are N m), the shaft torque against its own size
+// (each floored at 1e-6 N m, so that a torque crossing zero is measured
+// absolutely); and the absolute ones.
+struct TorqueDiff {
+  double servo = 0, pose = 0, shaft = 0;  // relative
+  double servo_abs = 0, pose_abs = 0, shaft_abs = 0;
+  double max_rel() const { return std::max({servo, pose, shaft}); }
+};
+
+double plate_radius(const Params& P) {
+  double r = 0;
+  for (int i = 0; i < P.servo_count; ++i) r = std::max(r, P.servo[i].ball.norm());
+  return r;
+}
+
+// The blade moments' torque about the shaft, sum_k M_k (u_k . e_y): zero
+// unless the feathering axis is coned. The reference applies each moment as
+// the air does, a torque M_k u_k on the blade with no reaction on the hub, so
+// its tau_t balances this too; the core lets M_k do the virtual work
+// M_k delta theta_k only (MODEL.md's statement of virtual work, as if the
+// moment reacted on the hub), so its tau_t is the reference's plus this term.
+double moment_about_shaft(const Params& P, const reference::State& s) {
+  const double u_y = P.rotor.blade.feathering_axis.normalized()[1];
+  double m = 0;
+  for (int k = 0; k < P.rotor.blades; ++k) m += s.blade_moment[k] * u_y;
+  return m;
+}
+
+void compare_torques(const Params& P, const reference::State& s, const Result& r, const Torques<double>& t,
+                     TorqueDiff& d) {
+  const int n = P.servo_count;
+  if (n == 3) {
+    const double ss = std::max({std::abs(t.tau[0]), std::abs(t.tau[1]), std::abs(t.tau[2]), 1e-6});
+    for (int i = 0; i < 3; ++i) {
+      d.servo = std::max(d.servo, std::abs(r.tau[i] - t.tau[i]) / ss);
+      d.servo_abs = std::max(d.servo_abs, std::abs(r.tau[i] - t.tau[i]));
+    }
+  }
+  // J^T tau = -Q_x (the core's pose_force is Q_x).
+  const double lr[3] = {plate_radius(P), 1, 1};
+  double sp = 1e-6;
+  for (int k = 0; k < 3; ++k) sp = std::max(sp, std::abs(t.pose_force[k]) * lr[k]);
+  for (int k = 0; k < 3; ++k) {
+    const double e = std::abs(r.pose_force[k] + t.pose_force[k]) * lr[k];
+    d.pose = std::max(d.pose, e / sp);
+    d.pose_abs = std::max(d.pose_abs, e);
+  }
+  const double st = std::max(std::abs(t.tau_t), 1e-6);
+  const double dt = r.tau_t + moment_about_shaft(P, s) - t.tau_t;
+  d.shaft = std::max(d.shaft, std::abs(dt) / st);
+  d.shaft_abs = std::max(d.shaft_abs, std::abs(dt));
 }
 
 // ------------------------------------------------------------------ (a) signs
@@ -121,13 +225,13 @@ TEST(Reference, StaticGravityTorqueSignAndSize) {
   Result r;
   std::string why;
   ASSERT_TRUE(ref.evaluate(reference::State{}, r, &why)) << why;
-  // At rest at phi = 0 gravity alone needs about +0.010 N m per actuator
-  // (plate, ring and grips push the rods down, the rockers must hold them up).
+  // At rest at phi = 0 gravity alone needs about +0.010 N m per servo (plate,
+  // ring and grips push the rods down, the arms must hold them up).
   for (int i = 0; i < 3; ++i) {
-    EXPECT_GT(r.tau[i], 0.0095) << "rocker " << i + 1;
-    EXPECT_LT(r.tau[i], 0.0105) << "rocker " << i + 1;
+    EXPECT_GT(r.tau[i], 0.0095) << "servo " << i + 1;
+    EXPECT_LT(r.tau[i], 0.0105) << "servo " << i + 1;
   }
-  // The level reference configuration: pose and pitches zero; no shaft torque.
+  // The level design pose: pose and pitches zero; no shaft torque.
   EXPECT_EQ(r.h, 0.0);
   EXPECT_EQ(r.alpha, 0.0);
   EXPECT_EQ(r.beta, 0.0);
@@ -150,44 +254,84 @@ TEST(Reference, BladeMomentSign) {
   p.gravity = 0;
   SimbodyMechanism ref(p);
   reference::State s;
-  s.Mb1 = 0.1;
+  s.blade_moment[0] = 0.1;
   Result r;
   std::string why;
   ASSERT_TRUE(ref.evaluate(s, r, &why)) << why;
-  // M_b1 > 0 raises the horn E_1, which pulls the upper rod up: the ring and
-  // the plate are pulled up at D_1 = +x side, so the actuators must pull down
-  // (tau < 0) on the rocker under the +x side (rocker 1) the most.
+  // M_b1 > 0 raises the horn E_1, which pulls the link up: the ring and the
+  // plate are pulled up at D_1 = +x side, so the servos must pull down
+  // (tau < 0) on the arm under the +x side (servo 1) the most.
   EXPECT_LT(r.tau[0], 0.0);
+  EXPECT_LT(r.tau[0], r.tau[1]);
   EXPECT_NEAR(r.tau_t, 0.0, 1e-15);
 }
 
 // ------------------------------------------------------------------ (b) kinematics
 
-TEST(Reference, KinematicsMatchOursAtRandomStates) {
-  const Params P = heavy_params();
-  const Model<double> m(P);
-  SimbodyMechanism ref(P);
-  test::Sweep sw(20240401);
-  Diff d;
-  for (int k = 0; k < 60; ++k) {
-    const reference::State s = random_state(sw, m, k % 2 == 1);
+// The design pose: the reference's servo angles and pitch there are the
+// core's working solutions (phi_ref; blade 1's pitch at the design pose).
+TEST(Reference, DesignPoseMatchesOurs) {
+  for (const TestMechanism& M : test::test_mechanisms()) {
+    const Model<double> m = model_of(M.params);
+    SimbodyMechanism ref(M.params);
+    const std::vector<double> phi_ref = ref.reference_servo_angles();
+    ASSERT_EQ(int(phi_ref.size()), M.params.servo_count) << M.name;
+    double dphi = 0, big = 0;
+    for (int i = 0; i < M.params.servo_count; ++i) {
+      dphi = std::max(dphi, std::abs(phi_ref[i] - m.phi_ref[i]));
+      big = std::max(big, std::abs(phi_ref[i]));
+    }
+    BladePitch<double> bp;
+    ASSERT_TRUE(blade_pitch(m, PlatePose<double>{}, 0.0, Closure::exact, bp).ok()) << M.name;
+    const double dpitch = std::abs(ref.reference_pitch() - bp[0]);
+    std::printf("[ reference ] %s design pose: max |phi_ref| %.3e rad, |d phi_ref| %.2e, theta_ref %.3e, |d| %.2e\n",
+                M.name.c_str(), big, dphi, ref.reference_pitch(), dpitch);
+    EXPECT_LT(dphi, 1e-13) << M.name;
+    EXPECT_LT(dpitch, 1e-13) << M.name;
+    // At the design pose every blade has the design pitch, at any azimuth.
+    reference::State s;
+    for (int i = 0; i < M.params.servo_count; ++i) s.phi[i] = phi_ref[i];
+    s.azimuth = 0.7;
     Result r;
     std::string why;
-    ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << why << " " << sw.note(k);
-    EXPECT_LT(r.position_error, 1e-14) << sw.note(k);
-    compare_kinematics(m, s, r, nullptr, d, sw.note(k));
-    ASSERT_LT(d.pose, 1e-12) << sw.note(k);
-    ASSERT_LT(d.pitch, 1e-12) << sw.note(k);
-    ASSERT_LT(d.rate, 1e-10) << sw.note(k);
-    ASSERT_LT(d.accel, 1e-8) << sw.note(k);
+    ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why;
+    EXPECT_LT(std::abs(r.h) + std::abs(r.alpha) + std::abs(r.beta), 1e-14) << M.name;
+    for (int k = 0; k < M.params.rotor.blades; ++k) EXPECT_NEAR(r.pitch[k], ref.reference_pitch(), 1e-13) << M.name;
   }
-  d.print("random states vs direct_kinematics/blade_pitch/dependent_motion");
+}
+
+TEST(Reference, KinematicsMatchOursAtRandomStates) {
+  for (const TestMechanism& M : test::test_mechanisms()) {
+    const Model<double> m = model_of(M.params);
+    SimbodyMechanism ref(M.params);
+    ref.set_pose_force(false);
+    test::Sweep sw(20240401);
+    Diff d;
+    double binding = 0;
+    for (int k = 0; k < 40; ++k) {
+      reference::State s = random_state(sw, m, k % 2 == 1);
+      Result r;
+      std::string why;
+      ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why << " " << sw.note(k);
+      EXPECT_LT(r.position_error, 1e-14) << M.name << " " << sw.note(k);
+      binding = std::max(binding, std::abs(r.binding));
+      adopt_follower(s, r);
+      compare_kinematics(m, s, r, nullptr, d, M.name + " " + sw.note(k));
+      ASSERT_LT(d.pose, 1e-12) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.pitch, 1e-12) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.rate, 1e-10) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.accel, 1e-8) << M.name << " " << sw.note(k);
+    }
+    EXPECT_LT(binding, 1e-13) << M.name;
+    d.print(M.name + ", random states vs direct_kinematics/blade_pitch/dependent_motion");
+  }
 }
 
 TEST(Reference, KinematicsMatchOursAlongPaperMotion) {
   const Params P = Params::table1();
-  const Model<double> m(P);
+  const Model<double> m = model_of(P);
   SimbodyMechanism ref(P);
+  ref.set_pose_force(false);
   reference::ScenarioOptions o;
   o.dt = 2e-3;
   std::vector<reference::Sample> run;
@@ -208,9 +352,9 @@ TEST(Reference, KinematicsMatchOursAlongPaperMotion) {
     hmax = std::max(hmax, std::abs(smp.result.h));
     amax = std::max(amax, std::abs(smp.result.alpha));
     bmax = std::max(bmax, std::abs(smp.result.beta));
-    tbmax = std::max({tbmax, std::abs(smp.result.theta_b1), std::abs(smp.result.theta_b2)});
+    tbmax = std::max({tbmax, std::abs(smp.result.pitch[0]), std::abs(smp.result.pitch[1])});
   }
-  d.print("paper motion vs track_pose/blade_pitch/dependent_motion");
+  d.print("Table 1, paper motion vs track_pose/blade_pitch/dependent_motion");
   // MODEL.md: |h| ~ 8.0 mm, |alpha| ~ 12.2 deg, |beta| ~ 14.5 deg, |theta_b| ~ 20 deg.
   EXPECT_NEAR(hmax * 1e3, 8.0, 0.1);
   EXPECT_NEAR(amax * 180 / kPi, 12.2, 0.1);
@@ -218,22 +362,21 @@ TEST(Reference, KinematicsMatchOursAlongPaperMotion) {
   EXPECT_NEAR(tbmax * 180 / kPi, 20.0, 1.0);
 }
 
-// The reference's paper motion is the project's Scenario::paper().
-TEST(Reference, PaperMotionIsTheProjectsScenario) {
-  const Scenario sc = Scenario::paper();
+// The reference's paper motion is the one of MODEL.md, as tests/support
+// states it (servo angles and azimuth; the moments as printed there).
+TEST(Reference, PaperMotionIsMODELs) {
   const reference::PaperMotion pm;
   for (double t : {0.0, 0.123, 0.5, 1.37, 2.0}) {
-    MechanismState<double> s;
-    BladeMoments<double> L;
-    sample(sc, t, s, L);
     const reference::State r = pm.at(t);
-    for (int k = 0; k < 4; ++k) {
-      EXPECT_NEAR(r.q[k], s.q[k], 1e-13) << t;
-      EXPECT_NEAR(r.qd[k], s.qd[k], 1e-12) << t;
-      EXPECT_NEAR(r.qdd[k], s.qdd[k], 1e-10) << t;
-    }
-    EXPECT_NEAR(r.Mb1, L.b1, 1e-15) << t;
-    EXPECT_NEAR(r.Mb2, L.b2, 1e-15) << t;
+    const ServoAngles<double> phi = test::paper_servo(t);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.phi[i], phi[i], 1e-15) << t;
+    EXPECT_NEAR(r.azimuth, test::paper_azimuth(t), 1e-14) << t;
+    // Rates: central differences of the angles (step 1e-5 s, error ~1e-9).
+    const double h = 1e-5;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(r.phi_dot[i], (test::paper_servo(t + h)[i] - test::paper_servo(t - h)[i]) / (2 * h), 1e-7) << t;
+    EXPECT_NEAR(r.blade_moment[0], 0.6 * std::sin(kPi * t) * std::cos(kPi * t), 1e-15) << t;
+    EXPECT_NEAR(r.blade_moment[1], 0.6 * std::sin(kPi * t - kPi) * std::cos(kPi * t), 1e-15) << t;
   }
 }
 
@@ -245,227 +388,475 @@ double d4(F&& f, double h) {
   return (-f(2 * h) + 8 * f(h) - 8 * f(-h) + f(-2 * h)) / (12 * h);
 }
 
-TEST(Reference, StaticTorquesArePotentialGradient) {
-  for (const Params& P : {Params::table1(), heavy_params()}) {
-    const Model<double> m(P);
+// At rest: tau . d phi + tau_t d theta_t = dV (driven servos, the follower
+// following), and J^T tau = dV/dx (the pose force, with phi(x) from our
+// inverse kinematics: a position-level map the kinematics tests check).
+TEST(Reference, StaticsArePotentialGradient) {
+  for (const TestMechanism& M : test::test_mechanisms()) {
+    const Params& P = M.params;
+    const Model<double> m = model_of(P);
+    const int n = P.servo_count, driven = std::min(n, 3);
     SimbodyMechanism ref(P), probe(P);
+    probe.set_pose_force(false);
     test::Sweep sw(777);
-    double worst = 0;
-    for (int k = 0; k < 8; ++k) {
+    double worst = 0, worst_pose = 0;
+    for (int k = 0; k < 5; ++k) {
       reference::State s = random_state(sw, m, false);
-      for (int j = 0; j < 4; ++j) s.qd[j] = s.qdd[j] = 0;
-      Result r;
+      for (int j = 0; j < kMaxServos; ++j) s.phi_dot[j] = s.phi_ddot[j] = 0;
+      s.azimuth_rate = s.azimuth_accel = 0;
+      Result r, r0;
       std::string why;
-      ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << why << " " << sw.note(k);
-      ASSERT_TRUE(probe.evaluate(s, r, &why, Guess::reference)) << why << " " << sw.note(k);
-      // The potential of the reference's own assembled bodies (sum m g y_cm).
-      double grad[4];
+      ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why << " " << sw.note(k);
+      ASSERT_TRUE(probe.evaluate(s, r0, &why, Guess::reference)) << M.name << ": " << why << " " << sw.note(k);
+      auto V_at = [&](const reference::State& q) {
+        Result rr;
+        std::string w;
+        EXPECT_TRUE(probe.evaluate(q, rr, &w)) << M.name << ": " << w;
+        return probe.potential_energy();
+      };
       const double h = 1e-3;
-      for (int j = 0; j < 4; ++j) {
-        grad[j] = d4(
+      double scale = 1e-6;
+      for (int i = 0; i < driven; ++i) scale = std::max(scale, std::abs(r.tau[i]));
+      for (int i = 0; i < driven; ++i) {
+        const double g = d4(
             [&](double e) {
               reference::State q = s;
-              q.q[j] += e;
-              Result rr;
-              std::string w;
-              EXPECT_TRUE(probe.evaluate(q, rr, &w)) << w;
-              return probe.potential_energy();
+              q.phi[i] += e;
+              return V_at(q);
             },
             h);
+        EXPECT_NEAR(r.tau[i], g, 1e-9 * scale) << M.name << " servo " << i + 1 << " " << sw.note(k);
+        worst = std::max(worst, std::abs(r.tau[i] - g) / scale);
       }
-      // At rest: tau . dq = dV, i.e. tau = grad V (servos and shaft alike).
-      const double scale = std::max({std::abs(r.tau[0]), std::abs(r.tau[1]), std::abs(r.tau[2])});
-      for (int i = 0; i < 3; ++i) {
-        EXPECT_NEAR(r.tau[i], grad[i], 1e-9 * scale) << "servo " << i + 1 << " " << sw.note(k);
-        worst = std::max(worst, std::abs(r.tau[i] - grad[i]) / scale);
+      const double gt = d4(
+          [&](double e) {
+            reference::State q = s;
+            q.azimuth += e;
+            return V_at(q);
+          },
+          h);
+      EXPECT_NEAR(r.tau_t, gt, 1e-9 * scale) << M.name << " shaft " << sw.note(k);
+      worst = std::max(worst, std::abs(r.tau_t - gt) / scale);
+
+      // The pose force: V along a pose direction, phi(x) by our inverse kinematics.
+      ASSERT_TRUE(r.has_pose_force);
+      const PlatePose<double> x0{r.h, r.alpha, r.beta};
+      const double lr[3] = {plate_radius(P), 1, 1}, step[3] = {1e-4, 1e-3, 1e-3};
+      double sp = 1e-6;
+      for (int j = 0; j < 3; ++j) sp = std::max(sp, std::abs(r.pose_force[j]) * lr[j]);
+      for (int j = 0; j < 3; ++j) {
+        const double g = d4(
+            [&](double e) {
+              Vec3<double> v = x0.vec();
+              v[j] += e;
+              ServoAngles<double> phi;
+              EXPECT_TRUE(servo_angles(m, PlatePose<double>::from(v), phi).ok());
+              reference::State q = s;
+              for (int i = 0; i < n; ++i) q.phi[i] = phi[i];
+              return V_at(q);
+            },
+            step[j]);
+        EXPECT_NEAR(r.pose_force[j] * lr[j], g * lr[j], 1e-8 * sp) << M.name << " pose " << j << " " << sw.note(k);
+        worst_pose = std::max(worst_pose, std::abs(r.pose_force[j] - g) * lr[j] / sp);
       }
-      EXPECT_NEAR(r.tau_t, grad[3], 1e-9 * scale) << "shaft " << sw.note(k);
-      worst = std::max(worst, std::abs(r.tau_t - grad[3]) / scale);
     }
-    std::printf("[ reference ] statics vs grad V (%s): max relative difference %.2e\n",
-                P.mass.lower_rod_mass > 0 ? "heavy" : "Table 1", worst);
+    std::printf("[ reference ] %s statics vs grad V: servo/shaft max rel %.2e, pose force max rel %.2e\n",
+                M.name.c_str(), worst, worst_pose);
   }
 }
 
-// d(T + V)/dt = tau . qd + M_b1 theta_b1_dot + M_b2 theta_b2_dot along the
-// paper's motion: every torque, the shaft's (hub + ring) included, does the
-// work it should.
-TEST(Reference, PowerBalanceAlongPaperMotion) {
-  const Params P = heavy_params();
-  SimbodyMechanism ref(P), probe(P);
-  const reference::PaperMotion pm;
-  double worst = 0;
-  for (double t : {0.05, 0.31, 0.77, 1.13, 1.58, 1.94}) {
-    Result r, r0;
-    std::string why;
-    const reference::State s = pm.at(t);
-    ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << why;
-    // The probe walks t +- 2 dt from this sample.
-    ASSERT_TRUE(probe.evaluate(s, r0, &why, Guess::reference)) << why;
-    const double dt = 2e-4;
-    const double dE = d4(
-        [&](double e) {
-          Result rr;
-          std::string w;
-          EXPECT_TRUE(probe.evaluate(pm.at(t + e), rr, &w)) << w;
-          return probe.kinetic_energy() + probe.potential_energy();
-        },
-        dt);
-    const double P_in = r.tau[0] * s.qd[0] + r.tau[1] * s.qd[1] + r.tau[2] * s.qd[2] + r.tau_t * s.qd[3] +
-                        s.Mb1 * r.pitch_dot[0] + s.Mb2 * r.pitch_dot[1];
-    const double scale = std::abs(r.tau_t * s.qd[3]) + std::abs(r.tau[0] * s.qd[0]) +
-                         std::abs(r.tau[1] * s.qd[1]) + std::abs(r.tau[2] * s.qd[2]);
-    EXPECT_NEAR(P_in, dE, 1e-8 * scale) << "t = " << t;
-    worst = std::max(worst, std::abs(P_in - dE) / scale);
+// d(T + V)/dt = tau . phi_dot + tau_t theta_t_dot + M . theta_dot along a
+// motion, and the pose-driven system's power J^T tau . x_dot equals the
+// servos' tau . phi_dot: every torque does the work it should.
+TEST(Reference, PowerBalanceAlongMotion) {
+  for (const TestMechanism& M : test::test_mechanisms()) {
+    const Params& P = M.params;
+    SimbodyMechanism ref(P), probe(P);
+    probe.set_pose_force(false);
+    const std::vector<double> phi_ref = ref.reference_servo_angles();
+    const int nb = P.rotor.blades;
+    const double sense = M.name == "h3-140-radial" ? -1 : 1;  // one rotor turning clockwise
+    auto motion = [&](double t) { return swing(phi_ref, nb, t, sense); };
+    double worst = 0, worst_pose = 0;
+    for (double t : {0.05, 0.31, 0.77, 1.13}) {
+      Result r, r0;
+      std::string why;
+      const reference::State s = motion(t);
+      ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why;
+      ASSERT_TRUE(probe.evaluate(s, r0, &why, Guess::reference)) << M.name << ": " << why;
+      const double dt = 2e-4;
+      const double dE = d4(
+          [&](double e) {
+            Result rr;
+            std::string w;
+            EXPECT_TRUE(probe.evaluate(motion(t + e), rr, &w)) << M.name << ": " << w;
+            return probe.kinetic_energy() + probe.potential_energy();
+          },
+          dt);
+      double P_servo = 0, scale = std::abs(r.tau_t * s.azimuth_rate);
+      for (int i = 0; i < P.servo_count; ++i) {
+        P_servo += r.tau[i] * r.phi_dot[i];
+        scale += std::abs(r.tau[i] * r.phi_dot[i]);
+      }
+      // The moment is a torque M_k u_k on the blade: its power M_k u_k . omega_k,
+      // omega_k = theta_t_dot e_y + theta_k_dot u_k (u_k . e_y = u . e_y: a coned axis).
+      const double u_y = P.rotor.blade.feathering_axis.normalized()[1];
+      double P_blades = 0;
+      for (int k = 0; k < nb; ++k) P_blades += s.blade_moment[k] * (r.pitch_dot[k] + u_y * s.azimuth_rate);
+      const double P_in = P_servo + r.tau_t * s.azimuth_rate + P_blades;
+      EXPECT_NEAR(P_in, dE, 1e-8 * scale) << M.name << " t = " << t;
+      worst = std::max(worst, std::abs(P_in - dE) / scale);
+      ASSERT_TRUE(r.has_pose_force);
+      const double P_pose = r.pose_force[0] * r.x_dot[0] + r.pose_force[1] * r.x_dot[1] + r.pose_force[2] * r.x_dot[2];
+      EXPECT_NEAR(P_pose, P_servo, 1e-11 * scale) << M.name << " t = " << t;
+      worst_pose = std::max(worst_pose, std::abs(P_pose - P_servo) / scale);
+      EXPECT_NEAR(r.tau_t_pose_driven, r.tau_t, 1e-12 * std::max(1e-6, std::abs(r.tau_t))) << M.name;
+    }
+    std::printf("[ reference ] %s power balance: max rel %.2e; pose-driven power vs servos' %.2e\n", M.name.c_str(),
+                worst, worst_pose);
   }
-  std::printf("[ reference ] power balance: max relative difference %.2e\n", worst);
 }
 
 // ------------------------------------------------------------------ (d) dynamics
 
-// Relative differences: servo torques against the largest of the three at
-// that state, the shaft torque against its own size (both floored at 1e-6 N m
-// so that a torque crossing zero is measured absolutely); plus the absolute ones.
-struct TorqueDiff {
-  double max_rel = 0;
-  double servo = 0, shaft = 0;          // relative
-  double servo_abs = 0, shaft_abs = 0;  // N m
-};
-
-void compare_torques(const Result& r, const Torques<double>& t, TorqueDiff& d) {
-  const double ss = std::max({std::abs(t.tau[0]), std::abs(t.tau[1]), std::abs(t.tau[2]), 1e-6});
-  for (int i = 0; i < 3; ++i) {
-    d.servo = std::max(d.servo, std::abs(r.tau[i] - t.tau[i]) / ss);
-    d.servo_abs = std::max(d.servo_abs, std::abs(r.tau[i] - t.tau[i]));
-  }
-  const double st = std::max(std::abs(t.tau_t), 1e-6);
-  d.shaft = std::max(d.shaft, std::abs(r.tau_t - t.tau_t) / st);
-  d.shaft_abs = std::max(d.shaft_abs, std::abs(r.tau_t - t.tau_t));
-  d.max_rel = std::max(d.servo, d.shaft);
-}
-
-void dynamics_at_random_states(const Params& P, bool moments, const char* label) {
-  const Model<double> m(P);
+void dynamics_at_random_states(const TestMechanism& M, bool moments) {
+  const Params& P = M.params;
+  const Model<double> m = model_of(P);
   SimbodyMechanism ref(P);
-  test::Sweep sw(99 + (moments ? 1 : 0) + (P.mass.lower_rod_mass > 0 ? 2 : 0));
-  TorqueDiff exact, paper;
-  for (int k = 0; k < 40; ++k) {
-    const reference::State s = random_state(sw, m, moments);
+  test::Sweep sw(99 + (moments ? 1 : 0));
+  TorqueDiff d;
+  for (int k = 0; k < 25; ++k) {
+    reference::State s = random_state(sw, m, moments);
     Result r;
     std::string why;
-    ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << why << " " << sw.note(k);
-    const BladeMoments<double> L{s.Mb1, s.Mb2};
+    ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why << " " << sw.note(k);
+    adopt_follower(s, r);
     InverseDynamics<double> id;
-    ASSERT_TRUE(inverse_dynamics(m, ours(s), L, Variant::exact, id).ok()) << sw.note(k);
-    compare_torques(r, id.total, exact);
-    ASSERT_LT(exact.max_rel, 1e-9) << label << " " << sw.note(k);
-    InverseDynamics<double> ip;
-    ASSERT_TRUE(inverse_dynamics(m, ours(s), L, Variant::paper, ip).ok()) << sw.note(k);
-    compare_torques(r, ip.total, paper);
+    ASSERT_TRUE(inverse_dynamics(m, ours(s), loads_of(s), Closure::exact, id).ok()) << M.name << " " << sw.note(k);
+    compare_torques(P, s, r, id.total, d);
+    ASSERT_LT(d.max_rel(), 1e-9) << M.name << " " << sw.note(k);
   }
-  std::printf("[ reference ] %s, random states: exact max rel servo %.2e shaft %.2e (abs %.1e, %.1e N m); "
-              "paper variant max rel servo %.2e shaft %.2e (abs %.2e, %.2e N m)\n",
-              label, exact.servo, exact.shaft, exact.servo_abs, exact.shaft_abs, paper.servo, paper.shaft,
-              paper.servo_abs, paper.shaft_abs);
+  std::printf("[ reference ] %s%s, random states: max rel servo %.2e, J^T tau %.2e, shaft %.2e "
+              "(abs %.1e N m, %.1e, %.1e N m)\n",
+              M.name.c_str(), moments ? " + M_b" : "", d.servo, d.pose, d.shaft, d.servo_abs, d.pose_abs,
+              d.shaft_abs);
 }
 
-TEST(Reference, TorquesMatchInverseDynamicsTable1) { dynamics_at_random_states(Params::table1(), false, "Table 1"); }
-TEST(Reference, TorquesMatchInverseDynamicsTable1WithMoments) {
-  dynamics_at_random_states(Params::table1(), true, "Table 1 + M_b");
-}
-TEST(Reference, TorquesMatchInverseDynamicsHeavy) { dynamics_at_random_states(heavy_params(), false, "heavy"); }
-TEST(Reference, TorquesMatchInverseDynamicsHeavyWithMoments) {
-  dynamics_at_random_states(heavy_params(), true, "heavy + M_b");
+TEST(Reference, TorquesMatchInverseDynamicsAtRandomStates) {
+  for (const TestMechanism& M : test::test_mechanisms()) {
+    dynamics_at_random_states(M, false);
+    dynamics_at_random_states(M, true);
+  }
 }
 
-void dynamics_along_paper_motion(const Params& P, double amplitude, const char* label) {
-  const Model<double> m(P);
+// The one convention in which the reference and the core differ (see
+// moment_about_shaft): with a coned feathering axis (h3-120-tangential:
+// u = (0, 0.06, 1) normalised) a blade moment M_1 = 0.3 N m changes the
+// core's tau_t by M_1 u_y more than the reference's; servo torques and J^T tau
+// agree. GENERAL.md does not say where the moment reacts; this pins the size.
+TEST(Reference, ConedBladeMomentAboutTheShaft) {
+  const Params P = test::h3_120_tangential();
+  const Model<double> m = model_of(P);
   SimbodyMechanism ref(P);
-  reference::ScenarioOptions o;
-  o.motion.amplitude = amplitude;
+  reference::State s;
+  ServoAngles<double> phi;
+  ASSERT_TRUE(servo_angles(m, PlatePose<double>{2e-3, 0.05, -0.03}, phi).ok());
+  for (int i = 0; i < 3; ++i) s.phi[i] = phi[i];
+  s.azimuth = 0.7;
+  s.blade_moment[0] = 0.3;
+  Result r;
+  std::string why;
+  ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << why;
+  InverseDynamics<double> id;
+  ASSERT_TRUE(inverse_dynamics(m, ours(s), loads_of(s), Closure::exact, id).ok());
+  const double u_y = P.rotor.blade.feathering_axis.normalized()[1];
+  std::printf("[ reference ] coned axis (u_y = %.4f), M_1 = 0.3 N m: tau_t reference %.6e, core %.6e N m, "
+              "difference %.6e = M_1 u_y %+.2e\n",
+              u_y, r.tau_t, id.total.tau_t, id.total.tau_t - r.tau_t, id.total.tau_t - r.tau_t - 0.3 * u_y);
+  EXPECT_NEAR(id.total.tau_t - r.tau_t, 0.3 * u_y, 1e-14);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.tau[i], id.total.tau[i], 1e-14) << i;
+}
+
+// Along a motion: the reference assembled sample after sample from the
+// previous one, the core tracking from its previous sample.
+void dynamics_along(const TestMechanism& M, const std::function<reference::State(double)>& motion, double t1,
+                    double dt, const char* label) {
+  const Params& P = M.params;
+  const Model<double> m = model_of(P);
+  SimbodyMechanism ref(P);
   std::vector<reference::Sample> run;
   std::string why;
-  ASSERT_TRUE(reference::run_paper_scenario(ref, o, run, &why)) << why;
-  TorqueDiff exact, paper;
-  double paper_abs_servo = 0, paper_abs_shaft = 0, peak_servo = 0, peak_shaft = 0;
-  PlatePose<double> seed{};
-  for (const reference::Sample& smp : run) {
-    const BladeMoments<double> L{smp.state.Mb1, smp.state.Mb2};
-    InverseDynamics<double> id, ip;
-    ASSERT_TRUE(inverse_dynamics(m, ours(smp.state), L, Variant::exact, id, seed).ok()) << smp.t;
-    ASSERT_TRUE(inverse_dynamics(m, ours(smp.state), L, Variant::paper, ip, seed).ok()) << smp.t;
-    seed = id.motion.pose;
-    compare_torques(smp.result, id.total, exact);
-    ASSERT_LT(exact.max_rel, 1e-9) << label << " t = " << smp.t;
-    compare_torques(smp.result, ip.total, paper);
-    for (int i = 0; i < 3; ++i) {
-      paper_abs_servo = std::max(paper_abs_servo, std::abs(smp.result.tau[i] - ip.total.tau[i]));
-      peak_servo = std::max(peak_servo, std::abs(smp.result.tau[i]));
-    }
-    paper_abs_shaft = std::max(paper_abs_shaft, std::abs(smp.result.tau_t - ip.total.tau_t));
-    peak_shaft = std::max(peak_shaft, std::abs(smp.result.tau_t));
+  ASSERT_TRUE(reference::run_scenario(ref, motion, 0, t1, dt, run, &why)) << M.name << ": " << why;
+  TorqueDiff d;
+  Diff kd;
+  TrackingSeed<double> seed;
+  bool have_seed = false;
+  for (reference::Sample& smp : run) {
+    adopt_follower(smp.state, smp.result);
+    const std::string note = M.name + " t = " + std::to_string(smp.t);
+    InverseDynamics<double> id;
+    ASSERT_TRUE(
+        inverse_dynamics(m, ours(smp.state), loads_of(smp.state), Closure::exact, id, have_seed ? &seed : nullptr)
+            .ok())
+        << note;
+    seed.pose = seed.guess = id.motion.pose;
+    seed.phi = servo_of(smp.state);
+    have_seed = true;
+    compare_torques(P, smp.state, smp.result, id.total, d);
+    ASSERT_LT(d.max_rel(), 1e-9) << note;
+    const PlatePose<double> x = id.motion.pose;
+    kd.pose = std::max({kd.pose, std::abs(smp.result.h - x.h), std::abs(smp.result.alpha - x.alpha),
+                        std::abs(smp.result.beta - x.beta)});
+    for (int k = 0; k < P.rotor.blades; ++k)
+      kd.pitch = std::max(kd.pitch, std::abs(angle_diff(smp.result.pitch[k], id.motion.pitch[k])));
+    ASSERT_LT(kd.pose, 1e-12) << note;
+    ASSERT_LT(kd.pitch, 1e-12) << note;
   }
-  std::printf("[ reference ] %s, paper motion (%zu samples): exact max rel servo %.2e shaft %.2e (abs %.1e, %.1e "
-              "N m); paper variant max |d tau| %.3e N m (peak |tau| %.3e), max |d tau_t| %.3e N m (peak %.3e)\n",
-              label, run.size(), exact.servo, exact.shaft, exact.servo_abs, exact.shaft_abs, paper_abs_servo,
-              peak_servo, paper_abs_shaft, peak_shaft);
+  std::printf("[ reference ] %s, %s (%zu samples): max rel servo %.2e, J^T tau %.2e, shaft %.2e (abs %.1e, %.1e, "
+              "%.1e N m); pose %.1e, pitch %.1e rad\n",
+              M.name.c_str(), label, run.size(), d.servo, d.pose, d.shaft, d.servo_abs, d.pose_abs, d.shaft_abs,
+              kd.pose, kd.pitch);
 }
 
 TEST(Reference, TorquesMatchInverseDynamicsAlongPaperMotion) {
-  dynamics_along_paper_motion(Params::table1(), 0.6, "Table 1, A_m = 0.6");
-}
-TEST(Reference, TorquesMatchInverseDynamicsAlongPaperMotionInertiaOnly) {
-  dynamics_along_paper_motion(Params::table1(), 0.0, "Table 1, A_m = 0");
-}
-TEST(Reference, TorquesMatchInverseDynamicsAlongPaperMotionHeavy) {
-  dynamics_along_paper_motion(heavy_params(), 0.6, "heavy, A_m = 0.6");
+  const reference::PaperMotion with_loads, inertia_only{0.0};
+  auto paper = [](const reference::PaperMotion& pm) {
+    return [pm](double t) { return pm.at(t); };
+  };
+  dynamics_along({"table1", Params::table1()}, paper(with_loads), 2.0, 1e-3, "paper motion, A_m = 0.6");
+  dynamics_along({"table1", Params::table1()}, paper(inertia_only), 2.0, 1e-3, "paper motion, A_m = 0");
+  dynamics_along({"table1-heavy", test::table1_heavy()}, paper(with_loads), 2.0, 2e-3, "paper motion, A_m = 0.6");
 }
 
-// ------------------------------------------------------------------ guesses
-
-// Starting from the previous sample or from the reference configuration gives
-// the same answer (regression: a reused Simbody State once gave stale
-// accelerations, see simbody_mechanism.cpp).
-TEST(Reference, PreviousGuessGivesTheSameAnswer) {
-  for (const Params& P : {Params::table1(), heavy_params()}) {
-    SimbodyMechanism a(P), b(P);
-    const reference::PaperMotion pm;
-    Result ra, rb;
-    std::string why;
-    ASSERT_TRUE(a.evaluate(pm.at(0.5), ra, &why, Guess::reference)) << why;
-    ASSERT_TRUE(a.evaluate(pm.at(0.51), ra, &why, Guess::previous)) << why;
-    ASSERT_TRUE(b.evaluate(pm.at(0.51), rb, &why, Guess::reference)) << why;
-    EXPECT_NEAR(ra.h, rb.h, 1e-15);
-    EXPECT_NEAR(ra.alpha, rb.alpha, 1e-14);
-    EXPECT_NEAR(ra.beta, rb.beta, 1e-14);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(ra.x_ddot[k], rb.x_ddot[k], 1e-10) << k;
-    for (int i = 0; i < 2; ++i) EXPECT_NEAR(ra.pitch_ddot[i], rb.pitch_ddot[i], 1e-10) << i;
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(ra.tau[i], rb.tau[i], 1e-14) << i;
-    EXPECT_NEAR(ra.tau_t, rb.tau_t, 1e-14);
+TEST(Reference, TorquesMatchInverseDynamicsAlongSwings) {
+  for (const TestMechanism& M : test::test_mechanisms()) {
+    SimbodyMechanism probe(M.params);
+    const std::vector<double> phi_ref = probe.reference_servo_angles();
+    const int nb = M.params.rotor.blades;
+    dynamics_along(M, [&](double t) { return swing(phi_ref, nb, t); }, 1.0, 5e-3, "swing");
   }
 }
 
-// ------------------------------------------------------------------ failures
+// ------------------------------------------------------------------ (e) the paper closure
+
+// GENERAL.md: for the paper's rotor, the paper closure equals the exact one
+// with a driver ring at psi_d = 0 (the driver keeps D_1 and D_2 in the
+// blades' radial plane); the relative ring differs by up to ~0.35 deg along
+// the paper's motion. Measured with the reference (exact closures, both
+// ring yaws) against our Closure::paper.
+TEST(Reference, PaperClosureIsTheDriverRingAtZero) {
+  Params driver = Params::table1();
+  driver.rotor.ring_yaw = RingYaw::driver;
+  driver.rotor.driver_azimuth = 0;
+  const Model<double> m = model_of(Params::table1());
+  const Model<double> md = model_of(driver);
+  double d_driver = 0, d_relative = 0, d_core_driver = 0;
+  TorqueDiff torque_driver, torque_relative;
+  const Params table1 = Params::table1();
+  for (const Params* P : std::initializer_list<const Params*>{&driver, &table1}) {
+    const Params& Q = *P;
+    const bool is_driver = P == &driver;
+    SimbodyMechanism ref(Q);
+    reference::ScenarioOptions o;
+    o.dt = 4e-3;
+    std::vector<reference::Sample> run;
+    std::string why;
+    ASSERT_TRUE(reference::run_paper_scenario(ref, o, run, &why)) << why;
+    for (const reference::Sample& smp : run) {
+      const PlatePose<double> x{smp.result.h, smp.result.alpha, smp.result.beta};
+      BladePitch<double> paper, exact_driver;
+      ASSERT_TRUE(blade_pitch(m, x, smp.state.azimuth, Closure::paper, paper).ok()) << smp.t;
+      InverseDynamics<double> ip;
+      ASSERT_TRUE(inverse_dynamics(m, ours(smp.state), loads_of(smp.state), Closure::paper, ip).ok()) << smp.t;
+      double& d = is_driver ? d_driver : d_relative;
+      for (int k = 0; k < 2; ++k) d = std::max(d, std::abs(angle_diff(smp.result.pitch[k], paper[k])));
+      compare_torques(Q, smp.state, smp.result, ip.total, is_driver ? torque_driver : torque_relative);
+      if (is_driver) {
+        // Our exact closure with the driver ring agrees with the reference too.
+        ASSERT_TRUE(blade_pitch(md, x, smp.state.azimuth, Closure::exact, exact_driver).ok()) << smp.t;
+        for (int k = 0; k < 2; ++k)
+          d_core_driver = std::max(d_core_driver, std::abs(angle_diff(smp.result.pitch[k], exact_driver[k])));
+      }
+    }
+  }
+  std::printf("[ reference ] paper closure vs reference: driver ring at 0: max |d pitch| %.2e rad; relative ring: "
+              "%.4f deg; our exact closure with the driver ring: %.2e rad\n",
+              d_driver, d_relative * 180 / kPi, d_core_driver);
+  std::printf("[ reference ] paper-closure torques vs reference: driver ring at 0: servo %.2e N m (rel %.2e), "
+              "shaft %.2e N m; relative ring: servo %.2e N m (rel %.2e), shaft %.2e N m\n",
+              torque_driver.servo_abs, torque_driver.servo, torque_driver.shaft_abs, torque_relative.servo_abs,
+              torque_relative.servo, torque_relative.shaft_abs);
+  EXPECT_LT(d_driver, 1e-12);
+  EXPECT_LT(d_core_driver, 1e-12);
+  EXPECT_GT(d_relative * 180 / kPi, 0.3);
+  EXPECT_LT(d_relative * 180 / kPi, 0.4);
+}
+
+// ------------------------------------------------------------------ guesses, 4 servos, failures
+
+// Starting from the previous sample or from the design pose gives the same
+// answer (regression: a reused Simbody State once gave stale accelerations,
+// see simbody_model.cpp).
+TEST(Reference, PreviousGuessGivesTheSameAnswer) {
+  for (const TestMechanism& M : test::test_mechanisms()) {
+    SimbodyMechanism a(M.params), b(M.params);
+    const std::vector<double> phi_ref = a.reference_servo_angles();
+    const int nb = M.params.rotor.blades;
+    Result ra, rb;
+    std::string why;
+    ASSERT_TRUE(a.evaluate(swing(phi_ref, nb, 0.5), ra, &why, Guess::reference)) << M.name << ": " << why;
+    ASSERT_TRUE(a.evaluate(swing(phi_ref, nb, 0.51), ra, &why, Guess::previous)) << M.name << ": " << why;
+    ASSERT_TRUE(b.evaluate(swing(phi_ref, nb, 0.51), rb, &why, Guess::reference)) << M.name << ": " << why;
+    EXPECT_NEAR(ra.h, rb.h, 1e-15) << M.name;
+    EXPECT_NEAR(ra.alpha, rb.alpha, 1e-14) << M.name;
+    EXPECT_NEAR(ra.beta, rb.beta, 1e-14) << M.name;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(ra.x_ddot[k], rb.x_ddot[k], 1e-10) << M.name << " " << k;
+    for (int k = 0; k < nb; ++k) EXPECT_NEAR(ra.pitch_ddot[k], rb.pitch_ddot[k], 1e-10) << M.name << " " << k;
+    for (int i = 0; i < M.params.servo_count; ++i) EXPECT_NEAR(ra.tau[i], rb.tau[i], 1e-14) << M.name << " " << i;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(ra.pose_force[k], rb.pose_force[k], 1e-13) << M.name << " " << k;
+    EXPECT_NEAR(ra.tau_t, rb.tau_t, 1e-14) << M.name;
+  }
+}
+
+// 4 servos: the reference drives servos 1-3; servo 4's rod mismatch at the
+// requested angle is its binding, which our closure_residual gives at the
+// same pose; a consistent angle binds by round-off only.
+TEST(Reference, FourthServoBinding) {
+  for (const TestMechanism& M : test::test_mechanisms()) {
+    if (M.params.servo_count != 4) continue;
+    const Model<double> m = model_of(M.params);
+    SimbodyMechanism ref(M.params);
+    test::Sweep sw(4444);
+    double worst = 0;
+    for (int k = 0; k < 10; ++k) {
+      reference::State s = random_state(sw, m, false);
+      Result r;
+      std::string why;
+      ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why;
+      EXPECT_LT(std::abs(r.binding), 1e-13) << M.name << " " << sw.note(k);
+      EXPECT_NEAR(r.phi[3], s.phi[3], 1e-11) << M.name << " " << sw.note(k);
+      s.phi[3] += sw.uniform(-0.05, 0.05);
+      ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why;
+      const ServoVector<double> res = closure_residual(m, PlatePose<double>{r.h, r.alpha, r.beta}, servo_of(s));
+      EXPECT_NEAR(r.binding, res[3], 1e-14) << M.name << " " << sw.note(k);
+      EXPECT_GT(std::abs(r.binding), 1e-6) << M.name << " " << sw.note(k);
+      worst = std::max(worst, std::abs(r.binding - res[3]));
+    }
+    std::printf("[ reference ] %s binding vs closure_residual: max |d| %.2e m\n", M.name.c_str(), worst);
+  }
+}
 
 TEST(Reference, UnreachableStateFailsCleanly) {
   SimbodyMechanism ref(Params::table1());
   reference::State s;
-  s.q[0] = 3, s.q[1] = -3, s.q[2] = 3, s.q[3] = 0.3;
-  // Our kinematics: the plate assembles, but upper rod 1 cannot reach its horn.
-  const Model<double> m(Params::table1());
+  s.phi[0] = 3, s.phi[1] = -3, s.phi[2] = 3, s.azimuth = 0.3;
+  // Our kinematics: the plate assembles, but link 1 cannot reach its horn.
+  const Model<double> m = model_of(Params::table1());
   PlatePose<double> x;
   ASSERT_TRUE(direct_kinematics(m, servo_of(s), x).ok());
   BladePitch<double> bp;
-  EXPECT_FALSE(blade_pitch(m, x, s.q[3], Variant::exact, bp).ok());
+  EXPECT_FALSE(blade_pitch(m, x, s.azimuth, Closure::exact, bp).ok());
   Result r;
   std::string why;
   EXPECT_FALSE(ref.evaluate(s, r, &why, Guess::reference));
   EXPECT_FALSE(why.empty());
   std::printf("[ reference ] unreachable state: %s\n", why.c_str());
-  s.q[0] = NAN;
+  s.phi[0] = NAN;
   EXPECT_FALSE(ref.evaluate(s, r, &why));
+  EXPECT_EQ(why, "non-finite servo state");
   // Still usable afterwards.
   EXPECT_TRUE(ref.evaluate(reference::State{}, r, &why, Guess::reference)) << why;
+}
+
+// Driven past a dead point, a closure has no solution (the two branches
+// meet there): the reference names the pushrod or link that cannot close,
+// where our kinematics fail too. Table 1 with the ring's balls at 50 mm:
+// lowering the plate pulls the links' ring balls away from the hub until a
+// horn reaches its dead point (|Q - D_k| = l_R + L_R) before any servo arm does.
+TEST(Reference, PastADeadPointIsNamed) {
+  Params p = Params::table1();
+  p.rotor.blade.ring_ball = {0.05, 0, 0};
+  const Model<double> m = model_of(p);
+  SimbodyMechanism ref(p);
+  std::string why;
+  Result r;
+  double phi = 0, last_ok = 0;
+  for (; phi > -1.2; phi -= 0.01) {
+    reference::State s;
+    s.phi[0] = s.phi[1] = s.phi[2] = phi;
+    if (!ref.evaluate(s, r, &why)) break;
+    last_ok = phi;
+  }
+  ASSERT_GT(phi, -1.2) << "never failed";
+  std::printf("[ reference ] ring balls at 50 mm, plate lowered: fails at phi = %.2f rad: %s\n", phi, why.c_str());
+  EXPECT_NE(why.find("pitch link 1"), std::string::npos) << why;
+  EXPECT_EQ(why.find("pushrod"), std::string::npos) << why;
+  // Our kinematics agree: the horns reach at the last good angle, not at the failing one.
+  ServoAngles<double> ok, bad;
+  for (int i = 0; i < 3; ++i) ok[i] = last_ok, bad[i] = phi;
+  PlatePose<double> x;
+  BladePitch<double> bp;
+  ASSERT_TRUE(direct_kinematics(m, ok, x).ok());
+  EXPECT_TRUE(blade_pitch(m, x, 0.0, Closure::exact, bp).ok());
+  ASSERT_TRUE(direct_kinematics(m, bad, x).ok());
+  const Status<double> st = blade_pitch(m, x, 0.0, Closure::exact, bp);
+  EXPECT_EQ(st.error, Error::upper_rod_unreachable);
+
+  // Table 1 lowered on every arm: the links give first, at h ~ -23 mm.
+  SimbodyMechanism t1(Params::table1());
+  for (phi = 0; phi > -2; phi -= 0.02) {
+    reference::State s;
+    s.phi[0] = s.phi[1] = s.phi[2] = phi;
+    if (!t1.evaluate(s, r, &why)) break;
+  }
+  std::printf("[ reference ] Table 1 lowered: fails at phi = %.2f rad: %s\n", phi, why.c_str());
+  EXPECT_NE(why.find("pitch link 1, pitch link 2"), std::string::npos) << why;
+}
+
+// A servo arm, unlike a horn, can be driven through its dead point (phi is
+// the input): Table 1 raised on every arm, each rod leans in as the plate
+// rises until it is normal to its ball's path (near phi = 1.28 rad); past it
+// the plate comes down again on the other branch of every servo, and the
+// reference says so. Our inverse kinematics at the last good pose still
+// returns the working angle; at the pose one step later, another one.
+TEST(Reference, ServoPastItsDeadPointLeavesTheBranch) {
+  const Model<double> m = model_of(Params::table1());
+  SimbodyMechanism ref(Params::table1());
+  ref.set_pose_force(false);
+  std::string why;
+  Result r;
+  PlatePose<double> last{};
+  double phi = 0, last_phi = 0;
+  for (; phi < 2; phi += 0.02) {
+    reference::State s;
+    s.phi[0] = s.phi[1] = s.phi[2] = phi;
+    if (!ref.evaluate(s, r, &why)) break;
+    last = {r.h, r.alpha, r.beta};
+    last_phi = phi;
+  }
+  std::printf("[ reference ] Table 1 raised: h %.2f mm at phi = %.2f rad; fails at phi = %.2f rad: %s\n",
+              last.h * 1e3, last_phi, phi, why.c_str());
+  EXPECT_GT(phi, 1.2);
+  EXPECT_LT(phi, kPi / 2);
+  EXPECT_NE(why.find("left the working branch: servo 1 arm past its dead point"), std::string::npos) << why;
+  ServoAngles<double> back;
+  ASSERT_TRUE(servo_angles(m, last, back).ok());
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i], last_phi, 1e-9) << i;
+}
+
+TEST(Reference, RefusesWhatItCannotModel) {
+  Params p = Params::table1();
+  p.servo_count = 5;
+  EXPECT_THROW(SimbodyMechanism{p}, std::invalid_argument);
+  p = Params::table1();
+  p.rotor.blades = 0;
+  EXPECT_THROW(SimbodyMechanism{p}, std::invalid_argument);
+  p = Params::table1();
+  p.servo[1].axis = Vec3<double>::Zero();
+  EXPECT_THROW(SimbodyMechanism{p}, std::invalid_argument);
+  p = Params::table1();
+  p.servo[0].rod = 1.0;  // cannot reach at the design pose
+  EXPECT_THROW(SimbodyMechanism{p}, std::runtime_error);
 }
 
 }  // namespace
