@@ -483,12 +483,31 @@ void check_params(const Params& p) {
   if (!(p.rotor.blade.feathering_axis.norm() > 0)) bad("feathering axis of zero length");
   if (!(p.rotor.blade.link > 0)) bad("pitch link length must be > 0");
 }
+
+// A description without mass data (kinematics only) still needs masses for
+// Simbody to solve the constrained accelerations: the mechanism has no
+// degree of freedom left once the servos and theta_t are driven, so any
+// stand-in masses give the same motion; the torques are not reported then.
+Params with_stand_in_masses(Params q) {
+  for (int i = 0; i < q.servo_count; ++i) {
+    ServoDescription<double>& s = q.servo[i];
+    s.mass = 1e-3, s.com = 0.5 * s.arm, s.inertia = 1e-8, s.rod_mass = 0;
+  }
+  q.plate.mass = 0.05, q.plate.inertia = {1e-5, 2e-5, 1e-5};
+  RotorDescription<double>& r = q.rotor;
+  r.ring_mass = 0.05, r.ring_inertia = {1e-5, 2e-5, 1e-5};
+  BladeDescription<double>& b = r.blade;
+  b.link_mass = 0, b.grip_mass = 0.05, b.grip_com.setZero(), b.grip_inertia = {1e-5, 1e-5, 1e-5};
+  b.blade_mass = 0, b.blade_com.setZero(), b.blade_inertia.setZero();
+  return q;
+}
 }  // namespace
 
 SimbodyMechanism::Impl::Impl(const Params& params) : p(params) {
   check_params(p);
-  servo = std::make_unique<System>(System::servo_driven, p, &drive);
-  pose = std::make_unique<System>(System::pose_driven, p, &drive);
+  const Params bodies = p.has_mass_data ? p : with_stand_in_masses(p);
+  servo = std::make_unique<System>(System::servo_driven, bodies, &drive);
+  pose = std::make_unique<System>(System::pose_driven, bodies, &drive);
   for (int i = 0; i < p.servo_count; ++i) length_scale = std::max(length_scale, p.servo[i].rod);
   length_scale = std::max(length_scale, p.rotor.blade.link);
 
@@ -538,9 +557,10 @@ void SimbodyMechanism::Impl::closure_errors(const System& y, const SimTK::State&
   for (const Closure& c : y.closures) {
     double e, ed, edd;
     closure_residual(c, s, e, ed, edd);
-    pos = std::max(pos, std::abs(e));
-    vel = std::max(vel, std::abs(ed));
-    acc = std::max(acc, std::abs(edd));
+    // Written so that a NaN residual propagates (and fails the tolerances).
+    if (!(std::abs(e) <= pos)) pos = std::abs(e);
+    if (!(std::abs(ed) <= vel)) vel = std::abs(ed);
+    if (!(std::abs(edd) <= acc)) acc = std::abs(edd);
   }
 }
 
@@ -779,6 +799,16 @@ bool SimbodyMechanism::evaluate(const State& st, Result& out, std::string* error
       r.binding = (B - C).norm() - m.p.servo[3].rod;
     }
 
+    // A free body without mass (and nothing with mass outboard of it) leaves
+    // Simbody's accelerations undefined: NaN here, refused.
+    bool finite = std::isfinite(r.tau_t);
+    for (int k = 0; k < 3; ++k) finite = finite && std::isfinite(r.x_ddot[k]);
+    for (int k = 0; k < nb; ++k) finite = finite && std::isfinite(r.pitch_ddot[k]);
+    for (int i = 0; i < n; ++i) finite = finite && std::isfinite(r.tau[i]) && std::isfinite(r.phi_ddot[i]);
+    if (!finite) {
+      if (error) *error = "non-finite accelerations or torques: a free body without mass (give it mass data)";
+      return false;
+    }
     m.closure_errors(y, s, r.position_error, r.velocity_error, r.acceleration_error);
     if (!(r.velocity_error <= kVelocityTolerance && r.acceleration_error <= kAccelerationTolerance)) {
       if (error) {
@@ -830,6 +860,18 @@ bool SimbodyMechanism::evaluate(const State& st, Result& out, std::string* error
       r.has_pose_force = true;
     }
 
+    for (int k = 0; k < 3; ++k) finite = finite && std::isfinite(r.pose_force[k]);
+    if (!finite) {
+      if (error) *error = "pose-driven system: non-finite pose force (a free body without mass)";
+      return false;
+    }
+    r.has_torques = m.p.has_mass_data;
+    if (!r.has_torques) {
+      for (double& t : r.tau) t = 0;
+      for (double& f : r.pose_force) f = 0;
+      r.tau_t = r.tau_hub = r.tau_ring = r.tau_t_pose_driven = 0;
+      r.has_pose_force = false;
+    }
     out = r;
     m.state = s;
     return true;

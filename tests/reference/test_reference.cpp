@@ -27,6 +27,7 @@
 
 #include "support/mechanisms.hpp"
 #include "support/paper_motion.hpp"
+#include "support/reference.hpp"
 #include "support/test_util.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/dynamics.hpp"
@@ -87,10 +88,12 @@ void adopt_follower(reference::State& s, const Result& r) {
 // angles by our inverse kinematics (the reference only sees phi), random
 // rates, a random rotor azimuth and speed (either sense), random blade
 // moments; retried until our blade pitch exists there too.
-reference::State random_state(test::Sweep& sw, const Model<double>& m, bool moments, double scale = 1) {
+reference::State random_state(test::Sweep& sw, const Model<double>& m, bool moments, double scale = 1,
+                              PlatePose<double>* pose = nullptr) {
   for (;;) {
     reference::State s;
     const PlatePose<double> x = test::random_pose(sw, 8e-3 * scale, 0.2 * scale, 0.2 * scale);
+    if (pose) *pose = x;
     ServoAngles<double> phi;
     if (!servo_angles(m, x, phi)) continue;
     s.azimuth = sw.uniform(-kPi, kPi);
@@ -131,18 +134,34 @@ reference::State swing(const std::vector<double>& phi_ref, int blades, double t,
 // Largest differences found by a sweep (printed, and asserted by the caller):
 // pose (m and rad), pitch (rad), rates (m/s, rad/s) and accelerations
 // (m/s^2, rad/s^2), absolute.
+// `closure`: the largest |rod or link length error| of the reference's
+// pose and pitches in GENERAL.md's own points (tests/support/reference.hpp:
+// the guide's R_NR, the ring yaw formula), m.
 struct Diff {
-  double pose = 0, pitch = 0, rate = 0, accel = 0;
+  double pose = 0, pitch = 0, rate = 0, accel = 0, closure = 0;
+  double rate_rel = 0, accel_rel = 0;  // against the largest rate (acceleration) of the state
   void print(const std::string& what) const {
-    std::printf("[ reference ] %s: max |d pose| %.2e, |d pitch| %.2e rad, |d rates| %.2e, |d accel| %.2e\n",
-                what.c_str(), pose, pitch, rate, accel);
+    std::printf("[ reference ] %s: max |d pose| %.2e, |d pitch| %.2e rad, |d rates| %.2e (rel %.1e), |d accel| "
+                "%.2e (rel %.1e); GENERAL.md closures %.1e m\n",
+                what.c_str(), pose, pitch, rate, rate_rel, accel, accel_rel, closure);
   }
 };
 
+// The reference's pose, servo angles and pitches closing GENERAL.md's loops.
+double general_closure(const Params& P, const Result& r, double azimuth) {
+  const ref::General g(P);
+  double e = 0;
+  for (int i = 0; i < P.servo_count; ++i) e = std::max(e, std::abs(g.rod_error(i, r.h, r.alpha, r.beta, r.phi[i])));
+  for (int k = 0; k < P.rotor.blades; ++k)
+    e = std::max(e, std::abs(g.link_error(k, r.h, r.alpha, r.beta, azimuth, r.pitch[k])));
+  return e;
+}
+
 // (b) for one state: our kinematics vs the reference's result. `seed` is the
 // previous pose for track_pose (nullptr: direct_kinematics, working mode).
-void compare_kinematics(const Model<double>& m, const reference::State& s, const Result& r,
+void compare_kinematics(const Params& P, const Model<double>& m, const reference::State& s, const Result& r,
                         const PlatePose<double>* seed, Diff& d, const std::string& note) {
+  d.closure = std::max(d.closure, general_closure(P, r, s.azimuth));
   PlatePose<double> x;
   const auto st = seed ? track_pose(m, servo_of(s), *seed, x) : direct_kinematics(m, servo_of(s), x);
   ASSERT_TRUE(st.ok()) << note;
@@ -153,14 +172,23 @@ void compare_kinematics(const Model<double>& m, const reference::State& s, const
 
   DependentMotion<double> dm;
   ASSERT_TRUE(dependent_motion(m, ours(s), Closure::exact, dm).ok()) << note;
+  double rate = 0, accel = 0, rate_size = 1e-12, accel_size = 1e-12;
   for (int k = 0; k < 3; ++k) {
-    d.rate = std::max(d.rate, std::abs(r.x_dot[k] - dm.x_dot[k]));
-    d.accel = std::max(d.accel, std::abs(r.x_ddot[k] - dm.x_ddot[k]));
+    rate = std::max(rate, std::abs(r.x_dot[k] - dm.x_dot[k]));
+    accel = std::max(accel, std::abs(r.x_ddot[k] - dm.x_ddot[k]));
+    rate_size = std::max(rate_size, std::abs(dm.x_dot[k]));
+    accel_size = std::max(accel_size, std::abs(dm.x_ddot[k]));
   }
   for (int k = 0; k < m.rotor.blades; ++k) {
-    d.rate = std::max(d.rate, std::abs(r.pitch_dot[k] - dm.pitch_dot[k]));
-    d.accel = std::max(d.accel, std::abs(r.pitch_ddot[k] - dm.pitch_ddot[k]));
+    rate = std::max(rate, std::abs(r.pitch_dot[k] - dm.pitch_dot[k]));
+    accel = std::max(accel, std::abs(r.pitch_ddot[k] - dm.pitch_ddot[k]));
+    rate_size = std::max(rate_size, std::abs(dm.pitch_dot[k]));
+    accel_size = std::max(accel_size, std::abs(dm.pitch_ddot[k]));
   }
+  d.rate = std::max(d.rate, rate);
+  d.accel = std::max(d.accel, accel);
+  d.rate_rel = std::max(d.rate_rel, rate / rate_size);
+  d.accel_rel = std::max(d.accel_rel, accel / accel_size);
 }
 
 // Relative differences of the torques: servo torques against the largest of
@@ -307,23 +335,30 @@ TEST(Reference, KinematicsMatchOursAtRandomStates) {
     ref.set_pose_force(false);
     test::Sweep sw(20240401);
     Diff d;
-    double binding = 0;
+    double binding = 0, ik = 0;
     for (int k = 0; k < 40; ++k) {
-      reference::State s = random_state(sw, m, k % 2 == 1);
+      PlatePose<double> x;
+      reference::State s = random_state(sw, m, k % 2 == 1, 1, &x);
       Result r;
       std::string why;
       ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why << " " << sw.note(k);
+      // The pose our inverse kinematics started from is the one Simbody assembles.
+      ik = std::max({ik, std::abs(r.h - x.h), std::abs(r.alpha - x.alpha), std::abs(r.beta - x.beta)});
+      ASSERT_LT(ik, 1e-12) << M.name << " " << sw.note(k);
       EXPECT_LT(r.position_error, 1e-14) << M.name << " " << sw.note(k);
       binding = std::max(binding, std::abs(r.binding));
       adopt_follower(s, r);
-      compare_kinematics(m, s, r, nullptr, d, M.name + " " + sw.note(k));
+      compare_kinematics(M.params, m, s, r, nullptr, d, M.name + " " + sw.note(k));
       ASSERT_LT(d.pose, 1e-12) << M.name << " " << sw.note(k);
       ASSERT_LT(d.pitch, 1e-12) << M.name << " " << sw.note(k);
       ASSERT_LT(d.rate, 1e-10) << M.name << " " << sw.note(k);
       ASSERT_LT(d.accel, 1e-8) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.closure, 1e-14) << M.name << " " << sw.note(k);
     }
     EXPECT_LT(binding, 1e-13) << M.name;
     d.print(M.name + ", random states vs direct_kinematics/blade_pitch/dependent_motion");
+    std::printf("[ reference ] %s: pose vs the one servo_angles started from %.2e; 4th rod's binding %.1e m\n",
+                M.name.c_str(), ik, binding);
   }
 }
 
@@ -343,7 +378,7 @@ TEST(Reference, KinematicsMatchOursAlongPaperMotion) {
   double hmax = 0, amax = 0, bmax = 0, tbmax = 0;
   for (const reference::Sample& smp : run) {
     const std::string note = "t = " + std::to_string(smp.t);
-    compare_kinematics(m, smp.state, smp.result, &seed, d, note);
+    compare_kinematics(P, m, smp.state, smp.result, &seed, d, note);
     seed = {smp.result.h, smp.result.alpha, smp.result.beta};
     ASSERT_LT(d.pose, 1e-12) << note;
     ASSERT_LT(d.pitch, 1e-12) << note;
@@ -842,6 +877,48 @@ TEST(Reference, ServoPastItsDeadPointLeavesTheBranch) {
   ServoAngles<double> back;
   ASSERT_TRUE(servo_angles(m, last, back).ok());
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i], last_phi, 1e-9) << i;
+}
+
+// A description without mass data (kinematics only): the reference solves
+// the motion with stand-in masses (the driven mechanism has no freedom left,
+// so masses cannot change it) and reports no torques; the motion equals the
+// one with Table 1's masses. A description that claims mass data but leaves
+// a free body massless is refused, not answered with NaN.
+TEST(Reference, KinematicsOnlyDescription) {
+  Params P = Params::table1();
+  for (int i = 0; i < 3; ++i) P.servo[i].mass = 0, P.servo[i].inertia = 0, P.servo[i].com.setZero();
+  P.plate.mass = 0, P.plate.inertia.setZero();
+  P.rotor.ring_mass = 0, P.rotor.ring_inertia.setZero();
+  P.rotor.blade.grip_mass = 0, P.rotor.blade.grip_inertia.setZero(), P.rotor.blade.blade_inertia.setZero();
+  P.has_mass_data = false;
+  SimbodyMechanism bare(P), full(Params::table1());
+  const Model<double> m = model_of(Params::table1());
+  test::Sweep sw(31);
+  for (int k = 0; k < 5; ++k) {
+    const reference::State s = random_state(sw, m, true);
+    Result a, b;
+    std::string why;
+    ASSERT_TRUE(bare.evaluate(s, a, &why, Guess::reference)) << why;
+    ASSERT_TRUE(full.evaluate(s, b, &why, Guess::reference)) << why;
+    EXPECT_FALSE(a.has_torques);
+    EXPECT_FALSE(a.has_pose_force);
+    EXPECT_TRUE(b.has_torques);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(a.x_dot[j], b.x_dot[j], 1e-13) << j;
+      EXPECT_NEAR(a.x_ddot[j], b.x_ddot[j], 1e-10) << j;
+      EXPECT_EQ(a.tau[j], 0.0);
+    }
+    for (int j = 0; j < 2; ++j) EXPECT_NEAR(a.pitch_ddot[j], b.pitch_ddot[j], 1e-10) << j;
+  }
+  P.has_mass_data = true;  // but the arms, plate, ring and grips have none
+  SimbodyMechanism wrong(P);
+  reference::State s;
+  s.phi_dot[0] = 1;
+  Result r;
+  std::string why;
+  EXPECT_FALSE(wrong.evaluate(s, r, &why));
+  std::printf("[ reference ] massless free bodies: %s\n", why.c_str());
+  EXPECT_NE(why.find("without mass"), std::string::npos) << why;
 }
 
 TEST(Reference, RefusesWhatItCannotModel) {

@@ -1,11 +1,16 @@
-// An independent re-statement of the geometry of MODEL.md, for tests only.
+// An independent re-statement of the geometry of the specification
+// (docs/model.md), for tests only.
 //
-// Everything here is written from /work/shared/spec/MODEL.md directly: the
-// rotations Rx, Ry, Rz as printed there, the points A_i, B_i, C_i, O', Q, D_i,
-// E_i, the slope phi_t of eq. 17 and the paper's planar closure of eq. 24.
-// It deliberately does NOT include swashplate/core/geometry.hpp (nor anything
-// under src/), so the tests compare the core against a second derivation,
-// not against itself. Only Params (plain input data) is shared.
+// Mech is the paper's machine (Table 1's topology: 3 servos at 0, 120, 240
+// deg, rockers about -Z0, two blades, the relative ring): the rotations Rx,
+// Ry, Rz as printed, the points A_i, B_i, C_i, O', Q, D_i, E_i, the slope
+// phi_t of eq. 17 and the paper's planar closure of eq. 24. General is any
+// mechanism a Params describes (GENERAL.md's points, written again from its
+// text: servo axes and arms, the guide's R_NR, the relative and driver ring
+// yaws, n_b blades).
+// Neither includes swashplate/core/geometry.hpp (nor anything under src/), so
+// the tests compare the core against a second derivation, not against itself.
+// Only Params (plain input data) is shared.
 #pragma once
 
 #include <Eigen/Core>
@@ -56,13 +61,24 @@ inline M3 dRz(double a) {
   return R;
 }
 
-// The mechanism of MODEL.md for one parameter set.
+// Rot(u, a): the right-handed rotation by a about the unit vector u (Rodrigues).
+inline M3 Rot(const V3& u, double a) {
+  const V3 n = u.normalized();
+  M3 K;
+  K << 0, -n[2], n[1], n[2], 0, -n[0], -n[1], n[0], 0;
+  return M3::Identity() + std::sin(a) * K + (1 - std::cos(a)) * K * K;
+}
+
+// The mechanism of MODEL.md for one parameter set of Table 1's shape (its
+// lengths read off the general description: L = |c_1|, r = |B_1^p|, H, l_BC =
+// l_1, H_R, L_R = |E^0|, r_R = |D^R|, l_ED = l_R).
 struct Mech {
   double L, r, H, l, HR, LR, rR, lED;
 
   explicit Mech(const Params& p = Params::table1())
-      : L(p.geometry.L), r(p.geometry.r), H(p.geometry.H), l(p.geometry.l_BC), HR(p.geometry.H_R),
-        LR(p.geometry.L_R), rR(p.geometry.r_R), lED(p.geometry.l_ED) {}
+      : L(p.servo[0].arm.norm()), r(p.servo[0].ball.norm()), H(p.plate.height), l(p.servo[0].rod),
+        HR(p.rotor.hub_height), LR(p.rotor.blade.horn.norm()), rR(p.rotor.blade.ring_ball.norm()),
+        lED(p.rotor.blade.link) {}
 
   // ---------------------------------------------------------------- NR-SM
   // B_i in the plate frame: B1 = (r,0,0), B2 = (-r sin30, 0, r cos30), B3 = (-r sin30, 0, -r cos30).
@@ -156,6 +172,58 @@ struct Mech {
     const double pt = slope(alpha, beta, theta_t + blade * kPi);
     const double ex = LR * std::cos(theta_b) - rR * std::cos(pt), ey = LR * std::sin(theta_b) + HR - rR * std::sin(pt) - h;
     return (-ex * std::sin(theta_b) + ey * std::cos(theta_b)) / std::hypot(ex, ey);
+  }
+};
+
+// Any mechanism of GENERAL.md, from its description alone.
+struct General {
+  Params p;
+  explicit General(const Params& params) : p(params) {}
+
+  int servos() const { return p.servo_count; }
+  int blades() const { return p.rotor.blades; }
+  // O' = (0, H + h, 0); R_NR = Ry(psi_g) Rz(alpha) Rx(beta) Ry(-psi_g).
+  V3 O(double h) const { return {0, p.plate.height + h, 0}; }
+  M3 R_NR(double alpha, double beta) const {
+    const double g = p.plate.guide_azimuth;
+    return Ry(g) * Rz(alpha) * Rx(beta) * Ry(-g);
+  }
+  // B_i = O' + R_NR B_i^p; C_i(phi) = A_i + Rot(a_i, phi) c_i.
+  V3 B(int i, double h, double alpha, double beta) const { return O(h) + R_NR(alpha, beta) * p.servo[i].ball; }
+  V3 C(int i, double phi) const { return p.servo[i].pivot + Rot(p.servo[i].axis, phi) * p.servo[i].arm; }
+  // dC_i/dphi = a_i x (C_i - A_i).
+  V3 dC(int i, double phi) const { return p.servo[i].axis.normalized().cross(C(i, phi) - p.servo[i].pivot); }
+  // |B_i - C_i| - l_i (m).
+  double rod_error(int i, double h, double alpha, double beta, double phi) const {
+    return (B(i, h, alpha, beta) - C(i, phi)).norm() - p.servo[i].rod;
+  }
+  // Cosine between rod i and its ball's path: the branch's sign, 0 at the dead point.
+  double rod_cos(int i, double h, double alpha, double beta, double phi) const {
+    const V3 e = B(i, h, alpha, beta) - C(i, phi), d = dC(i, phi);
+    return e.dot(d) / (e.norm() * d.norm());
+  }
+
+  V3 Q() const { return {0, p.plate.height + p.rotor.hub_height, 0}; }
+  double blade_offset(int k) const { return 2 * kPi * k / p.rotor.blades; }
+  // The ring's orientation: relative R_NR Ry(theta_t); driver
+  // Ry(theta_t + psi_d) Rz(a) Rx(b) Ry(-psi_d) with Rz(a) Rx(b) e_y = m,
+  // m = Ry(-theta_t - psi_d) n: b = asin(m_z), a = atan2(-m_x, m_y).
+  M3 R_R(double alpha, double beta, double theta_t) const {
+    const M3 R = R_NR(alpha, beta);
+    if (p.rotor.ring_yaw == RingYaw::relative) return R * Ry(theta_t);
+    const double psi = p.rotor.driver_azimuth;
+    const V3 m = Ry(-theta_t - psi) * R * V3(0, 1, 0);
+    return Ry(theta_t + psi) * Rz(std::atan2(-m[0], m[1])) * Rx(std::asin(m[2])) * Ry(-psi);
+  }
+  // D_k = O' + R_R Ry(2 pi (k-1)/n_b) D^R; E_k = Q + Ry(psi_k) Rot(u, theta) E^0.
+  V3 D(int k, double h, double alpha, double beta, double theta_t) const {
+    return O(h) + R_R(alpha, beta, theta_t) * Ry(blade_offset(k)) * p.rotor.blade.ring_ball;
+  }
+  V3 E(int k, double theta_t, double theta) const {
+    return Q() + Ry(theta_t + blade_offset(k)) * Rot(p.rotor.blade.feathering_axis, theta) * p.rotor.blade.horn;
+  }
+  double link_error(int k, double h, double alpha, double beta, double theta_t, double theta) const {
+    return (E(k, theta_t, theta) - D(k, h, alpha, beta, theta_t)).norm() - p.rotor.blade.link;
   }
 };
 

@@ -62,6 +62,9 @@ struct Result {
   // follows its pushrod torque-free (tau[3] = 0): one of the distributions
   // with J^T tau = pose_force. Compare pose_force, not individual torques.
   double tau[kMaxServos] = {0, 0, 0, 0};
+  // False for a description without mass data (Params::has_mass_data): the
+  // kinematics are solved with stand-in masses and every torque is zero.
+  bool has_torques = true;
   // J^T tau: the generalised force the servo torques apply to the pose
   // (h, alpha, beta), N, N m, N m; independent of how the torques are shared.
   // Found with the plate's slider and gimbal driven along the pose (and every
@@ -155,7 +158,8 @@ class SimbodyMechanism {
   double reference_pitch() const;
 
   // Every body with its mass and centre of mass at the last successful
-  // evaluate() (the design pose before any).
+  // evaluate() (the design pose before any). Without mass data, the
+  // stand-in masses the kinematics were solved with.
   std::vector<BodyCom> body_coms() const;
 
   // Gravitational potential energy sum m g y_cm of those bodies (J).
