@@ -713,11 +713,11 @@ bool SimbodyMechanism::evaluate(const State& st, Result& out, std::string* error
   const int driven = std::min(n, 3);
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(st.phi[i]) || !std::isfinite(st.phi_dot[i]) || !std::isfinite(st.phi_ddot[i])) {
-      if (error) *error = "non-finite servo state";
+      if (error) *error = "non-finite state (servo " + std::to_string(i + 1) + ")";
       return false;
     }
   if (!std::isfinite(st.azimuth) || !std::isfinite(st.azimuth_rate) || !std::isfinite(st.azimuth_accel)) {
-    if (error) *error = "non-finite rotor state";
+    if (error) *error = "non-finite state (theta_t)";
     return false;
   }
   for (int k = 0; k < nb; ++k)

@@ -727,6 +727,44 @@ TEST(Reference, PaperClosureIsTheDriverRingAtZero) {
   EXPECT_LT(d_relative * 180 / kPi, 0.4);
 }
 
+// The paper closure's torques differ from the driver-0 reference's only by
+// the ring body's frame (GENERAL.md: under `paper` the ring keeps eq. 23's
+// frame, the relative one, whose spin about the normal differs from the
+// driver ring's): with a ring symmetric about its normal (the two frames then
+// give it the same inertia tensor) and heavy links (which run to the
+// driver-0 ring's balls), the difference is proportional to the ring's
+// moment about its normal I_n, i.e. nothing else differs.
+TEST(Reference, PaperClosureDynamicsAreTheDriverRingsBarTheRingFrame) {
+  double previous = 0;
+  for (double In : {1e-6, 1e-7, 1e-8}) {
+    Params P = test::table1_heavy();
+    P.rotor.ring_inertia = {9.5e-6, In, 9.5e-6};
+    Params driver = P;
+    driver.rotor.ring_yaw = RingYaw::driver;
+    driver.rotor.driver_azimuth = 0;
+    const Model<double> m = model_of(P);
+    SimbodyMechanism ref(driver);
+    reference::ScenarioOptions o;
+    o.dt = 1e-2;
+    std::vector<reference::Sample> run;
+    std::string why;
+    ASSERT_TRUE(reference::run_paper_scenario(ref, o, run, &why)) << why;
+    TorqueDiff d;
+    for (const reference::Sample& smp : run) {
+      InverseDynamics<double> ip;
+      ASSERT_TRUE(inverse_dynamics(m, ours(smp.state), loads_of(smp.state), Closure::paper, ip).ok()) << smp.t;
+      compare_torques(P, smp.state, smp.result, ip.total, d);
+    }
+    std::printf("[ reference ] paper closure vs driver-0 reference, I_n = %.0e kg m^2 (%zu samples): max |d tau| "
+                "%.3e N m, |d J^T tau| %.3e, |d tau_t| %.3e N m\n",
+                In, run.size(), d.servo_abs, d.pose_abs, d.shaft_abs);
+    if (previous > 0) {
+      EXPECT_NEAR(d.servo_abs / previous, 0.1, 1e-3) << In;
+    }
+    previous = d.servo_abs;
+  }
+}
+
 // ------------------------------------------------------------------ guesses, 4 servos, failures
 
 // Starting from the previous sample or from the design pose gives the same
@@ -798,7 +836,7 @@ TEST(Reference, UnreachableStateFailsCleanly) {
   std::printf("[ reference ] unreachable state: %s\n", why.c_str());
   s.phi[0] = NAN;
   EXPECT_FALSE(ref.evaluate(s, r, &why));
-  EXPECT_EQ(why, "non-finite servo state");
+  EXPECT_EQ(why, "non-finite state (servo 1)");
   // Still usable afterwards.
   EXPECT_TRUE(ref.evaluate(reference::State{}, r, &why, Guess::reference)) << why;
 }

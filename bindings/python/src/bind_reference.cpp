@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "common.hpp"
 #include "swashplate/reference/simbody_model.hpp"
@@ -22,44 +23,54 @@ ref::Guess parse_guess(const std::string& g) {
   throw py::value_error("guess must be 'previous' or 'reference', got '" + g + "'");
 }
 
-// The arrays of a batch of reference results.
+// The arrays of a batch of reference results (n servos, nb blades).
 struct Results {
-  Array pose, x_dot, x_ddot, theta_b, theta_b_dot, theta_b_ddot, tau, tau_t, tau_hub, tau_ring;
-  Array position_error, velocity_error, acceleration_error;
+  int n, nb;
+  Array pose, x_dot, x_ddot, theta_b, theta_b_dot, theta_b_ddot, phi, tau, pose_force, tau_t, tau_hub, tau_ring;
+  Array binding, position_error, velocity_error, acceleration_error;
 
-  explicit Results(const Batch& b)
-      : pose(b.zeros({3})),
+  Results(const Batch& b, int servos, int blades)
+      : n(servos),
+        nb(blades),
+        pose(b.zeros({3})),
         x_dot(b.zeros({3})),
         x_ddot(b.zeros({3})),
-        theta_b(b.zeros({2})),
-        theta_b_dot(b.zeros({2})),
-        theta_b_ddot(b.zeros({2})),
-        tau(b.zeros({3})),
+        theta_b(b.zeros({blades})),
+        theta_b_dot(b.zeros({blades})),
+        theta_b_ddot(b.zeros({blades})),
+        phi(b.zeros({servos})),
+        tau(b.zeros({servos})),
+        pose_force(b.zeros({3})),
         tau_t(b.zeros()),
         tau_hub(b.zeros()),
         tau_ring(b.zeros()),
+        binding(b.zeros()),
         position_error(b.zeros()),
         velocity_error(b.zeros()),
         acceleration_error(b.zeros()) {}
 
   void write(py::ssize_t k, const ref::Result& r) {
-    auto put = [k](Array& a, std::initializer_list<double> v) {
-      double* o = a.mutable_data() + k * py::ssize_t(v.size());
-      for (double x : v) *o++ = x;
+    auto put = [k](Array& a, const double* v, int count) {
+      double* o = a.mutable_data() + k * py::ssize_t(count);
+      for (int i = 0; i < count; ++i) o[i] = v[i];
     };
-    put(pose, {r.h, r.alpha, r.beta});
-    put(x_dot, {r.x_dot[0], r.x_dot[1], r.x_dot[2]});
-    put(x_ddot, {r.x_ddot[0], r.x_ddot[1], r.x_ddot[2]});
-    put(theta_b, {r.theta_b1, r.theta_b2});
-    put(theta_b_dot, {r.pitch_dot[0], r.pitch_dot[1]});
-    put(theta_b_ddot, {r.pitch_ddot[0], r.pitch_ddot[1]});
-    put(tau, {r.tau[0], r.tau[1], r.tau[2]});
-    put(tau_t, {r.tau_t});
-    put(tau_hub, {r.tau_hub});
-    put(tau_ring, {r.tau_ring});
-    put(position_error, {r.position_error});
-    put(velocity_error, {r.velocity_error});
-    put(acceleration_error, {r.acceleration_error});
+    const double x[3] = {r.h, r.alpha, r.beta};
+    put(pose, x, 3);
+    put(x_dot, r.x_dot, 3);
+    put(x_ddot, r.x_ddot, 3);
+    put(theta_b, r.pitch, nb);
+    put(theta_b_dot, r.pitch_dot, nb);
+    put(theta_b_ddot, r.pitch_ddot, nb);
+    put(phi, r.phi, n);
+    put(tau, r.tau, n);
+    put(pose_force, r.pose_force, 3);
+    put(tau_t, &r.tau_t, 1);
+    put(tau_hub, &r.tau_hub, 1);
+    put(tau_ring, &r.tau_ring, 1);
+    put(binding, &r.binding, 1);
+    put(position_error, &r.position_error, 1);
+    put(velocity_error, &r.velocity_error, 1);
+    put(acceleration_error, &r.acceleration_error, 1);
   }
 
   py::dict dict() const {
@@ -70,10 +81,13 @@ struct Results {
     d["theta_b"] = theta_b;
     d["theta_b_dot"] = theta_b_dot;
     d["theta_b_ddot"] = theta_b_ddot;
+    d["phi"] = phi;
     d["tau"] = tau;
+    d["pose_force"] = pose_force;
     d["tau_t"] = scalar_or_array(tau_t);
     d["tau_hub"] = scalar_or_array(tau_hub);
     d["tau_ring"] = scalar_or_array(tau_ring);
+    d["binding"] = scalar_or_array(binding);
     d["position_error"] = scalar_or_array(position_error);
     d["velocity_error"] = scalar_or_array(velocity_error);
     d["acceleration_error"] = scalar_or_array(acceleration_error);
@@ -88,8 +102,8 @@ PYBIND11_MODULE(_reference, m) {
   using namespace swashplate::python;
   using py::arg;
   m.doc() =
-      "The independent Simbody model of the whole swashplate (MODEL.md bodies, joints and\n"
-      "closures; none of the library's kinematics): a check of the kinematics and of\n"
+      "The independent Simbody model of the whole swashplate (any mechanism Params describes:\n"
+      "bodies, joints and closures; none of the library's kinematics): a check of the kinematics and of\n"
       "inverse_dynamics, not a real-time component. Use it through swashplate.reference.";
 
   // Failures raise the KinematicsError class of _swashplate.
@@ -107,21 +121,26 @@ PYBIND11_MODULE(_reference, m) {
           [](ref::SimbodyMechanism& mech, const py::object& q, const py::object& qd, const py::object& qdd,
              const py::object& moments, const std::string& guess) {
             const ref::Guess first = parse_guess(guess);
-            const Batch b = broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}, {moments, 2, "moments"}});
-            Results out(b);
+            const int n = mech.servo_count(), nb = mech.blades();
+            py::object M = moments;
+            if (M.is_none()) M = py::array_t<double>(std::vector<py::ssize_t>{nb}, std::vector<double>(nb, 0.0).data());
+            const Batch b = broadcast({{q, n + 1, "q"}, {qd, n + 1, "qd"}, {qdd, n + 1, "qdd"}, {M, nb, "moments"}});
+            Results out(b, n, nb);
             std::string error;
             py::ssize_t failed = -1;
             {
               py::gil_scoped_release release;
               for (py::ssize_t k = 0; k < b.rows; ++k) {
                 ref::State s;
-                for (int i = 0; i < 4; ++i) {
-                  s.q[i] = b.row(0, k)[i];
-                  s.qd[i] = b.row(1, k)[i];
-                  s.qdd[i] = b.row(2, k)[i];
+                for (int i = 0; i < n; ++i) {
+                  s.phi[i] = b.row(0, k)[i];
+                  s.phi_dot[i] = b.row(1, k)[i];
+                  s.phi_ddot[i] = b.row(2, k)[i];
                 }
-                s.Mb1 = b.row(3, k)[0];
-                s.Mb2 = b.row(3, k)[1];
+                s.azimuth = b.row(0, k)[n];
+                s.azimuth_rate = b.row(1, k)[n];
+                s.azimuth_accel = b.row(2, k)[n];
+                for (int j = 0; j < nb; ++j) s.blade_moment[j] = b.row(3, k)[j];
                 ref::Result r;
                 if (!mech.evaluate(s, r, &error, k == 0 ? first : ref::Guess::previous)) {
                   failed = k;
@@ -135,16 +154,24 @@ PYBIND11_MODULE(_reference, m) {
                           b.shape.empty() ? -1 : failed, b.shape);
             return out.dict();
           },
-          arg("q"), arg("qd"), arg("qdd"), arg("moments") = py::make_tuple(0.0, 0.0), py::kw_only(),
-          arg("guess") = "previous",
-          "Assemble and solve states q, qd, qdd (..., 4) with blade moments (..., 2): a dict\n"
-          "with pose, x_dot, x_ddot (..., 3), theta_b, theta_b_dot, theta_b_ddot (..., 2), tau\n"
-          "(..., 3), tau_t = tau_hub + tau_ring and the closure errors. The rows are a time\n"
-          "series (C order): row 0 starts from `guess` ('previous': the last assembled state;\n"
-          "'reference': the reference configuration), every later row from the row before.\n"
-          "A failure raises KinematicsError (code not_converged) with Simbody's reason.")
+          arg("q"), arg("qd"), arg("qdd"), arg("moments") = py::none(), py::kw_only(), arg("guess") = "previous",
+          "Assemble and solve states q = (phi_1..phi_n, theta_t), qd, qdd (..., n + 1) with blade\n"
+          "moments (..., n_b) about +u_k (None: zero): a dict with pose, x_dot, x_ddot (..., 3),\n"
+          "theta_b, theta_b_dot, theta_b_ddot (..., n_b), phi (..., n: the arms as assembled; with 4\n"
+          "servos servo 4 follows its rod), tau (..., n; with 4 servos servos 1-3 carry the load and\n"
+          "tau[..., 3] = 0), pose_force (..., 3: J^T tau, independent of the distribution), tau_t =\n"
+          "tau_hub + tau_ring, binding (4 servos: servo 4's rod mismatch at the requested angle, m) and\n"
+          "the closure errors. The rows are a time series (C order): row 0 starts from `guess`\n"
+          "('previous': the last assembled state; 'reference': the design pose), every later row from\n"
+          "the row before. A failure raises KinematicsError (code not_converged) with Simbody's reason.")
+      .def_property_readonly("servo_count", &ref::SimbodyMechanism::servo_count)
+      .def_property_readonly("blades", &ref::SimbodyMechanism::blades)
+      .def("reference_servo_angles", &ref::SimbodyMechanism::reference_servo_angles,
+           "The servo angles at the design pose (h = alpha = beta = 0), as Simbody assembles it.")
+      .def("set_pose_force", &ref::SimbodyMechanism::set_pose_force, arg("on"),
+           "Whether evaluate also finds pose_force = J^T tau (a second assembly; default on).")
       .def("reset", &ref::SimbodyMechanism::reset,
-           "Forget the stored state: the next 'previous' guess is the reference configuration.")
+           "Forget the stored state: the next 'previous' guess is the design pose.")
       .def(
           "body_coms",
           [](const ref::SimbodyMechanism& mech) {

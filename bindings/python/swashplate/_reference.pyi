@@ -14,29 +14,38 @@ class ReferenceResult(TypedDict):
     pose: FloatArray  # (..., 3) (h, alpha, beta)
     x_dot: FloatArray
     x_ddot: FloatArray
-    theta_b: FloatArray  # (..., 2)
+    theta_b: FloatArray  # (..., n_b)
     theta_b_dot: FloatArray
     theta_b_ddot: FloatArray
-    tau: FloatArray  # (..., 3) N m, + toward increasing phi_i
+    phi: FloatArray  # (..., n) the arms as assembled (4 servos: servo 4 follows its rod)
+    tau: FloatArray  # (..., n) N m, + toward increasing phi_i (4 servos: tau[..., 3] = 0)
+    pose_force: FloatArray  # (..., 3) J^T tau (N, N m, N m)
     tau_t: FloatArray | float  # tau_hub + tau_ring
     tau_hub: FloatArray | float
     tau_ring: FloatArray | float
+    binding: FloatArray | float  # 4 servos: servo 4's rod mismatch at the requested angle (m)
     position_error: FloatArray | float
     velocity_error: FloatArray | float
     acceleration_error: FloatArray | float
 
 class SimbodyMechanism:
     def __init__(self, params: Params | None = None) -> None: ...
+    @property
+    def servo_count(self) -> int: ...
+    @property
+    def blades(self) -> int: ...
     def evaluate(
         self,
-        q: ArrayLike,
+        q: ArrayLike,  # (..., n + 1): phi_1..phi_n, theta_t
         qd: ArrayLike,
         qdd: ArrayLike,
-        moments: ArrayLike = (0.0, 0.0),
+        moments: ArrayLike | None = None,  # (..., n_b); None: zero
         *,
         guess: Literal["previous", "reference"] = "previous",
     ) -> ReferenceResult: ...
     def reset(self) -> None: ...
+    def reference_servo_angles(self) -> list[float]: ...
+    def set_pose_force(self, on: bool) -> None: ...
     def body_coms(self) -> list[tuple[str, float, FloatArray]]: ...
     def potential_energy(self) -> float: ...
     def kinetic_energy(self) -> float: ...

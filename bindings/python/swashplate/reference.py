@@ -1,9 +1,10 @@
 """The Simbody reference model of the swashplate, from Python.
 
 An independent multibody model of the whole mechanism built in Simbody from
-the bodies, joints and closures of MODEL.md alone (``include/swashplate/
-reference.hpp``, docs/reference_simbody.md). It checks the library's
-kinematics and inverse dynamics; it is slow and not real-time.
+bodies, joints and closures alone, for any mechanism a Params describes
+(``include/swashplate/reference/simbody_model.hpp``, docs/reference_simbody.md).
+It checks the library's kinematics and inverse dynamics; it is slow and not
+real-time.
 
 Importing this module raises ImportError when the build has no Simbody
 reference (CMake target ``swashplate_reference``); ``swashplate.
