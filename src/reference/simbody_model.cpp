@@ -2,7 +2,7 @@
 // docs/reference_simbody.md).
 //
 // Every body, joint and closure is taken from the mechanism's description
-// (GENERAL.md's points and axes, read from swashplate::Params); nothing of the
+// (docs/model.md's points and axes, read from swashplate::Params); nothing of the
 // project's closed-form kinematics is used here, nor its guide frame or its
 // orientation formulas: the plate is on a general gimbal held by a guide
 // constraint, the ring on a pin held by a driver constraint (or driven), and
@@ -303,7 +303,7 @@ void System::build(const Params& p, const Drive* d) {
   // (z, x, y) (frame columns: {0}'s z, x, y turned by psi_g), they are the
   // rotations about the guide's vertical plane normal, then the new radial
   // (psi_g), then the new normal: the plate's orientation is
-  // Ry(psi_g) Rz(q0) Rx(q1) Ry(q2) Ry(-psi_g) -- GENERAL.md's (alpha, beta)
+  // Ry(psi_g) Rz(q0) Rx(q1) Ry(q2) Ry(-psi_g) -- docs/model.md's (alpha, beta)
   // and a yaw q2 that nothing in the joint removes: the guide does.
   const double pg = p.plate.guide_azimuth;
   const Rotation R_gimbal = Ry(pg) * columns(ez, ex, ey);

@@ -14,7 +14,7 @@
 //      + M . theta_dot along a motion;
 //  (d) its torques (3 servos), its pose force J^T tau (any servo count) and
 //      its tau_t match inverse_dynamics() (exact);
-//  (e) GENERAL.md's claim: the paper closure equals the exact one with a
+//  (e) docs/model.md's claim: the paper closure equals the exact one with a
 //      driver ring at psi_d = 0, and the relative ring differs by ~0.35 deg.
 #include <gtest/gtest.h>
 
@@ -135,19 +135,19 @@ reference::State swing(const std::vector<double>& phi_ref, int blades, double t,
 // pose (m and rad), pitch (rad), rates (m/s, rad/s) and accelerations
 // (m/s^2, rad/s^2), absolute.
 // `closure`: the largest |rod or link length error| of the reference's
-// pose and pitches in GENERAL.md's own points (tests/support/reference.hpp:
+// pose and pitches in docs/model.md's own points (tests/support/reference.hpp:
 // the guide's R_NR, the ring yaw formula), m.
 struct Diff {
   double pose = 0, pitch = 0, rate = 0, accel = 0, closure = 0;
   double rate_rel = 0, accel_rel = 0;  // against the largest rate (acceleration) of the state
   void print(const std::string& what) const {
     std::printf("[ reference ] %s: max |d pose| %.2e, |d pitch| %.2e rad, |d rates| %.2e (rel %.1e), |d accel| "
-                "%.2e (rel %.1e); GENERAL.md closures %.1e m\n",
+                "%.2e (rel %.1e); model closures %.1e m\n",
                 what.c_str(), pose, pitch, rate, rate_rel, accel, accel_rel, closure);
   }
 };
 
-// The reference's pose, servo angles and pitches closing GENERAL.md's loops.
+// The reference's pose, servo angles and pitches closing docs/model.md's loops.
 double general_closure(const Params& P, const Result& r, double azimuth) {
   const ref::General g(P);
   double e = 0;
@@ -212,7 +212,7 @@ double plate_radius(const Params& P) {
 // unless the feathering axis is coned. The reference applies each moment as
 // the air does, a torque M_k u_k on the blade with no reaction on the hub, so
 // its tau_t balances this too; the core lets M_k do the virtual work
-// M_k delta theta_k only (MODEL.md's statement of virtual work, as if the
+// M_k delta theta_k only (docs/model.md's statement of virtual work, as if the
 // moment reacted on the hub), so its tau_t is the reference's plus this term.
 double moment_about_shaft(const Params& P, const reference::State& s) {
   const double u_y = P.rotor.blade.feathering_axis.normalized()[1];
@@ -390,14 +390,14 @@ TEST(Reference, KinematicsMatchOursAlongPaperMotion) {
     tbmax = std::max({tbmax, std::abs(smp.result.pitch[0]), std::abs(smp.result.pitch[1])});
   }
   d.print("Table 1, paper motion vs track_pose/blade_pitch/dependent_motion");
-  // MODEL.md: |h| ~ 8.0 mm, |alpha| ~ 12.2 deg, |beta| ~ 14.5 deg, |theta_b| ~ 20 deg.
+  // docs/model.md: |h| ~ 8.0 mm, |alpha| ~ 12.2 deg, |beta| ~ 14.5 deg, |theta_b| ~ 20 deg.
   EXPECT_NEAR(hmax * 1e3, 8.0, 0.1);
   EXPECT_NEAR(amax * 180 / kPi, 12.2, 0.1);
   EXPECT_NEAR(bmax * 180 / kPi, 14.5, 0.1);
   EXPECT_NEAR(tbmax * 180 / kPi, 20.0, 1.0);
 }
 
-// The reference's paper motion is the one of MODEL.md, as tests/support
+// The reference's paper motion is the one of docs/model.md, as tests/support
 // states it (servo angles and azimuth; the moments as printed there).
 TEST(Reference, PaperMotionIsMODELs) {
   const reference::PaperMotion pm;
@@ -588,7 +588,7 @@ TEST(Reference, TorquesMatchInverseDynamicsAtRandomStates) {
 // moment_about_shaft): with a coned feathering axis (h3-120-tangential:
 // u = (0, 0.06, 1) normalised) a blade moment M_1 = 0.3 N m changes the
 // core's tau_t by M_1 u_y more than the reference's; servo torques and J^T tau
-// agree. GENERAL.md does not say where the moment reacts; this pins the size.
+// agree. docs/model.md does not say where the moment reacts; this pins the size.
 TEST(Reference, ConedBladeMomentAboutTheShaft) {
   const Params P = test::h3_120_tangential();
   const Model<double> m = model_of(P);
@@ -674,7 +674,7 @@ TEST(Reference, TorquesMatchInverseDynamicsAlongSwings) {
 
 // ------------------------------------------------------------------ (e) the paper closure
 
-// GENERAL.md: for the paper's rotor, the paper closure equals the exact one
+// docs/model.md: for the paper's rotor, the paper closure equals the exact one
 // with a driver ring at psi_d = 0 (the driver keeps D_1 and D_2 in the
 // blades' radial plane); the relative ring differs by up to ~0.35 deg along
 // the paper's motion. Measured with the reference (exact closures, both
@@ -728,7 +728,7 @@ TEST(Reference, PaperClosureIsTheDriverRingAtZero) {
 }
 
 // The paper closure's torques differ from the driver-0 reference's only by
-// the ring body's frame (GENERAL.md: under `paper` the ring keeps eq. 23's
+// the ring body's frame (docs/model.md: under `paper` the ring keeps eq. 23's
 // frame, the relative one, whose spin about the normal differs from the
 // driver ring's): with a ring symmetric about its normal (the two frames then
 // give it the same inertia tensor) and heavy links (which run to the

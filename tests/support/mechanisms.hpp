@@ -1,4 +1,4 @@
-// General mechanisms for tests, built from plain geometry (GENERAL.md's
+// General mechanisms for tests, built from plain geometry (docs/model.md's
 // description, nothing of the core's): servos placed by the azimuth of their
 // plate ball, arms radial or tangential, pushrods of their own lengths, the
 // guide and the ring driver anywhere, 1 to 8 blades, mass on every body.

@@ -5,7 +5,7 @@
 // deg, rockers about -Z0, two blades, the relative ring): the rotations Rx,
 // Ry, Rz as printed, the points A_i, B_i, C_i, O', Q, D_i, E_i, the slope
 // phi_t of eq. 17 and the paper's planar closure of eq. 24. General is any
-// mechanism a Params describes (GENERAL.md's points, written again from its
+// mechanism a Params describes (docs/model.md's points, written again from its
 // text: servo axes and arms, the guide's R_NR, the relative and driver ring
 // yaws, n_b blades).
 // Neither includes swashplate/core/geometry.hpp (nor anything under src/), so
@@ -27,7 +27,7 @@ using M3 = Eigen::Matrix3d;
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-// MODEL.md "Frames and rotations".
+// docs/model.md "Frames and rotations".
 inline M3 Rx(double a) {
   const double c = std::cos(a), s = std::sin(a);
   M3 R;
@@ -69,7 +69,7 @@ inline M3 Rot(const V3& u, double a) {
   return M3::Identity() + std::sin(a) * K + (1 - std::cos(a)) * K * K;
 }
 
-// The mechanism of MODEL.md for one parameter set of Table 1's shape (its
+// The mechanism of docs/model.md for one parameter set of Table 1's shape (its
 // lengths read off the general description: L = |c_1|, r = |B_1^p|, H, l_BC =
 // l_1, H_R, L_R = |E^0|, r_R = |D^R|, l_ED = l_R).
 struct Mech {
@@ -175,7 +175,7 @@ struct Mech {
   }
 };
 
-// Any mechanism of GENERAL.md, from its description alone.
+// Any mechanism of docs/model.md, from its description alone.
 struct General {
   Params p;
   explicit General(const Params& params) : p(params) {}

@@ -39,7 +39,7 @@ struct State {
 // What Simbody found at that state.
 struct Result {
   int servo_count = 0, blades = 0;
-  // Plate pose (h, alpha, beta) as GENERAL.md defines it, O' = (0, H + h, 0),
+  // Plate pose (h, alpha, beta) as docs/model.md defines it, O' = (0, H + h, 0),
   // R_NR = Ry(psi_g) Rz(alpha) Rx(beta) Ry(-psi_g): the first two angles of
   // the plate's gimbal (whose frames are the guide's), its third (the yaw) is
   // held at zero by the guide constraint. Rates and accelerations likewise.
@@ -184,7 +184,7 @@ class SimbodyMechanism {
 };
 
 // ------------------------------------------------------------------ scenario
-// The paper's numerical example (MODEL.md, last section), for 3 servos and 2
+// The paper's numerical example (docs/model.md, last section), for 3 servos and 2
 // blades: phi_1..3 and theta_t, the moments M_b1, M_b2.
 struct PaperMotion {
   double amplitude = 0.6;  // A_m of the blade moments, N m (0: inertia only)
