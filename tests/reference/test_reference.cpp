@@ -208,20 +208,7 @@ double plate_radius(const Params& P) {
   return r;
 }
 
-// The blade moments' torque about the shaft, sum_k M_k (u_k . e_y): zero
-// unless the feathering axis is coned. The reference applies each moment as
-// the air does, a torque M_k u_k on the blade with no reaction on the hub, so
-// its tau_t balances this too; the core lets M_k do the virtual work
-// M_k delta theta_k only (docs/model.md's statement of virtual work, as if the
-// moment reacted on the hub), so its tau_t is the reference's plus this term.
-double moment_about_shaft(const Params& P, const reference::State& s) {
-  const double u_y = P.rotor.blade.feathering_axis.normalized()[1];
-  double m = 0;
-  for (int k = 0; k < P.rotor.blades; ++k) m += s.blade_moment[k] * u_y;
-  return m;
-}
-
-void compare_torques(const Params& P, const reference::State& s, const Result& r, const Torques<double>& t,
+void compare_torques(const Params& P, const reference::State&, const Result& r, const Torques<double>& t,
                      TorqueDiff& d) {
   const int n = P.servo_count;
   if (n == 3) {
@@ -241,7 +228,7 @@ void compare_torques(const Params& P, const reference::State& s, const Result& r
     d.pose_abs = std::max(d.pose_abs, e);
   }
   const double st = std::max(std::abs(t.tau_t), 1e-6);
-  const double dt = r.tau_t + moment_about_shaft(P, s) - t.tau_t;
+  const double dt = r.tau_t - t.tau_t;
   d.shaft = std::max(d.shaft, std::abs(dt) / st);
   d.shaft_abs = std::max(d.shaft_abs, std::abs(dt));
 }
@@ -584,11 +571,11 @@ TEST(Reference, TorquesMatchInverseDynamicsAtRandomStates) {
   }
 }
 
-// The one convention in which the reference and the core differ (see
-// moment_about_shaft): with a coned feathering axis (h3-120-tangential:
-// u = (0, 0.06, 1) normalised) a blade moment M_1 = 0.3 N m changes the
-// core's tau_t by M_1 u_y more than the reference's; servo torques and J^T tau
-// agree. docs/model.md does not say where the moment reacts; this pins the size.
+// A blade moment is an external torque M_k u_k on the blade (the air's): with
+// a coned feathering axis (h3-120-tangential: u = (0, 0.06, 1) normalised) it
+// has a component M_k u_y about the shaft, which both models balance in tau_t
+// (docs/model.md, eq. 5.1). Found as a difference between the two; fixed in
+// the core.
 TEST(Reference, ConedBladeMomentAboutTheShaft) {
   const Params P = test::h3_120_tangential();
   const Model<double> m = model_of(P);
@@ -606,9 +593,10 @@ TEST(Reference, ConedBladeMomentAboutTheShaft) {
   ASSERT_TRUE(inverse_dynamics(m, ours(s), loads_of(s), Closure::exact, id).ok());
   const double u_y = P.rotor.blade.feathering_axis.normalized()[1];
   std::printf("[ reference ] coned axis (u_y = %.4f), M_1 = 0.3 N m: tau_t reference %.6e, core %.6e N m, "
-              "difference %.6e = M_1 u_y %+.2e\n",
-              u_y, r.tau_t, id.total.tau_t, id.total.tau_t - r.tau_t, id.total.tau_t - r.tau_t - 0.3 * u_y);
-  EXPECT_NEAR(id.total.tau_t - r.tau_t, 0.3 * u_y, 1e-14);
+              "difference %.3e (M_1 u_y = %.3e)\n",
+              u_y, r.tau_t, id.total.tau_t, id.total.tau_t - r.tau_t, 0.3 * u_y);
+  EXPECT_GT(std::abs(0.3 * u_y), 1e-2);  // the term is there to be balanced
+  EXPECT_NEAR(id.total.tau_t, r.tau_t, 1e-13);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.tau[i], id.total.tau[i], 1e-14) << i;
 }
 
