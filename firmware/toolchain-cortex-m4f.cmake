@@ -19,9 +19,7 @@ set(CMAKE_CXX_FLAGS_INIT "${SWP_ARM_COMMON} -fno-exceptions -fno-rtti -fno-threa
 # CMake links with the compile flags too, which already carry --specs=nano.specs
 # (a second one is an error).
 set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=nosys.specs -Wl,--gc-sections")
-# -Os everywhere (MinSizeRel also defines NDEBUG).
-set(CMAKE_C_FLAGS_MINSIZEREL_INIT "-Os -DNDEBUG")
-set(CMAKE_CXX_FLAGS_MINSIZEREL_INIT "-Os -DNDEBUG")
+# The optimisation flags are the project's (SWP_FW_FLAGS in firmware/CMakeLists.txt).
 
 # Headers and libraries of the target only; programs of the host.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

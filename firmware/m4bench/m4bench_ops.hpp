@@ -1,0 +1,243 @@
+// The operations the Cortex-M4F bench measures, shared by the host generator
+// (generate_data.cpp, which runs them on the host's float core to write the
+// expected results) and the M4 program (m4bench.cpp, which checks against
+// them and counts instructions). Both sides run exactly this code, on the
+// same inputs: those of bench/ops.hpp (256 commands, poses, servo angles,
+// azimuths, consecutive samples of the paper's motion with the previous
+// sample's pose as the tracking seed), carried as plain float arrays.
+//
+// Every entry point of the C API (bindings/c/swashplate.h) that runs in a
+// control loop, plus three C++ core functions the C API does not offer:
+//   mix_exact, mix_paper   swp_mix, both variants (command -> servo angles)
+//   plate_pose             swp_plate_pose, exact (command -> plate pose)
+//   limit                  swp_limit, exact (the commands of the ring are
+//                          reachable: one mixer evaluation plus the checks)
+//   blade_pitch(_paper)    swp_blade_pitch (plate pose, azimuth -> blade pitches)
+//   track_pose             swp_track_pose from the previous sample's pose, at
+//                          most 20 Newton steps (bench/ops.hpp's track_op)
+//   servo_angles           swashplate::servo_angles, the NR-SM inverse kinematics
+//   inverse_dynamics(_paper) swashplate::inverse_dynamics<float>, seeded with
+//                          the previous pose (bench/ops.hpp)
+//   linear_mix(_asin)      swashplate::linear_mix, the flight stacks' linear law
+//                          linearized at neutral (baseline of bench/README.md)
+//   loop                   no call: the cost of the measuring loop itself
+// The C++ functions use Model<float>() (the default Params, as bench/ops.hpp);
+// the C API its own model from swp_init(m, NULL) (built in float).
+#pragma once
+
+#include <cstdint>
+
+#include "swashplate.h"
+#include "swashplate/core/dynamics.hpp"
+#include "swashplate/core/linear_mixer.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
+
+namespace m4bench {
+
+// The ring of bench/ops.hpp (kRing there; generate_data.cpp checks they agree).
+constexpr int kRing = 256;
+
+// The inputs as plain arrays (the same bits on the host and the M4: written
+// as hexadecimal float literals by the generator).
+struct Inputs {
+  float cmd[kRing][3];        // collective, az0, az90 (rad)
+  float pose[kRing][3];       // h (m), alpha, beta (rad)
+  float phi[kRing][3];        // servo angles of `pose` (rad)
+  float azimuth[kRing];       // rotor azimuth (rad)
+  float q[kRing][4];          // MechanismState q, qd, qdd: phi_1..3, azimuth
+  float qd[kRing][4];
+  float qdd[kRing][4];
+  float loads[kRing][2];      // blade moments (N m)
+  float prev_pose[kRing][3];  // pose of the sample 1 ms earlier (tracking seed)
+};
+
+// One call's observable result: its status and up to six outputs.
+constexpr int kMaxOutputs = 6;
+struct Outcome {
+  int status;
+  int count;  // outputs used
+  float v[kMaxOutputs];
+};
+
+// The models and the inputs in the types the calls take, built once.
+struct Context {
+  swp_model c_model;                     // swp_init(&c_model, NULL)
+  swashplate::Model<float> model;        // Model<float>(Params{})
+  swashplate::LinearMixer<float> linear;  // linearize(model, exact) at neutral
+  int init_status;                       // swp_init, linearize: 0 when both succeeded
+  swp_command c_cmd[kRing];
+  swp_pose c_pose[kRing], c_prev_pose[kRing];
+  float c_phi[kRing][3];
+  float azimuth[kRing];
+  swashplate::PitchCommand<float> cmd[kRing];
+  swashplate::PlatePose<float> pose[kRing], prev_pose[kRing];
+  swashplate::MechanismState<float> state[kRing];
+  swashplate::BladeMoments<float> loads[kRing];
+
+  explicit Context(const Inputs& in) {
+    init_status = swp_init(&c_model, nullptr);
+    const swashplate::Status<float> s = swashplate::linearize(model, swashplate::Variant::exact, linear);
+    if (init_status == 0) init_status = int(s.error);
+    for (int k = 0; k < kRing; ++k) {
+      c_cmd[k] = swp_command{in.cmd[k][0], in.cmd[k][1], in.cmd[k][2]};
+      c_pose[k] = swp_pose{in.pose[k][0], in.pose[k][1], in.pose[k][2]};
+      c_prev_pose[k] = swp_pose{in.prev_pose[k][0], in.prev_pose[k][1], in.prev_pose[k][2]};
+      for (int i = 0; i < 3; ++i) c_phi[k][i] = in.phi[k][i];
+      azimuth[k] = in.azimuth[k];
+      cmd[k] = {in.cmd[k][0], in.cmd[k][1], in.cmd[k][2]};
+      pose[k] = {in.pose[k][0], in.pose[k][1], in.pose[k][2]};
+      prev_pose[k] = {in.prev_pose[k][0], in.prev_pose[k][1], in.prev_pose[k][2]};
+      for (int i = 0; i < 4; ++i) {
+        state[k].q[i] = in.q[k][i];
+        state[k].qd[i] = in.qd[k][i];
+        state[k].qdd[i] = in.qdd[k][i];
+      }
+      loads[k] = {in.loads[k][0], in.loads[k][1]};
+    }
+  }
+};
+
+#define M4BENCH_INLINE inline __attribute__((always_inline))
+
+// Each operation: one call on input k; returns a value that depends on the
+// result (so the measuring loop cannot drop the call) and, when kCheck,
+// writes the whole outcome.
+template <bool kCheck>
+M4BENCH_INLINE void put(Outcome& o, int status, const float* v, int n) {
+  if constexpr (kCheck) {
+    o.status = status;
+    o.count = n;
+    for (int i = 0; i < kMaxOutputs; ++i) o.v[i] = i < n ? v[i] : 0.0f;
+  }
+}
+
+template <bool kCheck, int kVariant>
+M4BENCH_INLINE float op_mix(const Context& c, int k, Outcome& o) {
+  float servo[3] = {0.0f, 0.0f, 0.0f};
+  const int s = swp_mix(&c.c_model, &c.c_cmd[k], kVariant, servo);
+  put<kCheck>(o, s, servo, 3);
+  return servo[1];
+}
+
+template <bool kCheck>
+M4BENCH_INLINE float op_plate_pose(const Context& c, int k, Outcome& o) {
+  swp_pose x = {0.0f, 0.0f, 0.0f};
+  const int s = swp_plate_pose(&c.c_model, &c.c_cmd[k], SWP_VARIANT_EXACT, &x);
+  const float v[3] = {x.h, x.alpha, x.beta};
+  put<kCheck>(o, s, v, 3);
+  return x.alpha;
+}
+
+template <bool kCheck>
+M4BENCH_INLINE float op_limit(const Context& c, int k, Outcome& o) {
+  swp_command out = {0.0f, 0.0f, 0.0f};
+  float servo[3] = {0.0f, 0.0f, 0.0f};
+  swp_limit_info info;
+  const int s = swp_limit(&c.c_model, &c.c_cmd[k], SWP_VARIANT_EXACT, &out, servo, &info);
+  const float v[6] = {out.collective, out.az0, out.az90, servo[0], servo[1], servo[2]};
+  put<kCheck>(o, s, v, 6);
+  return servo[1];
+}
+
+template <bool kCheck, int kVariant>
+M4BENCH_INLINE float op_blade_pitch(const Context& c, int k, Outcome& o) {
+  float pitch[2] = {0.0f, 0.0f};
+  const int s = swp_blade_pitch(&c.c_model, &c.c_pose[k], c.azimuth[k], kVariant, pitch);
+  put<kCheck>(o, s, pitch, 2);
+  return pitch[0];
+}
+
+template <bool kCheck>
+M4BENCH_INLINE float op_track_pose(const Context& c, int k, Outcome& o) {
+  swp_pose x = c.c_prev_pose[k];
+  const int s = swp_track_pose(&c.c_model, c.c_phi[k], 20, &x);
+  const float v[3] = {x.h, x.alpha, x.beta};
+  put<kCheck>(o, s, v, 3);
+  return x.h;
+}
+
+template <bool kCheck>
+M4BENCH_INLINE float op_servo_angles(const Context& c, int k, Outcome& o) {
+  swashplate::ServoAngles<float> out;
+  const swashplate::Status<float> s = swashplate::servo_angles(c.model, c.pose[k], out);
+  put<kCheck>(o, int(s.error), out.phi.data(), 3);
+  return out.phi[0];
+}
+
+template <bool kCheck, swashplate::Variant kVariant>
+M4BENCH_INLINE float op_inverse_dynamics(const Context& c, int k, Outcome& o) {
+  swashplate::InverseDynamics<float> r;
+  const swashplate::Status<float> s =
+      swashplate::inverse_dynamics(c.model, c.state[k], c.loads[k], kVariant, r, c.prev_pose[k]);
+  const float v[4] = {r.total.tau[0], r.total.tau[1], r.total.tau[2], r.total.tau_t};
+  put<kCheck>(o, int(s.error), v, 4);
+  return r.total.tau[0];
+}
+
+template <bool kCheck, swashplate::ArmCorrection kArm>
+M4BENCH_INLINE float op_linear_mix(const Context& c, int k, Outcome& o) {
+  swashplate::ServoAngles<float> out;
+  const swashplate::Status<float> s = swashplate::linear_mix(c.linear, c.cmd[k], kArm, out);
+  put<kCheck>(o, int(s.error), out.phi.data(), 3);
+  return out.phi[1];
+}
+
+template <bool kCheck>
+M4BENCH_INLINE float op_loop(const Context&, int k, Outcome& o) {
+  const float v[1] = {float(k)};
+  put<kCheck>(o, 0, v, 1);
+  return float(k);
+}
+
+// The operations by name (namespace op: these names are also the core's).
+namespace op {
+template <bool C> M4BENCH_INLINE float mix_exact(const Context& c, int k, Outcome& o) { return op_mix<C, SWP_VARIANT_EXACT>(c, k, o); }
+template <bool C> M4BENCH_INLINE float mix_paper(const Context& c, int k, Outcome& o) { return op_mix<C, SWP_VARIANT_PAPER>(c, k, o); }
+template <bool C> M4BENCH_INLINE float plate_pose(const Context& c, int k, Outcome& o) { return op_plate_pose<C>(c, k, o); }
+template <bool C> M4BENCH_INLINE float limit(const Context& c, int k, Outcome& o) { return op_limit<C>(c, k, o); }
+template <bool C> M4BENCH_INLINE float blade_pitch(const Context& c, int k, Outcome& o) { return op_blade_pitch<C, SWP_VARIANT_EXACT>(c, k, o); }
+template <bool C> M4BENCH_INLINE float blade_pitch_paper(const Context& c, int k, Outcome& o) { return op_blade_pitch<C, SWP_VARIANT_PAPER>(c, k, o); }
+template <bool C> M4BENCH_INLINE float track_pose(const Context& c, int k, Outcome& o) { return op_track_pose<C>(c, k, o); }
+template <bool C> M4BENCH_INLINE float servo_angles(const Context& c, int k, Outcome& o) { return op_servo_angles<C>(c, k, o); }
+template <bool C> M4BENCH_INLINE float inverse_dynamics(const Context& c, int k, Outcome& o) {
+  return op_inverse_dynamics<C, swashplate::Variant::exact>(c, k, o);
+}
+template <bool C> M4BENCH_INLINE float inverse_dynamics_paper(const Context& c, int k, Outcome& o) {
+  return op_inverse_dynamics<C, swashplate::Variant::paper>(c, k, o);
+}
+template <bool C> M4BENCH_INLINE float linear_mix(const Context& c, int k, Outcome& o) {
+  return op_linear_mix<C, swashplate::ArmCorrection::none>(c, k, o);
+}
+template <bool C> M4BENCH_INLINE float linear_mix_asin(const Context& c, int k, Outcome& o) {
+  return op_linear_mix<C, swashplate::ArmCorrection::asin>(c, k, o);
+}
+template <bool C> M4BENCH_INLINE float loop(const Context& c, int k, Outcome& o) { return op_loop<C>(c, k, o); }
+}  // namespace op
+
+// The table, in output order: X(name) for each operation of namespace op.
+#define M4BENCH_OPERATIONS(X) \
+  X(mix_exact)                \
+  X(mix_paper)                \
+  X(plate_pose)               \
+  X(limit)                    \
+  X(blade_pitch)              \
+  X(blade_pitch_paper)        \
+  X(track_pose)               \
+  X(servo_angles)             \
+  X(inverse_dynamics)         \
+  X(inverse_dynamics_paper)   \
+  X(linear_mix)               \
+  X(linear_mix_asin)          \
+  X(loop)
+
+#define M4BENCH_COUNT_ONE(name) +1
+constexpr int kOperationCount = 0 M4BENCH_OPERATIONS(M4BENCH_COUNT_ONE);
+#undef M4BENCH_COUNT_ONE
+
+// What the generator writes (m4bench_data.cpp in the build directory) and
+// the M4 program reads: the inputs and, per operation in table order and
+// per input, the host float core's outcome.
+extern const Inputs kInputs;
+extern const Outcome kExpected[kOperationCount][kRing];
+
+}  // namespace m4bench
