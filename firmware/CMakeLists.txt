@@ -51,6 +51,8 @@ endif()
 # with validate()'s strings (the C API builds its model with
 # build_kinematic_model<float>).
 file(GLOB SWP_CORE_SOURCES ${SWP_ROOT}/src/core/*.cpp)
+set(SWP_CORE_PARAMS_SOURCES ${SWP_CORE_SOURCES})  # the two left out (the bench program needs them)
+list(FILTER SWP_CORE_PARAMS_SOURCES INCLUDE REGEX "/(model|params)\\.cpp$")
 list(FILTER SWP_CORE_SOURCES EXCLUDE REGEX "/(model|params)\\.cpp$")
 add_library(swashplate_fw STATIC ${SWP_ROOT}/bindings/c/swashplate_c.cpp ${SWP_CORE_SOURCES})
 # The core's headers and Eigen's settings are PUBLIC: a C++ program over the

@@ -4,14 +4,13 @@
 # (m4bench_generate, firmware/m4bench/host).
 #
 # Beside the firmware library it compiles model.cpp and params.cpp, the two
-# core sources the firmware leaves out, so that Model<float>() is built from
+# core sources the firmware leaves out (SWP_CORE_PARAMS_SOURCES), so that Model<float>() is built from
 # the default Params exactly as bench/ops.hpp builds it (with mass data, for
 # the inverse dynamics). params.cpp's validate() uses std::string and
 # std::vector: this program has a heap (_sbrk from `end`, an386.ld), the
 # firmware ELFs do not.
 add_executable(swashplate_m4bench.elf
-  m4bench.cpp startup.c semihosting.c ${SWP_M4BENCH_DATA}
-  ${SWP_ROOT}/src/core/model.cpp ${SWP_ROOT}/src/core/params.cpp)
+  m4bench.cpp startup.c semihosting.c ${SWP_M4BENCH_DATA} ${SWP_CORE_PARAMS_SOURCES})
 target_include_directories(swashplate_m4bench.elf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swashplate_m4bench.elf PRIVATE swashplate_fw m)
 set_target_properties(swashplate_m4bench.elf PROPERTIES LINKER_LANGUAGE CXX
