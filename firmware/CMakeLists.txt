@@ -46,14 +46,10 @@ if(NOT SWP_EIGEN3_INCLUDE_DIR)
   message(FATAL_ERROR "Eigen 3 headers not found; set SWP_EIGEN3_INCLUDE_DIR")
 endif()
 
-# The float core the C API calls: every source of src/core (the core target's
-# own glob), less the two that build a Model from double-precision Params
-# with validate()'s strings (the C API builds its model with
-# build_kinematic_model<float>).
+# The float core the C API calls: every source of src/core (the core
+# target's own glob: the core is freestanding, its model construction in the
+# working scalar).
 file(GLOB SWP_CORE_SOURCES ${SWP_ROOT}/src/core/*.cpp)
-set(SWP_CORE_PARAMS_SOURCES ${SWP_CORE_SOURCES})  # the two left out (the bench program needs them)
-list(FILTER SWP_CORE_PARAMS_SOURCES INCLUDE REGEX "/(model|params)\\.cpp$")
-list(FILTER SWP_CORE_SOURCES EXCLUDE REGEX "/(model|params)\\.cpp$")
 add_library(swashplate_fw STATIC ${SWP_ROOT}/bindings/c/swashplate_c.cpp ${SWP_CORE_SOURCES})
 # The core's headers and Eigen's settings are PUBLIC: a C++ program over the
 # core (the bench program, m4bench/) must see the same Eigen layout.

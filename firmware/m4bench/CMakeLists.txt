@@ -3,14 +3,12 @@
 # SWP_M4BENCH_DATA names the generated inputs and expected results
 # (m4bench_generate, firmware/m4bench/host).
 #
-# Beside the firmware library it compiles model.cpp and params.cpp, the two
-# core sources the firmware leaves out (SWP_CORE_PARAMS_SOURCES), so that Model<float>() is built from
-# the default Params exactly as bench/ops.hpp builds it (with mass data, for
-# the inverse dynamics). params.cpp's validate() uses std::string and
-# std::vector: this program has a heap (_sbrk from `end`, an386.ld), the
-# firmware ELFs do not.
+# Model<float>() is built from the default Params exactly as bench/ops.hpp
+# builds it (in double, then cast: soft-float at start-up only, with mass
+# data for the inverse dynamics). The program keeps a heap (_sbrk from
+# `end`, an386.ld) for newlib's start-up; the firmware ELFs have none.
 add_executable(swashplate_m4bench.elf
-  m4bench.cpp startup.c semihosting.c ${SWP_M4BENCH_DATA} ${SWP_CORE_PARAMS_SOURCES})
+  m4bench.cpp startup.c semihosting.c ${SWP_M4BENCH_DATA})
 target_include_directories(swashplate_m4bench.elf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swashplate_m4bench.elf PRIVATE swashplate_fw m)
 set_target_properties(swashplate_m4bench.elf PROPERTIES LINKER_LANGUAGE CXX

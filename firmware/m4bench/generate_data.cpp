@@ -58,16 +58,18 @@ int main(int argc, char** argv) {
   for (int k = 0; k < kRing; ++k) {
     in.cmd[k][0] = host.cmd[k].collective, in.cmd[k][1] = host.cmd[k].az0, in.cmd[k][2] = host.cmd[k].az90;
     in.pose[k][0] = host.pose[k].h, in.pose[k][1] = host.pose[k].alpha, in.pose[k][2] = host.pose[k].beta;
-    in.prev_pose[k][0] = host.prev_pose[k].h, in.prev_pose[k][1] = host.prev_pose[k].alpha;
-    in.prev_pose[k][2] = host.prev_pose[k].beta;
-    for (int i = 0; i < 3; ++i) in.phi[k][i] = host.phi[k][i];
+    in.prev_pose[k][0] = host.seed[k].pose.h, in.prev_pose[k][1] = host.seed[k].pose.alpha;
+    in.prev_pose[k][2] = host.seed[k].pose.beta;
+    for (int i = 0; i < 3; ++i) in.phi[k][i] = host.phi[k][i], in.prev_phi[k][i] = host.seed[k].phi[i];
     in.azimuth[k] = host.azimuth[k];
-    for (int i = 0; i < 4; ++i) {
-      in.q[k][i] = host.state[k].q[i];
-      in.qd[k][i] = host.state[k].qd[i];
-      in.qdd[k][i] = host.state[k].qdd[i];
+    for (int i = 0; i < 3; ++i) {
+      in.q[k][i] = host.state[k].phi[i];
+      in.qd[k][i] = host.state[k].phi_dot[i];
+      in.qdd[k][i] = host.state[k].phi_ddot[i];
     }
-    in.loads[k][0] = host.loads[k].b1, in.loads[k][1] = host.loads[k].b2;
+    in.q[k][3] = host.state[k].azimuth, in.qd[k][3] = host.state[k].azimuth_rate;
+    in.qdd[k][3] = host.state[k].azimuth_accel;
+    in.loads[k][0] = host.loads[k][0], in.loads[k][1] = host.loads[k][1];
   }
   const auto ctx = std::make_unique<Context>(in);
   if (ctx->init_status != 0) {
@@ -95,6 +97,7 @@ int main(int argc, char** argv) {
   put_array(f, in.qdd);
   put_array(f, in.loads);
   put_array(f, in.prev_pose);
+  put_array(f, in.prev_phi);
   std::fprintf(f, "};\n\nconst Outcome kExpected[kOperationCount][kRing] = {\n");
 
   int failed = 0;

@@ -44,11 +44,12 @@ struct Inputs {
   float pose[kRing][3];       // h (m), alpha, beta (rad)
   float phi[kRing][3];        // servo angles of `pose` (rad)
   float azimuth[kRing];       // rotor azimuth (rad)
-  float q[kRing][4];          // MechanismState q, qd, qdd: phi_1..3, azimuth
+  float q[kRing][4];          // the state: phi_1..3 and the azimuth, with rates and accelerations
   float qd[kRing][4];
   float qdd[kRing][4];
   float loads[kRing][2];      // blade moments (N m)
   float prev_pose[kRing][3];  // pose of the sample 1 ms earlier (tracking seed)
+  float prev_phi[kRing][3];   // its servo angles
 };
 
 // One call's observable result: its status and up to six outputs.
@@ -67,32 +68,39 @@ struct Context {
   int init_status;                       // swp_init, linearize: 0 when both succeeded
   swp_command c_cmd[kRing];
   swp_pose c_pose[kRing], c_prev_pose[kRing];
-  float c_phi[kRing][3];
+  float c_phi[kRing][SWP_MAX_SERVOS];
   float azimuth[kRing];
   swashplate::PitchCommand<float> cmd[kRing];
-  swashplate::PlatePose<float> pose[kRing], prev_pose[kRing];
+  swashplate::PlatePose<float> pose[kRing];
+  swashplate::TrackingSeed<float> seed[kRing];
   swashplate::MechanismState<float> state[kRing];
   swashplate::BladeMoments<float> loads[kRing];
 
   explicit Context(const Inputs& in) {
     init_status = swp_init(&c_model, nullptr);
-    const swashplate::Status<float> s = swashplate::linearize(model, swashplate::Variant::exact, linear);
+    const swashplate::Status<float> s = swashplate::linearize(model, swashplate::Closure::exact, linear);
     if (init_status == 0) init_status = int(s.error);
     for (int k = 0; k < kRing; ++k) {
       c_cmd[k] = swp_command{in.cmd[k][0], in.cmd[k][1], in.cmd[k][2]};
       c_pose[k] = swp_pose{in.pose[k][0], in.pose[k][1], in.pose[k][2]};
       c_prev_pose[k] = swp_pose{in.prev_pose[k][0], in.prev_pose[k][1], in.prev_pose[k][2]};
-      for (int i = 0; i < 3; ++i) c_phi[k][i] = in.phi[k][i];
+      for (int i = 0; i < SWP_MAX_SERVOS; ++i) c_phi[k][i] = i < 3 ? in.phi[k][i] : 0.0f;
       azimuth[k] = in.azimuth[k];
       cmd[k] = {in.cmd[k][0], in.cmd[k][1], in.cmd[k][2]};
       pose[k] = {in.pose[k][0], in.pose[k][1], in.pose[k][2]};
-      prev_pose[k] = {in.prev_pose[k][0], in.prev_pose[k][1], in.prev_pose[k][2]};
-      for (int i = 0; i < 4; ++i) {
-        state[k].q[i] = in.q[k][i];
-        state[k].qd[i] = in.qd[k][i];
-        state[k].qdd[i] = in.qdd[k][i];
+      seed[k].pose = {in.prev_pose[k][0], in.prev_pose[k][1], in.prev_pose[k][2]};
+      seed[k].guess = seed[k].pose;
+      for (int i = 0; i < 3; ++i) {
+        seed[k].phi[i] = in.prev_phi[k][i];
+        state[k].phi[i] = in.q[k][i];
+        state[k].phi_dot[i] = in.qd[k][i];
+        state[k].phi_ddot[i] = in.qdd[k][i];
       }
-      loads[k] = {in.loads[k][0], in.loads[k][1]};
+      state[k].azimuth = in.q[k][3];
+      state[k].azimuth_rate = in.qd[k][3];
+      state[k].azimuth_accel = in.qdd[k][3];
+      loads[k][0] = in.loads[k][0];
+      loads[k][1] = in.loads[k][1];
     }
   }
 };
@@ -113,7 +121,7 @@ M4BENCH_INLINE void put(Outcome& o, int status, const float* v, int n) {
 
 template <bool kCheck, int kVariant>
 M4BENCH_INLINE float op_mix(const Context& c, int k, Outcome& o) {
-  float servo[3] = {0.0f, 0.0f, 0.0f};
+  float servo[SWP_MAX_SERVOS] = {0.0f, 0.0f, 0.0f, 0.0f};
   const int s = swp_mix(&c.c_model, &c.c_cmd[k], kVariant, servo);
   put<kCheck>(o, s, servo, 3);
   return servo[1];
@@ -122,7 +130,7 @@ M4BENCH_INLINE float op_mix(const Context& c, int k, Outcome& o) {
 template <bool kCheck>
 M4BENCH_INLINE float op_plate_pose(const Context& c, int k, Outcome& o) {
   swp_pose x = {0.0f, 0.0f, 0.0f};
-  const int s = swp_plate_pose(&c.c_model, &c.c_cmd[k], SWP_VARIANT_EXACT, &x);
+  const int s = swp_plate_pose(&c.c_model, &c.c_cmd[k], SWP_CLOSURE_EXACT, &x);
   const float v[3] = {x.h, x.alpha, x.beta};
   put<kCheck>(o, s, v, 3);
   return x.alpha;
@@ -131,9 +139,9 @@ M4BENCH_INLINE float op_plate_pose(const Context& c, int k, Outcome& o) {
 template <bool kCheck>
 M4BENCH_INLINE float op_limit(const Context& c, int k, Outcome& o) {
   swp_command out = {0.0f, 0.0f, 0.0f};
-  float servo[3] = {0.0f, 0.0f, 0.0f};
+  float servo[SWP_MAX_SERVOS] = {0.0f, 0.0f, 0.0f, 0.0f};
   swp_limit_info info;
-  const int s = swp_limit(&c.c_model, &c.c_cmd[k], SWP_VARIANT_EXACT, &out, servo, &info);
+  const int s = swp_limit(&c.c_model, &c.c_cmd[k], SWP_CLOSURE_EXACT, &out, servo, &info);
   const float v[6] = {out.collective, out.az0, out.az90, servo[0], servo[1], servo[2]};
   put<kCheck>(o, s, v, 6);
   return servo[1];
@@ -141,7 +149,7 @@ M4BENCH_INLINE float op_limit(const Context& c, int k, Outcome& o) {
 
 template <bool kCheck, int kVariant>
 M4BENCH_INLINE float op_blade_pitch(const Context& c, int k, Outcome& o) {
-  float pitch[2] = {0.0f, 0.0f};
+  float pitch[SWP_MAX_BLADES] = {};
   const int s = swp_blade_pitch(&c.c_model, &c.c_pose[k], c.azimuth[k], kVariant, pitch);
   put<kCheck>(o, s, pitch, 2);
   return pitch[0];
@@ -150,7 +158,7 @@ M4BENCH_INLINE float op_blade_pitch(const Context& c, int k, Outcome& o) {
 template <bool kCheck>
 M4BENCH_INLINE float op_track_pose(const Context& c, int k, Outcome& o) {
   swp_pose x = c.c_prev_pose[k];
-  const int s = swp_track_pose(&c.c_model, c.c_phi[k], 20, &x);
+  const int s = swp_track_pose(&c.c_model, c.c_phi[k], 20, &x, nullptr);
   const float v[3] = {x.h, x.alpha, x.beta};
   put<kCheck>(o, s, v, 3);
   return x.h;
@@ -164,11 +172,11 @@ M4BENCH_INLINE float op_servo_angles(const Context& c, int k, Outcome& o) {
   return out.phi[0];
 }
 
-template <bool kCheck, swashplate::Variant kVariant>
+template <bool kCheck, swashplate::Closure kVariant>
 M4BENCH_INLINE float op_inverse_dynamics(const Context& c, int k, Outcome& o) {
   swashplate::InverseDynamics<float> r;
   const swashplate::Status<float> s =
-      swashplate::inverse_dynamics(c.model, c.state[k], c.loads[k], kVariant, r, c.prev_pose[k]);
+      swashplate::inverse_dynamics(c.model, c.state[k], c.loads[k], kVariant, r, &c.seed[k]);
   const float v[4] = {r.total.tau[0], r.total.tau[1], r.total.tau[2], r.total.tau_t};
   put<kCheck>(o, int(s.error), v, 4);
   return r.total.tau[0];
@@ -191,19 +199,19 @@ M4BENCH_INLINE float op_loop(const Context&, int k, Outcome& o) {
 
 // The operations by name (namespace op: these names are also the core's).
 namespace op {
-template <bool C> M4BENCH_INLINE float mix_exact(const Context& c, int k, Outcome& o) { return op_mix<C, SWP_VARIANT_EXACT>(c, k, o); }
-template <bool C> M4BENCH_INLINE float mix_paper(const Context& c, int k, Outcome& o) { return op_mix<C, SWP_VARIANT_PAPER>(c, k, o); }
+template <bool C> M4BENCH_INLINE float mix_exact(const Context& c, int k, Outcome& o) { return op_mix<C, SWP_CLOSURE_EXACT>(c, k, o); }
+template <bool C> M4BENCH_INLINE float mix_paper(const Context& c, int k, Outcome& o) { return op_mix<C, SWP_CLOSURE_PAPER>(c, k, o); }
 template <bool C> M4BENCH_INLINE float plate_pose(const Context& c, int k, Outcome& o) { return op_plate_pose<C>(c, k, o); }
 template <bool C> M4BENCH_INLINE float limit(const Context& c, int k, Outcome& o) { return op_limit<C>(c, k, o); }
-template <bool C> M4BENCH_INLINE float blade_pitch(const Context& c, int k, Outcome& o) { return op_blade_pitch<C, SWP_VARIANT_EXACT>(c, k, o); }
-template <bool C> M4BENCH_INLINE float blade_pitch_paper(const Context& c, int k, Outcome& o) { return op_blade_pitch<C, SWP_VARIANT_PAPER>(c, k, o); }
+template <bool C> M4BENCH_INLINE float blade_pitch(const Context& c, int k, Outcome& o) { return op_blade_pitch<C, SWP_CLOSURE_EXACT>(c, k, o); }
+template <bool C> M4BENCH_INLINE float blade_pitch_paper(const Context& c, int k, Outcome& o) { return op_blade_pitch<C, SWP_CLOSURE_PAPER>(c, k, o); }
 template <bool C> M4BENCH_INLINE float track_pose(const Context& c, int k, Outcome& o) { return op_track_pose<C>(c, k, o); }
 template <bool C> M4BENCH_INLINE float servo_angles(const Context& c, int k, Outcome& o) { return op_servo_angles<C>(c, k, o); }
 template <bool C> M4BENCH_INLINE float inverse_dynamics(const Context& c, int k, Outcome& o) {
-  return op_inverse_dynamics<C, swashplate::Variant::exact>(c, k, o);
+  return op_inverse_dynamics<C, swashplate::Closure::exact>(c, k, o);
 }
 template <bool C> M4BENCH_INLINE float inverse_dynamics_paper(const Context& c, int k, Outcome& o) {
-  return op_inverse_dynamics<C, swashplate::Variant::paper>(c, k, o);
+  return op_inverse_dynamics<C, swashplate::Closure::paper>(c, k, o);
 }
 template <bool C> M4BENCH_INLINE float linear_mix(const Context& c, int k, Outcome& o) {
   return op_linear_mix<C, swashplate::ArmCorrection::none>(c, k, o);
