@@ -215,7 +215,7 @@ def test_the_checks_catch_a_wrong_stub():
         with pytest.raises(AssertionError):
             check_function("servo_angles", runtime_signatures(sp.servo_angles), [ast.parse(bad).body[0]])
     with pytest.raises(AssertionError):  # a read-only property written as an attribute
-        check_class("Model", sp.Model, {**stub_members(stub("_swashplate.pyi"))["Model"][1], "L": ("attr", [])})
+        check_class("Model", sp.Model, {**stub_members(stub("_swashplate.pyi"))["Model"][1], "blades": ("attr", [])})
 
 
 def test_package_stub_is_complete():
@@ -227,7 +227,7 @@ def test_package_stub_is_complete():
     compiled = stub_members(stub("_swashplate.pyi"))
     stub_only = {n for n in imported if compiled.get(n, ("",))[0] in ("typeddict", "alias")}
     assert set(sp.__all__) == declared - stub_only
-    assert set(sp.__all__) == public(_swashplate) - {"PARTS"} | {"PARTS", "VARIANTS", "stack_parts",
+    assert set(sp.__all__) == public(_swashplate) - {"PARTS"} | {"PARTS", "CLOSURES", "stack_parts",
                                                                   "reference_available"} | {"__version__"}
     for name in ("stack_parts", "reference_available"):
         params = [p.name for p in stub_signature(members[name][1][0])]

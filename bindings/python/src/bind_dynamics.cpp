@@ -1,5 +1,6 @@
 // Inverse dynamics (with the per-body split), the dependent motion, the
-// paper's scenario and run_scenario as `simulate`.
+// prescribed scenarios and run_scenario as `simulate`, for any mechanism:
+// servo arrays have the model's n entries, blade arrays its n_b.
 #include <pybind11/stl.h>
 
 #include <algorithm>
@@ -8,10 +9,11 @@
 
 #include "bindings.hpp"
 #include "common.hpp"
-#include "swashplate/core/direct_kinematics.hpp"
-#include "swashplate/core/dynamics.hpp"
 #include "swashplate/analysis/scenario.hpp"
 #include "swashplate/analysis/simulation.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/dynamics.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
 
 namespace swashplate::python {
 
@@ -19,66 +21,78 @@ namespace {
 
 using S = Status<double>;
 
-const std::vector<std::string> kStateInputs = {
-    "q (phi_1)",     "q (phi_2)",     "q (phi_3)",      "q (theta_t)",    "qd (phi_1)",
-    "qd (phi_2)",    "qd (phi_3)",    "qd (theta_t)",   "qdd (phi_1)",    "qdd (phi_2)",
-    "qdd (phi_3)",   "qdd (theta_t)", "seed",           "moments (M_b1)", "moments (M_b2)"};
+// The inputs in the order of the core's non_finite_input index
+// (core/dynamics.cpp): q = (phi, azimuth), its rates, its accelerations, the
+// seed, the blade moments.
+std::vector<std::string> state_inputs(const Model<double>& m) {
+  const int n = m.servo_count;
+  return join({per_servo("phi", n), {"azimuth"}, per_servo("phi_dot", n), {"azimuth_rate"},
+               per_servo("phi_ddot", n), {"azimuth_accel"}, {"seed"}, per_blade("moments", m.rotor.blades)});
+}
 
-// Arrays of a batch of inverse dynamics results, filled row by row.
+// Arrays of a batch of inverse dynamics results, filled row by row. A
+// Torques is stored as n + 4 numbers: tau_1..n, tau_t, pose_force (3).
 struct DynamicsArrays {
-  Array total, without, inertia, gravity, parts;  // (..., 4) and (..., 4 * kPartCount)
-  Array pose, x_dot, x_ddot, pitch, pitch_dot, pitch_ddot;
+  int n, nb, w;
+  Array total, without, inertia, gravity, parts;  // (..., w) and (..., kPartCount * w)
+  Array pose, x_dot, x_ddot, pitch, pitch_dot, pitch_ddot, binding;
 
-  explicit DynamicsArrays(const Batch& b, bool torques = true) {
-    const py::ssize_t np = torques ? 4 * kPartCount : 0;
-    total = b.zeros({torques ? 4 : 0});
-    without = b.zeros({torques ? 4 : 0});
-    inertia = b.zeros({np});
-    gravity = b.zeros({np});
-    parts = b.zeros({np});
+  DynamicsArrays(const Batch& b, const Model<double>& m, bool torques = true)
+      : n(m.servo_count), nb(m.rotor.blades), w(m.servo_count + 4) {
+    const py::ssize_t tw = torques ? w : 0, pw = torques ? py::ssize_t(kPartCount) * w : 0;
+    total = b.zeros({tw});
+    without = b.zeros({tw});
+    inertia = b.zeros({pw});
+    gravity = b.zeros({pw});
+    parts = b.zeros({pw});
     pose = b.zeros({3});
     x_dot = b.zeros({3});
     x_ddot = b.zeros({3});
-    pitch = b.zeros({2});
-    pitch_dot = b.zeros({2});
-    pitch_ddot = b.zeros({2});
+    pitch = b.zeros({nb});
+    pitch_dot = b.zeros({nb});
+    pitch_ddot = b.zeros({nb});
+    binding = b.zeros();
   }
 
-  static void put4(double* o, const Torques<double>& t) { o[0] = t.tau[0], o[1] = t.tau[1], o[2] = t.tau[2], o[3] = t.tau_t; }
-  static void put3(double* o, const Vec3<double>& v) { o[0] = v[0], o[1] = v[1], o[2] = v[2]; }
-  static void put2(double* o, double a, double b) { o[0] = a, o[1] = b; }
+  void put(double* o, const Torques<double>& t) const {
+    put_n(o, t.tau, n);
+    o[n] = t.tau_t;
+    put_n(o + n + 1, t.pose_force, 3);
+  }
 
   void write_motion(py::ssize_t k, const DependentMotion<double>& m) {
-    put3(pose.mutable_data() + 3 * k, m.pose.vec());
-    put3(x_dot.mutable_data() + 3 * k, m.x_dot);
-    put3(x_ddot.mutable_data() + 3 * k, m.x_ddot);
-    put2(pitch.mutable_data() + 2 * k, m.pitch.b1, m.pitch.b2);
-    put2(pitch_dot.mutable_data() + 2 * k, m.pitch_dot[0], m.pitch_dot[1]);
-    put2(pitch_ddot.mutable_data() + 2 * k, m.pitch_ddot[0], m.pitch_ddot[1]);
+    put_pose(pose.mutable_data() + 3 * k, m.pose);
+    put_n(x_dot.mutable_data() + 3 * k, m.x_dot, 3);
+    put_n(x_ddot.mutable_data() + 3 * k, m.x_ddot, 3);
+    put_n(pitch.mutable_data() + nb * k, m.pitch.theta, nb);
+    put_n(pitch_dot.mutable_data() + nb * k, m.pitch_dot, nb);
+    put_n(pitch_ddot.mutable_data() + nb * k, m.pitch_ddot, nb);
+    binding.mutable_data()[k] = m.binding;
   }
 
   void write(py::ssize_t k, const InverseDynamics<double>& r) {
-    put4(total.mutable_data() + 4 * k, r.total);
-    put4(without.mutable_data() + 4 * k, r.without_loads());
+    put(total.mutable_data() + w * k, r.total);
+    put(without.mutable_data() + w * k, r.without_loads());
     for (int p = 0; p < kPartCount; ++p) {
-      const py::ssize_t o = 4 * kPartCount * k + 4 * p;
-      put4(inertia.mutable_data() + o, r.inertia[p]);
-      put4(gravity.mutable_data() + o, r.gravity[p]);
-      put4(parts.mutable_data() + o, r.part(Part(p)));
+      const py::ssize_t o = py::ssize_t(kPartCount) * w * k + w * p;
+      put(inertia.mutable_data() + o, r.inertia[p]);
+      put(gravity.mutable_data() + o, r.gravity[p]);
+      put(parts.mutable_data() + o, r.part(Part(p)));
     }
     write_motion(k, r.motion);
   }
 
-  // {"tau": (..., 3), "tau_t": (...)} viewing 4 numbers at `offset` of `base`.
-  static py::dict torques(const Array& base, py::ssize_t offset) {
+  // {"tau": (..., n), "tau_t": (...), "pose_force": (..., 3)} viewing a Torques at `offset` of `base`.
+  py::dict torques(const Array& base, py::ssize_t offset) const {
     py::dict d;
-    d["tau"] = view_last(base, offset, 3);
-    d["tau_t"] = view_last(base, offset + 3, 0);
+    d["tau"] = view_last(base, offset, n);
+    d["tau_t"] = view_last(base, offset + n, 0);
+    d["pose_force"] = view_last(base, offset + n + 1, 3);
     return d;
   }
-  static py::dict by_part(const Array& base) {
+  py::dict by_part(const Array& base) const {
     py::dict d;
-    for (int p = 0; p < kPartCount; ++p) d[to_string(Part(p))] = torques(base, 4 * p);
+    for (int p = 0; p < kPartCount; ++p) d[to_string(Part(p))] = torques(base, py::ssize_t(w) * p);
     return d;
   }
 
@@ -90,14 +104,13 @@ struct DynamicsArrays {
     d["theta_b"] = pitch;
     d["theta_b_dot"] = pitch_dot;
     d["theta_b_ddot"] = pitch_ddot;
+    d["binding"] = scalar_or_array(binding);
     return d;
   }
 
   py::dict dict() const {
-    py::dict d;
-    d["tau"] = view_last(total, 0, 3);
-    d["tau_t"] = view_last(total, 3, 0);
-    d["simplified"] = torques(parts, 4 * int(Part::loads));
+    py::dict d = torques(total, 0);
+    d["simplified"] = torques(parts, py::ssize_t(w) * int(Part::loads));
     d["without_loads"] = torques(without, 0);
     d["parts"] = by_part(parts);
     d["inertia"] = by_part(inertia);
@@ -107,20 +120,52 @@ struct DynamicsArrays {
   }
 };
 
-MechanismState<double> state_at(const Batch& b, py::ssize_t k) {
-  MechanismState<double> s;
-  for (int i = 0; i < 4; ++i) {
-    s.q[i] = b.row(0, k)[i];
-    s.qd[i] = b.row(1, k)[i];
-    s.qdd[i] = b.row(2, k)[i];
-  }
-  return s;
-}
+// The batched state: phi, phi_dot, phi_ddot (..., n), azimuth, azimuth_rate,
+// azimuth_accel (...), then the optional moments (..., n_b) and seed (..., 3).
+struct StateBatch {
+  Batch b;
+  int n;
+  std::size_t moments = 0, seed = 0;  // argument positions (0: not given)
 
-// Where each row's plate pose is tracked from: continuation from the
-// reference (direct_kinematics, as batch_inverse_dynamics does: the rows are
-// independent; the default), the row's `seed`, or the previous row's pose
-// (series=True: a time series in C order, the first row from the reference).
+  StateBatch(const Model<double>& m, const py::object& phi, const py::object& phi_dot, const py::object& phi_ddot,
+             const py::object& azimuth, const py::object& azimuth_rate, const py::object& azimuth_accel,
+             const py::object& moments_arg, const py::object& seed_arg)
+      : n(m.servo_count) {
+    std::vector<Arg> args{{phi, n, "phi"},         {phi_dot, n, "phi_dot"},           {phi_ddot, n, "phi_ddot"},
+                          {azimuth, 0, "azimuth"}, {azimuth_rate, 0, "azimuth_rate"}, {azimuth_accel, 0, "azimuth_accel"}};
+    if (!moments_arg.is_none()) {
+      moments = args.size();
+      args.push_back({moments_arg, m.rotor.blades, "moments"});
+    }
+    if (!seed_arg.is_none()) {
+      seed = args.size();
+      args.push_back({seed_arg, 3, "seed"});
+    }
+    b = broadcast(args);
+  }
+
+  MechanismState<double> state(py::ssize_t k) const {
+    MechanismState<double> s;
+    s.phi = servo_at(b.row(0, k), n).phi;
+    s.phi_dot = servo_at(b.row(1, k), n).phi;
+    s.phi_ddot = servo_at(b.row(2, k), n).phi;
+    s.azimuth = *b.row(3, k);
+    s.azimuth_rate = *b.row(4, k);
+    s.azimuth_accel = *b.row(5, k);
+    return s;
+  }
+  BladeMoments<double> loads(py::ssize_t k, int blades) const {
+    BladeMoments<double> l;
+    if (moments) put_n(l.moment.data(), b.row(moments, k), blades);
+    return l;
+  }
+};
+
+// Where each row's plate pose is found: by continuation from the design pose
+// (direct_kinematics, as batch_inverse_dynamics does: the rows are
+// independent; the default), by tracking from the row's `seed` pose, or from
+// the previous row (series=True: a time series in C order, the first row by
+// continuation).
 enum class Seeding { independent, given, series };
 
 Seeding seeding(const py::object& seed, bool series) {
@@ -128,118 +173,92 @@ Seeding seeding(const py::object& seed, bool series) {
   return !seed.is_none() ? Seeding::given : series ? Seeding::series : Seeding::independent;
 }
 
-// The pose row k starts from (`seed`: row k of the seed argument, or null).
-S start_pose(const Model<double>& m, Seeding how, const double* q, const double* seed, const PlatePose<double>& last,
-             PlatePose<double>& start) {
-  switch (how) {
-    case Seeding::given: start = PlatePose<double>{seed[0], seed[1], seed[2]}; return S::success();
-    case Seeding::series: start = last; return S::success();
-    case Seeding::independent: break;
+// The tracking seed of row k (null: continuation). A given pose is a previous
+// sample on the working mode with the servo angles of that pose.
+S tracking_seed(const Model<double>& m, Seeding how, const StateBatch& sb, py::ssize_t k, bool have_last,
+                const TrackingSeed<double>& last, TrackingSeed<double>& out, const TrackingSeed<double>*& use) {
+  use = nullptr;
+  if (how == Seeding::series && have_last) {
+    out = last;
+    use = &out;
+  } else if (how == Seeding::given) {
+    const double* p = sb.b.row(sb.seed, k);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      return S::fail(Error::non_finite_input, 1 + 3 * (m.servo_count + 1));
+    out.pose = out.guess = pose_at(p);
+    const S s = servo_angles(m, out.pose, out.phi);
+    if (!s) return s;
+    use = &out;
   }
-  ServoAngles<double> phi;
-  phi.phi = Vec3<double>(q[0], q[1], q[2]);
-  return direct_kinematics(m, phi, start);
+  return S::success();
+}
+
+// The next row's seed in a series: this row's pose and servo angles.
+void remember(const DependentMotion<double>& dm, const MechanismState<double>& s, TrackingSeed<double>& last) {
+  last.pose = last.guess = dm.pose;
+  last.phi.phi = s.phi;
 }
 
 const char* const kSeedDoc =
-    "The plate pose of each row is tracked by Newton from a start: by default the rows are\n"
-    "independent, each started by continuation from the reference configuration\n"
-    "(direct_kinematics, the working assembly mode); `seed` (..., 3) starts each row from\n"
-    "the given pose; series=True treats the rows as a time series (C order), each\n"
-    "started from the previous row's pose, the first from the reference pose (as\n"
-    "simulate does; faster, but only for rows that follow each other closely).";
+    "The plate pose of each row: by default the rows are independent, each found by\n"
+    "continuation from the design pose (direct_kinematics, the working assembly mode); `seed`\n"
+    "(..., 3) tracks each row from the given pose (a pose on the working mode); series=True\n"
+    "treats the rows as a time series (C order), each tracked from the previous row, the first\n"
+    "by continuation (as simulate does: faster; a jump to another assembly mode is detected\n"
+    "and recovered).";
 
 std::string wave_repr(const WaveTerm& w) {
   return "WaveTerm(amplitude=" + num(w.amplitude) + ", w1=" + num(w.w1) + ", p1=" + num(w.p1) + ", w2=" + num(w.w2) +
          ", p2=" + num(w.p2) + ")";
 }
 
-}  // namespace
+// A scenario usable on this model (InputError otherwise).
+void check_scenario(const Scenario& s, const Model<double>& m) {
+  if (s.check()[0] != '\0') raise_error(Error::invalid_argument, std::string("invalid scenario: ") + s.check());
+  if (s.driven > m.servo_count)
+    raise_input("the scenario drives " + std::to_string(s.driven) + " servos, the mechanism has " +
+                std::to_string(m.servo_count));
+}
 
-void bind_dynamics(py::module_& m) {
+// The model of the driven servos alone (run_motion's, for follow_undriven).
+Model<double> driven_model(const Model<double>& m, int driven) {
+  Model<double> three = m;
+  three.servo_count = std::min(driven, m.servo_count);
+  return three;
+}
+
+// The state arrays of a scenario's samples: phi, phi_dot, phi_ddot (..., n),
+// the rotor (...) and the moments (..., n_b).
+struct StateArrays {
+  int n, nb;
+  Array phi, phi_dot, phi_ddot, azimuth, azimuth_rate, azimuth_accel, moments;
+  StateArrays(const Batch& b, const Model<double>& m) : n(m.servo_count), nb(m.rotor.blades) {
+    phi = b.zeros({n}), phi_dot = b.zeros({n}), phi_ddot = b.zeros({n});
+    azimuth = b.zeros(), azimuth_rate = b.zeros(), azimuth_accel = b.zeros();
+    moments = b.zeros({nb});
+  }
+  void write(py::ssize_t k, const MechanismState<double>& s, const BladeMoments<double>& l) {
+    put_n(phi.mutable_data() + n * k, s.phi, n);
+    put_n(phi_dot.mutable_data() + n * k, s.phi_dot, n);
+    put_n(phi_ddot.mutable_data() + n * k, s.phi_ddot, n);
+    azimuth.mutable_data()[k] = s.azimuth;
+    azimuth_rate.mutable_data()[k] = s.azimuth_rate;
+    azimuth_accel.mutable_data()[k] = s.azimuth_accel;
+    put_n(moments.mutable_data() + nb * k, l.moment, nb);
+  }
+  void into(py::dict& d) const {
+    d["phi"] = phi;
+    d["phi_dot"] = phi_dot;
+    d["phi_ddot"] = phi_ddot;
+    d["azimuth"] = scalar_or_array(azimuth);
+    d["azimuth_rate"] = scalar_or_array(azimuth_rate);
+    d["azimuth_accel"] = scalar_or_array(azimuth_accel);
+    d["moments"] = moments;
+  }
+};
+
+void bind_scenario(py::module_& m) {
   using py::arg;
-
-  py::tuple names(kPartCount);
-  for (int p = 0; p < kPartCount; ++p) names[p] = to_string(Part(p));
-  m.attr("PARTS") = names;
-
-  m.def(
-      "inverse_dynamics",
-      [](const py::object& q, const py::object& qd, const py::object& qdd, const py::object& moments,
-         const std::string& variant, const py::object& model, const py::object& seed, bool series,
-         const std::string& errors) {
-        const ModelArg model_arg(model);
-        const Model<double>& md = model_arg.get();
-        const Variant v = parse_variant(variant);
-        const ErrorMode mode = parse_errors(errors);
-        const Seeding how = seeding(seed, series);
-        const Batch b = how != Seeding::given ? broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}, {moments, 2, "moments"}})
-                              : broadcast({{q, 4, "q"},
-                                           {qd, 4, "qd"},
-                                           {qdd, 4, "qdd"},
-                                           {moments, 2, "moments"},
-                                           {seed, 3, "seed"}});
-        DynamicsArrays out(b);
-        PlatePose<double> last{};
-        Mask ok;
-        run_rows(b, mode, kStateInputs, [&](py::ssize_t k) {
-          const double* mb = b.row(3, k);
-          PlatePose<double> start;
-          S s = start_pose(md, how, b.row(0, k), how == Seeding::given ? b.row(4, k) : nullptr, last, start);
-          InverseDynamics<double> r;
-          if (s) s = inverse_dynamics(md, state_at(b, k), BladeMoments<double>{mb[0], mb[1]}, v, r, start);
-          if (s) {
-            out.write(k, r);
-            last = r.motion.pose;
-          }
-          return s;
-        }, &ok);
-        return finish(out.dict(), mode, ok);
-      },
-      arg("q"), arg("qd"), arg("qdd"), arg("moments") = py::make_tuple(0.0, 0.0), py::kw_only(),
-      arg("variant") = "exact", arg("model") = py::none(), arg("seed") = py::none(), arg("series") = false,
-      arg("errors") = "raise",
-      (std::string("Inverse dynamics by virtual work (MODEL.md): q, qd, qdd (..., 4) = (phi_1..3, theta_t)\n"
-      "and their rates, blade moments (..., 2) = (M_b1, M_b2) in N m about +u_i. Returns a\n"
-      "dict: 'tau' (..., 3) actuator torques (N m, + toward increasing phi_i), 'tau_t' (...)\n"
-      "shaft torque, 'simplified' and 'without_loads' ({'tau', 'tau_t'}: loads only; inertia\n"
-      "and gravity only), 'parts', 'inertia', 'gravity' (per body of PARTS: {'tau', 'tau_t'})\n"
-      "and 'motion' (pose, x_dot, x_ddot, theta_b, theta_b_dot, theta_b_ddot).\n") + kSeedDoc).c_str());
-
-  m.def(
-      "dependent_motion",
-      [](const py::object& q, const py::object& qd, const py::object& qdd, const std::string& variant,
-         const py::object& model, const py::object& seed, bool series, const std::string& errors) {
-        const ModelArg model_arg(model);
-        const Model<double>& md = model_arg.get();
-        const Variant v = parse_variant(variant);
-        const ErrorMode mode = parse_errors(errors);
-        const Seeding how = seeding(seed, series);
-        const Batch b = how != Seeding::given ? broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}})
-                              : broadcast({{q, 4, "q"}, {qd, 4, "qd"}, {qdd, 4, "qdd"}, {seed, 3, "seed"}});
-        DynamicsArrays out(b, false);
-        PlatePose<double> last{};
-        Mask ok;
-        run_rows(b, mode, kStateInputs, [&](py::ssize_t k) {
-          PlatePose<double> start;
-          S s = start_pose(md, how, b.row(0, k), how == Seeding::given ? b.row(3, k) : nullptr, last, start);
-          DependentMotion<double> dm;
-          if (s) s = dependent_motion(md, state_at(b, k), v, dm, start);
-          if (s) {
-            out.write_motion(k, dm);
-            last = dm.pose;
-          }
-          return s;
-        }, &ok);
-        return finish(out.motion(), mode, ok);
-      },
-      arg("q"), arg("qd"), arg("qdd"), py::kw_only(), arg("variant") = "exact", arg("model") = py::none(),
-      arg("seed") = py::none(), arg("series") = false, arg("errors") = "raise",
-      "The dependent motion alone at states q, qd, qdd (..., 4): a dict with pose, x_dot,\n"
-      "x_ddot (..., 3) and theta_b, theta_b_dot, theta_b_ddot (..., 2). seed and series as\n"
-      "for inverse_dynamics.");
-
-  // ------------------------------------------------------------ scenario
   py::class_<WaveTerm> wave(m, "WaveTerm", "One term amplitude sin(w1 t + p1) cos(w2 t + p2) of a servo trajectory.");
   wave.def(py::init([](double amplitude, double w1, double p1, double w2, double p2) {
              return WaveTerm{amplitude, w1, p1, w2, p2};
@@ -253,8 +272,7 @@ void bind_dynamics(py::module_& m) {
       .def("__repr__", &wave_repr);
   def_copy(wave);
 
-  py::class_<ServoTrajectory> traj(m, "ServoTrajectory",
-                                   "phi_i(t) = offset + sum of at most 4 WaveTerm terms.");
+  py::class_<ServoTrajectory> traj(m, "ServoTrajectory", "phi_i(t) = offset + sum of at most 4 WaveTerm terms.");
   traj.def(py::init<>())
       .def_readwrite("offset", &ServoTrajectory::offset, "rad")
       .def_property(
@@ -270,7 +288,7 @@ void bind_dynamics(py::module_& m) {
             const py::ssize_t n = py::len(items);
             if (n > ServoTrajectory::kMaxTerms)
               raise_input("a servo trajectory has at most " + std::to_string(ServoTrajectory::kMaxTerms) +
-                                    " terms, got " + std::to_string(n));
+                          " terms, got " + std::to_string(n));
             WaveTerm copy[ServoTrajectory::kMaxTerms];
             for (py::ssize_t k = 0; k < n; ++k) copy[k] = items[k].cast<WaveTerm>();
             for (py::ssize_t k = 0; k < ServoTrajectory::kMaxTerms; ++k) t.term[k] = k < n ? copy[k] : WaveTerm{};
@@ -285,12 +303,15 @@ void bind_dynamics(py::module_& m) {
   def_copy(traj);
 
   py::class_<Scenario> sc(m, "Scenario",
-                          "A prescribed motion of the servos and the rotor with the blade-moment law\n"
-                          "M_b1 = A_m sin(nu t) cos(nu t), M_b2 = A_m sin(nu t - pi) cos(nu t), sampled\n"
-                          "at t_begin, t_begin + dt, ..., t_end. Scenario() has no servo motion;\n"
-                          "Scenario.paper() is the paper's example.");
-  sc.def(py::init<>()).def_static("paper", &Scenario::paper, "The paper's example (MODEL.md, last section).");
-  def_array(sc, "servo", &Scenario::servo, "the three servo trajectories (a list of live references)");
+                          "A prescribed motion of the driven servos and the rotor with the blade-moment law\n"
+                          "M_bk = A_m sin(nu t - 2 pi (k - 1) / n_b) cos(nu t), sampled at t_begin, t_begin + dt,\n"
+                          "..., t_end. On a 4-servo plate with 3 driven servos the fourth follows the plate\n"
+                          "(its angle from the pose servos 1-3 set: no binding). Scenario() drives 3 servos\n"
+                          "that do not move; Scenario.paper() is the paper's example.");
+  sc.def(py::init<>()).def_static("paper", &Scenario::paper, "The paper's example (docs/model.md, section 6).");
+  def_counted(sc, "servos", &Scenario::servo, &Scenario::driven, 1, kMaxServos,
+              "the trajectories of the driven servos 1..len(servos) (a list of live references; assign a\n"
+              "sequence of 1 to 4 ServoTrajectory to replace them)");
   sc.def_readwrite("rotor_speed", &Scenario::rotor_speed, "theta_t_dot, rad/s (150 rpm = 5 pi)")
       .def_readwrite("rotor_phase", &Scenario::rotor_phase, "theta_t(0), rad")
       .def_readwrite("moment_amplitude", &Scenario::moment_amplitude, "A_m, N m")
@@ -313,75 +334,159 @@ void bind_dynamics(py::module_& m) {
            "Empty when the scenario makes sense; otherwise why not.")
       .def(
           "sample",
-          [](const Scenario& s, const py::object& t) {
+          [](const Scenario& s, const py::object& t, const py::object& model) {
+            const ModelArg model_arg(model);
+            const Model<double>& md = model_arg.get();
+            check_scenario(s, md);
+            const Model<double> three = driven_model(md, s.driven);
             const Batch b = broadcast({{t, 0, "t"}});
-            Array q = b.zeros({4}), qd = b.zeros({4}), qdd = b.zeros({4}), mb = b.zeros({2});
+            StateArrays out(b, md);
             run_rows(b, ErrorMode::raise, {"t"}, [&](py::ssize_t k) {
               const double tk = *b.row(0, k);
               if (!std::isfinite(tk)) return S::fail(Error::non_finite_input, 1);
               MechanismState<double> st;
-              BladeMoments<double> L;
-              sample(s, tk, st, L);
-              for (int i = 0; i < 4; ++i) {
-                q.mutable_data()[4 * k + i] = st.q[i];
-                qd.mutable_data()[4 * k + i] = st.qd[i];
-                qdd.mutable_data()[4 * k + i] = st.qdd[i];
-              }
-              mb.mutable_data()[2 * k] = L.b1;
-              mb.mutable_data()[2 * k + 1] = L.b2;
-              return S::success();
+              BladeMoments<double> l;
+              sample(s, tk, md.rotor.blades, st, l);
+              const S f = follow_undriven<double>(md, three, s.driven, st, nullptr);
+              if (f) out.write(k, st, l);
+              return f;
             });
             py::dict d;
-            d["q"] = q;
-            d["qd"] = qd;
-            d["qdd"] = qdd;
-            d["moments"] = mb;
+            out.into(d);
             return d;
           },
-          arg("t"),
-          "The state and loads at times t (...): a dict with q, qd, qdd (..., 4) and moments (..., 2).")
+          arg("t"), py::kw_only(), arg("model") = py::none(),
+          "The state and loads at times t (...) on the model's mechanism: a dict with phi, phi_dot,\n"
+          "phi_ddot (..., n), azimuth, azimuth_rate, azimuth_accel (...) and moments (..., n_b), the\n"
+          "keyword arguments of inverse_dynamics. Servos the scenario does not drive follow the\n"
+          "plate (each row by continuation from the design pose).")
       .def("__repr__", [](const Scenario& s) {
-        return "<swashplate.Scenario t=[" + num(s.t_begin) + ", " + num(s.t_end) + "] s by " + num(s.dt) +
-               " s, rotor " + num(s.rotor_speed) + " rad/s, A_m " + num(s.moment_amplitude) + " N m>";
+        return "<swashplate.Scenario " + std::to_string(s.driven) + " driven servos, t=[" + num(s.t_begin) + ", " +
+               num(s.t_end) + "] s by " + num(s.dt) + " s, rotor " + num(s.rotor_speed) + " rad/s, A_m " +
+               num(s.moment_amplitude) + " N m>";
       });
   def_copy(sc);
+}
+
+}  // namespace
+
+void bind_dynamics(py::module_& m) {
+  using py::arg;
+
+  py::tuple names(kPartCount);
+  for (int p = 0; p < kPartCount; ++p) names[p] = to_string(Part(p));
+  m.attr("PARTS") = names;
+
+  m.def(
+      "inverse_dynamics",
+      [](const py::object& phi, const py::object& phi_dot, const py::object& phi_ddot, const py::object& azimuth,
+         const py::object& azimuth_rate, const py::object& azimuth_accel, const py::object& moments,
+         const std::string& closure, const py::object& model, const py::object& seed, bool series,
+         const std::string& errors) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const Closure c = parse_closure(closure);
+        const ErrorMode mode = parse_errors(errors);
+        const Seeding how = seeding(seed, series);
+        const StateBatch sb(md, phi, phi_dot, phi_ddot, azimuth, azimuth_rate, azimuth_accel, moments, seed);
+        DynamicsArrays out(sb.b, md);
+        TrackingSeed<double> last, here;
+        bool have_last = false;
+        Mask ok;
+        run_rows(sb.b, mode, state_inputs(md), [&](py::ssize_t k) {
+          const TrackingSeed<double>* use = nullptr;
+          const MechanismState<double> st = sb.state(k);
+          S s = tracking_seed(md, how, sb, k, have_last, last, here, use);
+          InverseDynamics<double> r;
+          if (s) s = inverse_dynamics(md, st, sb.loads(k, md.rotor.blades), c, r, use);
+          if (s) {
+            out.write(k, r);
+            remember(r.motion, st, last);
+            have_last = true;
+          }
+          return s;
+        }, &ok);
+        return finish(out.dict(), mode, ok);
+      },
+      arg("phi"), arg("phi_dot"), arg("phi_ddot"), arg("azimuth"), arg("azimuth_rate"), arg("azimuth_accel") = 0.0,
+      arg("moments") = py::none(), py::kw_only(), arg("closure") = "exact", arg("model") = py::none(),
+      arg("seed") = py::none(), arg("series") = false, arg("errors") = "raise",
+      (std::string(
+           "Inverse dynamics by virtual work (docs/model.md, section 5) at states: servo angles, rates\n"
+           "and accelerations phi, phi_dot, phi_ddot (..., n), the rotor azimuth, speed and\n"
+           "acceleration (...), the blade moments (..., n_b) in N m about +u_k (None: zero). Returns\n"
+           "a dict: 'tau' (..., n) servo torques (N m, + toward increasing phi_i; with 4 servos the\n"
+           "least-norm distribution), 'tau_t' (...) shaft torque, 'pose_force' (..., 3) the\n"
+           "generalised force Q_x on the pose that tau balances (J^T tau = -Q_x), 'simplified' and\n"
+           "'without_loads' ({'tau', 'tau_t', 'pose_force'}: the loads only; inertia and gravity\n"
+           "only), 'parts', 'inertia', 'gravity' (per body of PARTS) and 'motion' (pose, x_dot,\n"
+           "x_ddot (..., 3), theta_b, theta_b_dot, theta_b_ddot (..., n_b), binding (...)).\n") +
+       kSeedDoc)
+          .c_str());
+
+  m.def(
+      "dependent_motion",
+      [](const py::object& phi, const py::object& phi_dot, const py::object& phi_ddot, const py::object& azimuth,
+         const py::object& azimuth_rate, const py::object& azimuth_accel, const std::string& closure,
+         const py::object& model, const py::object& seed, bool series, const std::string& errors) {
+        const ModelArg model_arg(model);
+        const Model<double>& md = model_arg.get();
+        const Closure c = parse_closure(closure);
+        const ErrorMode mode = parse_errors(errors);
+        const Seeding how = seeding(seed, series);
+        const StateBatch sb(md, phi, phi_dot, phi_ddot, azimuth, azimuth_rate, azimuth_accel, py::none(), seed);
+        DynamicsArrays out(sb.b, md, false);
+        TrackingSeed<double> last, here;
+        bool have_last = false;
+        Mask ok;
+        run_rows(sb.b, mode, state_inputs(md), [&](py::ssize_t k) {
+          const TrackingSeed<double>* use = nullptr;
+          const MechanismState<double> st = sb.state(k);
+          S s = tracking_seed(md, how, sb, k, have_last, last, here, use);
+          DependentMotion<double> dm;
+          if (s) s = dependent_motion(md, st, c, dm, use);
+          if (s) {
+            out.write_motion(k, dm);
+            remember(dm, st, last);
+            have_last = true;
+          }
+          return s;
+        }, &ok);
+        return finish(out.motion(), mode, ok);
+      },
+      arg("phi"), arg("phi_dot"), arg("phi_ddot"), arg("azimuth"), arg("azimuth_rate"), arg("azimuth_accel") = 0.0,
+      py::kw_only(), arg("closure") = "exact", arg("model") = py::none(), arg("seed") = py::none(),
+      arg("series") = false, arg("errors") = "raise",
+      "The dependent motion alone at states as for inverse_dynamics: a dict with pose, x_dot,\n"
+      "x_ddot (..., 3), theta_b, theta_b_dot, theta_b_ddot (..., n_b) and binding (...). seed\n"
+      "and series as for inverse_dynamics.");
+
+  bind_scenario(m);
 
   m.def(
       "simulate",
-      [](const py::object& scenario, const std::string& variant, const py::object& model) {
+      [](const py::object& scenario, const std::string& closure, const py::object& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
-        const Variant v = parse_variant(variant);
+        const Closure c = parse_closure(closure);
         const Scenario s = scenario.is_none() ? Scenario::paper() : scenario.cast<Scenario>();
-        if (s.check()[0] != '\0')
-          raise_error(Error::invalid_argument, std::string("invalid scenario: ") + s.check());
+        check_scenario(s, md);
         Batch b;
         b.shape = {py::ssize_t(s.samples())};
         b.rows = b.shape[0];
-        DynamicsArrays out(b);
-        Array t = b.zeros(), q = b.zeros({4}), qd = b.zeros({4}), qdd = b.zeros({4}), mb = b.zeros({2});
+        DynamicsArrays out(b, md);
+        StateArrays state(b, md);
+        Array t = b.zeros();
         long failed = -1;
         S st;
         {
           py::gil_scoped_release release;
-          double* pt = t.mutable_data();
-          double* pq = q.mutable_data();
-          double* pqd = qd.mutable_data();
-          double* pqdd = qdd.mutable_data();
-          double* pm = mb.mutable_data();
           st = run_scenario(
-              md, s, v,
+              md, s, c,
               [&](const SampleResult<double>& r) {
-                const long k = r.index;
-                pt[k] = r.t;
-                for (int i = 0; i < 4; ++i) {
-                  pq[4 * k + i] = r.state.q[i];
-                  pqd[4 * k + i] = r.state.qd[i];
-                  pqdd[4 * k + i] = r.state.qdd[i];
-                }
-                pm[2 * k] = r.loads.b1;
-                pm[2 * k + 1] = r.loads.b2;
-                out.write(k, r.dynamics);
+                t.mutable_data()[r.index] = r.t;
+                state.write(r.index, r.state, r.loads);
+                out.write(r.index, r.dynamics);
                 return true;
               },
               &failed);
@@ -389,24 +494,21 @@ void bind_dynamics(py::module_& m) {
         if (!st) {
           char when[64];
           std::snprintf(when, sizeof when, "t = %.6g s: ", failed >= 0 ? s.time(failed) : s.t_begin);
-          raise_error(st.error, when + describe(st, kStateInputs), int(st.index), st.amount, failed, b.shape);
+          raise_error(st.error, when + describe(st, state_inputs(md)), int(st.index), st.amount, failed, b.shape);
         }
         py::dict d = out.dict();
         d["t"] = t;
-        d["q"] = q;
-        d["qd"] = qd;
-        d["qdd"] = qdd;
-        d["moments"] = mb;
-        d["phi"] = view_last(q, 0, 3);
+        state.into(d);
         d["pose"] = out.pose;
         d["theta_b"] = out.pitch;
         return d;
       },
-      arg("scenario") = py::none(), arg("variant") = "exact", py::kw_only(), arg("model") = py::none(),
+      arg("scenario") = py::none(), arg("closure") = "exact", py::kw_only(), arg("model") = py::none(),
       "Inverse dynamics along a scenario (Scenario.paper() when None), the plate pose tracked\n"
       "from sample to sample (run_scenario). Returns the dict of inverse_dynamics over the N\n"
-      "samples plus 't' (N,), 'q', 'qd', 'qdd' (N, 4), 'moments' (N, 2) and the shortcuts\n"
-      "'phi' (N, 3), 'pose' (N, 3), 'theta_b' (N, 2).");
+      "samples plus 't' (N,), the states 'phi', 'phi_dot', 'phi_ddot' (N, n) (the servos the\n"
+      "scenario does not drive follow the plate), 'azimuth', 'azimuth_rate', 'azimuth_accel'\n"
+      "(N,), 'moments' (N, n_b), and the shortcuts 'pose' (N, 3) and 'theta_b' (N, n_b).");
 }
 
 }  // namespace swashplate::python

@@ -10,6 +10,7 @@
 // are taken from the results, not assumed.
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <string>
@@ -35,22 +36,29 @@ const std::vector<std::string> kCommandInputs = {"collective", "az0", "az90"};
 
 // ------------------------------------------------------------ small converters
 
+// The first n entries of a vector, the first `rows` rows of a matrix.
 template <class V>
-Array vector_array(const V& v) {
-  Array a(py::ssize_t(v.size()));
-  for (py::ssize_t i = 0; i < a.size(); ++i) a.mutable_data()[i] = v[i];
+Array vector_array(const V& v, py::ssize_t n) {
+  Array a(n);
+  put_n(a.mutable_data(), v, int(n));
   return a;
 }
 
 template <class M>
-Array matrix(const M& k) {
-  Array a({py::ssize_t(k.rows()), py::ssize_t(k.cols())});
-  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+Array matrix(const M& k, py::ssize_t rows) {
+  Array a({rows, py::ssize_t(k.cols())});
+  for (py::ssize_t i = 0; i < rows; ++i)
     for (py::ssize_t j = 0; j < a.shape(1); ++j) a.mutable_data()[i * a.shape(1) + j] = k(i, j);
   return a;
 }
 
-Array command_array(const PitchCommand<double>& c) { return vector_array(std::vector<double>{c.collective, c.az0, c.az90}); }
+void put_command(double* o, const PitchCommand<double>& c) { o[0] = c.collective, o[1] = c.az0, o[2] = c.az90; }
+
+Array command_array(const PitchCommand<double>& c) {
+  Array a(3);
+  put_command(a.mutable_data(), c);
+  return a;
+}
 
 // non_finite_input (index: 1 collective, 2 az0, 3 az90) for the functions
 // whose core counterpart does not report it.
@@ -80,9 +88,10 @@ py::dict constraint_dict(const ActiveConstraint& a) {
 
 // The model's servo travel, (n, 2) = [min, max] per servo (rad).
 Array travel(const Model<double>& m) {
-  const py::ssize_t n = py::ssize_t(std::size(m.servo_min));
+  const py::ssize_t n = m.servo_count;
   Array a({n, py::ssize_t(2)});
-  for (py::ssize_t i = 0; i < n; ++i) a.mutable_data()[2 * i] = m.servo_min[i], a.mutable_data()[2 * i + 1] = m.servo_max[i];
+  for (py::ssize_t i = 0; i < n; ++i)
+    a.mutable_data()[2 * i] = m.servo[i].travel_min, a.mutable_data()[2 * i + 1] = m.servo[i].travel_max;
   return a;
 }
 
@@ -112,12 +121,22 @@ void check(const S& s, const std::vector<std::string>& inputs = {}) {
 
 // ------------------------------------------------------------ option classes
 
-// variant as 'exact' / 'paper', as every variant= argument.
+// closure as 'exact' / 'paper', as every closure= argument.
 template <class T>
-void def_variant(py::class_<T>& cls, const char* doc) {
+void def_closure(py::class_<T>& cls, const char* doc) {
   cls.def_property(
-      "variant", [](const T& t) { return std::string(variant_name(t.variant)); },
-      [](T& t, const std::string& v) { t.variant = parse_variant(v); }, doc);
+      "closure", [](const T& t) { return std::string(closure_name(t.closure)); },
+      [](T& t, const std::string& v) { t.closure = parse_closure(v); }, doc);
+}
+
+using Distribution = SizingGrid::Distribution;
+Distribution parse_distribution(const std::string& d) {
+  if (d == "minimum_norm") return Distribution::minimum_norm;
+  if (d == "first_three") return Distribution::first_three;
+  raise_input("distribution must be 'minimum_norm' or 'first_three', got '" + d + "'");
+}
+const char* distribution_name(Distribution d) {
+  return d == Distribution::first_three ? "first_three" : "minimum_norm";
 }
 
 // repr listing the fields, as the constructor takes them.
@@ -143,25 +162,25 @@ void bind_options(py::module_& m) {
                                    "Grid and search of cyclic_workspace / cyclic_limit / collective_range\n"
                                    "(analysis/cyclic_workspace.hpp). Angles in rad; the defaults are the library's.");
     c.def(py::init([](double collective_max, int collective_steps, int directions, double search_max,
-                      double scan_step, double tolerance, const std::string& variant) {
+                      double scan_step, double tolerance, const std::string& closure) {
             WorkspaceOptions o;
             o.collective_max = collective_max, o.collective_steps = collective_steps, o.directions = directions;
             o.search_max = search_max, o.scan_step = scan_step, o.tolerance = tolerance;
-            o.variant = parse_variant(variant);
+            o.closure = parse_closure(closure);
             return o;
           }),
           py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
           arg("directions") = d.directions, arg("search_max") = d.search_max, arg("scan_step") = d.scan_step,
-          arg("tolerance") = d.tolerance, arg("variant") = std::string(variant_name(d.variant)))
+          arg("tolerance") = d.tolerance, arg("closure") = std::string(closure_name(d.closure)))
         .def_readwrite("collective_max", &WorkspaceOptions::collective_max, "grid theta_0 in [-max, max] (rad)")
         .def_readwrite("collective_steps", &WorkspaceOptions::collective_steps, "collective values, both ends")
         .def_readwrite("directions", &WorkspaceOptions::directions, "cyclic directions psi = 2 pi k / directions")
         .def_readwrite("search_max", &WorkspaceOptions::search_max, "largest cyclic magnitude tried (rad)")
         .def_readwrite("scan_step", &WorkspaceOptions::scan_step, "coarse scan step before the bisection (rad)")
         .def_readwrite("tolerance", &WorkspaceOptions::tolerance, "bisection width (rad of cyclic magnitude)");
-    def_variant(c, "closure of the exact mixer: 'exact' or 'paper'");
+    def_closure(c, "closure of the exact mixer: 'exact' or 'paper'");
     def_fields_repr(c, {"collective_max", "collective_steps", "directions", "search_max", "scan_step", "tolerance",
-                        "variant"});
+                        "closure"});
   }
   {
     const CompareOptions d{};
@@ -170,23 +189,23 @@ void bind_options(py::module_& m) {
                                  "[-collective_max, collective_max], cyclic magnitude in [0, cyclic_max] (both ends),\n"
                                  "directions 2 pi k / directions. Angles in rad; the defaults are the library's.");
     c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
-                      int directions, const std::string& variant) {
+                      int directions, const std::string& closure) {
             CompareOptions o;
             o.collective_max = collective_max, o.collective_steps = collective_steps;
             o.cyclic_max = cyclic_max, o.cyclic_steps = cyclic_steps, o.directions = directions;
-            o.variant = parse_variant(variant);
+            o.closure = parse_closure(closure);
             return o;
           }),
           py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
           arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
-          arg("variant") = std::string(variant_name(d.variant)))
+          arg("closure") = std::string(closure_name(d.closure)))
         .def_readwrite("collective_max", &CompareOptions::collective_max, "rad")
         .def_readwrite("collective_steps", &CompareOptions::collective_steps, "odd: includes theta_0 = 0")
         .def_readwrite("cyclic_max", &CompareOptions::cyclic_max, "rad")
         .def_readwrite("cyclic_steps", &CompareOptions::cyclic_steps, "cyclic magnitudes, both ends")
         .def_readwrite("directions", &CompareOptions::directions, "cyclic directions");
-    def_variant(c, "closure of the exact mixer and of the coefficients: 'exact' or 'paper'");
-    def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "variant"});
+    def_closure(c, "closure of the exact mixer and of the coefficients: 'exact' or 'paper'");
+    def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "closure"});
   }
   {
     const SizingGrid d{};
@@ -198,14 +217,15 @@ void bind_options(py::module_& m) {
     c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
                       int directions, double rpm_min, double rpm_max, int rpm_steps, int azimuths,
                       double blade_moment_max, int moment_steps, double servo_rate_max, double servo_accel_max,
-                      const std::string& variant, int threads) {
+                      const std::string& closure, const std::string& distribution, int threads) {
             SizingGrid g;
             g.collective_max = collective_max, g.collective_steps = collective_steps;
             g.cyclic_max = cyclic_max, g.cyclic_steps = cyclic_steps, g.directions = directions;
             g.rpm_min = rpm_min, g.rpm_max = rpm_max, g.rpm_steps = rpm_steps, g.azimuths = azimuths;
             g.blade_moment_max = blade_moment_max, g.moment_steps = moment_steps;
             g.servo_rate_max = servo_rate_max, g.servo_accel_max = servo_accel_max;
-            g.variant = parse_variant(variant);
+            g.closure = parse_closure(closure);
+            g.distribution = parse_distribution(distribution);
             g.threads = threads;
             return g;
           }),
@@ -214,8 +234,8 @@ void bind_options(py::module_& m) {
           arg("rpm_min") = d.rpm_min, arg("rpm_max") = d.rpm_max, arg("rpm_steps") = d.rpm_steps,
           arg("azimuths") = d.azimuths, arg("blade_moment_max") = d.blade_moment_max,
           arg("moment_steps") = d.moment_steps, arg("servo_rate_max") = d.servo_rate_max,
-          arg("servo_accel_max") = d.servo_accel_max, arg("variant") = std::string(variant_name(d.variant)),
-          arg("threads") = d.threads)
+          arg("servo_accel_max") = d.servo_accel_max, arg("closure") = std::string(closure_name(d.closure)),
+          arg("distribution") = std::string(distribution_name(d.distribution)), arg("threads") = d.threads)
         .def_readwrite("collective_max", &SizingGrid::collective_max, "rad")
         .def_readwrite("collective_steps", &SizingGrid::collective_steps)
         .def_readwrite("cyclic_max", &SizingGrid::cyclic_max, "rad")
@@ -230,30 +250,39 @@ void bind_options(py::module_& m) {
         .def_readwrite("servo_rate_max", &SizingGrid::servo_rate_max, "rad/s (0: servos still)")
         .def_readwrite("servo_accel_max", &SizingGrid::servo_accel_max, "rad/s^2 (0: no acceleration)")
         .def_readwrite("threads", &SizingGrid::threads, "worker threads");
-    def_variant(c, "closure: 'exact' or 'paper'");
+    def_closure(c, "closure: 'exact' or 'paper'");
+    c.def_property(
+        "distribution", [](const SizingGrid& g) { return std::string(distribution_name(g.distribution)); },
+        [](SizingGrid& g, const std::string& v) { g.distribution = parse_distribution(v); },
+        "4 servos: 'minimum_norm' (the dynamics' least-norm torques) or 'first_three' (servos 1-3\n"
+        "carry the load alone, tau_4 = 0), for comparison");
     def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "rpm_min",
                         "rpm_max", "rpm_steps", "azimuths", "blade_moment_max", "moment_steps", "servo_rate_max",
-                        "servo_accel_max", "variant", "threads"});
+                        "servo_accel_max", "closure", "distribution", "threads"});
   }
   {
     py::class_<LinearMixer<double>> c(m, "LinearMixer",
                                       "The linear law at a command (linearize(), core/linear_mixer.hpp):\n"
                                       "phi = phi_about + k (command - about).");
-    c.def_property_readonly("variant", [](const LinearMixer<double>& l) { return std::string(variant_name(l.variant)); },
+    using L = LinearMixer<double>;
+    c.def_property_readonly("closure", [](const L& l) { return std::string(closure_name(l.closure)); },
                             "closure the coefficients were taken from")
-        .def_property_readonly("about", [](const LinearMixer<double>& l) { return command_array(l.about); },
+        .def_property_readonly("about", [](const L& l) { return command_array(l.about); },
                                "the linearisation command (collective, az0, az90), rad")
-        .def_property_readonly("phi_about", [](const LinearMixer<double>& l) { return vector_array(l.phi_about.phi); },
-                               "phi* = mix(about), rad")
-        .def_property_readonly("k", [](const LinearMixer<double>& l) { return matrix(l.k); },
+        .def_property_readonly("phi_about", [](const L& l) { return vector_array(l.phi_about.phi, l.servo_count); },
+                               "phi* = mix(about) (n,), rad")
+        .def_readonly("servo_count", &L::servo_count, "n")
+        .def_property_readonly("k", [](const L& l) { return matrix(l.k, l.servo_count); },
                                "(n, 3): columns d phi / d theta_0, d theta_az0, d theta_az90 (rad/rad)")
         .def_property_readonly(
-            "flight_coefficients", [](const LinearMixer<double>& l) { return matrix(l.flight_coefficients()); },
+            "flight_coefficients", [](const L& l) { return matrix(l.flight_coefficients(), l.servo_count); },
             "(n, 3): the same law for (theta_0, c_0, c_90), columns k_c + k_0 + k_90, k_0, k_90")
-        .def_readonly("L", &LinearMixer<double>::L, "rocker length (m), the arm correction's scale")
-        .def("__repr__", [](const LinearMixer<double>& l) {
-          return "<swashplate.LinearMixer about (" + num(l.about.collective) + ", " + num(l.about.az0) + ", " +
-                 num(l.about.az90) + ") rad, " + variant_name(l.variant) + ">";
+        .def_property_readonly("arm", [](const L& l) { return vector_array(l.arm, l.servo_count); },
+                               "the arm radii rho_i (n,), the arm correction's scale (m)")
+        .def("__repr__", [](const L& l) {
+          return "<swashplate.LinearMixer " + std::to_string(l.servo_count) + " servos, about (" +
+                 num(l.about.collective) + ", " + num(l.about.az0) + ", " + num(l.about.az90) + ") rad, " +
+                 closure_name(l.closure) + ">";
         });
     def_copy(c);
   }
@@ -311,25 +340,23 @@ py::dict extreme_dict(const DirectionExtreme& e) {
   return d;
 }
 
-// One law of the comparison over all rows, arrays of shape `shape`.
-py::dict law_rows(const std::vector<MixerComparisonRow>& rows, LawResult MixerComparisonRow::*law, const Shape& shape) {
-  const py::ssize_t n = rows.empty() ? 3 : py::ssize_t((rows[0].*law).phi.phi.size());
+// One law of the comparison over all rows, arrays of shape `shape`; n servos.
+py::dict law_rows(const std::vector<MixerComparisonRow>& rows, LawResult MixerComparisonRow::*law, const Shape& shape,
+                  int n) {
   py::array_t<std::uint8_t> status = int_array<std::uint8_t>(shape);
   py::array_t<bool> within = bool_array(shape);
   Array phi(with_core(shape, {n})), pose(with_core(shape, {3})), delivered(with_core(shape, {3})),
-      error(with_core(shape, {3})), error_max(shape);
+      error(with_core(shape, {3})), error_max(shape), binding(shape);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const LawResult& r = rows[k].*law;
     status.mutable_data()[k] = std::uint8_t(r.status.error);
     within.mutable_data()[k] = r.within_travel;
-    for (py::ssize_t i = 0; i < n; ++i) phi.mutable_data()[n * py::ssize_t(k) + i] = r.phi.phi[i];
-    double* p = pose.mutable_data() + 3 * k;
-    p[0] = r.pose.h, p[1] = r.pose.alpha, p[2] = r.pose.beta;
-    double* dl = delivered.mutable_data() + 3 * k;
-    dl[0] = r.delivered.collective, dl[1] = r.delivered.az0, dl[2] = r.delivered.az90;
-    double* e = error.mutable_data() + 3 * k;
-    e[0] = r.error.collective, e[1] = r.error.az0, e[2] = r.error.az90;
+    put_n(phi.mutable_data() + n * k, r.phi.phi, n);
+    put_pose(pose.mutable_data() + 3 * k, r.pose);
+    put_command(delivered.mutable_data() + 3 * k, r.delivered);
+    put_command(error.mutable_data() + 3 * k, r.error);
     error_max.mutable_data()[k] = r.error_max;
+    binding.mutable_data()[k] = r.binding;
   }
   py::dict d;
   d["status"] = status;
@@ -339,6 +366,7 @@ py::dict law_rows(const std::vector<MixerComparisonRow>& rows, LawResult MixerCo
   d["delivered"] = delivered;
   d["error"] = error;
   d["error_max"] = error_max;
+  d["binding"] = binding;
   return d;
 }
 
@@ -350,6 +378,7 @@ py::dict law_summary(const LawSummary& s) {
   d["outside_travel"] = s.outside_travel;
   d["collective_from_cyclic"] = s.collective_from_cyclic;
   d["cyclic_from_collective"] = s.cyclic_from_collective;
+  d["binding_max"] = s.binding_max;
   return d;
 }
 
@@ -372,8 +401,7 @@ py::dict comparison_dict(const MixerComparison& c, const Model<double>& m) {
   py::array_t<bool> reachable = bool_array(shape);
   for (std::size_t k = 0; k < c.rows.size(); ++k) {
     const MixerComparisonRow& r = c.rows[k];
-    double* p = command.mutable_data() + 3 * k;
-    p[0] = r.command.collective, p[1] = r.command.az0, p[2] = r.command.az90;
+    put_command(command.mutable_data() + 3 * k, r.command);
     cyclic.mutable_data()[k] = r.cyclic;
     direction.mutable_data()[k] = r.direction;
     reachable.mutable_data()[k] = r.reachable;
@@ -384,7 +412,7 @@ py::dict comparison_dict(const MixerComparison& c, const Model<double>& m) {
   rows["direction"] = direction;
   rows["reachable"] = reachable;
   for (const LawMember& l : kLaws) {
-    rows[l.name] = law_rows(c.rows, l.row, shape);
+    rows[l.name] = law_rows(c.rows, l.row, shape, m.servo_count);
     summary[l.name] = law_summary(c.*(l.summary));
   }
   const py::ssize_t nd = py::ssize_t(c.plate_drop.size());
@@ -416,25 +444,22 @@ py::dict comparison_dict(const MixerComparison& c, const Model<double>& m) {
   return d;
 }
 
-py::dict state_arrays(const std::vector<const SizingState*>& states) {
+// The states of the worst cases of n servos on n_b blades.
+py::dict state_arrays(const std::vector<const SizingState*>& states, int n, int nb) {
   const Shape shape{py::ssize_t(states.size())};
-  const py::ssize_t n = states.empty() ? 3 : py::ssize_t(states[0]->phi.phi.size());
   Array command(with_core(shape, {3})), cyclic(shape), direction(shape), rpm(shape), azimuth(shape),
-      loads(with_core(shape, {2})), phi(with_core(shape, {n})), rate(with_core(shape, {n})), accel(with_core(shape, {n}));
+      loads(with_core(shape, {nb})), phi(with_core(shape, {n})), rate(with_core(shape, {n})), accel(with_core(shape, {n}));
   for (std::size_t k = 0; k < states.size(); ++k) {
     const SizingState& s = *states[k];
-    double* c = command.mutable_data() + 3 * k;
-    c[0] = s.command.collective, c[1] = s.command.az0, c[2] = s.command.az90;
+    put_command(command.mutable_data() + 3 * k, s.command);
     cyclic.mutable_data()[k] = s.cyclic;
     direction.mutable_data()[k] = s.direction;
     rpm.mutable_data()[k] = s.rpm;
     azimuth.mutable_data()[k] = s.azimuth;
-    loads.mutable_data()[2 * k] = s.loads.b1, loads.mutable_data()[2 * k + 1] = s.loads.b2;
-    for (py::ssize_t i = 0; i < n; ++i) {
-      phi.mutable_data()[n * py::ssize_t(k) + i] = s.phi.phi[i];
-      rate.mutable_data()[n * py::ssize_t(k) + i] = s.servo_rate[i];
-      accel.mutable_data()[n * py::ssize_t(k) + i] = s.servo_accel[i];
-    }
+    put_n(loads.mutable_data() + nb * k, s.loads.moment, nb);
+    put_n(phi.mutable_data() + n * k, s.phi.phi, n);
+    put_n(rate.mutable_data() + n * k, s.servo_rate, n);
+    put_n(accel.mutable_data() + n * k, s.servo_accel, n);
   }
   py::dict d;
   d["command"] = command;
@@ -449,12 +474,12 @@ py::dict state_arrays(const std::vector<const SizingState*>& states) {
   return d;
 }
 
-py::dict sizing_dict(const ServoSizing& r) {
-  const std::size_t n = std::size(r.servo);
-  Array torque(Shape{py::ssize_t(n)}), kgcm(Shape{py::ssize_t(n)});
-  py::array_t<bool> found = bool_array(Shape{py::ssize_t(n)});
+py::dict sizing_dict(const ServoSizing& r, const Model<double>& m) {
+  const py::ssize_t n = r.servo_count;
+  Array torque(Shape{n}), kgcm(Shape{n});
+  py::array_t<bool> found = bool_array(Shape{n});
   std::vector<const SizingState*> states;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (py::ssize_t i = 0; i < n; ++i) {
     torque.mutable_data()[i] = r.servo[i].torque;
     kgcm.mutable_data()[i] = r.servo[i].torque_kgcm;
     found.mutable_data()[i] = r.servo[i].found;
@@ -465,7 +490,7 @@ py::dict sizing_dict(const ServoSizing& r) {
   d["found"] = found;
   d["torque"] = torque;
   d["torque_kgcm"] = kgcm;
-  d["state"] = state_arrays(states);
+  d["state"] = state_arrays(states, r.servo_count, m.rotor.blades);
   d["commands"] = r.commands;
   d["unreachable_commands"] = r.unreachable_commands;
   d["states"] = r.states;
@@ -488,7 +513,7 @@ py::dict harmonics_dict(const PitchHarmonics<double>& h) {
   d["cyclic_sin"] = h.cyclic_sin;
   d["cyclic_amplitude"] = h.cyclic_amplitude;
   d["cyclic_phase"] = h.cyclic_phase;
-  d["amplitude"] = vector_array(std::vector<double>(h.amplitude, h.amplitude + h.harmonics + 1));
+  d["amplitude"] = vector_array(h.amplitude, h.harmonics + 1);
   d["higher_rms"] = h.higher_rms;
   d["min"] = h.min;
   d["max"] = h.max;
@@ -525,13 +550,13 @@ void bind_flight(py::module_& m) {
   // ------------------------------------------------------------ limiter
   m.def(
       "command_feasible",
-      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& variant,
+      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& closure,
          const py::object& model, bool details) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
-        const Variant v = parse_variant(variant);
+        const Closure v = parse_closure(closure);
         const Batch b = command_batch(collective, az0, az90);
-        const py::ssize_t n = py::ssize_t(std::size(md.servo_min));
+        const int n = md.servo_count;
         py::array_t<bool> feasible = bool_array(b.shape);
         Array phi = b.zeros({n});
         py::array_t<int> index = int_array(b.shape);
@@ -542,7 +567,7 @@ void bind_flight(py::module_& m) {
           ServoAngles<double> p;
           ActiveConstraint why;
           feasible.mutable_data()[k] = command_feasible<double>(md, c, v, &p, &why);
-          for (py::ssize_t i = 0; i < n; ++i) phi.mutable_data()[n * k + i] = p.phi[i];
+          put_n(phi.mutable_data() + n * k, p.phi, n);
           index.mutable_data()[k] = why.index;
           kind[std::size_t(k)] = to_string(why.kind);
           return S::success();
@@ -555,7 +580,7 @@ void bind_flight(py::module_& m) {
         d["index"] = b.shape.empty() ? py::object(py::int_(*index.data())) : py::object(index);
         return py::object(d);
       },
-      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("variant") = "exact",
+      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = "exact",
       arg("model") = py::none(), arg("details") = false,
       "Whether the exact mixer reaches each command (core/limiter.hpp): a pose exists, the lower\n"
       "rods reach and every servo angle is inside its travel. Commands as for plate_pose.\n"
@@ -565,17 +590,17 @@ void bind_flight(py::module_& m) {
 
   m.def(
       "limit_command",
-      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& variant,
+      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& closure,
          const py::object& model, int iterations, const std::string& errors) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
-        const Variant v = parse_variant(variant);
+        const Closure v = parse_closure(closure);
         const ErrorMode mode = parse_errors(errors);
         if (iterations < 1 || iterations > kLimiterMaxIterations)
           raise_input("iterations must be in [1, " + std::to_string(kLimiterMaxIterations) + "], got " +
                       std::to_string(iterations));
         const Batch b = command_batch(collective, az0, az90);
-        const py::ssize_t n = py::ssize_t(std::size(md.servo_min));
+        const int n = md.servo_count;
         Array command = b.zeros({3}), servo = b.zeros({n}), cs = b.zeros(), ys = b.zeros();
         py::array_t<bool> limited = bool_array(b.shape), clamped = bool_array(b.shape);
         py::array_t<int> index = int_array(b.shape), cindex = int_array(b.shape);
@@ -585,9 +610,8 @@ void bind_flight(py::module_& m) {
           LimitedCommand<double> r;
           const S s = limit_command(md, command_at(b, k), v, r, iterations);
           if (!s) return s;
-          double* c = command.mutable_data() + 3 * k;
-          c[0] = r.command.collective, c[1] = r.command.az0, c[2] = r.command.az90;
-          for (py::ssize_t i = 0; i < n; ++i) servo.mutable_data()[n * k + i] = r.servo.phi[i];
+          put_command(command.mutable_data() + 3 * k, r.command);
+          put_n(servo.mutable_data() + n * k, r.servo.phi, n);
           cs.mutable_data()[k] = r.collective_scale;
           ys.mutable_data()[k] = r.cyclic_scale;
           limited.mutable_data()[k] = r.limited;
@@ -617,7 +641,7 @@ void bind_flight(py::module_& m) {
         d["collective_index"] = whole(cindex);
         return finish(d, mode, ok);
       },
-      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("variant") = "exact",
+      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = "exact",
       arg("model") = py::none(), arg("iterations") = kLimiterIterations<double>, arg("errors") = "raise",
       "The real-time limiter (core/limiter.hpp): each command brought into the reachable set,\n"
       "the collective scaled toward 0 if it alone is infeasible, then the cyclic along its ray,\n"
@@ -630,17 +654,19 @@ void bind_flight(py::module_& m) {
   // ------------------------------------------------------------ linear law
   m.def(
       "linearize",
-      [](const std::string& variant, const py::object& about, const py::object& model) {
+      [](const std::string& closure, const py::object& about, const py::object& model) {
         const ModelArg model_arg(model);
-        const Variant v = parse_variant(variant);
-        const PitchCommand<double> at = about.is_none() ? PitchCommand<double>{} : command_of(about, "about");
+        const Closure v = parse_closure(closure);
+        const PitchCommand<double> at =
+            about.is_none() ? design_command(model_arg.get()) : command_of(about, "about");
         LinearMixer<double> law;
         check(linearize(model_arg.get(), v, law, at), kCommandInputs);
         return law;
       },
-      py::kw_only(), arg("variant") = "exact", arg("about") = py::none(), arg("model") = py::none(),
+      py::kw_only(), arg("closure") = "exact", arg("about") = py::none(), arg("model") = py::none(),
       "The linear law flight stacks use, from the exact Jacobian d phi / d command at `about`\n"
-      "(a command (3,); None: neutral, all zero) (core/linear_mixer.hpp). Returns a LinearMixer.");
+      "(a command (3,); None: the design command, design_command(), where phi* = phi_ref)\n"
+      "(core/linear_mixer.hpp). Returns a LinearMixer.");
 
   m.def(
       "linear_mix",
@@ -649,7 +675,7 @@ void bind_flight(py::module_& m) {
         const ArmCorrection a = parse_arm(arm);
         const ErrorMode mode = parse_errors(errors);
         const Batch b = command_batch(collective, az0, az90);
-        const py::ssize_t n = py::ssize_t(law.phi_about.phi.size());
+        const int n = law.servo_count;
         Array out = b.zeros({n});
         Mask ok;
         run_rows(b, mode, kCommandInputs, [&](py::ssize_t k) {
@@ -657,8 +683,7 @@ void bind_flight(py::module_& m) {
           if (const S f = check_finite(c); !f) return f;
           ServoAngles<double> phi;
           const S s = linear_mix(law, c, a, phi);
-          if (s)
-            for (py::ssize_t i = 0; i < n; ++i) out.mutable_data()[n * k + i] = phi.phi[i];
+          if (s) put_n(out.mutable_data() + n * k, phi.phi, n);
           return s;
         }, &ok);
         return finish(out, mode, ok);
@@ -666,9 +691,9 @@ void bind_flight(py::module_& m) {
       arg("law"), arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(),
       arg("arm") = "none", arg("errors") = "raise",
       "Servo angles (..., n) of the linear law `law` (linearize()) for commands as for plate_pose.\n"
-      "arm: 'none' (phi = the linear law), 'asin' (the arm correction: the law read as the rocker\n"
-      "tip height, phi = asin(y / L)) or 'asin_sin' (arm and horn correction). With a correction,\n"
-      "a tip height beyond the rocker fails with lower_rod_unreachable.");
+      "arm: 'none' (phi = the linear law), 'asin' (the arm correction: the law read as the arm\n"
+      "ball's height y_i = rho_i sin(phi_i)) or 'asin_sin' (arm and horn correction). With a correction,\n"
+      "an arm ball height beyond the arm (|y_i| > rho_i) fails with lower_rod_unreachable.");
 
   // ------------------------------------------------------------ pitch curve
   m.def(
@@ -677,39 +702,39 @@ void bind_flight(py::module_& m) {
          const std::string& closure, const py::object& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
-        const Variant vm = parse_variant(mixer), vc = parse_variant(closure);
+        const Closure vm = parse_closure(mixer), vc = parse_closure(closure);
         if (command.is_none() == pose.is_none()) raise_input("give either a command or pose=, not both");
         if (samples < 4) raise_input("samples must be at least 4, got " + std::to_string(samples));
-        Array b1(Shape{samples}), b2(Shape{samples}), az(Shape{samples});
+        Array pitches(Shape{samples, md.rotor.blades}), az(Shape{samples});
         PitchHarmonics<double> h;
         S s;
         if (!command.is_none()) {
           const PitchCommand<double> c = command_of(command, "command");
           py::gil_scoped_release release;
-          s = pitch_curve(md, c, samples, b1.mutable_data(), b2.mutable_data(), h, vm, vc);
+          s = pitch_curve(md, c, samples, pitches.mutable_data(), h, vm, vc);
         } else {
           const Batch pb = broadcast({{pose, 3, "pose"}});
           if (!pb.shape.empty()) raise_input("pose must be one pose (3,), not a batch");
           const double* p = pb.row(0, 0);
           const PlatePose<double> x{p[0], p[1], p[2]};
           py::gil_scoped_release release;
-          s = pitch_curve(md, x, samples, b1.mutable_data(), b2.mutable_data(), h, vc);
+          s = pitch_curve(md, x, samples, pitches.mutable_data(), h, vc);
         }
         check(s, command.is_none() ? std::vector<std::string>{"pose (h)", "pose (alpha)", "pose (beta)"}
                                    : kCommandInputs);
         for (int k = 0; k < samples; ++k) az.mutable_data()[k] = 2 * kPi * double(k) / double(samples);
         py::dict d = harmonics_dict(h);
         d["azimuth"] = az;
-        d["theta_b1"] = b1;
-        d["theta_b2"] = b2;
+        d["theta_b"] = pitches;
         return d;
       },
       arg("command") = py::none(), py::kw_only(), arg("pose") = py::none(), arg("samples") = 72,
       arg("mixer") = "exact", arg("closure") = "exact", arg("model") = py::none(),
       "Blade pitch over one revolution (core/pitch_curve.hpp) for a command (3,) (pose by the\n"
-      "exact mixer in variant `mixer`) or a plate pose (pose=, (3,)), at `samples` azimuths\n"
-      "2 pi k / samples, through the rotating closure `closure`. Returns a dict: 'azimuth',\n"
-      "'theta_b1', 'theta_b2' (samples,) and blade 1's Fourier content: 'collective' (a_0),\n"
+      "exact mixer in the closure `mixer`) or a plate pose (pose=, (3,)), at `samples` azimuths\n"
+      "2 pi k / samples, through the rotating closure `closure`. Returns a dict: 'azimuth'\n"
+      "(samples,), 'theta_b' (samples, n_b) every blade's pitch (blade 1 at the azimuth) and\n"
+      "blade 1's Fourier content: 'collective' (a_0),\n"
       "'cyclic_cos' (a_1), 'cyclic_sin' (b_1), 'cyclic_amplitude', 'cyclic_phase', 'amplitude'\n"
       "(harmonics + 1,), 'higher_rms', 'min', 'max', 'samples', 'harmonics'.");
 
@@ -776,62 +801,73 @@ void bind_flight(py::module_& m) {
       "size_servos",
       [](const py::object& grid, const py::object& model) {
         const ModelArg model_arg(model);
-        return sizing_dict(run_offline(model_arg.get(), grid, &size_servos));
+        const Model<double>& md = model_arg.get();
+        return sizing_dict(run_offline(md, grid, &size_servos), md);
       },
       arg("grid") = py::none(), py::kw_only(), arg("model") = py::none(),
       "The worst torque of each servo over a grid of steady states (analysis/servo_sizing.hpp).\n"
       "grid: a SizingGrid (None: the defaults). Returns a dict: 'grid', per servo (n,): 'found',\n"
       "'torque' (signed, N m), 'torque_kgcm', 'state' (where it occurs: 'command' (n, 3),\n"
-      "'cyclic', 'direction', 'rpm', 'azimuth', 'loads' (n, 2), 'phi', 'servo_rate',\n"
+      "'cyclic', 'direction', 'rpm', 'azimuth', 'loads' (n, n_b), 'phi', 'servo_rate',\n"
       "'servo_accel' (n, n)); the counts 'commands', 'unreachable_commands', 'states', 'failed'\n"
       "and 'first_failure' (the exception of the first failed state, or None).");
 
   m.def(
       "sizing_torques",
       [](const py::object& command, const py::object& rpm, const py::object& azimuth, const py::object& loads,
-         const py::object& servo_rate, const py::object& servo_accel, const std::string& variant,
-         const py::object& model, const std::string& errors) {
+         const py::object& servo_rate, const py::object& servo_accel, const std::string& closure,
+         const std::string& distribution, const py::object& model, const std::string& errors) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
-        const Variant v = parse_variant(variant);
+        SizingGrid g;
+        g.closure = parse_closure(closure);
+        g.distribution = parse_distribution(distribution);
         const ErrorMode mode = parse_errors(errors);
-        const Batch b = broadcast({{command, 3, "command"},
-                                   {rpm, 0, "rpm"},
-                                   {azimuth, 0, "azimuth"},
-                                   {loads, 2, "loads"},
-                                   {servo_rate, 3, "servo_rate"},
-                                   {servo_accel, 3, "servo_accel"}});
-        const py::ssize_t n = py::ssize_t(std::size(md.servo_min));
+        const int n = md.servo_count, nb = md.rotor.blades;
+        // The optional inputs (None: zero) after the three given ones.
+        std::vector<Arg> args{{command, 3, "command"}, {rpm, 0, "rpm"}, {azimuth, 0, "azimuth"}};
+        std::vector<std::string> names{"command", "rpm", "azimuth"};
+        struct Optional {
+          const py::object& obj;
+          int width;
+          const char* name;
+          std::size_t at = 0;
+        } optional[3] = {{loads, nb, "loads"}, {servo_rate, n, "servo_rate"}, {servo_accel, n, "servo_accel"}};
+        for (Optional& o : optional)
+          if (!o.obj.is_none()) {
+            o.at = args.size();
+            args.push_back({o.obj, o.width, o.name});
+            names.push_back(o.name);
+          }
+        const Batch b = broadcast(args);
         Array out = b.zeros({n});
         Mask ok;
-        const std::vector<std::string> names = {"command", "rpm", "azimuth", "loads", "servo_rate", "servo_accel"};
         run_rows(b, mode, names, [&](py::ssize_t k) {
-          const int width[6] = {3, 1, 1, 2, 3, 3};
-          for (std::size_t i = 0; i < 6; ++i)
-            for (int j = 0; j < width[i]; ++j)
+          for (std::size_t i = 0; i < args.size(); ++i)
+            for (int j = 0; j < std::max(args[i].width, 1); ++j)
               if (!std::isfinite(b.row(i, k)[j])) return S::fail(Error::non_finite_input, int(i) + 1);
           SizingState st;
           const double* c = b.row(0, k);
           st.command = {c[0], c[1], c[2]};
           st.rpm = *b.row(1, k);
           st.azimuth = *b.row(2, k);
-          st.loads = {b.row(3, k)[0], b.row(3, k)[1]};
-          st.servo_rate = Vec3<double>(b.row(4, k)[0], b.row(4, k)[1], b.row(4, k)[2]);
-          st.servo_accel = Vec3<double>(b.row(5, k)[0], b.row(5, k)[1], b.row(5, k)[2]);
-          Vec3<double> tau;
-          const S s = sizing_torques(md, st, v, tau);
-          if (s)
-            for (py::ssize_t i = 0; i < n; ++i) out.mutable_data()[n * k + i] = tau[i];
+          if (optional[0].at) put_n(st.loads.moment.data(), b.row(optional[0].at, k), nb);
+          if (optional[1].at) put_n(st.servo_rate.data(), b.row(optional[1].at, k), n);
+          if (optional[2].at) put_n(st.servo_accel.data(), b.row(optional[2].at, k), n);
+          ServoVector<double> tau;
+          const S s = sizing_torques(md, st, g, tau);
+          if (s) put_n(out.mutable_data() + n * k, tau, n);
           return s;
         }, &ok);
         return finish(out, mode, ok);
       },
-      arg("command"), arg("rpm"), arg("azimuth"), arg("loads") = py::make_tuple(0.0, 0.0),
-      arg("servo_rate") = py::make_tuple(0.0, 0.0, 0.0), arg("servo_accel") = py::make_tuple(0.0, 0.0, 0.0),
-      py::kw_only(), arg("variant") = "exact", arg("model") = py::none(), arg("errors") = "raise",
-      "The servo torques (..., 3) (N m) at steady states of size_servos: a command (..., 3) held\n"
+      arg("command"), arg("rpm"), arg("azimuth"), arg("loads") = py::none(), arg("servo_rate") = py::none(),
+      arg("servo_accel") = py::none(), py::kw_only(), arg("closure") = "exact", arg("distribution") = "minimum_norm",
+      arg("model") = py::none(), arg("errors") = "raise",
+      "The servo torques (..., n) (N m) at steady states of size_servos: a command (..., 3) held\n"
       "by the exact mixer, the rotor at `rpm` seen at `azimuth` (rad), blade moments loads\n"
-      "(..., 2) (N m) and servo rates and accelerations (..., 3). Inputs broadcast.");
+      "(..., n_b) (N m) and servo rates and accelerations (..., n) (None: zero). Inputs\n"
+      "broadcast. distribution (4 servos): as SizingGrid.distribution.");
 
   // ------------------------------------------------------------ mixer comparison
   m.def(
@@ -844,12 +880,13 @@ void bind_flight(py::module_& m) {
       arg("options") = py::none(), py::kw_only(), arg("model") = py::none(),
       "The linear laws against the exact mixer over the command grid (analysis/mixer_comparison.hpp).\n"
       "options: a CompareOptions (None: the defaults). Returns a dict: 'options', 'law' (the\n"
-      "LinearMixer at neutral), 'servo_travel' (n, 2), 'rows' (shape (collective_steps,\n"
+      "LinearMixer at the design command), 'servo_travel' (n, 2), 'rows' (shape (collective_steps,\n"
       "cyclic_steps, directions): 'command' (..., 3), 'cyclic', 'direction', 'reachable', and per\n"
       "law ('exact', 'linear', 'linear_arm', 'linear_arm_horn') a dict of 'status' (the Error\n"
-      "values, 0 = ok), 'within_travel', 'phi', 'pose', 'delivered', 'error' (..., 3),\n"
-      "'error_max'), 'summary' (per law: 'error_max', 'row' (flat C-order index into rows, -1:\n"
-      "none), 'rows', 'outside_travel', 'collective_from_cyclic', 'cyclic_from_collective') and\n"
+      "values, 0 = ok), 'within_travel', 'phi' (..., n), 'pose', 'delivered', 'error' (..., 3),\n"
+      "'error_max', 'binding' (4 servos: the largest rod mismatch at the delivered pose, m)),\n"
+      "'summary' (per law: 'error_max', 'row' (flat C-order index into rows, -1: none), 'rows',\n"
+      "'outside_travel', 'collective_from_cyclic', 'cyclic_from_collective', 'binding_max') and\n"
       "'plate_drop' ('cyclic', 'h_exact' (m,), 'h_linear', 'h_arm', 'h_arm_horn' (m, 2) = [min,\n"
       "max] over the directions at theta_0 = 0, 'samples').");
 }

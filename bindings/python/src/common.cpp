@@ -2,6 +2,7 @@
 #include "common.hpp"
 
 #include "swashplate/io/describe.hpp"
+#include "swashplate/io/validate.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -80,9 +81,9 @@ ModelArg::ModelArg(const py::object& model) {
 void raise_invalid_params(const Params& p) {
   std::string msg = "invalid parameters:";
   py::list list;
-  for (const ParamIssue& i : validate(p)) {
-    msg += "\n  " + i.field + ": " + i.message;
-    list.append(py::make_tuple(i.field, i.message));
+  for (const ParamMessage& i : validate(p)) {
+    msg += "\n  " + i.key + ": " + i.message;
+    list.append(py::make_tuple(i.key, i.message));
   }
   py::handle cls(g_params_error);
   py::object e = cls(msg);
@@ -91,13 +92,13 @@ void raise_invalid_params(const Params& p) {
   throw py::error_already_set();
 }
 
-Variant parse_variant(const std::string& v) {
-  if (v == "exact") return Variant::exact;
-  if (v == "paper") return Variant::paper;
-  raise_input("variant must be 'exact' or 'paper', got '" + v + "'");
+Closure parse_closure(const std::string& c) {
+  if (c == "exact") return Closure::exact;
+  if (c == "paper") return Closure::paper;
+  raise_input("closure must be 'exact' or 'paper', got '" + c + "'");
 }
 
-const char* variant_name(Variant v) { return v == Variant::paper ? "paper" : "exact"; }
+const char* closure_name(Closure c) { return c == Closure::paper ? "paper" : "exact"; }
 
 ErrorMode parse_errors(const std::string& e) {
   if (e == "raise") return ErrorMode::raise;
@@ -123,7 +124,7 @@ void register_errors(py::module_& m) {
         PyExc_ValueError);
     g_params_error = new_error("swashplate.ParamsError",
                                "Parameters that describe no mechanism (Model(params), a model= Params, a\n"
-                               "parameter file): .issues lists the (field, message) pairs. An InputError.",
+                               "parameter file): .issues lists the (key, message) pairs. An InputError.",
                                g_input_error);
     py::handle(g_params_error).attr("issues") = py::list();
   }
@@ -249,19 +250,38 @@ Batch broadcast(const std::vector<Arg>& args) {
   return b;
 }
 
-Batch command_batch(const py::object& collective, const py::object& az0, const py::object& az90) {
-  if (az0.is_none() != az90.is_none())
-    throw py::type_error("give either one (..., 3) array of commands or all of collective, az0, az90");
-  if (az0.is_none()) return broadcast({{collective, 3, "command"}});
-  return broadcast({{collective, 0, "collective"}, {az0, 0, "az0"}, {az90, 0, "az90"}});
+Batch command_batch(const py::object& a, const py::object& b, const py::object& c,
+                    const std::vector<std::string>& names) {
+  if (b.is_none() != c.is_none())
+    throw py::type_error("give either one (..., 3) array of commands or all of " + names[0] + ", " + names[1] + ", " +
+                         names[2]);
+  if (b.is_none()) return broadcast({{a, 3, "command"}});
+  return broadcast({{a, 0, names[0].c_str()}, {b, 0, names[1].c_str()}, {c, 0, names[2].c_str()}});
 }
 
-PitchCommand<double> command_at(const Batch& b, py::ssize_t k) {
+std::array<double, 3> command_values(const Batch& b, py::ssize_t k) {
   if (b.in.size() == 1) {
     const double* c = b.row(0, k);
     return {c[0], c[1], c[2]};
   }
   return {*b.row(0, k), *b.row(1, k), *b.row(2, k)};
+}
+
+namespace {
+std::vector<std::string> numbered(const std::string& what, const char* item, int n) {
+  std::vector<std::string> out;
+  for (int i = 1; i <= n; ++i) out.push_back(what + " (" + item + " " + std::to_string(i) + ")");
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> per_servo(const std::string& what, int n) { return numbered(what, "servo", n); }
+std::vector<std::string> per_blade(const std::string& what, int n) { return numbered(what, "blade", n); }
+
+std::vector<std::string> join(std::initializer_list<std::vector<std::string>> parts) {
+  std::vector<std::string> out;
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
 }
 
 py::object scalar_or_array(py::object a) {

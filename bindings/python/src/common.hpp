@@ -1,4 +1,4 @@
-// Shared machinery of the Python bindings: the model argument, the variant
+// Shared machinery of the Python bindings: the model argument, the closure=
 // and errors= options, numpy broadcasting of batched inputs, the loop that
 // runs a core function over every row (without the GIL), and the translation
 // of a failed swashplate::Status into a Python exception: InputError for the
@@ -9,6 +9,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
+#include <array>
 #include <initializer_list>
 #include <memory>
 #include <string>
@@ -48,8 +50,9 @@ class ModelArg {
 // ParamsError for parameters that fail validate(), with .issues.
 [[noreturn]] void raise_invalid_params(const Params& p);
 
-Variant parse_variant(const std::string& v);
-const char* variant_name(Variant v);  // "exact" or "paper", as parse_variant reads it
+// closure= "exact" or "paper" (Closure); closure_name is its inverse.
+Closure parse_closure(const std::string& c);
+const char* closure_name(Closure c);
 
 // errors="raise" (default): the first failing row raises KinematicsError.
 // errors="mask": failing rows are left at zero and a boolean `ok` array is
@@ -113,10 +116,36 @@ struct Batch {
 Batch broadcast(const std::vector<Arg>& args);
 inline Batch broadcast(std::initializer_list<Arg> args) { return broadcast(std::vector<Arg>(args)); }
 
-// Pitch commands (collective, az0, az90) as one (..., 3) argument (az0 and
-// az90 None) or three broadcast ones; command_at reads row k.
-Batch command_batch(const py::object& collective, const py::object& az0, const py::object& az90);
-PitchCommand<double> command_at(const Batch& b, py::ssize_t k);
+// Commands as one (..., 3) argument (the other two None) or three broadcast
+// ones named `names` (collective, az0, az90 or collective, lateral,
+// longitudinal); command_values reads row k's three numbers.
+Batch command_batch(const py::object& a, const py::object& b, const py::object& c,
+                    const std::vector<std::string>& names = {"collective", "az0", "az90"});
+std::array<double, 3> command_values(const Batch& b, py::ssize_t k);
+inline PitchCommand<double> command_at(const Batch& b, py::ssize_t k) {
+  const std::array<double, 3> v = command_values(b, k);
+  return {v[0], v[1], v[2]};
+}
+
+// Rows of a batch as core values (n: the model's servo count) and back.
+inline PlatePose<double> pose_at(const double* p) { return {p[0], p[1], p[2]}; }
+inline Vec3<double> vec3_at(const double* p) { return {p[0], p[1], p[2]}; }
+inline ServoAngles<double> servo_at(const double* p, int n) {
+  ServoAngles<double> a;
+  for (int i = 0; i < n; ++i) a.phi[i] = p[i];
+  return a;
+}
+inline void put_pose(double* o, const PlatePose<double>& x) { o[0] = x.h, o[1] = x.alpha, o[2] = x.beta; }
+template <class V>
+void put_n(double* o, const V& v, int n) {
+  for (int i = 0; i < n; ++i) o[i] = v[i];
+}
+
+// Input names for the core's non_finite_input index: "what (servo 1)".. "what
+// (servo n)", "what (blade 1)"..; join concatenates lists.
+std::vector<std::string> per_servo(const std::string& what, int n);
+std::vector<std::string> per_blade(const std::string& what, int n);
+std::vector<std::string> join(std::initializer_list<std::vector<std::string>> parts);
 
 // Rows that failed under errors="mask" are false.
 using Mask = py::array_t<bool>;
@@ -167,27 +196,52 @@ std::string num(double v);
 Shape with_core(const Shape& lead, std::initializer_list<py::ssize_t> core);
 
 // ---------------------------------------------------------------- classes
-// A fixed C array of structs (Params::servo, MassData::rocker) seen from
-// Python as a list of 3 live references into the owner, assignable from any
-// sequence of 3 items.
+// The first `count` items of a fixed C array of structs (Params::servo with
+// Params::servo_count, Scenario::servo with Scenario::driven) seen from Python
+// as a list of live references into the owner. Assigning a sequence of
+// lo..hi items replaces them and sets the count; the unused slots are reset.
 template <class Owner, class Item, std::size_t N>
-void def_array(py::class_<Owner>& cls, const char* name, Item (Owner::*member)[N], const char* doc) {
+void def_counted(py::class_<Owner>& cls, const char* name, Item (Owner::*member)[N], int Owner::*count, int lo,
+                 int hi, const char* doc) {
+  cls.def_property(
+      name,
+      [member, count](py::object self) {
+        Owner& o = self.cast<Owner&>();
+        py::list out;
+        const int n = std::clamp(o.*count, 0, int(N));
+        for (int i = 0; i < n; ++i)
+          out.append(py::cast(&(o.*member)[i], py::return_value_policy::reference_internal, self));
+        return out;
+      },
+      [member, count, name, lo, hi](Owner& o, const py::sequence& items) {
+        const py::ssize_t n = py::len(items);
+        if (n < lo || n > hi)
+          raise_input(std::string(name) + " needs " + std::to_string(lo) + " to " + std::to_string(hi) +
+                      " items, got " + std::to_string(n));
+        Item copy[N];
+        for (py::ssize_t i = 0; i < n; ++i) copy[i] = items[i].cast<Item>();
+        for (std::size_t i = 0; i < N; ++i) (o.*member)[i] = py::ssize_t(i) < n ? copy[i] : Item{};
+        o.*count = int(n);
+      },
+      doc);
+}
+
+// A 3-vector member (Vec3<double>) as a writable numpy view of the owner's
+// storage (so p.plate.inertia[1] = 2e-5 edits p), assignable from any
+// sequence of 3 numbers.
+template <class Owner>
+void def_vec3(py::class_<Owner>& cls, const char* name, Vec3<double> Owner::*member, const char* doc) {
   cls.def_property(
       name,
       [member](py::object self) {
         Owner& o = self.cast<Owner&>();
-        py::list out;
-        for (std::size_t i = 0; i < N; ++i)
-          out.append(py::cast(&(o.*member)[i], py::return_value_policy::reference_internal, self));
-        return out;
+        return py::array_t<double>({py::ssize_t(3)}, {py::ssize_t(sizeof(double))}, (o.*member).data(), self);
       },
-      [member, name](Owner& o, const py::sequence& items) {
-        if (py::len(items) != N)
-          raise_input(std::string(name) + " needs " + std::to_string(N) + " items, got " +
-                                std::to_string(py::len(items)));
-        Item copy[N];
-        for (std::size_t i = 0; i < N; ++i) copy[i] = items[i].cast<Item>();
-        for (std::size_t i = 0; i < N; ++i) (o.*member)[i] = copy[i];
+      [member, name](Owner& o, const py::object& v) {
+        const Array a = Array::ensure(v);
+        if (!a || a.ndim() != 1 || a.shape(0) != 3)
+          raise_input(std::string(name) + " needs 3 numbers");
+        o.*member = Vec3<double>(a.data()[0], a.data()[1], a.data()[2]);
       },
       doc);
 }

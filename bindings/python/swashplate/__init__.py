@@ -1,33 +1,38 @@
-"""Exact kinematics and inverse dynamics of the flybar-less swashplate.
+"""Exact kinematics and inverse dynamics of any single-rotor swashplate.
 
-Python interface of the swashplate C++ library (Liu et al., Symmetry 2020, 12,
-1849; conventions of MODEL.md). SI units and radians everywhere. Every function
-takes single values or whole batches: inputs broadcast over their leading
-dimensions (numpy rules) and the loop runs in C++. Failures of the mechanism
-raise :class:`KinematicsError`; bad input (a non-finite number, a wrong shape,
-an unknown option) raises :class:`InputError`; both are ``ValueError`` and name
-the cause, the failing row and the amount; ``errors="mask"`` returns ``(result, ok)`` instead, with the
-failing rows left at zero. No function ever returns NaN.
+Python interface of the swashplate C++ library: the flybar-less swashplate of
+Liu et al. (Symmetry 2020, 12, 1849) and any helicopter with 3 or 4 servos and
+1 to 8 blades (docs/model.md). A mechanism is a :class:`Params` (Table 1 of the
+paper by default, :meth:`Params.template` for the named helicopters, or a TOML
+file); every function takes ``model=`` (a :class:`Model`, a :class:`Params` or
+None for Table 1) and sizes its arrays from it: n servo angles, n_b blade
+pitches. SI units and radians everywhere. Every function takes single values
+or whole batches: inputs broadcast over their leading dimensions (numpy rules)
+and the loop runs in C++. Failures of the mechanism raise
+:class:`KinematicsError`; bad input (a non-finite number, a wrong shape, an
+unknown option) raises :class:`InputError`; both are ``ValueError`` and name
+the cause, the failing row and the amount; ``errors="mask"`` returns
+``(result, ok)`` instead, with the failing rows left at zero. No function ever
+returns NaN.
 
 See docs/python.md for the reference and examples.
 """
 
 from ._swashplate import (
-    PARTS,
+    Blade,
     CompareOptions,
     Error,
-    Geometry,
-    Inertia,
     InputError,
     KinematicsError,
     LinearMixer,
-    MassData,
     Model,
+    PARTS,
     Params,
     ParamsError,
-    RockerMass,
+    Plate,
+    Rotor,
     Scenario,
-    ServoRange,
+    Servo,
     ServoTrajectory,
     SizingGrid,
     WaveTerm,
@@ -35,6 +40,7 @@ from ._swashplate import (
     __version__,
     assembly_modes,
     assembly_resultant,
+    binding,
     blade_pitch,
     closure_residual,
     collective_range,
@@ -43,38 +49,43 @@ from ._swashplate import (
     cyclic_limit,
     cyclic_workspace,
     dependent_motion,
+    design_command,
     direct_kinematics,
-    euler_from_tilt,
     inverse_dynamics,
     limit_command,
     linear_mix,
     linearize,
     mix,
-    nr_bias,
-    nr_jacobian,
-    nr_pose_accelerations,
-    nr_pose_rates,
+    mix_harmonic,
     pitch_curve,
     plate_pose,
+    plate_pose_harmonic,
+    pose_accelerations,
+    pose_from_tilt,
+    pose_rates,
     rotor_bias,
     rotor_jacobian,
     servo_angles,
+    servo_bias,
+    servo_jacobian,
     simulate,
     size_servos,
     sizing_torques,
     slope,
+    templates,
     tilt_angles,
     track_pose,
 )
 
-#: The rotating-submodule closures every ``variant=`` argument accepts.
-VARIANTS = ("exact", "paper")
+#: The rotating-side closures every ``closure=`` argument accepts
+#: (``Model.closures``: the ones a given rotor takes).
+CLOSURES = ("exact", "paper")
 
 
 def stack_parts(by_part, parts=PARTS):
-    """Stack a ``{part: {"tau", "tau_t"}}`` dict (``result["parts"]``,
+    """Stack a ``{part: {"tau", "tau_t", ...}}`` dict (``result["parts"]``,
     ``["inertia"]`` or ``["gravity"]``) into one array of shape
-    ``(..., len(parts), 4)`` whose last axis is (tau_1, tau_2, tau_3, tau_t)."""
+    ``(..., len(parts), n + 1)`` whose last axis is (tau_1, ..., tau_n, tau_t)."""
     import numpy as np
 
     rows = []
@@ -94,29 +105,29 @@ def reference_available():
 
 
 __all__ = [
+    "Blade",
+    "CLOSURES",
     "CompareOptions",
     "Error",
-    "Geometry",
-    "Inertia",
     "InputError",
     "KinematicsError",
     "LinearMixer",
-    "MassData",
     "Model",
     "PARTS",
     "Params",
     "ParamsError",
-    "RockerMass",
+    "Plate",
+    "Rotor",
     "Scenario",
-    "ServoRange",
+    "Servo",
     "ServoTrajectory",
     "SizingGrid",
-    "VARIANTS",
     "WaveTerm",
     "WorkspaceOptions",
     "__version__",
     "assembly_modes",
     "assembly_resultant",
+    "binding",
     "blade_pitch",
     "closure_residual",
     "collective_range",
@@ -125,28 +136,32 @@ __all__ = [
     "cyclic_limit",
     "cyclic_workspace",
     "dependent_motion",
+    "design_command",
     "direct_kinematics",
-    "euler_from_tilt",
     "inverse_dynamics",
     "limit_command",
     "linear_mix",
     "linearize",
     "mix",
-    "nr_bias",
-    "nr_jacobian",
-    "nr_pose_accelerations",
-    "nr_pose_rates",
+    "mix_harmonic",
     "pitch_curve",
     "plate_pose",
+    "plate_pose_harmonic",
+    "pose_accelerations",
+    "pose_from_tilt",
+    "pose_rates",
     "reference_available",
     "rotor_bias",
     "rotor_jacobian",
     "servo_angles",
+    "servo_bias",
+    "servo_jacobian",
     "simulate",
     "size_servos",
     "sizing_torques",
     "slope",
     "stack_parts",
+    "templates",
     "tilt_angles",
     "track_pose",
 ]

@@ -14,7 +14,8 @@ from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
-VariantName = Literal["exact", "paper"]
+ClosureName = Literal["exact", "paper"]
+DistributionName = Literal["minimum_norm", "first_three"]
 ArmName = Literal["none", "asin", "asin_sin"]
 ConstraintName = Literal["none", "servo_min", "servo_max", "lower_rod", "upper_rod", "other"]
 StrArray = NDArray[np.str_]
@@ -86,131 +87,170 @@ class ParamsError(InputError):
     issues: list[tuple[str, str]]
 
 # ---------------------------------------------------------------- parameters
+# Vector fields read as writable (3,) views of the owner's storage and take any
+# sequence of 3 numbers.
 
-class Geometry:
-    L: float
-    r: float
-    H: float
-    l_BC: float
-    H_R: float
-    L_R: float
-    r_R: float
-    l_ED: float
-    def __init__(self) -> None: ...
-    def copy(self) -> Geometry: ...
-    def __copy__(self) -> Geometry: ...
-    def __deepcopy__(self, memo: dict[Any, Any]) -> Geometry: ...
-
-class Inertia:
-    xx: float
-    yy: float
-    zz: float
-    @overload
-    def __init__(self) -> None: ...
-    @overload
-    def __init__(self, xx: float, yy: float, zz: float) -> None: ...
-    def copy(self) -> Inertia: ...
-    def __copy__(self) -> Inertia: ...
-    def __deepcopy__(self, memo: dict[Any, Any]) -> Inertia: ...
-
-class RockerMass:
+class Plate:
+    height: float
+    guide_azimuth: float
     mass: float
-    com: float
-    inertia_z: float
-    @overload
-    def __init__(self) -> None: ...
-    @overload
-    def __init__(self, mass: float, com: float, inertia_z: float) -> None: ...
-    def copy(self) -> RockerMass: ...
-    def __copy__(self) -> RockerMass: ...
-    def __deepcopy__(self, memo: dict[Any, Any]) -> RockerMass: ...
+    inertia: FloatArray
+    def __init__(
+        self, *, height: float = 0.0, guide_azimuth: float = 0.0, mass: float = 0.0, inertia: ArrayLike = (0.0, 0.0, 0.0)
+    ) -> None: ...
+    def copy(self) -> Plate: ...
+    def __copy__(self) -> Plate: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> Plate: ...
 
-class MassData:
-    #: The three rockers: live references (assign a sequence of 3 to replace).
-    rocker: list[RockerMass]
-    plate_mass: float
-    plate_inertia: Inertia
-    ring_mass: float
-    ring_inertia: Inertia
+class Servo:
+    pivot: FloatArray
+    axis: FloatArray
+    arm: FloatArray
+    ball: FloatArray
+    rod: float
+    travel_min: float
+    travel_max: float
+    mass: float
+    com: FloatArray
+    inertia: float
+    rod_mass: float
+    def __init__(
+        self,
+        *,
+        pivot: ArrayLike = (0.0, 0.0, 0.0),
+        axis: ArrayLike = (0.0, 0.0, 0.0),
+        arm: ArrayLike = (0.0, 0.0, 0.0),
+        ball: ArrayLike = (0.0, 0.0, 0.0),
+        rod: float = 0.0,
+        travel_min: float = 0.0,
+        travel_max: float = 0.0,
+        mass: float = 0.0,
+        com: ArrayLike = (0.0, 0.0, 0.0),
+        inertia: float = 0.0,
+        rod_mass: float = 0.0,
+    ) -> None: ...
+    @property
+    def azimuth(self) -> float: ...
+    def copy(self) -> Servo: ...
+    def __copy__(self) -> Servo: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> Servo: ...
+
+class Blade:
+    feathering_axis: FloatArray
+    horn: FloatArray
+    ring_ball: FloatArray
+    link: float
+    link_mass: float
     grip_mass: float
-    grip_com_x: float
-    grip_com_z: float
-    grip_inertia: Inertia
+    grip_com: FloatArray
+    grip_inertia: FloatArray
     blade_mass: float
-    blade_com_z: float
-    blade_inertia: Inertia
-    lower_rod_mass: float
-    upper_rod_mass: float
-    def __init__(self) -> None: ...
-    def copy(self) -> MassData: ...
-    def __copy__(self) -> MassData: ...
-    def __deepcopy__(self, memo: dict[Any, Any]) -> MassData: ...
+    blade_com: FloatArray
+    blade_inertia: FloatArray
+    def __init__(
+        self,
+        *,
+        feathering_axis: ArrayLike = (0.0, 0.0, 0.0),
+        horn: ArrayLike = (0.0, 0.0, 0.0),
+        ring_ball: ArrayLike = (0.0, 0.0, 0.0),
+        link: float = 0.0,
+        link_mass: float = 0.0,
+        grip_mass: float = 0.0,
+        grip_com: ArrayLike = (0.0, 0.0, 0.0),
+        grip_inertia: ArrayLike = (0.0, 0.0, 0.0),
+        blade_mass: float = 0.0,
+        blade_com: ArrayLike = (0.0, 0.0, 0.0),
+        blade_inertia: ArrayLike = (0.0, 0.0, 0.0),
+    ) -> None: ...
+    def copy(self) -> Blade: ...
+    def __copy__(self) -> Blade: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> Blade: ...
 
-class ServoRange:
-    min: float
-    max: float
-    @overload
-    def __init__(self) -> None: ...
-    @overload
-    def __init__(self, min: float, max: float) -> None: ...
-    def copy(self) -> ServoRange: ...
-    def __copy__(self) -> ServoRange: ...
-    def __deepcopy__(self, memo: dict[Any, Any]) -> ServoRange: ...
+RingYawName = Literal["relative", "driver"]
+
+class Rotor:
+    blades: int
+    hub_height: float
+    ring_yaw: RingYawName
+    driver_azimuth: float
+    ring_mass: float
+    ring_inertia: FloatArray
+    #: Blade 1's description (a live reference).
+    blade: Blade
+    def __init__(
+        self,
+        *,
+        blades: int = 0,
+        hub_height: float = 0.0,
+        ring_yaw: RingYawName = "relative",
+        driver_azimuth: float = 0.0,
+        ring_mass: float = 0.0,
+        ring_inertia: ArrayLike = (0.0, 0.0, 0.0),
+        blade: Blade | None = None,
+    ) -> None: ...
+    def copy(self) -> Rotor: ...
+    def __copy__(self) -> Rotor: ...
+    def __deepcopy__(self, memo: dict[Any, Any]) -> Rotor: ...
 
 class Params:
-    geometry: Geometry
-    mass: MassData
-    #: Travel of the three servos: live references (assign a sequence of 3).
-    servo: list[ServoRange]
     gravity: float
+    #: The plate and the rotor: live references.
+    plate: Plate
+    #: The 3 or 4 servos: live references (assign a sequence of 3 or 4 to replace them).
+    servos: list[Servo]
+    rotor: Rotor
+    has_mass_data: bool
     def __init__(self) -> None: ...
+    @property
+    def servo_count(self) -> int: ...
     @staticmethod
     def table1() -> Params: ...
     @staticmethod
-    def from_file(path: str | bytes | os.PathLike[str] | os.PathLike[bytes], allow_missing: bool = False) -> Params: ...
+    def template(name: str) -> Params: ...
     @staticmethod
-    def from_toml(text: str, allow_missing: bool = False) -> Params: ...
-    def to_toml(self, comments: bool = True) -> str: ...
+    def from_file(path: str | bytes | os.PathLike[str] | os.PathLike[bytes], *, strict: bool = False) -> Params: ...
+    @staticmethod
+    def from_toml(text: str, *, strict: bool = False) -> Params: ...
+    def to_toml(self, comments: bool = True, header: str = "") -> str: ...
     def validate(self) -> list[tuple[str, str]]: ...
+    def plausibility(self) -> list[tuple[str, str]]: ...
     def copy(self) -> Params: ...
     def __copy__(self) -> Params: ...
     def __deepcopy__(self, memo: dict[Any, Any]) -> Params: ...
+
+class Template(TypedDict):
+    name: str
+    summary: str
+    stack_names: str
+
+def templates() -> list[Template]: ...
 
 class Model:
     def __init__(self, params: Params | None = None) -> None: ...
     @property
     def params(self) -> Params: ...
     @property
-    def L(self) -> float: ...
+    def servo_count(self) -> int: ...
     @property
-    def r(self) -> float: ...
+    def blades(self) -> int: ...
     @property
-    def H(self) -> float: ...
-    @property
-    def l_BC(self) -> float: ...
-    @property
-    def H_R(self) -> float: ...
-    @property
-    def L_R(self) -> float: ...
-    @property
-    def r_R(self) -> float: ...
-    @property
-    def l_ED(self) -> float: ...
-    @property
-    def gravity(self) -> float: ...
-    @property
-    def pivots(self) -> FloatArray: ...
-    @property
-    def plate_balls(self) -> FloatArray: ...
+    def phi_ref(self) -> FloatArray: ...
     @property
     def servo_min(self) -> FloatArray: ...
     @property
     def servo_max(self) -> FloatArray: ...
+    @property
+    def gravity(self) -> float: ...
+    @property
+    def has_mass_data(self) -> bool: ...
+    @property
+    def closures(self) -> tuple[ClosureName, ...]: ...
 
 #: Every model= argument: a Model, a Params (a model built for the call) or None (Table 1).
 ModelLike = Model | Params | None
 
-# ---------------------------------------------------------------- NR-SM
+# ---------------------------------------------------------------- plate side
+# n: the model's servo count.
 
 @overload
 def servo_angles(pose: ArrayLike, *, model: ModelLike = None, errors: Literal["raise"] = "raise") -> FloatArray: ...
@@ -219,11 +259,25 @@ def servo_angles(
     pose: ArrayLike, *, model: ModelLike = None, errors: Literal["mask"]
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
-def direct_kinematics(phi: ArrayLike, *, model: ModelLike = None, errors: Literal["raise"] = "raise") -> FloatArray: ...
+def direct_kinematics(
+    phi: ArrayLike,
+    *,
+    model: ModelLike = None,
+    errors: Literal["raise"] = "raise",
+    return_binding: Literal[False] = False,
+) -> FloatArray: ...
 @overload
 def direct_kinematics(
-    phi: ArrayLike, *, model: ModelLike = None, errors: Literal["mask"]
-) -> tuple[FloatArray, BoolArray | bool]: ...
+    phi: ArrayLike,
+    *,
+    model: ModelLike = None,
+    errors: Literal["raise"] = "raise",
+    return_binding: Literal[True],
+) -> tuple[FloatArray, FloatArray | float]: ...
+@overload
+def direct_kinematics(
+    phi: ArrayLike, *, model: ModelLike = None, errors: Literal["mask"], return_binding: bool = False
+) -> tuple[Any, BoolArray | bool]: ...
 @overload
 def track_pose(
     phi: ArrayLike,
@@ -265,8 +319,9 @@ def assembly_modes(
 ) -> AssemblyModesResult | list[AssemblyModesResult]: ...
 def assembly_resultant(phi: ArrayLike, alpha: ArrayLike, *, model: ModelLike = None) -> FloatArray | float: ...
 def closure_residual(pose: ArrayLike, phi: ArrayLike, *, model: ModelLike = None) -> FloatArray: ...
+def binding(pose: ArrayLike, phi: ArrayLike, *, model: ModelLike = None) -> FloatArray | float: ...
 @overload
-def nr_jacobian(
+def servo_jacobian(
     pose: ArrayLike,
     phi: ArrayLike | None = None,
     *,
@@ -275,7 +330,7 @@ def nr_jacobian(
     return_condition: Literal[False] = False,
 ) -> FloatArray: ...
 @overload
-def nr_jacobian(
+def servo_jacobian(
     pose: ArrayLike,
     phi: ArrayLike | None = None,
     *,
@@ -284,7 +339,7 @@ def nr_jacobian(
     return_condition: Literal[True],
 ) -> tuple[FloatArray, FloatArray | float]: ...
 @overload
-def nr_jacobian(
+def servo_jacobian(
     pose: ArrayLike,
     phi: ArrayLike | None = None,
     *,
@@ -293,7 +348,7 @@ def nr_jacobian(
     return_condition: bool = False,
 ) -> tuple[Any, BoolArray | bool]: ...
 @overload
-def nr_bias(
+def servo_bias(
     pose: ArrayLike,
     x_dot: ArrayLike,
     phi: ArrayLike | None = None,
@@ -302,7 +357,7 @@ def nr_bias(
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
 @overload
-def nr_bias(
+def servo_bias(
     pose: ArrayLike,
     x_dot: ArrayLike,
     phi: ArrayLike | None = None,
@@ -311,7 +366,7 @@ def nr_bias(
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
-def nr_pose_rates(
+def pose_rates(
     pose: ArrayLike,
     phi_dot: ArrayLike,
     phi: ArrayLike | None = None,
@@ -320,7 +375,7 @@ def nr_pose_rates(
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
 @overload
-def nr_pose_rates(
+def pose_rates(
     pose: ArrayLike,
     phi_dot: ArrayLike,
     phi: ArrayLike | None = None,
@@ -329,7 +384,7 @@ def nr_pose_rates(
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
 @overload
-def nr_pose_accelerations(
+def pose_accelerations(
     pose: ArrayLike,
     phi_dot: ArrayLike,
     phi_ddot: ArrayLike,
@@ -339,7 +394,7 @@ def nr_pose_accelerations(
     errors: Literal["raise"] = "raise",
 ) -> tuple[FloatArray, FloatArray]: ...
 @overload
-def nr_pose_accelerations(
+def pose_accelerations(
     pose: ArrayLike,
     phi_dot: ArrayLike,
     phi_ddot: ArrayLike,
@@ -349,14 +404,15 @@ def nr_pose_accelerations(
     errors: Literal["mask"],
 ) -> tuple[tuple[FloatArray, FloatArray], BoolArray | bool]: ...
 
-# ---------------------------------------------------------------- R-SM
+# ---------------------------------------------------------------- rotor side
+# n_b: the model's blade count.
 
 @overload
 def blade_pitch(
     pose: ArrayLike,
     azimuth: ArrayLike,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
@@ -365,7 +421,7 @@ def blade_pitch(
     pose: ArrayLike,
     azimuth: ArrayLike,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
@@ -374,7 +430,7 @@ def rotor_jacobian(
     pose: ArrayLike,
     azimuth: ArrayLike,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
@@ -383,7 +439,7 @@ def rotor_jacobian(
     pose: ArrayLike,
     azimuth: ArrayLike,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
@@ -394,7 +450,7 @@ def rotor_bias(
     x_dot: ArrayLike,
     azimuth_rate: ArrayLike,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
@@ -405,7 +461,7 @@ def rotor_bias(
     x_dot: ArrayLike,
     azimuth_rate: ArrayLike,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
@@ -418,7 +474,7 @@ def plate_pose(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
@@ -428,7 +484,7 @@ def plate_pose(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
@@ -438,7 +494,7 @@ def mix(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
     return_pose: Literal[False] = False,
@@ -449,7 +505,7 @@ def mix(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
     return_pose: Literal[True],
@@ -460,35 +516,92 @@ def mix(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     errors: Literal["mask"],
     return_pose: bool = False,
 ) -> tuple[Any, BoolArray | bool]: ...
+@overload
+def plate_pose_harmonic(
+    collective: ArrayLike,
+    lateral: ArrayLike | None = None,
+    longitudinal: ArrayLike | None = None,
+    *,
+    closure: ClosureName = "exact",
+    model: ModelLike = None,
+    errors: Literal["raise"] = "raise",
+) -> FloatArray: ...
+@overload
+def plate_pose_harmonic(
+    collective: ArrayLike,
+    lateral: ArrayLike | None = None,
+    longitudinal: ArrayLike | None = None,
+    *,
+    closure: ClosureName = "exact",
+    model: ModelLike = None,
+    errors: Literal["mask"],
+) -> tuple[FloatArray, BoolArray | bool]: ...
+@overload
+def mix_harmonic(
+    collective: ArrayLike,
+    lateral: ArrayLike | None = None,
+    longitudinal: ArrayLike | None = None,
+    *,
+    closure: ClosureName = "exact",
+    model: ModelLike = None,
+    errors: Literal["raise"] = "raise",
+    return_pose: Literal[False] = False,
+) -> FloatArray: ...
+@overload
+def mix_harmonic(
+    collective: ArrayLike,
+    lateral: ArrayLike | None = None,
+    longitudinal: ArrayLike | None = None,
+    *,
+    closure: ClosureName = "exact",
+    model: ModelLike = None,
+    errors: Literal["raise"] = "raise",
+    return_pose: Literal[True],
+) -> tuple[FloatArray, FloatArray]: ...
+@overload
+def mix_harmonic(
+    collective: ArrayLike,
+    lateral: ArrayLike | None = None,
+    longitudinal: ArrayLike | None = None,
+    *,
+    closure: ClosureName = "exact",
+    model: ModelLike = None,
+    errors: Literal["mask"],
+    return_pose: bool = False,
+) -> tuple[Any, BoolArray | bool]: ...
+def design_command(*, model: ModelLike = None) -> FloatArray: ...
 
 # ---------------------------------------------------------------- tilt
 
-def tilt_angles(pose: ArrayLike) -> FloatArray: ...
-def euler_from_tilt(tilt: ArrayLike) -> FloatArray: ...
-def slope(pose: ArrayLike, psi: ArrayLike) -> FloatArray | float: ...
+def tilt_angles(pose: ArrayLike, *, model: ModelLike = None) -> FloatArray: ...
+def pose_from_tilt(tilt: ArrayLike, *, model: ModelLike = None) -> FloatArray: ...
+def slope(pose: ArrayLike, psi: ArrayLike, *, model: ModelLike = None) -> FloatArray | float: ...
 
 # ---------------------------------------------------------------- dynamics
 
 class Torques(TypedDict):
-    tau: FloatArray  # (..., 3) actuator torques, N m
+    tau: FloatArray  # (..., n) servo torques, N m
     tau_t: FloatArray | float  # (...) shaft torque, N m
+    pose_force: FloatArray  # (..., 3) Q_x, the generalised force on the pose tau balances
 
 class Motion(TypedDict):
     pose: FloatArray  # (..., 3) (h, alpha, beta)
     x_dot: FloatArray
     x_ddot: FloatArray
-    theta_b: FloatArray  # (..., 2)
+    theta_b: FloatArray  # (..., n_b)
     theta_b_dot: FloatArray
     theta_b_ddot: FloatArray
+    binding: FloatArray | float  # (...) m; 4 servos: the largest rod mismatch
 
 class DynamicsResult(TypedDict):
     tau: FloatArray
     tau_t: FloatArray | float
+    pose_force: FloatArray
     simplified: Torques
     without_loads: Torques
     parts: dict[str, Torques]
@@ -496,24 +609,38 @@ class DynamicsResult(TypedDict):
     gravity: dict[str, Torques]
     motion: Motion
 
+class ScenarioSample(TypedDict):
+    phi: FloatArray  # (..., n)
+    phi_dot: FloatArray
+    phi_ddot: FloatArray
+    azimuth: FloatArray | float  # (...)
+    azimuth_rate: FloatArray | float
+    azimuth_accel: FloatArray | float
+    moments: FloatArray  # (..., n_b)
+
 class SimulationResult(DynamicsResult):
     t: FloatArray  # (N,)
-    q: FloatArray  # (N, 4)
-    qd: FloatArray
-    qdd: FloatArray
-    moments: FloatArray  # (N, 2)
-    phi: FloatArray  # (N, 3), a view of q
+    phi: FloatArray  # (N, n)
+    phi_dot: FloatArray
+    phi_ddot: FloatArray
+    azimuth: FloatArray  # (N,)
+    azimuth_rate: FloatArray
+    azimuth_accel: FloatArray
+    moments: FloatArray  # (N, n_b)
     pose: FloatArray  # (N, 3), = motion["pose"]
-    theta_b: FloatArray  # (N, 2), = motion["theta_b"]
+    theta_b: FloatArray  # (N, n_b), = motion["theta_b"]
 
 @overload
 def inverse_dynamics(
-    q: ArrayLike,
-    qd: ArrayLike,
-    qdd: ArrayLike,
-    moments: ArrayLike = (0.0, 0.0),
+    phi: ArrayLike,
+    phi_dot: ArrayLike,
+    phi_ddot: ArrayLike,
+    azimuth: ArrayLike,
+    azimuth_rate: ArrayLike,
+    azimuth_accel: ArrayLike = 0.0,
+    moments: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     seed: ArrayLike | None = None,
     series: bool = False,
@@ -521,12 +648,15 @@ def inverse_dynamics(
 ) -> DynamicsResult: ...
 @overload
 def inverse_dynamics(
-    q: ArrayLike,
-    qd: ArrayLike,
-    qdd: ArrayLike,
-    moments: ArrayLike = (0.0, 0.0),
+    phi: ArrayLike,
+    phi_dot: ArrayLike,
+    phi_ddot: ArrayLike,
+    azimuth: ArrayLike,
+    azimuth_rate: ArrayLike,
+    azimuth_accel: ArrayLike = 0.0,
+    moments: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     seed: ArrayLike | None = None,
     series: bool = False,
@@ -534,11 +664,14 @@ def inverse_dynamics(
 ) -> tuple[DynamicsResult, BoolArray | bool]: ...
 @overload
 def dependent_motion(
-    q: ArrayLike,
-    qd: ArrayLike,
-    qdd: ArrayLike,
+    phi: ArrayLike,
+    phi_dot: ArrayLike,
+    phi_ddot: ArrayLike,
+    azimuth: ArrayLike,
+    azimuth_rate: ArrayLike,
+    azimuth_accel: ArrayLike = 0.0,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     seed: ArrayLike | None = None,
     series: bool = False,
@@ -546,11 +679,14 @@ def dependent_motion(
 ) -> Motion: ...
 @overload
 def dependent_motion(
-    q: ArrayLike,
-    qd: ArrayLike,
-    qdd: ArrayLike,
+    phi: ArrayLike,
+    phi_dot: ArrayLike,
+    phi_ddot: ArrayLike,
+    azimuth: ArrayLike,
+    azimuth_rate: ArrayLike,
+    azimuth_accel: ArrayLike = 0.0,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     seed: ArrayLike | None = None,
     series: bool = False,
@@ -581,15 +717,9 @@ class ServoTrajectory:
     def __copy__(self) -> ServoTrajectory: ...
     def __deepcopy__(self, memo: dict[Any, Any]) -> ServoTrajectory: ...
 
-class ScenarioSample(TypedDict):
-    q: FloatArray  # (..., 4)
-    qd: FloatArray
-    qdd: FloatArray
-    moments: FloatArray  # (..., 2)
-
 class Scenario:
-    #: The three servo trajectories: live references (assign a sequence of 3).
-    servo: list[ServoTrajectory]
+    #: The driven servos' trajectories: live references (assign a sequence of 1 to 4).
+    servos: list[ServoTrajectory]
     rotor_speed: float
     rotor_phase: float
     moment_amplitude: float
@@ -604,13 +734,13 @@ class Scenario:
     def time(self, k: int) -> float: ...
     def times(self) -> FloatArray: ...
     def check(self) -> str: ...
-    def sample(self, t: ArrayLike) -> ScenarioSample: ...
+    def sample(self, t: ArrayLike, *, model: ModelLike = None) -> ScenarioSample: ...
     def copy(self) -> Scenario: ...
     def __copy__(self) -> Scenario: ...
     def __deepcopy__(self, memo: dict[Any, Any]) -> Scenario: ...
 
 def simulate(
-    scenario: Scenario | None = None, variant: VariantName = "exact", *, model: ModelLike = None
+    scenario: Scenario | None = None, closure: ClosureName = "exact", *, model: ModelLike = None
 ) -> SimulationResult: ...
 
 # ---------------------------------------------------------------- flight (docs/flight.md)
@@ -623,7 +753,7 @@ class WorkspaceOptions:
     search_max: float
     scan_step: float
     tolerance: float
-    variant: VariantName
+    closure: ClosureName
     def __init__(
         self,
         *,
@@ -633,7 +763,7 @@ class WorkspaceOptions:
         search_max: float = ...,
         scan_step: float = ...,
         tolerance: float = ...,
-        variant: VariantName = "exact",
+        closure: ClosureName = "exact",
     ) -> None: ...
     def copy(self) -> WorkspaceOptions: ...
     def __copy__(self) -> WorkspaceOptions: ...
@@ -645,7 +775,7 @@ class CompareOptions:
     cyclic_max: float
     cyclic_steps: int
     directions: int
-    variant: VariantName
+    closure: ClosureName
     def __init__(
         self,
         *,
@@ -654,7 +784,7 @@ class CompareOptions:
         cyclic_max: float = ...,
         cyclic_steps: int = ...,
         directions: int = ...,
-        variant: VariantName = "exact",
+        closure: ClosureName = "exact",
     ) -> None: ...
     def copy(self) -> CompareOptions: ...
     def __copy__(self) -> CompareOptions: ...
@@ -674,7 +804,8 @@ class SizingGrid:
     moment_steps: int
     servo_rate_max: float
     servo_accel_max: float
-    variant: VariantName
+    closure: ClosureName
+    distribution: DistributionName
     threads: int
     def __init__(
         self,
@@ -692,7 +823,8 @@ class SizingGrid:
         moment_steps: int = ...,
         servo_rate_max: float = ...,
         servo_accel_max: float = ...,
-        variant: VariantName = "exact",
+        closure: ClosureName = "exact",
+        distribution: DistributionName = "minimum_norm",
         threads: int = ...,
     ) -> None: ...
     def copy(self) -> SizingGrid: ...
@@ -701,17 +833,19 @@ class SizingGrid:
 
 class LinearMixer:
     @property
-    def variant(self) -> VariantName: ...
+    def closure(self) -> ClosureName: ...
     @property
     def about(self) -> FloatArray: ...
     @property
     def phi_about(self) -> FloatArray: ...
     @property
+    def servo_count(self) -> int: ...
+    @property
     def k(self) -> FloatArray: ...
     @property
     def flight_coefficients(self) -> FloatArray: ...
     @property
-    def L(self) -> float: ...
+    def arm(self) -> FloatArray: ...
     def copy(self) -> LinearMixer: ...
     def __copy__(self) -> LinearMixer: ...
     def __deepcopy__(self, memo: dict[Any, Any]) -> LinearMixer: ...
@@ -728,7 +862,7 @@ def command_feasible(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     details: Literal[False] = False,
 ) -> BoolArray | bool: ...
@@ -738,7 +872,7 @@ def command_feasible(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     details: Literal[True],
 ) -> Feasibility: ...
@@ -761,7 +895,7 @@ def limit_command(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     iterations: int = ...,
     errors: Literal["raise"] = "raise",
@@ -772,12 +906,12 @@ def limit_command(
     az0: ArrayLike | None = None,
     az90: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
     iterations: int = ...,
     errors: Literal["mask"],
 ) -> tuple[LimitedCommand, BoolArray | bool]: ...
-def linearize(*, variant: VariantName = "exact", about: ArrayLike | None = None, model: ModelLike = None) -> LinearMixer: ...
+def linearize(*, closure: ClosureName = "exact", about: ArrayLike | None = None, model: ModelLike = None) -> LinearMixer: ...
 @overload
 def linear_mix(
     law: LinearMixer,
@@ -801,8 +935,7 @@ def linear_mix(
 
 class PitchCurve(TypedDict):
     azimuth: FloatArray
-    theta_b1: FloatArray
-    theta_b2: FloatArray
+    theta_b: FloatArray  # (samples, n_b)
     samples: int
     harmonics: int
     collective: float
@@ -820,8 +953,8 @@ def pitch_curve(
     *,
     pose: ArrayLike | None = None,
     samples: int = 72,
-    mixer: VariantName = "exact",
-    closure: VariantName = "exact",
+    mixer: ClosureName = "exact",
+    closure: ClosureName = "exact",
     model: ModelLike = None,
 ) -> PitchCurve: ...
 
@@ -894,11 +1027,12 @@ def sizing_torques(
     command: ArrayLike,
     rpm: ArrayLike,
     azimuth: ArrayLike,
-    loads: ArrayLike = (0.0, 0.0),
-    servo_rate: ArrayLike = (0.0, 0.0, 0.0),
-    servo_accel: ArrayLike = (0.0, 0.0, 0.0),
+    loads: ArrayLike | None = None,
+    servo_rate: ArrayLike | None = None,
+    servo_accel: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
+    distribution: DistributionName = "minimum_norm",
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
 ) -> FloatArray: ...
@@ -907,11 +1041,12 @@ def sizing_torques(
     command: ArrayLike,
     rpm: ArrayLike,
     azimuth: ArrayLike,
-    loads: ArrayLike = (0.0, 0.0),
-    servo_rate: ArrayLike = (0.0, 0.0, 0.0),
-    servo_accel: ArrayLike = (0.0, 0.0, 0.0),
+    loads: ArrayLike | None = None,
+    servo_rate: ArrayLike | None = None,
+    servo_accel: ArrayLike | None = None,
     *,
-    variant: VariantName = "exact",
+    closure: ClosureName = "exact",
+    distribution: DistributionName = "minimum_norm",
     model: ModelLike = None,
     errors: Literal["mask"],
 ) -> tuple[FloatArray, BoolArray | bool]: ...
@@ -924,6 +1059,7 @@ class LawRows(TypedDict):
     delivered: FloatArray
     error: FloatArray
     error_max: FloatArray
+    binding: FloatArray
 
 ComparisonRows = TypedDict(
     "ComparisonRows",
@@ -946,6 +1082,7 @@ class LawSummary(TypedDict):
     outside_travel: int
     collective_from_cyclic: float
     cyclic_from_collective: float
+    binding_max: float
 
 class PlateDrop(TypedDict):
     cyclic: FloatArray
