@@ -14,12 +14,12 @@ commands = np.array([
     [-0.05, 0.0, -0.15], [0.15, 0.25, -0.1], [0.5, -1.5, 0.0],
 ])
 
-for variant in ("exact", "paper"):
+for closure in ("exact", "paper"):
     # errors="mask": unreachable commands come back as ok = False (and zeros)
     # instead of raising swashplate.KinematicsError.
-    (phi, pose), ok = sp.mix(commands, variant=variant, return_pose=True, errors="mask")
+    (phi, pose), ok = sp.mix(commands, closure=closure, return_pose=True, errors="mask")
     for c, good, x, p in zip(commands, ok, pose, phi):
-        out = {"variant": variant, "command": c.tolist(), "ok": bool(good)}
+        out = {"closure": closure, "command": c.tolist(), "ok": bool(good)}
         if good:
             out.update(pose=x.tolist(), phi=p.tolist())
         print(json.dumps(out))

@@ -17,6 +17,6 @@ azimuth = np.arange(12) * np.pi / 6  # every 30 degrees
 for phi, pose, tilt in zip(servo_sets, poses, tilts):
     print(json.dumps({"phi": phi.tolist(), "pose": pose.tolist(), "tilt": tilt.tolist()}))
     exact = sp.blade_pitch(pose, azimuth)  # one pose, 12 azimuths -> (12, 2)
-    paper = sp.blade_pitch(pose, azimuth, variant="paper")
+    paper = sp.blade_pitch(pose, azimuth, closure="paper")
     for a, e, p in zip(azimuth, exact, paper):
         print(json.dumps({"azimuth": float(a), "exact": e.tolist(), "paper": p.tolist()}))

@@ -1,16 +1,20 @@
-"""An independent numpy description of the mechanism's bodies (MODEL.md
-"Bodies and mass data", "Frames and rotations"), written again from the
-spec: rotation matrices and points, no library Jacobians. Used by the
-dynamics tests for the potential and kinetic energy. Only the position-level
-constraint solution (pose, blade pitch) and its rates come from the library,
-whose kinematics the other tests check."""
+"""An independent numpy description of the bodies of any mechanism
+(docs/model.md section 2; the general description's "Frames", "Non-rotating
+side", "Rotating side" and "Bodies and mass data"), written again from the
+spec: rotation matrices and points from the Params alone, no library
+Jacobians and no library frames. Velocities are the complex-step derivative
+of the positions along the rates (exact to rounding, no difference error).
+Only the position-level solution of the closures (pose, blade pitches) and
+its rates come from the library, whose kinematics the other tests check.
+Used by the dynamics tests for the potential and kinetic energy; the exact
+closure only (the paper closure is not a mechanism)."""
 
 from __future__ import annotations
 
 import numpy as np
 
 EY = np.array([0.0, 1.0, 0.0])
-EZ = np.array([0.0, 0.0, 1.0])
+STEP = 1e-30  # complex step
 
 
 def Rx(a):
@@ -28,81 +32,84 @@ def Rz(a):
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
 
 
-def plate_balls(g):
-    c30 = np.sqrt(3.0) / 2
-    return np.array([[g.r, 0, 0], [-g.r / 2, 0, g.r * c30], [-g.r / 2, 0, -g.r * c30]])
+def rot(u, a):
+    """Rot(u, a): the right-handed rotation by a about the unit vector u (Rodrigues)."""
+    u = np.asarray(u, dtype=float)
+    K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * (K @ K)
 
 
-def _inertia(I):
-    return np.array([I.xx, I.yy, I.zz])
+def plate_rotation(P, alpha, beta):
+    g = P.plate.guide_azimuth
+    return Ry(g) @ Rz(alpha) @ Rx(beta) @ Ry(-g)
 
 
-def _rigid_T(m, v, I, R, w):
-    wb = R.T @ w
-    return 0.5 * m * v @ v + 0.5 * wb @ (I * wb)
+def ring_rotation(P, R_nr, azimuth):
+    r = P.rotor
+    if r.ring_yaw == "relative":
+        return R_nr @ Ry(azimuth)
+    d = r.driver_azimuth
+    m = Ry(-azimuth - d) @ (R_nr @ EY)
+    b = np.arcsin(m[2])
+    a = np.arctan(-m[0] / m[1])  # atan2(-m_x, m_y) with m_y > 0; complex-safe
+    return Ry(azimuth + d) @ Rz(a) @ Rx(b) @ Ry(-d)
 
 
-def _rod_T(m, vp, vs):
-    return m / 6.0 * (vp @ vp + vp @ vs + vs @ vs)
+def bodies(P, phi, pose, azimuth, theta_b):
+    """The bodies at a configuration: ('rigid', mass, com, R, I) with R the
+    body's rotation and I its inertia tensor about the CoM in the body frame,
+    or ('rod', mass, end1, end2) for a uniform slender bar."""
+    n, nb = P.servo_count, P.rotor.blades
+    h, alpha, beta = pose
+    O = np.array([0.0, P.plate.height + h, 0.0])
+    Q = np.array([0.0, P.plate.height + P.rotor.hub_height, 0.0])
+    R_nr = plate_rotation(P, alpha, beta)
+    out = [("rigid", P.plate.mass, O, R_nr, np.diag(P.plate.inertia))]
+    for i in range(n):
+        s = P.servos[i]
+        Ra = rot(s.axis, phi[i])
+        # the arm turns about its fixed axis: only its moment about that axis matters
+        out.append(("rigid", s.mass, s.pivot + Ra @ s.com, Ra, s.inertia * np.outer(s.axis, s.axis)))
+        out.append(("rod", s.rod_mass, O + R_nr @ s.ball, s.pivot + Ra @ s.arm))
+    R_r = ring_rotation(P, R_nr, azimuth)
+    out.append(("rigid", P.rotor.ring_mass, O, R_r, np.diag(P.rotor.ring_inertia)))
+    b = P.rotor.blade
+    for k in range(nb):
+        step = 2 * np.pi * k / nb
+        R_b = Ry(azimuth + step) @ rot(b.feathering_axis, theta_b[k])
+        out.append(("rigid", b.grip_mass, Q + R_b @ b.grip_com, R_b, np.diag(b.grip_inertia)))
+        out.append(("rigid", b.blade_mass, Q + R_b @ b.blade_com, R_b, np.diag(b.blade_inertia)))
+        out.append(("rod", b.link_mass, O + R_r @ Ry(step) @ b.ring_ball, Q + R_b @ b.horn))
+    return out
 
 
-def energy(P, q, qd, pose, x_dot, theta_b, theta_b_dot):
-    """(kinetic, potential) energy in J of one state. q, qd: (4,) =
-    (phi_1..3, theta_t) and rates; pose, x_dot: (3,); theta_b, theta_b_dot: (2,)."""
-    g, md = P.geometry, P.mass
-    grav = P.gravity
-    h, al, be = pose
-    hd, ald, bed = x_dot
-    tt, ttd = q[3], qd[3]
-    O = np.array([0.0, g.H + h, 0.0])
-    Q = np.array([0.0, g.H + g.H_R, 0.0])
-    RNR = Rz(al) @ Rx(be)
-    RR = RNR @ Ry(tt)
-    n = RNR @ EY
-    w_nr = ald * EZ + bed * (Rz(al) @ np.array([1.0, 0, 0]))
-    w_r = w_nr + ttd * n
-    Bp = plate_balls(g)
+def energy(P, phi, pose, azimuth, theta_b, phi_dot=None, x_dot=None, azimuth_rate=0.0, theta_b_dot=None):
+    """(kinetic, potential) energy in J of one state of a mechanism described by P."""
+    n, nb = P.servo_count, P.rotor.blades
+    z = lambda v, k: np.zeros(k) if v is None else np.asarray(v, dtype=float)  # noqa: E731
+    phi_dot, x_dot, theta_b_dot = z(phi_dot, n), z(x_dot, 3), z(theta_b_dot, nb)
+    i = 1j * STEP
+    moving = bodies(P, np.asarray(phi) + i * phi_dot, np.asarray(pose) + i * x_dot, azimuth + i * azimuth_rate,
+                    np.asarray(theta_b) + i * theta_b_dot)
     T = V = 0.0
-    for i in range(3):
-        phi, phid = q[i], qd[i]
-        A = Bp[i] + np.array([g.L, 0, 0])
-        rk = md.rocker[i]
-        u = np.array([-np.cos(phi), np.sin(phi), 0.0])
-        du = np.array([np.sin(phi), np.cos(phi), 0.0]) * phid
-        # rocker: a rotation about a fixed axis through A_i
-        T += 0.5 * rk.mass * (rk.com * phid) ** 2 + 0.5 * rk.inertia_z * phid**2
-        V += rk.mass * grav * (A + rk.com * u)[1]
-        # lower rod between B_i (plate) and C_i (rocker tip)
-        if md.lower_rod_mass:
-            p = RNR @ Bp[i]
-            B, vB = O + p, hd * EY + np.cross(w_nr, p)
-            C, vC = A + g.L * u, g.L * du
-            T += _rod_T(md.lower_rod_mass, vB, vC)
-            V += md.lower_rod_mass * grav * (B[1] + C[1]) / 2
-    T += _rigid_T(md.plate_mass, hd * EY, _inertia(md.plate_inertia), RNR, w_nr)
-    T += _rigid_T(md.ring_mass, hd * EY, _inertia(md.ring_inertia), RR, w_r)
-    V += (md.plate_mass + md.ring_mass) * grav * O[1]
-    for i in range(2):
-        psi = tt + i * np.pi
-        Rb = Ry(psi) @ Rz(theta_b[i])
-        u = Ry(psi) @ EZ
-        w = ttd * EY + theta_b_dot[i] * u
-        for mass, com, I in ((md.grip_mass, [md.grip_com_x, 0, md.grip_com_z], md.grip_inertia),
-                             (md.blade_mass, [0, 0, md.blade_com_z], md.blade_inertia)):
-            rho = Rb @ np.array(com, dtype=float)
-            T += _rigid_T(mass, np.cross(w, rho), _inertia(I), Rb, w)
-            V += mass * grav * (Q + rho)[1]
-        if md.upper_rod_mass:
-            d = RR @ np.array([g.r_R if i == 0 else -g.r_R, 0, 0])
-            D, vD = O + d, hd * EY + np.cross(w_r, d)
-            e = Rb @ np.array([g.L_R, 0, 0])
-            E, vE = Q + e, np.cross(w, e)
-            T += _rod_T(md.upper_rod_mass, vD, vE)
-            V += md.upper_rod_mass * grav * (D[1] + E[1]) / 2
+    g = P.gravity
+    for body in moving:
+        if body[0] == "rigid":
+            _, m, c, R, I = body
+            v = c.imag / STEP
+            Rr = R.real
+            W = (R.imag / STEP) @ Rr.T  # the skew matrix of omega
+            w = np.array([W[2, 1], W[0, 2], W[1, 0]])
+            T += 0.5 * m * v @ v + 0.5 * w @ (Rr @ I @ Rr.T) @ w
+            V += m * g * c.real[1]
+        else:
+            _, m, p, q = body
+            vp, vq = p.imag / STEP, q.imag / STEP
+            T += m / 6.0 * (vp @ vp + vp @ vq + vq @ vq)
+            V += m * g * (p.real[1] + q.real[1]) / 2
     return T, V
 
 
-def potential(P, q, pose, theta_b):
+def potential(P, phi, pose, azimuth, theta_b):
     """Potential energy sum m g y_cm (J) of one configuration."""
-    z = np.zeros(4)
-    return energy(P, q, z, pose, np.zeros(3), theta_b, np.zeros(2))[1]
+    return energy(P, phi, pose, azimuth, theta_b)[1]

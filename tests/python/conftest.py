@@ -12,6 +12,10 @@ sys.path.insert(0, os.path.dirname(__file__))  # bodies.py
 
 import swashplate as sp  # noqa: E402
 
+#: Every mechanism template (Table 1 first); tests parametrized over them run
+#: on every layout: 3 and 4 servos, 1 to 5 blades, relative and driver rings.
+TEMPLATES = tuple(t["name"] for t in sp.templates())
+
 
 def seed():
     """SWASHPLATE_SEED replays a sweep (as in the C++ tests)."""
@@ -29,38 +33,61 @@ def random_poses(rng, n, h=10e-3, a=0.30, b=0.30):
     return np.column_stack([rng.uniform(-h, h, n), rng.uniform(-a, a, n), rng.uniform(-b, b, n)])
 
 
-def reachable_poses(rng, n, **ranges):
-    """n random poses whose servo angles exist (unreachable draws dropped,
-    as test::random_pose users do in C++)."""
+def reachable_poses(rng, n, model=None, **ranges):
+    """n random poses whose servo angles and blade pitches exist (unreachable
+    draws dropped, as test::random_pose users do in C++)."""
     out = np.zeros((0, 3))
     while len(out) < n:
         x = random_poses(rng, n, **ranges)
-        _, ok = sp.servo_angles(x, errors="mask")
-        out = np.vstack([out, x[ok]])
+        _, ok = sp.servo_angles(x, model=model, errors="mask")
+        _, ok2 = sp.blade_pitch(x, 0.0, model=model, errors="mask")
+        out = np.vstack([out, x[ok & ok2]])
     return out[:n]
 
 
-def random_states(rng, n):
-    """Random (q, qd, qdd) as in test_dynamics.cpp."""
-    q = np.column_stack([rng.uniform(-0.3, 0.3, (n, 3)), rng.uniform(0, 2 * np.pi, n)])
-    qd = np.column_stack([rng.uniform(-6, 6, (n, 3)), rng.uniform(10, 20, n)])
-    qdd = np.column_stack([rng.uniform(-80, 80, (n, 3)), rng.uniform(-20, 20, n)])
-    return q, qd, qdd
+def random_states(rng, n, model=None, spread=0.3):
+    """Random states (the keyword arguments of inverse_dynamics) as in
+    test_dynamics.cpp: servo angles consistent with a reachable pose (so that
+    4-servo plates close), random servo rates and accelerations of the first
+    servos with the last following the plate for 4 servos."""
+    m = sp.Model() if model is None else model if isinstance(model, sp.Model) else sp.Model(model)
+    pose = reachable_poses(rng, n, model=m, h=spread * 0.02, a=spread, b=spread)
+    phi = sp.servo_angles(pose, model=m)
+    x_dot = rng.uniform(-1, 1, (n, 3)) * [0.05, 5, 5]
+    x_ddot = rng.uniform(-1, 1, (n, 3)) * [2, 200, 200]
+    J = sp.servo_jacobian(pose, model=m)
+    phi_dot = np.einsum("nij,nj->ni", J, x_dot)
+    phi_ddot = np.einsum("nij,nj->ni", J, x_ddot) + sp.servo_bias(pose, x_dot, model=m)
+    return {"phi": phi, "phi_dot": phi_dot, "phi_ddot": phi_ddot, "azimuth": rng.uniform(0, 2 * np.pi, n),
+            "azimuth_rate": rng.uniform(10, 20, n), "azimuth_accel": rng.uniform(-20, 20, n)}
 
 
 def heavy_params():
     """Table 1 with every optional mass switched on (test_dynamics.cpp)."""
     p = sp.Params.table1()
-    p.mass.lower_rod_mass = 4e-3
-    p.mass.upper_rod_mass = 3e-3
-    p.mass.blade_mass = 0.12
-    p.mass.blade_com_z = 0.25
+    for s in p.servos:
+        s.rod_mass = 4e-3
+    b = p.rotor.blade
+    b.link_mass = 3e-3
+    b.blade_mass = 0.12
+    b.blade_com = [0.0, 0.0, 0.25]
     return p
+
+
+def gentle_scenario(dt=1e-3):
+    """The paper's example at half its servo amplitudes: a motion every
+    template follows (the full one takes a 4-servo plate out of reach)."""
+    sc = sp.Scenario.paper()
+    for s in sc.servos:
+        for w in s.terms:
+            w.amplitude *= 0.5
+    sc.dt = dt
+    return sc
 
 
 @pytest.fixture(scope="session")
 def paper_run():
-    """The paper's example, both variants, and its inertia-only twin."""
+    """The paper's example, both closures, and its inertia-only twin."""
     sc = sp.Scenario.paper()
     zero = sp.Scenario.paper()
     zero.moment_amplitude = 0.0

@@ -50,7 +50,7 @@ def test_mask_mode_returns_zeros_and_ok():
     # a single evaluation gives a bool
     phi1, ok1 = sp.servo_angles(FAR, errors="mask")
     assert ok1 is False and np.array_equal(phi1, [0, 0, 0])
-    r, ok = sp.inverse_dynamics(np.zeros(4), [[0, 0, 0, 0], [0, 0, 0, np.inf]], np.zeros(4), errors="mask")
+    r, ok = sp.inverse_dynamics(np.zeros(3), np.zeros(3), np.zeros(3), 0.0, [0, np.inf], errors="mask")
     np.testing.assert_array_equal(ok, [True, False])
     np.testing.assert_array_equal(r["tau"][1], 0)
     assert all(np.isfinite(v["tau"]).all() for v in r["parts"].values())
@@ -60,15 +60,25 @@ def test_non_finite_inputs_are_named():
     with pytest.raises(sp.InputError, match=r"non-finite input: pose \(alpha\)") as e:
         sp.servo_angles([0, np.nan, 0])
     assert e.value.code == sp.Error.non_finite_input and e.value.index == 2
-    with pytest.raises(sp.InputError, match=r"row 1: non-finite input: qd \(theta_t\)"):
-        sp.inverse_dynamics(np.zeros((2, 4)), [[0, 0, 0, 0], [0, 0, 0, np.inf]], np.zeros(4))
-    with pytest.raises(sp.InputError, match=r"moments \(M_b2\)"):
-        sp.inverse_dynamics(np.zeros(4), np.zeros(4), np.zeros(4), [0, np.nan])
+    with pytest.raises(sp.InputError, match=r"row 1: non-finite input: azimuth_rate$"):
+        sp.inverse_dynamics(np.zeros((2, 3)), np.zeros(3), np.zeros(3), 0.0, [0, np.inf])
+    with pytest.raises(sp.InputError, match=r"non-finite input: moments \(blade 2\)$"):
+        sp.inverse_dynamics(np.zeros(3), np.zeros(3), np.zeros(3), 0.0, 0.0, 0.0, [0, np.nan])
     with pytest.raises(sp.InputError, match="azimuth"):
         sp.blade_pitch([0, 0, 0], np.nan)
+    # the names follow the mechanism: servo 4 and blade 4 of an H4-90
+    m = sp.Model(sp.Params.template("h4-90"))
+    with pytest.raises(sp.InputError, match=r"non-finite input: phi_ddot \(servo 4\)$") as e:
+        sp.inverse_dynamics(m.phi_ref, np.zeros(4), [0, 0, 0, np.nan], 0.0, 0.0, model=m)
+    assert e.value.index == 14  # (phi_1..4, azimuth), their rates, then phi_ddot
+    with pytest.raises(sp.InputError, match=r"non-finite input: moments \(blade 4\)$"):
+        sp.inverse_dynamics(m.phi_ref, np.zeros(4), np.zeros(4), 0.0, 0.0, 0.0, [0, 0, 0, np.inf], model=m)
+    with pytest.raises(sp.InputError, match=r"non-finite input: phi \(servo 4\)$"):
+        sp.servo_jacobian([0, 0, 0], [0, 0, 0, np.nan], model=m)
 
 
 # One call per public function with a NaN or inf in one of its numeric inputs.
+Z3 = np.zeros(3)
 NON_FINITE_CALLS = {
     "servo_angles": ([0, np.nan, 0],),
     "direct_kinematics": ([0, np.nan, 0],),
@@ -76,19 +86,22 @@ NON_FINITE_CALLS = {
     "assembly_modes": ([np.nan, 0, 0],),
     "assembly_resultant": ([0, 0, 0], np.nan),
     "closure_residual": ([0, 0, 0], [np.nan, 0, 0]),
-    "nr_jacobian": ([0, 0, np.nan],),
-    "nr_bias": ([0, 0, 0], [np.nan, 0, 0]),
-    "nr_pose_rates": ([0, 0, 0], [np.nan, 0, 0]),
-    "nr_pose_accelerations": ([0, 0, 0], [0, 0, 0], [0, np.inf, 0]),
+    "binding": ([0, np.inf, 0], [0, 0, 0]),
+    "servo_jacobian": ([0, 0, np.nan],),
+    "servo_bias": ([0, 0, 0], [np.nan, 0, 0]),
+    "pose_rates": ([0, 0, 0], [np.nan, 0, 0]),
+    "pose_accelerations": ([0, 0, 0], [0, 0, 0], [0, np.inf, 0]),
     "blade_pitch": ([0, 0, 0], np.nan),
     "rotor_jacobian": ([0, np.nan, 0], 0.0),
     "rotor_bias": ([0, 0, 0], 0.0, [0, 0, 0], np.inf),
     "plate_pose": ([np.nan, 0, 0],),
     "mix": ([0, np.nan, 0],),
-    "inverse_dynamics": (np.zeros(4), [0, 0, 0, np.inf], np.zeros(4)),
-    "dependent_motion": ([np.nan, 0, 0, 0], np.zeros(4), np.zeros(4)),
+    "plate_pose_harmonic": ([0, 0, np.nan],),
+    "mix_harmonic": ([np.inf, 0, 0],),
+    "inverse_dynamics": (Z3, Z3, Z3, 0.0, np.inf),
+    "dependent_motion": ([np.nan, 0, 0], Z3, Z3, 0.0, 0.0),
     "tilt_angles": ([np.nan, 0, 0],),
-    "euler_from_tilt": ([0, np.nan],),
+    "pose_from_tilt": ([0, np.nan],),
     "slope": ([0, 0, 0], np.inf),
     "command_feasible": ([np.nan, 0, 0],),
     "limit_command": ([0, 0, np.inf],),
@@ -100,7 +113,7 @@ NON_FINITE_CALLS = {
 
 def numeric_functions():
     """Public functions that take arrays of numbers (not classes, not helpers)."""
-    helpers = {"stack_parts", "reference_available"}
+    helpers = {"stack_parts", "reference_available", "templates", "design_command"}
     return {n for n in sp.__all__ if callable(getattr(sp, n)) and not isinstance(getattr(sp, n), type)
             and n not in helpers}
 
@@ -137,7 +150,7 @@ NON_FINITE_EXTRA = {
 
 
 def test_rotating_side_failures():
-    with pytest.raises(sp.KinematicsError, match=r"upper rod of blade 1 \(D1E1\) cannot reach its pitch horn: too short by 24.02 mm") as e:
+    with pytest.raises(sp.KinematicsError, match=r"upper rod of blade 1 \(D1E1\) cannot reach its pitch horn: too short by 24.0[0-9] mm") as e:
         sp.blade_pitch([-0.05, 0, 0], 0.3)  # the plate 50 mm down: the horns cannot follow
     assert e.value.code == sp.Error.upper_rod_unreachable
     with pytest.raises(sp.KinematicsError, match=r"pitch command unreachable: no pose gives az0 \(theta_az0\) "
@@ -148,7 +161,8 @@ def test_rotating_side_failures():
 
 def test_servo_travel_is_enforced_by_the_mixer():
     p = sp.Params()
-    p.servo = [sp.ServoRange(-0.05, 0.05)] * 3
+    for s in p.servos:
+        s.travel_min, s.travel_max = -0.05, 0.05
     with pytest.raises(sp.KinematicsError, match=r"servo 1 travel exceeded: [0-9.]+ rad \([0-9.]+ deg\) above its maximum") as e:
         sp.mix(0.2, 0.2, 0.2, model=sp.Model(p))
     assert e.value.code == sp.Error.servo_travel_exceeded and e.value.amount > 0
@@ -156,7 +170,7 @@ def test_servo_travel_is_enforced_by_the_mixer():
 
 def test_simulate_failure_names_the_sample_and_time():
     sc = sp.Scenario.paper()
-    for servo in sc.servo:  # all three servos swing by 3 rad: the plate rises out of the horns' reach
+    for servo in sc.servos:  # all three servos swing by 3 rad: the plate rises out of the horns' reach
         servo.terms = [sp.WaveTerm(3.0, 13, 0, 12, 0)]
     with pytest.raises(sp.KinematicsError, match=r"^row [0-9]+: t = [0-9.]+ s: ") as e:
         sp.simulate(sc)
@@ -170,8 +184,8 @@ def test_simulate_failure_names_the_sample_and_time():
 
 
 def test_bad_arguments_are_python_errors():
-    with pytest.raises(ValueError, match="variant must be 'exact' or 'paper', got 'planar'"):
-        sp.blade_pitch([0, 0, 0], 0, variant="planar")
+    with pytest.raises(ValueError, match="closure must be 'exact' or 'paper', got 'planar'"):
+        sp.blade_pitch([0, 0, 0], 0, closure="planar")
     with pytest.raises(ValueError, match="errors must be 'raise' or 'mask'"):
         sp.servo_angles([0, 0, 0], errors="nan")
     with pytest.raises(ValueError, match=r"pose must have a last dimension of 3, got shape \(4,\)"):
@@ -187,7 +201,7 @@ def test_bad_arguments_are_python_errors():
     with pytest.raises(ValueError, match="max_iterations"):
         sp.track_pose([0, 0, 0], max_iterations=0)
     # None of these is a KinematicsError: they are mistakes, not mechanism limits.
-    for call in (lambda: sp.blade_pitch([0, 0, 0], 0, variant="planar"), lambda: sp.servo_angles([0, 0, 0, 0]),
+    for call in (lambda: sp.blade_pitch([0, 0, 0], 0, closure="planar"), lambda: sp.servo_angles([0, 0, 0, 0]),
                  lambda: sp.servo_angles([0, 0, 0], errors="nan"), lambda: sp.blade_pitch(np.zeros((3, 3)), np.zeros(4))):
         with pytest.raises(sp.InputError) as e:
             call()

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import swashplate as sp
-from conftest import d4
+from conftest import TEMPLATES, d4
 
 DEG = math.pi / 180
 SWASH = os.environ.get("SWASHPLATE_SWASH")
@@ -54,15 +54,18 @@ def test_option_defaults_are_the_librarys():
     w, c = sp.WorkspaceOptions(), sp.CompareOptions()
     g = sp.SizingGrid()
     assert (w.collective_max, w.collective_steps, w.directions) == (12 * DEG, 9, 72)
-    assert (w.search_max, w.scan_step, w.tolerance, w.variant) == (90 * DEG, 0.25 * DEG, 1e-10, "exact")
+    assert (w.search_max, w.scan_step, w.tolerance, w.closure) == (90 * DEG, 0.25 * DEG, 1e-10, "exact")
     assert (c.collective_max, c.collective_steps, c.cyclic_max, c.cyclic_steps, c.directions) == (
         12 * DEG, 9, 10 * DEG, 11, 24)
     assert (g.rpm_min, g.rpm_max, g.rpm_steps, g.azimuths, g.blade_moment_max, g.threads) == (1000, 2000, 3, 24, 0.6, 2)
-    o = sp.WorkspaceOptions(directions=36, variant="paper")
-    assert o.directions == 36 and o.variant == "paper" and o.collective_steps == 9
+    assert (g.closure, g.distribution) == ("exact", "minimum_norm")
+    o = sp.WorkspaceOptions(directions=36, closure="paper")
+    assert o.directions == 36 and o.closure == "paper" and o.collective_steps == 9
     assert "directions=36" in repr(o) and o.copy().directions == 36
-    with pytest.raises(sp.InputError, match="variant"):
-        sp.CompareOptions(variant="planar")
+    with pytest.raises(sp.InputError, match="closure must be"):
+        sp.CompareOptions(closure="planar")
+    with pytest.raises(sp.InputError, match="distribution must be 'minimum_norm' or 'first_three'"):
+        sp.SizingGrid(distribution="equal")
     with pytest.raises(TypeError):
         sp.SizingGrid(0.1)  # keywords only
 
@@ -132,9 +135,10 @@ def test_limit_command_returns_the_boundary(rng):
 
 def test_linearize_is_the_derivative_of_the_mixer():
     about = np.array([0.05, 0.08, 0.02])
+    np.testing.assert_allclose(sp.design_command(), 0, atol=1e-15)
     for at in (None, about):
         law = sp.linearize(about=at)
-        c = np.zeros(3) if at is None else about
+        c = sp.design_command() if at is None else about  # Table 1's is 0 (to 1e-16)
         np.testing.assert_allclose(law.phi_about, sp.mix(c), rtol=0, atol=1e-15)
         np.testing.assert_array_equal(law.about, c)
         h = 1e-4
@@ -145,7 +149,8 @@ def test_linearize_is_the_derivative_of_the_mixer():
         f = law.flight_coefficients
         np.testing.assert_allclose(f[:, 0], law.k.sum(axis=1), rtol=0, atol=1e-15)
         np.testing.assert_array_equal(f[:, 1:], law.k[:, 1:])
-    assert sp.linearize().L == sp.Model().L and sp.linearize(variant="paper").variant == "paper"
+    np.testing.assert_allclose(sp.linearize().arm, 0.025, rtol=1e-15)  # Table 1's rockers
+    assert sp.linearize(closure="paper").closure == "paper" and sp.linearize().servo_count == 3
 
 
 def test_linear_mix_is_the_law(rng):
@@ -156,7 +161,7 @@ def test_linear_mix_is_the_law(rng):
     np.testing.assert_allclose(sp.linear_mix(law, cmds, arm="asin"), np.arcsin(cmds @ law.k.T), rtol=0, atol=1e-15)
     np.testing.assert_allclose(sp.linear_mix(law, cmds, arm="asin_sin"), np.arcsin(np.sin(cmds) @ law.k.T),
                                rtol=0, atol=1e-15)
-    # a tip beyond the rocker
+    # an arm ball beyond the arm
     with pytest.raises(sp.KinematicsError) as e:
         sp.linear_mix(law, [0.9, 0.9, 0.9], arm="asin")
     assert e.value.code == sp.Error.lower_rod_unreachable
@@ -172,22 +177,22 @@ def test_pitch_curve_is_blade_pitch_over_a_revolution():
     psi = 2 * np.pi * np.arange(72) / 72
     np.testing.assert_array_equal(r["azimuth"], psi)
     theta = sp.blade_pitch(sp.plate_pose(cmd), psi)
-    np.testing.assert_allclose(r["theta_b1"], theta[:, 0], rtol=0, atol=1e-15)
-    np.testing.assert_allclose(r["theta_b2"], theta[:, 1], rtol=0, atol=1e-15)
+    assert r["theta_b"].shape == (72, 2)
+    np.testing.assert_allclose(r["theta_b"], theta, rtol=0, atol=1e-15)
     # the Fourier series from numpy's FFT
-    F = np.fft.rfft(r["theta_b1"]) / 72
+    F = np.fft.rfft(r["theta_b"][:, 0]) / 72
     assert r["harmonics"] == 16 and r["amplitude"].shape == (17,)
     assert r["collective"] == pytest.approx(F[0].real, abs=1e-15)
     assert r["cyclic_cos"] == pytest.approx(2 * F[1].real, abs=1e-15)
     assert r["cyclic_sin"] == pytest.approx(-2 * F[1].imag, abs=1e-15)
     np.testing.assert_allclose(r["amplitude"][1:], 2 * np.abs(F[1:17]), rtol=0, atol=1e-15)
     assert r["higher_rms"] == pytest.approx(math.sqrt(np.sum(r["amplitude"][2:] ** 2) / 2), abs=1e-16)
-    assert (r["min"], r["max"]) == (r["theta_b1"].min(), r["theta_b1"].max())
+    assert (r["min"], r["max"]) == (r["theta_b"][:, 0].min(), r["theta_b"][:, 0].max())
     # a pose directly, and the paper closure
     x = sp.plate_pose(cmd)
-    np.testing.assert_array_equal(sp.pitch_curve(pose=x)["theta_b1"], r["theta_b1"])
-    np.testing.assert_allclose(sp.pitch_curve(pose=x, closure="paper")["theta_b1"],
-                               sp.blade_pitch(x, psi, variant="paper")[:, 0], rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(sp.pitch_curve(pose=x)["theta_b"], r["theta_b"])
+    np.testing.assert_allclose(sp.pitch_curve(pose=x, closure="paper")["theta_b"],
+                               sp.blade_pitch(x, psi, closure="paper"), rtol=0, atol=1e-15)
     with pytest.raises(sp.InputError, match="not both"):
         sp.pitch_curve(cmd, pose=x)
     with pytest.raises(sp.InputError, match="samples"):
@@ -213,7 +218,7 @@ def test_pitch_curve_matches_swash():
               "max"):
         assert r[k] == j["harmonics"][k], k
     np.testing.assert_array_equal(r["amplitude"], j["harmonics"]["amplitude"])
-    np.testing.assert_array_equal(r["theta_b1"], [s["theta_b1"] for s in j["samples"]])
+    np.testing.assert_array_equal(r["theta_b"][:, 0], [s["theta_b1"] for s in j["samples"]])
 
 
 # ---------------------------------------------------------------- workspace
@@ -291,10 +296,12 @@ def test_sizing_torques_are_inverse_dynamics(rng):
     loads = rng.uniform(-0.6, 0.6, (20, 2))
     rate, accel = rng.uniform(-5, 5, (20, 3)), rng.uniform(-500, 500, (20, 3))
     tau = sp.sizing_torques(cmd, rpm, az, loads, rate, accel)
-    q = np.column_stack([sp.mix(cmd), az])
-    qd = np.column_stack([rate, rpm * 2 * np.pi / 60])
-    qdd = np.column_stack([accel, np.zeros(20)])
-    np.testing.assert_allclose(tau, sp.inverse_dynamics(q, qd, qdd, loads)["tau"], rtol=1e-12, atol=1e-15)
+    ref = sp.inverse_dynamics(sp.mix(cmd), rate, accel, az, rpm * 2 * np.pi / 60, 0.0, loads)["tau"]
+    np.testing.assert_allclose(tau, ref, rtol=1e-12, atol=1e-15)
+    # without loads and servo motion: the defaults are zero
+    np.testing.assert_allclose(sp.sizing_torques(cmd, rpm, az),
+                               sp.inverse_dynamics(sp.mix(cmd), 0 * rate, 0 * accel, az, rpm * 2 * np.pi / 60)["tau"],
+                               rtol=1e-12, atol=1e-15)
 
 
 def test_size_servos_is_the_worst_over_the_grid():
@@ -391,6 +398,73 @@ def test_compare_mixers_matches_swash_and_flight_report(report):
         np.testing.assert_allclose(w, rc[law]["worst_command_deg"], rtol=0, atol=5e-3)
 
 
+# ---------------------------------------------------------------- any mechanism
+
+@pytest.mark.parametrize("name", TEMPLATES)
+def test_flight_api_on_any_mechanism(rng, name):
+    """The flight functions on every template: arrays of n servos and n_b
+    blades, the linear law the derivative of the mixer at the design command,
+    the limiter's output feasible, the pitch curve every blade's pitch."""
+    m = sp.Model(sp.Params.template(name))
+    n, nb = m.servo_count, m.blades
+    d = sp.design_command(model=m)
+    f = sp.command_feasible(d + [0.05, 0.08, 0.02], details=True, model=m)
+    assert f["feasible"] and f["phi"].shape == (n,)
+    np.testing.assert_array_equal(f["phi"], sp.mix(d + [0.05, 0.08, 0.02], model=m))
+    r = sp.limit_command(d + [0.2, 1.2, -0.6], model=m)
+    assert r["limited"] and sp.command_feasible(r["command"], model=m) and r["servo"].shape == (n,)
+    law = sp.linearize(model=m)
+    np.testing.assert_array_equal(law.about, d)
+    np.testing.assert_allclose(law.phi_about, m.phi_ref, rtol=0, atol=1e-14)
+    assert law.k.shape == (n, 3) and law.arm.shape == (n,) and law.servo_count == n
+    for j in range(3):
+        fd = d4(lambda e: sp.mix(d + e * np.eye(3)[j], model=m), 0.0, 1e-4)
+        np.testing.assert_allclose(law.k[:, j], fd, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(sp.linear_mix(law, d), m.phi_ref, rtol=0, atol=1e-14)
+    c = sp.pitch_curve(d + [0.1, 0.15, 0.05], samples=36, model=m)
+    assert c["theta_b"].shape == (36, nb)
+    np.testing.assert_allclose(c["theta_b"], sp.blade_pitch(sp.plate_pose(d + [0.1, 0.15, 0.05], model=m),
+                                                            c["azimuth"], model=m), rtol=0, atol=1e-15)
+    g = sp.SizingGrid(collective_steps=1, cyclic_steps=2, directions=2, rpm_steps=1, azimuths=3, moment_steps=2)
+    z = sp.size_servos(g, model=m)
+    assert z["torque"].shape == (n,) and z["state"]["loads"].shape == (n, nb) and z["state"]["phi"].shape == (n, n)
+    s = z["state"]
+    again = sp.sizing_torques(s["command"], s["rpm"], s["azimuth"], s["loads"], s["servo_rate"], s["servo_accel"],
+                              model=m)
+    np.testing.assert_allclose(np.diag(again), z["torque"], rtol=1e-12)
+    cmp = sp.compare_mixers(sp.CompareOptions(collective_steps=1, cyclic_steps=3, directions=4), model=m)
+    np.testing.assert_array_equal(cmp["law"].k, law.k)
+    rows = cmp["rows"]
+    assert rows["linear"]["phi"].shape == (1, 3, 4, n) and cmp["servo_travel"].shape == (n, 2)
+    assert np.abs(rows["exact"]["binding"]).max() < 1e-12
+    np.testing.assert_allclose(rows["linear"]["binding"],
+                               sp.binding(rows["linear"]["pose"], rows["linear"]["phi"], model=m), rtol=0, atol=1e-15)
+    if n == 4:  # the linear law's four angles are not a pose's: the plate binds
+        assert cmp["summary"]["linear"]["binding_max"] > 1e-7
+    else:
+        assert cmp["summary"]["linear"]["binding_max"] < 1e-12
+
+
+def test_four_servo_sizing_distributions(rng):
+    """first_three: servos 1-3 carry the load alone (tau_4 = 0) and still
+    balance the pose force (J^T tau = -Q_x, as the least-norm torques do)."""
+    m = sp.Model(sp.Params.template("h4-45"))
+    cmd = rng.uniform(-0.1, 0.1, (10, 3))
+    rpm, az = rng.uniform(1000, 2000, 10), rng.uniform(0, 2 * np.pi, 10)
+    loads = rng.uniform(-0.6, 0.6, (10, 2))
+    a = sp.sizing_torques(cmd, rpm, az, loads, model=m)
+    b = sp.sizing_torques(cmd, rpm, az, loads, distribution="first_three", model=m)
+    np.testing.assert_array_equal(b[:, 3], 0)
+    phi, pose = sp.mix(cmd, model=m, return_pose=True)
+    J = sp.servo_jacobian(pose, phi, model=m)
+    r = sp.inverse_dynamics(phi, np.zeros(4), np.zeros(4), az, rpm * 2 * np.pi / 60, 0.0, loads, model=m)
+    np.testing.assert_allclose(a, r["tau"], rtol=1e-12, atol=1e-15)
+    for tau in (a, b):
+        np.testing.assert_allclose(np.einsum("nij,ni->nj", J, tau), -r["pose_force"], rtol=0,
+                                   atol=1e-12 * np.abs(r["pose_force"]).max())
+    assert np.abs(a - b).max() > 1e-3
+
+
 # ---------------------------------------------------------------- plots
 
 @pytest.fixture
@@ -420,7 +494,8 @@ def _drawn(fig, tmp_path, name):
 def test_plots_are_computed_through_the_bindings(no_cli, tmp_path):
     fp = no_cli
     p = sp.Params()
-    p.servo = [sp.ServoRange(-0.9, 0.9)] * 3
+    for s in p.servos:
+        s.travel_min, s.travel_max = -0.9, 0.9
     fig = _drawn(fp.workspace(options=sp.WorkspaceOptions(**SMALL_WS), model=p), tmp_path, "ws.png")
     assert len(fig.axes) == 2 and "\u00b151.57" in fig._suptitle.get_text()  # the model's travel, 0.9 rad
     fig = _drawn(fp.compare_mixers(options=sp.CompareOptions(**SMALL_CMP)), tmp_path, "cmp.png")

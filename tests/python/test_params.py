@@ -1,115 +1,199 @@
-"""Params and Model: Table 1 defaults, in-place edits, validate(), ParamsError."""
+"""Params and Model: Table 1 in the general form, the templates, in-place
+edits, validate() and plausibility(), ParamsError, parameter files (TOML
+round trip of every template, errors naming file:line:column: key)."""
 
 import copy
+import math
 import re
 
 import numpy as np
 import pytest
 
 import swashplate as sp
+from conftest import TEMPLATES
+
+C30 = math.sqrt(3) / 2
 
 
 def test_table1_values_in_si():
+    # docs/model.md "Table 1": every value of the general form, typed again here.
     p = sp.Params.table1()
-    g = p.geometry
-    assert (g.L, g.r, g.H, g.l_BC, g.H_R, g.L_R, g.r_R, g.l_ED) == pytest.approx(
-        (25e-3, 44.5e-3, 60e-3, 60e-3, 60e-3, 30e-3, 30e-3, 60e-3), rel=1e-15)
-    m = p.mass
-    assert [r.mass for r in m.rocker] == pytest.approx([1.776e-3, 1.702e-3, 1.702e-3])
-    assert [r.com for r in m.rocker] == pytest.approx([12.02e-3, 11.73e-3, 11.73e-3])
-    assert m.rocker[0].inertia_z == pytest.approx(1.776e-3 * 25e-3**2 / 12)
-    assert m.plate_mass == pytest.approx(58.53e-3)
-    assert (m.plate_inertia.xx, m.plate_inertia.yy, m.plate_inertia.zz) == pytest.approx((13.403e-6, 26.591e-6, 13.403e-6))
-    assert m.ring_mass == pytest.approx(52.32e-3)
-    assert m.grip_mass == pytest.approx(85.56e-3)
-    assert (m.grip_com_x, m.grip_com_z) == pytest.approx((1.68e-3, 54.74e-3))
-    assert m.blade_mass == 0 and m.lower_rod_mass == 0 and m.upper_rod_mass == 0
-    assert m.blade_inertia.xx == pytest.approx(793.943e-6)
-    assert p.gravity == 9.81
-    assert [(s.min, s.max) for s in p.servo] == [(-np.pi / 3, np.pi / 3)] * 3
-    assert p.validate() == []
-    # Params() is Table 1 too.
-    assert repr(sp.Params()) == repr(p)
+    assert p.gravity == 9.81 and p.servo_count == 3 and p.has_mass_data
+    assert (p.plate.height, p.plate.guide_azimuth, p.plate.mass) == (0.06, 0.0, pytest.approx(58.53e-3))
+    np.testing.assert_allclose(p.plate.inertia, [13.403e-6, 26.591e-6, 13.403e-6], rtol=1e-15)
+    r, L = 44.5e-3, 25e-3
+    balls = [[r, 0, 0], [-r / 2, 0, r * C30], [-r / 2, 0, -r * C30]]
+    for i, s in enumerate(p.servos):
+        np.testing.assert_allclose(s.ball, balls[i], rtol=1e-15, atol=1e-18)
+        np.testing.assert_allclose(s.pivot, np.array(balls[i]) + [L, 0, 0], rtol=1e-14, atol=1e-18)
+        np.testing.assert_array_equal(s.axis, [0, 0, -1])
+        np.testing.assert_array_equal(s.arm, [-L, 0, 0])
+        assert s.rod == 0.06 and (s.travel_min, s.travel_max) == (-math.pi / 3, math.pi / 3)
+        assert s.rod_mass == 0
+    assert [s.mass for s in p.servos] == pytest.approx([1.776e-3, 1.702e-3, 1.702e-3])
+    assert [s.com[0] for s in p.servos] == pytest.approx([-12.02e-3, -11.73e-3, -11.73e-3])
+    assert p.servos[0].inertia == pytest.approx(1.776e-3 * L**2 / 12)
+    assert [s.azimuth for s in p.servos] == pytest.approx([0, -2 * math.pi / 3, 2 * math.pi / 3])  # Z0 to the right
+    rt = p.rotor
+    assert (rt.blades, rt.hub_height, rt.ring_yaw, rt.ring_mass) == (2, 0.06, "relative", pytest.approx(52.32e-3))
+    np.testing.assert_allclose(rt.ring_inertia, [9.462e-6, 19.117e-6, 9.793e-6], rtol=1e-15)
+    b = rt.blade
+    np.testing.assert_array_equal(b.feathering_axis, [0, 0, 1])
+    np.testing.assert_array_equal(b.horn, [0.03, 0, 0])
+    np.testing.assert_array_equal(b.ring_ball, [0.03, 0, 0])
+    assert (b.link, b.link_mass, b.grip_mass, b.blade_mass) == (0.06, 0, pytest.approx(85.56e-3), 0)
+    np.testing.assert_allclose(b.grip_com, [1.68e-3, 0, 54.74e-3], rtol=1e-15)
+    np.testing.assert_allclose(b.grip_inertia, [23.282e-6, 26.780e-6, 6.316e-6], rtol=1e-15)
+    np.testing.assert_allclose(b.blade_inertia, [793.943e-6, 794.929e-6, 1.048e-6], rtol=1e-15)
+    assert p.validate() == [] and p.plausibility() == []
+    # Params() is Table 1 too, and so is the template table1.
+    assert sp.Params().to_toml() == p.to_toml() == sp.Params.template("table1").to_toml()
+
+
+def test_templates_are_listed_and_built():
+    t = sp.templates()
+    assert [x["name"] for x in t] == list(TEMPLATES) and TEMPLATES[0] == "table1"
+    assert {"h3-120", "h3-135", "h3-140", "h3-90", "h4-90", "h4-45"} <= set(TEMPLATES)
+    for x in t:
+        assert set(x) == {"name", "summary", "stack_names"} and x["summary"] and x["stack_names"]
+        p = sp.Params.template(x["name"])
+        assert p.validate() == [] and p.plausibility() == [], x["name"]
+        m = sp.Model(p)
+        assert m.servo_count == p.servo_count == len(p.servos) and m.blades == p.rotor.blades
+        # the layout the name says: the servo azimuths (deg) in the summary's layout
+        if x["name"].startswith("h4"):
+            assert p.servo_count == 4
+    assert "ArduPilot" in t[1]["stack_names"]
+    az = sorted(round(math.degrees(s.azimuth)) for s in sp.Params.template("h4-90").servos)
+    assert az == [-90, 0, 90, 180]
+    with pytest.raises(sp.InputError, match="no mechanism template 'h5-72' \\(templates: table1, h3-120"):
+        sp.Params.template("h5-72")
 
 
 def test_nested_fields_edit_in_place():
     p = sp.Params()
-    p.geometry.L = 0.03
-    p.mass.rocker[1].mass = 2e-3
-    p.mass.plate_inertia.yy = 3e-5
-    p.servo[2].max = 0.5
-    assert p.geometry.L == 0.03
-    assert p.mass.rocker[1].mass == 2e-3
-    assert p.mass.plate_inertia.yy == 3e-5
-    assert p.servo[2].max == 0.5
-    # A reference outlives a temporary owner expression.
-    r = sp.Params().mass.rocker[0]
+    p.plate.height = 0.07
+    p.servos[1].mass = 2e-3
+    p.plate.inertia[1] = 3e-5  # a writable view of p's storage
+    p.servos[2].travel_max = 0.5
+    p.servos[0].pivot[0] += 1e-3
+    p.rotor.blade.horn = (0.031, 0, 0)
+    p.rotor.ring_yaw = "driver"
+    assert p.plate.height == 0.07 and p.servos[1].mass == 2e-3 and p.plate.inertia[1] == 3e-5
+    assert p.servos[2].travel_max == 0.5 and p.servos[0].pivot[0] == pytest.approx(0.0705, abs=1e-16)
+    assert p.rotor.blade.horn[0] == 0.031 and p.rotor.ring_yaw == "driver"
+    # a reference outlives a temporary owner expression
+    r = sp.Params().servos[0]
     assert r.mass == pytest.approx(1.776e-3)
+    v = sp.Params().rotor.blade.grip_com
+    assert v[2] == pytest.approx(54.74e-3)
+    with pytest.raises(sp.InputError, match="ring_yaw must be 'relative' or 'driver', got 'free'"):
+        p.rotor.ring_yaw = "free"
+    with pytest.raises(sp.InputError, match="horn needs 3 numbers"):
+        p.rotor.blade.horn = [1, 2]
 
 
-def test_array_fields_assign_from_sequences():
+def test_servo_lists_assign_from_sequences():
     p = sp.Params()
-    p.servo = [sp.ServoRange(-0.5, 0.6)] * 3
-    assert [(s.min, s.max) for s in p.servo] == [(-0.5, 0.6)] * 3
-    p.mass.rocker = [sp.RockerMass(1e-3, 1e-2, 1e-8)] * 3
-    assert p.mass.rocker[2].com == 1e-2
-    with pytest.raises(ValueError, match="needs 3 items"):
-        p.servo = [sp.ServoRange()]
+    q = sp.Params.template("h4-90")
+    p.servos = q.servos
+    assert p.servo_count == 4 and p.servos[3].ball[0] == q.servos[3].ball[0]
+    p.servos = p.servos[:3]
+    assert p.servo_count == 3
+    four = sp.Servo(pivot=(0.07, 0, 0), axis=(0, 0, -1), arm=(-0.025, 0, 0), ball=(0.045, 0, 0), rod=0.06,
+                    travel_min=-1, travel_max=1)
+    assert four.rod == 0.06 and four.azimuth == 0 and "Servo(pivot=[0.07, 0, 0]" in repr(four)
+    p.servos = p.servos + [four]
+    assert p.servo_count == 4 and p.servos[3].travel_max == 1
+    for bad in ([], p.servos[:2], p.servos + [four]):
+        with pytest.raises(sp.InputError, match="servos needs 3 to 4 items"):
+            p.servos = bad
+    assert p.servo_count == 4
+
+
+def test_parts_have_keyword_constructors():
+    b = sp.Blade(feathering_axis=(0, 0, 1), horn=(0.02, 0, 0.01), ring_ball=(0.02, 0, 0.01), link=0.07)
+    r = sp.Rotor(blades=3, hub_height=0.07, ring_yaw="driver", driver_azimuth=0.5, blade=b)
+    assert r.blades == 3 and r.ring_yaw == "driver" and r.blade.link == 0.07 and r.blade.horn[2] == 0.01
+    assert sp.Rotor().blade.link == 0 and sp.Plate(height=0.05).height == 0.05
+    np.testing.assert_array_equal(sp.Plate(inertia=[1, 2, 3]).inertia, [1, 2, 3])
+    p = sp.Params()
+    p.rotor = r
+    assert p.rotor.blades == 3 and p.rotor.driver_azimuth == 0.5
 
 
 def test_copies_are_independent():
     p = sp.Params()
     for q in (p.copy(), copy.copy(p), copy.deepcopy(p)):
-        q.geometry.r = 0.05
-        q.mass.rocker[0].mass = 1.0
-        assert p.geometry.r == 44.5e-3
-        assert p.mass.rocker[0].mass == pytest.approx(1.776e-3)
+        q.plate.height = 0.05
+        q.servos[0].mass = 1.0
+        q.rotor.blade.horn[0] = 0.04
+        assert p.plate.height == 0.06
+        assert p.servos[0].mass == pytest.approx(1.776e-3) and p.rotor.blade.horn[0] == 0.03
 
 
-def test_validate_names_fields():
+def test_validate_names_keys():
     p = sp.Params()
-    p.geometry.l_BC = 0.07
-    p.mass.plate_inertia.yy = 1.0  # breaks the triangle inequality
-    p.servo[1].min = 0.1
-    p.mass.grip_mass = -1
-    fields = [f for f, _ in p.validate()]
-    assert "geometry.l_BC" in fields
-    assert "mass.plate_inertia.yy" in fields
-    assert "servo2" in fields
-    assert "mass.grip_mass" in fields
-    for f, msg in p.validate():
-        assert isinstance(f, str) and isinstance(msg, str) and msg
+    p.servos[1].rod = 0.2  # cannot reach at the design pose
+    p.plate.inertia[1] = 1.0  # breaks the triangle inequality
+    p.rotor.blade.grip_mass = -1
+    msgs = dict(p.validate())
+    assert set(msgs) == {"servo[2].rod", "plate.inertia[1]", "rotor.blade.grip_mass"}, msgs
+    assert msgs["servo[2].rod"] == "servo 2: the pushrod is too long by 110 mm to reach at the design pose"
+    assert msgs["rotor.blade.grip_mass"] == "grip_mass must not be negative, got -1 kg"
+    q = sp.Params()
+    q.servos[0].axis = [0, 0, 2]
+    assert q.validate() == [("servo[1].axis", "servo 1: axis must be a unit vector, its length is 2")]
+    q = sp.Params()
+    q.servos[2].travel_min = 0.1  # excludes phi_ref
+    assert q.validate() == [
+        ("servo[3].travel", "servo 3: travel must contain the reference angle phi_ref = 0 rad (0 deg) strictly inside")]
+
+
+def test_plausibility_warns_about_units():
+    p = sp.Params()
+    p.plate.mass = 58.53  # grams typed as kilograms
+    assert p.validate() == []
+    assert p.plausibility() == [("plate.mass", "mass = 58.53 kg: heavier than 10 kg (grams typed as kilograms?)")]
+    text = p.to_toml()
+    assert sp.Params.from_toml(text).plate.mass == 58.53
+    with pytest.raises(sp.ParamsError, match=r"plate.mass: mass = 58.53 kg: heavier than 10 kg"):
+        sp.Params.from_toml(text, strict=True)
 
 
 def test_model_rejects_invalid_params():
     p = sp.Params()
-    p.geometry.H = -1
+    p.plate.height = -1
     with pytest.raises(sp.ParamsError) as e:
         sp.Model(p)
-    assert isinstance(e.value, ValueError)
-    assert ("geometry.H", "must be positive, got -1") in e.value.issues
-    assert "geometry.H" in str(e.value)
+    assert isinstance(e.value, ValueError) and isinstance(e.value, sp.InputError)
+    assert ("plate.height", "height must be positive, got -1 m") in e.value.issues
+    assert "plate.height" in str(e.value)
 
 
-def test_model_exposes_geometry():
+def test_model_exposes_its_constants():
     m = sp.Model()
-    assert (m.L, m.r, m.H, m.l_BC, m.H_R, m.L_R, m.r_R, m.l_ED, m.gravity) == pytest.approx(
-        (25e-3, 44.5e-3, 60e-3, 60e-3, 60e-3, 30e-3, 30e-3, 60e-3, 9.81))
-    c30 = np.sqrt(3) / 2
-    B = np.array([[0.0445, 0, 0], [-0.02225, 0, 0.0445 * c30], [-0.02225, 0, -0.0445 * c30]])
-    np.testing.assert_allclose(m.plate_balls, B, rtol=1e-15, atol=1e-18)
-    np.testing.assert_allclose(m.pivots, B + [0.025, 0, 0], rtol=1e-15, atol=1e-18)
-    np.testing.assert_array_equal(m.servo_min, [-np.pi / 3] * 3)
+    assert (m.servo_count, m.blades, m.gravity, m.has_mass_data, m.closures) == (3, 2, 9.81, True, ("exact", "paper"))
+    np.testing.assert_allclose(m.phi_ref, 0, atol=1e-15)
+    np.testing.assert_array_equal(m.servo_min, [-math.pi / 3] * 3)
+    np.testing.assert_array_equal(m.servo_max, [math.pi / 3] * 3)
+    h = sp.Model(sp.Params.template("h4-90"))
+    assert (h.servo_count, h.blades, h.closures) == (4, 4, ("exact",)) and h.phi_ref.shape == (4,)
+    # phi_ref are the servo angles at the design pose
+    np.testing.assert_array_equal(h.phi_ref, sp.servo_angles([0, 0, 0], model=h))
     # The model keeps its own copy of the parameters.
     p = sp.Params()
     m2 = sp.Model(p)
-    p.geometry.L = 1.0
-    assert m2.L == 25e-3 and m2.params.geometry.L == 25e-3
+    p.plate.height = 1.0
+    assert m2.params.plate.height == 0.06
+    assert repr(h) == "<swashplate.Model 4 servos at 90, -90, 180, 0 deg, 4 blades, relative ring>"
 
 
 def test_model_argument_changes_results():
     p = sp.Params()
-    p.geometry.L = 30e-3  # a longer rocker needs smaller angles for the same pose
+    for s in p.servos:
+        s.arm = [-0.03, 0, 0]  # a longer arm needs smaller angles for the same pose
+        s.pivot[0] = s.ball[0] + 0.03
     pose = [2e-3, 0.05, -0.04]
     a = sp.servo_angles(pose)
     b = sp.servo_angles(pose, model=sp.Model(p))
@@ -121,8 +205,10 @@ def test_model_argument_changes_results():
         sp.servo_angles(pose, model="table1")
 
 
-POSE, PHI, Q = [2e-3, 0.05, -0.04], [0.05, -0.02, 0.03], [0.05, -0.02, 0.03, 0.4]
-CMD = [0.05, 0.06, 0.04]
+POSE, PHI, CMD = [2e-3, 0.05, -0.04], [0.05, -0.02, 0.03], [0.05, 0.06, 0.04]
+STATE = ([0.05, -0.02, 0.03], [1, 1, 1], [1, 1, 1], 0.4, 15.0)
+SHORT = sp.Scenario.paper()
+SHORT.t_end = 0.05
 # One call of every function that takes model= (positional arguments, keywords).
 MODEL_CALLS = {
     "servo_angles": ((POSE,), {}),
@@ -131,18 +217,25 @@ MODEL_CALLS = {
     "assembly_modes": ((PHI,), {}),
     "assembly_resultant": ((PHI, 0.01), {}),
     "closure_residual": ((POSE, PHI), {}),
-    "nr_jacobian": ((POSE,), {}),
-    "nr_bias": ((POSE, [0.1, 0.1, 0.1]), {}),
-    "nr_pose_rates": ((POSE, [0.1, 0.1, 0.1]), {}),
-    "nr_pose_accelerations": ((POSE, [0.1, 0.1, 0.1], [1, 1, 1]), {}),
+    "binding": ((POSE, PHI), {}),
+    "servo_jacobian": ((POSE,), {}),
+    "servo_bias": ((POSE, [0.1, 0.1, 0.1]), {}),
+    "pose_rates": ((POSE, [0.1, 0.1, 0.1]), {}),
+    "pose_accelerations": ((POSE, [0.1, 0.1, 0.1], [1, 1, 1]), {}),
     "blade_pitch": ((POSE, 0.3), {}),
     "rotor_jacobian": ((POSE, 0.3), {}),
     "rotor_bias": ((POSE, 0.3, [0.1, 0.1, 0.1], 15.0), {}),
     "plate_pose": ((CMD,), {}),
     "mix": ((CMD,), {}),
-    "inverse_dynamics": ((Q, [1, 1, 1, 15], [1, 1, 1, 0]), {}),
-    "dependent_motion": ((Q, [1, 1, 1, 15], [1, 1, 1, 0]), {}),
-    "simulate": ((), {}),
+    "plate_pose_harmonic": ((CMD,), {}),
+    "mix_harmonic": ((CMD,), {}),
+    "design_command": ((), {}),
+    "tilt_angles": ((POSE,), {}),
+    "pose_from_tilt": (([0.05, -0.04],), {}),
+    "slope": ((POSE, 0.3), {}),
+    "inverse_dynamics": (STATE, {}),
+    "dependent_motion": (STATE, {}),
+    "simulate": ((SHORT,), {}),
     "command_feasible": ((CMD,), {"details": True}),
     "limit_command": (([0.3, 1.2, 0.1],), {}),
     "linearize": ((), {}),
@@ -173,15 +266,18 @@ def test_every_model_argument_takes_params():
     as for the Model built from it, and raises ParamsError for bad parameters."""
     assert model_functions() == set(MODEL_CALLS)
     p = sp.Params()
-    p.geometry.L = 27e-3
+    p.plate.height = 0.061
+    for s in p.servos:
+        s.rod = 0.061
     bad = sp.Params()
-    bad.geometry.l_BC = -1.0
+    bad.servos[1].rod = -1.0
     for name, (args, kw) in MODEL_CALLS.items():
         f = getattr(sp, name)
         np.testing.assert_equal(_plain(f(*args, **kw, model=p)), _plain(f(*args, **kw, model=sp.Model(p))),
                                 err_msg=name)
-        with pytest.raises(sp.ParamsError, match="l_BC"):
+        with pytest.raises(sp.ParamsError, match=r"servo\[2\]\.rod"):
             f(*args, **kw, model=bad)
+    assert sp.Scenario.paper().sample(0.1, model=p)["phi"].shape == (3,)
 
 
 def _plain(r):
@@ -193,38 +289,66 @@ def _plain(r):
     if isinstance(r, np.ndarray):
         return r.tolist()
     if isinstance(r, sp.LinearMixer):
-        return _plain({"k": r.k, "about": r.about, "phi_about": r.phi_about, "L": r.L})
+        return _plain({"k": r.k, "about": r.about, "phi_about": r.phi_about, "arm": r.arm})
     if isinstance(r, (sp.WorkspaceOptions, sp.CompareOptions, sp.SizingGrid)):
         return repr(r)
     return r
 
 
 # ---------------------------------------------------------------- parameter files
-def test_params_file_round_trip(tmp_path):
-    p = sp.Params.table1()
-    p.geometry.L = 0.027
-    p.mass.plate_mass = 0.061
-    path = tmp_path / "heli.toml"
+def _fields(p):
+    """Every value of a description, for exact comparison."""
+    out = {"gravity": p.gravity, "has_mass_data": p.has_mass_data}
+    for part, obj in (("plate", p.plate), ("rotor", p.rotor), ("blade", p.rotor.blade)):
+        for k in dir(obj):
+            v = getattr(obj, k)
+            if not k.startswith("_") and not callable(v) and k != "blade":
+                out[f"{part}.{k}"] = np.asarray(v).tolist() if isinstance(v, np.ndarray) else v
+    for i, s in enumerate(p.servos):
+        for k in dir(s):
+            v = getattr(s, k)
+            if not k.startswith("_") and not callable(v):
+                out[f"servo{i}.{k}"] = np.asarray(v).tolist() if isinstance(v, np.ndarray) else v
+    return out
+
+
+@pytest.mark.parametrize("name", TEMPLATES)
+def test_params_toml_round_trip_of_every_template(tmp_path, name):
+    p = sp.Params.template(name)
+    for comments in (True, False):
+        text = p.to_toml(comments, header="my helicopter\nsecond line")
+        assert text.startswith("# my helicopter\n# second line\n") == comments  # the header is a comment
+        q = sp.Params.from_toml(text)
+        assert _fields(q) == _fields(p)  # bit for bit
+        assert q.to_toml() == p.to_toml()
+    path = tmp_path / f"{name}.toml"
     path.write_text(p.to_toml())
-    q = sp.Params.from_file(str(path))
-    assert q.geometry.L == 0.027 and q.mass.plate_mass == 0.061
-    assert q.to_toml() == p.to_toml()
-    # the same model as swash --params would build
-    m = sp.Model(q)
-    assert m.L == 0.027
+    q = sp.Params.from_file(path)
+    assert _fields(q) == _fields(p)
+    # the same model (bit for bit) as the template's
+    np.testing.assert_array_equal(sp.mix(0.05, 0.07, 0.02, model=q), sp.mix(0.05, 0.07, 0.02, model=p))
+
+
+def test_params_files_take_unit_strings():
+    text = sp.Params.table1().to_toml(comments=False)
+    t2 = text.replace("rod = 0.06", 'rod = "60 mm"', 1).replace("mass = 0.05853", 'mass = "58.53 g"', 1)
+    t2 = t2.replace("travel = [-1.0471975511965976, 1.0471975511965976]", 'travel = ["-60 deg", "60 deg"]', 1)
+    q = sp.Params.from_toml(t2)
+    assert q.servos[0].rod == pytest.approx(0.06, rel=1e-15) and q.plate.mass == pytest.approx(0.05853, rel=1e-15)
+    assert q.servos[0].travel_max == pytest.approx(math.pi / 3, rel=1e-15)
 
 
 def test_params_file_errors_name_file_line_and_key(tmp_path):
-    text = sp.Params.table1().to_toml().replace("l_BC = 0.06", "l_BCC = 0.06")
+    text = sp.Params.table1().to_toml(comments=False).replace("rod = 0.06", "rood = 0.06", 1)
     path = tmp_path / "typo.toml"
     path.write_text(text)
-    with pytest.raises(sp.ParamsError, match=r"typo\.toml:[0-9]+:[0-9]+: geometry\.l_BCC: .*did you mean") as e:
+    line = text.split("\n").index("rood = 0.06") + 1
+    with pytest.raises(sp.ParamsError, match=rf"typo\.toml:{line}:1: servo\[1\]\.rood: unknown key 'rood' in "
+                                             r"\[\[servo\]\] 1; did you mean 'rod'\?") as e:
         sp.Params.from_file(str(path))
-    assert any(k == "geometry.l_BCC" for k, _ in e.value.issues)
-    with pytest.raises(sp.ParamsError, match="geometry"):
-        sp.Params.from_toml("[geometry]\nL = 0.025\n")  # missing keys, strict
-    partial = sp.Params.from_toml("[geometry]\nL = 0.03\n", allow_missing=True)
-    assert partial.geometry.L == 0.03 and partial.geometry.r == sp.Params.table1().geometry.r
+    assert any(k == "servo[1].rood" for k, _ in e.value.issues)
+    with pytest.raises(sp.ParamsError, match=r"missing the \[\[servo\]\] tables"):
+        sp.Params.from_toml("[plate]\nheight = 0.06\n")
     with pytest.raises(FileNotFoundError, match="missing.toml") as e:
         sp.Params.from_file(str(tmp_path / "missing.toml"))
     assert e.value.filename == str(tmp_path / "missing.toml")
@@ -234,17 +358,17 @@ def test_params_file_errors_name_file_line_and_key(tmp_path):
 
 def test_params_file_takes_any_path_like(tmp_path):
     p = sp.Params.table1()
-    p.mass.plate_mass = 0.061
+    p.plate.mass = 0.061
     path = tmp_path / "heli.toml"  # a pathlib.Path
     path.write_text(p.to_toml())
-    assert sp.Params.from_file(path).mass.plate_mass == 0.061
+    assert sp.Params.from_file(path).plate.mass == 0.061
 
     class Where:  # any os.PathLike
         def __fspath__(self):
             return str(path)
 
-    assert sp.Params.from_file(Where()).mass.plate_mass == 0.061
-    assert sp.Params.from_file(bytes(path)).mass.plate_mass == 0.061
+    assert sp.Params.from_file(Where()).plate.mass == 0.061
+    assert sp.Params.from_file(bytes(path)).plate.mass == 0.061
     with pytest.raises(TypeError):
         sp.Params.from_file(3)
     assert issubclass(sp.ParamsError, sp.InputError)

@@ -13,7 +13,7 @@ From Python, each function computes through the library's bindings and returns a
  workspace       polar plot of the largest cyclic in each direction, one curve per
                  collective, and the zero-collective limit marked with its binding
                  constraint (swashplate.cyclic_workspace);
- pitch_curve     theta_b1 and theta_b2 over one revolution with the commanded and the
+ pitch_curve     every blade's pitch over one revolution with the commanded and the
                  delivered collective and cyclic, and the harmonics of theta_b1
                  (swashplate.pitch_curve);
  servo_loads     the worst torque of each servo (N mm and kg cm) with its state, and the
@@ -28,6 +28,11 @@ Each also accepts the JSON object of the matching swash command, which is how
 (KIND: compare-mixers, workspace, pitch-curve, servo-loads; '-' reads stdin). The results
 are in SI units and radians; the axes show degrees, mm and N mm. Exit status 2 for
 unusable input or a missing matplotlib, 0 on success.
+
+Any mechanism: the functions take model= (a Model, a Params or None for Table 1), as
+the bindings do; the titles name it (a template by its name) and the closure. A
+result computed elsewhere is titled with the model= passed beside it, and a JSON
+object with its "mechanism" entry when it has one.
 """
 
 from __future__ import annotations
@@ -35,6 +40,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 
 import numpy as np
@@ -52,7 +58,7 @@ LAW_LABELS = {
     "linear_arm_horn": "linear + arm and horn correction (asin_sin)",
 }
 LAW_COLORS = {"exact": "k", "linear": "tab:red", "linear_arm": "tab:orange", "linear_arm_horn": "tab:blue"}
-SERVO_COLORS = ("tab:red", "tab:green", "tab:blue")
+SERVO_COLORS = ("tab:red", "tab:green", "tab:blue", "tab:purple")
 KINDS = ("compare-mixers", "workspace", "pitch-curve", "servo-loads")
 MOMENT_LEVELS = 5  # the servo-loads breakdown's blade-moment amplitudes 0, M/4, ..., M (as swash's)
 
@@ -89,6 +95,24 @@ def _edges(values):
         return np.array([v[0] - 0.5, v[0] + 0.5])
     mid = 0.5 * (v[1:] + v[:-1])
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
+
+
+def mechanism_text(model=None):
+    """How a title names the mechanism of model= (a Model, a Params or None):
+    "template h4-90 (...)" when its description is a template's, else its
+    servo layout and rotor ("4 servos at 90, -90, 180, 0 deg, 4 blades, driver ring")."""
+    params = _sp.Params() if model is None else model.params if isinstance(model, _sp.Model) else model
+    text = params.to_toml(False)
+    for t in _sp.templates():
+        if _sp.Params.template(t["name"]).to_toml(False) == text:
+            return "Table 1 (the paper's machine)" if t["name"] == "table1" else f"template {t['name']}"
+    return repr(params)[len("<swashplate.Params "):-1]
+
+
+def _json_mechanism(data):
+    """The mechanism a swash JSON names, if it does."""
+    m = data.get("mechanism")
+    return m if isinstance(m, str) and m else "the mechanism of the JSON"
 
 
 def _travel_text(data):
@@ -135,9 +159,9 @@ def _compare_from_json(data):
                      "cyclic_from_collective": s["cyclic_from_collective"]} for law, s in data["summary"].items()}
     opts = _sp.CompareOptions(collective_max=g["collective_max"], collective_steps=shape[0],
                               cyclic_max=g["cyclic_max"], cyclic_steps=shape[1], directions=shape[2],
-                              variant=data.get("model", "exact"))
+                              closure=data.get("closure", "exact"))
     return {"options": opts, "servo_travel": np.array(data.get("servo_travel", []), dtype=float), "rows": out,
-            "summary": summary, "plate_drop": drop}
+            "summary": summary, "plate_drop": drop, "mechanism": _json_mechanism(data)}
 
 
 def _compare_arrays(result):
@@ -165,6 +189,7 @@ def compare_mixers(result=None, *, options=None, model=None):
     elif _is_json(result):
         result = _compare_from_json(result)
     data = result
+    mechanism = data.get("mechanism") or mechanism_text(model)
     from matplotlib.patches import Rectangle
 
     a = _compare_arrays(data)
@@ -264,8 +289,8 @@ def compare_mixers(result=None, *, options=None, model=None):
     for ax in (drop_ax, cfc_ax, cfc2_ax):
         ax.grid(alpha=0.3)
     g = data["options"]
-    fig.suptitle("Linear mixing vs the exact mixer: blade pitch each law delivers on the exact mechanism "
-                 f"(closure: {g.variant})\n"
+    fig.suptitle(f"Linear mixing vs the exact mixer on {mechanism}: blade pitch each law delivers on the exact "
+                 f"mechanism (closure: {g.closure})\n"
                  f"grid: collective \u00b1{g.collective_max * DEG:g}\u00b0 ({g.collective_steps}) \u00d7 "
                  f"cyclic 0\u2026{g.cyclic_max * DEG:g}\u00b0 ({g.cyclic_steps}) \u00d7 {g.directions} "
                  f"directions; error = max over (\u03b80, \u03b8az0, \u03b8az90) of |delivered \u2212 commanded|",
@@ -305,11 +330,11 @@ def _workspace_from_json(data):
     z = data["zero_collective"]
     extreme = lambda e: {k: e[k] for k in ("max_cyclic", "direction", "constraint", "index")}  # noqa: E731
     opts = _sp.WorkspaceOptions(collective_max=g["collective_max"], collective_steps=nc, directions=nd,
-                                variant=data.get("model", "exact"))
+                                closure=data.get("closure", "exact"))
     return {"options": opts, "servo_travel": np.array(data.get("servo_travel", []), dtype=float),
             "collective_range": data["collective_range"], "rows": _limits_from_json(data["rows"], (nc, nd)),
             "zero": _limits_from_json(z["rows"], (len(z["rows"]),), False), "zero_min": extreme(z["min"]),
-            "zero_max": extreme(z["max"])}
+            "zero_max": extreme(z["max"]), "mechanism": _json_mechanism(data)}
 
 
 def workspace(result=None, *, options=None, model=None):
@@ -323,6 +348,7 @@ def workspace(result=None, *, options=None, model=None):
     elif _is_json(result):
         result = _workspace_from_json(result)
     data = result
+    mechanism = data.get("mechanism") or mechanism_text(model)
     from matplotlib import colormaps, colors
 
     g = data["options"]
@@ -377,8 +403,8 @@ def workspace(result=None, *, options=None, model=None):
         ax.set_xlabel("direction \u03c8 of the cyclic (azimuth of blade 1's pitch peak); radius: |c| (deg)",
                       fontsize=9)
     cr = data["collective_range"]
-    fig.suptitle("True cyclic limit: the largest cyclic the servos and rods reach, by direction "
-                 f"(exact mixer, closure: {g.variant}, {_travel_text(data)})\n"
+    fig.suptitle(f"True cyclic limit of {mechanism}: the largest cyclic the servos and rods reach, by direction "
+                 f"(exact mixer, closure: {g.closure}, {_travel_text(data)})\n"
                  f"collective range at zero cyclic: {cr['min'] * DEG:.2f}\u00b0 "
                  f"({_constraint_label(cr['at_min']['constraint'], cr['at_min']['index'])}) to "
                  f"{cr['max'] * DEG:+.2f}\u00b0 "
@@ -394,11 +420,16 @@ def _pitch_curve_from_json(data):
     s = data["samples"]
     curve = dict(data["harmonics"])
     curve["amplitude"] = np.array(curve["amplitude"], dtype=float)
-    for key in ("azimuth", "theta_b1", "theta_b2"):
-        curve[key] = np.array([x[key] for x in s], dtype=float)
+    curve["azimuth"] = np.array([x["azimuth"] for x in s], dtype=float)
+    if s and "theta_b" in s[0]:  # every blade as one list
+        curve["theta_b"] = np.array([x["theta_b"] for x in s], dtype=float)
+    else:  # theta_b1, theta_b2, ...
+        blades = sorted((k for k in (s[0] if s else {}) if re.fullmatch(r"theta_b[0-9]+", k)), key=lambda k: int(k[7:]))
+        curve["theta_b"] = np.array([[x[k] for k in blades] for x in s], dtype=float).reshape(len(s), len(blades))
     cmd = data["input"]
     return {"command": np.array([cmd["collective"], cmd["az0"], cmd["az90"]], dtype=float),
-            "mixer": data.get("mixer", "exact"), "closure": data.get("closure", "exact"), "curve": curve}
+            "mixer": data.get("mixer", "exact"), "closure": data.get("closure", "exact"), "curve": curve,
+            "mechanism": _json_mechanism(data)}
 
 
 def _wrap(a):
@@ -406,7 +437,7 @@ def _wrap(a):
 
 
 def pitch_curve(result=None, *, command=None, samples=72, mixer="exact", closure="exact", model=None):
-    """theta_b1, theta_b2 over a revolution with the commanded and delivered
+    """Every blade's pitch over a revolution with the commanded and delivered
     collective and cyclic, and the harmonic content of theta_b1.
 
     command: (collective, az0, az90) in rad, computed with swashplate.pitch_curve
@@ -421,8 +452,10 @@ def pitch_curve(result=None, *, command=None, samples=72, mixer="exact", closure
     elif _is_json(result):
         result = _pitch_curve_from_json(result)
     data = result
+    mechanism = data.get("mechanism") or mechanism_text(model)
     h = data["curve"]
-    psi, b1, b2 = h["azimuth"], h["theta_b1"], h["theta_b2"]
+    psi, theta = h["azimuth"], np.asarray(h["theta_b"], dtype=float)
+    b1 = theta[:, 0]
     t0, az0, az90 = (float(v) for v in data["command"])
     c0, c90 = az0 - t0, az90 - t0
     amp = math.hypot(c0, c90)
@@ -441,8 +474,10 @@ def pitch_curve(result=None, *, command=None, samples=72, mixer="exact", closure
     top = fig.add_subplot(grid[0, :])
     dev = fig.add_subplot(grid[1, 0])
     har = fig.add_subplot(grid[1, 1])
-    top.plot(wrap, np.append(b1, b1[0]) * DEG, color="tab:red", lw=2.0, label=r"$\theta_{b1}$ (blade 1)")
-    top.plot(wrap, np.append(b2, b2[0]) * DEG, color="tab:blue", lw=2.0, label=r"$\theta_{b2}$ (blade 2)")
+    blade_colors = ["tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:olive"]
+    for k in range(theta.shape[1]):
+        top.plot(wrap, np.append(theta[:, k], theta[0, k]) * DEG, color=blade_colors[k % len(blade_colors)],
+                 lw=2.0 if k == 0 else 1.4, label=rf"$\theta_{{b{k + 1}}}$ (blade {k + 1})")
     top.plot(fine * DEG, commanded * DEG, color="0.3", lw=1.2, ls=":",
              label=r"commanded: $\theta_0 + c_0\cos\psi + c_{90}\sin\psi$")
     top.plot(fine * DEG, delivered * DEG, color="tab:red", lw=1.0, ls="--",
@@ -487,7 +522,7 @@ def pitch_curve(result=None, *, command=None, samples=72, mixer="exact", closure
     har.grid(alpha=0.3, axis="y")
 
     fig.suptitle(
-        "Blade pitch over one revolution: commanded vs delivered "
+        f"Blade pitch over one revolution on {mechanism}: commanded vs delivered "
         f"(mixer {data.get('mixer', 'exact')}, closure {data.get('closure', 'exact')})\n"
         f"commanded \u03b80 = {cmd['collective'] * DEG:.3f}\u00b0, cyclic {cmd['cyclic'] * DEG:.3f}\u00b0 toward "
         f"{cmd['direction'] * DEG:.2f}\u00b0   \u2192   delivered \u03b80 = {h['collective'] * DEG:.3f}\u00b0, "
@@ -504,7 +539,7 @@ def _state_text(st):
     c = st["command"]
     txt = (f"\u03b80 {c[0] * DEG:.1f}\u00b0, cyclic {st['cyclic'] * DEG:.1f}\u00b0\n"
            f"toward {st['direction'] * DEG:.0f}\u00b0\n{st['rpm']:.0f} rpm\nazimuth {st['azimuth'] * DEG:.0f}\u00b0\n"
-           f"M_b = ({st['loads'][0]:+.2f},\n{st['loads'][1]:+.2f}) N m")
+           "M_b = (" + ",\n".join(f"{v:+.2f}" for v in st["loads"]) + ") N m")
     if any(st["servo_rate"]) or any(st["servo_accel"]):
         txt += ("\nrates (" + ", ".join(f"{v:g}" for v in st["servo_rate"]) + ") rad/s"
                 "\naccel (" + ", ".join(f"{v:g}" for v in st["servo_accel"]) + ") rad/s\u00b2")
@@ -520,12 +555,13 @@ def _servo_loads_from_json(data):
                                                 "blade_moment_max", "servo_rate_max", "servo_accel_max")},
                           **{k: int(g[k]) for k in ("collective_steps", "cyclic_steps", "directions", "rpm_steps",
                                                      "azimuths", "moment_steps", "threads")},
-                          variant=data.get("model", "exact"))
+                          closure=data.get("closure", "exact"))
     state = {k: np.array([s["state"][k] for s in sv], dtype=float) for k in sv[0]["state"]} if sv else {}
     out = {"grid": grid, "found": np.array([bool(s["found"]) for s in sv]),
            "torque": np.array([s["torque"] for s in sv], dtype=float),
            "torque_kgcm": np.array([s["torque_kgcm"] for s in sv], dtype=float), "state": state,
-           **{k: data["counts"][k] for k in ("commands", "unreachable_commands", "states", "failed")}}
+           **{k: data["counts"][k] for k in ("commands", "unreachable_commands", "states", "failed")},
+           "mechanism": _json_mechanism(data)}
     if "by_rpm" in data and "by_moment" in data:
         out["by_rpm"] = {"rpm": np.array([r["rpm"] for r in data["by_rpm"]], dtype=float),
                          "torque": np.array([r["torque"] for r in data["by_rpm"]], dtype=float)}
@@ -575,6 +611,7 @@ def servo_loads(result=None, *, grid=None, model=None, breakdown=True):
     elif _is_json(result):
         result = _servo_loads_from_json(result)
     data = result
+    mechanism = data.get("mechanism") or mechanism_text(model)
     breakdown = "by_rpm" in data and "by_moment" in data
     fig = _figure(16.0 if breakdown else 8.0, 6.6)
     grid = fig.add_gridspec(1, 3 if breakdown else 1, width_ratios=(1.3, 1, 1) if breakdown else None)
@@ -611,7 +648,7 @@ def servo_loads(result=None, *, grid=None, model=None, breakdown=True):
             by_m.plot(mom, np.abs(data["by_moment"]["torque"][:, i]) * NMM, **style)
         by_rpm.set_xlabel("rotor speed (rpm)")
         by_rpm.set_title("worst torque at each rotor speed\n(every command, azimuth and blade moment)", fontsize=10)
-        by_m.set_xlabel("blade-moment amplitude M: M_b1, M_b2 in [\u2212M, M] (N m)")
+        by_m.set_xlabel("blade-moment amplitude M: the blade moments in [\u2212M, M] (N m)")
         by_m.set_title("worst torque against the blade-moment amplitude\n(every command, rotor speed and azimuth)",
                        fontsize=10)
         for ax in (by_rpm, by_m):
@@ -626,7 +663,7 @@ def servo_loads(result=None, *, grid=None, model=None, breakdown=True):
     if g.servo_rate_max or g.servo_accel_max:
         extra = f", servo rates \u00b1{g.servo_rate_max:g} rad/s, accelerations \u00b1{g.servo_accel_max:g} rad/s\u00b2"
     fig.suptitle(
-        f"Servo sizing: worst servo torque over {n['states']} steady states (closure: {g.variant})\n"
+        f"Servo sizing of {mechanism}: worst servo torque over {n['states']} steady states (closure: {g.closure})\n"
         f"collective \u00b1{g.collective_max * DEG:g}\u00b0, cyclic 0\u2026{g.cyclic_max * DEG:g}\u00b0 "
         f"\u00d7 {g.directions} directions, {g.rpm_min:g}\u2013{g.rpm_max:g} rpm, "
         f"{g.azimuths} azimuths, |M_b| \u2264 {g.blade_moment_max:g} N m{extra}"
