@@ -25,11 +25,10 @@ if(TARGET swash)
                    $<TARGET_FILE:flight_report>)
   set_tests_properties(cli.flight PROPERTIES LABELS cli TIMEOUT 300)
 
-  # The examples in README.md, docs/cli.md and docs/flight.md are real runs of swash.
+  # Every console block of README.md and docs/*.md is what this swash prints, byte for byte.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>
-                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/cli.md
-                   ${PROJECT_SOURCE_DIR}/docs/flight.md)
+                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs)
   set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 120)
 
   # install -> find_package from a fresh project -> run (needs swash for the cross-check).
