@@ -1,17 +1,20 @@
 # The swash command line: one executable, one source file per command family
-# (cmd_*.cpp), sharing the parsing/output helpers in cli_common.*.
+# (cmd_*.cpp), sharing the mechanism and exit codes (cli_common.*), the
+# options bound to the library's structs (options.*) and the output module:
+# JSON, CSV, progress and atomic files (output.*).
 find_package(CLI11 CONFIG REQUIRED)
 
 add_executable(swash
   swash.cpp
   cli_common.cpp
+  options.cpp
+  output.cpp
   cmd_kinematics.cpp
   cmd_dynamics.cpp
   cmd_validate.cpp
   cmd_flight.cpp
   cmd_figures.cpp
   cmd_params.cpp
-  atomic_file.cpp
   python_module.cpp
 )
 target_link_libraries(swash PRIVATE swashplate::swashplate CLI11::CLI11)

@@ -1,4 +1,4 @@
-// Shared parsing, status description and model of the swash subcommands.
+// Shared parsing, status description and mechanism of the swash subcommands.
 #include "cli_common.hpp"
 
 #include "swashplate/io/describe.hpp"
@@ -49,22 +49,6 @@ std::vector<double> parse_list(std::string_view what, std::string_view token, st
   std::string why;
   if (!swashplate::parse_list(token, int(count), out.data(), why)) usage_error(std::string(what) + ": " + why);
   return out;
-}
-
-swashplate::Variant parse_model(std::string_view token) {
-  if (token == "exact") return swashplate::Variant::exact;
-  if (token == "paper") return swashplate::Variant::paper;
-  usage_error("--model: unknown model '" + printable(token) + "' (expected exact or paper)");
-}
-
-const char* model_name(swashplate::Variant v) { return v == swashplate::Variant::paper ? "paper" : "exact"; }
-
-void add_model_option(CLI::App& sub, std::string& text) {
-  text = "exact";
-  sub.add_option("--model", text,
-                 "rotating-submodule closure: exact (3-D, default) or paper (planar, eq. 24)")
-      ->type_name("exact|paper")
-      ->capture_default_str();
 }
 
 int exit_code(Error e) {

@@ -1,18 +1,22 @@
 // What every swash subcommand shares: the exit-code contract, strict parsing
-// of numbers and lists, the model-variant option, and the one-line
-// description of a failed Status.
+// of numbers and lists, the mechanism (--params), and the one-line
+// description of a failed Status. Options are bound in options.hpp, output
+// is written by output.hpp.
 //
-// Contract (docs/cli.md): on success the JSON result goes to stdout in one
-// piece; on failure stdout stays empty and stderr gets exactly one line
+// Contract (docs/cli.md): on success the result goes to stdout in one piece;
+// on failure stdout stays empty and stderr gets exactly one line
 // "swash <command>: error: <message>", with exit code
-//   2  usage error: malformed, missing or non-finite number, unknown name,
-//      wrong count in a list;
+//   2  usage error: malformed, missing or non-finite number, an angle beyond
+//      its range, unknown name, wrong count in a list, contradictory options,
+//      a parameter file that cannot be read or is not a mechanism;
 //   3  the mechanism cannot do it: unreachable command, singular pose,
 //      no convergence (the message names the rod/blade/command and by how much);
+//   4  an I/O failure writing the output: a full disk, a file-size limit, a
+//      file that cannot be renamed into place (the message names the file
+//      and the system's reason);
 //   1  internal error (a bug: a result that cannot be printed).
 #pragma once
 
-#include <array>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -21,7 +25,6 @@
 
 #include "swashplate/core/model.hpp"
 #include "swashplate/core/status.hpp"
-#include "swashplate/core/types.hpp"
 
 namespace CLI {
 class App;
@@ -29,7 +32,7 @@ class App;
 
 namespace swash {
 
-enum Exit : int { exit_ok = 0, exit_internal = 1, exit_usage = 2, exit_unreachable = 3 };
+enum Exit : int { exit_ok = 0, exit_internal = 1, exit_usage = 2, exit_unreachable = 3, exit_io = 4 };
 
 // Thrown by the helpers below and by commands; main() turns it into the one
 // stderr line and the exit code. (The real-time core never throws; this tool
@@ -55,20 +58,6 @@ double parse_number(std::string_view what, std::string_view token);
 // (swashplate::parse_list: spaces around an item are allowed).
 std::vector<double> parse_list(std::string_view what, std::string_view token, std::size_t count);
 
-template <std::size_t N>
-std::array<double, N> parse_array(std::string_view what, std::string_view token) {
-  const std::vector<double> v = parse_list(what, token, N);
-  std::array<double, N> a{};
-  for (std::size_t i = 0; i < N; ++i) a[i] = v[i];
-  return a;
-}
-
-// --model exact|paper (the rotating-submodule closure, MODEL.md).
-swashplate::Variant parse_model(std::string_view token);
-const char* model_name(swashplate::Variant v);
-// Adds "--model" to a subcommand, bound to `text` (default "exact").
-void add_model_option(CLI::App& sub, std::string& text);
-
 // The exit code that goes with it (2 for bad input, 3 for the mechanism).
 int exit_code(swashplate::Error e);
 // Throws the Failure for a failed Status; does nothing on success.
@@ -89,9 +78,12 @@ const std::string& params_file();
 
 // A subcommand: its CLI11 app and what it does once parsed. run() returns the
 // complete stdout text; it is printed only if run() returns normally.
+// before_params, when set, checks the request before main() reads --params
+// FILE (a contradiction involving --params itself).
 struct Command {
   CLI::App* app;
   std::function<std::string()> run;
+  std::function<void()> before_params = nullptr;
 };
 using Registry = std::vector<Command>;
 

@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "atomic_file.hpp"
 #include "commands.hpp"
-#include "json.hpp"
-#include "swashplate/io/describe.hpp"
-#include "swashplate/core/dynamics.hpp"
-#include "swashplate/core/direct_kinematics.hpp"
+#include "options.hpp"
+#include "output.hpp"
 #include "swashplate/analysis/simulation.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/dynamics.hpp"
+#include "swashplate/io/describe.hpp"
 
 namespace swash {
 
@@ -23,91 +23,87 @@ namespace sw = swashplate;
 
 namespace {
 
-json::Array vec3(const sw::Vec3<double>& v) { return {v[0], v[1], v[2]}; }
+// "name1,name2,...,nameN".
+std::string numbered(const std::string& name, int n) {
+  std::string s;
+  for (int i = 1; i <= n; ++i) s += (i > 1 ? "," : "") + name + std::to_string(i);
+  return s;
+}
 
 // ------------------------------------------------------------------- id
-struct IdOptions {
-  std::string q, qd, qdd, moments = "0,0", model;
+struct Id {
+  explicit Id(CLI::App& app) : options(app) {}
+  std::vector<double> q = std::vector<double>(4), qd = std::vector<double>(4), qdd = std::vector<double>(4);
+  std::vector<double> moments{sw::BladeMoments<double>{}.b1, sw::BladeMoments<double>{}.b2};
+  sw::Variant variant = sw::Variant::exact;
+  Options options;
 };
 
+// q = (phi_1 .. phi_n, theta_t): servo angles, then the rotor azimuth.
+Angle q_kind(std::size_t item, std::size_t count) { return item + 1 < count ? Angle::servo : Angle::azimuth; }
+
 void add_id(CLI::App& root, Registry& registry) {
-  auto o = std::make_shared<IdOptions>();
   CLI::App* sub = root.add_subcommand(
       "id", "Inverse dynamics of one state: servo and shaft torques, split by body (virtual work)");
-  sub->add_option("--q", o->q, "phi1,phi2,phi3,theta_t (rad)")->required()->type_name("P1,P2,P3,TT");
-  sub->add_option("--qd", o->qd, "their rates (rad/s)")->required()->type_name("D1,D2,D3,DT");
-  sub->add_option("--qdd", o->qdd, "their accelerations (rad/s^2)")->required()->type_name("A1,A2,A3,AT");
-  sub->add_option("--moments", o->moments, "blade pitching moments M_b1,M_b2 about +theta_b (N m)")
-      ->type_name("M1,M2")
-      ->capture_default_str();
-  add_model_option(*sub, o->model);
-  registry.push_back({sub, [o] {
+  auto c = std::make_shared<Id>(*sub);
+  c->options.angles("q", c->q, "servo angles and rotor azimuth phi1,phi2,phi3,theta_t", q_kind, true)
+      .list("--qd", c->qd, "their rates", "rad/s", true)
+      .list("--qdd", c->qdd, "their accelerations", "rad/s^2", true)
+      .list("--moments", c->moments, "blade pitching moments M_b1,M_b2 about +theta_b", "N m")
+      .variant("--model", c->variant, "rotating-submodule closure");
+  registry.push_back({sub, [c] {
+    c->options.parse();
     sw::MechanismState<double> s;
-    const auto q = parse_array<4>("--q", o->q), qd = parse_array<4>("--qd", o->qd),
-               qdd = parse_array<4>("--qdd", o->qdd);
-    const auto mb = parse_array<2>("--moments", o->moments);
-    for (int k = 0; k < 4; ++k) s.q[k] = q[k], s.qd[k] = qd[k], s.qdd[k] = qdd[k];
-    const sw::Variant v = parse_model(o->model);
-
+    for (int k = 0; k < 4; ++k) s.q[k] = c->q[k], s.qd[k] = c->qd[k], s.qdd[k] = c->qdd[k];
     // The working assembly mode, then the dynamics tracked from it.
     sw::ServoAngles<double> phi;
     phi.phi = s.q.head<3>();
     sw::PlatePose<double> seed;
     check(sw::direct_kinematics(model(), phi, seed));
     sw::InverseDynamics<double> r;
-    check(sw::inverse_dynamics(model(), s, sw::BladeMoments<double>{mb[0], mb[1]}, v, r, seed));
-
-    // "rods" joins the lower and upper rods (the CLI contract); parts sum to tau.
-    json::Object parts, parts_t;
-    for (int p = 0; p < sw::kPartCount; ++p) {
-      const sw::Part part = sw::Part(p);
-      if (part == sw::Part::upper_rods) continue;
-      sw::Torques<double> t = r.part(part);
-      const char* name = sw::to_string(part);
-      if (part == sw::Part::lower_rods) {
-        t += r.part(sw::Part::upper_rods);
-        name = "rods";
-      }
-      parts.add(name, vec3(t.tau));
-      parts_t.add(name, t.tau_t);
-    }
+    check(sw::inverse_dynamics(model(), s, sw::BladeMoments<double>{c->moments[0], c->moments[1]}, c->variant, r,
+                               seed));
     const sw::DependentMotion<double>& dm = r.motion;
-    return json::Object()
-        .add("model", model_name(v))
-        .add("tau", vec3(r.total.tau))
-        .add("tau_t", r.total.tau_t)
-        .add("parts", parts)
-        .add("parts_tau_t", parts_t)
-        .add("simplified", vec3(r.simplified().tau))
-        .add("pose", json::Array{dm.pose.h, dm.pose.alpha, dm.pose.beta})
-        .add("pose_rates", vec3(dm.x_dot))
-        .add("pose_accelerations", vec3(dm.x_ddot))
-        .add("theta_b", json::Array{dm.pitch.b1, dm.pitch.b2})
-        .add("theta_b_rates", json::Array{dm.pitch_dot[0], dm.pitch_dot[1]})
-        .add("theta_b_accelerations", json::Array{dm.pitch_ddot[0], dm.pitch_ddot[1]})
-        .str();
+    Json w;
+    w.object([&] {
+      w.field("model", model_name(c->variant)).numbers("tau", r.total.tau).field("tau_t", r.total.tau_t);
+      // The parts, by the library's names (the CSV of simulate uses the same); they sum to tau.
+      w.object("parts", [&] {
+        for (int p = 0; p < sw::kPartCount; ++p) w.numbers(sw::to_string(sw::Part(p)), r.part(sw::Part(p)).tau);
+      });
+      w.object("parts_tau_t", [&] {
+        for (int p = 0; p < sw::kPartCount; ++p) w.field(sw::to_string(sw::Part(p)), r.part(sw::Part(p)).tau_t);
+      });
+      w.numbers("simplified", r.simplified().tau).numbers("pose", dm.pose.vec());
+      w.numbers("pose_rates", dm.x_dot).numbers("pose_accelerations", dm.x_ddot);
+      w.array("theta_b", [&] { w.value(dm.pitch.b1).value(dm.pitch.b2); });
+      w.numbers("theta_b_rates", dm.pitch_dot).numbers("theta_b_accelerations", dm.pitch_ddot);
+    });
+    return w.take();
   }});
 }
 
 // ------------------------------------------------------------- simulate
 constexpr long kMaxStdoutSamples = 1000000;
 
-struct SimOptions {
-  std::string scenario = "paper", t_begin, t_end, dt, am, nu, rotor_speed, rotor_phase, model, out;
+struct Simulate {
+  explicit Simulate(CLI::App& app) : options(app) {}
+  sw::Scenario scenario = sw::Scenario::paper();
+  std::string scenario_name = "paper";
   std::vector<std::string> terms[3];
-  std::string offset[3];
-  bool progress = false, quiet = false;
+  sw::Variant variant = sw::Variant::exact;
+  OutOption out;
+  bool progress = false;
+  Options options;
 };
 
 // "A,W1,W2[,P1,P2]": one term A sin(W1 t + P1) cos(W2 t + P2).
 sw::WaveTerm parse_term(const std::string& what, const std::string& token) {
-  std::vector<double> v;
   const std::size_t commas = std::size_t(std::count(token.begin(), token.end(), ','));
-  if (commas == 2) v = parse_list(what, token, 3);
-  else if (commas == 4) v = parse_list(what, token, 5);
-  else
+  if (commas != 2 && commas != 4)
     usage_error(what + ": expected 3 or 5 comma-separated numbers A,W1,W2[,P1,P2], got " + std::to_string(commas + 1) +
                 " items in '" + printable(token) + "'");
+  const std::vector<double> v = parse_list(what, token, commas + 1);
   sw::WaveTerm w;
   w.amplitude = v[0], w.w1 = v[1], w.w2 = v[2];
   if (v.size() == 5) w.p1 = v[3], w.p2 = v[4];
@@ -115,119 +111,85 @@ sw::WaveTerm parse_term(const std::string& what, const std::string& token) {
 }
 
 std::string csv_header() {
-  std::string h = "t,phi1,phi2,phi3,h,alpha,beta,theta_b1,theta_b2,tau1,tau2,tau3,tau_t";
-  h += ",theta_t,M_b1,M_b2,simplified_tau1,simplified_tau2,simplified_tau3,no_load_tau1,no_load_tau2,no_load_tau3";
+  std::string h = "t," + numbered("phi", 3) + ",h,alpha,beta," + numbered("theta_b", 2) + "," + numbered("tau", 3) +
+                  ",tau_t,theta_t,M_b1,M_b2," + numbered("simplified_tau", 3) + "," + numbered("no_load_tau", 3);
   for (int p = 0; p < sw::kPartCount; ++p) {
     const std::string n = sw::to_string(sw::Part(p));
-    h += "," + n + "_tau1," + n + "_tau2," + n + "_tau3," + n + "_tau_t";
+    h += "," + numbered(n + "_tau", 3) + "," + n + "_tau_t";
   }
-  return h + "\n";
+  return h;
 }
 
-void csv_row(std::string& line, const sw::SampleResult<double>& r) {
-  char buf[32];
-  auto put = [&](double v) {
-    std::snprintf(buf, sizeof buf, "%.17g", v + 0.0);  // + 0.0: print -0 as 0
-    if (!line.empty()) line += ',';
-    line += buf;
-  };
-  line.clear();
+void csv_row(Csv& csv, const sw::SampleResult<double>& r) {
   const sw::DependentMotion<double>& m = r.dynamics.motion;
-  put(r.t);
-  for (int i = 0; i < 3; ++i) put(r.state.q[i]);
-  put(m.pose.h), put(m.pose.alpha), put(m.pose.beta), put(m.pitch.b1), put(m.pitch.b2);
-  for (int i = 0; i < 3; ++i) put(r.dynamics.total.tau[i]);
-  put(r.dynamics.total.tau_t);
-  put(r.state.q[3]), put(r.loads.b1), put(r.loads.b2);
-  const sw::Torques<double> simp = r.dynamics.simplified(), nl = r.dynamics.without_loads();
-  for (int i = 0; i < 3; ++i) put(simp.tau[i]);
-  for (int i = 0; i < 3; ++i) put(nl.tau[i]);
+  csv.num(r.t).nums(r.state.q.head<3>()).nums(m.pose.vec()).num(m.pitch.b1).num(m.pitch.b2);
+  csv.nums(r.dynamics.total.tau).num(r.dynamics.total.tau_t);
+  csv.num(r.state.q[3]).num(r.loads.b1).num(r.loads.b2);
+  csv.nums(r.dynamics.simplified().tau).nums(r.dynamics.without_loads().tau);
   for (int p = 0; p < sw::kPartCount; ++p) {
     const sw::Torques<double> t = r.dynamics.part(sw::Part(p));
-    for (int i = 0; i < 3; ++i) put(t.tau[i]);
-    put(t.tau_t);
+    csv.nums(t.tau).num(t.tau_t);
   }
-  line += '\n';
+  csv.end();
 }
 
 void add_simulate(CLI::App& root, Registry& registry) {
-  auto o = std::make_shared<SimOptions>();
   CLI::App* sub = root.add_subcommand(
       "simulate", "Run a scenario (default: the paper's example) and write its time series as CSV");
-  sub->add_option("--scenario", o->scenario, "built-in scenario to start from: paper")->capture_default_str();
-  sub->add_option("--t-begin", o->t_begin, "start time (s; default 0)")->type_name("S");
-  sub->add_option("--t-end", o->t_end, "end time, included (s; default 2)")->type_name("S");
-  sub->add_option("--dt", o->dt, "time step (s; default 0.001)")->type_name("S");
-  sub->add_option("--am", o->am, "blade-moment amplitude A_m (N m; default 0.6)")->type_name("NM");
-  sub->add_option("--moment-frequency", o->nu, "nu in M_b1 = A_m sin(nu t) cos(nu t) (rad/s; default pi)")
-      ->type_name("RAD/S");
-  sub->add_option("--rotor-speed", o->rotor_speed, "theta_t rate (rad/s; default 5 pi = 150 rpm)")
-      ->type_name("RAD/S");
-  sub->add_option("--rotor-phase", o->rotor_phase, "theta_t at t = 0 (rad; default 0)")->type_name("RAD");
+  auto c = std::make_shared<Simulate>(*sub);
+  sw::Scenario& sc = c->scenario;
+  c->options.choice("--scenario", c->scenario_name, {"paper"}, "built-in scenario to start from")
+      .number("--t-begin", sc.t_begin, "start time", "s")
+      .number("--t-end", sc.t_end, "end time, included", "s")
+      .number("--dt", sc.dt, "time step", "s")
+      .number("--am", sc.moment_amplitude, "blade-moment amplitude A_m", "N m")
+      .number("--moment-frequency", sc.moment_frequency, "nu in M_b1 = A_m sin(nu t) cos(nu t)", "rad/s")
+      .number("--rotor-speed", sc.rotor_speed, "theta_t rate", "rad/s")
+      .angle("rotor-phase", sc.rotor_phase, "theta_t at t = 0", Angle::azimuth);
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i + 1);
-    sub->add_option("--phi" + n, o->terms[i],
-                    "replace servo " + n + "'s trajectory by terms A sin(W1 t + P1) cos(W2 t + P2) (repeatable)")
+    sub->add_option("--phi" + n, c->terms[i],
+                    "replace servo " + n + "'s trajectory by terms A sin(W1 t + P1) cos(W2 t + P2), rad and rad/s "
+                    "(repeatable, at most " + std::to_string(sw::ServoTrajectory::kMaxTerms) + ")")
         ->type_name("A,W1,W2[,P1,P2]");
-    sub->add_option("--phi" + n + "-offset", o->offset[i], "constant added to servo " + n + " (rad)")
-        ->type_name("RAD");
+    c->options.angle("phi" + n + "-offset", sc.servo[i].offset, "constant added to servo " + n, Angle::servo);
   }
-  add_model_option(*sub, o->model);
-  sub->add_option("--out", o->out, "write the CSV to FILE (atomically) and a JSON summary to stdout")
-      ->type_name("FILE");
-  sub->add_flag("--progress", o->progress, "report progress on stderr (default: runs over 20000 samples)");
-  sub->add_flag("--quiet", o->quiet, "no progress report");
-  registry.push_back({sub, [o, sub] {
-    if (sub->get_option("--out")->count() > 0 && o->out.empty()) usage_error("--out: empty file name");
-    if (o->scenario != "paper") usage_error("--scenario: unknown scenario '" + printable(o->scenario) + "' (expected: paper)");
-    sw::Scenario sc = sw::Scenario::paper();
-    if (!o->t_begin.empty()) sc.t_begin = parse_number("--t-begin", o->t_begin);
-    if (!o->t_end.empty()) sc.t_end = parse_number("--t-end", o->t_end);
-    if (!o->dt.empty()) sc.dt = parse_number("--dt", o->dt);
-    if (!o->am.empty()) sc.moment_amplitude = parse_number("--am", o->am);
-    if (!o->nu.empty()) sc.moment_frequency = parse_number("--moment-frequency", o->nu);
-    if (!o->rotor_speed.empty()) sc.rotor_speed = parse_number("--rotor-speed", o->rotor_speed);
-    if (!o->rotor_phase.empty()) sc.rotor_phase = parse_number("--rotor-phase", o->rotor_phase);
+  c->options.variant("--model", c->variant, "rotating-submodule closure");
+  add_out_option(*sub, c->out, "write the CSV to FILE (atomically) and a JSON summary to stdout");
+  add_progress_options(*sub, c->progress);
+  registry.push_back({sub, [c] {
+    c->options.parse();
+    sw::Scenario& sc = c->scenario;
     for (int i = 0; i < 3; ++i) {
+      if (c->terms[i].empty()) continue;
       const std::string n = "--phi" + std::to_string(i + 1);
-      if (!o->terms[i].empty()) {
-        if (o->terms[i].size() > std::size_t(sw::ServoTrajectory::kMaxTerms))
-          usage_error(n + ": at most " + std::to_string(sw::ServoTrajectory::kMaxTerms) + " terms");
-        sc.servo[i] = sw::ServoTrajectory{};
-        for (const std::string& t : o->terms[i]) sc.servo[i].term[sc.servo[i].count++] = parse_term(n, t);
-      }
-      if (!o->offset[i].empty()) sc.servo[i].offset = parse_number(n + "-offset", o->offset[i]);
+      if (c->terms[i].size() > std::size_t(sw::ServoTrajectory::kMaxTerms))
+        usage_error(n + ": at most " + std::to_string(sw::ServoTrajectory::kMaxTerms) + " terms");
+      sw::ServoTrajectory& s = sc.servo[i];
+      s.count = 0;  // the offset stays
+      for (const std::string& t : c->terms[i]) s.term[s.count++] = parse_term(n, t);
     }
     if (const char* why = sc.check(); why[0] != '\0') usage_error(std::string("scenario: ") + why);
-    const sw::Variant v = parse_model(o->model);
-
     const long n = sc.samples();
-    // Without --out the whole CSV is held in memory until it is complete (a
+    // On stdout the whole CSV is held in memory until it is complete (a
     // failed run must print nothing): about 1 kB a row.
-    if (o->out.empty() && n > kMaxStdoutSamples)
+    if (c->out.to_stdout() && n > kMaxStdoutSamples)
       usage_error("scenario: " + std::to_string(n) + " samples, more than " + std::to_string(kMaxStdoutSamples) +
                   " on stdout: use --out FILE");
-    const bool progress = !o->quiet && (o->progress || n > 20000);
-    std::unique_ptr<AtomicFile> file;
-    if (!o->out.empty()) file = std::make_unique<AtomicFile>(o->out);  // throws Failure on error
-    std::string csv = csv_header(), line;
-    if (file) file->write(csv), csv.clear();
-
-    double max_tau[3] = {0, 0, 0}, max_tau_t = 0;
-    long failed = -1, done = 0, next_report = n / 10;
+    DataOut data(c->out);  // an unwritable --out is refused before any work
+    Csv csv(csv_header());
+    Progress progress(c->progress, "simulate", n, "samples");
+    sw::Vec3<double> max_tau = sw::Vec3<double>::Zero();
+    double max_tau_t = 0;
+    long failed = -1;
     const sw::Status<double> st = sw::run_scenario(
-        model(), sc, v,
+        model(), sc, c->variant,
         [&](const sw::SampleResult<double>& r) {
-          csv_row(line, r);
-          if (file) file->write(line);
-          else csv += line;
-          for (int i = 0; i < 3; ++i) max_tau[i] = std::max(max_tau[i], std::abs(r.dynamics.total.tau[i]));
+          csv_row(csv, r);
+          data.write(csv.take());
+          max_tau = max_tau.cwiseMax(r.dynamics.total.tau.cwiseAbs());
           max_tau_t = std::max(max_tau_t, std::abs(r.dynamics.total.tau_t));
-          ++done;
-          if (progress && done >= next_report) {
-            std::fprintf(stderr, "swash simulate: %ld of %ld samples (%.0f%%)\n", done, n, 100.0 * done / n);
-            next_report += n / 10;
-          }
+          progress.step();
           return true;
         },
         &failed);
@@ -236,18 +198,14 @@ void add_simulate(CLI::App& root, Registry& registry) {
       std::snprintf(where, sizeof where, "at t = %.9g s (sample %ld): ", sc.time(failed), failed);
       throw Failure(exit_code(st.error), where + swashplate::describe(st));
     }
-    if (!file) {
-      csv.pop_back();  // main() adds the final newline
-      return csv;
-    }
-    file->commit();  // rename over the target only now: an interrupted run leaves it intact
-    return json::Object()
-        .add("out", o->out)
-        .add("model", model_name(v))
-        .add("samples", double(n))
-        .add("max_abs_tau", json::Array{max_tau[0], max_tau[1], max_tau[2]})
-        .add("max_abs_tau_t", max_tau_t)
-        .str();
+    if (!data.to_file()) return data.finish();
+    data.finish();  // rename over the target only now: an interrupted run leaves it intact
+    Json w;
+    w.object([&] {
+      w.field("out", c->out.path).field("model", model_name(c->variant)).field("samples", n);
+      w.numbers("max_abs_tau", max_tau).field("max_abs_tau_t", max_tau_t);
+    });
+    return w.take();
   }});
 }
 

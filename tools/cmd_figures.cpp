@@ -1,8 +1,9 @@
-// figures (issue 5): the paper's Figures 7-11 for its numerical example,
-// drawn by python3 -m swashplate.figures (python/swashplate/figures.py,
+// figures: the paper's Figures 7-11 for its numerical example, drawn by
+// python3 -m swashplate.figures (bindings/python/swashplate/figures.py,
 // docs/python.md), run the way --plot runs its plotter (python_module.hpp).
-//   swash figures [--out DIR] [--formats png,svg] [--dt S] [--no-reference]
-// prints {"out":DIR,"files":[...],"reference":true|false}.
+//   swash figures [--out DIR] [--formats png,svg] [--dt S] [--no-reference] [--params FILE]
+// prints {"out":DIR,"files":[...],"reference":true|false}. With --params the
+// figures are computed for that mechanism, and their titles say so.
 #include <CLI/CLI.hpp>
 
 #include <sys/stat.h>
@@ -14,16 +15,21 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "json.hpp"
+#include "options.hpp"
+#include "output.hpp"
 #include "python_module.hpp"
+#include "swashplate/analysis/scenario.hpp"
 
 namespace swash {
 
 namespace {
 
-struct FiguresOptions {
-  std::string out = ".", formats = "png,svg", dt;
+struct Figures {
+  explicit Figures(CLI::App& app) : options(app) {}
+  std::string out = ".", formats = "png,svg";
+  double dt = swashplate::Scenario::paper().dt;
   bool no_reference = false;
+  Options options;
 };
 
 bool is_directory(const std::string& p) {
@@ -52,40 +58,36 @@ off_t file_size(const std::string& p) {
 }  // namespace
 
 void register_figures(CLI::App& root, Registry& registry) {
-  auto o = std::make_shared<FiguresOptions>();
   CLI::App* sub = root.add_subcommand(
       "figures",
       "The paper's Figures 7-11 for its numerical example (servo angles, blade pitch, torques, inertia-only torques, "
-      "per-body shares) as PNG and SVG, with matplotlib");
-  sub->add_option("--out", o->out, "output directory, created if needed (default: .)")->type_name("DIR");
-  sub->add_option("--formats", o->formats, "comma-separated file formats: png, svg, pdf (default png,svg)")
+      "per-body shares) as PNG and SVG, with matplotlib; for Table 1 or the mechanism of --params FILE");
+  auto c = std::make_shared<Figures>(*sub);
+  sub->add_option("--out", c->out, "output directory, created if needed (default " + c->out + ")")->type_name("DIR");
+  sub->add_option("--formats", c->formats, "comma-separated file formats: png, svg, pdf (default " + c->formats + ")")
       ->type_name("png,svg");
-  sub->add_option("--dt", o->dt, "sample step of the example (s; default the paper's 0.001)")->type_name("S");
-  sub->add_flag("--no-reference", o->no_reference, "omit the Simbody reference curves");
-  registry.push_back({sub, [o, sub] {
-    // Every command may get --params FILE from main() (cli_common); these
-    // figures are the paper's example on Table 1 and would silently ignore it.
-    if (const CLI::Option* p = sub->get_option_no_throw("--params"); p != nullptr && p->count() > 0)
-      usage_error("--params: the paper's figures are drawn for its own mechanism (Table 1); they take no parameter file");
-    if (o->out.empty()) usage_error("--out: empty directory name");
+  c->options.number("--dt", c->dt, "sample step of the example", "s", {1e-5, 0.1});
+  sub->add_flag("--no-reference", c->no_reference, "omit the Simbody reference curves");
+  registry.push_back({sub, [c] {
+    c->options.parse();
+    if (c->out.empty()) usage_error("--out: empty directory name");
+    if (c->out == "-") usage_error("--out: the figures are files: name a directory ('-', stdout, cannot hold them)");
     std::size_t start = 0, n = 0;
     for (;;) {
-      const std::size_t comma = o->formats.find(',', start);
-      const std::string f = o->formats.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      const std::size_t comma = c->formats.find(',', start);
+      const std::string f = c->formats.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       if (f != "png" && f != "svg" && f != "pdf")
         usage_error("--formats: unknown format '" + printable(f) + "' (expected png, svg or pdf, comma-separated)");
       ++n;
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
-    std::vector<std::string> args{"--out", o->out, "--formats", o->formats};
-    if (!o->dt.empty()) {
-      const double dt = parse_number("--dt", o->dt);
-      if (!(dt >= 1e-5 && dt <= 0.1)) usage_error("--dt: expected a step in [1e-05, 0.1] s, got '" + printable(o->dt) + "'");
-      args.insert(args.end(), {"--dt", o->dt});
-    }
-    if (o->no_reference) args.push_back("--no-reference");
-    make_directories(o->out);
+    std::vector<std::string> args{"--out", c->out, "--formats", c->formats};
+    if (c->options.given("--dt")) args.insert(args.end(), {"--dt", format_number(c->dt)});
+    if (c->no_reference) args.push_back("--no-reference");
+    // main() has read and checked the file: the figures are of its mechanism.
+    if (!params_file().empty()) args.insert(args.end(), {"--params", params_file()});
+    make_directories(c->out);
 
     const PythonResult p = run_python_module("figures", "figures", args);
     if (p.status != 0) {
@@ -97,8 +99,7 @@ void register_figures(CLI::App& root, Registry& registry) {
     }
     // figures.py prints one path per line, and "note: ..." on stderr when the
     // Simbody curves are left out.
-    json::Array files;
-    std::size_t count = 0;
+    std::vector<std::string> files;
     for (std::size_t a = 0; a < p.out.size();) {
       std::size_t b = p.out.find('\n', a);
       if (b == std::string::npos) b = p.out.size();
@@ -108,14 +109,20 @@ void register_figures(CLI::App& root, Registry& registry) {
       if (file_size(path) <= 0)
         throw Failure(exit_internal, "python3 -m swashplate.figures reported '" + printable(path) +
                                          "' but wrote no such file");
-      files.add_raw(json::quoted(path));
-      ++count;
+      files.push_back(path);
     }
-    if (count != 5 * n)
-      throw Failure(exit_internal, "python3 -m swashplate.figures wrote " + std::to_string(count) + " files, expected " +
-                                       std::to_string(5 * n));
-    const bool reference = p.err.find("note: ") == std::string::npos;
-    return json::Object().add("out", o->out).add("files", files).add_raw("reference", reference ? "true" : "false").str();
+    if (files.size() != 5 * n)
+      throw Failure(exit_internal, "python3 -m swashplate.figures wrote " + std::to_string(files.size()) +
+                                       " files, expected " + std::to_string(5 * n));
+    Json w;
+    w.object([&] {
+      w.field("out", c->out);
+      w.array("files", [&] {
+        for (const std::string& f : files) w.value(f);
+      });
+      w.field("reference", p.err.find("note: ") == std::string::npos);
+    });
+    return w.take();
   }});
 }
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "json.hpp"
+#include "output.hpp"
 #include "swashplate/io/params_file.hpp"
 #include "swashplate/io/params_schema.hpp"
 
@@ -25,48 +25,39 @@ struct ParamsOptions {
   std::string file;
 };
 
-// One JSON object per table of the file, "mass.*" nested under "mass", keys
-// in file order: the same shape as the TOML.
-json::Object table_json(const sw::Params& p, std::string_view table) {
-  json::Object o;
+// The keys of one table of the file, in file order.
+void table_json(Json& w, const sw::Params& p, std::string_view table) {
   for (const sw::ParamKey& k : sw::param_keys()) {
     if (k.table != table) continue;
+    w.key(k.name);
     if (k.size == 1) {
-      o.add(k.name, k.get(p));
-    } else {
-      json::Array a;
-      for (int e = 0; e < k.size; ++e) a.add(k.get(p, e));
-      o.add(k.name, a);
-    }
-  }
-  return o;
-}
-
-std::string params_json(const sw::Params& p) {
-  json::Object root = table_json(p, "");
-  std::string group;  // the parent being filled ("mass"), empty when none
-  json::Object group_obj;
-  auto flush = [&] {
-    if (!group.empty()) root.add(group, group_obj);
-    group.clear();
-    group_obj = json::Object();
-  };
-  for (const sw::ParamTable& t : sw::param_tables()) {
-    const std::size_t dot = t.name.find('.');
-    if (dot == std::string_view::npos) {
-      flush();
-      root.add(t.name, table_json(p, t.name));
+      w.value(k.get(p));
       continue;
     }
-    const std::string parent(t.name.substr(0, dot));
-    if (parent != group) {
-      flush();
-      group = parent;
-    }
-    group_obj.add(t.name.substr(dot + 1), table_json(p, t.name));
+    w.array([&] {
+      for (int e = 0; e < k.size; ++e) w.value(k.get(p, e));
+    });
   }
-  flush();
-  return root.str();
+}
+
+// One JSON object per table of the file, "mass.*" nested under "mass": the
+// same shape as the TOML.
+std::string params_json(const sw::Params& p) {
+  Json w;
+  w.object([&] {
+    table_json(w, p, "");
+    std::string_view group;  // the parent being filled ("mass"), empty when none
+    for (const sw::ParamTable& t : sw::param_tables()) {
+      const std::size_t dot = t.name.find('.');
+      const std::string_view parent = dot == std::string_view::npos ? std::string_view() : t.name.substr(0, dot);
+      if (parent != group && !group.empty()) w.end_object();
+      if (parent != group && !parent.empty()) w.key(parent).begin_object();
+      group = parent;
+      w.object(t.name.substr(dot == std::string_view::npos ? 0 : dot + 1), [&] { table_json(w, p, t.name); });
+    }
+    if (!group.empty()) w.end_object();
+  });
+  return w.take();
 }
 
 }  // namespace
@@ -83,27 +74,33 @@ void register_params(CLI::App& root, Registry& registry) {
   check->excludes(show);
   sub->add_option("file", o->file, "the parameter file (for --check and --show; or give it as --params FILE)")
       ->type_name("FILE");
-  registry.push_back({sub, [o, sub] {
+  // The request is checked before main() reads --params FILE, so that a
+  // contradiction is refused whatever the files hold.
+  auto request = [o, sub] {
     const bool has_file = sub->get_option("file")->count() > 0;  // "" too: then it cannot be opened
     const bool has_params = sub->get_option("--params")->count() > 0;
     if (!o->print_default && !o->check && !o->show)
       usage_error("expected one of --default, --check FILE, --show [FILE]");
-    if (o->print_default) {
-      if (has_file || has_params) usage_error("--default prints Table 1's template and takes no file");
-      std::string t = sw::params_to_toml(sw::Params::table1());
-      t.pop_back();  // main() adds the final newline
-      return t;
-    }
+    if (o->print_default && (has_file || has_params)) usage_error("--default prints Table 1's template and takes no file");
     if (has_file && has_params) usage_error("give the file once: as FILE or as --params FILE");
-    // main() has already read --params FILE into params(); a positional FILE
-    // is read the same way (strict).
-    if (has_file) load_params(o->file);
-    if (o->check) {
-      if (!has_file && !has_params) usage_error("--check: expected a FILE to check");
-      return std::string("{\"ok\":true}");
-    }
-    return params_json(params());
-  }});
+    if (o->check && !has_file && !has_params) usage_error("--check: expected a FILE to check");
+  };
+  registry.push_back({sub,
+                      [o, sub] {
+                        if (o->print_default) {
+                          std::string t = sw::params_to_toml(sw::Params::table1());
+                          t.pop_back();  // main() adds the final newline
+                          return t;
+                        }
+                        // main() has already read --params FILE into params(); a
+                        // positional FILE is read the same way (strict).
+                        if (sub->get_option("file")->count() > 0) load_params(o->file);
+                        if (!o->check) return params_json(params());
+                        Json w;
+                        w.object([&] { w.field("ok", true); });
+                        return w.take();
+                      },
+                      request});
 }
 
 }  // namespace swash

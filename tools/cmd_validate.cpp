@@ -12,9 +12,9 @@
 #include <memory>
 #include <string>
 
-#include "atomic_file.hpp"
 #include "commands.hpp"
-#include "json.hpp"
+#include "options.hpp"
+#include "output.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/analysis/simulation.hpp"
@@ -42,28 +42,17 @@ struct Worst {
   double rel() const { return peak > 0 ? abs / peak : 0.0; }
 };
 
-struct ValidateOptions {
-  std::string scenario = "paper", t_end, dt, am, model, out;
-  bool table = false;
+struct Validate {
+  explicit Validate(CLI::App& app) : options(app) {}
+  sw::Scenario scenario = sw::Scenario::paper();
+  std::string scenario_name = "paper";
+  sw::Variant variant = sw::Variant::exact;
+  OutOption out;
+  bool table = false, progress = false;
+  Options options;
 };
 
 constexpr long kMaxValidateSamples = 1000000;
-
-// The request, checked the same way whether or not the reference is built.
-sw::Scenario parse_scenario(const ValidateOptions& o) {
-  if (o.scenario != "paper") usage_error("--scenario: unknown scenario '" + printable(o.scenario) + "' (expected: paper)");
-  sw::Scenario sc = sw::Scenario::paper();
-  if (!o.t_end.empty()) sc.t_end = parse_number("--t-end", o.t_end);
-  if (!o.dt.empty()) sc.dt = parse_number("--dt", o.dt);
-  if (!o.am.empty()) sc.moment_amplitude = parse_number("--am", o.am);
-  if (const char* why = sc.check(); why[0] != '\0') usage_error(std::string("scenario: ") + why);
-  // The reference costs a Simbody realization per sample: refuse runs that
-  // would take hours rather than start them.
-  if (const long n = sc.samples(); n > kMaxValidateSamples)
-    usage_error("scenario: " + std::to_string(n) + " samples, more than " + std::to_string(kMaxValidateSamples) +
-                " (the reference is slow)");
-  return sc;
-}
 
 #ifdef SWASH_HAVE_REFERENCE
 struct Table {
@@ -96,35 +85,36 @@ std::string render_table(const Table& w, sw::Variant v, long n) {
   return s;
 }
 
-json::Object worst_json(const Worst& w) {
-  return json::Object().add("abs", w.abs).add("rel", w.rel()).add("peak", w.peak).add("t", w.at);
+void worst_json(Json& w, const Worst& x) {
+  w.object([&] { w.field("abs", x.abs).field("rel", x.rel()).field("peak", x.peak).field("t", x.at); });
 }
 
-std::string run_validate(const ValidateOptions& o, const sw::Scenario& sc, sw::Variant v, AtomicFile* file) {
-  if (file) {
-    file->write(
-        "t,phi1,phi2,phi3,phi1_ik,phi2_ik,phi3_ik,h_ref,alpha_ref,beta_ref,h,alpha,beta,"
-        "theta_b1_ref,theta_b2_ref,theta_b1,theta_b2,tau1_ref,tau2_ref,tau3_ref,tau_t_ref,"
-        "tau1,tau2,tau3,tau_t,simplified_tau1,simplified_tau2,simplified_tau3\n");
-  }
+template <std::size_t N>
+void worst_json(Json& w, std::string_view key, const Worst (&x)[N]) {
+  w.array(key, [&] {
+    for (const Worst& e : x) worst_json(w, e);
+  });
+}
+
+std::string run_validate(const Validate& c, DataOut& data) {
+  const sw::Scenario& sc = c.scenario;
+  Csv csv(
+      "t,phi1,phi2,phi3,phi1_ik,phi2_ik,phi3_ik,h_ref,alpha_ref,beta_ref,h,alpha,beta,"
+      "theta_b1_ref,theta_b2_ref,theta_b1,theta_b2,tau1_ref,tau2_ref,tau3_ref,tau_t_ref,"
+      "tau1,tau2,tau3,tau_t,simplified_tau1,simplified_tau2,simplified_tau3");
   sw::reference::SimbodyMechanism ref(params());
   Table w;
-  std::string line, err;
-  char buf[32];
-  auto put = [&](double x) {
-    std::snprintf(buf, sizeof buf, "%.17g", x + 0.0);
-    if (!line.empty()) line += ',';
-    line += buf;
-  };
+  std::string err;
+  Progress progress(c.progress, "validate", sc.samples(), "samples");
   long count = 0;
-  const sw::Status<double> st = sw::run_scenario(model(), sc, v, [&](const sw::SampleResult<double>& r) {
+  const sw::Status<double> st = sw::run_scenario(model(), sc, c.variant, [&](const sw::SampleResult<double>& r) {
     sw::reference::State rs;
     for (int k = 0; k < 4; ++k) rs.q[k] = r.state.q[k], rs.qd[k] = r.state.qd[k], rs.qdd[k] = r.state.qdd[k];
     rs.Mb1 = r.loads.b1;
     rs.Mb2 = r.loads.b2;
     sw::reference::Result rr;
     if (!ref.evaluate(rs, rr, &err))
-      throw Failure(exit_unreachable, "the reference failed at t = " + json::number(r.t) + " s: " + err);
+      throw Failure(exit_unreachable, "the reference failed at t = " + format_number(r.t) + " s: " + err);
     // Figure 7: our IK from the reference's pose.
     sw::ServoAngles<double> ik;
     check(sw::servo_angles(model(), sw::PlatePose<double>{rr.h, rr.alpha, rr.beta}, ik));
@@ -141,74 +131,71 @@ std::string run_validate(const ValidateOptions& o, const sw::Scenario& sc, sw::V
     w.pitch[0].add(m.pitch.b1, rr.theta_b1, r.t);
     w.pitch[1].add(m.pitch.b2, rr.theta_b2, r.t);
     w.tau_t.add(r.dynamics.total.tau_t, rr.tau_t, r.t);
-    if (file) {
-      line.clear();
-      put(r.t);
-      for (int i = 0; i < 3; ++i) put(r.state.q[i]);
-      for (int i = 0; i < 3; ++i) put(ik[i]);
-      put(rr.h), put(rr.alpha), put(rr.beta), put(m.pose.h), put(m.pose.alpha), put(m.pose.beta);
-      put(rr.theta_b1), put(rr.theta_b2), put(m.pitch.b1), put(m.pitch.b2);
-      for (int i = 0; i < 3; ++i) put(rr.tau[i]);
-      put(rr.tau_t);
-      for (int i = 0; i < 3; ++i) put(r.dynamics.total.tau[i]);
-      put(r.dynamics.total.tau_t);
-      for (int i = 0; i < 3; ++i) put(simp.tau[i]);
-      line += '\n';
-      file->write(line);
-    }
+    csv.num(r.t).nums(r.state.q.head<3>()).nums(ik.phi);
+    csv.num(rr.h).num(rr.alpha).num(rr.beta).nums(m.pose.vec());
+    csv.num(rr.theta_b1).num(rr.theta_b2).num(m.pitch.b1).num(m.pitch.b2);
+    csv.nums(rr.tau).num(rr.tau_t).nums(r.dynamics.total.tau).num(r.dynamics.total.tau_t).nums(simp.tau);
+    csv.end();
+    const std::string row = csv.take();
+    if (c.out.given()) data.write(row);
     ++count;
+    progress.step();
     return true;
   });
   check(st);
-  if (file) file->commit();
-  if (o.table) {
-    std::string t = render_table(w, v, count);
+  if (c.out.given() && c.out.to_stdout()) return data.finish();  // --out -: the CSV is the output
+  data.finish();
+  if (c.table) {
+    std::string t = render_table(w, c.variant, count);
     t.pop_back();
     return t;
   }
-  auto arr = [&](const Worst* x, int n) {
-    std::string s = "[";
-    for (int i = 0; i < n; ++i) s += (i ? "," : "") + worst_json(x[i]).str();
-    return s + "]";
-  };
-  return json::Object()
-      .add("model", model_name(v))
-      .add("samples", double(count))
-      .add_raw("phi_from_ik", arr(w.phi, 3))
-      .add_raw("pose", arr(w.pose, 3))
-      .add_raw("theta_b", arr(w.pitch, 2))
-      .add_raw("tau", arr(w.tau, 3))
-      .add("tau_t", worst_json(w.tau_t))
-      .add_raw("tau_simplified", arr(w.simplified, 3))
-      .str();
+  Json j;
+  j.object([&] {
+    j.field("model", model_name(c.variant)).field("samples", count);
+    worst_json(j, "phi_from_ik", w.phi);
+    worst_json(j, "pose", w.pose);
+    worst_json(j, "theta_b", w.pitch);
+    worst_json(j, "tau", w.tau);
+    j.key("tau_t");
+    worst_json(j, w.tau_t);
+    worst_json(j, "tau_simplified", w.simplified);
+  });
+  return j.take();
 }
 #endif
 
 }  // namespace
 
 void register_validate(CLI::App& root, Registry& registry) {
-  auto o = std::make_shared<ValidateOptions>();
   CLI::App* sub = root.add_subcommand(
       "validate", "Compare our model with the independent Simbody reference along a scenario (paper Figs. 7-9)");
-  sub->add_option("--scenario", o->scenario, "built-in scenario: paper")->capture_default_str();
-  sub->add_option("--t-end", o->t_end, "end time, included (s; default 2)")->type_name("S");
-  sub->add_option("--dt", o->dt, "time step (s; default 0.001)")->type_name("S");
-  sub->add_option("--am", o->am, "blade-moment amplitude A_m (N m; default 0.6)")->type_name("NM");
-  add_model_option(*sub, o->model);
-  sub->add_option("--out", o->out, "write the time series as CSV to FILE (atomically)")->type_name("FILE");
-  sub->add_flag("--table", o->table, "print a table for people (degrees, N mm) instead of JSON");
-  registry.push_back({sub, [o, sub] {
-    if (sub->get_option("--out")->count() > 0 && o->out.empty()) usage_error("--out: empty file name");
-    const sw::Scenario sc = parse_scenario(*o);
-    const sw::Variant v = parse_model(o->model);
-    std::unique_ptr<AtomicFile> file;  // an unwritable --out is refused before any work
-    if (!o->out.empty()) file = std::make_unique<AtomicFile>(o->out);
+  auto c = std::make_shared<Validate>(*sub);
+  sw::Scenario& sc = c->scenario;
+  c->options.choice("--scenario", c->scenario_name, {"paper"}, "built-in scenario")
+      .number("--t-end", sc.t_end, "end time, included", "s")
+      .number("--dt", sc.dt, "time step", "s")
+      .number("--am", sc.moment_amplitude, "blade-moment amplitude A_m", "N m")
+      .variant("--model", c->variant, "rotating-submodule closure");
+  add_out_option(*sub, c->out, "also write the time series as CSV to FILE (atomically)");
+  CLI::Option* table = sub->add_flag("--table", c->table, "print a table for people (degrees, N mm) instead of JSON");
+  add_progress_options(*sub, c->progress);
+  registry.push_back({sub, [c, table] {
+    c->options.parse();
+    if (c->out.given() && c->out.path == "-" && table->count() > 0)
+      usage_error("--table and --out -: the table and the CSV would both go to stdout");
+    // The request is checked the same way whether or not the reference is built.
+    if (const char* why = c->scenario.check(); why[0] != '\0') usage_error(std::string("scenario: ") + why);
+    // The reference costs a Simbody realization per sample: refuse runs that
+    // would take hours rather than start them.
+    if (const long n = c->scenario.samples(); n > kMaxValidateSamples)
+      usage_error("scenario: " + std::to_string(n) + " samples, more than " + std::to_string(kMaxValidateSamples) +
+                  " (the reference is slow)");
+    DataOut data(c->out);  // an unwritable --out is refused before any work
 #ifdef SWASH_HAVE_REFERENCE
-    return run_validate(*o, sc, v, file.get());
+    return run_validate(*c, data);
 #else
-    (void)sc, (void)v;
     usage_error("this swash was built without the Simbody reference (install libsimbody-dev and rebuild)");
-    return std::string();
 #endif
   }});
 }

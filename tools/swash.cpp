@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "output.hpp"
 
 #ifndef SWASH_VERSION
 #define SWASH_VERSION "unknown"
@@ -44,9 +45,11 @@ int fail(const std::string& where, const std::string& message, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  swash::install_output_signal_handlers();
   CLI::App app{"swash: exact kinematics of the flybar-less swashplate (SI units, radians, JSON on stdout)", "swash"};
   app.set_version_flag("--version", SWASH_VERSION);
-  app.footer("Exit status: 0 success, 2 usage error, 3 the mechanism cannot do it, 1 internal error.\n"
+  app.footer("Exit status: 0 success, 2 usage error, 3 the mechanism cannot do it, 4 I/O failure writing the output,\n"
+             "1 internal error. "
              "Failures print nothing on stdout and one line on stderr. Reference: docs/cli.md");
   app.require_subcommand(1);
   swash::Registry registry;
@@ -90,21 +93,18 @@ int main(int argc, char** argv) {
   for (const swash::Command& cmd : registry) {
     if (!cmd.app->parsed()) continue;
     const std::string where = command_path(app);
-    std::string out;
     try {
+      if (cmd.before_params) cmd.before_params();
       // The mechanism first: every command computes with it, and a bad file
       // is reported even by a command that would fail on its options anyway.
       if (const CLI::Option* p = cmd.app->get_option_no_throw("--params"); p != nullptr && p->count() > 0)
         swash::load_params(params_path);
-      out = cmd.run();
+      swash::write_stdout(cmd.run() + '\n');
     } catch (const swash::Failure& f) {
       return fail(where, f.what(), f.code);
     } catch (const std::exception& e) {
       return fail(where, std::string("internal error: ") + e.what(), swash::exit_internal);
     }
-    out += '\n';
-    if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size() || std::fflush(stdout) != 0)
-      return fail(where, "cannot write the result to stdout", swash::exit_internal);
     return swash::exit_ok;
   }
   return fail("swash", "no command given", swash::exit_usage);  // unreachable: require_subcommand(1)

@@ -19,6 +19,7 @@
 #include <toml++/toml.h>
 
 #include "swashplate/io/params_schema.hpp"
+#include "swashplate/io/read_file.hpp"
 
 namespace swashplate {
 namespace {
@@ -460,32 +461,10 @@ bool first_error(bool ok, std::vector<ParamsFileError>& all, ParamsFileError& er
 }
 
 bool read_file(const std::string& path, std::string& text, std::vector<ParamsFileError>& errors) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) {
-    errors.assign(1, {path, 0, 0, "", std::string("cannot open: ") + std::strerror(errno)});
-    return false;
-  }
-  char buf[8192];
-  bool ok = true;
-  for (;;) {
-    const std::size_t n = std::fread(buf, 1, sizeof buf, f);
-    text.append(buf, n);
-    if (text.size() > kMaxParamsFileSize) {
-      errors.assign(1, {path, 0, 0, "", "larger than " + std::to_string(kMaxParamsFileSize) +
-                                           " bytes: not a parameter file"});
-      ok = false;
-      break;
-    }
-    if (n < sizeof buf) {
-      if (std::ferror(f)) {
-        errors.assign(1, {path, 0, 0, "", std::string("cannot read: ") + std::strerror(errno)});
-        ok = false;
-      }
-      break;
-    }
-  }
-  std::fclose(f);
-  return ok;
+  std::string why;
+  if (read_regular_file(path, kMaxParamsFileSize, text, why)) return true;
+  errors.assign(1, {path, 0, 0, "", why});
+  return false;
 }
 
 // ---------------------------------------------------------------- writer

@@ -21,7 +21,9 @@ import unittest
 
 SWASH = None
 HEADER = "t,phi1,phi2,phi3,h,alpha,beta,theta_b1,theta_b2,tau1,tau2,tau3,tau_t"
-PARTS = ["rockers", "plate", "ring", "grips", "blades", "rods", "loads"]
+# The library's part names (core/dynamics.hpp Part), one vocabulary for id's
+# JSON, simulate's CSV columns and Python's PARTS.
+PARTS = ["rockers", "plate", "ring", "grips", "blades", "lower_rods", "upper_rods", "loads"]
 
 
 def run(*args, timeout=120):
@@ -63,6 +65,14 @@ class DynamicsCli(unittest.TestCase):
         self.assertAlmostEqual(sum(obj["parts_tau_t"].values()), obj["tau_t"], delta=1e-15)
         # simplified = blade loads only
         self.assertEqual(obj["simplified"], obj["parts"]["loads"])
+
+    def test_id_parts_are_the_csv_parts(self):
+        # id and simulate name the parts alike: the lower and upper rods apart, as in the CSV
+        obj = self.id("0.1,-0.05,0.2,0.3", "1,2,-1,15.7", "10,-5,3,0.5")
+        self.assertEqual(list(obj["parts_tau_t"]), PARTS)
+        out, _ = self.ok("simulate", "--t-end", "0")
+        cols = out.split("\n")[0].split(",")
+        self.assertEqual([c[:-len("_tau_t")] for c in cols if c.endswith("_tau_t")], PARTS)
 
     def test_id_static_gravity(self):
         # MODEL.md: at rest at phi = 0 gravity alone needs about 0.010 N m per actuator.

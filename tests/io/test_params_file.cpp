@@ -623,7 +623,7 @@ TEST(ParamsFileErrors, UnreadableFiles) {
   EXPECT_CONTAINS(e.message, "cannot open");
   // A device that never ends is refused, not read into memory.
   EXPECT_FALSE(read_params_file("/dev/zero", p, e));
-  EXPECT_CONTAINS(e.message, "larger than");
+  EXPECT_CONTAINS(e.message, "not a regular file");
   // A directory.
   EXPECT_FALSE(read_params_file("/", p, e));
   EXPECT_CONTAINS(e.message, "cannot");

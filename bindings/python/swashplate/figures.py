@@ -1,6 +1,6 @@
 """The paper's Figures 7-11 for its numerical example (MODEL.md, last section).
 
-    python3 -m swashplate.figures [--out DIR] [--formats png,svg] [--dt 1e-3] [--no-reference]
+    python3 -m swashplate.figures [--out DIR] [--formats png,svg] [--dt 1e-3] [--no-reference] [--params FILE]
 
 writes fig07_servo_angles, fig08_blade_pitch, fig09_servo_torques,
 fig10_inertia_gravity and fig11_body_shares as PNG and SVG:
@@ -11,6 +11,11 @@ fig10_inertia_gravity and fig11_body_shares as PNG and SVG:
  9. servo torques, complete model and simplified model (vs Simbody);
 10. servo torques from inertia and gravity alone (A_m = 0);
 11. each body's share of each servo's torque.
+
+Each figure's subtitle names what was computed: the scenario (its servo
+trajectories, rotor speed and blade-moment amplitude; "paper example" when
+it is the paper's) and the mechanism ("Table 1 data", or the parameter
+file of --params); its title names the closure of every curve.
 
 The Simbody reference curves are drawn when the build has
 ``swashplate.reference`` (CMake target swashplate_reference); otherwise the
@@ -31,15 +36,14 @@ import sys
 import numpy as np
 from matplotlib.figure import Figure
 
-from . import Model, PARTS, Scenario, servo_angles, simulate, stack_parts
+from . import Model, PARTS, Params, Scenario, servo_angles, simulate, stack_parts
 
 #: File names (without extension) of the figures, in the paper's order.
 NAMES = ("fig07_servo_angles", "fig08_blade_pitch", "fig09_servo_torques", "fig10_inertia_gravity",
          "fig11_body_shares")
 
 NMM = 1e3  # N m -> N mm
-SCENARIO_TEXT = (r"paper example: $\varphi_1 = 0.4\,\sin 13t\,\cos 12t$, $\varphi_2 = 0.5\,\sin 15t\,\cos 11t$, "
-                 r"$\varphi_3 = 0.3\,\sin 7t$ rad, rotor 150 rpm, Table 1 data")
+TABLE1 = "Table 1 data"
 NO_REFERENCE = "Simbody reference not available in this build (swashplate.reference): its curves are omitted"
 REFERENCE_OFF = "Simbody reference curves omitted on request (--no-reference)"
 COLORS = ("tab:red", "tab:green", "tab:blue")
@@ -56,17 +60,54 @@ def _load_reference():
     return reference
 
 
-def compute(scenario: Scenario | None = None, model: Model | None = None, reference: bool = True) -> dict:
+def _wave(w) -> str:
+    """One term A sin(w1 t + p1) cos(w2 t + p2) in LaTeX, constant factors kept."""
+    def arg(f, p):
+        t = f"{f:g}t" if f else ""
+        if p:
+            t = f"{t} {'+' if p > 0 else '-'} {abs(p):g}" if t else f"{p:g}"
+        return t if f and not p else f"({t or 0})"
+    cos = "" if w.w2 == 0 and w.p2 == 0 else rf"\,\cos {arg(w.w2, w.p2)}"
+    return rf"{w.amplitude:g}\,\sin {arg(w.w1, w.p1)}{cos}"
+
+
+def describe(scenario: Scenario, mechanism: str = TABLE1) -> str:
+    """The scenario and the mechanism in words, for a subtitle: "paper example:
+    phi_1 = 0.4 sin 13t cos 12t, ..., rotor 150 rpm, A_m = 600 N mm, Table 1 data"."""
+    servos = []
+    for i, traj in enumerate(scenario.servo):
+        terms = [_wave(w) for w in traj.terms]
+        if traj.offset or not terms:
+            terms.insert(0, f"{traj.offset:g}")
+        servos.append(rf"$\varphi_{i + 1} = {' + '.join(terms)}$")
+    text = (", ".join(servos) + f" rad, rotor {scenario.rotor_speed * 30 / np.pi:g} rpm, "
+            + f"$A_m$ = {scenario.moment_amplitude * NMM:g} N mm, {mechanism}")
+    paper = Scenario.paper()
+    same = all(getattr(scenario, k) == getattr(paper, k) for k in
+               ("rotor_speed", "rotor_phase", "moment_amplitude", "moment_frequency"))
+    if same and [repr(t) for t in scenario.servo] == [repr(t) for t in paper.servo]:
+        text = "paper example: " + text
+    return text
+
+
+def compute(scenario: Scenario | None = None, model: Model | None = None, reference: bool = True,
+            mechanism: str | None = None) -> dict:
     """Everything the figures draw, for `scenario` (the paper's example when
-    None) and its twin with A_m = 0. Keys: scenario, exact, paper, inertia
-    (simulate results), phi_ik (servo angles from the exact poses), and, when
-    the Simbody reference is available and asked for, ref, ref_inertia and
-    ref_phi_ik (else None, and reference_note says why)."""
+    None) and its twin with A_m = 0, on `model` (Table 1 when None).
+    `mechanism` names the model in the subtitles (default: "Table 1 data" for
+    Table 1's parameters, else "user parameters"). Keys: scenario, mechanism,
+    exact, paper, inertia (simulate results), phi_ik (servo angles from the
+    exact poses), and, when the Simbody reference is available and asked for,
+    ref, ref_inertia and ref_phi_ik (else None, and reference_note says why)."""
     sc = Scenario.paper() if scenario is None else scenario.copy()
     zero = sc.copy()
     zero.moment_amplitude = 0.0
+    if mechanism is None:
+        table1 = model is None or model.params.to_toml() == Params.table1().to_toml()
+        mechanism = TABLE1 if table1 else "user parameters"
     data = {
         "scenario": sc,
+        "mechanism": mechanism,
         "exact": simulate(sc, "exact", model=model),
         "paper": simulate(sc, "paper", model=model),
         "inertia": simulate(zero, "exact", model=model),
@@ -83,10 +124,10 @@ def compute(scenario: Scenario | None = None, model: Model | None = None, refere
     return data
 
 
-def _figure(rows, title, height=2.6, cols=1, **grid):
+def _figure(data, rows, title, height=2.6, cols=1, **grid):
     fig = Figure(figsize=(9.0 if cols == 1 else 12.0, 1.3 + height * rows), layout="constrained")
     axes = fig.subplots(rows, cols, sharex="col", squeeze=False, **grid)
-    fig.suptitle(title + "\n" + SCENARIO_TEXT, fontsize=11)
+    fig.suptitle(title + "\n" + describe(data["scenario"], data["mechanism"]), fontsize=11)
     return fig, axes
 
 
@@ -113,7 +154,8 @@ def figure7(data: dict) -> Figure:
     with the relative errors."""
     r = data["exact"]
     t, phi = r["t"], r["phi"]
-    fig, ax = _figure(2, "Figure 7 - servo angles: prescribed vs recovered by inverse kinematics from the plate pose")
+    fig, ax = _figure(data, 2, "Figure 7 - servo angles: prescribed vs recovered by inverse kinematics from the plate pose"
+                            " (exact closure)")
     a, b = ax[0, 0], ax[1, 0]
     scale = np.abs(phi).max(axis=0)
     for i in range(3):
@@ -145,7 +187,7 @@ def figure8(data: dict) -> Figure:
     and the Simbody reference."""
     ex, pa, ref = data["exact"], data["paper"], data["ref"]
     t = ex["t"]
-    fig, ax = _figure(3, "Figure 8 - blade pitch: exact 3-D closure vs the paper's planar closure"
+    fig, ax = _figure(data, 3, "Figure 8 - blade pitch: exact 3-D closure vs the paper's planar closure"
                          + (" vs Simbody" if ref is not None else ""), height=2.3)
     a, b, c = ax[:, 0]
     for i, col in enumerate(("tab:red", "tab:blue")):
@@ -188,7 +230,7 @@ def figure9(data: dict) -> Figure:
     ex, pa, ref = data["exact"], data["paper"], data["ref"]
     t = ex["t"]
     am = data["scenario"].moment_amplitude * NMM
-    fig, ax = _figure(3, f"Figure 9 - servo torques, A_m = {am:g} N mm: complete vs simplified model"
+    fig, ax = _figure(data, 3, f"Figure 9 - servo torques, A_m = {am:g} N mm: complete vs simplified model"
                          + (" vs Simbody" if ref is not None else ""), height=2.3)
     for i in range(3):
         a = ax[i, 0]
@@ -214,7 +256,7 @@ def figure10(data: dict) -> Figure:
     """Servo torques from inertia and gravity alone (A_m = 0)."""
     z, ref = data["inertia"], data["ref_inertia"]
     t = z["t"]
-    fig, ax = _figure(1, "Figure 10 - servo torques from inertia and gravity only (A_m = 0)"
+    fig, ax = _figure(data, 1, "Figure 10 - servo torques from inertia and gravity only (A_m = 0, exact closure)"
                          + (", vs Simbody" if ref is not None else ""), height=3.6)
     a = ax[0, 0]
     for i in range(3):
@@ -245,7 +287,7 @@ def figure11(data: dict) -> Figure:
     loads = PARTS.index("loads")
     cmap = {"rockers": "tab:brown", "plate": "tab:purple", "ring": "tab:cyan", "grips": "tab:green",
             "blades": "tab:olive", "lower_rods": "tab:gray", "upper_rods": "tab:pink", "loads": "tab:red"}
-    fig, ax = _figure(3, "Figure 11 - each body's share of each servo's torque (complete model, exact closure)",
+    fig, ax = _figure(data, 3, "Figure 11 - each body's share of each servo's torque (complete model, exact closure)",
                       height=2.4, cols=3, width_ratios=[2.2, 2.2, 1.3])
     fig.set_size_inches(15.0, fig.get_size_inches()[1])
     rms = np.sqrt(np.mean(shares[:, :, :3] ** 2, axis=0))  # (parts, 3)
@@ -274,7 +316,7 @@ def figure11(data: dict) -> Figure:
         a.set_xlabel("time t (s)")
     ax[2, 2].set_xlabel("RMS (N mm)")
     if unused:
-        _note(fig, data, "zero in Table 1 (massless, as in the paper), not drawn: " + ", ".join(unused))
+        _note(fig, data, f"zero in {data['mechanism']} (massless), not drawn: " + ", ".join(unused))
     return fig
 
 
@@ -302,13 +344,21 @@ def main(argv=None) -> int:
     ap.add_argument("--formats", default="png,svg", help="comma-separated file formats (default: png,svg)")
     ap.add_argument("--dt", type=float, default=None, help="sample step in s (default: the paper's 1e-3)")
     ap.add_argument("--no-reference", action="store_true", help="omit the Simbody reference curves")
+    ap.add_argument("--params", metavar="FILE", help="the mechanism's parameter file (default: Table 1)")
     a = ap.parse_args(argv)
     sc = Scenario.paper()
     if a.dt is not None:
         sc.dt = a.dt
     if sc.check():
         ap.error(sc.check())
-    data = compute(sc, reference=not a.no_reference)
+    model = None
+    if a.params is not None:
+        try:
+            model = Model(Params.from_file(a.params))
+        except Exception as e:  # ParamsError: the file, line, key and what is wrong
+            ap.error(str(e))
+    data = compute(sc, model=model, reference=not a.no_reference,
+                   mechanism=None if a.params is None else "mechanism " + a.params)
     if data["reference_note"]:
         print("note: " + data["reference_note"], file=sys.stderr)
     for p in write_all(a.out, [f for f in a.formats.split(",") if f], data=data):

@@ -1,0 +1,279 @@
+// Options bound to fields, parsed strictly (options.hpp).
+#include "options.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include "cli_common.hpp"
+#include "swashplate/core/constants.hpp"
+
+namespace swash {
+
+namespace sw = swashplate;
+using C = sw::Constants<double>;
+
+namespace {
+
+const char* angle_noun(Angle kind) {
+  switch (kind) {
+    case Angle::pitch: return "a blade pitch";
+    case Angle::tilt: return "a plate rotation";
+    case Angle::servo: return "a servo angle";
+    case Angle::azimuth: return "an azimuth";
+  }
+  return "an angle";
+}
+
+// The shortest text that reads back as v ("1e-05", "0.1", "1.5707963267948966").
+std::string general(double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+
+double in_range(const std::string& flag, const std::string& token, double v, Range r) {
+  if ((r.lo_open ? !(v > r.lo) : !(v >= r.lo)) || !(v <= r.hi))
+    usage_error(flag + ": expected a value in " + (r.lo_open ? "(" : "[") + general(r.lo) + ", " + general(r.hi) +
+                "], got '" + printable(token) + "'");
+  return v;
+}
+
+// An angle already in radians, checked against its kind. `typed` is how it
+// was written ("6 rad", "200 deg"), so that a radian value beyond the range
+// can suggest the -deg twin.
+void check_angle(const std::string& prefix, double typed, bool degrees, double rad, const std::string& name,
+                 Angle kind) {
+  const double limit = angle_limit(kind);
+  if (std::abs(rad) <= limit) return;
+  const std::string what = prefix + help_number(typed) + (degrees ? " deg" : " rad") + " is beyond +-" +
+                           help_number(limit * C::rad_to_deg) + " deg (+-" + general(limit) + " rad), the range of " +
+                           angle_noun(kind);
+  if (degrees) usage_error(what);
+  usage_error(what + "; did you mean degrees? use --" + name + "-deg");
+}
+
+// "NUMBER", or the unit as a CLI11 type name ("N m" -> "NM", "rad/s" -> "RAD/S").
+std::string type_name(const std::string& unit) {
+  if (unit.empty()) return "NUMBER";
+  std::string t;
+  for (const char c : unit)
+    if (c != ' ') t += char(std::toupper(static_cast<unsigned char>(c)));
+  return t;
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+}  // namespace
+
+double angle_limit(Angle kind) {
+  switch (kind) {
+    case Angle::pitch:
+    case Angle::tilt: return C::half_pi;
+    case Angle::servo: return C::pi;
+    case Angle::azimuth: return C::two_pi;
+  }
+  return C::pi;
+}
+
+const char* model_name(sw::Variant v) { return v == sw::Variant::paper ? "paper" : "exact"; }
+
+std::string help_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", v + 0.0);
+  return buf;
+}
+
+// One option, or a pair of angle twins: the text CLI11 captured and what
+// turns it into the field.
+struct Options::Item {
+  std::string flag, twin;  // twin: the -deg flag of an angle, else empty
+  std::string text, twin_text;
+  CLI::Option *option = nullptr, *twin_option = nullptr;
+  bool required = false;
+  std::function<void(const std::string& flag, const std::string& text, bool twin)> apply;
+  bool given() const { return option->count() > 0 || (twin_option && twin_option->count() > 0); }
+};
+
+Options::Options(CLI::App& app) : app_(app) {}
+Options::~Options() = default;
+
+Options::Item& Options::add(const std::string& flag, const std::string& twin, bool required) {
+  items_.push_back(std::make_unique<Item>());
+  Item& it = *items_.back();
+  it.flag = flag;
+  it.twin = twin;
+  it.required = required;
+  return it;
+}
+
+namespace {
+
+// "MEANING (UNIT; default X; or ALTERNATIVE)" for --help.
+std::string describe(const std::string& meaning, const std::string& unit, bool required, const std::string& def,
+                     const std::string& alternative = "") {
+  std::vector<std::string> parts;
+  if (!unit.empty()) parts.push_back(unit);
+  if (required) parts.push_back("required");
+  else if (!def.empty()) parts.push_back("default " + def);
+  if (!alternative.empty()) parts.push_back("or " + alternative);
+  return parts.empty() ? meaning : meaning + " (" + join(parts, "; ") + ")";
+}
+
+std::string list_text(const std::vector<double>& v, double scale) {
+  std::string s;
+  for (const double x : v) s += (s.empty() ? "" : ",") + help_number(x / scale);
+  return s;
+}
+
+}  // namespace
+
+Options& Options::number(const std::string& flag, double& field, const std::string& meaning, const std::string& unit,
+                         Range range, double scale, bool required) {
+  Item& it = add(flag, "", required);
+  it.option = app_.add_option(flag, it.text, describe(meaning, unit, required, help_number(field / scale)));
+  it.option->type_name(type_name(unit));
+  double* f = &field;
+  it.apply = [f, range, scale](const std::string& fl, const std::string& text, bool) {
+    *f = in_range(fl, text, parse_number(fl, text), range) * scale;
+  };
+  return *this;
+}
+
+Options& Options::count(const std::string& flag, int& field, const std::string& meaning, int lo, int hi) {
+  Item& it = add(flag, "", false);
+  it.option = app_.add_option(flag, it.text, describe(meaning, "", false, std::to_string(field)));
+  it.option->type_name("N");
+  int* f = &field;
+  it.apply = [f, lo, hi](const std::string& fl, const std::string& text, bool) {
+    const double v = parse_number(fl, text);
+    if (v != std::floor(v)) usage_error(fl + ": expected a whole number, got '" + printable(text) + "'");
+    if (v < lo || v > hi)
+      usage_error(fl + ": expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" +
+                  printable(text) + "'");
+    *f = int(v);
+  };
+  return *this;
+}
+
+Options& Options::angle(const std::string& name, double& field, const std::string& meaning, Angle kind,
+                        bool required) {
+  const std::string flag = "--" + name, twin = flag + "-deg";
+  Item& it = add(flag, twin, required);
+  const std::string def = required ? "" : help_number(field);
+  it.option = app_.add_option(flag, it.text, describe(meaning, "rad", required, def, twin))->type_name("RAD");
+  it.twin_option = app_.add_option(twin, it.twin_text,
+                                   describe(meaning, "deg", required, required ? "" : help_number(field * C::rad_to_deg),
+                                            flag))
+                       ->type_name("DEG");
+  double* f = &field;
+  it.apply = [f, name, kind](const std::string& fl, const std::string& text, bool deg) {
+    const double typed = parse_number(fl, text), v = typed * (deg ? C::deg : 1.0);
+    check_angle(fl + ": ", typed, deg, v, name, kind);
+    *f = v;
+  };
+  return *this;
+}
+
+Options& Options::angles(const std::string& name, std::vector<double>& field, const std::string& meaning,
+                         AngleKinds kind_of, bool required) {
+  const std::string flag = "--" + name, twin = flag + "-deg";
+  Item& it = add(flag, twin, required);
+  const std::string n = std::to_string(field.size());
+  it.option = app_.add_option(flag, it.text,
+                              describe(meaning + ", " + n + " comma-separated", "rad", required,
+                                       required ? "" : list_text(field, 1.0), twin))
+                  ->type_name("A1,A2,...");
+  it.twin_option = app_.add_option(twin, it.twin_text,
+                                   describe(meaning + ", " + n + " comma-separated", "deg", required,
+                                            required ? "" : list_text(field, C::deg), flag))
+                       ->type_name("D1,D2,...");
+  std::vector<double>* f = &field;
+  it.apply = [f, name, kind_of](const std::string& fl, const std::string& text, bool deg) {
+    std::vector<double> v = parse_list(fl, text, f->size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const double typed = v[i];
+      v[i] *= deg ? C::deg : 1.0;
+      check_angle(fl + ": item " + std::to_string(i + 1) + " of " + std::to_string(v.size()) + ": ", typed, deg,
+                  v[i], name, kind_of(i, v.size()));
+    }
+    *f = std::move(v);
+  };
+  return *this;
+}
+
+Options& Options::list(const std::string& flag, std::vector<double>& field, const std::string& meaning,
+                       const std::string& unit, bool required) {
+  Item& it = add(flag, "", required);
+  it.option = app_.add_option(flag, it.text,
+                              describe(meaning + ", " + std::to_string(field.size()) + " comma-separated", unit,
+                                       required, required ? "" : list_text(field, 1.0)))
+                  ->type_name(type_name(unit) + ",...");
+  std::vector<double>* f = &field;
+  it.apply = [f](const std::string& fl, const std::string& text, bool) { *f = parse_list(fl, text, f->size()); };
+  return *this;
+}
+
+Options& Options::choice(const std::string& flag, std::string& field, std::vector<std::string> choices,
+                         const std::string& meaning) {
+  Item& it = add(flag, "", false);
+  it.option = app_.add_option(flag, it.text, describe(meaning + ": " + join(choices, ", "), "", false, field));
+  it.option->type_name(join(choices, "|"));
+  std::string* f = &field;
+  it.apply = [f, choices](const std::string& fl, const std::string& text, bool) {
+    for (const std::string& c : choices)
+      if (text == c) {
+        *f = c;
+        return;
+      }
+    usage_error(fl + ": unknown value '" + printable(text) + "' (expected " + join(choices, " or ") + ")");
+  };
+  return *this;
+}
+
+Options& Options::variant(const std::string& flag, sw::Variant& field, const std::string& meaning) {
+  Item& it = add(flag, "", false);
+  it.option = app_.add_option(flag, it.text,
+                              describe(meaning + ": exact (the 3-D closure) or paper (planar, eq. 24)", "", false,
+                                       model_name(field)));
+  it.option->type_name("exact|paper");
+  sw::Variant* f = &field;
+  it.apply = [f](const std::string& fl, const std::string& text, bool) {
+    if (text == "exact") *f = sw::Variant::exact;
+    else if (text == "paper") *f = sw::Variant::paper;
+    else usage_error(fl + ": unknown model '" + printable(text) + "' (expected exact or paper)");
+  };
+  return *this;
+}
+
+std::vector<CLI::Option*> Options::cli(const std::string& flag) const {
+  for (const auto& it : items_)
+    if (it->flag == flag) return it->twin_option ? std::vector{it->option, it->twin_option} : std::vector{it->option};
+  throw std::logic_error("no option " + flag);
+}
+
+bool Options::given(const std::string& flag) const {
+  for (const auto& it : items_)
+    if (it->flag == flag) return it->given();
+  throw std::logic_error("no option " + flag);
+}
+
+void Options::parse() {
+  for (const auto& it : items_) {
+    const bool rad = it->option->count() > 0, deg = it->twin_option && it->twin_option->count() > 0;
+    if (rad && deg) usage_error(it->flag + " and " + it->twin + ": give one of them");
+    if (rad) it->apply(it->flag, it->text, false);
+    else if (deg) it->apply(it->twin, it->twin_text, true);
+    else if (it->required)
+      usage_error(it->flag + (it->twin.empty() ? "" : " (or " + it->twin + ")") + " is required");
+  }
+}
+
+}  // namespace swash

@@ -1,0 +1,232 @@
+// What swash writes, for every subcommand: JSON, CSV, progress lines and
+// output files that are either complete or absent (docs/cli.md, "The
+// contract" and "Output files").
+//
+//   Json      a streaming JSON writer: objects, arrays, numbers as "%.17g"
+//             (a double survives the round trip through text), keys in the
+//             order written. Nesting is checked: a misuse is a bug (exit 1).
+//   Csv       a header line and rows of fields, numbers as "%.17g"; every
+//             row must have the header's number of columns.
+//   Progress  "swash <command>: N of M <unit> (P%)" on stderr every tenth,
+//             only when asked for with --progress.
+//   AtomicFile  the temporary-then-rename writer behind --out FILE.
+//   DataOut   where a command's data goes: stdout (no --out, or --out -),
+//             held in memory until the run has succeeded, or an AtomicFile.
+//
+// I/O failures (a full disk, a file-size limit, a file that cannot be
+// renamed into place) are exit status 4 (exit_io), with the file and the
+// system's reason; every temporary is removed on every failure path.
+#pragma once
+
+#include <concepts>
+#include <cstddef>
+#include <iterator>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cli_common.hpp"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
+namespace swash {
+
+// ------------------------------------------------------------------ JSON
+
+// "%.17g" of a finite v (-0 as 0); throws std::domain_error for NaN or infinity.
+std::string format_number(double v);
+
+class Json {
+ public:
+  // A value: at the top level, in an array, or after key().
+  Json& value(double v);  // "%.17g"; -0 prints as 0; non-finite throws std::domain_error
+  template <class I>
+    requires(std::integral<I> && !std::same_as<I, bool>)
+  Json& value(I v) {
+    return value(double(v));
+  }
+  Json& value(bool b);
+  Json& value(std::string_view s);
+  Json& value(const char* s) { return value(std::string_view(s)); }
+  Json& value(const std::string& s) { return value(std::string_view(s)); }
+  Json& null();
+  // An array of the numbers of any indexable sequence std::size() knows
+  // (C arrays, std::array, std::vector, Eigen vectors).
+  template <class Seq>
+  Json& numbers(const Seq& seq) {
+    begin_array();
+    for (std::size_t i = 0; i < std::size_t(std::size(seq)); ++i) value(double(seq[i]));
+    return end_array();
+  }
+
+  // Inside an object: the key of the next value.
+  Json& key(std::string_view k);
+  template <class V>
+  Json& field(std::string_view k, const V& v) {
+    key(k);
+    return value(v);
+  }
+  template <class Seq>
+  Json& numbers(std::string_view k, const Seq& seq) {
+    key(k);
+    return numbers(seq);
+  }
+
+  // Nesting, written by the body: w.object([&] { w.field("h", h); }).
+  template <class Body>
+  Json& object(Body&& body) {
+    begin_object();
+    body();
+    return end_object();
+  }
+  template <class Body>
+  Json& object(std::string_view k, Body&& body) {
+    key(k);
+    return object(body);
+  }
+  template <class Body>
+  Json& array(Body&& body) {
+    begin_array();
+    body();
+    return end_array();
+  }
+  template <class Body>
+  Json& array(std::string_view k, Body&& body) {
+    key(k);
+    return array(body);
+  }
+  Json& begin_object();
+  Json& end_object();
+  Json& begin_array();
+  Json& end_array();
+
+  // The finished text (one value, every object and array closed).
+  std::string take();
+
+ private:
+  void before_value();
+  std::string text_;
+  std::vector<char> open_;  // '{' or '[' of each open level
+  bool first_ = true;       // nothing yet at the innermost level
+  bool keyed_ = false;      // key() written, its value pending
+  bool done_ = false;       // the top-level value is complete
+};
+
+// The status of a library call as machine output: "ok" or its id (core/errors.def).
+const char* status_id(swashplate::Error e);
+
+// ------------------------------------------------------------------ CSV
+
+class Csv {
+ public:
+  explicit Csv(std::string_view header);  // comma-separated column names
+  Csv& num(double v);                     // "%.17g"
+  Csv& field(std::string_view s);
+  Csv& flag(bool b);                      // true / false
+  template <class Seq>
+  Csv& nums(const Seq& seq) {
+    for (std::size_t i = 0; i < std::size_t(std::size(seq)); ++i) num(double(seq[i]));
+    return *this;
+  }
+  Csv& end();  // ends the row; a row with the wrong number of fields throws std::logic_error
+  // The text so far (header and complete rows), handed over and cleared, to
+  // stream a long table.
+  std::string take();
+
+ private:
+  std::string text_;
+  std::size_t columns_ = 0, fields_ = 0;
+};
+
+// ------------------------------------------------------------------ progress
+
+// --progress (report on stderr) and --quiet (do not: the default), which
+// exclude each other; `flag` is set by --progress.
+void add_progress_options(CLI::App& sub, bool& flag);
+
+class Progress {
+ public:
+  // Reports every tenth of `total` on stderr as "swash <command>: N of M <unit> (P%)", when enabled.
+  Progress(bool enabled, std::string command, long total, std::string unit);
+  void step();  // one more done
+
+ private:
+  bool enabled_;
+  std::string command_, unit_;
+  long total_, done_ = 0, next_;
+};
+
+// ------------------------------------------------------------------ files
+
+class AtomicFile {
+ public:
+  // Creates the temporary beside the file `target` names (exclusively,
+  // O_EXCL): when `target` is a symbolic link, beside the file it points to,
+  // resolved once, here; that file is then what commit() replaces, and the
+  // link stays. Refused (exit 2, `what` names the option): an empty name, a
+  // directory, anything that is not a regular file (devices, FIFOs: the
+  // rename would put a file in their place), a link to nothing, a directory
+  // where no file can be created.
+  explicit AtomicFile(const std::string& target, std::string what = "--out");
+  ~AtomicFile();  // removes the temporary unless committed
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  void write(std::string_view data);  // exit 4 on an I/O error (ENOSPC, EFBIG, ...)
+  // fsync, then rename over the file, after checking with lstat that the
+  // path is still absent or a regular file (not a link or a directory put
+  // there meanwhile). Exit 4 on failure, the temporary removed.
+  void commit();
+
+  const std::string& temporary() const { return tmp_; }
+
+ private:
+  // Closes and removes the temporary, then throws the exit-4 Failure
+  // "WHAT 'FILE': DOING: REASON" (REASON: errno's text when null).
+  [[noreturn]] void fail(const std::string& doing, const char* reason = nullptr);
+  std::string what_, target_, tmp_;
+  int fd_ = -1;
+  int slot_ = -1;  // in the signal handler's list
+};
+
+// --out FILE: the option, the file name, and whether it was given (to tell
+// --out '' from no --out).
+struct OutOption {
+  std::string path;
+  CLI::Option* option = nullptr;
+  bool given() const;
+  // No --out, or "-": the data goes to stdout.
+  bool to_stdout() const { return !given() || path == "-"; }
+};
+void add_out_option(CLI::App& sub, OutOption& out, const std::string& help);
+
+// The data of a command, to stdout or to --out FILE.
+class DataOut {
+ public:
+  // Opens --out FILE (an AtomicFile) unless the data goes to stdout.
+  explicit DataOut(const OutOption& out);
+  bool to_file() const { return file_ != nullptr; }
+  void write(std::string_view data);  // to the file, or held for stdout
+  // The file: committed, returns "". Stdout: returns the data held, without
+  // its final newline (main() adds it).
+  std::string finish();
+
+ private:
+  std::unique_ptr<AtomicFile> file_;
+  std::string held_;
+};
+
+// Writes all of `data` to stdout (fd 1); exit 4 naming stdout on failure.
+void write_stdout(std::string_view data);
+
+// SIGXFSZ ignored (a file-size limit makes write() fail with EFBIG, which is
+// reported and cleaned up, instead of killing the process), and SIGINT,
+// SIGTERM, SIGHUP remove the temporaries before the process dies. main()
+// calls it first.
+void install_output_signal_handlers();
+
+}  // namespace swash
