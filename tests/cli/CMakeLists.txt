@@ -18,6 +18,12 @@ if(TARGET swash)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.py $<TARGET_FILE:swash>)
   set_tests_properties(cli.bad_input PROPERTIES LABELS cli TIMEOUT 900)
 
+  # --out through links and to '-', I/O failures (exit 4: ulimit -f, /dev/full),
+  # the progress rule.
+  add_test(NAME cli.output
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_output.py $<TARGET_FILE:swash>)
+  set_tests_properties(cli.output PROPERTIES LABELS cli TIMEOUT 300)
+
   # compare-mixers, workspace, pitch-curve, servo-loads (--plot, --out) and
   # figures; the numbers against flight_report (docs/flight.md "Measured").
   add_test(NAME cli.flight

@@ -11,8 +11,12 @@ Every case runs swash once and checks:
     message contains every expected mention (the option, the file:line, the
     key, which rod or loop and by how much).
 Cases per command: malformed, missing, non-finite and out-of-range numbers;
-commands the mechanism cannot reach; singular states; scenario arguments that
-make no sense; bad parameter files (--params) of every kind; unwritable --out.
+angles beyond their range (degrees typed as radians) and both twins of an
+angle; commands the mechanism cannot reach; singular states; scenario
+arguments that make no sense; bad parameter files (--params) of every kind,
+FIFOs and devices included (refused at once, never waited on);
+contradictory options; unwritable --out; an --out beyond the file-size limit
+(exit 4, the I/O status).
 A command that swash lists but this table does not know (one added later) is
 still checked for the common options: --params in its --help and every bad
 parameter file refused the same way when it needs no other option.
@@ -23,6 +27,7 @@ Standard library only.
 
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -56,16 +61,26 @@ PHI_TANGENT = "1.2722641256100202"
 WORKDIR = None  # every run happens here (a command may write files into its cwd)
 
 
-def run(args, timeout=120):
-    p = subprocess.run([SWASH, *args], capture_output=True, timeout=timeout, cwd=WORKDIR)
+def run(args, timeout=120, file_size_limit=None):
+    """(exit status, stdout, stderr); status None when the run had to be killed after `timeout` s."""
+    limit = None
+    if file_size_limit is not None:
+        def limit():
+            resource.setrlimit(resource.RLIMIT_FSIZE, (file_size_limit, file_size_limit))
+    try:
+        p = subprocess.run([SWASH, *args], capture_output=True, timeout=timeout, cwd=WORKDIR, preexec_fn=limit)
+    except subprocess.TimeoutExpired:
+        return None, "", ""
     return p.returncode, p.stdout.decode("utf-8", "replace"), p.stderr.decode("utf-8", "replace")
 
 
 class Case:
-    def __init__(self, command, args, code, mentions=(), what="", needs_reference=False):
+    def __init__(self, command, args, code, mentions=(), what="", needs_reference=False, timeout=120,
+                 file_size_limit=None):
         self.command, self.args, self.code = command, list(args), code
         self.mentions, self.what = list(mentions), what
         self.needs_reference = needs_reference
+        self.timeout, self.file_size_limit = timeout, file_size_limit
 
 
 def replace_value(args, option, value):
@@ -172,7 +187,10 @@ def param_files(tmp):
     missing = os.path.join(tmp, "no-such-file.toml")
     files.append(("nonexistent", missing, [missing + ":", "cannot open"], "nonexistent path"))
     files.append(("directory", tmp, [tmp + ":", "directory"], "a directory"))
-    files.append(("device", "/dev/zero", ["/dev/zero", "larger than"], "a device that never ends"))
+    files.append(("device", "/dev/zero", ["/dev/zero", "not a regular file (a device)"], "a device that never ends"))
+    fifo = os.path.join(tmp, "fifo.toml")
+    os.mkfifo(fifo)
+    files.append(("fifo", fifo, [fifo + ":", "not a regular file (a FIFO)"], "a FIFO (nobody writes to it)"))
     files.append(("empty_name", "", ["cannot open"], "empty file name"))
     if os.geteuid() != 0:  # root reads a mode-000 file all the same
         path = os.path.join(tmp, "unreadable.toml")
@@ -232,7 +250,22 @@ def common_cases(cmd, base):
 
 
 def params_file_cases(cmd, base, files):
-    return [Case(cmd, base + ["--params", path], 2, mentions, "--params: " + what) for _, path, mentions, what in files]
+    # timeout: a FIFO waited on would hang the run; it must be refused at once
+    return [Case(cmd, base + ["--params", path], 2, mentions, "--params: " + what, timeout=20)
+            for _, path, mentions, what in files]
+
+
+def angle_cases(cmd, base, name, bad_rad, bad_deg, good="0"):
+    """An angle flag typed in degrees as radians (the hint names the -deg twin), beyond its range in degrees,
+    and given together with its twin."""
+    flag, twin = "--" + name, "--" + name + "-deg"
+    rest = without(without(base, flag), twin)
+    return [
+        Case(cmd, rest + [flag, bad_rad], 2, [flag, "beyond", "did you mean degrees? use " + twin],
+             "%s %s: degrees typed as radians" % (flag, bad_rad)),
+        Case(cmd, rest + [twin, bad_deg], 2, [twin, "beyond"], "%s %s: beyond the range" % (twin, bad_deg)),
+        Case(cmd, rest + [flag, good, twin, good], 2, [flag, twin, "one of them"], "%s with %s" % (flag, twin)),
+    ]
 
 
 def build_cases(tmp):
@@ -248,6 +281,8 @@ def build_cases(tmp):
     # ik
     cases += number_cases("ik", ["--collective", "--az0", "--az90"])
     cases += missing_cases("ik", ["--collective", "--az0", "--az90"])
+    for name in ("collective", "az0", "az90"):
+        cases += angle_cases("ik", VALID["ik"], name, "1.6", "90.5")
     cases += [
         Case("ik", ["--collective", "0", "--collective", "0.1", "--az0", "0", "--az90", "0"], 2, ["--collective"],
              "option given twice"),
@@ -256,10 +291,15 @@ def build_cases(tmp):
              "unreachable: collective beyond the rockers"),
         Case("ik", ["--collective", "-1", "--az0", "0.8", "--az90", "0"], 3, ["az0", "no pose gives", "mm"],
              "unreachable: az0 no upper rod can give"),
-        Case("ik", ["--collective", "0", "--az0", "2", "--az90", "0"], 3, ["dead point", "az0 (theta_az0)"],
+        Case("ik", ["--collective", "-1", "--az0", "-1.3", "--az90", "-1"], 3, ["dead point", "az0 (theta_az0)"],
              "az0 past the pitch horn's dead point"),
-        Case("ik", ["--collective", "0", "--az0", "0", "--az90", "2"], 3, ["dead point", "az90 (theta_az90)"],
+        Case("ik", ["--collective", "-0.5", "--az0", "0", "--az90", "-1.3"], 3, ["dead point", "az90 (theta_az90)"],
              "az90 past the pitch horn's dead point"),
+        # 6 rad would wrap to -16 deg: refused, with the hint
+        Case("ik", ["--collective", "6", "--az0", "6", "--az90", "6"], 2, ["--collective", "did you mean degrees"],
+             "degrees typed as radians everywhere"),
+        Case("ik", ["--collective-deg", "6", "--az0-deg", "6", "--az90-deg", "6", "--collective", "0.1"], 2,
+             ["--collective", "--collective-deg", "one of them"], "an angle and its twin"),
         Case("ik", ["--collective", "0.2", "--az0", "0.2", "--az90", "0.2",
                     "--params", path_of(edit(t, r"^max = 1\.0471975511965976", "max = 0.2"), "narrow_servo1")], 3,
              ["travel exceeded", "servo 1", "above its maximum"], "servo travel of a --params mechanism"),
@@ -267,6 +307,8 @@ def build_cases(tmp):
     # servo
     cases += number_cases("servo", ["--h", "--alpha", "--beta"])
     cases += missing_cases("servo", ["--h", "--alpha", "--beta"])
+    for name in ("alpha", "beta"):
+        cases += angle_cases("servo", VALID["servo"], name, "-1.6", "-91")
     cases += [
         Case("servo", ["--h", "0.2", "--alpha", "0", "--beta", "0"], 3, ["rod 1 (B1C1)", "too short by", "mm"],
              "unreachable: 0.2 m up"),
@@ -278,6 +320,9 @@ def build_cases(tmp):
     cases += list_cases("fk", "--phi", 3)
     cases += number_cases("fk", ["--azimuth"])
     cases += missing_cases("fk", ["--phi"])
+    cases += angle_cases("fk", VALID["fk"], "phi", "0,3.2,0", "0,0,-181", good="0,0,0")
+    cases += angle_cases("fk", VALID["fk"], "azimuth", "6.3", "361")
+    cases += [Case("fk", ["--phi", "0,0,0", "--all", "--azimuth-deg", "1"], 2, ["--all"], "--all with --azimuth-deg")]
     cases += [
         Case("fk", ["--phi", "0,0,0", "--all", "--azimuth", "1"], 2, ["--all"], "--all with --azimuth"),
         Case("fk", ["--phi", "0,0,0", "--all", "--model", "paper"], 2, ["--all"], "--all with --model"),
@@ -294,6 +339,7 @@ def build_cases(tmp):
         cases += list_cases("id", opt, n)
     cases += list_cases("id", "--moments", 2)
     cases += missing_cases("id", ["--q", "--qd", "--qdd"])
+    cases += angle_cases("id", VALID["id"], "q", "0,3.2,0,0", "0,0,0,400", good="0,0,0,0")
     tangent = ",".join([PHI_TANGENT] * 3)
     cases += [
         Case("id", ["--q", tangent + ",0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"], 3,
@@ -312,6 +358,19 @@ def build_cases(tmp):
                    "--phi1-offset"]
     cases += number_cases("simulate", sim_scalars)
     sim = VALID["simulate"]
+    cases += angle_cases("simulate", sim, "rotor-phase", "6.3", "361")
+    cases += angle_cases("simulate", sim, "phi1-offset", "3.2", "181")
+    big = os.path.join(tmp, "big.csv")
+    cases += [
+        Case("simulate", sim + ["--progress", "--quiet"], 2, ["--progress", "--quiet"], "--progress with --quiet"),
+        # SIGXFSZ must not kill the run: write() fails with EFBIG, the temporary is removed (checked below)
+        Case("simulate", ["--t-end", "0.5", "--out", big], 4, ["--out", big, "File too large"],
+             "--out beyond the file-size limit (ulimit -f)", file_size_limit=4096),
+        Case("simulate", sim + ["--out", os.path.join(tmp, "dangling-link")], 2, ["--out", "leads to no file"],
+             "--out is a symbolic link to nothing"),
+        Case("simulate", sim + ["--out", os.path.join(tmp, "device-link")], 2, ["--out", "not a regular file"],
+             "--out is a symbolic link to a device"),
+    ]
     cases += [
         Case("simulate", sim + ["--dt", "-0.001"], 2, ["step", "positive"], "negative step"),
         Case("simulate", sim + ["--dt", "0"], 2, ["step", "positive"], "zero step"),
@@ -360,6 +419,8 @@ def build_cases(tmp):
         Case("validate", val + ["--out", "/nonexistent-dir/v.csv"], 2, ["--out"], "--out in a missing directory"),
         Case("validate", val + ["--out", tmp], 2, ["--out", "is a directory"], "--out is a directory"),
         Case("validate", val + ["--out", "/dev/null"], 2, ["--out", "not a regular file"], "--out is a device"),
+        Case("validate", val + ["--table", "--out", "-"], 2, ["--table", "--out -"], "--table with --out - (both on stdout)"),
+        Case("validate", val + ["--progress", "--quiet"], 2, ["--progress", "--quiet"], "--progress with --quiet"),
         # Rockers 8 times as long: the paper's servo motion tilts the plate
         # beyond what the upper rods can follow (the reference notices first).
         Case("validate", ["--t-end", "0.5", "--params", os.path.join(tmp, "long_rockers.toml")], 3,
@@ -376,6 +437,21 @@ def build_cases(tmp):
         Case("params", ["--check"], 2, ["--check", "FILE"], "--check without a file"),
         Case("params", ["--check", good, "--params", good], 2, ["once"], "two files"),
         Case("params", ["--check", good, good], 2, [], "two positional files"),
+        # the contradiction is refused before either file is read (it used to report the --params file only)
+        Case("params", ["--check", good, "--params", os.path.join(tmp, "empty.toml")], 2, ["once"],
+             "--check FILE with a bad --params FILE"),
+        Case("params", ["--show", os.path.join(tmp, "empty.toml"), "--params", good], 2, ["once"],
+             "--show a bad FILE with --params FILE"),
+    ]
+    # The flight commands and figures: the angle twins and the output options.
+    cases += angle_cases("pitch-curve", [], "collective", "1.6", "91")
+    cases += angle_cases("pitch-curve", ["--az90", "0"], "az0", "-1.6", "-91")
+    cases += angle_cases("pitch-curve", ["--cyclic", "0"], "direction", "6.3", "361")
+    cases += [
+        Case("pitch-curve", ["--plot", "-"], 2, ["--plot", "stdout"], "--plot - (an image on stdout)"),
+        Case("workspace", ["--out", os.path.join(tmp, "dangling-link")], 2, ["--out", "leads to no file"],
+             "--out is a symbolic link to nothing"),
+        Case("figures", ["--out", "-"], 2, ["--out", "stdout"], "--out - (figures are files)"),
     ]
     for _, path, mentions, what in files:
         cases.append(Case("params", ["--check", path], 2, mentions, "--check: " + what))
@@ -409,11 +485,15 @@ def listed_commands():
 def check(case, has_reference):
     if case.needs_reference and not has_reference:
         return None  # skipped
-    code, out, err = run(case.args if case.command is None else [case.command, *case.args])
+    code, out, err = run(case.args if case.command is None else [case.command, *case.args], case.timeout,
+                         case.file_size_limit)
     what = "swash %s %s (%s)" % (case.command, " ".join(repr(a) if (" " in a or a == "") else a for a in case.args),
                                  case.what)
     problems = []
-    if code < 0:
+    if code is None:
+        problems.append("still running after %d s (a hang): killed" % case.timeout)
+        code = case.code
+    elif code < 0:
         problems.append("killed by signal %d (a crash)" % -code)
     elif code != case.code:
         problems.append("exit %d, want %d" % (code, case.code))
@@ -445,6 +525,8 @@ def main():
     tmp = tempfile.mkdtemp(prefix="swash-bad-input-")
     WORKDIR = os.path.join(tmp, "cwd")
     os.mkdir(WORKDIR)
+    os.symlink(os.path.join(tmp, "nothing-here"), os.path.join(tmp, "dangling-link"))
+    os.symlink("/dev/null", os.path.join(tmp, "device-link"))
     try:
         code, _, err = run(["validate", "--t-end", "0"])
         has_reference = not (code == 2 and "without the Simbody reference" in err)

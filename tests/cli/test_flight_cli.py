@@ -521,6 +521,58 @@ class FlightCli(unittest.TestCase):
                 self.check_image(f, f[-3:])
             self.assertIsInstance(o["reference"], bool)
 
+    def test_figures_of_a_parameter_file(self):
+        # --params is listed in swash figures --help, so it works: the figures of that mechanism
+        if not have_matplotlib():
+            self.skipTest("matplotlib is not available to swash's python3")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "long.toml")
+            with open(path, "w") as f:
+                f.write(self.ok("params", "--default").replace("L = 0.025 ", "L = 0.03  ", 1))
+            out = os.path.join(d, "figs")
+            o = self.js("figures", "--params", path, "--out", out, "--formats", "svg", "--dt", "0.01",
+                        "--no-reference")
+            self.assertEqual(len(o["files"]), 5)
+            self.assertFalse(o["reference"])
+            for f in o["files"]:
+                self.check_image(f, "svg")
+            self.assertIn("--params", self.ok("figures", "--help"))
+
+    def test_figure_titles_name_what_was_computed(self):
+        # figures.compute() with another scenario and mechanism: the titles say so, not "paper example ... Table 1"
+        if not have_matplotlib():
+            self.skipTest("matplotlib is not available")
+        env = dict(os.environ)
+        build_python = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(SWASH))), "python")
+        env["PYTHONPATH"] = build_python + (":" + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+        script = "\n".join([
+            "import swashplate as sp, swashplate.figures as f",
+            "p = sp.Params.table1(); p.geometry.L = 0.03",
+            "sc = sp.Scenario.paper(); sc.t_end = 0.05; sc.moment_amplitude = 0.3",
+            "sc.servo[2].terms = [sp.WaveTerm(0.2, 5, 0, 0, 0)]",
+            "mine = f.compute(sc, model=sp.Model(p), reference=False)",
+            "paper = f.compute(sp.Scenario.paper(), reference=False)",
+            "for d in (mine, paper):",
+            "    print('|'.join(make(d)._suptitle.get_text() for make in f.FIGURES).replace('\\n', ' '))",
+            "print(f.compute(sc, model=sp.Model(p), reference=False, mechanism='mechanism heli.toml')['mechanism'])",
+        ])
+        p = subprocess.run(["/usr/bin/python3", "-c", script], capture_output=True, text=True, env=env, timeout=300)
+        if p.returncode != 0 and "No module named" in p.stderr:
+            self.skipTest("the swashplate package is not in " + build_python)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        mine, paper, named = p.stdout.strip().split("\n")
+        for title in mine.split("|"):
+            self.assertNotIn("paper example", title)
+            self.assertNotIn("Table 1", title)
+            self.assertIn("user parameters", title)
+            self.assertIn(r"$\varphi_3 = 0.2\,\sin 5t$", title)
+            self.assertIn("$A_m$ = 300 N mm", title)
+        for title in paper.split("|"):
+            self.assertIn("paper example", title)
+            self.assertIn("Table 1 data", title)
+            self.assertIn("exact", title)  # the closure of the curves
+        self.assertEqual(named, "mechanism heli.toml")
+
     # ---------------------------------------------------------- bad input
     def test_bad_input(self):
         cases = [

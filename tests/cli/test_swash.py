@@ -210,6 +210,38 @@ class SwashTest(unittest.TestCase):
         for sub in ("ik", "servo", "fk"):
             self.assertIn(sub, out)
 
+    def test_degree_twins_give_the_radian_results(self):
+        # Every angle flag has a -deg twin; the same angle either way gives the same bytes.
+        deg = math.pi / 180
+        pairs = [
+            (["ik", "--collective-deg", "5", "--az0-deg", "3", "--az90-deg", "-2"],
+             ["ik", "--collective=%r" % (5 * deg), "--az0=%r" % (3 * deg), "--az90=%r" % (-2 * deg)]),
+            (["servo", "--h", "0.001", "--alpha-deg", "10", "--beta-deg", "-4"],
+             ["servo", "--h", "0.001", "--alpha=%r" % (10 * deg), "--beta=%r" % (-4 * deg)]),
+            (["fk", "--phi-deg", "5,-10,3", "--azimuth-deg", "90"],
+             ["fk", "--phi=%r,%r,%r" % (5 * deg, -10 * deg, 3 * deg), "--azimuth=%r" % (90 * deg)]),
+            (["id", "--q-deg", "5,-10,3,30", "--qd", "0,0,0,1", "--qdd", "0,0,0,0"],
+             ["id", "--q=%r,%r,%r,%r" % (5 * deg, -10 * deg, 3 * deg, 30 * deg), "--qd", "0,0,0,1", "--qdd",
+              "0,0,0,0"]),
+            (["simulate", "--t-end", "0.003", "--rotor-phase-deg", "30", "--phi2-offset-deg", "2"],
+             ["simulate", "--t-end", "0.003", "--rotor-phase=%r" % (30 * deg), "--phi2-offset=%r" % (2 * deg)]),
+        ]
+        for d, r in pairs:
+            a, b = run(*d), run(*r)
+            self.assertEqual(a[0], 0, (d, a[2]))
+            self.assertEqual(a, b, "swash %s differs from swash %s" % (" ".join(d), " ".join(r)))
+
+    def test_angles_beyond_their_range_are_refused(self):
+        # 6 rad of pitch wraps to -16 deg: degrees typed as radians, refused with the twin named
+        self.fails(2, "ik", "--collective", "6", "--az0", "6", "--az90", "6",
+                   mentions=["--collective", "did you mean degrees? use --collective-deg"])
+        self.fails(2, "servo", "--h", "0", "--alpha", "0", "--beta", "1.58", mentions=["--beta", "--beta-deg"])
+        self.fails(2, "fk", "--phi", "0,0,3.15", mentions=["--phi", "item 3 of 3", "--phi-deg"])
+        # the limits themselves are angles of their kind
+        self.ok("fk", "--phi", "0.1,-0.2,0.05", "--azimuth", "6.283185307179586", keys=FK_KEYS)
+        self.fails(2, "ik", "--collective", "0", "--collective-deg", "0", "--az0", "0", "--az90", "0",
+                   mentions=["--collective", "--collective-deg"])
+
     # ---------------------------------------------------------------- parameter files
     def test_params_default_round_trip(self):
         # swash params --default > f.toml; swash CMD --params f.toml ... gives

@@ -230,7 +230,7 @@ def figure9(data: dict) -> Figure:
     ex, pa, ref = data["exact"], data["paper"], data["ref"]
     t = ex["t"]
     am = data["scenario"].moment_amplitude * NMM
-    fig, ax = _figure(data, 3, f"Figure 9 - servo torques, A_m = {am:g} N mm: complete vs simplified model"
+    fig, ax = _figure(data, 3, f"Figure 9 - servo torques, A_m = {am:g} N mm: complete (exact and paper closures) vs simplified model"
                          + (" vs Simbody" if ref is not None else ""), height=2.3)
     for i in range(3):
         a = ax[i, 0]

@@ -1,0 +1,179 @@
+#!/usr/bin/python3
+"""Output files, stdout and progress of swash (docs/cli.md, "Output files" and "Progress").
+
+Usage: test_output.py PATH/TO/swash
+
+Checks, for the commands that write files:
+  - --out LINK writes through a symbolic link: the file it points to gets the
+    result (its temporary beside it, in its directory), the link stays a link;
+  - the path is checked again when the result is renamed into place: a link
+    put there while the command ran is not replaced (exit 4);
+  - --out - is stdout: the same bytes as without --out, and no file named '-';
+  - a full disk or a file-size limit (ulimit -f, RLIMIT_FSIZE) is exit 4 with
+    one line naming the file and the system's reason; the previous file is
+    intact and no temporary is left (SIGXFSZ does not kill the process);
+  - stdout that cannot be written (/dev/full: ENOSPC) is exit 4 too;
+  - progress goes to stderr only with --progress, whatever the run's length.
+Standard library only.
+"""
+
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+SWASH = None
+
+
+def run(*args, cwd=None, file_size_limit=None, stdout=subprocess.PIPE, timeout=300):
+    limit = None
+    if file_size_limit is not None:
+        def limit():
+            resource.setrlimit(resource.RLIMIT_FSIZE, (file_size_limit, file_size_limit))
+    p = subprocess.run([SWASH, *args], stdout=stdout, stderr=subprocess.PIPE, cwd=cwd, preexec_fn=limit,
+                       timeout=timeout)
+    out = p.stdout.decode() if p.stdout is not None else None
+    return p.returncode, out, p.stderr.decode()
+
+
+def temporaries(*dirs):
+    return [os.path.join(d, n) for d in dirs for n in os.listdir(d) if ".tmp-" in n]
+
+
+class Output(unittest.TestCase):
+    def ok(self, *args, cwd=None):
+        code, out, err = run(*args, cwd=cwd)
+        self.assertEqual((code, err), (0, ""), "swash %s" % " ".join(args))
+        return out
+
+    def fails(self, code, *args, mentions=(), **kw):
+        got, out, err = run(*args, **kw)
+        what = "swash " + " ".join(args)
+        self.assertEqual(got, code, "%s: exit %d, want %d; stderr %r" % (what, got, code, err))
+        if out is not None:
+            self.assertEqual(out, "", what)
+        self.assertTrue(err.startswith("swash %s: error: " % args[0]) and err.count("\n") == 1, err)
+        for m in mentions:
+            self.assertIn(m, err)
+        return err
+
+    # ------------------------------------------------------------ --out LINK
+    def test_out_writes_through_a_symbolic_link(self):
+        with tempfile.TemporaryDirectory() as links, tempfile.TemporaryDirectory() as files:
+            for cmd in (["workspace", "--collective-steps", "1", "--directions", "4"],
+                        ["simulate", "--t-end", "0.01"]):
+                target, link = os.path.join(files, "result"), os.path.join(links, "result.link")
+                with open(target, "w") as f:
+                    f.write("previous\n")
+                os.symlink(target, link)
+                summary = json.loads(self.ok(*cmd, "--out", link))
+                self.assertEqual(summary["out"], link)
+                self.assertTrue(os.path.islink(link), "the link was replaced by a file")
+                self.assertEqual(os.readlink(link), target)
+                with open(target) as f:
+                    self.assertEqual(f.read(), self.ok(*cmd), "the link's target does not hold the result")
+                self.assertEqual(temporaries(links, files), [])
+                os.unlink(link)
+
+    def test_link_put_in_place_during_the_run_is_not_replaced(self):
+        with tempfile.TemporaryDirectory() as d:
+            path, other = os.path.join(d, "run.csv"), os.path.join(d, "other.csv")
+            with open(other, "w") as f:
+                f.write("someone else's file\n")
+            p = subprocess.Popen([SWASH, "simulate", "--t-end", "10", "--dt", "1e-4", "--out", path],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+            deadline = time.time() + 60
+            while time.time() < deadline and not temporaries(d):
+                time.sleep(0.01)
+            self.assertTrue(temporaries(d), "the run made no temporary")
+            os.symlink(other, path)  # the path becomes a link while the run writes
+            out, err = p.communicate(timeout=300)
+            self.assertEqual(p.returncode, 4, err)
+            self.assertEqual(out, b"")
+            self.assertIn(b"became a symbolic link", err)
+            self.assertTrue(os.path.islink(path))
+            with open(other) as f:
+                self.assertEqual(f.read(), "someone else's file\n")
+            self.assertEqual(temporaries(d), [])
+
+    # ------------------------------------------------------------ --out -
+    def test_out_dash_is_stdout(self):
+        with tempfile.TemporaryDirectory() as d:
+            for cmd in (["simulate", "--t-end", "0.005"],
+                        ["compare-mixers", "--collective-steps", "1", "--cyclic-steps", "2", "--directions", "2"],
+                        ["workspace", "--collective-steps", "1", "--directions", "4", "--format", "csv"],
+                        ["pitch-curve", "--samples", "8"],
+                        ["servo-loads", "--collective-steps", "1", "--cyclic-steps", "1", "--directions", "1",
+                         "--rpm-steps", "1", "--azimuths", "2", "--moment-steps", "1"]):
+                self.assertEqual(self.ok(*cmd, "--out", "-", cwd=d), self.ok(*cmd, cwd=d), cmd)
+            self.assertEqual(os.listdir(d), [], "--out - made a file")
+
+    def test_validate_out_dash_is_the_csv(self):
+        code, out, err = run("validate", "--t-end", "0.002", "--out", "-")
+        if code == 2 and "without the Simbody reference" in err:
+            self.skipTest("built without the Simbody reference")
+        self.assertEqual((code, err), (0, ""))
+        lines = out.rstrip("\n").split("\n")
+        self.assertTrue(lines[0].startswith("t,phi1,phi2,phi3,phi1_ik"), lines[0][:80])
+        self.assertEqual(len(lines), 1 + 3)
+
+    # ------------------------------------------------------------ I/O failures: exit 4
+    def test_file_size_limit_is_an_io_failure(self):
+        with tempfile.TemporaryDirectory() as d:
+            for cmd in (["simulate", "--t-end", "0.5"],
+                        ["compare-mixers", "--rows", "--collective-steps", "3", "--cyclic-steps", "3",
+                         "--directions", "4"]):
+                path = os.path.join(d, "out")
+                with open(path, "w") as f:
+                    f.write("previous\n")
+                # 8 kB: the previous file fits, the new one does not (SIGXFSZ would kill the process)
+                err = self.fails(4, *cmd, "--out", path, mentions=["--out", path, "File too large"],
+                                 file_size_limit=8192)
+                self.assertIn("cannot write", err)
+                with open(path) as f:
+                    self.assertEqual(f.read(), "previous\n")
+                self.assertEqual(temporaries(d), [], "a temporary was left behind")
+
+    def test_full_stdout_is_an_io_failure(self):
+        with open("/dev/full", "w") as full:
+            code, _, err = run("ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03", stdout=full)
+        self.assertEqual(code, 4, err)
+        self.assertEqual(err, "swash ik: error: stdout: cannot write: No space left on device\n")
+
+    # ------------------------------------------------------------ progress
+    def test_progress_only_with_the_flag(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "long.csv")
+            # 25001 samples: long enough that it used to report progress unasked
+            self.ok("simulate", "--t-end", "25", "--out", path)
+            code, out, err = run("simulate", "--t-end", "25", "--out", path, "--progress")
+            self.assertEqual(code, 0, err)
+            lines = err.splitlines()
+            self.assertEqual(len(lines), 10, err)
+            self.assertEqual(lines[0], "swash simulate: 2500 of 25001 samples (10%)")
+            self.assertEqual(lines[-1], "swash simulate: 25000 of 25001 samples (100%)")
+            self.assertEqual(json.loads(out)["samples"], 25001)
+            self.ok("simulate", "--t-end", "0.01", "--quiet")
+        code, out, err = run("validate", "--t-end", "0.01", "--progress")
+        if not (code == 2 and "without the Simbody reference" in err):
+            self.assertEqual(code, 0, err)
+            self.assertEqual(err.splitlines()[0], "swash validate: 1 of 11 samples (9%)")
+            self.assertEqual(json.loads(out)["samples"], 11)
+
+
+def main():
+    global SWASH
+    if len(sys.argv) < 2:
+        sys.stderr.write("usage: test_output.py PATH/TO/swash\n")
+        return 2
+    SWASH = os.path.abspath(sys.argv.pop(1))
+    prog = unittest.main(argv=sys.argv, exit=False, verbosity=2)
+    return 0 if prog.result.wasSuccessful() else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
