@@ -138,11 +138,8 @@ void add_simulate(CLI::App& root, Registry& registry) {
       "simulate", "Run a scenario (default: the paper's example) and write its time series as CSV");
   auto c = std::make_shared<Simulate>(*sub);
   sw::Scenario& sc = c->scenario;
-  c->options.choice("--scenario", c->scenario_name, {"paper"}, "built-in scenario to start from")
-      .number("--t-begin", sc.t_begin, "start time", "s")
-      .number("--t-end", sc.t_end, "end time, included", "s")
-      .number("--dt", sc.dt, "time step", "s")
-      .number("--am", sc.moment_amplitude, "blade-moment amplitude A_m", "N m")
+  add_scenario_options(c->options, sc, c->scenario_name);
+  c->options.number("--t-begin", sc.t_begin, "start time", "s")
       .number("--moment-frequency", sc.moment_frequency, "nu in M_b1 = A_m sin(nu t) cos(nu t)", "rad/s")
       .number("--rotor-speed", sc.rotor_speed, "theta_t rate", "rad/s")
       .angle("rotor-phase", sc.rotor_phase, "theta_t at t = 0", Angle::azimuth);
@@ -210,6 +207,13 @@ void add_simulate(CLI::App& root, Registry& registry) {
 }
 
 }  // namespace
+
+void add_scenario_options(Options& options, sw::Scenario& sc, std::string& name) {
+  options.choice("--scenario", name, {"paper"}, "built-in scenario to start from")
+      .number("--t-end", sc.t_end, "end time, included", "s")
+      .number("--dt", sc.dt, "time step", "s")
+      .number("--am", sc.moment_amplitude, "blade-moment amplitude A_m", "N m");
+}
 
 void register_dynamics(CLI::App& root, Registry& registry) {
   add_id(root, registry);

@@ -166,6 +166,20 @@ void add_command_grid(Options& options, Grid& g, int max_steps, int max_directio
   options.count("--directions", g.directions, "cyclic directions, every 360/N deg", 1, max_directions);
 }
 
+// The keys a sweep's JSON starts with: "command", "model" and "grid", the
+// command grid of add_command_grid (in radians), then what `more` adds.
+template <class Grid, class More>
+void sweep_head_json(Json& w, const char* command, const Grid& g, More&& more) {
+  w.field("command", command).field("model", model_name(g.variant));
+  w.object("grid", [&] {
+    w.field("collective_max", g.collective_max).field("collective_steps", g.collective_steps);
+    if constexpr (requires { g.cyclic_max; })
+      w.field("cyclic_max", g.cyclic_max).field("cyclic_steps", g.cyclic_steps);
+    w.field("directions", g.directions);
+    more();
+  });
+}
+
 // ------------------------------------------------------------ compare-mixers
 
 struct CompareMixers {
@@ -215,11 +229,7 @@ void law_row_json(Json& w, const sw::LawResult& r) {
 void compare_json(Json& w, const sw::MixerComparison& c, bool rows) {
   const sw::CompareOptions& g = c.options;
   w.object([&] {
-    w.field("command", "compare-mixers").field("model", model_name(g.variant));
-    w.object("grid", [&] {
-      w.field("collective_max", g.collective_max).field("collective_steps", g.collective_steps);
-      w.field("cyclic_max", g.cyclic_max).field("cyclic_steps", g.cyclic_steps).field("directions", g.directions);
-    });
+    sweep_head_json(w, "compare-mixers", g, [] {});
     travel_json(w);
     w.object("coefficients", [&] {
       matrix_json(w, "paper", c.law.k);
@@ -328,11 +338,8 @@ void extreme_json(Json& w, std::string_view key, const sw::DirectionExtreme& e) 
 void workspace_json(Json& w, const sw::CyclicWorkspace& ws) {
   const sw::WorkspaceOptions& g = ws.options;
   w.object([&] {
-    w.field("command", "workspace").field("model", model_name(g.variant));
-    w.object("grid", [&] {
-      w.field("collective_max", g.collective_max).field("collective_steps", g.collective_steps);
-      w.field("directions", g.directions).field("search_max", g.search_max).field("scan_step", g.scan_step);
-      w.field("tolerance", g.tolerance);
+    sweep_head_json(w, "workspace", g, [&] {
+      w.field("search_max", g.search_max).field("scan_step", g.scan_step).field("tolerance", g.tolerance);
     });
     travel_json(w);
     w.object("collective_range", [&] {
@@ -593,10 +600,7 @@ void state_json(Json& w, const sw::SizingState& s) {
 void loads_json(Json& w, const sw::ServoSizing& r, const Breakdown* b) {
   const sw::SizingGrid& g = r.grid;
   w.object([&] {
-    w.field("command", "servo-loads").field("model", model_name(g.variant));
-    w.object("grid", [&] {
-      w.field("collective_max", g.collective_max).field("collective_steps", g.collective_steps);
-      w.field("cyclic_max", g.cyclic_max).field("cyclic_steps", g.cyclic_steps).field("directions", g.directions);
+    sweep_head_json(w, "servo-loads", g, [&] {
       w.field("rpm_min", g.rpm_min).field("rpm_max", g.rpm_max).field("rpm_steps", g.rpm_steps);
       w.field("azimuths", g.azimuths).field("blade_moment_max", g.blade_moment_max);
       w.field("moment_steps", g.moment_steps).field("servo_rate_max", g.servo_rate_max);

@@ -172,11 +172,8 @@ void register_validate(CLI::App& root, Registry& registry) {
       "validate", "Compare our model with the independent Simbody reference along a scenario (paper Figs. 7-9)");
   auto c = std::make_shared<Validate>(*sub);
   sw::Scenario& sc = c->scenario;
-  c->options.choice("--scenario", c->scenario_name, {"paper"}, "built-in scenario")
-      .number("--t-end", sc.t_end, "end time, included", "s")
-      .number("--dt", sc.dt, "time step", "s")
-      .number("--am", sc.moment_amplitude, "blade-moment amplitude A_m", "N m")
-      .variant("--model", c->variant, "rotating-submodule closure");
+  add_scenario_options(c->options, sc, c->scenario_name);
+  c->options.variant("--model", c->variant, "rotating-submodule closure");
   add_out_option(*sub, c->out, "also write the time series as CSV to FILE (atomically)");
   CLI::Option* table = sub->add_flag("--table", c->table, "print a table for people (degrees, N mm) instead of JSON");
   add_progress_options(*sub, c->progress);

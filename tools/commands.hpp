@@ -5,6 +5,7 @@
 #pragma once
 
 #include "cli_common.hpp"
+#include "swashplate/analysis/scenario.hpp"
 
 namespace swash {
 
@@ -26,6 +27,11 @@ void register_figures(CLI::App& root, Registry& registry);
 
 // params (cmd_params.cpp): parameter-file template, check, show.
 void register_params(CLI::App& root, Registry& registry);
+
+// The scenario options simulate and validate share (cmd_dynamics.cpp):
+// --scenario NAME (into `name`), --t-end, --dt, --am, bound to `sc`.
+class Options;
+void add_scenario_options(Options& options, swashplate::Scenario& sc, std::string& name);
 
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {

@@ -22,19 +22,14 @@
 //   azimuth  a rotor azimuth or a direction        |x| <= 2 pi
 #pragma once
 
-#include <cstddef>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "cli_common.hpp"
 #include "swashplate/core/types.hpp"
-
-namespace CLI {
-class App;
-class Option;
-}  // namespace CLI
 
 namespace swash {
 

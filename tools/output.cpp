@@ -107,34 +107,17 @@ Json& Json::key(std::string_view k) {
   return *this;
 }
 
-Json& Json::begin_object() {
+Json& Json::open(char bracket) {
   before_value();
-  text_ += '{';
-  open_.push_back('{');
+  text_ += bracket;
+  open_.push_back(bracket);
   first_ = true;
   return *this;
 }
 
-Json& Json::begin_array() {
-  before_value();
-  text_ += '[';
-  open_.push_back('[');
-  first_ = true;
-  return *this;
-}
-
-Json& Json::end_object() {
-  if (open_.empty() || open_.back() != '{' || keyed_) misuse("an object closed out of turn");
-  text_ += '}';
-  open_.pop_back();
-  first_ = false;
-  done_ = open_.empty();
-  return *this;
-}
-
-Json& Json::end_array() {
-  if (open_.empty() || open_.back() != '[') misuse("an array closed out of turn");
-  text_ += ']';
+Json& Json::close(char bracket) {
+  if (open_.empty() || open_.back() != bracket || keyed_) misuse("an object or array closed out of turn");
+  text_ += bracket == '{' ? '}' : ']';
   open_.pop_back();
   first_ = false;
   done_ = open_.empty();

@@ -28,11 +28,6 @@
 
 #include "cli_common.hpp"
 
-namespace CLI {
-class App;
-class Option;
-}  // namespace CLI
-
 namespace swash {
 
 // ------------------------------------------------------------------ JSON
@@ -76,38 +71,38 @@ class Json {
     return numbers(seq);
   }
 
-  // Nesting, written by the body: w.object([&] { w.field("h", h); }).
-  template <class Body>
-  Json& object(Body&& body) {
-    begin_object();
-    body();
-    return end_object();
+  // Nesting, written by the body: w.object([&] { w.field("h", h); }), or
+  // w.array("phi", [&] { ... }) for a member of an object.
+  template <class... KeyAndBody>
+  Json& object(KeyAndBody&&... key_and_body) {
+    return nest('{', key_and_body...);
   }
-  template <class Body>
-  Json& object(std::string_view k, Body&& body) {
-    key(k);
-    return object(body);
+  template <class... KeyAndBody>
+  Json& array(KeyAndBody&&... key_and_body) {
+    return nest('[', key_and_body...);
   }
-  template <class Body>
-  Json& array(Body&& body) {
-    begin_array();
-    body();
-    return end_array();
-  }
-  template <class Body>
-  Json& array(std::string_view k, Body&& body) {
-    key(k);
-    return array(body);
-  }
-  Json& begin_object();
-  Json& end_object();
-  Json& begin_array();
-  Json& end_array();
+  Json& begin_object() { return open('{'); }
+  Json& end_object() { return close('{'); }
+  Json& begin_array() { return open('['); }
+  Json& end_array() { return close('['); }
 
   // The finished text (one value, every object and array closed).
   std::string take();
 
  private:
+  template <class Body>
+  Json& nest(char bracket, Body& body) {
+    open(bracket);
+    body();
+    return close(bracket);
+  }
+  template <class Body>
+  Json& nest(char bracket, std::string_view k, Body& body) {
+    key(k);
+    return nest(bracket, body);
+  }
+  Json& open(char bracket);   // '{' or '['
+  Json& close(char bracket);  // the bracket it was opened with
   void before_value();
   std::string text_;
   std::vector<char> open_;  // '{' or '[' of each open level

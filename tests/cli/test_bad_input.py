@@ -454,8 +454,8 @@ def build_cases(tmp):
         Case("figures", ["--out", "-"], 2, ["--out", "stdout"], "--out - (figures are files)"),
     ]
     for _, path, mentions, what in files:
-        cases.append(Case("params", ["--check", path], 2, mentions, "--check: " + what))
-        cases.append(Case("params", ["--show", path], 2, mentions, "--show: " + what))
+        cases.append(Case("params", ["--check", path], 2, mentions, "--check: " + what, timeout=20))
+        cases.append(Case("params", ["--show", path], 2, mentions, "--show: " + what, timeout=20))
 
     # Every bad parameter file through every command's --params, and the
     # common options: the table of known commands ...
@@ -552,8 +552,7 @@ def main():
                 # gets that far without options of its own (none required).
                 _, path, _, _ = files[0]
                 if path in run([cmd, "--params", path])[2]:
-                    cases += [Case(cmd, ["--params", path], 2, mentions, "--params: " + what)
-                              for _, path, mentions, what in files]
+                    cases += params_file_cases(cmd, [], files)
         for case in cases:
             r = check(case, has_reference)
             if r is None:

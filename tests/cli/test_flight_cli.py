@@ -54,6 +54,14 @@ def have_matplotlib():
     return _matplotlib
 
 
+def build_python_env():
+    """(environment with the build tree's swashplate package first on PYTHONPATH, that directory)."""
+    env = dict(os.environ)
+    build_python = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(SWASH))), "python")
+    env["PYTHONPATH"] = build_python + (":" + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    return env, build_python
+
+
 _report = None
 
 
@@ -485,9 +493,7 @@ class FlightCli(unittest.TestCase):
         if not have_matplotlib():
             self.skipTest("matplotlib is not available")
         # the plotter run by hand on the JSON of a plain run: it says what is missing
-        env = dict(os.environ)
-        build_python = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(SWASH))), "python")
-        env["PYTHONPATH"] = build_python + (":" + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+        env, build_python = build_python_env()
         with tempfile.TemporaryDirectory() as d:
             src = os.path.join(d, "cm.json")
             with open(src, "w") as f:
@@ -542,9 +548,7 @@ class FlightCli(unittest.TestCase):
         # figures.compute() with another scenario and mechanism: the titles say so, not "paper example ... Table 1"
         if not have_matplotlib():
             self.skipTest("matplotlib is not available")
-        env = dict(os.environ)
-        build_python = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(SWASH))), "python")
-        env["PYTHONPATH"] = build_python + (":" + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+        env, build_python = build_python_env()
         script = "\n".join([
             "import swashplate as sp, swashplate.figures as f",
             "p = sp.Params.table1(); p.geometry.L = 0.03",
