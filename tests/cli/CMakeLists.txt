@@ -18,6 +18,12 @@ if(TARGET swash)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.py $<TARGET_FILE:swash>)
   set_tests_properties(cli.bad_input PROPERTIES LABELS cli TIMEOUT 900)
 
+  # --out through links and to '-', I/O failures (exit 4: ulimit -f, /dev/full),
+  # the progress rule.
+  add_test(NAME cli.output
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_output.py $<TARGET_FILE:swash>)
+  set_tests_properties(cli.output PROPERTIES LABELS cli TIMEOUT 300)
+
   # compare-mixers, workspace, pitch-curve, servo-loads (--plot, --out) and
   # figures; the numbers against flight_report (docs/flight.md "Measured").
   add_test(NAME cli.flight
@@ -25,11 +31,10 @@ if(TARGET swash)
                    $<TARGET_FILE:flight_report>)
   set_tests_properties(cli.flight PROPERTIES LABELS cli TIMEOUT 300)
 
-  # The examples in README.md, docs/cli.md and docs/flight.md are real runs of swash.
+  # Every console block of README.md and docs/*.md is what this swash prints, byte for byte.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>
-                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/cli.md
-                   ${PROJECT_SOURCE_DIR}/docs/flight.md)
+                   ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs)
   set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 120)
 
   # install -> find_package from a fresh project -> run (needs swash for the cross-check).
