@@ -11,6 +11,7 @@
 
 #include "swashplate/io/params_file.hpp"
 #include "swashplate/io/parse.hpp"
+#include "swashplate/io/templates.hpp"
 
 namespace swash {
 
@@ -62,9 +63,9 @@ void check(const swashplate::Status<double>& s) {
 
 namespace {
 
-// The mechanism of this run: Table 1 until load_params() replaces it.
+// The mechanism of this run: Table 1 until load_params() or load_template() replaces it.
 struct Mechanism {
-  std::string file;
+  std::string file, template_name;
   swashplate::Params params = swashplate::Params::table1();
   std::unique_ptr<swashplate::Model<double>> model;
 };
@@ -84,11 +85,40 @@ void load_params(const std::string& path) {
   if (!swashplate::read_params_file(path, p, err)) throw Failure(exit_usage, err.what());
   Mechanism& m = mechanism();
   m.file = path;
+  m.template_name.clear();
+  m.params = p;
+  m.model.reset();
+}
+
+void load_template(const std::string& name) {
+  swashplate::Params p{swashplate::ParamsNoInit{}};
+  if (!swashplate::mechanism_template(name, p)) {
+    std::string known;
+    for (const swashplate::MechanismTemplate& t : swashplate::mechanism_templates())
+      known += (known.empty() ? "" : ", ") + std::string(t.name);
+    usage_error("--template: unknown template '" + printable(name) + "' (expected one of: " + known + ")");
+  }
+  Mechanism& m = mechanism();
+  m.file.clear();
+  m.template_name = name;
   m.params = p;
   m.model.reset();
 }
 
 const std::string& params_file() { return mechanism().file; }
+const std::string& template_name() { return mechanism().template_name; }
+
+std::string mechanism_label() {
+  const Mechanism& m = mechanism();
+  if (!m.file.empty()) return m.file;
+  if (!m.template_name.empty()) return "template " + m.template_name;
+  return "Table 1";
+}
+
+void check_closure(swashplate::Closure c) {
+  if (c == swashplate::Closure::paper && !model().rotor.paper_topology)
+    usage_error("--closure paper: " + std::string(swashplate::error_meaning(swashplate::Error::closure_unsupported)));
+}
 
 const swashplate::Params& params() { return mechanism().params; }
 
@@ -98,15 +128,31 @@ const swashplate::Model<double>& model() {
   return *m.model;
 }
 
-void add_common_options(Registry& registry, std::string& params_path) {
+void add_common_options(Registry& registry, CommonOptions& common) {
   for (Command& cmd : registry) {
-    if (cmd.app->get_option_no_throw("--params") != nullptr) continue;  // a command that has its own
-    cmd.app
-        ->add_option("--params", params_path,
-                     "mechanism parameter file (TOML, SI units; every key required, see `swash params "
-                     "--default`); default: Table 1 of the paper")
-        ->type_name("FILE");
+    CLI::Option* file = cmd.app->get_option_no_throw("--params");
+    if (file == nullptr)  // a command may have its own
+      file = cmd.app
+                 ->add_option("--params", common.params_path,
+                              "mechanism parameter file (TOML, SI units or unit strings; see docs/params.md and "
+                              "`swash params --default`); default: Table 1 of the paper")
+                 ->type_name("FILE");
+    if (cmd.app->get_option_no_throw("--template") == nullptr) {
+      CLI::Option* tpl = cmd.app
+                             ->add_option("--template", common.template_name,
+                                          "a named mechanism instead of a file (`swash params --list`): table1, "
+                                          "h3-120, h3-135, h3-140, h3-90, h4-90, h4-45")
+                             ->type_name("NAME");
+      tpl->excludes(file);
+    }
   }
+}
+
+void load_mechanism(const CLI::App& command, const CommonOptions& common) {
+  if (const CLI::Option* p = command.get_option_no_throw("--params"); p != nullptr && p->count() > 0)
+    load_params(common.params_path);
+  else if (const CLI::Option* t = command.get_option_no_throw("--template"); t != nullptr && t->count() > 0)
+    load_template(common.template_name);
 }
 
 }  // namespace swash

@@ -65,8 +65,8 @@ int exit_code(swashplate::Error e);
 void check(const swashplate::Status<double>& s);
 
 // The mechanism every command computes with: the file given with --params
-// (read strictly: every key required, see docs/params.md), or Table 1 of the
-// paper without it.
+// (read strictly: every key of the general description, see docs/params.md),
+// the named template of --template, or Table 1 of the paper without either.
 const swashplate::Model<double>& model();
 // The parameters behind model().
 const swashplate::Params& params();
@@ -74,8 +74,17 @@ const swashplate::Params& params();
 // --params is given). Throws the Failure (exit 2) "FILE:LINE:COL: KEY: message"
 // for a file that cannot be read or does not describe a valid mechanism.
 void load_params(const std::string& path);
-// The --params FILE in effect, empty for Table 1.
+// The template NAME into params()/model(); exit 2 naming the templates when
+// there is no such template.
+void load_template(const std::string& name);
+// The --params FILE in effect, empty for Table 1 or a template.
 const std::string& params_file();
+// The --template NAME in effect, empty otherwise.
+const std::string& template_name();
+// Usage error for --closure paper on a rotor that has only the exact closure.
+void check_closure(swashplate::Closure c);
+// The mechanism in words: "Table 1", "template h3-120" or "FILE".
+std::string mechanism_label();
 
 // A subcommand: its CLI11 app and what it does once parsed. run() returns the
 // complete stdout text; it is printed only if run() returns normally.
@@ -90,7 +99,12 @@ using Registry = std::vector<Command>;
 
 // Options every subcommand has, added by main() to each registered command
 // after all families are registered, so a new command gets them without a
-// line of its own: --params FILE. `path` receives the file name.
-void add_common_options(Registry& registry, std::string& params_path);
+// line of its own: --params FILE and --template NAME (one of them at most).
+struct CommonOptions {
+  std::string params_path, template_name;
+};
+void add_common_options(Registry& registry, CommonOptions& common);
+// Reads the mechanism of the parsed command's --params or --template.
+void load_mechanism(const CLI::App& command, const CommonOptions& common);
 
 }  // namespace swash

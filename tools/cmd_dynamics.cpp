@@ -15,7 +15,10 @@
 #include "swashplate/analysis/simulation.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/dynamics.hpp"
+#include "swashplate/analysis/commanded_motion.hpp"
+#include "swashplate/io/commands_file.hpp"
 #include "swashplate/io/describe.hpp"
+#include "swashplate/io/read_file.hpp"
 
 namespace swash {
 
@@ -33,9 +36,9 @@ std::string numbered(const std::string& name, int n) {
 // ------------------------------------------------------------------- id
 struct Id {
   explicit Id(CLI::App& app) : options(app) {}
-  std::vector<double> q = std::vector<double>(4), qd = std::vector<double>(4), qdd = std::vector<double>(4);
-  std::vector<double> moments{sw::BladeMoments<double>{}.b1, sw::BladeMoments<double>{}.b2};
-  sw::Variant variant = sw::Variant::exact;
+  // Sized at parse time: n servos + the rotor azimuth, n_b blade moments.
+  std::vector<double> q, qd, qdd, moments;
+  sw::Closure closure = sw::Closure::exact;
   Options options;
 };
 
@@ -46,38 +49,48 @@ void add_id(CLI::App& root, Registry& registry) {
   CLI::App* sub = root.add_subcommand(
       "id", "Inverse dynamics of one state: servo and shaft torques, split by body (virtual work)");
   auto c = std::make_shared<Id>(*sub);
-  c->options.angles("q", c->q, "servo angles and rotor azimuth phi1,phi2,phi3,theta_t", q_kind, true)
-      .list("--qd", c->qd, "their rates", "rad/s", true)
-      .list("--qdd", c->qdd, "their accelerations", "rad/s^2", true)
-      .list("--moments", c->moments, "blade pitching moments M_b1,M_b2 about +theta_b", "N m")
-      .variant("--model", c->variant, "rotating-submodule closure");
+  c->options.angles("q", c->q, "servo angles and rotor azimuth phi_1,...,phi_n,theta_t (n servos + 1)", q_kind, true)
+      .list("--qd", c->qd, "their rates (n servos + 1)", "rad/s", true)
+      .list("--qdd", c->qdd, "their accelerations (n servos + 1)", "rad/s^2", true)
+      .list("--moments", c->moments, "blade pitching moments M_b1,...,M_bn about +theta_b (one per blade; default 0)",
+            "N m")
+      .closure("--closure", c->closure, "closure of the rotating side");
   registry.push_back({sub, [c] {
+    const sw::Model<double>& m = model();
+    const int n = m.servo_count, nb = m.rotor.blades;
+    c->q.assign(std::size_t(n + 1), 0.0);
+    c->qd.assign(std::size_t(n + 1), 0.0);
+    c->qdd.assign(std::size_t(n + 1), 0.0);
+    c->moments.assign(std::size_t(nb), 0.0);
     c->options.parse();
+    check_closure(c->closure);
     sw::MechanismState<double> s;
-    for (int k = 0; k < 4; ++k) s.q[k] = c->q[k], s.qd[k] = c->qd[k], s.qdd[k] = c->qdd[k];
-    // The working assembly mode, then the dynamics tracked from it.
-    sw::ServoAngles<double> phi;
-    phi.phi = s.q.head<3>();
-    sw::PlatePose<double> seed;
-    check(sw::direct_kinematics(model(), phi, seed));
+    for (int i = 0; i < n; ++i) s.phi[i] = c->q[i], s.phi_dot[i] = c->qd[i], s.phi_ddot[i] = c->qdd[i];
+    s.azimuth = c->q[n], s.azimuth_rate = c->qd[n], s.azimuth_accel = c->qdd[n];
+    sw::BladeMoments<double> loads;
+    for (int k = 0; k < nb; ++k) loads[k] = c->moments[k];
+    // The working assembly mode by continuation from the design pose.
     sw::InverseDynamics<double> r;
-    check(sw::inverse_dynamics(model(), s, sw::BladeMoments<double>{c->moments[0], c->moments[1]}, c->variant, r,
-                               seed));
+    check(sw::inverse_dynamics(m, s, loads, c->closure, r));
     const sw::DependentMotion<double>& dm = r.motion;
     Json w;
     w.object([&] {
-      w.field("model", model_name(c->variant)).numbers("tau", r.total.tau).field("tau_t", r.total.tau_t);
+      w.field("closure", sw::to_string(c->closure));
+      w.numbers("tau", r.total.tau.head(n));
+      w.field("tau_t", r.total.tau_t).numbers("pose_force", r.total.pose_force);
       // The parts, by the library's names (the CSV of simulate uses the same); they sum to tau.
       w.object("parts", [&] {
-        for (int p = 0; p < sw::kPartCount; ++p) w.numbers(sw::to_string(sw::Part(p)), r.part(sw::Part(p)).tau);
+        for (int p = 0; p < sw::kPartCount; ++p) w.numbers(sw::to_string(sw::Part(p)), r.part(sw::Part(p)).tau.head(n));
       });
       w.object("parts_tau_t", [&] {
         for (int p = 0; p < sw::kPartCount; ++p) w.field(sw::to_string(sw::Part(p)), r.part(sw::Part(p)).tau_t);
       });
-      w.numbers("simplified", r.simplified().tau).numbers("pose", dm.pose.vec());
-      w.numbers("pose_rates", dm.x_dot).numbers("pose_accelerations", dm.x_ddot);
-      w.array("theta_b", [&] { w.value(dm.pitch.b1).value(dm.pitch.b2); });
-      w.numbers("theta_b_rates", dm.pitch_dot).numbers("theta_b_accelerations", dm.pitch_ddot);
+      w.numbers("simplified", r.simplified().tau.head(n));
+      w.numbers("pose", dm.pose.vec()).numbers("pose_rates", dm.x_dot).numbers("pose_accelerations", dm.x_ddot);
+      w.numbers("theta_b", dm.pitch.theta.head(nb));
+      w.numbers("theta_b_rates", dm.pitch_dot.head(nb));
+      w.numbers("theta_b_accelerations", dm.pitch_ddot.head(nb));
+      if (n == 4) w.field("binding", dm.binding);
     });
     return w.take();
   }});
@@ -85,13 +98,16 @@ void add_id(CLI::App& root, Registry& registry) {
 
 // ------------------------------------------------------------- simulate
 constexpr long kMaxStdoutSamples = 1000000;
+// A command history is a flight log of at most this many rows.
+constexpr std::size_t kMaxCommandsFileSize = std::size_t(1) << 28;
 
 struct Simulate {
   explicit Simulate(CLI::App& app) : options(app) {}
   sw::Scenario scenario = sw::Scenario::paper();
   std::string scenario_name = "paper";
+  std::string commands_file;
   std::vector<std::string> terms[3];
-  sw::Variant variant = sw::Variant::exact;
+  sw::Closure closure = sw::Closure::exact;
   OutOption out;
   bool progress = false;
   Options options;
@@ -110,39 +126,44 @@ sw::WaveTerm parse_term(const std::string& what, const std::string& token) {
   return w;
 }
 
-std::string csv_header() {
-  std::string h = "t," + numbered("phi", 3) + ",h,alpha,beta," + numbered("theta_b", 2) + "," + numbered("tau", 3) +
-                  ",tau_t,theta_t,M_b1,M_b2," + numbered("simplified_tau", 3) + "," + numbered("no_load_tau", 3);
+std::string csv_header(int n, int nb) {
+  std::string h = "t," + numbered("phi", n) + ",h,alpha,beta," + numbered("theta_b", nb) + "," + numbered("tau", n) +
+                  ",tau_t,theta_t," + numbered("M_b", nb) + "," + numbered("simplified_tau", n) + "," +
+                  numbered("no_load_tau", n);
   for (int p = 0; p < sw::kPartCount; ++p) {
-    const std::string n = sw::to_string(sw::Part(p));
-    h += "," + numbered(n + "_tau", 3) + "," + n + "_tau_t";
+    const std::string name = sw::to_string(sw::Part(p));
+    h += "," + numbered(name + "_tau", n) + "," + name + "_tau_t";
   }
+  if (n == 4) h += ",binding";
   return h;
 }
 
-void csv_row(Csv& csv, const sw::SampleResult<double>& r) {
+void csv_row(Csv& csv, const sw::SampleResult<double>& r, int n, int nb) {
   const sw::DependentMotion<double>& m = r.dynamics.motion;
-  csv.num(r.t).nums(r.state.q.head<3>()).nums(m.pose.vec()).num(m.pitch.b1).num(m.pitch.b2);
-  csv.nums(r.dynamics.total.tau).num(r.dynamics.total.tau_t);
-  csv.num(r.state.q[3]).num(r.loads.b1).num(r.loads.b2);
-  csv.nums(r.dynamics.simplified().tau).nums(r.dynamics.without_loads().tau);
+  csv.num(r.t).nums(r.state.phi.head(n)).nums(m.pose.vec()).nums(m.pitch.theta.head(nb));
+  csv.nums(r.dynamics.total.tau.head(n)).num(r.dynamics.total.tau_t);
+  csv.num(r.state.azimuth).nums(r.loads.moment.head(nb));
+  csv.nums(r.dynamics.simplified().tau.head(n)).nums(r.dynamics.without_loads().tau.head(n));
   for (int p = 0; p < sw::kPartCount; ++p) {
     const sw::Torques<double> t = r.dynamics.part(sw::Part(p));
-    csv.nums(t.tau).num(t.tau_t);
+    csv.nums(t.tau.head(n)).num(t.tau_t);
   }
+  if (n == 4) csv.num(m.binding);
   csv.end();
 }
 
 void add_simulate(CLI::App& root, Registry& registry) {
   CLI::App* sub = root.add_subcommand(
-      "simulate", "Run a scenario (default: the paper's example) and write its time series as CSV");
+      "simulate", "Run a scenario (default: the paper's example) or a command history (--commands) and write its "
+                  "time series as CSV");
   auto c = std::make_shared<Simulate>(*sub);
   sw::Scenario& sc = c->scenario;
   add_scenario_options(c->options, sc, c->scenario_name);
   c->options.number("--t-begin", sc.t_begin, "start time", "s")
-      .number("--moment-frequency", sc.moment_frequency, "nu in M_b1 = A_m sin(nu t) cos(nu t)", "rad/s")
+      .number("--moment-frequency", sc.moment_frequency, "nu in M_bk = A_m sin(nu t - 2 pi (k-1)/n_b) cos(nu t)",
+              "rad/s")
       .number("--rotor-speed", sc.rotor_speed, "theta_t rate", "rad/s")
-      .angle("rotor-phase", sc.rotor_phase, "theta_t at t = 0", Angle::azimuth);
+      .angle("rotor-phase", sc.rotor_phase, "theta_t at t = 0 (at the first row of --commands)", Angle::azimuth);
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i + 1);
     sub->add_option("--phi" + n, c->terms[i],
@@ -151,11 +172,23 @@ void add_simulate(CLI::App& root, Registry& registry) {
         ->type_name("A,W1,W2[,P1,P2]");
     c->options.angle("phi" + n + "-offset", sc.servo[i].offset, "constant added to servo " + n, Angle::servo);
   }
-  c->options.variant("--model", c->variant, "rotating-submodule closure");
+  CLI::Option* commands =
+      sub->add_option("--commands", c->commands_file,
+                      "a command history instead of the scenario: CSV with columns t, collective, az0, az90 (rad; "
+                      "or *_deg), optional rotor_speed (rad/s) or rotor_rpm and moment1..momentN (N m); the "
+                      "scenario's A_m and nu give the moments when there are no moment columns")
+          ->type_name("FILE");
+  for (const char* o : {"--phi1", "--phi2", "--phi3", "--t-begin", "--t-end", "--dt", "--scenario"})
+    for (CLI::Option* x : sub->get_options([o](const CLI::Option* opt) { return opt->check_lname(o + 2); }))
+      commands->excludes(x);
+  c->options.closure("--closure", c->closure, "closure of the rotating side");
   add_out_option(*sub, c->out, "write the CSV to FILE (atomically) and a JSON summary to stdout");
   add_progress_options(*sub, c->progress);
-  registry.push_back({sub, [c] {
+  registry.push_back({sub, [c, commands] {
     c->options.parse();
+    check_closure(c->closure);
+    const sw::Model<double>& m = model();
+    const int ns = m.servo_count, nb = m.rotor.blades;
     sw::Scenario& sc = c->scenario;
     for (int i = 0; i < 3; ++i) {
       if (c->terms[i].empty()) continue;
@@ -167,40 +200,49 @@ void add_simulate(CLI::App& root, Registry& registry) {
       for (const std::string& t : c->terms[i]) s.term[s.count++] = parse_term(n, t);
     }
     if (const char* why = sc.check(); why[0] != '\0') usage_error(std::string("scenario: ") + why);
-    const long n = sc.samples();
+    const bool history = commands->count() > 0;
+    sw::CommandHistory h;
+    if (history) h = read_commands(c->commands_file, sc);
+    const long n = history ? long(h.t.size()) : sc.samples();
     // On stdout the whole CSV is held in memory until it is complete (a
     // failed run must print nothing): about 1 kB a row.
     if (c->out.to_stdout() && n > kMaxStdoutSamples)
-      usage_error("scenario: " + std::to_string(n) + " samples, more than " + std::to_string(kMaxStdoutSamples) +
-                  " on stdout: use --out FILE");
+      usage_error(std::string(history ? "--commands" : "scenario") + ": " + std::to_string(n) +
+                  " samples, more than " + std::to_string(kMaxStdoutSamples) + " on stdout: use --out FILE");
     DataOut data(c->out);  // an unwritable --out is refused before any work
-    Csv csv(csv_header());
+    Csv csv(csv_header(ns, nb));
     Progress progress(c->progress, "simulate", n, "samples");
-    sw::Vec3<double> max_tau = sw::Vec3<double>::Zero();
-    double max_tau_t = 0;
+    sw::ServoVector<double> max_tau = sw::ServoVector<double>::Zero();
+    double max_tau_t = 0, max_binding = 0;
     long failed = -1;
-    const sw::Status<double> st = sw::run_scenario(
-        model(), sc, c->variant,
-        [&](const sw::SampleResult<double>& r) {
-          csv_row(csv, r);
-          data.write(csv.take());
-          max_tau = max_tau.cwiseMax(r.dynamics.total.tau.cwiseAbs());
-          max_tau_t = std::max(max_tau_t, std::abs(r.dynamics.total.tau_t));
-          progress.step();
-          return true;
-        },
-        &failed);
+    auto on_sample = [&](const sw::SampleResult<double>& r) {
+      csv_row(csv, r, ns, nb);
+      data.write(csv.take());
+      max_tau = max_tau.cwiseMax(r.dynamics.total.tau.cwiseAbs());
+      max_tau_t = std::max(max_tau_t, std::abs(r.dynamics.total.tau_t));
+      max_binding = std::max(max_binding, r.dynamics.motion.binding);
+      progress.step();
+      return true;
+    };
+    const sw::Status<double> st = history ? sw::run_commands(m, h, c->closure, on_sample, &failed)
+                                          : sw::run_scenario(m, sc, c->closure, on_sample, &failed);
     if (!st) {
-      char where[64];
-      std::snprintf(where, sizeof where, "at t = %.9g s (sample %ld): ", sc.time(failed), failed);
+      char where[96];
+      if (history)
+        std::snprintf(where, sizeof where, "%s row %ld (t = %.9g s): ", c->commands_file.c_str(), failed + 1,
+                      failed >= 0 && failed < n ? h.t[std::size_t(failed)] : 0.0);
+      else
+        std::snprintf(where, sizeof where, "at t = %.9g s (sample %ld): ", sc.time(failed), failed);
       throw Failure(exit_code(st.error), where + swashplate::describe(st));
     }
     if (!data.to_file()) return data.finish();
     data.finish();  // rename over the target only now: an interrupted run leaves it intact
     Json w;
     w.object([&] {
-      w.field("out", c->out.path).field("model", model_name(c->variant)).field("samples", n);
-      w.numbers("max_abs_tau", max_tau).field("max_abs_tau_t", max_tau_t);
+      w.field("out", c->out.path).field("closure", sw::to_string(c->closure)).field("samples", n);
+      w.numbers("max_abs_tau", max_tau.head(ns));
+      w.field("max_abs_tau_t", max_tau_t);
+      if (ns == 4) w.field("max_binding", max_binding);
     });
     return w.take();
   }});
@@ -213,6 +255,18 @@ void add_scenario_options(Options& options, sw::Scenario& sc, std::string& name)
       .number("--t-end", sc.t_end, "end time, included", "s")
       .number("--dt", sc.dt, "time step", "s")
       .number("--am", sc.moment_amplitude, "blade-moment amplitude A_m", "N m");
+}
+
+sw::CommandHistory read_commands(const std::string& path, const sw::Scenario& sc) {
+  std::string text, why;
+  if (!sw::read_regular_file(path, kMaxCommandsFileSize, text, why)) usage_error(path + ": " + why);
+  sw::CommandHistory h;
+  h.default_speed = sc.rotor_speed;
+  h.azimuth0 = sc.rotor_phase;
+  h.moment_law = sc;
+  sw::CommandsFileError err;
+  if (!sw::parse_commands(text, path, model().rotor.blades, h, err)) usage_error(err.what());
+  return h;
 }
 
 void register_dynamics(CLI::App& root, Registry& registry) {

@@ -61,7 +61,8 @@ void register_figures(CLI::App& root, Registry& registry) {
   CLI::App* sub = root.add_subcommand(
       "figures",
       "The paper's Figures 7-11 for its numerical example (servo angles, blade pitch, torques, inertia-only torques, "
-      "per-body shares) as PNG and SVG, with matplotlib; for Table 1 or the mechanism of --params FILE");
+      "per-body shares) as PNG and SVG, with matplotlib; for Table 1 or the mechanism of --params FILE or --template "
+      "NAME");
   auto c = std::make_shared<Figures>(*sub);
   sub->add_option("--out", c->out, "output directory, created if needed (default " + c->out + ")")->type_name("DIR");
   sub->add_option("--formats", c->formats, "comma-separated file formats: png, svg, pdf (default " + c->formats + ")")
@@ -87,6 +88,7 @@ void register_figures(CLI::App& root, Registry& registry) {
     if (c->no_reference) args.push_back("--no-reference");
     // main() has read and checked the file: the figures are of its mechanism.
     if (!params_file().empty()) args.insert(args.end(), {"--params", params_file()});
+    if (!template_name().empty()) args.insert(args.end(), {"--template", template_name()});
     make_directories(c->out);
 
     const PythonResult p = run_python_module("figures", "figures", args);

@@ -50,8 +50,8 @@ void constraint_json(Json& w, const sw::ActiveConstraint& a) {
 void travel_json(Json& w) {
   const sw::Model<double>& m = model();
   w.array("servo_travel", [&] {
-    for (std::size_t i = 0; i < std::size(m.servo_min); ++i)
-      w.array([&] { w.value(m.servo_min[i]).value(m.servo_max[i]); });
+    for (int i = 0; i < m.servo_count; ++i)
+      w.array([&] { w.value(m.servo[i].travel_min).value(m.servo[i].travel_max); });
   });
 }
 
@@ -166,11 +166,25 @@ void add_command_grid(Options& options, Grid& g, int max_steps, int max_directio
   options.count("--directions", g.directions, "cyclic directions, every 360/N deg", 1, max_directions);
 }
 
-// The keys a sweep's JSON starts with: "command", "model" and "grid", the
+// The first n servo entries.
+template <class V>
+auto servos(const V& v) {
+  return v.head(model().servo_count);
+}
+
+// "name1,name2,...,nameN".
+std::string numbered(const std::string& name, int n) {
+  std::string s;
+  for (int i = 1; i <= n; ++i) s += (i > 1 ? "," : "") + name + std::to_string(i);
+  return s;
+}
+
+// The keys a sweep's JSON starts with: "command", "closure" and "grid", the
 // command grid of add_command_grid (in radians), then what `more` adds.
 template <class Grid, class More>
 void sweep_head_json(Json& w, const char* command, const Grid& g, More&& more) {
-  w.field("command", command).field("model", model_name(g.variant));
+  w.field("command", command).field("closure", sw::to_string(g.closure)).field("mechanism", mechanism_label());
+  w.field("servo_count", model().servo_count).field("blades", model().rotor.blades);
   w.object("grid", [&] {
     w.field("collective_max", g.collective_max).field("collective_steps", g.collective_steps);
     if constexpr (requires { g.cyclic_max; })
@@ -199,9 +213,10 @@ const sw::LawSummary& summary_of(const sw::MixerComparison& c, int k) {
   return k == 0 ? c.exact : k == 1 ? c.linear : k == 2 ? c.linear_arm : c.linear_arm_horn;
 }
 
-void matrix_json(Json& w, std::string_view key, const sw::Mat3<double>& k) {
+// One row per servo of the linear law's 4 x 3 matrix.
+void matrix_json(Json& w, std::string_view key, const Eigen::Matrix<double, 4, 3>& k) {
   w.array(key, [&] {
-    for (int i = 0; i < 3; ++i) w.numbers(k.row(i));
+    for (int i = 0; i < model().servo_count; ++i) w.numbers(k.row(i));
   });
 }
 
@@ -216,14 +231,16 @@ void law_summary_json(Json& w, const sw::MixerComparison& c, const sw::LawSummar
   }
   w.field("rows", s.rows).field("outside_travel", s.outside_travel);
   w.field("collective_from_cyclic", s.collective_from_cyclic).field("cyclic_from_collective", s.cyclic_from_collective);
+  if (model().servo_count == 4) w.field("binding_max", s.binding_max);
 }
 
 void law_row_json(Json& w, const sw::LawResult& r) {
   w.field("status", status_id(r.status.error)).field("within_travel", r.within_travel);
-  w.numbers("phi", r.phi.phi).numbers("pose", r.pose.vec());
+  w.numbers("phi", servos(r.phi.phi)).numbers("pose", r.pose.vec());
   command_json(w, "delivered", r.delivered);
   command_json(w, "error", r.error);
   w.field("error_max", r.error_max);
+  if (model().servo_count == 4) w.field("binding", r.binding);
 }
 
 void compare_json(Json& w, const sw::MixerComparison& c, bool rows) {
@@ -261,17 +278,20 @@ void compare_json(Json& w, const sw::MixerComparison& c, bool rows) {
 }
 
 std::string compare_csv(const sw::MixerComparison& c) {
-  Csv csv(
-      "collective,az0,az90,cyclic,direction,reachable,law,status,within_travel,phi1,phi2,phi3,h,alpha,beta,"
-      "delivered_collective,delivered_az0,delivered_az90,error_collective,error_az0,error_az90,error_max");
+  const bool four = model().servo_count == 4;
+  Csv csv("collective,az0,az90,cyclic,direction,reachable,law,status,within_travel," +
+          numbered("phi", model().servo_count) +
+          ",h,alpha,beta,delivered_collective,delivered_az0,delivered_az90,error_collective,error_az0,error_az90,"
+          "error_max" + (four ? ",binding" : ""));
   for (const sw::MixerComparisonRow& r : c.rows)
     for (int k = 0; k < 4; ++k) {
       const sw::LawResult& l = law_of(r, k);
       csv.num(r.command.collective).num(r.command.az0).num(r.command.az90).num(r.cyclic).num(r.direction);
       csv.flag(r.reachable).field(kLaws[k]).field(status_id(l.status.error)).flag(l.within_travel);
-      csv.nums(l.phi.phi).nums(l.pose.vec());
+      csv.nums(servos(l.phi.phi)).nums(l.pose.vec());
       csv.num(l.delivered.collective).num(l.delivered.az0).num(l.delivered.az90);
       csv.num(l.error.collective).num(l.error.az0).num(l.error.az90).num(l.error_max);
+      if (four) csv.num(l.binding);
       csv.end();
     }
   return csv.take();
@@ -285,10 +305,11 @@ void add_compare_mixers(CLI::App& root, Registry& registry) {
   auto c = std::make_shared<CompareMixers>(*sub);
   add_command_grid(c->options, c->grid, 10000, 10000);
   sub->add_flag("--rows", c->rows, "JSON: also every grid row with each law's servo angles, pose and error");
-  c->options.variant("--model", c->grid.variant, "closure of the exact mixer and of the linear law's coefficients");
+  c->options.closure("--closure", c->grid.closure, "closure of the exact mixer and of the linear law's coefficients");
   add_output_options(c->options, *sub, c->output, "the error maps, the plate drop and the coupling");
   registry.push_back({sub, [c] {
     c->options.parse();
+    check_closure(c->grid.closure);
     const sw::CompareOptions& g = c->grid;
     const double rows = double(g.collective_steps) * g.cyclic_steps * g.directions;
     if (rows > 1e6)
@@ -383,10 +404,11 @@ void add_workspace(CLI::App& root, Registry& registry) {
       .number("--scan-step-deg", g.scan_step, "coarse scan step before the bisection", "deg", {0, 180, true}, kDeg)
       // Below ~1e-14 rad the bisection could no longer shrink its bracket in double.
       .number("--tolerance", g.tolerance, "bisection width, of the cyclic magnitude", "rad", {1e-14, 1})
-      .variant("--model", g.variant, "closure of the exact mixer");
+      .closure("--closure", g.closure, "closure of the exact mixer");
   add_output_options(c->options, *sub, c->output, "a polar plot of the cyclic limit, one curve per collective");
   registry.push_back({sub, [c] {
     c->options.parse();
+    check_closure(c->grid.closure);
     const sw::WorkspaceOptions& g = c->grid;
     if (g.search_max / g.scan_step > 1e6)
       usage_error("--scan-step-deg: " + help_number(g.search_max / g.scan_step) +
@@ -415,7 +437,7 @@ struct PitchCurve {
   sw::PitchCommand<double> command;  // 0: no collective, no cyclic
   double cyclic = 0, direction = 0;
   int samples = 72;
-  sw::Variant mixer = sw::Variant::exact, closure = sw::Variant::exact;
+  sw::Closure mixer = sw::Closure::exact, closure = sw::Closure::exact;
   FlightOutput output;
   Options options;
 };
@@ -430,8 +452,9 @@ double wrap(double a) {
 struct PitchCurveResult {
   sw::PitchCommand<double> cmd;
   double amp = 0, phase = 0;  // of the commanded cyclic
-  sw::Variant mixer, closure;
-  std::vector<double> b1, b2;
+  sw::Closure mixer = sw::Closure::exact, closure = sw::Closure::exact;
+  int samples = 0, blades = 0;
+  std::vector<double> pitches;  // samples x blades, sample-major
   sw::PitchHarmonics<double> h;
   sw::PlatePose<double> pose;
   sw::ServoAngles<double> phi;
@@ -443,16 +466,17 @@ void pitch_curve_json(Json& w, const PitchCurveResult& r) {
   const sw::PitchCommand<double>& cmd = r.cmd;
   const sw::PitchHarmonics<double>& h = r.h;
   const double c0 = cmd.az0 - cmd.collective, c90 = cmd.az90 - cmd.collective;
-  const int n = int(r.b1.size());
+  const int n = r.samples, nb = r.blades;
   w.object([&] {
-    w.field("command", "pitch-curve").field("mixer", model_name(r.mixer)).field("closure", model_name(r.closure));
+    w.field("command", "pitch-curve").field("mixer", sw::to_string(r.mixer)).field("closure", sw::to_string(r.closure));
+    w.field("mechanism", mechanism_label()).field("blades", nb);
     w.object("input", [&] {
       w.field("collective", cmd.collective).field("az0", cmd.az0).field("az90", cmd.az90);
       w.field("cyclic", r.amp).field("direction", r.phase);
     });
     w.numbers("pose", r.pose.vec());
     w.object("servos", [&] {
-      w.numbers("phi", r.phi.phi).field("within_travel", r.feasible);
+      w.numbers("phi", servos(r.phi.phi)).field("within_travel", r.feasible);
       constraint_json(w, r.why);
     });
     w.object("harmonics", [&] {
@@ -474,16 +498,21 @@ void pitch_curve_json(Json& w, const PitchCurveResult& r) {
       for (int k = 0; k < n; ++k)
         w.object([&] {
           w.field("azimuth", 2 * kPi * double(k) / double(n));
-          w.field("theta_b1", r.b1[std::size_t(k)]).field("theta_b2", r.b2[std::size_t(k)]);
+          w.array("theta_b", [&] {
+            for (int j = 0; j < nb; ++j) w.value(r.pitches[std::size_t(k * nb + j)]);
+          });
         });
     });
   });
 }
 
 std::string pitch_curve_csv(const PitchCurveResult& r) {
-  Csv csv("azimuth,theta_b1,theta_b2");
-  const std::size_t n = r.b1.size();
-  for (std::size_t k = 0; k < n; ++k) csv.num(2 * kPi * double(k) / double(n)).num(r.b1[k]).num(r.b2[k]).end();
+  Csv csv("azimuth," + numbered("theta_b", r.blades));
+  for (int k = 0; k < r.samples; ++k) {
+    csv.num(2 * kPi * double(k) / double(r.samples));
+    for (int j = 0; j < r.blades; ++j) csv.num(r.pitches[std::size_t(k * r.blades + j)]);
+    csv.end();
+  }
   return csv.take();
 }
 
@@ -498,9 +527,9 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
       .angle("cyclic", c->cyclic, "or: cyclic magnitude |c| (instead of --az0/--az90)", Angle::pitch)
       .angle("direction", c->direction, "direction of the cyclic, the azimuth of the pitch peak", Angle::azimuth)
       .count("--samples", c->samples, "azimuths over the revolution, every 360/N deg", 4, 100000)
-      .variant("--mixer", c->mixer, "closure the mixer solves for the pose")
-      .variant("--closure", c->closure, "closure that gives the blade pitch");
-  add_output_options(c->options, *sub, c->output, "theta_b1 and theta_b2 against the azimuth");
+      .closure("--mixer", c->mixer, "closure the mixer solves for the pose")
+      .closure("--closure", c->closure, "closure that gives the blade pitch");
+  add_output_options(c->options, *sub, c->output, "every blade's pitch against the azimuth");
   registry.push_back({sub, [c] {
     c->options.parse();
     const bool has_az0 = c->options.given("--az0"), has_az90 = c->options.given("--az90");
@@ -508,6 +537,8 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
       usage_error("give the command as --az0/--az90 or as --cyclic/--direction, not both");
     if (has_az0 != has_az90) usage_error(has_az0 ? "--az0 needs --az90" : "--az90 needs --az0");
     if (c->cyclic < 0) usage_error("--cyclic: expected a magnitude >= 0 (turn --direction instead)");
+    check_closure(c->mixer);
+    check_closure(c->closure);
     Emitter emit(c->output, "pitch-curve");
 
     auto r = std::make_shared<PitchCurveResult>();
@@ -518,9 +549,9 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
                                                 t0 + c->cyclic * std::sin(c->direction)};
     r->amp = std::hypot(r->cmd.az0 - t0, r->cmd.az90 - t0);
     r->phase = std::atan2(r->cmd.az90 - t0, r->cmd.az0 - t0);
-    r->b1.resize(std::size_t(c->samples));
-    r->b2.resize(std::size_t(c->samples));
-    check(sw::pitch_curve(model(), r->cmd, c->samples, r->b1.data(), r->b2.data(), r->h, r->mixer, r->closure));
+    r->samples = c->samples, r->blades = model().rotor.blades;
+    r->pitches.resize(std::size_t(r->samples * r->blades));
+    check(sw::pitch_curve(model(), r->cmd, c->samples, r->pitches.data(), r->h, r->mixer, r->closure));
     check(sw::plate_pose(model(), r->cmd, r->mixer, r->pose));
     // The servos: a command the rods cannot assemble fails like `swash ik`
     // (exit 3); one beyond the servo travel is drawn, and says so.
@@ -535,7 +566,7 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
         [r](Json& w, bool) { pitch_curve_json(w, *r); },
         [r] { return pitch_curve_csv(*r); },
         [r](Json& w) {
-          w.field("samples", r->b1.size()).field("collective", r->h.collective);
+          w.field("samples", r->samples).field("collective", r->h.collective);
           w.field("cyclic_amplitude", r->h.cyclic_amplitude).field("cyclic_phase", r->h.cyclic_phase);
         },
     });
@@ -547,6 +578,7 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
 struct ServoLoads {
   explicit ServoLoads(CLI::App& app) : options(app) {}
   sw::SizingGrid grid;
+  std::string distribution = "minimum_norm";
   bool breakdown = false;
   FlightOutput output;
   Options options;
@@ -556,11 +588,13 @@ constexpr int kMomentLevels = 5;  // the breakdown's blade-moment amplitudes 0, 
 
 struct Breakdown {
   std::vector<double> rpm, moment;
-  std::vector<sw::Vec3<double>> by_rpm, by_moment;  // signed worst torque per servo
+  std::vector<std::vector<double>> by_rpm, by_moment;  // signed worst torque per servo
 };
 
-sw::Vec3<double> worst(const sw::ServoSizing& s) {
-  return {s.servo[0].torque, s.servo[1].torque, s.servo[2].torque};
+std::vector<double> worst(const sw::ServoSizing& s) {
+  std::vector<double> t;
+  for (int i = 0; i < s.servo_count; ++i) t.push_back(s.servo[i].torque);
+  return t;
 }
 
 // The worst torques with one rotor speed at a time and with the blade-moment
@@ -592,8 +626,9 @@ void state_json(Json& w, const sw::SizingState& s) {
   w.object("state", [&] {
     command_json(w, "command", s.command);
     w.field("cyclic", s.cyclic).field("direction", s.direction).field("rpm", s.rpm).field("azimuth", s.azimuth);
-    w.array("loads", [&] { w.value(s.loads.b1).value(s.loads.b2); });
-    w.numbers("phi", s.phi.phi).numbers("servo_rate", s.servo_rate).numbers("servo_accel", s.servo_accel);
+    w.numbers("loads", s.loads.moment.head(model().rotor.blades));
+    w.numbers("phi", servos(s.phi.phi)).numbers("servo_rate", servos(s.servo_rate));
+    w.numbers("servo_accel", servos(s.servo_accel));
   });
 }
 
@@ -605,6 +640,8 @@ void loads_json(Json& w, const sw::ServoSizing& r, const Breakdown* b) {
       w.field("azimuths", g.azimuths).field("blade_moment_max", g.blade_moment_max);
       w.field("moment_steps", g.moment_steps).field("servo_rate_max", g.servo_rate_max);
       w.field("servo_accel_max", g.servo_accel_max).field("threads", g.threads);
+      w.field("distribution", g.distribution == sw::SizingGrid::Distribution::first_three ? "first_three"
+                                                                                         : "minimum_norm");
     });
     w.object("counts", [&] {
       w.field("commands", r.commands).field("unreachable_commands", r.unreachable_commands);
@@ -614,7 +651,7 @@ void loads_json(Json& w, const sw::ServoSizing& r, const Breakdown* b) {
     if (r.failed > 0) w.value(swashplate::describe(r.first_failure));
     else w.null();
     w.array("servos", [&] {
-      for (int i = 0; i < 3; ++i) {
+      for (int i = 0; i < r.servo_count; ++i) {
         const sw::ServoWorst& s = r.servo[i];
         w.object([&] {
           w.field("servo", i + 1).field("found", s.found).field("torque", s.torque);
@@ -636,16 +673,16 @@ void loads_json(Json& w, const sw::ServoSizing& r, const Breakdown* b) {
 }
 
 std::string loads_csv(const sw::ServoSizing& r) {
-  Csv csv(
-      "servo,found,torque,torque_kgcm,collective,az0,az90,cyclic,direction,rpm,azimuth,M_b1,M_b2,phi1,phi2,phi3,"
-      "rate1,rate2,rate3,accel1,accel2,accel3");
-  for (int i = 0; i < 3; ++i) {
+  const int n = r.servo_count, nb = model().rotor.blades;
+  Csv csv("servo,found,torque,torque_kgcm,collective,az0,az90,cyclic,direction,rpm,azimuth," + numbered("M_b", nb) +
+          "," + numbered("phi", n) + "," + numbered("rate", n) + "," + numbered("accel", n));
+  for (int i = 0; i < n; ++i) {
     const sw::ServoWorst& w = r.servo[i];
     const sw::SizingState& s = w.state;
     csv.num(i + 1).flag(w.found).num(w.torque).num(w.torque_kgcm);
     csv.num(s.command.collective).num(s.command.az0).num(s.command.az90).num(s.cyclic).num(s.direction);
-    csv.num(s.rpm).num(s.azimuth).num(s.loads.b1).num(s.loads.b2);
-    csv.nums(s.phi.phi).nums(s.servo_rate).nums(s.servo_accel);
+    csv.num(s.rpm).num(s.azimuth).nums(s.loads.moment.head(nb));
+    csv.nums(s.phi.phi.head(n)).nums(s.servo_rate.head(n)).nums(s.servo_accel.head(n));
     csv.end();
   }
   return csv.take();
@@ -663,26 +700,38 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
       .number("--rpm-max", g.rpm_max, "highest rotor speed", "rpm", {0, 1e5})
       .count("--rpm-steps", g.rpm_steps, "rotor speeds, both ends", 1, 10000)
       .count("--azimuths", g.azimuths, "rotor azimuths, every 360/N deg", 1, 100000)
-      .number("--blade-moment", g.blade_moment_max, "blade pitching moments M_b1, M_b2 each in [-M, M]", "N m", {0, 1e4})
+      .number("--blade-moment", g.blade_moment_max,
+              "blade pitching moments up to M: 1-2 blades each in [-M, M]; more blades all alike in [-M, M] and "
+              "first-harmonic patterns of amplitude M",
+              "N m", {0, 1e4})
       .count("--moment-steps", g.moment_steps, "values of each blade moment, both ends", 1, 1000)
-      .number("--servo-rate", g.servo_rate_max, "also every servo-rate pattern in {-V, 0, V}^3", "rad/s", {0, 1e4})
+      .number("--servo-rate", g.servo_rate_max, "also every servo-rate pattern in {-V, 0, V}^n", "rad/s", {0, 1e4})
       .number("--servo-accel", g.servo_accel_max, "worst servo acceleration in the box |phi_ddot| <= A", "rad/s^2",
               {0, 1e7})
       .count("--threads", g.threads, "worker threads", 1, 64)
-      .variant("--model", g.variant, "closure of the exact mixer and of the dynamics");
+      .closure("--closure", g.closure, "closure of the exact mixer and of the dynamics")
+      .choice("--distribution", c->distribution, {"minimum_norm", "first_three"},
+              "4 servos: how the redundant torques are shared (the least-norm torques, or servos 1-3 with servo 4 "
+              "free)");
   sub->add_flag("--breakdown", c->breakdown,
                 "JSON: also the worst torques per rotor speed (by_rpm) and for 5 blade-moment amplitudes 0..M "
                 "(by_moment); implied by --plot");
   add_output_options(c->options, *sub, c->output, "the worst torque of each servo (N mm and kg cm) and its breakdown");
   registry.push_back({sub, [c] {
     c->options.parse();
+    check_closure(c->grid.closure);
+    c->grid.distribution = c->distribution == "first_three" ? sw::SizingGrid::Distribution::first_three
+                                                            : sw::SizingGrid::Distribution::minimum_norm;
     const sw::SizingGrid& g = c->grid;
     if (g.rpm_max < g.rpm_min)
       usage_error("--rpm-max: " + help_number(g.rpm_max) + " is below --rpm-min " + help_number(g.rpm_min));
     // The run's size before it starts (the library would take hours without complaint).
     const double commands = double(g.collective_steps) * (1 + double(g.cyclic_steps - 1) * g.directions);
-    const double states = commands * g.rpm_steps * g.azimuths * g.moment_steps * g.moment_steps *
-                          (g.servo_rate_max > 0 ? 27 : 1) * (g.servo_accel_max > 0 ? 4 : 1);
+    const int n = model().servo_count, nb = model().rotor.blades;
+    const double moments = nb == 1 ? g.moment_steps : nb == 2 ? double(g.moment_steps) * g.moment_steps
+                                                              : g.moment_steps + 8.0;
+    const double states = commands * g.rpm_steps * g.azimuths * moments *
+                          (g.servo_rate_max > 0 ? std::pow(3.0, n) : 1) * (g.servo_accel_max > 0 ? n + 1 : 1);
     if (states > 1e8) usage_error("the grid has " + help_number(states) + " states, more than 1e8: reduce the steps");
     Emitter emit(c->output, "servo-loads");
 

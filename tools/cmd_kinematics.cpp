@@ -2,7 +2,9 @@
 // servos), fk (servos -> pose -> blade pitch, or every assembly mode).
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "commands.hpp"
@@ -13,14 +15,13 @@
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
 #include "swashplate/core/tilt.hpp"
+#include "swashplate/io/describe.hpp"
 
 namespace swash {
 
 namespace sw = swashplate;
 
 namespace {
-
-constexpr sw::Variant kDefaultVariant = sw::Variant::exact;
 
 // The servo angles of a list option (its length is the model's servo count).
 sw::ServoAngles<double> servo_angles_of(const std::vector<double>& v) {
@@ -33,7 +34,7 @@ Angle servo_kind(std::size_t, std::size_t) { return Angle::servo; }
 
 // "h", "alpha", "beta", then the tilt angles of the pose.
 void pose_and_tilt(Json& w, const sw::PlatePose<double>& x) {
-  const sw::TiltAngles<double> tilt = sw::tilt_angles(x);
+  const sw::TiltAngles<double> tilt = sw::tilt_angles(model(), x);
   w.field("h", x.h).field("alpha", x.alpha).field("beta", x.beta);
   w.field("sigma_z", tilt.sigma_z).field("sigma_x", tilt.sigma_x);
 }
@@ -41,28 +42,47 @@ void pose_and_tilt(Json& w, const sw::PlatePose<double>& x) {
 struct Ik {
   explicit Ik(CLI::App& app) : options(app) {}
   sw::PitchCommand<double> command;
-  sw::Variant variant = kDefaultVariant;
+  sw::HarmonicCommand<double> harmonic;
+  sw::Closure closure = sw::Closure::exact;
   Options options;
 };
 
 void add_ik(CLI::App& root, Registry& registry) {
   CLI::App* sub = root.add_subcommand(
-      "ik", "Mixer: pitch command (theta_0, theta_az0, theta_az90) -> plate pose -> servo angles");
+      "ik", "Mixer: pitch command -> plate pose -> servo angles; the command is three-point (--az0, --az90) or "
+            "harmonic (--cyclic-lat, --cyclic-lon)");
   auto c = std::make_shared<Ik>(*sub);
   c->options.angle("collective", c->command.collective, "collective pitch theta_0", Angle::pitch, true)
-      .angle("az0", c->command.az0, "pitch of blade 1 at azimuth 0", Angle::pitch, true)
-      .angle("az90", c->command.az90, "pitch of blade 1 at azimuth 90 deg", Angle::pitch, true)
-      .variant("--model", c->variant, "rotating-submodule closure");
+      .angle("az0", c->command.az0, "pitch of blade 1 at rotor azimuth 0 (three-point command)", Angle::pitch)
+      .angle("az90", c->command.az90, "pitch of blade 1 at rotor azimuth 90 deg (three-point command)", Angle::pitch)
+      .angle("cyclic-lat", c->harmonic.lateral,
+             "harmonic command: coefficient theta_1c of cos(theta_t) in blade 1's pitch", Angle::pitch)
+      .angle("cyclic-lon", c->harmonic.longitudinal,
+             "harmonic command: coefficient theta_1s of sin(theta_t) in blade 1's pitch", Angle::pitch)
+      .closure("--closure", c->closure, "closure of the rotating side");
   registry.push_back({sub, [c] {
     c->options.parse();
+    const bool three = c->options.given("--az0") || c->options.given("--az90");
+    const bool harmonic = c->options.given("--cyclic-lat") || c->options.given("--cyclic-lon");
+    if (three && harmonic) usage_error("give a three-point command (--az0, --az90) or a harmonic one (--cyclic-lat, "
+                                       "--cyclic-lon), not both");
+    if (three && !(c->options.given("--az0") && c->options.given("--az90")))
+      usage_error("a three-point command needs both --az0 and --az90");
+    check_closure(c->closure);
+    const sw::Model<double>& m = model();
     sw::ServoAngles<double> phi;
     sw::PlatePose<double> x;
-    check(sw::mix(model(), c->command, c->variant, phi, &x));
+    if (three) {
+      check(sw::mix(m, c->command, c->closure, phi, &x));
+    } else {
+      c->harmonic.collective = c->command.collective;
+      check(sw::mix(m, c->harmonic, c->closure, phi, &x));
+    }
     Json w;
     w.object([&] {
-      w.field("model", model_name(c->variant));
+      w.field("closure", sw::to_string(c->closure)).field("command", three ? "three-point" : "harmonic");
       pose_and_tilt(w, x);
-      w.numbers("phi", phi.phi);
+      w.numbers("phi", phi.phi.head(m.servo_count));
     });
     return w.take();
   }});
@@ -75,37 +95,56 @@ struct Servo {
 };
 
 void add_servo(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand("servo", "NR-SM inverse kinematics: plate pose (h, alpha, beta) -> servo angles");
+  CLI::App* sub = root.add_subcommand("servo", "Plate inverse kinematics: plate pose (h, alpha, beta) -> servo angles");
   auto c = std::make_shared<Servo>(*sub);
-  c->options.number("--h", c->pose.h, "plate centre height above the reference", "m", {}, 1.0, true)
-      .angle("alpha", c->pose.alpha, "plate rotation about Z0, R_NR = Rz(alpha) Rx(beta)", Angle::tilt, true)
-      .angle("beta", c->pose.beta, "plate rotation about Rz(alpha) X0", Angle::tilt, true);
+  c->options.number("--h", c->pose.h, "plate centre height above the design pose", "m", {}, 1.0, true)
+      .angle("alpha", c->pose.alpha, "plate rotation about the guide's normal axis (docs/model.md, eq. 2.2)",
+             Angle::tilt, true)
+      .angle("beta", c->pose.beta, "plate rotation about the guide's radial axis", Angle::tilt, true);
   registry.push_back({sub, [c] {
     c->options.parse();
     sw::ServoAngles<double> phi;
     check(sw::servo_angles(model(), c->pose, phi));
     Json w;
-    w.object([&] { w.numbers("phi", phi.phi); });
+    w.object([&] { w.numbers("phi", phi.phi.head(model().servo_count)); });
     return w.take();
   }});
 }
 
 struct Fk {
   explicit Fk(CLI::App& app) : options(app) {}
-  std::vector<double> phi = std::vector<double>(3);
+  std::vector<double> phi;  // sized to the servo count at parse time
   double azimuth = 0;
-  sw::Variant variant = kDefaultVariant;
-  bool all = false;
+  sw::Closure closure = sw::Closure::exact;
+  bool all = false, ignore_travel = false;
   Options options;
 };
+
+// Exit 3 for an angle outside its servo's travel: such a plate pose exists
+// on paper but the servo cannot put it there.
+void check_travel(const sw::ServoAngles<double>& phi) {
+  const sw::Model<double>& m = model();
+  for (int i = 0; i < m.servo_count; ++i) {
+    const sw::ServoModel<double>& s = m.servo[i];
+    const double excess = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min
+                                                                                                : 0.0;
+    if (excess == 0.0) continue;
+    throw Failure(exit_unreachable,
+                  "servo " + std::to_string(i + 1) + ": phi = " + format_number(phi[i]) + " rad (" +
+                      help_number(phi[i] / sw::kDeg) + " deg) is beyond its travel [" + format_number(s.travel_min) +
+                      ", " + format_number(s.travel_max) + "] rad by " + format_number(excess) +
+                      " rad; --ignore-travel computes the pose anyway");
+  }
+}
 
 std::string fk_all(const sw::ServoAngles<double>& phi) {
   sw::AssemblyModes<double> modes;
   check(sw::assembly_modes(model(), phi, modes));
   if (modes.count == 0)
-    throw Failure(exit_unreachable, "no assembly mode: the lower rods cannot all reach at these servo angles");
+    throw Failure(exit_unreachable, "no assembly mode: the pushrods cannot all reach at these servo angles");
   Json w;
   w.object([&] {
+    w.field("working_first", modes.working_first);
     w.array("solutions", [&] {
       for (int k = 0; k < modes.count; ++k) {
         const sw::PlatePose<double>& x = modes.mode[k];
@@ -116,31 +155,57 @@ std::string fk_all(const sw::ServoAngles<double>& phi) {
   return w.take();
 }
 
+// direct_kinematics failed to continue the working mode: say how many other
+// assembly modes exist there, so that the user knows the plate can assemble,
+// only not in the working mode.
+[[noreturn]] void mode_lost(const sw::ServoAngles<double>& phi, const sw::Status<double>& s) {
+  std::string msg = sw::describe(s);
+  sw::AssemblyModes<double> modes;
+  if (model().servo_count == 3 && sw::assembly_modes(model(), phi, modes).ok())
+    msg += "; " + std::to_string(modes.count) + " other assembly mode" + (modes.count == 1 ? "" : "s") +
+           " exist here (swash fk --all lists them)";
+  throw Failure(exit_code(s.error), msg);
+}
+
 void add_fk(CLI::App& root, Registry& registry) {
   CLI::App* sub = root.add_subcommand(
       "fk", "Direct kinematics: servo angles -> plate pose (working assembly mode) -> blade pitch");
   auto c = std::make_shared<Fk>(*sub);
-  c->options.angles("phi", c->phi, "servo angles phi_1,phi_2,phi_3", servo_kind, true)
+  c->options.angles("phi", c->phi, "servo angles phi_1,...,phi_n", servo_kind, true)
       .angle("azimuth", c->azimuth, "rotor azimuth theta_t for the blade pitch", Angle::azimuth)
-      .variant("--model", c->variant, "rotating-submodule closure");
+      .closure("--closure", c->closure, "closure of the rotating side");
+  sub->add_flag("--ignore-travel", c->ignore_travel, "compute the pose even for angles outside the servos' travel");
   // --all answers a different question (every plate pose, no blades), so the
   // blade options make no sense with it: refuse them rather than ignore them.
   CLI::Option* all =
-      sub->add_flag("--all", c->all, "list every real assembly mode {h, alpha, beta}, the working mode first");
-  for (const char* blade_option : {"--azimuth", "--model"})
+      sub->add_flag("--all", c->all, "list every real assembly mode {h, alpha, beta}, the working mode first (3 servos)");
+  for (const char* blade_option : {"--azimuth", "--closure"})
     for (CLI::Option* o : c->options.cli(blade_option)) all->excludes(o);
   registry.push_back({sub, [c] {
+    const sw::Model<double>& m = model();
+    c->phi.assign(std::size_t(m.servo_count), 0.0);
     c->options.parse();
     const sw::ServoAngles<double> phi = servo_angles_of(c->phi);
-    if (c->all) return fk_all(phi);
+    if (!c->ignore_travel) check_travel(phi);
+    if (c->all) {
+      if (m.servo_count != 3)
+        usage_error("--all: the assembly modes are those of a 3-servo plate; this mechanism has " +
+                    std::to_string(m.servo_count) + " servos");
+      return fk_all(phi);
+    }
+    check_closure(c->closure);
     sw::PlatePose<double> x;
-    check(sw::direct_kinematics(model(), phi, x));
+    if (const sw::Status<double> s = sw::direct_kinematics(m, phi, x); !s.ok()) {
+      if (s.error == sw::Error::mode_lost) mode_lost(phi, s);
+      check(s);
+    }
     sw::BladePitch<double> pitch;
-    check(sw::blade_pitch(model(), x, c->azimuth, c->variant, pitch));
+    check(sw::blade_pitch(m, x, c->azimuth, c->closure, pitch));
     Json w;
     w.object([&] {
       pose_and_tilt(w, x);
-      w.array("theta_b", [&] { w.value(pitch.b1).value(pitch.b2); });
+      w.numbers("theta_b", pitch.theta.head(m.rotor.blades));
+      if (m.servo_count == 4) w.field("binding", sw::binding(m, x, phi));
     });
     return w.take();
   }});

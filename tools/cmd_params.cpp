@@ -1,6 +1,8 @@
 // params: the mechanism parameter files of docs/params.md.
-//   swash params --default         the commented template (Table 1), TOML
-//   swash params --check FILE      {"ok":true}, or exit 2 naming file:line:col: key
+//   swash params --default         the commented parameter file (Table 1, or --template NAME), TOML
+//   swash params --list            the templates, JSON
+//   swash params --check FILE      {"ok":true,"warnings":[...]}, or exit 2 naming file:line:col: key
+//                                  (--strict: a plausibility warning is an error)
 //   swash params --show [FILE]     the parsed values as JSON (SI); Table 1 without a file
 // FILE may also be given as --params FILE, the option every command has.
 #include <CLI/CLI.hpp>
@@ -13,6 +15,8 @@
 #include "output.hpp"
 #include "swashplate/io/params_file.hpp"
 #include "swashplate/io/params_schema.hpp"
+#include "swashplate/io/templates.hpp"
+#include "swashplate/io/validate.hpp"
 
 namespace swash {
 
@@ -21,43 +25,80 @@ namespace sw = swashplate;
 namespace {
 
 struct ParamsOptions {
-  bool print_default = false, check = false, show = false;
+  bool print_default = false, check = false, show = false, list = false, strict = false;
   std::string file;
 };
 
-// The keys of one table of the file, in file order.
-void table_json(Json& w, const sw::Params& p, std::string_view table) {
-  for (const sw::ParamKey& k : sw::param_keys()) {
-    if (k.table != table) continue;
-    w.key(k.name);
-    if (k.size == 1) {
-      w.value(k.get(p));
-      continue;
+// The values of the keys of one table ("", "plate", "servo", "rotor",
+// "rotor.blade") for servo `servo` (0-based, servo keys only).
+void table_json(Json& w, const sw::Params& p, std::string_view table, int servo = 0) {
+  for (const sw::ParamKeyInfo& k : sw::param_keys()) {
+    if (k.table != table || (k.mass_data && !p.has_mass_data)) continue;
+    switch (k.kind) {
+      case sw::ParamKind::tables: continue;  // the [[servo]] array, written by the caller
+      case sw::ParamKind::count: w.field(k.name, p.rotor.blades); continue;
+      case sw::ParamKind::choice:
+        w.field(k.name, p.rotor.ring_yaw == sw::RingYaw::driver ? "driver" : "relative");
+        continue;
+      case sw::ParamKind::number: w.field(k.name, sw::param_value(p, k.key, servo, 0)); continue;
+      case sw::ParamKind::vector:
+      case sw::ParamKind::range:
+        w.array(k.name, [&] {
+          for (int j = 0; j < k.size(); ++j) w.value(sw::param_value(p, k.key, servo, j));
+        });
+        continue;
     }
-    w.array([&] {
-      for (int e = 0; e < k.size; ++e) w.value(k.get(p, e));
-    });
   }
 }
 
-// One JSON object per table of the file, "mass.*" nested under "mass": the
-// same shape as the TOML.
+// The description as JSON in the shape of the TOML file (SI units):
+// {"gravity", "plate": {...}, "servo": [{...}, ...], "rotor": {..., "blade": {...}}},
+// plus "mass_data" (false for a kinematic-only description).
 std::string params_json(const sw::Params& p) {
   Json w;
   w.object([&] {
+    w.field("mass_data", p.has_mass_data);
     table_json(w, p, "");
-    std::string_view group;  // the parent being filled ("mass"), empty when none
-    for (const sw::ParamTable& t : sw::param_tables()) {
-      const std::size_t dot = t.name.find('.');
-      const std::string_view parent = dot == std::string_view::npos ? std::string_view() : t.name.substr(0, dot);
-      if (parent != group && !group.empty()) w.end_object();
-      if (parent != group && !parent.empty()) w.key(parent).begin_object();
-      group = parent;
-      w.object(t.name.substr(dot == std::string_view::npos ? 0 : dot + 1), [&] { table_json(w, p, t.name); });
-    }
-    if (!group.empty()) w.end_object();
+    w.object("plate", [&] { table_json(w, p, "plate"); });
+    w.array("servo", [&] {
+      for (int i = 0; i < p.servo_count; ++i) w.object([&] { table_json(w, p, "servo", i); });
+    });
+    w.object("rotor", [&] {
+      table_json(w, p, "rotor");
+      w.object("blade", [&] { table_json(w, p, "rotor.blade"); });
+    });
   });
   return w.take();
+}
+
+// Every template: name, summary, the stack names and the servo azimuths (rad).
+std::string templates_json() {
+  Json w;
+  w.object([&] {
+    w.array("templates", [&] {
+      for (const sw::MechanismTemplate& t : sw::mechanism_templates()) {
+        const sw::Params p = t.build();
+        w.object([&] {
+          w.field("name", t.name).field("summary", t.summary).field("stack_names", t.stack_names);
+          w.field("servo_count", p.servo_count).field("blades", p.rotor.blades);
+          w.array("servo_azimuths", [&] {
+            for (int i = 0; i < p.servo_count; ++i) w.value(sw::servo_azimuth(p, i));
+          });
+        });
+      }
+    });
+  });
+  return w.take();
+}
+
+// The commented TOML of a description, with a header naming where it came from.
+std::string toml_of(const sw::Params& p, const std::string& name) {
+  std::string header = "Mechanism: " + name + ". SI units unless a value is a string with its unit.";
+  if (const sw::MechanismTemplate* t = sw::find_mechanism_template(name.substr(name.find(' ') + 1)))
+    header += "\n" + std::string(t->summary) + "\nFlight stacks: " + std::string(t->stack_names);
+  std::string text = sw::params_to_toml(p, true, header);
+  text.pop_back();  // main() adds the final newline
+  return text;
 }
 
 }  // namespace
@@ -65,13 +106,22 @@ std::string params_json(const sw::Params& p) {
 void register_params(CLI::App& root, Registry& registry) {
   auto o = std::make_shared<ParamsOptions>();
   CLI::App* sub = root.add_subcommand(
-      "params", "Mechanism parameter files (TOML, docs/params.md): print the template, check or show a file");
+      "params", "Mechanism parameter files (TOML, docs/params.md): print a template, list them, check or show a file");
   CLI::Option* def = sub->add_flag("--default", o->print_default,
-                                   "print the commented template: Table 1 of the paper, every key with its unit");
-  CLI::Option* check = sub->add_flag("--check", o->check, "check FILE: {\"ok\":true}, or exit 2 naming the line and key");
-  CLI::Option* show = sub->add_flag("--show", o->show, "print the values of FILE (Table 1 without one) as JSON, SI units");
-  def->excludes(check)->excludes(show);
-  check->excludes(show);
+                                   "print the commented parameter file of the mechanism: Table 1 of the paper, or "
+                                   "the --template NAME");
+  CLI::Option* list = sub->add_flag("--list", o->list, "list the templates (JSON: name, summary, flight-stack names, "
+                                                       "servo azimuths)");
+  CLI::Option* check = sub->add_flag("--check", o->check, "check FILE: {\"ok\":true,\"warnings\":[...]}, or exit 2 "
+                                                          "naming the line and key");
+  CLI::Option* show = sub->add_flag("--show", o->show, "print the values of FILE (Table 1 or the template without "
+                                                       "one) as JSON, SI units");
+  CLI::Option* strict = sub->add_flag("--strict", o->strict, "with --check: implausible values (a length above 1 m, "
+                                                             "a mass above 10 kg, ...) are errors, not warnings");
+  def->excludes(check)->excludes(show)->excludes(list);
+  check->excludes(show)->excludes(list);
+  show->excludes(list);
+  strict->needs(check);
   sub->add_option("file", o->file, "the parameter file (for --check and --show; or give it as --params FILE)")
       ->type_name("FILE");
   // The request is checked before main() reads --params FILE, so that a
@@ -79,25 +129,40 @@ void register_params(CLI::App& root, Registry& registry) {
   auto request = [o, sub] {
     const bool has_file = sub->get_option("file")->count() > 0;  // "" too: then it cannot be opened
     const bool has_params = sub->get_option("--params")->count() > 0;
-    if (!o->print_default && !o->check && !o->show)
-      usage_error("expected one of --default, --check FILE, --show [FILE]");
-    if (o->print_default && (has_file || has_params)) usage_error("--default prints Table 1's template and takes no file");
-    if (has_file && has_params) usage_error("give the file once: as FILE or as --params FILE");
+    const bool has_template = sub->get_option("--template")->count() > 0;
+    if (!o->print_default && !o->check && !o->show && !o->list)
+      usage_error("expected one of --default, --list, --check FILE, --show [FILE]");
+    if ((o->print_default || o->list) && (has_file || has_params))
+      usage_error(std::string(o->list ? "--list" : "--default") + " takes no file");
+    if (o->list && has_template) usage_error("--list takes no --template");
+    if (has_file && (has_params || has_template)) usage_error("give the mechanism once: as FILE, --params FILE or --template NAME");
     if (o->check && !has_file && !has_params) usage_error("--check: expected a FILE to check");
   };
   registry.push_back({sub,
                       [o, sub] {
-                        if (o->print_default) {
-                          std::string t = sw::params_to_toml(sw::Params::table1());
-                          t.pop_back();  // main() adds the final newline
-                          return t;
-                        }
+                        if (o->list) return templates_json();
+                        if (o->print_default)
+                          return toml_of(params(), template_name().empty() ? "table1" : "template " + template_name());
                         // main() has already read --params FILE into params(); a
                         // positional FILE is read the same way (strict).
                         if (sub->get_option("file")->count() > 0) load_params(o->file);
                         if (!o->check) return params_json(params());
+                        // Plausibility: the values are possible but look like a unit slip.
+                        const std::vector<sw::ParamMessage> warnings = sw::plausibility(params());
+                        if (o->strict && !warnings.empty())
+                          usage_error(params_file() + ": " + warnings.front().key + ": " + warnings.front().message +
+                                      (warnings.size() > 1 ? " (and " + std::to_string(warnings.size() - 1) +
+                                                                 " more; without --strict they are warnings)"
+                                                           : " (without --strict, a warning)"));
                         Json w;
-                        w.object([&] { w.field("ok", true); });
+                        w.object([&] {
+                          w.field("ok", true).field("mass_data", params().has_mass_data);
+                          w.field("servo_count", params().servo_count).field("blades", params().rotor.blades);
+                          w.array("warnings", [&] {
+                            for (const sw::ParamMessage& m : warnings)
+                              w.object([&] { w.field("key", m.key).field("message", m.message); });
+                          });
+                        });
                         return w.take();
                       },
                       request});

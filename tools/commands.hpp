@@ -5,6 +5,7 @@
 #pragma once
 
 #include "cli_common.hpp"
+#include "swashplate/analysis/commanded_motion.hpp"
 #include "swashplate/analysis/scenario.hpp"
 
 namespace swash {
@@ -32,6 +33,11 @@ void register_params(CLI::App& root, Registry& registry);
 // --scenario NAME (into `name`), --t-end, --dt, --am, bound to `sc`.
 class Options;
 void add_scenario_options(Options& options, swashplate::Scenario& sc, std::string& name);
+
+// The command history of --commands FILE for simulate and validate
+// (cmd_dynamics.cpp): the scenario's rotor speed, phase and moment law fill
+// what the file leaves out. Exit 2 naming file:line for a bad file.
+swashplate::CommandHistory read_commands(const std::string& path, const swashplate::Scenario& sc);
 
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {

@@ -83,8 +83,6 @@ double angle_limit(Angle kind) {
   return C::pi;
 }
 
-const char* model_name(sw::Variant v) { return v == sw::Variant::paper ? "paper" : "exact"; }
-
 std::string help_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.12g", v + 0.0);
@@ -186,13 +184,14 @@ Options& Options::angles(const std::string& name, std::vector<double>& field, co
                          AngleKinds kind_of, bool required) {
   const std::string flag = "--" + name, twin = flag + "-deg";
   Item& it = add(flag, twin, required);
-  const std::string n = std::to_string(field.size());
+  // An empty field takes its count at parse time (one per servo of the mechanism).
+  const std::string n = field.empty() ? std::string("one per servo") : std::to_string(field.size());
   it.option = app_.add_option(flag, it.text,
-                              describe(meaning + ", " + n + " comma-separated", "rad", required,
+                              describe(meaning + ", " + n + ", comma-separated", "rad", required,
                                        required ? "" : list_text(field, 1.0), twin))
                   ->type_name("A1,A2,...");
   it.twin_option = app_.add_option(twin, it.twin_text,
-                                   describe(meaning + ", " + n + " comma-separated", "deg", required,
+                                   describe(meaning + ", " + n + ", comma-separated", "deg", required,
                                             required ? "" : list_text(field, C::deg), flag))
                        ->type_name("D1,D2,...");
   std::vector<double>* f = &field;
@@ -238,17 +237,18 @@ Options& Options::choice(const std::string& flag, std::string& field, std::vecto
   return *this;
 }
 
-Options& Options::variant(const std::string& flag, sw::Variant& field, const std::string& meaning) {
+Options& Options::closure(const std::string& flag, sw::Closure& field, const std::string& meaning) {
   Item& it = add(flag, "", false);
   it.option = app_.add_option(flag, it.text,
-                              describe(meaning + ": exact (the 3-D closure) or paper (planar, eq. 24)", "", false,
-                                       model_name(field)));
+                              describe(meaning + ": exact (the 3-D closure) or paper (the paper's planar one, only "
+                                                 "for its rotor)",
+                                       "", false, sw::to_string(field)));
   it.option->type_name("exact|paper");
-  sw::Variant* f = &field;
+  sw::Closure* f = &field;
   it.apply = [f](const std::string& fl, const std::string& text, bool) {
-    if (text == "exact") *f = sw::Variant::exact;
-    else if (text == "paper") *f = sw::Variant::paper;
-    else usage_error(fl + ": unknown model '" + printable(text) + "' (expected exact or paper)");
+    if (text == "exact") *f = sw::Closure::exact;
+    else if (text == "paper") *f = sw::Closure::paper;
+    else usage_error(fl + ": unknown closure '" + printable(text) + "' (expected exact or paper)");
   };
   return *this;
 }

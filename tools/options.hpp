@@ -63,7 +63,8 @@ class Options {
   Options& angle(const std::string& name, double& field, const std::string& meaning, Angle kind,
                  bool required = false);
   // Angle twins of a comma-separated list: exactly field.size() items (at
-  // parse time), item i of kind kind_of(i, n).
+  // parse time: a command sizes the field to the mechanism's servo count
+  // before parse()), item i of kind kind_of(i, n).
   using AngleKinds = std::function<Angle(std::size_t item, std::size_t count)>;
   Options& angles(const std::string& name, std::vector<double>& field, const std::string& meaning,
                   AngleKinds kind_of, bool required = false);
@@ -73,8 +74,8 @@ class Options {
   // One of `choices`; the default is field's value.
   Options& choice(const std::string& flag, std::string& field, std::vector<std::string> choices,
                   const std::string& meaning);
-  // exact|paper: the closure of the rotating submodule (MODEL.md).
-  Options& variant(const std::string& flag, swashplate::Variant& field, const std::string& meaning);
+  // exact|paper: the closure of the rotating side (docs/model.md, section 3.3).
+  Options& closure(const std::string& flag, swashplate::Closure& field, const std::string& meaning);
 
   // The CLI11 options behind a flag: --NAME and --NAME-deg for angles.
   std::vector<CLI::Option*> cli(const std::string& flag) const;
@@ -89,9 +90,6 @@ class Options {
   CLI::App& app_;
   std::vector<std::unique_ptr<Item>> items_;
 };
-
-// "exact" or "paper".
-const char* model_name(swashplate::Variant v);
 
 // A number for --help: up to 12 significant digits ("12", "0.001", "15.7079632679").
 std::string help_number(double v);

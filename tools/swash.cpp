@@ -54,9 +54,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   swash::Registry registry;
   for (const swash::RegisterFn add : swash::command_families) add(app, registry);
-  // --params FILE on every command, whichever family registered it.
-  std::string params_path;
-  swash::add_common_options(registry, params_path);
+  // --params FILE and --template NAME on every command, whichever family registered it.
+  swash::CommonOptions common;
+  swash::add_common_options(registry, common);
 
   // CLI11 reads "--opt=" (nothing after '=') as "take the next argument",
   // which swallows the next option and blames it; refuse it by name instead.
@@ -97,8 +97,7 @@ int main(int argc, char** argv) {
       if (cmd.before_params) cmd.before_params();
       // The mechanism first: every command computes with it, and a bad file
       // is reported even by a command that would fail on its options anyway.
-      if (const CLI::Option* p = cmd.app->get_option_no_throw("--params"); p != nullptr && p->count() > 0)
-        swash::load_params(params_path);
+      swash::load_mechanism(*cmd.app, common);
       swash::write_stdout(cmd.run() + '\n');
     } catch (const swash::Failure& f) {
       return fail(where, f.what(), f.code);

@@ -24,6 +24,9 @@ enum class Closure : unsigned char {
   paper = 1,  // the paper's planar closure (its eq. 24 and 34); only for the paper's rotor topology
 };
 
+// "exact" or "paper", the closure's name in every interface.
+constexpr const char* to_string(Closure c) noexcept { return c == Closure::paper ? "paper" : "exact"; }
+
 // Plate pose x = (h, alpha, beta): centre O' = (0, H + h, 0) and
 // R_NR = Ry(psi_g) Rz(alpha) Rx(beta) Ry(-psi_g) (psi_g: the guide's azimuth).
 // Vectors of pose rates and Jacobian columns use this order.
