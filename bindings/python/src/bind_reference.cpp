@@ -113,6 +113,8 @@ PYBIND11_MODULE(_reference, m) {
                                     "The Simbody model of the mechanism built from Params (Table 1 when None).")
       .def(py::init([](const py::object& p) {
              const swashplate::Params params = p.is_none() ? swashplate::Params::table1() : p.cast<swashplate::Params>();
+             // Parameters that describe no mechanism are a ParamsError, as everywhere in the package.
+             if (!swashplate::Model<double>(params).valid) raise_invalid_params(params);
              return new ref::SimbodyMechanism(params);
            }),
            arg("params") = py::none())
@@ -125,6 +127,16 @@ PYBIND11_MODULE(_reference, m) {
             py::object M = moments;
             if (M.is_none()) M = py::array_t<double>(std::vector<py::ssize_t>{nb}, std::vector<double>(nb, 0.0).data());
             const Batch b = broadcast({{q, n + 1, "q"}, {qd, n + 1, "qd"}, {qdd, n + 1, "qdd"}, {M, nb, "moments"}});
+            // Non-finite input is the caller's mistake (InputError), named as the core names it.
+            const std::vector<std::string> inputs =
+                join({per_servo("q", n), {"q (theta_t)"}, per_servo("qd", n), {"qd (theta_t)"}, per_servo("qdd", n),
+                      {"qdd (theta_t)"}, per_blade("moments", nb)});
+            for (py::ssize_t k = 0; k < b.rows; ++k)
+              for (std::size_t i = 0, index = 1; i < 4; ++i)
+                for (int j = 0; j < b.width[i]; ++j, ++index)
+                  if (!std::isfinite(b.row(i, k)[j]))
+                    raise_status(swashplate::Status<double>::fail(swashplate::Error::non_finite_input, int(index)), inputs,
+                                 b.shape.empty() ? -1 : k, b.shape);
             Results out(b, n, nb);
             std::string error;
             py::ssize_t failed = -1;

@@ -24,9 +24,10 @@ paper's rotor topology (Model.closures), and a servo the scenario does not
 drive (the fourth of a 4-servo plate) follows the plate.
 
 The Simbody reference curves are drawn when the build has
-``swashplate.reference`` (CMake target swashplate_reference) and the
-mechanism is the paper's (the reference models Table 1's machine); otherwise
-the figures say that they are omitted. The computations use SI units and
+``swashplate.reference`` (CMake target swashplate_reference); otherwise the
+figures say that they are omitted. With 4 servos the reference shares the
+torques in another way (servos 1-3 carry the load), so its servo torques are
+not drawn beside ours. The computations use SI units and
 radians; only the axes show degrees and N mm.
 
 The functions build figures with ``matplotlib.figure.Figure`` (no pyplot, no
@@ -54,7 +55,6 @@ NMM = 1e3  # N m -> N mm
 TABLE1 = "Table 1 data"
 NO_REFERENCE = "Simbody reference not available in this build (swashplate.reference): its curves are omitted"
 REFERENCE_OFF = "Simbody reference curves omitted on request (--no-reference)"
-REFERENCE_TABLE1 = "Simbody reference curves omitted: the reference models the paper's machine (Table 1) only"
 NO_PAPER = "the paper's planar closure applies to the paper's rotor only: exact closure alone"
 COLORS = ("tab:red", "tab:green", "tab:blue", "tab:purple")
 BLADE_COLORS = ("tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:olive")
@@ -111,15 +111,14 @@ def compute(scenario: Scenario | None = None, model: Model | Params | None = Non
     scenario, mechanism, servo_count, blades, exact, paper (None when the
     rotor takes only the exact closure), inertia (simulate results), phi_ik
     (servo angles from the exact poses), paper_note, and, when the Simbody
-    reference is available, asked for and the mechanism is Table 1, ref,
-    ref_inertia and ref_phi_ik (else None, and reference_note says why)."""
+    reference is available and asked for, ref, ref_inertia and ref_phi_ik
+    (else None, and reference_note says why)."""
     m = Model() if model is None else model if isinstance(model, Model) else Model(model)
     sc = Scenario.paper() if scenario is None else scenario.copy()
     zero = sc.copy()
     zero.moment_amplitude = 0.0
-    table1 = m.params.to_toml() == Params.table1().to_toml()
     if mechanism is None:
-        mechanism = TABLE1 if table1 else mechanism_text(m)
+        mechanism = TABLE1 if m.params.to_toml() == Params.table1().to_toml() else mechanism_text(m)
     data = {
         "scenario": sc,
         "mechanism": mechanism,
@@ -132,9 +131,8 @@ def compute(scenario: Scenario | None = None, model: Model | Params | None = Non
     }
     data["phi_ik"] = servo_angles(data["exact"]["pose"], model=m)
     data["ref"] = data["ref_inertia"] = data["ref_phi_ik"] = None
-    ref = _load_reference() if reference and table1 else None
-    data["reference_note"] = (None if ref is not None else REFERENCE_OFF if not reference
-                              else REFERENCE_TABLE1 if not table1 else NO_REFERENCE)
+    ref = _load_reference() if reference else None
+    data["reference_note"] = None if ref is not None else NO_REFERENCE if reference else REFERENCE_OFF
     if ref is not None:
         data["ref"] = ref.simulate(sc, params=m.params)
         data["ref_inertia"] = ref.simulate(zero, params=m.params)
@@ -265,6 +263,7 @@ def figure9(data: dict) -> Figure:
     ex, pa, ref = data["exact"], data["paper"], data["ref"]
     t = ex["t"]
     n = ex["tau"].shape[1]
+    ref = ref if n == 3 else None  # 4 servos: the reference shares the torques otherwise
     am = data["scenario"].moment_amplitude * NMM
     fig, ax = _figure(data, n, f"Figure 9 - servo torques, A_m = {am:g} N mm: complete ({_closures(data)}) vs "
                                "simplified model" + (" vs Simbody" if ref is not None else ""), height=2.3)
@@ -285,6 +284,9 @@ def figure9(data: dict) -> Figure:
     if ref is not None:
         d = np.abs(ref["tau"] - ex["tau"]).max() * NMM
         _note(fig, data, f"largest |Simbody - complete (exact)| = {d:.1e} N mm")
+    elif data["ref"] is not None:
+        _note(fig, data, "4 servos: Simbody's torques are another distribution (servos 1-3 carry the load), "
+                         "not drawn")
     else:
         _note(fig, data)
     return fig
@@ -294,6 +296,7 @@ def figure10(data: dict) -> Figure:
     """Servo torques from inertia and gravity alone (A_m = 0)."""
     z, ref = data["inertia"], data["ref_inertia"]
     t = z["t"]
+    ref = ref if z["tau"].shape[1] == 3 else None  # 4 servos: as in figure 9
     fig, ax = _figure(data, 1, "Figure 10 - servo torques from inertia and gravity only (A_m = 0, exact closure)"
                                + (", vs Simbody" if ref is not None else ""), height=3.6)
     a = ax[0, 0]

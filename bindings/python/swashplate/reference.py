@@ -26,19 +26,26 @@ from ._swashplate import Params, Scenario
 
 def simulate(scenario: Scenario | None = None, *, params: Params | None = None,
              mechanism: SimbodyMechanism | None = None) -> dict:
-    """The reference along a scenario (``Scenario.paper()`` when None): the
-    same samples as ``swashplate.simulate``, each assembled from the previous
-    one (the first from the reference configuration). Returns the dict of
-    ``SimbodyMechanism.evaluate`` plus ``t``, ``q``, ``qd``, ``qdd`` and
-    ``moments``."""
+    """The reference along a scenario (``Scenario.paper()`` when None) on the
+    mechanism ``params`` describes (Table 1 when None; pass the same params
+    with a prebuilt ``mechanism``): the same samples as ``swashplate.simulate``
+    (``Scenario.sample`` on that mechanism), each assembled from the previous
+    one (the first from the design pose). Returns the dict of
+    ``SimbodyMechanism.evaluate`` plus ``t`` and the states ``q``, ``qd``,
+    ``qdd`` (N, n + 1) = (phi_1..phi_n, theta_t) and ``moments`` (N, n_b)."""
+    import numpy as np
+
     sc = Scenario.paper() if scenario is None else scenario
     if sc.check():
         raise ValueError("invalid scenario: " + sc.check())
     mech = SimbodyMechanism(params) if mechanism is None else mechanism
     t = sc.times()
-    s = sc.sample(t)
-    out = mech.evaluate(s["q"], s["qd"], s["qdd"], s["moments"], guess="reference")
-    out.update(t=t, q=s["q"], qd=s["qd"], qdd=s["qdd"], moments=s["moments"])
+    s = sc.sample(t, model=params)
+    q = np.column_stack([s["phi"], s["azimuth"]])
+    qd = np.column_stack([s["phi_dot"], s["azimuth_rate"]])
+    qdd = np.column_stack([s["phi_ddot"], s["azimuth_accel"]])
+    out = mech.evaluate(q, qd, qdd, s["moments"], guess="reference")
+    out.update(t=t, q=q, qd=qd, qdd=qdd, moments=s["moments"])
     return out
 
 
