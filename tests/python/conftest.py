@@ -45,16 +45,20 @@ def reachable_poses(rng, n, model=None, **ranges):
     return out[:n]
 
 
+def pose_motion(rng, n, model=None, h=5e-3, a=0.15, b=0.15):
+    """n reachable poses with random pose rates and accelerations."""
+    x = reachable_poses(rng, n, model=model, h=h, a=a, b=b)
+    return x, rng.uniform(-1, 1, (n, 3)) * [0.05, 5, 5], rng.uniform(-1, 1, (n, 3)) * [2, 200, 200]
+
+
 def random_states(rng, n, model=None, spread=0.3):
     """Random states (the keyword arguments of inverse_dynamics) as in
     test_dynamics.cpp: servo angles consistent with a reachable pose (so that
     4-servo plates close), random servo rates and accelerations of the first
     servos with the last following the plate for 4 servos."""
     m = sp.Model() if model is None else model if isinstance(model, sp.Model) else sp.Model(model)
-    pose = reachable_poses(rng, n, model=m, h=spread * 0.02, a=spread, b=spread)
+    pose, x_dot, x_ddot = pose_motion(rng, n, m, h=spread * 0.02, a=spread, b=spread)
     phi = sp.servo_angles(pose, model=m)
-    x_dot = rng.uniform(-1, 1, (n, 3)) * [0.05, 5, 5]
-    x_ddot = rng.uniform(-1, 1, (n, 3)) * [2, 200, 200]
     J = sp.servo_jacobian(pose, model=m)
     phi_dot = np.einsum("nij,nj->ni", J, x_dot)
     phi_ddot = np.einsum("nij,nj->ni", J, x_ddot) + sp.servo_bias(pose, x_dot, model=m)

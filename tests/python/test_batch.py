@@ -69,9 +69,14 @@ def test_batch_equals_loop(data, f, args, kw):
 
 def test_paper_closure_batches(data):
     m = data["model"]
-    if "paper" not in m.closures:
-        pytest.skip("the paper closure is the paper's rotor's")
-    for f, args in ((sp.blade_pitch, ["pose", "psi"]), (sp.rotor_jacobian, ["pose", "psi"]), (sp.plate_pose, ["cmd"])):
+    cases = ((sp.blade_pitch, ["pose", "psi"]), (sp.rotor_jacobian, ["pose", "psi"]), (sp.plate_pose, ["cmd"]))
+    if "paper" not in m.closures:  # the paper's rotor's only: the first row says so
+        for f, args in cases:
+            with pytest.raises(sp.InputError, match="^row 0: ") as e:
+                f(*[data[a] for a in args], closure="paper", model=m)
+            assert e.value.code == sp.Error.closure_unsupported
+        return
+    for f, args in cases:
         batch = f(*[data[a] for a in args], closure="paper", model=m)
         for k in range(0, N, 5):
             np.testing.assert_array_equal(batch[k], f(*[data[a][k] for a in args], closure="paper", model=m))

@@ -510,6 +510,26 @@ def test_plots_are_computed_through_the_bindings(no_cli, tmp_path):
     fig = _drawn(fp.workspace(sp.cyclic_workspace(sp.WorkspaceOptions(**SMALL_WS))), tmp_path, "ws2.png")
 
 
+def test_plots_of_any_mechanism_name_it(no_cli, tmp_path):
+    fp = no_cli
+    h390 = sp.Params.template("h3-90")
+    fig = _drawn(fp.pitch_curve(command=[0.1, 0.15, 0.05], samples=36, model=h390), tmp_path, "pc5.png")
+    assert "template h3-90" in fig._suptitle.get_text() and "closure exact" in fig._suptitle.get_text()
+    assert len([ln for ln in fig.axes[0].get_lines() if "(blade" in ln.get_label()]) == 5
+    h445 = sp.Model(sp.Params.template("h4-45"))
+    g = sp.SizingGrid(collective_steps=1, cyclic_steps=1, rpm_steps=1, azimuths=2, moment_steps=2)
+    fig = _drawn(fp.servo_loads(grid=g, model=h445, breakdown=False), tmp_path, "sl4.png")
+    assert "Servo sizing of template h4-45" in fig._suptitle.get_text()
+    assert len(fig.axes[0].patches) == 4  # a bar per servo
+    p = sp.Params.template("h4-45")
+    p.servos[0].rod += 1e-4  # no longer the template: named by its layout
+    assert fp.mechanism_text(p) == "4 servos at 45, -45, 135, -135 deg, 2 blades, driver ring"
+    assert fp.mechanism_text(None) == "Table 1 (the paper's machine)"
+    fig = _drawn(fp.workspace(options=sp.WorkspaceOptions(collective_steps=1, directions=8), model=p), tmp_path,
+                 "ws4.png")
+    assert "4 servos at 45, -45, 135, -135 deg" in fig._suptitle.get_text()
+
+
 def test_plots_of_the_cli_json_are_the_same_results(tmp_path):
     """swash --plot passes its JSON: it becomes the bindings' result, equal to
     what the bindings compute."""

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import swashplate as sp
-from conftest import TEMPLATES, d4, gentle_scenario, reachable_poses
+from conftest import TEMPLATES, d4, gentle_scenario, pose_motion, reachable_poses
 
 H = np.array([2e-6, 2.5e-4, 2.5e-4])  # steps in h (m), alpha, beta (rad)
 MODELS = {name: sp.Model(sp.Params.template(name)) for name in TEMPLATES}
@@ -43,9 +43,7 @@ def test_servo_jacobian_with_given_servo_angles_is_the_same(rng):
 def test_servo_bias_is_the_second_derivative_along_a_curve(rng, name):
     # x(s) = x0 + v s + a s^2 / 2: phi'' = J a + xi(x0, v).
     m = MODELS[name]
-    x0 = reachable_poses(rng, 50, model=m, h=5e-3, a=0.15, b=0.15)
-    v = rng.uniform(-1, 1, (50, 3)) * [0.05, 5, 5]
-    a = rng.uniform(-1, 1, (50, 3)) * [2, 200, 200]
+    x0, v, a = pose_motion(rng, 50, m)
     fd = second(lambda s: sp.servo_angles(x0 + v * s + a * s * s / 2, model=m))
     J = sp.servo_jacobian(x0, model=m)
     xi = sp.servo_bias(x0, v, model=m)
@@ -58,9 +56,7 @@ def test_pose_rates_and_accelerations_invert_the_servo_ones(rng, name):
     # servo rates and accelerations of a pose motion (so that 4 servos are
     # consistent) give that motion back
     m = MODELS[name]
-    x = reachable_poses(rng, 50, model=m, h=5e-3, a=0.15, b=0.15)
-    xd = rng.uniform(-1, 1, (50, 3)) * [0.05, 5, 5]
-    xdd = rng.uniform(-1, 1, (50, 3)) * [2, 200, 200]
+    x, xd, xdd = pose_motion(rng, 50, m)
     J = sp.servo_jacobian(x, model=m)
     phid = np.einsum("nij,nj->ni", J, xd)
     phidd = np.einsum("nij,nj->ni", J, xdd) + sp.servo_bias(x, xd, model=m)
@@ -108,9 +104,7 @@ def test_rotor_jacobian_is_the_derivative_of_blade_pitch(rng, name, closure):
 @pytest.mark.parametrize("name,closure", CLOSED)
 def test_rotor_bias_is_the_second_derivative_along_a_curve(rng, name, closure):
     m = MODELS[name]
-    x0 = reachable_poses(rng, 40, model=m, h=5e-3, a=0.15, b=0.15)
-    v = rng.uniform(-1, 1, (40, 3)) * [0.05, 5, 5]
-    a = rng.uniform(-1, 1, (40, 3)) * [2, 200, 200]
+    x0, v, a = pose_motion(rng, 40, m)
     psi0 = rng.uniform(0, 2 * np.pi, 40)
     w = rng.uniform(-20, 20, 40)  # either sense of rotation
     wd = rng.uniform(-20, 20, 40)

@@ -199,6 +199,34 @@ void remember(const DependentMotion<double>& dm, const MechanismState<double>& s
   last.phi.phi = s.phi;
 }
 
+const DependentMotion<double>& motion_of(const InverseDynamics<double>& r) { return r.motion; }
+const DependentMotion<double>& motion_of(const DependentMotion<double>& r) { return r; }
+
+// The rows of a state batch, each solved by solve(state, k, seed, result)
+// (seed: null for continuation) with the seeding `how`; write(k, result) for
+// the rows that succeed. Returns the mask of errors="mask".
+template <class Result, class Solve, class Write>
+Mask solve_rows(const Model<double>& md, Seeding how, const StateBatch& sb, ErrorMode mode, Solve&& solve,
+                Write&& write) {
+  TrackingSeed<double> last, here;
+  bool have_last = false;
+  Mask ok;
+  run_rows(sb.b, mode, state_inputs(md), [&](py::ssize_t k) {
+    const TrackingSeed<double>* use = nullptr;
+    const MechanismState<double> st = sb.state(k);
+    S s = tracking_seed(md, how, sb, k, have_last, last, here, use);
+    Result r;
+    if (s) s = solve(st, k, use, r);
+    if (s) {
+      write(k, r);
+      remember(motion_of(r), st, last);
+      have_last = true;
+    }
+    return s;
+  }, &ok);
+  return ok;
+}
+
 const char* const kSeedDoc =
     "The plate pose of each row: by default the rows are independent, each found by\n"
     "continuation from the design pose (direct_kinematics, the working assembly mode); `seed`\n"
@@ -390,22 +418,13 @@ void bind_dynamics(py::module_& m) {
         const Seeding how = seeding(seed, series);
         const StateBatch sb(md, phi, phi_dot, phi_ddot, azimuth, azimuth_rate, azimuth_accel, moments, seed);
         DynamicsArrays out(sb.b, md);
-        TrackingSeed<double> last, here;
-        bool have_last = false;
-        Mask ok;
-        run_rows(sb.b, mode, state_inputs(md), [&](py::ssize_t k) {
-          const TrackingSeed<double>* use = nullptr;
-          const MechanismState<double> st = sb.state(k);
-          S s = tracking_seed(md, how, sb, k, have_last, last, here, use);
-          InverseDynamics<double> r;
-          if (s) s = inverse_dynamics(md, st, sb.loads(k, md.rotor.blades), c, r, use);
-          if (s) {
-            out.write(k, r);
-            remember(r.motion, st, last);
-            have_last = true;
-          }
-          return s;
-        }, &ok);
+        const Mask ok = solve_rows<InverseDynamics<double>>(
+            md, how, sb, mode,
+            [&](const MechanismState<double>& st, py::ssize_t k, const TrackingSeed<double>* use,
+                InverseDynamics<double>& r) {
+              return inverse_dynamics(md, st, sb.loads(k, md.rotor.blades), c, r, use);
+            },
+            [&](py::ssize_t k, const InverseDynamics<double>& r) { out.write(k, r); });
         return finish(out.dict(), mode, ok);
       },
       arg("phi"), arg("phi_dot"), arg("phi_ddot"), arg("azimuth"), arg("azimuth_rate"), arg("azimuth_accel") = 0.0,
@@ -415,8 +434,8 @@ void bind_dynamics(py::module_& m) {
            "Inverse dynamics by virtual work (docs/model.md, section 5) at states: servo angles, rates\n"
            "and accelerations phi, phi_dot, phi_ddot (..., n), the rotor azimuth, speed and\n"
            "acceleration (...), the blade moments (..., n_b) in N m about +u_k (None: zero). Returns\n"
-           "a dict: 'tau' (..., n) servo torques (N m, + toward increasing phi_i; with 4 servos the\n"
-           "least-norm distribution), 'tau_t' (...) shaft torque, 'pose_force' (..., 3) the\n"
+           "a dict: 'tau' (..., n) servo torques (N m, + toward increasing phi_i; with 4 servos one\n"
+           "distribution of the balancing torques), 'tau_t' (...) shaft torque, 'pose_force' (..., 3) the\n"
            "generalised force Q_x on the pose that tau balances (J^T tau = -Q_x), 'simplified' and\n"
            "'without_loads' ({'tau', 'tau_t', 'pose_force'}: the loads only; inertia and gravity\n"
            "only), 'parts', 'inertia', 'gravity' (per body of PARTS) and 'motion' (pose, x_dot,\n"
@@ -436,22 +455,11 @@ void bind_dynamics(py::module_& m) {
         const Seeding how = seeding(seed, series);
         const StateBatch sb(md, phi, phi_dot, phi_ddot, azimuth, azimuth_rate, azimuth_accel, py::none(), seed);
         DynamicsArrays out(sb.b, md, false);
-        TrackingSeed<double> last, here;
-        bool have_last = false;
-        Mask ok;
-        run_rows(sb.b, mode, state_inputs(md), [&](py::ssize_t k) {
-          const TrackingSeed<double>* use = nullptr;
-          const MechanismState<double> st = sb.state(k);
-          S s = tracking_seed(md, how, sb, k, have_last, last, here, use);
-          DependentMotion<double> dm;
-          if (s) s = dependent_motion(md, st, c, dm, use);
-          if (s) {
-            out.write_motion(k, dm);
-            remember(dm, st, last);
-            have_last = true;
-          }
-          return s;
-        }, &ok);
+        const Mask ok = solve_rows<DependentMotion<double>>(
+            md, how, sb, mode,
+            [&](const MechanismState<double>& st, py::ssize_t, const TrackingSeed<double>* use,
+                DependentMotion<double>& dm) { return dependent_motion(md, st, c, dm, use); },
+            [&](py::ssize_t k, const DependentMotion<double>& dm) { out.write_motion(k, dm); });
         return finish(out.motion(), mode, ok);
       },
       arg("phi"), arg("phi_dot"), arg("phi_ddot"), arg("azimuth"), arg("azimuth_rate"), arg("azimuth_accel") = 0.0,

@@ -294,21 +294,31 @@ void bind_kinematics(py::module_& m) {
       "Samples of the resultant Res(alpha) of servos 1-3 whose zeros contain the alphas of the\n"
       "assembly modes (docs/direct_kinematics.md).");
 
+  // closure_residual and binding: f(model, pose, phi, out) per row, writing n
+  // numbers (per_servo) or one (a scalar result).
+  auto pose_phi = [](const py::object& pose, const py::object& phi, const py::object& model, bool per_row_servos,
+                     auto&& f) {
+    const ModelArg model_arg(model);
+    const Model<double>& md = model_arg.get();
+    const int n = md.servo_count;
+    const Batch b = broadcast({{pose, 3, "pose"}, {phi, n, "phi"}});
+    Array out = per_row_servos ? b.zeros({n}) : b.zeros();
+    run_rows(b, ErrorMode::raise, join({kPose, per_servo("phi", n)}), [&](py::ssize_t k) {
+      S s = check_finite(b.row(0, k), 3, 1);
+      if (s) s = check_finite(b.row(1, k), n, 4);
+      if (s) f(md, pose_at(b.row(0, k)), servo_at(b.row(1, k), n), out.mutable_data() + (per_row_servos ? n : 1) * k);
+      return s;
+    });
+    return scalar_or_array(out);
+  };
+
   m.def(
       "closure_residual",
-      [](const py::object& pose, const py::object& phi, const py::object& model) {
-        const ModelArg model_arg(model);
-        const Model<double>& md = model_arg.get();
-        const int n = md.servo_count;
-        const Batch b = broadcast({{pose, 3, "pose"}, {phi, n, "phi"}});
-        Array out = b.zeros({n});
-        run_rows(b, ErrorMode::raise, join({kPose, per_servo("phi", n)}), [&](py::ssize_t k) {
-          S s = check_finite(b.row(0, k), 3, 1);
-          if (s) s = check_finite(b.row(1, k), n, 4);
-          if (s) put_n(out.mutable_data() + n * k, closure_residual(md, pose_at(b.row(0, k)), servo_at(b.row(1, k), n)), n);
-          return s;
+      [pose_phi](const py::object& pose, const py::object& phi, const py::object& model) {
+        return pose_phi(pose, phi, model, true, [](const Model<double>& md, const PlatePose<double>& x,
+                                                   const ServoAngles<double>& a, double* o) {
+          put_n(o, closure_residual(md, x, a), md.servo_count);
         });
-        return scalar_or_array(out);
       },
       arg("pose"), arg("phi"), py::kw_only(), arg("model") = py::none(),
       "Closure residuals |B_i - C_i| - l_i in metres (..., n): how far each pushrod is from its\n"
@@ -316,19 +326,9 @@ void bind_kinematics(py::module_& m) {
 
   m.def(
       "binding",
-      [](const py::object& pose, const py::object& phi, const py::object& model) {
-        const ModelArg model_arg(model);
-        const Model<double>& md = model_arg.get();
-        const int n = md.servo_count;
-        const Batch b = broadcast({{pose, 3, "pose"}, {phi, n, "phi"}});
-        Array out = b.zeros();
-        run_rows(b, ErrorMode::raise, join({kPose, per_servo("phi", n)}), [&](py::ssize_t k) {
-          S s = check_finite(b.row(0, k), 3, 1);
-          if (s) s = check_finite(b.row(1, k), n, 4);
-          if (s) out.mutable_data()[k] = binding(md, pose_at(b.row(0, k)), servo_at(b.row(1, k), n));
-          return s;
-        });
-        return scalar_or_array(out);
+      [pose_phi](const py::object& pose, const py::object& phi, const py::object& model) {
+        return pose_phi(pose, phi, model, false, [](const Model<double>& md, const PlatePose<double>& x,
+                                                const ServoAngles<double>& a, double* o) { *o = binding(md, x, a); });
       },
       arg("pose"), arg("phi"), py::kw_only(), arg("model") = py::none(),
       "The largest |closure residual| (m, (...)): 0 for 3 servos at a solved pose; with 4, how much\n"

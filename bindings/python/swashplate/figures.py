@@ -159,6 +159,13 @@ def _headroom(ax, fraction=0.35):
     ax.set_ylim(lo, hi + fraction * (hi - lo))
 
 
+def _placeholder(ax, title, text):
+    """A panel with nothing to draw: its title and why."""
+    ax.set_title(title, fontsize=10)
+    ax.set_yticks([])
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=9, color="0.35")
+
+
 def _floor(x):
     # log axes: exact zeros drawn at the bottom of the axis instead of dropped
     return np.maximum(np.abs(x), 1e-18)
@@ -237,10 +244,7 @@ def figure8(data: dict) -> Figure:
         b.set_title(f"(b) the planar closure's error: up to {worst:.3f} deg", fontsize=10)
         b.legend(fontsize=7, loc="upper right")
     else:
-        b.set_title("(b) the paper's planar closure", fontsize=10)
-        b.set_yticks([])
-        b.text(0.5, 0.5, data["paper_note"], transform=b.transAxes, ha="center", va="center", fontsize=9,
-               color="0.35")
+        _placeholder(b, "(b) the paper's planar closure", data["paper_note"])
     c.set_ylabel("|difference| (deg)")
     c.set_xlabel("time t (s)")
     if ref is not None:
@@ -249,10 +253,7 @@ def figure8(data: dict) -> Figure:
         c.set_ylim(1e-18, 1e-8)
         c.legend(fontsize=7, loc="upper right")
     else:
-        c.set_title("(c) exact closure vs Simbody", fontsize=10)
-        c.set_yticks([])
-        c.text(0.5, 0.5, data["reference_note"], transform=c.transAxes, ha="center", va="center", fontsize=9,
-               color="0.35")
+        _placeholder(c, "(c) exact closure vs Simbody", data["reference_note"])
     _note(fig, data)
     return fig
 
