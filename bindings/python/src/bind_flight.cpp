@@ -254,7 +254,7 @@ void bind_options(py::module_& m) {
     c.def_property(
         "distribution", [](const SizingGrid& g) { return std::string(distribution_name(g.distribution)); },
         [](SizingGrid& g, const std::string& v) { g.distribution = parse_distribution(v); },
-        "4 servos: 'minimum_norm' (the dynamics' least-norm torques) or 'first_three' (servos 1-3\n"
+        "4 servos: 'minimum_norm' (the torques of inverse_dynamics) or 'first_three' (servos 1-3\n"
         "carry the load alone, tau_4 = 0), for comparison");
     def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "rpm_min",
                         "rpm_max", "rpm_steps", "azimuths", "blade_moment_max", "moment_steps", "servo_rate_max",
