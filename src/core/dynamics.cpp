@@ -56,8 +56,9 @@ struct StateEvaluation {
 
 // The linear maps from generalised forces on y to the actuators, the shaft
 // and the pose (eq. 5.2-5.4), one column per coordinate of y: rows 0-3 tau
-// (tau = -A Q_x(total), A = J (J^T J)^-1 = diag(delta) Minv^T; for 3 servos
-// A J^T = I, so the phi columns are exactly -I), row 4 tau_t
+// (tau = -A Q_x(total), A = J (J^T J)^-1: the least-norm torques with
+// J^T tau = -Q_x; for 3 servos A = J^-T = diag(delta) Minv^T and A J^T = I,
+// so the phi columns are exactly -I), row 4 tau_t
 // (-(Q_t + J_Rt^T Q_b)), rows 5-7 Q_x(total) = J^T Q_phi + Q_x + J_Rx^T Q_b.
 // Built once per state; every body's generalised force on one coordinate is
 // one column times a scalar, so the split by body and cause costs a few
@@ -353,7 +354,16 @@ void actuator_map(const Model<T>& m, const StateEvaluation<T>& w, ActuatorMap<T>
   // Only the columns of the model's coordinates are written (and read).
   const int n = m.servo_count, nb = m.rotor.blades;
   Eigen::Matrix<T, 4, 3> A = Eigen::Matrix<T, 4, 3>::Zero();
-  for (int i = 0; i < n; ++i) A.row(i) = w.plate.delta[i] * w.Minv.col(i).transpose();
+  if (n == 3) {
+    // A = J^-T = diag(delta) Minv^T.
+    for (int i = 0; i < 3; ++i) A.row(i) = w.plate.delta[i] * w.Minv.col(i).transpose();
+  } else {
+    // The least-norm torques: A = J (J^T J)^-1 (rows of J: M_i / delta_i).
+    Eigen::Matrix<T, 4, 3> J;
+    for (int i = 0; i < 4; ++i) J.row(i) = w.plate.M.row(i) / w.plate.delta[i];
+    const Mat3<T> N = J.transpose() * J;
+    A = J * N.inverse();
+  }
   auto column = [&](Index k, const Vec3<T>& pose, T tau_t) {
     G.template block<3, 1>(5, k) = pose;
     G.template block<4, 1>(0, k) = -A * pose;

@@ -66,9 +66,6 @@ def test_torques_balance_the_pose_force(rng, name):
     assert np.abs(r["motion"]["binding"]).max() < 1e-13
 
 
-@pytest.mark.xfail(strict=True, reason="the core distributes tau over 4 servos as -D J (J^T D J)^-1 Q_x with "
-                   "D = diag((delta_i / l_i)^2) (src/core/dynamics.cpp actuator_map), not the least-norm "
-                   "-J (J^T J)^-1 Q_x that docs/model.md and core/dynamics.hpp state")
 @pytest.mark.parametrize("name", [t for t in TEMPLATES if sp.Model(sp.Params.template(t)).servo_count == 4])
 def test_four_servo_torques_are_the_least_norm(rng, name):
     """The reported tau is the least sum tau_i^2 solution of J^T tau = -Q_x:
