@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+
+#include "fast_math.hpp"
 #include <limits>
 
 #include "linalg.hpp"
@@ -20,7 +22,10 @@ void arm_balls(const Model<T>& m, const ServoVector<T>& c, const ServoVector<T>&
 
 template <class T>
 void arm_balls(const Model<T>& m, const ServoAngles<T>& phi, Vec3<T> C[kMaxServos]) noexcept {
-  for (int i = 0; i < m.servo_count; ++i) C[i] = geom::arm_ball(m.servo[i], std::cos(phi[i]), std::sin(phi[i]));
+  for (int i = 0; i < m.servo_count; ++i) {
+    const fast::CosSin<T> p = fast::cos_sin(phi[i]);
+    C[i] = geom::arm_ball(m.servo[i], p.c, p.s);
+  }
 }
 
 // Residuals r_i = (|e_i|^2 - l_i^2) / (2 l_i) (about |e_i| - l_i) and the rows
@@ -79,7 +84,7 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[kMaxServos], PlatePose<T>& x
   Eigen::Matrix<T, 4, 3> M = Eigen::Matrix<T, 4, 3>::Zero();
   Mat3<T> Minv;
   T cond = 0;
-  PoseTrig<T> t = geom::trig(x);
+  PoseTrig<T> t = fast::trig(x);
   for (int k = 0; k <= max_it; ++k) {
     closure(m, t, C, r, e2, M);
     const T res = r.cwiseAbs().maxCoeff();
@@ -115,7 +120,7 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[kMaxServos], PlatePose<T>& x
     x.alpha -= dx[1];
     x.beta -= dx[2];
     t.h = x.h;
-    if (!rotate_small(t.ca, t.sa, -dx[1]) | !rotate_small(t.cb, t.sb, -dx[2])) t = geom::trig(x);
+    if (!rotate_small(t.ca, t.sa, -dx[1]) | !rotate_small(t.cb, t.sb, -dx[2])) t = fast::trig(x);
     const T step = std::max(std::abs(dx[0]) / l, std::max(std::abs(dx[1]), std::abs(dx[2])));
     if (step < accept_step<T>() && (!square || res < T(1e3) * accept_step<T>() * l)) {
       if (its) *its = k + 1;
@@ -180,7 +185,7 @@ template <class T>
 ServoVector<T> closure_residual(const Model<T>& m, const PlatePose<T>& x, const ServoAngles<T>& phi) noexcept {
   Vec3<T> C[kMaxServos];
   arm_balls(m, phi, C);
-  const Mat3<T> R = geom::plate_rotation(geom::trig(x));
+  const Mat3<T> R = geom::plate_rotation(fast::trig(x));
   const Vec3<T> O = geom::plate_centre(m, x.h);
   ServoVector<T> r = ServoVector<T>::Zero();
   for (int i = 0; i < m.servo_count; ++i) r[i] = (O + R * m.servo[i].ball - C[i]).norm() - m.servo[i].rod;

@@ -12,6 +12,8 @@
 
 #include <cmath>
 
+#include "fast_math.hpp"
+
 #include "linalg.hpp"
 #include "swashplate/core/geometry.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
@@ -287,7 +289,7 @@ Status<T> solve_pose(const Model<T>& m, const MechanismState<T>& s, const ServoV
     const Status<T> st = direct_kinematics(m, phi, x);
     if (!st) return st;
   }
-  t = geom::trig(x);
+  t = fast::trig(x);
   return Status<T>::success();
 }
 
@@ -314,8 +316,9 @@ Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Closure c,
 
   // Every sine and cosine once: servo angles, rotor azimuth, then the pose's.
   ServoVector<T> cphi = ServoVector<T>::Zero(), sphi = ServoVector<T>::Zero();
-  for (int i = 0; i < n; ++i) cphi[i] = std::cos(s.phi[i]), sphi[i] = std::sin(s.phi[i]);
-  const T ct = std::cos(s.azimuth), st = std::sin(s.azimuth);
+  for (int i = 0; i < n; ++i) fast::sincos(s.phi[i], sphi[i], cphi[i]);
+  T ct, st;
+  fast::sincos(s.azimuth, st, ct);
 
   DependentMotion<T> dm;
   PoseTrig<T> x;

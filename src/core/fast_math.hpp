@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "swashplate/core/constants.hpp"
+#include "swashplate/core/types.hpp"
 
 namespace swashplate::fast {
 
@@ -127,6 +128,28 @@ inline T atan2(T y, T x) noexcept {
   }
   if (std::signbit(x)) a = Constants<T>::pi - a;
   return std::signbit(y) ? -a : a;
+}
+
+// The pose with the sines and cosines of its angles (geom::trig, fast).
+template <class T>
+inline PoseTrig<T> trig(const PlatePose<T>& x) noexcept {
+  PoseTrig<T> t;
+  t.h = x.h;
+  sincos(x.alpha, t.sa, t.ca);
+  sincos(x.beta, t.sb, t.cb);
+  return t;
+}
+
+// cos and sin of an angle, as a pair (c, s).
+template <class T>
+struct CosSin {
+  T c, s;
+};
+template <class T>
+inline CosSin<T> cos_sin(T x) noexcept {
+  CosSin<T> r;
+  sincos(x, r.s, r.c);
+  return r;
 }
 
 }  // namespace swashplate::fast

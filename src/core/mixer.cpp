@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "fast_math.hpp"
+
 #include "linalg.hpp"
 #include "mixer_detail.hpp"
 #include "rotor_detail.hpp"
@@ -16,21 +18,24 @@ namespace {
 
 // The blade loop has two assembly modes for a given ring ball D; the direct
 // kinematics take the working branch (rotor_kinematics.cpp). A pose found
-// from a commanded pitch (c, s) reproduces it only if (c, s) lies on that
-// branch: with w = Q - D + Ry(psi) horn_par, a = w . Ry(psi) horn_u,
-// b = w . Ry(psi) horn_w, the branch is sign(a s - b c) (eq. 3.5).
+// from a commanded pitch (c, s) at command azimuth j reproduces it only if
+// (c, s) lies on that branch: with w = Q - D + Ry(psi) horn_par,
+// a = w . Ry(psi) horn_u, b = w . Ry(psi) horn_w, the branch is
+// sign(a s - b c) (eq. 3.5).
 template <class T>
-bool on_working_branch(const Model<T>& m, const Vec3<T>& D, T cpsi, T spsi, T c, T s) noexcept {
+bool on_working_branch(const Model<T>& m, const Vec3<T>& D, int j, T c, T s) noexcept {
   const RotorModel<T>& r = m.rotor;
-  const Vec3<T> w = geom::hub_centre(m) - D + geom::rotate_y(r.horn_par, cpsi, spsi);
-  const T a = w.dot(geom::rotate_y(r.horn_u, cpsi, spsi)), b = w.dot(geom::rotate_y(r.horn_w, cpsi, spsi));
-  return detail::on_branch(a, b, c, s, r.branch);
+  const Vec3<T> w = geom::hub_centre(m) - D + r.cmd_horn_par[j];
+  return detail::on_branch(w.dot(r.cmd_horn_u[j]), w.dot(r.cmd_horn_w[j]), c, s, r.branch);
 }
 
-// The horn ball E - O' of blade 1 at azimuth (cpsi, spsi) with pitch (c, s).
+// The horn ball E - O' of blade 1 at command azimuth j with pitch (c, s).
 template <class T>
-Vec3<T> horn_from_plate(const Model<T>& m, T h, T cpsi, T spsi, T c, T s) noexcept {
-  return Vec3<T>(T(0), m.rotor.hub_height - h, T(0)) + geom::horn_offset(m.rotor, cpsi, spsi, c, s);
+Vec3<T> horn_from_plate(const Model<T>& m, T h, int j, T c, T s) noexcept {
+  const RotorModel<T>& r = m.rotor;
+  Vec3<T> E = r.cmd_horn_par[j] + c * r.cmd_horn_u[j] + s * r.cmd_horn_w[j];
+  E[1] += r.hub_height - h;
+  return E;
 }
 
 // eq. 4.2: a level plate at height h puts D at O' + Ry(psi) D^R, so with
@@ -50,27 +55,16 @@ Status<T> collective_height(const Model<T>& m, T c0, T s0, T& h) noexcept {
   return Status<T>::success();
 }
 
-// Blade 1's azimuth in {G} at theta_t = 0 and 90 deg.
-template <class T>
-void command_azimuths(const Model<T>& m, T& c1, T& s1, T& c2, T& s2) noexcept {
-  c1 = m.rotor.offset_c[0];
-  s1 = m.rotor.offset_s[0];
-  c2 = -s1;
-  s2 = c1;
-}
-
 // Closed form for a separable mechanism (eq. 4.3-4.4). Returns (ca, sa, cb, sb).
 template <class T>
 Status<T> separable_tilt(const Model<T>& m, T h, T ca0, T sa0, T ca9, T sa9, T az0_sign, T az90_sign, T& ca, T& sa,
                          T& cb, T& sb, bool check_branch) noexcept {
   const RotorModel<T>& r = m.rotor;
-  T c1, s1, c2, s2;
-  command_azimuths(m, c1, s1, c2, s2);
   const Vec3<T> O = geom::plate_centre(m, h);
   // az0: D = O' + lambda (cos a, sin a, 0), independent of beta.
   {
-    const T lam = geom::rotate_y(r.ring_ball, c1, s1)[0];
-    const Vec3<T> P = horn_from_plate(m, h, c1, s1, ca0, sa0);
+    const T lam = r.cmd_ring_ball[0][0];
+    const Vec3<T> P = horn_from_plate(m, h, 0, ca0, sa0);
     const T P2 = P.squaredNorm();
     const T A = lam * P[0], B = lam * P[1], K = (P2 + lam * lam - r.link2) * T(0.5);
     if (!(detail::solve_harmonic(A, B, K, az0_sign, ca, sa) >= T(0))) {
@@ -78,12 +72,12 @@ Status<T> separable_tilt(const Model<T>& m, T h, T ca0, T sa0, T ca9, T sa9, T a
       return Status<T>::fail(Error::command_unreachable, 2,
                              detail::rod_mismatch(r.link, P2 + lam * lam - q, P2 + lam * lam + q));
     }
-    if (check_branch && !on_working_branch(m, Vec3<T>(O + lam * Vec3<T>(ca, sa, T(0))), c1, s1, ca0, sa0))
+    if (check_branch && !on_working_branch(m, Vec3<T>(O + lam * Vec3<T>(ca, sa, T(0))), 0, ca0, sa0))
       return Status<T>::fail(Error::command_off_branch, 2);
   }
   // az90 with alpha known: p~ = Rz(-a) P, p~ . Rx(b) v = K' is harmonic in b.
-  const Vec3<T> v = geom::rotate_y(r.ring_ball, c2, s2);
-  const Vec3<T> P = horn_from_plate(m, h, c2, s2, ca9, sa9);
+  const Vec3<T>& v = r.cmd_ring_ball[1];
+  const Vec3<T> P = horn_from_plate(m, h, 1, ca9, sa9);
   const Vec3<T> pt(ca * P[0] + sa * P[1], -sa * P[0] + ca * P[1], P[2]);
   const T A = pt[1] * v[1] + pt[2] * v[2], B = pt[2] * v[1] - pt[1] * v[2];
   const T base = P.squaredNorm() + v.squaredNorm() - T(2) * pt[0] * v[0];
@@ -94,7 +88,7 @@ Status<T> separable_tilt(const Model<T>& m, T h, T ca0, T sa0, T ca9, T sa9, T a
   }
   if (check_branch) {
     const Vec3<T> D = O + geom::rz_rx(ca, sa, cb, sb) * v;
-    if (!on_working_branch(m, D, c2, s2, ca9, sa9)) return Status<T>::fail(Error::command_off_branch, 3);
+    if (!on_working_branch(m, D, 1, ca9, sa9)) return Status<T>::fail(Error::command_off_branch, 3);
   }
   return Status<T>::success();
 }
@@ -103,7 +97,7 @@ Status<T> separable_tilt(const Model<T>& m, T h, T ca0, T sa0, T ca9, T sa9, T a
 // through O' and the blade's radial in which D = O' + r_R (c e_r + s e_y)
 // (the paper's eq. 28).
 template <class T>
-Status<T> planar_slope(const Model<T>& m, T h, T cpsi, T spsi, T cth, T sth, int index, T& c, T& s) noexcept {
+Status<T> planar_slope(const Model<T>& m, T h, int j, T cth, T sth, int index, T& c, T& s) noexcept {
   const RotorModel<T>& r = m.rotor;
   const T A = r.paper_horn * cth, B = r.hub_height - h + r.paper_horn * sth;
   const T K = (A * A + B * B + r.paper_ring * r.paper_ring - r.link2) / (T(2) * r.paper_ring);
@@ -112,8 +106,9 @@ Status<T> planar_slope(const Model<T>& m, T h, T cpsi, T spsi, T cth, T sth, int
     const T rr = r.paper_ring * r.paper_ring;
     return Status<T>::fail(Error::command_unreachable, index, detail::rod_mismatch(r.link, P2 + rr - q, P2 + rr + q));
   }
-  const Vec3<T> D = geom::plate_centre(m, h) + r.paper_ring * (c * geom::radial(cpsi, spsi) + s * geom::ey<T>());
-  if (!on_working_branch(m, D, cpsi, spsi, cth, sth)) return Status<T>::fail(Error::command_off_branch, index);
+  // The blade's radial at command azimuth j: Ry(psi_j) D^R / r_R.
+  const Vec3<T> D = geom::plate_centre(m, h) + c * r.cmd_ring_ball[j] + (s * r.paper_ring) * geom::ey<T>();
+  if (!on_working_branch(m, D, j, cth, sth)) return Status<T>::fail(Error::command_off_branch, index);
   return Status<T>::success();
 }
 
@@ -129,8 +124,6 @@ struct AzimuthResidual {
 template <class T>
 Status<T> azimuth_residual(const Model<T>& m, const PoseTrig<T>& x, const T (&cth)[2], const T (&sth)[2],
                            AzimuthResidual<T>& out) noexcept {
-  T c[2], s[2];
-  command_azimuths(m, c[0], s[0], c[1], s[1]);
   // theta_t = 0 and 90 deg: (cos, sin) = (1, 0) and (0, 1).
   const T ct[2] = {T(1), T(0)}, st[2] = {T(0), T(1)};
   for (int j = 0; j < 2; ++j) {
@@ -149,8 +142,9 @@ Status<T> azimuth_residual(const Model<T>& m, const PoseTrig<T>& x, const T (&ct
 
 template <class T>
 Status<T> newton_tilt(const Model<T>& m, T h, const PitchCommand<T>& cmd, T c0, T s0, PoseTrig<T>& out) noexcept {
-  const T cth[2] = {std::cos(cmd.az0), std::cos(cmd.az90)};
-  const T sth[2] = {std::sin(cmd.az0), std::sin(cmd.az90)};
+  T cth[2], sth[2];
+  fast::sincos(cmd.az0, sth[0], cth[0]);
+  fast::sincos(cmd.az90, sth[1], cth[1]);
   // Linearised start at the level pose, where blade 1's pitch is theta_0 at
   // every azimuth: x_1 = -J(level)^-1 g(level).
   PoseTrig<T> x{h, T(1), T(0), T(1), T(0)};
@@ -171,7 +165,7 @@ Status<T> newton_tilt(const Model<T>& m, T h, const PitchCommand<T>& cmd, T c0, 
     PoseTrig<T> xn;
     bool ok = false;
     for (int half = 0; half < 8; ++half) {
-      xn = {h, std::cos(alpha - da), std::sin(alpha - da), std::cos(beta - db), std::sin(beta - db)};
+      xn = fast::trig(PlatePose<T>{h, alpha - da, beta - db});
       if (azimuth_residual(m, xn, cth, sth, next)) {
         ok = true;
         break;
@@ -200,18 +194,19 @@ Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c,
   if (!std::isfinite(cmd.az90)) return Status<T>::fail(Error::non_finite_input, 3);
   if (c != Closure::exact && c != Closure::paper) return Status<T>::fail(Error::invalid_argument);
   if (c == Closure::paper && !m.rotor.paper_topology) return Status<T>::fail(Error::closure_unsupported);
-  const T c0 = std::cos(cmd.collective), s0 = std::sin(cmd.collective);
+  T c0, s0;
+  fast::sincos(cmd.collective, s0, c0);
   T h;
   Status<T> st = collective_height(m, c0, s0, h);
   if (!st) return st;
-  const T ca0 = std::cos(cmd.az0), sa0 = std::sin(cmd.az0);
-  const T ca9 = std::cos(cmd.az90), sa9 = std::sin(cmd.az90);
+  T ca0, sa0, ca9, sa9;
+  fast::sincos(cmd.az0, sa0, ca0);
+  fast::sincos(cmd.az90, sa9, ca9);
   if (c == Closure::paper) {
-    T c1, s1, c2, s2, cz, sz, cx, sx;
-    command_azimuths(m, c1, s1, c2, s2);
-    st = planar_slope(m, h, c1, s1, ca0, sa0, 2, cz, sz);
+    T cz, sz, cx, sx;
+    st = planar_slope(m, h, 0, ca0, sa0, 2, cz, sz);
     if (!st) return st;
-    st = planar_slope(m, h, c2, s2, ca9, sa9, 3, cx, sx);
+    st = planar_slope(m, h, 1, ca9, sa9, 3, cx, sx);
     if (!st) return st;
     // The normal with slopes sigma_z along the nose and sigma_x along the
     // left: (-tan sz, 1, tan sx) in {0}, scaled by cos sz cos sx (eq. 2.6).
@@ -247,7 +242,7 @@ Status<T> check_travel(const Model<T>& m, const ServoAngles<T>& phi) noexcept {
 
 template <class T>
 PlatePose<T> angles(const PoseTrig<T>& x) noexcept {
-  return {x.h, std::atan2(x.sa, x.ca), std::atan2(x.sb, x.cb)};
+  return {x.h, fast::atan2(x.sa, x.ca), fast::atan2(x.sb, x.cb)};
 }
 
 // eq. 4.6: blade 1's pitch at N azimuths, its mean and first harmonic, and
@@ -259,12 +254,13 @@ Status<T> harmonics(const Model<T>& m, const PoseTrig<T>& x, Closure c, Vec3<T>&
   J.setZero();
   for (int j = 0; j < N; ++j) {
     const T psi = Constants<T>::two_pi * T(j) / T(N);
-    const T cp = std::cos(psi), sp = std::sin(psi);
+    T cp, sp;
+    fast::sincos(psi, sp, cp);
     RotorLoops<T> L;
     const Status<T> s = detail::blade_loop(m, x, cp, sp, c, 0, L);
     if (!s) return s;
     const BladeLoop<T>& b = L.blade[0];
-    const T th = std::atan2(b.sth, b.cth);
+    const T th = fast::atan2(b.sth, b.cth);
     const Eigen::Matrix<T, 1, 4> g = detail::pitch_gradient(b);
     const Vec3<T> w(T(1) / T(N), T(2) * cp / T(N), T(2) * sp / T(N));
     f += w * th;
@@ -278,6 +274,14 @@ Status<T> harmonics(const Model<T>& m, const PoseTrig<T>& x, Closure c, Vec3<T>&
 template <class T>
 void detail::choose_mixer_branches(Model<T>& m) noexcept {
   RotorModel<T>& r = m.rotor;
+  // Blade 1's azimuth in {G} at theta_t = 0 and 90 deg.
+  const T cj[2] = {r.offset_c[0], -r.offset_s[0]}, sj[2] = {r.offset_s[0], r.offset_c[0]};
+  for (int j = 0; j < 2; ++j) {
+    r.cmd_horn_par[j] = geom::rotate_y(r.horn_par, cj[j], sj[j]);
+    r.cmd_horn_u[j] = geom::rotate_y(r.horn_u, cj[j], sj[j]);
+    r.cmd_horn_w[j] = geom::rotate_y(r.horn_w, cj[j], sj[j]);
+    r.cmd_ring_ball[j] = geom::rotate_y(r.ring_ball, cj[j], sj[j]);
+  }
   if (!r.separable) return;
   // The design command: blade 1's pitch at the design pose (level, h = 0).
   T theta = 0;
@@ -314,7 +318,7 @@ Status<T> level_pitch(const Model<T>& m, T h, T& theta, T* dtheta_dh) noexcept {
   T c, s;
   if (!(detail::solve_harmonic(a, b, k, r.branch, c, s) >= T(0)))
     return Status<T>::fail(Error::upper_rod_unreachable, 1, detail::circle_mismatch(r.link, w2, r.horn_radius2, a, b));
-  theta = std::atan2(s, c);
+  theta = fast::atan2(s, c);
   if (dtheta_dh) {
     // F = |e|^2 - l^2 with e = w + c u + s w_h: d theta / dh = (e . e_y) / (e . dE/dtheta).
     const Vec3<T> e = w + c * r.horn_u + s * r.horn_w;
@@ -376,7 +380,7 @@ Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c
     x.h -= dx[0];
     x.alpha -= dx[1];
     x.beta -= dx[2];
-    t = geom::trig(x);
+    t = fast::trig(x);
     if (std::abs(dx[0]) < tol * m.scale_rod && std::abs(dx[1]) < tol && std::abs(dx[2]) < tol) {
       x.alpha = detail::wrap_angle(x.alpha);
       x.beta = detail::wrap_angle(x.beta);

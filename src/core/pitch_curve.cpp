@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "fast_math.hpp"
+
 #include "linalg.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
@@ -20,7 +22,7 @@ Status<T> pitch_curve(const Model<T>& m, const PlatePose<T>& x, int N, std::type
   PitchHarmonics<T> r;
   r.samples = N;
   r.harmonics = (N - 1) / 2 < kMaxHarmonics ? (N - 1) / 2 : kMaxHarmonics;
-  const PoseTrig<T> xt = geom::trig(x);
+  const PoseTrig<T> xt = fast::trig(x);
   T a[kMaxHarmonics + 1] = {}, b[kMaxHarmonics + 1] = {};
   const T two_pi = Constants<T>::two_pi;
   const int nb = m.rotor.blades;

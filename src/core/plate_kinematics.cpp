@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "fast_math.hpp"
+
 #include "linalg.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
@@ -31,7 +33,7 @@ Vec3<T> plate_point_bias(const PoseTrig<T>& x, const Vec3<T>& xd, const Vec3<T>&
 template <class T>
 void evaluate_loops(const Model<T>& m, const PoseTrig<T>& x, const ServoAngles<T>& phi, PlateLoops<T>& o) noexcept {
   ServoVector<T> c = ServoVector<T>::Zero(), s = ServoVector<T>::Zero();
-  for (int i = 0; i < m.servo_count; ++i) c[i] = std::cos(phi[i]), s[i] = std::sin(phi[i]);
+  for (int i = 0; i < m.servo_count; ++i) fast::sincos(phi[i], s[i], c[i]);
   evaluate_loops(m, x, c, s, o);
 }
 
@@ -82,7 +84,7 @@ Status<T> servo_angles(const Model<T>& m, const PoseTrig<T>& x, ServoAngles<T>& 
     T c, sn;
     if (!(detail::solve_harmonic(a, b, k, s.branch, c, sn) >= T(0)))
       return Status<T>::fail(Error::lower_rod_unreachable, i + 1, detail::circle_mismatch(s.rod, d2, s.radius2, a, b));
-    res.phi[i] = std::atan2(sn, c);
+    res.phi[i] = fast::atan2(sn, c);
   }
   out = res;
   return Status<T>::success();
@@ -91,7 +93,7 @@ Status<T> servo_angles(const Model<T>& m, const PoseTrig<T>& x, ServoAngles<T>& 
 template <class T>
 Status<T> servo_angles(const Model<T>& m, const PlatePose<T>& x, ServoAngles<T>& out) noexcept {
   if (!all_finite(x)) return Status<T>::fail(Error::non_finite_input, first_non_finite(x));
-  return servo_angles(m, geom::trig(x), out);
+  return servo_angles(m, fast::trig(x), out);
 }
 
 namespace {
@@ -172,7 +174,7 @@ Status<T> servo_jacobian(const Model<T>& m, const PlatePose<T>& x, const ServoAn
   for (int i = 0; i < m.servo_count; ++i)
     if (!std::isfinite(phi[i])) return Status<T>::fail(Error::non_finite_input, 4 + i);
   PlateLoops<T> L;
-  evaluate_loops(m, geom::trig(x), phi, L);
+  evaluate_loops(m, fast::trig(x), phi, L);
   return servo_jacobian(L, m, J, condition);
 }
 
@@ -215,7 +217,7 @@ Status<T> servo_bias(const Model<T>& m, const PlatePose<T>& x, const ServoAngles
     if (!std::isfinite(phi[i])) return Status<T>::fail(Error::non_finite_input, 4 + i);
   if (!xd.allFinite()) return Status<T>::fail(Error::non_finite_input, 4 + m.servo_count);
   PlateLoops<T> L;
-  evaluate_loops(m, geom::trig(x), phi, L);
+  evaluate_loops(m, fast::trig(x), phi, L);
   return servo_bias(L, m, xd, xi);
 }
 

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "fast_math.hpp"
+
 #include "linalg.hpp"
 #include "rotor_detail.hpp"
 #include "swashplate/core/constants.hpp"
@@ -181,7 +183,7 @@ Status<T> blade_pitch(const Model<T>& m, const PoseTrig<T>& x, T ct, T st, Closu
     place_ring_ball(m, L, k, b, loops != nullptr);
     const Status<T> s = solve_pitch(m, k, b, loops != nullptr);
     if (!s) return s;
-    res[k] = std::atan2(b.sth, b.cth);
+    res[k] = fast::atan2(b.sth, b.cth);
   }
   out = res;
   return Status<T>::success();
@@ -191,7 +193,8 @@ template <class T>
 Status<T> blade_pitch(const Model<T>& m, const PlatePose<T>& x, T azimuth, Closure c, BladePitch<T>& out) noexcept {
   if (!all_finite(x)) return Status<T>::fail(Error::non_finite_input, first_non_finite(x));
   if (!std::isfinite(azimuth)) return Status<T>::fail(Error::non_finite_input, 4);
-  return blade_pitch(m, geom::trig(x), std::cos(azimuth), std::sin(azimuth), c, out);
+  const fast::CosSin<T> t = fast::cos_sin(azimuth);
+  return blade_pitch(m, fast::trig(x), t.c, t.s, c, out);
 }
 
 template <class T>
@@ -215,7 +218,8 @@ Status<T> rotor_jacobian(const Model<T>& m, const PlatePose<T>& x, T azimuth, Cl
   if (!std::isfinite(azimuth)) return Status<T>::fail(Error::non_finite_input, 4);
   RotorLoops<T> L;
   BladePitch<T> tb;
-  const Status<T> s = blade_pitch(m, geom::trig(x), std::cos(azimuth), std::sin(azimuth), c, tb, &L);
+  const fast::CosSin<T> t = fast::cos_sin(azimuth);
+  const Status<T> s = blade_pitch(m, fast::trig(x), t.c, t.s, c, tb, &L);
   if (!s) return s;
   return rotor_jacobian(L, J);
 }
@@ -320,7 +324,8 @@ Status<T> rotor_bias(const Model<T>& m, const PlatePose<T>& x, T azimuth, Closur
   if (!xd.allFinite() || !std::isfinite(td)) return Status<T>::fail(Error::non_finite_input, 5);
   RotorLoops<T> L;
   BladePitch<T> tb;
-  const Status<T> s = blade_pitch(m, geom::trig(x), std::cos(azimuth), std::sin(azimuth), c, tb, &L);
+  const fast::CosSin<T> t = fast::cos_sin(azimuth);
+  const Status<T> s = blade_pitch(m, fast::trig(x), t.c, t.s, c, tb, &L);
   if (!s) return s;
   return rotor_bias(m, L, xd, td, xi);
 }

@@ -73,6 +73,9 @@ struct RotorModel {
   // guide's radial): theta_az0 then fixes alpha alone.
   bool separable = false;
   T az0_sign, az90_sign;   // branches of that closed form
+  // Blade 1 at the two command azimuths (theta_t = 0 and 90 deg) for the
+  // mixer: Ry(psi_j) horn_par, Ry(psi_j) horn_u, Ry(psi_j) horn_w, Ry(psi_j) D^R.
+  Vec3<T> cmd_horn_par[2], cmd_horn_u[2], cmd_horn_w[2], cmd_ring_ball[2];
   // Mass data.
   BodyInertia<T> ring, grip, blade;
   T link_mass;
@@ -216,6 +219,12 @@ Model<U> Model<T>::cast() const noexcept {
   q.separable = r.separable;
   q.az0_sign = U(r.az0_sign);
   q.az90_sign = U(r.az90_sign);
+  for (int j = 0; j < 2; ++j) {
+    q.cmd_horn_par[j] = v(r.cmd_horn_par[j]);
+    q.cmd_horn_u[j] = v(r.cmd_horn_u[j]);
+    q.cmd_horn_w[j] = v(r.cmd_horn_w[j]);
+    q.cmd_ring_ball[j] = v(r.cmd_ring_ball[j]);
+  }
   q.ring = body(r.ring);
   q.grip = body(r.grip);
   q.blade = body(r.blade);
