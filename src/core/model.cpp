@@ -125,7 +125,7 @@ struct Checker {
   // Principal moments: all zero, or all positive with I_a + I_b >= I_c.
   void inertia(ParamKey k, int index, const Vec3<T>& I) noexcept {
     if (!finite(k, index, I)) return;
-    if (I.isZero()) return;
+    if (I.isZero(T(0))) return;  // exactly zero (isZero() alone tolerates 1e-5 in float)
     bool ok = true;
     for (int j = 0; j < 3; ++j)
       if (!(I[j] > T(0))) add(k, index, j, ParamProblem::inertia_sign, double(I[j])), ok = false;

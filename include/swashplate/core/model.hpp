@@ -40,7 +40,7 @@ struct BodyInertia {
   T mass = T(0);
   Vec3<T> com = Vec3<T>::Zero();  // in the body frame
   Mat3<T> tensor = Mat3<T>::Zero();  // about the CoM, body frame
-  bool empty() const { return mass == T(0) && tensor.isZero(); }
+  bool empty() const { return mass == T(0) && tensor.isZero(T(0)); }  // exactly (isZero() alone tolerates 1e-5 in float)
 };
 
 template <class T>
