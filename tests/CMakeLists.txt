@@ -11,7 +11,9 @@ include(GoogleTest)
 
 add_library(swashplate_test_support STATIC support/alloc_counter.cpp)
 target_include_directories(swashplate_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swashplate_test_support PUBLIC swashplate::swashplate GTest::gtest GTest::gtest_main)
+# The core and io tests need nothing else; the analysis tests add their layer
+# below (so a layer that does not build yet does not hold the others back).
+target_link_libraries(swashplate_test_support PUBLIC swashplate_core swashplate_io GTest::gtest GTest::gtest_main)
 
 # swashplate_add_tests(DIR): one GoogleTest binary per DIR/test_*.cpp.
 function(swashplate_add_tests dir)
@@ -28,7 +30,7 @@ endfunction()
 
 swashplate_add_tests(core)
 swashplate_add_tests(io)
-swashplate_add_tests(analysis)
+swashplate_add_tests(analysis swashplate_analysis)
 if(TARGET swashplate_reference)
   swashplate_add_tests(reference swashplate_reference)
 endif()

@@ -10,6 +10,9 @@ namespace swashplate {
 
 inline void PrintTo(Error e, std::ostream* os) { *os << to_string(e); }
 
+inline const char* closure_name(Closure c) { return c == Closure::exact ? "exact" : "paper"; }
+inline void PrintTo(Closure c, std::ostream* os) { *os << closure_name(c); }
+
 template <class T>
 void PrintTo(const Status<T>& s, std::ostream* os) {
   *os << to_string(s.error) << " (index " << int(s.index) << ", amount " << s.amount << ")";

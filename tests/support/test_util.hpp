@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <random>
 #include <string>
 
@@ -40,6 +42,14 @@ auto central(F&& f, double t, double h) {
 // motion reaches |h| ~ 8 mm, |alpha| ~ 12 deg, |beta| ~ 15 deg).
 inline PlatePose<double> random_pose(Sweep& s, double h = 10e-3, double a = 0.30, double b = 0.30) {
   return {s.uniform(-h, h), s.uniform(-a, a), s.uniform(-b, b)};
+}
+
+// The sines and cosines of a pose.
+template <class T>
+PoseTrig<T> trig_of(const PlatePose<T>& x) {
+  using std::cos;
+  using std::sin;
+  return {x.h, cos(x.alpha), sin(x.alpha), cos(x.beta), sin(x.beta)};
 }
 
 }  // namespace swashplate::test
