@@ -148,3 +148,56 @@ inline std::vector<MechanismCase> mechanism_cases(int random = 12, std::uint64_t
 }
 
 }  // namespace swashplate::test
+
+namespace swashplate::test {
+
+// A box of plate poses a mechanism can mostly reach: h within half the
+// shortest arm, tilts that move the farthest ball by as much. For Table 1
+// (25 mm arms, 44.5 mm ball radius): |h| <= 12.5 mm, |alpha|, |beta| <= 0.28.
+struct PoseBox {
+  double h, tilt;
+};
+inline PoseBox pose_box(const Params& p, double fraction = 0.5) {
+  double arm = 1, ball = 0;
+  for (int i = 0; i < p.servo_count; ++i) {
+    const V3 a = p.servo[i].axis.normalized();
+    arm = std::min(arm, (p.servo[i].arm - p.servo[i].arm.dot(a) * a).norm());
+    ball = std::max(ball, std::hypot(p.servo[i].ball[0], p.servo[i].ball[2]));
+  }
+  return {fraction * arm, fraction * arm / ball};
+}
+inline PlatePose<double> random_pose(Sweep& s, const PoseBox& b) {
+  return {s.uniform(-b.h, b.h), s.uniform(-b.tilt, b.tilt), s.uniform(-b.tilt, b.tilt)};
+}
+
+}  // namespace swashplate::test
+
+namespace swashplate::test {
+
+// A mechanism case with its model, its independent restatement
+// (support/mechanism.hpp) and its pose box.
+struct Rig {
+  std::string name;
+  Params p;
+  Model<double> m;
+  Mechanism ref;
+  PoseBox box;
+  bool random = false;
+  explicit Rig(const MechanismCase& c)
+      : name(c.name), p(c.params), m(c.params), ref(c.params), box(pose_box(c.params)), random(c.random) {}
+  int n() const { return m.servo_count; }
+  int blades() const { return m.rotor.blades; }
+  bool table1() const { return name == "table1"; }
+};
+
+// Every template, then 12 random mechanisms (built once per test binary).
+inline const std::vector<Rig>& rigs() {
+  static const std::vector<Rig> r = [] {
+    std::vector<Rig> v;
+    for (const MechanismCase& c : mechanism_cases()) v.emplace_back(c);
+    return v;
+  }();
+  return r;
+}
+
+}  // namespace swashplate::test
