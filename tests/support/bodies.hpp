@@ -111,12 +111,4 @@ inline double kinetic(const BodyPose& B, const V3& v, const V3& vs, const V3& w)
   return B.mass / 2 * v.squaredNorm() + wb.dot(B.inertia * wb) / 2;
 }
 
-inline V3 vee(const M3& S) { return V3(S(2, 1) - S(1, 2), S(0, 2) - S(2, 0), S(1, 0) - S(0, 1)) / 2; }
-
-// Fourth-order central difference of a vector function along one parameter.
-template <class F>
-auto d4(F&& f, double h) {
-  return ((-f(2 * h) + 8 * f(h) - 8 * f(-h) + f(-2 * h)) / (12 * h)).eval();
-}
-
 }  // namespace swashplate::test

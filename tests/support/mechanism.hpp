@@ -73,6 +73,16 @@ inline M3 Rot(const V3& u, double a) { return Eigen::AngleAxisd(a, u.normalized(
 inline V3 radial(double psi) { return {std::cos(psi), 0.0, -std::sin(psi)}; }
 inline double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
+// The axial vector of the skew part of S: omega from R_dot R^T.
+inline V3 vee(const M3& S) { return V3(S(2, 1) - S(1, 2), S(0, 2) - S(2, 0), S(1, 0) - S(0, 1)) / 2; }
+
+// Fourth-order central difference of a vector or matrix function of one
+// parameter, around 0: f'(0) ~ [-f(2h) + 8 f(h) - 8 f(-h) + f(-2h)] / (12 h).
+template <class F>
+auto d4(F&& f, double h) {
+  return ((-f(2 * h) + 8 * f(h) - 8 * f(-h) + f(-2 * h)) / (12 * h)).eval();
+}
+
 // Roots of f over a full turn (-pi, pi] at which f' has the sign `slope`
 // (+1 or -1; 0: every root): sign changes on a 1440-point grid, refined by
 // bisection to the last bit. Tangent (double) roots are not found.
