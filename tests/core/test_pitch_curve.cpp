@@ -91,7 +91,11 @@ TEST(PitchCurve, HarmonicsOfAPureCommandMatchItToFirstOrder) {
         // order of the cyclic allows asin(C e^2 / e) ~ C e.
         EXPECT_NEAR(h.cyclic_phase, psi, r.table1() ? e * e : 1.1 * C * e);
         EXPECT_LT(h.higher_rms, 0.1 * e * e);
-        if (prev > 0) EXPECT_GE(std::log2(prev / err), 1.8) << "e = " << e << " " << closure_name(v);
+        // The order, where the expansion has settled (every halving on Table
+        // 1; below 0.04 rad elsewhere: a random mechanism's third-order term
+        // still competes at 0.16 rad).
+        if (prev > 0 && (r.table1() || e < 0.03))
+          EXPECT_GE(std::log2(prev / err), 1.8) << "e = " << e << " " << closure_name(v);
         prev = err;
       }
     }
