@@ -440,7 +440,9 @@ TEST(DirectKinematics, ResultantDegreeBound) {
       bool near_threshold = false;
       for (int k = 0; k <= 34; ++k)
         near_threshold |= std::abs(co[k]) > 3e-14 * cmax && std::abs(co[k]) < 3e-13 * cmax;
-      if (tail < 1e-14 && !near_threshold) EXPECT_EQ(am.polynomial_degree, K);
+      if (tail < 1e-14 && !near_threshold) {
+        EXPECT_EQ(am.polynomial_degree, K);
+      }
       for (int k = 0; k < am.count; ++k)
         EXPECT_LE(std::abs(assembly_resultant(r.m, phi, am.mode[k].alpha)), 1e-9 * cmax) << "mode " << k;
       std::cout << "[ measured ] " << r.name << " " << show(phi, 3) << ": effective degree " << K
@@ -525,7 +527,9 @@ TEST(DirectKinematics, FourServosBindOnlyWhenTheirAnglesDisagree) {
         EXPECT_NEAR(b, bind_ref, 1e-12) << s.note(i) << " delta " << delta;
         EXPECT_GT(b, 1e-3 * delta * r.m.scale_arm) << s.note(i);
         const double ratio = b / delta;
-        if (delta <= 1e-5) EXPECT_NEAR(ratio, prev_ratio, 0.01 * prev_ratio) << s.note(i);
+        if (delta <= 1e-5) {
+          EXPECT_NEAR(ratio, prev_ratio, 0.01 * prev_ratio) << s.note(i);
+        }
         prev_ratio = ratio;
         // The dynamics report the same binding.
         MechanismState<double> ms;

@@ -670,7 +670,9 @@ TEST(Dynamics, BladeMassMovesOnlyTheShaftTorque) {
       ASSERT_TRUE(inverse_dynamics(lb.m, st.s, BladeMoments<double>{}, Closure::exact, rb));
       EXPECT_LT((ra.total.tau - rb.total.tau).cwiseAbs().maxCoeff(), 1e-13 * (1 + ra.total.tau.cwiseAbs().maxCoeff()))
           << sw.note(n);
-      if (st.s.azimuth_accel != 0) EXPECT_GT(std::abs(ra.total.tau_t - rb.total.tau_t), 1e-6) << sw.note(n);
+      if (st.s.azimuth_accel != 0) {
+        EXPECT_GT(std::abs(ra.total.tau_t - rb.total.tau_t), 1e-6) << sw.note(n);
+      }
     }
   }
 }

@@ -142,7 +142,9 @@ TEST(Limiter, OutsideTheCyclicIsScaledToTheBoundaryAlongItsRay) {
       ASSERT_TRUE(mix(m, res.command, Closure::exact, phi));
       EXPECT_EQ(res.servo.phi, phi.phi);
     }
-    if (r.table1()) EXPECT_EQ(multiple, 0);  // every ray of Table 1 crosses the boundary once
+    if (r.table1()) {  // every ray of Table 1 crosses the boundary once
+      EXPECT_EQ(multiple, 0);
+    }
     EXPECT_GT(tested, r.table1() ? 100 : 10);
     std::cout << "[ measured ] " << r.name << ": " << tested << " rays cut at their exit, " << multiple
               << " rays leave the reachable set more than once, " << edge_band
