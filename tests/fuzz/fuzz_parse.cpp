@@ -1,6 +1,12 @@
-// libFuzzer target: the strict command-line number parser.
+// libFuzzer target: the strict command-line number parser (io/parse.hpp).
 //  - parse_number accepts only what strtod would read whole, to the same
 //    value, and only finite values (a differential check against libc);
+//  - its reason (NumberError) is the one an independent classifier of the
+//    header's grammar gives: a decimal number (optional sign, digits with an
+//    optional point, an optional exponent) is accepted unless strtod
+//    overflows it to infinity or flushes a nonzero mantissa to 0
+//    (out_of_range); "nan", "inf", "infinity" in any case with an optional
+//    '-' (and nan(chars)) are not_finite; anything else is malformed;
 //  - parse_list accepts exactly `count` items, each one parse_number accepts.
 #include <cmath>
 #include <cstddef>
@@ -15,12 +21,74 @@
 
 namespace {
 
+using swashplate::NumberError;
+
+bool digit(char c) { return c >= '0' && c <= '9'; }
+
+char lower(char c) { return (c >= 'A' && c <= 'Z') ? char(c - 'A' + 'a') : c; }
+
+// The header's grammar, written independently of parse.cpp.
+NumberError classify(std::string_view s) {
+  std::size_t i = 0;
+  const bool minus = i < s.size() && s[i] == '-';
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  bool nonzero = false;
+  std::size_t digits = 0;
+  const std::size_t start = i;
+  while (i < s.size() && digit(s[i])) nonzero |= s[i] != '0', ++i, ++digits;
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && digit(s[i])) nonzero |= s[i] != '0', ++i, ++digits;
+  }
+  bool decimal = digits > 0;
+  if (decimal && i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    std::size_t j = i + 1;
+    if (j < s.size() && (s[j] == '+' || s[j] == '-')) ++j;
+    const std::size_t e0 = j;
+    while (j < s.size() && digit(s[j])) ++j;
+    if (j == e0) decimal = false;  // "1e", "1e+"
+    i = j;
+  }
+  if (decimal && i == s.size()) {
+    const std::string z(s);
+    const double v = std::strtod(z.c_str(), nullptr);
+    if (std::isinf(v) || (v == 0 && nonzero)) return NumberError::out_of_range;
+    return NumberError::none;
+  }
+  // Not a decimal number: a non-finite word (no '+': "+inf" is malformed)?
+  if (s.size() > start && (start == 0 || minus)) {
+    std::string w;
+    for (char c : s.substr(start)) w += lower(c);
+    if (w == "inf" || w == "infinity" || w == "nan") return NumberError::not_finite;
+    if (w.size() >= 5 && w.compare(0, 4, "nan(") == 0 && w.back() == ')') {
+      bool chars = true;
+      for (char c : w.substr(4, w.size() - 5)) chars &= digit(c) || (c >= 'a' && c <= 'z') || c == '_';
+      if (chars) return NumberError::not_finite;
+    }
+  }
+  return NumberError::malformed;
+}
+
 void check_number(std::string_view s) {
+  // The overload with a reason: the same answer, and the reason the grammar gives.
+  double w = 12345;
+  NumberError why = NumberError::none;
+  const bool ok = swashplate::parse_number(s, w, why);
+  if (ok != (why == NumberError::none)) swashplate::fuzz::fail("reason and result disagree", "parse_number", "text");
+  if (!ok && w != 12345) swashplate::fuzz::fail("output changed on rejection", "parse_number", "text");
+  if (!ok && *swashplate::to_string(why) == 0) swashplate::fuzz::fail("a rejection without words", "parse_number", "text");
+  if (why != classify(s)) {
+    std::fprintf(stderr, "parse_number: %d, the grammar: %d\n", int(why), int(classify(s)));
+    swashplate::fuzz::fail("reason differs from the header's grammar", "parse_number", "text");
+  }
+
   double v = 12345;
   if (!swashplate::parse_number(s, v)) {
+    if (ok) swashplate::fuzz::fail("the overloads disagree", "parse_number", "text");
     if (v != 12345) swashplate::fuzz::fail("output changed on rejection", "parse_number", "text");
     return;
   }
+  if (!ok || std::memcmp(&v, &w, sizeof v) != 0) swashplate::fuzz::fail("the overloads disagree", "parse_number", "text");
   if (!std::isfinite(v)) swashplate::fuzz::fail("accepted a non-finite value", "parse_number", "text");
   const std::string z(s);  // strtod needs the terminator
   if (z.find('\0') != std::string::npos) swashplate::fuzz::fail("accepted an embedded NUL", "parse_number", "text");
