@@ -392,6 +392,7 @@ Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const 
   r.total = to_actuators(G, sum);
   r.motion = dm;
   if (!r.total.tau.allFinite() || !std::isfinite(r.total.tau_t)) return Status<T>::fail(Error::plate_singular);
+  if (!r.total.pose_force.allFinite()) return Status<T>::fail(Error::non_finite_result);
   out = r;
   return Status<T>::success();
 }

@@ -1,26 +1,28 @@
-// Defects of the core found by the fuzz targets (fuzz/, scripts/fuzz), one
-// minimal reproducer each, all fixed: these guard against a regression.
+// Defects of the core found by the fuzz targets (tests/fuzz/, scripts/fuzz),
+// one minimal reproducer each, all fixed: these guard against a regression.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
+#include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/mixer.hpp"
-#include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/io/templates.hpp"
 
 namespace swashplate {
 namespace {
 
-// Fixed. src/nr_direct.cpp, direct_kinematics: the continuation step count
-// int(std::ceil(span / 0.05)) converted a double beyond INT_MAX to int
+// Fixed. direct_kinematics: the continuation step count
+// int(std::ceil(span / step)) converted a double beyond INT_MAX to int
 // (undefined behaviour, flagged by UBSan in fuzz_kinematics) for servo
-// angles above ~1e8 rad, and +inf for 1.8e308. The count is now clamped to
-// [1, 200] before the conversion. Without a sanitizer the old code happened
-// to work on x86 (INT_MIN, then max(1, .)), so this test only pins down the
-// property; the fuzz seed corpus replays the original input under UBSan.
+// angles above ~1e8 rad, and +inf for 1.8e308. The count is now clamped
+// before the conversion. Without a sanitizer the old code happened to work
+// on x86, so this test only pins down the property; the fuzz seed corpus
+// replays the original input under UBSan
+// (corpus/fuzz_kinematics/regression_dk_huge_servo_angles).
 TEST(CoreRegressions, DirectKinematicsHugeServoAngles) {
   for (double big : {1e10, 1e300, std::numeric_limits<double>::max()}) {
     const Model<double> m{Params{}};
@@ -41,64 +43,76 @@ TEST(CoreRegressions, DirectKinematicsHugeServoAngles) {
   }
 }
 
-// ---------------------------------------------------------------- known, not fixed
-
-// Known. src/mixer.cpp, plate_pose, paper variant: beta from eq. 20 as
-// cb = sg*cx/nb, sb = sg*sx*ca/nb with nb = sqrt(cx^2 + sx^2 ca^2). When
-// cos(alpha) rounds to exactly 0 and the az90 slope is 90 deg (cx = 0),
-// nb = 0 and beta is 0/0 = NaN behind an ok status (the plate is vertical:
-// eq. 20 is 0 * inf, beta is undetermined). Reached in float by a collective
-// of pi/2 (any az0 near 0, az90 = 0); mix() then feeds the NaN pose to
-// servo_angles and reports a misleading lower_rod_unreachable (rod 1, 0.06 m).
-// Suggested: fail with command_unreachable (index 3) when !(nb > 0).
-// Found by fuzz_kinematics.
+// Fixed. plate_pose, paper closure: when cos(alpha) rounded to exactly 0 and
+// the az90 slope was 90 deg, beta came out 0/0 = NaN behind an ok status
+// (float, collective = pi/2); mix() then reported a misleading
+// lower_rod_unreachable. Now command_unreachable.
 TEST(CoreRegressions, PlatePosePaperVerticalPlateIsRefused) {
   const Model<float> m{Params{}};
   const PitchCommand<float> cmd{1.5707963267948966f, 0.0f, 0.0f};
   PlatePose<float> x;
   PoseTrig<float> t{};
-  const Status<float> st = plate_pose(m, cmd, Variant::paper, x, &t);
+  const Status<float> st = plate_pose(m, cmd, Closure::paper, x, &t);
   if (st.ok()) {
     EXPECT_TRUE(x.vec().allFinite()) << "h " << x.h << " alpha " << x.alpha << " beta " << x.beta;
     EXPECT_TRUE(std::isfinite(t.cb) && std::isfinite(t.sb));
   }
   ServoAngles<float> phi;
-  const Status<float> sm = mix(m, cmd, Variant::paper, phi);
+  const Status<float> sm = mix(m, cmd, Closure::paper, phi);
   if (!sm.ok()) {
     EXPECT_NE(sm.error, Error::lower_rod_unreachable) << "a NaN pose reported as a rod that cannot reach";
   }
 }
 
-// Known. Finite but huge rates overflow in the velocity products and the
-// result comes back non-finite behind an ok status, against status.hpp's
-// "a failure names its cause instead of producing NaN". The threshold is
-// about |rate| > 1e154 in double (rate^2 times the geometry overflows),
-// |rate| > 1e19 in float. inverse_dynamics already fails at these rates;
-// these three do not:
-//  - src/nr_kinematics.cpp nr_bias: x_dot = (1e200, 0, 0) -> xi = inf;
-//  - src/r_kinematics.cpp rotor_bias: x_dot = (0, 1e200, 0) -> xi = NaN;
-//  - src/dynamics.cpp dependent_motion: qd = (0, 0, 1e200, 0) -> x_ddot inf.
-// Suggested: check the outputs' finiteness before returning ok (a failure
-// code for "result overflows" is the core owner's choice). Found by
-// fuzz_kinematics and fuzz_dynamics.
+// Fixed. Finite but huge rates overflowed in the velocity products and came
+// back non-finite behind an ok status; now non_finite_result (or another
+// failure).
 TEST(CoreRegressions, HugeRatesNeverGiveNonFiniteBehindOk) {
   const Model<double> m{Params{}};
   const PlatePose<double> x0{};
-  const ServoAngles<double> phi0{};
+  ServoAngles<double> phi0;
+  ASSERT_TRUE(servo_angles(m, x0, phi0));
 
-  Vec3<double> xi;
-  const Status<double> a = nr_bias(m, x0, phi0, Vec3<double>(1e200, 0, 0), xi);
-  EXPECT_TRUE(!a.ok() || xi.allFinite()) << "nr_bias xi = " << xi.transpose();
+  ServoVector<double> xi;
+  const Status<double> a = servo_bias(m, x0, phi0, Vec3<double>(1e200, 0, 0), xi);
+  EXPECT_TRUE(!a.ok() || xi.allFinite()) << "servo_bias xi = " << xi.transpose();
 
-  Vec2<double> xr;
-  const Status<double> b = rotor_bias(m, x0, 0.0, Variant::exact, Vec3<double>(0, 1e200, 0), 0.0, xr);
+  BladeVector<double> xr;
+  const Status<double> b = rotor_bias(m, x0, 0.0, Closure::exact, Vec3<double>(0, 1e200, 0), 0.0, xr);
   EXPECT_TRUE(!b.ok() || xr.allFinite()) << "rotor_bias xi = " << xr.transpose();
 
   MechanismState<double> s;
-  s.qd[2] = 1e200;
+  s.phi = phi0.phi;
+  s.phi_dot[2] = 1e200;
   DependentMotion<double> d;
-  const Status<double> c = dependent_motion(m, s, Variant::exact, d);
+  const Status<double> c = dependent_motion(m, s, Closure::exact, d);
   EXPECT_TRUE(!c.ok() || d.x_ddot.allFinite()) << "dependent_motion x_ddot = " << d.x_ddot.transpose();
+}
+
+// Fixed. inverse_dynamics checked the total servo and shaft torques for
+// overflow but not the pose force Q_x it reports with them: with 4 servos
+// (minimum-norm torques) a blade moment of DBL_MAX gave finite torques and
+// Q_x = (inf, inf, ...) behind an ok status. Now non_finite_result. Found by
+// fuzz_dynamics (h4-45, corpus/fuzz_dynamics/regression_huge_load_pose_force).
+TEST(CoreRegressions, InverseDynamicsHugeLoadNeverGivesInfinitePoseForce) {
+  Params p;
+  ASSERT_TRUE(mechanism_template("h4-45", p));
+  const Model<double> m(p);
+  ASSERT_TRUE(m.valid);
+  MechanismState<double> s;
+  ServoAngles<double> phi;
+  ASSERT_TRUE(servo_angles(m, PlatePose<double>{0.002, 0.05, -0.03}, phi));
+  s.phi = phi.phi;
+  BladeMoments<double> loads;
+  loads[1] = std::numeric_limits<double>::max();
+  InverseDynamics<double> out;
+  const Status<double> st = inverse_dynamics(m, s, loads, Closure::exact, out);
+  if (st.ok()) {
+    EXPECT_TRUE(out.total.tau.allFinite() && std::isfinite(out.total.tau_t));
+    EXPECT_TRUE(out.total.pose_force.allFinite()) << "pose_force = " << out.total.pose_force.transpose();
+  } else {
+    EXPECT_EQ(st.error, Error::non_finite_result);
+  }
 }
 
 }  // namespace
