@@ -1,10 +1,14 @@
 // Defects of the core found by the fuzz targets (tests/fuzz/, scripts/fuzz),
-// one minimal reproducer each, all fixed: these guard against a regression.
+// one minimal reproducer each. The fixed ones guard against a regression;
+// the known ones (DISABLED_, reported, not fixed) are the exact inputs the
+// fuzz targets count as `known_issue` (tests/fuzz/README.md): enable one to
+// check its fix (with SWASHPLATE_FUZZ_STRICT=1 for the fuzz targets).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/mixer.hpp"
@@ -112,6 +116,74 @@ TEST(CoreRegressions, InverseDynamicsHugeLoadNeverGivesInfinitePoseForce) {
     EXPECT_TRUE(out.total.pose_force.allFinite()) << "pose_force = " << out.total.pose_force.transpose();
   } else {
     EXPECT_EQ(st.error, Error::non_finite_result);
+  }
+}
+
+// ---------------------------------------------------------------- known, not fixed
+
+// Known (fuzz: huge_start_angle). src/core/direct_kinematics.cpp, newton():
+// the pose's angles and their sines and cosines are updated separately
+// (x.alpha -= d, and (ca, sa) rotated by d exactly by rotate_small). With a
+// start angle so large that alpha - d rounds back to alpha (or when the
+// iteration wanders to one), it converges in (ca, sa, cb, sb) but returns
+// angles that are not theirs, so the rods do not close at the ok pose.
+// Suggested: iterate on wrapped angles (or return the angles of the
+// converged sines and cosines). Table 1 at an assembled state, seeds with
+// huge angles: track_pose is ok 0.38 mm and 10 nm off (fuzz_kinematics found
+// follow_pose 44 mm off on a perturbed mechanism,
+// corpus/fuzz_kinematics/known_huge_start_angle).
+TEST(CoreRegressions, DISABLED_TrackPoseHugeSeedAngleCloses) {
+  const Model<double> m{Params{}};
+  ServoAngles<double> phi;
+  ASSERT_TRUE(servo_angles(m, PlatePose<double>{0.001, 0.02, -0.01}, phi));
+  for (const PlatePose<double>& seed : {PlatePose<double>{0.0, 1e8, 3311311214823876.0}, PlatePose<double>{0.0, 0.0, 1e10}}) {
+    PlatePose<double> x;
+    if (track_pose(m, phi, seed, x)) {
+      EXPECT_LT(binding(m, x, phi), 1e-12) << "seed (" << seed.alpha << ", " << seed.beta << "): ok pose ("
+                                           << x.alpha << ", " << x.beta << ")";
+    }
+  }
+}
+
+// Known (fuzz: mixer_pitch_plus_pi). src/core/mixer.cpp, newton_tilt() (the
+// exact closure on a mechanism whose blade-1 ring ball is not on the guide's
+// radial, e.g. h3-135): the residual sin(theta - theta_cmd) also vanishes at
+// theta = theta_cmd + pi, and nothing checks cos(theta - theta_cmd) > 0 at
+// convergence, so plate_pose is ok with a plate turned over (alpha 2.26,
+// beta -3.07 rad) at which blade 1's pitch is the command plus pi.
+// Suggested: refuse a converged pose with cos(theta - theta_cmd) <= 0
+// (command_unreachable). corpus/fuzz_kinematics/known_mixer_pitch_plus_pi.
+TEST(CoreRegressions, DISABLED_MixerNewtonGivesTheCommandedPitch) {
+  Params p;
+  ASSERT_TRUE(mechanism_template("h3-135", p));
+  const Model<double> m(p);
+  const PitchCommand<double> cmd{-0.00028800001144409178, 1.4896289049647748, 0.005};
+  PlatePose<double> x;
+  if (plate_pose(m, cmd, Closure::exact, x)) {
+    BladePitch<double> b;
+    ASSERT_TRUE(blade_pitch(m, x, 0.0, Closure::exact, b)) << "no pitch at the mixer's pose";
+    EXPECT_NEAR(std::remainder(b[0] - cmd.az0, 2 * kPi), 0.0, 1e-9)
+        << "pose (" << x.h << ", " << x.alpha << ", " << x.beta << "): blade 1 at 0 deg " << b[0];
+  }
+}
+
+// Known (fuzz: paper_slope_past_90). src/core/mixer.cpp, command_pose(),
+// paper closure: planar_slope() returns the slope at azimuth 0 as -93.9 deg
+// (cos < 0) for this command on Table 1, and `if (n0[1] < 0) n0 = -n0` turns
+// the normal over instead of refusing: the plane is the same, but the paper
+// closure's ring ball at that pose is the opposite point, so plate_pose is
+// ok with a pose at which blade 1's link is 20 mm short. Suggested: refuse a
+// slope with cos <= 0 (command_unreachable, index 2 or 3).
+// corpus/fuzz_kinematics/known_paper_slope_past_90.
+TEST(CoreRegressions, DISABLED_PaperMixerSlopePast90IsRefused) {
+  const Model<double> m{Params{}};
+  const PitchCommand<double> cmd{0.71810485823079939, -0.57318417769856755, 0.0};
+  PlatePose<double> x;
+  if (plate_pose(m, cmd, Closure::paper, x)) {
+    BladePitch<double> b;
+    const Status<double> st = blade_pitch(m, x, 0.0, Closure::paper, b);
+    ASSERT_TRUE(st) << "pose (" << x.h << ", " << x.alpha << ", " << x.beta << "): " << error_id(st.error);
+    EXPECT_NEAR(std::remainder(b[0] - cmd.az0, 2 * kPi), 0.0, 1e-9);
   }
 }
 
