@@ -176,7 +176,22 @@ void run(const Model<T>& m, const Inputs& in) {
     bool finite = torques_finite(out.total, n) && motion_finite(out.motion);
     for (int p = 0; p < kPartCount; ++p)
       finite = finite && torques_finite(out.inertia[p], n) && torques_finite(out.gravity[p], n);
-    if (!finite) fail("ok status with non-finite torques or motion", "inverse_dynamics", s);
+    if (!finite) {
+      auto show = [&](const char* what, const Torques<T>& t) {
+        if (!torques_finite(t, n))
+          std::fprintf(stderr, "%-22s tau (%g, %g, %g, %g) tau_t %g pose_force (%g, %g, %g)\n", what, double(t.tau[0]),
+                       double(t.tau[1]), double(t.tau[2]), double(t.tau[3]), double(t.tau_t), double(t.pose_force[0]),
+                       double(t.pose_force[1]), double(t.pose_force[2]));
+      };
+      show("total", out.total);
+      for (int p = 0; p < kPartCount; ++p) {
+        char name[40];
+        std::snprintf(name, sizeof name, "inertia[%s]", to_string(Part(p))), show(name, out.inertia[p]);
+        std::snprintf(name, sizeof name, "gravity[%s]", to_string(Part(p))), show(name, out.gravity[p]);
+      }
+      if (!motion_finite(out.motion)) std::fprintf(stderr, "motion non-finite\n");
+      fail("ok status with non-finite torques or motion", "inverse_dynamics", s);
+    }
     if (!sd.ok() || !same_motion(out.motion, d))
       fail("the motion differs from dependent_motion's", "inverse_dynamics", s);
     // The parts sum to the total (each is the same linear map of its forces).

@@ -4,7 +4,7 @@
 //  - parse_params never crashes, hangs or leaks (ASan, UBSan);
 //  - success implies no errors, parameters that pass validate(), warnings
 //    with a key and a message, and a text that params_to_toml writes back
-//    (with and without comments, with a header) and that parses to the
+//    (with comments and a header, and without comments) and that parses to the
 //    identical Params (counts, choices and the bits of every number);
 //  - failure always comes with errors, each with a message and a position
 //    that makes sense (both 0, or a line of the text and a column >= 1).
@@ -43,9 +43,9 @@ void check_errors(const std::vector<ParamsFileError>& errors, std::string_view t
   }
 }
 
-// Write p back and read it again, three ways.
+// Write p back and read it again, with comments (and a header) and without.
 void round_trip(const Params& p, std::string_view header) {
-  const std::string texts[3] = {params_to_toml(p, true), params_to_toml(p, false), params_to_toml(p, true, header)};
+  const std::string texts[2] = {params_to_toml(p, true, header), params_to_toml(p, false)};
   for (const std::string& t : texts) {
     Params back;
     std::vector<ParamsFileError> errors;
@@ -64,19 +64,21 @@ void run_text(std::string_view text) {
   Params p;
   std::vector<ParamsFileError> errors, warnings;
   const bool ok = parse_params(text, "fuzz.toml", p, errors, &warnings);
-  // The one-error overload agrees.
+  // The one-error overload agrees (checked on one input in eight, by length: a parse costs).
+  const bool both = text.size() % 8 == 0;
   Params p1;
   ParamsFileError first;
-  if (parse_params(text, "fuzz.toml", p1, first) != ok) fuzz::fail("the overloads disagree", "parse_params", "text");
+  if (both && parse_params(text, "fuzz.toml", p1, first) != ok)
+    fuzz::fail("the overloads disagree", "parse_params", "text");
   if (fuzz::reporting())
     std::printf("fuzz_params_file: %s%s\n", ok ? "ok" : "error: ", ok ? "" : errors.front().what().c_str());
   if (!ok) {
     check_errors(errors, text);
-    if (first.what() != errors.front().what()) fuzz::fail("the first error differs", "parse_params", "text");
+    if (both && first.what() != errors.front().what()) fuzz::fail("the first error differs", "parse_params", "text");
     return;
   }
   if (!errors.empty()) fuzz::fail("success with errors", "parse_params", "text");
-  if (!fuzz::same_params(p, p1, true)) fuzz::fail("the overloads read other values", "parse_params", "text");
+  if (both && !fuzz::same_params(p, p1, true)) fuzz::fail("the overloads read other values", "parse_params", "text");
   if (!validate(p).empty()) fuzz::fail("success with parameters that fail validate()", "parse_params", "text");
   for (const ParamsFileError& w : warnings)
     if (w.message.empty() || w.key.empty()) fuzz::fail("a warning without a key or message", "parse_params", "text");

@@ -143,7 +143,8 @@ bool all_finite_value(const T& v) {
 }
 
 // Core defects a target found and that are reported, not yet fixed (each
-// with its reproducer in corpus/<target>/known_*, see README.md). A violation
+// with its reproducer in corpus/<target>/known_* and a DISABLED_ test in
+// tests/core/test_extreme_inputs.cpp, see README.md). A violation
 // one of them explains is counted and printed at exit (`known_issue <name>:
 // <count>`) instead of aborting, so that a bounded run keeps looking for new
 // defects; SWASHPLATE_FUZZ_STRICT=1 makes them fatal (to check a fix).

@@ -443,7 +443,7 @@ def main():
     bins = Path(a.build) / "tests" / "fuzz"
     for t in ("fuzz_params_file", "fuzz_kinematics", "fuzz_dynamics"):
         if not (bins / t).exists():
-            sys.exit("make_corpus: no %s; build the fuzz targets first (scripts/fuzz 0)" % (bins / t))
+            sys.exit("make_corpus: no %s; build the fuzz targets first (e.g. scripts/fuzz 1)" % (bins / t))
     texts = read_templates(bins / "fuzz_params_file")
     names = list(texts)
     descs = {n: tomllib.loads(t) for n, t in texts.items()}
@@ -459,13 +459,15 @@ def main():
     files = params_file_seeds(names, texts, descs)
     for name, (text, _) in files.items():
         (d / name).write_bytes(text if isinstance(text, bytes) else text.encode("utf-8"))
-    for name, data in description_seeds(names, descs).items():
+    descriptions = description_seeds(names, descs)
+    for name, data in descriptions.items():
         (d / name).write_bytes(data)
 
-    # Check: valid models where meant, parses and errors as written.
+    # Check: valid models where meant, parses and errors as written; the kept
+    # seeds (regression_*, known_*) still run.
     bad = []
     for target in ("fuzz_kinematics", "fuzz_dynamics"):
-        for name, line in report(bins / target, written[target]).items():
+        for name, line in report(bins / target, sorted((CORPUS / target).iterdir())).items():
             if not name.startswith("arbitrary_bad") and " valid 1" not in line:
                 bad.append("%s/%s: %s" % (target, name, line))
             if name.startswith("template_") and target == "fuzz_kinematics" and " mix none dk none" not in line:
@@ -485,8 +487,9 @@ def main():
             bad.append("%s: %s" % (name, line))
     if bad:
         sys.exit("make_corpus: seeds that are not what they claim:\n  " + "\n  ".join(bad))
-    print("make_corpus: %d binary seeds and %d files written and checked under %s"
-          % (sum(len(v) for v in written.values()), len(pf), CORPUS.relative_to(ROOT)))
+    print("make_corpus: %d seeds written (%d binary, %d for fuzz_params_file), every seed under %s checked"
+          % (sum(len(v) for v in written.values()) + len(files) + len(descriptions),
+             sum(len(v) for v in written.values()), len(files) + len(descriptions), CORPUS.relative_to(ROOT)))
 
 
 if __name__ == "__main__":
