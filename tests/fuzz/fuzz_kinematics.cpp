@@ -14,9 +14,10 @@
 // every call; the paper closure on another rotor is closure_unsupported,
 // never ok, and on the paper's rotor never closure_unsupported; and what an
 // ok result claims holds where it can be checked with other calls (the
-// closures close at servo_angles' and the solvers' poses; the mixer's pose
-// gives the commanded pitches; mix stays within the servos' travel; the
-// working assembly mode is among assembly_modes').
+// closures close at servo_angles' and the solvers' poses, with 4 servos at
+// the angles of a pose too; the mixer's pose gives the commanded pitches;
+// mix stays within the servos' travel; the working assembly mode, which
+// direct_kinematics finds, is assembly_modes' first).
 //
 // Input (after the model's bytes, fuzz_util.hpp): reals (Bytes::real) x[3],
 // phi[4], seed[3], azimuth, x_dot[3], azimuth_rate, command[3],
@@ -137,13 +138,19 @@ struct Checker {
 };
 
 // assembly_modes costs as much as twenty other inputs (the eigenvalues of a
-// companion matrix): it runs for at most one execution in 64 of a
-// fuzzing run (the first request always runs, so replaying one input does).
+// companion matrix): it runs for at most one execution in 64 of a fuzzing
+// run (SWASHPLATE_FUZZ_ALL_MODES_EVERY=N: one in N, for a run that aims at
+// it). The first request always runs, so replaying one input does.
 long executions = 0;  // inputs run so far
 
 bool all_modes_budget() {
+  static const long every = [] {
+    const char* e = std::getenv("SWASHPLATE_FUZZ_ALL_MODES_EVERY");
+    const long n = e ? std::atol(e) : 0;
+    return n >= 1 ? n : 64L;
+  }();
   static long runs = 0;
-  if (runs * 64 > executions) return false;
+  if (runs * every > executions) return false;
   ++runs;
   return true;
 }
@@ -167,7 +174,9 @@ void run(const Model<T>& m, const Inputs& in) {
   ck.call(st, "servo_angles", ik.phi);
   ck.zero_tail(st.ok(), tail_zero(ik.phi, n), "servo_angles");
   if (st.ok()) check_closes(m, x, ik, Known::none, "servo_angles", true);
-  if (in.consistent_phi() && st.ok()) phi = ik;
+  // Servo angles of a pose: with 4 servos too, the rods can all close.
+  const bool consistent = in.consistent_phi() && st.ok();
+  if (consistent) phi = ik;
 
   ServoJacobian<T> J;
   T cond = T(-1);
@@ -198,6 +207,10 @@ void run(const Model<T>& m, const Inputs& in) {
   st = direct_kinematics(m, phi, dk);
   ck.call(st, "direct_kinematics", dk.vec());
   if (st.ok()) check_closes(m, dk, phi, Known::none, "direct_kinematics");
+  // 4 servos at the angles of a moderate pose: the least-squares pose binds nowhere.
+  if (st.ok() && n == 4 && consistent && std::abs(double(x.h)) < 0.01 && std::abs(double(x.alpha)) < 0.3 &&
+      std::abs(double(x.beta)) < 0.3)
+    check_closes(m, dk, phi, Known::none, "direct_kinematics", true);
 
   // follow_pose from (phi, x) to phi + dphi.
   ServoAngles<T> next;
@@ -317,6 +330,9 @@ void run(const Model<T>& m, const Inputs& in) {
           if (!all_finite_value(modes.mode[k].vec())) fail("non-finite mode", "assembly_modes", ck.s());
           check_closes(m, modes.mode[k], phi, Known::none, "assembly_modes");
         }
+        PlatePose<T> w0;
+        if (n == 3 && !modes.working_first && direct_kinematics(m, phi, w0))
+          fail("direct_kinematics' pose is not among the modes", "assembly_modes", ck.s());
         if (modes.working_first) {
           PlatePose<T> w;
           if (!direct_kinematics(m, phi, w)) fail("working mode first but no direct kinematics", "assembly_modes", ck.s());
