@@ -422,7 +422,7 @@ def description_seeds(names, descs):
 
 def report(binary, files):
     """Each seed through its target (one at a time, leak detection off so it runs once): its report line."""
-    env = dict(os.environ, SWASHPLATE_FUZZ_REPORT="1")
+    env = dict(os.environ, SWASHPLATE_FUZZ_REPORT="1", SWASHPLATE_FUZZ_STRICT="0")  # known_* seeds count
     out = {}
     for f in files:
         r = subprocess.run([str(binary), "-detect_leaks=0", str(f)], env=env, capture_output=True, text=True)
