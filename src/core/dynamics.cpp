@@ -410,8 +410,9 @@ Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const 
   accumulate(m, w, dm, loads, G, out);
   Torques<T> total;
   for (int p = 0; p < kPartCount; ++p) total += out.inertia[p], total += out.gravity[p];
+  // Finite inputs far beyond any physical range can overflow.
   if (!total.tau.allFinite() || !std::isfinite(total.tau_t) || !total.pose_force.allFinite())
-    return Status<T>::fail(Error::plate_singular);
+    return Status<T>::fail(Error::non_finite_result);
   out.total = total;
   out.motion = dm;
   return Status<T>::success();

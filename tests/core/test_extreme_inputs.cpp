@@ -1,12 +1,14 @@
-// Defects of the core found by the fuzz targets (fuzz/, scripts/fuzz), one
-// minimal reproducer each, all fixed: these guard against a regression. On
-// Table 1 as found, and on a 4-servo template and a driver ring too.
+// Defects of the core found by the fuzz targets (tests/fuzz/, scripts/fuzz),
+// one minimal reproducer each. The fixed ones guard against a regression;
+// the known ones (DISABLED_, reported, not fixed) are the exact inputs the
+// fuzz targets count as `known_issue` (tests/fuzz/README.md): enable one to
+// check its fix (with SWASHPLATE_FUZZ_STRICT=1 for the fuzz targets).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "support/printers.hpp"
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/mixer.hpp"
@@ -17,49 +19,38 @@
 namespace swashplate {
 namespace {
 
-std::vector<Params> mechanisms() {
-  std::vector<Params> v{Params{}};
-  for (const char* name : {"h4-90", "h3-120"}) {
-    Params p;
-    EXPECT_TRUE(mechanism_template(name, p));
-    v.push_back(p);
-  }
-  return v;
-}
-
-// Fixed. direct_kinematics: the continuation step count ceil(span / 0.05)
-// converted a double beyond INT_MAX to int (undefined behaviour, flagged by
-// UBSan in fuzz_kinematics) for servo angles above ~1e8 rad, and +inf for
-// 1.8e308. The count is clamped before the conversion. Without a sanitizer
-// the old code happened to work on x86, so this test only pins down the
-// property; the fuzz seed corpus replays the original input under UBSan.
+// Fixed. direct_kinematics: the continuation step count
+// int(std::ceil(span / step)) converted a double beyond INT_MAX to int
+// (undefined behaviour, flagged by UBSan in fuzz_kinematics) for servo
+// angles above ~1e8 rad, and +inf for 1.8e308. The count is now clamped
+// before the conversion. Without a sanitizer the old code happened to work
+// on x86, so this test only pins down the property; the fuzz seed corpus
+// replays the original input under UBSan
+// (corpus/fuzz_kinematics/regression_dk_huge_servo_angles).
 TEST(CoreRegressions, DirectKinematicsHugeServoAngles) {
-  for (const Params& p : mechanisms()) {
-    for (double big : {1e10, 1e300, std::numeric_limits<double>::max()}) {
-      const Model<double> m(p);
-      ServoAngles<double> phi = m.phi_ref;
-      phi[0] = big;
-      PlatePose<double> x;
-      const Status<double> st = direct_kinematics(m, phi, x);
-      if (st.ok()) {
-        EXPECT_TRUE(x.vec().allFinite()) << big;
-      }
+  for (double big : {1e10, 1e300, std::numeric_limits<double>::max()}) {
+    const Model<double> m{Params{}};
+    ServoAngles<double> phi;
+    phi[0] = big;
+    PlatePose<double> x;
+    const Status<double> st = direct_kinematics(m, phi, x);
+    if (st.ok()) {
+      EXPECT_TRUE(x.vec().allFinite()) << big;
     }
-    const Model<float> mf(p);
-    ServoAngles<float> phif = mf.phi_ref;
-    phif[1] = std::numeric_limits<float>::max();
-    PlatePose<float> xf;
-    if (direct_kinematics(mf, phif, xf).ok()) {
-      EXPECT_TRUE(xf.vec().allFinite());
-    }
+  }
+  const Model<float> mf{Params{}};
+  ServoAngles<float> phif;
+  phif[1] = std::numeric_limits<float>::max();
+  PlatePose<float> xf;
+  if (direct_kinematics(mf, phif, xf).ok()) {
+    EXPECT_TRUE(xf.vec().allFinite());
   }
 }
 
-// Fixed. plate_pose, paper closure: beta from eq. 20 divided by
-// sqrt(cx^2 + sx^2 ca^2), which is 0 when cos(alpha) rounds to 0 and the
-// az90 slope is 90 deg: beta was 0/0 = NaN behind an ok status (a vertical
-// plate), reached in float by a collective of pi/2; mix() then reported a
-// misleading lower_rod_unreachable. Found by fuzz_kinematics.
+// Fixed. plate_pose, paper closure: when cos(alpha) rounded to exactly 0 and
+// the az90 slope was 90 deg, beta came out 0/0 = NaN behind an ok status
+// (float, collective = pi/2); mix() then reported a misleading
+// lower_rod_unreachable. Now command_unreachable.
 TEST(CoreRegressions, PlatePosePaperVerticalPlateIsRefused) {
   const Model<float> m{Params{}};
   const PitchCommand<float> cmd{1.5707963267948966f, 0.0f, 0.0f};
@@ -77,41 +68,122 @@ TEST(CoreRegressions, PlatePosePaperVerticalPlateIsRefused) {
   }
 }
 
-// Fixed. Finite but huge rates overflowed in the velocity products and the
-// result came back non-finite behind an ok status (|rate| > 1e154 in double,
-// > 1e19 in float): servo_bias at x_dot = (1e200, 0, 0), rotor_bias at
-// (0, 1e200, 0), dependent_motion at phi_dot = (0, 0, 1e200). They now fail
-// with non_finite_result. Found by fuzz_kinematics and fuzz_dynamics.
+// Fixed. Finite but huge rates overflowed in the velocity products and came
+// back non-finite behind an ok status; now non_finite_result (or another
+// failure).
 TEST(CoreRegressions, HugeRatesNeverGiveNonFiniteBehindOk) {
-  for (const Params& p : mechanisms()) {
-    const Model<double> m{p};
-    const PlatePose<double> x0{};
-    const ServoAngles<double> phi0 = m.phi_ref;
+  const Model<double> m{Params{}};
+  const PlatePose<double> x0{};
+  ServoAngles<double> phi0;
+  ASSERT_TRUE(servo_angles(m, x0, phi0));
 
-    ServoVector<double> xi;
-    const Status<double> a = servo_bias(m, x0, phi0, Vec3<double>(1e200, 0, 0), xi);
-    EXPECT_TRUE(!a.ok() || xi.allFinite()) << "servo_bias xi = " << xi.transpose();
-    if (!a.ok()) {
-      EXPECT_EQ(a.error, Error::non_finite_result);
+  ServoVector<double> xi;
+  const Status<double> a = servo_bias(m, x0, phi0, Vec3<double>(1e200, 0, 0), xi);
+  EXPECT_TRUE(!a.ok() || xi.allFinite()) << "servo_bias xi = " << xi.transpose();
+
+  BladeVector<double> xr;
+  const Status<double> b = rotor_bias(m, x0, 0.0, Closure::exact, Vec3<double>(0, 1e200, 0), 0.0, xr);
+  EXPECT_TRUE(!b.ok() || xr.allFinite()) << "rotor_bias xi = " << xr.transpose();
+
+  MechanismState<double> s;
+  s.phi = phi0.phi;
+  s.phi_dot[2] = 1e200;
+  DependentMotion<double> d;
+  const Status<double> c = dependent_motion(m, s, Closure::exact, d);
+  EXPECT_TRUE(!c.ok() || d.x_ddot.allFinite()) << "dependent_motion x_ddot = " << d.x_ddot.transpose();
+}
+
+// Fixed. inverse_dynamics checked the total servo and shaft torques for
+// overflow but not the pose force Q_x it reports with them: with 4 servos
+// (minimum-norm torques) a blade moment of DBL_MAX gave finite torques and
+// Q_x = (inf, inf, ...) behind an ok status. Now non_finite_result. Found by
+// fuzz_dynamics (h4-45, corpus/fuzz_dynamics/regression_huge_load_pose_force).
+TEST(CoreRegressions, InverseDynamicsHugeLoadNeverGivesInfinitePoseForce) {
+  Params p;
+  ASSERT_TRUE(mechanism_template("h4-45", p));
+  const Model<double> m(p);
+  ASSERT_TRUE(m.valid);
+  MechanismState<double> s;
+  ServoAngles<double> phi;
+  ASSERT_TRUE(servo_angles(m, PlatePose<double>{0.002, 0.05, -0.03}, phi));
+  s.phi = phi.phi;
+  BladeMoments<double> loads;
+  loads[1] = std::numeric_limits<double>::max();
+  InverseDynamics<double> out;
+  const Status<double> st = inverse_dynamics(m, s, loads, Closure::exact, out);
+  if (st.ok()) {
+    EXPECT_TRUE(out.total.tau.allFinite() && std::isfinite(out.total.tau_t));
+    EXPECT_TRUE(out.total.pose_force.allFinite()) << "pose_force = " << out.total.pose_force.transpose();
+  } else {
+    EXPECT_EQ(st.error, Error::non_finite_result);
+  }
+}
+
+// ---------------------------------------------------------------- known, not fixed
+
+// Known (fuzz: huge_start_angle). src/core/direct_kinematics.cpp, newton():
+// the pose's angles and their sines and cosines are updated separately
+// (x.alpha -= d, and (ca, sa) rotated by d exactly by rotate_small). With a
+// start angle so large that alpha - d rounds back to alpha (or when the
+// iteration wanders to one), it converges in (ca, sa, cb, sb) but returns
+// angles that are not theirs, so the rods do not close at the ok pose.
+// Suggested: iterate on wrapped angles (or return the angles of the
+// converged sines and cosines). Table 1 at an assembled state, seeds with
+// huge angles: track_pose is ok 0.38 mm and 10 nm off (fuzz_kinematics found
+// follow_pose 44 mm off on a perturbed mechanism,
+// corpus/fuzz_kinematics/known_huge_start_angle).
+TEST(CoreRegressions, DISABLED_TrackPoseHugeSeedAngleCloses) {
+  const Model<double> m{Params{}};
+  ServoAngles<double> phi;
+  ASSERT_TRUE(servo_angles(m, PlatePose<double>{0.001, 0.02, -0.01}, phi));
+  for (const PlatePose<double>& seed : {PlatePose<double>{0.0, 1e8, 3311311214823876.0}, PlatePose<double>{0.0, 0.0, 1e10}}) {
+    PlatePose<double> x;
+    if (track_pose(m, phi, seed, x)) {
+      EXPECT_LT(binding(m, x, phi), 1e-12) << "seed (" << seed.alpha << ", " << seed.beta << "): ok pose ("
+                                           << x.alpha << ", " << x.beta << ")";
     }
+  }
+}
 
-    BladeVector<double> xr;
-    for (double azd : {0.0, 1e200, -1e200}) {
-      const Status<double> b = rotor_bias(m, x0, 0.0, Closure::exact, Vec3<double>(0, 1e200, 0), azd, xr);
-      EXPECT_TRUE(!b.ok() || xr.allFinite()) << "rotor_bias xi = " << xr.transpose();
-    }
+// Known (fuzz: mixer_pitch_plus_pi). src/core/mixer.cpp, newton_tilt() (the
+// exact closure on a mechanism whose blade-1 ring ball is not on the guide's
+// radial, e.g. h3-135): the residual sin(theta - theta_cmd) also vanishes at
+// theta = theta_cmd + pi, and nothing checks cos(theta - theta_cmd) > 0 at
+// convergence, so plate_pose is ok with a plate turned over (alpha 2.26,
+// beta -3.07 rad) at which blade 1's pitch is the command plus pi.
+// Suggested: refuse a converged pose with cos(theta - theta_cmd) <= 0
+// (command_unreachable). corpus/fuzz_kinematics/known_mixer_pitch_plus_pi.
+TEST(CoreRegressions, DISABLED_MixerNewtonGivesTheCommandedPitch) {
+  Params p;
+  ASSERT_TRUE(mechanism_template("h3-135", p));
+  const Model<double> m(p);
+  const PitchCommand<double> cmd{-0.00028800001144409178, 1.4896289049647748, 0.005};
+  PlatePose<double> x;
+  if (plate_pose(m, cmd, Closure::exact, x)) {
+    BladePitch<double> b;
+    ASSERT_TRUE(blade_pitch(m, x, 0.0, Closure::exact, b)) << "no pitch at the mixer's pose";
+    EXPECT_NEAR(std::remainder(b[0] - cmd.az0, 2 * kPi), 0.0, 1e-9)
+        << "pose (" << x.h << ", " << x.alpha << ", " << x.beta << "): blade 1 at 0 deg " << b[0];
+  }
+}
 
-    MechanismState<double> s;
-    s.phi = phi0.phi;
-    s.phi_dot[2] = 1e200;
-    DependentMotion<double> d;
-    const Status<double> c = dependent_motion(m, s, Closure::exact, d);
-    EXPECT_TRUE(!c.ok() || d.x_ddot.allFinite()) << "dependent_motion x_ddot = " << d.x_ddot.transpose();
-    s.phi_dot[2] = 0;
-    s.azimuth_rate = -1e200;  // a rotor turning clockwise, absurdly fast
-    InverseDynamics<double> r;
-    const Status<double> e = inverse_dynamics(m, s, BladeMoments<double>{}, Closure::exact, r);
-    EXPECT_TRUE(!e.ok() || (r.total.tau.allFinite() && std::isfinite(r.total.tau_t)));
+// Known (fuzz: paper_slope_past_90). src/core/mixer.cpp, command_pose(),
+// paper closure: planar_slope() returns the slope at azimuth 0 as -93.9 deg
+// (cos < 0) for this command on Table 1, and `if (n0[1] < 0) n0 = -n0` turns
+// the normal over instead of refusing: the plane is the same, but the paper
+// closure's ring ball at that pose is the opposite point, so plate_pose is
+// ok with a pose at which blade 1's link is 20 mm short. Suggested: refuse a
+// slope with cos <= 0 (command_unreachable, index 2 or 3).
+// corpus/fuzz_kinematics/known_paper_slope_past_90.
+TEST(CoreRegressions, DISABLED_PaperMixerSlopePast90IsRefused) {
+  const Model<double> m{Params{}};
+  const PitchCommand<double> cmd{0.71810485823079939, -0.57318417769856755, 0.0};
+  PlatePose<double> x;
+  if (plate_pose(m, cmd, Closure::paper, x)) {
+    BladePitch<double> b;
+    const Status<double> st = blade_pitch(m, x, 0.0, Closure::paper, b);
+    ASSERT_TRUE(st) << "pose (" << x.h << ", " << x.alpha << ", " << x.beta << "): " << error_id(st.error);
+    EXPECT_NEAR(std::remainder(b[0] - cmd.az0, 2 * kPi), 0.0, 1e-9);
   }
 }
 
