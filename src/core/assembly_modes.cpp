@@ -26,6 +26,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <complex>
 
 #include "linalg.hpp"
@@ -221,7 +222,7 @@ Status<double> modes_at(const Model<double>& m, const ServoAngles<double>& phi, 
   // 2. Roots of p(z) = sum_{j=0}^{2K} c_{j-K} z^j (c_{-k} = conj(c_k)), via the
   //    companion matrix; real alphas are its eigenvalues on the unit circle.
   using CMat = Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, 0, 2 * kDegree, 2 * kDegree>;
-  double alphas[2 * kDegree];
+  double alphas[4 * kDegree];
   int nalpha = 0;
   if (K > 0) {
     const int N = 2 * K;
@@ -243,6 +244,23 @@ Status<double> modes_at(const Model<double>& m, const ServoAngles<double>& phi, 
       // factor 2 of the circle is a candidate, and the polish decides.
       const double r = std::abs(z);
       if (r > 0.5 && r < 2.0) alphas[nalpha++] = std::arg(z);
+    }
+    // A root of multiplicity k (k modes sharing alpha, as symmetric layouts
+    // have) splits by ~eps^(1/k) around the true alpha, but the mean of the
+    // cluster keeps the accuracy of a simple root: add every cluster's mean.
+    const int simple = nalpha;
+    for (int i = 0; i < simple; ++i) {
+      double sum = 0;
+      int members = 0;
+      for (int j = 0; j < simple; ++j) {
+        const double d = wrap(alphas[j] - alphas[i]);
+        if (std::abs(d) < 2e-2) sum += d, ++members;
+      }
+      if (members < 2) continue;
+      const double mean = wrap(alphas[i] + sum / members);
+      bool known = false;
+      for (int j = simple; j < nalpha && !known; ++j) known = std::abs(wrap(alphas[j] - mean)) < 1e-9;
+      if (!known && nalpha < 4 * kDegree) alphas[nalpha++] = mean;
     }
   }
 
@@ -327,6 +345,27 @@ Status<double> modes_of_three(const Model<double>& m, const ServoAngles<double>&
     for (int j = 0; j < out.count && !known; ++j) known = pose_distance(out.mode[j], x, l) < 1e-8;
     if (!known && out.count < AssemblyModes<double>::capacity) out.mode[out.count++] = x;
   }
+  // Where several modes share alpha (a multiple root of Res that symmetric
+  // layouts keep even at the perturbed angles), the elimination in h
+  // degenerates at that alpha and back-substitution may miss some of them.
+  // They are the plate turned over, about its own axes, from a mode found:
+  // Newton from each found mode's images (alpha + pi, beta), (alpha, beta +
+  // pi) and (alpha + pi, beta + pi), repeated while new modes appear.
+  for (int k = 0; k < out.count; ++k) {
+    const PlatePose<double> base = out.mode[k];
+    const double pi = Constants<double>::pi;
+    for (const PlatePose<double>& seed : {PlatePose<double>{base.h, base.alpha + pi, base.beta},
+                                          PlatePose<double>{base.h, base.alpha, base.beta + pi},
+                                          PlatePose<double>{base.h, base.alpha + pi, base.beta + pi}}) {
+      PlatePose<double> x;
+      if (!track_pose(m, phi, seed, x, 40)) continue;
+      x.alpha = wrap(x.alpha);
+      x.beta = wrap(x.beta);
+      bool known = false;
+      for (int j = 0; j < out.count && !known; ++j) known = pose_distance(out.mode[j], x, l) < 1e-8;
+      if (!known && out.count < AssemblyModes<double>::capacity) out.mode[out.count++] = x;
+    }
+  }
   return Status<double>::success();
 }
 
@@ -355,7 +394,9 @@ Status<T> assembly_modes(const Model<T>& m, const ServoAngles<T>& phi, AssemblyM
   if (md.servo_count == 4) {
     // Keep the modes at which servo 4's rod closes too.
     int kept = 0;
-    const double tol = 1e-7 * md.scale_rod;
+    // A float model's rounding alone leaves ~1e-8 m on a rod: the tolerance
+    // follows the scalar's precision.
+    const double tol = std::max(1e-7, 64.0 * double(std::numeric_limits<T>::epsilon())) * md.scale_rod;
     for (int k = 0; k < modes.count; ++k)
       if (std::abs(closure_residual(md, modes.mode[k], pd)[3]) <= tol) modes.mode[kept++] = modes.mode[k];
     modes.count = kept;

@@ -84,6 +84,17 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[kMaxServos], PlatePose<T>& x
   Eigen::Matrix<T, 4, 3> M = Eigen::Matrix<T, 4, 3>::Zero();
   Mat3<T> Minv;
   T cond = 0;
+  // Angles far from (-pi, pi] lose the steps of the iteration to rounding
+  // (alpha - d == alpha) while their sines and cosines still turn: keep them
+  // near the range, the trigonometry recomputed when one is wrapped.
+  auto wrap_far = [](PlatePose<T>& p) noexcept {
+    constexpr T far = T(64);
+    bool wrapped = false;
+    if (std::abs(p.alpha) > far) p.alpha = detail::wrap_angle(p.alpha), wrapped = true;
+    if (std::abs(p.beta) > far) p.beta = detail::wrap_angle(p.beta), wrapped = true;
+    return wrapped;
+  };
+  wrap_far(x);
   PoseTrig<T> t = fast::trig(x);
   for (int k = 0; k <= max_it; ++k) {
     closure(m, t, C, r, e2, M);
@@ -120,7 +131,8 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[kMaxServos], PlatePose<T>& x
     x.alpha -= dx[1];
     x.beta -= dx[2];
     t.h = x.h;
-    if (!rotate_small(t.ca, t.sa, -dx[1]) | !rotate_small(t.cb, t.sb, -dx[2])) t = fast::trig(x);
+    const bool wrapped = wrap_far(x);
+    if (wrapped | !rotate_small(t.ca, t.sa, -dx[1]) | !rotate_small(t.cb, t.sb, -dx[2])) t = fast::trig(x);
     const T step = std::max(std::abs(dx[0]) / l, std::max(std::abs(dx[1]), std::abs(dx[2])));
     if (step < accept_step<T>() && (!square || res < T(1e3) * accept_step<T>() * l)) {
       if (its) *its = k + 1;

@@ -118,6 +118,7 @@ Status<T> planar_slope(const Model<T>& m, T h, int j, T cth, T sth, int index, T
 template <class T>
 struct AzimuthResidual {
   T g[2];
+  T cosd[2];  // cos(theta - theta_cmd): > 0 at the root sought, < 0 at theta_cmd + pi
   Mat2<T> J;
 };
 
@@ -133,6 +134,7 @@ Status<T> azimuth_residual(const Model<T>& m, const PoseTrig<T>& x, const T (&ct
     const BladeLoop<T>& b = L.blade[0];
     out.g[j] = b.sth * cth[j] - b.cth * sth[j];
     const T cosd = b.cth * cth[j] + b.sth * sth[j];
+    out.cosd[j] = cosd;
     const Eigen::Matrix<T, 1, 4> gr = detail::pitch_gradient(b);
     out.J(j, 0) = cosd * gr[1];
     out.J(j, 1) = cosd * gr[2];
@@ -179,6 +181,11 @@ Status<T> newton_tilt(const Model<T>& m, T h, const PitchCommand<T>& cmd, T c0, 
     x = xn;
     r = next;
     if (std::abs(da) < tol && std::abs(db) < tol) {
+      // sin(theta - theta_cmd) also vanishes at theta_cmd + pi: there the
+      // blade on its working branch takes the opposite pitch, so the
+      // command lies past the horn's dead point.
+      for (int j = 0; j < 2; ++j)
+        if (!(r.cosd[j] > T(0))) return Status<T>::fail(Error::command_off_branch, 2 + j);
       out = x;
       return Status<T>::success();
     }
@@ -208,10 +215,14 @@ Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c,
     if (!st) return st;
     st = planar_slope(m, h, 1, ca9, sa9, 3, cx, sx);
     if (!st) return st;
+    // A slope beyond 90 deg would turn the plate over: the plane through D
+    // exists, but the ring ball then sits past the horn's dead point, as in
+    // the exact closure's command_off_branch.
+    if (!(cz > T(0))) return Status<T>::fail(Error::command_off_branch, 2);
+    if (!(cx > T(0))) return Status<T>::fail(Error::command_off_branch, 3);
     // The normal with slopes sigma_z along the nose and sigma_x along the
     // left: (-tan sz, 1, tan sx) in {0}, scaled by cos sz cos sx (eq. 2.6).
-    Vec3<T> n0(-sz * cx, cz * cx, sx * cz);
-    if (n0[1] < T(0)) n0 = -n0;
+    const Vec3<T> n0(-sz * cx, cz * cx, sx * cz);
     const Vec3<T> n = geom::rotate_y(n0, m.guide_c, -m.guide_s);
     const T nn = n.norm(), nh = std::hypot(n[0], n[1]);
     // A plate tilted 90 deg has no pose of this form.

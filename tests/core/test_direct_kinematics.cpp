@@ -368,16 +368,15 @@ TEST(DirectKinematics, AssemblyModesAreComplete) {
 }
 
 TEST(DirectKinematics, AssemblyModesOfH445AtTheDesignAnglesAreComplete) {
-  // The minimal case of a missed mode (found by AssemblyModesAreComplete):
+  // The minimal case of a once-missed mode (found by AssemblyModesAreComplete):
   // h4-45 at phi_ref. The plate turned over about its guide's axis,
   // (h, alpha, beta) = (-0.011301082042391898 m, 0, pi), closes all four rods
   // (support/mechanism.hpp, to 3e-17 m) and is a regular mode (the servo
-  // Jacobian's condition there is 3.9), but assembly_modes lists 7 modes
-  // without it. Four modes of servos 1-3 share alpha = 0 (a 4-fold root of
-  // Res(alpha)); the resultant's samples carry rounding noise of ~1e-9 of
-  // their largest value, which splits such a root by ~(1e-9)^(1/4) = 6e-3 rad
-  // into eigenvalues off the unit circle, and the seeds left do not polish
-  // into every one of the four modes.
+  // Jacobian's condition there is 3.9). Four modes of servos 1-3 share
+  // alpha = 0, a multiple root of Res(alpha) that the perturbed angles keep;
+  // the elimination in h degenerates there, so back-substitution finds only
+  // some of them. assembly_modes now also starts Newton from each found
+  // mode turned over by pi about its axes.
   Params p;
   ASSERT_TRUE(mechanism_template("h4-45", p));
   const Model<double> m(p);

@@ -145,6 +145,10 @@ struct Lagrangian {
       const BladeVector<double> dth = test::d4([&](double e) { return BladeVector<double>(cfg(e).pitch.theta); }, h);
       Qb[i] = L.moment.dot(dth);
     }
+    // The moments are torques M_k u_k on the grips, which turn at
+    // theta_t_dot e_y + theta_b_dot u_k: they also work on theta_t, through
+    // the feathering axis's vertical component (a coned axis).
+    Qb[3] += P.rotor.blade.feathering_axis.normalized()[1] * L.moment.sum();
     tau = Mm * qdd + Md * qd - grad_T / 2 + grad_V - Qb;
     return tau.allFinite();
   }
@@ -445,8 +449,10 @@ double power_balance(const Lagrangian& lag, const Motion& mo, int samples, doubl
     pose = r.motion.pose;
     phi_prev.phi = st.phi;
     have_prev = true;
+    // The loads' power: M_k u_k . (theta_t_dot e_y + theta_b_dot u_k).
+    const double uy = lag.P.rotor.blade.feathering_axis.normalized()[1];
     const double power = r.total.tau.dot(st.phi_dot) + r.total.tau_t * st.azimuth_rate +
-                         L.moment.dot(r.motion.pitch_dot);
+                         L.moment.dot(r.motion.pitch_dot) + uy * L.moment.sum() * st.azimuth_rate;
     const double h = 1e-3;
     double E[4];
     const double dts[4] = {2 * h, h, -h, -2 * h};

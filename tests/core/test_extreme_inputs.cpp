@@ -119,20 +119,17 @@ TEST(CoreRegressions, InverseDynamicsHugeLoadNeverGivesInfinitePoseForce) {
   }
 }
 
-// ---------------------------------------------------------------- known, not fixed
+// ---------------------------------------------------------------- found by fuzzing
 
-// Known (fuzz: huge_start_angle). src/core/direct_kinematics.cpp, newton():
-// the pose's angles and their sines and cosines are updated separately
-// (x.alpha -= d, and (ca, sa) rotated by d exactly by rotate_small). With a
-// start angle so large that alpha - d rounds back to alpha (or when the
-// iteration wanders to one), it converges in (ca, sa, cb, sb) but returns
-// angles that are not theirs, so the rods do not close at the ok pose.
-// Suggested: iterate on wrapped angles (or return the angles of the
-// converged sines and cosines). Table 1 at an assembled state, seeds with
-// huge angles: track_pose is ok 0.38 mm and 10 nm off (fuzz_kinematics found
-// follow_pose 44 mm off on a perturbed mechanism,
-// corpus/fuzz_kinematics/known_huge_start_angle).
-TEST(CoreRegressions, DISABLED_TrackPoseHugeSeedAngleCloses) {
+// src/core/direct_kinematics.cpp, newton(): the pose's angles and their
+// sines and cosines are updated separately (alpha -= d, and (ca, sa) rotated
+// by d exactly). With a start angle so large that alpha - d rounded back to
+// alpha, the iteration converged in (ca, sa, cb, sb) but returned angles that
+// were not theirs (track_pose ok 0.38 mm off here; follow_pose 44 mm off on a
+// perturbed mechanism, corpus/fuzz_kinematics/known_huge_start_angle). Now
+// angles beyond 64 rad are wrapped before and during the iteration: an ok
+// pose closes every rod.
+TEST(CoreRegressions, TrackPoseHugeSeedAngleCloses) {
   const Model<double> m{Params{}};
   ServoAngles<double> phi;
   ASSERT_TRUE(servo_angles(m, PlatePose<double>{0.001, 0.02, -0.01}, phi));
@@ -145,21 +142,24 @@ TEST(CoreRegressions, DISABLED_TrackPoseHugeSeedAngleCloses) {
   }
 }
 
-// Known (fuzz: mixer_pitch_plus_pi). src/core/mixer.cpp, newton_tilt() (the
-// exact closure on a mechanism whose blade-1 ring ball is not on the guide's
-// radial, e.g. h3-135): the residual sin(theta - theta_cmd) also vanishes at
-// theta = theta_cmd + pi, and nothing checks cos(theta - theta_cmd) > 0 at
-// convergence, so plate_pose is ok with a plate turned over (alpha 2.26,
-// beta -3.07 rad) at which blade 1's pitch is the command plus pi.
-// Suggested: refuse a converged pose with cos(theta - theta_cmd) <= 0
-// (command_unreachable). corpus/fuzz_kinematics/known_mixer_pitch_plus_pi.
-TEST(CoreRegressions, DISABLED_MixerNewtonGivesTheCommandedPitch) {
+// src/core/mixer.cpp, newton_tilt() (the exact closure on a mechanism whose
+// blade-1 ring ball is not on the guide's radial, e.g. h3-135): the residual
+// sin(theta - theta_cmd) also vanishes at theta = theta_cmd + pi; plate_pose
+// used to be ok with a plate turned over (alpha 2.26, beta -3.07 rad) at
+// which blade 1's pitch was the command plus pi. Now a converged pose with
+// cos(theta - theta_cmd) <= 0 is command_off_branch; an ok pose gives the
+// commanded pitch. corpus/fuzz_kinematics/known_mixer_pitch_plus_pi.
+TEST(CoreRegressions, MixerNewtonGivesTheCommandedPitch) {
   Params p;
   ASSERT_TRUE(mechanism_template("h3-135", p));
   const Model<double> m(p);
   const PitchCommand<double> cmd{-0.00028800001144409178, 1.4896289049647748, 0.005};
   PlatePose<double> x;
-  if (plate_pose(m, cmd, Closure::exact, x)) {
+  const Status<double> st = plate_pose(m, cmd, Closure::exact, x);
+  if (!st) {
+    EXPECT_EQ(st.error, Error::command_off_branch) << error_id(st.error);
+  }
+  if (st) {
     BladePitch<double> b;
     ASSERT_TRUE(blade_pitch(m, x, 0.0, Closure::exact, b)) << "no pitch at the mixer's pose";
     EXPECT_NEAR(std::remainder(b[0] - cmd.az0, 2 * kPi), 0.0, 1e-9)
@@ -167,24 +167,20 @@ TEST(CoreRegressions, DISABLED_MixerNewtonGivesTheCommandedPitch) {
   }
 }
 
-// Known (fuzz: paper_slope_past_90). src/core/mixer.cpp, command_pose(),
-// paper closure: planar_slope() returns the slope at azimuth 0 as -93.9 deg
-// (cos < 0) for this command on Table 1, and `if (n0[1] < 0) n0 = -n0` turns
-// the normal over instead of refusing: the plane is the same, but the paper
-// closure's ring ball at that pose is the opposite point, so plate_pose is
-// ok with a pose at which blade 1's link is 20 mm short. Suggested: refuse a
-// slope with cos <= 0 (command_unreachable, index 2 or 3).
+// src/core/mixer.cpp, command_pose(), paper closure: planar_slope() gives
+// the slope at azimuth 0 as -93.9 deg (cos < 0) for this command on Table 1,
+// and the normal used to be turned over instead of refused: the plane is the
+// same, but the paper closure's ring ball at that pose is the opposite point,
+// so plate_pose was ok with a pose at which blade 1's link is 20 mm short.
+// Now a slope with cos <= 0 is command_off_branch (index 2: az0).
 // corpus/fuzz_kinematics/known_paper_slope_past_90.
-TEST(CoreRegressions, DISABLED_PaperMixerSlopePast90IsRefused) {
+TEST(CoreRegressions, PaperMixerSlopePast90IsRefused) {
   const Model<double> m{Params{}};
   const PitchCommand<double> cmd{0.71810485823079939, -0.57318417769856755, 0.0};
   PlatePose<double> x;
-  if (plate_pose(m, cmd, Closure::paper, x)) {
-    BladePitch<double> b;
-    const Status<double> st = blade_pitch(m, x, 0.0, Closure::paper, b);
-    ASSERT_TRUE(st) << "pose (" << x.h << ", " << x.alpha << ", " << x.beta << "): " << error_id(st.error);
-    EXPECT_NEAR(std::remainder(b[0] - cmd.az0, 2 * kPi), 0.0, 1e-9);
-  }
+  const Status<double> st = plate_pose(m, cmd, Closure::paper, x);
+  EXPECT_EQ(st.error, Error::command_off_branch) << error_id(st.error);
+  EXPECT_EQ(st.index, 2);
 }
 
 }  // namespace

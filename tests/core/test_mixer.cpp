@@ -545,9 +545,10 @@ TEST(Mixer, Table1UnreachableCommandNamesInputAndMismatch) {
           az0_off_branch |= st.error == Error::command_off_branch && st.index <= 2;
         }
         if (az0_off_branch) {
-          // Past the horn's dead point (AcceptedCommandsAreOnTheWorkingBranch):
-          // only far from neutral.
-          EXPECT_GT(std::max(std::abs(cmd.collective), std::abs(cmd.az0)), 45 * kDeg) << s.note(i);
+          // Past the horn's dead point (AcceptedCommandsAreOnTheWorkingBranch),
+          // or the paper closure's slope past 90 deg: only far from neutral,
+          // the collective and the azimuth's command together beyond 60 deg.
+          EXPECT_GT(std::abs(cmd.collective) + std::abs(cmd.az0), 60 * kDeg) << s.note(i);
           continue;
         }
         ASSERT_TRUE(found) << s.note(i);
@@ -567,9 +568,11 @@ TEST(Mixer, Table1UnreachableCommandNamesInputAndMismatch) {
       PlatePose<double> x;
       const Status<double> st = plate_pose(m, cmd, v, x);
       if (st.error == Error::command_off_branch) {
-        // A blade loop closes but past the horn's dead point: only far from neutral.
+        // A blade loop closes but past the horn's dead point (or, paper
+        // closure, at a slope past 90 deg): only far from neutral, as above.
         const double th[3] = {cmd.collective, cmd.az0, cmd.az90};
-        EXPECT_GT(std::abs(th[st.index - 1]), 45 * kDeg) << s.note(i);
+        EXPECT_GT(std::abs(cmd.collective) + std::abs(th[st.index - 1]), 60 * kDeg)
+            << closure_name(v) << " " << st << " " << s.note(i);
         continue;
       }
       if (expect_index == 0) {

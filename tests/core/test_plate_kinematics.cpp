@@ -144,7 +144,9 @@ double check_closures(const test::Rig& s, Sweep& sw, const test::PoseBox& box, i
     // Also through the PoseTrig overload (the mixer's path): the same angles.
     ServoAngles<double> phi2;
     EXPECT_TRUE(servo_angles(s.m, trig_of(x), phi2).ok()) << sw.note(i);
-    EXPECT_EQ(phi.phi, phi2.phi) << sw.note(i);
+    // (The PlatePose overload takes the core's fast sines and cosines, within 2 ulp of
+    // libm's; the results agree to that times the problem's condition, 1e-14 rad.)
+    EXPECT_LE((phi.phi - phi2.phi).cwiseAbs().maxCoeff(), 1e-14) << sw.note(i);
     for (int k = 0; k < s.n(); ++k) {
       const double err = s.ref.rod_error(k, x.h, x.alpha, x.beta, phi[k]);
       worst = std::max(worst, std::abs(err));
@@ -229,7 +231,8 @@ double check_jacobian(const test::Rig& s, Sweep& sw, const test::PoseBox& box, i
     evaluate_loops(s.m, trig_of(x), p.phi, L);
     ServoJacobian<double> J2;
     EXPECT_TRUE(servo_jacobian(L, s.m, J2).ok()) << sw.note(i);
-    EXPECT_EQ(J, J2) << sw.note(i);
+    // (The same up to the core's fast trigonometry, 2 ulp of libm's.)
+    EXPECT_LE((J - J2).cwiseAbs().maxCoeff(), 1e-13 * J.cwiseAbs().maxCoeff()) << sw.note(i);
   }
   return worst;
 }
@@ -304,7 +307,8 @@ double check_bias(const test::Rig& s, Sweep& sw, const test::PoseBox& box, int n
     evaluate_loops(s.m, trig_of(p.x), p.phi, L);
     ServoVector<double> xi2;
     EXPECT_TRUE(servo_bias(L, s.m, v, xi2).ok());
-    EXPECT_EQ(xi, xi2) << sw.note(i);
+    // (Up to the core's fast trigonometry, 2 ulp of libm's.)
+    EXPECT_LE((xi - xi2).cwiseAbs().maxCoeff(), 1e-13 * xi.cwiseAbs().maxCoeff()) << sw.note(i);
   }
   return worst;
 }

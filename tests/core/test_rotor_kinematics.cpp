@@ -210,7 +210,9 @@ double check_closure(const Rotor& r, Closure c, Sweep& s, const test::PoseBox& b
     // The PoseTrig overload gives the same pitches.
     BladePitch<double> b2;
     EXPECT_TRUE(blade_pitch(r.m, trig_of(x), std::cos(az), std::sin(az), c, b2).ok());
-    EXPECT_EQ(b.theta, b2.theta) << s.note(i);
+    // (The PlatePose overload takes the core's fast sines and cosines, within 2 ulp of
+    // libm's; the results agree to that times the problem's condition, 1e-14 rad.)
+    EXPECT_LE((b.theta - b2.theta).cwiseAbs().maxCoeff(), 1e-14) << s.note(i);
   }
   EXPECT_LT(unreachable, n / 10);
   return worst;
@@ -281,7 +283,7 @@ TEST(RotorKinematics, BladeKIsBladeOneTurnedByItsSpacing) {
   // yaw follows the pin, a Cardan-like motion on a tilted plate), so there
   // the symmetry moves the pin too: theta_bk(theta_t; psi_d) =
   // theta_b1(theta_t + d_k; psi_d - d_k), d_k = 2 pi (k - 1) / n_b. Tolerance
-  // 3e-15 rad: cos(theta_t + d_k) and the core's rotated (cos, sin) differ by
+  // 6e-15 rad: cos(theta_t + d_k) and the core's rotated (cos, sin) differ by
   // the rounding of the sum (ulp 8.9e-16 near 2 pi), plus a few ulp of
   // rounding in each pitch.
   double worst = 0;
@@ -308,7 +310,7 @@ TEST(RotorKinematics, BladeKIsBladeOneTurnedByItsSpacing) {
           const Model<double>& m = driver && v == Closure::exact ? shifted[k] : r.m;
           ASSERT_TRUE(blade_pitch(m, smp.x, smp.az + 2 * kPi * k / r.blades(), v, c).ok()) << s.note(i);
           worst = std::max(worst, std::abs(b[k] - c[0]));
-          EXPECT_NEAR(b[k], c[0], 3e-15) << closure_name(v) << " blade " << k + 1 << " " << s.note(i);
+          EXPECT_NEAR(b[k], c[0], 6e-15) << closure_name(v) << " blade " << k + 1 << " " << s.note(i);
         }
       }
     }
@@ -359,7 +361,8 @@ double check_jacobian(const Rotor& r, Closure v, Sweep& s, const test::PoseBox& 
     EXPECT_TRUE(blade_pitch(r.m, trig_of(x), std::cos(az), std::sin(az), v, b, &L).ok());
     RotorJacobian<double> J2;
     EXPECT_TRUE(rotor_jacobian(L, J2).ok());
-    EXPECT_EQ(J, J2) << s.note(i);
+    // (The same up to the core's fast trigonometry, 2 ulp of libm's.)
+    EXPECT_LE((J - J2).cwiseAbs().maxCoeff(), 1e-13 * J.cwiseAbs().maxCoeff()) << s.note(i);
   }
   return worst;
 }
@@ -442,10 +445,11 @@ double check_bias(const Rotor& r, Closure v, Sweep& s, const test::PoseBox& box,
     EXPECT_TRUE(blade_pitch(r.m, trig_of(x), std::cos(az), std::sin(az), v, b, &L).ok());
     BladeVector<double> xi2, xi3;
     EXPECT_TRUE(rotor_bias(r.m, L, Vec3<double>(qd.head<3>()), qd[3], xi2).ok());
-    EXPECT_EQ(xi, xi2) << s.note(i);
+    // (Up to the core's fast trigonometry, 2 ulp of libm's.)
+    EXPECT_LE((xi - xi2).cwiseAbs().maxCoeff(), 1e-13 * xi.cwiseAbs().maxCoeff()) << s.note(i);
     const BladeVector<double> rate = J * qd;
     EXPECT_TRUE(rotor_bias(r.m, L, Vec3<double>(qd.head<3>()), qd[3], xi3, &rate).ok());
-    EXPECT_LE(rel(xi3, xi, 1.0), 1e-14) << s.note(i);
+    EXPECT_LE(rel(xi3, xi, 1.0), 3e-14) << s.note(i);
   }
   return worst;
 }
@@ -527,8 +531,8 @@ TEST(RotorKinematics, RingAngularVelocityMatchesDifferencesOfItsFrame) {
       // The ring frame itself, turned to {0}, is the restated one.
       const Mat3<double> G = test::Ry(r.p.plate.guide_azimuth);
       const Mat3<double> Rcore = r.p.rotor.ring_yaw == RingYaw::driver
-                                     ? Mat3<double>(G * L.ring_R * test::Ry(-r.p.rotor.driver_azimuth))
-                                     : Mat3<double>(G * L.ring_R);
+                                     ? Mat3<double>(G * ring_rotation(L) * test::Ry(-r.p.rotor.driver_azimuth))
+                                     : Mat3<double>(G * ring_rotation(L));
       EXPECT_LE((Rcore - R(0)).cwiseAbs().maxCoeff(), 1e-15) << s.note(i);
     }
   }

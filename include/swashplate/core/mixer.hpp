@@ -23,8 +23,10 @@ namespace swashplate {
 // Pitch command -> pose. `trig` (optional) receives the pose's sines and
 // cosines. command_unreachable names the input that has no solution (1
 // collective, 2 az0, 3 az90; amount: the link's length mismatch where known),
-// command_off_branch a command past the horn's dead point, closure_unsupported
-// the paper closure on another rotor.
+// command_off_branch a command past the horn's dead point (index as above:
+// the Newton closure's blade pitch would be theta_cmd + pi there, the paper
+// closure's slope beyond 90 deg), closure_unsupported the paper closure on
+// another rotor.
 template <class T>
 Status<T> plate_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, PlatePose<T>& out,
                      PoseTrig<T>* trig = nullptr) noexcept;
