@@ -332,6 +332,7 @@ class Reader {
     if (!best.empty() && best_d / 2 <= limit) {
       msg += "; did you mean '" + best + "'?";
       if (const ParamKeyInfo* k = find_param_key(table, best)) suggested_.insert({int(k->key), servo});
+      if (is_table) suggested_tables_.insert(join(table, best));
     } else {
       // A key of another table: often a key written after the wrong header.
       const ParamKeyInfo* other = nullptr;
@@ -340,13 +341,16 @@ class Reader {
         if (k.name == name && k.kind != ParamKind::tables) other = &k, ++matches;
       std::string list;
       for (const std::string& c : sib) list += (list.empty() ? "" : ", ") + c;
-      if (matches == 1 && other->table != table)
+      if (matches == 1 && other->table != table) {
+        // Its "missing key" would repeat this error.
+        if (other->table != "servo") suggested_.insert({int(other->key), 0});
         msg += other->table.empty() ? "; it is a top-level key: write it before the first [table]"
                                     : "; '" + std::string(other->name) + "' belongs " +
                                           (other->table == "servo" ? std::string("in each [[servo]]")
                                                                    : "in [" + std::string(other->table) + "]");
-      else
+      } else {
         msg += " (expected one of: " + list + ")";
+      }
     }
     add(p, path, msg);
   }
@@ -374,6 +378,8 @@ class Reader {
         if (bad_tables_.count(table) || (table == "rotor.blade" && bad_tables_.count("rotor"))) continue;
         const bool table_present = per_servo ? servo_table_pos_.count(s) > 0 : table_pos_.count(table) > 0;
         if (!table_present) {
+          // A misspelt header already named this table ("did you mean").
+          if (suggested_tables_.count(table)) continue;
           if (reported_tables.insert(table).second) {
             std::string keys;
             for (const std::string& c : children(k.table)) keys += (keys.empty() ? "" : ", ") + c;
@@ -410,7 +416,7 @@ class Reader {
   Params& work_;
   std::vector<ParamsFileError>& errors_;
   std::set<std::pair<int, int>> seen_, suggested_;
-  std::set<std::string> bad_tables_;
+  std::set<std::string> bad_tables_, suggested_tables_;
   std::map<std::string, Pos, std::less<>> table_pos_;
   std::map<int, Pos> servo_table_pos_;
   Pos servo_pos_;
