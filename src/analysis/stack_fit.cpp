@@ -1,0 +1,442 @@
+// A flight stack's law against the exact mixer, and its best settings
+// (analysis/stack_fit.hpp, docs/flight_stacks.md "Fitting a stack to a helicopter").
+#include "swashplate/analysis/stack_fit.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "stack_fit_detail.hpp"
+#include "swashplate/analysis/command_grid.hpp"
+#include "swashplate/analysis/cyclic_workspace.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/geometry.hpp"
+#include "swashplate/core/mixer.hpp"
+#include "swashplate/core/plate_kinematics.hpp"
+#include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/core/tilt.hpp"
+
+namespace swashplate {
+
+namespace ap = stacks::ardupilot;
+namespace px = stacks::px4;
+namespace rf = stacks::rotorflight;
+
+const char* to_string(FlightStack s) noexcept {
+  switch (s) {
+    case FlightStack::ardupilot: return "ardupilot";
+    case FlightStack::px4: return "px4";
+    case FlightStack::rotorflight: return "rotorflight";
+  }
+  return "?";
+}
+
+bool parse_flight_stack(std::string_view name, FlightStack& out) noexcept {
+  for (FlightStack s : {FlightStack::ardupilot, FlightStack::px4, FlightStack::rotorflight})
+    if (name == to_string(s)) {
+      out = s;
+      return true;
+    }
+  return false;
+}
+
+namespace stackfit {
+
+namespace {
+
+// Rotorflight's scale: 1.0 (1000 mixer units) is 12 deg of blade pitch.
+constexpr double kRotorflightUnit = 12.0 * kDeg;
+
+double wrap_pi(double a) { return std::remainder(a, 2 * kPi); }
+
+}  // namespace
+
+// ------------------------------------------------------------------ the mechanism
+
+Status<double> deliver(const Model<double>& m, const PlatePose<double>& x, PitchCommand<double>& out) {
+  const PoseTrig<double> t = geom::trig(x);
+  BladePitch<double> b0, b90;
+  double level = 0;
+  Status<double> s = blade_pitch(m, t, 1.0, 0.0, Closure::exact, b0);
+  if (s) s = blade_pitch(m, t, 0.0, 1.0, Closure::exact, b90);
+  if (s) s = level_pitch(m, x.h, level);
+  if (s) out = {level, b0[0], b90[0]};
+  return s;
+}
+
+Status<double> mechanism_facts(const Model<double>& m, const StackGrid& g, Facts& f) {
+  f = Facts{};
+  f.n = m.servo_count;
+  const double guide = std::atan2(m.guide_s, m.guide_c);
+  for (int i = 0; i < f.n; ++i) {
+    const Vec3<double>& b = m.servo[i].ball;
+    f.azimuth[i] = wrap_pi(std::atan2(-b[2], b[0]) + guide);
+  }
+  const PlatePose<double> design{};
+  ServoJacobian<double> J;
+  Status<double> s = servo_jacobian(m, design, m.phi_ref, J);
+  if (!s) return s;
+  for (int i = 0; i < f.n; ++i) f.raise_sign[i] = J(i, 0) >= 0 ? 1 : -1;
+  double theta = 0, dtheta = 0;
+  s = level_pitch(m, 0.0, theta, &dtheta);
+  if (!s) return s;
+  f.collective_sign = dtheta >= 0 ? 1 : -1;
+
+  // G = d c / d(tan sigma_z, tan sigma_x) at the design pose, central differences.
+  const double step = 1e-6;
+  for (int col = 0; col < 2; ++col) {
+    Vec2<double> c[2];
+    for (int k = 0; k < 2; ++k) {
+      const double d = k == 0 ? step : -step;
+      TiltAngles<double> tilt{col == 0 ? std::atan(d) : 0.0, col == 1 ? std::atan(d) : 0.0};
+      PlatePose<double> x{};
+      pose_from_tilt(m, tilt, x.alpha, x.beta);
+      PitchCommand<double> cmd;
+      s = deliver(m, x, cmd);
+      if (!s) return s;
+      c[k] = {cmd.az0 - cmd.collective, cmd.az90 - cmd.collective};
+    }
+    f.G.col(col) = (c[0] - c[1]) / (2 * step);
+  }
+  Eigen::JacobiSVD<Eigen::Matrix2d> svd(f.G, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  f.R = svd.matrixU() * svd.matrixV().transpose();
+
+  // The largest cyclic circle inside the workspace at every grid collective.
+  WorkspaceOptions wo;
+  wo.scan_step = 0.25 * kDeg;
+  wo.tolerance = 1e-7;
+  wo.search_max = 60 * kDeg;
+  constexpr int kDirections = 72;
+  f.workspace_cyclic = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < g.collective_steps; ++i) {
+    const double t0 = grid_value(-g.collective_max, g.collective_max, g.collective_steps, i);
+    for (int k = 0; k < kDirections; ++k) {
+      CyclicLimit lim;
+      s = cyclic_limit(m, t0, grid_direction(kDirections, k), wo, lim);
+      if (!s) return s;
+      if (!lim.collective_feasible) break;  // this collective is out of reach: its rows are left out
+      f.workspace_cyclic = std::fmin(f.workspace_cyclic, lim.max_cyclic);
+    }
+  }
+  if (!std::isfinite(f.workspace_cyclic)) f.workspace_cyclic = 0;
+  return Status<double>::success();
+}
+
+void build_rows(const Model<double>& m, const StackGrid& g, RowSet& out) {
+  out = RowSet{};
+  const int nc = g.collective_steps, na = g.cyclic_steps, nd = g.directions;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < nc; ++i) {
+    const double t0 = grid_value(-g.collective_max, g.collective_max, nc, i);
+    if (std::abs(t0) < nearest) nearest = std::abs(t0), out.zero_collective = i;
+  }
+  out.full_cyclic = na - 1;
+  for (int i = 0; i < nc; ++i)
+    for (int j = 0; j < na; ++j)
+      for (int k = 0; k < (j == 0 ? 1 : nd); ++k) {
+        Row r;
+        r.ic = i, r.ia = j, r.id = k;
+        r.cmd = cyclic_command(grid_value(-g.collective_max, g.collective_max, nc, i),
+                               grid_value(0, g.cyclic_max, na, j), grid_direction(nd, k));
+        if (!mix(m, r.cmd, Closure::exact, r.phi, &r.x)) {
+          ++out.unreachable;
+          continue;
+        }
+        out.rows.push_back(r);
+      }
+}
+
+// ------------------------------------------------------------------ the stack's outputs
+
+StackInputs inputs_of(const StackSetup& s, const PitchCommand<double>& cmd) {
+  const Vec2<double> c(cmd.az0 - cmd.collective, cmd.az90 - cmd.collective);
+  const Vec2<double> u = s.cyclic_axes.transpose() * c;  // (pitch, roll) as blade cyclic (rad)
+  StackInputs in;
+  switch (s.stack) {
+    case FlightStack::ardupilot: {
+      const double lo = s.ardupilot.collective_min_deg * kDeg, hi = s.ardupilot.collective_max_deg * kDeg;
+      in.pitch = u[0] / s.cyclic_gain;
+      in.roll = u[1] / s.cyclic_gain;
+      in.collective = (cmd.collective - lo) / (hi - lo);
+      break;
+    }
+    case FlightStack::px4:
+      in.pitch = u[0] / s.cyclic_gain;
+      in.roll = u[1] / s.cyclic_gain;
+      in.collective = (cmd.collective - s.collective_low) / (s.collective_high - s.collective_low);
+      break;
+    case FlightStack::rotorflight:
+      in.pitch = -u[0] / kRotorflightUnit;  // SP > 0 is nose down
+      in.roll = u[1] / kRotorflightUnit;
+      in.collective = cmd.collective / kRotorflightUnit;
+      break;
+  }
+  return in;
+}
+
+void angles_of(const StackSetup& s, const ap::Factors* factors, const StackInputs& in, ServoAngles<double>& phi,
+               bool* limited) {
+  bool lim = false;
+  phi = ServoAngles<double>{};
+  switch (s.stack) {
+    case FlightStack::ardupilot: {
+      ap::Outputs out;
+      const ap::Factors f = factors ? *factors : ap::factors(s.ardupilot);
+      ap::mix(s.ardupilot, f, ap::Inputs{in.roll, in.pitch, in.collective}, s.calibration, out);
+      lim = out.cyclic_limited;
+      for (int j = 0; j < out.count; ++j) {
+        const ap::ServoChannel& ch = s.ardupilot.servo[j];
+        const double n = 2.0 * out.mixed[j] - 1.0;
+        if (s.ardupilot.linear_servo && std::abs(n) > 1.0) lim = true;
+        const double raw = 1500.0 + 500.0 * out.normalised[j];
+        const double trimmed = ch.reversed ? 1500.0 - raw + ch.trim_us : raw - 1500.0 + ch.trim_us;
+        if (trimmed < 1000.0 || trimmed > 2000.0) lim = true;
+        phi[s.servo_of_output[j]] = out.angle_rad[j];
+      }
+      break;
+    }
+    case FlightStack::px4: {
+      px::Outputs out;
+      px::mix(s.px4, px::Inputs{in.roll, in.pitch, in.collective}, s.calibration, out);
+      for (int j = 0; j < out.count; ++j) {
+        lim = lim || out.saturated[j];
+        phi[s.servo_of_output[j]] = out.angle_rad[j];
+      }
+      break;
+    }
+    case FlightStack::rotorflight: {
+      rf::Outputs out;
+      rf::mix(s.rotorflight, rf::Inputs{in.roll, in.pitch, in.collective}, s.calibration, out);
+      lim = out.limit_factor < 1.0 || out.roll_limited != in.roll || out.pitch_limited != in.pitch ||
+            out.collective_limited != in.collective;
+      for (int j = 0; j < out.count; ++j) {
+        const rf::Servo& sv = s.rotorflight.servo[j];
+        const double x = sv.reversed ? -out.servo_input[j] : out.servo_input[j];
+        const double us = (x > 0 ? sv.rpos_us : sv.rneg_us) * x;
+        if (us < sv.min_us || us > sv.max_us) lim = true;
+        phi[s.servo_of_output[j]] = out.angle_rad[j];
+      }
+      break;
+    }
+  }
+  if (limited) *limited = lim;
+}
+
+// ------------------------------------------------------------------ one row
+
+void evaluate_row(const Model<double>& m, const Row& row, const StackSetup& s, const ap::Factors* factors,
+                  double stiffness, RowResult& out) {
+  out = RowResult{};
+  ServoAngles<double> phi;
+  angles_of(s, factors, inputs_of(s, row.cmd), phi, &out.limited);
+  for (int i = 0; i < m.servo_count; ++i)
+    if (!(phi[i] >= m.servo[i].travel_min && phi[i] <= m.servo[i].travel_max)) out.outside = true;
+  PlatePose<double> x;
+  if (!follow_pose(m, row.phi, row.x, phi, x)) return;
+  PitchCommand<double> d;
+  if (!deliver(m, x, d)) return;
+  out.ok = true;
+  out.error = {d.collective - row.cmd.collective, d.az0 - row.cmd.az0, d.az90 - row.cmd.az90};
+  out.h = x.h;
+  if (m.servo_count == 4) {
+    const ServoVector<double> res = closure_residual(m, x, phi);
+    out.binding = res.head(4).cwiseAbs().maxCoeff();
+    for (int i = 0; i < 4; ++i) out.mismatch[i] = res[i] / std::sqrt(m.servo[i].radius2);
+    if (stiffness > 0) {
+      PlateLoops<double> loops;
+      evaluate_loops(m, geom::trig(x), phi, loops);
+      for (int i = 0; i < 4; ++i) {
+        const Vec3<double> e = loops.e[i] / loops.e[i].norm();
+        out.torque = std::fmax(out.torque, std::abs(stiffness * res[i] * e.dot(loops.dC[i])));
+      }
+    }
+  }
+}
+
+void evaluate_rows(const Model<double>& m, const RowSet& rows, const StackSetup& s, double stiffness,
+                   const ThreadOptions& threads, std::vector<RowResult>& out) {
+  out.resize(rows.rows.size());
+  ap::Factors f;
+  const ap::Factors* factors = nullptr;
+  if (s.stack == FlightStack::ardupilot) f = ap::factors(s.ardupilot), factors = &f;
+  parallel_for(rows.rows.size(), threads,
+               [&](std::size_t i) { evaluate_row(m, rows.rows[i], s, factors, stiffness, out[i]); });
+}
+
+int row_residuals(const RowResult& r, int servo_count, double* out) {
+  const int n = servo_count == 4 ? 7 : 3;
+  for (int k = 0; k < n; ++k) out[k] = 0;
+  if (!r.ok) {
+    out[0] = out[1] = out[2] = kFailedPenalty;
+    return n;
+  }
+  for (int k = 0; k < 3; ++k) out[k] = r.error[k];
+  if (n == 7)
+    for (int k = 0; k < 4; ++k) out[3 + k] = r.mismatch[k];
+  return n;
+}
+
+double data_cost(const std::vector<RowResult>& r) {
+  double sum = 0;
+  for (const RowResult& x : r) sum += x.ok ? x.error.squaredNorm() + x.mismatch.squaredNorm()
+                                           : 3 * kFailedPenalty * kFailedPenalty;
+  return r.empty() ? 0.0 : sum / double(3 * r.size());
+}
+
+double stack_cyclic_limit(const StackSetup& s) {
+  switch (s.stack) {
+    case FlightStack::ardupilot: return s.ardupilot.cyclic_max / 4500.0 * s.cyclic_gain;
+    case FlightStack::px4: return 0.0;
+    case FlightStack::rotorflight: {
+      const rf::Params& p = s.rotorflight;
+      double lim = std::fmin(std::fmin(std::abs(p.roll.min), std::abs(p.roll.max)),
+                             std::fmin(std::abs(p.pitch.min), std::abs(p.pitch.max))) /
+                   1000.0;
+      if (p.swash_ring > 0) lim *= 1.4142135623 - p.swash_ring * 0.004142135623;
+      return lim * kRotorflightUnit;
+    }
+  }
+  return 0.0;
+}
+
+void summarise(const RowSet& rows, const std::vector<RowResult>& r, const StackSetup& s, StackEvaluation& e) {
+  e = StackEvaluation{};
+  e.rows = long(r.size());
+  double sum = 0;
+  long components = 0;
+  std::vector<long> flat(std::size_t(std::max(1, rows.rows.empty() ? 1 : rows.rows.back().ic + 1)), -1);
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (rows.rows[i].ia == 0 && r[i].ok) flat[std::size_t(rows.rows[i].ic)] = long(i);
+  bool drop_first = true;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const RowResult& x = r[i];
+    const Row& row = rows.rows[i];
+    if (x.outside) ++e.outside_travel;
+    if (x.limited) ++e.limited;
+    if (!x.ok) {
+      ++e.failed;
+      continue;
+    }
+    const double worst = x.error.cwiseAbs().maxCoeff();
+    if (e.worst_row < 0 || worst > e.error_max) e.error_max = worst, e.worst_row = long(i);
+    sum += x.error.squaredNorm();
+    components += 3;
+    const long f = flat[std::size_t(row.ic)];
+    if (row.ia > 0 && f >= 0)
+      e.collective_from_cyclic = std::fmax(e.collective_from_cyclic, std::abs(x.error[0] - r[std::size_t(f)].error[0]));
+    if (row.ic == rows.zero_collective && row.ia == rows.full_cyclic && row.ia > 0 && f >= 0) {
+      const double drop = x.h - r[std::size_t(f)].h;
+      e.drop_collective = row.cmd.collective;
+      e.drop_cyclic = std::hypot(row.cmd.az0 - row.cmd.collective, row.cmd.az90 - row.cmd.collective);
+      if (drop_first) e.drop_min = e.drop_max = drop, drop_first = false;
+      e.drop_min = std::fmin(e.drop_min, drop);
+      e.drop_max = std::fmax(e.drop_max, drop);
+      ++e.drop_samples;
+    }
+    e.binding_max = std::fmax(e.binding_max, x.binding);
+    e.binding_torque_max = std::fmax(e.binding_torque_max, x.torque);
+  }
+  e.error_rms = components ? std::sqrt(sum / double(components)) : 0.0;
+  e.cyclic_limit = stack_cyclic_limit(s);
+  e.objective = data_cost(r);
+}
+
+}  // namespace stackfit
+
+using namespace stackfit;
+
+StackInputs stack_inputs(const StackSetup& s, const PitchCommand<double>& cmd) noexcept { return inputs_of(s, cmd); }
+
+void stack_servo_angles(const StackSetup& s, const PitchCommand<double>& cmd, ServoAngles<double>& phi,
+                        bool* limited) noexcept {
+  angles_of(s, nullptr, inputs_of(s, cmd), phi, limited);
+}
+
+stacks::Settings stack_settings(const StackSetup& s) {
+  switch (s.stack) {
+    case FlightStack::ardupilot: return ap::settings(s.ardupilot);
+    case FlightStack::px4: return px::settings(s.px4);
+    case FlightStack::rotorflight: return rf::settings(s.rotorflight);
+  }
+  return {};
+}
+
+std::string stack_settings_text(const StackSetup& s) {
+  const stacks::Settings set = stack_settings(s);
+  switch (s.stack) {
+    case FlightStack::ardupilot: return ap::print_param_file(set);
+    case FlightStack::px4: return px::print_param_set(set);
+    case FlightStack::rotorflight: return rf::print_cli(set);
+  }
+  return {};
+}
+
+bool stack_supports(FlightStack s, const Model<double>& m, std::string* why) {
+  if (s == FlightStack::rotorflight && m.servo_count != 3) {
+    if (why) *why = "Rotorflight has no swash type for " + std::to_string(m.servo_count) + " servos (only 3-servo CCPM)";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+void check_options(const Model<double>& m, const StackFitOptions& o) {
+  const StackGrid& g = o.grid;
+  if (g.collective_steps < 1 || g.cyclic_steps < 1 || g.directions < 1)
+    throw std::invalid_argument("stack grid: every count must be at least 1");
+  if (!(std::isfinite(g.collective_max) && g.collective_max >= 0 && std::isfinite(g.cyclic_max) && g.cyclic_max >= 0))
+    throw std::invalid_argument("stack grid: the ranges must be finite and >= 0");
+  for (int i = 0; i < m.servo_count; ++i)
+    if (!(std::isfinite(o.calibration[i].us_per_rad) && o.calibration[i].us_per_rad != 0 &&
+          std::isfinite(o.calibration[i].centre_us)))
+      throw std::invalid_argument("servo " + std::to_string(i + 1) +
+                                  " calibration: us_per_rad must be finite and non-zero, centre_us finite");
+  if (!(std::isfinite(o.rod_stiffness) && o.rod_stiffness >= 0))
+    throw std::invalid_argument("rod stiffness must be finite and >= 0");
+  if (o.max_iterations < 0) throw std::invalid_argument("max_iterations must be >= 0");
+  if (!(std::isfinite(o.regularisation) && o.regularisation >= 0))
+    throw std::invalid_argument("regularisation must be finite and >= 0");
+}
+
+}  // namespace
+
+Status<double> evaluate_stack(const Model<double>& m, const StackSetup& s, const StackFitOptions& o,
+                              StackEvaluation& out) {
+  check_options(m, o);
+  RowSet rows;
+  build_rows(m, o.grid, rows);
+  std::vector<RowResult> r;
+  evaluate_rows(m, rows, s, o.rod_stiffness, o.threads, r);
+  summarise(rows, r, s, out);
+  return Status<double>::success();
+}
+
+Status<double> fit_stack(const Model<double>& m, FlightStack stack, const StackFitOptions& o, StackFit& out) {
+  check_options(m, o);
+  std::string why;
+  if (!stack_supports(stack, m, &why)) throw std::invalid_argument(why);
+  if (!m.valid) return Status<double>::fail(Error::invalid_model);
+  Facts f;
+  Status<double> s = mechanism_facts(m, o.grid, f);
+  if (!s) return s;
+  StackFit fit;
+  fit.stack = stack;
+  fit.options = o;
+  fit.workspace_cyclic = f.workspace_cyclic;
+  RowSet rows;
+  build_rows(m, o.grid, rows);
+  fit.unreachable = rows.unreachable;
+  for (const Row& r : rows.rows) fit.commands.push_back(r.cmd);
+  s = fit_settings(m, f, rows, o, fit);
+  if (!s) return s;
+  out = std::move(fit);
+  return Status<double>::success();
+}
+
+}  // namespace swashplate
