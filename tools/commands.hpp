@@ -29,6 +29,9 @@ void register_figures(CLI::App& root, Registry& registry);
 // params (cmd_params.cpp): parameter-file template, check, show.
 void register_params(CLI::App& root, Registry& registry);
 
+// stack-fit, setup, correction (cmd_stack.cpp): flight stacks on this helicopter.
+void register_stack(CLI::App& root, Registry& registry);
+
 // The scenario options simulate and validate share (cmd_dynamics.cpp):
 // --scenario NAME (into `name`), --t-end, --dt, --am, bound to `sc`.
 class Options;
@@ -47,6 +50,7 @@ inline constexpr RegisterFn command_families[] = {
     register_flight,
     register_figures,
     register_params,
+    register_stack,
 };
 
 }  // namespace swash

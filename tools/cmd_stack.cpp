@@ -1,0 +1,525 @@
+// Flight-stack subcommands (docs/flight_stacks.md, docs/cli.md "stack-fit,
+// setup, correction"): stack-fit (a stack's best settings for this
+// helicopter), setup (bench: neutral angles, rod and link changes, pulses),
+// correction (a correction map for a stack's linear mixer, as a C header).
+// Each is one library call on model(); the report is JSON on stdout (or a
+// human table with --table), in SI units and radians; --out FILE writes the
+// stack's settings or the C header atomically ("-": that text on stdout
+// instead of the report).
+#include <CLI/CLI.hpp>
+
+#include <cctype>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "options.hpp"
+#include "output.hpp"
+#include "swashplate/analysis/bench_setup.hpp"
+#include "swashplate/analysis/correction_map.hpp"
+#include "swashplate/analysis/stack_fit.hpp"
+#include "swashplate/core/constants.hpp"
+
+namespace swash {
+
+namespace sw = swashplate;
+using swashplate::kDeg;
+
+namespace {
+
+// ------------------------------------------------------------ shared options
+
+// --stack NAME.
+struct StackOption {
+  std::string name;
+  sw::FlightStack stack = sw::FlightStack::ardupilot;
+};
+
+void add_stack_option(CLI::App& sub, StackOption& s) {
+  sub.add_option("--stack", s.name, "the flight stack: ardupilot, px4 or rotorflight")->required();
+}
+
+sw::FlightStack parse_stack(const StackOption& s) {
+  sw::FlightStack out;
+  if (!sw::parse_flight_stack(s.name, out))
+    usage_error("--stack: expected ardupilot, px4 or rotorflight, got '" + printable(s.name) + "'");
+  return out;
+}
+
+// --us-per-rad and --center-us: one calibration for every servo.
+struct CalibrationOption {
+  sw::stacks::ServoCalibration calibration;
+};
+
+void add_calibration_options(Options& o, CalibrationOption& c) {
+  o.number("--us-per-rad", c.calibration.us_per_rad, "servo calibration: pulse change per radian of arm", "us/rad",
+           {0, 1e6, true})
+      .number("--center-us", c.calibration.centre_us, "servo calibration: the pulse at arm angle 0", "us", {0, 1e5});
+}
+
+sw::stacks::Calibrations calibrations(const CalibrationOption& c) {
+  sw::stacks::Calibrations cal;
+  cal.fill(c.calibration);
+  return cal;
+}
+
+void calibration_json(Json& w, const CalibrationOption& c) {
+  w.object("calibration", [&] {
+    w.field("center_us", c.calibration.centre_us).field("us_per_rad", c.calibration.us_per_rad);
+  });
+}
+
+// The stack-fit grid options (bound to StackGrid).
+void add_stack_grid(Options& o, sw::StackGrid& g) {
+  o.number("--collective-max-deg", g.collective_max, "collective grid +-MAX", "deg", {0, 90}, kDeg)
+      .count("--collective-steps", g.collective_steps, "collective values, both ends", 1, 1000)
+      .number("--cyclic-max-deg", g.cyclic_max, "cyclic magnitude grid 0..MAX", "deg", {0, 90}, kDeg)
+      .count("--cyclic-steps", g.cyclic_steps, "cyclic magnitudes, both ends", 1, 1000)
+      .count("--directions", g.directions, "cyclic directions, every 360/N deg", 1, 3600);
+}
+
+void grid_json(Json& w, const sw::StackGrid& g, long rows, long unreachable) {
+  w.object("grid", [&] {
+    w.field("collective_max", g.collective_max).field("collective_steps", g.collective_steps);
+    w.field("cyclic_max", g.cyclic_max).field("cyclic_steps", g.cyclic_steps).field("directions", g.directions);
+    w.field("rows", rows).field("unreachable", unreachable);
+  });
+}
+
+// Library option errors (std::invalid_argument) are usage errors.
+template <class F>
+auto guarded(F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    usage_error(e.what());
+  }
+}
+
+// The wiring as servo numbers (1-based), per stack output.
+std::vector<double> wiring(const sw::StackSetup& s) {
+  std::vector<double> v;
+  for (int j = 0; j < s.servo_count; ++j) v.push_back(s.servo_of_output[std::size_t(j)] + 1);
+  return v;
+}
+
+void settings_json(Json& w, const sw::StackSetup& s) {
+  w.array("settings", [&] {
+    for (const sw::stacks::Setting& x : sw::stack_settings(s))
+      w.object([&] { w.field("name", x.name).field("value", x.value); });
+  });
+}
+
+// The text of --out '-': without its final newline (main() adds one).
+std::string without_final_newline(std::string s) {
+  if (!s.empty() && s.back() == '\n') s.pop_back();
+  return s;
+}
+
+// --out FILE opened before the computation (a bad path costs no time).
+struct TextOut {
+  explicit TextOut(const OutOption& o) : option(o) {
+    if (o.given() && !o.to_stdout()) file = std::make_unique<AtomicFile>(o.path, "--out");
+  }
+  const OutOption& option;
+  std::unique_ptr<AtomicFile> file;
+  bool to_stdout() const { return option.given() && option.to_stdout(); }
+};
+
+// ------------------------------------------------------------ stack-fit
+
+struct StackFitCommand {
+  explicit StackFitCommand(CLI::App& app) : options(app) {}
+  StackOption stack;
+  sw::StackFitOptions fit;
+  CalibrationOption calibration;
+  int threads = 0;
+  bool table = false;
+  OutOption out;
+  Options options;
+};
+
+void evaluation_json(Json& w, const sw::StackFit& f, const sw::StackEvaluation& e, const sw::StackSetup& s,
+                     bool stiffness) {
+  w.field("rows", e.rows).field("failed", e.failed).field("outside_travel", e.outside_travel);
+  w.field("limited", e.limited).field("error_max", e.error_max).field("error_rms", e.error_rms);
+  w.key("worst_command");
+  if (e.worst_row >= 0) {
+    const sw::PitchCommand<double>& c = f.commands[std::size_t(e.worst_row)];
+    w.array([&] { w.value(c.collective).value(c.az0).value(c.az90); });
+  } else {
+    w.null();
+  }
+  w.field("collective_from_cyclic", e.collective_from_cyclic);
+  w.object("swash_drop", [&] {
+    w.field("collective", e.drop_collective).field("cyclic", e.drop_cyclic);
+    w.field("min", e.drop_min).field("max", e.drop_max).field("samples", e.drop_samples);
+  });
+  if (s.servo_count == 4) {
+    w.field("binding_max", e.binding_max);
+    if (stiffness) w.field("binding_torque_max", e.binding_torque_max);
+  }
+  w.field("cyclic_limit", e.cyclic_limit);
+  if (s.stack != sw::FlightStack::rotorflight) w.field("cyclic_gain", s.cyclic_gain);
+  w.numbers("servo_of_output", wiring(s));
+  settings_json(w, s);
+}
+
+std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, const std::string& settings_text) {
+  Json w;
+  const bool stiffness = c.fit.rod_stiffness > 0;
+  w.object([&] {
+    w.field("command", "stack-fit").field("stack", sw::to_string(f.stack)).field("mechanism", mechanism_label());
+    w.field("servo_count", model().servo_count).field("blades", model().rotor.blades);
+    grid_json(w, c.fit.grid, long(f.commands.size()), f.unreachable);
+    calibration_json(w, c.calibration);
+    if (stiffness) w.field("rod_stiffness", c.fit.rod_stiffness);
+    w.field("linear_only", c.fit.linear_only).field("workspace_cyclic", f.workspace_cyclic);
+    w.object("fit", [&] {
+      w.field("variant", f.variant).field("iterations", f.iterations).field("evaluations", f.evaluations);
+      w.field("stop", f.stop_reason);
+    });
+    w.object("defaults", [&] { evaluation_json(w, f, f.at_defaults, f.defaults, stiffness); });
+    w.object("best", [&] { evaluation_json(w, f, f.at_best, f.best, stiffness); });
+    if (c.out.given()) w.field("out", c.out.path);
+    else w.field("settings_text", settings_text);
+  });
+  return w.take();
+}
+
+std::string fixed(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v == 0 ? 0.0 : v);
+  return b;
+}
+
+// The human table: degrees, millimetres and N mm, labelled.
+std::string stack_fit_table(const StackFitCommand& c, const sw::StackFit& f, const std::string& settings_text) {
+  const sw::StackGrid& g = c.fit.grid;
+  const bool four = model().servo_count == 4, stiffness = c.fit.rod_stiffness > 0;
+  std::string t = "swash stack-fit: " + std::string(sw::to_string(f.stack)) + " on " + mechanism_label() + " (" +
+                  std::to_string(model().servo_count) + " servos)\n";
+  t += "grid: collective +-" + fixed(g.collective_max / kDeg, 2) + " deg x " + std::to_string(g.collective_steps) +
+       ", cyclic 0.." + fixed(g.cyclic_max / kDeg, 2) + " deg x " + std::to_string(g.cyclic_steps) + ", " +
+       std::to_string(g.directions) + " directions: " + std::to_string(f.commands.size()) + " rows (" +
+       std::to_string(f.unreachable) + " unreachable)\n\n";
+  auto row = [&](const std::string& label, const std::string& a, const std::string& b) {
+    std::string s = label;
+    s.resize(38, ' ');
+    std::string x = a;
+    x.resize(18, ' ');
+    t += s + x + b + "\n";
+  };
+  const sw::StackEvaluation &d = f.at_defaults, &b = f.at_best;
+  row("", "defaults", "best");
+  row("worst pitch error (deg)", fixed(d.error_max / kDeg, 4), fixed(b.error_max / kDeg, 4));
+  row("RMS pitch error (deg)", fixed(d.error_rms / kDeg, 4), fixed(b.error_rms / kDeg, 4));
+  row("collective from cyclic (deg)", fixed(d.collective_from_cyclic / kDeg, 4), fixed(b.collective_from_cyclic / kDeg, 4));
+  row("swash drop at " + fixed(b.drop_cyclic / kDeg, 1) + " deg cyclic (mm)",
+      fixed(d.drop_min * 1e3, 4) + ".." + fixed(d.drop_max * 1e3, 4), fixed(b.drop_min * 1e3, 4) + ".." + fixed(b.drop_max * 1e3, 4));
+  if (four) row("binding (mm)", fixed(d.binding_max * 1e3, 4), fixed(b.binding_max * 1e3, 4));
+  if (four && stiffness)
+    row("binding servo torque (N mm)", fixed(d.binding_torque_max * 1e3, 2), fixed(b.binding_torque_max * 1e3, 2));
+  row("cyclic limit (deg)", f.stack == sw::FlightStack::px4 ? "none" : fixed(d.cyclic_limit / kDeg, 2),
+      f.stack == sw::FlightStack::px4 ? "none" : fixed(b.cyclic_limit / kDeg, 2));
+  row("rows limited / outside travel", std::to_string(d.limited) + " / " + std::to_string(d.outside_travel),
+      std::to_string(b.limited) + " / " + std::to_string(b.outside_travel));
+  t += "\nworkspace cyclic circle at every grid collective: " + fixed(f.workspace_cyclic / kDeg, 2) + " deg\n";
+  t += "best: " + f.variant + " (" + std::to_string(f.iterations) + " iterations, " + f.stop_reason + ")\n";
+  t += "wiring: stack output";
+  for (int j = 0; j < f.best.servo_count; ++j)
+    t += " " + std::to_string(j + 1) + "->servo " + std::to_string(f.best.servo_of_output[std::size_t(j)] + 1);
+  t += "\n\n" + settings_text;
+  return without_final_newline(t);
+}
+
+// The settings file: a comment naming what it is, then the stack's own lines.
+std::string settings_file(const sw::StackFit& f) {
+  std::string s = "# swash stack-fit: best " + std::string(sw::to_string(f.stack)) + " settings for " +
+                  mechanism_label() + " (" + f.variant + ")\n";
+  char b[200];
+  std::snprintf(b, sizeof b, "# worst pitch error %.4f deg, RMS %.4f deg over %zu grid commands (defaults: %.4f, %.4f)\n",
+                f.at_best.error_max / kDeg, f.at_best.error_rms / kDeg, f.commands.size(),
+                f.at_defaults.error_max / kDeg, f.at_defaults.error_rms / kDeg);
+  s += b;
+  s += "# wiring: stack output";
+  for (int j = 0; j < f.best.servo_count; ++j)
+    s += " " + std::to_string(j + 1) + "->servo " + std::to_string(f.best.servo_of_output[std::size_t(j)] + 1);
+  s += "\n";
+  if (f.stack == sw::FlightStack::px4)
+    for (int j = 0; j < f.best.servo_count; ++j)
+      if (f.best.px4.output[std::size_t(j)].reversed)
+        s += "# reverse swash servo output " + std::to_string(j) + " (its PWM output's reverse setting)\n";
+  return s + sw::stack_settings_text(f.best);
+}
+
+void add_stack_fit(CLI::App& root, Registry& registry) {
+  CLI::App* sub = root.add_subcommand(
+      "stack-fit",
+      "A flight stack's best settings for this helicopter, fitted over the command grid against the exact mixer, "
+      "with the defaults' and the best settings' pitch error, swash drop and (4 servos) binding");
+  auto c = std::make_shared<StackFitCommand>(*sub);
+  add_stack_option(*sub, c->stack);
+  add_stack_grid(c->options, c->fit.grid);
+  add_calibration_options(c->options, c->calibration);
+  c->options.number("--rod-stiffness", c->fit.rod_stiffness, "4 servos: the pushrods' axial stiffness, for the torque the binding costs", "N/m", {0, 1e12})
+      .count("--max-iterations", c->fit.max_iterations, "Levenberg-Marquardt iterations per variant", 0, 10000)
+      .count("--threads", c->threads, "worker threads (0: all cores)", 0, 64);
+  sub->add_flag("--linear-only", c->fit.linear_only, "fit the linear law only (the stack's arcsine and geometry corrections off)");
+  sub->add_flag("--table", c->table, "print a table for people (deg, mm, N mm) instead of the JSON report");
+  add_out_option(*sub, c->out, "write the best settings in the stack's syntax to FILE ('-': to stdout instead of the report)");
+  registry.push_back({sub, [c] {
+    c->options.parse();
+    const sw::FlightStack stack = parse_stack(c->stack);
+    if (c->table && c->out.to_stdout() && c->out.given()) usage_error("--table and --out -: both would go to stdout");
+    std::string why;
+    if (!sw::stack_supports(stack, model(), &why)) throw Failure(exit_unreachable, why);
+    c->fit.calibration = calibrations(c->calibration);
+    c->fit.threads.threads = unsigned(c->threads);
+    TextOut out(c->out);
+    sw::StackFit f;
+    check(guarded([&] { return sw::fit_stack(model(), stack, c->fit, f); }));
+    const std::string text = settings_file(f);
+    if (out.to_stdout()) return without_final_newline(text);
+    if (out.file) {
+      out.file->write(text);
+      out.file->commit();
+    }
+    return c->table ? stack_fit_table(*c, f, sw::stack_settings_text(f.best)) : stack_fit_json(*c, f, text);
+  }});
+}
+
+// ------------------------------------------------------------ setup
+
+struct SetupCommand {
+  explicit SetupCommand(CLI::App& app) : options(app) {}
+  sw::BenchOptions bench;
+  double command_collective = 0;
+  CalibrationOption calibration;
+  bool table = false;
+  Options options;
+};
+
+std::string setup_json(const SetupCommand& c, const sw::BenchSetup& s) {
+  const int n = s.servo_count;
+  Json w;
+  w.object([&] {
+    w.field("command", "setup").field("mechanism", mechanism_label()).field("servo_count", n);
+    w.field("blades", model().rotor.blades);
+    calibration_json(w, c.calibration);
+    w.object("neutral", [&] {
+      w.numbers("phi_ref", s.phi_ref.phi.head(n)).numbers("pulse", s.phi_ref_pulse.head(n));
+      w.field("collective", s.collective_at_neutral);
+    });
+    w.object("adjust", [&] {
+      w.field("collective", c.bench.collective);
+      w.numbers("pushrod", s.pushrod.head(n)).numbers("pushrod_change", s.pushrod_change.head(n));
+      w.field("link", s.link).field("link_change", s.link_change);
+      if (c.bench.thread_pitch > 0) {
+        w.field("thread_pitch", c.bench.thread_pitch);
+        w.numbers("pushrod_turns", s.pushrod_turns.head(n)).field("link_turns", s.link_turns);
+      }
+    });
+    w.object("pulses", [&] {
+      w.object("command", [&] {
+        w.field("collective", s.command.collective).field("az0", s.command.az0).field("az90", s.command.az90);
+        if (c.bench.harmonic)
+          w.field("cyclic_lat", c.bench.harmonic_command.lateral).field("cyclic_lon", c.bench.harmonic_command.longitudinal);
+      });
+      w.object("adjusted", [&] {
+        w.numbers("phi", s.phi_adjusted.phi.head(n)).numbers("pulse", s.pulse_adjusted.head(n));
+      });
+      w.object("described", [&] {
+        w.field("status", status_id(s.described_status.error));
+        if (s.described_ok) w.numbers("phi", s.phi_described.phi.head(n)).numbers("pulse", s.pulse_described.head(n));
+      });
+    });
+  });
+  return w.take();
+}
+
+std::string setup_table(const SetupCommand& c, const sw::BenchSetup& s) {
+  const int n = s.servo_count;
+  const bool turns = c.bench.thread_pitch > 0;
+  std::string t = "swash setup: " + mechanism_label() + " (" + std::to_string(n) + " servos)\n";
+  t += "servo calibration: " + fixed(c.calibration.calibration.centre_us, 1) + " us at 0, " +
+       fixed(c.calibration.calibration.us_per_rad * kDeg, 3) + " us/deg\n\n";
+  t += "at servo neutral the plate is level at its design height with the servos at phi_ref;\n"
+       "change the rods by the amounts below to make phi_ref 0 (+ lengthen, - shorten)";
+  if (turns) t += ", turns for a " + fixed(c.bench.thread_pitch * 1e3, 3) + " mm thread pitch";
+  t += ":\n\n";
+  auto line = [&](std::vector<std::string> cells) {
+    const int width[] = {14, 16, 16, 16, 12};
+    std::string l;
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      std::string x = cells[k];
+      if (k + 1 < cells.size()) x.resize(std::size_t(width[k]), ' ');
+      l += x;
+    }
+    t += l + "\n";
+  };
+  line({"", "phi_ref (deg)", "trim pulse (us)", "rod change (mm)", turns ? "turns" : ""});
+  for (int i = 0; i < n; ++i)
+    line({"servo " + std::to_string(i + 1), fixed(s.phi_ref[i] / kDeg, 4), fixed(s.phi_ref_pulse[i], 1),
+          fixed(s.pushrod_change[i] * 1e3, 3), turns ? fixed(s.pushrod_turns[i], 2) : ""});
+  line({"pitch links", "", "", fixed(s.link_change * 1e3, 3), turns ? fixed(s.link_turns, 2) : ""});
+  t += "\ncollective at servo neutral: " + fixed(s.collective_at_neutral / kDeg, 4) + " deg now, " +
+       fixed(c.bench.collective / kDeg, 4) + " deg after the changes\n\n";
+  t += "pulses for collective " + fixed(s.command.collective / kDeg, 3) + " deg, az0 " + fixed(s.command.az0 / kDeg, 3) +
+       " deg, az90 " + fixed(s.command.az90 / kDeg, 3) + " deg:\n\n";
+  line({"", "adjusted (us)", "as described (us)"});
+  for (int i = 0; i < n; ++i)
+    line({"servo " + std::to_string(i + 1), fixed(s.pulse_adjusted[i], 1),
+          s.described_ok ? fixed(s.pulse_described[i], 1) : std::string(status_id(s.described_status.error))});
+  return without_final_newline(t);
+}
+
+void add_setup(CLI::App& root, Registry& registry) {
+  CLI::App* sub = root.add_subcommand(
+      "setup",
+      "Bench setup: the servo angles at neutral, the pushrod and pitch-link changes that level the plate and give "
+      "the collective at servo neutral, and each servo's pulse for a command");
+  auto c = std::make_shared<SetupCommand>(*sub);
+  sw::BenchOptions& b = c->bench;
+  c->options.angle("collective", b.collective, "collective theta_0 wanted at servo neutral", Angle::pitch)
+      .angle("command-collective", c->command_collective, "the pulses' command: collective (default: --collective)", Angle::pitch)
+      .angle("az0", b.command.az0, "the pulses' command: pitch of blade 1 at azimuth 0 (with --az90)", Angle::pitch)
+      .angle("az90", b.command.az90, "the pulses' command: pitch of blade 1 at azimuth 90 deg (with --az0)", Angle::pitch)
+      .angle("cyclic-lat", b.harmonic_command.lateral, "the pulses' command, harmonic: coefficient of cos(theta_t)", Angle::pitch)
+      .angle("cyclic-lon", b.harmonic_command.longitudinal, "the pulses' command, harmonic: coefficient of sin(theta_t)", Angle::pitch)
+      .number("--thread-pitch", b.thread_pitch, "thread pitch of the rod ends, for turns", "mm", {0, 100, true}, 1e-3);
+  add_calibration_options(c->options, c->calibration);
+  sub->add_flag("--table", c->table, "print a table for people (deg, mm, turns, us) instead of the JSON report");
+  registry.push_back({sub, [c] {
+    c->options.parse();
+    const bool three = c->options.given("--az0") || c->options.given("--az90");
+    const bool harmonic = c->options.given("--cyclic-lat") || c->options.given("--cyclic-lon");
+    if (three && harmonic)
+      usage_error("give a three-point command (--az0, --az90) or a harmonic one (--cyclic-lat, --cyclic-lon), not both");
+    if (three && !(c->options.given("--az0") && c->options.given("--az90")))
+      usage_error("a three-point command needs both --az0 and --az90");
+    sw::BenchOptions o = c->bench;
+    const double t0 = c->options.given("--command-collective") ? c->command_collective : o.collective;
+    o.harmonic = !three;
+    o.harmonic_command.collective = t0;
+    o.command.collective = t0;
+    o.calibration = calibrations(c->calibration);
+    c->bench = o;
+    sw::BenchSetup s;
+    check(sw::bench_setup(params(), o, s));
+    return c->table ? setup_table(*c, s) : setup_json(*c, s);
+  }});
+}
+
+// ------------------------------------------------------------ correction
+
+struct CorrectionCommand {
+  explicit CorrectionCommand(CLI::App& app) : options(app) {}
+  StackOption stack;
+  sw::CorrectionOptions correction;
+  CalibrationOption calibration;
+  std::string name = "swash_correction";
+  OutOption out;
+  Options options;
+};
+
+bool c_identifier(const std::string& s) {
+  if (s.empty() || s.size() > 40 || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  for (char ch : s)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_')) return false;
+  return true;
+}
+
+std::string correction_json(const CorrectionCommand& c, const sw::CorrectionMap& m, const std::string& header) {
+  const int n = m.servo_count;
+  Json w;
+  w.object([&] {
+    w.field("command", "correction").field("stack", sw::to_string(m.stack)).field("mechanism", mechanism_label());
+    w.field("servo_count", n);
+    calibration_json(w, c.calibration);
+    w.object("envelope", [&] { w.field("collective_max", m.collective_max).field("cyclic_max", m.cyclic_max); });
+    w.field("degree", m.degree).field("terms", m.exponents.size());
+    w.field("bound", m.bound_max + m.float_allowance).field("target", m.target).field("meets_target", m.meets_target);
+    w.numbers("bound_per_output", m.bound.head(n)).numbers("grid_error", m.grid_error.head(n));
+    w.numbers("interpolation", m.interpolation.head(n)).field("float_allowance", m.float_allowance);
+    w.numbers("linear_error", m.linear_error.head(n)).field("affine_residual", m.affine_residual);
+    w.object("proof_grid", [&] {
+      w.field("collective_steps", c.correction.collective_steps).field("cyclic_steps", c.correction.cyclic_steps);
+      w.field("directions", c.correction.directions).field("points", m.grid_points);
+      w.array("steps", [&] { w.value(m.step_collective).value(m.step_cyclic).value(m.step_direction); });
+    });
+    w.object("cost", [&] { w.field("multiplications", m.multiplications).field("additions", m.additions); });
+    w.numbers("servo_of_output", wiring(m.fit.best));
+    w.object("input_map", [&] {
+      w.array("M", [&] {
+        for (int j = 0; j < n; ++j) w.numbers(m.M.row(j));
+      });
+      w.numbers("x0", m.x0.head(n));
+    });
+    w.object("linear_fit", [&] {
+      w.field("variant", m.fit.variant).field("error_max", m.fit.at_best.error_max);
+      w.field("error_rms", m.fit.at_best.error_rms);
+      settings_json(w, m.fit.best);
+    });
+    if (c.out.given()) w.field("out", c.out.path);
+    else w.field("header", header);
+  });
+  return w.take();
+}
+
+void add_correction(CLI::App& root, Registry& registry) {
+  CLI::App* sub = root.add_subcommand(
+      "correction",
+      "A correction map for a flight stack that keeps its linear mixer: per servo output, a polynomial from the "
+      "stack's linear outputs to the exact arm angle, with its proved bound, as a C header");
+  auto c = std::make_shared<CorrectionCommand>(*sub);
+  add_stack_option(*sub, c->stack);
+  sw::CorrectionOptions& o = c->correction;
+  add_stack_grid(c->options, o.fit.grid);
+  add_calibration_options(c->options, c->calibration);
+  c->options.count("--proof-collective-steps", o.collective_steps, "proof grid: collective values, both ends", 2, 1000)
+      .count("--proof-cyclic-steps", o.cyclic_steps, "proof grid: cyclic magnitudes, both ends", 2, 1000)
+      .count("--proof-directions", o.directions, "proof grid: directions", 4, 3600)
+      .number("--target-deg", o.target, "the bound the map must meet (arm angle)", "deg", {0, 90, true}, kDeg)
+      .count("--max-degree", o.max_degree, "highest polynomial degree tried", 1, 12);
+  sub->add_option("--name", c->name, "the C function's name (a C identifier)");
+  add_out_option(*sub, c->out, "write the C header to FILE ('-': to stdout instead of the report)");
+  registry.push_back({sub, [c] {
+    c->options.parse();
+    const sw::FlightStack stack = parse_stack(c->stack);
+    if (!c_identifier(c->name)) usage_error("--name: expected a C identifier, got '" + printable(c->name) + "'");
+    std::string why;
+    if (!sw::stack_supports(stack, model(), &why)) throw Failure(exit_unreachable, why);
+    c->correction.fit.calibration = calibrations(c->calibration);
+    TextOut out(c->out);
+    sw::CorrectionMap m;
+    check(guarded([&] { return sw::fit_correction(model(), stack, c->correction, m); }));
+    if (!m.meets_target) {
+      char b[200];
+      std::snprintf(b, sizeof b, "no polynomial of degree <= %d meets %.4g deg (degree %d: %.4g deg); raise --max-degree or --target-deg",
+                    c->correction.max_degree, c->correction.target / kDeg, m.degree,
+                    (m.bound_max + m.float_allowance) / kDeg);
+      throw Failure(exit_unreachable, b);
+    }
+    const std::string header = sw::correction_header(m, mechanism_label(), c->name);
+    if (out.to_stdout()) return without_final_newline(header);
+    if (out.file) {
+      out.file->write(header);
+      out.file->commit();
+    }
+    return correction_json(*c, m, header);
+  }});
+}
+
+}  // namespace
+
+void register_stack(CLI::App& root, Registry& registry) {
+  add_stack_fit(root, registry);
+  add_setup(root, registry);
+  add_correction(root, registry);
+}
+
+}  // namespace swash
