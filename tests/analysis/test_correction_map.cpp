@@ -1,0 +1,179 @@
+// Correction maps (analysis/correction_map.hpp): the stated bound holds at
+// random points off the proof grid (against the exact mixer), the bound is
+// not vacuous, the input map is the stack's own linear law, the chosen
+// degree is the cheapest that meets the target, and the header's operation
+// count is what its text does. The header compiled with the C compiler is
+// tests/cli/test_correction_header.py.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "support/test_util.hpp"
+#include "swashplate/analysis/correction_map.hpp"
+#include "swashplate/core/mixer.hpp"
+#include "swashplate/io/templates.hpp"
+
+namespace swashplate {
+namespace {
+
+Params named(const char* name) {
+  Params p;
+  EXPECT_TRUE(mechanism_template(name, p)) << name;
+  return p;
+}
+
+// A coarser proof grid than the default, to keep the test short; the bound
+// accounts for the spacing.
+CorrectionOptions options() {
+  CorrectionOptions o;
+  o.fit.grid.collective_steps = 3;
+  o.fit.grid.cyclic_steps = 3;
+  o.fit.grid.directions = 8;
+  o.collective_steps = 17;
+  o.cyclic_steps = 9;
+  o.directions = 48;
+  return o;
+}
+
+// A random point of the envelope's cylinder: uniform inside it, or (when
+// `surface`) on its side or its ends, where a least-squares fit errs most.
+Vec3<double> random_point(test::Sweep& s, double T, double A, bool surface = false) {
+  double a = A * std::sqrt(s.uniform(0, 1)), t0 = s.uniform(-T, T);
+  const double psi = s.uniform(0, 2 * kPi);
+  if (surface) {
+    if (s.uniform(0, 1) < 0.5) a = A;
+    else t0 = s.uniform(0, 1) < 0.5 ? -T : T;
+  }
+  return {t0, a * std::cos(psi), a * std::sin(psi)};
+}
+
+struct Case {
+  const char* mechanism;
+  FlightStack stack;
+};
+
+TEST(CorrectionMap, MeetsItsBoundOffTheGrid) {
+  const Case cases[] = {{"table1", FlightStack::ardupilot},
+                        {"h3-140", FlightStack::px4},
+                        {"h3-120", FlightStack::rotorflight},
+                        {"h4-90", FlightStack::ardupilot}};
+  for (const Case& k : cases) {
+    const Model<double> m(named(k.mechanism));
+    CorrectionMap c;
+    ASSERT_TRUE(fit_correction(m, k.stack, options(), c)) << k.mechanism;
+    const std::string what = std::string(k.mechanism) + " " + to_string(k.stack);
+    ASSERT_TRUE(c.meets_target) << what;
+    EXPECT_LE(c.bound_max + c.float_allowance, 0.05 * kDeg) << what;
+    const int n = c.servo_count;
+    test::Sweep sweep(1234);
+    Vec4<double> worst = Vec4<double>::Zero();
+    double worst_linear = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Vec3<double> q = random_point(sweep, c.collective_max, c.cyclic_max, i % 2 == 1);
+      const PitchCommand<double> cmd{q[0], q[0] + q[1], q[0] + q[2]};
+      ServoAngles<double> exact, linear;
+      ASSERT_TRUE(mix(m, cmd, Closure::exact, exact)) << sweep.note(i);
+      stack_servo_angles(c.fit.best, cmd, linear);
+      double x[4], phi[4];
+      for (int j = 0; j < n; ++j) x[j] = linear[c.fit.best.servo_of_output[std::size_t(j)]];
+      evaluate_correction(c, x, phi);
+      for (int j = 0; j < n; ++j) {
+        const double e = std::abs(phi[j] - exact[c.fit.best.servo_of_output[std::size_t(j)]]);
+        ASSERT_LE(e, c.bound[j]) << what << " output " << j << " " << sweep.note(i);
+        worst[j] = std::fmax(worst[j], e);
+        worst_linear = std::fmax(worst_linear, std::abs(x[j] - exact[c.fit.best.servo_of_output[std::size_t(j)]]));
+      }
+    }
+    // Not vacuous: random points come close to the grid's largest error, and
+    // the map removes most of the linear law's.
+    for (int j = 0; j < n; ++j) EXPECT_GT(worst[j], 0.5 * c.grid_error[j]) << what << " output " << j;
+    EXPECT_LT(worst.head(n).maxCoeff(), 0.1 * worst_linear) << what;
+    EXPECT_LE(worst_linear, c.linear_error.head(n).maxCoeff() * 1.01) << what;
+  }
+}
+
+// x = M cmd + x0 is the stack's own (linear) output, and z = W (x - x0)
+// recovers the normalised command.
+TEST(CorrectionMap, InputMapIsTheStacksLinearLaw) {
+  const Model<double> m(named("h4-45"));
+  CorrectionMap c;
+  ASSERT_TRUE(fit_correction(m, FlightStack::px4, options(), c));
+  EXPECT_LT(c.affine_residual, 1e-12);
+  test::Sweep sweep(99);
+  for (int i = 0; i < 200; ++i) {
+    const Vec3<double> q = random_point(sweep, c.collective_max, c.cyclic_max);
+    ServoAngles<double> phi;
+    stack_servo_angles(c.fit.best, {q[0], q[0] + q[1], q[0] + q[2]}, phi);
+    Vec4<double> x;
+    for (int j = 0; j < 4; ++j) x[j] = phi[c.fit.best.servo_of_output[std::size_t(j)]];
+    EXPECT_LT((x - c.M * q - c.x0).cwiseAbs().maxCoeff(), 1e-12) << sweep.note(i);
+    const Vec3<double> z = c.W * (x - c.x0);
+    EXPECT_NEAR(z[0], q[0] / c.collective_max, 1e-9) << sweep.note(i);
+    EXPECT_NEAR(z[1], q[1] / c.cyclic_max, 1e-9) << sweep.note(i);
+    EXPECT_NEAR(z[2], q[2] / c.cyclic_max, 1e-9) << sweep.note(i);
+  }
+}
+
+// The degree is the smallest that meets the target: one less does not.
+TEST(CorrectionMap, CheapestDegreeThatMeetsTheTarget) {
+  const Model<double> m;
+  CorrectionOptions o = options();
+  CorrectionMap c, lower;
+  ASSERT_TRUE(fit_correction(m, FlightStack::ardupilot, o, c));
+  ASSERT_TRUE(c.meets_target);
+  ASSERT_GT(c.degree, 1);
+  o.max_degree = c.degree - 1;
+  ASSERT_TRUE(fit_correction(m, FlightStack::ardupilot, o, lower));
+  EXPECT_FALSE(lower.meets_target);
+  EXPECT_EQ(lower.degree, c.degree - 1);
+  EXPECT_GT(lower.bound_max, c.bound_max);
+  EXPECT_EQ(c.bound_max, c.bound.head(3).maxCoeff());
+  for (int j = 0; j < 3; ++j) EXPECT_DOUBLE_EQ(c.bound[j], c.grid_error[j] + c.interpolation[j]);
+  // The monomials: every (a, b, c) with a + b + c <= degree once.
+  const std::size_t d = std::size_t(c.degree);
+  EXPECT_EQ(c.exponents.size(), (d + 1) * (d + 2) * (d + 3) / 6);
+}
+
+// The header's operation count is its text's: '*' and '+'/'-' between terms.
+TEST(CorrectionMap, HeaderOperationCount) {
+  const Model<double> m;
+  CorrectionMap c;
+  ASSERT_TRUE(fit_correction(m, FlightStack::rotorflight, options(), c));
+  const std::string h = correction_header(c, "Table 1");
+  const std::size_t b = h.find("static inline void swash_correction(");
+  const std::size_t e = h.find("\n}\n", b);
+  ASSERT_NE(b, std::string::npos);
+  const std::string body = h.substr(b, e - b);
+  int mul = 0, add = 0;
+  for (std::size_t i = 1; i + 1 < body.size(); ++i) {
+    if (body[i] == '*' && body[i - 1] == ' ' && body[i + 1] == ' ') ++mul;
+    // Binary + and -: " + " and " - " (a constant's own sign is not an operation).
+    if ((body[i] == '+' || body[i] == '-') && body[i - 1] == ' ' && body[i + 1] == ' ') ++add;
+  }
+  EXPECT_EQ(mul, c.multiplications);
+  EXPECT_EQ(add, c.additions);
+  EXPECT_NE(h.find("#define SWASH_CORRECTION_OUTPUTS 3"), std::string::npos);
+  EXPECT_NE(h.find("set swash_type = "), std::string::npos);  // the linear settings in the comment
+}
+
+TEST(CorrectionMap, BadOptionsAreRefused) {
+  const Model<double> m;
+  CorrectionMap c;
+  CorrectionOptions o = options();
+  o.directions = 3;
+  EXPECT_THROW(fit_correction(m, FlightStack::px4, o, c), std::invalid_argument);
+  o = options();
+  o.target = 0;
+  EXPECT_THROW(fit_correction(m, FlightStack::px4, o, c), std::invalid_argument);
+  o = options();
+  o.max_degree = 13;
+  EXPECT_THROW(fit_correction(m, FlightStack::px4, o, c), std::invalid_argument);
+  // An envelope beyond the workspace: the mixer's failure.
+  o = options();
+  o.fit.grid.cyclic_max = 40 * kDeg;
+  EXPECT_FALSE(fit_correction(m, FlightStack::px4, o, c).ok());
+}
+
+}  // namespace
+}  // namespace swashplate

@@ -1,0 +1,336 @@
+// The stack fit (analysis/stack_fit.hpp): the interpretation of a stack's
+// inputs against hand-worked values, the wiring, the evaluation against an
+// independent route through the mechanism (direct kinematics from the design
+// pose, the binding torque from GENERAL.md's geometry in {0}), the fitted
+// settings never worse than the defaults on every template, the cyclic
+// limits inside the workspace, and the settings' text round trip.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <string>
+
+#include "support/test_util.hpp"
+#include "swashplate/analysis/command_grid.hpp"
+#include "swashplate/analysis/stack_fit.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/geometry.hpp"
+#include "swashplate/core/limiter.hpp"
+#include "swashplate/core/mixer.hpp"
+#include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/io/templates.hpp"
+
+namespace swashplate {
+namespace {
+
+namespace ap = stacks::ardupilot;
+namespace px = stacks::px4;
+namespace rf = stacks::rotorflight;
+
+Params named(const char* name) {
+  Params p;
+  EXPECT_TRUE(mechanism_template(name, p)) << name;
+  return p;
+}
+
+// A small grid: the tests fit 13 stack-mechanism pairs.
+StackFitOptions small_options() {
+  StackFitOptions o;
+  o.grid.collective_steps = 3;
+  o.grid.cyclic_steps = 3;
+  o.grid.directions = 8;
+  o.max_iterations = 40;
+  return o;
+}
+
+// ---------------------------------------------------------------- interpretation
+
+// (pitch, roll) = R^T c / k; ArduPilot's collective c = (theta_0 - ANG_MIN) /
+// (ANG_MAX - ANG_MIN); PX4's thrust over [lo, hi]; Rotorflight 12 deg per 1.0
+// with SP nose-down.
+TEST(StackFitInterpretation, HandWorkedInputs) {
+  const double a = 30 * kDeg;
+  StackSetup s;
+  s.cyclic_axes << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  s.cyclic_gain = 0.5;
+  // theta_0 = 5 deg, c = (0.1, 0) rad: R^T c = 0.1 (cos 30, -sin 30).
+  const PitchCommand<double> cmd{5 * kDeg, 5 * kDeg + 0.1, 5 * kDeg};
+
+  s.stack = FlightStack::ardupilot;
+  s.ardupilot.collective_min_deg = -10;
+  s.ardupilot.collective_max_deg = 10;
+  StackInputs in = stack_inputs(s, cmd);
+  EXPECT_NEAR(in.pitch, 0.1 * std::cos(a) / 0.5, 1e-15);
+  EXPECT_NEAR(in.roll, -0.1 * std::sin(a) / 0.5, 1e-15);
+  EXPECT_NEAR(in.collective, 0.75, 1e-15);  // (5 + 10) / 20
+
+  s.stack = FlightStack::px4;
+  s.collective_low = -12 * kDeg;
+  s.collective_high = 8 * kDeg;
+  in = stack_inputs(s, cmd);
+  EXPECT_NEAR(in.pitch, 0.1 * std::cos(a) / 0.5, 1e-15);
+  EXPECT_NEAR(in.collective, 17.0 / 20.0, 1e-15);
+
+  s.stack = FlightStack::rotorflight;
+  in = stack_inputs(s, cmd);
+  const double unit = 12 * kDeg;
+  EXPECT_NEAR(in.pitch, -0.1 * std::cos(a) / unit, 1e-15);  // nose-down positive
+  EXPECT_NEAR(in.roll, -0.1 * std::sin(a) / unit, 1e-15);
+  EXPECT_NEAR(in.collective, 5.0 / 12.0, 1e-15);
+}
+
+// Output j's angle goes to servo servo_of_output[j], through output j's calibration.
+TEST(StackFitInterpretation, WiringAndCalibrationPerOutput) {
+  StackSetup s;
+  s.stack = FlightStack::px4;
+  s.servo_count = 3;
+  s.px4.trim = {0.1, -0.2, 0.3, 0.0};  // u_j = 0.2 + trim_j at the centre of the curve
+  s.px4.pitch_curve = {0.2, 0.2, 0.2, 0.2, 0.2};
+  s.servo_of_output = {2, 0, 1, 3};
+  s.calibration[1].reversed = true;
+  s.calibration[2].us_per_rad = 1000;
+  ServoAngles<double> phi;
+  bool limited = true;
+  stack_servo_angles(s, PitchCommand<double>{}, phi, &limited);
+  EXPECT_FALSE(limited);
+  const double k = 572.9577951308232;
+  // pulse_j = 1500 + 500 u_j.
+  EXPECT_NEAR(phi[2], 500 * 0.3 / k, 1e-12);      // output 0 -> servo 3
+  EXPECT_NEAR(phi[0], -500 * 0.0 / k, 1e-12);     // output 1 -> servo 1, reversed, u = 0
+  EXPECT_NEAR(phi[1], 500 * 0.5 / 1000.0, 1e-12); // output 2 -> servo 2, 1000 us/rad
+}
+
+// The head's phase: Table 1's horn sits 90 deg ahead of its blade, so a
+// nose-up plate gives blade 1 its peak at azimuth 0 (R = I); the templates'
+// horns 11.5-14 mm out along the grip turn it by about 30 deg.
+TEST(StackFitInterpretation, CyclicAxesAreTheHeadsPhase) {
+  StackFit f;
+  StackFitOptions o = small_options();
+  o.max_iterations = 0;
+  ASSERT_TRUE(fit_stack(Model<double>(Params{}), FlightStack::ardupilot, o, f));
+  EXPECT_NEAR((f.defaults.cyclic_axes - Eigen::Matrix2d::Identity()).norm(), 0, 1e-6);
+  ASSERT_TRUE(fit_stack(Model<double>(named("h3-120")), FlightStack::ardupilot, o, f));
+  const Eigen::Matrix2d& R = f.defaults.cyclic_axes;
+  EXPECT_NEAR(R.determinant(), 1, 1e-12);
+  // The horn at (20.5, 0, 11.5) mm leads the blade by atan2(20.5, 11.5) = 60.7 deg, not 90.
+  const double turn = std::atan2(R(1, 0), R(0, 0)) / kDeg;
+  EXPECT_GT(turn, 25);
+  EXPECT_LT(turn, 35);
+}
+
+// ---------------------------------------------------------------- the evaluation
+
+struct Independent {
+  double error_max = 0, error_rms = 0, binding_max = 0, torque_max = 0;
+};
+
+// Each grid row again: the stack's angles, the working mode by continuation
+// from the design pose, the delivered command; the 4-servo binding and its
+// torque from the description in {0} (GENERAL.md), not the model's loops.
+Independent recompute(const Params& p, const StackFit& f, const StackSetup& s, double stiffness) {
+  const Model<double> m(p);
+  Independent r;
+  double sum = 0;
+  long n = 0;
+  for (const PitchCommand<double>& cmd : f.commands) {
+    ServoAngles<double> phi;
+    stack_servo_angles(s, cmd, phi);
+    PlatePose<double> x;
+    EXPECT_TRUE(direct_kinematics(m, phi, x));
+    BladePitch<double> b0, b90;
+    double level = 0;
+    EXPECT_TRUE(blade_pitch(m, x, 0.0, Closure::exact, b0));
+    EXPECT_TRUE(blade_pitch(m, x, kPi / 2, Closure::exact, b90));
+    EXPECT_TRUE(level_pitch(m, x.h, level));
+    const double e[3] = {level - cmd.collective, b0[0] - cmd.az0, b90[0] - cmd.az90};
+    for (double v : e) {
+      r.error_max = std::fmax(r.error_max, std::abs(v));
+      sum += v * v;
+      ++n;
+    }
+    if (p.servo_count != 4) continue;
+    const double g = p.plate.guide_azimuth;
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(g, Vec3<double>::UnitY()) * Eigen::AngleAxisd(x.alpha, Vec3<double>::UnitZ()) *
+                               Eigen::AngleAxisd(x.beta, Vec3<double>::UnitX()) * Eigen::AngleAxisd(-g, Vec3<double>::UnitY()))
+                                  .toRotationMatrix();
+    for (int i = 0; i < 4; ++i) {
+      const ServoDescription<double>& d = p.servo[i];
+      const Vec3<double> B = Vec3<double>(0, p.plate.height + x.h, 0) + R * d.ball;
+      const Vec3<double> arm = Eigen::AngleAxisd(phi[i], d.axis) * d.arm;
+      const Vec3<double> C = d.pivot + arm;
+      const double delta = (B - C).norm() - d.rod;
+      const Vec3<double> dC = d.axis.cross(arm);
+      r.binding_max = std::fmax(r.binding_max, std::abs(delta));
+      r.torque_max = std::fmax(r.torque_max, std::abs(stiffness * delta * (B - C).normalized().dot(dC)));
+    }
+  }
+  r.error_rms = std::sqrt(sum / double(n));
+  return r;
+}
+
+TEST(StackFitEvaluation, AgreesWithAnIndependentRouteThroughTheMechanism) {
+  for (const char* name : {"h3-140", "h4-90"}) {
+    const Params p = named(name);
+    StackFitOptions o = small_options();
+    o.rod_stiffness = 5e6;
+    StackFit f;
+    ASSERT_TRUE(fit_stack(Model<double>(p), FlightStack::ardupilot, o, f));
+    for (const auto& [setup, eval] : {std::pair{&f.defaults, &f.at_defaults}, std::pair{&f.best, &f.at_best}}) {
+      const Independent r = recompute(p, f, *setup, o.rod_stiffness);
+      EXPECT_EQ(eval->rows, long(f.commands.size()));
+      EXPECT_EQ(eval->failed, 0);
+      EXPECT_NEAR(eval->error_max, r.error_max, 1e-11) << name;
+      EXPECT_NEAR(eval->error_rms, r.error_rms, 1e-11) << name;
+      if (p.servo_count == 4) {
+        EXPECT_GT(r.binding_max, 1e-6) << name << ": a linear law binds a 4-servo plate";
+        EXPECT_NEAR(eval->binding_max, r.binding_max, 1e-13) << name;
+        EXPECT_NEAR(eval->binding_torque_max, r.torque_max, 1e-9 * r.torque_max) << name;
+      }
+    }
+  }
+}
+
+// The swash drop is the heave the stack's cyclic causes: for a law whose
+// cyclic is a rigid tilt about the centre (PX4's equal arms, no arcsine) on a
+// plate whose balls lie on one circle it is second order in the cyclic, and
+// ArduPilot's H3_140 convention on a real 140 deg plate heaves at first order.
+TEST(StackFitEvaluation, SwashDrop) {
+  StackFitOptions o = small_options();
+  o.max_iterations = 0;
+  StackFit f;
+  ASSERT_TRUE(fit_stack(Model<double>(named("h3-140")), FlightStack::ardupilot, o, f));
+  EXPECT_EQ(f.defaults.ardupilot.swash_type, ap::SwashType::h3_140);
+  EXPECT_GT(f.at_defaults.drop_max, 2e-4);  // ~0.5 mm at 10 deg of cyclic
+  EXPECT_LT(f.at_defaults.drop_min, -2e-4);
+  EXPECT_NEAR(f.at_defaults.drop_cyclic, o.grid.cyclic_max, 1e-15);
+  EXPECT_EQ(f.at_defaults.drop_samples, o.grid.directions);
+  ASSERT_TRUE(fit_stack(Model<double>(named("h3-140")), FlightStack::px4, o, f));
+  EXPECT_LT(std::fmax(-f.at_defaults.drop_min, f.at_defaults.drop_max), 1e-4);
+}
+
+// ---------------------------------------------------------------- the fit
+
+// Never worse than the defaults, and much better, on every template the
+// stack can drive; the cyclic limits are inside the workspace.
+TEST(StackFitSettings, NeverWorseThanTheDefaults) {
+  for (const char* name : {"table1", "h3-120", "h3-140", "h4-90", "h4-45"}) {
+    const Params p = named(name);
+    const Model<double> m(p);
+    for (FlightStack s : {FlightStack::ardupilot, FlightStack::px4, FlightStack::rotorflight}) {
+      if (!stack_supports(s, m)) {
+        EXPECT_EQ(s, FlightStack::rotorflight);
+        EXPECT_EQ(p.servo_count, 4);
+        continue;
+      }
+      const StackFitOptions o = small_options();
+      StackFit f;
+      ASSERT_TRUE(fit_stack(m, s, o, f)) << name << " " << to_string(s);
+      const std::string what = std::string(name) + " " + to_string(s) + " (" + f.variant + ")";
+      EXPECT_EQ(f.unreachable, 0) << what;
+      EXPECT_LE(f.at_best.error_rms, f.at_defaults.error_rms) << what;
+      EXPECT_LE(f.at_best.error_max, f.at_defaults.error_max) << what;
+      EXPECT_LE(f.at_best.objective, f.at_defaults.objective) << what;
+      EXPECT_LT(f.at_best.error_rms, 0.25 * f.at_defaults.error_rms) << what;
+      EXPECT_LT(f.at_best.error_max, 1.5 * kDeg) << what;
+      EXPECT_EQ(f.at_best.failed, 0) << what;
+      EXPECT_EQ(f.at_best.limited, 0) << what;
+      if (p.servo_count == 4) {
+        EXPECT_LT(f.at_best.binding_max, f.at_defaults.binding_max) << what;
+      }
+      // The cyclic limit: inside the workspace circle, within one setting step of it.
+      if (s == FlightStack::ardupilot) {
+        EXPECT_LE(f.at_best.cyclic_limit, f.workspace_cyclic) << what;
+        EXPECT_GT(f.at_best.cyclic_limit, f.workspace_cyclic - f.best.cyclic_gain / 4500) << what;
+      } else if (s == FlightStack::rotorflight) {
+        EXPECT_LE(f.at_best.cyclic_limit, f.workspace_cyclic * (1 + 1e-9)) << what;
+        EXPECT_GT(f.at_best.cyclic_limit, f.workspace_cyclic - 12 * kDeg / 1000 * 1.001) << what;
+      }
+    }
+  }
+}
+
+// The workspace circle is reachable at every grid collective and direction,
+// and just beyond it some command is not.
+TEST(StackFitSettings, WorkspaceCircleIsTheReachableOne) {
+  const Model<double> m(named("h3-120"));
+  StackFitOptions o = small_options();
+  o.max_iterations = 0;
+  StackFit f;
+  ASSERT_TRUE(fit_stack(m, FlightStack::ardupilot, o, f));
+  bool beyond_infeasible = false;
+  for (int i = 0; i < o.grid.collective_steps; ++i) {
+    const double t0 = grid_value(-o.grid.collective_max, o.grid.collective_max, o.grid.collective_steps, i);
+    for (int k = 0; k < 72; ++k) {
+      const double psi = grid_direction(72, k);
+      EXPECT_TRUE(command_feasible(m, cyclic_command(t0, f.workspace_cyclic, psi), Closure::exact));
+      if (!command_feasible(m, cyclic_command(t0, f.workspace_cyclic + 1e-5, psi), Closure::exact))
+        beyond_infeasible = true;
+    }
+  }
+  EXPECT_TRUE(beyond_infeasible);
+}
+
+TEST(StackFitSettings, RotorflightCannotDriveFourServos) {
+  const Model<double> m(named("h4-90"));
+  std::string why;
+  EXPECT_FALSE(stack_supports(FlightStack::rotorflight, m, &why));
+  EXPECT_NE(why.find("4 servos"), std::string::npos);
+  StackFit f;
+  EXPECT_THROW(fit_stack(m, FlightStack::rotorflight, small_options(), f), std::invalid_argument);
+}
+
+TEST(StackFitSettings, BadOptionsAreRefused) {
+  const Model<double> m;
+  StackFit f;
+  StackFitOptions o = small_options();
+  o.grid.directions = 0;
+  EXPECT_THROW(fit_stack(m, FlightStack::px4, o, f), std::invalid_argument);
+  o = small_options();
+  o.calibration[1].us_per_rad = 0;
+  EXPECT_THROW(fit_stack(m, FlightStack::px4, o, f), std::invalid_argument);
+  o = small_options();
+  o.rod_stiffness = -1;
+  EXPECT_THROW(fit_stack(m, FlightStack::px4, o, f), std::invalid_argument);
+  o = small_options();
+  o.grid.cyclic_max = std::nan("");
+  EXPECT_THROW(fit_stack(m, FlightStack::px4, o, f), std::invalid_argument);
+}
+
+// The fitted settings printed in the stack's syntax parse back to the same values.
+TEST(StackFitSettings, PrintedSettingsParseBack) {
+  for (FlightStack s : {FlightStack::ardupilot, FlightStack::px4, FlightStack::rotorflight}) {
+    StackFit f;
+    ASSERT_TRUE(fit_stack(Model<double>(named("h3-140")), s, small_options(), f));
+    const std::string text = stack_settings_text(f.best);
+    const stacks::Settings original = stack_settings(f.best);
+    stacks::Settings parsed;
+    switch (s) {
+      case FlightStack::ardupilot: {
+        parsed = ap::parse_param_file(text);
+        EXPECT_EQ(ap::from_settings(parsed), f.best.ardupilot);
+        break;
+      }
+      case FlightStack::px4: {
+        parsed = px::parse_param_set(text);
+        px::Params back = px::from_settings(parsed);
+        back.output = f.best.px4.output;  // the PWM outputs are not CA_ parameters
+        EXPECT_EQ(back, f.best.px4);
+        break;
+      }
+      case FlightStack::rotorflight: {
+        parsed = rf::parse_cli(text);
+        EXPECT_EQ(rf::from_settings(parsed), f.best.rotorflight);
+        break;
+      }
+    }
+    ASSERT_EQ(parsed.size(), original.size()) << to_string(s);
+    for (std::size_t i = 0; i < parsed.size(); ++i) {
+      EXPECT_EQ(parsed[i].name, original[i].name);
+      EXPECT_EQ(parsed[i].value, original[i].value) << parsed[i].name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace swashplate
