@@ -49,3 +49,18 @@ if(TARGET swash)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
   set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
 endif()
+
+if(TARGET swash)
+  # stack-fit, setup and correction: reports, the stacks' syntax parsed back,
+  # --out, --table, bad input (docs/flight_stacks.md, docs/cli.md).
+  add_test(NAME cli.stack
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_stack_cli.py $<TARGET_FILE:swash>)
+  set_tests_properties(cli.stack PROPERTIES LABELS cli TIMEOUT 300)
+
+  # The C header of `swash correction` compiled with the C compiler and
+  # checked against `swash ik` at random points off the proof grid.
+  add_test(NAME cli.correction_header
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_correction_header.py $<TARGET_FILE:swash>
+                   ${CMAKE_C_COMPILER})
+  set_tests_properties(cli.correction_header PROPERTIES LABELS cli TIMEOUT 300)
+endif()

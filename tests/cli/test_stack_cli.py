@@ -1,0 +1,254 @@
+#!/usr/bin/python3
+"""Black-box tests of swash stack-fit, setup and correction (docs/cli.md,
+docs/flight_stacks.md).
+
+Usage: test_stack_cli.py PATH/TO/swash
+
+Checks: the JSON reports (keys, SI units, best never worse than the
+defaults), the settings in each stack's syntax (the report's `settings_text`,
+--out FILE with its comment lines, --out -) parse back to the reported
+values, --table, setup's turns and pulses against its own lengths and
+calibration and against `swash ik` on the described mechanism, the C header
+of correction (--out, --name), and bad input: exit 2 (usage) or 3 (the
+stack or the mechanism cannot), nothing on stdout, one stderr line.
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SWASH = None
+DEG = math.pi / 180
+# A small grid: every stack-fit below takes well under a second.
+SMALL = ["--collective-steps", "3", "--cyclic-steps", "3", "--directions", "8"]
+
+
+def run(*args, timeout=300):
+    p = subprocess.run([SWASH, *args], capture_output=True, text=True, timeout=timeout)
+    return p.returncode, p.stdout, p.stderr
+
+
+def ok(*args):
+    code, out, err = run(*args)
+    if code != 0:
+        raise AssertionError("swash %s: exit %d: %s" % (" ".join(args), code, err.strip()))
+    return out
+
+
+def parse_settings(stack, text):
+    """{name: value} of a settings text in the stack's syntax (comments skipped)."""
+    values = {}
+    for line in text.split("\n"):
+        line = line.split("#", 1)[0].strip()
+        if not line:
+            continue
+        if stack == "ardupilot":
+            name, value = line.split(",")
+            values[name] = float(value)
+        elif stack == "px4":
+            words = line.split()
+            assert words[:2] == ["param", "set"], line
+            values[words[2]] = float(words[3])
+        else:
+            words = line.split()
+            if words[0] == "set":
+                assert words[2] == "=", line
+                values[words[1]] = words[3]
+            elif words[:2] == ["mixer", "input"]:
+                for field, v in zip(("min", "max", "rate"), words[3:]):
+                    values["mixer.%s.%s" % (words[2], field)] = float(v)
+            elif words[0] == "servo":
+                for field, v in zip(("mid", "min", "max", "rneg", "rpos", "rate", "speed", "flags"), words[2:]):
+                    values["servo.%s.%s" % (words[1], field)] = float(v)
+            else:
+                raise AssertionError("not a Rotorflight line: %r" % line)
+    return values
+
+
+RF_TYPES = ["NONE", "PASSTHROUGH", "CP120", "CP135", "CP140", "FP90L", "FP90V"]
+
+
+def same_settings(test, stack, text, settings):
+    parsed = parse_settings(stack, text)
+    test.assertEqual(len(parsed), len(settings))
+    for s in settings:
+        v = parsed[s["name"]]
+        if s["name"] == "swash_type":
+            v = float(RF_TYPES.index(v.upper()))
+        elif isinstance(v, str):
+            v = float(v)
+        test.assertEqual(v, s["value"], s["name"])
+
+
+def refused(test, code, out, err, want, mentions=()):
+    test.assertEqual(code, want, err)
+    test.assertEqual(out, "")
+    test.assertTrue(err.endswith("\n") and err.count("\n") == 1, repr(err))
+    for m in mentions:
+        test.assertIn(m, err)
+
+
+class StackFit(unittest.TestCase):
+    def test_report_of_each_stack(self):
+        for template, stack in [("h3-140", "ardupilot"), ("h3-120", "px4"), ("table1", "rotorflight")]:
+            r = json.loads(ok("stack-fit", "--template", template, "--stack", stack, *SMALL))
+            self.assertEqual(list(r)[:5], ["command", "stack", "mechanism", "servo_count", "blades"])
+            self.assertEqual(r["command"], "stack-fit")
+            self.assertEqual(r["stack"], stack)
+            self.assertEqual(r["mechanism"], "template " + template)
+            g = r["grid"]
+            self.assertAlmostEqual(g["collective_max"], 12 * DEG, places=15)
+            self.assertEqual(g["rows"], 3 * (1 + 2 * 8))
+            d, b = r["defaults"], r["best"]
+            for e in (d, b):
+                for key in ("rows", "failed", "error_max", "error_rms", "worst_command", "collective_from_cyclic",
+                            "swash_drop", "cyclic_limit", "servo_of_output", "settings"):
+                    self.assertIn(key, e)
+                self.assertNotIn("binding_max", e)  # 3 servos
+            self.assertLessEqual(b["error_rms"], d["error_rms"])
+            self.assertLessEqual(b["error_max"], d["error_max"])
+            self.assertLess(b["error_max"], 2 * DEG)  # radians, not degrees
+            self.assertLess(abs(b["swash_drop"]["max"]), 1e-3)  # metres
+            same_settings(self, stack, r["settings_text"], b["settings"])
+
+    def test_four_servos_binding_and_torque(self):
+        r = json.loads(ok("stack-fit", "--template", "h4-90", "--stack", "ardupilot", "--rod-stiffness", "5e6", *SMALL))
+        self.assertEqual(r["rod_stiffness"], 5e6)
+        for e in (r["defaults"], r["best"]):
+            self.assertGreater(e["binding_max"], 0)
+            self.assertLess(e["binding_max"], 1e-3)
+            self.assertGreater(e["binding_torque_max"], 0)
+        self.assertLess(r["best"]["binding_max"], r["defaults"]["binding_max"])
+        r = json.loads(ok("stack-fit", "--template", "h4-90", "--stack", "px4", *SMALL))
+        self.assertIn("binding_max", r["best"])
+        self.assertNotIn("binding_torque_max", r["best"])
+
+    def test_out_file_and_stdout(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "heli.param")
+            r = json.loads(ok("stack-fit", "--template", "h3-140", "--stack", "ardupilot", *SMALL, "--out", path))
+            self.assertEqual(r["out"], path)
+            self.assertNotIn("settings_text", r)
+            with open(path) as f:
+                text = f.read()
+            self.assertTrue(text.startswith("# swash stack-fit: best ardupilot settings for template h3-140"))
+            same_settings(self, "ardupilot", text, r["best"]["settings"])
+            self.assertEqual(os.listdir(d), ["heli.param"])  # no temporary left
+        text = ok("stack-fit", "--template", "h3-140", "--stack", "px4", *SMALL, "--out", "-")
+        self.assertTrue(text.startswith("# swash stack-fit"))
+        self.assertIn("param set CA_SP0_ANG0 ", text)
+
+    def test_table(self):
+        t = ok("stack-fit", "--template", "h4-90", "--stack", "ardupilot", *SMALL, "--table", "--rod-stiffness", "1e6")
+        for label in ("worst pitch error (deg)", "RMS pitch error (deg)", "binding (mm)", "binding servo torque (N mm)",
+                      "H_SW_TYPE,4"):
+            self.assertIn(label, t)
+
+    def test_refusals(self):
+        refused(self, *run("stack-fit", *SMALL), 2, ["--stack"])
+        refused(self, *run("stack-fit", "--stack", "betaflight"), 2, ["betaflight"])
+        refused(self, *run("stack-fit", "--template", "h4-90", "--stack", "rotorflight"), 3, ["4 servos"])
+        refused(self, *run("stack-fit", "--stack", "px4", "--us-per-rad", "0"), 2, ["--us-per-rad"])
+        refused(self, *run("stack-fit", "--stack", "px4", "--collective-steps", "0"), 2, ["--collective-steps"])
+        refused(self, *run("stack-fit", "--stack", "px4", "--rod-stiffness", "-1"), 2, ["--rod-stiffness"])
+        refused(self, *run("stack-fit", "--stack", "px4", "--cyclic-max-deg", "nan"), 2, ["--cyclic-max-deg"])
+        with tempfile.TemporaryDirectory() as d:
+            refused(self, *run("stack-fit", "--stack", "px4", "--out", d), 2, ["--out"])
+        # A grid beyond the workspace: its rows are left out and counted, not an error.
+        r = json.loads(ok("stack-fit", "--stack", "px4", "--collective-steps", "3", "--cyclic-steps", "2",
+                          "--directions", "4", "--cyclic-max-deg", "40"))
+        self.assertGreater(r["grid"]["unreachable"], 0)
+
+
+class Setup(unittest.TestCase):
+    def test_report(self):
+        r = json.loads(ok("setup", "--template", "h3-120", "--collective-deg", "4", "--az0-deg", "9", "--az90-deg", "2",
+                          "--thread-pitch", "0.5", "--us-per-rad", "600", "--center-us", "1520"))
+        self.assertEqual(r["command"], "setup")
+        n = r["servo_count"]
+        a = r["adjust"]
+        self.assertAlmostEqual(a["collective"], 4 * DEG, places=15)
+        self.assertAlmostEqual(a["thread_pitch"], 0.5e-3, places=18)
+        for i in range(n):
+            self.assertAlmostEqual(a["pushrod_turns"][i], a["pushrod_change"][i] / 0.5e-3, places=9)
+        self.assertAlmostEqual(a["link_turns"], a["link_change"] / 0.5e-3, places=9)
+        self.assertLess(abs(a["link_change"]), 5e-3)  # metres
+        p = r["pulses"]
+        self.assertAlmostEqual(p["command"]["collective"], 4 * DEG, places=15)
+        self.assertAlmostEqual(p["command"]["az0"], 9 * DEG, places=15)
+        for which in ("adjusted", "described"):
+            for phi, us in zip(p[which]["phi"], p[which]["pulse"]):
+                self.assertAlmostEqual(us, 1520 + 600 * phi, places=9)
+        # The described mechanism's angles are the mixer's (swash ik).
+        ik = json.loads(ok("ik", "--template", "h3-120", "--collective-deg", "4", "--az0-deg", "9", "--az90-deg", "2"))
+        for x, y in zip(ik["phi"], p["described"]["phi"]):
+            self.assertAlmostEqual(x, y, places=13)
+        for phi, us in zip(r["neutral"]["phi_ref"], r["neutral"]["pulse"]):
+            self.assertAlmostEqual(us, 1520 + 600 * phi, places=9)
+
+    def test_harmonic_command_and_table(self):
+        r = json.loads(ok("setup", "--command-collective-deg", "6", "--cyclic-lat-deg", "3", "--cyclic-lon-deg", "-2"))
+        self.assertAlmostEqual(r["pulses"]["command"]["cyclic_lat"], 3 * DEG, places=15)
+        self.assertAlmostEqual(r["adjust"]["collective"], 0.0, places=15)
+        ik = json.loads(ok("ik", "--collective-deg", "6", "--cyclic-lat-deg", "3", "--cyclic-lon-deg", "-2"))
+        for x, y in zip(ik["phi"], r["pulses"]["adjusted"]["phi"]):
+            self.assertAlmostEqual(x, y, places=13)  # Table 1 needs no change: adjusted = described
+        t = ok("setup", "--template", "h4-90", "--collective-deg", "3", "--thread-pitch", "0.7", "--table")
+        for label in ("phi_ref (deg)", "rod change (mm)", "turns", "pitch links", "adjusted (us)", "servo 4"):
+            self.assertIn(label, t)
+
+    def test_refusals(self):
+        refused(self, *run("setup", "--az0-deg", "3", "--cyclic-lat-deg", "1"), 2, ["not both"])
+        refused(self, *run("setup", "--az0-deg", "3"), 2, ["--az90"])
+        refused(self, *run("setup", "--thread-pitch", "0"), 2, ["--thread-pitch"])
+        refused(self, *run("setup", "--us-per-rad", "-5"), 2, ["--us-per-rad"])
+        refused(self, *run("setup", "--collective", "7"), 2, ["--collective"])
+        refused(self, *run("setup", "--command-collective-deg", "3", "--az0-deg", "60", "--az90-deg", "0"), 3)
+
+
+class Correction(unittest.TestCase):
+    def test_report_and_header(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "corr.h")
+            r = json.loads(ok("correction", "--stack", "px4", "--name", "heli_corr", "--out", path))
+            self.assertEqual(r["out"], path)
+            self.assertTrue(r["meets_target"])
+            self.assertLessEqual(r["bound"], r["target"])
+            self.assertAlmostEqual(r["target"], 0.05 * DEG, places=15)
+            self.assertEqual(r["terms"], (r["degree"] + 1) * (r["degree"] + 2) * (r["degree"] + 3) // 6)
+            with open(path) as f:
+                h = f.read()
+            self.assertIn("static inline void heli_corr(const float x[3], float phi[3])", h)
+            self.assertIn("#define HELI_CORR_BOUND_RAD", h)
+            self.assertIn("param set CA_MAX_SVO_THROW 0", h)
+        r = json.loads(ok("correction", "--stack", "ardupilot", "--proof-collective-steps", "9",
+                          "--proof-cyclic-steps", "5", "--proof-directions", "24"))
+        self.assertIn("SWASH_CORRECTION_H", r["header"])
+        self.assertEqual(r["proof_grid"]["points"], 9 * 5 * 24)
+        text = ok("correction", "--stack", "ardupilot", "--proof-collective-steps", "9", "--proof-cyclic-steps", "5",
+                  "--proof-directions", "24", "--out", "-")
+        self.assertTrue(text.startswith("/* Correction map"))
+
+    def test_refusals(self):
+        refused(self, *run("correction", "--stack", "px4", "--name", "2bad"), 2, ["--name"])
+        refused(self, *run("correction", "--stack", "px4", "--max-degree", "1"), 3, ["--max-degree"])
+        refused(self, *run("correction", "--stack", "px4", "--proof-directions", "2"), 2, ["--proof-directions"])
+        refused(self, *run("correction", "--template", "h4-45", "--stack", "rotorflight"), 3, ["4 servos"])
+        refused(self, *run("correction", "--stack", "px4", "--cyclic-max-deg", "45"), 3)
+
+
+def main():
+    global SWASH
+    if len(sys.argv) < 2:
+        sys.stderr.write("usage: test_stack_cli.py PATH/TO/swash\n")
+        return 2
+    SWASH = os.path.abspath(sys.argv.pop(1))
+    return 0 if unittest.main(exit=False, verbosity=1).result.wasSuccessful() else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
