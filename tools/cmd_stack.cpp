@@ -270,7 +270,7 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
       .count("--threads", c->threads, "worker threads (0: all cores)", 0, 64);
   sub->add_flag("--linear-only", c->fit.linear_only, "fit the linear law only (the stack's arcsine and geometry corrections off)");
   sub->add_flag("--table", c->table, "print a table for people (deg, mm, N mm) instead of the JSON report");
-  add_out_option(*sub, c->out, "write the best settings in the stack's syntax to FILE ('-': to stdout instead of the report)");
+  add_out_option(*sub, c->out, "write the best settings in the stack's syntax to FILE, instead of settings_text in the report");
   registry.push_back({sub, [c] {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
@@ -486,7 +486,7 @@ void add_correction(CLI::App& root, Registry& registry) {
       .number("--target-deg", o.target, "the bound the map must meet (arm angle)", "deg", {0, 90, true}, kDeg)
       .count("--max-degree", o.max_degree, "highest polynomial degree tried", 1, 12);
   sub->add_option("--name", c->name, "the C function's name (a C identifier)");
-  add_out_option(*sub, c->out, "write the C header to FILE ('-': to stdout instead of the report)");
+  add_out_option(*sub, c->out, "write the C header to FILE, instead of header in the report");
   registry.push_back({sub, [c] {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
