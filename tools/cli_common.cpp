@@ -120,6 +120,11 @@ void check_closure(swashplate::Closure c) {
     usage_error("--closure paper: " + std::string(swashplate::error_meaning(swashplate::Error::closure_unsupported)));
 }
 
+void require_mass_data() {
+  if (!params().has_mass_data)
+    usage_error(mechanism_label() + ": " + std::string(swashplate::error_meaning(swashplate::Error::no_mass_data)));
+}
+
 const swashplate::Params& params() { return mechanism().params; }
 
 const swashplate::Model<double>& model() {

@@ -85,6 +85,9 @@ const std::string& template_name();
 void check_closure(swashplate::Closure c);
 // The mechanism in words: "Table 1", "template h3-120" or "FILE".
 std::string mechanism_label();
+// Usage error (no_mass_data, exit 2) before a dynamics command starts on a
+// kinematic-only description: "FILE: the dynamics need the mass data ...".
+void require_mass_data();
 
 // A subcommand: its CLI11 app and what it does once parsed. run() returns the
 // complete stdout text; it is printed only if run() returns normally.

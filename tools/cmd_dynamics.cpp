@@ -64,6 +64,7 @@ void add_id(CLI::App& root, Registry& registry) {
     c->moments.assign(std::size_t(nb), 0.0);
     c->options.parse();
     check_closure(c->closure);
+    require_mass_data();
     sw::MechanismState<double> s;
     for (int i = 0; i < n; ++i) s.phi[i] = c->q[i], s.phi_dot[i] = c->qd[i], s.phi_ddot[i] = c->qdd[i];
     s.azimuth = c->q[n], s.azimuth_rate = c->qd[n], s.azimuth_accel = c->qdd[n];
@@ -106,7 +107,7 @@ struct Simulate {
   sw::Scenario scenario = sw::Scenario::paper();
   std::string scenario_name = "paper";
   std::string commands_file;
-  std::vector<std::string> terms[3];
+  std::vector<std::string> terms[sw::kMaxServos];
   sw::Closure closure = sw::Closure::exact;
   OutOption out;
   bool progress = false;
@@ -164,13 +165,16 @@ void add_simulate(CLI::App& root, Registry& registry) {
               "rad/s")
       .number("--rotor-speed", sc.rotor_speed, "theta_t rate", "rad/s")
       .angle("rotor-phase", sc.rotor_phase, "theta_t at t = 0 (at the first row of --commands)", Angle::azimuth);
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < sw::kMaxServos; ++i) {
     const std::string n = std::to_string(i + 1);
+    // Servo 4 (a 4-servo plate) follows the pose of servos 1-3 unless it is given a trajectory.
+    const std::string fourth = i == 3 ? "; 4 servos only: drives servo 4, which otherwise follows the plate" : "";
     sub->add_option("--phi" + n, c->terms[i],
                     "replace servo " + n + "'s trajectory by terms A sin(W1 t + P1) cos(W2 t + P2), rad and rad/s "
-                    "(repeatable, at most " + std::to_string(sw::ServoTrajectory::kMaxTerms) + ")")
+                    "(repeatable, at most " + std::to_string(sw::ServoTrajectory::kMaxTerms) + ")" + fourth)
         ->type_name("A,W1,W2[,P1,P2]");
-    c->options.angle("phi" + n + "-offset", sc.servo[i].offset, "constant added to servo " + n, Angle::servo);
+    c->options.angle("phi" + n + "-offset", sc.servo[i].offset, "constant added to servo " + n + fourth,
+                     Angle::servo);
   }
   CLI::Option* commands =
       sub->add_option("--commands", c->commands_file,
@@ -178,19 +182,31 @@ void add_simulate(CLI::App& root, Registry& registry) {
                       "or *_deg), optional rotor_speed (rad/s) or rotor_rpm and moment1..momentN (N m); the "
                       "scenario's A_m and nu give the moments when there are no moment columns")
           ->type_name("FILE");
-  for (const char* o : {"--phi1", "--phi2", "--phi3", "--t-begin", "--t-end", "--dt", "--scenario"})
-    for (CLI::Option* x : sub->get_options([o](const CLI::Option* opt) { return opt->check_lname(o + 2); }))
+  // What the history replaces: the time grid and the servo trajectories.
+  for (const std::string o : {"--t-begin", "--t-end", "--dt", "--scenario"})
+    for (CLI::Option* x : sub->get_options([o](const CLI::Option* opt) { return opt->check_lname(o.substr(2)); }))
       commands->excludes(x);
+  for (int i = 1; i <= sw::kMaxServos; ++i) {
+    const std::string phi = "--phi" + std::to_string(i);
+    commands->excludes(sub->get_option(phi));
+    for (CLI::Option* x : c->options.cli(phi + "-offset")) commands->excludes(x);
+  }
   c->options.closure("--closure", c->closure, "closure of the rotating side");
   add_out_option(*sub, c->out, "write the CSV to FILE (atomically) and a JSON summary to stdout");
   add_progress_options(*sub, c->progress);
   registry.push_back({sub, [c, commands] {
     c->options.parse();
     check_closure(c->closure);
+    require_mass_data();
     const sw::Model<double>& m = model();
     const int ns = m.servo_count, nb = m.rotor.blades;
     sw::Scenario& sc = c->scenario;
-    for (int i = 0; i < 3; ++i) {
+    const bool fourth = !c->terms[3].empty() || c->options.given("--phi4-offset");
+    if (fourth && ns < 4)
+      usage_error(std::string(c->terms[3].empty() ? "--phi4-offset" : "--phi4") + ": this mechanism has " +
+                  std::to_string(ns) + " servos");
+    if (fourth) sc.driven = 4;
+    for (int i = 0; i < sw::kMaxServos; ++i) {
       if (c->terms[i].empty()) continue;
       const std::string n = "--phi" + std::to_string(i + 1);
       if (c->terms[i].size() > std::size_t(sw::ServoTrajectory::kMaxTerms))
@@ -226,15 +242,9 @@ void add_simulate(CLI::App& root, Registry& registry) {
     };
     const sw::Status<double> st = history ? sw::run_commands(m, h, c->closure, on_sample, &failed)
                                           : sw::run_scenario(m, sc, c->closure, on_sample, &failed);
-    if (!st) {
-      char where[96];
-      if (history)
-        std::snprintf(where, sizeof where, "%s row %ld (t = %.9g s): ", c->commands_file.c_str(), failed + 1,
-                      failed >= 0 && failed < n ? h.t[std::size_t(failed)] : 0.0);
-      else
-        std::snprintf(where, sizeof where, "at t = %.9g s (sample %ld): ", sc.time(failed), failed);
-      throw Failure(exit_code(st.error), where + swashplate::describe(st));
-    }
+    if (!st)
+      throw Failure(exit_code(st.error), failed_sample(sc, history ? &h : nullptr, c->commands_file, failed) +
+                                             swashplate::describe(st));
     if (!data.to_file()) return data.finish();
     data.finish();  // rename over the target only now: an interrupted run leaves it intact
     Json w;
@@ -255,6 +265,18 @@ void add_scenario_options(Options& options, sw::Scenario& sc, std::string& name)
       .number("--t-end", sc.t_end, "end time, included", "s")
       .number("--dt", sc.dt, "time step", "s")
       .number("--am", sc.moment_amplitude, "blade-moment amplitude A_m", "N m");
+}
+
+std::string failed_sample(const sw::Scenario& sc, const sw::CommandHistory* history, const std::string& file,
+                          long failed) {
+  char t[32];
+  if (history == nullptr) {
+    std::snprintf(t, sizeof t, "%.9g", sc.time(failed < 0 ? 0 : failed));
+    return "at t = " + std::string(t) + " s (sample " + std::to_string(failed < 0 ? 0 : failed) + "): ";
+  }
+  if (failed < 0 || failed >= long(history->t.size())) return file + ": ";
+  std::snprintf(t, sizeof t, "%.9g", history->t[std::size_t(failed)]);
+  return file + " row " + std::to_string(failed + 1) + " (t = " + t + " s): ";
 }
 
 sw::CommandHistory read_commands(const std::string& path, const sw::Scenario& sc) {

@@ -71,6 +71,7 @@ void register_figures(CLI::App& root, Registry& registry) {
   sub->add_flag("--no-reference", c->no_reference, "omit the Simbody reference curves");
   registry.push_back({sub, [c] {
     c->options.parse();
+    require_mass_data();  // the figures are of the dynamics too
     if (c->out.empty()) usage_error("--out: empty directory name");
     if (c->out == "-") usage_error("--out: the figures are files: name a directory ('-', stdout, cannot hold them)");
     std::size_t start = 0, n = 0;

@@ -469,7 +469,7 @@ void pitch_curve_json(Json& w, const PitchCurveResult& r) {
   const int n = r.samples, nb = r.blades;
   w.object([&] {
     w.field("command", "pitch-curve").field("mixer", sw::to_string(r.mixer)).field("closure", sw::to_string(r.closure));
-    w.field("mechanism", mechanism_label()).field("blades", nb);
+    w.field("mechanism", mechanism_label()).field("servo_count", model().servo_count).field("blades", nb);
     w.object("input", [&] {
       w.field("collective", cmd.collective).field("az0", cmd.az0).field("az90", cmd.az90);
       w.field("cyclic", r.amp).field("direction", r.phase);
@@ -720,6 +720,7 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
   registry.push_back({sub, [c] {
     c->options.parse();
     check_closure(c->grid.closure);
+    require_mass_data();
     c->grid.distribution = c->distribution == "first_three" ? sw::SizingGrid::Distribution::first_three
                                                             : sw::SizingGrid::Distribution::minimum_norm;
     const sw::SizingGrid& g = c->grid;

@@ -142,7 +142,8 @@ void register_params(CLI::App& root, Registry& registry) {
                       [o, sub] {
                         if (o->list) return templates_json();
                         if (o->print_default)
-                          return toml_of(params(), template_name().empty() ? "table1" : "template " + template_name());
+                          return toml_of(params(), "template " + (template_name().empty() ? std::string("table1")
+                                                                                          : template_name()));
                         // main() has already read --params FILE into params(); a
                         // positional FILE is read the same way (strict).
                         if (sub->get_option("file")->count() > 0) load_params(o->file);

@@ -77,9 +77,11 @@ std::string render_table(const Table& w, sw::Closure c, long n) {
   std::snprintf(buf, sizeof buf, "Closure '%s' on %s vs Simbody reference, %ld samples: worst |ours - reference|\n",
                 sw::to_string(c), mechanism_label().c_str(), n);
   s += buf;
-  s += "quantity                          worst abs          peak |ref|       worst/peak\n";
+  std::snprintf(buf, sizeof buf, "%-30s %12s %-5s %12s %-5s %12s\n", "quantity", "worst abs", "", "peak |ref|", "",
+                "worst/peak");
+  s += buf;
   auto row = [&](const std::string& name, const Worst& x, double k, const char* unit) {
-    std::snprintf(buf, sizeof buf, "%-28s %12.4g %-5s %12.4g %-5s %12.3g\n", name.c_str(), x.abs * k, unit,
+    std::snprintf(buf, sizeof buf, "%-30s %12.4g %-5s %12.4g %-5s %12.3g\n", name.c_str(), x.abs * k, unit,
                   x.peak * k, unit, x.rel());
     s += buf;
   };
@@ -190,10 +192,7 @@ std::string run_validate(const Validate& c, const sw::CommandHistory* history, D
   };
   const sw::Status<double> st = history ? sw::run_commands(m, *history, c.closure, on_sample, &failed)
                                         : sw::run_scenario(m, sc, c.closure, on_sample, &failed);
-  if (!st) {
-    const double t = failed < 0 ? 0.0 : history ? history->t[std::size_t(failed)] : sc.time(failed);
-    throw Failure(exit_code(st.error), "at t = " + format_number(t) + " s: " + sw::describe(st));
-  }
+  if (!st) throw Failure(exit_code(st.error), failed_sample(sc, history, c.commands_file, failed) + sw::describe(st));
   if (c.out.given() && c.out.to_stdout()) return data.finish();  // --out -: the CSV is the output
   data.finish();
   if (c.table) {
@@ -239,6 +238,7 @@ void register_validate(CLI::App& root, Registry& registry) {
   registry.push_back({sub, [c, table, commands] {
     c->options.parse();
     check_closure(c->closure);
+    require_mass_data();
     if (c->out.given() && c->out.path == "-" && table->count() > 0)
       usage_error("--table and --out -: the table and the CSV would both go to stdout");
     // The request is checked the same way whether or not the reference is built.

@@ -39,6 +39,12 @@ void add_scenario_options(Options& options, swashplate::Scenario& sc, std::strin
 // what the file leaves out. Exit 2 naming file:line for a bad file.
 swashplate::CommandHistory read_commands(const std::string& path, const swashplate::Scenario& sc);
 
+// Where a run of simulate or validate failed, as the start of its message:
+// "at t = 0.053 s (sample 53): " for a scenario, "FILE row 3 (t = 0.02 s): "
+// for the command history `history` read from FILE.
+std::string failed_sample(const swashplate::Scenario& sc, const swashplate::CommandHistory* history,
+                          const std::string& file, long failed);
+
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {
     register_kinematics,
