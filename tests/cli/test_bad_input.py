@@ -53,6 +53,11 @@ NON_FINITE = ["nan", "-nan", "NaN", "inf", "-inf", "infinity"]
 BEYOND_DOUBLE = ["1e999", "-1e400", "1e-400"]
 LIST_ITEMS_BAD = ["a", "nan", "1e999", ""]
 
+# The mass-data keys of a parameter file (docs/params.md): without all of them
+# the description is kinematic only.
+MASS_KEYS = re.compile(r"^(gravity|mass|inertia|com|rod_mass|ring_mass|ring_inertia|link_mass|grip_mass|grip_com|"
+                       r"grip_inertia|blade_mass|blade_com|blade_inertia) =")
+
 # The singular state of rocker 1..3 in pure heave: the rod is tangent to the
 # rocker circle (|C - B| . dC/dphi = 0) at this angle, to the last bit.
 PHI_TANGENT = "1.2722641256100202"
@@ -140,44 +145,61 @@ def param_files(tmp):
             f.write(text)
         files.append((name, path, [path + ":"] + mentions, what))
 
-    ln = line_of(t, r"^r = ")
-    add("syntax", edit(t, r"^r = 0\.0445", "r = 0.0445.1"), [":%d:" % ln, "TOML syntax error"], "TOML syntax error")
-    add("unterminated_table", edit(t, r"^\[mass\.plate\]", "[mass.plate"), ["TOML syntax error"], "unterminated table header")
-    ln = line_of(t, r"^l_BC = ")
-    add("unknown_key", edit(t, r"^l_BC =", "l_bc ="), [":%d:1:" % ln, "geometry.l_bc", "unknown key", "l_BC"],
-        "unknown key (a typo)")
-    add("unknown_table", edit(t, r"^\[geometry\]", "[geometri]"), ["geometri", "unknown table"], "unknown table")
-    ln = line_of(t, r"^\[mass\.grip\]")
-    add("missing_key", edit(t, r"^com_z = 0\.05474.*\n", ""), [":%d:1:" % ln, "mass.grip.com_z", "missing key"],
+    servo = t.split("[[servo]]")  # the text before the first servo table, then one piece per servo
+    ln = line_of(t, r"^height = ")
+    add("syntax", edit(t, r"^height = 0\.06", "height = 0.06.1"), [":%d:" % ln, "TOML syntax error"],
+        "TOML syntax error")
+    add("unterminated_table", edit(t, r"^\[rotor\.blade\]", "[rotor.blade"), ["TOML syntax error"],
+        "unterminated table header")
+    ln = line_of(t, r"^hub_height = ")
+    add("unknown_key", edit(t, r"^hub_height =", "hub_hieght ="),
+        [":%d:1:" % ln, "rotor.hub_hieght", "unknown key", "did you mean 'hub_height'"], "unknown key (a typo)")
+    add("unknown_table", edit(t, r"^\[rotor\]", "[rotr]"), ["rotr", "unknown table"], "unknown table")
+    ln = line_of(t, r"^\[rotor\.blade\]")
+    add("missing_key", edit(t, r"^link = 0\.06.*\n", ""), [":%d:1:" % ln, "rotor.blade.link", "missing key"],
         "missing key")
-    add("missing_table", edit(t, r"^\[servo2\]\n.*\n.*\n", ""), ["servo2", "missing table"], "missing table")
-    add("empty", "", ["gravity", "missing"], "empty file (every key missing)")
-    ln = line_of(t, r"^r_R = ")
-    add("wrong_type", edit(t, r"^r_R = 0\.03", 'r_R = "0.03"'), [":%d:7:" % ln, "geometry.r_R", "must be a number"],
-        "a string where a number belongs")
-    ln = line_of(t, r"^upper = ")
-    add("nan_value", edit(t, r"^upper = 0\.0", "upper = nan"), [":%d:" % ln, "mass.rods.upper", "finite"],
+    add("missing_table", t[:t.index("[rotor.blade]")], ["rotor.blade", "missing table"], "missing table")
+    add("two_servos", "[[servo]]".join(servo[:3]) + servo[3][servo[3].index("\n# The rotating"):],
+        ["servo", "3 or 4 [[servo]] tables, got 2"], "two servo tables")
+    add("five_servos", t.replace("\n# The rotating", ("\n[[servo]]" + servo[3].split("\n\n")[0]) * 2 +
+                                 "\n# The rotating", 1), ["servo", "got 5"], "five servo tables")
+    add("empty", "", ["plate", "missing"], "empty file (every key missing)")
+    ln = line_of(t, r"^rod = ")
+    add("wrong_type", edit(t, r"^rod = 0\.06", "rod = true"), [":%d:7:" % ln, "servo[1].rod", "must be a number"],
+        "a boolean where a number belongs")
+    add("unknown_unit", edit(t, r"^rod = 0\.06", 'rod = "60 furlongs"'), [":%d:7:" % ln, "unknown unit 'furlongs'"],
+        "a length with an unknown unit")
+    ln = line_of(t, r"^rod_mass = ")
+    add("nan_value", edit(t, r"^rod_mass = 0\.0", "rod_mass = nan"), [":%d:" % ln, "servo[1].rod_mass", "finite"],
         "non-finite value")
-    ln = line_of(t, r"^r = ")
-    add("negative_length", edit(t, r"^r = 0\.0445", "r = -0.0445"), [":%d:" % ln, "geometry.r", "positive"],
+    ln = line_of(t, r"^rod = ")
+    add("negative_length", edit(t, r"^rod = 0\.06", "rod = -0.06"), [":%d:" % ln, "servo[1].rod", "positive"],
         "negative length")
     ln = line_of(t, r"^mass = 0\.001702 ")
-    add("negative_mass", edit(t, r"^mass = 0\.001702 ", "mass = -0.001 "), [":%d:" % ln, "mass.rocker2.mass", "negative"],
+    add("negative_mass", edit(t, r"^mass = 0\.001702 ", "mass = -0.001 "), [":%d:" % ln, "servo[2].mass", "negative"],
         "negative mass")
-    ln = line_of(t, r"^inertia = \[2\.3282e-05")
-    add("impossible_inertia", edit(t, r"^inertia = \[2\.3282e-05, 2\.678e-05, 6\.316e-06\]",
-                                   "inertia = [2.3282e-05, 2.678e-05, 6.316e-05]"),
-        [":%d:" % ln, "mass.grip.inertia", "triangle inequality"], "inertia breaking the triangle inequality")
-    add("inertia_count", edit(t, r"^inertia = \[9\.462e-06, 1\.9117e-05, 9\.793e-06\]", "inertia = [9.462e-06, 1.9117e-05]"),
-        ["mass.ring.inertia", "3 numbers"], "inertia with 2 elements")
-    ln = line_of(t, r"^l_BC = ")
-    add("not_closing", edit(t, r"^l_BC = 0\.06", "l_BC = 0.07"), [":%d:1:" % ln, "geometry.l_BC", "does not close"],
-        "reference configuration does not close (lower rod)")
-    ln = line_of(t, r"^l_ED = ")
-    add("not_closing_upper", edit(t, r"^l_ED = 0\.06", "l_ED = 0.05"), [":%d:" % ln, "geometry.l_ED", "does not close"],
-        "reference configuration does not close (upper rod)")
-    add("servo_travel", edit(t, r"^min = -1\.0471975511965976", "min = 0.1"), ["servo1", "strictly inside"],
-        "servo travel without 0")
+    ln = line_of(t, r"^grip_inertia = ")
+    add("impossible_inertia", edit(t, r"^grip_inertia = \[2\.3282e-05, 2\.678e-05, 6\.316e-06\]",
+                                   "grip_inertia = [2.3282e-05, 2.678e-05, 6.316e-05]"),
+        [":%d:" % ln, "rotor.blade.grip_inertia", "triangle inequality"], "inertia breaking the triangle inequality")
+    add("inertia_count", edit(t, r"^ring_inertia = \[9\.462e-06, 1\.9117e-05, 9\.793e-06\]",
+                              "ring_inertia = [9.462e-06, 1.9117e-05]"),
+        ["rotor.ring_inertia", "3 numbers"], "inertia with 2 elements")
+    ln = line_of(t, r"^rod = ")
+    add("not_closing", edit(t, r"^rod = 0\.06", "rod = 0.2"), [":%d:1:" % ln, "servo[1].rod", "too long by 110 mm"],
+        "the design pose does not close (pushrod)")
+    ln = line_of(t, r"^link = ")
+    add("not_closing_upper", edit(t, r"^link = 0\.06", "link = 0.2"),
+        [":%d:" % ln, "rotor.blade.link", "too long by"], "the design pose does not close (pitch link)")
+    add("servo_travel", edit(t, r"^travel = \[-1\.0471975511965976, 1\.0471975511965976\]", "travel = [0.1, 1.0]"),
+        ["servo[1].travel", "strictly inside"], "servo travel without the reference angle")
+    add("axis_not_unit", edit(t, r"^axis = \[0\.0, 0\.0, -1\.0\]", "axis = [0.0, 0.0, -2.0]"),
+        ["servo[1].axis", "unit vector"], "servo axis not a unit vector")
+    add("blades", edit(t, r"^blades = 2", "blades = 9"), ["rotor.blades", "1 to 8"], "9 blades")
+    add("ring_yaw", edit(t, r'^ring_yaw = "relative"', 'ring_yaw = "fixed"'), ["rotor.ring_yaw", '"fixed"'],
+        "unknown ring yaw")
+    add("partial_mass_data", edit(t, r"^grip_mass = .*\n", ""), ["rotor.blade.grip_mass", "all or nothing"],
+        "one mass key left out (the mass data is all or nothing)")
     add("gravity_after_table", t.replace("gravity = 9.81", "") + "\ngravity = 9.81\n", ["gravity", "top-level"],
         "top-level key after a table")
     path = os.path.join(tmp, "binary.toml")
@@ -202,37 +224,40 @@ def param_files(tmp):
 
 
 # ------------------------------------------------------------------ the table
-def number_cases(cmd, options):
+def number_cases(cmd, options, base=None):
     """Malformed, non-finite, beyond-double and missing values of scalar options."""
+    base = VALID[cmd] if base is None else base
     cases = []
     for opt in options:
         for bad in MALFORMED:
-            cases.append(Case(cmd, replace_value(VALID[cmd], opt, bad), 2, [opt], "malformed %s %r" % (opt, bad)))
+            cases.append(Case(cmd, replace_value(base, opt, bad), 2, [opt], "malformed %s %r" % (opt, bad)))
         for bad in NON_FINITE:
-            cases.append(Case(cmd, replace_value(VALID[cmd], opt, bad), 2, [opt, "finite"], "non-finite %s %r" % (opt, bad)))
+            cases.append(Case(cmd, replace_value(base, opt, bad), 2, [opt, "finite"], "non-finite %s %r" % (opt, bad)))
         for bad in BEYOND_DOUBLE:
-            cases.append(Case(cmd, replace_value(VALID[cmd], opt, bad), 2, [opt, "range"], "beyond double %s %r" % (opt, bad)))
-        cases.append(Case(cmd, VALID[cmd] + [opt], 2, [opt], "%s without its value" % opt))
-        cases.append(Case(cmd, VALID[cmd] + [opt + "="], 2, [opt], "%s= with nothing after '='" % opt))
+            cases.append(Case(cmd, replace_value(base, opt, bad), 2, [opt, "range"], "beyond double %s %r" % (opt, bad)))
+        cases.append(Case(cmd, base + [opt], 2, [opt], "%s without its value" % opt))
+        cases.append(Case(cmd, base + [opt + "="], 2, [opt], "%s= with nothing after '='" % opt))
     return cases
 
 
-def list_cases(cmd, opt, count):
+def list_cases(cmd, opt, count, base=None, where=""):
+    """A list of the wrong length, with a trailing comma, with bad items; `where` names the mechanism."""
+    base = VALID[cmd] if base is None else base
     cases = []
     good = ["0"] * count
     for n in (count - 1, count + 1, 1 if count > 2 else 4):
         if n == count:
             continue
-        cases.append(Case(cmd, replace_value(VALID[cmd], opt, ",".join(["0"] * n)), 2, [opt, str(count)],
-                          "%s with %d items" % (opt, n)))
-    cases.append(Case(cmd, replace_value(VALID[cmd], opt, ",".join(good) + ","), 2, [opt], "%s trailing comma" % opt))
+        cases.append(Case(cmd, replace_value(base, opt, ",".join(["0"] * n)), 2, [opt, str(count)],
+                          "%s with %d items%s" % (opt, n, where)))
+    cases.append(Case(cmd, replace_value(base, opt, ",".join(good) + ","), 2, [opt], "%s trailing comma%s" % (opt, where)))
     for k in (0, count - 1):
         for bad in LIST_ITEMS_BAD:
             items = list(good)
             items[k] = bad
-            cases.append(Case(cmd, replace_value(VALID[cmd], opt, ",".join(items)), 2, [opt, "item %d" % (k + 1)],
-                              "%s item %d = %r" % (opt, k + 1, bad)))
-    cases.append(Case(cmd, VALID[cmd] + [opt], 2, [opt], "%s without its value" % opt))
+            cases.append(Case(cmd, replace_value(base, opt, ",".join(items)), 2, [opt, "item %d" % (k + 1)],
+                              "%s item %d = %r%s" % (opt, k + 1, bad, where)))
+    cases.append(Case(cmd, base + [opt], 2, [opt], "%s without its value%s" % (opt, where)))
     return cases
 
 
@@ -240,13 +265,31 @@ def missing_cases(cmd, required):
     return [Case(cmd, without(VALID[cmd], opt), 2, [opt], "missing %s" % opt) for opt in required]
 
 
+# Commands with a --closure option, and those that check the paper closure against the rotor.
+CLOSURE_COMMANDS = ("ik", "fk", "id", "simulate", "validate", "compare-mixers", "workspace", "pitch-curve",
+                    "servo-loads")
+
+
 def common_cases(cmd, base):
-    return [
+    """The options every command has (--params, --template) and --closure where there is one."""
+    cases = [
         Case(cmd, base + ["--bogus"], 2, ["--bogus"], "unknown option"),
         Case(cmd, base + ["--params"], 2, ["--params"], "--params without its value"),
-        Case(cmd, base + ["--model", "fast"], 2, ["--model"], "unknown --model")
-        if cmd in ("ik", "fk", "id", "simulate", "validate") else None,
+        Case(cmd, base + ["--template"], 2, ["--template"], "--template without its value"),
+        Case(cmd, base + ["--template", "h3-121"], 2, ["--template", "'h3-121'", "h3-120", "h4-45"],
+             "unknown template"),
+        Case(cmd, base + ["--template", ""], 2, ["--template", "''"], "--template ''"),
+        Case(cmd, base + ["--template", "H4-90"], 2, ["--template", "'H4-90'"], "template names are lower case"),
+        Case(cmd, base + ["--template", "h3-120", "--params", os.path.join(WORKDIR, "..", "good.toml")], 2,
+             ["--params", "--template"], "--template with --params"),
+        Case(cmd, base + ["--template", "h3-120", "--template", "h3-135"], 2, ["--template"], "--template twice"),
     ]
+    if cmd in CLOSURE_COMMANDS:
+        cases += [
+            Case(cmd, base + ["--closure", "fast"], 2, ["--closure", "'fast'", "exact or paper"], "unknown --closure"),
+            Case(cmd, base + ["--model", "exact"], 2, ["--model"], "--model (renamed --closure)"),
+        ]
+    return cases
 
 
 def params_file_cases(cmd, base, files):
@@ -268,6 +311,59 @@ def angle_cases(cmd, base, name, bad_rad, bad_deg, good="0"):
     ]
 
 
+# Valid invocations on the 4-servo, 4-blade template h4-90 (lists of n + 1 and n_b items).
+VALID4 = {
+    "fk": ["--phi", "0.1,-0.2,0.05,0.02", "--template", "h4-90"],
+    "id": ["--q", "0.1,-0.05,0.2,0.1,0.3", "--qd", "1,2,-1,0.5,15.7", "--qdd", "10,-5,3,1,0.5", "--template", "h4-90"],
+}
+# A kinematic-only description fails every dynamics command the same way.
+DYNAMICS = {
+    "id": VALID["id"],
+    "simulate": VALID["simulate"],
+    "validate": VALID["validate"],
+    "servo-loads": ["--collective-steps", "1", "--cyclic-steps", "1", "--rpm-steps", "1", "--azimuths", "1"],
+    "figures": ["--out", "figs"],
+}
+# Commands the table knows besides VALID's.
+KNOWN = ("compare-mixers", "workspace", "pitch-curve", "servo-loads", "figures")
+FLIGHT = {
+    "compare-mixers": ["--collective-steps", "1", "--cyclic-steps", "2", "--directions", "2"],
+    "workspace": ["--collective-steps", "1", "--directions", "4"],
+    "pitch-curve": ["--samples", "8"],
+    "servo-loads": DYNAMICS["servo-loads"],
+}
+
+
+def commands_files(tmp):
+    """(path, mentions, what) of bad command histories for --commands."""
+    out = []
+
+    def add(name, text, mentions, what):
+        path = os.path.join(tmp, name + ".csv")
+        with open(path, "w") as f:
+            f.write(text)
+        out.append((path, [path] + mentions, what))
+
+    head = "t,collective,az0,az90\n"
+    add("short", head + "0,0,0,0\n0.01,0,0,0\n0.02,0,0,0\n", ["at least 4 rows", "got 3"], "3 rows (the spline needs 4)")
+    add("empty", "", ["empty", "no header line"], "an empty file")
+    add("missing_column", "t,collective,az0\n0,0,0\n", [":1:", "missing column 'az90'"], "a missing column")
+    add("unknown_column", head[:-1] + ",colour\n0,0,0,0,1\n", [":1:", "unknown column 'colour'"], "an unknown column")
+    add("time_order", head + "0,0,0,0\n0.01,0,0,0\n0.01,0,0,0\n0.02,0,0,0\n", [":4:", "increase"],
+        "times that do not increase")
+    add("not_a_number", head + "0,0,0,0\n0.01,0,abc,0\n0.02,0,0,0\n0.03,0,0,0\n", [":3:", "'abc'"],
+        "a value that is not a number")
+    add("non_finite", head + "0,0,0,0\n0.01,0,0,inf\n0.02,0,0,0\n0.03,0,0,0\n", [":3:"], "a non-finite value")
+    add("short_row", head + "0,0,0,0\n0.01,0,0\n0.02,0,0,0\n0.03,0,0,0\n", [":3:"], "a row with too few cells")
+    add("long_row", head + "0,0,0,0\n0.01,0,0,0,0\n0.02,0,0,0\n0.03,0,0,0\n", [":3:"], "a row with too many cells")
+    add("moments", head[:-1] + ",moment1\n0,0,0,0,0\n0.01,0,0,0,0\n0.02,0,0,0,0\n0.03,0,0,0,0\n",
+        [":1:", "moment"], "moment columns for one blade of two")
+    add("rad_and_deg", "t,collective,collective_deg,az0,az90\n0,0,0,0,0\n", [":1:", "collective"],
+        "a column in radians and in degrees")
+    add("binary", "t,collective,az0,az90\n\x01\x02,\xff\n", [":2:", "expected 4 values"], "control characters")
+    return out
+
+
 def build_cases(tmp):
     files, t = param_files(tmp)
     cases = []
@@ -278,17 +374,35 @@ def build_cases(tmp):
             f.write(text)
         return p
 
+    kin = path_of("\n".join(line for line in t.split("\n") if not MASS_KEYS.match(line)) + "\n", "kinematic_only")
+    heavy = path_of(edit(t, r"^mass = 0\.05853 ", "mass = 58.53 "), "heavy_plate")
+    # arms 8 times as long (0.2 m), their pivots moved out so that the design pose still closes
+    longer = lambda m: "pivot = [%r, %s]" % (float(m.group(1)) + 0.175, m.group(2))  # noqa: E731
+    long_arms = path_of(re.sub(r"^pivot = \[([^,]*), ([^\]]*)\]", longer, t, flags=re.M)
+                        .replace("arm = [-0.025, 0.0, 0.0]", "arm = [-0.2, 0.0, 0.0]"), "long_arms")
+
     # ik
     cases += number_cases("ik", ["--collective", "--az0", "--az90"])
+    cases += number_cases("ik", ["--cyclic-lat", "--cyclic-lon"], ["--collective", "0.1"])
     cases += missing_cases("ik", ["--collective", "--az0", "--az90"])
     for name in ("collective", "az0", "az90"):
         cases += angle_cases("ik", VALID["ik"], name, "1.6", "90.5")
+    for name in ("cyclic-lat", "cyclic-lon"):
+        cases += angle_cases("ik", ["--collective", "0.1"], name, "1.6", "-90.5")
     cases += [
         Case("ik", ["--collective", "0", "--collective", "0.1", "--az0", "0", "--az90", "0"], 2, ["--collective"],
              "option given twice"),
+        Case("ik", VALID["ik"] + ["--cyclic-lat", "0.1"], 2, ["--az0", "--cyclic-lat", "not both"],
+             "three-point and harmonic command together"),
+        Case("ik", ["--collective", "0.1", "--az90", "0.1", "--cyclic-lon-deg", "2"], 2, ["not both"],
+             "--az90 with --cyclic-lon-deg"),
+        Case("ik", ["--collective", "0.1", "--cyclic-lat", "0.1", "--az0-deg", "1", "--az90-deg", "1"], 2,
+             ["not both"], "harmonic with a three-point command in degrees"),
         Case("ik", ["--collective", "1.5", "--az0", "0", "--az90", "0"], 3,
              ["cannot reach its rocker", "rod 2 (B2C2)", "too short by 57.45 mm"],
              "unreachable: collective beyond the rockers"),
+        Case("ik", ["--collective", "1.5", "--template", "h4-90"], 3, ["cannot reach", "mm"],
+             "unreachable on h4-90"),
         Case("ik", ["--collective", "-1", "--az0", "0.8", "--az90", "0"], 3, ["az0", "no pose gives", "mm"],
              "unreachable: az0 no upper rod can give"),
         Case("ik", ["--collective", "-1", "--az0", "-1.3", "--az90", "-1"], 3, ["dead point", "az0 (theta_az0)"],
@@ -301,8 +415,11 @@ def build_cases(tmp):
         Case("ik", ["--collective-deg", "6", "--az0-deg", "6", "--az90-deg", "6", "--collective", "0.1"], 2,
              ["--collective", "--collective-deg", "one of them"], "an angle and its twin"),
         Case("ik", ["--collective", "0.2", "--az0", "0.2", "--az90", "0.2",
-                    "--params", path_of(edit(t, r"^max = 1\.0471975511965976", "max = 0.2"), "narrow_servo1")], 3,
+                    "--params", path_of(edit(t, r"^travel = \[-1\.0471975511965976, 1\.0471975511965976\]",
+                                             "travel = [-1.0471975511965976, 0.2]"), "narrow_servo1")], 3,
              ["travel exceeded", "servo 1", "above its maximum"], "servo travel of a --params mechanism"),
+        Case("ik", VALID["ik"] + ["--template", "h3-120", "--closure", "paper"], 2,
+             ["--closure paper", "paper's rotor", "use the exact closure"], "paper closure on H3-120"),
     ]
     # servo
     cases += number_cases("servo", ["--h", "--alpha", "--beta"])
@@ -314,36 +431,53 @@ def build_cases(tmp):
              "unreachable: 0.2 m up"),
         Case("servo", ["--h", "-0.2", "--alpha", "0", "--beta", "0"], 3, ["rod 1", "mm"], "unreachable: 0.2 m down"),
         Case("servo", ["--h", "0", "--alpha", "0", "--beta", "1.5"], 3, ["rod 3 (B3C3)", "mm"], "unreachable: tilt 1.5 rad"),
+        Case("servo", ["--h", "0", "--alpha", "0", "--beta", "1.5", "--template", "h4-90"], 3, ["rod", "mm"],
+             "unreachable on h4-90"),
         Case("servo", ["--h", "1e300", "--alpha", "0", "--beta", "0"], 3, ["cannot reach"], "out of range: h 1e300"),
     ]
     # fk
     cases += list_cases("fk", "--phi", 3)
+    cases += list_cases("fk", "--phi", 4, VALID4["fk"], " (h4-90)")
     cases += number_cases("fk", ["--azimuth"])
     cases += missing_cases("fk", ["--phi"])
     cases += angle_cases("fk", VALID["fk"], "phi", "0,3.2,0", "0,0,-181", good="0,0,0")
+    cases += angle_cases("fk", VALID4["fk"], "phi", "0,0,0,3.2", "0,0,0,-181", good="0,0,0,0")
     cases += angle_cases("fk", VALID["fk"], "azimuth", "6.3", "361")
-    cases += [Case("fk", ["--phi", "0,0,0", "--all", "--azimuth-deg", "1"], 2, ["--all"], "--all with --azimuth-deg")]
     cases += [
+        Case("fk", ["--phi", "0,0,0", "--all", "--azimuth-deg", "1"], 2, ["--all"], "--all with --azimuth-deg"),
         Case("fk", ["--phi", "0,0,0", "--all", "--azimuth", "1"], 2, ["--all"], "--all with --azimuth"),
-        Case("fk", ["--phi", "0,0,0", "--all", "--model", "paper"], 2, ["--all"], "--all with --model"),
-        Case("fk", ["--phi=-3,-3,0"], 3, ["cannot reach its pitch horn", "blade 1 (D1E1)", "mm"],
+        Case("fk", ["--phi", "0,0,0", "--all", "--closure", "paper"], 2, ["--all"], "--all with --closure"),
+        Case("fk", ["--phi", "0,0,0,0", "--all", "--template", "h4-90"], 2, ["--all", "3-servo", "4 servos"],
+             "--all on a 4-servo plate"),
+        Case("fk", ["--phi", "1.1,0,0"], 3, ["servo 1", "beyond its travel", "0.052802448803402", "--ignore-travel"],
+             "servo 1 beyond its travel"),
+        Case("fk", ["--phi-deg", "0,0,-61"], 3, ["servo 3", "beyond its travel"], "servo 3 beyond its travel"),
+        Case("fk", ["--phi", "1.1,0,0", "--all"], 3, ["servo 1", "travel"], "--all beyond the travel"),
+        Case("fk", ["--phi-deg", "0,0,0,56", "--template", "h4-90"], 3, ["servo 4", "travel"],
+             "servo 4 of h4-90 beyond its travel (+-55 deg)"),
+        Case("fk", ["--phi=-3,-3,0", "--ignore-travel"], 3, ["cannot reach its pitch horn", "blade 1 (D1E1)", "mm"],
              "unreachable: upper rod of blade 1"),
-        Case("fk", ["--phi=-1.7004,-0.467301,-2.82576", "--azimuth=-1.67"], 3, ["blade 2 (D2E2)", "mm"],
-             "unreachable: upper rod of blade 2"),
-        Case("fk", ["--phi=-3,1.5,0"], 3, ["did not converge"], "continuation does not converge"),
-        Case("fk", ["--phi=-2.19381,2.0846,1.58265"], 3, ["did not converge", "residual", "mm"],
+        Case("fk", ["--phi=-1.7004,-0.467301,-2.82576", "--azimuth=-1.67", "--ignore-travel"], 3,
+             ["blade 2 (D2E2)", "mm"], "unreachable: upper rod of blade 2"),
+        Case("fk", ["--phi=-3,1.5,0", "--ignore-travel"], 3, ["did not converge"], "continuation does not converge"),
+        Case("fk", ["--phi=-2.19381,2.0846,1.58265", "--ignore-travel"], 3, ["did not converge", "residual", "mm"],
              "not converged, with its residual"),
+        Case("fk", VALID["fk"] + ["--template", "h3-140", "--closure", "paper"], 2, ["--closure paper"],
+             "paper closure on H3-140"),
     ]
     # id
     for opt, n in (("--q", 4), ("--qd", 4), ("--qdd", 4)):
         cases += list_cases("id", opt, n)
     cases += list_cases("id", "--moments", 2)
+    for opt, n in (("--q", 5), ("--qd", 5), ("--qdd", 5)):
+        cases += list_cases("id", opt, n, VALID4["id"], " (h4-90)")
+    cases += list_cases("id", "--moments", 4, VALID4["id"], " (h4-90)")
     cases += missing_cases("id", ["--q", "--qd", "--qdd"])
     cases += angle_cases("id", VALID["id"], "q", "0,3.2,0,0", "0,0,0,400", good="0,0,0,0")
     tangent = ",".join([PHI_TANGENT] * 3)
     cases += [
         Case("id", ["--q", tangent + ",0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"], 3,
-             ["serial singularity", "rocker 1"], "singular: rocker 1 tangent to its rod"),
+             ["serial singularity", "rocker 1"], "singular: arm 1 tangent to its rod"),
         Case("id", ["--q=-3,1.5,0,0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"], 3, ["did not converge"],
              "no working assembly mode"),
         Case("id", ["--q=-3,-3,0,0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"], 3, ["blade 1", "mm"],
@@ -352,6 +486,7 @@ def build_cases(tmp):
              "out of range: rotor speed 1e300"),
         Case("id", ["--q", "0,0,0,0", "--qd", "1e200,0,0,0", "--qdd", "0,0,0,0"], 3, ["overflowed"],
              "out of range: servo rate 1e200"),
+        Case("id", VALID4["id"][:-1] + ["h3-90"], 2, ["--q", "4"], "5 coordinates for a 3-servo mechanism"),
     ]
     # simulate
     sim_scalars = ["--t-begin", "--t-end", "--dt", "--am", "--moment-frequency", "--rotor-speed", "--rotor-phase",
@@ -360,6 +495,7 @@ def build_cases(tmp):
     sim = VALID["simulate"]
     cases += angle_cases("simulate", sim, "rotor-phase", "6.3", "361")
     cases += angle_cases("simulate", sim, "phi1-offset", "3.2", "181")
+    cases += angle_cases("simulate", sim + ["--template", "h4-45"], "phi4-offset", "3.2", "181")
     big = os.path.join(tmp, "big.csv")
     cases += [
         Case("simulate", sim + ["--progress", "--quiet"], 2, ["--progress", "--quiet"], "--progress with --quiet"),
@@ -386,10 +522,15 @@ def build_cases(tmp):
         Case("simulate", sim + ["--phi1", "0.1,x,3,0,0"], 2, ["--phi1", "item 2"], "malformed trajectory term"),
         Case("simulate", sim + sum((["--phi1", "0.1,1,1"] for _ in range(5)), []), 2, ["--phi1", "at most 4 terms"],
              "too many trajectory terms"),
+        Case("simulate", sim + ["--phi4", "0.1,1,0"], 2, ["--phi4", "3 servos"], "--phi4 on a 3-servo mechanism"),
+        Case("simulate", sim + ["--phi4-offset-deg", "1"], 2, ["--phi4-offset", "3 servos"],
+             "--phi4-offset on a 3-servo mechanism"),
+        Case("simulate", sim + ["--phi4", "0.1,1", "--template", "h4-90"], 2, ["--phi4", "3 or 5"],
+             "servo 4 term with 2 items"),
         Case("simulate", sim + ["--scenario", "hover"], 2, ["--scenario", "hover"], "unknown scenario"),
         Case("simulate", ["--t-end", "1", "--phi1", "4,3,0"], 3, ["t = 0.258 s (sample 258)", "did not converge"],
              "trajectory leaving the working mode (which sample)"),
-        Case("simulate", ["--t-end", "0.5", "--params", path_of(edit(t, r"^L = 0\.025", "L = 0.2"), "long_rockers")], 3,
+        Case("simulate", ["--t-end", "0.5", "--params", long_arms], 3,
              ["t = 0.053 s (sample 53)", "cannot reach its pitch horn", "blade 2 (D2E2)", "mm"],
              "paper motion unreachable by a --params mechanism (which sample, which rod, how much)"),
         Case("simulate", ["--t-end", "0", "--phi1-offset", PHI_TANGENT, "--phi2-offset", PHI_TANGENT,
@@ -405,6 +546,35 @@ def build_cases(tmp):
         Case("simulate", sim + ["--out="], 2, ["--out"], "--out= with no name"),
         Case("simulate", sim + ["--out", ""], 2, ["--out", "empty file name"], "--out ''"),
     ]
+    # --commands: bad histories (file:line), what a history cannot be given with
+    good_csv = os.path.join(tmp, "good.csv")
+    with open(good_csv, "w") as f:
+        f.write("t,collective,az0,az90\n0,0,0,0\n0.01,0,0.01,0\n0.02,0,0.02,0\n0.03,0,0.03,0\n")
+    far_csv = os.path.join(tmp, "far.csv")
+    with open(far_csv, "w") as f:
+        f.write("t,collective,az0,az90\n0,0,0,0\n0.01,0,0,0\n0.02,1.5,0,0\n0.03,0,0,0\n")
+    for cmd in ("simulate", "validate"):
+        for path, mentions, what in commands_files(tmp):
+            cases.append(Case(cmd, ["--commands", path], 2, mentions, "--commands: " + what, timeout=20))
+        cases += [
+            Case(cmd, ["--commands", os.path.join(tmp, "none.csv")], 2, ["none.csv", "cannot open"],
+                 "--commands: nonexistent file"),
+            Case(cmd, ["--commands", tmp], 2, [tmp, "directory"], "--commands: a directory"),
+            Case(cmd, ["--commands", os.path.join(tmp, "fifo.toml")], 2, ["fifo.toml", "FIFO"],
+                 "--commands: a FIFO", timeout=20),
+            Case(cmd, ["--commands", "/dev/zero"], 2, ["/dev/zero", "device"], "--commands: a device", timeout=20),
+            Case(cmd, ["--commands"], 2, ["--commands"], "--commands without its value"),
+            Case(cmd, ["--commands", good_csv, "--t-end", "1"], 2, ["--commands", "--t-end"],
+                 "--commands with --t-end"),
+            Case(cmd, ["--commands", good_csv, "--dt", "0.01"], 2, ["--commands", "--dt"], "--commands with --dt"),
+            Case(cmd, ["--commands", good_csv, "--scenario", "paper"], 2, ["--commands", "--scenario"],
+                 "--commands with --scenario"),
+            Case(cmd, ["--commands", far_csv], 3, ["t = 0.02 s", "mm"], "--commands: a row the rods cannot reach",
+                 needs_reference=cmd == "validate"),
+        ]
+    cases += [Case("simulate", ["--commands", good_csv, opt, val], 2, ["--commands", opt], "--commands with " + opt)
+              for opt, val in (("--t-begin", "0"), ("--phi1", "0.1,1,0"), ("--phi2-offset", "0.1"),
+                               ("--phi3-offset-deg", "1"), ("--phi4", "0.1,1,0"))]
     # validate: the request is checked before the reference is needed, so
     # these hold in a build without Simbody too.
     cases += number_cases("validate", ["--t-end", "--dt", "--am"])
@@ -421,38 +591,60 @@ def build_cases(tmp):
         Case("validate", val + ["--out", "/dev/null"], 2, ["--out", "not a regular file"], "--out is a device"),
         Case("validate", val + ["--table", "--out", "-"], 2, ["--table", "--out -"], "--table with --out - (both on stdout)"),
         Case("validate", val + ["--progress", "--quiet"], 2, ["--progress", "--quiet"], "--progress with --quiet"),
-        # Rockers 8 times as long: the paper's servo motion tilts the plate
-        # beyond what the upper rods can follow (the reference notices first).
-        Case("validate", ["--t-end", "0.5", "--params", os.path.join(tmp, "long_rockers.toml")], 3,
-             ["t = ", "horn 2"], "paper motion unreachable by a --params mechanism", needs_reference=True),
+        # Arms 8 times as long: the paper's servo motion tilts the plate beyond what the pitch links can follow.
+        Case("validate", ["--t-end", "0.5", "--params", long_arms], 3, ["t = 0.053 s (sample 53)", "blade 2"],
+             "paper motion unreachable by a --params mechanism", needs_reference=True),
     ]
     # params
     good = path_of(t, "good")
     cases += [
-        Case("params", [], 2, ["--default", "--check", "--show"], "no mode"),
+        Case("params", [], 2, ["--default", "--list", "--check", "--show"], "no mode"),
         Case("params", ["--default", "--check", good], 2, ["--default", "--check"], "--default with --check"),
         Case("params", ["--check", "--show", good], 2, ["--check", "--show"], "--check with --show"),
+        Case("params", ["--list", "--show"], 2, ["--list", "--show"], "--list with --show"),
+        Case("params", ["--list", "--default"], 2, ["--list", "--default"], "--list with --default"),
+        Case("params", ["--list", good], 2, ["--list", "no file"], "--list with a file"),
+        Case("params", ["--list", "--template", "h3-120"], 2, ["--list", "--template"], "--list with --template"),
         Case("params", ["--default", good], 2, ["--default"], "--default with a file"),
         Case("params", ["--default", "--params", good], 2, ["--default"], "--default with --params"),
         Case("params", ["--check"], 2, ["--check", "FILE"], "--check without a file"),
+        Case("params", ["--check", "--template", "h3-120"], 2, ["--check", "FILE"], "--check of a template (no file)"),
         Case("params", ["--check", good, "--params", good], 2, ["once"], "two files"),
+        Case("params", ["--check", good, "--template", "h3-120"], 2, ["once"], "a file and a template"),
         Case("params", ["--check", good, good], 2, [], "two positional files"),
+        Case("params", ["--strict"], 2, ["--strict", "--check"], "--strict alone"),
+        Case("params", ["--show", "--strict"], 2, ["--strict", "--check"], "--strict with --show"),
+        Case("params", ["--check", heavy, "--strict"], 2, [heavy, "plate.mass", "heavier than 10 kg",
+                                                         "without --strict, a warning"],
+             "--check --strict: an implausible plate mass (grams typed as kg)"),
+        Case("params", ["--check", "--strict", "--params", heavy], 2, ["plate.mass"], "--strict with --params FILE"),
         # the contradiction is refused before either file is read (it used to report the --params file only)
         Case("params", ["--check", good, "--params", os.path.join(tmp, "empty.toml")], 2, ["once"],
              "--check FILE with a bad --params FILE"),
         Case("params", ["--show", os.path.join(tmp, "empty.toml"), "--params", good], 2, ["once"],
              "--show a bad FILE with --params FILE"),
     ]
+    # A kinematic-only description: the dynamics refuse it before they start.
+    for cmd, base in DYNAMICS.items():
+        cases.append(Case(cmd, base + ["--params", kin], 2, [kin, "mass data", "kinematics-only"],
+                          "kinematic-only --params"))
     # The flight commands and figures: the angle twins and the output options.
     cases += angle_cases("pitch-curve", [], "collective", "1.6", "91")
     cases += angle_cases("pitch-curve", ["--az90", "0"], "az0", "-1.6", "-91")
     cases += angle_cases("pitch-curve", ["--cyclic", "0"], "direction", "6.3", "361")
     cases += [
         Case("pitch-curve", ["--plot", "-"], 2, ["--plot", "stdout"], "--plot - (an image on stdout)"),
+        Case("pitch-curve", ["--template", "h3-90", "--mixer", "paper"], 2, ["--closure paper"],
+             "--mixer paper on a 5-blade rotor"),
         Case("workspace", ["--out", os.path.join(tmp, "dangling-link")], 2, ["--out", "leads to no file"],
              "--out is a symbolic link to nothing"),
+        Case("servo-loads", DYNAMICS["servo-loads"] + ["--distribution", "equal"], 2,
+             ["--distribution", "'equal'", "minimum_norm", "first_three"], "unknown --distribution"),
         Case("figures", ["--out", "-"], 2, ["--out", "stdout"], "--out - (figures are files)"),
     ]
+    for cmd, base in FLIGHT.items():
+        cases.append(Case(cmd, base + ["--template", "h4-90", "--closure", "paper"], 2,
+                          ["--closure paper", "paper's rotor"], "paper closure on H4-90"))
     for _, path, mentions, what in files:
         cases.append(Case("params", ["--check", path], 2, mentions, "--check: " + what, timeout=20))
         cases.append(Case("params", ["--show", path], 2, mentions, "--show: " + what, timeout=20))
@@ -461,7 +653,10 @@ def build_cases(tmp):
     # common options: the table of known commands ...
     for cmd in ("ik", "servo", "fk", "id", "simulate", "validate", "params"):
         cases += params_file_cases(cmd, VALID[cmd], files)
-        cases += [c for c in common_cases(cmd, VALID[cmd]) if c]
+        cases += common_cases(cmd, VALID[cmd])
+    for cmd, base in list(FLIGHT.items()) + [("figures", DYNAMICS["figures"])]:
+        cases += params_file_cases(cmd, base, files)
+        cases += common_cases(cmd, base)
     return cases, files
 
 
@@ -537,14 +732,14 @@ def main():
         # runs with no other option). Known commands must all be listed.
         listed = listed_commands()
         failures, counts, passed, skipped = [], {}, 0, 0
-        for cmd in VALID:
+        for cmd in list(VALID) + list(KNOWN):
             if cmd not in listed:
                 failures.append(("swash --help", ["does not list %r" % cmd]))
         for cmd in listed:
             code, out, err = run([cmd, "--help"])
             if code != 0 or "--params" not in out:
                 failures.append(("swash %s --help" % cmd, ["no --params option (exit %d)" % code]))
-            if cmd not in VALID:
+            if cmd not in VALID and cmd not in KNOWN:
                 print("note: %r is not in the bad-input table; checking its common options only" % cmd)
                 cases += [Case(cmd, ["--bogus"], 2, ["--bogus"], "unknown option")]
                 # A bad file is refused before the command does any work, so

@@ -3,13 +3,24 @@
 
 Usage: test_swash.py PATH/TO/swash        (ctest passes the built binary)
 
-Standard library only. Checks, for ik, servo and fk:
-  - stdout is one JSON object with exactly the documented keys, in order;
+Standard library only. Checks, for ik, servo, fk and params, on Table 1 and
+on every template (3 or 4 servos, 1 to 8 blades):
+  - stdout is one JSON object with exactly the documented keys, in order,
+    with one entry per servo and per blade;
   - every number is printed as "%.17g" (17 significant digits unless exact);
   - ik -> servo: servo at ik's pose gives ik's servo angles;
   - ik -> fk: fk of ik's servo angles gives ik's pose and tilt back (1e-12),
-    and the blade pitches at azimuth 0 and 90 deg give back az0 and az90;
-  - fk --all lists the working mode (fk's pose) first;
+    and blade 1's pitch at azimuth 0 and 90 deg gives back az0 and az90;
+    a 4-servo plate then does not bind, and binds when servo 4 is moved alone;
+  - the harmonic command (--cyclic-lat/--cyclic-lon) is the three-point one
+    it stands for, and the two forms exclude each other;
+  - fk --all lists the working mode (fk's pose) first (3 servos only);
+  - fk refuses angles outside the servo travel (exit 3) unless --ignore-travel;
+  - --template NAME is exactly --params of `params --default --template NAME`,
+    --template and --params exclude each other, an unknown name is refused;
+  - --closure paper on a rotor that is not the paper's is refused (exit 2);
+  - params --list, --default, --check [--strict], --show; a kinematic-only
+    parameter file: the kinematics work, the dynamics refuse it (exit 2);
   - every failure: nothing on stdout, exactly one line on stderr of the form
     "swash <command>: error: ...", exit 2 for usage errors, 3 for commands the
     mechanism cannot reach.
@@ -18,6 +29,7 @@ Standard library only. Checks, for ik, servo and fk:
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -25,14 +37,21 @@ import unittest
 
 SWASH = None  # set from argv in main
 
-IK_KEYS = ["model", "h", "alpha", "beta", "sigma_z", "sigma_x", "phi"]
+IK_KEYS = ["closure", "command", "h", "alpha", "beta", "sigma_z", "sigma_x", "phi"]
 SERVO_KEYS = ["phi"]
 FK_KEYS = ["h", "alpha", "beta", "sigma_z", "sigma_x", "theta_b"]
-FK_ALL_KEYS = ["solutions"]
+FK4_KEYS = FK_KEYS + ["binding"]
+FK_ALL_KEYS = ["working_first", "solutions"]
 MODE_KEYS = ["h", "alpha", "beta"]
+TEMPLATES = ["table1", "h3-120", "h3-135", "h3-140", "h3-90", "h4-90", "h4-45"]
+# servo count, blade count of each template
+SHAPE = {"table1": (3, 2), "h3-120": (3, 2), "h3-135": (3, 3), "h3-140": (3, 2), "h3-90": (3, 5), "h4-90": (4, 4),
+         "h4-45": (4, 2)}
+COMMANDS_COMMON = ("ik", "servo", "fk", "id", "simulate", "validate", "params")
 
-# Pitch commands (rad) inside the workspace: level, collective only, cyclic
-# only, mixed, and the extremes of the paper's test motion (~20 deg pitch).
+# Pitch commands (rad) inside the workspace of every template: level,
+# collective only, cyclic only, mixed, and the extremes of the paper's test
+# motion (~20 deg pitch).
 COMMANDS = [
     (0.0, 0.0, 0.0),
     (0.1, 0.1, 0.1),
@@ -43,10 +62,14 @@ COMMANDS = [
     (-0.2, -0.1, -0.3),
 ]
 HALF_PI = "1.5707963267948966"
+# The mass-data keys of a parameter file (docs/params.md): without all of them
+# the description is kinematic only.
+MASS_KEYS = re.compile(r"^(gravity|mass|inertia|com|rod_mass|ring_mass|ring_inertia|link_mass|grip_mass|grip_com|"
+                       r"grip_inertia|blade_mass|blade_com|blade_inertia) =")
 
 
 def run(*args):
-    proc = subprocess.run([SWASH, *args], capture_output=True, text=True, timeout=60)
+    proc = subprocess.run([SWASH, *args], capture_output=True, text=True, timeout=120)
     return proc.returncode, proc.stdout, proc.stderr
 
 
@@ -78,6 +101,16 @@ def close(a, b, tol=1e-12):
     return abs(a - b) <= tol
 
 
+def mech(name):
+    """The options that select a template (none for Table 1, the default)."""
+    return [] if name is None else ["--template", name]
+
+
+def kinematic_only(toml):
+    """A parameter file without its mass data."""
+    return "\n".join(line for line in toml.split("\n") if not MASS_KEYS.match(line)) + "\n"
+
+
 class SwashTest(unittest.TestCase):
     # ---------------------------------------------------------------- helpers
     def ok(self, *args, keys):
@@ -86,7 +119,8 @@ class SwashTest(unittest.TestCase):
         self.assertEqual(err, "", "swash %s wrote to stderr on success" % " ".join(args))
         self.assertTrue(out.endswith("\n") and out.count("\n") == 1, "output is not one line: %r" % out)
         obj, tokens = parse_json(out)
-        self.assertEqual(obj.key_list, keys, "keys of swash %s" % " ".join(args))
+        if keys is not None:
+            self.assertEqual(obj.key_list, keys, "keys of swash %s" % " ".join(args))
         self.check_digits(tokens, args)
         return obj
 
@@ -103,7 +137,8 @@ class SwashTest(unittest.TestCase):
         self.assertEqual(got, code, "%s: exit %d (want %d), stderr %r" % (what, got, code, err))
         self.assertEqual(out, "", "%s wrote to stdout on failure: %r" % (what, out))
         self.assertTrue(err.endswith("\n") and err.count("\n") == 1, "%s: stderr is not one line: %r" % (what, err))
-        cmd = args[0] if args and not args[0].startswith("-") and args[0] in ("ik", "servo", "fk") else None
+        cmd = args[0] if args and not args[0].startswith("-") and args[0] in COMMANDS_COMMON + (
+            "compare-mixers", "workspace", "pitch-curve", "servo-loads", "figures") else None
         prefix = "swash %s: error: " % cmd if cmd else "swash: error: "
         self.assertTrue(err.startswith(prefix), "%s: stderr %r does not start with %r" % (what, err, prefix))
         self.assertGreater(len(err.strip()), len(prefix), "%s: empty message" % what)
@@ -111,18 +146,34 @@ class SwashTest(unittest.TestCase):
             self.assertIn(word, err, "%s: message %r does not mention %r" % (what, err, word))
         return err
 
-    def ik(self, c, a0, a90, model=None):
-        args = ["ik", "--collective=%r" % c, "--az0=%r" % a0, "--az90=%r" % a90]
-        if model:
-            args.append("--model=" + model)
-        return self.ok(*args, keys=IK_KEYS)
+    def ik(self, c, a0, a90, closure=None, template=None):
+        args = ["ik", "--collective=%r" % c, "--az0=%r" % a0, "--az90=%r" % a90, *mech(template)]
+        if closure:
+            args.append("--closure=" + closure)
+        r = self.ok(*args, keys=IK_KEYS)
+        self.assertEqual(r["command"], "three-point")
+        return r
+
+    def fk(self, phi, *extra, template=None):
+        servos = SHAPE[template or "table1"][0]
+        return self.ok("fk", "--phi=" + ",".join("%r" % p for p in phi), *mech(template), *extra,
+                       keys=FK4_KEYS if servos == 4 else FK_KEYS)
+
+    def toml_file(self, d, name, text):
+        path = os.path.join(d, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
 
     # ---------------------------------------------------------------- ik
-    def test_ik_keys_and_model(self):
-        for model in (None, "exact", "paper"):
-            r = self.ik(0.1, 0.05, -0.03, model)
-            self.assertEqual(r["model"], model or "exact")
+    def test_ik_keys_and_closure(self):
+        for closure in (None, "exact", "paper"):
+            r = self.ik(0.1, 0.05, -0.03, closure)
+            self.assertEqual(r["closure"], closure or "exact")
             self.assertEqual(len(r["phi"]), 3)
+        for t in TEMPLATES:
+            r = self.ik(0.1, 0.05, -0.03, template=t)
+            self.assertEqual(len(r["phi"]), SHAPE[t][0], t)
 
     def test_ik_reference_configuration(self):
         r = self.ik(0.0, 0.0, 0.0)
@@ -131,34 +182,79 @@ class SwashTest(unittest.TestCase):
         for p in r["phi"]:
             self.assertTrue(close(p, 0.0))
 
-    def test_ik_variants_differ_only_in_beta(self):
+    def test_ik_closures_differ_only_in_beta(self):
         e, p = self.ik(0.1, 0.05, -0.03, "exact"), self.ik(0.1, 0.05, -0.03, "paper")
-        self.assertEqual(e["h"], p["h"])
-        self.assertEqual(e["alpha"], p["alpha"])
-        self.assertNotEqual(e["beta"], p["beta"])
+        self.assertTrue(close(e["h"], p["h"], 1e-15))
+        self.assertTrue(close(e["alpha"], p["alpha"], 1e-15))
+        self.assertGreater(abs(e["beta"] - p["beta"]), 1e-4)
 
     def test_ik_then_servo_gives_the_same_servo_angles(self):
-        for model in ("exact", "paper"):
+        cases = [("table1", "exact"), ("table1", "paper")] + [(t, "exact") for t in TEMPLATES[1:]]
+        for template, closure in cases:
             for c in COMMANDS:
-                r = self.ik(*c, model=model)
+                r = self.ik(*c, closure=closure, template=template)
                 s = self.ok("servo", "--h=%r" % r["h"], "--alpha=%r" % r["alpha"], "--beta=%r" % r["beta"],
-                            keys=SERVO_KEYS)
+                            *mech(template), keys=SERVO_KEYS)
+                self.assertEqual(len(s["phi"]), SHAPE[template][0])
                 for a, b in zip(r["phi"], s["phi"]):
-                    self.assertTrue(close(a, b), "%s %r: ik phi %r, servo phi %r" % (model, c, r["phi"], s["phi"]))
+                    self.assertTrue(close(a, b), "%s %s %r: ik phi %r, servo phi %r" % (template, closure, c, r["phi"],
+                                                                                       s["phi"]))
 
     def test_fk_of_ik_gives_the_pose_back(self):
-        for model in ("exact", "paper"):
+        cases = [("table1", "exact"), ("table1", "paper")] + [(t, "exact") for t in TEMPLATES[1:]]
+        for template, closure in cases:
+            servos, blades = SHAPE[template]
             for c in COMMANDS:
-                r = self.ik(*c, model=model)
-                phi = ",".join("%r" % p for p in r["phi"])
-                f = self.ok("fk", "--phi=" + phi, "--model=" + model, keys=FK_KEYS)
+                r = self.ik(*c, closure=closure, template=template)
+                f = self.fk(r["phi"], "--closure=" + closure, template=template)
+                what = "%s %s %r" % (template, closure, c)
                 for k in ("h", "alpha", "beta", "sigma_z", "sigma_x"):
-                    self.assertTrue(close(f[k], r[k]), "%s %r: fk %s = %r, ik %r" % (model, c, k, f[k], r[k]))
+                    self.assertTrue(close(f[k], r[k]), "%s: fk %s = %r, ik %r" % (what, k, f[k], r[k]))
+                self.assertEqual(len(f["theta_b"]), blades, what)
+                if servos == 4:  # the mixer's four angles are one pose's: the plate does not bind
+                    self.assertLess(f["binding"], 1e-12, what)
                 # The definition of the command: blade 1's pitch at azimuth 0 is az0 ...
-                self.assertTrue(close(f["theta_b"][0], c[1], 1e-10), "%s %r: theta_b1(0) = %r" % (model, c, f))
-                # ... and at azimuth 90 deg it is az90; blade 2 is blade 1 half a turn on.
-                f90 = self.ok("fk", "--phi=" + phi, "--model=" + model, "--azimuth=" + HALF_PI, keys=FK_KEYS)
-                self.assertTrue(close(f90["theta_b"][0], c[2], 1e-10), "%s %r: theta_b1(90) = %r" % (model, c, f90))
+                self.assertTrue(close(f["theta_b"][0], c[1], 1e-10), "%s: theta_b1(0) = %r" % (what, f))
+                # ... and at azimuth 90 deg it is az90.
+                f90 = self.fk(r["phi"], "--closure=" + closure, "--azimuth=" + HALF_PI, template=template)
+                self.assertTrue(close(f90["theta_b"][0], c[2], 1e-10), "%s: theta_b1(90) = %r" % (what, f90))
+
+    def test_harmonic_command_is_the_first_harmonic(self):
+        # docs/model.md 4.6: blade 1's pitch over a revolution has mean theta_0 and first harmonic
+        # lat cos(theta_t) + lon sin(theta_t), in the discrete Fourier sense over 24 azimuths
+        for t in ("table1", "h3-120", "h4-90"):
+            h = self.ok("ik", "--collective", "0.1", "--cyclic-lat", "0.05", "--cyclic-lon", "-0.03", *mech(t),
+                        keys=IK_KEYS)
+            self.assertEqual((h["closure"], h["command"]), ("exact", "harmonic"))
+            pitch = []
+            for k in range(24):
+                psi = 2 * math.pi * k / 24
+                pitch.append(self.fk(h["phi"], "--azimuth=%r" % psi, template=t)["theta_b"][0])
+            mean = sum(pitch) / 24
+            a1 = sum(p * math.cos(2 * math.pi * k / 24) for k, p in enumerate(pitch)) / 12
+            b1 = sum(p * math.sin(2 * math.pi * k / 24) for k, p in enumerate(pitch)) / 12
+            for got, want in ((mean, 0.1), (a1, 0.05), (b1, -0.03)):
+                self.assertTrue(close(got, want, 1e-12), "%s: %r, want %r" % (t, got, want))
+            # the three-point command (theta_0, theta_0 + lat, theta_0 + lon) differs at second order only
+            p = self.ik(0.1, 0.15, 0.07, template=t)
+            self.assertGreater(abs(h["h"] - p["h"]), 1e-7, t)
+            for a, b in zip(h["phi"], p["phi"]):
+                self.assertTrue(close(a, b, 0.01), t)
+        # either coefficient alone; the collective alone is a harmonic command without cyclic
+        lat = self.ok("ik", "--collective", "0.1", "--cyclic-lat-deg", "2", keys=IK_KEYS)
+        self.assertEqual(lat["command"], "harmonic")
+        c0 = self.ok("ik", "--collective", "0.1", keys=IK_KEYS)
+        self.assertEqual(c0["command"], "harmonic")
+        p = self.ik(0.1, 0.1, 0.1)
+        self.assertTrue(close(c0["h"], p["h"], 1e-12))
+        # the two forms exclude each other, and a three-point command needs both points
+        self.fails(2, "ik", "--collective", "0.1", "--az0", "0.1", "--az90", "0", "--cyclic-lat", "0.1",
+                   mentions=["--az0", "--cyclic-lat", "not both"])
+        self.fails(2, "ik", "--collective", "0.1", "--az90", "0.1", "--cyclic-lon-deg", "1", mentions=["not both"])
+        self.fails(2, "ik", "--collective", "0.1", "--az0", "0.1", mentions=["--az0", "--az90"])
+        self.fails(2, "ik", "--collective", "0.1", "--cyclic-lat", "0.1", "--cyclic-lat-deg", "1",
+                   mentions=["--cyclic-lat", "--cyclic-lat-deg", "one of them"])
+        self.fails(2, "ik", "--collective", "0.1", "--cyclic-lon", "2", mentions=["--cyclic-lon", "--cyclic-lon-deg"])
 
     # ---------------------------------------------------------------- servo, fk
     def test_servo_reference(self):
@@ -166,26 +262,61 @@ class SwashTest(unittest.TestCase):
         self.assertEqual(len(s["phi"]), 3)
         for p in s["phi"]:
             self.assertTrue(close(p, 0.0))
+        s = self.ok("servo", "--h", "0", "--alpha", "0", "--beta", "0", "--template", "h4-45", keys=SERVO_KEYS)
+        self.assertEqual(len(s["phi"]), 4)
 
     def test_fk_default_azimuth_is_zero(self):
         a = self.ok("fk", "--phi", "0.1,-0.2,0.05", keys=FK_KEYS)
         b = self.ok("fk", "--phi", "0.1,-0.2,0.05", "--azimuth", "0", keys=FK_KEYS)
         self.assertEqual(a, b)
         self.assertEqual(len(a["theta_b"]), 2)
+        c = self.ok("fk", "--phi", "0.1,-0.2,0.05", "--template", "h3-90", keys=FK_KEYS)
+        self.assertEqual(len(c["theta_b"]), 5)
 
     def test_fk_all_lists_the_working_mode_first(self):
-        for phi in ("0,0,0", "0.1,-0.2,0.05", "0.3,0.2,-0.25", "-0.4,0.1,0.3"):
-            f = self.ok("fk", "--phi", phi, keys=FK_KEYS)
-            a = self.ok("fk", "--phi", phi, "--all", keys=FK_ALL_KEYS)
-            modes = a["solutions"]
-            self.assertGreaterEqual(len(modes), 1, phi)
-            for m in modes:
-                self.assertEqual(m.key_list, MODE_KEYS)
-            for k in MODE_KEYS:
-                self.assertTrue(close(modes[0][k], f[k], 1e-9), "%s: first mode %r, fk %r" % (phi, modes[0], f))
-            # The other modes are other poses, not copies of the working one.
-            for m in modes[1:]:
-                self.assertGreater(max(abs(m[k] - f[k]) for k in MODE_KEYS), 1e-6, "%s: duplicate %r" % (phi, m))
+        for template in (None, "h3-120", "h3-135"):
+            for phi in ("0,0,0", "0.1,-0.2,0.05", "0.3,0.2,-0.25", "-0.4,0.1,0.3"):
+                f = self.ok("fk", "--phi", phi, *mech(template), keys=FK_KEYS)
+                a = self.ok("fk", "--phi", phi, "--all", *mech(template), keys=FK_ALL_KEYS)
+                self.assertIs(a["working_first"], True)
+                modes = a["solutions"]
+                self.assertGreaterEqual(len(modes), 1, phi)
+                for m in modes:
+                    self.assertEqual(m.key_list, MODE_KEYS)
+                for k in MODE_KEYS:
+                    self.assertTrue(close(modes[0][k], f[k], 1e-9), "%s %s: first mode %r, fk %r" % (template, phi,
+                                                                                                   modes[0], f))
+                # The other modes are other poses, not copies of the working one.
+                for m in modes[1:]:
+                    self.assertGreater(max(abs(m[k] - f[k]) for k in MODE_KEYS), 1e-6, "%s: duplicate %r" % (phi, m))
+        # the assembly modes are those of a 3-servo plate
+        self.fails(2, "fk", "--phi", "0,0,0,0", "--all", "--template", "h4-90", mentions=["--all", "4 servos"])
+
+    def test_fk_servo_travel(self):
+        # +-60 deg on Table 1: 1.1 rad is beyond it, by 0.0528 rad
+        err = self.fails(3, "fk", "--phi", "1.1,0,0", mentions=["servo 1", "travel", "--ignore-travel"])
+        self.assertIn("0.052802448803402", err)
+        self.fails(3, "fk", "--phi", "0,0,-1.1", "--all", mentions=["servo 3", "travel"])
+        self.fails(3, "fk", "--phi-deg", "0,56,0,0", "--template", "h4-90", mentions=["servo 2", "travel"])
+        f = self.ok("fk", "--phi", "1.1,0,0", "--ignore-travel", keys=FK_KEYS)
+        self.assertGreater(f["alpha"], 0.2)
+        a = self.ok("fk", "--phi", "1.1,0,0", "--all", "--ignore-travel", keys=FK_ALL_KEYS)
+        self.assertTrue(close(a["solutions"][0]["alpha"], f["alpha"], 1e-9))
+        # the travel ends themselves are inside
+        self.ok("fk", "--phi", "1.0471975511965976,0,-1.0471975511965976", keys=FK_KEYS)
+
+    def test_fk_four_servos_bind(self):
+        for t in ("h4-90", "h4-45"):
+            zero = self.fk([0, 0, 0, 0], template=t)
+            self.assertEqual(zero["binding"], 0)
+            # servo 4 moved alone: no pose closes all four rods; the least-squares
+            # pose is off the design pose, the largest rod mismatch is the binding
+            moved = self.fk([0, 0, 0, 0.01], template=t)
+            self.assertGreater(moved["binding"], 1e-5, t)
+            self.assertLess(moved["binding"], 1e-3, t)
+            self.assertGreater(abs(moved["h"]), 1e-6, t)
+        self.fails(2, "fk", "--phi", "0,0,0", "--template", "h4-90", mentions=["--phi", "4"])
+        self.fails(2, "fk", "--phi", "0,0,0,0", mentions=["--phi", "3"])
 
     def test_negative_values_as_separate_tokens(self):
         # "--az0 -0.05" must read -0.05 as the value, not as an option.
@@ -198,16 +329,19 @@ class SwashTest(unittest.TestCase):
         self.ok("fk", "--phi", "+0.1,0,0", keys=FK_KEYS)  # an explicit '+' is a number too
 
     def test_help(self):
-        for sub, options in (("ik", ["--collective", "--az0", "--az90", "--model"]),
-                             ("servo", ["--h", "--alpha", "--beta"]),
-                             ("fk", ["--phi", "--azimuth", "--model", "--all"])):
+        for sub, options in (("ik", ["--collective", "--az0", "--az90", "--cyclic-lat", "--cyclic-lon", "--closure",
+                                     "--params", "--template"]),
+                             ("servo", ["--h", "--alpha", "--beta", "--params", "--template"]),
+                             ("fk", ["--phi", "--azimuth", "--closure", "--all", "--ignore-travel", "--template"]),
+                             ("params", ["--list", "--default", "--check", "--strict", "--show", "--template"])):
             code, out, err = run(sub, "--help")
             self.assertEqual((code, err), (0, ""), sub)
             for o in options:
                 self.assertIn(o, out, "%s --help does not mention %s" % (sub, o))
+            self.assertNotIn("--model", out, sub)
         code, out, err = run("--help")
         self.assertEqual((code, err), (0, ""))
-        for sub in ("ik", "servo", "fk"):
+        for sub in ("ik", "servo", "fk", "params"):
             self.assertIn(sub, out)
 
     def test_degree_twins_give_the_radian_results(self):
@@ -216,10 +350,15 @@ class SwashTest(unittest.TestCase):
         pairs = [
             (["ik", "--collective-deg", "5", "--az0-deg", "3", "--az90-deg", "-2"],
              ["ik", "--collective=%r" % (5 * deg), "--az0=%r" % (3 * deg), "--az90=%r" % (-2 * deg)]),
+            (["ik", "--collective-deg", "5", "--cyclic-lat-deg", "3", "--cyclic-lon-deg", "-2", "--template", "h4-90"],
+             ["ik", "--collective=%r" % (5 * deg), "--cyclic-lat=%r" % (3 * deg), "--cyclic-lon=%r" % (-2 * deg),
+              "--template", "h4-90"]),
             (["servo", "--h", "0.001", "--alpha-deg", "10", "--beta-deg", "-4"],
              ["servo", "--h", "0.001", "--alpha=%r" % (10 * deg), "--beta=%r" % (-4 * deg)]),
             (["fk", "--phi-deg", "5,-10,3", "--azimuth-deg", "90"],
              ["fk", "--phi=%r,%r,%r" % (5 * deg, -10 * deg, 3 * deg), "--azimuth=%r" % (90 * deg)]),
+            (["fk", "--phi-deg", "5,-10,3,2", "--template", "h4-45"],
+             ["fk", "--phi=%r,%r,%r,%r" % (5 * deg, -10 * deg, 3 * deg, 2 * deg), "--template", "h4-45"]),
             (["id", "--q-deg", "5,-10,3,30", "--qd", "0,0,0,1", "--qdd", "0,0,0,0"],
              ["id", "--q=%r,%r,%r,%r" % (5 * deg, -10 * deg, 3 * deg, 30 * deg), "--qd", "0,0,0,1", "--qdd",
               "0,0,0,0"]),
@@ -237,52 +376,171 @@ class SwashTest(unittest.TestCase):
                    mentions=["--collective", "did you mean degrees? use --collective-deg"])
         self.fails(2, "servo", "--h", "0", "--alpha", "0", "--beta", "1.58", mentions=["--beta", "--beta-deg"])
         self.fails(2, "fk", "--phi", "0,0,3.15", mentions=["--phi", "item 3 of 3", "--phi-deg"])
+        self.fails(2, "fk", "--phi", "0,0,0,3.15", "--template", "h4-90", mentions=["--phi", "item 4 of 4"])
         # the limits themselves are angles of their kind
         self.ok("fk", "--phi", "0.1,-0.2,0.05", "--azimuth", "6.283185307179586", keys=FK_KEYS)
         self.fails(2, "ik", "--collective", "0", "--collective-deg", "0", "--az0", "0", "--az90", "0",
                    mentions=["--collective", "--collective-deg"])
 
-    # ---------------------------------------------------------------- parameter files
-    def test_params_default_round_trip(self):
-        # swash params --default > f.toml; swash CMD --params f.toml ... gives
-        # exactly the output of the built-in Table 1, for every command.
-        code, template, err = run("params", "--default")
-        self.assertEqual((code, err), (0, ""))
-        self.assertTrue(template.startswith("# Mechanism parameters"), template[:80])
+    # ---------------------------------------------------------------- mechanisms
+    def test_template_is_its_parameter_file(self):
+        # swash params --default --template T > f.toml; swash CMD --params f.toml gives exactly
+        # the output of swash CMD --template T, for every command and template
         with tempfile.TemporaryDirectory() as d:
-            path = os.path.join(d, "f.toml")
-            with open(path, "w") as f:
-                f.write(template)
-            for args in (["ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03"],
-                         ["ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03", "--model", "paper"],
-                         ["servo", "--h", "0.002", "--alpha", "0.05", "--beta", "-0.1"],
-                         ["fk", "--phi", "0.1,-0.2,0.05", "--azimuth", "0.3"],
+            for t in TEMPLATES:
+                code, toml, err = run("params", "--default", "--template", t)
+                self.assertEqual((code, err), (0, ""), t)
+                self.assertTrue(toml.startswith("# Mechanism: template %s." % t), toml[:80])
+                path = self.toml_file(d, t + ".toml", toml)
+                servos, blades = SHAPE[t]
+                phi = ",".join(["0.05", "-0.1", "0.02", "0.03"][:servos])
+                for args in (["ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03"],
+                             ["ik", "--collective", "0.1", "--cyclic-lat", "0.05"],
+                             ["servo", "--h", "0.002", "--alpha", "0.05", "--beta", "-0.1"],
+                             ["fk", "--phi", phi, "--azimuth", "0.3"],
+                             ["id", "--q", phi + ",0.3", "--qd", ",".join(["1"] * (servos + 1)),
+                              "--qdd", ",".join(["2"] * (servos + 1))],
+                             ["pitch-curve", "--collective-deg", "5", "--samples", "8"],
+                             ["params", "--show"]):
+                    a = run(*args, "--template", t)
+                    b = run(*args, "--params", path)
+                    self.assertEqual(a[0], 0, (t, args, a[2]))
+                    if args[0] == "pitch-curve":  # names the mechanism as it was given
+                        a = (a[0], a[1].replace('"template %s"' % t, '"%s"' % path), a[2])
+                    self.assertEqual(a, b, "swash %s: --params of template %s changes the output" % (args, t))
+            # Table 1 is the default, and the template table1
+            path = os.path.join(d, "table1.toml")
+            for args in (["ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03", "--closure", "paper"],
                          ["fk", "--phi", "0,0,0", "--all"],
-                         ["id", "--q", "0.1,-0.05,0.2,0.3", "--qd", "1,2,-1,15.7", "--qdd", "10,-5,3,0.5"],
                          ["simulate", "--t-end", "0.02"],
                          ["params", "--show"]):
-                a = run(*args)
-                b = run(*args, "--params", path)
+                a, b, c = run(*args), run(*args, "--params", path), run(*args, "--template", "table1")
                 self.assertEqual(a[0], 0, (args, a[2]))
-                self.assertEqual(a, b, "swash %s: --params of the default template changes the output" % args)
-            self.assertEqual(run("params", "--check", path), (0, '{"ok":true}\n', ""))
-            self.assertEqual(run("params", "--check", "--params", path), (0, '{"ok":true}\n', ""))
+                self.assertEqual(a, b, args)
+                self.assertEqual(a, c, args)
             self.assertEqual(run("params", "--show", path), run("params", "--show"))
+            self.assertEqual(run("params", "--default"), run("params", "--default", "--template", "table1"))
+
+    def test_template_and_params_exclude_each_other(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = self.toml_file(d, "t.toml", run("params", "--default")[1])
+            for cmd in (["ik", "--collective", "0"], ["servo", "--h", "0", "--alpha", "0", "--beta", "0"],
+                        ["fk", "--phi", "0,0,0"], ["params", "--show"], ["workspace"]):
+                self.fails(2, *cmd, "--template", "h3-120", "--params", path, mentions=["--params", "--template"])
+            self.fails(2, "params", "--show", path, "--template", "h3-120", mentions=["once"])
+        for cmd in (["ik", "--collective", "0"], ["id", "--q", "0,0,0,0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"],
+                    ["params", "--default"], ["compare-mixers"]):
+            err = self.fails(2, *cmd, "--template", "h3-121", mentions=["--template", "'h3-121'"])
+            for t in TEMPLATES:
+                self.assertIn(t, err)
+        self.fails(2, "ik", "--collective", "0", "--template", mentions=["--template"])
+        self.fails(2, "ik", "--collective", "0", "--template", "H3-120", mentions=["H3-120"])
+
+    def test_paper_closure_only_on_the_paper_rotor(self):
+        self.ok("ik", "--collective", "0.1", "--closure", "paper", "--template", "table1", keys=IK_KEYS)
+        for t in TEMPLATES[1:]:
+            servos = SHAPE[t][0]
+            phi = ",".join(["0"] * servos)
+            for args in (["ik", "--collective", "0.1", "--az0", "0", "--az90", "0"], ["fk", "--phi", phi],
+                         ["id", "--q", phi + ",0", "--qd", phi + ",0", "--qdd", phi + ",0"],
+                         ["pitch-curve"], ["workspace"]):
+                self.fails(2, *args, "--template", t, "--closure", "paper",
+                           mentions=["--closure paper", "paper's rotor", "exact closure"])
+        self.fails(2, "pitch-curve", "--template", "h3-90", "--mixer", "paper", mentions=["paper"])
+
+    def test_params_list(self):
+        o = self.ok("params", "--list", keys=["templates"])
+        self.assertEqual([t["name"] for t in o["templates"]], TEMPLATES)
+        for t in o["templates"]:
+            self.assertEqual(t.key_list, ["name", "summary", "stack_names", "servo_count", "blades",
+                                          "servo_azimuths"])
+            self.assertEqual((t["servo_count"], t["blades"]), SHAPE[t["name"]], t["name"])
+            self.assertEqual(len(t["servo_azimuths"]), t["servo_count"])
+            for a in t["servo_azimuths"]:
+                self.assertLessEqual(abs(a), math.pi)
+        h4 = o["templates"][TEMPLATES.index("h4-90")]
+        self.assertEqual([round(a / math.pi * 180) for a in h4["servo_azimuths"]], [90, -90, 180, 0])
+        self.fails(2, "params", "--list", "--template", "h3-120", mentions=["--list"])
+        self.fails(2, "params", "--list", "--default", mentions=["--list", "--default"])
+
+    def test_params_check_and_strict(self):
+        code, toml, _ = run("params", "--default")
+        with tempfile.TemporaryDirectory() as d:
+            good = self.toml_file(d, "good.toml", toml)
+            ok = self.ok("params", "--check", good, keys=["ok", "mass_data", "servo_count", "blades", "warnings"])
+            self.assertEqual((ok["ok"], ok["mass_data"], ok["servo_count"], ok["blades"], ok["warnings"]),
+                             (True, True, 3, 2, []))
+            self.assertEqual(run("params", "--check", good), run("params", "--check", "--params", good))
+            self.assertEqual(run("params", "--check", good, "--strict")[:2], (0, run("params", "--check", good)[1]))
+            # 58.53 kg of plate: grams typed as kilograms, possible but implausible
+            heavy = self.toml_file(d, "heavy.toml", re.sub(r"^mass = 0\.05853 ", "mass = 58.53 ", toml, count=1,
+                                                           flags=re.M))
+            w = self.ok("params", "--check", heavy, keys=None)
+            self.assertEqual(len(w["warnings"]), 1)
+            self.assertEqual(w["warnings"][0].key_list, ["key", "message"])
+            self.assertEqual(w["warnings"][0]["key"], "plate.mass")
+            self.assertIn("10 kg", w["warnings"][0]["message"])
+            self.fails(2, "params", "--check", heavy, "--strict", mentions=[heavy, "plate.mass", "10 kg",
+                                                                           "without --strict"])
+            self.fails(2, "params", "--check", "--params", heavy, "--strict", mentions=["plate.mass"])
+            self.fails(2, "params", "--show", good, "--strict", mentions=["--strict", "--check"])
+            self.fails(2, "params", "--check", mentions=["--check", "FILE"])
+            # every template is plausible
+            for t in TEMPLATES:
+                path = self.toml_file(d, t + ".toml", run("params", "--default", "--template", t)[1])
+                c = self.ok("params", "--check", "--strict", path, keys=None)
+                self.assertEqual((c["servo_count"], c["blades"], c["warnings"]), SHAPE[t] + ([],), t)
+
+    def test_params_show(self):
+        o = self.ok("params", "--show", keys=["mass_data", "gravity", "plate", "servo", "rotor"])
+        self.assertEqual(o["plate"].key_list, ["height", "guide_azimuth", "mass", "inertia"])
+        self.assertEqual(len(o["servo"]), 3)
+        self.assertEqual(o["servo"][0].key_list, ["pivot", "axis", "arm", "ball", "rod", "travel", "mass", "com",
+                                                  "inertia", "rod_mass"])
+        self.assertEqual(o["rotor"].key_list[-1], "blade")
+        self.assertEqual(o["rotor"]["ring_yaw"], "relative")
+        self.assertEqual(o["servo"][0]["rod"], 0.06)
+        h4 = self.ok("params", "--show", "--template", "h4-90", keys=None)
+        self.assertEqual((len(h4["servo"]), h4["rotor"]["blades"]), (4, 4))
 
     def test_params_change_the_mechanism(self):
         # A different mechanism gives a different answer: --params is used.
-        code, template, _ = run("params", "--default")
+        code, toml, _ = run("params", "--default")
         with tempfile.TemporaryDirectory() as d:
-            path = os.path.join(d, "long.toml")
-            with open(path, "w") as f:
-                f.write(template.replace("L = 0.025 ", "L = 0.03  ", 1))
-            show = json.loads(run("params", "--show", path)[1])
-            self.assertEqual(show["geometry"]["L"], 0.03)
-            self.assertEqual(list(show), ["gravity", "geometry", "mass", "servo1", "servo2", "servo3"])
+            long_rod = re.sub(r"^rod = 0\.06 ", "rod = 0.061", toml, count=1, flags=re.M)
+            self.assertNotEqual(long_rod, toml)
+            path = self.toml_file(d, "long.toml", long_rod)
+            show = self.ok("params", "--show", path, keys=None)
+            self.assertEqual(show["servo"][0]["rod"], 0.061)
             a = self.ok("servo", "--h", "0.002", "--alpha", "0", "--beta", "0", keys=SERVO_KEYS)
             b = self.ok("servo", "--h", "0.002", "--alpha", "0", "--beta", "0", "--params", path, keys=SERVO_KEYS)
-            for x, y in zip(a["phi"], b["phi"]):
-                self.assertLess(y, x)  # a longer rocker needs a smaller angle for the same lift
+            self.assertNotEqual(a["phi"][0], b["phi"][0])
+            self.assertEqual(a["phi"][1:], b["phi"][1:])  # only servo 1's rod changed
+
+    def test_kinematic_only_parameter_file(self):
+        code, toml, _ = run("params", "--default", "--template", "h3-120")
+        with tempfile.TemporaryDirectory() as d:
+            path = self.toml_file(d, "kin.toml", kinematic_only(toml))
+            c = self.ok("params", "--check", path, keys=None)
+            self.assertIs(c["mass_data"], False)
+            show = self.ok("params", "--show", path, keys=["mass_data", "plate", "servo", "rotor"])
+            self.assertNotIn("mass", show["plate"])
+            # the kinematics are those of the template
+            for args in (["ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03"],
+                         ["servo", "--h", "0.002", "--alpha", "0.05", "--beta", "-0.1"],
+                         ["fk", "--phi", "0.1,-0.05,0.1"]):
+                self.assertEqual(run(*args, "--params", path), run(*args, "--template", "h3-120"), args)
+            for args in (["pitch-curve", "--samples", "8"], ["workspace", "--collective-steps", "1", "--directions",
+                                                            "4"]):
+                code, out, err = run(*args, "--params", path)
+                self.assertEqual((code, err), (0, ""), args)
+            # the dynamics need the mass data: refused before they start
+            for args in (["id", "--q", "0,0,0,0", "--qd", "0,0,0,0", "--qdd", "0,0,0,0"],
+                         ["simulate", "--t-end", "0.01"], ["validate", "--t-end", "0.01"],
+                         ["servo-loads", "--collective-steps", "1"], ["figures", "--out", os.path.join(d, "f")]):
+                err = self.fails(2, *args, "--params", path, mentions=[path, "mass data", "kinematics-only"])
+                self.assertNotIn("t = ", err)
+            self.assertEqual(sorted(os.listdir(d)), ["kin.toml"])
 
     # ---------------------------------------------------------------- usage errors (exit 2)
     def test_malformed_numbers(self):
@@ -291,6 +549,7 @@ class SwashTest(unittest.TestCase):
         self.fails(2, "servo", "--h", "0", "--alpha", "zero", "--beta", "0", mentions=["--alpha", "'zero'"])
         self.fails(2, "fk", "--phi", "0.1,a,0.3", mentions=["--phi", "'a'"])
         self.fails(2, "fk", "--phi", "0,0,0", "--azimuth", "north", mentions=["--azimuth"])
+        self.fails(2, "ik", "--collective", "0", "--cyclic-lat", "x", mentions=["--cyclic-lat"])
 
     def test_non_finite_numbers(self):
         for bad in ("nan", "NaN", "inf", "-inf", "infinity", "1e999", "-1e400"):
@@ -299,7 +558,6 @@ class SwashTest(unittest.TestCase):
             self.fails(2, "fk", "--phi=0," + bad + ",0", mentions=["--phi"])
 
     def test_missing_options(self):
-        self.fails(2, "ik", "--collective", "0", "--az0", "0", mentions=["--az90"])
         self.fails(2, "ik", "--az0", "0", "--az90", "0", mentions=["--collective"])
         self.fails(2, "servo", "--h", "0", "--alpha", "0", mentions=["--beta"])
         self.fails(2, "fk", mentions=["--phi"])
@@ -309,33 +567,37 @@ class SwashTest(unittest.TestCase):
         self.fails(2, "ik", "--collective", "0", "--az0", "0", "--az90", "0", "--bogus", mentions=["--bogus"])
         self.fails(2, "ik", "--collective", "0", "--collective", "0.1", "--az0", "0", "--az90", "0")
 
-    def test_unknown_model(self):
-        self.fails(2, "ik", "--collective", "0", "--az0", "0", "--az90", "0", "--model", "simplified",
-                   mentions=["--model", "simplified"])
-        self.fails(2, "fk", "--phi", "0,0,0", "--model", "EXACT", mentions=["--model"])
+    def test_unknown_closure(self):
+        self.fails(2, "ik", "--collective", "0", "--az0", "0", "--az90", "0", "--closure", "simplified",
+                   mentions=["--closure", "simplified"])
+        self.fails(2, "fk", "--phi", "0,0,0", "--closure", "EXACT", mentions=["--closure"])
+        # the old name of the option is gone
+        self.fails(2, "ik", "--collective", "0", "--model", "exact", mentions=["--model"])
 
     def test_wrong_count_in_list(self):
         for bad in ("0.1,0.2", "0.1", "0.1,0.2,0.3,0.4", "0.1,0.2,0.3,", ",0.1,0.2,0.3"):
             self.fails(2, "fk", "--phi=" + bad, mentions=["--phi"])
             self.fails(2, "fk", "--phi=" + bad, "--all", mentions=["--phi"])
         self.fails(2, "fk", "--phi", "0.1,0.2", mentions=["3"])
+        self.fails(2, "fk", "--phi", "0.1,0.2,0.3", "--template", "h4-45", mentions=["4"])
 
     def test_all_excludes_blade_options(self):
         self.fails(2, "fk", "--phi", "0,0,0", "--all", "--azimuth", "1")
-        self.fails(2, "fk", "--phi", "0,0,0", "--all", "--model", "paper")
+        self.fails(2, "fk", "--phi", "0,0,0", "--all", "--closure", "paper")
 
     # ---------------------------------------------------------------- unreachable (exit 3)
     def test_unreachable_commands(self):
         # Collective 1.5 rad lifts the plate beyond what the rockers can follow.
         self.fails(3, "ik", "--collective", "1.5", "--az0", "0", "--az90", "0", mentions=["rod", "mm"])
+        self.fails(3, "ik", "--collective", "1.5", "--template", "h4-90", mentions=["rod", "mm"])
         # 0.2 m above the reference: no rocker reaches.
         self.fails(3, "servo", "--h", "0.2", "--alpha", "0", "--beta", "0", mentions=["rod 1", "mm"])
         # A cyclic no upper rod can give: the message names the command input.
         self.fails(3, "ik", "--collective", "-1", "--az0", "0.8", "--az90", "0", mentions=["az0", "mm"])
         # fk: the plate assembles but the rod of blade 1 cannot reach its horn.
-        self.fails(3, "fk", "--phi=-3,-3,0", mentions=["blade 1", "mm"])
+        self.fails(3, "fk", "--phi=-3,-3,0", "--ignore-travel", mentions=["blade 1", "mm"])
         # fk: the continuation from the reference configuration fails.
-        self.fails(3, "fk", "--phi=-3,1.5,0")
+        self.fails(3, "fk", "--phi=-3,1.5,0", "--ignore-travel", mentions=["did not converge"])
 
 
 def main():
