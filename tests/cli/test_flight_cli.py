@@ -19,6 +19,7 @@ import io
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -30,6 +31,8 @@ FLIGHT_REPORT = None
 DEG = math.pi / 180
 PNG = b"\x89PNG\r\n\x1a\n"
 LAWS = ["exact", "linear", "linear_arm", "linear_arm_horn"]
+# The keys every flight command's JSON starts with (pitch-curve has "mixer" before "closure").
+HEAD = ["command", "closure", "mechanism", "servo_count", "blades"]
 
 
 def run(*args, timeout=120, env=None):
@@ -108,9 +111,9 @@ class FlightCli(unittest.TestCase):
     # ---------------------------------------------------------- compare-mixers
     def test_compare_mixers_default(self):
         o = self.js("compare-mixers")
-        self.assertEqual(list(o), ["command", "model", "grid", "servo_travel", "coefficients", "summary",
-                                   "plate_drop"])
-        self.assertEqual((o["command"], o["model"]), ("compare-mixers", "exact"))
+        self.assertEqual(list(o), HEAD + ["grid", "servo_travel", "coefficients", "summary", "plate_drop"])
+        self.assertEqual((o["command"], o["closure"], o["mechanism"], o["servo_count"], o["blades"]),
+                         ("compare-mixers", "exact", "Table 1", 3, 2))
         self.assertEqual(o["grid"], {"collective_max": 12 * 0.017453292519943295, "collective_steps": 9,
                                      "cyclic_max": 10 * 0.017453292519943295, "cyclic_steps": 11, "directions": 24})
         self.assertEqual(list(o["summary"]), LAWS)
@@ -198,22 +201,21 @@ class FlightCli(unittest.TestCase):
             self.assertEqual(float(line[12]), row[law]["pose"][0])
             self.assertEqual(line[5], "true")
 
-    def test_compare_mixers_paper_model(self):
-        o = self.js("compare-mixers", "--model", "paper", "--collective-steps", "3", "--cyclic-steps", "3")
-        self.assertEqual(o["model"], "paper")
+    def test_compare_mixers_paper_closure(self):
+        o = self.js("compare-mixers", "--closure", "paper", "--collective-steps", "3", "--cyclic-steps", "3")
+        self.assertEqual(o["closure"], "paper")
         # the paper's planar closure errs on the exact mechanism even for its own mixer (between the axes:
         # at directions 0, 90, 180, 270 deg it is exact)
         self.assertGreater(o["summary"]["exact"]["error_max"] / DEG, 0.1)
         self.assertLess(o["summary"]["exact"]["error_max"] / DEG, 0.36)
-        axes = self.js("compare-mixers", "--model", "paper", "--collective-steps", "3", "--cyclic-steps", "3",
+        axes = self.js("compare-mixers", "--closure", "paper", "--collective-steps", "3", "--cyclic-steps", "3",
                        "--directions", "4")
         self.assertLess(axes["summary"]["exact"]["error_max"], 1e-12)
 
     # ---------------------------------------------------------- workspace
     def test_workspace_default(self):
         o = self.js("workspace")
-        self.assertEqual(list(o), ["command", "model", "grid", "servo_travel", "collective_range",
-                                   "zero_collective", "rows"])
+        self.assertEqual(list(o), HEAD + ["grid", "servo_travel", "collective_range", "zero_collective", "rows"])
         self.assertEqual(o["servo_travel"], [[-60 * 0.017453292519943295, 60 * 0.017453292519943295]] * 3)
         z = o["zero_collective"]
         self.assertEqual(list(z), ["min", "max", "rows"])
@@ -270,8 +272,8 @@ class FlightCli(unittest.TestCase):
     # ---------------------------------------------------------- pitch-curve
     def test_pitch_curve_example(self):
         o = self.js("pitch-curve", "--collective-deg", "10", "--cyclic-deg", "8", "--direction-deg", "30")
-        self.assertEqual(list(o), ["command", "mixer", "closure", "input", "pose", "servos", "harmonics", "error",
-                                   "samples"])
+        self.assertEqual(list(o), ["command", "mixer", "closure", "mechanism", "servo_count", "blades", "input",
+                                   "pose", "servos", "harmonics", "error", "samples"])
         self.assertEqual(list(o["harmonics"]), ["samples", "harmonics", "collective", "cyclic_cos", "cyclic_sin",
                                                 "cyclic_amplitude", "cyclic_phase", "amplitude", "higher_rms", "min",
                                                 "max"])
@@ -289,13 +291,14 @@ class FlightCli(unittest.TestCase):
         self.assertAlmostEqual(o["error"]["collective"], h["collective"] - i["collective"], delta=1e-17)
         s = o["samples"]
         self.assertEqual(len(s), 72)
-        self.assertEqual(list(s[0]), ["azimuth", "theta_b1", "theta_b2"])
+        self.assertEqual(list(s[0]), ["azimuth", "theta_b"])
+        self.assertEqual(len(s[0]["theta_b"]), 2)
         # blade 1 at 0 and 90 deg has the commanded az0 and az90; blade 2 is blade 1 half a turn later
-        self.assertAlmostEqual(s[0]["theta_b1"], i["az0"], delta=1e-12)
-        self.assertAlmostEqual(s[18]["theta_b1"], i["az90"], delta=1e-12)
+        self.assertAlmostEqual(s[0]["theta_b"][0], i["az0"], delta=1e-12)
+        self.assertAlmostEqual(s[18]["theta_b"][0], i["az90"], delta=1e-12)
         self.assertAlmostEqual(s[18]["azimuth"], math.pi / 2, delta=1e-15)
         for k in range(72):
-            self.assertAlmostEqual(s[k]["theta_b2"], s[(k + 36) % 72]["theta_b1"], delta=1e-12)
+            self.assertAlmostEqual(s[k]["theta_b"][1], s[(k + 36) % 72]["theta_b"][0], delta=1e-12)
         self.assertEqual(o["servos"]["within_travel"], True)
         self.assertEqual(o["servos"]["constraint"], "none")
         # the servo angles are the mixer's (swash ik)
@@ -317,7 +320,7 @@ class FlightCli(unittest.TestCase):
         polar = self.js("pitch-curve", "--collective-deg", "5", "--cyclic", repr(math.hypot(4 * DEG, 3 * DEG)),
                         "--direction", repr(math.atan2(-3, 4)), "--samples", "16")
         for a, b in zip(polar["samples"], deg["samples"]):
-            self.assertAlmostEqual(a["theta_b1"], b["theta_b1"], delta=1e-14)
+            self.assertAlmostEqual(a["theta_b"][0], b["theta_b"][0], delta=1e-14)
         self.assertAlmostEqual(c["cyclic"], 5 * DEG, delta=1e-15)
         self.assertEqual(self.js("pitch-curve")["input"], {"collective": 0, "az0": 0, "az90": 0, "cyclic": 0,
                                                            "direction": 0})
@@ -343,7 +346,8 @@ class FlightCli(unittest.TestCase):
         o = self.js("servo-loads")
         elapsed = time.monotonic() - t
         self.assertLess(elapsed, 20)
-        self.assertEqual(list(o), ["command", "model", "grid", "counts", "first_failure", "servos"])
+        self.assertEqual(list(o), HEAD + ["grid", "counts", "first_failure", "servos"])
+        self.assertEqual(o["grid"]["distribution"], "minimum_norm")
         self.assertEqual(o["counts"], {"commands": 85, "unreachable_commands": 0, "states": 55080, "failed": 0})
         self.assertIsNone(o["first_failure"])
         self.assertEqual(o["grid"]["rpm_steps"], 3)
@@ -400,6 +404,100 @@ class FlightCli(unittest.TestCase):
         for a, b in zip(dyn["servos"], o["servos"]):
             self.assertGreater(abs(a["torque"]), abs(b["torque"]))
         self.assertEqual(self.js("servo-loads", *grid, "--threads", "1")["servos"], o["servos"])
+
+    # ---------------------------------------------------------- any mechanism
+    def test_flight_commands_on_any_mechanism(self):
+        """Every flight command on 3- and 4-servo templates: the head names the mechanism, every array has
+        one entry per servo and per blade, the CSV columns are sized alike."""
+        for t, n, nb in (("h3-120", 3, 2), ("h3-90", 3, 5), ("h4-90", 4, 4)):
+            m = ("--template", t)
+            head = {"closure": "exact", "mechanism": "template " + t, "servo_count": n, "blades": nb}
+            # compare-mixers
+            grid = ("--collective-steps", "3", "--cyclic-steps", "2", "--directions", "4")
+            o = self.js("compare-mixers", *grid, "--rows", *m)
+            self.assertEqual(list(o)[:5], HEAD)
+            self.assertEqual({k: o[k] for k in HEAD[1:]}, head)
+            self.assertEqual(len(o["servo_travel"]), n)
+            for law in ("paper", "flight"):
+                self.assertEqual([len(r) for r in o["coefficients"][law]], [3] * n)
+            summary_keys = ["error_max", "worst_row", "worst_command", "worst_cyclic", "worst_direction", "rows",
+                            "outside_travel", "collective_from_cyclic", "cyclic_from_collective"]
+            for law in LAWS:
+                self.assertEqual(list(o["summary"][law]), summary_keys + (["binding_max"] if n == 4 else []), t)
+                row = o["rows"][0][law]
+                self.assertEqual(list(row), ["status", "within_travel", "phi", "pose", "delivered", "error",
+                                             "error_max"] + (["binding"] if n == 4 else []))
+                self.assertEqual(len(row["phi"]), n)
+            self.assertLess(o["summary"]["exact"]["error_max"], 1e-12, t)
+            if n == 4:  # the linear law's four angles are no pose's: the plate binds; the exact mixer's do not
+                self.assertGreater(o["summary"]["linear"]["binding_max"], 1e-7)
+                self.assertLess(o["summary"]["exact"]["binding_max"], 1e-12)
+            table = self.rows_csv("compare-mixers", *grid, *m)
+            self.assertEqual(table[0][9:9 + n], ["phi%d" % (i + 1) for i in range(n)])
+            self.assertEqual(table[0][-1], "binding" if n == 4 else "error_max")
+            self.assertEqual(len(table), 1 + 4 * 3 * 2 * 4)
+            # workspace
+            w = self.js("workspace", "--collective-steps", "1", "--directions", "8", *m)
+            self.assertEqual({k: w[k] for k in HEAD[1:]}, head)
+            self.assertEqual(len(w["servo_travel"]), n)
+            for r in w["rows"]:
+                if r["constraint"] in ("servo_min", "servo_max"):
+                    self.assertIn(r["index"], range(1, n + 1))
+            # pitch-curve: every blade is nearly blade 1 a 1/n_b turn later (exactly with a relative ring, as
+            # Table 1's; a driver ring keeps only the driver's radial in the shaft plane, so its yaw wobbles
+            # with the tilt and the blades differ at second order)
+            samples = 4 * nb
+            c = self.js("pitch-curve", "--collective-deg", "6", "--az0-deg", "9", "--az90-deg", "4", "--samples",
+                        str(samples), *m)
+            self.assertEqual(list(c)[:6], ["command", "mixer", "closure", "mechanism", "servo_count", "blades"])
+            self.assertEqual((c["mechanism"], c["servo_count"], c["blades"]), ("template " + t, n, nb))
+            self.assertEqual(len(c["servos"]["phi"]), n)
+            th = [x["theta_b"] for x in c["samples"]]
+            self.assertEqual({len(x) for x in th}, {nb})
+            self.assertAlmostEqual(th[0][0], 9 * DEG, delta=1e-12)
+            self.assertAlmostEqual(th[samples // 4][0], 4 * DEG, delta=1e-12)
+            for k in range(samples):
+                for b in range(1, nb):
+                    self.assertAlmostEqual(th[k][b], th[(k + b * samples // nb) % samples][0], delta=1e-3)
+            table = self.rows_csv("pitch-curve", "--samples", str(samples), *m)
+            self.assertEqual(table[0], ["azimuth"] + ["theta_b%d" % (b + 1) for b in range(nb)])
+            # servo-loads
+            g = ("--collective-steps", "1", "--cyclic-steps", "2", "--directions", "2", "--rpm-steps", "1",
+                 "--azimuths", "3", "--moment-steps", "2")
+            sl = self.js("servo-loads", *g, *m)
+            self.assertEqual({k: sl[k] for k in HEAD[1:]}, head)
+            self.assertEqual([x["servo"] for x in sl["servos"]], list(range(1, n + 1)))
+            st = sl["servos"][0]["state"]
+            self.assertEqual((len(st["loads"]), len(st["phi"]), len(st["servo_rate"])), (nb, n, n))
+            table = self.rows_csv("servo-loads", *g, *m)
+            self.assertEqual(len(table[0]), 11 + nb + 3 * n)
+            self.assertEqual(len(table), 1 + n)
+            if n == 4:
+                f3 = self.js("servo-loads", *g, *m, "--distribution", "first_three")
+                self.assertEqual(f3["grid"]["distribution"], "first_three")
+                self.assertEqual(f3["servos"][3]["torque"], 0)  # servos 1-3 carry the load alone
+                self.assertGreater(abs(f3["servos"][0]["torque"]), abs(sl["servos"][0]["torque"]))
+        # a parameter file is named by its path
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "heli.toml")
+            with open(path, "w") as f:
+                f.write(self.ok("params", "--default", "--template", "h4-45"))
+            self.assertEqual(self.js("workspace", "--collective-steps", "1", "--directions", "4", "--params",
+                                     path)["mechanism"], path)
+
+    def test_plots_of_any_mechanism(self):
+        if not have_matplotlib():
+            self.skipTest("matplotlib is not available to swash's python3")
+        with tempfile.TemporaryDirectory() as d:
+            for kind, args in (("pitch-curve", ("--collective-deg", "8", "--cyclic-deg", "5", "--template", "h3-90")),
+                               ("servo-loads", ("--collective-steps", "1", "--cyclic-steps", "2", "--directions", "2",
+                                                "--rpm-steps", "2", "--azimuths", "3", "--template", "h4-90")),
+                               ("workspace", ("--collective-steps", "2", "--directions", "8", "--template", "h4-45")),
+                               ("compare-mixers", ("--collective-steps", "2", "--cyclic-steps", "2", "--directions",
+                                                   "4", "--template", "h3-120"))):
+                png = os.path.join(d, kind + ".png")
+                self.assertEqual(json.loads(self.ok(kind, *args, "--plot", png)), self.js(kind, *args))
+                self.check_image(png)
 
     # ---------------------------------------------------------- --out
     def test_out_is_atomic_with_summary(self):
@@ -534,7 +632,7 @@ class FlightCli(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "long.toml")
             with open(path, "w") as f:
-                f.write(self.ok("params", "--default").replace("L = 0.025 ", "L = 0.03  ", 1))
+                f.write(re.sub(r"^rod = 0\.06 ", "rod = 0.061", self.ok("params", "--default"), count=1, flags=re.M))
             out = os.path.join(d, "figs")
             o = self.js("figures", "--params", path, "--out", out, "--formats", "svg", "--dt", "0.01",
                         "--no-reference")
@@ -551,9 +649,9 @@ class FlightCli(unittest.TestCase):
         env, build_python = build_python_env()
         script = "\n".join([
             "import swashplate as sp, swashplate.figures as f",
-            "p = sp.Params.table1(); p.geometry.L = 0.03",
+            "p = sp.Params.table1(); p.servos[0].rod = 0.061",
             "sc = sp.Scenario.paper(); sc.t_end = 0.05; sc.moment_amplitude = 0.3",
-            "sc.servo[2].terms = [sp.WaveTerm(0.2, 5, 0, 0, 0)]",
+            "sc.servos[2].terms = [sp.WaveTerm(0.2, 5, 0, 0, 0)]",
             "mine = f.compute(sc, model=sp.Model(p), reference=False)",
             "paper = f.compute(sp.Scenario.paper(), reference=False)",
             "for d in (mine, paper):",
@@ -568,7 +666,7 @@ class FlightCli(unittest.TestCase):
         for title in mine.split("|"):
             self.assertNotIn("paper example", title)
             self.assertNotIn("Table 1", title)
-            self.assertIn("user parameters", title)
+            self.assertIn("3 servos at 0, -120, 120 deg", title)
             self.assertIn(r"$\varphi_3 = 0.2\,\sin 5t$", title)
             self.assertIn("$A_m$ = 300 N mm", title)
         for title in paper.split("|"):
@@ -589,7 +687,10 @@ class FlightCli(unittest.TestCase):
             (("compare-mixers", "--collective-steps", "1000", "--cyclic-steps", "1000", "--directions", "100"),
              "grid rows"),
             (("compare-mixers", "--format", "xml"), "--format"),
-            (("compare-mixers", "--model", "planar"), "--model"),
+            (("compare-mixers", "--closure", "planar"), "--closure"),
+            (("compare-mixers", "--model", "exact"), "--model"),
+            (("compare-mixers", "--template", "h4-90", "--closure", "paper"), "--closure paper"),
+            (("servo-loads", "--distribution", "even"), "--distribution"),
             (("workspace", "--scan-step-deg", "0"), "--scan-step-deg"),
             (("workspace", "--scan-step-deg", "1e-9"), "--scan-step-deg"),
             (("workspace", "--search-max-deg", "-5"), "--search-max-deg"),
@@ -628,12 +729,12 @@ class FlightCli(unittest.TestCase):
 
     def test_help(self):
         for sub, opts in (("compare-mixers", ["--collective-max-deg", "--cyclic-steps", "--directions", "--rows",
-                                              "--format", "--out", "--plot", "--model"]),
+                                              "--format", "--out", "--plot", "--closure", "--template"]),
                           ("workspace", ["--search-max-deg", "--scan-step-deg", "--tolerance", "--plot"]),
                           ("pitch-curve", ["--collective-deg", "--az0-deg", "--cyclic-deg", "--direction-deg",
                                            "--samples", "--mixer", "--closure"]),
                           ("servo-loads", ["--rpm-min", "--blade-moment", "--servo-rate", "--threads",
-                                           "--breakdown"]),
+                                           "--breakdown", "--distribution"]),
                           ("figures", ["--out", "--formats", "--no-reference"])):
             code, out, err = run(sub, "--help")
             self.assertEqual((code, err), (0, ""))

@@ -108,7 +108,9 @@ class Output(unittest.TestCase):
                         ["workspace", "--collective-steps", "1", "--directions", "4", "--format", "csv"],
                         ["pitch-curve", "--samples", "8"],
                         ["servo-loads", "--collective-steps", "1", "--cyclic-steps", "1", "--directions", "1",
-                         "--rpm-steps", "1", "--azimuths", "2", "--moment-steps", "1"]):
+                         "--rpm-steps", "1", "--azimuths", "2", "--moment-steps", "1"],
+                        ["simulate", "--t-end", "0.005", "--template", "h4-90"],
+                        ["pitch-curve", "--samples", "10", "--template", "h3-90", "--format", "csv"]):
                 self.assertEqual(self.ok(*cmd, "--out", "-", cwd=d), self.ok(*cmd, cwd=d), cmd)
             self.assertEqual(os.listdir(d), [], "--out - made a file")
 
@@ -120,6 +122,12 @@ class Output(unittest.TestCase):
         lines = out.rstrip("\n").split("\n")
         self.assertTrue(lines[0].startswith("t,phi1,phi2,phi3,phi1_ik"), lines[0][:80])
         self.assertEqual(len(lines), 1 + 3)
+        code, out, err = run("validate", "--t-end", "0.002", "--out", "-", "--template", "h4-90")
+        self.assertEqual((code, err), (0, ""))
+        lines = out.rstrip("\n").split("\n")
+        self.assertTrue(lines[0].startswith("t,phi1,phi2,phi3,phi4,phi1_ik"), lines[0][:80])
+        self.assertTrue(lines[0].endswith(",pose_force_beta"), lines[0][-80:])
+        self.assertEqual({len(line.split(",")) for line in lines}, {len(lines[0].split(","))})
 
     # ------------------------------------------------------------ I/O failures: exit 4
     def test_file_size_limit_is_an_io_failure(self):
