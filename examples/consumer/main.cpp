@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
 
   const swashplate::Model<double> model;  // Table 1 of the paper
   swashplate::ServoAngles<double> phi;
-  const auto status = swashplate::mix(model, cmd, swashplate::Variant::exact, phi);
+  const auto status = swashplate::mix(model, cmd, swashplate::Closure::exact, phi);
   if (!status) {
     std::fprintf(stderr, "consumer: error: %s\n", swashplate::to_string(status.error));
     return 3;
