@@ -17,7 +17,10 @@ def test_docs_have_python_blocks():
     assert len(blocks()) >= 8
 
 
-def test_python_blocks_run(capsys):
+def test_python_blocks_run(capsys, tmp_path, monkeypatch):
+    # the blocks write files (fig.savefig("servo_loads.png")): into a scratch
+    # directory, not wherever pytest was started (the source tree)
+    monkeypatch.chdir(tmp_path)
     ns = {}
     for n, code in enumerate(blocks()):
         try:
