@@ -82,7 +82,8 @@ def check(swash, doc, update):
                 results.append((where, None))
     if update:
         for start, count, got in reversed(replacements):
-            lines[start:start + count] = got.split("\n")[:-1] if got.endswith("\n") else got.split("\n")
+            # a command that prints nothing (a redirect) keeps no line for its output
+            lines[start:start + count] = got.split("\n")[:-1] if got.endswith("\n") or not got else got.split("\n")
         with open(doc, "w", encoding="utf-8") as f:
             f.write("\n".join(lines))
     return results

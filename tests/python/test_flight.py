@@ -218,7 +218,7 @@ def test_pitch_curve_matches_swash():
               "max"):
         assert r[k] == j["harmonics"][k], k
     np.testing.assert_array_equal(r["amplitude"], j["harmonics"]["amplitude"])
-    np.testing.assert_array_equal(r["theta_b"][:, 0], [s["theta_b1"] for s in j["samples"]])
+    np.testing.assert_array_equal(r["theta_b"][:, 0], [s["theta_b"][0] for s in j["samples"]])
 
 
 # ---------------------------------------------------------------- workspace
