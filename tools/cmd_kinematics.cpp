@@ -171,7 +171,7 @@ void add_fk(CLI::App& root, Registry& registry) {
   CLI::App* sub = root.add_subcommand(
       "fk", "Direct kinematics: servo angles -> plate pose (working assembly mode) -> blade pitch");
   auto c = std::make_shared<Fk>(*sub);
-  c->options.angles("phi", c->phi, "servo angles phi_1,...,phi_n", servo_kind, true)
+  c->options.angles("phi", c->phi, "servo angles phi_1,...,phi_n, one per servo", servo_kind, true)
       .angle("azimuth", c->azimuth, "rotor azimuth theta_t for the blade pitch", Angle::azimuth)
       .closure("--closure", c->closure, "closure of the rotating side");
   sub->add_flag("--ignore-travel", c->ignore_travel, "compute the pose even for angles outside the servos' travel");

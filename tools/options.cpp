@@ -184,14 +184,15 @@ Options& Options::angles(const std::string& name, std::vector<double>& field, co
                          AngleKinds kind_of, bool required) {
   const std::string flag = "--" + name, twin = flag + "-deg";
   Item& it = add(flag, twin, required);
-  // An empty field takes its count at parse time (one per servo of the mechanism).
-  const std::string n = field.empty() ? std::string("one per servo") : std::to_string(field.size());
+  // An empty field takes its count at parse time (sized to the mechanism):
+  // then `meaning` says how many.
+  const std::string n = field.empty() ? std::string() : std::to_string(field.size()) + ", ";
   it.option = app_.add_option(flag, it.text,
-                              describe(meaning + ", " + n + ", comma-separated", "rad", required,
+                              describe(meaning + ", " + n + "comma-separated", "rad", required,
                                        required ? "" : list_text(field, 1.0), twin))
                   ->type_name("A1,A2,...");
   it.twin_option = app_.add_option(twin, it.twin_text,
-                                   describe(meaning + ", " + n + ", comma-separated", "deg", required,
+                                   describe(meaning + ", " + n + "comma-separated", "deg", required,
                                             required ? "" : list_text(field, C::deg), flag))
                        ->type_name("D1,D2,...");
   std::vector<double>* f = &field;
@@ -212,7 +213,9 @@ Options& Options::list(const std::string& flag, std::vector<double>& field, cons
                        const std::string& unit, bool required) {
   Item& it = add(flag, "", required);
   it.option = app_.add_option(flag, it.text,
-                              describe(meaning + ", " + std::to_string(field.size()) + " comma-separated", unit,
+                              describe(meaning + ", " + (field.empty() ? std::string() : std::to_string(field.size()) + " ") +
+                                           "comma-separated",
+                                       unit,
                                        required, required ? "" : list_text(field, 1.0)))
                   ->type_name(type_name(unit) + ",...");
   std::vector<double>* f = &field;
