@@ -63,3 +63,19 @@ set_tests_properties(c.api PROPERTIES LABELS "unit;c")
 
 # Command line and install/package tests.
 add_subdirectory(cli)
+
+# The MJCF export run by MuJoCo (Debian's libmujoco-dev), when it is installed.
+# The header and library are found directly: Debian's mujocoConfig.cmake names
+# an include directory (libqhull_r) that the package does not install.
+find_path(SWASHPLATE_MUJOCO_INCLUDE mujoco/mujoco.h)
+find_library(SWASHPLATE_MUJOCO_LIBRARY mujoco)
+if(SWASHPLATE_MUJOCO_INCLUDE AND SWASHPLATE_MUJOCO_LIBRARY)
+  add_executable(test_mjcf_mujoco io/mjcf_mujoco.cpp)
+  target_include_directories(test_mjcf_mujoco SYSTEM PRIVATE ${SWASHPLATE_MUJOCO_INCLUDE})
+  target_link_libraries(test_mjcf_mujoco PRIVATE swashplate_test_support ${SWASHPLATE_MUJOCO_LIBRARY})
+  target_compile_options(test_mjcf_mujoco PRIVATE -Wall -Wextra)
+  gtest_discover_tests(test_mjcf_mujoco DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;io;mujoco")
+  message(STATUS "swashplate: MJCF test with MuJoCo (${SWASHPLATE_MUJOCO_LIBRARY})")
+else()
+  message(STATUS "swashplate: MuJoCo not found, the MJCF test is skipped (install libmujoco-dev)")
+endif()
