@@ -23,6 +23,7 @@ pybind11_add_module(_swashplate MODULE NO_EXTRAS
   src/bind_kinematics.cpp
   src/bind_dynamics.cpp
   src/bind_flight.cpp
+  src/bind_points.cpp
 )
 target_link_libraries(_swashplate PRIVATE swashplate::swashplate)
 target_compile_options(_swashplate PRIVATE -Wall -Wextra)
@@ -70,6 +71,7 @@ set(SWASHPLATE_PY_FILES
   reference.py
   figures.py
   flight_plots.py
+  drawing.py
   py.typed
 )
 set(_swashplate_py_outputs)

@@ -33,4 +33,5 @@ PYBIND11_MODULE(_swashplate, m) {
   swashplate::python::bind_kinematics(m);
   swashplate::python::bind_dynamics(m);
   swashplate::python::bind_flight(m);
+  swashplate::python::bind_points(m);
 }

@@ -43,6 +43,7 @@ from ._swashplate import (
     limit_command as limit_command,
     linear_mix as linear_mix,
     linearize as linearize,
+    mechanism_points as mechanism_points,
     mix as mix,
     mix_harmonic as mix_harmonic,
     pitch_curve as pitch_curve,

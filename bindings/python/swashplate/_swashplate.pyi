@@ -404,6 +404,19 @@ def pose_accelerations(
     errors: Literal["mask"],
 ) -> tuple[tuple[FloatArray, FloatArray], BoolArray | bool]: ...
 
+# ---------------------------------------------------------------- the mechanism's points
+# Every array over the broadcast leading shape of pose, phi and azimuth (docs/python.md).
+
+def mechanism_points(
+    pose: ArrayLike,
+    phi: ArrayLike | None = None,
+    azimuth: ArrayLike = 0.0,
+    *,
+    closure: ClosureName = "exact",
+    model: ModelLike = None,
+    errors: Literal["raise", "mask"] = "raise",
+) -> dict[str, Any]: ...
+
 # ---------------------------------------------------------------- rotor side
 # n_b: the model's blade count.
 

@@ -1,0 +1,227 @@
+"""swashplate.mechanism_points and swashplate.drawing on every template: the
+points are the kinematics' own (rods at their lengths, the pitches of
+blade_pitch, the guide's and driver's pins in their planes); a drawing puts
+each marked ball and pivot where projecting the library's point puts it
+(read from the drawn artists, not from pixels), true to scale and the same
+scale on both axes of every orthographic view; images and animations are
+written and not empty; the module's command line exits 2 for bad input and
+3 for a state the mechanism cannot take."""
+
+import io
+import json
+import math
+
+import numpy as np
+import pytest
+
+import swashplate as sp
+from conftest import TEMPLATES, gentle_scenario, reachable_poses
+
+pytest.importorskip("matplotlib")
+from swashplate import drawing  # noqa: E402
+
+
+def _model(name):
+    return sp.Model(sp.Params.template(name))
+
+
+# ---------------------------------------------------------------- the points
+
+@pytest.mark.parametrize("name", TEMPLATES)
+def test_points_are_the_kinematics(name, rng):
+    m = _model(name)
+    x = reachable_poses(rng, 20, model=m, h=4e-3, a=0.12, b=0.12)
+    az = rng.uniform(-math.pi, math.pi, 20)
+    p = sp.mechanism_points(x, None, az, model=m)
+    n, nb = m.servo_count, m.blades
+    assert p["pivot"].shape == (20, n, 3) and p["ring_ball"].shape == (20, nb, 3) and p["grip"].shape == (20, nb, 3, 3)
+    # the pose's own servo angles: every rod at its length
+    np.testing.assert_allclose(p["phi"], sp.servo_angles(x, model=m), atol=1e-15)
+    np.testing.assert_allclose(p["residual"], 0.0, atol=1e-15)
+    rods = np.array([s.rod for s in m.params.servos])
+    np.testing.assert_allclose(np.linalg.norm(p["plate_ball"] - p["arm_ball"], axis=-1), np.broadcast_to(rods, (20, n)),
+                               rtol=1e-14)
+    np.testing.assert_allclose(np.linalg.norm(p["horn_ball"] - p["ring_ball"], axis=-1), m.params.rotor.blade.link,
+                               rtol=1e-13)
+    np.testing.assert_allclose(p["theta_b"], sp.blade_pitch(x, az, model=m), atol=1e-15)
+    H, HR = m.params.plate.height, m.params.rotor.hub_height
+    np.testing.assert_allclose(p["plate_centre"][:, 1], H + x[:, 0], atol=1e-16)
+    np.testing.assert_allclose(p["hub_centre"], np.broadcast_to([0, H + HR, 0], (20, 3)), atol=1e-16)
+    # the arm balls on their circles, the rotations orthonormal
+    np.testing.assert_allclose(np.einsum("nij,nkj->nik", p["grip"][:, 0], p["grip"][:, 0]),
+                               np.broadcast_to(np.eye(3), (20, 3, 3)), atol=1e-14)
+    np.testing.assert_allclose(p["plate_normal"], p["plate_rotation"][:, :, 1], atol=1e-15)
+    np.testing.assert_allclose(p["ring_rotation"][:, :, 1], p["plate_normal"], atol=1e-14)
+    # the horn ball turns about the feathering axis through Q
+    np.testing.assert_allclose(np.einsum("nkj,nkj->nk", p["feathering_axis"], p["horn_ball"] - p["hub_centre"][:, None]),
+                               np.dot(m.params.rotor.blade.feathering_axis, m.params.rotor.blade.horn), atol=1e-14)
+    # the guide's pin stays in the vertical plane through the shaft at psi_g
+    psi_g = m.params.plate.guide_azimuth
+    normal = np.array([math.sin(psi_g), 0.0, math.cos(psi_g)])  # horizontal, normal to radial(psi_g)
+    np.testing.assert_allclose(p["guide_point"] @ normal, 0.0, atol=1e-15)
+    if p["driver"]:
+        # the driver's pin stays in the hub's vertical plane at theta_t + psi_d
+        nd = np.cross(p["driver_radial"], [0.0, 1.0, 0.0])
+        np.testing.assert_allclose(np.einsum("ni,ni->n", p["driver_point"], nd), 0.0, atol=1e-15)
+    else:
+        np.testing.assert_array_equal(p["driver_point"], 0.0)
+
+
+def test_points_from_given_angles_report_the_mismatch():
+    phi = np.array([0.1, -0.05, 0.02])
+    x = sp.direct_kinematics(phi)
+    p = sp.mechanism_points(x, phi)
+    np.testing.assert_allclose(p["residual"], 0.0, atol=1e-14)
+    q = sp.mechanism_points(np.zeros(3), phi)  # the design pose with other servo angles: the rods do not close
+    assert np.abs(q["residual"]).max() > 1e-4
+
+
+def test_points_errors():
+    with pytest.raises(sp.InputError, match="azimuth"):
+        sp.mechanism_points(np.zeros(3), [0.0, 0.0, 0.0], float("nan"))
+    with pytest.raises(sp.KinematicsError):
+        sp.mechanism_points([0.2, 0.0, 0.0])  # no servo angles reach that high
+    with pytest.raises(sp.InputError):
+        sp.mechanism_points(np.zeros(3), closure="paper", model=_model("h3-120"))
+    r = sp.mechanism_points(np.array([[0.0, 0, 0], [0.2, 0, 0]]), errors="mask")
+    np.testing.assert_array_equal(r["ok"], [True, False])
+
+
+def test_state_solves_each_kind_of_input():
+    cmd = (0.1, 0.15, 0.05)
+    a = drawing.state(command=cmd)
+    phi, pose = sp.mix(np.array(cmd), return_pose=True)
+    np.testing.assert_allclose(a["phi"], phi, atol=1e-15)
+    b = drawing.state(phi=phi)
+    np.testing.assert_allclose(b["plate_ball"], a["plate_ball"], atol=1e-12)
+    c = drawing.state(pose=pose, azimuth=0.3)
+    np.testing.assert_allclose(c["theta_b"], sp.blade_pitch(pose, 0.3), atol=1e-15)
+    with pytest.raises(sp.KinematicsError):
+        drawing.state(command=(1.2, 1.2, 1.2))
+    with pytest.raises(sp.InputError):
+        drawing.state(pose=pose, phi=phi)
+
+
+# ---------------------------------------------------------------- the drawing
+
+def _projection_of(ax, q):
+    from mpl_toolkits.mplot3d import proj3d
+
+    x, y, _ = proj3d.proj_transform(q[0], q[1], q[2], ax.M)
+    return np.asarray(ax.transData.transform((x, y)))
+
+
+@pytest.mark.parametrize("name", ["table1", "h3-120", "h4-90", "h3-135"])
+def test_drawn_points_are_the_library_points(name):
+    m = _model(name)
+    pts = drawing.state(m, command=(0.05, 0.1, 0.0), azimuth=0.4)
+    views = tuple(drawing.VIEWS)
+    fig = drawing.draw(pts, model=m, views=views)
+    drawn = drawing.projected_points(fig)
+    where = drawing.point_positions(pts)
+    expected = {f"A{i + 1}" for i in range(m.servo_count)} | {f"D{k + 1}" for k in range(m.blades)}
+    assert expected <= set(where) and ("P" in where) == (m.params.rotor.ring_yaw == "driver")
+    for view in views:
+        ax = fig.swashplate_drawing["axes"][view]
+        assert set(drawn[view]) == set(where)
+        # each marker where the 3-D axes project the library's point (mm, plot axes)
+        for name_, p in where.items():
+            q = drawing.plot_coordinates(p)
+            np.testing.assert_allclose(drawn[view][name_], _projection_of(ax, q), atol=1e-6, err_msg=f"{view} {name_}")
+        # an orthographic view, true to scale: the picture is the points' two
+        # in-plane plot coordinates times one scale, the same on both axes
+        right, up = {"front": (1, 2), "side": (0, 2), "top": (1, 0), "iso": (None, None)}[view]
+        if right is None:
+            continue
+        sign = {"front": (1, 1), "side": (1, 1), "top": (-1, 1)}[view]
+        names = sorted(where)
+        q = np.array([drawing.plot_coordinates(where[k]) for k in names])
+        px = np.array([drawn[view][k] for k in names])
+        for axis, (col, s) in enumerate(((right, sign[0]), (up, sign[1]))):
+            A = np.column_stack([s * q[:, col], np.ones(len(q))])
+            coef, *_ = np.linalg.lstsq(A, px[:, axis], rcond=None)
+            np.testing.assert_allclose(A @ coef, px[:, axis], atol=1e-6)
+            if axis == 0:
+                scale = coef[0]
+            else:
+                assert coef[0] > 0 and scale > 0
+                np.testing.assert_allclose(coef[0], scale, rtol=1e-9, err_msg=f"{view}: unequal scales")
+
+
+def test_draw_titles_and_the_design_pose():
+    fig = drawing.draw()
+    title = fig._suptitle.get_text()
+    assert "Table 1" in title and "exact closure" in title and "h = 0.000 mm" in title
+    fig = drawing.draw(drawing.state(_model("h4-90")), model=_model("h4-90"), views=("top",))
+    assert "template h4-90" in fig._suptitle.get_text()
+    with pytest.raises(sp.InputError, match="unknown view"):
+        drawing.draw(views=("back",))
+
+
+def test_images_are_written(tmp_path):
+    fig = drawing.draw(drawing.state(command=(0.1, 0.15, 0.05)), views=("iso", "top"))
+    png, svg = tmp_path / "t.png", tmp_path / "t.svg"
+    drawing.save(fig, str(png))
+    drawing.save(fig, str(svg))
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 50_000
+    text = svg.read_text()
+    assert "<svg" in text and svg.stat().st_size > 50_000
+
+
+# ---------------------------------------------------------------- animation
+
+def test_frame_indices():
+    t = np.arange(0, 2.0005, 1e-3)
+    idx = drawing.frame_indices(t, 20)
+    assert len(idx) == 41 and idx[0] == 0 and idx[-1] == 2000
+    np.testing.assert_allclose(np.diff(t[idx]), 0.05, atol=1e-12)
+    sparse = np.array([0.0, 0.3, 0.35, 1.0])
+    np.testing.assert_array_equal(drawing.frame_indices(sparse, 20), [0, 1, 2, 3])
+
+
+@pytest.mark.parametrize("name", ["table1", "h4-45"])
+def test_animation(name, tmp_path):
+    from PIL import Image
+
+    m = _model(name)
+    sc = gentle_scenario(dt=5e-3)
+    sc.t_end = 0.2
+    r = sp.simulate(sc, model=m)
+    out = tmp_path / "a.gif"
+    seen = []
+    info = drawing.animate(drawing.motion_from_simulation(r), str(out), model=m, fps=20, dpi=40,
+                           progress=lambda k, n: seen.append((k, n)))
+    assert info["frames"] == 5 and seen[-1] == (5, 5) and info["fps"] == 20
+    img = Image.open(out)
+    assert img.format == "GIF" and img.n_frames == 5 and out.stat().st_size > 10_000
+
+
+# ---------------------------------------------------------------- the command line
+
+def test_main_draw_and_errors(tmp_path, capsys):
+    out = tmp_path / "d.png"
+    x = sp.plate_pose(np.array([0.05, 0.1, 0.0]))
+    pose = ",".join(repr(float(v)) for v in x)
+    assert drawing.main(["draw", str(out), "--pose", pose, "--view", "iso,top", "--template", "h3-120"]) == 0
+    assert out.stat().st_size > 20_000
+    assert drawing.main(["draw", str(tmp_path / "e.png"), "--pose", "0.2,0,0"]) == 3
+    assert "cannot reach" in capsys.readouterr().err
+    assert drawing.main(["draw", str(tmp_path / "e.png"), "--pose", "0,0,0", "--view", "back"]) == 2
+    assert drawing.main(["draw", str(tmp_path / "e.png"), "--pose", "0,x,0"]) == 2
+    assert not (tmp_path / "e.png").exists()
+
+
+def test_main_animate(tmp_path, monkeypatch, capsys):
+    sc = gentle_scenario(dt=1e-2)
+    sc.t_end = 0.1
+    r = sp.simulate(sc)
+    motion = {k: np.asarray(r[k]).tolist() for k in ("t", "phi", "pose", "azimuth", "theta_b", "tau")}
+    motion["mechanism"] = "Table 1"
+    monkeypatch.setattr("sys.stdin", io.StringIO(json.dumps(motion)))
+    out = tmp_path / "a.gif"
+    assert drawing.main(["animate", "-", str(out), "--fps", "20", "--progress"]) == 0
+    cap = capsys.readouterr()
+    assert json.loads(cap.out)["frames"] == 3 and "progress 3 3" in cap.err
+    monkeypatch.setattr("sys.stdin", io.StringIO("{}"))
+    assert drawing.main(["animate", "-", str(tmp_path / "b.gif")]) == 2
+    assert not (tmp_path / "b.gif").exists()
