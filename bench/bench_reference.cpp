@@ -16,10 +16,9 @@ const Inputs<double>& inputs_d() {
 
 reference::State to_reference(const MechanismState<double>& s, const BladeMoments<double>& l) {
   reference::State r;
-  for (int k = 0; k < 3; ++k) r.q[k] = s.phi[k], r.qd[k] = s.phi_dot[k], r.qdd[k] = s.phi_ddot[k];
-  r.q[3] = s.azimuth, r.qd[3] = s.azimuth_rate, r.qdd[3] = s.azimuth_accel;
-  r.Mb1 = l[0];
-  r.Mb2 = l[1];
+  for (int k = 0; k < kMaxServos; ++k) r.phi[k] = s.phi[k], r.phi_dot[k] = s.phi_dot[k], r.phi_ddot[k] = s.phi_ddot[k];
+  r.azimuth = s.azimuth, r.azimuth_rate = s.azimuth_rate, r.azimuth_accel = s.azimuth_accel;
+  for (int k = 0; k < kMaxBlades; ++k) r.blade_moment[k] = l[k];
   return r;
 }
 
