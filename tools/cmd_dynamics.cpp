@@ -214,8 +214,7 @@ void add_simulate(CLI::App& root, Registry& registry) {
     Progress progress(c->progress, "simulate", n, "samples");
     sw::ServoVector<double> max_tau = sw::ServoVector<double>::Zero();
     double max_tau_t = 0, max_binding = 0;
-    long failed = -1;
-    auto on_sample = [&](const sw::SampleResult<double>& r) {
+    run_motion(sc, history ? &h : nullptr, c->commands_file, c->closure, [&](const sw::SampleResult<double>& r) {
       csv_row(csv, r, ns, nb);
       data.write(csv.take());
       max_tau = max_tau.cwiseMax(r.dynamics.total.tau.cwiseAbs());
@@ -223,18 +222,7 @@ void add_simulate(CLI::App& root, Registry& registry) {
       max_binding = std::max(max_binding, r.dynamics.motion.binding);
       progress.step();
       return true;
-    };
-    const sw::Status<double> st = history ? sw::run_commands(m, h, c->closure, on_sample, &failed)
-                                          : sw::run_scenario(m, sc, c->closure, on_sample, &failed);
-    if (!st) {
-      char where[96];
-      if (history)
-        std::snprintf(where, sizeof where, "%s row %ld (t = %.9g s): ", c->commands_file.c_str(), failed + 1,
-                      failed >= 0 && failed < n ? h.t[std::size_t(failed)] : 0.0);
-      else
-        std::snprintf(where, sizeof where, "at t = %.9g s (sample %ld): ", sc.time(failed), failed);
-      throw Failure(exit_code(st.error), where + swashplate::describe(st));
-    }
+    });
     if (!data.to_file()) return data.finish();
     data.finish();  // rename over the target only now: an interrupted run leaves it intact
     Json w;
@@ -255,6 +243,22 @@ void add_scenario_options(Options& options, sw::Scenario& sc, std::string& name)
       .number("--t-end", sc.t_end, "end time, included", "s")
       .number("--dt", sc.dt, "time step", "s")
       .number("--am", sc.moment_amplitude, "blade-moment amplitude A_m", "N m");
+}
+
+void run_motion(const sw::Scenario& sc, const sw::CommandHistory* history, const std::string& file,
+                sw::Closure closure, const std::function<bool(const sw::SampleResult<double>&)>& on_sample) {
+  const sw::Model<double>& m = model();
+  long failed = -1;
+  const sw::Status<double> st = history ? sw::run_commands(m, *history, closure, on_sample, &failed)
+                                        : sw::run_scenario(m, sc, closure, on_sample, &failed);
+  if (st) return;
+  char where[96];
+  if (history)
+    std::snprintf(where, sizeof where, "%s row %ld (t = %.9g s): ", file.c_str(), failed + 1,
+                  failed >= 0 && std::size_t(failed) < history->t.size() ? history->t[std::size_t(failed)] : 0.0);
+  else
+    std::snprintf(where, sizeof where, "at t = %.9g s (sample %ld): ", sc.time(failed), failed);
+  throw Failure(exit_code(st.error), where + swashplate::describe(st));
 }
 
 sw::CommandHistory read_commands(const std::string& path, const sw::Scenario& sc) {

@@ -120,23 +120,6 @@ struct Fk {
   Options options;
 };
 
-// Exit 3 for an angle outside its servo's travel: such a plate pose exists
-// on paper but the servo cannot put it there.
-void check_travel(const sw::ServoAngles<double>& phi) {
-  const sw::Model<double>& m = model();
-  for (int i = 0; i < m.servo_count; ++i) {
-    const sw::ServoModel<double>& s = m.servo[i];
-    const double excess = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min
-                                                                                                : 0.0;
-    if (excess == 0.0) continue;
-    throw Failure(exit_unreachable,
-                  "servo " + std::to_string(i + 1) + ": phi = " + format_number(phi[i]) + " rad (" +
-                      help_number(phi[i] / sw::kDeg) + " deg) is beyond its travel [" + format_number(s.travel_min) +
-                      ", " + format_number(s.travel_max) + "] rad by " + format_number(excess) +
-                      " rad; --ignore-travel computes the pose anyway");
-  }
-}
-
 std::string fk_all(const sw::ServoAngles<double>& phi) {
   sw::AssemblyModes<double> modes;
   check(sw::assembly_modes(model(), phi, modes));
@@ -186,7 +169,7 @@ void add_fk(CLI::App& root, Registry& registry) {
     c->phi.assign(std::size_t(m.servo_count), 0.0);
     c->options.parse();
     const sw::ServoAngles<double> phi = servo_angles_of(c->phi);
-    if (!c->ignore_travel) check_travel(phi);
+    if (!c->ignore_travel) check_travel(phi, "--ignore-travel computes the pose anyway");
     if (c->all) {
       if (m.servo_count != 3)
         usage_error("--all: the assembly modes are those of a 3-servo plate; this mechanism has " +
@@ -212,6 +195,20 @@ void add_fk(CLI::App& root, Registry& registry) {
 }
 
 }  // namespace
+
+void check_travel(const sw::ServoAngles<double>& phi, const std::string& hint) {
+  const sw::Model<double>& m = model();
+  for (int i = 0; i < m.servo_count; ++i) {
+    const sw::ServoModel<double>& s = m.servo[i];
+    const double excess = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min
+                                                                                                : 0.0;
+    if (excess == 0.0) continue;
+    throw Failure(exit_unreachable,
+                  "servo " + std::to_string(i + 1) + ": phi = " + format_number(phi[i]) + " rad (" +
+                      help_number(phi[i] / sw::kDeg) + " deg) is beyond its travel [" + format_number(s.travel_min) +
+                      ", " + format_number(s.travel_max) + "] rad by " + format_number(excess) + " rad; " + hint);
+  }
+}
 
 void register_kinematics(CLI::App& root, Registry& registry) {
   add_ik(root, registry);

@@ -4,9 +4,13 @@
 // validate, params, ...) is one more file and one more line here.
 #pragma once
 
+#include <functional>
+#include <string>
+
 #include "cli_common.hpp"
 #include "swashplate/analysis/commanded_motion.hpp"
 #include "swashplate/analysis/scenario.hpp"
+#include "swashplate/analysis/simulation.hpp"
 
 namespace swash {
 
@@ -38,6 +42,19 @@ void add_scenario_options(Options& options, swashplate::Scenario& sc, std::strin
 // (cmd_dynamics.cpp): the scenario's rotor speed, phase and moment law fill
 // what the file leaves out. Exit 2 naming file:line for a bad file.
 swashplate::CommandHistory read_commands(const std::string& path, const swashplate::Scenario& sc);
+
+// Exit 3 for a servo angle outside its servo's travel (cmd_kinematics.cpp,
+// for fk): such a plate pose exists on paper but the servo cannot put it
+// there. `hint` ends the message: what the command's --ignore-travel does.
+void check_travel(const swashplate::ServoAngles<double>& phi, const std::string& hint);
+
+// The scenario, or the command history `history` when it is not null (read
+// from `file`), run sample by sample (analysis/simulation.hpp) into
+// on_sample (cmd_dynamics.cpp, for simulate). A failure is the
+// Failure that names the sample: its time and index, or the file's row.
+void run_motion(const swashplate::Scenario& sc, const swashplate::CommandHistory* history, const std::string& file,
+                swashplate::Closure closure,
+                const std::function<bool(const swashplate::SampleResult<double>&)>& on_sample);
 
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {

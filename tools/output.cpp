@@ -309,8 +309,8 @@ void AtomicFile::commit() {
 
 bool OutOption::given() const { return option != nullptr && option->count() > 0; }
 
-void add_out_option(CLI::App& sub, OutOption& out, const std::string& help) {
-  out.option = sub.add_option("--out", out.path, help + "; - for stdout")->type_name("FILE");
+void add_out_option(CLI::App& sub, OutOption& out, const std::string& help, bool to_stdout) {
+  out.option = sub.add_option("--out", out.path, help + (to_stdout ? "; - for stdout" : " (required)"))->type_name("FILE");
 }
 
 DataOut::DataOut(const OutOption& out) {

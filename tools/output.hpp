@@ -197,7 +197,9 @@ struct OutOption {
   // No --out, or "-": the data goes to stdout.
   bool to_stdout() const { return !given() || path == "-"; }
 };
-void add_out_option(CLI::App& sub, OutOption& out, const std::string& help);
+// --out FILE; the help says '-' is stdout, or, for a file only (a picture),
+// that --out is required.
+void add_out_option(CLI::App& sub, OutOption& out, const std::string& help, bool to_stdout = true);
 
 // The data of a command, to stdout or to --out FILE.
 class DataOut {

@@ -100,7 +100,8 @@ bool missing_python_module(const std::string& err) {
 }
 
 PythonResult run_python_module(const std::string& what, const std::string& module,
-                               const std::vector<std::string>& args, const std::string& input) {
+                               const std::vector<std::string>& args, const std::string& input,
+                               const std::function<void(std::string_view)>& on_stderr) {
   std::string python = SWASH_PYTHON_EXECUTABLE;
   if (const char* env = std::getenv("SWASHPLATE_PYTHON"); env && env[0] != '\0') python = env;
   std::string looked;
@@ -186,6 +187,7 @@ PythonResult run_python_module(const std::string& what, const std::string& modul
       } else {
         char buf[65536];
         const ssize_t m = ::read(fds[w], buf, sizeof buf);
+        if (m > 0 && w == 2 && on_stderr) on_stderr(std::string_view(buf, std::size_t(m)));
         if (m > 0) (w == 1 ? r.out : r.err).append(buf, std::size_t(m));
         else if (m == 0 || (errno != EAGAIN && errno != EINTR)) ::close(fds[w]), fds[w] = -1;
       }

@@ -13,7 +13,9 @@
 // MPLBACKEND=Agg and PYTHONDONTWRITEBYTECODE=1 are set for the child.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace swash {
@@ -27,8 +29,11 @@ struct PythonResult {
 // stdin, and returns what it printed. Throws Failure (exit 2) when the
 // interpreter cannot be started or the package cannot be found; `what`
 // names the option or command in those messages ("--plot", "figures").
+// `on_stderr`, when set, also receives the child's stderr as it arrives
+// (chunks, not lines: a progress report passed on live).
 PythonResult run_python_module(const std::string& what, const std::string& module,
-                               const std::vector<std::string>& args, const std::string& input = "");
+                               const std::vector<std::string>& args, const std::string& input = "",
+                               const std::function<void(std::string_view)>& on_stderr = {});
 
 // The last non-empty line of a child's stderr (the exception of a Python
 // traceback), shortened to one printable line.
