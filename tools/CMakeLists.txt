@@ -15,6 +15,7 @@ add_executable(swash
   cmd_flight.cpp
   cmd_figures.cpp
   cmd_params.cpp
+  cmd_draw.cpp
   python_module.cpp
 )
 target_link_libraries(swash PRIVATE swashplate::swashplate CLI11::CLI11)

@@ -33,6 +33,9 @@ void register_figures(CLI::App& root, Registry& registry);
 // params (cmd_params.cpp): parameter-file template, check, show.
 void register_params(CLI::App& root, Registry& registry);
 
+// draw, animate, export (cmd_draw.cpp): the mechanism drawn, animated, and as an MJCF model.
+void register_draw(CLI::App& root, Registry& registry);
+
 // The scenario options simulate and validate share (cmd_dynamics.cpp):
 // --scenario NAME (into `name`), --t-end, --dt, --am, bound to `sc`.
 class Options;
@@ -43,14 +46,14 @@ void add_scenario_options(Options& options, swashplate::Scenario& sc, std::strin
 // what the file leaves out. Exit 2 naming file:line for a bad file.
 swashplate::CommandHistory read_commands(const std::string& path, const swashplate::Scenario& sc);
 
-// Exit 3 for a servo angle outside its servo's travel (cmd_kinematics.cpp,
-// for fk): such a plate pose exists on paper but the servo cannot put it
+// Exit 3 for a servo angle outside its servo's travel (cmd_kinematics.cpp;
+// fk and draw): such a plate pose exists on paper but the servo cannot put it
 // there. `hint` ends the message: what the command's --ignore-travel does.
 void check_travel(const swashplate::ServoAngles<double>& phi, const std::string& hint);
 
 // The scenario, or the command history `history` when it is not null (read
 // from `file`), run sample by sample (analysis/simulation.hpp) into
-// on_sample (cmd_dynamics.cpp, for simulate). A failure is the
+// on_sample (cmd_dynamics.cpp; simulate and animate). A failure is the
 // Failure that names the sample: its time and index, or the file's row.
 void run_motion(const swashplate::Scenario& sc, const swashplate::CommandHistory* history, const std::string& file,
                 swashplate::Closure closure,
@@ -64,6 +67,7 @@ inline constexpr RegisterFn command_families[] = {
     register_flight,
     register_figures,
     register_params,
+    register_draw,
 };
 
 }  // namespace swash

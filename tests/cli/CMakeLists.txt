@@ -31,6 +31,12 @@ if(TARGET swash)
                    $<TARGET_FILE:flight_report>)
   set_tests_properties(cli.flight PROPERTIES LABELS cli TIMEOUT 300)
 
+  # draw, animate, export: the summaries, real PNG/SVG/GIF files and MJCF models,
+  # bad input (exit 2), what the mechanism cannot (exit 3), files left as they were.
+  add_test(NAME cli.draw
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_draw_cli.py $<TARGET_FILE:swash>)
+  set_tests_properties(cli.draw PROPERTIES LABELS cli TIMEOUT 600)
+
   # Every console block of README.md and docs/*.md is what this swash prints, byte for byte.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>

@@ -108,6 +108,7 @@ NON_FINITE_CALLS = {
     "pitch_curve": ([0, np.nan, 0],),
     "cyclic_limit": (np.nan, 0.0),
     "sizing_torques": ([0, 0, 0], 1500.0, np.nan),
+    "mechanism_points": ([0, 0, 0], None, np.nan),
 }
 
 

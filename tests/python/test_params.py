@@ -247,6 +247,7 @@ MODEL_CALLS = {
                     {}),
     "sizing_torques": ((CMD, 1500.0, 0.3), {}),
     "compare_mixers": ((sp.CompareOptions(collective_steps=1, cyclic_steps=2, directions=2),), {}),
+    "mechanism_points": ((POSE, None, 0.3), {}),
 }
 
 

@@ -299,6 +299,11 @@ def _setup_axes(ax, view, limits):
     ax.set_ylabel("y = -Z0, left (mm)", fontsize=7, labelpad=-4)
     ax.set_zlabel("z = Y0, up (mm)", fontsize=7, labelpad=-4)
     ax.tick_params(labelsize=6, pad=-1)
+    # The axis a view looks along collapses to a point: no ticks or label there.
+    along = {"front": ax.xaxis, "side": ax.yaxis, "top": ax.zaxis}.get(view)
+    if along is not None:
+        along.set_ticks([])
+        along.set_label_text("")
     ax.set_title(VIEW_TITLES[view], fontsize=9)
 
 
@@ -318,7 +323,8 @@ def state_text(p):
     phi = ", ".join(f"{v * DEG:.2f}" for v in p["phi"])
     th = ", ".join(f"{v * DEG:.2f}" for v in p["theta_b"])
     text = (f"h = {h * MM:.3f} mm, \u03b1 = {a * DEG:.2f}\u00b0, \u03b2 = {b * DEG:.2f}\u00b0; "
-            f"\u03c6 = ({phi})\u00b0; \u03b8t = {p['azimuth'] * DEG:.1f}\u00b0; \u03b8b = ({th})\u00b0")
+            f"\u03c6 = ({phi})\u00b0; \u03b8t = {math.remainder(p['azimuth'], 2 * math.pi) * DEG:.1f}\u00b0; "
+            f"\u03b8b = ({th})\u00b0")
     res = np.abs(np.asarray(p["residual"]))
     if res.size and res.max() > 1e-9:
         text += f"; largest rod mismatch {res.max() * MM:.3g} mm"
