@@ -1,4 +1,4 @@
-// The mechanism as MJCF XML at its design state (io/mjcf.hpp, docs/mjcf.md).
+// The mechanism as MJCF XML at its design state (io/mjcf.hpp, docs/drawing.md).
 #include "swashplate/io/mjcf.hpp"
 
 #include <algorithm>
@@ -114,7 +114,7 @@ Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xm
 
   Writer w;
   w.line("<!-- " + o.model_name +
-         ": a swashplate mechanism written by swashplate (docs/mjcf.md) at its design state; SI units, "
+         ": a swashplate mechanism written by swashplate (docs/drawing.md) at its design state; SI units, "
          "{0} frame: X nose, Y up the shaft, Z right -->");
   w.open("<mujoco model=\"" + o.model_name + "\">");
   w.line("<compiler angle=\"radian\" inertiafromgeom=\"false\"/>");

@@ -1,10 +1,10 @@
-// The MJCF export run by MuJoCo (io/mjcf.hpp, docs/mjcf.md): the model loads,
+// The MJCF export run by MuJoCo (io/mjcf.hpp, docs/drawing.md): the model loads,
 // is assembled at qpos0, and driven along the paper's motion (the servo
 // hinges by their position actuators, the rotor by its own) it agrees with
 // the library's direct kinematics and blade pitch at MuJoCo's own servo
 // angles and rotor azimuth. Measured: the equality constraints' residual
 // (MuJoCo enforces them softly), the rods' length error at the balls' sites,
-// the plate pose and the blade pitches; printed for docs/mjcf.md.
+// the plate pose and the blade pitches; printed for docs/drawing.md.
 //
 // Built only when MuJoCo (Debian's libmujoco-dev) is found.
 #include <gtest/gtest.h>
@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "swashplate/analysis/scenario.hpp"
+#include "swashplate/analysis/simulation.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
@@ -269,12 +270,26 @@ TEST(Mjcf, InvalidParamsAreRefused) {
   EXPECT_EQ(xml, "untouched");
 }
 
-// Three servos: the paper's machine along the paper's motion, within 1e-6.
-TEST(Mjcf, Table1FollowsThePaperMotion) {
+// Every template along the paper's motion, within 1e-6: MuJoCo's equality
+// residual, the rods' lengths, the plate pose against the direct kinematics
+// at MuJoCo's servo angles, the blade pitches. With 4 servos every pushrod is
+// kept (io/mjcf.hpp) and the fourth servo is commanded to follow the plate
+// the three set; a template whose rods the library itself cannot take along
+// the motion (h4-90: servo 4's rod at t = 0.546 s) is skipped.
+class MjcfTemplate : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MjcfTemplate, FollowsThePaperMotion) {
+  const sw::Params p = tpl(GetParam());
+  const sw::Model<double> model(p);
+  const sw::Scenario sc = sw::Scenario::paper();
+  long failed = -1;
+  const sw::Status<double> lib = sw::run_scenario(
+      model, sc, sw::Closure::exact, [](const sw::SampleResult<double>&) { return true; }, &failed);
+  if (!lib) GTEST_SKIP() << GetParam() << ": the library cannot run the paper's motion (sample " << failed << ")";
   bool ok;
-  const Measured r = run(sw::Params::table1(), {}, sw::Scenario::paper(), ok);
+  const Measured r = run(p, {}, sc, ok);
   ASSERT_TRUE(ok);
-  print("table1", 3, r);
+  print(GetParam(), model.servo_count, r);
   EXPECT_LE(r.connect, 1e-6);
   EXPECT_LE(r.joint, 1e-6);
   EXPECT_LE(r.rod, 1e-6);
@@ -283,36 +298,34 @@ TEST(Mjcf, Table1FollowsThePaperMotion) {
   EXPECT_LE(r.angle, 1e-6);
   EXPECT_LE(r.pitch, 1e-6);
   EXPECT_LE(r.pitch_own, 1e-6);
-}
-
-// A driver ring (the guide and the driver both constraints).
-TEST(Mjcf, H3_120FollowsThePaperMotion) {
-  bool ok;
-  const Measured r = run(tpl("h3-120"), {}, sw::Scenario::paper(), ok);
-  ASSERT_TRUE(ok);
-  print("h3-120", 3, r);
-  EXPECT_LE(r.connect, 1e-6);
-  EXPECT_LE(r.rod, 1e-6);
-  EXPECT_LE(r.h, 1e-6);
-  EXPECT_LE(r.angle, 1e-6);
-  EXPECT_LE(r.pitch, 1e-6);
-}
-
-// Four servos, every pushrod kept: the fourth servo commanded to follow the
-// plate (h4-45: the paper's motion is within every rod's reach there; on
-// h4-90 servo 4's rod cannot reach at t = 0.546 s), the position actuators
-// agree and the plate does not bind.
-TEST(Mjcf, H4_45FollowsThePaperMotion) {
-  bool ok;
-  const Measured r = run(tpl("h4-45"), {}, sw::Scenario::paper(), ok);
-  ASSERT_TRUE(ok);
-  print("h4-45", 4, r);
-  EXPECT_LE(r.connect, 1e-6);
-  EXPECT_LE(r.rod, 1e-6);
-  EXPECT_LE(r.h, 1e-6);
-  EXPECT_LE(r.angle, 1e-6);
-  EXPECT_LE(r.pitch, 1e-6);
   EXPECT_LE(r.binding, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Templates, MjcfTemplate,
+                         ::testing::Values("table1", "h3-120", "h3-135", "h3-140", "h3-90", "h4-90", "h4-45"),
+                         [](const ::testing::TestParamInfo<const char*>& i) {
+                           std::string n = i.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+// Coarser steps (swash export --timestep S; the constraints' time constant
+// 2 S): the residual they leave on Table 1, measured for docs/drawing.md.
+// Beyond 5e-5 s (7e-5 s, 1e-4 s) the explicit Euler step goes unstable on
+// the light rods, which is why swash export refuses such steps.
+TEST(Mjcf, Table1CoarserSteps) {
+  for (const double step : {2e-5, 5e-5}) {
+    sw::MjcfOptions opt;
+    opt.timestep = step;
+    opt.constraint_time = 2 * step;
+    bool ok;
+    const Measured r = run(sw::Params::table1(), opt, sw::Scenario::paper(), ok);
+    ASSERT_TRUE(ok) << step;
+    char name[32];
+    std::snprintf(name, sizeof name, "table1 timestep %g s", step);
+    print(name, 3, r);
+    EXPECT_LE(r.connect, step < 3e-5 ? 1e-7 : 3e-6) << step;
+  }
 }
 
 // Four servos commanded inconsistently (servo 4 off by 0.02 rad): the rods

@@ -1,4 +1,4 @@
-// The mechanism as a MuJoCo model (MJCF XML, docs/mjcf.md): the bodies with
+// The mechanism as a MuJoCo model (MJCF XML, docs/drawing.md): the bodies with
 // their masses and inertias, hinges for the servo arms, the hub and the
 // grips, the pushrods and pitch links as bars closed by `connect` equality
 // constraints, the guide and the ring's yaw as equality constraints, and
@@ -71,7 +71,7 @@ namespace swashplate {
 
 struct MjcfOptions {
   // The step and the constraints' softness that keep MuJoCo's residual below
-  // 1e-8 m along the paper's motion on every template (docs/mjcf.md, which
+  // 1e-8 m along the paper's motion on every template (docs/drawing.md, which
   // gives the residual of coarser choices).
   double timestep = 1e-5;            // s, <option timestep>
   std::string integrator = "Euler";  // <option integrator>: Euler, RK4 or implicit
