@@ -230,8 +230,7 @@ void add_simulate(CLI::App& root, Registry& registry) {
     Progress progress(c->progress, "simulate", n, "samples");
     sw::ServoVector<double> max_tau = sw::ServoVector<double>::Zero();
     double max_tau_t = 0, max_binding = 0;
-    long failed = -1;
-    auto on_sample = [&](const sw::SampleResult<double>& r) {
+    run_motion(sc, history ? &h : nullptr, c->commands_file, c->closure, [&](const sw::SampleResult<double>& r) {
       csv_row(csv, r, ns, nb);
       data.write(csv.take());
       max_tau = max_tau.cwiseMax(r.dynamics.total.tau.cwiseAbs());
@@ -239,12 +238,7 @@ void add_simulate(CLI::App& root, Registry& registry) {
       max_binding = std::max(max_binding, r.dynamics.motion.binding);
       progress.step();
       return true;
-    };
-    const sw::Status<double> st = history ? sw::run_commands(m, h, c->closure, on_sample, &failed)
-                                          : sw::run_scenario(m, sc, c->closure, on_sample, &failed);
-    if (!st)
-      throw Failure(exit_code(st.error), failed_sample(sc, history ? &h : nullptr, c->commands_file, failed) +
-                                             swashplate::describe(st));
+    });
     if (!data.to_file()) return data.finish();
     data.finish();  // rename over the target only now: an interrupted run leaves it intact
     Json w;
@@ -277,6 +271,16 @@ std::string failed_sample(const sw::Scenario& sc, const sw::CommandHistory* hist
   if (failed < 0 || failed >= long(history->t.size())) return file + ": ";
   std::snprintf(t, sizeof t, "%.9g", history->t[std::size_t(failed)]);
   return file + " row " + std::to_string(failed + 1) + " (t = " + t + " s): ";
+}
+
+void run_motion(const sw::Scenario& sc, const sw::CommandHistory* history, const std::string& file,
+                sw::Closure closure, const std::function<bool(const sw::SampleResult<double>&)>& on_sample) {
+  const sw::Model<double>& m = model();
+  long failed = -1;
+  const sw::Status<double> st = history ? sw::run_commands(m, *history, closure, on_sample, &failed)
+                                        : sw::run_scenario(m, sc, closure, on_sample, &failed);
+  if (st) return;
+  throw Failure(exit_code(st.error), failed_sample(sc, history, file, failed) + swashplate::describe(st));
 }
 
 sw::CommandHistory read_commands(const std::string& path, const sw::Scenario& sc) {

@@ -4,9 +4,13 @@
 // validate, params, ...) is one more file and one more line here.
 #pragma once
 
+#include <functional>
+#include <string>
+
 #include "cli_common.hpp"
 #include "swashplate/analysis/commanded_motion.hpp"
 #include "swashplate/analysis/scenario.hpp"
+#include "swashplate/analysis/simulation.hpp"
 
 namespace swash {
 
@@ -32,6 +36,9 @@ void register_params(CLI::App& root, Registry& registry);
 // stack-fit, setup, correction (cmd_stack.cpp): flight stacks on this helicopter.
 void register_stack(CLI::App& root, Registry& registry);
 
+// draw, animate, export (cmd_draw.cpp): the mechanism drawn, animated, and as an MJCF model.
+void register_draw(CLI::App& root, Registry& registry);
+
 // The scenario options simulate and validate share (cmd_dynamics.cpp):
 // --scenario NAME (into `name`), --t-end, --dt, --am, bound to `sc`.
 class Options;
@@ -48,6 +55,19 @@ swashplate::CommandHistory read_commands(const std::string& path, const swashpla
 std::string failed_sample(const swashplate::Scenario& sc, const swashplate::CommandHistory* history,
                           const std::string& file, long failed);
 
+// Exit 3 for a servo angle outside its servo's travel (cmd_kinematics.cpp;
+// fk and draw): such a plate pose exists on paper but the servo cannot put it
+// there. `hint` ends the message: what the command's --ignore-travel does.
+void check_travel(const swashplate::ServoAngles<double>& phi, const std::string& hint);
+
+// The scenario, or the command history `history` when it is not null (read
+// from `file`), run sample by sample (analysis/simulation.hpp) into
+// on_sample (cmd_dynamics.cpp; simulate and animate). A failure is the
+// Failure that names the sample: its time and index, or the file's row.
+void run_motion(const swashplate::Scenario& sc, const swashplate::CommandHistory* history, const std::string& file,
+                swashplate::Closure closure,
+                const std::function<bool(const swashplate::SampleResult<double>&)>& on_sample);
+
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {
     register_kinematics,
@@ -57,6 +77,7 @@ inline constexpr RegisterFn command_families[] = {
     register_figures,
     register_params,
     register_stack,
+    register_draw,
 };
 
 }  // namespace swash
