@@ -326,6 +326,9 @@ DYNAMICS = {
 }
 # Commands the table knows besides VALID's.
 KNOWN = ("compare-mixers", "workspace", "pitch-curve", "servo-loads", "figures")
+
+# The required options of the commands checked for their common options only.
+REQUIRED = {"stack-fit": ["--stack", "px4"], "correction": ["--stack", "px4"]}
 FLIGHT = {
     "compare-mixers": ["--collective-steps", "1", "--cyclic-steps", "2", "--directions", "2"],
     "workspace": ["--collective-steps", "1", "--directions", "4"],
@@ -741,13 +744,14 @@ def main():
                 failures.append(("swash %s --help" % cmd, ["no --params option (exit %d)" % code]))
             if cmd not in VALID and cmd not in KNOWN:
                 print("note: %r is not in the bad-input table; checking its common options only" % cmd)
-                cases += [Case(cmd, ["--bogus"], 2, ["--bogus"], "unknown option")]
+                required = REQUIRED.get(cmd, [])
+                cases += [Case(cmd, required + ["--bogus"], 2, ["--bogus"], "unknown option")]
                 # A bad file is refused before the command does any work, so
                 # this probe has no side effect; it tells whether the command
                 # gets that far without options of its own (none required).
                 _, path, _, _ = files[0]
-                if path in run([cmd, "--params", path])[2]:
-                    cases += params_file_cases(cmd, [], files)
+                if path in run([cmd] + required + ["--params", path])[2]:
+                    cases += params_file_cases(cmd, required, files)
         for case in cases:
             r = check(case, has_reference)
             if r is None:

@@ -232,8 +232,12 @@ class FlightCli(unittest.TestCase):
         cr = o["collective_range"]
         self.assertDeg(cr["min"], -53.931, 5e-4)
         self.assertDeg(cr["max"], 41.456, 5e-4)
-        self.assertEqual(cr["at_min"], {"constraint": "servo_min", "index": 1})
-        self.assertEqual(cr["at_max"], {"constraint": "servo_max", "index": 2})
+        # A pure collective turns Table 1's three identical servos alike: they
+        # reach their limit together, and rounding names one of them.
+        self.assertEqual(cr["at_min"]["constraint"], "servo_min")
+        self.assertIn(cr["at_min"]["index"], (1, 2, 3))
+        self.assertEqual(cr["at_max"]["constraint"], "servo_max")
+        self.assertIn(cr["at_max"]["index"], (1, 2, 3))
         rows = o["rows"]
         self.assertEqual(len(rows), 9 * 72)
         self.assertEqual(list(rows[0]), ["collective", "direction", "collective_feasible", "max_cyclic", "unbounded",
