@@ -142,12 +142,12 @@ bool all_finite_value(const T& v) {
   }
 }
 
-// Core defects a target found and that are reported, not yet fixed (each
-// with its reproducer in corpus/<target>/known_* and a DISABLED_ test in
-// tests/core/test_extreme_inputs.cpp, see README.md). A violation
-// one of them explains is counted and printed at exit (`known_issue <name>:
-// <count>`) instead of aborting, so that a bounded run keeps looking for new
-// defects; SWASHPLATE_FUZZ_STRICT=1 makes them fatal (to check a fix).
+// Core defects a target found, each with its reproducer in
+// corpus/<target>/known_* and a regression test in
+// tests/core/test_extreme_inputs.cpp (see README.md). All three are fixed,
+// so a violation one of them would explain is fatal like any other;
+// SWASHPLATE_FUZZ_STRICT=0 counts them instead and prints the counts at exit
+// (`known_issue <name>: <count>`), to look past a regression for new defects.
 enum class Known : int {
   none = -1,
   // src/core/direct_kinematics.cpp, newton(): the pose's angles and their
@@ -196,7 +196,7 @@ Known huge_start(std::initializer_list<PlatePose<T>> starts) {
 inline bool strict() {
   static const bool s = [] {
     const char* e = std::getenv("SWASHPLATE_FUZZ_STRICT");
-    return e && *e == '1';
+    return !(e && *e == '0');
   }();
   return s;
 }
