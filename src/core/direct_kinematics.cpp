@@ -132,7 +132,10 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[kMaxServos], PlatePose<T>& x
     x.beta -= dx[2];
     t.h = x.h;
     const bool wrapped = wrap_far(x);
-    if (wrapped | !rotate_small(t.ca, t.sa, -dx[1]) | !rotate_small(t.cb, t.sb, -dx[2])) t = fast::trig(x);
+    // Both rotations run (each updates its pair) before the test.
+    const bool rotated_a = rotate_small(t.ca, t.sa, -dx[1]);
+    const bool rotated_b = rotate_small(t.cb, t.sb, -dx[2]);
+    if (wrapped || !rotated_a || !rotated_b) t = fast::trig(x);
     const T step = std::max(std::abs(dx[0]) / l, std::max(std::abs(dx[1]), std::abs(dx[2])));
     if (step < accept_step<T>() && (!square || res < T(1e3) * accept_step<T>() * l)) {
       if (its) *its = k + 1;
