@@ -28,46 +28,12 @@
 #include <vector>
 
 #include "swashplate/core/params.hpp"
+#include "support/rotations.hpp"
 
 namespace swashplate::test {
 
-using V3 = Eigen::Vector3d;
-using M3 = Eigen::Matrix3d;
-
 inline constexpr double kRefPi = 3.14159265358979323846;
 
-// MODEL.md "Frames and rotations", as printed there.
-inline M3 Rx(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << 1, 0, 0, 0, c, -s, 0, s, c;
-  return R;
-}
-inline M3 Ry(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << c, 0, s, 0, 1, 0, -s, 0, c;
-  return R;
-}
-inline M3 Rz(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << c, -s, 0, s, c, 0, 0, 0, 1;
-  return R;
-}
-// Their derivatives with respect to the angle.
-inline M3 dRx(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << 0, 0, 0, 0, -s, -c, 0, c, -s;
-  return R;
-}
-inline M3 dRz(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << -s, -c, 0, c, -s, 0, 0, 0, 0;
-  return R;
-}
 // Rodrigues' rotation by a about the unit vector u (Eigen's, not the core's).
 inline M3 Rot(const V3& u, double a) { return Eigen::AngleAxisd(a, u.normalized()).toRotationMatrix(); }
 inline V3 radial(double psi) { return {std::cos(psi), 0.0, -std::sin(psi)}; }

@@ -19,47 +19,21 @@
 #include <functional>
 
 #include "swashplate/core/params.hpp"
+#include "support/rotations.hpp"
 
 namespace swashplate::ref {
 
-using V3 = Eigen::Vector3d;
-using M3 = Eigen::Matrix3d;
+using test::M3;
+using test::V3;
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-// docs/model.md "Frames and rotations".
-inline M3 Rx(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << 1, 0, 0, 0, c, -s, 0, s, c;
-  return R;
-}
-inline M3 Ry(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << c, 0, s, 0, 1, 0, -s, 0, c;
-  return R;
-}
-inline M3 Rz(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << c, -s, 0, s, c, 0, 0, 0, 1;
-  return R;
-}
-
-// Derivatives of Rx and Rz with respect to their angle.
-inline M3 dRx(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << 0, 0, 0, 0, -s, -c, 0, c, -s;
-  return R;
-}
-inline M3 dRz(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  M3 R;
-  R << -s, -c, 0, c, -s, 0, 0, 0, 0;
-  return R;
-}
+// docs/model.md "Frames and rotations" (support/rotations.hpp).
+using test::dRx;
+using test::dRz;
+using test::Rx;
+using test::Ry;
+using test::Rz;
 
 // Rot(u, a): the right-handed rotation by a about the unit vector u (Rodrigues).
 inline M3 Rot(const V3& u, double a) {
