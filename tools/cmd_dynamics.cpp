@@ -143,7 +143,9 @@ void csv_row(Csv& csv, const sw::SampleResult<double>& r, int n, int nb) {
   const sw::DependentMotion<double>& m = r.dynamics.motion;
   csv.num(r.t).nums(r.state.phi.head(n)).nums(m.pose.vec()).nums(m.pitch.theta.head(nb));
   csv.nums(r.dynamics.total.tau.head(n)).num(r.dynamics.total.tau_t);
-  csv.num(r.state.azimuth).nums(r.loads.moment.head(nb));
+  // Every output angle is reduced to (-pi, pi], the rotor azimuth too (the
+  // dynamics take it unreduced: only its sine and cosine enter).
+  csv.num(std::remainder(r.state.azimuth, 2 * sw::kPi)).nums(r.loads.moment.head(nb));
   csv.nums(r.dynamics.simplified().tau.head(n)).nums(r.dynamics.without_loads().tau.head(n));
   for (int p = 0; p < sw::kPartCount; ++p) {
     const sw::Torques<double> t = r.dynamics.part(sw::Part(p));

@@ -16,6 +16,7 @@ file: a failed or killed run leaves the previous file intact and no
 temporary behind.
 """
 
+import math
 import json
 import os
 import signal
@@ -301,7 +302,8 @@ class DynamicsCli(unittest.TestCase):
                     for i in range(n):
                         self.assertAlmostEqual(r["phi%d" % (i + 1)], ik["phi"][i], delta=1e-12)
                     self.assertAlmostEqual(r["h"], ik["h"], delta=1e-12)
-                self.assertAlmostEqual(rows[-1]["theta_t"], 100 * 0.04, delta=1e-12)
+                # the rotor azimuth, reduced to (-pi, pi] like every output angle
+                self.assertAlmostEqual(rows[-1]["theta_t"], math.remainder(100 * 0.04, 2 * math.pi), delta=1e-12)
                 # the blade moments of the scenario law (A_m = 0.6 N m, nu = pi)
                 self.assertNotEqual(rows[1]["M_b1"], 0)
             # moment columns and the rotor speed in rpm

@@ -18,19 +18,19 @@ namespace swashplate {
 // the axis and w = axis x u.
 template <class T>
 struct ServoModel {
-  Vec3<T> pivot, axis;   // A_i, a_i
-  Vec3<T> centre;        // K_i = A_i + (a_i . c_i) a_i: the centre of the arm ball's circle
-  Vec3<T> u, w;          // the circle's radius vectors at phi = 0 and 90 deg
-  T radius2;             // |u|^2
-  Vec3<T> ball;          // b_i: the plate's ball in the plate frame of {G}
-  T rod, rod2;           // l_i, l_i^2
-  T branch;              // +1 or -1: the working solution of the closure (docs/model.md, eq. 2.5)
-  T travel_min, travel_max;
-  T phi_ref;             // the working angle at the design pose
+  Vec3<T> pivot = Vec3<T>::Zero(), axis = Vec3<T>::Zero();  // A_i, a_i
+  Vec3<T> centre = Vec3<T>::Zero();  // K_i = A_i + (a_i . c_i) a_i: the centre of the arm ball's circle
+  Vec3<T> u = Vec3<T>::Zero(), w = Vec3<T>::Zero();  // the circle's radius vectors at phi = 0 and 90 deg
+  T radius2 = T(0);      // |u|^2
+  Vec3<T> ball = Vec3<T>::Zero();  // b_i: the plate's ball in the plate frame of {G}
+  T rod = T(0), rod2 = T(0);  // l_i, l_i^2
+  T branch = T(1);       // +1 or -1: the working solution of the closure (docs/model.md, eq. 2.5)
+  T travel_min = T(0), travel_max = T(0);
+  T phi_ref = T(0);      // the working angle at the design pose
   // Mass data: CoM = centre_m + cos(phi) u_m + sin(phi) w_m.
-  T mass, inertia;       // mass, moment about the CoM parallel to the axis
-  Vec3<T> centre_m, u_m, w_m;
-  T rod_mass;
+  T mass = T(0), inertia = T(0);  // mass, moment about the CoM parallel to the axis
+  Vec3<T> centre_m = Vec3<T>::Zero(), u_m = Vec3<T>::Zero(), w_m = Vec3<T>::Zero();
+  T rod_mass = T(0);
 };
 
 // Body inertia as a symmetric tensor in the frame the body's rotation matrix
