@@ -17,6 +17,7 @@ temporary behind.
 """
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -246,6 +247,19 @@ class DynamicsCli(unittest.TestCase):
             self.assertEqual(list(four), ["out", "closure", "samples", "max_abs_tau", "max_abs_tau_t", "max_binding"])
             self.assertEqual(len(four["max_abs_tau"]), 4)
             self.assertLess(four["max_binding"], 1e-12)
+
+    def test_simulate_coarse_step(self):
+        # A coarse step once made the tracking jump to another assembly mode
+        # (dt = 0.25 s failed at t = 1 s blaming the upper rod of blade 1) and
+        # printed alpha unreduced (dt = 0.58 s: 50.319 rad). Every sample
+        # assembles; every angle in (-pi, pi].
+        for dt, count in (("0.25", 9), ("0.58", 4)):
+            cols, rows = self.csv("simulate", "--dt", dt, "--out", "-")
+            self.assertEqual(len(rows), count, dt)
+            angles = ["alpha", "beta"] + [c for c in cols if c.startswith("theta_b")]
+            for row in rows:
+                for a in angles:
+                    self.assertTrue(-math.pi < row[a] <= math.pi, "dt %s t %g: %s = %r" % (dt, row["t"], a, row[a]))
 
     def test_simulate_user_trajectory(self):
         out, _ = self.ok("simulate", "--t-end", "0.002", "--dt", "0.001", "--phi1", "0.1,5,0", "--phi1",

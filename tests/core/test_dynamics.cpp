@@ -359,6 +359,74 @@ TEST(Dynamics, MatchesIndependentLagrangianPaperClosure) {
   std::cout << "[lagrangian] worst relative difference "
             << check_lagrangian(Lagrangian(heavy_params(), Closure::paper, Coords::servos), 9, 12, 5e-8) << "\n";
 }
+TEST(Dynamics, PaperClosureLinksRunToThePlanarBall) {
+  // Table 1 with the pitch links the only bodies with mass. Under the paper
+  // closure, in the independent description, each link runs from E_k to the
+  // planar D_k (support/mechanism.hpp RingModel::paper, the driver-0 ring's
+  // ball) and has length l_R there; the links' part of the torques, the shaft
+  // torque included, matches the Lagrangian of those bars (fourth-order
+  // differences). The exact closure is run the same way as a control. With
+  // 3 g the forces are ~1e-3 N m and the differences' floor is relatively
+  // larger than in the other Lagrangian checks (measured 3.3e-7 paper,
+  // 1.3e-7 exact): tolerance 1e-6; the links' shaft torque is checked to be
+  // far above it.
+  Params p;
+  for (int i = 0; i < kMaxServos; ++i) {
+    p.servo[i].mass = p.servo[i].inertia = p.servo[i].rod_mass = 0;
+    p.servo[i].com.setZero();
+  }
+  p.plate.mass = 0, p.plate.inertia.setZero();
+  p.rotor.ring_mass = 0, p.rotor.ring_inertia.setZero();
+  BladeDescription<double>& b = p.rotor.blade;
+  b.grip_mass = b.blade_mass = 0;
+  b.grip_inertia.setZero(), b.blade_inertia.setZero();
+  b.link_mass = 3e-3;
+  for (const Closure cl : {Closure::paper, Closure::exact}) {
+  SCOPED_TRACE(to_string(cl));
+  const Lagrangian lag(p, cl, Coords::servos);
+  ASSERT_TRUE(lag.m.valid);
+  test::Sweep sw(91);
+  int used = 0;
+  double worst_length = 0, worst = 0, smallest_tau_t = 1e300;
+  for (int n = 0; n < 40 && used < 12; ++n) {
+    RandomState st;
+    if (!random_state(lag, sw, n % 2 == 1, st)) continue;
+    InverseDynamics<double> r;
+    if (!inverse_dynamics(lag.m, st.s, BladeMoments<double>{}, cl, r)) continue;
+    Configuration c;
+    ASSERT_TRUE(lag.config(st.q, r.motion.pose, c)) << sw.note(n);
+    int links = 0;
+    for (const BodyPose& B : c.bodies) {
+      if (B.part != int(Part::upper_rods)) continue;
+      ++links;
+      ASSERT_TRUE(B.rod);
+      const double err = (B.p - B.s).norm() - b.link;
+      worst_length = std::max(worst_length, std::abs(err));
+      EXPECT_LE(std::abs(err), 1e-15) << sw.note(n);
+    }
+    EXPECT_EQ(links, 2);
+    PlatePose<double> pose = r.motion.pose;
+    V4 ref;
+    if (!lag.forces(st.q, st.qd, st.qdd, BladeMoments<double>{}, ref, pose)) continue;
+    ++used;
+    const Torques<double> t = r.part(Part::upper_rods);
+    // The links are the only masses: their part is the whole answer.
+    EXPECT_LT((t.tau - r.total.tau).cwiseAbs().maxCoeff(), 1e-15) << sw.note(n);
+    EXPECT_NEAR(t.tau_t, r.total.tau_t, 1e-15) << sw.note(n);
+    const V4 o = ours(lag, t);
+    const double err = rel_error(lag, o, ref);
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 1e-6) << sw.note(n) << "\nours " << o.transpose() << "\nlagr " << ref.transpose();
+    const double scale = ref.cwiseAbs().maxCoeff() + 1e-3;
+    EXPECT_LT(std::abs(t.tau_t - ref[3]), 1e-6 * scale) << sw.note(n);
+    smallest_tau_t = std::min(smallest_tau_t, std::abs(ref[3]) / scale);
+  }
+  EXPECT_GE(used, 8);
+  EXPECT_GT(smallest_tau_t, 1e-4);  // the shaft torque is well above the tolerance
+  std::cout << "[lagrangian] " << to_string(cl) << " links: worst |E - D| - l_R " << worst_length << " m, relative difference "
+            << worst << ", smallest |tau_t| / scale " << smallest_tau_t << "\n";
+  }
+}
 TEST(Dynamics, MatchesIndependentLagrangianGeneral) {
   // Every template and random mechanism (masses on every body), both ring
   // yaws as described, either rotor sense: 4 states each in pose
