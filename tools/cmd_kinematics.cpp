@@ -138,15 +138,15 @@ std::string fk_all(const sw::ServoAngles<double>& phi) {
   return w.take();
 }
 
-// direct_kinematics failed to continue the working mode: say how many other
-// assembly modes exist there, so that the user knows the plate can assemble,
-// only not in the working mode.
+// direct_kinematics failed to continue the working mode (mode_lost) or to
+// converge at all: say how many assembly modes exist there, so that the user
+// knows whether the plate can assemble, only not in the working mode.
 [[noreturn]] void mode_lost(const sw::ServoAngles<double>& phi, const sw::Status<double>& s) {
   std::string msg = sw::describe(s);
   sw::AssemblyModes<double> modes;
-  if (model().servo_count == 3 && sw::assembly_modes(model(), phi, modes).ok())
-    msg += "; " + std::to_string(modes.count) + " other assembly mode" + (modes.count == 1 ? "" : "s") +
-           " exist here (swash fk --all lists them)";
+  if (model().servo_count == 3 && sw::assembly_modes(model(), phi, modes).ok() && modes.count > 0)
+    msg += "; " + std::to_string(modes.count) + (s.error == sw::Error::mode_lost ? " other" : "") +
+           " assembly mode" + (modes.count == 1 ? " exists" : "s exist") + " here (swash fk --all lists them)";
   throw Failure(exit_code(s.error), msg);
 }
 
@@ -179,7 +179,7 @@ void add_fk(CLI::App& root, Registry& registry) {
     check_closure(c->closure);
     sw::PlatePose<double> x;
     if (const sw::Status<double> s = sw::direct_kinematics(m, phi, x); !s.ok()) {
-      if (s.error == sw::Error::mode_lost) mode_lost(phi, s);
+      if (s.error == sw::Error::mode_lost || s.error == sw::Error::not_converged) mode_lost(phi, s);
       check(s);
     }
     sw::BladePitch<double> pitch;
