@@ -307,6 +307,7 @@ double stack_cyclic_limit(const StackSetup& s) {
 void summarise(const RowSet& rows, const std::vector<RowResult>& r, const StackSetup& s, StackEvaluation& e) {
   e = StackEvaluation{};
   e.rows = long(r.size());
+  e.row_error.assign(r.size(), Vec3<double>::Constant(std::numeric_limits<double>::quiet_NaN()));
   double sum = 0;
   long components = 0;
   std::vector<long> flat(std::size_t(std::max(1, rows.rows.empty() ? 1 : rows.rows.back().ic + 1)), -1);
@@ -322,6 +323,7 @@ void summarise(const RowSet& rows, const std::vector<RowResult>& r, const StackS
       ++e.failed;
       continue;
     }
+    e.row_error[i] = x.error;
     const double worst = x.error.cwiseAbs().maxCoeff();
     if (e.worst_row < 0 || worst > e.error_max) e.error_max = worst, e.worst_row = long(i);
     sum += x.error.squaredNorm();
@@ -432,7 +434,11 @@ Status<double> fit_stack(const Model<double>& m, FlightStack stack, const StackF
   RowSet rows;
   build_rows(m, o.grid, rows);
   fit.unreachable = rows.unreachable;
-  for (const Row& r : rows.rows) fit.commands.push_back(r.cmd);
+  for (const Row& r : rows.rows) {
+    fit.commands.push_back(r.cmd);
+    fit.points.push_back({r.ic, r.ia, r.id, grid_value(0, o.grid.cyclic_max, o.grid.cyclic_steps, r.ia),
+                          grid_direction(o.grid.directions, r.id)});
+  }
   s = fit_settings(m, f, rows, o, fit);
   if (!s) return s;
   out = std::move(fit);

@@ -201,12 +201,29 @@ struct StackEvaluation {
   // Rotorflight the smaller SR/SP limit x 12 deg (the ring on), PX4 none (0).
   double cyclic_limit = 0;
   double objective = 0;     // the data part of |r|^2 (RMS^2, plus the rod mismatches with 4 servos)
+  // The error of each row (of StackFit::commands; for evaluate_stack, of
+  // its grid's reachable rows in the same order): delivered - commanded
+  // (theta_0, theta_az0, theta_az90) (rad), NaN in every component for a
+  // row whose angles do not assemble (a failed row). error_max is the
+  // largest |component| of these, error_rms their RMS, worst_row where
+  // error_max is.
+  std::vector<Vec3<double>> row_error;
+};
+
+// Where a row of StackFit::commands lies on the grid: its collective, cyclic
+// magnitude and direction indices (direction 0 at zero cyclic), and the
+// cyclic magnitude a and direction psi (rad) the command was made from
+// (cmd = cyclic_command(theta_0, a, psi)).
+struct StackGridPoint {
+  int collective = 0, cyclic = 0, direction = 0;
+  double magnitude = 0, psi = 0;
 };
 
 struct StackFit {
   FlightStack stack = FlightStack::ardupilot;
   StackFitOptions options;
   std::vector<PitchCommand<double>> commands;  // the reachable grid rows
+  std::vector<StackGridPoint> points;          // where each of them lies on the grid
   long unreachable = 0;                        // grid rows left out
   // The largest cyclic circle inside the workspace at every grid collective
   // (rad): what the stacks' cyclic limits are set to.
