@@ -72,19 +72,6 @@ void add_output_options(Options& options, CLI::App& sub, FlightOutput& o, const 
           ->type_name("FILE.png|FILE.svg");
 }
 
-// The plot file's format from its name.
-std::string plot_format(const std::string& path) {
-  auto ends = [&](std::string_view ext) {
-    if (path.size() <= ext.size()) return false;
-    for (std::size_t i = 0; i < ext.size(); ++i)
-      if (std::tolower(static_cast<unsigned char>(path[path.size() - ext.size() + i])) != ext[i]) return false;
-    return true;
-  };
-  if (ends(".png")) return "png";
-  if (ends(".svg")) return "svg";
-  usage_error("--plot: expected a file name ending in .png or .svg, got '" + printable(path) + "'");
-}
-
 // What a command hands to finish(): its JSON (`plot`: the JSON the plot is
 // drawn from, which may hold more), its CSV, and the short summary printed
 // with --out FILE.
@@ -100,8 +87,6 @@ class Emitter {
  public:
   Emitter(const FlightOutput& o, const char* kind) : o_(o), kind_(kind) {
     const bool plot_given = o.plot_option->count() > 0;
-    if (plot_given && o.plot.empty()) usage_error("--plot: empty file name");
-    if (plot_given && o.plot == "-") usage_error("--plot: an image cannot go to stdout ('-'); name a .png or .svg file");
     if (plot_given) plot_ext_ = plot_format(o.plot);
     if (plot_given && !o.out.to_stdout() && o.out.path == o.plot) usage_error("--plot: names the same file as --out");
     data_ = std::make_unique<DataOut>(o.out);
@@ -137,16 +122,7 @@ class Emitter {
   }
 
  private:
-  void draw(const std::string& json_text) {
-    const PythonResult p = run_python_module("--plot", "flight_plots",
-                                             {kind_, "-", plot_->temporary(), "--format", plot_ext_}, json_text);
-    if (p.status == 0) return;
-    const std::string why = last_line(p.err);
-    if (p.status == 2 || missing_python_module(p.err))
-      usage_error("--plot: cannot draw the plot: " + (why.empty() ? "python3 exit status 2" : why));
-    throw Failure(exit_internal, "--plot: the plotter failed (python3 exit status " + std::to_string(p.status) +
-                                     "): " + why);
-  }
+  void draw(const std::string& json_text) { draw_flight_plot(kind_, json_text, plot_->temporary(), plot_ext_); }
 
   FlightOutput o_;
   std::string kind_, plot_ext_;

@@ -5,7 +5,8 @@
 // Each is one library call on model(); the report is JSON on stdout (or a
 // human table with --table), in SI units and radians; --out FILE writes the
 // stack's settings or the C header atomically ("-": that text on stdout
-// instead of the report).
+// instead of the report). stack-fit --plot FILE.png|.svg draws the report
+// (with its rows) with python3 -m swashplate.flight_plots.
 #include <CLI/CLI.hpp>
 
 #include <cctype>
@@ -18,6 +19,7 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "output.hpp"
+#include "python_module.hpp"
 #include "swashplate/analysis/bench_setup.hpp"
 #include "swashplate/analysis/correction_map.hpp"
 #include "swashplate/analysis/stack_fit.hpp"
@@ -137,10 +139,37 @@ struct StackFitCommand {
   sw::StackFitOptions fit;
   CalibrationOption calibration;
   int threads = 0;
-  bool table = false;
+  bool table = false, rows = false;
   OutOption out;
+  std::string plot;
+  CLI::Option* plot_option = nullptr;
   Options options;
 };
+
+// A row's error (rad), null for a failed row.
+void row_error_json(Json& w, std::string_view key, const swashplate::Vec3<double>& e) {
+  w.key(key);
+  if (std::isnan(e[0])) w.null();
+  else w.array([&] { w.value(e[0]).value(e[1]).value(e[2]); });
+}
+
+// Every row: where it lies on the grid, its command, and the error of the
+// defaults and of the best settings (the library's, row by row).
+void rows_json(Json& w, const sw::StackFit& f) {
+  w.array("rows", [&] {
+    for (std::size_t i = 0; i < f.commands.size(); ++i) {
+      const sw::StackGridPoint& p = f.points[i];
+      const sw::PitchCommand<double>& c = f.commands[i];
+      w.object([&] {
+        w.array("index", [&] { w.value(p.collective).value(p.cyclic).value(p.direction); });
+        w.field("collective", c.collective).field("cyclic", p.magnitude).field("direction", p.psi);
+        w.array("command", [&] { w.value(c.collective).value(c.az0).value(c.az90); });
+        row_error_json(w, "defaults", f.at_defaults.row_error[i]);
+        row_error_json(w, "best", f.at_best.row_error[i]);
+      });
+    }
+  });
+}
 
 void evaluation_json(Json& w, const sw::StackFit& f, const sw::StackEvaluation& e, const sw::StackSetup& s,
                      bool stiffness) {
@@ -168,7 +197,8 @@ void evaluation_json(Json& w, const sw::StackFit& f, const sw::StackEvaluation& 
   settings_json(w, s);
 }
 
-std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, const std::string& settings_text) {
+std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, const std::string& settings_text,
+                           bool with_rows) {
   Json w;
   const bool stiffness = c.fit.rod_stiffness > 0;
   w.object([&] {
@@ -186,6 +216,7 @@ std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, cons
     w.object("best", [&] { evaluation_json(w, f, f.at_best, f.best, stiffness); });
     if (c.out.given()) w.field("out", c.out.path);
     else w.field("settings_text", settings_text);
+    if (with_rows) rows_json(w, f);
   });
   return w.take();
 }
@@ -271,24 +302,39 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
   sub->add_flag("--linear-only", c->fit.linear_only, "fit the linear law only (the stack's arcsine and geometry corrections off)");
   sub->add_flag("--table", c->table, "print a table for people (deg, mm, N mm) instead of the JSON report");
   add_out_option(*sub, c->out, "write the best settings in the stack's syntax to FILE, instead of settings_text in the report");
+  sub->add_flag("--rows", c->rows, "JSON: also every grid row with the defaults' and the best settings' error");
+  c->plot_option = sub->add_option("--plot", c->plot,
+                                   "also draw the blade-pitch error over the command grid, defaults beside best, into "
+                                   "FILE (.png or .svg; needs python3-matplotlib)")
+                       ->type_name("FILE.png|FILE.svg");
   registry.push_back({sub, [c] {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
     if (c->table && c->out.to_stdout() && c->out.given()) usage_error("--table and --out -: both would go to stdout");
+    const bool plotting = c->plot_option->count() > 0;
+    std::string plot_ext;
+    if (plotting) plot_ext = plot_format(c->plot);
+    if (plotting && c->out.given() && !c->out.to_stdout() && c->out.path == c->plot)
+      usage_error("--plot: names the same file as --out");
     std::string why;
     if (!sw::stack_supports(stack, model(), &why)) throw Failure(exit_unreachable, why);
     c->fit.calibration = calibrations(c->calibration);
     c->fit.threads.threads = unsigned(c->threads);
     TextOut out(c->out);
+    std::unique_ptr<AtomicFile> plot;
+    if (plotting) plot = std::make_unique<AtomicFile>(c->plot, "--plot");
     sw::StackFit f;
     check(guarded([&] { return sw::fit_stack(model(), stack, c->fit, f); }));
     const std::string text = settings_file(f);
-    if (out.to_stdout()) return without_final_newline(text);
+    // The plot is drawn first: if the plotter fails, no file is written.
+    if (plot) draw_flight_plot("stack-fit", stack_fit_json(*c, f, text, true), plot->temporary(), plot_ext);
     if (out.file) {
       out.file->write(text);
       out.file->commit();
     }
-    return c->table ? stack_fit_table(*c, f, sw::stack_settings_text(f.best)) : stack_fit_json(*c, f, text);
+    if (plot) plot->commit();
+    if (out.to_stdout()) return without_final_newline(text);
+    return c->table ? stack_fit_table(*c, f, sw::stack_settings_text(f.best)) : stack_fit_json(*c, f, text, c->rows);
   }});
 }
 

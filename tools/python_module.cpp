@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
@@ -199,6 +200,31 @@ PythonResult run_python_module(const std::string& what, const std::string& modul
   }
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return r;
+}
+
+std::string plot_format(const std::string& path) {
+  if (path.empty()) usage_error("--plot: empty file name");
+  if (path == "-") usage_error("--plot: an image cannot go to stdout ('-'); name a .png or .svg file");
+  auto ends = [&](std::string_view ext) {
+    if (path.size() <= ext.size()) return false;
+    for (std::size_t i = 0; i < ext.size(); ++i)
+      if (std::tolower(static_cast<unsigned char>(path[path.size() - ext.size() + i])) != ext[i]) return false;
+    return true;
+  };
+  if (ends(".png")) return "png";
+  if (ends(".svg")) return "svg";
+  usage_error("--plot: expected a file name ending in .png or .svg, got '" + printable(path) + "'");
+}
+
+void draw_flight_plot(const std::string& kind, const std::string& json, const std::string& file,
+                      const std::string& ext) {
+  const PythonResult p = run_python_module("--plot", "flight_plots", {kind, "-", file, "--format", ext}, json);
+  if (p.status == 0) return;
+  const std::string why = last_line(p.err);
+  if (p.status == 2 || missing_python_module(p.err))
+    usage_error("--plot: cannot draw the plot: " + (why.empty() ? "python3 exit status 2" : why));
+  throw Failure(exit_internal, "--plot: the plotter failed (python3 exit status " + std::to_string(p.status) +
+                                   "): " + why);
 }
 
 }  // namespace swash

@@ -43,4 +43,16 @@ std::string last_line(const std::string& text);
 // swashplate extension): the environment, not a bug.
 bool missing_python_module(const std::string& err);
 
+// --plot FILE (docs/cli.md "Plots"): the image format of FILE, "png" or
+// "svg" from its name (case-insensitive). Exit 2 for an empty name, '-' (an
+// image cannot go to stdout) and any other ending.
+std::string plot_format(const std::string& path);
+
+// Draws a swash command's JSON with python3 -m swashplate.flight_plots KIND
+// - FILE --format EXT into `file` (an AtomicFile's temporary). Exit 2 when
+// the interpreter, the package or matplotlib is missing or the plotter
+// refuses the JSON (its status 2); 1 when it fails otherwise.
+void draw_flight_plot(const std::string& kind, const std::string& json, const std::string& file,
+                      const std::string& ext);
+
 }  // namespace swash

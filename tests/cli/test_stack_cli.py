@@ -7,7 +7,8 @@ Usage: test_stack_cli.py PATH/TO/swash
 Checks: the JSON reports (keys, SI units, best never worse than the
 defaults), the settings in each stack's syntax (the report's `settings_text`,
 --out FILE with its comment lines, --out -) parse back to the reported
-values, --table, setup's turns and pulses against its own lengths and
+values, --table, --rows and --plot (a PNG, the plotter's arrays equal to the
+report's rows, whose worst is the report's), setup's turns and pulses against its own lengths and
 calibration and against `swash ik` on the described mechanism, the C header
 of correction (--out, --name), and bad input: exit 2 (usage) or 3 (the
 stack or the mechanism cannot), nothing on stdout, one stderr line.
@@ -162,6 +163,94 @@ class StackFit(unittest.TestCase):
         r = json.loads(ok("stack-fit", "--stack", "px4", "--collective-steps", "3", "--cyclic-steps", "2",
                           "--directions", "4", "--cyclic-max-deg", "40"))
         self.assertGreater(r["grid"]["unreachable"], 0)
+
+    def test_rows_match_the_summary(self):
+        # --rows: the library's per-row errors, of which error_max, worst_command and error_rms are the summary
+        for template, stack in [("h3-140", "px4"), ("h4-90", "ardupilot")]:
+            r = json.loads(ok("stack-fit", "--template", template, "--stack", stack, *SMALL, "--rows"))
+            self.assertEqual(len(r["rows"]), r["grid"]["rows"])
+            plain = json.loads(ok("stack-fit", "--template", template, "--stack", stack, *SMALL))
+            self.assertEqual({k: v for k, v in r.items() if k != "rows"}, plain)
+            for row in r["rows"]:
+                i, j, k = row["index"]
+                self.assertAlmostEqual(row["collective"], -12 * DEG + 12 * DEG * i, places=15)
+                self.assertAlmostEqual(row["cyclic"], 5 * DEG * j, places=15)
+                self.assertEqual(row["direction"], 2 * math.pi * k / 8)
+                self.assertEqual(row["command"][0], row["collective"])
+            for key in ("defaults", "best"):
+                e = r[key]
+                errors = [row[key] for row in r["rows"] if row[key] is not None]
+                self.assertEqual(len(errors), e["rows"] - e["failed"])
+                worst = [max(abs(c) for c in x) for x in errors]
+                self.assertEqual(max(worst), e["error_max"])
+                at = [row["command"] for row in r["rows"] if row[key] is not None and
+                      max(abs(c) for c in row[key]) == e["error_max"]]
+                self.assertIn(e["worst_command"], at)
+                rms = math.sqrt(sum(c * c for x in errors for c in x) / (3 * len(errors)))
+                self.assertAlmostEqual(rms, e["error_rms"], delta=1e-12 * e["error_rms"])
+
+    def test_plot(self):
+        args = ["stack-fit", "--template", "h3-140", "--stack", "px4", *SMALL]
+        with tempfile.TemporaryDirectory() as d:
+            png = os.path.join(d, "fit.png")
+            code, out, err = run(*args, "--rows", "--plot", png)
+            if code == 2 and ("matplotlib" in err or "Python interpreter" in err or "swashplate" in err):
+                self.skipTest("swash cannot plot here: " + err.strip())
+            self.assertEqual(code, 0, err)
+            self.assertEqual(err, "")
+            report = json.loads(out)
+            self.assertEqual(report, json.loads(ok(*args, "--rows")))  # stdout is the report, --plot or not
+            with open(png, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+            self.assertGreater(os.path.getsize(png), 10000)
+            self.assertEqual(os.listdir(d), ["fit.png"])  # the named file and nothing else
+            # the arrays the plot draws, from the plotter given the report
+            env = dict(os.environ)
+            build_python = os.path.join(os.path.dirname(os.path.dirname(SWASH)), "python")
+            env["PYTHONPATH"] = build_python + (":" + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+            code = ("import json, sys\n"
+                    "from swashplate import flight_plots\n"
+                    "a = flight_plots.stack_fit_arrays(json.load(sys.stdin))\n"
+                    "print(json.dumps({k: {'error': a[k]['error'].tolist(), 'worst': a[k]['worst'].tolist(),\n"
+                    "                      'map': a[k]['map'].tolist()} for k in ('defaults', 'best')}))\n")
+            p = subprocess.run([sys.executable, "-c", code], input=out, capture_output=True, text=True, env=env,
+                               timeout=120)
+            if p.returncode != 0 and "No module named" in p.stderr:
+                self.skipTest("the swashplate package is not importable from " + build_python)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            drawn = json.loads(p.stdout)
+            for key in ("defaults", "best"):
+                # NaN (a failed row) drawn as a blank: null in the report
+                rows = [row[key] for row in report["rows"]]
+                error = [None if any(math.isnan(c) for c in x) else x for x in drawn[key]["error"]]
+                self.assertEqual(error, rows)
+                worst = [None if math.isnan(w) else w for w in drawn[key]["worst"]]
+                self.assertEqual(worst, [None if x is None else max(abs(c) for c in x) for x in rows])
+                self.assertEqual(max(w for w in worst if w is not None), report[key]["error_max"])
+                # each row's worst in its polar-map cell (zero cyclic: every direction)
+                for row, w in zip(report["rows"], worst):
+                    i, j, k = row["index"]
+                    cells = drawn[key]["map"][i][j] if j == 0 else [drawn[key]["map"][i][j][k]]
+                    for cell in cells:
+                        self.assertEqual(None if math.isnan(cell) else cell, w)
+            # an SVG too, beside --out and --table
+            svg, param = os.path.join(d, "fit.svg"), os.path.join(d, "heli.param")
+            t = ok(*args, "--plot", svg, "--out", param, "--table")
+            self.assertTrue(t.startswith("swash stack-fit: px4"))
+            with open(svg, "rb") as f:
+                self.assertIn(b"<svg", f.read(4096))
+            self.assertEqual(sorted(os.listdir(d)), ["fit.png", "fit.svg", "heli.param"])
+
+    def test_plot_refusals(self):
+        with tempfile.TemporaryDirectory() as d:
+            args = ["stack-fit", "--stack", "px4", *SMALL]
+            refused(self, *run(*args, "--plot", "-"), 2, ["--plot", "stdout"])
+            refused(self, *run(*args, "--plot", ""), 2, ["--plot"])
+            refused(self, *run(*args, "--plot", os.path.join(d, "fit.jpg")), 2, ["--plot", ".png"])
+            same = os.path.join(d, "same.png")
+            refused(self, *run(*args, "--plot", same, "--out", same), 2, ["--plot", "--out"])
+            refused(self, *run(*args, "--plot", d), 2, ["--plot"])
+            self.assertEqual(os.listdir(d), [])
 
 
 class Setup(unittest.TestCase):

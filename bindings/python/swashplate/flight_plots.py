@@ -18,14 +18,18 @@ From Python, each function computes through the library's bindings and returns a
                  (swashplate.pitch_curve);
  servo_loads     the worst torque of each servo (N mm and kg cm) with its state, and the
                  worst torques against the rotor speed and against the blade-moment
-                 amplitude (swashplate.size_servos).
+                 amplitude (swashplate.size_servos);
+ stack_fit       a flight stack's blade-pitch error over the command grid, its defaults
+                 beside its best settings: polar maps (cyclic direction x magnitude) at
+                 the grid collectives and every row's error against the cyclic (drawn
+                 from the JSON of swash stack-fit only: the fit has no binding).
 
 Each also accepts the JSON object of the matching swash command, which is how
 ``swash KIND ... --plot OUT.png`` uses this module:
 
     python3 -m swashplate.flight_plots KIND IN.json OUT.png [--format png|svg] [--dpi 120]
 
-(KIND: compare-mixers, workspace, pitch-curve, servo-loads; '-' reads stdin). The results
+(KIND: compare-mixers, workspace, pitch-curve, servo-loads, stack-fit; '-' reads stdin). The results
 are in SI units and radians; the axes show degrees, mm and N mm. Exit status 2 for
 unusable input or a missing matplotlib, 0 on success.
 
@@ -59,7 +63,7 @@ LAW_LABELS = {
 }
 LAW_COLORS = {"exact": "k", "linear": "tab:red", "linear_arm": "tab:orange", "linear_arm_horn": "tab:blue"}
 SERVO_COLORS = ("tab:red", "tab:green", "tab:blue", "tab:purple")
-KINDS = ("compare-mixers", "workspace", "pitch-curve", "servo-loads")
+KINDS = ("compare-mixers", "workspace", "pitch-curve", "servo-loads", "stack-fit")
 MOMENT_LEVELS = 5  # the servo-loads breakdown's blade-moment amplitudes 0, M/4, ..., M (as swash's)
 
 
@@ -673,10 +677,162 @@ def servo_loads(result=None, *, grid=None, model=None, breakdown=True):
     return fig
 
 
+# ---------------------------------------------------------------- stack-fit
+
+STACK_SETTINGS = ("defaults", "best")
+STACK_LABELS = {"ardupilot": "ArduPilot", "px4": "PX4", "rotorflight": "Rotorflight"}
+MAX_STACK_MAPS = 5  # polar maps per settings row (grid collectives, evenly chosen)
+
+
+def _stack_fit_from_json(data):
+    """The JSON of swash stack-fit --rows as arrays (radians): per row its grid
+    'index' (collective, cyclic, direction), 'collective', 'cyclic', 'direction',
+    'command'; per settings ('defaults', 'best') the report's row errors
+    ('error', (n, 3), NaN for a failed row) and its summary numbers."""
+    _need(data, "grid", "defaults", "best")
+    if "rows" not in data:
+        raise InputError("the stack-fit JSON has no rows: run swash stack-fit --rows (--plot adds them)")
+    g, rows = data["grid"], data["rows"]
+    if len(rows) != int(g["rows"]):
+        raise InputError(f"{len(rows)} rows for a grid of {g['rows']} reachable rows")
+    arr = lambda f, shape=(-1,): np.array([f(r) for r in rows], dtype=float).reshape(shape)  # noqa: E731
+    out = {"grid": {k: (int(g[k]) if k.endswith("steps") or k == "directions" else float(g[k]))
+                    for k in ("collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions")},
+           "unreachable": int(g.get("unreachable", 0)), "stack": data.get("stack", ""),
+           "mechanism": _json_mechanism(data), "variant": data.get("fit", {}).get("variant", ""),
+           "index": arr(lambda r: r["index"], (-1, 3)).astype(int), "collective": arr(lambda r: r["collective"]),
+           "cyclic": arr(lambda r: r["cyclic"]), "direction": arr(lambda r: r["direction"]),
+           "command": arr(lambda r: r["command"], (-1, 3))}
+    for k in STACK_SETTINGS:
+        s = data[k]
+        out[k] = {"error": arr(lambda r: [math.nan] * 3 if r[k] is None else r[k], (-1, 3)),
+                  **{key: s[key] for key in ("rows", "failed", "error_max", "error_rms", "worst_command",
+                                             "collective_from_cyclic")}}
+    return out
+
+
+def stack_fit_arrays(result):
+    """What stack_fit draws (radians), from the JSON of swash stack-fit --rows
+    or _stack_fit_from_json's arrays: for 'defaults' and 'best', 'error' (n, 3)
+    (the report's rows, as given), 'worst' (n,): each row's largest |component|
+    (NaN: failed), the y of the scatter panel, and 'map' (nc, na, nd): 'worst'
+    at its grid cell, zero cyclic spread over the directions, NaN where no row
+    is, the polar maps; 'collectives': the collective indices mapped,
+    'collective_values' (nc,), 'cyclic_values' (na,), 'direction_values' (nd,)."""
+    if _is_json(result):
+        result = _stack_fit_from_json(result)
+    g = result["grid"]
+    nc, na, nd = g["collective_steps"], g["cyclic_steps"], g["directions"]
+    value = lambda lo, hi, n: np.array([lo]) if n == 1 else lo + (hi - lo) * np.arange(n) / (n - 1)  # noqa: E731
+    ic, ia, idir = result["index"].T
+    out = {"collective_values": value(-g["collective_max"], g["collective_max"], nc),
+           "cyclic_values": value(0.0, g["cyclic_max"], na), "direction_values": 2 * math.pi * np.arange(nd) / nd,
+           "collectives": sorted({int(round(x)) for x in np.linspace(0, nc - 1, min(nc, MAX_STACK_MAPS))})}
+    for k in STACK_SETTINGS:
+        e = np.asarray(result[k]["error"], dtype=float)
+        with np.errstate(invalid="ignore"):
+            worst = np.max(np.abs(e), axis=1) if e.size else np.zeros(0)
+        m = np.full((nc, na, nd), np.nan)
+        for r in range(len(worst)):
+            if ia[r] == 0:
+                m[ic[r], 0, :] = worst[r]
+            else:
+                m[ic[r], ia[r], idir[r]] = worst[r]
+        out[k] = {"error": e, "worst": worst, "map": m}
+    return out
+
+
+def stack_fit(result):
+    """A flight stack's blade-pitch error against the exact mixer over the
+    command grid, its defaults (top) beside its best settings (bottom): polar
+    maps of the worst error component at the grid collectives (angle: the
+    cyclic direction, radius: the cyclic magnitude, both in degrees) and every
+    row's error against the cyclic magnitude.
+
+    result: the JSON of swash stack-fit --rows (or _stack_fit_from_json's
+    arrays). There is no binding of the fit, so nothing is computed here."""
+    if _is_json(result):
+        result = _stack_fit_from_json(result)
+    data = result
+    a = stack_fit_arrays(data)
+    from matplotlib import colormaps, colors
+
+    g = data["grid"]
+    coll, cyc, dirs = _deg(a["collective_values"]), _deg(a["cyclic_values"]), a["direction_values"]
+    nd = g["directions"]
+    maps = a["collectives"]
+    fig = _figure(3.4 * len(maps) + 5.6, 8.8)
+    grid = fig.add_gridspec(2, len(maps) + 1, width_ratios=[1.0] * len(maps) + [1.45])
+    theta_edges = np.linspace(-math.pi / nd, 2 * math.pi - math.pi / nd, nd + 1)
+    r_edges = np.clip(_edges(cyc), 0.0, None)
+    if len(cyc) == 1:
+        r_edges = np.array([0.0, max(float(cyc[0]), 1.0)])
+    cmap = colormaps["magma_r"]
+    norm_coll = colors.Normalize(-(g["collective_max"] * DEG or 1.0), g["collective_max"] * DEG or 1.0)
+    line_cmap = lambda x: colormaps["viridis"](0.9 * x)  # noqa: E731
+    stack = STACK_LABELS.get(data["stack"], data["stack"])
+    for row, k in enumerate(STACK_SETTINGS):
+        s = data[k]
+        worst, m = a[k]["worst"], a[k]["map"]
+        vmax = float(np.nanmax(worst)) * DEG if np.isfinite(worst).any() else 0.0
+        vmax = vmax or 1e-6
+        wi = int(np.nanargmax(worst)) if np.isfinite(worst).any() else -1
+        mesh, polar = None, []
+        for col, i in enumerate(maps):
+            ax = fig.add_subplot(grid[row, col], projection="polar")
+            polar.append(ax)
+            mesh = ax.pcolormesh(theta_edges, r_edges, _deg(m[i]), cmap=cmap, vmin=0.0, vmax=vmax, shading="flat")
+            if wi >= 0 and data["index"][wi][0] == i:
+                ax.plot([data["direction"][wi]], [data["cyclic"][wi] * DEG], marker="o", ms=9, mfc="none",
+                        mec="tab:cyan", mew=2.2)
+            ax.set_ylim(0, r_edges[-1])
+            ax.set_rlabel_position(112.5)
+            ax.tick_params(labelsize=7)
+            ax.set_title(f"\u03b80 = {coll[i]:+.1f}\u00b0", fontsize=10, pad=10)
+            if row == 1:
+                ax.set_xlabel("angle: cyclic direction \u03c8 (deg)\nradius: cyclic |c| (deg)", fontsize=8)
+        fig.colorbar(mesh, ax=polar, shrink=0.8, pad=0.02, location="right",
+                     label="worst |delivered \u2212 commanded| (deg)")
+        sc = fig.add_subplot(grid[row, len(maps)])
+        for i in range(g["collective_steps"]):
+            sel = data["index"][:, 0] == i
+            if sel.any():
+                order = np.argsort(data["cyclic"][sel], kind="stable")
+                sc.plot(_deg(data["cyclic"][sel][order]), _deg(worst[sel][order]), "o", ms=3.5, alpha=0.8,
+                        color=line_cmap(norm_coll(coll[i])), label=f"\u03b80 = {coll[i]:+.1f}\u00b0")
+        sc.axhline(s["error_max"] * DEG, color="tab:red", lw=1.0, ls="--",
+                   label=f"worst {s['error_max'] * DEG:.3f}\u00b0")
+        sc.axhline(s["error_rms"] * DEG, color="0.4", lw=1.0, ls=":", label=f"RMS {s['error_rms'] * DEG:.3f}\u00b0")
+        sc.set_xlabel("cyclic magnitude |c| (deg)")
+        sc.set_ylabel("worst blade-pitch error of the row (deg)")
+        sc.set_ylim(0, vmax * 1.12)
+        sc.grid(alpha=0.3)
+        sc.legend(fontsize=7, loc="upper left", ncol=2)
+        wc = s["worst_command"]
+        title = (f"{k}: worst {s['error_max'] * DEG:.3f}\u00b0, RMS {s['error_rms'] * DEG:.3f}\u00b0, "
+                 f"collective from cyclic {s['collective_from_cyclic'] * DEG:.3f}\u00b0")
+        if wc is not None:
+            title += (f"\nworst at (\u03b80, \u03b8az0, \u03b8az90) = ({wc[0] * DEG:.1f}, {wc[1] * DEG:.1f}, "
+                      f"{wc[2] * DEG:.1f})\u00b0 (cyan)")
+        if s["failed"]:
+            title += f"\n{s['failed']} of {s['rows']} rows do not assemble (blank)"
+        sc.set_title(title, fontsize=9)
+    fig.suptitle(
+        f"{stack} on {data['mechanism']}: blade-pitch error of the stack's mixer against the exact mixer, "
+        f"defaults (top) and best settings (bottom: {data['variant']})\n"
+        f"grid: collective \u00b1{g['collective_max'] * DEG:.4g}\u00b0 ({g['collective_steps']}) \u00d7 "
+        f"cyclic 0\u2026{g['cyclic_max'] * DEG:.4g}\u00b0 ({g['cyclic_steps']}) \u00d7 {nd} directions"
+        + (f", {data['unreachable']} rows unreachable" if data["unreachable"] else "")
+        + "; error = max over (\u03b80, \u03b8az0, \u03b8az90) of |delivered \u2212 commanded|",
+        fontsize=12)
+    return fig
+
+
 PLOTS = {"compare-mixers": compare_mixers, "workspace": workspace, "pitch-curve": pitch_curve,
-         "servo-loads": servo_loads}
+         "servo-loads": servo_loads, "stack-fit": stack_fit}
 FROM_JSON = {"compare-mixers": _compare_from_json, "workspace": _workspace_from_json,
-             "pitch-curve": _pitch_curve_from_json, "servo-loads": _servo_loads_from_json}
+             "pitch-curve": _pitch_curve_from_json, "servo-loads": _servo_loads_from_json,
+             "stack-fit": _stack_fit_from_json}
 
 
 def draw(kind: str, data: dict):
