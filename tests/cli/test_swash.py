@@ -596,8 +596,11 @@ class SwashTest(unittest.TestCase):
         self.fails(3, "ik", "--collective", "-1", "--az0", "0.8", "--az90", "0", mentions=["az0", "mm"])
         # fk: the plate assembles but the rod of blade 1 cannot reach its horn.
         self.fails(3, "fk", "--phi=-3,-3,0", "--ignore-travel", mentions=["blade 1", "mm"])
-        # fk: the continuation from the reference configuration fails.
-        self.fails(3, "fk", "--phi=-3,1.5,0", "--ignore-travel", mentions=["did not converge"])
+        # fk: the continuation from the reference configuration fails; the
+        # message says how many assembly modes exist there, as --all lists them.
+        err = self.fails(3, "fk", "--phi=-3,1.5,0", "--ignore-travel", mentions=["did not converge", "fk --all"])
+        modes = self.ok("fk", "--phi=-3,1.5,0", "--ignore-travel", "--all", keys=FK_ALL_KEYS)
+        self.assertIn("%d assembly mode" % len(modes["solutions"]), err)
 
 
 def main():
