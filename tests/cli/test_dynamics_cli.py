@@ -326,7 +326,7 @@ class DynamicsCli(unittest.TestCase):
                                             "0.03,5,7,3,1500,0,0.3\n")
             cols, rows = self.csv("simulate", "--commands", path)
             self.assertEqual([r["M_b2"] for r in rows], [0, 0, -0.1, 0.3])
-            self.assertAlmostEqual(rows[-1]["theta_t"], 1500 * 2 * 3.141592653589793 / 60 * 0.03, delta=1e-12)
+            self.assertAlmostEqual(rows[-1]["theta_t"], math.remainder(1500 * 2 * math.pi / 60 * 0.03, 2 * math.pi), delta=1e-12)
             summary = json.loads(self.ok("simulate", "--commands", path, "--out", os.path.join(d, "o.csv"))[0])
             self.assertEqual(summary["samples"], 4)
             # bad files: exit 2 naming file:line
