@@ -235,7 +235,7 @@ void register_validate(CLI::App& root, Registry& registry) {
   add_out_option(*sub, c->out, "also write the time series as CSV to FILE (atomically)");
   CLI::Option* table = sub->add_flag("--table", c->table, "print a table for people (degrees, N mm) instead of JSON");
   add_progress_options(*sub, c->progress);
-  registry.push_back({sub, [c, table, commands] {
+  registry.push_back({sub, [c, table, commands]() -> std::string {
     c->options.parse();
     check_closure(c->closure);
     require_mass_data();
@@ -255,6 +255,7 @@ void register_validate(CLI::App& root, Registry& registry) {
 #ifdef SWASH_HAVE_REFERENCE
     return run_validate(*c, has_history ? &history : nullptr, data);
 #else
+    (void)data;
     usage_error("this swash was built without the Simbody reference (install libsimbody-dev and rebuild)");
 #endif
   }});
