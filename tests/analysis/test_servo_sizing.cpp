@@ -1,4 +1,4 @@
-// Servo sizing (issue 8): the reported worst case dominates every sampled
+// Servo sizing: the reported worst case dominates every sampled
 // state, is attained at the state it names, and does not depend on threads.
 #include <gtest/gtest.h>
 
