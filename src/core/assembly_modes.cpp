@@ -194,6 +194,20 @@ int real_roots(const Poly& p, double out[6]) {
   return n;
 }
 
+// Newton from `seed` at phi; the converged pose, angles wrapped, joins `out`
+// unless a listed mode is within 1e-8 of it (pose_distance with length scale
+// l) or `out` is full.
+void add_tracked(const Model<double>& m, const ServoAngles<double>& phi, const PlatePose<double>& seed, double l,
+                 AssemblyModes<double>& out) noexcept {
+  PlatePose<double> x;
+  if (!track_pose(m, phi, seed, x, 40)) return;
+  x.alpha = wrap(x.alpha);
+  x.beta = wrap(x.beta);
+  for (int k = 0; k < out.count; ++k)
+    if (pose_distance(out.mode[k], x, l) < 1e-8) return;
+  if (out.count < AssemblyModes<double>::capacity) out.mode[out.count++] = x;
+}
+
 Status<double> modes_at(const Model<double>& m, const ServoAngles<double>& phi, AssemblyModes<double>& out) noexcept {
   const Normalised n = normalise(m, phi);
 
@@ -268,17 +282,9 @@ Status<double> modes_at(const Model<double>& m, const ServoAngles<double>& phi, 
   //    each row, then Newton on the closures.
   out.count = 0;
   const double l = n.scale;
-  auto add_mode = [&](const PlatePose<double>& seed) {
-    PlatePose<double> x;
-    if (!track_pose(m, phi, seed, x, 40)) return;
-    x.alpha = wrap(x.alpha);
-    x.beta = wrap(x.beta);
-    // A converged Newton is a mode, even far from its seed (the seeds of
-    // ill-conditioned roots are rough); duplicates are dropped below.
-    for (int k = 0; k < out.count; ++k)
-      if (pose_distance(out.mode[k], x, l) < 1e-8) return;
-    if (out.count < AssemblyModes<double>::capacity) out.mode[out.count++] = x;
-  };
+  // A converged Newton is a mode, even far from its seed (the seeds of
+  // ill-conditioned roots are rough).
+  auto add_mode = [&](const PlatePose<double>& seed) { add_tracked(m, phi, seed, l, out); };
   for (int a = 0; a < nalpha; ++a) {
     const double c = std::cos(alphas[a]), s = std::sin(alphas[a]);
     Poly D, F;
@@ -336,15 +342,7 @@ Status<double> modes_of_three(const Model<double>& m, const ServoAngles<double>&
   if (!s0) out.count = 0;
   out.polynomial_degree = s0 ? direct.polynomial_degree : moved.polynomial_degree;
   const double l = m.scale_rod;
-  for (int k = 0; s1 && k < moved.count; ++k) {
-    PlatePose<double> x;
-    if (!track_pose(m, phi, moved.mode[k], x, 40)) continue;
-    x.alpha = wrap(x.alpha);
-    x.beta = wrap(x.beta);
-    bool known = false;
-    for (int j = 0; j < out.count && !known; ++j) known = pose_distance(out.mode[j], x, l) < 1e-8;
-    if (!known && out.count < AssemblyModes<double>::capacity) out.mode[out.count++] = x;
-  }
+  for (int k = 0; s1 && k < moved.count; ++k) add_tracked(m, phi, moved.mode[k], l, out);
   // Where several modes share alpha (a multiple root of Res that symmetric
   // layouts keep even at the perturbed angles), the elimination in h
   // degenerates at that alpha and back-substitution may miss some of them.
@@ -356,15 +354,8 @@ Status<double> modes_of_three(const Model<double>& m, const ServoAngles<double>&
     const double pi = Constants<double>::pi;
     for (const PlatePose<double>& seed : {PlatePose<double>{base.h, base.alpha + pi, base.beta},
                                           PlatePose<double>{base.h, base.alpha, base.beta + pi},
-                                          PlatePose<double>{base.h, base.alpha + pi, base.beta + pi}}) {
-      PlatePose<double> x;
-      if (!track_pose(m, phi, seed, x, 40)) continue;
-      x.alpha = wrap(x.alpha);
-      x.beta = wrap(x.beta);
-      bool known = false;
-      for (int j = 0; j < out.count && !known; ++j) known = pose_distance(out.mode[j], x, l) < 1e-8;
-      if (!known && out.count < AssemblyModes<double>::capacity) out.mode[out.count++] = x;
-    }
+                                          PlatePose<double>{base.h, base.alpha + pi, base.beta + pi}})
+      add_tracked(m, phi, seed, l, out);
   }
   return Status<double>::success();
 }
