@@ -227,14 +227,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::printf("fuzz_dynamics: mode %d servos %d blades %d valid %d mass %d float %d seed %d", mode, md.servo_count,
                 md.rotor.blades, int(md.valid), int(md.has_mass_data), int(float_safe(p)), in.seed_kind());
   run(md, in);
-  if (float_safe(p)) {
-    if (in.float_built()) {
-      Model<float> mf{ModelNoInit{}};
-      build_model(p.cast<float>(), mf);
-      run(mf, in);
-    } else {
-      run(Model<float>(p), in);
-    }
-  }
+  run_float_model(p, in.float_built(), [&](const Model<float>& mf) { run(mf, in); });
   return 0;
 }

@@ -369,14 +369,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 error_id(a.error), error_id(d.error), int(in.all_modes()));
   }
   run(md, in);
-  if (float_safe(p)) {
-    if (in.float_built()) {
-      Model<float> mf{ModelNoInit{}};
-      build_model(p.cast<float>(), mf);
-      run(mf, in);
-    } else {
-      run(Model<float>(p), in);
-    }
-  }
+  run_float_model(p, in.float_built(), [&](const Model<float>& mf) { run(mf, in); });
   return 0;
 }

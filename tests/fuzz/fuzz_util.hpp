@@ -406,6 +406,21 @@ inline bool float_safe(const Params& p) {
   return ok;
 }
 
+// The float half of a target's run: when float can hold the description, the
+// double model cast to float, or (float_built) build_model<float> of the cast
+// description as the C API builds it, goes through run_float.
+template <class F>
+void run_float_model(const Params& p, bool float_built, F run_float) {
+  if (!float_safe(p)) return;
+  if (float_built) {
+    Model<float> mf{ModelNoInit{}};
+    build_model(p.cast<float>(), mf);
+    run_float(mf);
+  } else {
+    run_float(Model<float>(p));
+  }
+}
+
 // Two descriptions with the same counts, choices and bit-identical numbers
 // (-0.0 and 0.0 differ, NaN equals the same NaN). The servo slots compared:
 // every one (`all_slots`), or the used ones; the mass data only where both
