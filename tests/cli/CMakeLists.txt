@@ -43,6 +43,12 @@ if(TARGET swash)
                    ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs)
   set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 120)
 
+  # scripts/main-job, the README's first command, run as written into a scratch directory.
+  add_test(NAME cli.main_job
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_main_job.py
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(cli.main_job PROPERTIES LABELS cli TIMEOUT 600)
+
   # install -> find_package from a fresh project -> run (needs swash for the cross-check).
   add_test(NAME install.consumer
            COMMAND ${CMAKE_COMMAND}
