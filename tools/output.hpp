@@ -81,8 +81,6 @@ class Json {
   Json& array(KeyAndBody&&... key_and_body) {
     return nest('[', key_and_body...);
   }
-  Json& begin_object() { return open('{'); }
-  Json& end_object() { return close('{'); }
   Json& begin_array() { return open('['); }
   Json& end_array() { return close('['); }
 

@@ -13,8 +13,11 @@ target_include_directories(swashplate_core PUBLIC
 target_link_libraries(swashplate_core PUBLIC Eigen3::Eigen)
 target_compile_features(swashplate_core PUBLIC cxx_std_20)
 # -fno-math-errno: the core never reads errno, so sqrt and friends inline
-# without their errno fallback path. -fno-exceptions: nothing here throws.
-target_compile_options(swashplate_core PRIVATE ${SWASHPLATE_WARNINGS} -fno-math-errno)
+# without their errno fallback path. -fno-exceptions: nothing here throws or
+# catches, and a throw added later fails to compile here as it would in the
+# firmware's build (firmware/toolchain-cortex-m4f.cmake passes it too). Both
+# are PRIVATE: they apply to the core's own sources, not to its users.
+target_compile_options(swashplate_core PRIVATE ${SWASHPLATE_WARNINGS} -fno-math-errno -fno-exceptions)
 if(SWASHPLATE_SANITIZE)
   target_link_options(swashplate_core INTERFACE -fsanitize=${SWASHPLATE_SANITIZE})
 endif()

@@ -25,7 +25,7 @@ constexpr double kUs = 1e-9;      // pulses (O(1500) us)
 
 // The plate tilt a set of servo commands makes, if each command is a ball
 // height: least squares of d_i = h + alpha cos psi_i + beta sin psi_i
-// (GENERAL.md: the height at azimuth psi of a plate tilted by (alpha, beta)).
+// (docs/model.md section 2.2: the height at azimuth psi of a plate tilted by (alpha, beta)).
 struct Tilt {
   double heave, alpha, beta, residual;
 };

@@ -1,7 +1,8 @@
 // The stack fit (analysis/stack_fit.hpp): the interpretation of a stack's
 // inputs against hand-worked values, the wiring, the evaluation against an
 // independent route through the mechanism (direct kinematics from the design
-// pose, the binding torque from GENERAL.md's geometry in {0}), the fitted
+// pose, the binding torque from the geometry of docs/model.md
+// section 2 in {0}), the fitted
 // settings never worse than the defaults on every template, the cyclic
 // limits inside the workspace, and the settings' text round trip.
 #include <gtest/gtest.h>
@@ -127,7 +128,7 @@ struct Independent {
 
 // Each grid row again: the stack's angles, the working mode by continuation
 // from the design pose, the delivered command; the 4-servo binding and its
-// torque from the description in {0} (GENERAL.md), not the model's loops.
+// torque from the description in {0} (docs/model.md section 2), not the model's loops.
 Independent recompute(const Params& p, const StackFit& f, const StackSetup& s, double stiffness) {
   const Model<double> m(p);
   Independent r;

@@ -58,15 +58,6 @@ inline Mat3<T> ry(T c, T s) noexcept {
   return R;
 }
 
-// Rot(u, t) v = v_par + cos t v_perp + sin t (u x v_perp) (Rodrigues), with
-// the split of v along the unit axis u given.
-template <class T>
-inline Mat3<T> axis_rotation(const Vec3<T>& u, T c, T s) noexcept {
-  Mat3<T> K;
-  K << T(0), -u[2], u[1], u[2], T(0), -u[0], -u[1], u[0], T(0);
-  return Mat3<T>::Identity() + s * K + (T(1) - c) * (K * K);
-}
-
 // {G} -> {0}: Ry(psi_g) v.
 template <class T>
 inline Vec3<T> to_world(const Model<T>& m, const Vec3<T>& v) noexcept {
@@ -111,13 +102,6 @@ template <class T>
 inline void blade_azimuth(const Model<T>& m, int k, T ct, T st, T& c, T& s) noexcept {
   c = ct * m.rotor.offset_c[k] - st * m.rotor.offset_s[k];
   s = st * m.rotor.offset_c[k] + ct * m.rotor.offset_s[k];
-}
-
-// Blade k's horn relative to Q at azimuth psi (cos, sin) and pitch theta:
-// Ry(psi) (horn_par + cos(theta) horn_u + sin(theta) horn_w)   (eq. 3.2).
-template <class T>
-inline Vec3<T> horn_offset(const RotorModel<T>& r, T cpsi, T spsi, T cth, T sth) noexcept {
-  return rotate_y(Vec3<T>(r.horn_par + cth * r.horn_u + sth * r.horn_w), cpsi, spsi);
 }
 
 // Grip frame R_bk = Ry(psi) Rot(u, theta), with Rot(u, theta) = I + sin K +

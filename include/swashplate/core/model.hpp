@@ -5,7 +5,8 @@
 // -psi_g about Y0, so that the anti-rotation guide sits at azimuth 0 and the
 // plate's orientation is Rz(alpha) Rx(beta) there (docs/model.md, eq. 2.2).
 // Heights, the pose, servo angles, blade pitches and every generalised force
-// are the same in both frames; geometry::to_world() turns a {G} vector back.
+// are the same in both frames; geom::to_world() (core/geometry.hpp) turns a {G}
+// vector back.
 #pragma once
 
 #include "swashplate/core/params.hpp"
