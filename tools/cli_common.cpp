@@ -10,7 +10,7 @@
 #include <memory>
 
 #include "swashplate/io/params_file.hpp"
-#include "swashplate/io/parse.hpp"
+#include "swashplate/io/numbers.hpp"
 #include "swashplate/io/templates.hpp"
 
 namespace swash {

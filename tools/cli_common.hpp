@@ -49,7 +49,7 @@ struct Failure : std::runtime_error {
 // replaced, long tokens shortened, so that the message stays one line.
 std::string printable(std::string_view token);
 
-// Strict number, by the library's parser (swashplate/io/parse.hpp): the whole
+// Strict number, by the library's parser (swashplate/io/numbers.hpp): the whole
 // token must be a decimal floating-point number (an optional sign, digits,
 // '.', exponent), finite and in the range of a double. `what` names the
 // option in the message, e.g. "--az0: expected a number, got 'x'".

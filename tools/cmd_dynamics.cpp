@@ -18,6 +18,7 @@
 #include "swashplate/analysis/commanded_motion.hpp"
 #include "swashplate/io/commands_file.hpp"
 #include "swashplate/io/describe.hpp"
+#include "swashplate/io/numbers.hpp"
 #include "swashplate/io/read_file.hpp"
 
 namespace swash {
@@ -265,13 +266,12 @@ void add_scenario_options(Options& options, sw::Scenario& sc, std::string& name)
 
 std::string failed_sample(const sw::Scenario& sc, const sw::CommandHistory* history, const std::string& file,
                           long failed) {
-  char t[32];
   if (history == nullptr) {
-    std::snprintf(t, sizeof t, "%.9g", sc.time(failed < 0 ? 0 : failed));
-    return "at t = " + std::string(t) + " s (sample " + std::to_string(failed < 0 ? 0 : failed) + "): ";
+    const std::string t = sw::format_g(sc.time(failed < 0 ? 0 : failed), 9);
+    return "at t = " + t + " s (sample " + std::to_string(failed < 0 ? 0 : failed) + "): ";
   }
   if (failed < 0 || failed >= long(history->t.size())) return file + ": ";
-  std::snprintf(t, sizeof t, "%.9g", history->t[std::size_t(failed)]);
+  const std::string t = sw::format_g(history->t[std::size_t(failed)], 9);
   return file + " row " + std::to_string(failed + 1) + " (t = " + t + " s): ";
 }
 

@@ -11,6 +11,7 @@
 #include <cctype>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -554,7 +555,7 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
 struct ServoLoads {
   explicit ServoLoads(CLI::App& app) : options(app) {}
   sw::SizingGrid grid;
-  std::string distribution = "minimum_norm";
+  std::string distribution = sw::to_string(sw::SizingGrid::Distribution::minimum_norm);
   bool breakdown = false;
   FlightOutput output;
   Options options;
@@ -616,8 +617,7 @@ void loads_json(Json& w, const sw::ServoSizing& r, const Breakdown* b) {
       w.field("azimuths", g.azimuths).field("blade_moment_max", g.blade_moment_max);
       w.field("moment_steps", g.moment_steps).field("servo_rate_max", g.servo_rate_max);
       w.field("servo_accel_max", g.servo_accel_max).field("threads", g.threads);
-      w.field("distribution", g.distribution == sw::SizingGrid::Distribution::first_three ? "first_three"
-                                                                                         : "minimum_norm");
+      w.field("distribution", sw::to_string(g.distribution));
     });
     w.object("counts", [&] {
       w.field("commands", r.commands).field("unreachable_commands", r.unreachable_commands);
@@ -686,7 +686,8 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
               {0, 1e7})
       .count("--threads", g.threads, "worker threads", 1, 64)
       .closure("--closure", g.closure, "closure of the exact mixer and of the dynamics")
-      .choice("--distribution", c->distribution, {"minimum_norm", "first_three"},
+      .choice("--distribution", c->distribution,
+              {std::begin(sw::kDistributionNames), std::end(sw::kDistributionNames)},
               "4 servos: how the redundant torques are shared (the least-norm torques, or servos 1-3 with servo 4 "
               "free)");
   sub->add_flag("--breakdown", c->breakdown,
@@ -697,8 +698,7 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
     c->options.parse();
     check_closure(c->grid.closure);
     require_mass_data();
-    c->grid.distribution = c->distribution == "first_three" ? sw::SizingGrid::Distribution::first_three
-                                                            : sw::SizingGrid::Distribution::minimum_norm;
+    sw::from_string(c->distribution, c->grid.distribution);  // --distribution took only these names
     const sw::SizingGrid& g = c->grid;
     if (g.rpm_max < g.rpm_min)
       usage_error("--rpm-max: " + help_number(g.rpm_max) + " is below --rpm-min " + help_number(g.rpm_min));

@@ -36,9 +36,9 @@ void table_json(Json& w, const sw::Params& p, std::string_view table, int servo 
     if (k.table != table || (k.mass_data && !p.has_mass_data)) continue;
     switch (k.kind) {
       case sw::ParamKind::tables: continue;  // the [[servo]] array, written by the caller
-      case sw::ParamKind::count: w.field(k.name, p.rotor.blades); continue;
+      case sw::ParamKind::count: w.field(k.name, sw::param_count(p, k.key)); continue;
       case sw::ParamKind::choice:
-        w.field(k.name, p.rotor.ring_yaw == sw::RingYaw::driver ? "driver" : "relative");
+        w.field(k.name, sw::param_choices(k.key)[std::size_t(sw::param_choice(p, k.key))]);
         continue;
       case sw::ParamKind::number: w.field(k.name, sw::param_value(p, k.key, servo, 0)); continue;
       case sw::ParamKind::vector:

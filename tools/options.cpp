@@ -4,12 +4,12 @@
 #include <CLI/CLI.hpp>
 
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 
 #include "cli_common.hpp"
 #include "swashplate/core/constants.hpp"
+#include "swashplate/io/numbers.hpp"
 
 namespace swash {
 
@@ -29,11 +29,7 @@ const char* angle_noun(Angle kind) {
 }
 
 // The shortest text that reads back as v ("1e-05", "0.1", "1.5707963267948966").
-std::string general(double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  return std::string(buf, end);
-}
+std::string general(double v) { return sw::format_shortest(v); }
 
 double in_range(const std::string& flag, const std::string& token, double v, Range r) {
   if ((r.lo_open ? !(v > r.lo) : !(v >= r.lo)) || !(v <= r.hi))
@@ -83,11 +79,8 @@ double angle_limit(Angle kind) {
   return C::pi;
 }
 
-std::string help_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", v + 0.0);
-  return buf;
-}
+// A default in --help: 12 significant digits, -0 as 0.
+std::string help_number(double v) { return sw::format_g(v + 0.0, 12); }
 
 // One option, or a pair of angle twins: the text CLI11 captured and what
 // turns it into the field.
@@ -249,9 +242,9 @@ Options& Options::closure(const std::string& flag, sw::Closure& field, const std
   it.option->type_name("exact|paper");
   sw::Closure* f = &field;
   it.apply = [f](const std::string& fl, const std::string& text, bool) {
-    if (text == "exact") *f = sw::Closure::exact;
-    else if (text == "paper") *f = sw::Closure::paper;
-    else usage_error(fl + ": unknown closure '" + printable(text) + "' (expected exact or paper)");
+    if (!sw::from_string(text, *f))
+      usage_error(fl + ": unknown closure '" + printable(text) + "' (expected " + sw::kClosureNames[0] + " or " +
+                  sw::kClosureNames[1] + ")");
   };
   return *this;
 }

@@ -19,14 +19,13 @@
 #include <utility>
 
 #include "swashplate/core/status.hpp"
+#include "swashplate/io/numbers.hpp"
 
 namespace swash {
 
 std::string format_number(double v) {
   if (!std::isfinite(v)) throw std::domain_error("non-finite number in the output");
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v + 0.0);  // + 0.0: print -0 as 0
-  return buf;
+  return swashplate::format_machine(v);
 }
 
 namespace {

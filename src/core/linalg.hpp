@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "swashplate/core/constants.hpp"
 #include "swashplate/core/types.hpp"
 
 namespace swashplate {
@@ -98,7 +99,7 @@ inline T circle_mismatch(T l, T d2, T rho2, T a, T b) noexcept {
 // Angle reduced to (-pi, pi].
 template <class T>
 inline T wrap_angle(T a) noexcept {
-  const T two_pi = T(2) * T(3.14159265358979323846264338327950288);
+  const T two_pi = Constants<T>::two_pi;
   if (!std::isfinite(a)) return a;
   a = std::remainder(a, two_pi);
   if (a <= -two_pi / T(2)) a += two_pi;

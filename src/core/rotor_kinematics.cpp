@@ -22,7 +22,7 @@ template <class T>
 bool place_ring(const Model<T>& m, RotorLoops<T>& L) noexcept {
   const RotorModel<T>& r = m.rotor;
   L.ring_W.col(0).setZero();
-  L.ring_yaw = L.closure == Closure::paper ? RingYaw::relative : r.ring_yaw;
+  L.ring_yaw = placed_ring_yaw(L.closure, r.ring_yaw);
   if (L.ring_yaw == RingYaw::relative) {
     // R_R = R_NR Ry(theta_t - psi_g) in {G}; omega_R = omega_NR + theta_t_dot n.
     // The frame itself only when the dynamics ask (ring_rotation()).

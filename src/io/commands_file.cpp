@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "swashplate/core/constants.hpp"
-#include "swashplate/io/parse.hpp"
+#include "swashplate/io/numbers.hpp"
 
 namespace swashplate {
 

@@ -3,23 +3,17 @@
 // fails the build (-Werror=switch).
 #include "swashplate/core/constants.hpp"
 #include "swashplate/io/describe.hpp"
+#include "swashplate/io/numbers.hpp"
 
 #pragma GCC diagnostic error "-Wswitch"
 
 #include <cmath>
-#include <cstdio>
 
 namespace swashplate {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-std::string mm(double metres) { return fmt("%.4g mm", std::abs(metres) * 1e3); }
+std::string mm(double metres) { return format_g(std::abs(metres) * 1e3, 4) + " mm"; }
 
 // The core's signed rod mismatch (status.hpp): > 0 too long, < 0 too short.
 std::string mismatch(double metres) {
@@ -67,18 +61,18 @@ std::string describe(const Status<double>& s, std::span<const std::string> input
           " is past the pitch horn's dead point (the blade loop's other assembly mode)";
       break;
     case Error::servo_travel_exceeded:
-      m = "servo " + i + " travel exceeded: " + fmt("%.4g rad", std::abs(s.amount)) + " (" +
-          fmt("%.3g deg", std::abs(s.amount) * (1 / kDeg)) +
+      m = "servo " + i + " travel exceeded: " + format_g(std::abs(s.amount), 4) + " rad (" +
+          format_g(std::abs(s.amount) * (1 / kDeg), 3) + " deg" +
           (s.amount > 0 ? ") above its maximum" : ") below its minimum");
       break;
     case Error::rocker_singular:
-      m = "rocker " + i + " tangent to its rod (serial singularity, |cos| = " + fmt("%.3g", s.amount) + ")";
+      m = "rocker " + i + " tangent to its rod (serial singularity, |cos| = " + format_g(s.amount, 3) + ")";
       break;
     case Error::plate_singular:
-      m += ", condition number " + fmt("%.3g", s.amount);
+      m += ", condition number " + format_g(s.amount, 3);
       break;
     case Error::blade_singular:
-      m = "pitch horn of blade " + i + " tangent to its rod (singular, |cos| = " + fmt("%.3g", s.amount) + ")";
+      m = "pitch horn of blade " + i + " tangent to its rod (singular, |cos| = " + format_g(s.amount, 3) + ")";
       break;
     case Error::closure_unsupported:
     case Error::no_mass_data:
@@ -86,7 +80,7 @@ std::string describe(const Status<double>& s, std::span<const std::string> input
       break;
     case Error::mode_lost:
       m = "tracking lost the working assembly mode (the plate pose jumped";
-      if (std::isfinite(s.amount) && s.amount > 0) m += " by " + fmt("%.3g", s.amount);
+      if (std::isfinite(s.amount) && s.amount > 0) m += " by " + format_g(s.amount, 3);
       m += "): use the continuation from the reference, fk without a seed";
       break;
     case Error::not_converged:

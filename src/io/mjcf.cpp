@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "swashplate/core/geometry.hpp"
 #include "swashplate/core/mechanism_points.hpp"
 #include "swashplate/core/model.hpp"
+#include "swashplate/io/numbers.hpp"
 
 namespace swashplate {
 
@@ -17,12 +17,7 @@ namespace {
 using V = Vec3<double>;
 using M = Mat3<double>;
 
-std::string num(double v) {
-  if (v == 0) v = 0;  // no "-0"
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string num(double v) { return format_machine(v); }
 std::string vec(const V& v) { return num(v[0]) + " " + num(v[1]) + " " + num(v[2]); }
 
 // A body's mass data about its centre of mass, in the (world-parallel) body frame.

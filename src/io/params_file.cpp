@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -21,7 +20,7 @@
 
 #include "swashplate/core/constants.hpp"
 #include "swashplate/io/params_schema.hpp"
-#include "swashplate/io/parse.hpp"
+#include "swashplate/io/numbers.hpp"
 #include "swashplate/io/validate.hpp"
 #include "swashplate/io/read_file.hpp"
 
@@ -36,15 +35,12 @@ Pos pos_of(const toml::source_region& s) {
   return {static_cast<int>(s.begin.line), static_cast<int>(s.begin.column)};
 }
 
-// Shortest decimal that reads back as the same double (std::to_chars), made
-// a TOML float: "0" would read back as an integer and lose the sign of -0.
+// format_shortest made a TOML float: "0" would read back as an integer and
+// lose the sign of -0; any NaN is written "nan".
 std::string format_number(double v) {
   if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, res.ptr);
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  std::string s = format_shortest(v);
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
   return s;
 }
 
@@ -291,24 +287,27 @@ class Reader {
           return;
         }
         const long long n = i->get();
-        if (n < 1 || n > kMaxBlades) {
-          add(pos_of(v.source()), key, "blades must be 1 to 8, got " + std::to_string(n));
+        const CountRange r = param_count_range(k.key);
+        if (n < r.lo || n > r.hi) {
+          add(pos_of(v.source()), key,
+              std::string(k.name) + " must be " + std::to_string(r.lo) + " to " + std::to_string(r.hi) + ", got " +
+                  std::to_string(n));
           return;
         }
-        work_.rotor.blades = int(n);
+        set_param_count(work_, k.key, int(n));
         return;
       }
       case ParamKind::choice: {
         const auto* s = v.as_string();
-        if (s && s->get() == "relative") {
-          work_.rotor.ring_yaw = RingYaw::relative;
-        } else if (s && s->get() == "driver") {
-          work_.rotor.ring_yaw = RingYaw::driver;
-        } else {
-          add(pos_of(v.source()), key,
-              std::string("must be \"relative\" or \"driver\", got ") +
-                  (s ? "\"" + std::string(s->get()) + "\"" : std::string(type_name(v.type()))));
-        }
+        const std::span<const char* const> names = param_choices(k.key);
+        for (std::size_t c = 0; s && c < names.size(); ++c)
+          if (s->get() == names[c]) return set_param_choice(work_, k.key, int(c));
+        std::string expected;
+        for (std::size_t c = 0; c < names.size(); ++c)
+          expected += (c == 0 ? "\"" : c + 1 == names.size() ? " or \"" : ", \"") + std::string(names[c]) + "\"";
+        add(pos_of(v.source()), key,
+            "must be " + expected + ", got " +
+                (s ? "\"" + std::string(s->get()) + "\"" : std::string(type_name(v.type()))));
         return;
       }
       case ParamKind::tables:
@@ -588,8 +587,8 @@ std::string value_text(const Params& p, const ParamKeyInfo& k, int servo) {
       for (int j = 0; j < k.size(); ++j) s += (j ? ", " : "") + format_number(param_value(p, k.key, servo, j));
       return s + "]";
     }
-    case ParamKind::count: return std::to_string(p.rotor.blades);
-    case ParamKind::choice: return p.rotor.ring_yaw == RingYaw::driver ? "\"driver\"" : "\"relative\"";
+    case ParamKind::count: return std::to_string(param_count(p, k.key));
+    case ParamKind::choice: return "\"" + std::string(param_choices(k.key)[std::size_t(param_choice(p, k.key))]) + "\"";
     case ParamKind::tables: break;
   }
   return "";

@@ -106,6 +106,29 @@ void set_param_value(Params& p, ParamKey k, int servo, int j, double v) noexcept
   if (double* s = slot(p, k, servo, j)) *s = v;
 }
 
+int param_count(const Params& p, ParamKey k) noexcept { return k == ParamKey::rotor_blades ? p.rotor.blades : 0; }
+
+void set_param_count(Params& p, ParamKey k, int n) noexcept {
+  if (k == ParamKey::rotor_blades) p.rotor.blades = n;
+}
+
+CountRange param_count_range(ParamKey k) noexcept {
+  return k == ParamKey::rotor_blades ? CountRange{1, kMaxBlades} : CountRange{0, 0};
+}
+
+std::span<const char* const> param_choices(ParamKey k) noexcept {
+  if (k == ParamKey::rotor_ring_yaw) return kRingYawNames;
+  return {};
+}
+
+int param_choice(const Params& p, ParamKey k) noexcept {
+  return k == ParamKey::rotor_ring_yaw ? int(p.rotor.ring_yaw) : 0;
+}
+
+void set_param_choice(Params& p, ParamKey k, int index) noexcept {
+  if (k == ParamKey::rotor_ring_yaw) p.rotor.ring_yaw = RingYaw(index);
+}
+
 std::string param_key_path(ParamKey k, int index, int component) {
   const ParamKeyInfo& i = param_key(k);
   std::string s;

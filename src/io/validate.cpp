@@ -3,19 +3,15 @@
 #include "swashplate/io/validate.hpp"
 
 #include <cmath>
-#include <cstdio>
 
+#include "swashplate/io/numbers.hpp"
 #include "swashplate/io/params_schema.hpp"
 
 namespace swashplate {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return format_g(v, 6); }
 
 std::string mm(double metres) { return num(std::abs(metres) * 1e3) + " mm"; }
 

@@ -46,8 +46,9 @@ using SimTK::Transform;
 using SimTK::UnitVec3;
 using V = SimTK::Vec3;
 
-// Its own pi: the reference shares no code with the library, constants included.
-constexpr double kPi = 3.14159265358979323846;
+// Simbody's pi, not the library's: the reference shares no code with the
+// library, constants included.
+constexpr double kPi = SimTK::Pi;
 
 // Largest closure-rate residuals evaluate() accepts (the velocity and
 // acceleration constraints are linear: Simbody meets them to round-off).

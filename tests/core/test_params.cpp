@@ -145,6 +145,39 @@ TEST(Params, Table1InSI) {
   EXPECT_EQ(f.rotor.blade.link, float(p.rotor.blade.link));
 }
 
+TEST(Params, EnumNamesAreEachOthersInverse) {
+  // The names every edge spells: typed here, not taken from the tables.
+  EXPECT_STREQ(to_string(Closure::exact), "exact");
+  EXPECT_STREQ(to_string(Closure::paper), "paper");
+  EXPECT_STREQ(to_string(RingYaw::relative), "relative");
+  EXPECT_STREQ(to_string(RingYaw::driver), "driver");
+  for (Closure c : {Closure::exact, Closure::paper}) {
+    Closure back = c == Closure::exact ? Closure::paper : Closure::exact;
+    EXPECT_TRUE(from_string(to_string(c), back));
+    EXPECT_EQ(back, c);
+  }
+  for (RingYaw y : {RingYaw::relative, RingYaw::driver}) {
+    RingYaw back = y == RingYaw::relative ? RingYaw::driver : RingYaw::relative;
+    EXPECT_TRUE(from_string(to_string(y), back));
+    EXPECT_EQ(back, y);
+  }
+  // Anything else is refused and leaves the value alone.
+  for (const char* bad : {"", "Exact", "exact ", "planar", "relative"}) {
+    Closure c = Closure::paper;
+    EXPECT_FALSE(from_string(bad, c)) << bad;
+    EXPECT_EQ(c, Closure::paper);
+  }
+  for (const char* bad : {"", "Driver", "fixed", "paper"}) {
+    RingYaw y = RingYaw::driver;
+    EXPECT_FALSE(from_string(bad, y)) << bad;
+    EXPECT_EQ(y, RingYaw::driver);
+  }
+  // The paper closure places the ring relative whatever the description says.
+  EXPECT_EQ(placed_ring_yaw(Closure::paper, RingYaw::driver), RingYaw::relative);
+  EXPECT_EQ(placed_ring_yaw(Closure::exact, RingYaw::driver), RingYaw::driver);
+  EXPECT_EQ(placed_ring_yaw(Closure::exact, RingYaw::relative), RingYaw::relative);
+}
+
 TEST(Params, Table1Validates) {
   const auto issues = validate(Params{});
   EXPECT_TRUE(issues.empty()) << list(issues);

@@ -1,4 +1,4 @@
-// libFuzzer target: the strict command-line number parser (io/parse.hpp).
+// libFuzzer target: the strict command-line number parser (io/numbers.hpp).
 //  - parse_number accepts only what strtod would read whole, to the same
 //    value, and only finite values (a differential check against libc);
 //  - its reason (NumberError) is the one an independent classifier of the
@@ -17,7 +17,7 @@
 #include <string_view>
 
 #include "fuzz_util.hpp"
-#include "swashplate/io/parse.hpp"
+#include "swashplate/io/numbers.hpp"
 
 namespace {
 

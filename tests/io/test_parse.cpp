@@ -1,10 +1,16 @@
-// Strict command-line numbers.
+// Numbers as text, both ways: strict parsing, and the three written forms
+// checked against hand-worked strings and by reading them back.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <string>
 
-#include "swashplate/io/parse.hpp"
+#include "swashplate/io/numbers.hpp"
 
 namespace swashplate {
 namespace {
@@ -120,6 +126,52 @@ TEST(ParseList, SaysWhatIsWrong) {
   std::string why;
   EXPECT_FALSE(parse_list("1", 0, &x, why));
   EXPECT_FALSE(why.empty());
+}
+
+TEST(FormatNumber, HandWorkedForms) {
+  // Shortest round trip: to_chars' own digits.
+  EXPECT_EQ(format_shortest(0.1), "0.1");
+  EXPECT_EQ(format_shortest(1e-5), "1e-05");
+  EXPECT_EQ(format_shortest(-0.0), "-0");
+  EXPECT_EQ(format_shortest(1.5707963267948966), "1.5707963267948966");
+  EXPECT_EQ(format_shortest(60), "60");
+  EXPECT_EQ(format_shortest(std::numeric_limits<double>::infinity()), "inf");
+  // Machine output: 17 significant digits, -0 as 0.
+  EXPECT_EQ(format_machine(0.1), "0.10000000000000001");
+  EXPECT_EQ(format_machine(-0.0), "0");
+  EXPECT_EQ(format_machine(-2.5), "-2.5");
+  EXPECT_EQ(format_machine(1e-300), "1.0000000000000001e-300");
+  // printf's %g with the digits asked; -0 kept (the caller decides).
+  EXPECT_EQ(format_g(0.5, 6), "0.5");
+  EXPECT_EQ(format_g(-0.0, 6), "-0");
+  EXPECT_EQ(format_g(1.0 / 3.0, 4), "0.3333");
+  EXPECT_EQ(format_g(123456789.0, 6), "1.23457e+08");
+  EXPECT_EQ(format_g(0.1f, 9), "0.100000001");
+}
+
+TEST(FormatNumber, ShortestAndMachineReadBackExactly) {
+  // Random doubles over the whole exponent range (bit patterns), and their
+  // float roundings: both forms read back to the same bits by strtod and by
+  // parse_number; the shortest is never longer than the machine form.
+  std::mt19937_64 rng(20261225);
+  int checked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    if (!std::isfinite(v)) continue;
+    if (i % 2) v = double(float(v));
+    if (!std::isfinite(v)) continue;
+    for (const std::string& t : {format_shortest(v), format_machine(v)}) {
+      EXPECT_EQ(std::strtod(t.c_str(), nullptr), v + 0.0) << t;
+      double back = 0;
+      ASSERT_TRUE(parse_number(t, back)) << t;
+      EXPECT_EQ(back, v + 0.0) << t;
+    }
+    EXPECT_LE(format_shortest(v).size(), format_machine(v).size() + 1) << v;  // + 1: "-0" against "0"
+    ++checked;
+  }
+  EXPECT_GT(checked, 15000);
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "bindings.hpp"
 #include "common.hpp"
@@ -14,6 +13,7 @@
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
+#include "swashplate/io/numbers.hpp"
 
 namespace swashplate::python {
 
@@ -428,7 +428,7 @@ void bind_dynamics(py::module_& m) {
         return finish(out.dict(), mode, ok);
       },
       arg("phi"), arg("phi_dot"), arg("phi_ddot"), arg("azimuth"), arg("azimuth_rate"), arg("azimuth_accel") = 0.0,
-      arg("moments") = py::none(), py::kw_only(), arg("closure") = "exact", arg("model") = py::none(),
+      arg("moments") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact), arg("model") = py::none(),
       arg("seed") = py::none(), arg("series") = false, arg("errors") = "raise",
       (std::string(
            "Inverse dynamics by virtual work (docs/model.md, section 5) at states: servo angles, rates\n"
@@ -463,7 +463,7 @@ void bind_dynamics(py::module_& m) {
         return finish(out.motion(), mode, ok);
       },
       arg("phi"), arg("phi_dot"), arg("phi_ddot"), arg("azimuth"), arg("azimuth_rate"), arg("azimuth_accel") = 0.0,
-      py::kw_only(), arg("closure") = "exact", arg("model") = py::none(), arg("seed") = py::none(),
+      py::kw_only(), arg("closure") = to_string(Closure::exact), arg("model") = py::none(), arg("seed") = py::none(),
       arg("series") = false, arg("errors") = "raise",
       "The dependent motion alone at states as for inverse_dynamics: a dict with pose, x_dot,\n"
       "x_ddot (..., 3), theta_b, theta_b_dot, theta_b_ddot (..., n_b) and binding (...). seed\n"
@@ -500,8 +500,7 @@ void bind_dynamics(py::module_& m) {
               &failed);
         }
         if (!st) {
-          char when[64];
-          std::snprintf(when, sizeof when, "t = %.6g s: ", failed >= 0 ? s.time(failed) : s.t_begin);
+          const std::string when = "t = " + format_g(failed >= 0 ? s.time(failed) : s.t_begin, 6) + " s: ";
           raise_error(st.error, when + describe(st, state_inputs(md)), int(st.index), st.amount, failed, b.shape);
         }
         py::dict d = out.dict();
@@ -511,7 +510,7 @@ void bind_dynamics(py::module_& m) {
         d["theta_b"] = out.pitch;
         return d;
       },
-      arg("scenario") = py::none(), arg("closure") = "exact", py::kw_only(), arg("model") = py::none(),
+      arg("scenario") = py::none(), arg("closure") = to_string(Closure::exact), py::kw_only(), arg("model") = py::none(),
       "Inverse dynamics along a scenario (Scenario.paper() when None), the plate pose tracked\n"
       "from sample to sample (run_scenario). Returns the dict of inverse_dynamics over the N\n"
       "samples plus 't' (N,), the states 'phi', 'phi_dot', 'phi_ddot' (N, n) (the servos the\n"

@@ -125,18 +125,17 @@ void check(const S& s, const std::vector<std::string>& inputs = {}) {
 template <class T>
 void def_closure(py::class_<T>& cls, const char* doc) {
   cls.def_property(
-      "closure", [](const T& t) { return std::string(closure_name(t.closure)); },
+      "closure", [](const T& t) { return std::string(to_string(t.closure)); },
       [](T& t, const std::string& v) { t.closure = parse_closure(v); }, doc);
 }
 
 using Distribution = SizingGrid::Distribution;
 Distribution parse_distribution(const std::string& d) {
-  if (d == "minimum_norm") return Distribution::minimum_norm;
-  if (d == "first_three") return Distribution::first_three;
-  raise_input("distribution must be 'minimum_norm' or 'first_three', got '" + d + "'");
-}
-const char* distribution_name(Distribution d) {
-  return d == Distribution::first_three ? "first_three" : "minimum_norm";
+  Distribution out = Distribution::minimum_norm;
+  if (!from_string(d, out))
+    raise_input(std::string("distribution must be '") + kDistributionNames[0] + "' or '" + kDistributionNames[1] +
+                "', got '" + d + "'");
+  return out;
 }
 
 // repr listing the fields, as the constructor takes them.
@@ -171,7 +170,7 @@ void bind_options(py::module_& m) {
           }),
           py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
           arg("directions") = d.directions, arg("search_max") = d.search_max, arg("scan_step") = d.scan_step,
-          arg("tolerance") = d.tolerance, arg("closure") = std::string(closure_name(d.closure)))
+          arg("tolerance") = d.tolerance, arg("closure") = std::string(to_string(d.closure)))
         .def_readwrite("collective_max", &WorkspaceOptions::collective_max, "grid theta_0 in [-max, max] (rad)")
         .def_readwrite("collective_steps", &WorkspaceOptions::collective_steps, "collective values, both ends")
         .def_readwrite("directions", &WorkspaceOptions::directions, "cyclic directions psi = 2 pi k / directions")
@@ -198,7 +197,7 @@ void bind_options(py::module_& m) {
           }),
           py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
           arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
-          arg("closure") = std::string(closure_name(d.closure)))
+          arg("closure") = std::string(to_string(d.closure)))
         .def_readwrite("collective_max", &CompareOptions::collective_max, "rad")
         .def_readwrite("collective_steps", &CompareOptions::collective_steps, "odd: includes theta_0 = 0")
         .def_readwrite("cyclic_max", &CompareOptions::cyclic_max, "rad")
@@ -234,8 +233,8 @@ void bind_options(py::module_& m) {
           arg("rpm_min") = d.rpm_min, arg("rpm_max") = d.rpm_max, arg("rpm_steps") = d.rpm_steps,
           arg("azimuths") = d.azimuths, arg("blade_moment_max") = d.blade_moment_max,
           arg("moment_steps") = d.moment_steps, arg("servo_rate_max") = d.servo_rate_max,
-          arg("servo_accel_max") = d.servo_accel_max, arg("closure") = std::string(closure_name(d.closure)),
-          arg("distribution") = std::string(distribution_name(d.distribution)), arg("threads") = d.threads)
+          arg("servo_accel_max") = d.servo_accel_max, arg("closure") = std::string(to_string(d.closure)),
+          arg("distribution") = std::string(to_string(d.distribution)), arg("threads") = d.threads)
         .def_readwrite("collective_max", &SizingGrid::collective_max, "rad")
         .def_readwrite("collective_steps", &SizingGrid::collective_steps)
         .def_readwrite("cyclic_max", &SizingGrid::cyclic_max, "rad")
@@ -252,7 +251,7 @@ void bind_options(py::module_& m) {
         .def_readwrite("threads", &SizingGrid::threads, "worker threads");
     def_closure(c, "closure: 'exact' or 'paper'");
     c.def_property(
-        "distribution", [](const SizingGrid& g) { return std::string(distribution_name(g.distribution)); },
+        "distribution", [](const SizingGrid& g) { return std::string(to_string(g.distribution)); },
         [](SizingGrid& g, const std::string& v) { g.distribution = parse_distribution(v); },
         "4 servos: 'minimum_norm' (the torques of inverse_dynamics) or 'first_three' (servos 1-3\n"
         "carry the load alone, tau_4 = 0), for comparison");
@@ -265,7 +264,7 @@ void bind_options(py::module_& m) {
                                       "The linear law at a command (linearize(), core/linear_mixer.hpp):\n"
                                       "phi = phi_about + k (command - about).");
     using L = LinearMixer<double>;
-    c.def_property_readonly("closure", [](const L& l) { return std::string(closure_name(l.closure)); },
+    c.def_property_readonly("closure", [](const L& l) { return std::string(to_string(l.closure)); },
                             "closure the coefficients were taken from")
         .def_property_readonly("about", [](const L& l) { return command_array(l.about); },
                                "the linearisation command (collective, az0, az90), rad")
@@ -282,17 +281,18 @@ void bind_options(py::module_& m) {
         .def("__repr__", [](const L& l) {
           return "<swashplate.LinearMixer " + std::to_string(l.servo_count) + " servos, about (" +
                  num(l.about.collective) + ", " + num(l.about.az0) + ", " + num(l.about.az90) + ") rad, " +
-                 closure_name(l.closure) + ">";
+                 to_string(l.closure) + ">";
         });
     def_copy(c);
   }
 }
 
 ArmCorrection parse_arm(const std::string& a) {
-  if (a == "none") return ArmCorrection::none;
-  if (a == "asin") return ArmCorrection::asin;
-  if (a == "asin_sin") return ArmCorrection::asin_sin;
-  raise_input("arm must be 'none', 'asin' or 'asin_sin', got '" + a + "'");
+  ArmCorrection out = ArmCorrection::none;
+  if (!from_string(a, out))
+    raise_input(std::string("arm must be '") + kArmCorrectionNames[0] + "', '" + kArmCorrectionNames[1] + "' or '" +
+                kArmCorrectionNames[2] + "', got '" + a + "'");
+  return out;
 }
 
 // ------------------------------------------------------------ result dicts
@@ -580,7 +580,7 @@ void bind_flight(py::module_& m) {
         d["index"] = b.shape.empty() ? py::object(py::int_(*index.data())) : py::object(index);
         return py::object(d);
       },
-      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = "exact",
+      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact),
       arg("model") = py::none(), arg("details") = false,
       "Whether the exact mixer reaches each command (core/limiter.hpp): a pose exists, the lower\n"
       "rods reach and every servo angle is inside its travel. Commands as for plate_pose.\n"
@@ -641,7 +641,7 @@ void bind_flight(py::module_& m) {
         d["collective_index"] = whole(cindex);
         return finish(d, mode, ok);
       },
-      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = "exact",
+      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact),
       arg("model") = py::none(), arg("iterations") = kLimiterIterations<double>, arg("errors") = "raise",
       "The real-time limiter (core/limiter.hpp): each command brought into the reachable set,\n"
       "the collective scaled toward 0 if it alone is infeasible, then the cyclic along its ray,\n"
@@ -663,7 +663,7 @@ void bind_flight(py::module_& m) {
         check(linearize(model_arg.get(), v, law, at), kCommandInputs);
         return law;
       },
-      py::kw_only(), arg("closure") = "exact", arg("about") = py::none(), arg("model") = py::none(),
+      py::kw_only(), arg("closure") = to_string(Closure::exact), arg("about") = py::none(), arg("model") = py::none(),
       "The linear law flight stacks use, from the exact Jacobian d phi / d command at `about`\n"
       "(a command (3,); None: the design command, design_command(), where phi* = phi_ref)\n"
       "(core/linear_mixer.hpp). Returns a LinearMixer.");
@@ -689,7 +689,7 @@ void bind_flight(py::module_& m) {
         return finish(out, mode, ok);
       },
       arg("law"), arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(),
-      arg("arm") = "none", arg("errors") = "raise",
+      arg("arm") = to_string(ArmCorrection::none), arg("errors") = "raise",
       "Servo angles (..., n) of the linear law `law` (linearize()) for commands as for plate_pose.\n"
       "arm: 'none' (phi = the linear law), 'asin' (the arm correction: the law read as the arm\n"
       "ball's height y_i = rho_i sin(phi_i)) or 'asin_sin' (arm and horn correction). With a correction,\n"
@@ -729,7 +729,7 @@ void bind_flight(py::module_& m) {
         return d;
       },
       arg("command") = py::none(), py::kw_only(), arg("pose") = py::none(), arg("samples") = 72,
-      arg("mixer") = "exact", arg("closure") = "exact", arg("model") = py::none(),
+      arg("mixer") = "exact", arg("closure") = to_string(Closure::exact), arg("model") = py::none(),
       "Blade pitch over one revolution (core/pitch_curve.hpp) for a command (3,) (pose by the\n"
       "exact mixer in the closure `mixer`) or a plate pose (pose=, (3,)), at `samples` azimuths\n"
       "2 pi k / samples, through the rotating closure `closure`. Returns a dict: 'azimuth'\n"
@@ -862,7 +862,7 @@ void bind_flight(py::module_& m) {
         return finish(out, mode, ok);
       },
       arg("command"), arg("rpm"), arg("azimuth"), arg("loads") = py::none(), arg("servo_rate") = py::none(),
-      arg("servo_accel") = py::none(), py::kw_only(), arg("closure") = "exact", arg("distribution") = "minimum_norm",
+      arg("servo_accel") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact), arg("distribution") = "minimum_norm",
       arg("model") = py::none(), arg("errors") = "raise",
       "The servo torques (..., n) (N m) at steady states of size_servos: a command (..., 3) held\n"
       "by the exact mixer, the rotor at `rpm` seen at `azimuth` (rad), blade moments loads\n"

@@ -473,7 +473,7 @@ void bind_kinematics(py::module_& m) {
         }, &ok);
         return finish(out, mode, ok);
       },
-      arg("pose"), arg("azimuth"), py::kw_only(), arg("closure") = "exact", arg("model") = py::none(),
+      arg("pose"), arg("azimuth"), py::kw_only(), arg("closure") = to_string(Closure::exact), arg("model") = py::none(),
       arg("errors") = "raise",
       "Blade pitches from the plate pose (..., 3) and the rotor azimuth theta_t (...), closed\n"
       "form: (..., n_b) = (theta_b1..theta_bn_b), blade k at azimuth theta_t + 2 pi (k - 1) / n_b.\n"
@@ -502,7 +502,7 @@ void bind_kinematics(py::module_& m) {
         }, &ok);
         return finish(out, mode, ok);
       },
-      arg("pose"), arg("azimuth"), py::kw_only(), arg("closure") = "exact", arg("model") = py::none(),
+      arg("pose"), arg("azimuth"), py::kw_only(), arg("closure") = to_string(Closure::exact), arg("model") = py::none(),
       arg("errors") = "raise",
       "The rotor Jacobian J_R (..., n_b, 4): theta_b_dot = J_R (h_dot, alpha_dot, beta_dot,\n"
       "theta_t_dot).");
@@ -529,7 +529,7 @@ void bind_kinematics(py::module_& m) {
         }, &ok);
         return finish(out, mode, ok);
       },
-      arg("pose"), arg("azimuth"), arg("x_dot"), arg("azimuth_rate"), py::kw_only(), arg("closure") = "exact",
+      arg("pose"), arg("azimuth"), arg("x_dot"), arg("azimuth_rate"), py::kw_only(), arg("closure") = to_string(Closure::exact),
       arg("model") = py::none(), arg("errors") = "raise",
       "Rotor acceleration bias xi (..., n_b): theta_b_ddot = J_R (x_ddot, theta_t_ddot) + xi, for\n"
       "pose rates x_dot (..., 3) and rotor speed azimuth_rate (...; < 0 for a rotor turning\n"
@@ -543,7 +543,7 @@ void bind_kinematics(py::module_& m) {
         return pose_of<PitchCommand<double>>(collective, az0, az90, closure, model, errors, kCommand);
       },
       arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(),
-      arg("closure") = "exact", arg("model") = py::none(), arg("errors") = "raise",
+      arg("closure") = to_string(Closure::exact), arg("model") = py::none(), arg("errors") = "raise",
       (std::string("The mixer's first half: three-point pitch command -> plate pose (..., 3). theta_0\n"
                    "fixes h (the pitch a level plate gives blade 1), theta_az0 and theta_az90 are blade 1's\n"
                    "pitch at rotor azimuth 0 and 90 deg. ") + kCommandDoc).c_str());
@@ -555,7 +555,7 @@ void bind_kinematics(py::module_& m) {
         return mix_of<PitchCommand<double>>(collective, az0, az90, closure, model, errors, return_pose, kCommand);
       },
       arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(),
-      arg("closure") = "exact", arg("model") = py::none(), arg("errors") = "raise", arg("return_pose") = false,
+      arg("closure") = to_string(Closure::exact), arg("model") = py::none(), arg("errors") = "raise", arg("return_pose") = false,
       (std::string("The servo mixer: three-point pitch command -> servo angles (..., n) (plate_pose, then\n"
                    "servo_angles); servo_travel_exceeded outside the travel. return_pose=True returns\n"
                    "(phi, pose). ") + kCommandDoc).c_str());
@@ -567,7 +567,7 @@ void bind_kinematics(py::module_& m) {
         return pose_of<HarmonicCommand<double>>(collective, lateral, longitudinal, closure, model, errors, kHarmonic);
       },
       arg("collective"), arg("lateral") = py::none(), arg("longitudinal") = py::none(), py::kw_only(),
-      arg("closure") = "exact", arg("model") = py::none(), arg("errors") = "raise",
+      arg("closure") = to_string(Closure::exact), arg("model") = py::none(), arg("errors") = "raise",
       (std::string("First-harmonic command -> plate pose (..., 3), by Newton on the discrete Fourier\n"
                    "coefficients of blade 1's pitch. ") + kHarmonicDoc).c_str());
 
@@ -579,7 +579,7 @@ void bind_kinematics(py::module_& m) {
                                                kHarmonic);
       },
       arg("collective"), arg("lateral") = py::none(), arg("longitudinal") = py::none(), py::kw_only(),
-      arg("closure") = "exact", arg("model") = py::none(), arg("errors") = "raise", arg("return_pose") = false,
+      arg("closure") = to_string(Closure::exact), arg("model") = py::none(), arg("errors") = "raise", arg("return_pose") = false,
       (std::string("The servo mixer for a first-harmonic command: -> servo angles (..., n).\n"
                    "return_pose=True returns (phi, pose). ") + kHarmonicDoc).c_str());
 

@@ -59,11 +59,11 @@ Vec3<double> vec3_of(const py::object& v, const char* name) {
 std::string vec_text(const Vec3<double>& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
 
 RingYaw parse_ring_yaw(const std::string& y) {
-  if (y == "relative") return RingYaw::relative;
-  if (y == "driver") return RingYaw::driver;
-  raise_input("ring_yaw must be 'relative' or 'driver', got '" + y + "'");
+  RingYaw out = RingYaw::relative;
+  if (!from_string(y, out))
+    raise_input(std::string("ring_yaw must be '") + kRingYawNames[0] + "' or '" + kRingYawNames[1] + "', got '" + y + "'");
+  return out;
 }
-const char* ring_yaw_name(RingYaw y) { return y == RingYaw::driver ? "driver" : "relative"; }
 
 // A servo's azimuth (rad): that of its plate ball (docs/model.md, eq. 2.1).
 double azimuth_of(const ServoDescription<double>& s) {
@@ -192,13 +192,13 @@ void bind_parts(py::module_& m) {
              if (!blade_.is_none()) r.blade = blade_.cast<Bd>();
              return r;
            }),
-           py::kw_only(), arg("blades") = 0, arg("hub_height") = 0.0, arg("ring_yaw") = "relative",
+           py::kw_only(), arg("blades") = 0, arg("hub_height") = 0.0, arg("ring_yaw") = to_string(RingYaw::relative),
            arg("driver_azimuth") = 0.0, arg("ring_mass") = 0.0, arg("ring_inertia") = zero3,
            arg("blade") = py::none())
       .def_readwrite("blades", &Rd::blades, "n_b, 1 to 8")
       .def_readwrite("hub_height", &Rd::hub_height, "H_R: hub centre Q above O' at the design pose (m)")
       .def_property(
-          "ring_yaw", [](const Rd& r) { return std::string(ring_yaw_name(r.ring_yaw)); },
+          "ring_yaw", [](const Rd& r) { return std::string(to_string(r.ring_yaw)); },
           [](Rd& r, const std::string& y) { r.ring_yaw = parse_ring_yaw(y); },
           "'relative' (R_R = R_NR Ry(theta_t), the paper's eq. 23) or 'driver' (a driver pin at driver_azimuth)")
       .def_readwrite("driver_azimuth", &Rd::driver_azimuth, "psi_d (rad), with ring_yaw = 'driver'")
@@ -208,7 +208,7 @@ void bind_parts(py::module_& m) {
       .def("__repr__", [](py::object self) {
         const Rd& r = self.cast<const Rd&>();
         return "Rotor(blades=" + std::to_string(r.blades) + ", hub_height=" + num(r.hub_height) + ", ring_yaw='" +
-               ring_yaw_name(r.ring_yaw) + "', driver_azimuth=" + num(r.driver_azimuth) +
+               to_string(r.ring_yaw) + "', driver_azimuth=" + num(r.driver_azimuth) +
                ", ring_mass=" + num(r.ring_mass) + ", ring_inertia=" + vec_text(r.ring_inertia) +
                ", blade=" + std::string(py::repr(self.attr("blade"))) + ")";
       });
@@ -219,7 +219,7 @@ std::string params_summary(const Params& p) {
   std::string s = std::to_string(p.servo_count) + " servos at";
   for (int i = 0; i < p.servo_count && i < kMaxServos; ++i)
     s += (i ? ", " : " ") + num(std::round(servo_azimuth(p, i) / kDeg * 100) / 100 + 0.0);
-  return s + " deg, " + std::to_string(p.rotor.blades) + " blades, " + ring_yaw_name(p.rotor.ring_yaw) + " ring" +
+  return s + " deg, " + std::to_string(p.rotor.blades) + " blades, " + to_string(p.rotor.ring_yaw) + " ring" +
          (p.has_mass_data ? "" : ", no mass data");
 }
 

@@ -98,12 +98,12 @@ void bind_points(py::module_& m) {
           return s;
         }, &ok);
         py::dict d;
-        d["closure"] = closure_name(cl);
+        d["closure"] = to_string(cl);
         d["servo_count"] = n;
         d["blades"] = nb;
         // The ring body's yaw as placed (relative under the paper closure) and the drawn radii.
-        const RingYaw yaw = cl == Closure::paper ? RingYaw::relative : md.rotor.ring_yaw;
-        d["ring_yaw"] = yaw == RingYaw::driver ? "driver" : "relative";
+        const RingYaw yaw = placed_ring_yaw(cl, md.rotor.ring_yaw);
+        d["ring_yaw"] = to_string(yaw);
         d["driver"] = yaw == RingYaw::driver;
         d["plate_radius"] = have_first ? first.plate_radius : 0.0;
         d["ring_radius"] = have_first ? first.ring_radius : 0.0;
@@ -132,7 +132,7 @@ void bind_points(py::module_& m) {
         if (mode == ErrorMode::mask) d["ok"] = ok.ndim() == 0 ? py::object(py::bool_(*ok.data())) : py::object(ok);
         return d;
       },
-      arg("pose"), arg("phi") = py::none(), arg("azimuth") = 0.0, py::kw_only(), arg("closure") = "exact",
+      arg("pose"), arg("phi") = py::none(), arg("azimuth") = 0.0, py::kw_only(), arg("closure") = to_string(Closure::exact),
       arg("model") = py::none(), arg("errors") = "raise",
       "The points of the mechanism at plate pose (..., 3) = (h, alpha, beta), servo angles phi\n"
       "(..., n) (None: the pose's inverse kinematics) and rotor azimuth theta_t (...), in {0}\n"

@@ -2,10 +2,10 @@
 #include "common.hpp"
 
 #include "swashplate/io/describe.hpp"
+#include "swashplate/io/numbers.hpp"
 #include "swashplate/io/validate.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -93,12 +93,11 @@ void raise_invalid_params(const Params& p) {
 }
 
 Closure parse_closure(const std::string& c) {
-  if (c == "exact") return Closure::exact;
-  if (c == "paper") return Closure::paper;
-  raise_input("closure must be 'exact' or 'paper', got '" + c + "'");
+  Closure out = Closure::exact;
+  if (!from_string(c, out))
+    raise_input(std::string("closure must be '") + kClosureNames[0] + "' or '" + kClosureNames[1] + "', got '" + c + "'");
+  return out;
 }
-
-const char* closure_name(Closure c) { return c == Closure::paper ? "paper" : "exact"; }
 
 ErrorMode parse_errors(const std::string& e) {
   if (e == "raise") return ErrorMode::raise;
@@ -175,11 +174,7 @@ void raise_status(const Status<double>& s, const std::vector<std::string>& input
   raise_error(s.error, describe(s, inputs), int(s.index), double(s.amount), row, shape);
 }
 
-std::string num(double v) {
-  char buf[40];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+std::string num(double v) { return format_shortest(v); }
 
 // ---------------------------------------------------------------- batches
 

@@ -50,9 +50,9 @@ class ModelArg {
 // ParamsError for parameters that fail validate(), with .issues.
 [[noreturn]] void raise_invalid_params(const Params& p);
 
-// closure= "exact" or "paper" (Closure); closure_name is its inverse.
+// closure= "exact" or "paper" (Closure, core/types.hpp: from_string, with an
+// InputError naming both); to_string(Closure) is its inverse.
 Closure parse_closure(const std::string& c);
-const char* closure_name(Closure c);
 
 // errors="raise" (default): the first failing row raises KinematicsError.
 // errors="mask": failing rows are left at zero and a boolean `ok` array is

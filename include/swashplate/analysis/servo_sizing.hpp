@@ -58,6 +58,13 @@ struct SizingGrid {
   int threads = 2;
 };
 
+// The distribution's names (core/types.hpp: one table by value).
+inline constexpr const char* kDistributionNames[] = {"minimum_norm", "first_three"};
+constexpr const char* to_string(SizingGrid::Distribution d) noexcept { return kDistributionNames[std::size_t(d)]; }
+constexpr bool from_string(std::string_view name, SizingGrid::Distribution& out) noexcept {
+  return from_names(kDistributionNames, name, out);
+}
+
 struct SizingState {
   PitchCommand<double> command;
   double cyclic = 0, direction = 0;  // of the command (rad)

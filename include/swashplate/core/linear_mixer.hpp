@@ -91,6 +91,12 @@ enum class ArmCorrection : unsigned char {
   asin = 1,      // phi = asin(linear tip height / L)
   asin_sin = 2,  // phi = asin(linear tip height from the horn heights sin(c) / L)
 };
+// Its names (types.hpp: one table by value).
+inline constexpr const char* kArmCorrectionNames[] = {"none", "asin", "asin_sin"};
+constexpr const char* to_string(ArmCorrection a) noexcept { return kArmCorrectionNames[std::size_t(a)]; }
+constexpr bool from_string(std::string_view name, ArmCorrection& out) noexcept {
+  return from_names(kArmCorrectionNames, name, out);
+}
 
 // Evaluate the linear law. With a correction, a tip height beyond the
 // rocker (|y_i| > L) fails with lower_rod_unreachable (index: servo i,

@@ -17,16 +17,23 @@
 
 namespace swashplate {
 
-// Capacities of the fixed-size core (no heap): every array is this long and
-// the first servo_count / blades entries are used.
-inline constexpr int kMaxServos = 4;
-inline constexpr int kMaxBlades = 8;
-
 // How the rotating ring's yaw is set (docs/model.md, eq. 3.1 and 3.2).
 enum class RingYaw : std::uint8_t {
   relative = 0,  // R_R = R_NR Ry(theta_t): the ring turns by theta_t relative to the plate (the paper's eq. 23)
   driver = 1,    // a driver pin at azimuth psi_d keeps the ring's radial(psi_d) in the shaft plane at theta_t + psi_d
 };
+
+// The ring yaw's names (the file's rotor.ring_yaw, CLI, Python; types.hpp).
+inline constexpr const char* kRingYawNames[] = {"relative", "driver"};
+constexpr const char* to_string(RingYaw y) noexcept { return kRingYawNames[std::size_t(y)]; }
+constexpr bool from_string(std::string_view name, RingYaw& out) noexcept { return from_names(kRingYawNames, name, out); }
+
+// The ring yaw a closure places the ring with: the paper's planar closure
+// keeps eq. 3.1's frame (relative) whatever the description says (docs/model.md
+// eq. 3.8); the exact closure uses the described one.
+constexpr RingYaw placed_ring_yaw(Closure c, RingYaw described) noexcept {
+  return c == Closure::paper ? RingYaw::relative : described;
+}
 
 // One servo (docs/model.md, eq. 2.3). The arm's ball is
 // C_i(phi_i) = pivot + Rot(axis, phi_i) arm; phi_i > 0 turns right-handed about `axis`.

@@ -5,7 +5,15 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstddef>
+#include <string_view>
+
 namespace swashplate {
+
+// Capacities of the fixed-size core (no heap): every array is this long and
+// the first servo_count / blades entries are used.
+inline constexpr int kMaxServos = 4;
+inline constexpr int kMaxBlades = 8;
 
 template <class T> using Vec2 = Eigen::Matrix<T, 2, 1>;
 template <class T> using Vec3 = Eigen::Matrix<T, 3, 1>;
@@ -13,10 +21,11 @@ template <class T> using Vec4 = Eigen::Matrix<T, 4, 1>;
 template <class T> using Mat2 = Eigen::Matrix<T, 2, 2>;
 template <class T> using Mat3 = Eigen::Matrix<T, 3, 3>;
 
-// One entry per servo (capacity 4; the model's servo_count are used, the
-// rest are zero) and one per blade (capacity 8; the model's blade count).
-template <class T> using ServoVector = Eigen::Matrix<T, 4, 1>;
-template <class T> using BladeVector = Eigen::Matrix<T, 8, 1>;
+// One entry per servo (capacity kMaxServos; the model's servo_count are
+// used, the rest are zero) and one per blade (capacity kMaxBlades; the
+// model's blade count).
+template <class T> using ServoVector = Eigen::Matrix<T, kMaxServos, 1>;
+template <class T> using BladeVector = Eigen::Matrix<T, kMaxBlades, 1>;
 
 // Which closure of the rotating side to use (docs/model.md, section 3.3).
 enum class Closure : unsigned char {
@@ -24,8 +33,22 @@ enum class Closure : unsigned char {
   paper = 1,  // the paper's planar closure (its eq. 24 and 34); only for the paper's rotor topology
 };
 
-// "exact" or "paper", the closure's name in every interface.
-constexpr const char* to_string(Closure c) noexcept { return c == Closure::paper ? "paper" : "exact"; }
+// An enumeration's names in every interface (CLI, Python, files) are one
+// table by value, k<Enum>Names; to_string(e) is names[e] and from_string its
+// inverse, so the names are spelled only there.
+template <class E, std::size_t N>
+constexpr bool from_names(const char* const (&names)[N], std::string_view name, E& out) noexcept {
+  for (std::size_t i = 0; i < N; ++i)
+    if (name == names[i]) {
+      out = E(i);
+      return true;
+    }
+  return false;  // `out` unchanged
+}
+
+inline constexpr const char* kClosureNames[] = {"exact", "paper"};
+constexpr const char* to_string(Closure c) noexcept { return kClosureNames[std::size_t(c)]; }
+constexpr bool from_string(std::string_view name, Closure& out) noexcept { return from_names(kClosureNames, name, out); }
 
 // Plate pose x = (h, alpha, beta): centre O' = (0, H + h, 0) and
 // R_NR = Ry(psi_g) Rz(alpha) Rx(beta) Ry(-psi_g) (psi_g: the guide's azimuth).

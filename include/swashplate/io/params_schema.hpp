@@ -41,6 +41,20 @@ const ParamKeyInfo* find_param_key(std::string_view table, std::string_view name
 double param_value(const Params& p, ParamKey k, int servo, int j) noexcept;
 void set_param_value(Params& p, ParamKey k, int servo, int j, double v) noexcept;
 
+// A count key (rotor.blades): its value, and the whole numbers it may take.
+struct CountRange {
+  int lo, hi;
+};
+int param_count(const Params& p, ParamKey k) noexcept;
+void set_param_count(Params& p, ParamKey k, int n) noexcept;
+CountRange param_count_range(ParamKey k) noexcept;
+
+// A choice key (rotor.ring_yaw): the names it may take (the enum's own
+// to_string table, by value) and the index of the current one.
+std::span<const char* const> param_choices(ParamKey k) noexcept;
+int param_choice(const Params& p, ParamKey k) noexcept;
+void set_param_choice(Params& p, ParamKey k, int index) noexcept;
+
 // How validate() and the file's errors name a key: "servo[2].rod",
 // "plate.inertia", "rotor.blade.horn"; `index` is the servo number (1-based)
 // for servo keys; `component` 0..2 adds "[j]" for one element (-1: none).

@@ -1,8 +1,11 @@
-// Strict command-line numbers: std::from_chars on the whole token.
-#include "swashplate/io/parse.hpp"
+// Numbers as text (numbers.hpp): std::from_chars on the whole token, and
+// std::to_chars / snprintf for the three written forms.
+#include "swashplate/io/numbers.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <system_error>
 #include <vector>
 
@@ -106,6 +109,20 @@ bool parse_list(std::string_view text, int n, double* out, std::string& why) {
   }
   for (int i = 0; i < n; ++i) out[i] = dst[std::size_t(i)];
   return true;
+}
+
+std::string format_shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string format_machine(double v) { return format_g(v + 0.0, 17); }  // + 0.0: -0 as 0
+
+std::string format_g(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", std::clamp(digits, 1, 17), v);
+  return buf;
 }
 
 }  // namespace swashplate

@@ -1,7 +1,17 @@
-// Strict parsing of numbers on a command line (shared by the swash tools).
+// Numbers as text, both ways: the one owner of how the library and its edges
+// (files, the command line, Python, MJCF, messages) read and write a number.
 //
-// A typo in a command-line number must be an error, not a silent 0 (atof) or
-// a truncated value (strtod stopping at "1.5x"). Locale-independent.
+// Reading: a typo in a number must be an error, not a silent 0 (atof) or a
+// truncated value (strtod stopping at "1.5x"). Locale-independent.
+//
+// Writing, one rule per use (locale-independent too):
+//   format_shortest  the shortest decimal that reads back as exactly v:
+//                    what people read and files keep (parameter files, the
+//                    bounds in messages, Python's reprs)
+//   format_machine   "%.17g", -0 as 0: machine output (JSON, CSV, MJCF);
+//                    17 significant digits always read back as v
+//   format_g         "%.<digits>g": a value a person reads in a message
+//                    (6 or 4 digits), or 9 digits, enough for a float
 #pragma once
 
 #include <string>
@@ -39,5 +49,16 @@ const char* to_string(NumberError e) noexcept;
 // one short line) and `out` is left unchanged; `out` must have room for
 // expected_count values.
 bool parse_list(std::string_view text, int expected_count, double* out, std::string& why);
+
+// The shortest decimal that reads back as exactly v (std::to_chars): "0.1",
+// "1e-05", "-0", "1.5707963267948966"; "inf", "-inf", "nan" when not finite.
+std::string format_shortest(double v);
+// "%.17g" of v, with -0 written as 0 (v + 0.0): "0.10000000000000001".
+// Reads back as exactly v; "inf", "-inf", "nan" when not finite (the JSON
+// and CSV writers refuse those before they get here).
+std::string format_machine(double v);
+// "%.<digits>g" of v (digits 1 to 17), as printf writes it: format_g(0.5, 6)
+// is "0.5", format_g(-0.0, 6) "-0".
+std::string format_g(double v, int digits);
 
 }  // namespace swashplate
