@@ -1,15 +1,20 @@
 // The one model construction, build_model (core/model.hpp): the float model
 // built from a float description (the C API's path) against the double model
 // cast to float, every impossible description refused with its ParamKey, the
-// guide frame, and no heap.
+// guide frame, no heap, and the casts of every member type: a double ->
+// float -> double round trip, the identity cast, operator== and defaults on
+// every field.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <new>
 #include <functional>
 #include <iostream>
 #include <limits>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "support/alloc_counter.hpp"
 #include "support/printers.hpp"
@@ -143,6 +148,107 @@ TEST(BuildModel, RandomMechanismsCoverTheGeneralCases) {
   EXPECT_LT(draws, 3 * n);
   std::cout << "[ measured ] random mechanisms: " << n << " usable of " << draws << " draws; " << three
             << " with 3 servos, " << four << " with 4; " << driver << " driver rings\n";
+}
+
+// An object of type X made by `make(buffer)` in storage first filled with
+// `byte`: a member without a default keeps that byte pattern.
+template <class X, class Make>
+X* made_in(unsigned char (&buffer)[sizeof(X)], unsigned char byte, Make make) {
+  std::memset(buffer, byte, sizeof buffer);
+  return make(static_cast<void*>(buffer));
+}
+
+TEST(ModelCast, EveryFieldHasADefault) {
+  // A model or description made without a mechanism (ModelNoInit,
+  // ParamsNoInit) in storage of 0x00 bytes and in storage of 0xFF bytes (a
+  // NaN in every double and float): equal only if no member is left
+  // uninitialised. Break it by removing one default (RotorModel::link_mass,
+  // say): the two differ.
+  alignas(Model<double>) unsigned char a[sizeof(Model<double>)], b[sizeof(Model<double>)];
+  const auto md = [](void* at) { return new (at) Model<double>(ModelNoInit{}); };
+  EXPECT_TRUE(*made_in<Model<double>>(a, 0x00, md) == *made_in<Model<double>>(b, 0xFF, md));
+  alignas(Model<float>) unsigned char fa[sizeof(Model<float>)], fb[sizeof(Model<float>)];
+  const auto mf = [](void* at) { return new (at) Model<float>(ModelNoInit{}); };
+  EXPECT_TRUE(*made_in<Model<float>>(fa, 0x00, mf) == *made_in<Model<float>>(fb, 0xFF, mf));
+  alignas(Params) unsigned char pa[sizeof(Params)], pb[sizeof(Params)];
+  const auto pd = [](void* at) { return new (at) Params(ParamsNoInit{}); };
+  EXPECT_TRUE(*made_in<Params>(pa, 0x00, pd) == *made_in<Params>(pb, 0xFF, pd));
+  alignas(BasicParams<float>) unsigned char qa[sizeof(BasicParams<float>)], qb[sizeof(BasicParams<float>)];
+  const auto pf = [](void* at) { return new (at) BasicParams<float>(ParamsNoInit{}); };
+  EXPECT_TRUE(*made_in<BasicParams<float>>(qa, 0x00, pf) == *made_in<BasicParams<float>>(qb, 0xFF, pf));
+}
+
+TEST(ModelCast, RoundTripsOverRandomMechanisms) {
+  // Over every template and 24 random mechanisms (3 and 4 servos, both ring
+  // yaws, 1-8 blades, guides and drivers anywhere, with and without mass):
+  //  - the identity cast is the model itself, member for member (a member a
+  //    cast() forgets is left at its default, and these models have almost
+  //    none at their defaults);
+  //  - double -> float -> double -> float is the float model again exactly
+  //    (float -> double is exact, and so is the way back);
+  //  - double -> float -> double moves each model by float rounding only:
+  //    the round trip of a member equals the member rounded to float;
+  //  - the same for the description, BasicParams.
+  int cases = 0;
+  for (const test::MechanismCase& c : test::mechanism_cases(24, 20261225)) {
+    SCOPED_TRACE(c.name);
+    const Model<double> m(c.params);
+    ASSERT_TRUE(m.valid);
+    EXPECT_TRUE(m.cast<double>() == m);
+    const Model<float> f = m.cast<float>();
+    EXPECT_TRUE(f.cast<double>().cast<float>() == f);
+    const Model<double> back = f.cast<double>();
+    EXPECT_FALSE(back == m) << "a mechanism whose every number is a float: pick another seed";
+    EXPECT_EQ(back.servo[0].centre, m.servo[0].centre.cast<float>().cast<double>());
+    EXPECT_EQ(back.rotor.cmd_horn_w[1], m.rotor.cmd_horn_w[1].cast<float>().cast<double>());
+    EXPECT_EQ(back.rotor.driver_ball[std::size_t(m.rotor.blades - 1)],
+              m.rotor.driver_ball[std::size_t(m.rotor.blades - 1)].cast<float>().cast<double>());
+    EXPECT_EQ(back.rotor.grip.tensor, m.rotor.grip.tensor.cast<float>().cast<double>());
+    EXPECT_EQ(back.phi_ref.phi, m.phi_ref.phi.cast<float>().cast<double>());
+    EXPECT_EQ(back.rotor.separable, m.rotor.separable);
+    EXPECT_EQ(back.rotor.ring_yaw, m.rotor.ring_yaw);
+    EXPECT_EQ(back.servo_count, m.servo_count);
+    // The description.
+    const Params& p = c.params;
+    EXPECT_TRUE(p.cast<double>() == p);
+    const BasicParams<float> pf = p.cast<float>();
+    EXPECT_TRUE(pf.cast<double>().cast<float>() == pf);
+    EXPECT_EQ(pf.cast<double>().rotor.blade.grip_com, p.rotor.blade.grip_com.cast<float>().cast<double>());
+    EXPECT_EQ(pf.servo[p.servo_count - 1].rod, float(p.servo[p.servo_count - 1].rod));
+    EXPECT_EQ(pf.rotor.ring_yaw, p.rotor.ring_yaw);
+    EXPECT_EQ(pf.has_mass_data, p.has_mass_data);
+    ++cases;
+  }
+  EXPECT_GE(cases, 30);
+}
+
+TEST(ModelCast, EqualityLooksAtEveryKindOfMember) {
+  // operator== must not be trivially true: one member changed in a copy, of
+  // each kind (a number in an array of structs, a vector in a std::array, a
+  // matrix, a flag, an enumeration, a count), makes the copies differ.
+  const Model<double> m(test::mechanism_cases(1).back().params);
+  const std::vector<std::function<void(Model<double>&)>> edits = {
+      [](Model<double>& x) { x.servo[3].rod_mass += 1e-12; },
+      [](Model<double>& x) { x.rotor.driver_ball[7][2] += 1e-12; },
+      [](Model<double>& x) { x.rotor.axis_cross2(2, 1) += 1e-12; },
+      [](Model<double>& x) { x.rotor.offset_s[5] += 1e-12; },
+      [](Model<double>& x) { x.rotor.blade.tensor(0, 0) += 1e-12; },
+      [](Model<double>& x) { x.rotor.separable = !x.rotor.separable; },
+      [](Model<double>& x) { x.rotor.ring_yaw = x.rotor.ring_yaw == RingYaw::driver ? RingYaw::relative : RingYaw::driver; },
+      [](Model<double>& x) { x.servo_count = 7 - x.servo_count; },
+      [](Model<double>& x) { x.phi_ref.phi[0] += 1e-12; },
+      [](Model<double>& x) { x.valid = !x.valid; },
+  };
+  for (std::size_t e = 0; e < edits.size(); ++e) {
+    Model<double> x = m;
+    EXPECT_TRUE(x == m);
+    edits[e](x);
+    EXPECT_FALSE(x == m) << "edit " << e;
+  }
+  Params p = test::mechanism_cases(1).back().params;
+  const Params q = p;
+  p.rotor.blade.blade_inertia[1] *= 1 + 1e-12;
+  EXPECT_FALSE(p == q);
 }
 
 TEST(BuildModel, ModelConstructorIsBuildModel) {

@@ -32,6 +32,32 @@ struct ServoModel {
   T mass = T(0), inertia = T(0);  // mass, moment about the CoM parallel to the axis
   Vec3<T> centre_m = Vec3<T>::Zero(), u_m = Vec3<T>::Zero(), w_m = Vec3<T>::Zero();
   T rod_mass = T(0);
+
+  template <class U>
+  ServoModel<U> cast() const noexcept {
+    ServoModel<U> o;
+    o.pivot = cast_to<U>(pivot);
+    o.axis = cast_to<U>(axis);
+    o.centre = cast_to<U>(centre);
+    o.u = cast_to<U>(u);
+    o.w = cast_to<U>(w);
+    o.radius2 = cast_to<U>(radius2);
+    o.ball = cast_to<U>(ball);
+    o.rod = cast_to<U>(rod);
+    o.rod2 = cast_to<U>(rod2);
+    o.branch = cast_to<U>(branch);
+    o.travel_min = cast_to<U>(travel_min);
+    o.travel_max = cast_to<U>(travel_max);
+    o.phi_ref = cast_to<U>(phi_ref);
+    o.mass = cast_to<U>(mass);
+    o.inertia = cast_to<U>(inertia);
+    o.centre_m = cast_to<U>(centre_m);
+    o.u_m = cast_to<U>(u_m);
+    o.w_m = cast_to<U>(w_m);
+    o.rod_mass = cast_to<U>(rod_mass);
+    return o;
+  }
+  bool operator==(const ServoModel&) const = default;
 };
 
 // Body inertia as a symmetric tensor in the frame the body's rotation matrix
@@ -43,43 +69,92 @@ struct BodyInertia {
   Mat3<T> tensor = Mat3<T>::Zero();  // about the CoM, body frame
   bool empty() const { return mass == T(0) && tensor.isZero(T(0)); }  // exactly (isZero() alone tolerates 1e-5 in float)
   bool diagonal() const { return tensor(0, 1) == T(0) && tensor(0, 2) == T(0) && tensor(1, 2) == T(0); }
+
+  template <class U>
+  BodyInertia<U> cast() const noexcept {
+    return {cast_to<U>(mass), cast_to<U>(com), cast_to<U>(tensor)};
+  }
+  bool operator==(const BodyInertia&) const = default;
 };
 
 template <class T>
 struct RotorModel {
+  using V = Vec3<T>;
   int blades = 2;
-  T hub_height;            // H_R
+  T hub_height = T(0);     // H_R
   RingYaw ring_yaw = RingYaw::relative;
   // Blade k's azimuth in {G} is theta_t + offset_k: offset_k = 2 pi (k-1)/n_b - psi_g.
-  T offset_c[kMaxBlades], offset_s[kMaxBlades];
+  T offset_c[kMaxBlades] = {}, offset_s[kMaxBlades] = {};
   // The ring's ball of blade k: relative: D_k = O' + R_NR Ry(theta_t + offset_k) ring_ball;
   // driver: D_k = O' + Ry(theta_t + driver_offset) Rz(a) Rx(b) driver_ball[k].
-  Vec3<T> ring_ball;
-  Vec3<T> driver_ball[kMaxBlades];
-  T driver_c, driver_s;    // cos, sin of driver_offset = psi_d - psi_g
+  V ring_ball = V::Zero();
+  std::array<V, kMaxBlades> driver_ball = filled<V, kMaxBlades>(V::Zero());
+  T driver_c = T(1), driver_s = T(0);  // cos, sin of driver_offset = psi_d - psi_g
   // Blade 1's horn at theta_t = 0 split along its feathering axis:
   // Rot(u, theta) E^0 = horn_par + cos(theta) horn_u + sin(theta) horn_w.
-  Vec3<T> axis;            // u
-  Mat3<T> axis_cross, axis_cross2;  // [u]x and [u]x^2 (the grip's Rodrigues rotation)
-  Vec3<T> horn_par, horn_u, horn_w;
-  T horn_radius2;          // |horn_u|^2
-  T link, link2;           // l_R, l_R^2
-  T branch;                // +1 or -1: the working solution of the blade closure
-  T level_root;            // +1 or -1: which root of the collective's quadratic in h is the working one
+  V axis = V::Zero();      // u
+  Mat3<T> axis_cross = Mat3<T>::Zero(), axis_cross2 = Mat3<T>::Zero();  // [u]x and [u]x^2 (the grip's Rodrigues rotation)
+  V horn_par = V::Zero(), horn_u = V::Zero(), horn_w = V::Zero();
+  T horn_radius2 = T(0);   // |horn_u|^2
+  T link = T(0), link2 = T(0);  // l_R, l_R^2
+  T branch = T(1);         // +1 or -1: the working solution of the blade closure
+  T level_root = T(1);     // +1 or -1: which root of the collective's quadratic in h is the working one
   // True for the paper's rotor topology (2 blades, u = e_z, horn and ring ball
   // along the blade's radial at theta_t = 0): the `paper` closure applies.
   bool paper_topology = false;
-  T paper_horn, paper_ring;  // L_R, r_R of that topology
+  T paper_horn = T(0), paper_ring = T(0);  // L_R, r_R of that topology
   // The mixer's closed form applies (relative ring, blade 1's ring ball on the
   // guide's radial): theta_az0 then fixes alpha alone.
   bool separable = false;
-  T az0_sign, az90_sign;   // branches of that closed form
+  T az0_sign = T(1), az90_sign = T(1);  // branches of that closed form
   // Blade 1 at the two command azimuths (theta_t = 0 and 90 deg) for the
   // mixer: Ry(psi_j) horn_par, Ry(psi_j) horn_u, Ry(psi_j) horn_w, Ry(psi_j) D^R.
-  Vec3<T> cmd_horn_par[2], cmd_horn_u[2], cmd_horn_w[2], cmd_ring_ball[2];
+  std::array<V, 2> cmd_horn_par = filled<V, 2>(V::Zero()), cmd_horn_u = filled<V, 2>(V::Zero()),
+                   cmd_horn_w = filled<V, 2>(V::Zero()), cmd_ring_ball = filled<V, 2>(V::Zero());
   // Mass data.
   BodyInertia<T> ring, grip, blade;
-  T link_mass;
+  T link_mass = T(0);
+
+  template <class U>
+  RotorModel<U> cast() const noexcept {
+    RotorModel<U> o;
+    o.blades = blades;
+    o.hub_height = cast_to<U>(hub_height);
+    o.ring_yaw = ring_yaw;
+    cast_into<U>(offset_c, o.offset_c);
+    cast_into<U>(offset_s, o.offset_s);
+    o.ring_ball = cast_to<U>(ring_ball);
+    o.driver_ball = cast_to<U>(driver_ball);
+    o.driver_c = cast_to<U>(driver_c);
+    o.driver_s = cast_to<U>(driver_s);
+    o.axis = cast_to<U>(axis);
+    o.axis_cross = cast_to<U>(axis_cross);
+    o.axis_cross2 = cast_to<U>(axis_cross2);
+    o.horn_par = cast_to<U>(horn_par);
+    o.horn_u = cast_to<U>(horn_u);
+    o.horn_w = cast_to<U>(horn_w);
+    o.horn_radius2 = cast_to<U>(horn_radius2);
+    o.link = cast_to<U>(link);
+    o.link2 = cast_to<U>(link2);
+    o.branch = cast_to<U>(branch);
+    o.level_root = cast_to<U>(level_root);
+    o.paper_topology = paper_topology;
+    o.paper_horn = cast_to<U>(paper_horn);
+    o.paper_ring = cast_to<U>(paper_ring);
+    o.separable = separable;
+    o.az0_sign = cast_to<U>(az0_sign);
+    o.az90_sign = cast_to<U>(az90_sign);
+    o.cmd_horn_par = cast_to<U>(cmd_horn_par);
+    o.cmd_horn_u = cast_to<U>(cmd_horn_u);
+    o.cmd_horn_w = cast_to<U>(cmd_horn_w);
+    o.cmd_ring_ball = cast_to<U>(cmd_ring_ball);
+    o.ring = cast_to<U>(ring);
+    o.grip = cast_to<U>(grip);
+    o.blade = cast_to<U>(blade);
+    o.link_mass = cast_to<U>(link_mass);
+    return o;
+  }
+  bool operator==(const RotorModel&) const = default;
 };
 
 struct ModelNoInit {};
@@ -88,13 +163,13 @@ template <class T>
 struct Model {
   int servo_count = 3;
   ServoModel<T> servo[kMaxServos];
-  T H;                       // plate centre height at the design pose
+  T H = T(0);                // plate centre height at the design pose
   T guide_c = T(1), guide_s = T(0);  // cos, sin of psi_g ({G} -> {0})
   BodyInertia<T> plate;
   RotorModel<T> rotor;
-  T gravity;
+  T gravity = T(0);
   // Scales of the singularity checks: the shortest pushrod, arm and plate radius.
-  T scale_rod, scale_arm, scale_plate;
+  T scale_rod = T(0), scale_arm = T(0), scale_plate = T(0);
   ServoAngles<T> phi_ref;    // the working servo angles at the design pose
   bool has_mass_data = true;
   // False when the description failed its checks: every call then returns
@@ -105,11 +180,15 @@ struct Model {
   // Built in double, then cast (a float model keeps the accuracy of the
   // double construction). Check `valid`; build_model() says why not.
   explicit Model(const Params& p);
+  // Every member at its default (zero, no mechanism): for a model that is
+  // built or cast into next.
   explicit Model(ModelNoInit) noexcept {}
 
-  // The same model in another scalar (no validation, no allocation).
+  // The same model in another scalar (no validation, no allocation), each
+  // member by its own cast().
   template <class U>
   Model<U> cast() const noexcept;
+  bool operator==(const Model&) const = default;
 };
 
 // What is wrong with a description (build_model's findings). `key` is an
@@ -175,66 +254,18 @@ template <class T>
 template <class U>
 Model<U> Model<T>::cast() const noexcept {
   Model<U> o{ModelNoInit{}};
-  auto v = [](const Vec3<T>& x) { return x.template cast<U>(); };
-  auto body = [&](const BodyInertia<T>& b) {
-    return BodyInertia<U>{U(b.mass), v(b.com), b.tensor.template cast<U>()};
-  };
   o.servo_count = servo_count;
-  for (int i = 0; i < kMaxServos; ++i) {
-    const ServoModel<T>& s = servo[i];
-    o.servo[i] = {v(s.pivot), v(s.axis), v(s.centre), v(s.u), v(s.w), U(s.radius2), v(s.ball), U(s.rod),
-                  U(s.rod2), U(s.branch), U(s.travel_min), U(s.travel_max), U(s.phi_ref), U(s.mass),
-                  U(s.inertia), v(s.centre_m), v(s.u_m), v(s.w_m), U(s.rod_mass)};
-  }
-  o.H = U(H);
-  o.guide_c = U(guide_c);
-  o.guide_s = U(guide_s);
-  o.plate = body(plate);
-  const RotorModel<T>& r = rotor;
-  RotorModel<U>& q = o.rotor;
-  q.blades = r.blades;
-  q.hub_height = U(r.hub_height);
-  q.ring_yaw = r.ring_yaw;
-  for (int k = 0; k < kMaxBlades; ++k) {
-    q.offset_c[k] = U(r.offset_c[k]);
-    q.offset_s[k] = U(r.offset_s[k]);
-    q.driver_ball[k] = v(r.driver_ball[k]);
-  }
-  q.ring_ball = v(r.ring_ball);
-  q.driver_c = U(r.driver_c);
-  q.driver_s = U(r.driver_s);
-  q.axis = v(r.axis);
-  q.axis_cross = r.axis_cross.template cast<U>();
-  q.axis_cross2 = r.axis_cross2.template cast<U>();
-  q.horn_par = v(r.horn_par);
-  q.horn_u = v(r.horn_u);
-  q.horn_w = v(r.horn_w);
-  q.horn_radius2 = U(r.horn_radius2);
-  q.link = U(r.link);
-  q.link2 = U(r.link2);
-  q.branch = U(r.branch);
-  q.level_root = U(r.level_root);
-  q.paper_topology = r.paper_topology;
-  q.paper_horn = U(r.paper_horn);
-  q.paper_ring = U(r.paper_ring);
-  q.separable = r.separable;
-  q.az0_sign = U(r.az0_sign);
-  q.az90_sign = U(r.az90_sign);
-  for (int j = 0; j < 2; ++j) {
-    q.cmd_horn_par[j] = v(r.cmd_horn_par[j]);
-    q.cmd_horn_u[j] = v(r.cmd_horn_u[j]);
-    q.cmd_horn_w[j] = v(r.cmd_horn_w[j]);
-    q.cmd_ring_ball[j] = v(r.cmd_ring_ball[j]);
-  }
-  q.ring = body(r.ring);
-  q.grip = body(r.grip);
-  q.blade = body(r.blade);
-  q.link_mass = U(r.link_mass);
-  o.gravity = U(gravity);
-  o.scale_rod = U(scale_rod);
-  o.scale_arm = U(scale_arm);
-  o.scale_plate = U(scale_plate);
-  o.phi_ref.phi = phi_ref.phi.template cast<U>();
+  cast_into<U>(servo, o.servo);
+  o.H = cast_to<U>(H);
+  o.guide_c = cast_to<U>(guide_c);
+  o.guide_s = cast_to<U>(guide_s);
+  o.plate = cast_to<U>(plate);
+  o.rotor = cast_to<U>(rotor);
+  o.gravity = cast_to<U>(gravity);
+  o.scale_rod = cast_to<U>(scale_rod);
+  o.scale_arm = cast_to<U>(scale_arm);
+  o.scale_plate = cast_to<U>(scale_plate);
+  o.phi_ref = cast_to<U>(phi_ref);
   o.has_mass_data = has_mass_data;
   o.valid = valid;
   return o;

@@ -50,6 +50,24 @@ struct ServoDescription {
   Vec3<S> com = Vec3<S>::Zero();    // c_i^m: arm centre of mass from A_i at phi_i = 0 (m)
   S inertia = S(0);                 // arm moment of inertia about its CoM, parallel to a_i (kg m^2)
   S rod_mass = S(0);                // pushrod mass, a uniform slender bar (kg)
+
+  template <class U>
+  ServoDescription<U> cast() const noexcept {
+    ServoDescription<U> o;
+    o.pivot = cast_to<U>(pivot);
+    o.axis = cast_to<U>(axis);
+    o.arm = cast_to<U>(arm);
+    o.ball = cast_to<U>(ball);
+    o.rod = cast_to<U>(rod);
+    o.travel_min = cast_to<U>(travel_min);
+    o.travel_max = cast_to<U>(travel_max);
+    o.mass = cast_to<U>(mass);
+    o.com = cast_to<U>(com);
+    o.inertia = cast_to<U>(inertia);
+    o.rod_mass = cast_to<U>(rod_mass);
+    return o;
+  }
+  bool operator==(const ServoDescription&) const = default;
 };
 
 template <class S>
@@ -58,6 +76,17 @@ struct PlateDescription {
   S guide_azimuth = S(0);  // psi_g: azimuth of the anti-rotation guide (rad)
   S mass = S(0);           // kg, at O'
   Vec3<S> inertia = Vec3<S>::Zero();  // principal moments about O' in the plate frame (kg m^2)
+
+  template <class U>
+  PlateDescription<U> cast() const noexcept {
+    PlateDescription<U> o;
+    o.height = cast_to<U>(height);
+    o.guide_azimuth = cast_to<U>(guide_azimuth);
+    o.mass = cast_to<U>(mass);
+    o.inertia = cast_to<U>(inertia);
+    return o;
+  }
+  bool operator==(const PlateDescription&) const = default;
 };
 
 // Blade 1 at theta_t = 0, theta_b = 0; blade k is it turned by 2 pi (k - 1) / n_b about +Y0.
@@ -75,6 +104,24 @@ struct BladeDescription {
   S blade_mass = S(0);
   Vec3<S> blade_com = Vec3<S>::Zero();
   Vec3<S> blade_inertia = Vec3<S>::Zero();
+
+  template <class U>
+  BladeDescription<U> cast() const noexcept {
+    BladeDescription<U> o;
+    o.feathering_axis = cast_to<U>(feathering_axis);
+    o.horn = cast_to<U>(horn);
+    o.ring_ball = cast_to<U>(ring_ball);
+    o.link = cast_to<U>(link);
+    o.link_mass = cast_to<U>(link_mass);
+    o.grip_mass = cast_to<U>(grip_mass);
+    o.grip_com = cast_to<U>(grip_com);
+    o.grip_inertia = cast_to<U>(grip_inertia);
+    o.blade_mass = cast_to<U>(blade_mass);
+    o.blade_com = cast_to<U>(blade_com);
+    o.blade_inertia = cast_to<U>(blade_inertia);
+    return o;
+  }
+  bool operator==(const BladeDescription&) const = default;
 };
 
 template <class S>
@@ -86,6 +133,20 @@ struct RotorDescription {
   S ring_mass = S(0);
   Vec3<S> ring_inertia = Vec3<S>::Zero();  // principal moments about O' in the ring frame
   BladeDescription<S> blade;
+
+  template <class U>
+  RotorDescription<U> cast() const noexcept {
+    RotorDescription<U> o;
+    o.blades = blades;
+    o.hub_height = cast_to<U>(hub_height);
+    o.ring_yaw = ring_yaw;
+    o.driver_azimuth = cast_to<U>(driver_azimuth);
+    o.ring_mass = cast_to<U>(ring_mass);
+    o.ring_inertia = cast_to<U>(ring_inertia);
+    o.blade = cast_to<U>(blade);
+    return o;
+  }
+  bool operator==(const RotorDescription&) const = default;
 };
 
 struct ParamsNoInit {};
@@ -106,8 +167,10 @@ struct BasicParams {
   explicit BasicParams(ParamsNoInit) noexcept {}
   static BasicParams table1() { return BasicParams(); }
 
+  // The same description in another scalar, each member by its own cast().
   template <class U>
   BasicParams<U> cast() const noexcept;
+  bool operator==(const BasicParams&) const = default;
 };
 
 using Params = BasicParams<double>;
@@ -123,20 +186,11 @@ template <class S>
 template <class U>
 BasicParams<U> BasicParams<S>::cast() const noexcept {
   BasicParams<U> o{ParamsNoInit{}};
-  auto v = [](const Vec3<S>& x) { return x.template cast<U>(); };
-  o.gravity = U(gravity);
-  o.plate = {U(plate.height), U(plate.guide_azimuth), U(plate.mass), v(plate.inertia)};
+  o.gravity = cast_to<U>(gravity);
+  o.plate = cast_to<U>(plate);
   o.servo_count = servo_count;
-  for (int i = 0; i < kMaxServos; ++i) {
-    const ServoDescription<S>& s = servo[i];
-    o.servo[i] = {v(s.pivot), v(s.axis), v(s.arm), v(s.ball), U(s.rod), U(s.travel_min), U(s.travel_max),
-                  U(s.mass), v(s.com), U(s.inertia), U(s.rod_mass)};
-  }
-  const BladeDescription<S>& b = rotor.blade;
-  o.rotor = {rotor.blades, U(rotor.hub_height), rotor.ring_yaw, U(rotor.driver_azimuth), U(rotor.ring_mass),
-             v(rotor.ring_inertia),
-             {v(b.feathering_axis), v(b.horn), v(b.ring_ball), U(b.link), U(b.link_mass), U(b.grip_mass),
-              v(b.grip_com), v(b.grip_inertia), U(b.blade_mass), v(b.blade_com), v(b.blade_inertia)}};
+  cast_into<U>(servo, o.servo);
+  o.rotor = cast_to<U>(rotor);
   o.has_mass_data = has_mass_data;
   return o;
 }

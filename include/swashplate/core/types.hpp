@@ -5,8 +5,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cstddef>
 #include <string_view>
+#include <type_traits>
 
 namespace swashplate {
 
@@ -26,6 +28,47 @@ template <class T> using Mat3 = Eigen::Matrix<T, 3, 3>;
 // model's blade count).
 template <class T> using ServoVector = Eigen::Matrix<T, kMaxServos, 1>;
 template <class T> using BladeVector = Eigen::Matrix<T, kMaxBlades, 1>;
+
+// ---------------------------------------------------------------- casting
+// The one conversion of a member to the scalar U (pinocchio's
+// cast<NewScalar>()): a floating-point number, an Eigen matrix, a type with
+// its own cast<U>(), or a std::array of any of these, element by element
+// (cast_into: a C array). Every cast() of the core's types is written member
+// by member with it; integers, booleans and enumerations are copied as they
+// are.
+template <class U, class T>
+  requires std::is_floating_point_v<T>
+constexpr U cast_to(T x) noexcept {
+  return U(x);
+}
+template <class U, class D>
+auto cast_to(const Eigen::MatrixBase<D>& x) noexcept {
+  return x.template cast<U>().eval();
+}
+template <class U, class X>
+  requires(!std::is_base_of_v<Eigen::EigenBase<X>, X>) && requires(const X& x) { x.template cast<U>(); }
+auto cast_to(const X& x) noexcept {
+  return x.template cast<U>();
+}
+template <class U, class X, std::size_t N>
+auto cast_to(const std::array<X, N>& a) noexcept {
+  std::array<decltype(cast_to<U>(a[0])), N> o;
+  for (std::size_t i = 0; i < N; ++i) o[i] = cast_to<U>(a[i]);
+  return o;
+}
+template <class U, class X, class Y, std::size_t N>
+void cast_into(const X (&from)[N], Y (&to)[N]) noexcept {
+  for (std::size_t i = 0; i < N; ++i) to[i] = cast_to<U>(from[i]);
+}
+
+// N copies of v: a fixed array member with a value in every element (an
+// Eigen matrix's own default constructor leaves it uninitialised).
+template <class V, std::size_t N>
+std::array<V, N> filled(const V& v) noexcept {
+  std::array<V, N> a;
+  a.fill(v);
+  return a;
+}
 
 // Which closure of the rotating side to use (docs/model.md, section 3.3).
 enum class Closure : unsigned char {
@@ -76,6 +119,11 @@ struct ServoAngles {
   ServoVector<T> phi = ServoVector<T>::Zero();
   T& operator[](int i) { return phi[i]; }
   const T& operator[](int i) const { return phi[i]; }
+  template <class U>
+  ServoAngles<U> cast() const noexcept {
+    return {cast_to<U>(phi)};
+  }
+  bool operator==(const ServoAngles&) const = default;
 };
 
 // The paper's three-point pitch command (docs/model.md, section 4.1).
