@@ -65,20 +65,24 @@ if(SWASHPLATE_FUZZ)
 endif()
 
 # ---------------------------------------------------------------- the library
-# Layers, each its own target and folder (README.md "Layout"):
+# The layers, in their one order (README.md "Library layout"), each its own
+# target and folder, each linking only the ones before it:
+#   core -> analysis -> io -> tools and bindings
 #   swashplate::core      src/core, include/swashplate/core: the real-time
 #                         core, templated on the scalar, no heap, no exceptions
-#   swashplate::io        src/io: parameter files, schema, number parsing, status
-#                         descriptions (the edges: strings, exceptions allowed)
 #   swashplate::analysis  src/analysis: offline sweeps, workspace, servo sizing,
-#                         mixer comparison, scenarios, the one thread pool
+#                         mixer comparison, scenarios, commanded motions, the
+#                         one thread pool; failures are a Status
+#   swashplate::io        src/io: every text format (parameter files and their
+#                         schema, command histories, MJCF), numbers as text,
+#                         status descriptions (the edges: strings, exceptions allowed)
 #   swashplate::c         bindings/c: the C API over the float core
 #   swashplate::swashplate  all of the C++ layers (what most programs link)
-# Each layer depends only on the ones above it in this list.
+# tools/ (swash) and bindings/ link the layers; nothing links them.
 set(SWASHPLATE_WARNINGS -Wall -Wextra -Wpedantic)
 add_subdirectory(src/core)
-add_subdirectory(src/io)
 add_subdirectory(src/analysis)
+add_subdirectory(src/io)
 
 add_library(swashplate INTERFACE)
 add_library(swashplate::swashplate ALIAS swashplate)

@@ -1,7 +1,8 @@
 # swashplate::analysis: offline computations over the core: sweeps, the
 # cyclic workspace, servo sizing, mixer comparison, scenarios and the one
 # thread pool (include/swashplate/analysis/thread_pool.hpp). Double
-# precision, std::vector allowed.
+# precision, std::vector allowed; failures are a Status. Links the core only
+# (the layers' order: CMakeLists.txt).
 file(GLOB SWASHPLATE_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(swashplate_analysis ${SWASHPLATE_ANALYSIS_SOURCES})
 add_library(swashplate::analysis ALIAS swashplate_analysis)
