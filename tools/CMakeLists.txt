@@ -1,7 +1,8 @@
 # The swash command line: one executable, one source file per command family
 # (cmd_*.cpp), sharing the mechanism and exit codes (cli_common.*), the
 # options bound to the library's structs (options.*) and the output module:
-# JSON, CSV, progress and atomic files (output.*).
+# JSON, CSV, reports in every format with --out and --plot, progress and
+# atomic files (output.*).
 find_package(CLI11 CONFIG REQUIRED)
 
 add_executable(swash

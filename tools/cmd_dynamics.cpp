@@ -27,13 +27,6 @@ namespace sw = swashplate;
 
 namespace {
 
-// "name1,name2,...,nameN".
-std::string numbered(const std::string& name, int n) {
-  std::string s;
-  for (int i = 1; i <= n; ++i) s += (i > 1 ? "," : "") + name + std::to_string(i);
-  return s;
-}
-
 // ------------------------------------------------------------------- id
 struct Id {
   explicit Id(CLI::App& app) : options(app) {}

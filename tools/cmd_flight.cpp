@@ -19,7 +19,6 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "output.hpp"
-#include "python_module.hpp"
 #include "swashplate/analysis/cyclic_workspace.hpp"
 #include "swashplate/analysis/mixer_comparison.hpp"
 #include "swashplate/analysis/servo_sizing.hpp"
@@ -56,81 +55,6 @@ void travel_json(Json& w) {
   });
 }
 
-// ------------------------------------------------------------ output
-
-// --format, --out and --plot of a flight command.
-struct FlightOutput {
-  std::string format = "json", plot;
-  OutOption out;
-  CLI::Option* plot_option = nullptr;
-};
-
-void add_output_options(Options& options, CLI::App& sub, FlightOutput& o, const std::string& plot_what) {
-  options.choice("--format", o.format, {"json", "csv"}, "output format");
-  add_out_option(sub, o.out, "write the output to FILE (atomically) and a JSON summary to stdout");
-  o.plot_option =
-      sub.add_option("--plot", o.plot, "also draw " + plot_what + " into FILE (.png or .svg; needs python3-matplotlib)")
-          ->type_name("FILE.png|FILE.svg");
-}
-
-// What a command hands to finish(): its JSON (`plot`: the JSON the plot is
-// drawn from, which may hold more), its CSV, and the short summary printed
-// with --out FILE.
-struct Result {
-  std::function<void(Json&, bool plot)> json;
-  std::function<std::string()> csv;
-  std::function<void(Json&)> summary;
-};
-
-// Checks the output options before the computation starts (so that a typo
-// costs no time) and keeps the files it will write.
-class Emitter {
- public:
-  Emitter(const FlightOutput& o, const char* kind) : o_(o), kind_(kind) {
-    const bool plot_given = o.plot_option->count() > 0;
-    if (plot_given) plot_ext_ = plot_format(o.plot);
-    if (plot_given && !o.out.to_stdout() && o.out.path == o.plot) usage_error("--plot: names the same file as --out");
-    data_ = std::make_unique<DataOut>(o.out);
-    if (plot_given) plot_ = std::make_unique<AtomicFile>(o.plot, "--plot");
-  }
-  bool plotting() const { return plot_ != nullptr; }
-
-  std::string finish(const Result& r) {
-    std::string text;
-    if (o_.format == "csv") {
-      text = r.csv();
-    } else {
-      Json w;
-      r.json(w, false);
-      text = w.take() + '\n';
-    }
-    if (plot_) {
-      Json w;
-      r.json(w, true);
-      draw(w.take());
-    }
-    data_->write(text);
-    if (plot_) plot_->commit();
-    if (!data_->to_file()) return data_->finish();
-    data_->finish();
-    Json s;
-    s.object([&] {
-      s.field("command", kind_).field("out", o_.out.path).field("format", o_.format);
-      if (plot_) s.field("plot", o_.plot);
-      s.object("summary", [&] { r.summary(s); });
-    });
-    return s.take();
-  }
-
- private:
-  void draw(const std::string& json_text) { draw_flight_plot(kind_, json_text, plot_->temporary(), plot_ext_); }
-
-  FlightOutput o_;
-  std::string kind_, plot_ext_;
-  std::unique_ptr<DataOut> data_;
-  std::unique_ptr<AtomicFile> plot_;
-};
-
 // The command grid the sweeps share: collective +-MAX in N steps, cyclic
 // 0..MAX in N steps (when the grid has one), and N directions.
 template <class Grid>
@@ -147,13 +71,6 @@ void add_command_grid(Options& options, Grid& g, int max_steps, int max_directio
 template <class V>
 auto servos(const V& v) {
   return v.head(model().servo_count);
-}
-
-// "name1,name2,...,nameN".
-std::string numbered(const std::string& name, int n) {
-  std::string s;
-  for (int i = 1; i <= n; ++i) s += (i > 1 ? "," : "") + name + std::to_string(i);
-  return s;
 }
 
 // The keys a sweep's JSON starts with: "command", "closure" and "grid", the
@@ -177,7 +94,7 @@ struct CompareMixers {
   explicit CompareMixers(CLI::App& app) : options(app) {}
   sw::CompareOptions grid;
   bool rows = false;
-  FlightOutput output;
+  ReportOptions output;
   Options options;
 };
 
@@ -283,7 +200,7 @@ void add_compare_mixers(CLI::App& root, Registry& registry) {
   add_command_grid(c->options, c->grid, 10000, 10000);
   sub->add_flag("--rows", c->rows, "JSON: also every grid row with each law's servo angles, pose and error");
   c->options.closure("--closure", c->grid.closure, "closure of the exact mixer and of the linear law's coefficients");
-  add_output_options(c->options, *sub, c->output, "the error maps, the plate drop and the coupling");
+  add_report_options(c->options, *sub, c->output, "the error maps, the plate drop and the coupling");
   registry.push_back({sub, [c] {
     c->options.parse();
     check_closure(c->grid.closure);
@@ -292,14 +209,14 @@ void add_compare_mixers(CLI::App& root, Registry& registry) {
     if (rows > 1e6)
       usage_error("--collective-steps x --cyclic-steps x --directions: " + help_number(rows) +
                   " grid rows, more than 1e6");
-    Emitter emit(c->output, "compare-mixers");
+    Reporter emit(c->output, "compare-mixers");
     auto r = std::make_shared<sw::MixerComparison>();
     check(sw::compare_mixers(model(), g, *r));
     const bool with_rows = c->rows;
     return emit.finish({
-        [r, with_rows](Json& w, bool plot) { compare_json(w, *r, with_rows || plot); },
-        [r] { return compare_csv(*r); },
-        [r](Json& w) {
+        .json = [r, with_rows](Json& w, bool plot) { compare_json(w, *r, with_rows || plot); },
+        .csv = [r] { return compare_csv(*r); },
+        .summary = [r](Json& w) {
           w.field("rows", r->rows.size());
           for (int k = 0; k < 4; ++k) w.field(std::string(kLaws[k]) + "_error_max", summary_of(*r, k).error_max);
         },
@@ -312,7 +229,7 @@ void add_compare_mixers(CLI::App& root, Registry& registry) {
 struct Workspace {
   explicit Workspace(CLI::App& app) : options(app) {}
   sw::WorkspaceOptions grid;
-  FlightOutput output;
+  ReportOptions output;
   Options options;
 };
 
@@ -382,7 +299,7 @@ void add_workspace(CLI::App& root, Registry& registry) {
       // Below ~1e-14 rad the bisection could no longer shrink its bracket in double.
       .number("--tolerance", g.tolerance, "bisection width, of the cyclic magnitude", "rad", {1e-14, 1})
       .closure("--closure", g.closure, "closure of the exact mixer");
-  add_output_options(c->options, *sub, c->output, "a polar plot of the cyclic limit, one curve per collective");
+  add_report_options(c->options, *sub, c->output, "a polar plot of the cyclic limit, one curve per collective");
   registry.push_back({sub, [c] {
     c->options.parse();
     check_closure(c->grid.closure);
@@ -392,13 +309,13 @@ void add_workspace(CLI::App& root, Registry& registry) {
                   " scan steps up to --search-max-deg, more than 1e6");
     if (double(g.collective_steps + 1) * g.directions > 1e6)
       usage_error("--collective-steps x --directions: more than 1e6 rays");
-    Emitter emit(c->output, "workspace");
+    Reporter emit(c->output, "workspace");
     auto w = std::make_shared<sw::CyclicWorkspace>();
     check(sw::cyclic_workspace(model(), g, *w));
     return emit.finish({
-        [w](Json& j, bool) { workspace_json(j, *w); },
-        [w] { return workspace_csv(*w); },
-        [w](Json& j) {
+        .json = [w](Json& j, bool) { workspace_json(j, *w); },
+        .csv = [w] { return workspace_csv(*w); },
+        .summary = [w](Json& j) {
           j.array("collective_range", [&] { j.value(w->collective.min).value(w->collective.max); });
           j.array("zero_collective", [&] { j.value(w->zero_min.max_cyclic).value(w->zero_max.max_cyclic); });
           j.field("rows", w->rows.size() + w->zero.size());
@@ -415,7 +332,7 @@ struct PitchCurve {
   double cyclic = 0, direction = 0;
   int samples = 72;
   sw::Closure mixer = sw::Closure::exact, closure = sw::Closure::exact;
-  FlightOutput output;
+  ReportOptions output;
   Options options;
 };
 
@@ -506,7 +423,7 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
       .count("--samples", c->samples, "azimuths over the revolution, every 360/N deg", 4, 100000)
       .closure("--mixer", c->mixer, "closure the mixer solves for the pose")
       .closure("--closure", c->closure, "closure that gives the blade pitch");
-  add_output_options(c->options, *sub, c->output, "every blade's pitch against the azimuth");
+  add_report_options(c->options, *sub, c->output, "every blade's pitch against the azimuth");
   registry.push_back({sub, [c] {
     c->options.parse();
     const bool has_az0 = c->options.given("--az0"), has_az90 = c->options.given("--az90");
@@ -516,7 +433,7 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
     if (c->cyclic < 0) usage_error("--cyclic: expected a magnitude >= 0 (turn --direction instead)");
     check_closure(c->mixer);
     check_closure(c->closure);
-    Emitter emit(c->output, "pitch-curve");
+    Reporter emit(c->output, "pitch-curve");
 
     auto r = std::make_shared<PitchCurveResult>();
     r->mixer = c->mixer, r->closure = c->closure;
@@ -540,9 +457,9 @@ void add_pitch_curve(CLI::App& root, Registry& registry) {
                                           " " + std::to_string(int(r->why.index)));
     }
     return emit.finish({
-        [r](Json& w, bool) { pitch_curve_json(w, *r); },
-        [r] { return pitch_curve_csv(*r); },
-        [r](Json& w) {
+        .json = [r](Json& w, bool) { pitch_curve_json(w, *r); },
+        .csv = [r] { return pitch_curve_csv(*r); },
+        .summary = [r](Json& w) {
           w.field("samples", r->samples).field("collective", r->h.collective);
           w.field("cyclic_amplitude", r->h.cyclic_amplitude).field("cyclic_phase", r->h.cyclic_phase);
         },
@@ -557,7 +474,7 @@ struct ServoLoads {
   sw::SizingGrid grid;
   std::string distribution = sw::to_string(sw::SizingGrid::Distribution::minimum_norm);
   bool breakdown = false;
-  FlightOutput output;
+  ReportOptions output;
   Options options;
 };
 
@@ -693,7 +610,7 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
   sub->add_flag("--breakdown", c->breakdown,
                 "JSON: also the worst torques per rotor speed (by_rpm) and for 5 blade-moment amplitudes 0..M "
                 "(by_moment); implied by --plot");
-  add_output_options(c->options, *sub, c->output, "the worst torque of each servo (N mm and kg cm) and its breakdown");
+  add_report_options(c->options, *sub, c->output, "the worst torque of each servo (N mm and kg cm) and its breakdown");
   registry.push_back({sub, [c] {
     c->options.parse();
     check_closure(c->grid.closure);
@@ -710,7 +627,7 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
     const double states = commands * g.rpm_steps * g.azimuths * moments *
                           (g.servo_rate_max > 0 ? std::pow(3.0, n) : 1) * (g.servo_accel_max > 0 ? n + 1 : 1);
     if (states > 1e8) usage_error("the grid has " + help_number(states) + " states, more than 1e8: reduce the steps");
-    Emitter emit(c->output, "servo-loads");
+    Reporter emit(c->output, "servo-loads");
 
     auto r = std::make_shared<sw::ServoSizing>();
     check(sw::size_servos(model(), g, *r));
@@ -718,9 +635,9 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
     if (c->breakdown || emit.plotting()) b = std::make_shared<Breakdown>(breakdown(g));
     const bool show = c->breakdown;
     return emit.finish({
-        [r, b, show](Json& w, bool plot) { loads_json(w, *r, show || plot ? b.get() : nullptr); },
-        [r] { return loads_csv(*r); },
-        [r](Json& w) {
+        .json = [r, b, show](Json& w, bool plot) { loads_json(w, *r, show || plot ? b.get() : nullptr); },
+        .csv = [r] { return loads_csv(*r); },
+        .summary = [r](Json& w) {
           w.field("states", r->states).field("failed", r->failed);
           w.numbers("torque", worst(*r));
         },

@@ -117,9 +117,7 @@ void worst_json(Json& w, std::string_view key, const Worst* x, int n) {
 
 std::string csv_header(int n, int nb) {
   auto cols = [](const std::string& name, int count, const std::string& suffix = "") {
-    std::string s;
-    for (int i = 1; i <= count; ++i) s += "," + name + std::to_string(i) + suffix;
-    return s;
+    return count > 0 ? "," + numbered(name, count, suffix) : std::string();
   };
   std::string h = "t" + cols("phi", n) + cols("phi", n, "_ik") + ",h_ref,alpha_ref,beta_ref,h,alpha,beta" +
                   cols("theta_b", nb, "_ref") + cols("theta_b", nb) + cols("tau", n, "_ref") + ",tau_t_ref" +

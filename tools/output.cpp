@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "options.hpp"
+#include "python_module.hpp"
 #include "swashplate/core/status.hpp"
 #include "swashplate/io/numbers.hpp"
 
@@ -350,6 +352,68 @@ void install_output_signal_handlers() {
     if (::sigaction(sig, nullptr, &now) == 0 && now.sa_handler == SIG_IGN) continue;
     std::signal(sig, remove_tmp_and_die);
   }
+}
+
+// ------------------------------------------------------------------ reports
+
+std::string numbered(std::string_view name, int n, std::string_view suffix) {
+  std::string s;
+  for (int i = 1; i <= n; ++i) {
+    if (i > 1) s += ',';
+    s.append(name).append(std::to_string(i)).append(suffix);
+  }
+  return s;
+}
+
+void add_report_options(Options& options, CLI::App& sub, ReportOptions& o, const std::string& plot_what,
+                        std::vector<std::string> formats) {
+  options.choice("--format", o.format, std::move(formats), "output format");
+  add_out_option(sub, o.out, "write the output to FILE (atomically) and a JSON summary to stdout");
+  o.plot_option =
+      sub.add_option("--plot", o.plot, "also draw " + plot_what + " into FILE (.png or .svg; needs python3-matplotlib)")
+          ->type_name("FILE.png|FILE.svg");
+}
+
+std::string plot_extension(const std::string& plot, const OutOption& out) {
+  const std::string ext = plot_format(plot);
+  if (out.given() && !out.to_stdout() && out.path == plot) usage_error("--plot: names the same file as --out");
+  return ext;
+}
+
+Reporter::Reporter(const ReportOptions& o, std::string kind) : o_(o), kind_(std::move(kind)) {
+  const bool plot_given = o.plot_option != nullptr && o.plot_option->count() > 0;
+  if (plot_given) plot_ext_ = plot_extension(o.plot, o.out);
+  data_ = std::make_unique<DataOut>(o.out);
+  if (plot_given) plot_ = std::make_unique<AtomicFile>(o.plot, "--plot");
+}
+
+std::string Reporter::finish(const Report& r) {
+  std::string text;
+  if (o_.format == "csv") {
+    text = r.csv();
+  } else if (o_.format == "table") {
+    text = r.table();
+  } else {
+    Json w;
+    r.json(w, false);
+    text = w.take() + '\n';
+  }
+  if (plot_) {
+    Json w;
+    r.json(w, true);
+    draw_flight_plot(kind_, w.take(), plot_->temporary(), plot_ext_);
+  }
+  data_->write(text);
+  if (plot_) plot_->commit();
+  if (!data_->to_file()) return data_->finish();
+  data_->finish();
+  Json s;
+  s.object([&] {
+    s.field("command", kind_).field("out", o_.out.path).field("format", o_.format);
+    if (plot_) s.field("plot", o_.plot);
+    s.object("summary", [&] { r.summary(s); });
+  });
+  return s.take();
 }
 
 }  // namespace swash

@@ -12,6 +12,11 @@
 //   AtomicFile  the temporary-then-rename writer behind --out FILE.
 //   DataOut   where a command's data goes: stdout (no --out, or --out -),
 //             held in memory until the run has succeeded, or an AtomicFile.
+//   Report    what a command reports, in each format it offers (JSON, CSV,
+//             a table for people) and the summary for --out FILE; Reporter
+//             writes it in the format asked for, with --out and --plot. A
+//             new output format is one more member here.
+//   numbered  the numbered column names of a CSV header.
 //
 // I/O failures (a full disk, a file-size limit, a file that cannot be
 // renamed into place) are exit status 4 (exit_io), with the file and the
@@ -20,6 +25,7 @@
 
 #include <concepts>
 #include <cstddef>
+#include <functional>
 #include <iterator>
 #include <memory>
 #include <string>
@@ -113,6 +119,9 @@ class Json {
 const char* status_id(swashplate::Error e);
 
 // ------------------------------------------------------------------ CSV
+
+// "name1<suffix>,name2<suffix>,...,nameN<suffix>": numbered CSV columns.
+std::string numbered(std::string_view name, int n, std::string_view suffix = "");
 
 class Csv {
  public:
@@ -213,6 +222,55 @@ class DataOut {
  private:
   std::unique_ptr<AtomicFile> file_;
   std::string held_;
+};
+
+// ------------------------------------------------------------------ reports
+
+// What a command reports, in every format it offers: its JSON (`plot`: the
+// JSON a --plot picture is drawn from, which may hold more), its CSV, its
+// table for people, and the summary that stdout gets with --out FILE. A
+// command fills the formats its --format offers.
+struct Report {
+  std::function<void(Json&, bool plot)> json = nullptr;
+  std::function<std::string()> csv = nullptr;
+  std::function<std::string()> table = nullptr;
+  std::function<void(Json&)> summary = nullptr;
+};
+
+// --format, --out FILE and --plot FILE of a command that reports.
+struct ReportOptions {
+  std::string format = "json", plot;
+  OutOption out;
+  CLI::Option* plot_option = nullptr;
+};
+
+class Options;
+// Adds --format (one of `formats`, the first the default), --out FILE and
+// --plot FILE.png|.svg (the help says it draws `plot_what`).
+void add_report_options(Options& options, CLI::App& sub, ReportOptions& o, const std::string& plot_what,
+                        std::vector<std::string> formats = {"json", "csv"});
+
+// --plot FILE checked before any work: its image format ("png" or "svg"),
+// exit 2 when it names the same file as --out FILE.
+std::string plot_extension(const std::string& plot, const OutOption& out);
+
+// Writes a Report. Made before the computation starts, it checks the output
+// options (so that a typo costs no time) and opens the files it will write.
+class Reporter {
+ public:
+  // `kind`: the command, as the summary and the plotter name it.
+  Reporter(const ReportOptions& o, std::string kind);
+  bool plotting() const { return plot_ != nullptr; }
+  // The report in the format asked for, to stdout or --out FILE (then the
+  // summary is what stdout gets), and the picture of --plot drawn from its
+  // JSON; what the command returns to print.
+  std::string finish(const Report& r);
+
+ private:
+  ReportOptions o_;
+  std::string kind_, plot_ext_;
+  std::unique_ptr<DataOut> data_;
+  std::unique_ptr<AtomicFile> plot_;
 };
 
 // Writes all of `data` to stdout (fd 1); exit 4 naming stdout on failure.
