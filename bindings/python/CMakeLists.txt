@@ -20,7 +20,12 @@ pybind11_add_module(_swashplate MODULE NO_EXTRAS
   src/module.cpp
   src/common.cpp
   src/bind_params.cpp
-  src/bind_kinematics.cpp
+  src/expose_plate_kinematics.cpp
+  src/expose_direct_kinematics.cpp
+  src/expose_rotor_kinematics.cpp
+  src/expose_mixer.cpp
+  src/expose_linear_mixer.cpp
+  src/expose_tilt.cpp
   src/bind_dynamics.cpp
   src/bind_flight.cpp
   src/bind_points.cpp

@@ -284,6 +284,17 @@ py::object scalar_or_array(py::object a) {
   return a;
 }
 
+Status<double> check_finite(const double* p, int n, int index) {
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(p[i])) return Status<double>::fail(Error::non_finite_input, index + i);
+  return Status<double>::success();
+}
+
+const std::vector<std::string>& pose_inputs() {
+  static const std::vector<std::string> names = {"pose (h)", "pose (alpha)", "pose (beta)"};
+  return names;
+}
+
 py::object finish(py::object result, ErrorMode mode, const Mask& ok) {
   result = scalar_or_array(std::move(result));
   if (mode == ErrorMode::mask) {

@@ -182,6 +182,39 @@ void run_rows(const Batch& b, ErrorMode mode, const std::vector<std::string>& in
 // The value to return: `result`, or (result, ok) under errors="mask".
 // A single evaluation's 0-d array result becomes a Python float (bool for ok).
 py::object finish(py::object result, ErrorMode mode, const Mask& ok);
+
+// The set-up every batched function shares, in one place: the model=
+// argument, closure= (when it has one) and errors=, parsed in that order;
+// the rows' loop (run_rows) with its mask, and the value to return.
+class Call {
+ public:
+  Call(const py::object& model, const std::string& errors) : model_(model), mode_(parse_errors(errors)) {}
+  Call(const py::object& model, const std::string& closure, const std::string& errors)
+      : model_(model), closure_(parse_closure(closure)), mode_(parse_errors(errors)) {}
+  const Model<double>& model() const { return model_.get(); }
+  const ModelArg& model_arg() const { return model_; }
+  Closure closure() const { return closure_; }
+  ErrorMode mode() const { return mode_; }
+  // run_rows(b, mode, inputs, f) keeping the mask for finish().
+  template <class F>
+  void rows(const Batch& b, const std::vector<std::string>& inputs, F&& f) {
+    run_rows(b, mode_, inputs, std::forward<F>(f), &ok_);
+  }
+  py::object finish(py::object result) const { return python::finish(std::move(result), mode_, ok_); }
+
+ private:
+  ModelArg model_;
+  Closure closure_ = Closure::exact;
+  ErrorMode mode_;
+  Mask ok_;
+};
+
+// A non-finite check for inputs the core does not check itself: `index` is
+// the 1-based position reported for p[0] (as the core numbers its inputs).
+Status<double> check_finite(const double* p, int n, int index);
+
+// The names of a pose's three inputs, as the core numbers them.
+const std::vector<std::string>& pose_inputs();
 py::object scalar_or_array(py::object a);
 
 // A view of `base` (shape lead + (..., inner)) selecting `count` consecutive

@@ -30,7 +30,12 @@ PYBIND11_MODULE(_swashplate, m) {
       py::arg("code"), py::arg("index") = 0, py::arg("amount") = 0.0);
 
   swashplate::python::bind_params(m);
-  swashplate::python::bind_kinematics(m);
+  swashplate::python::expose_plate_kinematics(m);
+  swashplate::python::expose_direct_kinematics(m);
+  swashplate::python::expose_rotor_kinematics(m);
+  swashplate::python::expose_mixer(m);
+  swashplate::python::expose_linear_mixer(m);
+  swashplate::python::expose_tilt(m);
   swashplate::python::bind_dynamics(m);
   swashplate::python::bind_flight(m);
   swashplate::python::bind_points(m);
