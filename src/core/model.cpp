@@ -166,25 +166,17 @@ Mat3<T> principal(const Vec3<T>& I) noexcept {
 
 }  // namespace
 
+// The plate (docs/model.md, section 2.2): its height, the guide frame {G}
+// and its mass data. `psi_g` receives the guide's azimuth (0 when it is not
+// finite); false when the plate's geometry is unusable for the servos' checks.
 template <class T>
-Status<T> build_model(const BasicParams<T>& p, Model<T>& o, ParamIssues* issues) noexcept {
-  Checker<T> c{issues};
-  if (issues) *issues = ParamIssues{};
-  o.valid = false;
-  o.has_mass_data = p.has_mass_data;
-  o.gravity = p.gravity;
-  c.non_negative(ParamKey::gravity, 0, p.gravity);
-
-  // ---------------------------------------------------------------- plate
+bool build_plate(const BasicParams<T>& p, Model<T>& o, Checker<T>& c, T& psi_g) noexcept {
   c.positive(ParamKey::plate_height, 0, p.plate.height);
   const bool guide_ok = c.finite(ParamKey::plate_guide_azimuth, 0, p.plate.guide_azimuth);
-  const T psi_g = guide_ok ? p.plate.guide_azimuth : T(0);
+  psi_g = guide_ok ? p.plate.guide_azimuth : T(0);
   o.H = p.plate.height;
   o.guide_c = std::cos(psi_g);
   o.guide_s = std::sin(psi_g);
-  // {0} -> {G}: Ry(-psi_g).
-  const T gc = o.guide_c, gs = -o.guide_s;
-  auto to_guide = [&](const Vec3<T>& v) { return geom::rotate_y(v, gc, gs); };
   c.non_negative(ParamKey::plate_mass, 0, p.plate.mass);
   c.inertia(ParamKey::plate_inertia, 0, p.plate.inertia);
   {
@@ -192,83 +184,101 @@ Status<T> build_model(const BasicParams<T>& p, Model<T>& o, ParamIssues* issues)
     const Mat3<T> G = geom::ry(o.guide_c, o.guide_s);
     o.plate = {p.plate.mass, Vec3<T>::Zero(), G.transpose() * principal(p.plate.inertia) * G};
   }
+  return guide_ok && p.plate.height > T(0);
+}
 
-  // ---------------------------------------------------------------- servos
+// Servo i (0-based) of a usable count, into o.servo[i] (eq. 2.3-2.5): its
+// checks, its circle in {G}, and at the design pose its working branch and
+// phi_ref, which must lie strictly inside its travel. False when its
+// geometry fails (or `geometry_ok` was false already): the design pose is
+// not computed for it.
+template <class T>
+bool build_servo(const ServoDescription<T>& d, int i, Model<T>& o, Checker<T>& c, bool geometry_ok) noexcept {
+  ServoModel<T>& s = o.servo[i];
+  // {0} -> {G}: Ry(-psi_g).
+  const T gc = o.guide_c, gs = -o.guide_s;
+  auto to_guide = [&](const Vec3<T>& v) { return geom::rotate_y(v, gc, gs); };
+  const int id = i + 1;
+  bool ok = c.finite(ParamKey::servo_pivot, id, d.pivot);
+  Vec3<T> a = Vec3<T>::UnitZ();
+  ok = c.unit(ParamKey::servo_axis, id, d.axis, a) && ok;
+  ok = c.finite(ParamKey::servo_arm, id, d.arm) && ok;
+  ok = c.finite(ParamKey::servo_ball, id, d.ball) && ok;
+  ok = c.positive(ParamKey::servo_rod, id, d.rod) && ok;
+  const bool travel_ok = c.finite(ParamKey::servo_travel, id, d.travel_min) &&
+                         c.finite(ParamKey::servo_travel, id, d.travel_max);
+  if (travel_ok && !(d.travel_min < d.travel_max))
+    c.add(ParamKey::servo_travel, id, -1, ParamProblem::travel_order, double(d.travel_max - d.travel_min));
+  c.non_negative(ParamKey::servo_mass, id, d.mass);
+  c.finite(ParamKey::servo_com, id, d.com);
+  c.non_negative(ParamKey::servo_inertia, id, d.inertia);
+  c.non_negative(ParamKey::servo_rod_mass, id, d.rod_mass);
+  s.travel_min = d.travel_min;
+  s.travel_max = d.travel_max;
+  s.rod = d.rod;
+  s.rod2 = d.rod * d.rod;
+  s.mass = d.mass;
+  s.inertia = d.inertia;
+  s.rod_mass = d.rod_mass;
+  s.axis = to_guide(a);
+  s.pivot = to_guide(d.pivot);
+  s.ball = to_guide(d.ball);
+  Vec3<T> par;
+  split(s.axis, Vec3<T>(to_guide(d.arm)), par, s.u, s.w);
+  s.centre = s.pivot + par;
+  s.radius2 = s.u.squaredNorm();
+  split(s.axis, Vec3<T>(to_guide(d.com)), par, s.u_m, s.w_m);
+  s.centre_m = s.pivot + par;
+  if (ok && !(std::sqrt(s.radius2) > unit_tolerance<T>() * d.arm.norm() && s.radius2 > T(0))) {
+    c.add(ParamKey::servo_arm, id, -1, ParamProblem::parallel,
+          d.arm.norm() > T(0) ? double(std::sqrt(s.radius2) / d.arm.norm()) : 0.0);
+    ok = false;
+  }
+  if (!ok || !geometry_ok) return false;
+  // The design pose: O' = (0, H, 0), R_NR = I (eq. 2.5).
+  const Vec3<T> dv = Vec3<T>(T(0), o.H, T(0)) + s.ball - s.centre;
+  const T A = dv.dot(s.u), B = dv.dot(s.w), d2 = dv.squaredNorm();
+  const T K = (d2 + s.radius2 - s.rod2) / T(2);
+  if (!working_branch(A, B, K, s.branch, s.phi_ref)) {
+    c.add(ParamKey::servo_rod, id, -1, ParamProblem::unreachable,
+          double(detail::circle_mismatch(s.rod, d2, s.radius2, A, B)));
+    return false;
+  }
+  o.phi_ref[i] = s.phi_ref;
+  if (travel_ok && d.travel_min < d.travel_max && !(d.travel_min < s.phi_ref && s.phi_ref < d.travel_max))
+    c.add(ParamKey::servo_travel, id, -1, ParamProblem::travel_excludes, double(s.phi_ref));
+  o.scale_rod = std::min(o.scale_rod, s.rod);
+  o.scale_arm = std::min(o.scale_arm, std::sqrt(s.radius2));
+  o.scale_plate = std::min(o.scale_plate, std::sqrt(s.ball[0] * s.ball[0] + s.ball[2] * s.ball[2]));
+  return true;
+}
+
+// The servos: their count, each servo (build_servo), and the scales of the
+// singularity checks (the shortest rod, arm and plate radius; 1 where none).
+// False when some servo's geometry failed.
+template <class T>
+bool build_servos(const BasicParams<T>& p, Model<T>& o, Checker<T>& c, bool geometry_ok) noexcept {
   const int n = p.servo_count;
   if (n < 3 || n > kMaxServos) c.add(ParamKey::servo_tables, 0, -1, ParamProblem::count, double(n));
   o.servo_count = (n >= 3 && n <= kMaxServos) ? n : 3;
   o.scale_rod = o.scale_arm = o.scale_plate = std::numeric_limits<T>::infinity();
-  bool geometry_ok = guide_ok && p.plate.height > T(0);
   for (int i = 0; i < kMaxServos; ++i) {
-    ServoModel<T>& s = o.servo[i];
-    s = ServoModel<T>{};
-    s.branch = T(1);
-    if (i >= o.servo_count) continue;
-    const ServoDescription<T>& d = p.servo[i];
-    const int id = i + 1;
-    bool ok = c.finite(ParamKey::servo_pivot, id, d.pivot);
-    Vec3<T> a = Vec3<T>::UnitZ();
-    ok = c.unit(ParamKey::servo_axis, id, d.axis, a) && ok;
-    ok = c.finite(ParamKey::servo_arm, id, d.arm) && ok;
-    ok = c.finite(ParamKey::servo_ball, id, d.ball) && ok;
-    ok = c.positive(ParamKey::servo_rod, id, d.rod) && ok;
-    const bool travel_ok = c.finite(ParamKey::servo_travel, id, d.travel_min) &&
-                           c.finite(ParamKey::servo_travel, id, d.travel_max);
-    if (travel_ok && !(d.travel_min < d.travel_max))
-      c.add(ParamKey::servo_travel, id, -1, ParamProblem::travel_order, double(d.travel_max - d.travel_min));
-    c.non_negative(ParamKey::servo_mass, id, d.mass);
-    c.finite(ParamKey::servo_com, id, d.com);
-    c.non_negative(ParamKey::servo_inertia, id, d.inertia);
-    c.non_negative(ParamKey::servo_rod_mass, id, d.rod_mass);
-    s.travel_min = d.travel_min;
-    s.travel_max = d.travel_max;
-    s.rod = d.rod;
-    s.rod2 = d.rod * d.rod;
-    s.mass = d.mass;
-    s.inertia = d.inertia;
-    s.rod_mass = d.rod_mass;
-    s.axis = to_guide(a);
-    s.pivot = to_guide(d.pivot);
-    s.ball = to_guide(d.ball);
-    Vec3<T> par;
-    split(s.axis, Vec3<T>(to_guide(d.arm)), par, s.u, s.w);
-    s.centre = s.pivot + par;
-    s.radius2 = s.u.squaredNorm();
-    split(s.axis, Vec3<T>(to_guide(d.com)), par, s.u_m, s.w_m);
-    s.centre_m = s.pivot + par;
-    if (ok && !(std::sqrt(s.radius2) > unit_tolerance<T>() * d.arm.norm() && s.radius2 > T(0))) {
-      c.add(ParamKey::servo_arm, id, -1, ParamProblem::parallel,
-            d.arm.norm() > T(0) ? double(std::sqrt(s.radius2) / d.arm.norm()) : 0.0);
-      ok = false;
-    }
-    if (!ok || !geometry_ok) {
-      geometry_ok = false;
-      continue;
-    }
-    // The design pose: O' = (0, H, 0), R_NR = I (eq. 2.5).
-    const Vec3<T> dv = Vec3<T>(T(0), o.H, T(0)) + s.ball - s.centre;
-    const T A = dv.dot(s.u), B = dv.dot(s.w), d2 = dv.squaredNorm();
-    const T K = (d2 + s.radius2 - s.rod2) / T(2);
-    if (!working_branch(A, B, K, s.branch, s.phi_ref)) {
-      c.add(ParamKey::servo_rod, id, -1, ParamProblem::unreachable,
-            double(detail::circle_mismatch(s.rod, d2, s.radius2, A, B)));
-      geometry_ok = false;
-      continue;
-    }
-    o.phi_ref[i] = s.phi_ref;
-    if (travel_ok && d.travel_min < d.travel_max && !(d.travel_min < s.phi_ref && s.phi_ref < d.travel_max))
-      c.add(ParamKey::servo_travel, id, -1, ParamProblem::travel_excludes, double(s.phi_ref));
-    o.scale_rod = std::min(o.scale_rod, s.rod);
-    o.scale_arm = std::min(o.scale_arm, std::sqrt(s.radius2));
-    o.scale_plate = std::min(o.scale_plate, std::sqrt(s.ball[0] * s.ball[0] + s.ball[2] * s.ball[2]));
+    o.servo[i] = ServoModel<T>{};
+    o.servo[i].branch = T(1);
+    if (i < o.servo_count) geometry_ok = build_servo(p.servo[i], i, o, c, geometry_ok) && geometry_ok;
   }
   if (!(o.scale_plate > T(0)) || !std::isfinite(o.scale_plate)) o.scale_plate = T(1);
   if (!std::isfinite(o.scale_rod)) o.scale_rod = T(1);
   if (!std::isfinite(o.scale_arm)) o.scale_arm = T(1);
+  return geometry_ok;
+}
 
-  // ---------------------------------------------------------------- rotor
-  const RotorDescription<T>& rd = p.rotor;
-  RotorModel<T>& r = o.rotor;
+// The rotor's geometry (docs/model.md, section 3): blade count, hub, ring
+// yaw and driver, blade 1's feathering axis, horn and ring ball in {G}.
+// `psi_d` receives the driver's azimuth (0 when it is not finite); false
+// when the blade's geometry fails its checks.
+template <class T>
+bool build_rotor_geometry(const RotorDescription<T>& rd, T psi_g, RotorModel<T>& r, Checker<T>& c, T& psi_d) noexcept {
   r = RotorModel<T>{};
   r.branch = T(-1);
   r.level_root = T(-1);
@@ -284,7 +294,7 @@ Status<T> build_model(const BasicParams<T>& p, Model<T>& o, ParamIssues* issues)
     r.ring_yaw = RingYaw::relative;
   }
   const bool driver_ok = c.finite(ParamKey::rotor_driver_azimuth, 0, rd.driver_azimuth);
-  const T psi_d = driver_ok ? rd.driver_azimuth : T(0);
+  psi_d = driver_ok ? rd.driver_azimuth : T(0);
   r.driver_c = std::cos(psi_d - psi_g);
   r.driver_s = std::sin(psi_d - psi_g);
   const BladeDescription<T>& bd = rd.blade;
@@ -312,6 +322,13 @@ Status<T> build_model(const BasicParams<T>& p, Model<T>& o, ParamIssues* issues)
           bd.horn.norm() > T(0) ? double(std::sqrt(r.horn_radius2) / bd.horn.norm()) : 0.0);
     rotor_ok = false;
   }
+  return rotor_ok;
+}
+
+// The rotor's mass data: ring (its frame per ring yaw), grips, blades, links.
+template <class T>
+void build_rotor_mass(const RotorDescription<T>& rd, T psi_d, RotorModel<T>& r, Checker<T>& c) noexcept {
+  const BladeDescription<T>& bd = rd.blade;
   c.non_negative(ParamKey::rotor_ring_mass, 0, rd.ring_mass);
   c.inertia(ParamKey::rotor_ring_inertia, 0, rd.ring_inertia);
   c.non_negative(ParamKey::blade_link_mass, 0, bd.link_mass);
@@ -331,42 +348,73 @@ Status<T> build_model(const BasicParams<T>& p, Model<T>& o, ParamIssues* issues)
   r.grip = {bd.grip_mass, bd.grip_com, principal(bd.grip_inertia)};
   r.blade = {bd.blade_mass, bd.blade_com, principal(bd.blade_inertia)};
   r.link_mass = bd.link_mass;
-  {
-    const T tol = topology_tolerance<T>();
-    const Vec3<T>& E0 = bd.horn;
-    const Vec3<T>& DR = bd.ring_ball;
-    r.paper_topology = r.blades == 2 && (u - Vec3<T>::UnitZ()).norm() <= tol && E0[0] > T(0) &&
-                       std::abs(E0[1]) <= tol * E0[0] && std::abs(E0[2]) <= tol * E0[0] && DR[0] > T(0) &&
-                       std::abs(DR[1]) <= tol * DR[0] && std::abs(DR[2]) <= tol * DR[0];
-    r.paper_horn = E0[0];
-    r.paper_ring = DR[0];
-    const Vec3<T> v = geom::rotate_y(DR, o.guide_c, -o.guide_s);  // Ry(-psi_g) D^R
-    r.separable = r.ring_yaw == RingYaw::relative && std::abs(v[0]) > T(0) &&
-                  std::abs(v[1]) <= tol * std::abs(v[0]) && std::abs(v[2]) <= tol * std::abs(v[0]);
+}
+
+// Which closed forms apply: the paper's rotor topology (its planar closure)
+// and the separable mixer (relative ring, blade 1's ring ball on the guide's
+// radial).
+template <class T>
+void classify_rotor(const RotorDescription<T>& rd, const Model<T>& o, RotorModel<T>& r) noexcept {
+  const Vec3<T>& u = r.axis;
+  const BladeDescription<T>& bd = rd.blade;
+  const T tol = topology_tolerance<T>();
+  const Vec3<T>& E0 = bd.horn;
+  const Vec3<T>& DR = bd.ring_ball;
+  r.paper_topology = r.blades == 2 && (u - Vec3<T>::UnitZ()).norm() <= tol && E0[0] > T(0) &&
+                     std::abs(E0[1]) <= tol * E0[0] && std::abs(E0[2]) <= tol * E0[0] && DR[0] > T(0) &&
+                     std::abs(DR[1]) <= tol * DR[0] && std::abs(DR[2]) <= tol * DR[0];
+  r.paper_horn = E0[0];
+  r.paper_ring = DR[0];
+  const Vec3<T> v = geom::rotate_y(DR, o.guide_c, -o.guide_s);  // Ry(-psi_g) D^R
+  r.separable = r.ring_yaw == RingYaw::relative && std::abs(v[0]) > T(0) &&
+                std::abs(v[1]) <= tol * std::abs(v[0]) && std::abs(v[2]) <= tol * std::abs(v[0]);
+}
+
+// Blade 1's working branch at the design pose (eq. 3.4-3.5) and the working
+// root of the collective's quadratic (eq. 4.2).
+template <class T>
+void build_rotor_branches(const RotorDescription<T>& rd, const Model<T>& o, RotorModel<T>& r, Checker<T>& c) noexcept {
+  const BladeDescription<T>& bd = rd.blade;
+  const Vec3<T>& u = r.axis;
+  // Blade 1 at the design pose and theta_t = 0: D = O' + Ry(-psi_g) D^R,
+  // E = Q + Ry(-psi_g) Rot(u, theta) E^0 (eq. 3.4).
+  const T cp = o.guide_c, sp = -o.guide_s;
+  const Vec3<T> w0 = Vec3<T>(T(0), r.hub_height, T(0)) - geom::rotate_y(r.ring_ball, cp, sp) +
+                     geom::rotate_y(r.horn_par, cp, sp);
+  const Vec3<T> hu = geom::rotate_y(r.horn_u, cp, sp), hw = geom::rotate_y(r.horn_w, cp, sp);
+  const T A = w0.dot(hu), B = w0.dot(hw);
+  const T K = (r.link2 - w0.squaredNorm() - r.horn_radius2) / T(2);
+  T theta0 = 0;
+  if (!working_branch(A, B, K, r.branch, theta0)) {
+    c.add(ParamKey::blade_link, 0, -1, ParamProblem::unreachable,
+          double(detail::circle_mismatch(r.link, w0.squaredNorm(), r.horn_radius2, -A, -B)));
+  } else {
+    // The collective's quadratic in h at the design pitch theta0: the root
+    // nearer the design height h = 0 is the working one (eq. 4.2).
+    const Vec3<T> P = bd.horn.dot(u) * u + std::cos(theta0) * r.horn_u + std::sin(theta0) * r.horn_w - r.ring_ball;
+    const T q = r.link2 - P[0] * P[0] - P[2] * P[2];
+    const T rq = std::sqrt(q > T(0) ? q : T(0));
+    const T h_plus = r.hub_height + P[1] + rq, h_minus = r.hub_height + P[1] - rq;
+    r.level_root = std::abs(h_plus) < std::abs(h_minus) ? T(1) : T(-1);
   }
-  if (rotor_ok && geometry_ok && (nb >= 1 && nb <= kMaxBlades)) {
-    // Blade 1 at the design pose and theta_t = 0: D = O' + Ry(-psi_g) D^R,
-    // E = Q + Ry(-psi_g) Rot(u, theta) E^0 (eq. 3.4).
-    const T cp = o.guide_c, sp = -o.guide_s;
-    const Vec3<T> w0 = Vec3<T>(T(0), r.hub_height, T(0)) - geom::rotate_y(r.ring_ball, cp, sp) +
-                       geom::rotate_y(r.horn_par, cp, sp);
-    const Vec3<T> hu = geom::rotate_y(r.horn_u, cp, sp), hw = geom::rotate_y(r.horn_w, cp, sp);
-    const T A = w0.dot(hu), B = w0.dot(hw);
-    const T K = (r.link2 - w0.squaredNorm() - r.horn_radius2) / T(2);
-    T theta0 = 0;
-    if (!working_branch(A, B, K, r.branch, theta0)) {
-      c.add(ParamKey::blade_link, 0, -1, ParamProblem::unreachable,
-            double(detail::circle_mismatch(r.link, w0.squaredNorm(), r.horn_radius2, -A, -B)));
-    } else {
-      // The collective's quadratic in h at the design pitch theta0: the root
-      // nearer the design height h = 0 is the working one (eq. 4.2).
-      const Vec3<T> P = bd.horn.dot(u) * u + std::cos(theta0) * r.horn_u + std::sin(theta0) * r.horn_w - r.ring_ball;
-      const T q = r.link2 - P[0] * P[0] - P[2] * P[2];
-      const T rq = std::sqrt(q > T(0) ? q : T(0));
-      const T h_plus = r.hub_height + P[1] + rq, h_minus = r.hub_height + P[1] - rq;
-      r.level_root = std::abs(h_plus) < std::abs(h_minus) ? T(1) : T(-1);
-    }
-  }
+}
+
+template <class T>
+Status<T> build_model(const BasicParams<T>& p, Model<T>& o, ParamIssues* issues) noexcept {
+  Checker<T> c{issues};
+  if (issues) *issues = ParamIssues{};
+  o.valid = false;
+  o.has_mass_data = p.has_mass_data;
+  o.gravity = p.gravity;
+  c.non_negative(ParamKey::gravity, 0, p.gravity);
+  T psi_g = T(0), psi_d = T(0);
+  bool geometry_ok = build_plate(p, o, c, psi_g);
+  geometry_ok = build_servos(p, o, c, geometry_ok);
+  const RotorDescription<T>& rd = p.rotor;
+  const bool rotor_ok = build_rotor_geometry(rd, psi_g, o.rotor, c, psi_d);
+  build_rotor_mass(rd, psi_d, o.rotor, c);
+  classify_rotor(rd, o, o.rotor);
+  if (rotor_ok && geometry_ok && rd.blades >= 1 && rd.blades <= kMaxBlades) build_rotor_branches(rd, o, o.rotor, c);
   if (c.first < 0) {
     o.valid = true;
     // The branches of the mixer's closed form (mixer.cpp).
