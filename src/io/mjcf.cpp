@@ -85,29 +85,28 @@ void universal(Writer& w, const std::string& name, const V& e, const V& hint) {
   w.line("<joint name=\"" + name + "_u2\" type=\"hinge\" axis=\"" + vec(n2) + "\"/>");
 }
 
-}  // namespace
+// What every part of the file needs: the description, the options, the
+// model and its points at the design state, and the drawing sizes.
+struct Scene {
+  const Params& p;
+  const MjcfOptions& o;
+  const Model<double>& m;
+  const MechanismPoints<double>& pts;
+  bool mass;               // the description's mass data is used
+  double stand_in;         // the mass of a body that has none
+  double scale, thin, ball;  // drawing sizes
+  int n, nb;
+  V O, Q;                  // plate and hub centres
+};
 
-Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xml) {
-  const Model<double> m(p);
-  if (!m.valid) {
-    Model<double> probe{ModelNoInit{}};
-    return build_model(p, probe);
-  }
-  MechanismPoints<double> pts;
-  const Status<double> s = mechanism_points(m, PlatePose<double>{}, m.phi_ref, 0.0, Closure::exact, pts);
-  if (!s) return s;
-
-  const bool mass = p.has_mass_data;
-  const double stand_in = o.stand_in_mass;
-  const double scale = std::max(pts.plate_radius, 1e-3);  // drawing sizes
-  const double thin = 0.025 * scale, ball = 0.045 * scale;
-  const int n = m.servo_count, nb = m.rotor.blades;
-  const V O = pts.plate_centre, Q = pts.hub_centre;
-  const double psi_g = p.plate.guide_azimuth;
-  const V ez_g = geom::rotate_y(V(V::UnitZ()), std::cos(psi_g), std::sin(psi_g));
-  const V ex_g = geom::rotate_y(V(V::UnitX()), std::cos(psi_g), std::sin(psi_g));
-
-  Writer w;
+// The header: compiler, option (timestep, gravity, solver), defaults.
+void write_header(Writer& w, const Scene& sc) {
+  const Params& p = sc.p;
+  const MjcfOptions& o = sc.o;
+  const Model<double>& m = sc.m;
+  const bool mass = sc.mass;
+  const double thin = sc.thin;
+  const V Q = sc.Q;
   w.line("<!-- " + o.model_name +
          ": a swashplate mechanism written by swashplate (docs/drawing.md) at its design state; SI units, "
          "{0} frame: X nose, Y up the shaft, Z right -->");
@@ -127,40 +126,59 @@ Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xm
   w.open("<worldbody>");
   w.line("<light pos=\"0 " + num(4 * Q[1]) + " " + num(4 * Q[1]) + "\" dir=\"0 -1 -1\"/>");
   w.line(capsule(V::Zero(), Q + V(0, 0.25 * m.rotor.hub_height, 0), thin * 1.5, "0.5 0.5 0.5 1"));
+}
 
-  // ------------------------------------------------------------ servos and pushrods
-  for (int i = 0; i < n; ++i) {
-    const ServoDescription<double>& d = p.servo[i];
-    const ServoPoints<double>& sp = pts.servo[i];
-    const ServoModel<double>& sm = m.servo[i];
-    const std::string id = std::to_string(i + 1);
-    const V A = sp.pivot, C = sp.arm_ball, B = sp.plate_ball, a = sp.axis;
-    w.open("<body name=\"servo" + id + "_arm\" pos=\"" + vec(A) + "\">");
-    Inertial arm;
-    const double cr = std::cos(sm.phi_ref), sr = std::sin(sm.phi_ref);
-    const V com = geom::to_world(m, V(sm.centre_m + cr * sm.u_m + sr * sm.w_m));
-    arm.mass = mass && d.mass > 0 ? d.mass : stand_in;
-    arm.com = mass && d.mass > 0 ? V(com - A) : V((C - A) / 2);
-    double Ia = mass ? d.inertia : 0.0;
-    if (!(Ia > 0)) Ia = arm.mass * (C - sp.centre).squaredNorm() / 12;
-    arm.tensor = Ia * a * a.transpose() + 0.6 * Ia * (M::Identity() - a * a.transpose());
-    w.line(inertial(arm));
-    w.line("<joint name=\"servo" + id + "\" type=\"hinge\" axis=\"" + vec(a) + "\" ref=\"" + num(sm.phi_ref) +
-           "\" limited=\"true\" range=\"" + num(d.travel_min) + " " + num(d.travel_max) + "\" damping=\"" +
-           num(o.servo_damping) + "\"/>");
-    w.line(capsule(-0.4 * (C - sp.centre).norm() * a, 0.4 * (C - sp.centre).norm() * a, thin, "0.2 0.2 0.2 1"));
-    w.line(capsule(sp.centre - A, C - A, thin * 1.4, "0.8 0.3 0.1 1"));
-    w.line(site("A" + id, V::Zero(), ball));
-    w.line(site("C" + id, C - A, ball));
-    w.open("<body name=\"pushrod" + id + "\" pos=\"" + vec(C - A) + "\">");
-    w.line(inertial(bar(mass && d.rod_mass > 0 ? d.rod_mass : stand_in, B - C)));
-    universal(w, "pushrod" + id, B - C, a);
-    w.line(capsule(V::Zero(), B - C, thin, "0.7 0.7 0.7 1"));
-    w.close("</body>");
-    w.close("</body>");
-  }
+// Servo i's arm (a hinge at its pivot) and its pushrod (a universal joint at
+// the arm's ball), with their mass data or stand-ins.
+void write_servo(Writer& w, const Scene& sc, int i) {
+  const Params& p = sc.p;
+  const MjcfOptions& o = sc.o;
+  const Model<double>& m = sc.m;
+  const MechanismPoints<double>& pts = sc.pts;
+  const bool mass = sc.mass;
+  const double stand_in = sc.stand_in, thin = sc.thin, ball = sc.ball;
+  const ServoDescription<double>& d = p.servo[i];
+  const ServoPoints<double>& sp = pts.servo[i];
+  const ServoModel<double>& sm = m.servo[i];
+  const std::string id = std::to_string(i + 1);
+  const V A = sp.pivot, C = sp.arm_ball, B = sp.plate_ball, a = sp.axis;
+  w.open("<body name=\"servo" + id + "_arm\" pos=\"" + vec(A) + "\">");
+  Inertial arm;
+  const double cr = std::cos(sm.phi_ref), sr = std::sin(sm.phi_ref);
+  const V com = geom::to_world(m, V(sm.centre_m + cr * sm.u_m + sr * sm.w_m));
+  arm.mass = mass && d.mass > 0 ? d.mass : stand_in;
+  arm.com = mass && d.mass > 0 ? V(com - A) : V((C - A) / 2);
+  double Ia = mass ? d.inertia : 0.0;
+  if (!(Ia > 0)) Ia = arm.mass * (C - sp.centre).squaredNorm() / 12;
+  arm.tensor = Ia * a * a.transpose() + 0.6 * Ia * (M::Identity() - a * a.transpose());
+  w.line(inertial(arm));
+  w.line("<joint name=\"servo" + id + "\" type=\"hinge\" axis=\"" + vec(a) + "\" ref=\"" + num(sm.phi_ref) +
+         "\" limited=\"true\" range=\"" + num(d.travel_min) + " " + num(d.travel_max) + "\" damping=\"" +
+         num(o.servo_damping) + "\"/>");
+  w.line(capsule(-0.4 * (C - sp.centre).norm() * a, 0.4 * (C - sp.centre).norm() * a, thin, "0.2 0.2 0.2 1"));
+  w.line(capsule(sp.centre - A, C - A, thin * 1.4, "0.8 0.3 0.1 1"));
+  w.line(site("A" + id, V::Zero(), ball));
+  w.line(site("C" + id, C - A, ball));
+  w.open("<body name=\"pushrod" + id + "\" pos=\"" + vec(C - A) + "\">");
+  w.line(inertial(bar(mass && d.rod_mass > 0 ? d.rod_mass : stand_in, B - C)));
+  universal(w, "pushrod" + id, B - C, a);
+  w.line(capsule(V::Zero(), B - C, thin, "0.7 0.7 0.7 1"));
+  w.close("</body>");
+  w.close("</body>");
+}
 
-  // ------------------------------------------------------------ plate and ring
+// The plate (slide, two tilts and the yaw the guide holds) and the ring in it.
+void write_plate(Writer& w, const Scene& sc) {
+  const Params& p = sc.p;
+  const Model<double>& m = sc.m;
+  const MechanismPoints<double>& pts = sc.pts;
+  const bool mass = sc.mass;
+  const double stand_in = sc.stand_in, thin = sc.thin, ball = sc.ball;
+  const int n = sc.n, nb = sc.nb;
+  const V O = sc.O;
+  const double psi_g = p.plate.guide_azimuth;
+  const V ez_g = geom::rotate_y(V(V::UnitZ()), std::cos(psi_g), std::sin(psi_g));
+  const V ex_g = geom::rotate_y(V(V::UnitX()), std::cos(psi_g), std::sin(psi_g));
   const double r_plate = pts.plate_radius, r_ring = pts.ring_radius;
   w.open("<body name=\"plate\" pos=\"" + vec(O) + "\">");
   {
@@ -196,11 +214,17 @@ Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xm
   if (m.rotor.ring_yaw == RingYaw::driver) w.line(site("P", pts.driver_point - O, ball));
   w.close("</body>");
   w.close("</body>");
+}
 
-  // ------------------------------------------------------------ hub, grips, links
-  // Each grip with its blade (welded to it): one body's mass data.
-  const BladeDescription<double>& bd = p.rotor.blade;
-  Inertial grip[kMaxBlades];
+// Each grip with its blade (welded to it) as one body's mass data, into
+// grip[k]; returns the rotor's inertia about the shaft (Y0 through Q), with
+// the hub's stand-in.
+double grip_inertials(const Scene& sc, Inertial (&grip)[kMaxBlades]) {
+  const BladeDescription<double>& bd = sc.p.rotor.blade;
+  const MechanismPoints<double>& pts = sc.pts;
+  const bool mass = sc.mass;
+  const double stand_in = sc.stand_in, scale = sc.scale;
+  const int nb = sc.nb;
   double rotor_inertia = 0.4 * stand_in * (0.1 * scale) * (0.1 * scale);  // the hub's stand-in
   for (int k = 0; k < nb; ++k) {
     const M& R = pts.blade[k].grip;
@@ -221,6 +245,20 @@ Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xm
     // About the shaft (Y0 through Q): its I_yy plus its mass at its CoM's radius.
     rotor_inertia += in.tensor(1, 1) + in.mass * (in.com[0] * in.com[0] + in.com[2] * in.com[2]);
   }
+  return rotor_inertia;
+}
+
+// The hub (the rotor's hinge, damped by the rotor bandwidth), each grip with
+// its pitch link, and a driver ring's slider.
+void write_rotor(Writer& w, const Scene& sc, const Inertial (&grip)[kMaxBlades], double rotor_inertia) {
+  const BladeDescription<double>& bd = sc.p.rotor.blade;
+  const MjcfOptions& o = sc.o;
+  const Model<double>& m = sc.m;
+  const MechanismPoints<double>& pts = sc.pts;
+  const bool mass = sc.mass;
+  const double stand_in = sc.stand_in, scale = sc.scale, thin = sc.thin, ball = sc.ball;
+  const int nb = sc.nb;
+  const V Q = sc.Q;
   w.open("<body name=\"hub\" pos=\"" + vec(Q) + "\">");
   w.line(inertial(point(stand_in, V::Zero(), 0.1 * scale)));
   w.line("<joint name=\"rotor\" type=\"hinge\" axis=\"0 1 0\" damping=\"" + num(2 * rotor_inertia * o.rotor_bandwidth) +
@@ -259,8 +297,16 @@ Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xm
   }
   w.close("</body>");
   w.close("</worldbody>");
+}
 
-  // ------------------------------------------------------------ constraints
+// The closures (pushrods to the plate, links to the ring), the guide, the
+// ring's yaw, and the actuators (servo positions, the rotor's speed).
+void write_constraints(Writer& w, const Scene& sc, double rotor_inertia) {
+  const Params& p = sc.p;
+  const MjcfOptions& o = sc.o;
+  const Model<double>& m = sc.m;
+  const MechanismPoints<double>& pts = sc.pts;
+  const int n = sc.n, nb = sc.nb;
   w.open("<equality>");
   for (int i = 0; i < n; ++i) {
     const std::string id = std::to_string(i + 1);
@@ -290,6 +336,30 @@ Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xm
          "\"/>");
   w.close("</actuator>");
   w.close("</mujoco>");
+}
+
+}  // namespace
+
+Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xml) {
+  const Model<double> m(p);
+  if (!m.valid) {
+    Model<double> probe{ModelNoInit{}};
+    return build_model(p, probe);
+  }
+  MechanismPoints<double> pts;
+  const Status<double> s = mechanism_points(m, PlatePose<double>{}, m.phi_ref, 0.0, Closure::exact, pts);
+  if (!s) return s;
+  const double scale = std::max(pts.plate_radius, 1e-3);
+  const Scene sc{p, o, m, pts, p.has_mass_data, o.stand_in_mass, scale, 0.025 * scale, 0.045 * scale,
+                 m.servo_count, m.rotor.blades, pts.plate_centre, pts.hub_centre};
+  Writer w;
+  write_header(w, sc);
+  for (int i = 0; i < sc.n; ++i) write_servo(w, sc, i);
+  write_plate(w, sc);
+  Inertial grip[kMaxBlades];
+  const double rotor_inertia = grip_inertials(sc, grip);
+  write_rotor(w, sc, grip, rotor_inertia);
+  write_constraints(w, sc, rotor_inertia);
   xml = std::move(w.out);
   return Status<double>::success();
 }
