@@ -541,13 +541,9 @@ Out run_offline(const Model<double>& m, const py::object& options,
   return out;
 }
 
-}  // namespace
-
-void bind_flight(py::module_& m) {
+// core/limiter.hpp: whether a command is feasible, and the exact cyclic limit.
+void bind_limiter(py::module_& m) {
   using py::arg;
-  bind_options(m);
-
-  // ------------------------------------------------------------ limiter
   m.def(
       "command_feasible",
       [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& closure,
@@ -650,8 +646,11 @@ void bind_flight(py::module_& m) {
       "'collective_scale' and 'cyclic_scale' (out / in), 'limited', 'collective_clamped',\n"
       "'constraint' and 'index' (the constraint met at the returned boundary point), and\n"
       "'collective_constraint', 'collective_index' (the collective's, when it was clamped).");
+}
 
-  // ------------------------------------------------------------ linear law
+// core/linear_mixer.hpp: the linear law about a command, and its evaluation.
+void bind_linear_law(py::module_& m) {
+  using py::arg;
   m.def(
       "linearize",
       [](const std::string& closure, const py::object& about, const py::object& model) {
@@ -694,8 +693,11 @@ void bind_flight(py::module_& m) {
       "arm: 'none' (phi = the linear law), 'asin' (the arm correction: the law read as the arm\n"
       "ball's height y_i = rho_i sin(phi_i)) or 'asin_sin' (arm and horn correction). With a correction,\n"
       "an arm ball height beyond the arm (|y_i| > rho_i) fails with lower_rod_unreachable.");
+}
 
-  // ------------------------------------------------------------ pitch curve
+// core/pitch_curve.hpp: the pitch over a revolution and its harmonics.
+void bind_pitch_curve(py::module_& m) {
+  using py::arg;
   m.def(
       "pitch_curve",
       [](const py::object& command, const py::object& pose, int samples, const std::string& mixer,
@@ -737,8 +739,11 @@ void bind_flight(py::module_& m) {
       "blade 1's Fourier content: 'collective' (a_0),\n"
       "'cyclic_cos' (a_1), 'cyclic_sin' (b_1), 'cyclic_amplitude', 'cyclic_phase', 'amplitude'\n"
       "(harmonics + 1,), 'higher_rms', 'min', 'max', 'samples', 'harmonics'.");
+}
 
-  // ------------------------------------------------------------ workspace
+// analysis/cyclic_workspace.hpp: the cyclic limit, collective range and workspace.
+void bind_workspace(py::module_& m) {
+  using py::arg;
   m.def(
       "cyclic_limit",
       [](const py::object& collective, const py::object& direction, const py::object& options,
@@ -795,8 +800,11 @@ void bind_flight(py::module_& m) {
       "'rows' (the cyclic_limit arrays, shape (collective_steps, directions)), 'zero' (at\n"
       "theta_0 = 0 exactly, (directions,)) and 'zero_min', 'zero_max' (the smallest and largest\n"
       "limit over 'zero': 'max_cyclic', 'direction', 'constraint', 'index').");
+}
 
-  // ------------------------------------------------------------ servo sizing
+// analysis/servo_sizing.hpp: the worst servo torques and the torques at given states.
+void bind_servo_sizing(py::module_& m) {
+  using py::arg;
   m.def(
       "size_servos",
       [](const py::object& grid, const py::object& model) {
@@ -862,14 +870,17 @@ void bind_flight(py::module_& m) {
         return finish(out, mode, ok);
       },
       arg("command"), arg("rpm"), arg("azimuth"), arg("loads") = py::none(), arg("servo_rate") = py::none(),
-      arg("servo_accel") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact), arg("distribution") = "minimum_norm",
+      arg("servo_accel") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact), arg("distribution") = to_string(Distribution::minimum_norm),
       arg("model") = py::none(), arg("errors") = "raise",
       "The servo torques (..., n) (N m) at steady states of size_servos: a command (..., 3) held\n"
       "by the exact mixer, the rotor at `rpm` seen at `azimuth` (rad), blade moments loads\n"
       "(..., n_b) (N m) and servo rates and accelerations (..., n) (None: zero). Inputs\n"
       "broadcast. distribution (4 servos): as SizingGrid.distribution.");
+}
 
-  // ------------------------------------------------------------ mixer comparison
+// analysis/mixer_comparison.hpp: the linear laws against the exact mixer.
+void bind_mixer_comparison(py::module_& m) {
+  using py::arg;
   m.def(
       "compare_mixers",
       [](const py::object& options, const py::object& model) {
@@ -889,6 +900,18 @@ void bind_flight(py::module_& m) {
       "'outside_travel', 'collective_from_cyclic', 'cyclic_from_collective', 'binding_max') and\n"
       "'plate_drop' ('cyclic', 'h_exact' (m,), 'h_linear', 'h_arm', 'h_arm_horn' (m, 2) = [min,\n"
       "max] over the directions at theta_0 = 0, 'samples').");
+}
+
+}  // namespace
+
+void bind_flight(py::module_& m) {
+  bind_options(m);
+  bind_limiter(m);
+  bind_linear_law(m);
+  bind_pitch_curve(m);
+  bind_workspace(m);
+  bind_servo_sizing(m);
+  bind_mixer_comparison(m);
 }
 
 }  // namespace swashplate::python
