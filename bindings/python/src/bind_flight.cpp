@@ -153,138 +153,153 @@ void def_fields_repr(py::class_<T>& cls, std::vector<std::string> fields) {
 // Counts and steps must be whole and >= 1 where the C++ struct says so; the
 // library checks that (invalid_argument, an InputError).
 
-void bind_options(py::module_& m) {
+// The Python class of WorkspaceOptions.
+void bind_workspace_options(py::module_& m) {
   using py::arg;
-  {
-    const WorkspaceOptions d{};
-    py::class_<WorkspaceOptions> c(m, "WorkspaceOptions",
-                                   "Grid and search of cyclic_workspace / cyclic_limit / collective_range\n"
-                                   "(analysis/cyclic_workspace.hpp). Angles in rad; the defaults are the library's.");
-    c.def(py::init([](double collective_max, int collective_steps, int directions, double search_max,
-                      double scan_step, double tolerance, const std::string& closure) {
-            WorkspaceOptions o;
-            o.collective_max = collective_max, o.collective_steps = collective_steps, o.directions = directions;
-            o.search_max = search_max, o.scan_step = scan_step, o.tolerance = tolerance;
-            o.closure = parse_closure(closure);
-            return o;
-          }),
-          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
-          arg("directions") = d.directions, arg("search_max") = d.search_max, arg("scan_step") = d.scan_step,
-          arg("tolerance") = d.tolerance, arg("closure") = std::string(to_string(d.closure)))
-        .def_readwrite("collective_max", &WorkspaceOptions::collective_max, "grid theta_0 in [-max, max] (rad)")
-        .def_readwrite("collective_steps", &WorkspaceOptions::collective_steps, "collective values, both ends")
-        .def_readwrite("directions", &WorkspaceOptions::directions, "cyclic directions psi = 2 pi k / directions")
-        .def_readwrite("search_max", &WorkspaceOptions::search_max, "largest cyclic magnitude tried (rad)")
-        .def_readwrite("scan_step", &WorkspaceOptions::scan_step, "coarse scan step before the bisection (rad)")
-        .def_readwrite("tolerance", &WorkspaceOptions::tolerance, "bisection width (rad of cyclic magnitude)");
-    def_closure(c, "closure of the exact mixer: 'exact' or 'paper'");
-    def_fields_repr(c, {"collective_max", "collective_steps", "directions", "search_max", "scan_step", "tolerance",
-                        "closure"});
-  }
-  {
-    const CompareOptions d{};
-    py::class_<CompareOptions> c(m, "CompareOptions",
-                                 "Command grid of compare_mixers (analysis/mixer_comparison.hpp): collective in\n"
-                                 "[-collective_max, collective_max], cyclic magnitude in [0, cyclic_max] (both ends),\n"
-                                 "directions 2 pi k / directions. Angles in rad; the defaults are the library's.");
-    c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
-                      int directions, const std::string& closure) {
-            CompareOptions o;
-            o.collective_max = collective_max, o.collective_steps = collective_steps;
-            o.cyclic_max = cyclic_max, o.cyclic_steps = cyclic_steps, o.directions = directions;
-            o.closure = parse_closure(closure);
-            return o;
-          }),
-          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
-          arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
-          arg("closure") = std::string(to_string(d.closure)))
-        .def_readwrite("collective_max", &CompareOptions::collective_max, "rad")
-        .def_readwrite("collective_steps", &CompareOptions::collective_steps, "odd: includes theta_0 = 0")
-        .def_readwrite("cyclic_max", &CompareOptions::cyclic_max, "rad")
-        .def_readwrite("cyclic_steps", &CompareOptions::cyclic_steps, "cyclic magnitudes, both ends")
-        .def_readwrite("directions", &CompareOptions::directions, "cyclic directions");
-    def_closure(c, "closure of the exact mixer and of the coefficients: 'exact' or 'paper'");
-    def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "closure"});
-  }
-  {
-    const SizingGrid d{};
-    py::class_<SizingGrid> c(m, "SizingGrid",
-                             "Grid of steady states of size_servos (analysis/servo_sizing.hpp): commands\n"
-                             "(collective x cyclic x direction), rotor speeds (rpm), azimuths, blade moments\n"
-                             "each in [-blade_moment_max, blade_moment_max] (N m), optional servo rates (rad/s)\n"
-                             "and accelerations (rad/s^2). The defaults are the library's.");
-    c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
-                      int directions, double rpm_min, double rpm_max, int rpm_steps, int azimuths,
-                      double blade_moment_max, int moment_steps, double servo_rate_max, double servo_accel_max,
-                      const std::string& closure, const std::string& distribution, int threads) {
-            SizingGrid g;
-            g.collective_max = collective_max, g.collective_steps = collective_steps;
-            g.cyclic_max = cyclic_max, g.cyclic_steps = cyclic_steps, g.directions = directions;
-            g.rpm_min = rpm_min, g.rpm_max = rpm_max, g.rpm_steps = rpm_steps, g.azimuths = azimuths;
-            g.blade_moment_max = blade_moment_max, g.moment_steps = moment_steps;
-            g.servo_rate_max = servo_rate_max, g.servo_accel_max = servo_accel_max;
-            g.closure = parse_closure(closure);
-            g.distribution = parse_distribution(distribution);
-            g.threads = threads;
-            return g;
-          }),
-          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
-          arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
-          arg("rpm_min") = d.rpm_min, arg("rpm_max") = d.rpm_max, arg("rpm_steps") = d.rpm_steps,
-          arg("azimuths") = d.azimuths, arg("blade_moment_max") = d.blade_moment_max,
-          arg("moment_steps") = d.moment_steps, arg("servo_rate_max") = d.servo_rate_max,
-          arg("servo_accel_max") = d.servo_accel_max, arg("closure") = std::string(to_string(d.closure)),
-          arg("distribution") = std::string(to_string(d.distribution)), arg("threads") = d.threads)
-        .def_readwrite("collective_max", &SizingGrid::collective_max, "rad")
-        .def_readwrite("collective_steps", &SizingGrid::collective_steps)
-        .def_readwrite("cyclic_max", &SizingGrid::cyclic_max, "rad")
-        .def_readwrite("cyclic_steps", &SizingGrid::cyclic_steps)
-        .def_readwrite("directions", &SizingGrid::directions)
-        .def_readwrite("rpm_min", &SizingGrid::rpm_min, "rpm")
-        .def_readwrite("rpm_max", &SizingGrid::rpm_max, "rpm")
-        .def_readwrite("rpm_steps", &SizingGrid::rpm_steps)
-        .def_readwrite("azimuths", &SizingGrid::azimuths, "rotor azimuths, every 2 pi / azimuths")
-        .def_readwrite("blade_moment_max", &SizingGrid::blade_moment_max, "N m")
-        .def_readwrite("moment_steps", &SizingGrid::moment_steps, "values of each blade moment, both ends")
-        .def_readwrite("servo_rate_max", &SizingGrid::servo_rate_max, "rad/s (0: servos still)")
-        .def_readwrite("servo_accel_max", &SizingGrid::servo_accel_max, "rad/s^2 (0: no acceleration)")
-        .def_readwrite("threads", &SizingGrid::threads, "worker threads");
-    def_closure(c, "closure: 'exact' or 'paper'");
-    c.def_property(
-        "distribution", [](const SizingGrid& g) { return std::string(to_string(g.distribution)); },
-        [](SizingGrid& g, const std::string& v) { g.distribution = parse_distribution(v); },
-        "4 servos: 'minimum_norm' (the torques of inverse_dynamics) or 'first_three' (servos 1-3\n"
-        "carry the load alone, tau_4 = 0), for comparison");
-    def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "rpm_min",
-                        "rpm_max", "rpm_steps", "azimuths", "blade_moment_max", "moment_steps", "servo_rate_max",
-                        "servo_accel_max", "closure", "distribution", "threads"});
-  }
-  {
-    py::class_<LinearMixer<double>> c(m, "LinearMixer",
-                                      "The linear law at a command (linearize(), core/linear_mixer.hpp):\n"
-                                      "phi = phi_about + k (command - about).");
-    using L = LinearMixer<double>;
-    c.def_property_readonly("closure", [](const L& l) { return std::string(to_string(l.closure)); },
-                            "closure the coefficients were taken from")
-        .def_property_readonly("about", [](const L& l) { return command_array(l.about); },
-                               "the linearisation command (collective, az0, az90), rad")
-        .def_property_readonly("phi_about", [](const L& l) { return vector_array(l.phi_about.phi, l.servo_count); },
-                               "phi* = mix(about) (n,), rad")
-        .def_readonly("servo_count", &L::servo_count, "n")
-        .def_property_readonly("k", [](const L& l) { return matrix(l.k, l.servo_count); },
-                               "(n, 3): columns d phi / d theta_0, d theta_az0, d theta_az90 (rad/rad)")
-        .def_property_readonly(
-            "flight_coefficients", [](const L& l) { return matrix(l.flight_coefficients(), l.servo_count); },
-            "(n, 3): the same law for (theta_0, c_0, c_90), columns k_c + k_0 + k_90, k_0, k_90")
-        .def_property_readonly("arm", [](const L& l) { return vector_array(l.arm, l.servo_count); },
-                               "the arm radii rho_i (n,), the arm correction's scale (m)")
-        .def("__repr__", [](const L& l) {
-          return "<swashplate.LinearMixer " + std::to_string(l.servo_count) + " servos, about (" +
-                 num(l.about.collective) + ", " + num(l.about.az0) + ", " + num(l.about.az90) + ") rad, " +
-                 to_string(l.closure) + ">";
-        });
-    def_copy(c);
-  }
+  const WorkspaceOptions d{};
+  py::class_<WorkspaceOptions> c(m, "WorkspaceOptions",
+                                 "Grid and search of cyclic_workspace / cyclic_limit / collective_range\n"
+                                 "(analysis/cyclic_workspace.hpp). Angles in rad; the defaults are the library's.");
+  c.def(py::init([](double collective_max, int collective_steps, int directions, double search_max,
+                    double scan_step, double tolerance, const std::string& closure) {
+          WorkspaceOptions o;
+          o.collective_max = collective_max, o.collective_steps = collective_steps, o.directions = directions;
+          o.search_max = search_max, o.scan_step = scan_step, o.tolerance = tolerance;
+          o.closure = parse_closure(closure);
+          return o;
+        }),
+        py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+        arg("directions") = d.directions, arg("search_max") = d.search_max, arg("scan_step") = d.scan_step,
+        arg("tolerance") = d.tolerance, arg("closure") = std::string(to_string(d.closure)))
+      .def_readwrite("collective_max", &WorkspaceOptions::collective_max, "grid theta_0 in [-max, max] (rad)")
+      .def_readwrite("collective_steps", &WorkspaceOptions::collective_steps, "collective values, both ends")
+      .def_readwrite("directions", &WorkspaceOptions::directions, "cyclic directions psi = 2 pi k / directions")
+      .def_readwrite("search_max", &WorkspaceOptions::search_max, "largest cyclic magnitude tried (rad)")
+      .def_readwrite("scan_step", &WorkspaceOptions::scan_step, "coarse scan step before the bisection (rad)")
+      .def_readwrite("tolerance", &WorkspaceOptions::tolerance, "bisection width (rad of cyclic magnitude)");
+  def_closure(c, "closure of the exact mixer: 'exact' or 'paper'");
+  def_fields_repr(c, {"collective_max", "collective_steps", "directions", "search_max", "scan_step", "tolerance",
+                      "closure"});
+}
+
+// The Python class of CompareOptions.
+void bind_compare_options(py::module_& m) {
+  using py::arg;
+  const CompareOptions d{};
+  py::class_<CompareOptions> c(m, "CompareOptions",
+                               "Command grid of compare_mixers (analysis/mixer_comparison.hpp): collective in\n"
+                               "[-collective_max, collective_max], cyclic magnitude in [0, cyclic_max] (both ends),\n"
+                               "directions 2 pi k / directions. Angles in rad; the defaults are the library's.");
+  c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
+                    int directions, const std::string& closure) {
+          CompareOptions o;
+          o.collective_max = collective_max, o.collective_steps = collective_steps;
+          o.cyclic_max = cyclic_max, o.cyclic_steps = cyclic_steps, o.directions = directions;
+          o.closure = parse_closure(closure);
+          return o;
+        }),
+        py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+        arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
+        arg("closure") = std::string(to_string(d.closure)))
+      .def_readwrite("collective_max", &CompareOptions::collective_max, "rad")
+      .def_readwrite("collective_steps", &CompareOptions::collective_steps, "odd: includes theta_0 = 0")
+      .def_readwrite("cyclic_max", &CompareOptions::cyclic_max, "rad")
+      .def_readwrite("cyclic_steps", &CompareOptions::cyclic_steps, "cyclic magnitudes, both ends")
+      .def_readwrite("directions", &CompareOptions::directions, "cyclic directions");
+  def_closure(c, "closure of the exact mixer and of the coefficients: 'exact' or 'paper'");
+  def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "closure"});
+}
+
+// The Python class of SizingGrid.
+void bind_sizing_grid(py::module_& m) {
+  using py::arg;
+  const SizingGrid d{};
+  py::class_<SizingGrid> c(m, "SizingGrid",
+                           "Grid of steady states of size_servos (analysis/servo_sizing.hpp): commands\n"
+                           "(collective x cyclic x direction), rotor speeds (rpm), azimuths, blade moments\n"
+                           "each in [-blade_moment_max, blade_moment_max] (N m), optional servo rates (rad/s)\n"
+                           "and accelerations (rad/s^2). The defaults are the library's.");
+  c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
+                    int directions, double rpm_min, double rpm_max, int rpm_steps, int azimuths,
+                    double blade_moment_max, int moment_steps, double servo_rate_max, double servo_accel_max,
+                    const std::string& closure, const std::string& distribution, int threads) {
+          SizingGrid g;
+          g.collective_max = collective_max, g.collective_steps = collective_steps;
+          g.cyclic_max = cyclic_max, g.cyclic_steps = cyclic_steps, g.directions = directions;
+          g.rpm_min = rpm_min, g.rpm_max = rpm_max, g.rpm_steps = rpm_steps, g.azimuths = azimuths;
+          g.blade_moment_max = blade_moment_max, g.moment_steps = moment_steps;
+          g.servo_rate_max = servo_rate_max, g.servo_accel_max = servo_accel_max;
+          g.closure = parse_closure(closure);
+          g.distribution = parse_distribution(distribution);
+          g.threads = threads;
+          return g;
+        }),
+        py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+        arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
+        arg("rpm_min") = d.rpm_min, arg("rpm_max") = d.rpm_max, arg("rpm_steps") = d.rpm_steps,
+        arg("azimuths") = d.azimuths, arg("blade_moment_max") = d.blade_moment_max,
+        arg("moment_steps") = d.moment_steps, arg("servo_rate_max") = d.servo_rate_max,
+        arg("servo_accel_max") = d.servo_accel_max, arg("closure") = std::string(to_string(d.closure)),
+        arg("distribution") = std::string(to_string(d.distribution)), arg("threads") = d.threads)
+      .def_readwrite("collective_max", &SizingGrid::collective_max, "rad")
+      .def_readwrite("collective_steps", &SizingGrid::collective_steps)
+      .def_readwrite("cyclic_max", &SizingGrid::cyclic_max, "rad")
+      .def_readwrite("cyclic_steps", &SizingGrid::cyclic_steps)
+      .def_readwrite("directions", &SizingGrid::directions)
+      .def_readwrite("rpm_min", &SizingGrid::rpm_min, "rpm")
+      .def_readwrite("rpm_max", &SizingGrid::rpm_max, "rpm")
+      .def_readwrite("rpm_steps", &SizingGrid::rpm_steps)
+      .def_readwrite("azimuths", &SizingGrid::azimuths, "rotor azimuths, every 2 pi / azimuths")
+      .def_readwrite("blade_moment_max", &SizingGrid::blade_moment_max, "N m")
+      .def_readwrite("moment_steps", &SizingGrid::moment_steps, "values of each blade moment, both ends")
+      .def_readwrite("servo_rate_max", &SizingGrid::servo_rate_max, "rad/s (0: servos still)")
+      .def_readwrite("servo_accel_max", &SizingGrid::servo_accel_max, "rad/s^2 (0: no acceleration)")
+      .def_readwrite("threads", &SizingGrid::threads, "worker threads");
+  def_closure(c, "closure: 'exact' or 'paper'");
+  c.def_property(
+      "distribution", [](const SizingGrid& g) { return std::string(to_string(g.distribution)); },
+      [](SizingGrid& g, const std::string& v) { g.distribution = parse_distribution(v); },
+      "4 servos: 'minimum_norm' (the torques of inverse_dynamics) or 'first_three' (servos 1-3\n"
+      "carry the load alone, tau_4 = 0), for comparison");
+  def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "rpm_min",
+                      "rpm_max", "rpm_steps", "azimuths", "blade_moment_max", "moment_steps", "servo_rate_max",
+                      "servo_accel_max", "closure", "distribution", "threads"});
+}
+
+// The Python class of LinearMixer<double>.
+void bind_linear_mixer_class(py::module_& m) {
+  using py::arg;
+  py::class_<LinearMixer<double>> c(m, "LinearMixer",
+                                    "The linear law at a command (linearize(), core/linear_mixer.hpp):\n"
+                                    "phi = phi_about + k (command - about).");
+  using L = LinearMixer<double>;
+  c.def_property_readonly("closure", [](const L& l) { return std::string(to_string(l.closure)); },
+                          "closure the coefficients were taken from")
+      .def_property_readonly("about", [](const L& l) { return command_array(l.about); },
+                             "the linearisation command (collective, az0, az90), rad")
+      .def_property_readonly("phi_about", [](const L& l) { return vector_array(l.phi_about.phi, l.servo_count); },
+                             "phi* = mix(about) (n,), rad")
+      .def_readonly("servo_count", &L::servo_count, "n")
+      .def_property_readonly("k", [](const L& l) { return matrix(l.k, l.servo_count); },
+                             "(n, 3): columns d phi / d theta_0, d theta_az0, d theta_az90 (rad/rad)")
+      .def_property_readonly(
+          "flight_coefficients", [](const L& l) { return matrix(l.flight_coefficients(), l.servo_count); },
+          "(n, 3): the same law for (theta_0, c_0, c_90), columns k_c + k_0 + k_90, k_0, k_90")
+      .def_property_readonly("arm", [](const L& l) { return vector_array(l.arm, l.servo_count); },
+                             "the arm radii rho_i (n,), the arm correction's scale (m)")
+      .def("__repr__", [](const L& l) {
+        return "<swashplate.LinearMixer " + std::to_string(l.servo_count) + " servos, about (" +
+               num(l.about.collective) + ", " + num(l.about.az0) + ", " + num(l.about.az90) + ") rad, " +
+               to_string(l.closure) + ">";
+      });
+  def_copy(c);
+}
+
+void bind_options(py::module_& m) {
+  bind_workspace_options(m);
+  bind_compare_options(m);
+  bind_sizing_grid(m);
+  bind_linear_mixer_class(m);
 }
 
 ArmCorrection parse_arm(const std::string& a) {
