@@ -80,10 +80,10 @@ Array servo_column(const Model<double>& m, double ServoModel<double>::*field) {
 
 const char* const kVecDoc = " (m; a writable view: p.x[1] = v edits p)";
 
-void bind_parts(py::module_& m) {
+// The Python class Plate (PlateDescription).
+void bind_plate_class(py::module_& m) {
   using py::arg;
   const py::tuple zero3 = py::make_tuple(0.0, 0.0, 0.0);
-
   py::class_<PlateDescription<double>> plate(
       m, "Plate", "The non-rotating plate (core/params.hpp PlateDescription): its height, guide and mass data.");
   plate
@@ -103,8 +103,13 @@ void bind_parts(py::module_& m) {
            ", inertia=" + vec_text(p.inertia) + ")";
   });
   def_copy(plate);
+}
 
+// The Python class Servo (ServoDescription).
+void bind_servo_class(py::module_& m) {
+  using py::arg;
   using Sv = ServoDescription<double>;
+  const py::tuple zero3 = py::make_tuple(0.0, 0.0, 0.0);
   py::class_<Sv> servo(m, "Servo",
                        "One servo (core/params.hpp ServoDescription): its arm's ball is\n"
                        "C(phi) = pivot + Rot(axis, phi) arm; phi > 0 turns right-handed about `axis`.");
@@ -139,7 +144,13 @@ void bind_parts(py::module_& m) {
       });
   def_copy(servo);
 
+}
+
+// The Python class Blade (BladeDescription).
+void bind_blade_class(py::module_& m) {
+  using py::arg;
   using Bd = BladeDescription<double>;
+  const py::tuple zero3 = py::make_tuple(0.0, 0.0, 0.0);
   py::class_<Bd> blade(m, "Blade",
                        "Blade 1 at theta_t = 0, theta_b = 0 (core/params.hpp BladeDescription); blade k is it\n"
                        "turned by 2 pi (k - 1) / n_b about +Y0.");
@@ -177,7 +188,14 @@ void bind_parts(py::module_& m) {
   });
   def_copy(blade);
 
+}
+
+// The Python class Rotor (RotorDescription).
+void bind_rotor_class(py::module_& m) {
+  using py::arg;
   using Rd = RotorDescription<double>;
+  using Bd = BladeDescription<double>;
+  const py::tuple zero3 = py::make_tuple(0.0, 0.0, 0.0);
   py::class_<Rd> rotor(m, "Rotor",
                        "The rotating side (core/params.hpp RotorDescription): n_b equally spaced blades, the hub,\n"
                        "the ring's yaw ('relative': turned by theta_t with the plate; 'driver': a driver pin\n"
@@ -213,6 +231,13 @@ void bind_parts(py::module_& m) {
                ", blade=" + std::string(py::repr(self.attr("blade"))) + ")";
       });
   def_copy(rotor);
+}
+
+void bind_parts(py::module_& m) {
+  bind_plate_class(m);
+  bind_servo_class(m);
+  bind_blade_class(m);
+  bind_rotor_class(m);
 }
 
 std::string params_summary(const Params& p) {
