@@ -248,13 +248,9 @@ std::string params_summary(const Params& p) {
          (p.has_mass_data ? "" : ", no mass data");
 }
 
-}  // namespace
-
-void bind_params(py::module_& m) {
+// The Python class Params (core/params.hpp BasicParams<double>).
+void bind_params_class(py::module_& m) {
   using py::arg;
-  register_errors(m);
-  bind_parts(m);
-
   py::class_<Params> params(m, "Params",
                             "A mechanism description in SI (core/params.hpp, docs/model.md section 2): gravity,\n"
                             "the plate, 3 or 4 servos and the rotor. Params() is Table 1 of the paper, as\n"
@@ -330,7 +326,12 @@ void bind_params(py::module_& m) {
         return "<swashplate.Params " + params_summary(p) + (validate(p).empty() ? "" : ", INVALID") + ">";
       });
   def_copy(params);
+}
 
+// The Python class Model (core/model.hpp Model<double>, with the Params it was built from)
+// and the parameter functions beside it.
+void bind_model_class(py::module_& m) {
+  using py::arg;
   m.def(
       "templates",
       []() {
@@ -379,6 +380,15 @@ void bind_params(py::module_& m) {
           },
           "The closures this rotor takes: ('exact', 'paper') for the paper's rotor topology, else ('exact',)")
       .def("__repr__", [](const PyModel& pm) { return "<swashplate.Model " + params_summary(pm.params) + ">"; });
+}
+
+}  // namespace
+
+void bind_params(py::module_& m) {
+  register_errors(m);
+  bind_parts(m);
+  bind_params_class(m);
+  bind_model_class(m);
 }
 
 }  // namespace swashplate::python
