@@ -103,7 +103,10 @@ Status<double> sizing_torques(const Model<double>& m, const SizingState& s, cons
   return torques(m, pose, t, g, tau);
 }
 
-Status<double> size_servos(const Model<double>& m, const SizingGrid& g, ServoSizing& out) {
+namespace {
+
+// The grid's own checks (size_servos' invalid_argument cases).
+Status<double> check_sizing(const Model<double>& m, const SizingGrid& g) {
   if (!m.valid) return Status<double>::fail(Error::invalid_model);
   if (!m.has_mass_data) return Status<double>::fail(Error::no_mass_data);
   if (g.collective_steps < 1 || g.cyclic_steps < 1 || g.directions < 1 || g.rpm_steps < 1 || g.azimuths < 1 ||
@@ -114,12 +117,12 @@ Status<double> size_servos(const Model<double>& m, const SizingGrid& g, ServoSiz
     if (!(std::isfinite(r) && r >= 0)) return Status<double>::fail(Error::invalid_argument, 2);
   if (!(std::isfinite(g.rpm_min) && std::isfinite(g.rpm_max) && g.rpm_max >= g.rpm_min))
     return Status<double>::fail(Error::invalid_argument, 3);
+  return Status<double>::success();
+}
 
-  const int n = m.servo_count;
-  ServoSizing res;
-  res.grid = g;
-  res.servo_count = n;
-  // The reachable commands (the cyclic 0 row once, not once per direction).
+// The reachable commands of the grid (the cyclic 0 row once, not once per
+// direction), counting every command and the unreachable ones into `res`.
+std::vector<Command> reachable_commands(const Model<double>& m, const SizingGrid& g, ServoSizing& res) {
   std::vector<Command> cmds;
   for (int i = 0; i < g.collective_steps; ++i)
     for (int j = 0; j < g.cyclic_steps; ++j)
@@ -136,78 +139,88 @@ Status<double> size_servos(const Model<double>& m, const SizingGrid& g, ServoSiz
         }
         cmds.push_back(c);
       }
+  return cmds;
+}
 
-  const std::vector<BladeMoments<double>> moments = moment_patterns(g, m.rotor.blades);
-  const long nmom = long(moments.size());
+// The states of size_servos, indexed by one flat number: command, rotor
+// speed, azimuth, blade-moment pattern and servo-rate pattern.
+struct StateSpace {
+  std::vector<Command> cmds;
+  std::vector<BladeMoments<double>> moments;
+  long nmom = 1;
   int nrate = 1;
-  if (g.servo_rate_max > 0)
-    for (int i = 0; i < n; ++i) nrate *= 3;
-  const long per_cmd = long(g.rpm_steps) * g.azimuths * nmom * nrate;
-  const long total = long(cmds.size()) * per_cmd;
-  const bool accel = g.servo_accel_max > 0;
+  bool accel = false;
+};
 
-  ThreadOptions pool;
-  pool.threads = unsigned(g.threads);
-  std::vector<Partial> parts(pool_threads(pool, std::size_t(total)));
-  parallel_for_worker(std::size_t(total), pool, [&](std::size_t flat, unsigned worker) {
-    Partial& p = parts[worker];
-    long r = long(flat);
-    const int ir = int(r % nrate);
-    r /= nrate;
-    const int im = int(r % nmom);
-    r /= nmom;
-    const int ia = int(r % g.azimuths);
-    r /= g.azimuths;
-    const int iw = int(r % g.rpm_steps);
-    r /= g.rpm_steps;
-    const Command& c = cmds[std::size_t(r)];
-    SizingState s;
-    s.command = c.cmd;
-    s.cyclic = c.cyclic;
-    s.direction = c.direction;
-    s.phi = c.phi;
-    s.rpm = grid_value(g.rpm_min, g.rpm_max, g.rpm_steps, iw);
-    s.azimuth = grid_direction(g.azimuths, ia);
-    s.loads = moments[std::size_t(im)];
-    if (nrate > 1)
-      for (int j = 0, q = ir; j < n; ++j, q /= 3) s.servo_rate[j] = double(q % 3 - 1) * g.servo_rate_max;
-    ++p.states;
-    ServoVector<double> tau0;
-    Status<double> st = torques(m, c.pose, s, g, tau0);
-    Eigen::Matrix<double, 4, 4> M = Eigen::Matrix<double, 4, 4>::Zero();
-    for (int j = 0; st && accel && j < n; ++j) {
-      SizingState sj = s;
-      sj.servo_accel[j] = 1;
-      ServoVector<double> tj;
-      st = torques(m, c.pose, sj, g, tj);
-      M.col(j) = tj - tau0;
-    }
-    if (!st) {
-      ++p.failed;
-      if (p.first_failure_index < 0 || long(flat) < p.first_failure_index)
-        p.first_failure = st, p.first_failure_index = long(flat);
-      return;
-    }
-    for (int i = 0; i < n; ++i) {
-      const double sg = tau0[i] < 0 ? -1.0 : 1.0;
-      double mag = std::abs(tau0[i]);
-      SizingState si = s;
-      if (accel)
-        for (int j = 0; j < n; ++j) {
-          mag += g.servo_accel_max * std::abs(M(i, j));
-          si.servo_accel[j] = g.servo_accel_max * sg * (M(i, j) < 0 ? -1.0 : 1.0);
-        }
-      ServoWorst& w = p.servo[i];
-      if (!w.found || mag > std::abs(w.torque) || (mag == std::abs(w.torque) && long(flat) < p.index[i])) {
-        w.found = true;
-        w.torque = sg * mag;
-        w.torque_kgcm = w.torque / kNewtonMetrePerKgCm;
-        w.state = si;
-        p.index[i] = long(flat);
+// State `flat` of the space: its torques (and, with accelerations, the worst
+// acceleration for each servo), into the worker's partial result.
+void size_state(const Model<double>& m, const SizingGrid& g, const StateSpace& sp, std::size_t flat, Partial& p) {
+  const int n = m.servo_count;
+  const std::vector<Command>& cmds = sp.cmds;
+  const std::vector<BladeMoments<double>>& moments = sp.moments;
+  const long nmom = sp.nmom;
+  const int nrate = sp.nrate;
+  const bool accel = sp.accel;
+  long r = long(flat);
+  const int ir = int(r % nrate);
+  r /= nrate;
+  const int im = int(r % nmom);
+  r /= nmom;
+  const int ia = int(r % g.azimuths);
+  r /= g.azimuths;
+  const int iw = int(r % g.rpm_steps);
+  r /= g.rpm_steps;
+  const Command& c = cmds[std::size_t(r)];
+  SizingState s;
+  s.command = c.cmd;
+  s.cyclic = c.cyclic;
+  s.direction = c.direction;
+  s.phi = c.phi;
+  s.rpm = grid_value(g.rpm_min, g.rpm_max, g.rpm_steps, iw);
+  s.azimuth = grid_direction(g.azimuths, ia);
+  s.loads = moments[std::size_t(im)];
+  if (nrate > 1)
+    for (int j = 0, q = ir; j < n; ++j, q /= 3) s.servo_rate[j] = double(q % 3 - 1) * g.servo_rate_max;
+  ++p.states;
+  ServoVector<double> tau0;
+  Status<double> st = torques(m, c.pose, s, g, tau0);
+  Eigen::Matrix<double, 4, 4> M = Eigen::Matrix<double, 4, 4>::Zero();
+  for (int j = 0; st && accel && j < n; ++j) {
+    SizingState sj = s;
+    sj.servo_accel[j] = 1;
+    ServoVector<double> tj;
+    st = torques(m, c.pose, sj, g, tj);
+    M.col(j) = tj - tau0;
+  }
+  if (!st) {
+    ++p.failed;
+    if (p.first_failure_index < 0 || long(flat) < p.first_failure_index)
+      p.first_failure = st, p.first_failure_index = long(flat);
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    const double sg = tau0[i] < 0 ? -1.0 : 1.0;
+    double mag = std::abs(tau0[i]);
+    SizingState si = s;
+    if (accel)
+      for (int j = 0; j < n; ++j) {
+        mag += g.servo_accel_max * std::abs(M(i, j));
+        si.servo_accel[j] = g.servo_accel_max * sg * (M(i, j) < 0 ? -1.0 : 1.0);
       }
+    ServoWorst& w = p.servo[i];
+    if (!w.found || mag > std::abs(w.torque) || (mag == std::abs(w.torque) && long(flat) < p.index[i])) {
+      w.found = true;
+      w.torque = sg * mag;
+      w.torque_kgcm = w.torque / kNewtonMetrePerKgCm;
+      w.state = si;
+      p.index[i] = long(flat);
     }
-  });
+  }
+}
 
+// The workers' partial results merged: counts, the first failure and each
+// servo's worst state (ties to the lowest flat index, as a serial run).
+void merge_partials(const std::vector<Partial>& parts, int n, ServoSizing& res) {
   long best_fail = -1;
   long best_index[kMaxServos] = {-1, -1, -1, -1};
   for (const Partial& p : parts) {
@@ -222,6 +235,31 @@ Status<double> size_servos(const Model<double>& m, const SizingGrid& g, ServoSiz
         res.servo[i] = p.servo[i], best_index[i] = p.index[i];
     }
   }
+}
+
+}  // namespace
+
+Status<double> size_servos(const Model<double>& m, const SizingGrid& g, ServoSizing& out) {
+  if (const Status<double> st = check_sizing(m, g); !st) return st;
+  const int n = m.servo_count;
+  ServoSizing res;
+  res.grid = g;
+  res.servo_count = n;
+  StateSpace sp;
+  sp.cmds = reachable_commands(m, g, res);
+  sp.moments = moment_patterns(g, m.rotor.blades);
+  sp.nmom = long(sp.moments.size());
+  if (g.servo_rate_max > 0)
+    for (int i = 0; i < n; ++i) sp.nrate *= 3;
+  sp.accel = g.servo_accel_max > 0;
+  const long per_cmd = long(g.rpm_steps) * g.azimuths * sp.nmom * sp.nrate;
+  const long total = long(sp.cmds.size()) * per_cmd;
+  ThreadOptions pool;
+  pool.threads = unsigned(g.threads);
+  std::vector<Partial> parts(pool_threads(pool, std::size_t(total)));
+  parallel_for_worker(std::size_t(total), pool,
+                      [&](std::size_t flat, unsigned worker) { size_state(m, g, sp, flat, parts[worker]); });
+  merge_partials(parts, n, res);
   out = res;
   return Status<double>::success();
 }
