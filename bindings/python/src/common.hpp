@@ -201,6 +201,8 @@ class Call {
     run_rows(b, mode_, inputs, std::forward<F>(f), &ok_);
   }
   py::object finish(py::object result) const { return python::finish(std::move(result), mode_, ok_); }
+  // errors="mask": the rows' mask as finish() returns it (a bool for a single evaluation).
+  py::object ok() const { return ok_.ndim() == 0 ? py::object(py::bool_(*ok_.data())) : py::object(ok_); }
 
  private:
   ModelArg model_;
