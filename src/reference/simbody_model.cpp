@@ -262,6 +262,10 @@ struct System {
   void build(const Params& p, const Drive* d);
 };
 
+// One function although long (about 160 lines): the multibody tree is built
+// in Simbody's order, each mobilized body right after its parent and every
+// constraint after the bodies it names, and the reference is kept as one
+// independent reading of the parameters from top to bottom.
 void System::build(const Params& p, const Drive* d) {
   n = p.servo_count;
   nb = p.rotor.blades;
@@ -708,6 +712,10 @@ double SimbodyMechanism::reference_pitch() const { return impl_->pitch_ref; }
 void SimbodyMechanism::set_assembly_accuracy(double a) { impl_->accuracy = a; }
 void SimbodyMechanism::set_pose_force(bool on) { impl_->with_pose_force = on; }
 
+// One function although long (about 170 lines): one sample through
+// Simbody's stages in their order (assembly, velocities, accelerations, the
+// driving forces, then each body's share) on one realized State, inside the
+// one try block that turns Simbody's exceptions into `error`.
 bool SimbodyMechanism::evaluate(const State& st, Result& out, std::string* error, Guess guess) {
   Impl& m = *impl_;
   const int n = m.p.servo_count, nb = m.p.rotor.blades;
