@@ -48,7 +48,7 @@ using V = SimTK::Vec3;
 
 // Simbody's pi, not the library's: the reference shares no code with the
 // library, constants included.
-constexpr double kPi = SimTK::Pi;
+const double kPi = SimTK::Pi;
 
 // Largest closure-rate residuals evaluate() accepts (the velocity and
 // acceleration constraints are linear: Simbody meets them to round-off).

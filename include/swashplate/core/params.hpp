@@ -67,7 +67,7 @@ struct ServoDescription {
     o.rod_mass = cast_to<U>(rod_mass);
     return o;
   }
-  bool operator==(const ServoDescription&) const = default;
+  SWASHPLATE_MEMBERWISE_EQUAL(ServoDescription)
 };
 
 template <class S>
@@ -86,7 +86,7 @@ struct PlateDescription {
     o.inertia = cast_to<U>(inertia);
     return o;
   }
-  bool operator==(const PlateDescription&) const = default;
+  SWASHPLATE_MEMBERWISE_EQUAL(PlateDescription)
 };
 
 // Blade 1 at theta_t = 0, theta_b = 0; blade k is it turned by 2 pi (k - 1) / n_b about +Y0.
@@ -121,7 +121,7 @@ struct BladeDescription {
     o.blade_inertia = cast_to<U>(blade_inertia);
     return o;
   }
-  bool operator==(const BladeDescription&) const = default;
+  SWASHPLATE_MEMBERWISE_EQUAL(BladeDescription)
 };
 
 template <class S>
@@ -146,7 +146,7 @@ struct RotorDescription {
     o.blade = cast_to<U>(blade);
     return o;
   }
-  bool operator==(const RotorDescription&) const = default;
+  SWASHPLATE_MEMBERWISE_EQUAL(RotorDescription)
 };
 
 struct ParamsNoInit {};
@@ -170,7 +170,7 @@ struct BasicParams {
   // The same description in another scalar, each member by its own cast().
   template <class U>
   BasicParams<U> cast() const noexcept;
-  bool operator==(const BasicParams&) const = default;
+  SWASHPLATE_MEMBERWISE_EQUAL(BasicParams)
 };
 
 using Params = BasicParams<double>;

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 
 namespace swashplate {
 
@@ -36,8 +37,9 @@ template <class T> using BladeVector = Eigen::Matrix<T, kMaxBlades, 1>;
 // (cast_into: a C array). Every cast() of the core's types is written member
 // by member with it; integers, booleans and enumerations are copied as they
 // are.
-template <class U, class T>
-  requires std::is_floating_point_v<T>
+// (Written without concepts: the Simbody reference compiles params.hpp, and
+// so this header, as C++17.)
+template <class U, class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
 constexpr U cast_to(T x) noexcept {
   return U(x);
 }
@@ -45,8 +47,8 @@ template <class U, class D>
 auto cast_to(const Eigen::MatrixBase<D>& x) noexcept {
   return x.template cast<U>().eval();
 }
-template <class U, class X>
-  requires(!std::is_base_of_v<Eigen::EigenBase<X>, X>) && requires(const X& x) { x.template cast<U>(); }
+template <class U, class X, std::enable_if_t<!std::is_base_of_v<Eigen::EigenBase<X>, X>, int> = 0,
+          class = decltype(std::declval<const X&>().template cast<U>())>
 auto cast_to(const X& x) noexcept {
   return x.template cast<U>();
 }
@@ -60,6 +62,14 @@ template <class U, class X, class Y, std::size_t N>
 void cast_into(const X (&from)[N], Y (&to)[N]) noexcept {
   for (std::size_t i = 0; i < N; ++i) to[i] = cast_to<U>(from[i]);
 }
+
+// The member-wise operator== of a type (C++20's defaulted one). Empty under
+// C++17, the Simbody reference's standard, which compares no descriptions.
+#if __cplusplus >= 202002L
+#define SWASHPLATE_MEMBERWISE_EQUAL(Type) bool operator==(const Type&) const = default;
+#else
+#define SWASHPLATE_MEMBERWISE_EQUAL(Type)
+#endif
 
 // N copies of v: a fixed array member with a value in every element (an
 // Eigen matrix's own default constructor leaves it uninitialised).
@@ -123,7 +133,7 @@ struct ServoAngles {
   ServoAngles<U> cast() const noexcept {
     return {cast_to<U>(phi)};
   }
-  bool operator==(const ServoAngles&) const = default;
+  SWASHPLATE_MEMBERWISE_EQUAL(ServoAngles)
 };
 
 // The paper's three-point pitch command (docs/model.md, section 4.1).
