@@ -42,6 +42,7 @@ int run(const std::string& op, long n) {
   // Dispatch once, outside the counted loop.
   if (op == "servo_angles") return repeat<T>(n, [&](int k) { return o.servo_angles_op(k); });
   if (op == "mix_exact") return repeat<T>(n, [&](int k) { return o.mix_op(k, Closure::exact); });
+  if (op == "mix_harmonic") return repeat<T>(n, [&](int k) { return o.mix_harmonic_op(k); });
   if (op == "mix_paper") return repeat<T>(n, [&](int k) { return o.mix_op(k, Closure::paper); });
   if (op == "linear_mix") return repeat<T>(n, [&](int k) { return o.linear_mix_op(k, ArmCorrection::none); });
   if (op == "linear_mix_asin") return repeat<T>(n, [&](int k) { return o.linear_mix_op(k, ArmCorrection::asin); });

@@ -22,6 +22,7 @@ OPS = {
     "linear_mix_asin": (1000, 5000),
     "mix_paper": (1000, 5000),
     "mix_exact": (1000, 5000),
+    "mix_harmonic": (200, 1000),
     "blade_pitch_exact": (1000, 5000),
     "blade_pitch_paper": (1000, 5000),
     "track_pose": (1000, 5000),

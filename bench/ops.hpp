@@ -117,6 +117,15 @@ struct Ops {
     swashplate::mix(in.model, in.cmd[k], v, out);
     return out.phi[1];
   }
+  // The first-harmonic command with the three-point command's content:
+  // (theta_0, theta_az0 - theta_0, theta_az90 - theta_0).
+  T mix_harmonic_op(int k) const {
+    ServoAngles<T> out;
+    const PitchCommand<T>& c = in.cmd[k];
+    swashplate::mix(in.model, HarmonicCommand<T>{c.collective, c.az0 - c.collective, c.az90 - c.collective},
+                    Closure::exact, out);
+    return out.phi[1];
+  }
   // Baseline (a): collective plus cyclic times per-servo factors,
   // optionally with the per-servo arcsine arm correction (linear_mixer.hpp).
   T linear_mix_op(int k, ArmCorrection arm) const {

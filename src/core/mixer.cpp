@@ -7,6 +7,7 @@
 
 #include "linalg.hpp"
 #include "mixer_detail.hpp"
+#include "mixer_fast.hpp"
 #include "rotor_detail.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/geometry.hpp"
@@ -142,19 +143,16 @@ Status<T> azimuth_residual(const Model<T>& m, const PoseTrig<T>& x, const T (&ct
   return Status<T>::success();
 }
 
+// The general Newton: every command the fast path (mixer_fast.hpp) leaves,
+// and the reference of its statuses and amounts.
 template <class T>
-Status<T> newton_tilt(const Model<T>& m, T h, const PitchCommand<T>& cmd, T c0, T s0, PoseTrig<T>& out) noexcept {
-  T cth[2], sth[2];
-  fast::sincos(cmd.az0, sth[0], cth[0]);
-  fast::sincos(cmd.az90, sth[1], cth[1]);
+Status<T> newton_tilt(const Model<T>& m, T h, const T (&cth)[2], const T (&sth)[2], PoseTrig<T>& out) noexcept {
   // Linearised start at the level pose, where blade 1's pitch is theta_0 at
   // every azimuth: x_1 = -J(level)^-1 g(level).
   PoseTrig<T> x{h, T(1), T(0), T(1), T(0)};
   AzimuthResidual<T> r;
   Status<T> st = azimuth_residual(m, x, cth, sth, r);
   if (!st) return st;
-  (void)c0;
-  (void)s0;
   T alpha = T(0), beta = T(0);
   const T tol = sizeof(T) >= 8 ? T(1e-13) : T(2e-6);
   for (int it = 0; it < 16; ++it) {
@@ -194,7 +192,9 @@ Status<T> newton_tilt(const Model<T>& m, T h, const PitchCommand<T>& cmd, T c0, 
 }
 
 template <class T>
-Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, PoseTrig<T>& x) noexcept {
+Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, PoseTrig<T>& x,
+                       detail::MixerPath* path = nullptr, bool fast_path = true, bool coarse = false) noexcept {
+  if (path) *path = detail::MixerPath::closed_form;
   if (!m.valid) return Status<T>::fail(Error::invalid_model);
   if (!std::isfinite(cmd.collective)) return Status<T>::fail(Error::non_finite_input, 1);
   if (!std::isfinite(cmd.az0)) return Status<T>::fail(Error::non_finite_input, 2);
@@ -202,13 +202,13 @@ Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c,
   if (c != Closure::exact && c != Closure::paper) return Status<T>::fail(Error::invalid_argument);
   if (c == Closure::paper && !m.rotor.paper_topology) return Status<T>::fail(Error::closure_unsupported);
   T c0, s0;
-  fast::sincos(cmd.collective, s0, c0);
+  detail::fastmix::command_sincos(cmd.collective, s0, c0);
   T h;
   Status<T> st = collective_height(m, c0, s0, h);
   if (!st) return st;
   T ca0, sa0, ca9, sa9;
-  fast::sincos(cmd.az0, sa0, ca0);
-  fast::sincos(cmd.az90, sa9, ca9);
+  detail::fastmix::command_sincos(cmd.az0, sa0, ca0);
+  detail::fastmix::command_sincos(cmd.az90, sa9, ca9);
   if (c == Closure::paper) {
     T cz, sz, cx, sx;
     st = planar_slope(m, h, 0, ca0, sa0, 2, cz, sz);
@@ -238,7 +238,14 @@ Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c,
     x = {h, ca, sa, cb, sb};
     return Status<T>::success();
   }
-  return newton_tilt(m, h, cmd, c0, s0, x);
+  // The fast path (eq. 4.7-4.9), else the general Newton (eq. 4.5).
+  const T cth[2] = {ca0, ca9}, sth[2] = {sa0, sa9};
+  if (fast_path && detail::fastmix::in_domain(cmd) && detail::fastmix::three_point(m, h, cth, sth, x, coarse)) {
+    if (path) *path = detail::MixerPath::fast;
+    return Status<T>::success();
+  }
+  if (path) *path = detail::MixerPath::general;
+  return newton_tilt(m, h, cth, sth, x);
 }
 
 template <class T>
@@ -256,6 +263,24 @@ PlatePose<T> angles(const PoseTrig<T>& x) noexcept {
   return {x.h, fast::atan2(x.sa, x.ca), fast::atan2(x.sb, x.cb)};
 }
 
+// The phase b of the first-harmonic basis: the command's azimuth is
+// theta_t + b, its basis (1, cos(theta_t + b), sin(theta_t + b)) (eq. 4.6:
+// b = 0, the azimuth measured from the nose). The one place that fixes it.
+template <class T>
+void harmonic_phase(const Model<T>&, T& cb, T& sb) noexcept {
+  cb = T(1);
+  sb = T(0);
+}
+
+// The three-point command with the harmonic command's first-order content:
+// blade 1's pitch theta_0 + theta_1c cos(theta_t + b) + theta_1s sin(theta_t + b)
+// at theta_t = 0 and 90 deg.
+template <class T>
+PitchCommand<T> harmonic_start(const HarmonicCommand<T>& cmd, T cb, T sb) noexcept {
+  return {cmd.collective, cmd.collective + cmd.lateral * cb + cmd.longitudinal * sb,
+          cmd.collective - cmd.lateral * sb + cmd.longitudinal * cb};
+}
+
 // eq. 4.6: blade 1's pitch at N azimuths, its mean and first harmonic, and
 // their derivatives with respect to (h, alpha, beta).
 template <class T>
@@ -263,6 +288,8 @@ Status<T> harmonics(const Model<T>& m, const PoseTrig<T>& x, Closure c, Vec3<T>&
   constexpr int N = kHarmonicSamples;
   f.setZero();
   J.setZero();
+  T cb, sb;
+  harmonic_phase(m, cb, sb);
   for (int j = 0; j < N; ++j) {
     const T psi = Constants<T>::two_pi * T(j) / T(N);
     T cp, sp;
@@ -273,7 +300,8 @@ Status<T> harmonics(const Model<T>& m, const PoseTrig<T>& x, Closure c, Vec3<T>&
     const BladeLoop<T>& b = L.blade[0];
     const T th = fast::atan2(b.sth, b.cth);
     const Eigen::Matrix<T, 1, 4> g = detail::pitch_gradient(b);
-    const Vec3<T> w(T(1) / T(N), T(2) * cp / T(N), T(2) * sp / T(N));
+    const T cw = cp * cb - sp * sb, sw = sp * cb + cp * sb;  // theta_t + b
+    const Vec3<T> w(T(1) / T(N), T(2) * cw / T(N), T(2) * sw / T(N));
     f += w * th;
     J += w * g.template head<3>();
   }
@@ -367,18 +395,39 @@ Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, ServoAng
   return s2;
 }
 
+namespace {
+
 template <class T>
-Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, PlatePose<T>& out,
-                     PoseTrig<T>* trig) noexcept {
+Status<T> harmonic_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, PlatePose<T>& out,
+                        PoseTrig<T>* trig, detail::MixerPath* path, bool fast_path) noexcept {
+  if (path) *path = detail::MixerPath::general;
   if (!std::isfinite(cmd.lateral)) return Status<T>::fail(Error::non_finite_input, 2);
   if (!std::isfinite(cmd.longitudinal)) return Status<T>::fail(Error::non_finite_input, 3);
   // Start: the three-point command with the same first-order content.
-  const PitchCommand<T> three{cmd.collective, cmd.collective + cmd.lateral, cmd.collective + cmd.longitudinal};
-  PlatePose<T> x;
+  T cb, sb;
+  harmonic_phase(m, cb, sb);
+  const PitchCommand<T> three = harmonic_start(cmd, cb, sb);
   PoseTrig<T> t;
-  Status<T> s = plate_pose(m, three, c, x, &t);
+  // The fast path needs its start only to about 1e-4 rad (coarse).
+  Status<T> s = command_pose(m, three, c, t, nullptr, fast_path, fast_path && c == Closure::exact);
   if (!s) return s;
+  PlatePose<T> x = angles(t);
   const Vec3<T> target(cmd.collective, cmd.lateral, cmd.longitudinal);
+  if (fast_path && c == Closure::exact && detail::fastmix::in_domain(three)) {
+    // The fast path (eq. 4.11); where it fails, the general Newton below
+    // from the general three-point start, exactly as without the fast paths.
+    if (detail::fastmix::harmonic(m, target, cb, sb, x, t)) {
+      x.alpha = detail::wrap_angle(x.alpha);
+      x.beta = detail::wrap_angle(x.beta);
+      out = x;
+      if (trig) *trig = t;
+      if (path) *path = detail::MixerPath::fast;
+      return Status<T>::success();
+    }
+    s = command_pose(m, three, c, t, nullptr, false);
+    if (!s) return s;
+    x = angles(t);
+  }
   const T tol = sizeof(T) >= 8 ? T(1e-13) : T(2e-6);
   for (int it = 0; it < 20; ++it) {
     Vec3<T> f;
@@ -403,6 +452,29 @@ Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c
   return Status<T>::fail(Error::not_converged);
 }
 
+}  // namespace
+
+template <class T>
+Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, PlatePose<T>& out,
+                     PoseTrig<T>* trig) noexcept {
+  return harmonic_pose<T>(m, cmd, c, out, trig, nullptr, true);
+}
+
+template <class T>
+Status<T> detail::mixer_pose(const Model<T>& m, const PitchCommand<T>& cmd, PlatePose<T>& out, bool fast_path,
+                             MixerPath* path) noexcept {
+  PoseTrig<T> x;
+  const Status<T> s = command_pose(m, cmd, Closure::exact, x, path, fast_path);
+  if (s) out = angles(x);
+  return s;
+}
+
+template <class T>
+Status<T> detail::mixer_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, PlatePose<T>& out, bool fast_path,
+                             MixerPath* path) noexcept {
+  return harmonic_pose<T>(m, cmd, Closure::exact, out, nullptr, path, fast_path);
+}
+
 template <class T>
 Status<T> mix(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, ServoAngles<T>& out,
               PlatePose<T>* pose) noexcept {
@@ -422,6 +494,10 @@ Status<T> mix(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, Servo
 
 #define SWASHPLATE_INSTANTIATE(T)                                                                                  \
   template void detail::choose_mixer_branches(Model<T>&) noexcept;                                                 \
+  template Status<T> detail::mixer_pose(const Model<T>&, const PitchCommand<T>&, PlatePose<T>&, bool,             \
+                                        detail::MixerPath*) noexcept;                                              \
+  template Status<T> detail::mixer_pose(const Model<T>&, const HarmonicCommand<T>&, PlatePose<T>&, bool,          \
+                                        detail::MixerPath*) noexcept;                                              \
   template Status<T> level_pitch(const Model<T>&, T, T&, T*) noexcept;                                             \
   template Status<T> plate_pose(const Model<T>&, const PitchCommand<T>&, Closure, PlatePose<T>&, PoseTrig<T>*) noexcept; \
   template Status<T> mix(const Model<T>&, const PitchCommand<T>&, Closure, ServoAngles<T>&, PlatePose<T>*) noexcept;  \
