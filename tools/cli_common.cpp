@@ -77,12 +77,42 @@ Mechanism& mechanism() {
 
 }  // namespace
 
+namespace {
+
+struct Warnings {
+  std::vector<std::string> all;
+  std::size_t params_begin = 0, params_end = 0;  // the --params FILE's, in `all`
+};
+
+Warnings& warning_list() {
+  static Warnings w;
+  return w;
+}
+
+}  // namespace
+
+void add_warning(const std::string& text) { warning_list().all.push_back(text); }
+const std::vector<std::string>& warnings() { return warning_list().all; }
+
+void clear_params_warnings() {
+  Warnings& w = warning_list();
+  w.all.erase(w.all.begin() + std::ptrdiff_t(w.params_begin), w.all.begin() + std::ptrdiff_t(w.params_end));
+  w.params_end = w.params_begin;
+}
+
 void load_params(const std::string& path) {
   swashplate::Params p = swashplate::Params::table1();
-  swashplate::ParamsFileError err;
+  std::vector<swashplate::ParamsFileError> errors, found;
   // Strict: a parameter file is the complete description of a mechanism, a
   // forgotten key must not silently become Table 1's value.
-  if (!swashplate::read_params_file(path, p, err)) throw Failure(exit_usage, err.what());
+  if (!swashplate::read_params_file(path, p, errors, &found))
+    throw Failure(exit_usage, errors.empty() ? path + ": unknown error" : errors.front().what());
+  // A file read again (params --check FILE after --params) replaces its warnings.
+  clear_params_warnings();
+  Warnings& w = warning_list();
+  w.params_begin = w.all.size();
+  for (const swashplate::ParamsFileError& f : found) w.all.push_back(f.what());
+  w.params_end = w.all.size();
   Mechanism& m = mechanism();
   m.file = path;
   m.template_name.clear();

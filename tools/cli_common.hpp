@@ -73,10 +73,21 @@ const swashplate::Params& params();
 // Reads FILE into params()/model() (main() calls it before run() when
 // --params is given). Throws the Failure (exit 2) "FILE:LINE:COL: KEY: message"
 // for a file that cannot be read or does not describe a valid mechanism.
+// The file's plausibility warnings become warnings(), "FILE: KEY: message".
 void load_params(const std::string& path);
 // The template NAME into params()/model(); exit 2 naming the templates when
 // there is no such template.
 void load_template(const std::string& name);
+// Warnings: what a successful command read that is possible but looks like
+// a unit slip (the plausibility warnings of a --params FILE, implausible
+// values in a --commands FILE, what a command history left to the
+// scenario). main() prints each on stderr, "swash <command>: warning: TEXT",
+// after the command has succeeded and written its output; a failed command
+// prints only its one error line.
+void add_warning(const std::string& text);
+const std::vector<std::string>& warnings();
+// Drops the warnings of the --params FILE (params --check reports them in its output instead).
+void clear_params_warnings();
 // The --params FILE in effect, empty for Table 1 or a template.
 const std::string& params_file();
 // The --template NAME in effect, empty otherwise.

@@ -18,6 +18,7 @@
 #include "swashplate/analysis/commanded_motion.hpp"
 #include "swashplate/io/commands_file.hpp"
 #include "swashplate/io/describe.hpp"
+#include "swashplate/io/ranges.hpp"
 #include "swashplate/io/read_file.hpp"
 
 namespace swash {
@@ -165,7 +166,7 @@ void add_simulate(CLI::App& root, Registry& registry) {
   c->options.number("--t-begin", sc.t_begin, "start time", "s")
       .number("--moment-frequency", sc.moment_frequency, "nu in M_bk = A_m sin(nu t - 2 pi (k-1)/n_b) cos(nu t)",
               "rad/s")
-      .number("--rotor-speed", sc.rotor_speed, "theta_t rate", "rad/s")
+      .speed("--rotor-speed", sc.rotor_speed, "theta_t rate", Angle::rotor_speed)
       .angle("rotor-phase", sc.rotor_phase, "theta_t at t = 0 (at the first row of --commands)", Angle::azimuth);
   for (int i = 0; i < sw::kMaxServos; ++i) {
     const std::string n = std::to_string(i + 1);
@@ -220,7 +221,9 @@ void add_simulate(CLI::App& root, Registry& registry) {
     if (const char* why = sc.check(); why[0] != '\0') usage_error(std::string("scenario: ") + why);
     const bool history = commands->count() > 0;
     sw::CommandHistory h;
-    if (history) h = read_commands(c->commands_file, sc);
+    if (history)
+      h = read_commands(c->commands_file, sc, c->options.given("--rotor-speed"),
+                        c->options.given("--am") || c->options.given("--moment-frequency"));
     const long n = history ? long(h.t.size()) : sc.samples();
     // On stdout the whole CSV is held in memory until it is complete (a
     // failed run must print nothing): about 1 kB a row.
@@ -249,6 +252,12 @@ void add_simulate(CLI::App& root, Registry& registry) {
       w.numbers("max_abs_tau", max_tau.head(ns));
       w.field("max_abs_tau_t", max_tau_t);
       if (ns == 4) w.field("max_binding", max_binding);
+      // A command history's columns the scenario filled in (also warned on stderr).
+      if (history && (h.rotor_speed.empty() || h.moments.empty()))
+        w.object("assumed", [&] {
+          if (h.rotor_speed.empty()) w.field("rotor_speed", h.default_speed);
+          if (h.moments.empty()) w.field("moment_amplitude", sc.moment_amplitude).field("moment_frequency", sc.moment_frequency);
+        });
     });
     return w.take();
   }});
@@ -285,7 +294,8 @@ void run_motion(const sw::Scenario& sc, const sw::CommandHistory* history, const
   throw Failure(exit_code(st.error), failed_sample(sc, history, file, failed) + swashplate::describe(st));
 }
 
-sw::CommandHistory read_commands(const std::string& path, const sw::Scenario& sc) {
+sw::CommandHistory read_commands(const std::string& path, const sw::Scenario& sc, bool speed_given,
+                                 bool moments_given) {
   std::string text, why;
   if (!sw::read_regular_file(path, kMaxCommandsFileSize, text, why)) usage_error(path + ": " + why);
   sw::CommandHistory h;
@@ -293,7 +303,17 @@ sw::CommandHistory read_commands(const std::string& path, const sw::Scenario& sc
   h.azimuth0 = sc.rotor_phase;
   h.moment_law = sc;
   sw::CommandsFileError err;
-  if (!sw::parse_commands(text, path, model().rotor.blades, h, err)) usage_error(err.what());
+  std::vector<sw::CommandsFileError> odd;
+  if (!sw::parse_commands(text, path, model().rotor.blades, h, err, &odd)) usage_error(err.what());
+  for (const sw::CommandsFileError& w : odd) add_warning(w.what());
+  // What the file leaves to the scenario is said, not silently the paper's.
+  if (h.rotor_speed.empty() && !speed_given)
+    add_warning(path + ": no rotor_speed or rotor_rpm column: assumed " + help_number(h.default_speed) + " rad/s (" +
+                help_number(h.default_speed / sw::kRpm) + " rpm), the scenario's --rotor-speed");
+  if (h.moments.empty() && !moments_given)
+    add_warning(path + ": no moment columns: assumed the scenario's blade moments M_bk = A_m sin(nu t - 2 pi (k-1)/n_b) "
+                "cos(nu t) with A_m = " + help_number(sc.moment_amplitude) + " N m (--am), nu = " +
+                help_number(sc.moment_frequency) + " rad/s (--moment-frequency)");
   return h;
 }
 

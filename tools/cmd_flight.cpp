@@ -672,8 +672,10 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
   auto c = std::make_shared<ServoLoads>(*sub);
   sw::SizingGrid& g = c->grid;
   add_command_grid(c->options, g, 10000, 10000);
-  c->options.number("--rpm-min", g.rpm_min, "lowest rotor speed", "rpm", {0, 1e5})
-      .number("--rpm-max", g.rpm_max, "highest rotor speed", "rpm", {0, 1e5})
+  // The range table's rotor speed (io/ranges.def), in rpm.
+  const double rpm_limit = sw::quantity_range(sw::Quantity::rotor_speed).limit / sw::kRpm;
+  c->options.number("--rpm-min", g.rpm_min, "lowest rotor speed", "rpm", {0, rpm_limit})
+      .number("--rpm-max", g.rpm_max, "highest rotor speed", "rpm", {0, rpm_limit})
       .count("--rpm-steps", g.rpm_steps, "rotor speeds, both ends", 1, 10000)
       .count("--azimuths", g.azimuths, "rotor azimuths, every 360/N deg", 1, 100000)
       .number("--blade-moment", g.blade_moment_max,

@@ -198,11 +198,19 @@ void add_fk(CLI::App& root, Registry& registry) {
 
 void check_travel(const sw::ServoAngles<double>& phi, const std::string& hint) {
   const sw::Model<double>& m = model();
+  // The servo furthest beyond its travel (as the mixer names it).
+  int worst = -1;
+  double worst_excess = 0.0;
   for (int i = 0; i < m.servo_count; ++i) {
     const sw::ServoModel<double>& s = m.servo[i];
     const double excess = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min
                                                                                                 : 0.0;
-    if (excess == 0.0) continue;
+    if (excess != 0.0 && (worst < 0 || std::abs(excess) > std::abs(worst_excess))) worst = i, worst_excess = excess;
+  }
+  if (worst >= 0) {
+    const int i = worst;
+    const sw::ServoModel<double>& s = m.servo[i];
+    const double excess = worst_excess;
     throw Failure(exit_unreachable,
                   "servo " + std::to_string(i + 1) + ": phi = " + format_number(phi[i]) + " rad (" +
                       help_number(phi[i] / sw::kDeg) + " deg) is beyond its travel [" + format_number(s.travel_min) +

@@ -117,7 +117,8 @@ void register_params(CLI::App& root, Registry& registry) {
   CLI::Option* show = sub->add_flag("--show", o->show, "print the values of FILE (Table 1 or the template without "
                                                        "one) as JSON, SI units");
   CLI::Option* strict = sub->add_flag("--strict", o->strict, "with --check: implausible values (a length above 1 m, "
-                                                             "a mass above 10 kg, ...) are errors, not warnings");
+                                                             "a mass above 10 kg, an inertia far above m L^2, an angle "
+                                                             "beyond its plausible range, ...) are errors, not warnings");
   def->excludes(check)->excludes(show)->excludes(list);
   check->excludes(show)->excludes(list);
   show->excludes(list);
@@ -149,6 +150,8 @@ void register_params(CLI::App& root, Registry& registry) {
                         if (sub->get_option("file")->count() > 0) load_params(o->file);
                         if (!o->check) return params_json(params());
                         // Plausibility: the values are possible but look like a unit slip.
+                        // --check reports them in its output, not again on stderr.
+                        clear_params_warnings();
                         const std::vector<sw::ParamMessage> warnings = sw::plausibility(params());
                         if (o->strict && !warnings.empty())
                           usage_error(params_file() + ": " + warnings.front().key + ": " + warnings.front().message +

@@ -46,8 +46,12 @@ void add_scenario_options(Options& options, swashplate::Scenario& sc, std::strin
 
 // The command history of --commands FILE for simulate and validate
 // (cmd_dynamics.cpp): the scenario's rotor speed, phase and moment law fill
-// what the file leaves out. Exit 2 naming file:line for a bad file.
-swashplate::CommandHistory read_commands(const std::string& path, const swashplate::Scenario& sc);
+// what the file leaves out. Exit 2 naming file:line for a bad file. A
+// warning (cli_common.hpp) says what was assumed for a missing rotor-speed
+// or moment column, unless the command line gave it (speed_given: the
+// rotor speed; moments_given: A_m or nu), and names implausible values.
+swashplate::CommandHistory read_commands(const std::string& path, const swashplate::Scenario& sc,
+                                         bool speed_given = false, bool moments_given = false);
 
 // Where a run of simulate or validate failed, as the start of its message:
 // "at t = 0.053 s (sample 53): " for a scenario, "FILE row 3 (t = 0.02 s): "

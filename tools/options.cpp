@@ -18,16 +18,6 @@ using C = sw::Constants<double>;
 
 namespace {
 
-const char* angle_noun(Angle kind) {
-  switch (kind) {
-    case Angle::pitch: return "a blade pitch";
-    case Angle::tilt: return "a plate rotation";
-    case Angle::servo: return "a servo angle";
-    case Angle::azimuth: return "an azimuth";
-  }
-  return "an angle";
-}
-
 // The shortest text that reads back as v ("1e-05", "0.1", "1.5707963267948966").
 std::string general(double v) {
   char buf[32];
@@ -42,18 +32,13 @@ double in_range(const std::string& flag, const std::string& token, double v, Ran
   return v;
 }
 
-// An angle already in radians, checked against its kind. `typed` is how it
-// was written ("6 rad", "200 deg"), so that a radian value beyond the range
-// can suggest the -deg twin.
-void check_angle(const std::string& prefix, double typed, bool degrees, double rad, const std::string& name,
-                 Angle kind) {
-  const double limit = angle_limit(kind);
-  if (std::abs(rad) <= limit) return;
-  const std::string what = prefix + help_number(typed) + (degrees ? " deg" : " rad") + " is beyond +-" +
-                           help_number(limit * C::rad_to_deg) + " deg (+-" + general(limit) + " rad), the range of " +
-                           angle_noun(kind);
-  if (degrees) usage_error(what);
-  usage_error(what + "; did you mean degrees? use --" + name + "-deg");
+// An angle as typed (`typed`, in degrees when `degrees`), checked against
+// the range table; a radian value beyond the range that reads as degrees
+// suggests the -deg twin.
+void check_angle(const std::string& prefix, double typed, bool degrees, const std::string& name, Angle kind) {
+  const std::string why = sw::range_error(kind, typed, degrees);
+  if (why.empty()) return;
+  usage_error(prefix + why + (sw::suggests_person_unit(kind, typed, degrees) ? " use --" + name + "-deg" : ""));
 }
 
 // "NUMBER", or the unit as a CLI11 type name ("N m" -> "NM", "rad/s" -> "RAD/S").
@@ -73,15 +58,7 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 
 }  // namespace
 
-double angle_limit(Angle kind) {
-  switch (kind) {
-    case Angle::pitch:
-    case Angle::tilt: return C::half_pi;
-    case Angle::servo: return C::pi;
-    case Angle::azimuth: return C::two_pi;
-  }
-  return C::pi;
-}
+double angle_limit(Angle kind) { return sw::quantity_range(kind).limit; }
 
 std::string help_number(double v) {
   char buf[32];
@@ -145,6 +122,28 @@ Options& Options::number(const std::string& flag, double& field, const std::stri
   return *this;
 }
 
+Options& Options::speed(const std::string& flag, double& field, const std::string& meaning, sw::Quantity kind) {
+  const sw::QuantityRange& r = sw::quantity_range(kind);
+  Item& it = add(flag, "", false);
+  it.option = app_.add_option(flag, it.text, describe(meaning, std::string(r.unit), false, help_number(field)));
+  it.option->type_name(type_name(std::string(r.unit)));
+  double* f = &field;
+  it.apply = [f, kind](const std::string& fl, const std::string& text, bool) {
+    const double v = parse_number(fl, text);
+    const std::string why = sw::range_error(kind, v, false);
+    if (!why.empty()) {
+      const sw::QuantityRange& q = sw::quantity_range(kind);
+      usage_error(fl + ": " + why +
+                  (sw::suggests_person_unit(kind, v, false)
+                       ? " " + help_number(v) + " " + std::string(q.person_unit) + " is " +
+                             help_number(v * q.person_unit_si) + " " + std::string(q.unit)
+                       : ""));
+    }
+    *f = v;
+  };
+  return *this;
+}
+
 Options& Options::count(const std::string& flag, int& field, const std::string& meaning, int lo, int hi) {
   Item& it = add(flag, "", false);
   it.option = app_.add_option(flag, it.text, describe(meaning, "", false, std::to_string(field)));
@@ -173,9 +172,9 @@ Options& Options::angle(const std::string& name, double& field, const std::strin
                        ->type_name("DEG");
   double* f = &field;
   it.apply = [f, name, kind](const std::string& fl, const std::string& text, bool deg) {
-    const double typed = parse_number(fl, text), v = typed * (deg ? C::deg : 1.0);
-    check_angle(fl + ": ", typed, deg, v, name, kind);
-    *f = v;
+    const double typed = parse_number(fl, text);
+    check_angle(fl + ": ", typed, deg, name, kind);
+    *f = typed * (deg ? C::deg : 1.0);
   };
   return *this;
 }
@@ -202,7 +201,7 @@ Options& Options::angles(const std::string& name, std::vector<double>& field, co
       const double typed = v[i];
       v[i] *= deg ? C::deg : 1.0;
       check_angle(fl + ": item " + std::to_string(i + 1) + " of " + std::to_string(v.size()) + ": ", typed, deg,
-                  v[i], name, kind_of(i, v.size()));
+                  name, kind_of(i, v.size()));
     }
     *f = std::move(v);
   };

@@ -15,11 +15,14 @@
 //
 // Angles come in twins: --NAME in radians and --NAME-deg in degrees, one of
 // them at most (both is a usage error). Each angle has a kind that bounds
-// it, so that degrees typed as radians are refused instead of wrapping:
+// it, so that degrees typed as radians are refused instead of wrapping; the
+// bounds are the library's range table (swashplate/io/ranges.def), which the
+// file readers and the Python module share:
 //   pitch    a blade pitch or a pitch command      |x| <= pi/2
 //   tilt     a plate rotation (alpha, beta)        |x| <= pi/2
 //   servo    a servo (rocker) angle                |x| <= pi
 //   azimuth  a rotor azimuth or a direction        |x| <= 2 pi
+// A rotor speed (Options::speed) is bounded the same way: |w| <= 10000 rpm.
 #pragma once
 
 #include <functional>
@@ -30,10 +33,12 @@
 
 #include "cli_common.hpp"
 #include "swashplate/core/types.hpp"
+#include "swashplate/io/ranges.hpp"
 
 namespace swash {
 
-enum class Angle { pitch, tilt, servo, azimuth };
+// The kinds of angle (and speed) of the range table: Angle::pitch, tilt, servo, azimuth.
+using Angle = swashplate::Quantity;
 
 // The largest magnitude of an angle of that kind (rad).
 double angle_limit(Angle kind);
@@ -57,6 +62,10 @@ class Options {
   // the range applies to the typed value.
   Options& number(const std::string& flag, double& field, const std::string& meaning, const std::string& unit,
                   Range range = {}, double scale = 1.0, bool required = false);
+  // A speed of kind `kind` (Quantity::rotor_speed) in its SI unit (rad/s),
+  // bounded by the range table; a value beyond it that reads as rpm asks
+  // "did you mean rpm?" and says what it is in rad/s.
+  Options& speed(const std::string& flag, double& field, const std::string& meaning, swashplate::Quantity kind);
   // A whole number in [lo, hi], written as a number ("24", "1e3").
   Options& count(const std::string& flag, int& field, const std::string& meaning, int lo, int hi);
   // The angle twins --NAME (rad) and --NAME-deg (deg).

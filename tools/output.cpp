@@ -237,12 +237,25 @@ AtomicFile::AtomicFile(const std::string& target, std::string what) : what_(std:
     target_ = resolved;
     if (::stat(target_.c_str(), &st) != 0) usage_error(named + ": " + std::strerror(errno));
   }
+  if (::stat(target_.c_str(), &st) == 0 && S_ISCHR(st.st_mode)) {
+    // A character device (/dev/null, a terminal, /dev/full) is written in
+    // place, as the data comes: there is no file to replace atomically.
+    fd_ = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+    if (fd_ < 0) {
+      const int e = errno;
+      usage_error(named + ": cannot open the device: " + std::strerror(e));
+    }
+    device_ = true;
+    return;
+  }
   if (::stat(target_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    // rename(2) would put a regular file in place of a device or a FIFO (and
-    // fail at the very end for a directory): refuse before any work.
+    // rename(2) would put a regular file in place of a block device or a FIFO
+    // (and fail at the very end for a directory): refuse before any work.
     usage_error(named + " " + kind_of(st.st_mode) +
                 (S_ISDIR(st.st_mode) ? "" : " (it would be replaced by one; --out - writes to stdout)"));
   }
+  // The file replaced keeps its permission bits (a 0640 file stays 0640).
+  if (::stat(target_.c_str(), &st) == 0) keep_mode_ = int(st.st_mode & 07777);
   std::string templ = target_ + ".tmp-XXXXXX";
   fd_ = ::mkstemp(templ.data());  // O_CREAT | O_EXCL
   if (fd_ < 0) {
@@ -288,10 +301,16 @@ void AtomicFile::write(std::string_view data) {
 }
 
 void AtomicFile::commit() {
-  // The mode of a new file as the umask allows (mkstemp creates 0600).
+  if (device_) {
+    const int fd = std::exchange(fd_, -1);
+    if (::close(fd) != 0) fail("cannot close");
+    return;
+  }
+  // The mode of the file replaced; of a new file, as the umask allows
+  // (mkstemp creates 0600).
   const mode_t mask = ::umask(0);
   ::umask(mask);
-  ::fchmod(fd_, 0666 & ~mask);
+  ::fchmod(fd_, keep_mode_ >= 0 ? mode_t(keep_mode_) : 0666 & ~mask);
   if (::fsync(fd_) != 0) fail("cannot flush");
   const int fd = std::exchange(fd_, -1);
   if (::close(fd) != 0) fail("cannot close");

@@ -162,10 +162,13 @@ class AtomicFile {
   // Creates the temporary beside the file `target` names (exclusively,
   // O_EXCL): when `target` is a symbolic link, beside the file it points to,
   // resolved once, here; that file is then what commit() replaces, and the
-  // link stays. Refused (exit 2, `what` names the option): an empty name, a
-  // directory, anything that is not a regular file (devices, FIFOs: the
-  // rename would put a file in their place), a link to nothing, a directory
-  // where no file can be created.
+  // link stays. The replaced file's permission bits are kept (a new file
+  // gets 0666 less the umask); the rename gives the name a new inode, so
+  // another hard link to the old file keeps the old contents. A character
+  // device (/dev/null, /dev/full, a terminal) is written in place, not
+  // atomically. Refused (exit 2, `what` names the option): an empty name, a
+  // directory, a block device or a FIFO (the rename would put a file in its
+  // place), a link to nothing, a directory where no file can be created.
   explicit AtomicFile(const std::string& target, std::string what = "--out");
   ~AtomicFile();  // removes the temporary unless committed
   AtomicFile(const AtomicFile&) = delete;
@@ -185,7 +188,9 @@ class AtomicFile {
   [[noreturn]] void fail(const std::string& doing, const char* reason = nullptr);
   std::string what_, target_, tmp_;
   int fd_ = -1;
-  int slot_ = -1;  // in the signal handler's list
+  int slot_ = -1;       // in the signal handler's list
+  int keep_mode_ = -1;  // the permission bits of the file replaced, -1 for a new file
+  bool device_ = false;  // a character device, written in place
 };
 
 // --out FILE: the option, the file name, and whether it was given (to tell

@@ -5,9 +5,11 @@
 // line on stderr and nothing on stdout.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "output.hpp"
@@ -30,6 +32,56 @@ std::string command_path(const CLI::App& root) {
     path += " " + app->get_name();
   }
   return path;
+}
+
+// Edit distance with adjacent transpositions ("--colective" is one step
+// from "--collective", "--clsoure" one from "--closure").
+int edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<int>> d(a.size() + 1, std::vector<int>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = int(i);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = int(j);
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// The first argument of the command line that `sub` does not know, in the
+// order typed, in words: "unknown option '--colective'; did you mean
+// --collective?" (the closest option within a third of its length), or
+// "unexpected argument '0.1'" for a value no option takes. Empty when every
+// argument is known (the parse failed for another reason).
+std::string first_unknown(const CLI::App& sub, int first, int argc, char** argv) {
+  for (int k = first; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--") break;
+    if (a.size() > 1 && a[0] == '-' && !(a[1] >= '0' && a[1] <= '9') && a[1] != '.') {
+      const std::string name = a.substr(0, a.find('='));
+      if (const CLI::Option* o = sub.get_option_no_throw(name)) {
+        // A value follows unless written with '=' or the option is a flag.
+        if (name.size() == a.size() && o->get_expected_min() > 0) ++k;
+        continue;
+      }
+      std::string best;
+      int best_d = 1 << 30;
+      for (const CLI::Option* o : sub.get_options())
+        for (const std::string& l : o->get_lnames()) {
+          const int dist = edit_distance(name, "--" + l);
+          if (dist < best_d) best_d = dist, best = "--" + l;
+        }
+      std::string msg = "unknown option '" + swash::printable(name) + "'";
+      if (!best.empty() && best_d <= std::max<int>(1, int(name.size()) / 3)) msg += "; did you mean " + best + "?";
+      return msg + " (" + sub.get_name() + " --help lists the options)";
+    }
+    // A bare word: a positional argument of the command, or a stray value.
+    bool positional = false;
+    for (const CLI::Option* o : sub.get_options())
+      if (o->get_positional() && o->count() > 0) positional = true;
+    if (!positional) return "unexpected argument '" + swash::printable(a) + "' (no option takes it)";
+  }
+  return "";
 }
 
 int fail(const std::string& where, const std::string& message, int code) {
@@ -87,6 +139,12 @@ int main(int argc, char** argv) {
       return fail("swash", "unknown command '" + swash::printable(argv[1]) + "' (expected one of: " + known + ")",
                   swash::exit_usage);
     }
+    // An unknown or misspelt option: name the first one typed, and the option meant.
+    if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr && !app.get_subcommands().empty()) {
+      const CLI::App& sub = *app.get_subcommands().front();
+      const std::string why = first_unknown(sub, 2, argc, argv);
+      if (!why.empty()) return fail(command_path(app), why, swash::exit_usage);
+    }
     return fail(command_path(app), e.what(), swash::exit_usage);
   }
 
@@ -99,6 +157,8 @@ int main(int argc, char** argv) {
       // is reported even by a command that would fail on its options anyway.
       swash::load_mechanism(*cmd.app, common);
       swash::write_stdout(cmd.run() + '\n');
+      // Only now, on success: the contract's one stderr line is for failures.
+      for (const std::string& w : swash::warnings()) std::fprintf(stderr, "%s: warning: %s\n", where.c_str(), w.c_str());
     } catch (const swash::Failure& f) {
       return fail(where, f.what(), f.code);
     } catch (const std::exception& e) {

@@ -241,13 +241,19 @@ Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c,
   return newton_tilt(m, h, cmd, c0, s0, x);
 }
 
+// servo_travel_exceeded for the servo furthest outside its travel (index
+// 1-based, amount the signed excess phi_i - phi_max > 0 or phi_i - phi_min < 0,
+// rad); the first of equal excesses. Success when every servo is within.
 template <class T>
 Status<T> check_travel(const Model<T>& m, const ServoAngles<T>& phi) noexcept {
+  int worst = -1;
+  T excess = T(0);
   for (int i = 0; i < m.servo_count; ++i) {
     const ServoModel<T>& s = m.servo[i];
-    if (phi[i] > s.travel_max) return Status<T>::fail(Error::servo_travel_exceeded, i + 1, phi[i] - s.travel_max);
-    if (phi[i] < s.travel_min) return Status<T>::fail(Error::servo_travel_exceeded, i + 1, phi[i] - s.travel_min);
+    const T e = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min : T(0);
+    if (e != T(0) && (worst < 0 || std::abs(e) > std::abs(excess))) worst = i, excess = e;
   }
+  if (worst >= 0) return Status<T>::fail(Error::servo_travel_exceeded, worst + 1, excess);
   return Status<T>::success();
 }
 

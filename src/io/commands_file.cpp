@@ -6,6 +6,7 @@
 
 #include "swashplate/core/constants.hpp"
 #include "swashplate/io/parse.hpp"
+#include "swashplate/io/ranges.hpp"
 
 namespace swashplate {
 
@@ -40,7 +41,8 @@ std::string CommandsFileError::what() const {
 }
 
 bool parse_commands(std::string_view text, const std::string& name, int blades, CommandHistory& out,
-                    CommandsFileError& err) {
+                    CommandsFileError& err, std::vector<CommandsFileError>* warnings) {
+  std::vector<CommandsFileError> found;
   auto fail = [&](int line, std::string msg) {
     err = {name, line, std::move(msg)};
     return false;
@@ -50,7 +52,23 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
     Col what;
     int blade;
     double scale;
+    std::string_view name;  // as the header spells it
   };
+  // The range each column's values are checked against (io/ranges.def), and
+  // the column to use instead when a value reads as the other unit.
+  auto range_of = [](Col c) -> const QuantityRange* {
+    if (c == coll || c == az0 || c == az90) return &quantity_range(Quantity::pitch);
+    if (c == speed) return &quantity_range(Quantity::rotor_speed);
+    return nullptr;
+  };
+  auto other_spelling = [](std::string_view n) -> std::string {
+    if (n == "rotor_speed") return "rotor_rpm";
+    if (n == "rotor_rpm") return "rotor_speed";
+    if (n.size() > 4 && n.substr(n.size() - 4) == "_deg") return std::string(n.substr(0, n.size() - 4));
+    return std::string(n) + "_deg";
+  };
+  std::string_view spelling[5];  // the header's name of each kind of column
+  std::vector<bool> warned;      // per column: a plausibility warning given
   std::vector<Column> cols;
   bool have[5] = {};
   int moments = 0;
@@ -73,22 +91,22 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
     if (!header) {
       header = true;
       for (std::string_view n : f) {
-        Column c{t, 0, 1.0};
+        Column c{t, 0, 1.0, n};
         if (n == "t") c.what = t;
         else if (n == "collective") c.what = coll;
-        else if (n == "collective_deg") c = {coll, 0, kDeg};
+        else if (n == "collective_deg") c = {coll, 0, kDeg, n};
         else if (n == "az0") c.what = az0;
-        else if (n == "az0_deg") c = {az0, 0, kDeg};
+        else if (n == "az0_deg") c = {az0, 0, kDeg, n};
         else if (n == "az90") c.what = az90;
-        else if (n == "az90_deg") c = {az90, 0, kDeg};
+        else if (n == "az90_deg") c = {az90, 0, kDeg, n};
         else if (n == "rotor_speed") c.what = speed;
-        else if (n == "rotor_rpm") c = {speed, 0, Constants<double>::two_pi / 60};
+        else if (n == "rotor_rpm") c = {speed, 0, kRpm, n};
         else if (n.substr(0, 6) == "moment" && n.size() > 6) {
           int k = 0;
           for (char ch : n.substr(6)) k = (ch >= '0' && ch <= '9' && k < 100) ? k * 10 + (ch - '0') : 1000;
           if (k < 1 || k > blades)
             return fail(line_no, "column '" + printable(n) + "': the mechanism has blades 1.." + std::to_string(blades));
-          c = {moment, k, 1.0};
+          c = {moment, k, 1.0, n};
           ++moments;
         } else {
           return fail(line_no, "unknown column '" + printable(n) +
@@ -96,8 +114,14 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
                                    "moment1..moment" + std::to_string(blades) + ")");
         }
         if (c.what != moment) {
-          if (have[c.what]) return fail(line_no, "column '" + printable(n) + "' given twice");
+          if (have[c.what]) {
+            if (spelling[c.what] == n) return fail(line_no, "column '" + printable(n) + "' given twice");
+            // collective and collective_deg, rotor_speed and rotor_rpm: one quantity in two units.
+            return fail(line_no, "columns '" + printable(spelling[c.what]) + "' and '" + printable(n) +
+                                     "' are both given: they are the same column in two units; keep one");
+          }
           have[c.what] = true;
+          spelling[c.what] = n;
         }
         cols.push_back(c);
       }
@@ -109,6 +133,7 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
                                  ") or none");
       continue;
     }
+    if (warned.size() != cols.size()) warned.assign(cols.size(), false);
     if (f.size() != cols.size())
       return fail(line_no, "expected " + std::to_string(cols.size()) + " values, got " + std::to_string(f.size()));
     PitchCommand<double> c;
@@ -119,6 +144,21 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
       NumberError why;
       if (!parse_number(f[j], v, why))
         return fail(line_no, "value " + std::to_string(j + 1) + " ('" + printable(f[j]) + "'): " + to_string(why));
+      if (const QuantityRange* r = range_of(cols[j].what)) {
+        const bool person = cols[j].scale != 1.0;
+        const std::string why = range_error(r->quantity, v, person);
+        if (!why.empty())
+          return fail(line_no, std::string(cols[j].name) + " = " + why +
+                                   (suggests_person_unit(r->quantity, v, person)
+                                        ? " name the column " + other_spelling(cols[j].name)
+                                        : ""));
+        // Possible but implausible: the first of each column is a warning.
+        const std::string odd = plausibility_warning(r->quantity, v * cols[j].scale);
+        if (!odd.empty() && !warned[j]) {
+          warned[j] = true;
+          found.push_back({name, line_no, std::string(cols[j].name) + " = " + odd});
+        }
+      }
       v *= cols[j].scale;
       switch (cols[j].what) {
         case t: tv = v; break;
@@ -129,9 +169,12 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
         case moment: m[cols[j].blade - 1] = v; break;
       }
     }
-    if (!tt.empty() && !(tv > tt.back()))
-      return fail(line_no, "times must increase strictly (t = " + std::to_string(tv) + " after " +
-                               std::to_string(tt.back()) + ")");
+    if (!tt.empty() && !(tv > tt.back())) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "row %zu: t = %.9g s %s row %zu's t = %.9g s", tt.size() + 1, tv,
+                    tv == tt.back() ? "repeats" : "comes before", tt.size(), tt.back());
+      return fail(line_no, std::string(buf) + ": times must increase strictly down the rows (sorted, each time once)");
+    }
     tt.push_back(tv);
     cmd.push_back(c);
     if (have[speed]) speeds.push_back(sv);
@@ -143,6 +186,7 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
   out.command = std::move(cmd);
   out.rotor_speed = std::move(speeds);
   out.moments = std::move(mom);
+  if (warnings) *warnings = std::move(found);
   return true;
 }
 

@@ -22,6 +22,7 @@
 #include "swashplate/core/constants.hpp"
 #include "swashplate/io/params_schema.hpp"
 #include "swashplate/io/parse.hpp"
+#include "swashplate/io/ranges.hpp"
 #include "swashplate/io/validate.hpp"
 #include "swashplate/io/read_file.hpp"
 
@@ -64,18 +65,22 @@ const char* type_name(toml::node_type t) {
   return "nothing";
 }
 
-// Levenshtein distance, ASCII case folded: "l_bc" is one step from nothing
-// but zero from "l_BC", which the caller breaks ties with.
+// Edit distance with adjacent transpositions (optimal string alignment),
+// ASCII case folded: "rdo" is one step from "rod", "l_bc" zero from "l_BC"
+// (which the caller breaks ties with).
 int edit_distance(std::string_view a, std::string_view b) {
   auto fold = [](char c) { return (c >= 'A' && c <= 'Z') ? char(c - 'A' + 'a') : c; };
-  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+  std::vector<int> before(b.size() + 1), prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = int(j);
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = int(i);
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const int sub = prev[j - 1] + (fold(a[i - 1]) == fold(b[j - 1]) ? 0 : 1);
       cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+      if (i > 1 && j > 1 && fold(a[i - 1]) == fold(b[j - 2]) && fold(a[i - 2]) == fold(b[j - 1]))
+        cur[j] = std::min(cur[j], before[j - 2] + 1);
     }
+    std::swap(before, prev);
     std::swap(prev, cur);
   }
   return prev[b.size()];
@@ -139,8 +144,14 @@ class Reader {
   void read(const toml::table& root) {
     table_pos_[""] = pos_of(root.source());
     walk("", root, 0);
+    first_missing_ = errors_.size();
     check_missing();
   }
+
+  // errors[first_missing()..] are the missing keys and tables: they come
+  // after what is wrong with the keys present (a misspelt key before the
+  // "missing key" it causes), though they are placed at their table.
+  std::size_t first_missing() const { return first_missing_; }
 
   // Where each key was read, for validate()'s messages.
   Pos key_pos(ParamKey k, int servo, int component) const {
@@ -231,7 +242,15 @@ class Reader {
       const std::string_view text = s->get();
       const std::size_t sp = text.find(' ');
       double x = 0;
-      if (sp != std::string_view::npos && parse_number(text.substr(0, sp), x)) {
+      NumberError why = NumberError::malformed;
+      if (sp != std::string_view::npos && !parse_number(text.substr(0, sp), x, why) &&
+          why != NumberError::malformed) {
+        // "1e400 mm": a number, but not one a double holds.
+        add(pos_of(v.source()), key,
+            std::string(what) + "'" + std::string(text) + "': the number is " + to_string(why));
+        return false;
+      }
+      if (sp != std::string_view::npos && why == NumberError::none) {
         std::string_view u = text.substr(sp + 1);
         while (!u.empty() && u.front() == ' ') u.remove_prefix(1);
         for (const Unit& cand : units)
@@ -254,6 +273,24 @@ class Reader {
     return false;
   }
 
+  // An angle key's value against the range table (io/ranges.def): false,
+  // with the error, for a value no angle of its kind has ("180" for an
+  // azimuth: degrees written as radians).
+  bool in_range(const ParamKeyInfo& k, const toml::node& v, const std::string& key, std::string_view what, double x) {
+    const QuantityRange* r = quantity_of(k.key);
+    if (r == nullptr || within_limit(r->quantity, x)) return true;
+    // "200 deg": say it in the unit written.
+    const toml::value<std::string>* text = v.as_string();
+    const bool with_unit = text != nullptr && std::string_view(text->get()).ends_with(r->person_unit);
+    const double typed = with_unit ? x / r->person_unit_si : x;
+    add(pos_of(v.source()), key,
+        std::string(what) + range_error(r->quantity, typed, with_unit) +
+            (suggests_person_unit(r->quantity, typed, with_unit)
+                 ? " write \"" + range_number(typed) + " " + std::string(r->person_unit) + "\""
+                 : ""));
+    return false;
+  }
+
   void read_key(const ParamKeyInfo& k, const toml::node& v, Pos kp, int servo) {
     const std::string key = param_key_path(k.key, servo);
     seen_.insert({int(k.key), servo});
@@ -262,7 +299,7 @@ class Reader {
     switch (k.kind) {
       case ParamKind::number: {
         double x;
-        if (number(v, key, "", k.unit, x)) set_param_value(work_, k.key, si, 0, x);
+        if (number(v, key, "", k.unit, x) && in_range(k, v, key, "", x)) set_param_value(work_, k.key, si, 0, x);
         return;
       }
       case ParamKind::vector:
@@ -280,7 +317,8 @@ class Reader {
           const toml::node& e = (*a)[std::size_t(j)];
           pos_[{int(k.key), servo, j}] = pos_of(e.source());
           double x;
-          if (number(e, key, "[" + std::to_string(j) + "]: ", k.unit, x)) set_param_value(work_, k.key, si, j, x);
+          const std::string what = "[" + std::to_string(j) + "]: ";
+          if (number(e, key, what, k.unit, x) && in_range(k, e, key, what, x)) set_param_value(work_, k.key, si, j, x);
         }
         return;
       }
@@ -421,14 +459,19 @@ class Reader {
   std::map<int, Pos> servo_table_pos_;
   Pos servo_pos_;
   std::map<Where, Pos> pos_;
+  std::size_t first_missing_ = 0;
 };
 
-void sort_errors(std::vector<ParamsFileError>& e) {
-  // File order; errors without a position (missing keys) after the others.
-  std::stable_sort(e.begin(), e.end(), [](const ParamsFileError& a, const ParamsFileError& b) {
+// File order; errors without a position after the others; the missing keys
+// (from `first_missing` on) after everything else.
+void sort_errors(std::vector<ParamsFileError>& e, std::size_t first_missing) {
+  const auto by_position = [](const ParamsFileError& a, const ParamsFileError& b) {
     const long la = a.line ? a.line : 1L << 40, lb = b.line ? b.line : 1L << 40;
     return la != lb ? la < lb : a.column < b.column;
-  });
+  };
+  const auto split = e.begin() + std::ptrdiff_t(std::min(first_missing, e.size()));
+  std::stable_sort(e.begin(), split, by_position);
+  std::stable_sort(split, e.end(), by_position);
 }
 
 // toml++ 3.3.0 (Debian's) reaches __builtin_unreachable() on some non-ASCII
@@ -545,7 +588,7 @@ bool parse_impl(std::string_view original, const std::string& name, Params& out,
     if (warnings && issues.count == 0)
       for (const ParamMessage& w : plausibility(work)) warnings->push_back({name, 0, 0, w.key, w.message});
   }
-  sort_errors(errors);
+  sort_errors(errors, r.first_missing());
   if (!errors.empty()) return false;
   out = work;
   return true;

@@ -2,10 +2,12 @@
 // warnings, in words.
 #include "swashplate/io/validate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "swashplate/io/params_schema.hpp"
+#include "swashplate/io/ranges.hpp"
 
 namespace swashplate {
 
@@ -98,7 +100,43 @@ std::vector<ParamMessage> plausibility(const Params& p) {
                                                    std::string(param_key(k).name) + " = " + num(v) +
                                                    " kg: heavier than 10 kg (grams typed as kilograms?)"});
   };
+  // An inertia against its body's mass and size: every mass point of a body
+  // within L of its centre of mass gives each principal moment I <= m L^2
+  // (I = sum m_j r_j^2, r_j <= L). L is taken generously (about twice the
+  // body's known reach), so a moment above m L^2 is far above any real one:
+  // mostly kg mm^2 or g cm^2 typed as kg m^2. Massless bodies are left alone.
+  auto inertia = [&](ParamKey k, int servo, const char* body, double m, double size, double I, int component) {
+    const double bound = m * size * size;
+    if (!(m > 0) || !(size > 0) || !std::isfinite(I) || !(I > bound)) return;
+    const std::string unit = " kg m^2";
+    out.push_back({param_key_path(k, servo, component),
+                   (servo ? "servo " + std::to_string(servo) + ": " : std::string()) + std::string(param_key(k).name) +
+                       (component >= 0 ? "[" + std::to_string(component) + "]" : std::string()) + " = " + num(I) +
+                       unit + " is " + num(I / bound) + " times m L^2 = " + num(bound) + unit + " of a " +
+                       num(m * 1e3) + " g " + body + " of size L = " + mm(size) +
+                       " (more than any body of that mass and size has: kg mm^2 or g cm^2 typed as kg m^2?)"});
+  };
+  auto inertia3 = [&](ParamKey k, const char* body, double m, double size, const Vec3<double>& I) {
+    for (int j = 0; j < 3; ++j) inertia(k, 0, body, m, size, I[j], j);
+  };
+  // An angle within its plausible range (io/ranges.def); beyond the hard
+  // range the reader has already refused it.
+  auto angle = [&](ParamKey k, int servo, int component, Quantity q, double v) {
+    const std::string why = plausibility_warning(q, v);
+    if (why.empty()) return;
+    out.push_back({param_key_path(k, servo, component),
+                   (servo ? "servo " + std::to_string(servo) + ": " : std::string()) + std::string(param_key(k).name) +
+                       (component >= 0 ? "[" + std::to_string(component) + "]" : std::string()) + " = " + why});
+  };
   length(ParamKey::plate_height, 0, p.plate.height);
+  angle(ParamKey::plate_guide_azimuth, 0, -1, Quantity::azimuth, p.plate.guide_azimuth);
+  angle(ParamKey::rotor_driver_azimuth, 0, -1, Quantity::azimuth, p.rotor.driver_azimuth);
+  {
+    // The plate's size: the diameter of its balls' circle.
+    double radius = 0;
+    for (int i = 0; i < p.servo_count && i < kMaxServos; ++i) radius = std::max(radius, p.servo[i].ball.norm());
+    inertia3(ParamKey::plate_inertia, "plate", p.plate.mass, 2 * radius, p.plate.inertia);
+  }
   mass(ParamKey::plate_mass, 0, p.plate.mass);
   for (int i = 0; i < p.servo_count && i < kMaxServos; ++i) {
     const ServoDescription<double>& s = p.servo[i];
@@ -108,6 +146,11 @@ std::vector<ParamMessage> plausibility(const Params& p) {
     length(ParamKey::servo_rod, i + 1, s.rod);
     mass(ParamKey::servo_mass, i + 1, s.mass);
     mass(ParamKey::servo_rod_mass, i + 1, s.rod_mass);
+    angle(ParamKey::servo_travel, i + 1, 0, Quantity::servo, s.travel_min);
+    angle(ParamKey::servo_travel, i + 1, 1, Quantity::servo, s.travel_max);
+    // The arm: twice the farther of its ball and its centre of mass from the pivot.
+    inertia(ParamKey::servo_inertia, i + 1, "servo arm", s.mass, 2 * std::max(s.arm.norm(), s.com.norm()), s.inertia,
+            -1);
     // The arm's centre of mass within its reach: at most twice the arm's length from the pivot.
     const double reach = s.arm.norm();
     if (std::isfinite(reach) && reach > 0 && s.com.norm() > 2 * reach)
@@ -118,6 +161,16 @@ std::vector<ParamMessage> plausibility(const Params& p) {
   const RotorDescription<double>& r = p.rotor;
   length(ParamKey::rotor_hub_height, 0, r.hub_height);
   mass(ParamKey::rotor_ring_mass, 0, r.ring_mass);
+  // The ring: the diameter of its balls' circle; a grip: twice the farther of
+  // its horn and its centre of mass from the hub; a blade: twice its centre of
+  // mass's distance from the hub (its mass spreads from the hub to about twice
+  // that, so no point is farther than that distance from its centre of mass),
+  // at least twice the horn's.
+  inertia3(ParamKey::rotor_ring_inertia, "ring", r.ring_mass, 2 * r.blade.ring_ball.norm(), r.ring_inertia);
+  inertia3(ParamKey::blade_grip_inertia, "grip", r.blade.grip_mass,
+           2 * std::max(r.blade.horn.norm(), r.blade.grip_com.norm()), r.blade.grip_inertia);
+  inertia3(ParamKey::blade_blade_inertia, "blade", r.blade.blade_mass,
+           2 * std::max(r.blade.blade_com.norm(), r.blade.horn.norm()), r.blade.blade_inertia);
   vec(ParamKey::blade_horn, 0, r.blade.horn);
   vec(ParamKey::blade_ring_ball, 0, r.blade.ring_ball);
   length(ParamKey::blade_link, 0, r.blade.link);

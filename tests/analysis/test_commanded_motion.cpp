@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "swashplate/analysis/commanded_motion.hpp"
 #include "swashplate/core/mixer.hpp"
@@ -140,6 +142,45 @@ TEST(CommandsFile, ReadsColumnsUnitsAndRefusesMistakes) {
     EXPECT_FALSE(parse_commands(b.text, "x.csv", 2, h, e)) << b.text;
     EXPECT_NE(e.what().find(b.message), std::string::npos) << e.what();
   }
+}
+
+TEST(CommandsFile, PitchesAndSpeedsBeyondTheRangeTableAreRefused) {
+  auto error = [](const std::string& text) {
+    CommandHistory h;
+    CommandsFileError e;
+    EXPECT_FALSE(parse_commands(text, "c.csv", 2, h, e)) << text;
+    return e.what();
+  };
+  const std::string rows = "0.01,0,0,0\n0.02,0,0,0\n0.03,0,0,0\n";
+  EXPECT_EQ(error("t,collective,az0,az90\n0,6,0,0\n" + rows),
+            "c.csv:2: collective = 6 rad is beyond +-90 deg (+-1.5707963267948966 rad), the range of a blade pitch; "
+            "did you mean degrees? name the column collective_deg");
+  EXPECT_EQ(error("t,collective_deg,az0,az90\n0,400,0,0\n" + rows),
+            "c.csv:2: collective_deg = 400 deg is beyond +-90 deg (+-1.5707963267948966 rad), the range of a blade "
+            "pitch");
+  EXPECT_EQ(error("t,collective,az0,az90,rotor_rpm\n0,0,0,0,1e9\n" + rows),
+            "c.csv:2: rotor_rpm = 1000000000 rpm is beyond +-10000 rpm (+-1047.1975511965977 rad/s), the range of a "
+            "rotor speed");
+  EXPECT_EQ(error("t,collective,az0,az90,rotor_speed\n0,0,0,0,1500\n" + rows),
+            "c.csv:2: rotor_speed = 1500 rad/s is beyond +-10000 rpm (+-1047.1975511965977 rad/s), the range of a "
+            "rotor speed; did you mean rpm? name the column rotor_rpm");
+  EXPECT_EQ(error("t,collective,collective_deg,az0,az90\n0,0,0,0,0\n"),
+            "c.csv:1: columns 'collective' and 'collective_deg' are both given: they are the same column in two "
+            "units; keep one");
+  EXPECT_EQ(error("t,collective,az0,az90\n0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n0.03,0,0,0\n"),
+            "c.csv:4: row 3: t = 0.01 s comes before row 2's t = 0.02 s: times must increase strictly down the rows "
+            "(sorted, each time once)");
+  // Within range but implausible: a warning per column, the first row only.
+  CommandHistory h;
+  CommandsFileError e;
+  std::vector<CommandsFileError> w;
+  ASSERT_TRUE(parse_commands("t,collective,az0,az90\n0,0,1,0\n0.01,0,1.2,0\n" + rows.substr(rows.find('\n') + 1) +
+                                 "0.04,0,0,0\n",
+                             "c.csv", 2, h, e, &w))
+      << e.what();
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].what(), "c.csv:2: az0 = 1 rad (57.2957795131 deg) is beyond +-45 deg, the plausible range of a blade pitch");
+  EXPECT_EQ(h.command[1].az0, 1.2);
 }
 
 }  // namespace

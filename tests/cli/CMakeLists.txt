@@ -43,6 +43,13 @@ if(TARGET swash)
                    ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs)
   set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 120)
 
+  # Every other command line of README.md and docs/*.md (```sh blocks, "$ " lines of plain
+  # blocks) runs in a scratch directory and exits 0; the few that cannot are listed with a reason.
+  add_test(NAME cli.doc_commands
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_doc_commands.py
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(cli.doc_commands PROPERTIES LABELS cli TIMEOUT 1500)
+
   # scripts/main-job, the README's first command, run as written into a scratch directory.
   add_test(NAME cli.main_job
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_main_job.py

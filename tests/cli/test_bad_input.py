@@ -155,6 +155,15 @@ def param_files(tmp):
     add("unknown_key", edit(t, r"^hub_height =", "hub_hieght ="),
         [":%d:1:" % ln, "rotor.hub_hieght", "unknown key", "did you mean 'hub_height'"], "unknown key (a typo)")
     add("unknown_table", edit(t, r"^\[rotor\]", "[rotr]"), ["rotr", "unknown table"], "unknown table")
+    # A misspelt key comes before the "missing key" it causes (which is reported at its table, above it).
+    ln = line_of(t, r"^rod = ")
+    add("transposed_key", edit(t, r"^rod =", "rdo ="), [":%d:1:" % ln, "servo[1].rdo", "did you mean 'rod'?"],
+        "a key with two letters swapped ('rdo')")
+    add("far_misspelt_key", edit(t, r"^rod =", "rrdoo ="), [":%d:1:" % ln, "unknown key 'rrdoo'"],
+        "a key too far from any to suggest, before the missing key it causes")
+    add("number_beyond_double", edit(t, r"^rod = 0\.06", 'rod = "1e400 mm"'),
+        [":%d:7:" % ln, "servo[1].rod", "'1e400 mm': the number is out of the range of a double"],
+        "a unit string whose number is beyond a double")
     ln = line_of(t, r"^\[rotor\.blade\]")
     add("missing_key", edit(t, r"^link = 0\.06.*\n", ""), [":%d:1:" % ln, "rotor.blade.link", "missing key"],
         "missing key")
@@ -193,6 +202,18 @@ def param_files(tmp):
         [":%d:" % ln, "rotor.blade.link", "too long by"], "the design pose does not close (pitch link)")
     add("servo_travel", edit(t, r"^travel = \[-1\.0471975511965976, 1\.0471975511965976\]", "travel = [0.1, 1.0]"),
         ["servo[1].travel", "strictly inside"], "servo travel without the reference angle")
+    # Angles in the wrong unit: the range table (degrees written as radians are refused, not wrapped).
+    ln = line_of(t, r"^guide_azimuth = ")
+    add("guide_azimuth_180", edit(t, r"^guide_azimuth = .*$", "guide_azimuth = 180"),
+        [":%d:17:" % ln, "plate.guide_azimuth", "180 rad is beyond +-360 deg", "did you mean degrees? write \"180 deg\""],
+        "guide_azimuth = 180 (degrees written as radians)")
+    add("guide_azimuth_400_deg", edit(t, r"^guide_azimuth = .*$", 'guide_azimuth = "400 deg"'),
+        [":%d:17:" % ln, "plate.guide_azimuth", "400 deg is beyond +-360 deg", "the range of an azimuth"],
+        "guide_azimuth = \"400 deg\"")
+    ln = line_of(t, r"^travel = ")
+    add("travel_50", edit(t, r"^travel = \[[^\]]*\]", "travel = [-50, 50]"),
+        [":%d:11:" % ln, "servo[1].travel", "[0]: -50 rad is beyond +-180 deg", "write \"-50 deg\""],
+        "travel = [-50, 50] (degrees written as radians)")
     add("axis_not_unit", edit(t, r"^axis = \[0\.0, 0\.0, -1\.0\]", "axis = [0.0, 0.0, -2.0]"),
         ["servo[1].axis", "unit vector"], "servo axis not a unit vector")
     add("blades", edit(t, r"^blades = 2", "blades = 9"), ["rotor.blades", "1 to 8"], "9 blades")
@@ -352,8 +373,10 @@ def commands_files(tmp):
     add("empty", "", ["empty", "no header line"], "an empty file")
     add("missing_column", "t,collective,az0\n0,0,0\n", [":1:", "missing column 'az90'"], "a missing column")
     add("unknown_column", head[:-1] + ",colour\n0,0,0,0,1\n", [":1:", "unknown column 'colour'"], "an unknown column")
-    add("time_order", head + "0,0,0,0\n0.01,0,0,0\n0.01,0,0,0\n0.02,0,0,0\n", [":4:", "increase"],
-        "times that do not increase")
+    add("time_order", head + "0,0,0,0\n0.01,0,0,0\n0.01,0,0,0\n0.02,0,0,0\n",
+        [":4:", "increase", "row 3: t = 0.01 s repeats row 2's t = 0.01 s"], "times that do not increase")
+    add("time_unsorted", head + "0,0,0,0\n0.02,0,0,0\n0.01,0,0,0\n0.03,0,0,0\n",
+        [":4:", "row 3: t = 0.01 s comes before row 2's t = 0.02 s", "sorted"], "rows out of time order")
     add("not_a_number", head + "0,0,0,0\n0.01,0,abc,0\n0.02,0,0,0\n0.03,0,0,0\n", [":3:", "'abc'"],
         "a value that is not a number")
     add("non_finite", head + "0,0,0,0\n0.01,0,0,inf\n0.02,0,0,0\n0.03,0,0,0\n", [":3:"], "a non-finite value")
@@ -361,8 +384,28 @@ def commands_files(tmp):
     add("long_row", head + "0,0,0,0\n0.01,0,0,0,0\n0.02,0,0,0\n0.03,0,0,0\n", [":3:"], "a row with too many cells")
     add("moments", head[:-1] + ",moment1\n0,0,0,0,0\n0.01,0,0,0,0\n0.02,0,0,0,0\n0.03,0,0,0,0\n",
         [":1:", "moment"], "moment columns for one blade of two")
-    add("rad_and_deg", "t,collective,collective_deg,az0,az90\n0,0,0,0,0\n", [":1:", "collective"],
+    add("rad_and_deg", "t,collective,collective_deg,az0,az90\n0,0,0,0,0\n",
+        [":1:", "columns 'collective' and 'collective_deg' are both given", "keep one"],
         "a column in radians and in degrees")
+    add("rpm_and_speed", head[:-1] + ",rotor_rpm,rotor_speed\n0,0,0,0,1500,157\n",
+        [":1:", "columns 'rotor_rpm' and 'rotor_speed' are both given"], "the rotor speed in rpm and in rad/s")
+    # Angles and speeds in the wrong unit: the range table, as on the command line.
+    rows = lambda cells: "".join("%g,%s\n" % (0.01 * k, cells) for k in range(4))  # noqa: E731
+    add("collective_6_rad", head + rows("0,0,0").replace("0,0,0,0\n0.01", "0,6,0,0\n0.01", 1),
+        [":2:", "collective = 6 rad is beyond +-90 deg", "did you mean degrees? name the column collective_deg"],
+        "collective = 6 (degrees in a radian column)")
+    add("collective_400_deg", "t,collective_deg,az0_deg,az90_deg\n" + rows("400,0,0"),
+        [":2:", "collective_deg = 400 deg is beyond +-90 deg", "a blade pitch"], "collective_deg = 400")
+    add("az90_deg_radians", "t,collective,az0,az90\n" + rows("0,0,-60"),
+        [":2:", "az90 = -60 rad is beyond", "name the column az90_deg"], "az90 = -60 (degrees in radians)")
+    add("az0_far_beyond", "t,collective,az0,az90\n" + rows("0,-400,0"),
+        [":2:", "az0 = -400 rad is beyond +-90 deg (+-1.5707963267948966 rad), the range of a blade pitch"],
+        "az0 = -400 (beyond the range in either unit: no question)")
+    add("rotor_rpm_1e9", head[:-1] + ",rotor_rpm\n" + rows("0,0,0,1e9"),
+        [":2:", "rotor_rpm = 1000000000 rpm is beyond +-10000 rpm", "a rotor speed"], "rotor_rpm = 1e9")
+    add("rotor_speed_rpm", head[:-1] + ",rotor_speed\n" + rows("0,0,0,1500"),
+        [":2:", "rotor_speed = 1500 rad/s is beyond", "did you mean rpm? name the column rotor_rpm"],
+        "rotor_speed = 1500 (rpm in a rad/s column)")
     add("binary", "t,collective,az0,az90\n\x01\x02,\xff\n", [":2:", "expected 4 values"], "control characters")
     return out
 
@@ -377,6 +420,22 @@ def build_cases(tmp):
             f.write(text)
         return p
 
+    # Every servo's travel +-0.05 rad: commands beyond several servos' travel.
+    tight = path_of(re.sub(r"^travel = \[[^\]]*\]", "travel = [-0.05, 0.05]", t, flags=re.M), "tight_travel")
+    cases += [
+        Case("ik", ["--params", tight, "--collective", "0.2", "--az0", "0.15", "--az90", "0.25"], 3,
+             ["servo 3 travel exceeded: 0.3167 rad"], "beyond three servos' travel: the furthest is named"),
+        Case("fk", ["--params", tight, "--phi", "0.1,0.2,0.3"], 3, ["servo 3: phi = 0.29999999999999999", "by 0.25 rad"],
+             "fk beyond three servos' travel: the furthest is named"),
+        # Unknown or misspelt options: the first typed, and the option meant.
+        Case("ik", ["--colective", "0.1", "--az0", "0", "--az90", "0"], 2,
+             ["unknown option '--colective'; did you mean --collective?"], "misspelt option"),
+        Case("ik", ["--collective", "0.1", "--cyclic-lonn", "0", "--clsoure", "exact"], 2,
+             ["unknown option '--cyclic-lonn'; did you mean --cyclic-lon?"], "two misspelt options: the first typed"),
+        Case("simulate", ["--t-end", "0.01", "--rotor-sped=3"], 2,
+             ["unknown option '--rotor-sped'; did you mean --rotor-speed?"], "misspelt option written with '='"),
+        Case("fk", ["--phi", "0,0,0", "0.1"], 2, ["unexpected argument '0.1'"], "a stray value"),
+    ]
     kin = path_of("\n".join(line for line in t.split("\n") if not MASS_KEYS.match(line)) + "\n", "kinematic_only")
     heavy = path_of(edit(t, r"^mass = 0\.05853 ", "mass = 58.53 "), "heavy_plate")
     # arms 8 times as long (0.2 m), their pivots moved out so that the design pose still closes
@@ -507,8 +566,12 @@ def build_cases(tmp):
              "--out beyond the file-size limit (ulimit -f)", file_size_limit=4096),
         Case("simulate", sim + ["--out", os.path.join(tmp, "dangling-link")], 2, ["--out", "leads to no file"],
              "--out is a symbolic link to nothing"),
-        Case("simulate", sim + ["--out", os.path.join(tmp, "device-link")], 2, ["--out", "not a regular file"],
-             "--out is a symbolic link to a device"),
+        # A character device is written in place (/dev/null works, test_output.py); a FIFO or a link
+        # to one would be replaced by a file: refused.
+        Case("simulate", sim + ["--out", os.path.join(tmp, "fifo-link")], 2, ["--out", "is a FIFO, not a regular file"],
+             "--out is a symbolic link to a FIFO", timeout=20),
+        Case("simulate", sim + ["--out", "/dev/full"], 4, ["--out", "'/dev/full'", "No space left on device"],
+             "--out /dev/full (a device that is always full)"),
     ]
     cases += [
         Case("simulate", sim + ["--dt", "-0.001"], 2, ["step", "positive"], "negative step"),
@@ -539,13 +602,20 @@ def build_cases(tmp):
         Case("simulate", ["--t-end", "0", "--phi1-offset", PHI_TANGENT, "--phi2-offset", PHI_TANGENT,
                           "--phi3-offset", PHI_TANGENT, "--phi1", "0,0,0", "--phi2", "0,0,0", "--phi3", "0,0,0"], 3,
              ["t = 0 s (sample 0)", "serial singularity", "rocker 1"], "singular state at t = 0"),
-        Case("simulate", ["--t-end", "0.01", "--rotor-speed", "1e300"], 3, ["t = ", "overflowed"],
-             "out of range: rotor speed 1e300"),
+        # A rotor speed beyond the range table's 10000 rpm is refused before the run (it used to overflow).
+        Case("simulate", ["--t-end", "0.01", "--rotor-speed", "1e300"], 2,
+             ["--rotor-speed", "1e+300 rad/s is beyond +-10000 rpm", "the range of a rotor speed"],
+             "rotor speed 1e300 rad/s: beyond the range"),
+        Case("simulate", ["--t-end", "0.01", "--rotor-speed", "1500"], 2,
+             ["--rotor-speed", "beyond +-10000 rpm", "did you mean rpm?", "1500 rpm is 157.07963"],
+             "rotor speed 1500 rad/s: rpm typed as rad/s"),
+
         Case("simulate", sim + ["--out", "/nonexistent-dir/x.csv"], 2, ["--out", "No such file"],
              "--out in a missing directory"),
         Case("simulate", sim + ["--out", "/proc/version"], 2, ["--out", "/proc/"], "--out where nothing can be created"),
         Case("simulate", sim + ["--out", tmp], 2, ["--out", "is a directory"], "--out is a directory"),
-        Case("simulate", sim + ["--out", "/dev/null"], 2, ["--out", "not a regular file"], "--out is a device"),
+        Case("simulate", sim + ["--out", os.path.join(tmp, "fifo.toml")], 2, ["--out", "is a FIFO"],
+             "--out is a FIFO", timeout=20),
         Case("simulate", sim + ["--out="], 2, ["--out"], "--out= with no name"),
         Case("simulate", sim + ["--out", ""], 2, ["--out", "empty file name"], "--out ''"),
     ]
@@ -591,7 +661,8 @@ def build_cases(tmp):
         Case("validate", val + ["--scenario", "hover"], 2, ["--scenario"], "unknown scenario"),
         Case("validate", val + ["--out", "/nonexistent-dir/v.csv"], 2, ["--out"], "--out in a missing directory"),
         Case("validate", val + ["--out", tmp], 2, ["--out", "is a directory"], "--out is a directory"),
-        Case("validate", val + ["--out", "/dev/null"], 2, ["--out", "not a regular file"], "--out is a device"),
+        Case("validate", val + ["--out", os.path.join(tmp, "fifo.toml")], 2, ["--out", "is a FIFO"],
+             "--out is a FIFO", timeout=20),
         Case("validate", val + ["--table", "--out", "-"], 2, ["--table", "--out -"], "--table with --out - (both on stdout)"),
         Case("validate", val + ["--progress", "--quiet"], 2, ["--progress", "--quiet"], "--progress with --quiet"),
         # Arms 8 times as long: the paper's servo motion tilts the plate beyond what the pitch links can follow.
@@ -724,7 +795,7 @@ def main():
     WORKDIR = os.path.join(tmp, "cwd")
     os.mkdir(WORKDIR)
     os.symlink(os.path.join(tmp, "nothing-here"), os.path.join(tmp, "dangling-link"))
-    os.symlink("/dev/null", os.path.join(tmp, "device-link"))
+    os.symlink(os.path.join(tmp, "fifo.toml"), os.path.join(tmp, "fifo-link"))  # the FIFO param_files() makes
     try:
         code, _, err = run(["validate", "--t-end", "0"])
         has_reference = not (code == 2 and "without the Simbody reference" in err)

@@ -96,9 +96,13 @@ class DynamicsCli(unittest.TestCase):
             self.assertIn(w, err)
         return err
 
-    def csv(self, *args):
+    def csv(self, *args, warnings=()):
+        """The CSV of a successful run; stderr holds exactly the `warnings` (substrings, one line each, in order)."""
         out, err = self.ok(*args)
-        self.assertEqual(err, "")
+        lines = err.splitlines()
+        self.assertEqual(len(lines), len(warnings), err)
+        for line, w in zip(lines, warnings):
+            self.assertTrue(line.startswith("swash %s: warning: " % args[0]) and w in line, (line, w))
         lines = out.rstrip("\n").split("\n")
         cols = lines[0].split(",")
         rows = []
@@ -308,7 +312,9 @@ class DynamicsCli(unittest.TestCase):
                         (0.06, 0.08, 0.02)]
             for t in (None, "h3-120", "h4-90"):
                 n, nb = SHAPE[t]
-                cols, rows = self.csv("simulate", "--commands", path, "--rotor-speed", "100", *mech(t))
+                # The rotor speed is given; the moments are left to the scenario's law: said on stderr.
+                cols, rows = self.csv("simulate", "--commands", path, "--rotor-speed", "100", *mech(t),
+                                      warnings=["stick.csv: no moment columns: assumed the scenario's blade moments"])
                 self.assertEqual(cols, csv_header(n, nb))
                 self.assertEqual([r["t"] for r in rows], times)  # the rows' times, not evenly spaced
                 for r, c in zip(rows, commands):  # the servo angles are the mixer's
@@ -329,6 +335,18 @@ class DynamicsCli(unittest.TestCase):
             self.assertAlmostEqual(rows[-1]["theta_t"], math.remainder(1500 * 2 * math.pi / 60 * 0.03, 2 * math.pi), delta=1e-12)
             summary = json.loads(self.ok("simulate", "--commands", path, "--out", os.path.join(d, "o.csv"))[0])
             self.assertEqual(summary["samples"], 4)
+            self.assertNotIn("assumed", summary)  # the file has every column
+            # Without rotor-speed and moment columns (and without the options): what was assumed is said,
+            # on stderr and in the summary, not silently the paper's 150 rpm and 0.6 N m.
+            out, err = self.ok("simulate", "--commands", self.write(d, "bare.csv", history), "--out",
+                               os.path.join(d, "o.csv"))
+            self.assertEqual(json.loads(out)["assumed"], {"rotor_speed": 5 * math.pi, "moment_amplitude": 0.6,
+                                                           "moment_frequency": math.pi})
+            lines = err.splitlines()
+            self.assertEqual(len(lines), 2, err)
+            self.assertIn("bare.csv: no rotor_speed or rotor_rpm column: assumed 15.7079632679 rad/s (150 rpm)", lines[0])
+            self.assertIn("bare.csv: no moment columns: assumed the scenario's blade moments", lines[1])
+            self.assertIn("A_m = 0.6 N m (--am)", lines[1])
             # bad files: exit 2 naming file:line
             for name, text, mentions in (
                     ("short.csv", "t,collective,az0,az90\n0,0,0,0\n0.01,0,0,0\n", ["short.csv", "4 rows"]),

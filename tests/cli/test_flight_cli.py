@@ -646,6 +646,48 @@ class FlightCli(unittest.TestCase):
                 self.check_image(f, "svg")
             self.assertIn("--params", self.ok("figures", "--help"))
 
+    def test_figures_of_a_mechanism_that_cannot_follow_the_motion(self):
+        # H4-90's fourth rod cannot follow the paper's motion at t = 0.546 s: exit 3 with the library's
+        # message (not exit 1, "internal error"), and no empty output directory is left behind.
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "new", "figs")
+            self.fails(3, "figures", "--template", "h4-90", "--out", out, "--no-reference",
+                       mentions=["at t = 0.546 s (sample 546)", "lower rod 4 (B4C4) cannot reach its rocker"])
+            self.assertEqual(os.listdir(d), [], "an output directory was left behind")
+            self.fails(2, "figures", "--commands", os.path.join(d, "h.csv"), "--t-end", "1", "--out", out,
+                       mentions=["--commands", "--t-end"])
+
+    def test_figures_of_any_motion(self):
+        # --t-end and --am change the example (H4-90 follows it up to 0.5 s); --commands runs a command history.
+        if not have_matplotlib():
+            self.skipTest("matplotlib is not available to swash's python3")
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "short")
+            o = self.js("figures", "--template", "h4-90", "--t-end", "0.5", "--am", "0.3", "--out", out,
+                        "--formats", "svg", "--no-reference")
+            self.assertEqual(len(o["files"]), 5)
+            with open(os.path.join(out, "fig09_servo_torques.svg")) as f:
+                svg = f.read()
+            self.assertIn("300 N mm", svg)  # A_m in the subtitle
+            hist = os.path.join(d, "hist.csv")
+            with open(hist, "w") as f:
+                f.write("t,collective_deg,az0_deg,az90_deg,rotor_rpm\n")
+                for k in range(41):
+                    t = 0.01 * k
+                    f.write("%g,%g,%g,%g,1500\n" % (t, 6 + 2 * math.sin(3 * t), 6 + 4 * math.sin(5 * t),
+                                                    6 - 3 * math.cos(4 * t)))
+            out = os.path.join(d, "hist")
+            code, stdout, err = run("figures", "--template", "h3-120", "--commands", hist, "--out", out,
+                                    "--formats", "svg")
+            self.assertEqual(code, 0, err)
+            o = json.loads(stdout)
+            self.assertFalse(o["reference"])  # the reference runs scenarios only
+            # Only the moments were left to the scenario: said on stderr after the result.
+            self.assertEqual(err.count("\n"), 1, err)
+            self.assertTrue(err.startswith("swash figures: warning: %s: no moment columns" % hist), err)
+            with open(os.path.join(out, "fig07_servo_angles.svg")) as f:
+                self.assertIn("hist.csv", f.read())
+
     def test_figure_titles_name_what_was_computed(self):
         # figures.compute() with another scenario and mechanism: the titles say so, not "paper example ... Table 1"
         if not have_matplotlib():

@@ -13,6 +13,11 @@ Checks, for the commands that write files:
     one line naming the file and the system's reason; the previous file is
     intact and no temporary is left (SIGXFSZ does not kill the process);
   - stdout that cannot be written (/dev/full: ENOSPC) is exit 4 too;
+  - a replaced file keeps its permission bits, another hard link to it keeps
+    the old contents; a new file gets 0666 less the umask;
+  - --out /dev/null works (a character device is written in place), and
+    --out /dev/full is exit 4;
+  - a reader that stops early (| head) ends swash by SIGPIPE, silently;
   - progress goes to stderr only with --progress, whatever the run's length.
 Standard library only.
 """
@@ -99,6 +104,50 @@ class Output(unittest.TestCase):
             with open(other) as f:
                 self.assertEqual(f.read(), "someone else's file\n")
             self.assertEqual(temporaries(d), [])
+
+    # ------------------------------------------------------------ what a replacement keeps
+    def test_replaced_file_keeps_its_mode_and_hard_links_keep_the_old_file(self):
+        with tempfile.TemporaryDirectory() as d:
+            path, other = os.path.join(d, "run.csv"), os.path.join(d, "hard-link.csv")
+            with open(path, "w") as f:
+                f.write("previous\n")
+            os.chmod(path, 0o640)
+            os.link(path, other)
+            self.ok("simulate", "--t-end", "0.005", "--out", path)
+            self.assertEqual(os.stat(path).st_mode & 0o7777, 0o640, "the replaced file's mode was not kept")
+            with open(path) as f:
+                self.assertTrue(f.read().startswith("t,phi1"))
+            # The rename gives the name a new file: the other hard link keeps the old contents (docs/cli.md).
+            with open(other) as f:
+                self.assertEqual(f.read(), "previous\n")
+            self.assertNotEqual(os.stat(path).st_ino, os.stat(other).st_ino)
+            # A new file: 0666 less the umask.
+            new = os.path.join(d, "new.csv")
+            old_mask = os.umask(0o027)
+            try:
+                self.ok("simulate", "--t-end", "0.005", "--out", new)
+            finally:
+                os.umask(old_mask)
+            self.assertEqual(os.stat(new).st_mode & 0o7777, 0o640)
+
+    def test_out_dev_null_works(self):
+        for cmd in (["simulate", "--t-end", "0.005"], ["workspace", "--collective-steps", "1", "--directions", "4"]):
+            summary = json.loads(self.ok(*cmd, "--out", "/dev/null"))
+            self.assertEqual(summary["out"], "/dev/null")
+        self.assertTrue(os.path.exists("/dev/null") and not os.path.isfile("/dev/null"))
+        # A device written in place reports its failures: /dev/full is always full (exit 4).
+        self.fails(4, "simulate", "--t-end", "0.005", "--out", "/dev/full", mentions=["'/dev/full'", "No space left"])
+
+    def test_a_reader_that_stops_early_ends_swash_by_sigpipe(self):
+        # docs/cli.md: `swash ... | head -1` ends swash by SIGPIPE (status 141 in the shell) when the reader
+        # has gone before the output is written, silently; or exit 0 when the write was done before.
+        big = subprocess.run(["bash", "-c", 'set -o pipefail; "$0" simulate --t-end 5 | head -c 10 >/dev/null; '
+                              'echo "${PIPESTATUS[0]}"', SWASH], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             timeout=300)
+        self.assertIn(big.stdout.decode().strip(), ("141", "0"))
+        self.assertEqual(big.stderr.decode(), "", "swash wrote on stderr when its reader stopped")
+        # 5001 rows of ~1 kB are far more than a pipe holds: the reader is gone before the write ends.
+        self.assertEqual(big.stdout.decode().strip(), "141")
 
     # ------------------------------------------------------------ --out -
     def test_out_dash_is_stdout(self):

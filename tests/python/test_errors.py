@@ -81,6 +81,8 @@ def test_non_finite_inputs_are_named():
 Z3 = np.zeros(3)
 NON_FINITE_CALLS = {
     "servo_angles": ([0, np.nan, 0],),
+    "radians": ([0, np.nan],),
+    "degrees": (np.inf,),
     "direct_kinematics": ([0, np.nan, 0],),
     "track_pose": ([0, 0, 0], [np.inf, 0, 0]),
     "assembly_modes": ([np.nan, 0, 0],),
@@ -164,9 +166,16 @@ def test_servo_travel_is_enforced_by_the_mixer():
     p = sp.Params()
     for s in p.servos:
         s.travel_min, s.travel_max = -0.05, 0.05
-    with pytest.raises(sp.KinematicsError, match=r"servo 1 travel exceeded: [0-9.]+ rad \([0-9.]+ deg\) above its maximum") as e:
-        sp.mix(0.2, 0.2, 0.2, model=sp.Model(p))
-    assert e.value.code == sp.Error.servo_travel_exceeded and e.value.amount > 0
+    # Every servo is beyond +-0.05 rad here: the one named is the one furthest beyond (as `swash ik` and
+    # `swash workspace` name it), with its excess.
+    free = sp.mix(0.2, 0.15, 0.25)  # Table 1's travel is +-60 deg: these are within it
+    excess = free - 0.05
+    worst = int(np.argmax(excess))
+    assert (excess > 0).all() and worst == 2 and excess[2] > excess[0] + 0.1
+    with pytest.raises(sp.KinematicsError, match=r"servo 3 travel exceeded: [0-9.]+ rad \([0-9.]+ deg\) above its maximum") as e:
+        sp.mix(0.2, 0.15, 0.25, model=sp.Model(p))
+    assert e.value.code == sp.Error.servo_travel_exceeded and e.value.index == worst + 1
+    assert e.value.amount == pytest.approx(excess[worst], abs=1e-12)
 
 
 def test_simulate_failure_names_the_sample_and_time():
@@ -216,3 +225,50 @@ def test_exception_class_attributes():
     assert not issubclass(sp.InputError, sp.KinematicsError) and not issubclass(sp.KinematicsError, sp.InputError)
     assert sp.KinematicsError.__module__ == "swashplate" and sp.InputError.__module__ == "swashplate"
     assert "servo_travel_exceeded" in sp.Error.__members__
+
+
+def test_pitch_commands_beyond_the_range_table_are_refused():
+    # Degrees typed as radians: 6 rad would be wrapped to -16.2 deg by the mixer;
+    # refused as the command line refuses --collective 6 (the one range table).
+    for f in (sp.mix, sp.mix_harmonic, sp.plate_pose, sp.plate_pose_harmonic):
+        with pytest.raises(sp.InputError, match=r"^collective: 6 rad is beyond \+-90 deg \(\+-1\.5707963267948966 rad\), "
+                                                r"the range of a blade pitch; did you mean degrees\? convert with "
+                                                r"swashplate\.radians\(\)$") as e:
+            f(6, 6, 6)
+        assert e.value.row is None and e.value.amount == 6
+    # The second value of a batch's third row; 400 rad read as degrees is still beyond: no question.
+    cmds = np.zeros((4, 3))
+    cmds[2, 2] = -400
+    with pytest.raises(sp.InputError, match=r"^row 2: az90: -400 rad is beyond \+-90 deg .*a blade pitch$") as e:
+        sp.mix(cmds)
+    assert e.value.row == 2
+    # Within the range: as before (the limit itself passes); radians() is the degree helper.
+    assert np.allclose(sp.mix(sp.radians(6), sp.radians(6), sp.radians(6)), sp.mix(*np.radians([6, 6, 6])))
+    assert sp.degrees(np.pi) == 180
+    sp.plate_pose(0.1, 0.05, -0.03)
+
+
+def test_the_mixer_and_the_limiter_name_the_same_servo_beyond_its_travel():
+    # For commands beyond several servos' travel, mix() names the servo furthest beyond (its index and
+    # signed excess), exactly the servo command_feasible() (the limiter, behind swash workspace) names.
+    p = sp.Params()
+    for s in p.servos:
+        s.travel_min, s.travel_max = -0.05, 0.05
+    m = sp.Model(p)
+    rng = np.random.default_rng(7)
+    beyond_several = 0
+    for cmd in rng.uniform(-0.25, 0.25, size=(200, 3)):
+        free, ok = sp.mix(cmd, errors="mask")
+        if not ok:
+            continue
+        excess = np.maximum(free - 0.05, -0.05 - free)
+        if (excess <= 0).all():
+            continue
+        beyond_several += (excess > 0).sum() > 1
+        with pytest.raises(sp.KinematicsError) as e:
+            sp.mix(cmd, model=m)
+        feasible = sp.command_feasible(cmd, model=m, details=True)
+        assert not feasible["feasible"]
+        assert e.value.index == int(np.argmax(excess)) + 1 == feasible["index"], (cmd, excess)
+        assert abs(e.value.amount) == pytest.approx(excess.max(), abs=1e-12)
+    assert beyond_several > 50  # the case that matters: several servos beyond, one named

@@ -228,8 +228,9 @@ def test_package_stub_is_complete():
     stub_only = {n for n in imported if compiled.get(n, ("",))[0] in ("typeddict", "alias")}
     assert set(sp.__all__) == declared - stub_only
     assert set(sp.__all__) == public(_swashplate) - {"PARTS"} | {"PARTS", "CLOSURES", "stack_parts",
-                                                                  "reference_available"} | {"__version__"}
-    for name in ("stack_parts", "reference_available"):
+                                                                  "reference_available", "radians",
+                                                                  "degrees"} | {"__version__"}
+    for name in ("stack_parts", "reference_available", "radians", "degrees"):
         params = [p.name for p in stub_signature(members[name][1][0])]
         assert list(inspect.signature(getattr(sp, name)).parameters) == params
 

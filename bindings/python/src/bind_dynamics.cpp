@@ -9,11 +9,14 @@
 
 #include "bindings.hpp"
 #include "common.hpp"
+#include "swashplate/analysis/commanded_motion.hpp"
 #include "swashplate/analysis/scenario.hpp"
 #include "swashplate/analysis/simulation.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
+#include "swashplate/io/commands_file.hpp"
+#include "swashplate/io/read_file.hpp"
 
 namespace swashplate::python {
 
@@ -473,14 +476,32 @@ void bind_dynamics(py::module_& m) {
 
   m.def(
       "simulate",
-      [](const py::object& scenario, const std::string& closure, const py::object& model) {
+      [](const py::object& scenario, const std::string& closure, const py::object& model, const py::object& commands,
+         bool loads) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const Closure c = parse_closure(closure);
-        const Scenario s = scenario.is_none() ? Scenario::paper() : scenario.cast<Scenario>();
+        Scenario s = scenario.is_none() ? Scenario::paper() : scenario.cast<Scenario>();
+        if (!loads) s.moment_amplitude = 0;
         check_scenario(s, md);
+        // A command history (the CSV of swash simulate --commands): the
+        // scenario gives the rotor speed, phase and moment law it leaves out.
+        CommandHistory h;
+        const bool history = !commands.is_none();
+        std::string path;
+        if (history) {
+          path = py::str(py::module_::import("os").attr("fspath")(commands));
+          std::string text, why;
+          if (!read_regular_file(path, std::size_t(1) << 28, text, why)) raise_input(path + ": " + why);
+          h.default_speed = s.rotor_speed;
+          h.azimuth0 = s.rotor_phase;
+          h.moment_law = s;
+          CommandsFileError err;
+          if (!parse_commands(text, path, md.rotor.blades, h, err)) raise_input(err.what());
+          if (!loads) h.moments.clear();
+        }
         Batch b;
-        b.shape = {py::ssize_t(s.samples())};
+        b.shape = {py::ssize_t(history ? long(h.t.size()) : s.samples())};
         b.rows = b.shape[0];
         DynamicsArrays out(b, md);
         StateArrays state(b, md);
@@ -489,20 +510,22 @@ void bind_dynamics(py::module_& m) {
         S st;
         {
           py::gil_scoped_release release;
-          st = run_scenario(
-              md, s, c,
-              [&](const SampleResult<double>& r) {
-                t.mutable_data()[r.index] = r.t;
-                state.write(r.index, r.state, r.loads);
-                out.write(r.index, r.dynamics);
-                return true;
-              },
-              &failed);
+          const auto sample = [&](const SampleResult<double>& r) {
+            t.mutable_data()[r.index] = r.t;
+            state.write(r.index, r.state, r.loads);
+            out.write(r.index, r.dynamics);
+            return true;
+          };
+          st = history ? run_commands(md, h, c, sample, &failed) : run_scenario(md, s, c, sample, &failed);
         }
         if (!st) {
-          char when[64];
-          std::snprintf(when, sizeof when, "t = %.6g s: ", failed >= 0 ? s.time(failed) : s.t_begin);
-          raise_error(st.error, when + describe(st, state_inputs(md)), int(st.index), st.amount, failed, b.shape);
+          char when[96];
+          const double tf = history ? (failed >= 0 && failed < long(h.t.size()) ? h.t[std::size_t(failed)] : 0.0)
+                                    : (failed >= 0 ? s.time(failed) : s.t_begin);
+          std::snprintf(when, sizeof when, "t = %.6g s: ", tf);
+          raise_error(st.error, (history ? path + " row " + std::to_string(failed + 1) + " " : std::string()) + when +
+                                    describe(st, state_inputs(md)),
+                      int(st.index), st.amount, failed, b.shape);
         }
         py::dict d = out.dict();
         d["t"] = t;
@@ -512,11 +535,16 @@ void bind_dynamics(py::module_& m) {
         return d;
       },
       arg("scenario") = py::none(), arg("closure") = "exact", py::kw_only(), arg("model") = py::none(),
+      arg("commands") = py::none(), arg("loads") = true,
       "Inverse dynamics along a scenario (Scenario.paper() when None), the plate pose tracked\n"
       "from sample to sample (run_scenario). Returns the dict of inverse_dynamics over the N\n"
       "samples plus 't' (N,), the states 'phi', 'phi_dot', 'phi_ddot' (N, n) (the servos the\n"
       "scenario does not drive follow the plate), 'azimuth', 'azimuth_rate', 'azimuth_accel'\n"
-      "(N,), 'moments' (N, n_b), and the shortcuts 'pose' (N, 3) and 'theta_b' (N, n_b).");
+      "(N,), 'moments' (N, n_b), and the shortcuts 'pose' (N, 3) and 'theta_b' (N, n_b).\n"
+      "commands: the path of a command history (the CSV of `swash simulate --commands`,\n"
+      "docs/cli.md) run instead of the scenario's servo motion, one sample per row; the\n"
+      "scenario gives the rotor speed, phase and blade-moment law the file leaves out.\n"
+      "loads=False: no blade moments (A_m = 0, moment columns ignored): inertia and gravity.");
 }
 
 }  // namespace swashplate::python

@@ -2,6 +2,7 @@
 #include "common.hpp"
 
 #include "swashplate/io/describe.hpp"
+#include "swashplate/io/ranges.hpp"
 #include "swashplate/io/validate.hpp"
 
 #include <algorithm>
@@ -255,8 +256,34 @@ Batch command_batch(const py::object& a, const py::object& b, const py::object& 
   if (b.is_none() != c.is_none())
     throw py::type_error("give either one (..., 3) array of commands or all of " + names[0] + ", " + names[1] + ", " +
                          names[2]);
-  if (b.is_none()) return broadcast({{a, 3, "command"}});
-  return broadcast({{a, 0, names[0].c_str()}, {b, 0, names[1].c_str()}, {c, 0, names[2].c_str()}});
+  Batch out = b.is_none() ? broadcast({{a, 3, "command"}})
+                          : broadcast({{a, 0, names[0].c_str()}, {b, 0, names[1].c_str()}, {c, 0, names[2].c_str()}});
+  check_range(out, Quantity::pitch, names);
+  return out;
+}
+
+void check_range(const Batch& b, Quantity q, const std::vector<std::string>& names) {
+  for (py::ssize_t k = 0; k < b.rows; ++k) {
+    std::array<double, 3> v{};
+    if (b.in.size() == 1) {
+      const double* c = b.row(0, k);
+      v = {c[0], c[1], c[2]};
+    } else {
+      v = {*b.row(0, k), *b.row(1, k), *b.row(2, k)};
+    }
+    for (std::size_t j = 0; j < 3; ++j) {
+      // A non-finite value is the core's to report (non_finite_input).
+      if (!std::isfinite(v[j]) || within_limit(q, v[j])) continue;
+      const py::ssize_t row = b.shape.empty() ? -1 : k;
+      py::object e = py::handle(g_input_error)(
+          row_text(row, b.shape) + names[j] + ": " + range_error(q, v[j], false) +
+          (suggests_person_unit(q, v[j], false) ? " convert with swashplate.radians()" : ""));
+      e.attr("amount") = v[j];
+      e.attr("row") = row < 0 ? py::object(py::none()) : py::object(py::int_(row));
+      PyErr_SetObject(g_input_error, e.ptr());
+      throw py::error_already_set();
+    }
+  }
 }
 
 std::array<double, 3> command_values(const Batch& b, py::ssize_t k) {

@@ -21,6 +21,7 @@
 #include "swashplate/core/params.hpp"
 #include "swashplate/core/status.hpp"
 #include "swashplate/core/types.hpp"
+#include "swashplate/io/ranges.hpp"
 
 namespace swashplate::python {
 
@@ -121,7 +122,12 @@ inline Batch broadcast(std::initializer_list<Arg> args) { return broadcast(std::
 // longitudinal); command_values reads row k's three numbers.
 Batch command_batch(const py::object& a, const py::object& b, const py::object& c,
                     const std::vector<std::string>& names = {"collective", "az0", "az90"});
+// command_batch checks every value against the range of a blade pitch
+// (io/ranges.def): InputError "collective: 6 rad is beyond +-90 deg ...; did
+// you mean degrees?" naming the row of a batch, as the command line does.
 std::array<double, 3> command_values(const Batch& b, py::ssize_t k);
+// InputError for the first finite value of a three-value batch beyond the range of `q`.
+void check_range(const Batch& b, Quantity q, const std::vector<std::string>& names);
 inline PitchCommand<double> command_at(const Batch& b, py::ssize_t k) {
   const std::array<double, 3> v = command_values(b, k);
   return {v[0], v[1], v[2]};

@@ -96,6 +96,29 @@ def stack_parts(by_part, parts=PARTS):
     return np.stack(rows, axis=-2)
 
 
+def radians(degrees):
+    """Degrees to radians (a number or any array-like), for the functions that
+    take radians: ``mix(radians(6), radians(8), radians(2))``. InputError for
+    a non-finite value (no function of this package returns NaN)."""
+    return _convert(degrees, "radians", True)
+
+
+def degrees(radians):
+    """Radians to degrees (a number or any array-like), to read what the
+    functions return: ``degrees(mix(0.1))``. InputError for a non-finite value."""
+    return _convert(radians, "degrees", False)
+
+
+def _convert(x, name, to_radians):
+    import numpy as np
+
+    a = np.asarray(x, dtype=float)
+    if not np.isfinite(a).all():
+        raise InputError("%s: non-finite input" % name)
+    out = np.radians(a) if to_radians else np.degrees(a)
+    return float(out) if out.ndim == 0 else out
+
+
 def reference_available():
     """True when this build has the Simbody reference (``swashplate.reference``)."""
     try:
@@ -132,6 +155,7 @@ __all__ = [
     "blade_pitch",
     "closure_residual",
     "collective_range",
+    "degrees",
     "command_feasible",
     "compare_mixers",
     "cyclic_limit",
@@ -152,6 +176,7 @@ __all__ = [
     "pose_accelerations",
     "pose_from_tilt",
     "pose_rates",
+    "radians",
     "reference_available",
     "rotor_bias",
     "rotor_jacobian",

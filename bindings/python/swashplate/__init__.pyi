@@ -1,10 +1,10 @@
 # Type stubs of the swashplate package (written by hand; tests/python/test_stubs.py
 # checks them against the module). The compiled API is typed in _swashplate.pyi.
 
-from typing import Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ._swashplate import (
     Blade as Blade,
@@ -99,6 +99,8 @@ from ._swashplate import (
 CLOSURES: tuple[str, str]
 
 def stack_parts(by_part: Mapping[str, Torques], parts: Sequence[str] = ...) -> NDArray[np.float64]: ...
+def radians(degrees: ArrayLike) -> Any: ...
+def degrees(radians: ArrayLike) -> Any: ...
 def reference_available() -> bool: ...
 
 __all__: list[str]

@@ -753,7 +753,12 @@ class Scenario:
     def __deepcopy__(self, memo: dict[Any, Any]) -> Scenario: ...
 
 def simulate(
-    scenario: Scenario | None = None, closure: ClosureName = "exact", *, model: ModelLike = None
+    scenario: Scenario | None = None,
+    closure: ClosureName = "exact",
+    *,
+    model: ModelLike = None,
+    commands: str | os.PathLike[str] | None = None,
+    loads: bool = True,
 ) -> SimulationResult: ...
 
 # ---------------------------------------------------------------- flight (docs/flight.md)

@@ -1,7 +1,8 @@
 """The paper's Figures 7-11 for its numerical example (docs/model.md, section 6),
 on any mechanism.
 
-    python3 -m swashplate.figures [--out DIR] [--formats png,svg] [--dt 1e-3] [--no-reference]
+    python3 -m swashplate.figures [--out DIR] [--formats png,svg] [--dt 1e-3] [--t-end 2] [--am 0.6]
+                                  [--commands FILE.csv] [--no-reference]
                                   [--params FILE | --template NAME]
 
 writes fig07_servo_angles, fig08_blade_pitch, fig09_servo_torques,
@@ -22,6 +23,12 @@ curve. On a mechanism of n servos and n_b blades the figures have n servo
 rows and n_b blade curves; the paper's planar closure is drawn only for the
 paper's rotor topology (Model.closures), and a servo the scenario does not
 drive (the fourth of a 4-servo plate) follows the plate.
+
+--t-end and --am change the paper's scenario (its end time and blade-moment
+amplitude); --commands runs a command history instead of its servo motion
+(the CSV of `swash simulate --commands`, docs/cli.md), with the scenario's
+rotor speed and moments where the file has no columns for them, so that any
+helicopter can get its figures from its own motion.
 
 The Simbody reference curves are drawn when the build has
 ``swashplate.reference`` (CMake target swashplate_reference); otherwise the
@@ -82,10 +89,14 @@ def _wave(w) -> str:
     return rf"{w.amplitude:g}\,\sin {arg(w.w1, w.p1)}{cos}"
 
 
-def describe(scenario: Scenario, mechanism: str = TABLE1) -> str:
+def describe(scenario: Scenario, mechanism: str = TABLE1, commands: str | None = None) -> str:
     """The scenario and the mechanism in words, for a subtitle: "paper example:
     phi_1 = 0.4 sin 13t cos 12t, ..., rotor 150 rpm, A_m = 600 N mm,\nTable 1 data"
-    (the mechanism on a line of its own)."""
+    (the mechanism on a line of its own); for a command history, "command
+    history FILE" in place of the servo motion."""
+    if commands is not None:
+        return (f"command history {os.path.basename(commands)} (rotor {scenario.rotor_speed * 30 / np.pi:g} rpm "
+                f"and $A_m$ = {scenario.moment_amplitude * NMM:g} N mm where it has no columns),\n{mechanism}")
     servos = []
     for i, traj in enumerate(scenario.servos):
         terms = [_wave(w) for w in traj.terms]
@@ -102,8 +113,11 @@ def describe(scenario: Scenario, mechanism: str = TABLE1) -> str:
     return text
 
 
+NO_REFERENCE_HISTORY = "the Simbody reference runs scenarios only: its curves are omitted for a command history"
+
+
 def compute(scenario: Scenario | None = None, model: Model | Params | None = None, reference: bool = True,
-            mechanism: str | None = None) -> dict:
+            mechanism: str | None = None, commands: str | None = None) -> dict:
     """Everything the figures draw, for `scenario` (the paper's example when
     None) and its twin with A_m = 0, on `model` (Table 1 when None).
     `mechanism` names the model in the subtitles (default: "Table 1 data" for
@@ -112,28 +126,32 @@ def compute(scenario: Scenario | None = None, model: Model | Params | None = Non
     rotor takes only the exact closure), inertia (simulate results), phi_ik
     (servo angles from the exact poses), paper_note, and, when the Simbody
     reference is available and asked for, ref, ref_inertia and ref_phi_ik
-    (else None, and reference_note says why)."""
+    (else None, and reference_note says why). `commands`: the path of a
+    command history run instead of the scenario's servo motion (simulate's
+    commands=); the scenario fills in what the file leaves out."""
     m = Model() if model is None else model if isinstance(model, Model) else Model(model)
     sc = Scenario.paper() if scenario is None else scenario.copy()
-    zero = sc.copy()
-    zero.moment_amplitude = 0.0
     if mechanism is None:
         mechanism = TABLE1 if m.params.to_toml() == Params.table1().to_toml() else mechanism_text(m)
     data = {
         "scenario": sc,
+        "commands": None if commands is None else os.fspath(commands),
         "mechanism": mechanism,
         "servo_count": m.servo_count,
         "blades": m.blades,
-        "exact": simulate(sc, "exact", model=m),
-        "paper": simulate(sc, "paper", model=m) if "paper" in m.closures else None,
+        "exact": simulate(sc, "exact", model=m, commands=commands),
+        "paper": simulate(sc, "paper", model=m, commands=commands) if "paper" in m.closures else None,
         "paper_note": None if "paper" in m.closures else NO_PAPER,
-        "inertia": simulate(zero, "exact", model=m),
+        "inertia": simulate(sc, "exact", model=m, commands=commands, loads=False),
     }
     data["phi_ik"] = servo_angles(data["exact"]["pose"], model=m)
     data["ref"] = data["ref_inertia"] = data["ref_phi_ik"] = None
-    ref = _load_reference() if reference else None
-    data["reference_note"] = None if ref is not None else NO_REFERENCE if reference else REFERENCE_OFF
+    ref = _load_reference() if reference and commands is None else None
+    data["reference_note"] = (None if ref is not None else REFERENCE_OFF if not reference
+                              else NO_REFERENCE_HISTORY if commands is not None else NO_REFERENCE)
     if ref is not None:
+        zero = sc.copy()
+        zero.moment_amplitude = 0.0
         data["ref"] = ref.simulate(sc, params=m.params)
         data["ref_inertia"] = ref.simulate(zero, params=m.params)
         data["ref_phi_ik"] = servo_angles(data["ref"]["pose"], model=m)
@@ -143,7 +161,7 @@ def compute(scenario: Scenario | None = None, model: Model | Params | None = Non
 def _figure(data, rows, title, height=2.6, cols=1, **grid):
     fig = Figure(figsize=(9.0 if cols == 1 else 12.0, 1.5 + height * rows), layout="constrained")
     axes = fig.subplots(rows, cols, sharex="col", squeeze=False, **grid)
-    fig.suptitle(title + "\n" + describe(data["scenario"], data["mechanism"]), fontsize=11)
+    fig.suptitle(title + "\n" + describe(data["scenario"], data["mechanism"], data.get("commands")), fontsize=11)
     return fig, axes
 
 
@@ -198,7 +216,8 @@ def figure7(data: dict) -> Figure:
             b.semilogy(t, _floor(data["ref_phi_ik"][:, i] - phi[:, i]) / scale[i], color=col, lw=0.8,
                        ls=":", label=rf"$\varphi_{i + 1}$, IK of Simbody's pose")
     a.set_ylabel("servo angle (deg)")
-    driven = len(data["scenario"].servos)
+    # A command history drives every servo through the mixer.
+    driven = phi.shape[1] if data.get("commands") else len(data["scenario"].servos)
     extra = f"; servos {driven + 1}-{phi.shape[1]} follow the plate" if driven < phi.shape[1] else ""
     a.set_title(f"(a) prescribed motion and the angles recovered from the plate pose{extra}", fontsize=10)
     _headroom(a, 0.45)
@@ -386,14 +405,24 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=".", help="output directory (created if needed; default: .)")
     ap.add_argument("--formats", default="png,svg", help="comma-separated file formats (default: png,svg)")
     ap.add_argument("--dt", type=float, default=None, help="sample step in s (default: the paper's 1e-3)")
+    ap.add_argument("--t-end", type=float, default=None, help="end time in s (default: the paper's 2)")
+    ap.add_argument("--am", type=float, default=None, help="blade-moment amplitude A_m in N m (default: the paper's 0.6)")
+    ap.add_argument("--commands", metavar="FILE", default=None,
+                    help="a command history (CSV of swash simulate --commands) instead of the paper's servo motion")
     ap.add_argument("--no-reference", action="store_true", help="omit the Simbody reference curves")
     which = ap.add_mutually_exclusive_group()
     which.add_argument("--params", metavar="FILE", help="the mechanism's parameter file (default: Table 1)")
     which.add_argument("--template", metavar="NAME", help="a mechanism template (swashplate.templates())")
     a = ap.parse_args(argv)
     sc = Scenario.paper()
+    if a.commands is not None and (a.dt is not None or a.t_end is not None):
+        ap.error("--commands gives the times: it takes no --dt or --t-end")
     if a.dt is not None:
         sc.dt = a.dt
+    if a.t_end is not None:
+        sc.t_end = a.t_end
+    if a.am is not None:
+        sc.moment_amplitude = a.am
     if sc.check():
         ap.error(sc.check())
     model, mechanism = None, None
@@ -405,10 +434,12 @@ def main(argv=None) -> int:
     except (OSError, ValueError) as e:  # ParamsError, InputError: the file, line, key and what is wrong
         ap.error(str(e))
     try:
-        data = compute(sc, model=model, reference=not a.no_reference, mechanism=mechanism)
+        data = compute(sc, model=model, reference=not a.no_reference, mechanism=mechanism, commands=a.commands)
     except KinematicsError as e:  # the mechanism cannot follow the scenario (exit 3, as swash's)
         print(f"figures: {e}", file=sys.stderr)
         return 3
+    except ValueError as e:  # InputError: a command history that cannot be read
+        ap.error(str(e))
     if data["reference_note"]:
         print("note: " + data["reference_note"], file=sys.stderr)
     for p in write_all(a.out, [f for f in a.formats.split(",") if f], data=data):

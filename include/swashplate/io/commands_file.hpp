@@ -9,11 +9,17 @@
 //                             rotor turning clockwise seen from above
 //   moment1 .. momentN        N m, the blade moments about +u_k; optional,
 //                             one per blade when given
-// Blank lines and lines starting with '#' are skipped.
+// Blank lines and lines starting with '#' are skipped. Pitch columns and the
+// rotor speed are checked against the range table (io/ranges.def): a value
+// beyond it is refused naming the line and, when it reads as the other unit,
+// the column to use ("did you mean degrees? name the column collective_deg").
+// A column given in both units (collective and collective_deg) is refused;
+// so is a row whose time does not follow the previous row's.
 #pragma once
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "swashplate/analysis/commanded_motion.hpp"
 
@@ -29,7 +35,10 @@ struct CommandsFileError {
 // Parses `text` into `out` (its t, command, rotor_speed and moments; the
 // other fields are left as they are). `blades` is the mechanism's blade
 // count, which moment columns must match.
+// `warnings` (optional) receives, per column, the first value within the
+// range but beyond the plausible range of its kind ("collective = 1.2 rad
+// (68.8 deg) is beyond +-45 deg, the plausible range of a blade pitch").
 bool parse_commands(std::string_view text, const std::string& name, int blades, CommandHistory& out,
-                    CommandsFileError& err);
+                    CommandsFileError& err, std::vector<CommandsFileError>* warnings = nullptr);
 
 }  // namespace swashplate
