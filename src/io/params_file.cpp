@@ -148,10 +148,19 @@ class Reader {
     check_missing();
   }
 
-  // errors[first_missing()..] are the missing keys and tables: they come
-  // after what is wrong with the keys present (a misspelt key before the
-  // "missing key" it causes), though they are placed at their table.
+  // errors[first_missing()..] are the missing keys and tables: placed at
+  // their table's header, they come after what is wrong with the keys
+  // present in the same table (a misspelt key before the "missing key" it
+  // causes), and before the next table's.
   std::size_t first_missing() const { return first_missing_; }
+  // The lines of the file's table headers ([plate], [[servo]], ...), sorted.
+  std::vector<int> header_lines() const {
+    std::vector<int> h;
+    for (const auto& [name, p] : table_pos_) h.push_back(p.line);
+    for (const auto& [servo, p] : servo_table_pos_) h.push_back(p.line);
+    std::sort(h.begin(), h.end());
+    return h;
+  }
 
   // Where each key was read, for validate()'s messages.
   Pos key_pos(ParamKey k, int servo, int component) const {
@@ -244,13 +253,13 @@ class Reader {
       double x = 0;
       NumberError why = NumberError::malformed;
       if (sp != std::string_view::npos && !parse_number(text.substr(0, sp), x, why) &&
-          why != NumberError::malformed) {
+          why == NumberError::out_of_range) {
         // "1e400 mm": a number, but not one a double holds.
         add(pos_of(v.source()), key,
             std::string(what) + "'" + std::string(text) + "': the number is " + to_string(why));
         return false;
       }
-      if (sp != std::string_view::npos && why == NumberError::none) {
+      if (sp != std::string_view::npos && why == NumberError::none) {  // else: not a number with a unit
         std::string_view u = text.substr(sp + 1);
         while (!u.empty() && u.front() == ' ') u.remove_prefix(1);
         for (const Unit& cand : units)
@@ -462,16 +471,28 @@ class Reader {
   std::size_t first_missing_ = 0;
 };
 
-// File order; errors without a position after the others; the missing keys
-// (from `first_missing` on) after everything else.
-void sort_errors(std::vector<ParamsFileError>& e, std::size_t first_missing) {
-  const auto by_position = [](const ParamsFileError& a, const ParamsFileError& b) {
-    const long la = a.line ? a.line : 1L << 40, lb = b.line ? b.line : 1L << 40;
-    return la != lb ? la < lb : a.column < b.column;
+// File order by table: the tables in file order (by the header that opens
+// each, `headers` sorted), within a table first what is wrong with its keys
+// in file order, then its missing keys (e[first_missing..], placed at the
+// header); errors without a position last.
+void sort_errors(std::vector<ParamsFileError>& e, std::size_t first_missing, const std::vector<int>& headers) {
+  struct Keyed {
+    long table, missing, line, column;
+    ParamsFileError error;
   };
-  const auto split = e.begin() + std::ptrdiff_t(std::min(first_missing, e.size()));
-  std::stable_sort(e.begin(), split, by_position);
-  std::stable_sort(split, e.end(), by_position);
+  std::vector<Keyed> k;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const long line = e[i].line ? e[i].line : 1L << 40;
+    const auto h = std::upper_bound(headers.begin(), headers.end(), int(std::min(line, 1L << 30)));
+    const long table = e[i].line == 0 ? 1L << 40 : h == headers.begin() ? 0 : long(*(h - 1));
+    k.push_back({table, i >= first_missing ? 1 : 0, line, e[i].column, std::move(e[i])});
+  }
+  std::stable_sort(k.begin(), k.end(), [](const Keyed& a, const Keyed& b) {
+    if (a.table != b.table) return a.table < b.table;
+    if (a.missing != b.missing) return a.missing < b.missing;
+    return a.line != b.line ? a.line < b.line : a.column < b.column;
+  });
+  for (std::size_t i = 0; i < e.size(); ++i) e[i] = std::move(k[i].error);
 }
 
 // toml++ 3.3.0 (Debian's) reaches __builtin_unreachable() on some non-ASCII
@@ -588,7 +609,7 @@ bool parse_impl(std::string_view original, const std::string& name, Params& out,
     if (warnings && issues.count == 0)
       for (const ParamMessage& w : plausibility(work)) warnings->push_back({name, 0, 0, w.key, w.message});
   }
-  sort_errors(errors, r.first_missing());
+  sort_errors(errors, r.first_missing(), r.header_lines());
   if (!errors.empty()) return false;
   out = work;
   return true;
