@@ -376,7 +376,8 @@ void bind_model_class(py::module_& m) {
       .def_property_readonly(
           "closures",
           [](const PyModel& pm) {
-            return pm.model.rotor.paper_topology ? py::make_tuple("exact", "paper") : py::make_tuple("exact");
+            return pm.model.rotor.paper_topology ? py::make_tuple(to_string(Closure::exact), to_string(Closure::paper))
+                                               : py::make_tuple(to_string(Closure::exact));
           },
           "The closures this rotor takes: ('exact', 'paper') for the paper's rotor topology, else ('exact',)")
       .def("__repr__", [](const PyModel& pm) { return "<swashplate.Model " + params_summary(pm.params) + ">"; });
