@@ -289,7 +289,7 @@ bool three_point_solve(const Model<T>& m, T h, const T (&cth)[2], const T (&sth)
       a.q = a.sT * a.p[0] + a.cT * a.p[2];
     }
   }
-  const Vec3<T>* v = kDriver ? &r.driver_ball[0] : r.cmd_ring_ball;
+  const Vec3<T>* v = kDriver ? r.driver_ball.data() : r.cmd_ring_ball.data();
   const int vj = kDriver ? 0 : 1;
   // The seed: the Newton step from the level pose, x_1 = -J_0^-1 f_0, then
   // its second-order correction x_2 = x_1 - J_0^-1 f_2(x_1) with f_2 the
