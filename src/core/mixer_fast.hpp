@@ -120,6 +120,23 @@ inline void seed_trig(T a, T& c, T& s) noexcept {
   s *= k;
 }
 
+// (c, s) <- the angle turned by exactly d: for |d| <= 0.05 sin and cos by
+// their series to d^9 and d^8 (errors below 2e-17), else fast::sincos.
+template <class T>
+inline void rotate_by(T& c, T& s, T d) noexcept {
+  T sd, cd;
+  if (std::abs(d) <= T(0.05)) {
+    const T d2 = d * d;
+    sd = d * (T(1) - d2 * (T(1.0 / 6) - d2 * (T(1.0 / 120) - d2 * (T(1.0 / 5040) - d2 * T(1.0 / 362880)))));
+    cd = T(1) - d2 * (T(0.5) - d2 * (T(1.0 / 24) - d2 * (T(1.0 / 720) - d2 * T(1.0 / 40320))));
+  } else {
+    fast::sincos(d, sd, cd);
+  }
+  const T c2 = c * cd - s * sd;
+  s = s * cd + c * sd;
+  c = c2;
+}
+
 // (c, s) <- the angle turned by atan(d): ((c - s d), (s + c d)) / sqrt(1 + d^2),
 // renormalised. A Newton step turned by atan(d) instead of d differs by
 // d^3/3, which keeps the iteration quadratic and its root the same.
@@ -261,7 +278,7 @@ inline bool horn_on_branch(const RotorModel<T>& r, int j, const Vec3<T>& p, cons
 // the envelope), |alpha| or |beta| exceeds 1 rad, it takes more than 8
 // steps, or a horn ball found lies on the other branch of its blade's
 // closure. It stops after a chord step s_k <= 1e-5 rad whose estimate of
-// the error left, s_k^2 / s_(k-1), is <= 2e-13 rad, or any step <= 2e-13
+// the error left, s_k^2 / s_(k-1), is <= 1e-15 rad, or any step <= 1e-15
 // (float: s_k <= 2e-4 and 1e-7). With `coarse` (the first-harmonic
 // command's start, which needs no more) it stops after the first step of
 // at most 1e-4 rad.
@@ -270,7 +287,7 @@ bool three_point_solve(const Model<T>& m, T h, const T (&cth)[2], const T (&sth)
                        bool coarse) noexcept {
   constexpr int kMaxSteps = 8;
   const T tol = coarse ? T(1e-4) : sizeof(T) >= 8 ? T(1e-5) : T(2e-4);
-  const T left = coarse ? T(1) : sizeof(T) >= 8 ? T(2e-13) : T(1e-7);
+  const T left = coarse ? T(1) : sizeof(T) >= 8 ? T(1e-15) : T(1e-7);
   const RotorModel<T>& r = m.rotor;
   const T v2 = r.ring_ball.squaredNorm();
   Azimuth<T> az[2];
@@ -389,7 +406,7 @@ struct HarmonicTable {
 template <class T>
 inline const HarmonicTable<T>& harmonic_table() noexcept {
   static constexpr double k[7] = {1.0, 0.96592582628906829, 0.86602540378443865, 0.70710678118654752,
-                                  0.5, 0.25881904510141058, 0.0};
+                                  0.5, 0.25881904510252076, 0.0};
   static constexpr HarmonicTable<T> t = [] {
     HarmonicTable<T> o{};
     for (int j = 0; j < 24; ++j) {
@@ -601,7 +618,9 @@ bool harmonic_solve(const Model<T>& m, const Vec3<T>& target, T cb, T sb, PlateP
     x.h -= dx[0];
     x.alpha -= dx[1];
     x.beta -= dx[2];
-    t = fast::trig(x);
+    t.h = x.h;
+    rotate_by(t.ca, t.sa, -dx[1]);
+    rotate_by(t.cb, t.sb, -dx[2]);
     const T step = std::max({std::abs(dx[0]) / m.scale_rod, std::abs(dx[1]), std::abs(dx[2])});
 #ifdef FASTMIX_COUNT
     if (fastmix_print) std::printf(" %.1e", double(step)); (void)0;

@@ -63,11 +63,9 @@ void envelope(double theta_d, F&& f) {
 }  // namespace
 
 TEST(MixerFast, ThreePointEqualsTheGeneralNewtonOnTheEnvelope) {
-  // Every mechanism, 780 commands of the envelope. Measured: worst 2.4e-13
-  // rad (the fast path stops at an estimated 2e-13), every template's
-  // command on the fast path; the random mechanisms take the general Newton
-  // for a few (their design pitch lies up to 20 deg off zero, so part of
-  // the envelope leaves the 30 deg domain).
+  // Every mechanism, 780 commands of the envelope. Measured: worst 3e-15
+  // rad (templates) and 5e-14 (random mechanisms), every command on the
+  // fast path. The bound 1e-12 rad is the mixer's stated agreement.
   for (const Rig& r : rigs()) {
     SCOPED_TRACE(r.name);
     const double td = design_pitch(r.m);
@@ -220,7 +218,7 @@ TEST(MixerFast, CommandsAtTheEdgeOfReach) {
 TEST(MixerFast, HarmonicEqualsTheGeneralNewton) {
   // First-harmonic commands of the envelope (collective theta_d +-12 deg,
   // cyclic <= 12 deg) on every mechanism: the fast path's pose equals the
-  // general Newton's to 1e-12 rad (measured worst 7.5e-14; both solve the
+  // general Newton's to 1e-12 rad (measured worst 3.5e-14; both solve the
   // same 24-sample equations, to round-off), with the same status.
   for (const Rig& r : rigs()) {
     SCOPED_TRACE(r.name);
@@ -328,6 +326,17 @@ TEST(MixerFast, ClosureRowPartialsMatchDifferences) {
         EXPECT_LE(std::abs(rest), 2 * std::pow(0.3 * k, 3) * scale) << "k " << k << " " << s.note(i);
       }
     }
+  }
+}
+
+TEST(MixerFast, HarmonicSamplesAreAtFifteenDegreeSteps) {
+  // The table of the 24 rotor azimuths: cos and sin of 15 j deg to 1 ulp
+  // of libm (long double).
+  const detail::fastmix::HarmonicTable<double>& tb = detail::fastmix::harmonic_table<double>();
+  for (int j = 0; j < 24; ++j) {
+    const long double a = 2.0L * 3.14159265358979323846264338327950288L * j / 24;
+    EXPECT_NEAR(tb.c[j], double(std::cos(a)), 1.2e-16) << j;
+    EXPECT_NEAR(tb.s[j], double(std::sin(a)), 1.2e-16) << j;
   }
 }
 
