@@ -141,8 +141,11 @@ if(SWASHPLATE_BUILD_TESTS)
   find_program(SWASHPLATE_ARM_GXX arm-none-eabi-g++)
   if(SWASHPLATE_ARM_GXX AND NOT SWASHPLATE_SANITIZE)
     add_test(NAME firmware_cross_build
-             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/firmware-build ${CMAKE_CURRENT_BINARY_DIR}/build-arm)
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/check_firmware_sizes.py ${CMAKE_CURRENT_SOURCE_DIR}
+                     ${CMAKE_CURRENT_BINARY_DIR}/build-arm)
     set_tests_properties(firmware_cross_build PROPERTIES LABELS firmware TIMEOUT 600)
+  elseif(NOT SWASHPLATE_SANITIZE)
+    set_property(GLOBAL APPEND PROPERTY SWASHPLATE_LEFT_OUT "firmware_cross_build=arm-none-eabi-g++ not found")
   endif()
 endif()
 
@@ -159,6 +162,7 @@ if(SWASHPLATE_PYTHON)
     add_subdirectory(bindings/python)
   else()
     message(STATUS "swashplate: Python module not built (Python ${Python_FOUND}, pybind11 ${pybind11_FOUND})")
+    set_property(GLOBAL APPEND PROPERTY SWASHPLATE_LEFT_OUT "pytest=the Python module is not built (pybind11 or NumPy missing)")
     set(SWASHPLATE_PYTHON OFF)
   endif()
 endif()
@@ -168,4 +172,23 @@ endif()
 option(SWASHPLATE_BUILD_EXAMPLES "Build the numbered examples" ON)
 if(SWASHPLATE_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+
+# ---------------------------------------------------------------- what the tests left out
+# Every optional test that this configuration could not build (MuJoCo,
+# Simbody, the Python module, the Cortex-M4F toolchain) is named by the test
+# build.left_out: ctest reports it as skipped, and as a failure under
+# SWASHPLATE_NO_SKIP=1 (scripts/test; docs/testing.md).
+if(SWASHPLATE_BUILD_TESTS)
+  get_property(_swashplate_left_out GLOBAL PROPERTY SWASHPLATE_LEFT_OUT)
+  if(NOT SWASHPLATE_BUILD_TOOLS)
+    list(APPEND _swashplate_left_out "cli=SWASHPLATE_BUILD_TOOLS=OFF")
+  endif()
+  set(_swashplate_python3 ${Python_EXECUTABLE})
+  if(NOT _swashplate_python3)
+    set(_swashplate_python3 python3)
+  endif()
+  add_test(NAME build.left_out
+           COMMAND ${_swashplate_python3} ${PROJECT_SOURCE_DIR}/tests/support/left_out.py ${_swashplate_left_out})
+  set_tests_properties(build.left_out PROPERTIES SKIP_RETURN_CODE 77 LABELS unit)
 endif()

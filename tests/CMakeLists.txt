@@ -8,6 +8,7 @@
 #   support/                         shared helpers (allocation counter, finite differences, ...)
 find_package(GTest REQUIRED)
 include(GoogleTest)
+find_package(Python COMPONENTS Interpreter REQUIRED)
 
 add_library(swashplate_test_support STATIC support/alloc_counter.cpp)
 target_include_directories(swashplate_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -21,6 +22,12 @@ add_library(swashplate_test_headers INTERFACE)
 target_include_directories(swashplate_test_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swashplate_test_headers INTERFACE swashplate::core GTest::gtest GTest::gtest_main)
 
+# SWASHPLATE_NO_SKIP=1 turns a GTEST_SKIP into a failure (docs/testing.md):
+# one object, linked into every GoogleTest binary (its listener registers
+# itself before main).
+add_library(swashplate_no_skip OBJECT support/no_skip.cpp)
+target_link_libraries(swashplate_no_skip PRIVATE GTest::gtest)
+
 # swashplate_add_tests(DIR [SUPPORT lib] [libs...]): one GoogleTest binary per
 # DIR/test_*.cpp, linked with the support library (swashplate_test_support
 # unless SUPPORT says otherwise) and the libs.
@@ -33,7 +40,7 @@ function(swashplate_add_tests dir)
   foreach(src IN LISTS sources)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE ${ARG_SUPPORT} ${ARG_UNPARSED_ARGUMENTS})
+    target_link_libraries(${name} PRIVATE swashplate_no_skip ${ARG_SUPPORT} ${ARG_UNPARSED_ARGUMENTS})
     target_compile_options(${name} PRIVATE -Wall -Wextra)
     target_compile_definitions(${name} PRIVATE SWASHPLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${dir}")
@@ -44,7 +51,11 @@ swashplate_add_tests(core)
 swashplate_add_tests(io)
 swashplate_add_tests(analysis swashplate_analysis)
 if(TARGET swashplate_reference)
-  swashplate_add_tests(reference SUPPORT swashplate_test_headers swashplate_reference)
+  # (swashplate_io for the named templates that tests/support/mechanisms.hpp adds.)
+  swashplate_add_tests(reference SUPPORT swashplate_test_headers swashplate_reference swashplate_io)
+elseif(NOT Simbody_FOUND)
+  # Not found (rather than switched off, as the sanitizer build does): build.left_out names it.
+  set_property(GLOBAL APPEND PROPERTY SWASHPLATE_LEFT_OUT "test_reference=Simbody not found (libsimbody-dev)")
 endif()
 
 # The measured numbers of docs/flight.md (not a check: prints JSON).
@@ -74,10 +85,21 @@ find_library(SWASHPLATE_MUJOCO_LIBRARY mujoco)
 if(SWASHPLATE_MUJOCO_INCLUDE AND SWASHPLATE_MUJOCO_LIBRARY)
   add_executable(test_mjcf_mujoco io/mjcf_mujoco.cpp)
   target_include_directories(test_mjcf_mujoco SYSTEM PRIVATE ${SWASHPLATE_MUJOCO_INCLUDE})
-  target_link_libraries(test_mjcf_mujoco PRIVATE swashplate_test_support swashplate_analysis ${SWASHPLATE_MUJOCO_LIBRARY})
+  target_link_libraries(test_mjcf_mujoco PRIVATE swashplate_no_skip swashplate_test_support swashplate_analysis ${SWASHPLATE_MUJOCO_LIBRARY})
   target_compile_options(test_mjcf_mujoco PRIVATE -Wall -Wextra)
+  target_compile_definitions(test_mjcf_mujoco PRIVATE SWASHPLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_mjcf_mujoco DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;io;mujoco")
   message(STATUS "swashplate: MJCF test with MuJoCo (${SWASHPLATE_MUJOCO_LIBRARY})")
 else()
-  message(STATUS "swashplate: MuJoCo not found, the MJCF test is skipped (install libmujoco-dev)")
+  message(STATUS "swashplate: MuJoCo not found, the MJCF test is left out (install libmujoco-dev; build.left_out says so)")
+  if(NOT SWASHPLATE_SANITIZE)  # scripts/test-sanitizers leaves MuJoCo out on purpose
+    set_property(GLOBAL APPEND PROPERTY SWASHPLATE_LEFT_OUT "test_mjcf_mujoco=MuJoCo not found (libmujoco-dev)")
+  endif()
 endif()
+
+# scripts/mutants (docs/testing.md): its table still applies to the code (a
+# mutant whose old text moved is named); the mutation run itself is not part
+# of ctest (about an hour).
+add_test(NAME mutants.list
+         COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutants --list --min-applying 25)
+set_tests_properties(mutants.list PROPERTIES LABELS unit)

@@ -13,6 +13,7 @@
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/io/params_file.hpp"
 #include "swashplate/io/templates.hpp"
 
 namespace swashplate {
@@ -58,13 +59,16 @@ TEST(BenchSetup, AfterTheChangesServoNeutralGivesALevelPlateAndTheCollective) {
       ASSERT_TRUE(blade_pitch(after, x, azimuth, Closure::exact, b)) << name;
       for (int k = 0; k < p.rotor.blades; ++k) EXPECT_NEAR(b[k], o.collective, 1e-12) << name << " blade " << k + 1;
     }
-    // Nothing else of the description changed.
+    // Nothing else of the description changed: with the rods and the link
+    // put back, every field (written out in full, 17 digits) is the original's.
     Params q = adjusted_params(p, s);
     for (int i = 0; i < p.servo_count; ++i) {
       EXPECT_NEAR(q.servo[i].rod - p.servo[i].rod, s.pushrod_change[i], 1e-15);
       q.servo[i].rod = p.servo[i].rod;
     }
+    EXPECT_NEAR(q.rotor.blade.link - p.rotor.blade.link, s.link_change, 1e-15);
     q.rotor.blade.link = p.rotor.blade.link;
+    EXPECT_EQ(params_to_toml(q, false), params_to_toml(p, false)) << name;
     EXPECT_EQ(Model<double>(q).phi_ref.phi, before.phi_ref.phi) << name;
   }
 }
@@ -109,6 +113,21 @@ TEST(BenchSetup, PulsesRoundTripThroughTheCalibration) {
   ServoAngles<double> phi_described;
   ASSERT_TRUE(mix(Model<double>(p), o.command, Closure::exact, phi_described));
   ASSERT_TRUE(s.described_ok);
+  // The angles deliver the command, seen through the forward kinematics (not
+  // the mixer bench_setup itself calls): the level pitch at the plate's
+  // height and blade 1's pitch at azimuths 0 and 90 degrees.
+  {
+    PlatePose<double> x;
+    ASSERT_TRUE(direct_kinematics(after, s.phi_adjusted, x));
+    BladePitch<double> b0, b90;
+    ASSERT_TRUE(blade_pitch(after, x, 0.0, Closure::exact, b0));
+    ASSERT_TRUE(blade_pitch(after, x, kPi / 2, Closure::exact, b90));
+    double level = 0;
+    ASSERT_TRUE(level_pitch(after, x.h, level));
+    EXPECT_NEAR(level, o.command.collective, 1e-12);
+    EXPECT_NEAR(b0[0], o.command.az0, 1e-12);
+    EXPECT_NEAR(b90[0], o.command.az90, 1e-12);
+  }
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(s.phi_adjusted[i], phi[i], 1e-14);
     EXPECT_NEAR(stacks::pulse_to_angle(o.calibration[std::size_t(i)], s.pulse_adjusted[i]), phi[i], 1e-13);

@@ -94,7 +94,11 @@ TEST(Simulation, CoarseStepsStayOnTheWorkingMode) {
       EXPECT_EQ(u.index, st.index) << "tracked " << st << ", untracked " << u;
     }
   }
-  EXPECT_GT(complete, 0);
+  // Every template x 4 steps (28 runs with the 7 templates), and every run
+  // completes: none of these coarse motions reaches a state that cannot be
+  // solved, so the failure branch above is only the guard of a regression.
+  EXPECT_EQ(runs, 4 * int(mechanism_templates().size()));
+  EXPECT_EQ(complete, runs);
   std::cout << "[ measured ] " << runs << " coarse runs (" << samples << " samples), " << complete
             << " complete, the rest stopped where the state itself cannot be solved\n";
 }

@@ -43,6 +43,12 @@ if(TARGET swash)
                    ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs)
   set_tests_properties(cli.docs PROPERTIES LABELS cli TIMEOUT 120)
 
+  # README.md's and docs' figures that no console block prints, against swash's own measurement.
+  add_test(NAME cli.doc_figures
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_doc_figures.py $<TARGET_FILE:swash>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.doc_figures PROPERTIES LABELS cli TIMEOUT 900)
+
   # scripts/main-job, the README's first command, run as written into a scratch directory.
   add_test(NAME cli.main_job
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_main_job.py

@@ -768,6 +768,8 @@ def main():
         if leftovers:
             failures.append(("--out cases", ["temporaries left behind: %r" % leftovers]))
 
+        if skipped and os.environ.get("SWASHPLATE_NO_SKIP") == "1":
+            failures.append(("validate cases", ["%d skipped (no Simbody reference) under SWASHPLATE_NO_SKIP=1" % skipped]))
         for what, problems in failures:
             print("FAIL %s\n     %s" % (what, "\n     ".join(problems)))
         total = sum(counts.values())

@@ -21,6 +21,9 @@ import subprocess
 import sys
 import tempfile
 import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+import no_skip  # noqa: E402  (SWASHPLATE_NO_SKIP=1: a skip is a failure)
 import xml.etree.ElementTree as ET
 
 SWASH = None
@@ -38,9 +41,7 @@ _matplotlib = None
 def have_matplotlib():
     global _matplotlib
     if _matplotlib is None:
-        with tempfile.TemporaryDirectory() as d:
-            code, _, err = run("draw", "--out", os.path.join(d, "probe.png"))
-        _matplotlib = not (code == 2 and ("matplotlib" in err or "No module" in err))
+        _matplotlib = no_skip.python_has("matplotlib")
     return _matplotlib
 
 
@@ -257,4 +258,5 @@ if __name__ == "__main__":
     if len(sys.argv) < 2:
         sys.exit("usage: test_draw_cli.py PATH/TO/swash")
     SWASH = os.path.abspath(sys.argv.pop(1))
+    no_skip.install()
     unittest.main(verbosity=1)

@@ -27,6 +27,9 @@ import tempfile
 import time
 import unittest
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+import no_skip  # noqa: E402  (SWASHPLATE_NO_SKIP=1: a skip is a failure)
+
 SWASH = None
 # The library's part names (core/dynamics.hpp Part), one vocabulary for id's
 # JSON, simulate's CSV columns and Python's PARTS.
@@ -513,6 +516,7 @@ def main():
         sys.stderr.write("usage: test_dynamics_cli.py PATH/TO/swash\n")
         return 2
     SWASH = sys.argv.pop(1)
+    no_skip.install()
     prog = unittest.main(argv=sys.argv, exit=False, verbosity=2)
     return 0 if prog.result.wasSuccessful() else 1
 

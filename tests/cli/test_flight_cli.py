@@ -26,6 +26,9 @@ import tempfile
 import time
 import unittest
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+import no_skip  # noqa: E402  (SWASHPLATE_NO_SKIP=1: a skip is a failure)
+
 SWASH = None
 FLIGHT_REPORT = None
 DEG = math.pi / 180
@@ -51,9 +54,7 @@ def have_matplotlib():
     """Whether swash can plot here: its interpreter (the build's) has matplotlib."""
     global _matplotlib
     if _matplotlib is None:
-        with tempfile.TemporaryDirectory() as d:
-            code, out, err = run("pitch-curve", "--samples", "8", "--plot", os.path.join(d, "probe.png"))
-        _matplotlib = not (code == 2 and "matplotlib" in err)
+        _matplotlib = no_skip.python_has("matplotlib")
     return _matplotlib
 
 
@@ -595,15 +596,13 @@ class FlightCli(unittest.TestCase):
         if not have_matplotlib():
             self.skipTest("matplotlib is not available")
         # the plotter run by hand on the JSON of a plain run: it says what is missing
-        env, build_python = build_python_env()
+        env, _ = build_python_env()
         with tempfile.TemporaryDirectory() as d:
             src = os.path.join(d, "cm.json")
             with open(src, "w") as f:
                 f.write(self.ok("compare-mixers", "--collective-steps", "3", "--cyclic-steps", "2", "--directions", "4"))
             p = subprocess.run(["/usr/bin/python3", "-m", "swashplate.flight_plots", "compare-mixers", src,
                                 os.path.join(d, "cm.png")], capture_output=True, text=True, env=env, timeout=120)
-            if p.returncode != 0 and "No module named" in p.stderr:
-                self.skipTest("the swashplate package is not in " + build_python)
             self.assertEqual(p.returncode, 2, p.stderr)
             self.assertIn("--rows", p.stderr)
             p = subprocess.run(["/usr/bin/python3", "-m", "swashplate.flight_plots", "workspace", src,
@@ -650,7 +649,7 @@ class FlightCli(unittest.TestCase):
         # figures.compute() with another scenario and mechanism: the titles say so, not "paper example ... Table 1"
         if not have_matplotlib():
             self.skipTest("matplotlib is not available")
-        env, build_python = build_python_env()
+        env, _ = build_python_env()
         script = "\n".join([
             "import swashplate as sp, swashplate.figures as f",
             "p = sp.Params.table1(); p.servos[0].rod = 0.061",
@@ -663,8 +662,6 @@ class FlightCli(unittest.TestCase):
             "print(f.compute(sc, model=sp.Model(p), reference=False, mechanism='mechanism heli.toml')['mechanism'])",
         ])
         p = subprocess.run(["/usr/bin/python3", "-c", script], capture_output=True, text=True, env=env, timeout=300)
-        if p.returncode != 0 and "No module named" in p.stderr:
-            self.skipTest("the swashplate package is not in " + build_python)
         self.assertEqual(p.returncode, 0, p.stderr)
         mine, paper, named = p.stdout.strip().split("\n")
         for title in mine.split("|"):
@@ -754,6 +751,7 @@ def main():
     SWASH = sys.argv.pop(1)
     if len(sys.argv) > 1 and not sys.argv[1].startswith("-"):
         FLIGHT_REPORT = sys.argv.pop(1)
+    no_skip.install()
     prog = unittest.main(argv=sys.argv, exit=False, verbosity=2)
     return 0 if prog.result.wasSuccessful() else 1
 

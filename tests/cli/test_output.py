@@ -20,11 +20,15 @@ Standard library only.
 import json
 import os
 import resource
+import signal
 import subprocess
 import sys
 import tempfile
 import time
 import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+import no_skip  # noqa: E402  (SWASHPLATE_NO_SKIP=1: a skip is a failure)
 
 SWASH = None
 
@@ -87,10 +91,17 @@ class Output(unittest.TestCase):
             p = subprocess.Popen([SWASH, "simulate", "--t-end", "10", "--dt", "1e-4", "--out", path],
                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE)
             deadline = time.time() + 60
-            while time.time() < deadline and not temporaries(d):
-                time.sleep(0.01)
-            self.assertTrue(temporaries(d), "the run made no temporary")
-            os.symlink(other, path)  # the path becomes a link while the run writes
+            while time.time() < deadline and not temporaries(d) and p.poll() is None:
+                time.sleep(0.005)
+            # Stopped while its temporary exists, so the link is in place before the run can finish,
+            # however loaded the machine: no race with the ~2 s run.
+            p.send_signal(signal.SIGSTOP)
+            try:
+                self.assertIsNone(p.poll(), "the run ended before its temporary was seen")
+                self.assertTrue(temporaries(d), "the run made no temporary")
+                os.symlink(other, path)  # the path becomes a link while the run writes
+            finally:
+                p.send_signal(signal.SIGCONT)
             out, err = p.communicate(timeout=300)
             self.assertEqual(p.returncode, 4, err)
             self.assertEqual(out, b"")
@@ -179,6 +190,7 @@ def main():
         sys.stderr.write("usage: test_output.py PATH/TO/swash\n")
         return 2
     SWASH = os.path.abspath(sys.argv.pop(1))
+    no_skip.install()
     prog = unittest.main(argv=sys.argv, exit=False, verbosity=2)
     return 0 if prog.result.wasSuccessful() else 1
 

@@ -22,6 +22,9 @@ import sys
 import tempfile
 import unittest
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+import no_skip  # noqa: E402  (SWASHPLATE_NO_SKIP=1: a skip is a failure)
+
 SWASH = None
 DEG = math.pi / 180
 # A small grid: every stack-fit below takes well under a second.
@@ -193,9 +196,9 @@ class StackFit(unittest.TestCase):
         args = ["stack-fit", "--template", "h3-140", "--stack", "px4", *SMALL]
         with tempfile.TemporaryDirectory() as d:
             png = os.path.join(d, "fit.png")
+            if not no_skip.python_has("matplotlib"):
+                self.skipTest("matplotlib is not installed for swash's python3")
             code, out, err = run(*args, "--rows", "--plot", png)
-            if code == 2 and ("matplotlib" in err or "Python interpreter" in err or "swashplate" in err):
-                self.skipTest("swash cannot plot here: " + err.strip())
             self.assertEqual(code, 0, err)
             self.assertEqual(err, "")
             report = json.loads(out)
@@ -215,8 +218,6 @@ class StackFit(unittest.TestCase):
                     "                      'map': a[k]['map'].tolist()} for k in ('defaults', 'best')}))\n")
             p = subprocess.run([sys.executable, "-c", code], input=out, capture_output=True, text=True, env=env,
                                timeout=120)
-            if p.returncode != 0 and "No module named" in p.stderr:
-                self.skipTest("the swashplate package is not importable from " + build_python)
             self.assertEqual(p.returncode, 0, p.stderr)
             drawn = json.loads(p.stdout)
             for key in ("defaults", "best"):
@@ -336,6 +337,7 @@ def main():
         sys.stderr.write("usage: test_stack_cli.py PATH/TO/swash\n")
         return 2
     SWASH = os.path.abspath(sys.argv.pop(1))
+    no_skip.install()
     return 0 if unittest.main(exit=False, verbosity=1).result.wasSuccessful() else 1
 
 

@@ -35,6 +35,9 @@ import sys
 import tempfile
 import unittest
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+import no_skip  # noqa: E402  (SWASHPLATE_NO_SKIP=1: a skip is a failure)
+
 SWASH = None  # set from argv in main
 
 IK_KEYS = ["closure", "command", "h", "alpha", "beta", "sigma_z", "sigma_x", "phi"]
@@ -609,6 +612,7 @@ def main():
         sys.stderr.write("usage: test_swash.py PATH/TO/swash [unittest args]\n")
         return 2
     SWASH = sys.argv.pop(1)
+    no_skip.install()
     prog = unittest.main(argv=sys.argv, exit=False, verbosity=2)
     return 0 if prog.result.wasSuccessful() else 1
 

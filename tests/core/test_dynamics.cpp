@@ -897,15 +897,18 @@ TEST(Dynamics, NoHeapAllocation) {
 
 TEST(Dynamics, FloatAgreesWithDouble) {
   // Float carries ~7 digits; the dependent motion amplifies input rounding
-  // through J^-1 and the bias terms: 1e-4 of the torque scale (Table 1,
-  // 200 states), 3e-4 on the other mechanisms (20 states each).
+  // through J^-1 and the bias terms: 1e-5 of the torque scale on Table 1
+  // (200 states; measured 4.6e-7), 3e-4 on the other mechanisms (20 states
+  // each; measured up to 4.8e-5 on the random ones, 1.2e-5 on h4-90).
   for (const Rig& r : rigs()) {
     SCOPED_TRACE(r.name);
     const Lagrangian lag(r.p, Closure::exact, r.n() == 3 ? Coords::servos : Coords::pose);
     const Model<float> mf(r.p);
     test::Sweep sw(15);
     double worst = 0;
-    for (int n = 0; n < (r.table1() ? 200 : 20); ++n) {
+    int used = 0;
+    const int tries = r.table1() ? 200 : 20;
+    for (int n = 0; n < tries; ++n) {
       RandomState st;
       if (!random_state(lag, sw, n % 2 == 1, st)) continue;
       MechanismState<float> sf;
@@ -924,9 +927,15 @@ TEST(Dynamics, FloatAgreesWithDouble) {
       const double scale = rd.total.tau.cwiseAbs().maxCoeff();
       const double e = (rd.total.tau - rf.total.tau.cast<double>()).cwiseAbs().maxCoeff() / scale;
       worst = std::max(worst, e);
-      EXPECT_LT(e, r.table1() ? 1e-4 : 3e-4) << sw.note(n);
+      ++used;
+      EXPECT_LT(e, r.table1() ? 1e-5 : 3e-4) << sw.note(n);
     }
-    std::cout << "[ measured ] " << r.name << ": float vs double torques, worst " << worst << " of the scale\n";
+    std::cout << "[ measured ] " << r.name << ": float vs double torques, worst " << worst << " of the scale ("
+              << used << " of " << tries << " states)\n";
+    // Every state drawn is compared: none is dropped by random_state or by the
+    // double inverse dynamics (measured: 200 of 200 on Table 1, 20 of 20 on
+    // each other mechanism), so the sweep cannot pass by comparing nothing.
+    EXPECT_EQ(used, tries) << "states compared";
   }
 }
 

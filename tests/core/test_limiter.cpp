@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "support/alloc_counter.hpp"
+#include "support/doc_text.hpp"
 #include "support/printers.hpp"
 #include "support/random_mechanism.hpp"
 #include "support/test_util.hpp"
@@ -240,6 +241,39 @@ TEST(Limiter, IterationsBoundTheWork) {
   EXPECT_TRUE(command_feasible(m, a.command, Closure::exact));
   EXPECT_LE(b.cyclic_scale - a.cyclic_scale, 1.0 / 16 + 1e-15);
   EXPECT_GE(b.cyclic_scale, a.cyclic_scale);
+}
+
+// Each bisection runs exactly `iterations` steps from [0, 1]: the returned
+// cyclic scale is k / 2^n (k odd for at least one of these commands, so one
+// step more or less shows), feasible, and the bracket's other end
+// k / 2^n + 2^-n is not (or lies beyond 1). Hence the cost stated in
+// core/limiter.hpp and README.md: 1 + 1 + 1 + n + 1 + n = 4 + 2 n mixer calls,
+// 104 in double and 52 in float at the default iterations.
+TEST(Limiter, EachBisectionRunsExactlyItsIterations) {
+  const Model<double> m;
+  test::Sweep s(805);
+  for (const int n : {1, 3, 8, 20, 50}) {
+    int odd = 0;
+    for (int k = 0; k < 20; ++k) {
+      const PitchCommand<double> c = cyclic_command(s.uniform(-0.2, 0.2), s.uniform(0.8, 1.5), s.uniform(-kPi, kPi));
+      LimitedCommand<double> r;
+      ASSERT_TRUE(limit_command(m, c, Closure::exact, r, n));
+      ASSERT_TRUE(r.limited && !r.collective_clamped) << s.note(k);
+      const double units = std::ldexp(r.cyclic_scale, n);
+      EXPECT_EQ(units, std::round(units)) << "n = " << n << ": scale " << r.cyclic_scale << " " << s.note(k);
+      odd += std::fmod(units, 2.0) == 1.0;
+      EXPECT_TRUE(command_feasible(m, scale_cyclic(c, r.cyclic_scale), Closure::exact)) << s.note(k);
+      const double hi = r.cyclic_scale + std::ldexp(1.0, -n);
+      if (hi <= 1) {
+        EXPECT_FALSE(command_feasible(m, scale_cyclic(c, hi), Closure::exact)) << "n = " << n << " " << s.note(k);
+      }
+    }
+    EXPECT_GT(odd, 0) << "n = " << n;
+  }
+  EXPECT_EQ(4 + 2 * kLimiterIterations<double>, 104);
+  EXPECT_EQ(4 + 2 * kLimiterIterations<float>, 52);
+  EXPECT_NE(test::read_doc("README.md").find("in at most 104 mixer calls (52 in float)"), std::string::npos)
+      << "README.md states another call count";
 }
 
 TEST(RealTime, FlightCallsDoNotAllocate) {

@@ -155,7 +155,8 @@ TEST(Mixer, RoundTripsOnEveryMechanism) {
   // Every mechanism: commands of +-10 deg about its design command. mix, then
   // the blade pitches from the pose reproduce the command: level_pitch(h) is
   // theta_0, and blade 1 at theta_t = 0 and 90 deg has theta_az0 and
-  // theta_az90 (<= 1e-12 rad; measured worst printed per mechanism), both by
+  // theta_az90 (<= 3e-14 rad, 19x the worst measured over every mechanism,
+  // 1.6e-15 rad; 12x the root search's 2.5e-15; printed per mechanism), both by
   // blade_pitch and by the root search of support/mechanism.hpp on its own
   // closures; mix is plate_pose then servo_angles, within the travel. A
   // command may be refused: beyond the servos' travel or the pushrods'
@@ -186,13 +187,13 @@ TEST(Mixer, RoundTripsOnEveryMechanism) {
       }
       double level = 0;
       ASSERT_TRUE(level_pitch(r.m, x.h, level).ok());
-      EXPECT_LE(std::abs(level - cmd.collective), 1e-12) << s.note(i);
+      EXPECT_LE(std::abs(level - cmd.collective), 3e-14) << s.note(i);
       worst = std::max(worst, std::abs(level - cmd.collective));
       BladePitch<double> b0, b90;
       if (blade_pitch(r.m, x, 0.0, Closure::exact, b0) && blade_pitch(r.m, x, kPi / 2, Closure::exact, b90)) {
         const double e = std::max(std::abs(b0[0] - cmd.az0), std::abs(b90[0] - cmd.az90));
         worst = std::max(worst, e);
-        EXPECT_LE(e, 1e-12) << "az0/az90 " << s.note(i);
+        EXPECT_LE(e, 3e-14) << "az0/az90 " << s.note(i);
       } else {
         ++other_blade;
       }
@@ -203,7 +204,7 @@ TEST(Mixer, RoundTripsOnEveryMechanism) {
       const double f[3] = {tl - cmd.collective, t0 - cmd.az0, t90 - cmd.az90};
       for (int k = 0; k < 3; ++k) {
         worst_ref = std::max(worst_ref, std::abs(f[k]));
-        EXPECT_LE(std::abs(f[k]), 1e-12) << "input " << k + 1 << " (root search) " << s.note(i);
+        EXPECT_LE(std::abs(f[k]), 3e-14) << "input " << k + 1 << " (root search) " << s.note(i);
       }
       PlatePose<double> y;
       PoseTrig<double> t;
@@ -231,7 +232,8 @@ TEST(Mixer, CommandsOfReachablePosesAreMixedBack) {
   // assembles gives the command (level_pitch(h), blade 1 at theta_t = 0 and
   // 90 deg); plate_pose of that command must return a pose with exactly
   // those pitches (1e-12 rad) - the same pose where the pose is the only
-  // one near the design pose (1e-10), which is the case in these boxes -
+  // one near the design pose (3e-13, 40x the worst measured, 7.5e-15),
+  // which is the case in these boxes -
   // and the closure's servo angles (mix, when within the travel).
   for (const Rig& r : rigs()) {
     SCOPED_TRACE(r.name);
@@ -252,7 +254,7 @@ TEST(Mixer, CommandsOfReachablePosesAreMixedBack) {
       ASSERT_TRUE(st.ok()) << st << " for the command of pose " << x << " " << s.note(i);
       const double e = std::abs(y.h - x.h) / r.m.scale_rod + std::abs(y.alpha - x.alpha) + std::abs(y.beta - x.beta);
       worst = std::max(worst, e);
-      EXPECT_LE(e, 1e-10) << y << " instead of " << x << " " << s.note(i);
+      EXPECT_LE(e, 3e-13) << y << " instead of " << x << " " << s.note(i);
     }
     EXPECT_GT(used, 300);
     std::cout << "[ measured ] " << r.name << ": commands of " << used << " reachable poses mixed back, worst pose error "
@@ -330,7 +332,8 @@ Vec3<double> first_harmonic(const Model<double>& m, const PlatePose<double>& x, 
 TEST(Mixer, HarmonicCommandIsTheFourierContentOfThePitch) {
   // The first-harmonic command (collective, lateral cos, longitudinal sin):
   // the DFT of blade 1's pitch over a revolution at 360 azimuths (the mixer
-  // itself uses 24) gives back its mean and first harmonic to 1e-12 rad, on
+  // itself uses 24) gives back its mean and first harmonic to 3e-14 rad (40x
+  // the worst measured, 7.2e-16 rad), on
   // every mechanism and closure, for cyclic up to 8 deg about the design
   // pitch. mix(harmonic) is plate_pose(harmonic) then servo_angles.
   double worst = 0;
@@ -351,7 +354,7 @@ TEST(Mixer, HarmonicCommandIsTheFourierContentOfThePitch) {
         const Vec3<double> f = first_harmonic(r.m, x, v);
         const Vec3<double> e = f - Vec3<double>(cmd.collective, cmd.lateral, cmd.longitudinal);
         worst = std::max(worst, e.cwiseAbs().maxCoeff());
-        EXPECT_LE(e.cwiseAbs().maxCoeff(), 1e-12) << closure_name(v) << " DFT " << f.transpose() << " " << s.note(i);
+        EXPECT_LE(e.cwiseAbs().maxCoeff(), 3e-14) << closure_name(v) << " DFT " << f.transpose() << " " << s.note(i);
         ServoAngles<double> phi, p2;
         PlatePose<double> y;
         const Status<double> sm = mix(r.m, cmd, v, phi, &y);

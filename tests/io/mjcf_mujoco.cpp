@@ -1,12 +1,17 @@
 // The MJCF export run by MuJoCo (io/mjcf.hpp, docs/drawing.md): the model loads,
-// is assembled at qpos0, and driven along the paper's motion (the servo
-// hinges by their position actuators, the rotor by its own) it agrees with
-// the library's direct kinematics and blade pitch at MuJoCo's own servo
-// angles and rotor azimuth. Measured: the equality constraints' residual
-// (MuJoCo enforces them softly), the rods' length error at the balls' sites,
-// the plate pose and the blade pitches; printed for docs/drawing.md.
+// is assembled at qpos0, its bodies carry the description's masses and
+// inertias, and driven along the paper's motion (the servo hinges by their
+// position actuators, the rotor by its own) it agrees with the library's
+// direct kinematics and blade pitch at MuJoCo's own servo angles and rotor
+// azimuth, and its actuators' torques agree with the library's inverse
+// dynamics at MuJoCo's own state. Measured: the equality constraints'
+// residual (MuJoCo enforces them softly), the rods' length error at the
+// balls' sites, the plate pose, the blade pitches, the guide's yaw, the
+// servos' and the rotor's tracking and the torques; printed, and compared
+// with docs/drawing.md's table at its printed precision.
 //
-// Built only when MuJoCo (Debian's libmujoco-dev) is found.
+// Built when MuJoCo (Debian's libmujoco-dev) is found; a build without it
+// says so in the test mjcf.mujoco_found (tests/CMakeLists.txt).
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -14,16 +19,22 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
+#include "support/doc_text.hpp"
 #include "swashplate/analysis/scenario.hpp"
 #include "swashplate/analysis/simulation.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/dynamics.hpp"
+#include "swashplate/core/mechanism_points.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
 #include "swashplate/io/mjcf.hpp"
 #include "swashplate/io/templates.hpp"
+
 
 namespace sw = swashplate;
 
@@ -93,6 +104,13 @@ struct Measured {
   double pitch_own = 0;                // blade pitch vs the library's at MuJoCo's own pose (rad)
   double servo_tracking = 0, rotor_tracking = 0;  // MuJoCo's joints vs the commanded motion (rad)
   double binding = 0;                  // 4 servos: the least-squares pose's binding at MuJoCo's phi (m)
+  // With dynamics: the servo torques of inverse_dynamics at MuJoCo's state
+  // (phi, qvel, qacc of the servo hinges and the rotor) against the torque
+  // the servo hinges receive from outside the mechanism in MuJoCo (actuator
+  // + joint damping), and the same for the pose force J^T tau and the shaft.
+  double torque = 0, torque_size = 0;  // max |d tau_i|, max |tau_i| (N m)
+  double pose_force = 0, pose_force_size = 0;  // max |J^T tau_mj + Q_x| and max |Q_x| (N, N m)
+  double shaft = 0, shaft_size = 0;    // max |d tau_t|, max |tau_t| (N m)
   long samples = 0;
 };
 
@@ -103,10 +121,24 @@ void print(const char* name, int servos, const Measured& r) {
       "MuJoCo's pose); binding %.3g m; tracking: servos %.3g rad, rotor %.3g rad\n",
       name, servos, r.samples, r.connect, r.joint, r.rod, r.link, r.guide_yaw, r.h, r.angle, r.pitch, r.pitch_own,
       r.binding, r.servo_tracking, r.rotor_tracking);
+  if (r.pose_force_size > 0)
+    std::printf("mjcf %s torques vs inverse dynamics: servos %.3g N m of %.3g (rel %.2g); J^T tau %.3g of %.3g "
+                "(rel %.2g); shaft %.3g N m of %.3g (rel %.2g)\n",
+                name, r.torque, r.torque_size, r.torque_size > 0 ? r.torque / r.torque_size : 0.0, r.pose_force,
+                r.pose_force_size,
+                r.pose_force / r.pose_force_size, r.shaft, r.shaft_size, r.shaft / r.shaft_size);
 }
 
+// The torques are compared from kSettle on: at the start of the motion the
+// servos' position loops ring (phi_ddot ~ 1e4 rad/s^2 for ~10 ms), and there
+// MuJoCo's soft constraints, regularised in proportion to the light rods'
+// inverse mass, let the plate lag the arms: the torques then differ by about
+// 2e-6 kg m^2 times phi_ddot (measured), which is MuJoCo's, not the model's.
+constexpr double kSettle = 0.05;  // s
+
 // Drive the model along the paper's motion and measure (see the top of this file).
-Measured run(const sw::Params& p, const sw::MjcfOptions& opt, const sw::Scenario& sc, bool& ok) {
+Measured run(const sw::Params& p, const sw::MjcfOptions& opt, const sw::Scenario& sc, bool& ok,
+             bool dynamics = false) {
   ok = false;
   Measured r;
   std::string xml;
@@ -130,9 +162,10 @@ Measured run(const sw::Params& p, const sw::MjcfOptions& opt, const sw::Scenario
   EXPECT_LT(j0, 1e-14);
   EXPECT_NEAR(d->qpos[qpos(m, "servo1")], model.phi_ref[0], 1e-15);
 
-  int q_servo[4], a_servo[4], q_blade[8];
+  int q_servo[4], v_servo[4], a_servo[4], q_blade[8];
   for (int i = 0; i < n; ++i) {
     q_servo[i] = qpos(m, "servo" + std::to_string(i + 1));
+    v_servo[i] = dof(m, "servo" + std::to_string(i + 1));
     a_servo[i] = actuator(m, "servo" + std::to_string(i + 1));
   }
   for (int k = 0; k < nb; ++k) q_blade[k] = qpos(m, "blade" + std::to_string(k + 1));
@@ -229,6 +262,41 @@ Measured run(const sw::Params& p, const sw::MjcfOptions& opt, const sw::Scenario
       }
       if (n == 4) r.binding = std::max(r.binding, sw::binding(model, x, phi));
       r.rotor_tracking = std::max(r.rotor_tracking, std::abs(az - theta_t));
+      if (dynamics && time >= kSettle) {
+        // The library's inverse dynamics at MuJoCo's state, no blade loads (the model has none).
+        sw::MechanismState<double> st;
+        for (int i = 0; i < n; ++i) {
+          st.phi[i] = phi[i];
+          st.phi_dot[i] = d->qvel[v_servo[i]];
+          st.phi_ddot[i] = d->qacc[v_servo[i]];
+        }
+        st.azimuth = az;
+        st.azimuth_rate = d->qvel[v_rotor];
+        st.azimuth_accel = d->qacc[v_rotor];
+        const sw::TrackingSeed<double> ts{x, phi, x};
+        sw::InverseDynamics<double> id;
+        const sw::Status<double> sd = sw::inverse_dynamics(model, st, sw::BladeMoments<double>{}, sw::Closure::exact, id, &ts);
+        EXPECT_TRUE(sd.ok()) << "t = " << time;
+        if (!sd.ok()) return r;
+        sw::ServoJacobian<double> J;
+        const sw::Status<double> sj = sw::servo_jacobian(model, x, phi, J);
+        EXPECT_TRUE(sj.ok()) << "t = " << time;
+        sw::Vec3<double> jt = sw::Vec3<double>::Zero();
+        for (int i = 0; i < n; ++i) {
+          // The torque the hinge gets from outside the mechanism: its actuator and its damping.
+          const double mj = d->actuator_force[a_servo[i]] + d->qfrc_passive[v_servo[i]];
+          jt += J.row(i).transpose() * mj;
+          if (n == 3) {
+            r.torque = std::max(r.torque, std::abs(mj - id.total.tau[i]));
+            r.torque_size = std::max(r.torque_size, std::abs(id.total.tau[i]));
+          }
+        }
+        r.pose_force = std::max(r.pose_force, (jt + id.total.pose_force).cwiseAbs().maxCoeff());
+        r.pose_force_size = std::max(r.pose_force_size, id.total.pose_force.cwiseAbs().maxCoeff());
+        const double mj_t = d->actuator_force[a_rotor] + d->qfrc_passive[v_rotor];
+        r.shaft = std::max(r.shaft, std::abs(mj_t - id.total.tau_t));
+        r.shaft_size = std::max(r.shaft_size, std::abs(id.total.tau_t));
+      }
       ++r.samples;
     }
     mj_step(m, d);
@@ -270,35 +338,293 @@ TEST(Mjcf, InvalidParamsAreRefused) {
   EXPECT_EQ(xml, "untouched");
 }
 
-// Every template along the paper's motion, within 1e-6: MuJoCo's equality
-// residual, the rods' lengths, the plate pose against the direct kinematics
-// at MuJoCo's servo angles, the blade pitches. With 4 servos every pushrod is
-// kept (io/mjcf.hpp) and the fourth servo is commanded to follow the plate
-// the three set; a template whose rods the library itself cannot take along
-// the motion (h4-90: servo 4's rod at t = 0.546 s) is skipped.
+namespace {
+
+// The row of docs/drawing.md's "Measured against the library" table for `name`
+// (empty when there is none): "| name | servos | connect | h | angle | pitch |".
+std::vector<std::string> doc_row(const std::string& name) {
+  std::ifstream f(std::string(SWASHPLATE_SOURCE_DIR) + "/docs/drawing.md");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("| " + name + " |", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line.substr(1));
+    std::string c;
+    while (std::getline(ss, c, '|')) {
+      const std::size_t b = c.find_first_not_of(' '), e = c.find_last_not_of(' ');
+      if (b != std::string::npos) cells.push_back(c.substr(b, e - b + 1));
+    }
+    return cells;
+  }
+  return {};
+}
+
+// The known case (docs/drawing.md, "Measured against the library"): on h4-90
+// servo 4's rod cannot follow the paper's motion (the library stops at
+// t = 0.546 s, lower_rod_unreachable, servo 4), so MuJoCo runs the paper's
+// motion at half its servo amplitudes there, which every template follows.
+sw::Scenario motion_of(const std::string& name) {
+  sw::Scenario sc = sw::Scenario::paper();
+  if (name == "h4-90")
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < sc.servo[i].count; ++k) sc.servo[i].term[k].amplitude *= 0.5;
+  return sc;
+}
+
+// Every template along the paper's motion (h4-90: at half amplitude, above).
+// Gates, each 10x the worst measured over the templates (MuJoCo 2.2.2, the
+// default export; the template in brackets):
+//   connect residual    7.2e-9 m (table1)        -> 7.2e-8 m
+//   joint residual      1.2e-12 rad (h3-140)     -> 1.2e-11 rad
+//   rod length error    7.2e-9 m (table1)        -> 7.2e-8 m
+//   link length error   2.0e-10 m (h3-90)        -> 2e-9 m
+//   pose h              6.3e-9 m (table1)        -> 6.3e-8 m
+//   pose alpha, beta    1.1e-7 rad (h3-90)       -> 1.1e-6 rad
+//   blade pitch         2.2e-7 rad (table1)      -> 2.2e-6 rad
+//   pitch at MuJoCo's own pose 1.1e-8 rad (h3-90) -> 1.1e-7 rad
+//   binding (4 servos)  1.4e-11 m (h4-45)        -> 1.4e-10 m
+//   guide yaw           9.3e-13 rad (h3-90)      -> 9.3e-12 rad
+//   servo tracking      2.8e-3 rad (h3-90)       -> 2.8e-2 rad (kp = 200 N m/rad, no feed-forward)
+//   rotor tracking      6.1e-6 rad (table1)      -> 6.1e-5 rad
+// and each template's row of the docs' table equals the measurement at its
+// printed precision.
 class MjcfTemplate : public ::testing::TestWithParam<const char*> {};
 
+}  // namespace
+
 TEST_P(MjcfTemplate, FollowsThePaperMotion) {
+  const std::string name = GetParam();
   const sw::Params p = tpl(GetParam());
   const sw::Model<double> model(p);
-  const sw::Scenario sc = sw::Scenario::paper();
   long failed = -1;
-  const sw::Status<double> lib = sw::run_scenario(
-      model, sc, sw::Closure::exact, [](const sw::SampleResult<double>&) { return true; }, &failed);
-  if (!lib) GTEST_SKIP() << GetParam() << ": the library cannot run the paper's motion (sample " << failed << ")";
+  const auto all = [](const sw::SampleResult<double>&) { return true; };
+  const sw::Status<double> lib = sw::run_scenario(model, sw::Scenario::paper(), sw::Closure::exact, all, &failed);
+  if (name == "h4-90") {
+    EXPECT_EQ(lib.error, sw::Error::lower_rod_unreachable);
+    EXPECT_EQ(lib.index, 4);
+    EXPECT_EQ(failed, 546);  // t = 0.546 s at the paper's 1 ms
+  } else {
+    ASSERT_TRUE(lib.ok()) << name << ": the library cannot run the paper's motion (sample " << failed << ")";
+  }
+  const sw::Scenario sc = motion_of(name);
+  ASSERT_TRUE(sw::run_scenario(model, sc, sw::Closure::exact, all, &failed).ok()) << failed;
   bool ok;
   const Measured r = run(p, {}, sc, ok);
   ASSERT_TRUE(ok);
   print(GetParam(), model.servo_count, r);
-  EXPECT_LE(r.connect, 1e-6);
-  EXPECT_LE(r.joint, 1e-6);
-  EXPECT_LE(r.rod, 1e-6);
-  EXPECT_LE(r.link, 1e-6);
-  EXPECT_LE(r.h, 1e-6);
-  EXPECT_LE(r.angle, 1e-6);
-  EXPECT_LE(r.pitch, 1e-6);
-  EXPECT_LE(r.pitch_own, 1e-6);
-  EXPECT_LE(r.binding, 1e-6);
+  EXPECT_EQ(r.samples, 2001);
+  EXPECT_LE(r.connect, 7.2e-8);
+  EXPECT_LE(r.joint, 1.2e-11);
+  EXPECT_LE(r.rod, 7.2e-8);
+  EXPECT_LE(r.link, 2e-9);
+  EXPECT_LE(r.h, 6.3e-8);
+  EXPECT_LE(r.angle, 1.1e-6);
+  EXPECT_LE(r.pitch, 2.2e-6);
+  EXPECT_LE(r.pitch_own, 1.1e-7);
+  EXPECT_LE(r.binding, 1.4e-10);
+  EXPECT_LE(r.guide_yaw, 9.3e-12);
+  EXPECT_LE(r.servo_tracking, 2.8e-2);
+  EXPECT_LE(r.rotor_tracking, 6.1e-5);
+  const std::vector<std::string> row = doc_row(name == "h4-90" ? "h4-90 (half amplitude)" : name);
+  ASSERT_EQ(row.size(), 6u) << "docs/drawing.md has no row for " << name;
+  EXPECT_EQ(row[1], std::to_string(model.servo_count));
+  EXPECT_EQ(row[2], sw::test::figure(r.connect) + " m") << name << ": residual (connect)";
+  EXPECT_EQ(row[3], sw::test::figure(r.h) + " m") << name << ": pose h";
+  EXPECT_EQ(row[4], sw::test::figure(r.angle) + " rad") << name << ": pose alpha, beta";
+  EXPECT_EQ(row[5], sw::test::figure(r.pitch) + " rad") << name << ": blade pitch";
+}
+
+namespace {
+
+// Every optional mass of Table 1 switched on (the other templates carry all of
+// theirs), so that no moving body but the hub (and the driver's slider) is
+// a stand-in: the MJCF's bodies are the description's.
+sw::Params with_every_mass(sw::Params p) {
+  p.has_mass_data = true;
+  for (int i = 0; i < p.servo_count; ++i) {
+    sw::ServoDescription<double>& s = p.servo[i];
+    if (!(s.rod_mass > 0)) s.rod_mass = 4e-3;
+    if (!(s.mass > 0 && s.inertia > 0)) s.mass = 0.01, s.inertia = 2e-6, s.com = 0.5 * s.arm;
+  }
+  if (!(p.plate.mass > 0)) p.plate.mass = 0.04, p.plate.inertia = {8e-6, 15e-6, 8e-6};
+  if (!(p.rotor.ring_mass > 0)) p.rotor.ring_mass = 0.03, p.rotor.ring_inertia = {6e-6, 11e-6, 6e-6};
+  sw::BladeDescription<double>& b = p.rotor.blade;
+  if (!(b.grip_mass > 0)) b.grip_mass = 0.045, b.grip_com = {0, 0, 0.03}, b.grip_inertia = {1.2e-5, 1.2e-5, 4e-6};
+  if (!(b.link_mass > 0)) b.link_mass = 3e-3;
+  if (!(b.blade_mass > 0)) {
+    b.blade_mass = 0.12;
+    b.blade_com = {0, 0, 0.25};
+    b.blade_inertia = {2.5e-3, 2.5e-3, 1e-5};
+  }
+  return p;
+}
+
+// A body's mass, centre of mass (world) and inertia tensor about it (world
+// axes) at qpos0, from MuJoCo's compiled model (principal moments and frame).
+struct BodyMass {
+  double mass = 0;
+  sw::Vec3<double> com = sw::Vec3<double>::Zero();
+  sw::Mat3<double> inertia = sw::Mat3<double>::Zero();
+};
+BodyMass body(const mjModel* m, const mjData* d, const std::string& name) {
+  const int b = mj_name2id(m, mjOBJ_BODY, name.c_str());
+  EXPECT_GE(b, 0) << name;
+  BodyMass r;
+  if (b < 0) return r;
+  r.mass = m->body_mass[b];
+  r.com = sw::Vec3<double>(d->xipos[3 * b], d->xipos[3 * b + 1], d->xipos[3 * b + 2]);
+  sw::Mat3<double> R;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R(i, j) = d->ximat[9 * b + 3 * i + j];
+  const sw::Vec3<double> I(m->body_inertia[3 * b], m->body_inertia[3 * b + 1], m->body_inertia[3 * b + 2]);
+  r.inertia = R * I.asDiagonal() * R.transpose();
+  return r;
+}
+
+// Rodrigues: v turned by angle t about the unit axis a.
+sw::Vec3<double> turned(const sw::Vec3<double>& v, const sw::Vec3<double>& a, double t) {
+  return std::cos(t) * v + std::sin(t) * a.cross(v) + (1 - std::cos(t)) * a.dot(v) * a;
+}
+
+// A tensor about a point moved to another at offset d from the centre of
+// mass (the parallel-axis theorem).
+sw::Mat3<double> shifted(const sw::Mat3<double>& I, double mass, const sw::Vec3<double>& d) {
+  return I + mass * (d.squaredNorm() * sw::Mat3<double>::Identity() - d * d.transpose());
+}
+
+}  // namespace
+
+// The MJCF's bodies against the description, every template with every mass:
+// each servo arm (mass, centre of mass turned by phi_ref about the servo
+// axis, moment of inertia about that axis), each pushrod and pitch link (a
+// uniform bar between its balls: mass, midpoint, m l^2 / 12 across), the
+// plate and the ring (mass, centre O', principal moments in the design
+// frame), each grip with its blade (the sum of both bodies about the hub
+// centre Q, in the grip frame R_bk at the design state) and the total mass.
+// Relative 1e-12: the text carries 17 digits and MuJoCo diagonalises the
+// tensors (measured: 5.1e-15 relative, the worst over every template).
+TEST(Mjcf, BodiesAreTheDescription) {
+  double worst = 0;
+  for (const sw::MechanismTemplate& t : sw::mechanism_templates()) {
+    const sw::Params p = with_every_mass(t.build());
+    const sw::Model<double> model(p);
+    std::string xml;
+    ASSERT_TRUE(sw::write_mjcf(p, {}, xml).ok()) << t.name;
+    Loaded L;
+    load(xml, L);
+    ASSERT_NE(L.m, nullptr) << t.name;
+    mj_forward(L.m, L.d);
+    sw::MechanismPoints<double> pts;
+    ASSERT_TRUE(
+        sw::mechanism_points(model, sw::PlatePose<double>{}, model.phi_ref, 0.0, sw::Closure::exact, pts).ok());
+    auto near = [&](double got, double want, double scale, const std::string& what) {
+      const double e = std::abs(got - want) / scale;
+      worst = std::max(worst, e);
+      EXPECT_LE(e, 1e-12) << t.name << " " << what << ": " << got << " vs " << want;
+    };
+    auto near3 = [&](const sw::Vec3<double>& got, const sw::Vec3<double>& want, double scale, const std::string& w) {
+      for (int k = 0; k < 3; ++k) near(got[k], want[k], scale, w + "[" + std::to_string(k) + "]");
+    };
+    auto near33 = [&](const sw::Mat3<double>& got, const sw::Mat3<double>& want, const std::string& w) {
+      const double scale = std::max(want.cwiseAbs().maxCoeff(), 1e-12);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) near(got(i, j), want(i, j), scale, w + "(" + std::to_string(i) + std::to_string(j) + ")");
+    };
+    const double L0 = 0.1;  // m, the scale of positions
+    double total = 0;
+    for (int i = 0; i < p.servo_count; ++i) {
+      const sw::ServoDescription<double>& s = p.servo[i];
+      const std::string id = std::to_string(i + 1);
+      const sw::Vec3<double> a = s.axis.normalized();
+      const BodyMass arm = body(L.m, L.d, "servo" + id + "_arm");
+      near(arm.mass, s.mass, s.mass, "servo" + id + " arm mass");
+      near3(arm.com, s.pivot + turned(s.com, a, model.phi_ref[i]), L0, "servo" + id + " arm CoM");
+      near(a.dot(arm.inertia * a), s.inertia, s.inertia, "servo" + id + " arm inertia about its axis");
+      const BodyMass rod = body(L.m, L.d, "pushrod" + id);
+      const sw::Vec3<double> B = pts.servo[i].plate_ball, C = pts.servo[i].arm_ball;
+      near(rod.mass, s.rod_mass, s.rod_mass, "pushrod" + id + " mass");
+      near3(rod.com, (B + C) / 2, L0, "pushrod" + id + " CoM");
+      const sw::Vec3<double> e = (B - C).normalized(), n = e.unitOrthogonal();
+      const double bar = s.rod_mass * s.rod * s.rod / 12;
+      near(n.dot(rod.inertia * n), bar, bar, "pushrod" + id + " inertia across");
+      near(e.cross(n).dot(rod.inertia * e.cross(n)), bar, bar, "pushrod" + id + " inertia across");
+      total += s.mass + s.rod_mass;
+    }
+    const sw::Vec3<double> O(0, p.plate.height, 0);
+    const BodyMass plate = body(L.m, L.d, "plate"), ring = body(L.m, L.d, "ring");
+    near(plate.mass, p.plate.mass, p.plate.mass, "plate mass");
+    near3(plate.com, O, L0, "plate CoM");
+    near33(plate.inertia, p.plate.inertia.asDiagonal(), "plate inertia");
+    near(ring.mass, p.rotor.ring_mass, p.rotor.ring_mass, "ring mass");
+    near3(ring.com, O, L0, "ring CoM");
+    near33(ring.inertia, p.rotor.ring_inertia.asDiagonal(), "ring inertia");
+    total += p.plate.mass + p.rotor.ring_mass;
+    const sw::BladeDescription<double>& bd = p.rotor.blade;
+    const sw::Vec3<double> Q = pts.hub_centre;
+    for (int k = 0; k < p.rotor.blades; ++k) {
+      const std::string id = std::to_string(k + 1);
+      const sw::Mat3<double>& R = pts.blade[k].grip;
+      // Each body about Q: its own tensor plus its mass at its CoM (from Q).
+      const sw::Vec3<double> cg = R * bd.grip_com, cb = R * bd.blade_com;
+      const sw::Mat3<double> want =
+          shifted(R * sw::Mat3<double>(bd.grip_inertia.asDiagonal()) * R.transpose(), bd.grip_mass, cg) +
+          shifted(R * sw::Mat3<double>(bd.blade_inertia.asDiagonal()) * R.transpose(), bd.blade_mass, cb);
+      const BodyMass g = body(L.m, L.d, "grip" + id);
+      near(g.mass, bd.grip_mass + bd.blade_mass, bd.grip_mass + bd.blade_mass, "grip" + id + " mass");
+      near3(g.com, Q + (bd.grip_mass * cg + bd.blade_mass * cb) / (bd.grip_mass + bd.blade_mass), L0,
+            "grip" + id + " CoM");
+      near33(shifted(g.inertia, g.mass, g.com - Q), want, "grip" + id + " inertia about Q");
+      const BodyMass link = body(L.m, L.d, "link" + id);
+      const sw::Vec3<double> D = pts.blade[k].ring_ball, E = pts.blade[k].horn_ball;
+      near(link.mass, bd.link_mass, bd.link_mass, "link" + id + " mass");
+      near3(link.com, (D + E) / 2, L0, "link" + id + " CoM");
+      const sw::Vec3<double> e = (D - E).normalized(), n = e.unitOrthogonal();
+      const double bar = bd.link_mass * bd.link * bd.link / 12;
+      near(n.dot(link.inertia * n), bar, bar, "link" + id + " inertia across");
+      total += bd.grip_mass + bd.blade_mass + bd.link_mass;
+    }
+    // The stand-ins: the hub (and the driver's slider), MjcfOptions::stand_in_mass each.
+    const double stand_in = sw::MjcfOptions{}.stand_in_mass;
+    total += stand_in * (model.rotor.ring_yaw == sw::RingYaw::driver ? 2 : 1);
+    double mj_total = 0;
+    for (int b = 1; b < L.m->nbody; ++b) mj_total += L.m->body_mass[b];
+    near(mj_total, total, total, "total mass");
+  }
+  std::printf("mjcf bodies vs the description: max rel %.2g\n", worst);
+}
+
+// MuJoCo's actuator torques along the motion against the library's inverse
+// dynamics at MuJoCo's own state, every template with every mass (h4-90 at
+// half amplitude): the servo torques (3 servos), the pose force J^T tau
+// (every template: with 4 servos the torques' split is the actuators'
+// stiffness, their J^T tau is not) and the shaft torque, from t = kSettle on.
+// Gates, 10x the worst measured over the templates (MuJoCo 2.2.2), relative
+// to the largest value of each along the motion:
+//   servo torques  5.5e-3 (h3-90)  -> 5.5e-2
+//   J^T tau        4.4e-3 (h3-90)  -> 4.4e-2
+//   shaft torque   2.7e-2 (h3-120) -> 0.27 (tau_t is small: a few mN m)
+TEST_P(MjcfTemplate, ActuatorsMatchInverseDynamics) {
+  const std::string name = GetParam();
+  // Rods and links of 40 g and 30 g: MuJoCo's constraint regularisation
+  // scales with their inverse mass, and ten times the templates' masses make
+  // its effect on the torques ten times smaller (measured).
+  sw::Params p = with_every_mass(tpl(GetParam()));
+  for (int i = 0; i < p.servo_count; ++i) p.servo[i].rod_mass = std::max(p.servo[i].rod_mass, 0.04);
+  p.rotor.blade.link_mass = std::max(p.rotor.blade.link_mass, 0.03);
+  sw::Scenario sc = motion_of(name);
+  sc.moment_amplitude = 0;
+  bool ok;
+  const Measured r = run(p, {}, sc, ok, true);
+  ASSERT_TRUE(ok);
+  print(GetParam(), p.servo_count, r);
+  EXPECT_EQ(r.samples, 2001);
+  if (p.servo_count == 3) {
+    EXPECT_GT(r.torque_size, 0.0);
+    EXPECT_LE(r.torque, 5.5e-2 * r.torque_size);
+  }
+  EXPECT_GT(r.pose_force_size, 0.0);
+  EXPECT_LE(r.pose_force, 4.4e-2 * r.pose_force_size);
+  EXPECT_LE(r.shaft, 0.27 * r.shaft_size);
 }
 
 INSTANTIATE_TEST_SUITE_P(Templates, MjcfTemplate,
@@ -314,6 +640,8 @@ INSTANTIATE_TEST_SUITE_P(Templates, MjcfTemplate,
 // Beyond 5e-5 s (7e-5 s, 1e-4 s) the explicit Euler step goes unstable on
 // the light rods, which is why swash export refuses such steps.
 TEST(Mjcf, Table1CoarserSteps) {
+  const std::string doc = sw::test::read_doc("docs/drawing.md");
+  std::string said = "measured on Table 1,";
   for (const double step : {2e-5, 5e-5}) {
     sw::MjcfOptions opt;
     opt.timestep = step;
@@ -324,8 +652,13 @@ TEST(Mjcf, Table1CoarserSteps) {
     char name[32];
     std::snprintf(name, sizeof name, "table1 timestep %g s", step);
     print(name, 3, r);
-    EXPECT_LE(r.connect, step < 3e-5 ? 1e-7 : 3e-6) << step;
+    // 10x the measured residual: 6.4e-8 m at 2e-5 s, 1.4e-6 m at 5e-5 s.
+    EXPECT_LE(r.connect, step < 3e-5 ? 6.4e-7 : 1.4e-5) << step;
+    said += std::string(step < 3e-5 ? " " : " and ") + sw::test::figure(r.connect) + " m at " +
+            sw::test::figure(step, 1) + " s (blade pitch " +
+            sw::test::figure(r.pitch) + " rad)";
   }
+  EXPECT_NE(doc.find(said), std::string::npos) << "docs/drawing.md does not say: " << said;
 }
 
 // Four servos commanded inconsistently (servo 4 off by 0.02 rad): the rods
@@ -365,9 +698,16 @@ TEST(Mjcf, H4_90InconsistentServosFight) {
   std::printf("mjcf h4-90 with servo 4 commanded %g rad off: equality residual %.3g m, binding at MuJoCo's phi %.3g m, "
               "pose vs direct kinematics %.3g m, %.3g rad, servos %.3g rad from their commands\n",
               offset, c, bind, h, a, give);
-  EXPECT_LE(c, 1e-6);
-  EXPECT_LE(bind, 1e-6);
-  EXPECT_LE(h, 1e-6);
-  EXPECT_LE(a, 1e-6);
+  // 10x the measured: residual and binding 1.2e-10 m, pose 4e-13 m and 5e-15 rad.
+  EXPECT_LE(c, 1.2e-9);
+  EXPECT_LE(bind, 1.2e-9);
+  EXPECT_LE(h, 4e-12);
+  EXPECT_LE(a, 5e-14);
   EXPECT_GT(give, 0.1 * offset);  // the actuators give way: none holds its command
+  const std::string phrase = "give way by up to " + sw::test::figure(give, 1) +
+                             " rad, all four rods close again (residual " + sw::test::figure(c) +
+                             " m) and the plate sits where our direct kinematics puts it for MuJoCo's servo angles (" +
+                             sw::test::figure(h, 1) + " m, " + sw::test::figure(a, 1) + " rad)";
+  EXPECT_NE(sw::test::read_doc("docs/drawing.md").find(phrase), std::string::npos)
+      << "docs/drawing.md does not say: " << phrase;
 }

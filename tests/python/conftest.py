@@ -12,6 +12,36 @@ sys.path.insert(0, os.path.dirname(__file__))  # bodies.py
 
 import swashplate as sp  # noqa: E402
 
+# SWASHPLATE_NO_SKIP=1 (scripts/test sets it; CI installs every dependency):
+# a skipped test or module is a failure, unless its reason starts with
+# "known case:" (a documented case, docs/testing.md).
+_NO_SKIP = os.environ.get("SWASHPLATE_NO_SKIP") == "1"
+_KNOWN = "known case:"
+
+
+def _skip_reason(report):
+    r = report.longrepr
+    return str(r[2]) if isinstance(r, tuple) and len(r) == 3 else str(r)
+
+
+def _unskip(report):
+    why = _skip_reason(report)
+    if _NO_SKIP and report.skipped and not getattr(report, "wasxfail", None) and _KNOWN not in why:
+        report.outcome = "failed"
+        report.longrepr = "skipped under SWASHPLATE_NO_SKIP=1 (every dependency is expected here): " + why
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item, call):
+    outcome = yield
+    _unskip(outcome.get_result())
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_make_collect_report(collector):
+    outcome = yield
+    _unskip(outcome.get_result())
+
 #: Every mechanism template (Table 1 first); tests parametrized over them run
 #: on every layout: 3 and 4 servos, 1 to 5 blades, relative and driver rings.
 TEMPLATES = tuple(t["name"] for t in sp.templates())

@@ -7,6 +7,7 @@ scale on both axes of every orthographic view; images and animations are
 written and not empty; the module's command line exits 2 for bad input and
 3 for a state the mechanism cannot take."""
 
+import importlib.util
 import io
 import json
 import math
@@ -17,8 +18,11 @@ import pytest
 import swashplate as sp
 from conftest import TEMPLATES, gentle_scenario, reachable_poses
 
-pytest.importorskip("matplotlib")
-from swashplate import drawing  # noqa: E402
+from swashplate import drawing  # noqa: E402  (matplotlib is imported only to draw)
+
+# The tests that draw need matplotlib; the points, states and frame indices do not.
+needs_matplotlib = pytest.mark.skipif(importlib.util.find_spec("matplotlib") is None,
+                                      reason="matplotlib is not installed")
 
 
 def _model(name):
@@ -111,6 +115,7 @@ def _projection_of(ax, q):
     return np.asarray(ax.transData.transform((x, y)))
 
 
+@needs_matplotlib
 @pytest.mark.parametrize("name", ["table1", "h3-120", "h4-90", "h3-135"])
 def test_drawn_points_are_the_library_points(name):
     m = _model(name)
@@ -148,6 +153,7 @@ def test_drawn_points_are_the_library_points(name):
                 np.testing.assert_allclose(coef[0], scale, rtol=1e-9, err_msg=f"{view}: unequal scales")
 
 
+@needs_matplotlib
 def test_draw_titles_and_the_design_pose():
     fig = drawing.draw()
     title = fig._suptitle.get_text()
@@ -158,6 +164,7 @@ def test_draw_titles_and_the_design_pose():
         drawing.draw(views=("back",))
 
 
+@needs_matplotlib
 def test_images_are_written(tmp_path):
     fig = drawing.draw(drawing.state(command=(0.1, 0.15, 0.05)), views=("iso", "top"))
     png, svg = tmp_path / "t.png", tmp_path / "t.svg"
@@ -179,6 +186,7 @@ def test_frame_indices():
     np.testing.assert_array_equal(drawing.frame_indices(sparse, 20), [0, 1, 2, 3])
 
 
+@needs_matplotlib
 @pytest.mark.parametrize("name", ["table1", "h4-45"])
 def test_animation(name, tmp_path):
     from PIL import Image
@@ -198,6 +206,7 @@ def test_animation(name, tmp_path):
 
 # ---------------------------------------------------------------- the command line
 
+@needs_matplotlib
 def test_main_draw_and_errors(tmp_path, capsys):
     out = tmp_path / "d.png"
     x = sp.plate_pose(np.array([0.05, 0.1, 0.0]))
@@ -211,6 +220,7 @@ def test_main_draw_and_errors(tmp_path, capsys):
     assert not (tmp_path / "e.png").exists()
 
 
+@needs_matplotlib
 def test_main_animate(tmp_path, monkeypatch, capsys):
     sc = gentle_scenario(dt=1e-2)
     sc.t_end = 0.1

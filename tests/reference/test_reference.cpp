@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "support/doc_text.hpp"
 #include "support/mechanisms.hpp"
 #include "support/paper_motion.hpp"
 #include "support/reference.hpp"
@@ -47,6 +48,30 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Angle difference folded into (-pi, pi].
 double angle_diff(double a, double b) { return std::remainder(a - b, 2 * kPi); }
+
+// The gates: each 20-70x the worst measured over every mechanism of
+// test_mechanisms() (Release build; docs/reference_simbody.md's tables), so
+// a difference a few dozen ulps above round-off fails.
+namespace gate {
+// Random states, kinematics (measured: pose 1.1e-15, pitch 2.2e-15 rad,
+// rates 2.7e-14, accelerations 1.1e-10 abs., the start pose 7.4e-16, the
+// model closures 4.2e-17 m).
+constexpr double pose = 3e-14, pitch = 1e-13, rate = 1e-12, accel = 3e-9, start = 3e-14, closure = 2e-15;
+// Table 1 along the paper's motion (measured: pose 2.2e-14, pitch 4.6e-14
+// rad, rates 3.2e-13, accelerations 7.4e-11).
+constexpr double paper_pose = 1e-12, paper_pitch = 1e-12, paper_rate = 1e-11, paper_accel = 3e-9;
+// Torques vs inverse_dynamics, relative (measured: random states servo
+// 4.2e-14, J^T tau 6.8e-13, shaft 1.5e-12; along motions servo 2.9e-14,
+// J^T tau 2.0e-14, shaft 2.3e-11).
+constexpr double servo = 1e-12, pose_force = 3e-11, shaft = 1e-10;
+constexpr double along_servo = 1e-12, along_pose_force = 1e-12, along_shaft = 1e-9;
+// Pose and pitch along those motions (measured: pose 2.3e-14, pitch 4.8e-14 rad).
+constexpr double along_pose = 1e-12, along_pitch = 1e-12;
+// Pose-driven power vs the servos' (measured 6.4e-15 rel.).
+constexpr double pose_power = 3e-13;
+// The paper closure vs the driver-0 reference (measured 8.2e-15 rad).
+constexpr double paper_closure = 3e-13;
+}  // namespace gate
 
 Model<double> model_of(const Params& P) {
   Model<double> m;
@@ -199,6 +224,7 @@ void compare_kinematics(const Params& P, const Model<double>& m, const reference
 struct TorqueDiff {
   double servo = 0, pose = 0, shaft = 0;  // relative
   double servo_abs = 0, pose_abs = 0, shaft_abs = 0;
+  double servo_peak = 0;  // the largest |tau_i| of the core (N m)
   double max_rel() const { return std::max({servo, pose, shaft}); }
 };
 
@@ -213,6 +239,7 @@ void compare_torques(const Params& P, const reference::State&, const Result& r, 
   const int n = P.servo_count;
   if (n == 3) {
     const double ss = std::max({std::abs(t.tau[0]), std::abs(t.tau[1]), std::abs(t.tau[2]), 1e-6});
+    d.servo_peak = std::max(d.servo_peak, ss);
     for (int i = 0; i < 3; ++i) {
       d.servo = std::max(d.servo, std::abs(r.tau[i] - t.tau[i]) / ss);
       d.servo_abs = std::max(d.servo_abs, std::abs(r.tau[i] - t.tau[i]));
@@ -331,16 +358,16 @@ TEST(Reference, KinematicsMatchOursAtRandomStates) {
       ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why << " " << sw.note(k);
       // The pose our inverse kinematics started from is the one Simbody assembles.
       ik = std::max({ik, std::abs(r.h - x.h), std::abs(r.alpha - x.alpha), std::abs(r.beta - x.beta)});
-      ASSERT_LT(ik, 1e-12) << M.name << " " << sw.note(k);
+      ASSERT_LT(ik, gate::start) << M.name << " " << sw.note(k);
       EXPECT_LT(r.position_error, 1e-14) << M.name << " " << sw.note(k);
       binding = std::max(binding, std::abs(r.binding));
       adopt_follower(s, r);
       compare_kinematics(M.params, m, s, r, nullptr, d, M.name + " " + sw.note(k));
-      ASSERT_LT(d.pose, 1e-12) << M.name << " " << sw.note(k);
-      ASSERT_LT(d.pitch, 1e-12) << M.name << " " << sw.note(k);
-      ASSERT_LT(d.rate, 1e-10) << M.name << " " << sw.note(k);
-      ASSERT_LT(d.accel, 1e-8) << M.name << " " << sw.note(k);
-      ASSERT_LT(d.closure, 1e-14) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.pose, gate::pose) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.pitch, gate::pitch) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.rate, gate::rate) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.accel, gate::accel) << M.name << " " << sw.note(k);
+      ASSERT_LT(d.closure, gate::closure) << M.name << " " << sw.note(k);
     }
     EXPECT_LT(binding, 1e-13) << M.name;
     d.print(M.name + ", random states vs direct_kinematics/blade_pitch/dependent_motion");
@@ -367,10 +394,10 @@ TEST(Reference, KinematicsMatchOursAlongPaperMotion) {
     const std::string note = "t = " + std::to_string(smp.t);
     compare_kinematics(P, m, smp.state, smp.result, &seed, d, note);
     seed = {smp.result.h, smp.result.alpha, smp.result.beta};
-    ASSERT_LT(d.pose, 1e-12) << note;
-    ASSERT_LT(d.pitch, 1e-12) << note;
-    ASSERT_LT(d.rate, 1e-10) << note;
-    ASSERT_LT(d.accel, 1e-8) << note;
+    ASSERT_LT(d.pose, gate::paper_pose) << note;
+    ASSERT_LT(d.pitch, gate::paper_pitch) << note;
+    ASSERT_LT(d.rate, gate::paper_rate) << note;
+    ASSERT_LT(d.accel, gate::paper_accel) << note;
     hmax = std::max(hmax, std::abs(smp.result.h));
     amax = std::max(amax, std::abs(smp.result.alpha));
     bmax = std::max(bmax, std::abs(smp.result.beta));
@@ -530,9 +557,12 @@ TEST(Reference, PowerBalanceAlongMotion) {
       worst = std::max(worst, std::abs(P_in - dE) / scale);
       ASSERT_TRUE(r.has_pose_force);
       const double P_pose = r.pose_force[0] * r.x_dot[0] + r.pose_force[1] * r.x_dot[1] + r.pose_force[2] * r.x_dot[2];
-      EXPECT_NEAR(P_pose, P_servo, 1e-11 * scale) << M.name << " t = " << t;
+      EXPECT_NEAR(P_pose, P_servo, gate::pose_power * scale) << M.name << " t = " << t;
       worst_pose = std::max(worst_pose, std::abs(P_pose - P_servo) / scale);
-      EXPECT_NEAR(r.tau_t_pose_driven, r.tau_t, 1e-12 * std::max(1e-6, std::abs(r.tau_t))) << M.name;
+      // The pose-driven system's shaft torque: 3e-11 of |tau_t| (floored at
+      // 1e-6 N m), 23x the worst measured (1.3e-12, h3-120-tangential, whose
+      // tau_t is only 6.4e-4 N m).
+      EXPECT_NEAR(r.tau_t_pose_driven, r.tau_t, 3e-11 * std::max(1e-6, std::abs(r.tau_t))) << M.name;
     }
     std::printf("[ reference ] %s power balance: max rel %.2e; pose-driven power vs servos' %.2e\n", M.name.c_str(),
                 worst, worst_pose);
@@ -556,7 +586,9 @@ void dynamics_at_random_states(const TestMechanism& M, bool moments) {
     InverseDynamics<double> id;
     ASSERT_TRUE(inverse_dynamics(m, ours(s), loads_of(s), Closure::exact, id).ok()) << M.name << " " << sw.note(k);
     compare_torques(P, s, r, id.total, d);
-    ASSERT_LT(d.max_rel(), 1e-9) << M.name << " " << sw.note(k);
+    ASSERT_LT(d.servo, gate::servo) << M.name << " " << sw.note(k);
+    ASSERT_LT(d.pose, gate::pose_force) << M.name << " " << sw.note(k);
+    ASSERT_LT(d.shaft, gate::shaft) << M.name << " " << sw.note(k);
   }
   std::printf("[ reference ] %s%s, random states: max rel servo %.2e, J^T tau %.2e, shaft %.2e "
               "(abs %.1e N m, %.1e, %.1e N m)\n",
@@ -626,14 +658,16 @@ void dynamics_along(const TestMechanism& M, const std::function<reference::State
     seed.phi = servo_of(smp.state);
     have_seed = true;
     compare_torques(P, smp.state, smp.result, id.total, d);
-    ASSERT_LT(d.max_rel(), 1e-9) << note;
+    ASSERT_LT(d.servo, gate::along_servo) << note;
+    ASSERT_LT(d.pose, gate::along_pose_force) << note;
+    ASSERT_LT(d.shaft, gate::along_shaft) << note;
     const PlatePose<double> x = id.motion.pose;
     kd.pose = std::max({kd.pose, std::abs(smp.result.h - x.h), std::abs(smp.result.alpha - x.alpha),
                         std::abs(smp.result.beta - x.beta)});
     for (int k = 0; k < P.rotor.blades; ++k)
       kd.pitch = std::max(kd.pitch, std::abs(angle_diff(smp.result.pitch[k], id.motion.pitch[k])));
-    ASSERT_LT(kd.pose, 1e-12) << note;
-    ASSERT_LT(kd.pitch, 1e-12) << note;
+    ASSERT_LT(kd.pose, gate::along_pose) << note;
+    ASSERT_LT(kd.pitch, gate::along_pitch) << note;
   }
   std::printf("[ reference ] %s, %s (%zu samples): max rel servo %.2e, J^T tau %.2e, shaft %.2e (abs %.1e, %.1e, "
               "%.1e N m); pose %.1e, pitch %.1e rad\n",
@@ -709,10 +743,22 @@ TEST(Reference, PaperClosureIsTheDriverRingAtZero) {
               "shaft %.2e N m; relative ring: servo %.2e N m (rel %.2e), shaft %.2e N m\n",
               torque_driver.servo_abs, torque_driver.servo, torque_driver.shaft_abs, torque_relative.servo_abs,
               torque_relative.servo, torque_relative.shaft_abs);
-  EXPECT_LT(d_driver, 1e-12);
-  EXPECT_LT(d_core_driver, 1e-12);
+  EXPECT_LT(d_driver, gate::paper_closure);
+  EXPECT_LT(d_core_driver, gate::paper_closure);
   EXPECT_GT(d_relative * 180 / kPi, 0.3);
   EXPECT_LT(d_relative * 180 / kPi, 0.4);
+  // docs/reference_simbody.md's figures, at their printed precision.
+  const std::string doc = test::read_doc("docs/reference_simbody.md");
+  auto states = [&](const std::string& phrase) {
+    EXPECT_NE(doc.find(phrase), std::string::npos) << "docs/reference_simbody.md does not say \"" << phrase << "\"";
+  };
+  states("relative ring: up to **" + test::fixed(d_relative * 180 / kPi, 4) + "°**");
+  states("differ from the driver-0 reference's by up to " + test::figure(torque_driver.servo_abs) +
+         " N·m in the servo torques (rel. " + test::figure(torque_driver.servo) + ") and " +
+         test::figure(torque_driver.shaft_abs) + " N·m in τt");
+  states("differ by up to " + test::figure(torque_relative.servo_abs, 3) + " N·m (servo, peak " +
+         test::fixed(torque_relative.servo_peak, 3) + " N·m) and " + test::figure(torque_relative.shaft_abs) +
+         " N·m (shaft)");
 }
 
 // The paper closure's torques differ from the driver-0 reference's only by
@@ -724,6 +770,7 @@ TEST(Reference, PaperClosureIsTheDriverRingAtZero) {
 // moment about its normal I_n, i.e. nothing else differs.
 TEST(Reference, PaperClosureDynamicsAreTheDriverRingsBarTheRingFrame) {
   double previous = 0;
+  std::string figures;  // "1.280e-6, 1.280e-7, 1.280e-8" as docs/reference_simbody.md prints them
   for (double In : {1e-6, 1e-7, 1e-8}) {
     Params P = test::table1_heavy();
     P.rotor.ring_inertia = {9.5e-6, In, 9.5e-6};
@@ -750,7 +797,11 @@ TEST(Reference, PaperClosureDynamicsAreTheDriverRingsBarTheRingFrame) {
       EXPECT_NEAR(d.servo_abs / previous, 0.1, 1e-3) << In;
     }
     previous = d.servo_abs;
+    figures += (figures.empty() ? "" : ", ") + test::figure(d.servo_abs, 4);
   }
+  EXPECT_NE(test::read_doc("docs/reference_simbody.md").find("(" + figures + " N·m for I_n = 1e-6, 1e-7, 1e-8"),
+            std::string::npos)
+      << "docs/reference_simbody.md does not give " << figures;
 }
 
 // ------------------------------------------------------------------ guesses, 4 servos, failures

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "swashplate/core/params.hpp"
+#include "swashplate/io/templates.hpp"
 
 namespace swashplate::test {
 
@@ -172,11 +173,11 @@ inline Params h4_45_tangential() {
   return p;
 }
 
-// Every mechanism the cross-checks loop over. When io/templates.hpp exists,
-// its named templates (h3-120, h3-135, h3-140, h3-90, h4-90, h4-45) are added
-// here with mechanism_template(name, params).
+// Every mechanism the cross-checks loop over: the hand-made ones above and
+// every named template of io/templates.hpp but table1 (h3-120, h3-135,
+// h3-140, h3-90, h4-90, h4-45, ...), by mechanism_template(name, params).
 inline std::vector<TestMechanism> test_mechanisms() {
-  return {
+  std::vector<TestMechanism> out = {
       {"table1", Params::table1()},
       {"table1-heavy", table1_heavy()},
       {"h3-140-radial", h3_140_radial()},
@@ -184,6 +185,9 @@ inline std::vector<TestMechanism> test_mechanisms() {
       {"h4-90-mixed", h4_90_mixed()},
       {"h4-45-tangential", h4_45_tangential()},
   };
+  for (const MechanismTemplate& t : mechanism_templates())
+    if (std::string(t.name) != "table1") out.push_back({"template " + std::string(t.name), t.build()});
+  return out;
 }
 
 }  // namespace swashplate::test
