@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The Cortex-M4F cross build (scripts/firmware-build) and the sizes the
 documents give for it: docs/flight.md's table (text, data, bss of the `full`
-and `mix_only` ELFs, the static library's text) and README.md's sentence
+and `mix_only` ELFs, the static library's text, swp_model's size) and README.md's sentence
 ("17 544 B of text with all of them and 9 604 B for the mixer alone").
 
 Usage: check_firmware_sizes.py SOURCE_DIR BUILD_DIR
@@ -48,10 +48,16 @@ def main():
         flight = re.sub(r"\s+", " ", open(os.path.join(source, "docs", "flight.md")).read())
         readme = re.sub(r"\s+", " ", open(os.path.join(source, "README.md")).read())
         for flavour, (text, data, bss) in sizes.items():
-            row = "| %s | %d | %d |" % (spaced(text), data, bss)
+            row = "| %s | %s | %s |" % (spaced(text), spaced(data), spaced(bss))
             m = re.search(r"\| `%s` \([^|]*\) (\|[^\n|]*\|[^\n|]*\|[^\n|]*\|)" % flavour, flight)
             if not m or m.group(1) != row:
                 failures.append("docs/flight.md's %s row is %r, the build's %r" % (flavour, m and m.group(1), row))
+        words = re.search(r"#define SWP_MODEL_WORDS (\d+)",
+                          open(os.path.join(source, "bindings", "c", "swashplate.h")).read())
+        model = spaced(4 * int(words.group(1)))  # float storage[SWP_MODEL_WORDS]
+        for phrase in ("caller-owned storage (%s B)" % model, "The model takes %s B of the bss." % model):
+            if phrase not in flight:
+                failures.append("docs/flight.md does not say %r (swp_model's size)" % phrase)
         phrase = "is %s B of text." % spaced(int(lib.group(1)))
         if phrase not in flight:
             failures.append("docs/flight.md does not say the static library %r" % phrase)
