@@ -140,7 +140,8 @@ TEST(FormatNumber, HandWorkedForms) {
   EXPECT_EQ(format_machine(0.1), "0.10000000000000001");
   EXPECT_EQ(format_machine(-0.0), "0");
   EXPECT_EQ(format_machine(-2.5), "-2.5");
-  EXPECT_EQ(format_machine(1e-300), "1.0000000000000001e-300");
+  EXPECT_EQ(format_machine(1.0 / 3.0), "0.33333333333333331");
+  EXPECT_EQ(format_machine(1e-300), "1e-300");
   // printf's %g with the digits asked; -0 kept (the caller decides).
   EXPECT_EQ(format_g(0.5, 6), "0.5");
   EXPECT_EQ(format_g(-0.0, 6), "-0");
