@@ -311,6 +311,7 @@ void add_compare_mixers(CLI::App& root, Registry& registry) {
 struct Workspace {
   explicit Workspace(CLI::App& app) : options(app) {}
   sw::WorkspaceOptions grid;
+  bool progress = false;
   FlightOutput output;
   Options options;
 };
@@ -382,6 +383,7 @@ void add_workspace(CLI::App& root, Registry& registry) {
       .number("--tolerance", g.tolerance, "bisection width, of the cyclic magnitude", "rad", {1e-14, 1})
       .closure("--closure", g.closure, "closure of the exact mixer");
   add_output_options(c->options, *sub, c->output, "a polar plot of the cyclic limit, one curve per collective");
+  add_progress_options(*sub, c->progress);
   registry.push_back({sub, [c] {
     c->options.parse();
     check_closure(c->grid.closure);
@@ -393,7 +395,11 @@ void add_workspace(CLI::App& root, Registry& registry) {
       usage_error("--collective-steps x --directions: more than 1e6 rays");
     Emitter emit(c->output, "workspace");
     auto w = std::make_shared<sw::CyclicWorkspace>();
-    check(sw::cyclic_workspace(model(), g, *w));
+    Progress progress(c->progress, "workspace", 0, "rays");
+    sw::WorkspaceOptions run = g;
+    run.on_progress = [&progress](std::size_t done, std::size_t total) { progress.update(long(done), long(total)); };
+    check(sw::cyclic_workspace(model(), run, *w));
+    w->options.on_progress = nullptr;  // the result outlives this run's reporter
     return emit.finish({
         [w](Json& j, bool) { workspace_json(j, *w); },
         [w] { return workspace_csv(*w); },
@@ -555,7 +561,7 @@ struct ServoLoads {
   explicit ServoLoads(CLI::App& app) : options(app) {}
   sw::SizingGrid grid;
   std::string distribution = "minimum_norm";
-  bool breakdown = false;
+  bool breakdown = false, progress = false;
   FlightOutput output;
   Options options;
 };
@@ -575,8 +581,10 @@ std::vector<double> worst(const sw::ServoSizing& s) {
 
 // The worst torques with one rotor speed at a time and with the blade-moment
 // amplitude scaled down: what the worst case is made of.
-Breakdown breakdown(const sw::SizingGrid& g) {
+Breakdown breakdown(const sw::SizingGrid& grid, Progress& progress) {
   Breakdown b;
+  sw::SizingGrid g = grid;
+  g.on_progress = nullptr;  // each run is one step of the breakdown's progress
   for (int r = 0; r < g.rpm_steps; ++r) {
     sw::SizingGrid one = g;
     one.rpm_min = one.rpm_max = g.rpm_steps == 1 ? g.rpm_min : g.rpm_min + (g.rpm_max - g.rpm_min) * r / (g.rpm_steps - 1);
@@ -585,6 +593,7 @@ Breakdown breakdown(const sw::SizingGrid& g) {
     check(sw::size_servos(model(), one, s));
     b.rpm.push_back(one.rpm_min);
     b.by_rpm.push_back(worst(s));
+    progress.step();
   }
   for (int k = 0; k < kMomentLevels; ++k) {
     sw::SizingGrid one = g;
@@ -594,6 +603,7 @@ Breakdown breakdown(const sw::SizingGrid& g) {
     check(sw::size_servos(model(), one, s));
     b.moment.push_back(one.blade_moment_max);
     b.by_moment.push_back(worst(s));
+    progress.step();
   }
   return b;
 }
@@ -695,6 +705,7 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
                 "JSON: also the worst torques per rotor speed (by_rpm) and for 5 blade-moment amplitudes 0..M "
                 "(by_moment); implied by --plot");
   add_output_options(c->options, *sub, c->output, "the worst torque of each servo (N mm and kg cm) and its breakdown");
+  add_progress_options(*sub, c->progress);
   registry.push_back({sub, [c] {
     c->options.parse();
     check_closure(c->grid.closure);
@@ -715,9 +726,16 @@ void add_servo_loads(CLI::App& root, Registry& registry) {
     Emitter emit(c->output, "servo-loads");
 
     auto r = std::make_shared<sw::ServoSizing>();
-    check(sw::size_servos(model(), g, *r));
+    Progress progress(c->progress, "servo-loads", 0, "states");
+    sw::SizingGrid run = g;
+    run.on_progress = [&progress](std::size_t done, std::size_t total) { progress.update(long(done), long(total)); };
+    check(sw::size_servos(model(), run, *r));
+    r->grid.on_progress = nullptr;  // the result outlives this run's reporter
     std::shared_ptr<Breakdown> b;
-    if (c->breakdown || emit.plotting()) b = std::make_shared<Breakdown>(breakdown(g));
+    if (c->breakdown || emit.plotting()) {
+      Progress runs(c->progress, "servo-loads", g.rpm_steps + kMomentLevels, "breakdown runs");
+      b = std::make_shared<Breakdown>(breakdown(g, runs));
+    }
     const bool show = c->breakdown;
     return emit.finish({
         [r, b, show](Json& w, bool plot) { loads_json(w, *r, show || plot ? b.get() : nullptr); },

@@ -189,6 +189,15 @@ void Progress::step() {
   next_ += std::max(1L, total_ / 10);
 }
 
+void Progress::update(long done, long total) {
+  if (total_ <= 0 && total > 0) total_ = total, next_ = std::max(1L, total / 10);
+  if (!enabled_ || total_ <= 0 || done < next_) return;
+  done_ = done;
+  std::fprintf(stderr, "swash %s: %ld of %ld %s (%.0f%%)\n", command_.c_str(), done_, total_, unit_.c_str(),
+               100.0 * double(done_) / double(total_));
+  while (next_ <= done) next_ += std::max(1L, total_ / 10);
+}
+
 // ------------------------------------------------------------------ files
 
 namespace {

@@ -148,6 +148,10 @@ class Progress {
   // Reports every tenth of `total` on stderr as "swash <command>: N of M <unit> (P%)", when enabled.
   Progress(bool enabled, std::string command, long total, std::string unit);
   void step();  // one more done
+  // `done` of `total` done (a sweep's own count, thread_pool.hpp's
+  // ProgressHook): reports each tenth crossed since the last report; the
+  // total is taken from the first call when the constructor's is 0.
+  void update(long done, long total);
 
  private:
   bool enabled_;

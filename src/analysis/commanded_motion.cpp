@@ -65,7 +65,9 @@ Status<double> commanded_states(const Model<double>& m, const CommandHistory& h,
                                 long* failed_row) {
   if (!m.valid) return Status<double>::fail(Error::invalid_model);
   const std::size_t n = h.t.size();
-  if (n < 4 || h.command.size() != n) return Status<double>::fail(Error::invalid_argument, 0);
+  const bool harmonic = !h.harmonic.empty();
+  if (n < 4 || (harmonic ? h.harmonic.size() : h.command.size()) != n || (harmonic && !h.command.empty()))
+    return Status<double>::fail(Error::invalid_argument, 0);
   if (!h.rotor_speed.empty() && h.rotor_speed.size() != n) return Status<double>::fail(Error::invalid_argument, 0);
   if (!h.moments.empty() && h.moments.size() != n) return Status<double>::fail(Error::invalid_argument, 0);
   if (!std::isfinite(h.default_speed) || !std::isfinite(h.azimuth0))
@@ -81,7 +83,7 @@ Status<double> commanded_states(const Model<double>& m, const CommandHistory& h,
   std::vector<std::vector<double>> phi(static_cast<std::size_t>(ns), std::vector<double>(n, 0.0));
   for (std::size_t k = 0; k < n; ++k) {
     ServoAngles<double> a;
-    const Status<double> s = mix(m, h.command[k], c, a);
+    const Status<double> s = harmonic ? mix(m, h.harmonic[k], c, a) : mix(m, h.command[k], c, a);
     if (!s) {
       if (failed_row) *failed_row = long(k);
       return s;

@@ -81,6 +81,7 @@ Status<double> cyclic_workspace(const Model<double>& m, const WorkspaceOptions& 
     const CyclicLimit& z = w.zero[std::size_t(k)];
     if (k == 0 || z.max_cyclic < w.zero_min.max_cyclic) w.zero_min = {z.max_cyclic, psi, z.active};
     if (k == 0 || z.max_cyclic > w.zero_max.max_cyclic) w.zero_max = {z.max_cyclic, psi, z.active};
+    if (o.on_progress) o.on_progress(std::size_t(k + 1) * std::size_t(nc + 1), std::size_t(nd) * std::size_t(nc + 1));
   }
   out = std::move(w);
   return Status<double>::success();

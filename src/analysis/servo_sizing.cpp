@@ -148,6 +148,7 @@ Status<double> size_servos(const Model<double>& m, const SizingGrid& g, ServoSiz
 
   ThreadOptions pool;
   pool.threads = unsigned(g.threads);
+  pool.on_progress = g.on_progress;
   std::vector<Partial> parts(pool_threads(pool, std::size_t(total)));
   parallel_for_worker(std::size_t(total), pool, [&](std::size_t flat, unsigned worker) {
     Partial& p = parts[worker];

@@ -47,7 +47,7 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
     err = {name, line, std::move(msg)};
     return false;
   };
-  enum Col { t, coll, az0, az90, speed, moment };
+  enum Col { t, coll, az0, az90, speed, lat, lon, moment };
   struct Column {
     Col what;
     int blade;
@@ -57,7 +57,7 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
   // The range each column's values are checked against (io/ranges.def), and
   // the column to use instead when a value reads as the other unit.
   auto range_of = [](Col c) -> const QuantityRange* {
-    if (c == coll || c == az0 || c == az90) return &quantity_range(Quantity::pitch);
+    if (c == coll || c == az0 || c == az90 || c == lat || c == lon) return &quantity_range(Quantity::pitch);
     if (c == speed) return &quantity_range(Quantity::rotor_speed);
     return nullptr;
   };
@@ -67,16 +67,17 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
     if (n.size() > 4 && n.substr(n.size() - 4) == "_deg") return std::string(n.substr(0, n.size() - 4));
     return std::string(n) + "_deg";
   };
-  std::string_view spelling[5];  // the header's name of each kind of column
+  std::string_view spelling[7];  // the header's name of each kind of column
   std::vector<bool> warned;      // per column: a plausibility warning given
   std::vector<Column> cols;
-  bool have[5] = {};
+  bool have[7] = {};
   int moments = 0;
   std::vector<double> tt, speeds;
   std::vector<PitchCommand<double>> cmd;
+  std::vector<HarmonicCommand<double>> harm;
   std::vector<BladeMoments<double>> mom;
   int line_no = 0;
-  bool header = false;
+  bool header = false, harmonic = false;
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const std::size_t end = text.find('\n', pos);
@@ -99,6 +100,10 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
         else if (n == "az0_deg") c = {az0, 0, kDeg, n};
         else if (n == "az90") c.what = az90;
         else if (n == "az90_deg") c = {az90, 0, kDeg, n};
+        else if (n == "cyclic_lat") c.what = lat;
+        else if (n == "cyclic_lat_deg") c = {lat, 0, kDeg, n};
+        else if (n == "cyclic_lon") c.what = lon;
+        else if (n == "cyclic_lon_deg") c = {lon, 0, kDeg, n};
         else if (n == "rotor_speed") c.what = speed;
         else if (n == "rotor_rpm") c = {speed, 0, kRpm, n};
         else if (n.substr(0, 6) == "moment" && n.size() > 6) {
@@ -110,8 +115,9 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
           ++moments;
         } else {
           return fail(line_no, "unknown column '" + printable(n) +
-                                   "' (expected t, collective[_deg], az0[_deg], az90[_deg], rotor_speed or rotor_rpm, "
-                                   "moment1..moment" + std::to_string(blades) + ")");
+                                   "' (expected t, collective[_deg], az0[_deg] and az90[_deg] or cyclic_lat[_deg] and "
+                                   "cyclic_lon[_deg], rotor_speed or rotor_rpm, moment1..moment" +
+                                   std::to_string(blades) + ")");
         }
         if (c.what != moment) {
           if (have[c.what]) {
@@ -125,8 +131,14 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
         }
         cols.push_back(c);
       }
-      for (const auto& [k, label] : {std::pair{t, "t"}, std::pair{coll, "collective"}, std::pair{az0, "az0"},
-                                     std::pair{az90, "az90"}})
+      // A three-point command (az0, az90) or a harmonic one (cyclic_lat, cyclic_lon), not both.
+      if ((have[az0] || have[az90]) && (have[lat] || have[lon]))
+        return fail(line_no, "give a three-point command (az0, az90) or a harmonic one (cyclic_lat, cyclic_lon), "
+                             "not both");
+      harmonic = have[lat] || have[lon];
+      for (const auto& [k, label] :
+           {std::pair{t, "t"}, std::pair{coll, "collective"}, std::pair{harmonic ? lat : az0, harmonic ? "cyclic_lat" : "az0"},
+            std::pair{harmonic ? lon : az90, harmonic ? "cyclic_lon" : "az90"}})
         if (!have[k]) return fail(line_no, std::string("missing column '") + label + "'");
       if (moments != 0 && moments != blades)
         return fail(line_no, "give a moment column for every blade (moment1..moment" + std::to_string(blades) +
@@ -137,6 +149,7 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
     if (f.size() != cols.size())
       return fail(line_no, "expected " + std::to_string(cols.size()) + " values, got " + std::to_string(f.size()));
     PitchCommand<double> c;
+    HarmonicCommand<double> hc;
     BladeMoments<double> m;
     double tv = 0, sv = 0;
     for (std::size_t j = 0; j < f.size(); ++j) {
@@ -162,7 +175,9 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
       v *= cols[j].scale;
       switch (cols[j].what) {
         case t: tv = v; break;
-        case coll: c.collective = v; break;
+        case coll: c.collective = hc.collective = v; break;
+        case lat: hc.lateral = v; break;
+        case lon: hc.longitudinal = v; break;
         case az0: c.az0 = v; break;
         case az90: c.az90 = v; break;
         case speed: sv = v; break;
@@ -176,7 +191,8 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
       return fail(line_no, std::string(buf) + ": times must increase strictly down the rows (sorted, each time once)");
     }
     tt.push_back(tv);
-    cmd.push_back(c);
+    if (harmonic) harm.push_back(hc);
+    else cmd.push_back(c);
     if (have[speed]) speeds.push_back(sv);
     if (moments) mom.push_back(m);
   }
@@ -184,6 +200,7 @@ bool parse_commands(std::string_view text, const std::string& name, int blades, 
   if (tt.size() < 4) return fail(0, "at least 4 rows are needed (the spline), got " + std::to_string(tt.size()));
   out.t = std::move(tt);
   out.command = std::move(cmd);
+  out.harmonic = std::move(harm);
   out.rotor_speed = std::move(speeds);
   out.moments = std::move(mom);
   if (warnings) *warnings = std::move(found);

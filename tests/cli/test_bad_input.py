@@ -387,6 +387,15 @@ def commands_files(tmp):
     add("rad_and_deg", "t,collective,collective_deg,az0,az90\n0,0,0,0,0\n",
         [":1:", "columns 'collective' and 'collective_deg' are both given", "keep one"],
         "a column in radians and in degrees")
+    add("three_point_and_harmonic", "t,collective,az0,az90,cyclic_lat,cyclic_lon\n0,0,0,0,0,0\n",
+        [":1:", "three-point command (az0, az90) or a harmonic one (cyclic_lat, cyclic_lon), not both"],
+        "three-point and harmonic columns together")
+    add("harmonic_half", "t,collective,cyclic_lat\n0,0,0\n", [":1:", "missing column 'cyclic_lon'"],
+        "a harmonic command without cyclic_lon")
+    add("cyclic_lat_6_rad", "t,collective,cyclic_lat,cyclic_lon\n" + "".join("%g,0,6,0\n" % (0.01 * k)
+                                                                            for k in range(4)),
+        [":2:", "cyclic_lat = 6 rad is beyond +-90 deg", "name the column cyclic_lat_deg"],
+        "cyclic_lat = 6 (degrees in radians)")
     add("rpm_and_speed", head[:-1] + ",rotor_rpm,rotor_speed\n0,0,0,0,1500,157\n",
         [":1:", "columns 'rotor_rpm' and 'rotor_speed' are both given"], "the rotor speed in rpm and in rad/s")
     # Angles and speeds in the wrong unit: the range table, as on the command line.

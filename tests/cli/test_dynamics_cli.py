@@ -336,6 +336,21 @@ class DynamicsCli(unittest.TestCase):
             summary = json.loads(self.ok("simulate", "--commands", path, "--out", os.path.join(d, "o.csv"))[0])
             self.assertEqual(summary["samples"], 4)
             self.assertNotIn("assumed", summary)  # the file has every column
+            # Harmonic columns: each row is the core's harmonic command, mixed as `ik --cyclic-lat --cyclic-lon`.
+            rows_h = [(6, 2, -3), (6, 2.5, -3), (5, 3, -2), (6, 3.5, -3)]
+            harmonic = self.write(d, "harmonic.csv", "t,collective_deg,cyclic_lat_deg,cyclic_lon_deg,rotor_rpm,moment1,"
+                                                 "moment2\n" + "".join("%g,%g,%g,%g,1500,0,0\n" % ((0.01 * k,) + c)
+                                                                      for k, c in enumerate(rows_h)))
+            for t in (None, "h3-120"):
+                n, nb = SHAPE[t]
+                cols, rows = self.csv("simulate", "--commands", harmonic, *mech(t))
+                self.assertEqual(len(rows), 4)
+                for r, c in zip(rows, rows_h):
+                    ik = self.js("ik", "--collective-deg=%r" % c[0], "--cyclic-lat-deg=%r" % c[1],
+                                 "--cyclic-lon-deg=%r" % c[2], *mech(t))
+                    self.assertEqual(ik["command"], "harmonic")
+                    for i in range(n):
+                        self.assertAlmostEqual(r["phi%d" % (i + 1)], ik["phi"][i], delta=1e-12)
             # Without rotor-speed and moment columns (and without the options): what was assumed is said,
             # on stderr and in the summary, not silently the paper's 150 rpm and 0.6 N m.
             out, err = self.ok("simulate", "--commands", self.write(d, "bare.csv", history), "--out",

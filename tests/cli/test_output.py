@@ -215,6 +215,27 @@ class Output(unittest.TestCase):
             self.assertEqual(lines[-1], "swash simulate: 25000 of 25001 samples (100%)")
             self.assertEqual(json.loads(out)["samples"], 25001)
             self.ok("simulate", "--t-end", "0.01", "--quiet")
+        # The sweeps: servo-loads (its states, then the breakdown's runs) and workspace (its rays).
+        code, out, err = run("servo-loads", "--progress", "--breakdown", "--collective-steps", "3", "--cyclic-steps",
+                             "2", "--directions", "4", "--rpm-steps", "2", "--azimuths", "4", "--moment-steps", "1")
+        self.assertEqual(code, 0, err)
+        lines = err.splitlines()
+        states = [line for line in lines if line.endswith("%)") and " states " in line]
+        self.assertTrue(1 <= len(states) <= 10, err)
+        self.assertEqual(states[-1], "swash servo-loads: 120 of 120 states (100%)")
+        self.assertEqual([line for line in lines if "breakdown runs" in line][-1],
+                         "swash servo-loads: 7 of 7 breakdown runs (100%)")
+        self.assertEqual(len(lines), len(states) + 7, err)
+        code, out, err = run("workspace", "--progress", "--collective-steps", "3", "--directions", "10")
+        self.assertEqual(code, 0, err)
+        lines = err.splitlines()
+        self.assertEqual(len(lines), 10, err)  # one per direction: 4 rays each (3 collectives and zero)
+        self.assertEqual(lines[0], "swash workspace: 4 of 40 rays (10%)")
+        self.assertEqual(lines[-1], "swash workspace: 40 of 40 rays (100%)")
+        for cmd in (["servo-loads", "--collective-steps", "1", "--cyclic-steps", "1", "--rpm-steps", "1"],
+                    ["workspace", "--collective-steps", "1", "--directions", "4"]):
+            self.assertEqual(run(*cmd)[2], "", cmd)  # silent without --progress
+            self.assertEqual(run(*cmd, "--progress", "--quiet")[0], 2, cmd)
         code, out, err = run("validate", "--t-end", "0.01", "--progress")
         if not (code == 2 and "without the Simbody reference" in err):
             self.assertEqual(code, 0, err)

@@ -22,7 +22,10 @@ namespace swashplate {
 
 struct CommandHistory {
   std::vector<double> t;                       // s, strictly increasing
-  std::vector<PitchCommand<double>> command;   // rad
+  std::vector<PitchCommand<double>> command;   // rad: three-point commands, one per row
+  // rad: harmonic commands (collective, cyclic_lat, cyclic_lon), one per row,
+  // mixed instead of `command` when not empty (then `command` is empty).
+  std::vector<HarmonicCommand<double>> harmonic;
   std::vector<double> rotor_speed;             // rad/s per row (empty: constant `default_speed`)
   std::vector<BladeMoments<double>> moments;   // N m per row (empty: the scenario law of `moment_law`)
   double default_speed = 5 * kPi;              // rad/s (150 rpm), when rotor_speed is empty

@@ -14,6 +14,7 @@
 
 #include <vector>
 
+#include "swashplate/analysis/thread_pool.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/limiter.hpp"
 
@@ -27,6 +28,9 @@ struct WorkspaceOptions {
   double scan_step = 0.25 * kDeg;        // coarse scan step (rad)
   double tolerance = 1e-10;                              // bisection width (rad)
   Closure closure = Closure::exact;
+  // When set (cyclic_workspace), called after each direction with the rays
+  // done and the total, (collective_steps + 1) x directions.
+  ProgressHook on_progress = nullptr;
 };
 
 struct CyclicLimit {

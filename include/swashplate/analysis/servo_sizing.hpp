@@ -28,6 +28,7 @@
 // index, so the result is the serial scan's (first occurrence of the maximum).
 #pragma once
 
+#include "swashplate/analysis/thread_pool.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/dynamics.hpp"
 #include "swashplate/core/limiter.hpp"
@@ -56,6 +57,8 @@ struct SizingGrid {
   Closure closure = Closure::exact;
   enum class Distribution : unsigned char { minimum_norm, first_three } distribution = Distribution::minimum_norm;
   int threads = 2;
+  // When set, the progress of the sweep over the states (thread_pool.hpp).
+  ProgressHook on_progress = nullptr;
 };
 
 struct SizingState {

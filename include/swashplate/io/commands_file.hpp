@@ -4,7 +4,10 @@
 // Columns (any order; names are case-sensitive):
 //   t                         s, strictly increasing (required)
 //   collective, az0, az90     rad (required; or collective_deg, az0_deg,
-//                             az90_deg in degrees)
+//                             az90_deg in degrees): a three-point command
+//   cyclic_lat, cyclic_lon    rad (or *_deg), instead of az0 and az90: the
+//                             harmonic command of the core's mixer
+//                             (HarmonicCommand: theta_1c, theta_1s)
 //   rotor_speed               rad/s (or rotor_rpm); optional, negative for a
 //                             rotor turning clockwise seen from above
 //   moment1 .. momentN        N m, the blade moments about +u_k; optional,
@@ -32,8 +35,8 @@ struct CommandsFileError {
   std::string what() const;  // "file:line: message"
 };
 
-// Parses `text` into `out` (its t, command, rotor_speed and moments; the
-// other fields are left as they are). `blades` is the mechanism's blade
+// Parses `text` into `out` (its t, command or harmonic, rotor_speed and
+// moments; the other fields are left as they are). `blades` is the mechanism's blade
 // count, which moment columns must match.
 // `warnings` (optional) receives, per column, the first value within the
 // range but beyond the plausible range of its kind ("collective = 1.2 rad
