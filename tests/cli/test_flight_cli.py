@@ -584,7 +584,8 @@ class FlightCli(unittest.TestCase):
             self.fails(2, "workspace", "--directions", "8", "--plot", png, env=env, mentions=["--plot", "matplotlib"])
             self.fails(2, "figures", "--out", os.path.join(d, "figs"), env=env, mentions=["matplotlib"])
             self.assertFalse(os.path.exists(png))
-            self.assertEqual(sorted(os.listdir(d)), ["figs", "matplotlib"])
+            # the failed figures leave no (empty) output directory behind
+            self.assertEqual(sorted(os.listdir(d)), ["matplotlib"])
             # no interpreter, no package
             self.fails(2, "workspace", "--directions", "8", "--plot", png,
                        env={"SWASHPLATE_PYTHON": os.path.join(d, "no-python3")}, mentions=["Python interpreter"])
