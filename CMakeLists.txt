@@ -70,19 +70,23 @@ endif()
 #                         core, templated on the scalar, no heap, no exceptions
 #   swashplate::io        src/io: parameter files, schema, number parsing, status
 #                         descriptions (the edges: strings, exceptions allowed)
+#   swashplate::stacks    src/stacks: the flight stacks, one header and source
+#                         each (law, parameter table, text, setup); links core
 #   swashplate::analysis  src/analysis: offline sweeps, workspace, servo sizing,
-#                         mixer comparison, scenarios, the one thread pool
+#                         mixer comparison, scenarios, stack fitting, correction
+#                         maps, the one thread pool; links core and stacks
 #   swashplate::c         bindings/c: the C API over the float core
 #   swashplate::swashplate  all of the C++ layers (what most programs link)
 # Each layer depends only on the ones above it in this list.
 set(SWASHPLATE_WARNINGS -Wall -Wextra -Wpedantic)
 add_subdirectory(src/core)
 add_subdirectory(src/io)
+add_subdirectory(src/stacks)
 add_subdirectory(src/analysis)
 
 add_library(swashplate INTERFACE)
 add_library(swashplate::swashplate ALIAS swashplate)
-target_link_libraries(swashplate INTERFACE swashplate_core swashplate_io swashplate_analysis)
+target_link_libraries(swashplate INTERFACE swashplate_core swashplate_io swashplate_stacks swashplate_analysis)
 
 # ---------------------------------------------------------------- Simbody reference
 # An independent multibody model of the mechanism, for the tests and
@@ -99,7 +103,7 @@ endif()
 add_subdirectory(bindings/c)
 
 # ---------------------------------------------------------------- install + package
-install(TARGETS swashplate swashplate_core swashplate_io swashplate_analysis EXPORT swashplateTargets
+install(TARGETS swashplate swashplate_core swashplate_io swashplate_stacks swashplate_analysis EXPORT swashplateTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

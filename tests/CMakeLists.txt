@@ -42,6 +42,7 @@ endfunction()
 
 swashplate_add_tests(core)
 swashplate_add_tests(io)
+swashplate_add_tests(stacks swashplate_stacks)
 swashplate_add_tests(analysis swashplate_analysis)
 if(TARGET swashplate_reference)
   swashplate_add_tests(reference SUPPORT swashplate_test_headers swashplate_reference)

@@ -1,7 +1,8 @@
 // Flight-stack subcommands (docs/flight_stacks.md, docs/cli.md "stack-fit,
 // setup, correction"): stack-fit (a stack's best settings for this
 // helicopter), setup (bench: neutral angles, rod and link changes, pulses),
-// correction (a correction map for a stack's linear mixer, as a C header).
+// correction (a correction map for a stack's linear mixer, as a C header),
+// stack-params (a stack's parameter table).
 // Each is one library call on model(); the report is JSON on stdout (or a
 // human table with --table), in SI units and radians; --out FILE writes the
 // stack's settings or the C header atomically ("-": that text on stdout
@@ -37,17 +38,17 @@ namespace {
 // --stack NAME.
 struct StackOption {
   std::string name;
-  sw::FlightStack stack = sw::FlightStack::ardupilot;
+  sw::FlightStack stack{};
 };
 
 void add_stack_option(CLI::App& sub, StackOption& s) {
-  sub.add_option("--stack", s.name, "the flight stack: ardupilot, px4 or rotorflight")->required();
+  sub.add_option("--stack", s.name, "the flight stack: " + sw::stacks::stack_names())->required();
 }
 
 sw::FlightStack parse_stack(const StackOption& s) {
   sw::FlightStack out;
   if (!sw::parse_flight_stack(s.name, out))
-    usage_error("--stack: expected ardupilot, px4 or rotorflight, got '" + printable(s.name) + "'");
+    usage_error("--stack: expected " + sw::stacks::stack_names() + ", got '" + printable(s.name) + "'");
   return out;
 }
 
@@ -192,7 +193,7 @@ void evaluation_json(Json& w, const sw::StackFit& f, const sw::StackEvaluation& 
     if (stiffness) w.field("binding_torque_max", e.binding_torque_max);
   }
   w.field("cyclic_limit", e.cyclic_limit);
-  if (s.stack != sw::FlightStack::rotorflight) w.field("cyclic_gain", s.cyclic_gain);
+  if (sw::stack_gain_fitted(s.stack())) w.field("cyclic_gain", s.cyclic_gain);
   w.numbers("servo_of_output", wiring(s));
   settings_json(w, s);
 }
@@ -254,8 +255,8 @@ std::string stack_fit_table(const StackFitCommand& c, const sw::StackFit& f, con
   if (four) row("binding (mm)", fixed(d.binding_max * 1e3, 4), fixed(b.binding_max * 1e3, 4));
   if (four && stiffness)
     row("binding servo torque (N mm)", fixed(d.binding_torque_max * 1e3, 2), fixed(b.binding_torque_max * 1e3, 2));
-  row("cyclic limit (deg)", f.stack == sw::FlightStack::px4 ? "none" : fixed(d.cyclic_limit / kDeg, 2),
-      f.stack == sw::FlightStack::px4 ? "none" : fixed(b.cyclic_limit / kDeg, 2));
+  const bool limit = sw::stack_has_cyclic_limit(f.stack);
+  row("cyclic limit (deg)", limit ? fixed(d.cyclic_limit / kDeg, 2) : "none", limit ? fixed(b.cyclic_limit / kDeg, 2) : "none");
   row("rows limited / outside travel", std::to_string(d.limited) + " / " + std::to_string(d.outside_travel),
       std::to_string(b.limited) + " / " + std::to_string(b.outside_travel));
   t += "\nworkspace cyclic circle at every grid collective: " + fixed(f.workspace_cyclic / kDeg, 2) + " deg\n";
@@ -280,10 +281,7 @@ std::string settings_file(const sw::StackFit& f) {
   for (int j = 0; j < f.best.servo_count; ++j)
     s += " " + std::to_string(j + 1) + "->servo " + std::to_string(f.best.servo_of_output[std::size_t(j)] + 1);
   s += "\n";
-  if (f.stack == sw::FlightStack::px4)
-    for (int j = 0; j < f.best.servo_count; ++j)
-      if (f.best.px4.output[std::size_t(j)].reversed)
-        s += "# reverse swash servo output " + std::to_string(j) + " (its PWM output's reverse setting)\n";
+  for (const std::string& note : sw::stack_notes(f.best)) s += "# " + note + "\n";
   return s + sw::stack_settings_text(f.best);
 }
 
@@ -560,12 +558,79 @@ void add_correction(CLI::App& root, Registry& registry) {
   }});
 }
 
+// ------------------------------------------------------------ stack-params
+
+// A number as the stacks' text writes it (shortest round trip), for the table.
+std::string plain(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v == 0 ? 0.0 : v);
+  return b;
+}
+
+// Every instance's default, once if they are all the same.
+std::string defaults_text(const sw::stacks::ParamInfo& x) {
+  bool same = true;
+  for (double d : x.defaults) same = same && d == x.defaults.front();
+  if (same) return plain(x.defaults.front());
+  std::string s;
+  for (std::size_t i = 0; i < x.defaults.size(); ++i) s += (i ? ", " : "") + plain(x.defaults[i]);
+  return s;
+}
+
+std::string stack_params_json(sw::FlightStack stack, const sw::stacks::ParamList& list) {
+  Json w;
+  w.object([&] {
+    w.field("command", "stack-params").field("stack", sw::to_string(stack));
+    w.array("parameters", [&] {
+      for (const sw::stacks::ParamInfo& x : list)
+        w.object([&] {
+          w.field("name", x.name).field("instances", x.instances).field("kind", sw::stacks::to_string(x.kind));
+          w.field("member", x.member).field("unit", x.unit).field("si", x.si);
+          w.field("min", x.lo).field("max", x.hi).numbers("defaults", x.defaults).field("meaning", x.meaning);
+        });
+    });
+  });
+  return w.take();
+}
+
+// A Markdown table (what docs/flight_stacks.md shows).
+std::string stack_params_table(sw::FlightStack stack, const sw::stacks::ParamList& list) {
+  std::string t = "| name | kind | unit | range | default | member | meaning |\n|---|---|---|---|---|---|---|\n";
+  for (const sw::stacks::ParamInfo& x : list) {
+    std::string member = x.member;
+    if (member.rfind("p.", 0) == 0) member = member.substr(2);
+    std::string name = "`" + x.name + "`";
+    if (x.instances > 1) name += " (" + std::to_string(x.instances) + ")";
+    t += "| " + name + " | " + sw::stacks::to_string(x.kind) + " | " + x.unit + " | " + plain(x.lo) + ".." +
+         plain(x.hi) + " | " + defaults_text(x) + " | `" + member + "` | " + x.meaning + " |\n";
+  }
+  (void)stack;
+  return without_final_newline(t);
+}
+
+void add_stack_params(CLI::App& root, Registry& registry) {
+  CLI::App* sub = root.add_subcommand(
+      "stack-params",
+      "A flight stack's parameter table: each parameter's name ('#' its number), kind, unit and scale, range, "
+      "default and the library's member");
+  auto stack = std::make_shared<StackOption>();
+  auto table = std::make_shared<bool>(false);
+  add_stack_option(*sub, *stack);
+  sub->add_flag("--table", *table, "print a Markdown table for people instead of the JSON report");
+  registry.push_back({sub, [stack, table] {
+    const sw::FlightStack s = parse_stack(*stack);
+    const sw::stacks::ParamList list = sw::stacks::parameter_list(s);
+    return *table ? stack_params_table(s, list) : stack_params_json(s, list);
+  }});
+}
+
 }  // namespace
 
 void register_stack(CLI::App& root, Registry& registry) {
   add_stack_fit(root, registry);
   add_setup(root, registry);
   add_correction(root, registry);
+  add_stack_params(root, registry);
 }
 
 }  // namespace swash

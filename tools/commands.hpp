@@ -33,7 +33,7 @@ void register_figures(CLI::App& root, Registry& registry);
 // params (cmd_params.cpp): parameter-file template, check, show.
 void register_params(CLI::App& root, Registry& registry);
 
-// stack-fit, setup, correction (cmd_stack.cpp): flight stacks on this helicopter.
+// stack-fit, setup, correction, stack-params (cmd_stack.cpp): flight stacks on this helicopter.
 void register_stack(CLI::App& root, Registry& registry);
 
 // draw, animate, export (cmd_draw.cpp): the mechanism drawn, animated, and as an MJCF model.

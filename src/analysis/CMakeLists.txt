@@ -1,5 +1,6 @@
 # swashplate::analysis: offline computations over the core: sweeps, the
-# cyclic workspace, servo sizing, mixer comparison, scenarios and the one
+# cyclic workspace, servo sizing, mixer comparison, scenarios, the stack fit
+# and correction maps over the stacks layer (swashplate::stacks), and the one
 # thread pool (include/swashplate/analysis/thread_pool.hpp). Double
 # precision, std::vector allowed.
 file(GLOB SWASHPLATE_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -7,5 +8,5 @@ add_library(swashplate_analysis ${SWASHPLATE_ANALYSIS_SOURCES})
 add_library(swashplate::analysis ALIAS swashplate_analysis)
 set_target_properties(swashplate_analysis PROPERTIES EXPORT_NAME analysis
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-target_link_libraries(swashplate_analysis PUBLIC swashplate_core Threads::Threads)
+target_link_libraries(swashplate_analysis PUBLIC swashplate_core swashplate_stacks Threads::Threads)
 target_compile_options(swashplate_analysis PRIVATE ${SWASHPLATE_WARNINGS})

@@ -9,6 +9,8 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <variant>
 #include <stdexcept>
 
 #include "stack_fit_detail.hpp"
@@ -23,34 +25,17 @@
 
 namespace swashplate {
 
-namespace ap = stacks::ardupilot;
-namespace px = stacks::px4;
-namespace rf = stacks::rotorflight;
-
-const char* to_string(FlightStack s) noexcept {
-  switch (s) {
-    case FlightStack::ardupilot: return "ardupilot";
-    case FlightStack::px4: return "px4";
-    case FlightStack::rotorflight: return "rotorflight";
-  }
-  return "?";
-}
+const char* to_string(FlightStack s) noexcept { return stacks::name(s).data(); }
 
 bool parse_flight_stack(std::string_view name, FlightStack& out) noexcept {
-  for (FlightStack s : {FlightStack::ardupilot, FlightStack::px4, FlightStack::rotorflight})
-    if (name == to_string(s)) {
-      out = s;
-      return true;
-    }
-  return false;
+  const std::optional<FlightStack> s = stacks::stack_named(name);
+  if (s) out = *s;
+  return s.has_value();
 }
 
 namespace stackfit {
 
 namespace {
-
-// Rotorflight's scale: 1.0 (1000 mixer units) is 12 deg of blade pitch.
-constexpr double kRotorflightUnit = 12.0 * kDeg;
 
 double wrap_pi(double a) { return std::remainder(a, 2 * kPi); }
 
@@ -156,84 +141,58 @@ void build_rows(const Model<double>& m, const StackGrid& g, RowSet& out) {
 StackInputs inputs_of(const StackSetup& s, const PitchCommand<double>& cmd) {
   const Vec2<double> c(cmd.az0 - cmd.collective, cmd.az90 - cmd.collective);
   const Vec2<double> u = s.cyclic_axes.transpose() * c;  // (pitch, roll) as blade cyclic (rad)
-  StackInputs in;
-  switch (s.stack) {
-    case FlightStack::ardupilot: {
-      const double lo = s.ardupilot.collective_min_deg * kDeg, hi = s.ardupilot.collective_max_deg * kDeg;
-      in.pitch = u[0] / s.cyclic_gain;
-      in.roll = u[1] / s.cyclic_gain;
-      in.collective = (cmd.collective - lo) / (hi - lo);
-      break;
-    }
-    case FlightStack::px4:
-      in.pitch = u[0] / s.cyclic_gain;
-      in.roll = u[1] / s.cyclic_gain;
-      in.collective = (cmd.collective - s.collective_low) / (s.collective_high - s.collective_low);
-      break;
-    case FlightStack::rotorflight:
-      in.pitch = -u[0] / kRotorflightUnit;  // SP > 0 is nose down
-      in.roll = u[1] / kRotorflightUnit;
-      in.collective = cmd.collective / kRotorflightUnit;
-      break;
-  }
-  return in;
+  const stacks::Interpretation k{s.cyclic_gain, s.collective_low, s.collective_high};
+  return std::visit([&](const auto& p) { return interpret(p, k, cmd.collective, u[0], u[1]); }, s.params);
 }
 
-void angles_of(const StackSetup& s, const ap::Factors* factors, const StackInputs& in, ServoAngles<double>& phi,
-               bool* limited) {
+namespace {
+
+// The stack's law on its parameters p (prepared: its configure step) and
+// the wiring: phi[servo_of_output[j]] = output j's angle.
+template <class P, class Prepared>
+void drive_wired(const StackSetup& s, const P& p, const Prepared& prepared, const StackInputs& in,
+                 ServoAngles<double>& phi, bool* limited) {
+  stacks::PerServo<double> angle{};
   bool lim = false;
+  const int n = drive(p, prepared, in, s.calibration, angle, lim);
   phi = ServoAngles<double>{};
-  switch (s.stack) {
-    case FlightStack::ardupilot: {
-      ap::Outputs out;
-      const ap::Factors f = factors ? *factors : ap::factors(s.ardupilot);
-      ap::mix(s.ardupilot, f, ap::Inputs{in.roll, in.pitch, in.collective}, s.calibration, out);
-      lim = out.cyclic_limited;
-      for (int j = 0; j < out.count; ++j) {
-        const ap::ServoChannel& ch = s.ardupilot.servo[j];
-        const double n = 2.0 * out.mixed[j] - 1.0;
-        if (s.ardupilot.linear_servo && std::abs(n) > 1.0) lim = true;
-        const double raw = 1500.0 + 500.0 * out.normalised[j];
-        const double trimmed = ch.reversed ? 1500.0 - raw + ch.trim_us : raw - 1500.0 + ch.trim_us;
-        if (trimmed < 1000.0 || trimmed > 2000.0) lim = true;
-        phi[s.servo_of_output[j]] = out.angle_rad[j];
-      }
-      break;
-    }
-    case FlightStack::px4: {
-      px::Outputs out;
-      px::mix(s.px4, px::Inputs{in.roll, in.pitch, in.collective}, s.calibration, out);
-      for (int j = 0; j < out.count; ++j) {
-        lim = lim || out.saturated[j];
-        phi[s.servo_of_output[j]] = out.angle_rad[j];
-      }
-      break;
-    }
-    case FlightStack::rotorflight: {
-      rf::Outputs out;
-      rf::mix(s.rotorflight, rf::Inputs{in.roll, in.pitch, in.collective}, s.calibration, out);
-      lim = out.limit_factor < 1.0 || out.roll_limited != in.roll || out.pitch_limited != in.pitch ||
-            out.collective_limited != in.collective;
-      for (int j = 0; j < out.count; ++j) {
-        const rf::Servo& sv = s.rotorflight.servo[j];
-        const double x = sv.reversed ? -out.servo_input[j] : out.servo_input[j];
-        const double us = (x > 0 ? sv.rpos_us : sv.rneg_us) * x;
-        if (us < sv.min_us || us > sv.max_us) lim = true;
-        phi[s.servo_of_output[j]] = out.angle_rad[j];
-      }
-      break;
-    }
-  }
+  for (int j = 0; j < n; ++j) phi[s.servo_of_output[std::size_t(j)]] = angle[std::size_t(j)];
   if (limited) *limited = lim;
+}
+
+}  // namespace
+
+void angles_of(const StackSetup& s, const StackInputs& in, ServoAngles<double>& phi, bool* limited) {
+  std::visit([&](const auto& p) { drive_wired(s, p, prepare(p), in, phi, limited); }, s.params);
+}
+
+stacks::Mechanism stack_mechanism(const Facts& f, const StackFitOptions& o) {
+  stacks::Mechanism m;
+  m.servo_count = f.n;
+  for (int i = 0; i < f.n; ++i) {
+    m.azimuth[std::size_t(i)] = f.azimuth[std::size_t(i)];
+    // A larger command must raise the ball: reverse where the calibration's
+    // sign and the servo's raise sign disagree.
+    const int cal = o.calibration[std::size_t(i)].reversed ? -1 : 1;
+    m.reverse[std::size_t(i)] = cal * f.raise_sign[std::size_t(i)] < 0;
+  }
+  m.collective_sign = f.collective_sign;
+  m.collective_max = o.grid.collective_max;
+  m.workspace_cyclic = f.workspace_cyclic;
+  m.linear_only = o.linear_only;
+  return m;
 }
 
 // ------------------------------------------------------------------ one row
 
-void evaluate_row(const Model<double>& m, const Row& row, const StackSetup& s, const ap::Factors* factors,
+namespace {
+
+template <class P, class Prepared>
+void evaluate_row(const Model<double>& m, const Row& row, const StackSetup& s, const P& p, const Prepared& prepared,
                   double stiffness, RowResult& out) {
   out = RowResult{};
   ServoAngles<double> phi;
-  angles_of(s, factors, inputs_of(s, row.cmd), phi, &out.limited);
+  drive_wired(s, p, prepared, inputs_of(s, row.cmd), phi, &out.limited);
   for (int i = 0; i < m.servo_count; ++i)
     if (!(phi[i] >= m.servo[i].travel_min && phi[i] <= m.servo[i].travel_max)) out.outside = true;
   PlatePose<double> x;
@@ -258,14 +217,19 @@ void evaluate_row(const Model<double>& m, const Row& row, const StackSetup& s, c
   }
 }
 
+}  // namespace
+
 void evaluate_rows(const Model<double>& m, const RowSet& rows, const StackSetup& s, double stiffness,
                    const ThreadOptions& threads, std::vector<RowResult>& out) {
   out.resize(rows.rows.size());
-  ap::Factors f;
-  const ap::Factors* factors = nullptr;
-  if (s.stack == FlightStack::ardupilot) f = ap::factors(s.ardupilot), factors = &f;
-  parallel_for(rows.rows.size(), threads,
-               [&](std::size_t i) { evaluate_row(m, rows.rows[i], s, factors, stiffness, out[i]); });
+  // The stack's configure step once, outside the rows.
+  std::visit(
+      [&](const auto& p) {
+        const auto prepared = prepare(p);
+        parallel_for(rows.rows.size(), threads,
+                     [&](std::size_t i) { evaluate_row(m, rows.rows[i], s, p, prepared, stiffness, out[i]); });
+      },
+      s.params);
 }
 
 int row_residuals(const RowResult& r, int servo_count, double* out) {
@@ -289,19 +253,7 @@ double data_cost(const std::vector<RowResult>& r) {
 }
 
 double stack_cyclic_limit(const StackSetup& s) {
-  switch (s.stack) {
-    case FlightStack::ardupilot: return s.ardupilot.cyclic_max / 4500.0 * s.cyclic_gain;
-    case FlightStack::px4: return 0.0;
-    case FlightStack::rotorflight: {
-      const rf::Params& p = s.rotorflight;
-      double lim = std::fmin(std::fmin(std::abs(p.roll.min), std::abs(p.roll.max)),
-                             std::fmin(std::abs(p.pitch.min), std::abs(p.pitch.max))) /
-                   1000.0;
-      if (p.swash_ring > 0) lim *= 1.4142135623 - p.swash_ring * 0.004142135623;
-      return lim * kRotorflightUnit;
-    }
-  }
-  return 0.0;
+  return std::visit([&](const auto& p) { return cyclic_limit(p, s.cyclic_gain); }, s.params);
 }
 
 void summarise(const RowSet& rows, const std::vector<RowResult>& r, const StackSetup& s, StackEvaluation& e) {
@@ -356,34 +308,41 @@ StackInputs stack_inputs(const StackSetup& s, const PitchCommand<double>& cmd) n
 
 void stack_servo_angles(const StackSetup& s, const PitchCommand<double>& cmd, ServoAngles<double>& phi,
                         bool* limited) noexcept {
-  angles_of(s, nullptr, inputs_of(s, cmd), phi, limited);
+  angles_of(s, inputs_of(s, cmd), phi, limited);
 }
 
 stacks::Settings stack_settings(const StackSetup& s) {
-  switch (s.stack) {
-    case FlightStack::ardupilot: return ap::settings(s.ardupilot);
-    case FlightStack::px4: return px::settings(s.px4);
-    case FlightStack::rotorflight: return rf::settings(s.rotorflight);
-  }
-  return {};
+  return std::visit([](const auto& p) { return settings(p); }, s.params);
 }
 
 std::string stack_settings_text(const StackSetup& s) {
-  const stacks::Settings set = stack_settings(s);
-  switch (s.stack) {
-    case FlightStack::ardupilot: return ap::print_param_file(set);
-    case FlightStack::px4: return px::print_param_set(set);
-    case FlightStack::rotorflight: return rf::print_cli(set);
-  }
-  return {};
+  return std::visit([](const auto& p) { return settings_text(p); }, s.params);
+}
+
+std::vector<std::string> stack_notes(const StackSetup& s) {
+  return std::visit([](const auto& p) { return notes(p); }, s.params);
+}
+
+namespace {
+
+// A trait of stack s, read from its default parameters' type.
+template <class F>
+auto stack_trait(FlightStack s, F&& f) {
+  return std::visit([&](const auto& p) { return f(p); }, stacks::default_params(s));
+}
+
+}  // namespace
+
+bool stack_gain_fitted(FlightStack s) noexcept {
+  return stack_trait(s, [](const auto& p) { return fixed_gain(p) == 0; });
+}
+
+bool stack_has_cyclic_limit(FlightStack s) noexcept {
+  return stack_trait(s, [](const auto& p) { return has_cyclic_limit(p); });
 }
 
 bool stack_supports(FlightStack s, const Model<double>& m, std::string* why) {
-  if (s == FlightStack::rotorflight && m.servo_count != 3) {
-    if (why) *why = "Rotorflight has no swash type for " + std::to_string(m.servo_count) + " servos (only 3-servo CCPM)";
-    return false;
-  }
-  return true;
+  return stack_trait(s, [&](const auto& p) { return supports(p, m.servo_count, why); });
 }
 
 namespace {

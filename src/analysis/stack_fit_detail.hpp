@@ -51,8 +51,10 @@ Status<double> deliver(const Model<double>& m, const PlatePose<double>& x, Pitch
 Status<double> mechanism_facts(const Model<double>& m, const StackGrid& g, Facts& f);
 void build_rows(const Model<double>& m, const StackGrid& g, RowSet& out);
 StackInputs inputs_of(const StackSetup& s, const PitchCommand<double>& cmd);
-void angles_of(const StackSetup& s, const stacks::ardupilot::Factors* factors, const StackInputs& in,
-               ServoAngles<double>& phi, bool* limited);
+// The stack's angles in our servo order: output j's angle on servo servo_of_output[j].
+void angles_of(const StackSetup& s, const StackInputs& in, ServoAngles<double>& phi, bool* limited);
+// The mechanism as the stacks' setup procedures see it.
+stacks::Mechanism stack_mechanism(const Facts& f, const StackFitOptions& o);
 void evaluate_rows(const Model<double>& m, const RowSet& rows, const StackSetup& s, double stiffness,
                    const ThreadOptions& threads, std::vector<RowResult>& out);
 // The fit's data term: the mean square of the rows' error components and,

@@ -1,14 +1,17 @@
 // The stacks' defaults on a mechanism, the variables of each stack, and the
 // optimiser that fits them (analysis/stack_fit.hpp: the objective, the grid
-// and the stopping rule are stated there).
+// and the stopping rule are stated there). What is particular to a stack
+// (its defaults, its variants and their tunable settings) is the stack's own
+// (stacks/registry.hpp); this file turns it into the fit's variables.
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <span>
+#include <stdexcept>
 #include <string>
+#include <variant>
 
 #include "stack_fit_detail.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
@@ -16,147 +19,10 @@
 
 namespace swashplate::stackfit {
 
-namespace ap = stacks::ardupilot;
-namespace px = stacks::px4;
-namespace rf = stacks::rotorflight;
-
 namespace {
 
-constexpr double kRotorflightUnit = 12.0 * kDeg;
 // -0 as 0: a setting prints as "0", never "-0".
 double tidy(double x) { return x == 0 ? 0.0 : x; }
-constexpr double kNearLayout = 10.0 * kDeg;  // a named layout this close to the servos is the one a user picks
-
-double wrap_pi(double a) { return std::remainder(a, 2 * kPi); }
-double wrap_360(double deg) {
-  double a = std::fmod(deg, 360.0);
-  if (a < 0) a += 360.0;
-  return a == 360.0 ? 0.0 : a;
-}
-
-// ------------------------------------------------------------------ defaults
-
-// The assignment of a layout's outputs to our servos with the smallest
-// largest azimuth mismatch: perm[j] = our servo of output j.
-double assign(const stacks::ServoLayout& layout, const Facts& f, std::array<int, 4>& perm) {
-  std::array<int, 4> p{0, 1, 2, 3};
-  double best = std::numeric_limits<double>::infinity();
-  do {
-    double worst = 0;
-    for (int j = 0; j < f.n; ++j) worst = std::fmax(worst, std::abs(wrap_pi(layout.azimuth[j] - f.azimuth[p[j]])));
-    if (worst < best) best = worst, perm = p;
-  } while (std::next_permutation(p.begin(), p.begin() + f.n));
-  return best;
-}
-
-// The stack must raise the ball for a larger command: reverse the output
-// when the calibration's sign and the servo's raise sign disagree.
-bool reversed(const Facts& f, const StackFitOptions& o, int servo) {
-  const int cal = o.calibration[servo].reversed ? -1 : 1;
-  return cal * f.raise_sign[servo] < 0;
-}
-
-void wire(StackSetup& s, const std::array<int, 4>& perm, const StackFitOptions& o) {
-  s.servo_of_output = perm;
-  for (int j = 0; j < s.servo_count; ++j) s.calibration[j] = o.calibration[perm[j]];
-}
-
-StackSetup ardupilot_defaults(const Facts& f, const StackFitOptions& o) {
-  StackSetup s;
-  s.stack = FlightStack::ardupilot;
-  s.servo_count = f.n;
-  ap::Params p;
-  const ap::SwashType types3[] = {ap::SwashType::h3_120, ap::SwashType::h3_140};
-  const ap::SwashType types4[] = {ap::SwashType::h4_90, ap::SwashType::h4_45};
-  double best = std::numeric_limits<double>::infinity();
-  std::array<int, 4> perm{0, 1, 2, 3};
-  for (ap::SwashType t : f.n == 3 ? std::span<const ap::SwashType>(types3) : std::span<const ap::SwashType>(types4)) {
-    ap::Params q = p;
-    q.swash_type = t;
-    std::array<int, 4> pm;
-    const double mismatch = assign(ap::layout(q), f, pm);
-    if (mismatch < best) best = mismatch, perm = pm, p.swash_type = t;
-  }
-  if (f.n == 3 && best > kNearLayout) {
-    // No named layout fits: H3 generic at the measured azimuths (integer degrees, clockwise).
-    p.swash_type = ap::SwashType::h3;
-    double* pos[3] = {&p.h3_servo1_pos_deg, &p.h3_servo2_pos_deg, &p.h3_servo3_pos_deg};
-    for (int j = 0; j < 3; ++j) *pos[j] = std::round(wrap_pi(-f.azimuth[j]) / kDeg);
-    perm = {0, 1, 2, 3};
-  }
-  p.collective_reversed = f.collective_sign < 0;
-  p.collective_min_deg = -o.grid.collective_max / kDeg;
-  p.collective_max_deg = o.grid.collective_max / kDeg;
-  for (int j = 0; j < f.n; ++j) p.servo[j].reversed = reversed(f, o, perm[j]);
-  s.ardupilot = p;
-  wire(s, perm, o);
-  s.cyclic_axes = f.R;
-  return s;
-}
-
-StackSetup px4_defaults(const Facts& f, const StackFitOptions& o) {
-  StackSetup s;
-  s.stack = FlightStack::px4;
-  s.servo_count = f.n;
-  px::Params p;
-  p.servo_count = f.n;
-  for (int j = 0; j < f.n; ++j) {
-    p.angle_deg[j] = wrap_360(-f.azimuth[j] / kDeg);
-    p.output[j].reversed = reversed(f, o, j);
-  }
-  if (f.collective_sign < 0)
-    for (double& c : p.pitch_curve) c = -c;
-  s.px4 = p;
-  wire(s, {0, 1, 2, 3}, o);
-  s.cyclic_axes = f.R;
-  s.collective_low = -o.grid.collective_max;
-  s.collective_high = o.grid.collective_max;
-  return s;
-}
-
-// Rotorflight's type `t` on this plate: the direction flips (SP and SR rate
-// signs) and the wiring with the smallest azimuth mismatch, written into `p`
-// and `perm`; returns that mismatch.
-double rotorflight_layout(const Facts& f, rf::SwashType t, rf::Params& p, std::array<int, 4>& perm) {
-  double best = std::numeric_limits<double>::infinity();
-  const double pitch_rate = std::abs(p.pitch.rate), roll_rate = std::abs(p.roll.rate);
-  for (double sp : {1.0, -1.0})
-    for (double sr : {1.0, -1.0}) {
-      rf::Params q = p;
-      q.swash_type = t;
-      q.pitch.rate = sp * pitch_rate;
-      q.roll.rate = sr * roll_rate;
-      std::array<int, 4> pm;
-      const double mismatch = assign(rf::layout(q), f, pm);
-      if (mismatch < best - 1e-12) best = mismatch, perm = pm, p = q;
-    }
-  return best;
-}
-
-void rotorflight_wire(const Facts& f, const StackFitOptions& o, const std::array<int, 4>& perm, StackSetup& s) {
-  for (int j = 0; j < f.n; ++j) s.rotorflight.servo[j].reversed = reversed(f, o, perm[j]);
-  wire(s, perm, o);
-}
-
-StackSetup rotorflight_defaults(const Facts& f, const StackFitOptions& o) {
-  StackSetup s;
-  s.stack = FlightStack::rotorflight;
-  s.servo_count = f.n;
-  rf::Params p;
-  double best = std::numeric_limits<double>::infinity();
-  std::array<int, 4> perm{0, 1, 2, 3};
-  for (rf::SwashType t : {rf::SwashType::cp120, rf::SwashType::cp135, rf::SwashType::cp140}) {
-    rf::Params q = p;
-    std::array<int, 4> pm;
-    const double mismatch = rotorflight_layout(f, t, q, pm);
-    if (mismatch < best - 1e-12) best = mismatch, perm = pm, s.rotorflight = q;
-  }
-  if (f.collective_sign < 0) s.rotorflight.collective.rate = -std::abs(s.rotorflight.collective.rate);
-  rotorflight_wire(f, o, perm, s);
-  s.cyclic_axes = f.R;
-  s.cyclic_gain = kRotorflightUnit;
-  return s;
-}
 
 // The blade cyclic per unit of roll/pitch input at the neutral command, by
 // a difference of two direct kinematics: the starting k.
@@ -173,7 +39,7 @@ double response_gain(const Model<double>& m, const StackSetup& s) {
       StackInputs in = base;
       (axis == 0 ? in.pitch : in.roll) += k == 0 ? d : -d;
       ServoAngles<double> phi;
-      angles_of(s, nullptr, in, phi, nullptr);
+      angles_of(s, in, phi, nullptr);
       PlatePose<double> x;
       ok = ok && direct_kinematics(m, phi, x) && deliver(m, x, c[k]);
     }
@@ -215,165 +81,6 @@ Var gain_var(const StackSetup& s) {
   return field("cyclic_gain", 1e-3 * k, 1e3 * k, 0.02 * k, false, [](StackSetup& t) -> double& { return t.cyclic_gain; });
 }
 
-// ArduPilot's cyclic circle from the workspace: H_CYC_MAX = 4500 A / k.
-std::function<void(StackSetup&)> ardupilot_limit(double workspace) {
-  return [workspace](StackSetup& s) {
-    s.ardupilot.cyclic_max = std::clamp(std::floor(4500.0 * workspace / s.cyclic_gain), 0.0, 4500.0);
-  };
-}
-
-std::vector<Variant> ardupilot_variants(const StackSetup& d, const Facts& f, const StackFitOptions& o) {
-  std::vector<Variant> out;
-  const bool generic = d.ardupilot.swash_type == ap::SwashType::h3;
-  for (int lin : o.linear_only ? std::vector<int>{0} : std::vector<int>{0, 1})
-    for (int as_generic : (f.n == 3 && !generic) ? std::vector<int>{0, 1} : std::vector<int>{generic ? 1 : 0}) {
-      Variant v;
-      v.start = d;
-      v.start.ardupilot.linear_servo = lin != 0;
-      std::string type = as_generic ? "H3 generic" : "";
-      if (as_generic && !generic) {
-        // From the named type's nominal azimuths, on the same wiring.
-        const stacks::ServoLayout l = ap::layout(d.ardupilot);
-        v.start.ardupilot.swash_type = ap::SwashType::h3;
-        v.start.ardupilot.h3_servo1_pos_deg = std::round(-l.azimuth[0] / kDeg);
-        v.start.ardupilot.h3_servo2_pos_deg = std::round(-l.azimuth[1] / kDeg);
-        v.start.ardupilot.h3_servo3_pos_deg = std::round(-l.azimuth[2] / kDeg);
-        v.start.ardupilot.phase_angle_deg = 0;
-      }
-      if (!as_generic) {
-        switch (d.ardupilot.swash_type) {
-          case ap::SwashType::h3_120: type = "H3_120"; break;
-          case ap::SwashType::h3_140: type = "H3_140"; break;
-          case ap::SwashType::h4_90: type = "H4_90"; break;
-          case ap::SwashType::h4_45: type = "H4_45"; break;
-          default: type = "?"; break;
-        }
-      }
-      v.name = "H_SW_TYPE " + type + ", H_SW_LIN_SVO " + std::to_string(lin);
-      if (as_generic) {
-        v.vars.push_back(field("H_SW_H3_SV1_POS", -180, 180, 1, true, [](StackSetup& s) -> double& { return s.ardupilot.h3_servo1_pos_deg; }));
-        v.vars.push_back(field("H_SW_H3_SV2_POS", -180, 180, 1, true, [](StackSetup& s) -> double& { return s.ardupilot.h3_servo2_pos_deg; }));
-        v.vars.push_back(field("H_SW_H3_SV3_POS", -180, 180, 1, true, [](StackSetup& s) -> double& { return s.ardupilot.h3_servo3_pos_deg; }));
-      } else {
-        v.vars.push_back(field("H_SW_PHANG", -30, 30, 1, true, [](StackSetup& s) -> double& { return s.ardupilot.phase_angle_deg; }));
-      }
-      v.vars.push_back(field("H_COL_MIN", 1000, 2000, 10, true, [](StackSetup& s) -> double& { return s.ardupilot.collective_min_us; }));
-      v.vars.push_back(field("H_COL_MAX", 1000, 2000, 10, true, [](StackSetup& s) -> double& { return s.ardupilot.collective_max_us; }));
-      for (int j = 0; j < f.n; ++j)
-        v.vars.push_back(field("SERVO" + std::to_string(d.ardupilot.servo[j].channel) + "_TRIM", 800, 2200, 5, true,
-                               [j](StackSetup& s) -> double& { return s.ardupilot.servo[j].trim_us; }));
-      v.vars.push_back(gain_var(d));
-      v.derive = ardupilot_limit(f.workspace_cyclic);
-      out.push_back(std::move(v));
-    }
-  return out;
-}
-
-std::vector<Variant> px4_variants(const StackSetup& d, const Facts& f, const StackFitOptions& o) {
-  std::vector<Variant> out;
-  for (int throw_on : o.linear_only ? std::vector<int>{0} : std::vector<int>{0, 1}) {
-    Variant v;
-    v.start = d;
-    v.start.px4.max_servo_throw_deg = throw_on ? 50.0 : 0.0;
-    v.name = throw_on ? "CA_MAX_SVO_THROW on" : "CA_MAX_SVO_THROW 0 (off)";
-    for (int j = 0; j < f.n; ++j) {
-      const std::string k = std::to_string(j);
-      Var a = field("CA_SP0_ANG" + k, -720, 720, 1, false, [j](StackSetup& s) -> double& { return s.px4.angle_deg[j]; });
-      a.wrap = true;
-      v.vars.push_back(a);
-      v.vars.push_back(field("CA_SP0_ARM_L" + k, 0.05, 10, 0.02, false, [j](StackSetup& s) -> double& { return s.px4.arm_length[j]; }));
-      v.vars.push_back(field("CA_SV_CS" + k + "_TRIM", -1, 1, 0.005, false, [j](StackSetup& s) -> double& { return s.px4.trim[j]; }));
-    }
-    if (o.linear_only) {
-      // A straight curve: C0 and C4 free, C1..C3 on the line between them.
-      v.vars.push_back(field("CA_HELI_PITCH_C0", -1, 1, 0.01, false, [](StackSetup& s) -> double& { return s.px4.pitch_curve[0]; }));
-      v.vars.push_back(field("CA_HELI_PITCH_C4", -1, 1, 0.01, false, [](StackSetup& s) -> double& { return s.px4.pitch_curve[4]; }));
-      v.derive = [](StackSetup& s) {
-        std::array<double, 5>& c = s.px4.pitch_curve;
-        for (int i = 1; i < 4; ++i) c[i] = c[0] + (c[4] - c[0]) * i / 4.0;
-      };
-      v.derive(v.start);
-    } else {
-      for (int i = 0; i < 5; ++i)
-        v.vars.push_back(field("CA_HELI_PITCH_C" + std::to_string(i), -1, 1, 0.01, false,
-                               [i](StackSetup& s) -> double& { return s.px4.pitch_curve[i]; }));
-    }
-    if (throw_on)
-      v.vars.push_back(field("CA_MAX_SVO_THROW", 5, 89, 1, false, [](StackSetup& s) -> double& { return s.px4.max_servo_throw_deg; }));
-    v.vars.push_back(gain_var(d));
-    out.push_back(std::move(v));
-  }
-  return out;
-}
-
-// Rotorflight's cyclic limit from the workspace: the SR and SP limits at
-// A (1000 units = 12 deg), the ring on at 100 (a circle of that radius).
-std::function<void(StackSetup&)> rotorflight_limit(double workspace, const StackFitOptions& o) {
-  const double units = std::clamp(std::floor(workspace / kRotorflightUnit * 1000.0), 10.0, 2500.0);
-  const double coll = std::clamp(std::ceil(o.grid.collective_max / kRotorflightUnit * 1000.0), 1250.0, 2500.0);
-  return [units, coll](StackSetup& s) {
-    rf::Params& p = s.rotorflight;
-    p.roll.min = p.pitch.min = -units;
-    p.roll.max = p.pitch.max = units;
-    p.collective.min = -coll;
-    p.collective.max = coll;
-    p.swash_ring = 100;
-  };
-}
-
-std::vector<Variant> rotorflight_variants(const StackSetup& d, const Facts& f, const StackFitOptions& o) {
-  std::vector<Variant> out;
-  // Every 3-servo type (a 140 deg plate may be best on another type's
-  // matrix), each with its own flips and wiring, the GEO flags off and on.
-  for (rf::SwashType t : {rf::SwashType::cp120, rf::SwashType::cp135, rf::SwashType::cp140})
-  for (int geo : o.linear_only ? std::vector<int>{0} : std::vector<int>{0, 1}) {
-    Variant v;
-    v.start = d;
-    std::array<int, 4> perm;
-    rotorflight_layout(f, t, v.start.rotorflight, perm);
-    rotorflight_wire(f, o, perm, v.start);
-    for (int j = 0; j < f.n; ++j) v.start.rotorflight.servo[j].geometry_correction = geo != 0;
-    const char* type = t == rf::SwashType::cp120 ? "CP120" : t == rf::SwashType::cp135 ? "CP135" : "CP140";
-    v.name = std::string("swash_type ") + type + (geo ? ", servo GEO flags on" : ", servo GEO flags off");
-    auto add = [&](std::string name, double lo, double hi, double scale, std::function<double&(StackSetup&)> ref) {
-      v.vars.push_back(field(std::move(name), lo, hi, scale, true, std::move(ref)));
-    };
-    add("swash_phase", -1800, 1800, 10, [](StackSetup& s) -> double& { return s.rotorflight.swash_phase; });
-    add("mixer.SR.rate", -10000, 10000, 2, [](StackSetup& s) -> double& { return s.rotorflight.roll.rate; });
-    add("mixer.SP.rate", -10000, 10000, 2, [](StackSetup& s) -> double& { return s.rotorflight.pitch.rate; });
-    add("mixer.SC.rate", -10000, 10000, 2, [](StackSetup& s) -> double& { return s.rotorflight.collective.rate; });
-    add("swash_roll_trim", -1000, 1000, 2, [](StackSetup& s) -> double& { return s.rotorflight.swash_roll_trim; });
-    add("swash_pitch_trim", -1000, 1000, 2, [](StackSetup& s) -> double& { return s.rotorflight.swash_pitch_trim; });
-    add("swash_collective_trim", -1000, 1000, 2, [](StackSetup& s) -> double& { return s.rotorflight.swash_collective_trim; });
-    if (!o.linear_only) {
-      add("swash_geo_correction", -125, 125, 2, [](StackSetup& s) -> double& { return s.rotorflight.swash_geo_correction; });
-      add("collective_tilt_correction_pos", -100, 100, 1, [](StackSetup& s) -> double& { return s.rotorflight.collective_tilt_correction_pos; });
-      add("collective_tilt_correction_neg", -100, 100, 1, [](StackSetup& s) -> double& { return s.rotorflight.collective_tilt_correction_neg; });
-    } else {
-      v.start.rotorflight.swash_geo_correction = 0;
-      v.start.rotorflight.collective_tilt_correction_pos = 0;
-      v.start.rotorflight.collective_tilt_correction_neg = 0;
-    }
-    for (int j = 0; j < f.n; ++j) {
-      const std::string k = "servo." + std::to_string(j + 1) + ".";
-      add(k + "mid", 50, 2500, 2, [j](StackSetup& s) -> double& { return s.rotorflight.servo[j].mid_us; });
-      if (o.linear_only) {
-        // One scale for both signs (rneg = rpos).
-        Var r = field(k + "rneg", 50, 1000, 2, true, [j](StackSetup& s) -> double& { return s.rotorflight.servo[j].rneg_us; });
-        r.name = k + "rneg = rpos";
-        r.set = [j](StackSetup& s, double x) { s.rotorflight.servo[j].rneg_us = s.rotorflight.servo[j].rpos_us = x; };
-        v.vars.push_back(r);
-      } else {
-        add(k + "rneg", 50, 1000, 2, [j](StackSetup& s) -> double& { return s.rotorflight.servo[j].rneg_us; });
-        add(k + "rpos", 50, 1000, 2, [j](StackSetup& s) -> double& { return s.rotorflight.servo[j].rpos_us; });
-      }
-    }
-    v.derive = rotorflight_limit(f.workspace_cyclic, o);
-    out.push_back(std::move(v));
-  }
-  return out;
-}
-
 // ------------------------------------------------------------------ the optimiser
 
 struct Problem {
@@ -391,7 +98,7 @@ struct Problem {
     StackSetup s = variant.start;
     for (int j = 0; j < size(); ++j) {
       const Var& x = variant.vars[std::size_t(j)];
-      x.set(s, tidy(x.wrap ? wrap_360(v[j]) : v[j]));
+      x.set(s, tidy(x.wrap ? stacks::wrap_360(v[j]) : v[j]));
     }
     if (variant.derive) variant.derive(s);
     return s;
@@ -522,27 +229,61 @@ Eigen::VectorXd values(const Variant& v) {
   return x;
 }
 
-}  // namespace
+// The setup of stack parameters p on wiring w: output j's calibration is
+// that of our servo w[j].
+template <class P>
+StackSetup setup_of(const P& p, const stacks::Wiring& w, const Facts& f, const StackFitOptions& o) {
+  StackSetup s;
+  s.params = p;
+  s.servo_count = f.n;
+  s.servo_of_output = w;
+  for (int j = 0; j < f.n; ++j) s.calibration[std::size_t(j)] = o.calibration[std::size_t(w[std::size_t(j)])];
+  s.cyclic_axes = f.R;
+  s.collective_low = -o.grid.collective_max;
+  s.collective_high = o.grid.collective_max;
+  return s;
+}
 
-Status<double> fit_settings(const Model<double>& m, const Facts& f, const RowSet& rows, const StackFitOptions& o,
-                            StackFit& fit) {
-  StackSetup d;
-  switch (fit.stack) {
-    case FlightStack::ardupilot: d = ardupilot_defaults(f, o); break;
-    case FlightStack::px4: d = px4_defaults(f, o); break;
-    case FlightStack::rotorflight: d = rotorflight_defaults(f, o); break;
-  }
+// A tunable setting of the stack as a fit variable: its table row's range
+// (unless the tunable narrows it), step and kind.
+template <class P>
+Var tunable_var(const stacks::Tunable& t) {
+  const auto table = parameters(P{});
+  const stacks::Param<P>* row = stacks::find_param(table, t.param);
+  const stacks::Param<P>* also = t.also.empty() ? nullptr : stacks::find_param(table, t.also);
+  if (!row || (!t.also.empty() && !also))
+    throw std::logic_error("a stack's variant names a parameter its table lacks: " + std::string(t.param));
+  const int i = t.instance;
+  Var v{std::string(t.param), t.lo < t.hi ? t.lo : row->lo, t.lo < t.hi ? t.hi : row->hi, row->step,
+        row->kind != stacks::Kind::real, t.wrap, nullptr, nullptr};
+  v.get = [row, i](const StackSetup& s) { return row->get(s.get<P>(), i); };
+  v.set = [row, also, i](StackSetup& s, double x) {
+    row->set(s.get<P>(), i, x);
+    if (also) also->set(s.get<P>(), i, x);
+  };
+  return v;
+}
+
+template <class P>
+Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& rows, const StackFitOptions& o,
+                         const P& base, StackFit& fit) {
+  const stacks::Mechanism mech = stack_mechanism(f, o);
+  const stacks::Defaults<P> dp = defaults(base, mech);
+  StackSetup d = setup_of(dp.params, dp.wiring, f, o);
+  const bool gain_fitted = fixed_gain(base) == 0;
   long evaluations = 0;
 
-  // The defaults' own cyclic gain (ArduPilot, PX4): least squares of k alone.
-  if (fit.stack != FlightStack::rotorflight) {
+  // The defaults' own cyclic gain (a stack whose inputs have no unit): least squares of k alone.
+  if (gain_fitted) {
     d.cyclic_gain = response_gain(m, d);
     Variant k;
     k.start = d;
     k.vars.push_back(gain_var(d));
-    Problem P{m, rows, o, k, values(k), 0.0, evaluations};
-    const LmResult r = levenberg_marquardt(P, values(k), o.max_iterations);
-    d = P.apply(r.v);
+    Problem P_{m, rows, o, k, values(k), 0.0, evaluations};
+    const LmResult r = levenberg_marquardt(P_, values(k), o.max_iterations);
+    d = P_.apply(r.v);
+  } else {
+    d.cyclic_gain = fixed_gain(base);
   }
   std::vector<RowResult> res;
   evaluate_rows(m, rows, d, o.rod_stiffness, o.threads, res);
@@ -550,11 +291,17 @@ Status<double> fit_settings(const Model<double>& m, const Facts& f, const RowSet
   fit.defaults = d;
   summarise(rows, res, d, fit.at_defaults);
 
-  std::vector<Variant> variants;
-  switch (fit.stack) {
-    case FlightStack::ardupilot: variants = ardupilot_variants(d, f, o); break;
-    case FlightStack::px4: variants = px4_variants(d, f, o); break;
-    case FlightStack::rotorflight: variants = rotorflight_variants(d, f, o); break;
+  std::vector<Variant> candidates;
+  for (const stacks::Variant<P>& sv : variants(dp, mech)) {
+    Variant v;
+    v.name = sv.name;
+    v.start = setup_of(sv.start, sv.wiring, f, o);
+    v.start.cyclic_gain = d.cyclic_gain;
+    for (const stacks::Tunable& t : sv.tunables) v.vars.push_back(tunable_var<P>(t));
+    if (gain_fitted) v.vars.push_back(gain_var(d));
+    if (sv.derive)
+      v.derive = [derive = sv.derive, mech](StackSetup& s) { derive(s.get<P>(), mech, s.cyclic_gain); };
+    candidates.push_back(std::move(v));
   }
   double best_cost = fit.at_defaults.objective;
   fit.best = d;
@@ -562,13 +309,13 @@ Status<double> fit_settings(const Model<double>& m, const Facts& f, const RowSet
   fit.variant = "the defaults (no variant did better)";
   fit.iterations = 0;
   fit.stop_reason = "defaults kept";
-  for (Variant& v : variants) {
+  for (Variant& v : candidates) {
     if (v.derive) v.derive(v.start);
     const Eigen::VectorXd v0 = values(v);
-    Problem P{m, rows, o, v, v0, o.regularisation, evaluations};
-    LmResult r = levenberg_marquardt(P, v0, o.max_iterations);
-    round_integers(P, r.v);
-    const StackSetup s = P.apply(r.v);
+    Problem P_{m, rows, o, v, v0, o.regularisation, evaluations};
+    LmResult r = levenberg_marquardt(P_, v0, o.max_iterations);
+    round_integers(P_, r.v);
+    const StackSetup s = P_.apply(r.v);
     evaluate_rows(m, rows, s, o.rod_stiffness, o.threads, res);
     ++evaluations;
     const double cost = data_cost(res);
@@ -583,6 +330,14 @@ Status<double> fit_settings(const Model<double>& m, const Facts& f, const RowSet
   }
   fit.evaluations = evaluations;
   return Status<double>::success();
+}
+
+}  // namespace
+
+Status<double> fit_settings(const Model<double>& m, const Facts& f, const RowSet& rows, const StackFitOptions& o,
+                            StackFit& fit) {
+  return std::visit([&](const auto& base) { return fit_typed(m, f, rows, o, base, fit); },
+                    stacks::default_params(fit.stack));
 }
 
 }  // namespace swashplate::stackfit

@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <variant>
 
 #include "support/test_util.hpp"
 #include "swashplate/analysis/command_grid.hpp"
@@ -57,22 +59,22 @@ TEST(StackFitInterpretation, HandWorkedInputs) {
   // theta_0 = 5 deg, c = (0.1, 0) rad: R^T c = 0.1 (cos 30, -sin 30).
   const PitchCommand<double> cmd{5 * kDeg, 5 * kDeg + 0.1, 5 * kDeg};
 
-  s.stack = FlightStack::ardupilot;
-  s.ardupilot.collective_min_deg = -10;
-  s.ardupilot.collective_max_deg = 10;
+  s.params = ap::Params{};
+  s.get<ap::Params>().collective_min_deg = -10;
+  s.get<ap::Params>().collective_max_deg = 10;
   StackInputs in = stack_inputs(s, cmd);
   EXPECT_NEAR(in.pitch, 0.1 * std::cos(a) / 0.5, 1e-15);
   EXPECT_NEAR(in.roll, -0.1 * std::sin(a) / 0.5, 1e-15);
   EXPECT_NEAR(in.collective, 0.75, 1e-15);  // (5 + 10) / 20
 
-  s.stack = FlightStack::px4;
+  s.params = px::Params{};
   s.collective_low = -12 * kDeg;
   s.collective_high = 8 * kDeg;
   in = stack_inputs(s, cmd);
   EXPECT_NEAR(in.pitch, 0.1 * std::cos(a) / 0.5, 1e-15);
   EXPECT_NEAR(in.collective, 17.0 / 20.0, 1e-15);
 
-  s.stack = FlightStack::rotorflight;
+  s.params = rf::Params{};
   in = stack_inputs(s, cmd);
   const double unit = 12 * kDeg;
   EXPECT_NEAR(in.pitch, -0.1 * std::cos(a) / unit, 1e-15);  // nose-down positive
@@ -83,10 +85,10 @@ TEST(StackFitInterpretation, HandWorkedInputs) {
 // Output j's angle goes to servo servo_of_output[j], through output j's calibration.
 TEST(StackFitInterpretation, WiringAndCalibrationPerOutput) {
   StackSetup s;
-  s.stack = FlightStack::px4;
+  s.params = px::Params{};
   s.servo_count = 3;
-  s.px4.trim = {0.1, -0.2, 0.3, 0.0};  // u_j = 0.2 + trim_j at the centre of the curve
-  s.px4.pitch_curve = {0.2, 0.2, 0.2, 0.2, 0.2};
+  s.get<px::Params>().trim = {0.1, -0.2, 0.3, 0.0};  // u_j = 0.2 + trim_j at the centre of the curve
+  s.get<px::Params>().pitch_curve = {0.2, 0.2, 0.2, 0.2, 0.2};
   s.servo_of_output = {2, 0, 1, 3};
   s.calibration[1].reversed = true;
   s.calibration[2].us_per_rad = 1000;
@@ -99,6 +101,57 @@ TEST(StackFitInterpretation, WiringAndCalibrationPerOutput) {
   EXPECT_NEAR(phi[2], 500 * 0.3 / k, 1e-12);      // output 0 -> servo 3
   EXPECT_NEAR(phi[0], -500 * 0.0 / k, 1e-12);     // output 1 -> servo 1, reversed, u = 0
   EXPECT_NEAR(phi[1], 500 * 0.5 / 1000.0, 1e-12); // output 2 -> servo 2, 1000 us/rad
+}
+
+// ArduPilot H3_120 with its outputs on servos 3, 1, 2 and output 3 reversed.
+// k = 0.5, R = I, H_COL_ANG -10..10; theta_0 = 0, c = (0.1, 0): pitch 0.2,
+// roll 0, collective 0.5 -> cs = 0.5:
+//   output 1 (-60 deg): 0.45 cos(-60) 0.2 = 0.045 -> n = 2 (0.545) - 1 = 0.09 -> 1545 us
+//   output 2 (60 deg):  the same, 1545 us
+//   output 3 (180 deg): -0.09 -> n = -0.18 -> 1410 us, reversed: 1500 - 1410 + 1500 = 1590 us
+// and the angles (pulse - 1500)/572.958 on servos 3, 1, 2.
+TEST(StackFitInterpretation, ArduPilotWiringHandWorked) {
+  StackSetup s;
+  s.params = ap::Params{};
+  ap::Params& p = s.get<ap::Params>();
+  p.collective_min_deg = -10;
+  p.collective_max_deg = 10;
+  p.servo[2].reversed = true;
+  s.cyclic_gain = 0.5;
+  s.servo_of_output = {2, 0, 1, 3};
+  const PitchCommand<double> cmd{0.0, 0.1, 0.0};
+  ServoAngles<double> phi;
+  bool limited = true;
+  stack_servo_angles(s, cmd, phi, &limited);
+  EXPECT_FALSE(limited);
+  const double k = 572.9577951308232;
+  EXPECT_NEAR(phi[2], 45 / k, 1e-12);  // output 1 -> servo 3
+  EXPECT_NEAR(phi[0], 45 / k, 1e-12);  // output 2 -> servo 1
+  EXPECT_NEAR(phi[1], 90 / k, 1e-12);  // output 3 -> servo 2 (reversed)
+}
+
+// Rotorflight CP120 (rates 250, ring 100) with its outputs on servos 2, 3, 1:
+// theta_0 = 6 deg, c = (-0.6 deg, 0) -> SP = 0.6/12 = 0.05, SR = 0, SC = 0.5;
+// after the rates SP = 0.0125, SC = 0.125, then the default tilt correction
+// (neg 10 %) does not act (SC > 0, pos 0):
+//   S1 = 0.0625 - 0.0125 = 0.05 -> 1525 us; S2 = S3 = 0.0625 + 0.00625 = 0.06875 -> 1534.375 us.
+// With c = (0, 1.2 deg) (SR = 0.1 -> 0.025) instead: S1 = 0.0625,
+// S2,3 = 0.0625 +- 0.8660254 0.025 (1531.25 +- 10.825 us).
+TEST(StackFitInterpretation, RotorflightWiringHandWorked) {
+  StackSetup s;
+  s.params = rf::Params{};
+  s.cyclic_gain = 12 * kDeg;
+  s.servo_of_output = {1, 2, 0, 3};
+  const double k = 572.9577951308232;
+  ServoAngles<double> phi;
+  stack_servo_angles(s, PitchCommand<double>{6 * kDeg, 5.4 * kDeg, 6 * kDeg}, phi);
+  EXPECT_NEAR(phi[1], 25 / k, 1e-12);      // output 1 -> servo 2
+  EXPECT_NEAR(phi[2], 34.375 / k, 1e-12);  // output 2 -> servo 3
+  EXPECT_NEAR(phi[0], 34.375 / k, 1e-12);  // output 3 -> servo 1
+  stack_servo_angles(s, PitchCommand<double>{6 * kDeg, 6 * kDeg, 7.2 * kDeg}, phi);
+  EXPECT_NEAR(phi[1], 31.25 / k, 1e-12);
+  EXPECT_NEAR(phi[2], (31.25 + 500 * 0.86602540 * 0.025) / k, 1e-12);
+  EXPECT_NEAR(phi[0], (31.25 - 500 * 0.86602540 * 0.025) / k, 1e-12);
 }
 
 // The head's phase: Table 1's horn sits 90 deg ahead of its blade, so a
@@ -128,14 +181,44 @@ struct Independent {
 // Each grid row again: the stack's angles, the working mode by continuation
 // from the design pose, the delivered command; the 4-servo binding and its
 // torque from the description in {0} (GENERAL.md), not the model's loops.
+// The stack's angles for a command written out here, not through the
+// fit's own interpretation and wiring: (pitch, roll) = R^T c / k, the
+// stack's mix(), output j's pulse through output j's calibration onto
+// servo servo_of_output[j].
+ServoAngles<double> stack_angles_by_hand(const StackSetup& s, const PitchCommand<double>& cmd) {
+  const double cz = cmd.az0 - cmd.collective, cx = cmd.az90 - cmd.collective;
+  const Eigen::Matrix2d& R = s.cyclic_axes;
+  const double up = (R(0, 0) * cz + R(1, 0) * cx), ur = (R(0, 1) * cz + R(1, 1) * cx);
+  stacks::PerServo<double> pulse{};
+  int n = 0;
+  if (const auto* a = std::get_if<ap::Params>(&s.params)) {
+    const double lo = a->collective_min_deg * kDeg, hi = a->collective_max_deg * kDeg;
+    const ap::Outputs o = ap::mix(*a, {ur / s.cyclic_gain, up / s.cyclic_gain, (cmd.collective - lo) / (hi - lo)});
+    n = o.count, pulse = o.pulse_us;
+  } else if (const auto* x = std::get_if<px::Params>(&s.params)) {
+    const double t = (cmd.collective - s.collective_low) / (s.collective_high - s.collective_low);
+    const px::Outputs o = px::mix(*x, {ur / s.cyclic_gain, up / s.cyclic_gain, t});
+    n = o.count, pulse = o.pulse_us;
+  } else {
+    const double unit = 12 * kDeg;
+    const rf::Outputs o = rf::mix(s.get<rf::Params>(), {ur / unit, -up / unit, cmd.collective / unit});
+    n = o.count, pulse = o.pulse_us;
+  }
+  ServoAngles<double> phi;
+  for (int j = 0; j < n; ++j) {
+    const stacks::ServoCalibration& c = s.calibration[std::size_t(j)];
+    phi[s.servo_of_output[std::size_t(j)]] = (c.reversed ? -1 : 1) * (pulse[std::size_t(j)] - c.centre_us) / c.us_per_rad;
+  }
+  return phi;
+}
+
 Independent recompute(const Params& p, const StackFit& f, const StackSetup& s, double stiffness) {
   const Model<double> m(p);
   Independent r;
   double sum = 0;
   long n = 0;
   for (const PitchCommand<double>& cmd : f.commands) {
-    ServoAngles<double> phi;
-    stack_servo_angles(s, cmd, phi);
+    const ServoAngles<double> phi = stack_angles_by_hand(s, cmd);
     PlatePose<double> x;
     EXPECT_TRUE(direct_kinematics(m, phi, x));
     BladePitch<double> b0, b90;
@@ -170,18 +253,22 @@ Independent recompute(const Params& p, const StackFit& f, const StackSetup& s, d
 }
 
 TEST(StackFitEvaluation, AgreesWithAnIndependentRouteThroughTheMechanism) {
-  for (const char* name : {"h3-140", "h4-90"}) {
+  const std::pair<const char*, FlightStack> cases[] = {{"h3-140", FlightStack::ardupilot},
+                                                       {"h4-90", FlightStack::ardupilot},
+                                                       {"h3-120", FlightStack::px4},
+                                                       {"h3-140", FlightStack::rotorflight}};
+  for (const auto& [name, stack] : cases) {
     const Params p = named(name);
     StackFitOptions o = small_options();
     o.rod_stiffness = 5e6;
     StackFit f;
-    ASSERT_TRUE(fit_stack(Model<double>(p), FlightStack::ardupilot, o, f));
+    ASSERT_TRUE(fit_stack(Model<double>(p), stack, o, f));
     for (const auto& [setup, eval] : {std::pair{&f.defaults, &f.at_defaults}, std::pair{&f.best, &f.at_best}}) {
       const Independent r = recompute(p, f, *setup, o.rod_stiffness);
       EXPECT_EQ(eval->rows, long(f.commands.size()));
       EXPECT_EQ(eval->failed, 0);
-      EXPECT_NEAR(eval->error_max, r.error_max, 1e-11) << name;
-      EXPECT_NEAR(eval->error_rms, r.error_rms, 1e-11) << name;
+      EXPECT_NEAR(eval->error_max, r.error_max, 1e-11) << name << " " << to_string(stack);
+      EXPECT_NEAR(eval->error_rms, r.error_rms, 1e-11) << name << " " << to_string(stack);
       if (p.servo_count == 4) {
         EXPECT_GT(r.binding_max, 1e-6) << name << ": a linear law binds a 4-servo plate";
         EXPECT_NEAR(eval->binding_max, r.binding_max, 1e-13) << name;
@@ -200,7 +287,7 @@ TEST(StackFitEvaluation, SwashDrop) {
   o.max_iterations = 0;
   StackFit f;
   ASSERT_TRUE(fit_stack(Model<double>(named("h3-140")), FlightStack::ardupilot, o, f));
-  EXPECT_EQ(f.defaults.ardupilot.swash_type, ap::SwashType::h3_140);
+  EXPECT_EQ(f.defaults.get<ap::Params>().swash_type, ap::SwashType::h3_140);
   EXPECT_GT(f.at_defaults.drop_max, 2e-4);  // ~0.5 mm at 10 deg of cyclic
   EXPECT_LT(f.at_defaults.drop_min, -2e-4);
   EXPECT_NEAR(f.at_defaults.drop_cyclic, o.grid.cyclic_max, 1e-15);
@@ -228,9 +315,14 @@ TEST(StackFitSettings, NeverWorseThanTheDefaults) {
       ASSERT_TRUE(fit_stack(m, s, o, f)) << name << " " << to_string(s);
       const std::string what = std::string(name) + " " + to_string(s) + " (" + f.variant + ")";
       EXPECT_EQ(f.unreachable, 0) << what;
-      EXPECT_LE(f.at_best.error_rms, f.at_defaults.error_rms) << what;
-      EXPECT_LE(f.at_best.error_max, f.at_defaults.error_max) << what;
-      EXPECT_LE(f.at_best.objective, f.at_defaults.objective) << what;
+      // The best settings are a fitted variant's (the defaults are only a
+      // fallback), and evaluating them again gives the stored summary.
+      EXPECT_NE(f.variant, "the defaults (no variant did better)") << what;
+      EXPECT_GT(f.iterations, 0) << what;
+      StackEvaluation again;
+      ASSERT_TRUE(evaluate_stack(m, f.best, o, again)) << what;
+      EXPECT_EQ(again.error_max, f.at_best.error_max) << what;
+      EXPECT_EQ(again.error_rms, f.at_best.error_rms) << what;
       EXPECT_LT(f.at_best.error_rms, 0.25 * f.at_defaults.error_rms) << what;
       EXPECT_LT(f.at_best.error_max, 1.5 * kDeg) << what;
       EXPECT_EQ(f.at_best.failed, 0) << what;
@@ -245,6 +337,43 @@ TEST(StackFitSettings, NeverWorseThanTheDefaults) {
       } else if (s == FlightStack::rotorflight) {
         EXPECT_LE(f.at_best.cyclic_limit, f.workspace_cyclic * (1 + 1e-9)) << what;
         EXPECT_GT(f.at_best.cyclic_limit, f.workspace_cyclic - 12 * kDeg / 1000 * 1.001) << what;
+      }
+    }
+  }
+}
+
+// The servos' numbering is the file's, not the mechanism's: renumbering
+// them in Params (servo 1 <- 3, 2 <- 1, 3 <- 2) moves each stack output to
+// the renumbered servo and leaves every error of the defaults and of the
+// best settings as it was.
+TEST(StackFitSettings, RenumberingTheServosChangesNoError) {
+  const Params p = named("h3-120");
+  Params q = p;
+  q.servo[0] = p.servo[2];
+  q.servo[1] = p.servo[0];
+  q.servo[2] = p.servo[1];
+  for (FlightStack s : {FlightStack::ardupilot, FlightStack::px4, FlightStack::rotorflight}) {
+    StackFit a, b;
+    ASSERT_TRUE(fit_stack(Model<double>(p), s, small_options(), a));
+    ASSERT_TRUE(fit_stack(Model<double>(q), s, small_options(), b));
+    const std::string what = to_string(s);
+    // Defaults: the same law on the same balls (the wiring follows the
+    // servos); their gain k is fitted in another order of arithmetic, which
+    // leaves up to 1e-9 of the error (measured): 1e-8 relative.
+    EXPECT_NEAR(b.at_defaults.error_max, a.at_defaults.error_max, 1e-8 * a.at_defaults.error_max) << what;
+    EXPECT_NEAR(b.at_defaults.error_rms, a.at_defaults.error_rms, 1e-8 * a.at_defaults.error_rms) << what;
+    // Best: the same fit up to the optimiser's arithmetic in another order.
+    EXPECT_NEAR(b.at_best.error_max, a.at_best.error_max, 1e-6 * a.at_best.error_max) << what;
+    EXPECT_NEAR(b.at_best.error_rms, a.at_best.error_rms, 1e-6 * a.at_best.error_rms) << what;
+    for (int j = 0; j < 3; ++j) {
+      const std::size_t k = std::size_t(j);
+      if (s == FlightStack::px4) {
+        // PX4's outputs are our servos in order: servo j's angle moves to output j + 1.
+        EXPECT_NEAR(b.defaults.get<px::Params>().angle_deg[(k + 1) % 3], a.defaults.get<px::Params>().angle_deg[k], 1e-12)
+            << what << ": output " << j;
+      } else {
+        EXPECT_EQ(b.defaults.servo_of_output[k], (a.defaults.servo_of_output[k] + 1) % 3)
+            << what << ": output " << j << " follows its servo";
       }
     }
   }
@@ -308,19 +437,19 @@ TEST(StackFitSettings, PrintedSettingsParseBack) {
     switch (s) {
       case FlightStack::ardupilot: {
         parsed = ap::parse_param_file(text);
-        EXPECT_EQ(ap::from_settings(parsed), f.best.ardupilot);
+        EXPECT_EQ(ap::from_settings(parsed), f.best.get<ap::Params>());
         break;
       }
       case FlightStack::px4: {
         parsed = px::parse_param_set(text);
         px::Params back = px::from_settings(parsed);
-        back.output = f.best.px4.output;  // the PWM outputs are not CA_ parameters
-        EXPECT_EQ(back, f.best.px4);
+        back.output = f.best.get<px::Params>().output;  // the PWM outputs are not CA_ parameters
+        EXPECT_EQ(back, f.best.get<px::Params>());
         break;
       }
       case FlightStack::rotorflight: {
         parsed = rf::parse_cli(text);
-        EXPECT_EQ(rf::from_settings(parsed), f.best.rotorflight);
+        EXPECT_EQ(rf::from_settings(parsed), f.best.get<rf::Params>());
         break;
       }
     }

@@ -328,7 +328,7 @@ DYNAMICS = {
 KNOWN = ("compare-mixers", "workspace", "pitch-curve", "servo-loads", "figures")
 
 # The required options of the commands checked for their common options only.
-REQUIRED = {"stack-fit": ["--stack", "px4"], "correction": ["--stack", "px4"]}
+REQUIRED = {"stack-fit": ["--stack", "px4"], "correction": ["--stack", "px4"], "stack-params": ["--stack", "px4"]}
 FLIGHT = {
     "compare-mixers": ["--collective-steps", "1", "--cyclic-steps", "2", "--directions", "2"],
     "workspace": ["--collective-steps", "1", "--directions", "4"],

@@ -17,6 +17,7 @@ stack or the mechanism cannot), nothing on stdout, one stderr line.
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -251,6 +252,31 @@ class StackFit(unittest.TestCase):
             refused(self, *run(*args, "--plot", same, "--out", same), 2, ["--plot", "--out"])
             refused(self, *run(*args, "--plot", d), 2, ["--plot"])
             self.assertEqual(os.listdir(d), [])
+
+
+class StackParams(unittest.TestCase):
+    def test_table_names_every_setting(self):
+        for template, stack in [("h3-140", "ardupilot"), ("h4-90", "px4"), ("h3-120", "rotorflight")]:
+            r = json.loads(ok("stack-params", "--stack", stack))
+            self.assertEqual((r["command"], r["stack"]), ("stack-params", stack))
+            rows = r["parameters"]
+            for row in rows:
+                self.assertEqual(len(row["defaults"]), row["instances"])
+                self.assertLessEqual(row["min"], row["max"])
+                self.assertIn(row["kind"], ("real", "integer", "0/1"))
+            patterns = [re.compile("^" + re.escape(row["name"]).replace("\\#", "[A-Za-z0-9]+") + "$") for row in rows]
+            fit = json.loads(ok("stack-fit", "--template", template, "--stack", stack, *SMALL, "--max-iterations", "0"))
+            for s in fit["best"]["settings"]:
+                matched = [row for row, pat in zip(rows, patterns) if pat.match(s["name"])]
+                self.assertEqual(len(matched), 1, s["name"])
+                self.assertTrue(matched[0]["min"] <= s["value"] <= matched[0]["max"], s)
+        table = ok("stack-params", "--stack", "px4", "--table")
+        self.assertTrue(table.startswith("| name | kind | unit | range | default | member | meaning |\n|---|"))
+        self.assertIn("| `CA_SP0_ANG#` (4) | real | deg | 0..360 | 0, 140, 220, 0 | `angle_deg[i]` |", table)
+
+    def test_refusals(self):
+        refused(self, *run("stack-params"), 2, ["--stack"])
+        refused(self, *run("stack-params", "--stack", "betaflight"), 2, ["betaflight", "ardupilot, px4 or rotorflight"])
 
 
 class Setup(unittest.TestCase):

@@ -22,7 +22,7 @@
 // Threads: a length change dl on a thread of pitch p (m per turn) is dl / p turns.
 #pragma once
 
-#include "swashplate/analysis/flight_stacks.hpp"
+#include "swashplate/stacks/stack.hpp"
 #include "swashplate/core/model.hpp"
 
 namespace swashplate {

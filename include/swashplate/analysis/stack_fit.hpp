@@ -86,16 +86,14 @@
 #include <string_view>
 #include <vector>
 
-#include "swashplate/analysis/flight_stacks.hpp"
 #include "swashplate/analysis/thread_pool.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/model.hpp"
+#include "swashplate/stacks/registry.hpp"
 
 namespace swashplate {
 
-enum class FlightStack : unsigned char { ardupilot = 0, px4 = 1, rotorflight = 2 };
-
-// "ardupilot", "px4", "rotorflight".
+// "ardupilot", "px4", "rotorflight" (stacks::name).
 const char* to_string(FlightStack s) noexcept;
 // The stack of that name (false, `out` untouched, if none).
 bool parse_flight_stack(std::string_view name, FlightStack& out) noexcept;
@@ -117,11 +115,9 @@ struct StackGrid {
 
 // A stack with its settings, the interpretation of its inputs and its wiring.
 struct StackSetup {
-  FlightStack stack = FlightStack::ardupilot;
+  // The stack (the variant's index: FlightStack) and its parameters.
+  stacks::AnyParams params;
   int servo_count = 3;
-  stacks::ardupilot::Params ardupilot;
-  stacks::px4::Params px4;
-  stacks::rotorflight::Params rotorflight;
   // Stack output j (0-based) drives our servo servo_of_output[j] (0-based).
   std::array<int, 4> servo_of_output{0, 1, 2, 3};
   // The calibration of the servo on each stack output (indexed by output).
@@ -134,14 +130,19 @@ struct StackSetup {
   // PX4: the blade collective at thrust 0 and at thrust 1 (ArduPilot uses
   // its own H_COL_ANG_MIN/MAX; Rotorflight 12 deg per 1.0).
   double collective_low = -12.0 * kDeg, collective_high = 12.0 * kDeg;
+
+  FlightStack stack() const noexcept { return stacks::stack_of(params); }
+  // The parameters of stack P (std::bad_variant_access if it is another).
+  template <class P>
+  P& get() { return std::get<P>(params); }
+  template <class P>
+  const P& get() const { return std::get<P>(params); }
 };
 
 // The stack's inputs for a command (stack units: ArduPilot roll, pitch in
 // [-1, 1] and collective in [0, 1]; PX4 roll, pitch and thrust; Rotorflight
 // SR, SP, SC with 1.0 = 1000 mixer units), by the interpretation above.
-struct StackInputs {
-  double roll = 0, pitch = 0, collective = 0;
-};
+using StackInputs = stacks::StackInputs;
 StackInputs stack_inputs(const StackSetup& s, const PitchCommand<double>& cmd) noexcept;
 
 // The servo angles (our servo order) the stack commands for `cmd`, and
@@ -156,6 +157,13 @@ void stack_servo_angles(const StackSetup& s, const PitchCommand<double>& cmd, Se
 stacks::Settings stack_settings(const StackSetup& s);
 // ... and as text in its own syntax (.param lines, `param set` lines, CLI lines).
 std::string stack_settings_text(const StackSetup& s);
+// What the settings cannot say, as comment lines of their file (PX4: the
+// PWM outputs to reverse); none for most stacks.
+std::vector<std::string> stack_notes(const StackSetup& s);
+// Whether the stack's cyclic gain k is fitted (its inputs have no unit), and
+// whether it has a cyclic limit of its own (StackEvaluation::cyclic_limit).
+bool stack_gain_fitted(FlightStack s) noexcept;
+bool stack_has_cyclic_limit(FlightStack s) noexcept;
 
 struct StackFitOptions {
   StackGrid grid;

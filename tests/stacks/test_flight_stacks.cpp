@@ -1,4 +1,4 @@
-// The flight stacks' mixing laws (analysis/flight_stacks.hpp) against values
+// The flight stacks' mixing laws (stacks/*.hpp) against values
 // worked by hand from the stacks' formulas (docs/flight_stacks.md), their
 // linearisations against the closed forms, the limits at and beyond their
 // boundaries, and the parameter printers and parsers by exact round trips.
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "support/alloc_counter.hpp"
-#include "swashplate/analysis/flight_stacks.hpp"
+#include "swashplate/stacks/registry.hpp"
 
 namespace swashplate::stacks {
 namespace {
@@ -826,6 +826,79 @@ TEST(FlightStackSettings, RotorflightRejects) {
   p.swash_phase = 12.5;
   EXPECT_TRUE(throws_with([&] { rotorflight::print_cli(rotorflight::settings(p)); }, "swash_phase is an integer"));
   EXPECT_TRUE(throws_with([] { rotorflight::print_cli({{"mixer.SR.min", -1000, true}}); }, "lacks its max"));
+}
+
+}  // namespace
+}  // namespace swashplate::stacks
+
+namespace swashplate::stacks {
+namespace {
+
+// ====================================================================== the tables
+
+// Every row of every stack's table, through from_settings: its bounds are
+// accepted, one step beyond each is refused as outside, a fractional value
+// is refused where the row is an integer, and the value lands in the member
+// the row names (read back through settings()).
+template <class P>
+void check_table(std::string_view stack) {
+  const auto table = parameters(P{});
+  ASSERT_FALSE(table.empty()) << stack;
+  for (const Param<P>& row : table)
+    for (int i = 0; i < row.instances; ++i) {
+      const P base;
+      const std::string name = param_name(row, base, i);
+      const std::string what = std::string(stack) + " " + name;
+      EXPECT_EQ(row.get(base, i), row.fallback(i)) << what << ": Params() holds the table's default";
+      for (double v : {row.lo, row.hi}) {
+        Settings s = {{name, v, row.kind != Kind::real}};
+        // Rotorflight's mixer inputs also need min <= max: the partner at its far end.
+        const std::size_t m = name.rfind(".min");
+        if (name.rfind("mixer.", 0) == 0 && m != std::string::npos) s.push_back({name.substr(0, m) + ".max", 2500, true});
+        const std::size_t x = name.rfind(".max");
+        if (name.rfind("mixer.", 0) == 0 && x != std::string::npos) s.push_back({name.substr(0, x) + ".min", -2500, true});
+        const P p = from_settings(s, base);
+        EXPECT_EQ(row.get(p, i), v) << what;
+      }
+      const double below = row.lo - 1, above = row.hi + 1;
+      EXPECT_TRUE(throws_with([&] { from_settings({{name, below, true}}, base); }, name + " = ")) << what;
+      EXPECT_TRUE(throws_with([&] { from_settings({{name, above, true}}, base); }, "outside")) << what;
+      if (row.kind != Kind::real) {
+        const double frac = row.lo + 0.5;
+        EXPECT_TRUE(throws_with([&] { from_settings({{name, frac, false}}, base); }, "must be an integer")) << what;
+      }
+      // Written by settings() when active, under that name, with that value.
+      if (i < row.active(base)) {
+        bool found = false;
+        for (const Setting& s : settings(base))
+          if (s.name == name) found = s.value == row.fallback(i) && s.integer == (row.kind != Kind::real);
+        EXPECT_TRUE(found) << what;
+      }
+    }
+}
+
+TEST(FlightStackTable, EveryRowsRangeKindAndDefault) {
+  check_table<ardupilot::Params>("ArduPilot");
+  check_table<px4::Params>("PX4");
+  check_table<rotorflight::Params>("Rotorflight");
+}
+
+// The registry: names, labels and default parameters follow one list.
+TEST(FlightStackTable, Registry) {
+  EXPECT_EQ(kStackCount, 3);
+  EXPECT_EQ(name(FlightStack::px4), "px4");
+  EXPECT_EQ(label(FlightStack::rotorflight), "Rotorflight");
+  EXPECT_EQ(stack_named("ardupilot"), FlightStack::ardupilot);
+  EXPECT_FALSE(stack_named("betaflight").has_value());
+  EXPECT_EQ(stack_names(), "ardupilot, px4 or rotorflight");
+  EXPECT_EQ(stack_of(default_params(FlightStack::rotorflight)), FlightStack::rotorflight);
+  EXPECT_TRUE(std::holds_alternative<px4::Params>(default_params(FlightStack::px4)));
+  // The list for people: SERVO#_TRIM has 4 instances of default 1500.
+  const ParamList l = parameter_list(FlightStack::ardupilot);
+  bool trims = false;
+  for (const ParamInfo& x : l)
+    if (x.name == "SERVO#_TRIM") trims = x.instances == 4 && x.defaults == std::vector<double>(4, 1500.0);
+  EXPECT_TRUE(trims);
 }
 
 }  // namespace

@@ -1,0 +1,120 @@
+// PX4 control allocator, helicopter: its swashplate law, its parameter
+// table, its `param set` text and its setup procedure
+// (docs/flight_stacks.md, "PX4").
+// Source: src/modules/control_allocator/ActuatorEffectiveness/
+// ActuatorEffectivenessHelicopter.cpp (updateParams, updateSetpoint,
+// getLinearServoOutput), src/lib/mathlib/math/Functions.hpp (interpolateN).
+#pragma once
+
+#include <array>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "swashplate/stacks/stack.hpp"
+
+namespace swashplate::stacks::px4 {
+
+inline constexpr std::string_view kName = "px4";
+inline constexpr std::string_view kLabel = "PX4";
+
+// The output driver's linear map of a servo command u in [-1, 1] to a pulse:
+// pulse = (min + max)/2 + s u (max - min)/2 (s = -1 if reversed). Not a CA_
+// parameter (PX4's PWM_<output>_MINn/MAXn/REV); not printed.
+struct OutputChannel {
+  double min_us = 1000.0;
+  double max_us = 2000.0;
+  bool reversed = false;
+  bool operator==(const OutputChannel&) const = default;
+};
+
+// The parameters; their names, ranges and defaults are the table's.
+struct Params {
+  Params();
+  int servo_count;                    // CA_SP0_COUNT (3 or 4)
+  PerServo<double> angle_deg;         // CA_SP0_ANG0..3 (deg, clockwise from the nose)
+  PerServo<double> arm_length;        // CA_SP0_ARM_L0..3 (relative)
+  PerServo<double> trim;              // CA_SV_CS0..3_TRIM ([-1, 1])
+  std::array<double, 5> pitch_curve;  // CA_HELI_PITCH_C0..4
+  double max_servo_throw_deg;         // CA_MAX_SVO_THROW (deg; 0 = off)
+  PerServo<OutputChannel> output{};
+  bool operator==(const Params&) const = default;
+};
+
+// CA_SP0_COUNT, CA_SP0_ANG0..3, CA_SP0_ARM_L0..3, CA_SV_CS0..3_TRIM,
+// CA_HELI_PITCH_C0..4, CA_MAX_SVO_THROW.
+std::span<const Param<Params>> parameters();
+// The same, found by argument-dependent lookup from a Params (generic code).
+inline std::span<const Param<Params>> parameters(const Params&) { return parameters(); }
+
+// roll, pitch: the torque setpoints in [-1, 1] (positive: right roll, nose
+// up); thrust: the collective thrust setpoint -THRUST_Z in [0, 1].
+struct Inputs {
+  double roll = 0.0;
+  double pitch = 0.0;
+  double thrust = 0.5;
+};
+
+struct Outputs {
+  int count = 0;
+  double collective = 0.0;          // the pitch curve at the thrust
+  PerServo<double> mixed{};         // collective + pitch L cos a - roll L sin a + trim
+  PerServo<double> linearised{};    // after CA_MAX_SVO_THROW's asin law (= mixed when off)
+  PerServo<double> normalised{};    // clipped to the servo range [-1, 1]
+  PerServo<bool> saturated{};       // the clip was active
+  PerServo<double> pulse_us{};      // through the output channel
+  PerServo<double> angle_rad{};     // through the calibration
+};
+
+// The 5-point curve: y at x = 0, 1/4, 1/2, 3/4, 1, linear between, constant
+// outside (interpolateN).
+double pitch_curve(const std::array<double, 5>& y, double thrust) noexcept;
+
+// The law: c = curve(thrust); u_i = c + pitch L_i cos a_i - roll L_i sin a_i + trim_i;
+// if CA_MAX_SVO_THROW = theta > 0: u_i = asin(sin theta clamp(u_i, -1, 1))/theta;
+// u_i clipped to [-1, 1]. CA_SP0_COUNT is used clamped to [3, 4].
+void mix(const Params& p, const Inputs& in, const Calibrations& cal, Outputs& out) noexcept;
+inline Outputs mix(const Params& p, const Inputs& in, const Calibrations& cal = {}) noexcept {
+  Outputs out;
+  mix(p, in, cal, out);
+  return out;
+}
+
+// psi_i = -CA_SP0_ANGi; geometric when all CA_SP0_ARM_Li are equal.
+ServoLayout layout(const Params& p) noexcept;
+
+Settings settings(const Params& p);
+Params from_settings(const Settings& s, const Params& base = {}, bool ignore_unknown = false);
+// `param set NAME VALUE` lines.
+std::string print_param_set(const Settings& s);
+// Reads `param set NAME VALUE` lines (blank lines and `#` comments skipped);
+// throws std::invalid_argument("line N: ...") on anything else.
+Settings parse_param_set(std::string_view text);
+
+// ------------------------------------------------------------ for the fit (analysis/stack_fit.hpp)
+std::string settings_text(const Params& p);
+// "reverse swash servo output j" for each reversed output channel (not a CA_ parameter).
+std::vector<std::string> notes(const Params& p);
+bool supports(const Params& p, int servo_count, std::string* why);
+// The inputs have no unit: the gain k is fitted (fixed_gain 0).
+inline constexpr double fixed_gain(const Params&) noexcept { return 0; }
+inline constexpr bool has_cyclic_limit(const Params&) noexcept { return false; }
+// pitch = u_pitch / k, roll = u_roll / k, thrust = (theta_0 - low) / (high - low).
+StackInputs interpret(const Params& p, const Interpretation& k, double collective, double pitch, double roll) noexcept;
+struct Prepared {};
+Prepared prepare(const Params& p) noexcept;
+// limited: a servo's clip acted.
+int drive(const Params& p, const Prepared&, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
+          bool& limited) noexcept;
+// None: 0.
+double cyclic_limit(const Params& p, double gain) noexcept;
+// CA_SP0_ANGn at the measured azimuths, the outputs reversed where needed,
+// the pitch curve negated for a head whose collective falls as the plate rises.
+Defaults<Params> defaults(const Params& base, const Mechanism& m);
+// CA_MAX_SVO_THROW off and on (off only with linear_only): every CA_SP0_ANGn,
+// CA_SP0_ARM_Ln, CA_SV_CSn_TRIM, the pitch curve (straight with
+// linear_only), the throw.
+std::vector<Variant<Params>> variants(const Defaults<Params>& d, const Mechanism& m);
+
+}  // namespace swashplate::stacks::px4
