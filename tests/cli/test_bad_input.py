@@ -349,7 +349,7 @@ DYNAMICS = {
 KNOWN = ("compare-mixers", "workspace", "pitch-curve", "servo-loads", "figures")
 
 # The required options of the commands checked for their common options only.
-REQUIRED = {"stack-fit": ["--stack", "px4"], "correction": ["--stack", "px4"]}
+REQUIRED = {"stack-fit": ["--stack", "px4"], "correction": ["--stack", "px4"], "stack-params": ["--stack", "px4"]}
 FLIGHT = {
     "compare-mixers": ["--collective-steps", "1", "--cyclic-steps", "2", "--directions", "2"],
     "workspace": ["--collective-steps", "1", "--directions", "4"],
@@ -848,6 +848,8 @@ def main():
         if leftovers:
             failures.append(("--out cases", ["temporaries left behind: %r" % leftovers]))
 
+        if skipped and os.environ.get("SWASHPLATE_NO_SKIP") == "1":
+            failures.append(("validate cases", ["%d skipped (no Simbody reference) under SWASHPLATE_NO_SKIP=1" % skipped]))
         for what, problems in failures:
             print("FAIL %s\n     %s" % (what, "\n     ".join(problems)))
         total = sum(counts.values())
