@@ -67,13 +67,16 @@ endif()
 # ---------------------------------------------------------------- the library
 # The layers, in their one order (README.md "Library layout"), each its own
 # target and folder, each linking only the ones before it:
-#   core -> analysis -> io -> tools and bindings
+#   core -> stacks -> analysis -> io -> tools and bindings
 #   swashplate::core      src/core, include/swashplate/core: the real-time
 #                         core, templated on the scalar, no heap, no exceptions
+#   swashplate::stacks    src/stacks: the flight stacks, one header and source
+#                         each (law, parameter table, text, setup); links core
 #   swashplate::analysis  src/analysis: offline sweeps, workspace, servo sizing,
-#                         mixer comparison, scenarios, commanded motions, the
-#                         one thread pool; failures are a Status
-#   swashplate::io        src/io: every text format (parameter files and their
+#                         mixer comparison, scenarios, commanded motions, stack
+#                         fitting, correction maps, the one thread pool; links
+#                         core and stacks; failures are a Status
+#   swashplate::io        src/io: the text formats (parameter files and their
 #                         schema, command histories, MJCF), numbers as text,
 #                         status descriptions (the edges: strings, exceptions allowed)
 #   swashplate::c         bindings/c: the C API over the float core
@@ -81,12 +84,13 @@ endif()
 # tools/ (swash) and bindings/ link the layers; nothing links them.
 set(SWASHPLATE_WARNINGS -Wall -Wextra -Wpedantic)
 add_subdirectory(src/core)
+add_subdirectory(src/stacks)
 add_subdirectory(src/analysis)
 add_subdirectory(src/io)
 
 add_library(swashplate INTERFACE)
 add_library(swashplate::swashplate ALIAS swashplate)
-target_link_libraries(swashplate INTERFACE swashplate_core swashplate_io swashplate_analysis)
+target_link_libraries(swashplate INTERFACE swashplate_core swashplate_io swashplate_stacks swashplate_analysis)
 
 # ---------------------------------------------------------------- Simbody reference
 # An independent multibody model of the mechanism, for the tests and
@@ -103,7 +107,7 @@ endif()
 add_subdirectory(bindings/c)
 
 # ---------------------------------------------------------------- install + package
-install(TARGETS swashplate swashplate_core swashplate_io swashplate_analysis EXPORT swashplateTargets
+install(TARGETS swashplate swashplate_core swashplate_io swashplate_stacks swashplate_analysis EXPORT swashplateTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
