@@ -38,6 +38,14 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
+# Ceres: the regularised nonlinear least squares of calibration (src/analysis
+# only; the core and the C API never see it). Required: a build without it
+# fails here instead of leaving `swash calibrate` out.
+find_package(Ceres 2 QUIET)
+if(NOT Ceres_FOUND)
+  message(FATAL_ERROR "swashplate needs Ceres (Debian: libceres-dev, see scripts/setup-deps) for calibration "
+                      "(src/analysis/calibration.cpp)")
+endif()
 
 # toml++ is compiled into src/io/params_file.cpp alone, header-only and without
 # exceptions, instead of linking Debian's libtomlplusplus.so:

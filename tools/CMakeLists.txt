@@ -17,6 +17,7 @@ add_executable(swash
   cmd_params.cpp
   cmd_stack.cpp
   cmd_draw.cpp
+  cmd_tolerance.cpp
   python_module.cpp
 )
 target_link_libraries(swash PRIVATE swashplate::swashplate CLI11::CLI11)

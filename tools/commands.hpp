@@ -68,6 +68,9 @@ void run_motion(const swashplate::Scenario& sc, const swashplate::CommandHistory
                 swashplate::Closure closure,
                 const std::function<bool(const swashplate::SampleResult<double>&)>& on_sample);
 
+// tolerance, calibrate (cmd_tolerance.cpp): how exact a measured description is, and calibrating it from readings.
+void register_tolerance(CLI::App& root, Registry& registry);
+
 using RegisterFn = void (*)(CLI::App&, Registry&);
 inline constexpr RegisterFn command_families[] = {
     register_kinematics,
@@ -78,6 +81,7 @@ inline constexpr RegisterFn command_families[] = {
     register_params,
     register_stack,
     register_draw,
+    register_tolerance,
 };
 
 }  // namespace swash

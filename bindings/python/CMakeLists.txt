@@ -24,6 +24,7 @@ pybind11_add_module(_swashplate MODULE NO_EXTRAS
   src/bind_dynamics.cpp
   src/bind_flight.cpp
   src/bind_points.cpp
+  src/bind_tolerance.cpp
 )
 target_link_libraries(_swashplate PRIVATE swashplate::swashplate)
 target_compile_options(_swashplate PRIVATE -Wall -Wextra)

@@ -8,4 +8,7 @@ add_library(swashplate::analysis ALIAS swashplate_analysis)
 set_target_properties(swashplate_analysis PROPERTIES EXPORT_NAME analysis
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_libraries(swashplate_analysis PUBLIC swashplate_core Threads::Threads)
+# Ceres for calibration's least squares (calibration.cpp) and its dual numbers
+# (ceres/jet.h) for the exact derivatives of tolerance.cpp; private to the layer.
+target_link_libraries(swashplate_analysis PRIVATE Ceres::ceres)
 target_compile_options(swashplate_analysis PRIVATE ${SWASHPLATE_WARNINGS})

@@ -172,6 +172,11 @@ class Reader {
         read_servos(v, kp);
         continue;
       }
+      // The measured quantities' tolerances (read_tolerance_table), not the mechanism's.
+      if (path.empty() && key == "tolerance") {
+        if (!v.is_table()) add(pos_of(v.source()), "tolerance", "must be a table (write [tolerance])");
+        continue;
+      }
       if ((path.empty() && (key == "plate" || key == "rotor")) || (path == "rotor" && key == "blade")) {
         if (const toml::table* sub = v.as_table()) {
           table_pos_[child] = pos_of(sub->source());
@@ -704,6 +709,58 @@ std::string params_to_toml(const Params& p, bool with_comments, std::string_view
   s += "[rotor.blade]\n";
   write_table(s, "rotor.blade", p, 0, with_comments);
   return s;
+}
+
+// ---------------------------------------------------------------- tolerance table
+
+namespace {
+
+void flatten_tolerances(const std::string& prefix, const toml::table& t, const std::string& name,
+                        std::vector<ToleranceEntry>& out, std::vector<ParamsFileError>& errors) {
+  for (auto&& [k, v] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const Pos p = pos_of(v.source());
+    if (const toml::table* sub = v.as_table()) {
+      flatten_tolerances(key, *sub, name, out, errors);
+    } else if (const auto* str = v.as_string()) {
+      out.push_back({key, std::string(str->get()), p.line});
+    } else if (const auto* f = v.as_floating_point()) {
+      out.push_back({key, format_number(f->get()), p.line});
+    } else if (const auto* i = v.as_integer()) {
+      out.push_back({key, std::to_string(i->get()), p.line});
+    } else {
+      errors.push_back({name, p.line, p.column, "tolerance." + key,
+                        "a tolerance is a number (SI) or a string with its unit, e.g. \"0.05 mm\""});
+    }
+  }
+}
+
+}  // namespace
+
+bool read_tolerance_table(std::string_view text, const std::string& name, std::vector<ToleranceEntry>& out,
+                          ParamsFileError& err) {
+  out.clear();
+  std::vector<ParamsFileError> errors;
+  const bool ok = guarded(name, errors, [&] {
+    AsciiText ascii;
+    Pos bad;
+    std::string why;
+    if (!to_ascii(text, ascii, bad, why)) {
+      errors.push_back({name, bad.line, bad.column, "", "TOML syntax error: " + why});
+      return false;
+    }
+    toml::parse_result res = toml::parse(ascii.text, std::string_view(name));
+    if (!res) {
+      const Pos p = pos_of(res.error().source());
+      errors.push_back({name, p.line, p.column, "", "TOML syntax error: " + std::string(res.error().description())});
+      return false;
+    }
+    if (const toml::node* t = res.table().get("tolerance")) {
+      if (const toml::table* tt = t->as_table()) flatten_tolerances("", *tt, name, out, errors);
+    }
+    return errors.empty();
+  });
+  return first_error(ok, errors, err);
 }
 
 }  // namespace swashplate

@@ -37,6 +37,12 @@ if(TARGET swash)
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_draw_cli.py $<TARGET_FILE:swash>)
   set_tests_properties(cli.draw PROPERTIES LABELS cli TIMEOUT 600)
 
+  # tolerance and calibrate: the reports, the readings CSV, a synthetic bench
+  # recovered and its held-out readings predicted, outliers, bad input.
+  add_test(NAME cli.tolerance
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_tolerance_cli.py $<TARGET_FILE:swash>)
+  set_tests_properties(cli.tolerance PROPERTIES LABELS cli TIMEOUT 300)
+
   # Every console block of README.md and docs/*.md is what this swash prints, byte for byte.
   add_test(NAME cli.docs
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.py $<TARGET_FILE:swash>

@@ -34,4 +34,5 @@ PYBIND11_MODULE(_swashplate, m) {
   swashplate::python::bind_dynamics(m);
   swashplate::python::bind_flight(m);
   swashplate::python::bind_points(m);
+  swashplate::python::bind_tolerance(m);
 }

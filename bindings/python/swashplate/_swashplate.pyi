@@ -1011,6 +1011,34 @@ def cyclic_limit(
 def collective_range(options: WorkspaceOptions | None = None, *, model: ModelLike = None) -> CollectiveRange: ...
 def cyclic_workspace(options: WorkspaceOptions | None = None, *, model: ModelLike = None) -> CyclicWorkspace: ...
 
+def measured_quantities(*, model: ModelLike = None) -> list[dict[str, Any]]: ...
+def tolerance(
+    tolerances: dict[str, float | str] | None = None,
+    *,
+    target: float = ...,
+    samples: int = 1000,
+    seed: int = 1,
+    spline_teeth: int = 25,
+    envelope: dict[str, float] = ...,
+    model: ModelLike = None,
+) -> dict[str, Any]: ...
+def calibrate(
+    phi: ArrayLike,
+    pitch: ArrayLike,
+    *,
+    blade: ArrayLike | None = None,
+    theta_t: ArrayLike | None = None,
+    tolerances: dict[str, float | str] | None = None,
+    fit: list[str] = ...,
+    noise: float = ...,
+    servo_noise: float = 0.0,
+    gauge_offset: bool = True,
+    outlier_sigma: float = 5.0,
+    suggestions: int = 3,
+    spline_teeth: int = 25,
+    model: ModelLike = None,
+) -> dict[str, Any]: ...
+
 class SizingStates(TypedDict):
     command: FloatArray
     cyclic: FloatArray

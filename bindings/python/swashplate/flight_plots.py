@@ -22,14 +22,17 @@ From Python, each function computes through the library's bindings and returns a
  stack_fit       a flight stack's blade-pitch error over the command grid, its defaults
                  beside its best settings: polar maps (cyclic direction x magnitude) at
                  the grid collectives and every row's error against the cyclic (drawn
-                 from the JSON of swash stack-fit only: the fit has no binding).
+                 from the JSON of swash stack-fit only: the fit has no binding);
+ tolerance       the measured quantities' contributions to the exact mixer's blade-pitch
+                 uncertainty (bars, with the target) and its 2-sigma over the command
+                 envelope (polar maps per collective), from the JSON of swash tolerance.
 
 Each also accepts the JSON object of the matching swash command, which is how
 ``swash KIND ... --plot OUT.png`` uses this module:
 
     python3 -m swashplate.flight_plots KIND IN.json OUT.png [--format png|svg] [--dpi 120]
 
-(KIND: compare-mixers, workspace, pitch-curve, servo-loads, stack-fit; '-' reads stdin). The results
+(KIND: compare-mixers, workspace, pitch-curve, servo-loads, stack-fit, tolerance; '-' reads stdin). The results
 are in SI units and radians; the axes show degrees, mm and N mm. Exit status 2 for
 unusable input or a missing matplotlib, 0 on success.
 
@@ -63,7 +66,7 @@ LAW_LABELS = {
 }
 LAW_COLORS = {"exact": "k", "linear": "tab:red", "linear_arm": "tab:orange", "linear_arm_horn": "tab:blue"}
 SERVO_COLORS = ("tab:red", "tab:green", "tab:blue", "tab:purple")
-KINDS = ("compare-mixers", "workspace", "pitch-curve", "servo-loads", "stack-fit")
+KINDS = ("compare-mixers", "workspace", "pitch-curve", "servo-loads", "stack-fit", "tolerance")
 MOMENT_LEVELS = 5  # the servo-loads breakdown's blade-moment amplitudes 0, M/4, ..., M (as swash's)
 
 
@@ -828,11 +831,87 @@ def stack_fit(result):
     return fig
 
 
+# ---------------------------------------------------------------- tolerance
+
+MAX_TOLERANCE_BARS = 15
+
+
+def _tolerance_from_json(data):
+    """The JSON of swash tolerance as what tolerance() draws (radians, SI):
+    'quantities' (key, kind, contribution, required, tolerance) in ranking
+    order, 'map' rows (collective, cyclic, direction, rss, worst_case), the
+    'uncertainty' and 'target'."""
+    _need(data, "quantities", "ranking", "map", "uncertainty", "target")
+    by_key = {q["key"]: q for q in data["quantities"]}
+    ranked = [by_key[k] for k in data["ranking"]]
+    return {"quantities": ranked, "map": data["map"], "uncertainty": data["uncertainty"],
+            "target": float(data["target"]), "mechanism": _json_mechanism(data),
+            "readings": data.get("readings_needed", {}).get("count")}
+
+
+def tolerance(result):
+    """The exact mixer's blade-pitch uncertainty from the tolerances of a
+    measured description: left, each quantity's 2-sigma contribution at its
+    worst envelope point (the largest MAX_TOLERANCE_BARS, degrees) against the
+    target; right, the 2-sigma (RSS) over the envelope, one polar map per
+    collective (angle: cyclic direction, radius: cyclic magnitude).
+
+    result: the JSON of swash tolerance (or _tolerance_from_json's dict)."""
+    if _is_json(result):
+        result = _tolerance_from_json(result)
+    from matplotlib import colormaps
+
+    q = result["quantities"][:MAX_TOLERANCE_BARS]
+    rows = result["map"]
+    colls = sorted({round(r["collective"], 12) for r in rows})
+    fig = _figure(5.5 + 3.3 * len(colls), 5.2)
+    grid = fig.add_gridspec(1, len(colls) + 1, width_ratios=[1.7] + [1.0] * len(colls))
+    ax = fig.add_subplot(grid[0, 0])
+    y = np.arange(len(q))[::-1]
+    contrib = np.array([x["contribution"] for x in q]) * DEG
+    colors = ["tab:red" if x["kind"] == "neutral" else "tab:blue" if x["kind"] == "length" else "tab:green" for x in q]
+    ax.barh(y, contrib, color=colors)
+    ax.set_yticks(y, [x["key"] for x in q], fontsize=8)
+    ax.axvline(result["target"] * DEG, color="k", ls="--", lw=1, label=f"target {result['target'] * DEG:.3g}\u00b0")
+    ax.set_xscale("log")
+    ax.set_xlabel("2-sigma blade-pitch contribution at its worst command (deg)")
+    ax.legend(fontsize=8, loc="lower right")
+    ax.grid(alpha=0.3, axis="x")
+    ax.set_title("red: servo neutrals, blue: lengths, green: angles", fontsize=9)
+    cmap = colormaps["magma_r"]
+    vmax = max(2 * r["rss"] for r in rows) * DEG or 1e-6
+    mesh = None
+    polar = []
+    for k, c in enumerate(colls):
+        pa = fig.add_subplot(grid[0, k + 1], projection="polar")
+        polar.append(pa)
+        sel = [r for r in rows if abs(r["collective"] - c) < 1e-12]
+        th = [r["direction"] for r in sel]
+        rad = [r["cyclic"] * DEG for r in sel]
+        val = [2 * r["rss"] * DEG for r in sel]
+        mesh = pa.scatter(th, rad, c=val, cmap=cmap, vmin=0, vmax=vmax, s=60)
+        pa.set_ylim(0, max(max(rad), 1.0) * 1.15)
+        pa.tick_params(labelsize=7)
+        pa.set_title(f"\u03b80 = {c * DEG:+.1f}\u00b0", fontsize=10, pad=10)
+        pa.set_xlabel("angle: cyclic direction (deg)\nradius: cyclic (deg)", fontsize=8)
+    fig.colorbar(mesh, ax=polar, shrink=0.8, pad=0.02, label="2-sigma blade-pitch uncertainty, RSS (deg)")
+    u = result["uncertainty"]
+    mc = u.get("monte_carlo", {})
+    title = (f"{result['mechanism']}: blade-pitch uncertainty of the exact mixer from the measured description's "
+             f"tolerances\nworst case {u['worst_case'] * DEG:.3f}\u00b0, 2\u03c3 RSS {u['rss_2sigma'] * DEG:.3f}\u00b0")
+    if mc.get("samples"):
+        title += f", 2\u03c3 Monte Carlo {2 * mc['sigma'] * DEG:.3f}\u00b0 ({mc['samples']} draws)"
+    if result.get("readings") is not None:
+        title += f"; {result['readings']} pitch-gauge readings bring it below {result['target'] * DEG:.3g}\u00b0"
+    fig.suptitle(title, fontsize=11)
+    return fig
+
+
 PLOTS = {"compare-mixers": compare_mixers, "workspace": workspace, "pitch-curve": pitch_curve,
-         "servo-loads": servo_loads, "stack-fit": stack_fit}
+         "servo-loads": servo_loads, "stack-fit": stack_fit, "tolerance": tolerance}
 FROM_JSON = {"compare-mixers": _compare_from_json, "workspace": _workspace_from_json,
              "pitch-curve": _pitch_curve_from_json, "servo-loads": _servo_loads_from_json,
-             "stack-fit": _stack_fit_from_json}
+             "stack-fit": _stack_fit_from_json, "tolerance": _tolerance_from_json}
 
 
 def draw(kind: str, data: dict):

@@ -62,4 +62,23 @@ inline constexpr std::size_t kMaxParamsFileSize = 1 << 20;
 // the mass keys.
 std::string params_to_toml(const Params& p, bool with_comments = true, std::string_view header = {});
 
+// The optional [tolerance] table of a parameter file: the measured
+// quantities' tolerances (analysis/tolerance.hpp, docs/calibration.md),
+// e.g.
+//   [tolerance]
+//   rod = "0.05 mm"            # every servo's rod
+//   "servo2.neutral" = "0.5 tooth"
+//   servo3.arm_length = 2e-4   # a dotted key: the same as "servo3.arm_length"
+// Each entry as its key (dotted keys joined) and its value's text (a number
+// in SI, or the string as written), in key order; `line` is 1-based.
+// parse_params ignores the table. An empty list when there is none; false
+// (with the first problem) for a TOML syntax error or a value that is
+// neither a number nor a string.
+struct ToleranceEntry {
+  std::string key, value;
+  int line = 0;
+};
+bool read_tolerance_table(std::string_view text, const std::string& name, std::vector<ToleranceEntry>& out,
+                          ParamsFileError& err);
+
 }  // namespace swashplate

@@ -1,0 +1,311 @@
+// Tolerances of a measured description (analysis/tolerance.hpp): the
+// quantities act on the description as re-measuring it says, the layer's
+// kinematics equal the core's, its exact sensitivities equal central finite
+// differences of the core's direct kinematics and exact mixer, Monte Carlo
+// through the core agrees with the first-order RSS where the tolerances are
+// small, and the precision the ranking asks for meets the target.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "swashplate/analysis/tolerance.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/mixer.hpp"
+#include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/io/templates.hpp"
+
+namespace swashplate {
+namespace {
+
+Params named(std::string_view name) {
+  Params p;
+  EXPECT_TRUE(mechanism_template(name, p)) << name;
+  return p;
+}
+
+// A small envelope: 2 collectives x (1 + 3 directions) x 4 azimuths.
+ToleranceOptions small_options() {
+  ToleranceOptions o;
+  o.envelope.collective_steps = 2;
+  o.envelope.cyclic_steps = 2;
+  o.envelope.directions = 3;
+  o.envelope.azimuths = 4;
+  o.samples = 0;
+  return o;
+}
+
+// The core's route: the perturbed description built into a Model, Newton
+// from the nominal pose at phi, the core's closed-form blade pitch.
+double core_pitch(const Params& p, const std::vector<MeasuredQuantity>& q, const std::vector<double>& delta,
+                  const ServoAngles<double>& phi, const PlatePose<double>& seed, double theta_t, int blade) {
+  const Model<double> m(perturbed_params(p, q, delta));
+  EXPECT_TRUE(m.valid);
+  PlatePose<double> x;
+  EXPECT_TRUE(track_pose(m, phi, seed, x, 60).ok());
+  BladePitch<double> b;
+  EXPECT_TRUE(blade_pitch(m, x, theta_t, Closure::exact, b).ok());
+  return b[blade];
+}
+
+// ---------------------------------------------------------------- the quantities
+
+// Changing quantity i by d and measuring the description again gives
+// nominal_i + d, and leaves every other quantity as it was (the neutral,
+// whose nominal is 0 by definition, turns the arm by d about its axis).
+TEST(MeasuredQuantities, EachActsAsMeasuringItLarger) {
+  for (const MechanismTemplate& t : mechanism_templates()) {
+    const Params p = t.build();
+    const std::vector<MeasuredQuantity> q = measured_quantities(p);
+    ASSERT_GE(q.size(), std::size_t(3 * 7 + 5)) << t.name;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const double d = q[i].kind == QuantityKind::length ? 3e-4 : 2 * kDeg;
+      std::vector<double> delta(q.size(), 0.0);
+      delta[i] = d;
+      const Params pp = perturbed_params(p, q, delta);
+      const std::vector<MeasuredQuantity> q2 = measured_quantities(pp);
+      ASSERT_EQ(q2.size(), q.size());
+      for (std::size_t j = 0; j < q.size(); ++j) {
+        double diff = q2[j].nominal - q[j].nominal;
+        if (q[j].kind != QuantityKind::length) diff = std::remainder(diff, 2 * kPi);
+        const double want = (i == j && q[i].effect != QuantityEffect::servo_neutral) ? d : 0.0;
+        // 1e-15 m / 1e-15 rad of round-off measured; 1e-13 allowed.
+        EXPECT_NEAR(diff, want, 1e-13) << t.name << " " << q[i].key << " -> " << q[j].key;
+      }
+      if (q[i].effect == QuantityEffect::servo_neutral) {
+        const ServoDescription<double>&a = p.servo[q[i].servo], &b = pp.servo[q[i].servo];
+        const Vec3<double> u0 = a.arm - a.axis.dot(a.arm) * a.axis, u1 = b.arm - b.axis.dot(b.arm) * b.axis;
+        EXPECT_NEAR(std::atan2(a.axis.dot(u0.cross(u1)), u0.dot(u1)), d, 1e-13) << t.name << " " << q[i].key;
+        const Vec3<double> com = Eigen::AngleAxisd(d, a.axis) * a.com;
+        EXPECT_NEAR((b.com - com).norm(), 0.0, 1e-15) << "the arm's centre of mass turns with it";
+      }
+    }
+  }
+}
+
+TEST(MeasuredQuantities, ToleranceValuesAndOverrides) {
+  ToleranceDefaults d;
+  EXPECT_DOUBLE_EQ(parse_tolerance_value("0.05 mm", QuantityKind::length, d), 5e-5);
+  EXPECT_DOUBLE_EQ(parse_tolerance_value("0.05mm", QuantityKind::length, d), 5e-5);
+  EXPECT_DOUBLE_EQ(parse_tolerance_value("2e-4", QuantityKind::length, d), 2e-4);
+  EXPECT_DOUBLE_EQ(parse_tolerance_value("1deg", QuantityKind::angle, d), kDeg);
+  EXPECT_DOUBLE_EQ(parse_tolerance_value("0.5 tooth", QuantityKind::neutral, d), 0.5 * 2 * kPi / 25);
+  EXPECT_DOUBLE_EQ(parse_tolerance_value("2 deg", QuantityKind::neutral, d), 2 * kDeg);
+  EXPECT_THROW(parse_tolerance_value("1 deg", QuantityKind::length, d), std::invalid_argument);
+  EXPECT_THROW(parse_tolerance_value("1 tooth", QuantityKind::angle, d), std::invalid_argument);
+  EXPECT_THROW(parse_tolerance_value("-1 mm", QuantityKind::length, d), std::invalid_argument);
+  EXPECT_THROW(parse_tolerance_value("1 furlong", QuantityKind::length, d), std::invalid_argument);
+  EXPECT_THROW(parse_tolerance_value("x", QuantityKind::length, d), std::invalid_argument);
+
+  const Params p = named("table1");
+  const std::vector<MeasuredQuantity> q = measured_quantities(p);
+  // Kind, then name, then key: the more specific wins whatever the order.
+  const std::vector<double> t =
+      tolerances_for(q, d, {{"servo2.rod", 1e-6}, {"rod", 2e-6}, {"length", 3e-6}, {"neutral", 0.1}});
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (q[i].key == "servo2.rod") EXPECT_EQ(t[i], 1e-6);
+    else if (q[i].name == "rod") EXPECT_EQ(t[i], 2e-6);
+    else if (q[i].kind == QuantityKind::length) EXPECT_EQ(t[i], 3e-6);
+    else if (q[i].kind == QuantityKind::neutral) EXPECT_EQ(t[i], 0.1);
+    else EXPECT_EQ(t[i], 0.5 * kDeg);
+  }
+  EXPECT_THROW(tolerances_for(q, d, {{"servo5.rod", 1e-6}}), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------- kinematics
+
+// The layer's own statement of the kinematics equals the core's on every
+// template, at perturbed descriptions, every blade.
+TEST(MeasuredKinematics, PitchEqualsTheCoreOnEveryTemplate) {
+  std::mt19937_64 rng(7);
+  for (const MechanismTemplate& t : mechanism_templates()) {
+    const Params p = t.build();
+    const std::vector<MeasuredQuantity> q = measured_quantities(p);
+    const Model<double> m(p);
+    for (int trial = 0; trial < 3; ++trial) {
+      std::vector<double> delta(q.size());
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        std::uniform_real_distribution<double> u(-1, 1);
+        delta[i] = u(rng) * (q[i].kind == QuantityKind::length ? 5e-4 : 3 * kDeg);
+      }
+      const PitchCommand<double> cmd{4 * kDeg, 4 * kDeg + 5 * kDeg * std::cos(trial), 4 * kDeg + 5 * kDeg * std::sin(trial)};
+      ServoAngles<double> phi;
+      PlatePose<double> pose;
+      ASSERT_TRUE(mix(m, cmd, Closure::exact, phi, &pose).ok()) << t.name;
+      for (int k = 0; k < p.rotor.blades; ++k) {
+        const double tt = 0.3 + 1.1 * trial;
+        double mine = 0;
+        ASSERT_TRUE(measured_pitch(p, q, delta, phi, tt, k, pose, mine)) << t.name;
+        // 1e-15 rad measured; 1e-12 allowed.
+        EXPECT_NEAR(mine, core_pitch(p, q, delta, phi, pose, tt, k), 1e-12) << t.name << " blade " << k + 1;
+      }
+      // The layer's mixer on the perturbed description equals the core's mixer on it.
+      const Model<double> mp(perturbed_params(p, q, delta));
+      ServoAngles<double> want, got;
+      PlatePose<double> pp;
+      ASSERT_TRUE(mix(mp, cmd, Closure::exact, want, &pp).ok()) << t.name;
+      ASSERT_TRUE(measured_mix(p, q, delta, cmd, pose, got)) << t.name;
+      for (int i = 0; i < p.servo_count; ++i) EXPECT_NEAR(got[i], want[i], 1e-12) << t.name << " servo " << i + 1;
+    }
+  }
+}
+
+// ---------------------------------------------------------------- sensitivities
+
+// d(blade pitch)/d(quantity) at fixed servo angles against central finite
+// differences of the core's direct kinematics and blade pitch (h = 1e-6 m or
+// rad), at every envelope point of a small envelope, every quantity, every template.
+TEST(ToleranceSensitivity, PitchMatchesCentralDifferencesOfTheCore) {
+  for (const MechanismTemplate& t : mechanism_templates()) {
+    const Params p = named(t.name);
+    ToleranceReport r;
+    ASSERT_TRUE(analyse_tolerances(p, small_options(), r).ok()) << t.name;
+    const std::vector<MeasuredQuantity> q = measured_quantities(p);
+    const std::size_t n = q.size();
+    double worst = 0;
+    for (std::size_t pnt = 0; pnt < r.points.size(); pnt += 3) {
+      const EnvelopePoint& pt = r.points[pnt];
+      const EnvelopeCommand& c = r.commands[std::size_t(pt.command)];
+      for (std::size_t i = 0; i < n; ++i) {
+        const double h = 1e-6;
+        std::vector<double> dp(n, 0.0), dm(n, 0.0);
+        dp[i] = h, dm[i] = -h;
+        const double fd = (core_pitch(p, q, dp, c.phi, c.pose, pt.theta_t, 0) -
+                           core_pitch(p, q, dm, c.phi, c.pose, pt.theta_t, 0)) /
+                          (2 * h);
+        const double s = r.sensitivity[pnt * n + i];
+        const double scale = q[i].kind == QuantityKind::length ? 30.0 : 1.0;  // rad/m vs rad/rad
+        worst = std::max(worst, std::fabs(s - fd) / scale);
+        // Measured worst 3e-10 (scaled); 1e-8 allowed.
+        EXPECT_NEAR(s, fd, 1e-8 * scale) << t.name << " " << q[i].key << " at point " << pnt;
+      }
+    }
+    RecordProperty(std::string(t.name) + "_worst", std::to_string(worst));
+  }
+}
+
+// dphi_j/d(quantity) of the exact mixer against central differences of the core's mixer.
+TEST(ToleranceSensitivity, ServoAnglesMatchCentralDifferencesOfTheCoreMixer) {
+  for (const MechanismTemplate& t : mechanism_templates()) {
+    const Params p = named(t.name);
+    ToleranceReport r;
+    ASSERT_TRUE(analyse_tolerances(p, small_options(), r).ok()) << t.name;
+    const std::vector<MeasuredQuantity> q = measured_quantities(p);
+    const std::size_t n = q.size(), ns = std::size_t(p.servo_count);
+    for (std::size_t c = 0; c < r.commands.size(); c += 2) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double h = 1e-6;
+        std::vector<double> dp(n, 0.0), dm(n, 0.0);
+        dp[i] = h, dm[i] = -h;
+        ServoAngles<double> a, b;
+        ASSERT_TRUE(mix(Model<double>(perturbed_params(p, q, dp)), r.commands[c].command, Closure::exact, a).ok());
+        ASSERT_TRUE(mix(Model<double>(perturbed_params(p, q, dm)), r.commands[c].command, Closure::exact, b).ok());
+        const double scale = q[i].kind == QuantityKind::length ? 30.0 : 1.0;
+        for (std::size_t j = 0; j < ns; ++j) {
+          const double fd = (a[int(j)] - b[int(j)]) / (2 * h);
+          // Measured worst 4e-10 (scaled); 1e-8 allowed.
+          EXPECT_NEAR(r.servo_sensitivity[(c * ns + j) * n + i], fd, 1e-8 * scale)
+              << t.name << " " << q[i].key << " servo " << j + 1 << " command " << c;
+        }
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------- statistics
+
+// Small tolerances (the linear regime): the Monte-Carlo standard deviation
+// through the core's nonlinear kinematics equals the first-order RSS at every
+// envelope point. 4000 draws: the sd's relative standard error is
+// 1/sqrt(2 N) = 1.1 %; 5 % allowed at each point.
+TEST(ToleranceStatistics, MonteCarloAgreesWithRss) {
+  for (const char* name : {"table1", "h3-140", "h4-90"}) {
+    const Params p = named(name);
+    ToleranceOptions o = small_options();
+    o.samples = 4000;
+    o.seed = 11;
+    o.overrides = {{"length", 2e-5}, {"angle", 2e-4}, {"neutral", 2e-4}};
+    ToleranceReport r;
+    ASSERT_TRUE(analyse_tolerances(p, o, r).ok()) << name;
+    EXPECT_EQ(r.samples, 4000) << name;
+    EXPECT_EQ(r.failed, 0) << name;
+    for (const EnvelopePoint& pt : r.points) {
+      EXPECT_NEAR(pt.mc_sigma / pt.rss, 1.0, 0.05) << name << " at theta_t " << pt.theta_t;
+      EXPECT_LT(std::fabs(pt.mc_mean), 4 * pt.rss / std::sqrt(4000.0)) << name;
+    }
+    EXPECT_NEAR(r.mc_sigma / r.rss, 1.0, 0.05) << name;
+    // The worst case bounds every draw (first order, small tolerances).
+    EXPECT_LE(r.mc_max, r.worst_case * 1.001) << name;
+  }
+}
+
+// The same seed gives the same draws whatever the number of threads.
+TEST(ToleranceStatistics, MonteCarloIsReproducible) {
+  const Params p = named("h3-120");
+  ToleranceOptions o = small_options();
+  o.samples = 64;
+  o.threads.threads = 1;
+  ToleranceReport a, b;
+  ASSERT_TRUE(analyse_tolerances(p, o, a).ok());
+  o.threads.threads = 2;
+  ASSERT_TRUE(analyse_tolerances(p, o, b).ok());
+  EXPECT_EQ(a.mc_sigma, b.mc_sigma);
+  EXPECT_EQ(a.mc_max, b.mc_max);
+}
+
+// Measuring the ranked quantities to the precision the report asks for (and
+// the others as they are) brings the 2-sigma pitch uncertainty within the
+// target, re-analysed from scratch.
+TEST(ToleranceRanking, RequiredPrecisionMeetsTheTarget) {
+  for (const char* name : {"table1", "h3-135", "h4-45"}) {
+    const Params p = named(name);
+    ToleranceOptions o = small_options();
+    ToleranceReport r;
+    ASSERT_TRUE(analyse_tolerances(p, o, r).ok()) << name;
+    ASSERT_GT(r.to_improve, 0) << name << ": the default tolerances already meet 0.1 deg?";
+    EXPECT_GT(2 * r.rss, o.target) << name;
+    // The ranking is by contribution, and the shares sum to 1.
+    double share = 0;
+    for (std::size_t k = 0; k < r.ranking.size(); ++k) {
+      share += r.quantities[std::size_t(r.ranking[k])].share;
+      if (k > 0) {
+        EXPECT_GE(r.quantities[std::size_t(r.ranking[k - 1])].contribution,
+                  r.quantities[std::size_t(r.ranking[k])].contribution);
+      }
+    }
+    EXPECT_NEAR(share, 1.0, 1e-12);
+    for (const QuantitySensitivity& s : r.quantities) o.overrides.push_back({s.quantity.key, s.required});
+    ToleranceReport again;
+    ASSERT_TRUE(analyse_tolerances(p, o, again).ok()) << name;
+    double total = 0;
+    for (const QuantitySensitivity& s : again.quantities) total += s.contribution * s.contribution;
+    EXPECT_LE(std::sqrt(total), o.target * (1 + 1e-9)) << name;
+    EXPECT_LE(2 * again.rss, o.target * (1 + 1e-9)) << name;
+    EXPECT_EQ(again.to_improve, 0) << name;
+  }
+}
+
+TEST(ToleranceOptions, NonsenseIsRefused) {
+  const Params p = named("table1");
+  ToleranceOptions o = small_options();
+  ToleranceReport r;
+  o.envelope.azimuths = 0;
+  EXPECT_THROW(analyse_tolerances(p, o, r), std::invalid_argument);
+  o = small_options();
+  o.samples = -1;
+  EXPECT_THROW(analyse_tolerances(p, o, r), std::invalid_argument);
+  o = small_options();
+  o.target = 0;
+  EXPECT_THROW(analyse_tolerances(p, o, r), std::invalid_argument);
+  o = small_options();
+  o.overrides = {{"servo1.rodd", 1e-4}};
+  EXPECT_THROW(analyse_tolerances(p, o, r), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swashplate

@@ -1,0 +1,81 @@
+"""tolerance() and calibrate() of the Python package (docs/calibration.md):
+shapes and consistency of the tolerance report, and a calibration of a batch
+of readings generated with the package's own kinematics (mix, direct
+kinematics, blade pitch) on a mechanism whose rods and neutrals are off."""
+
+import math
+
+import numpy as np
+import pytest
+
+import swashplate as sp
+
+DEG = math.pi / 180
+SMALL = {"collective_steps": 2, "cyclic_steps": 2, "directions": 3, "azimuths": 4}
+
+
+def test_tolerance_report_is_consistent():
+    r = sp.tolerance({"rod": "0.05 mm", "neutral": "0.5 tooth"}, samples=200, envelope=SMALL,
+                     model=sp.Params.template("h3-120"))
+    n = len(r["keys"])
+    assert r["sensitivity"].shape == (len(r["rss"]), n)
+    assert r["servo_sensitivity"].shape == (len(r["commands"]), 3, n)
+    # The overrides took: every rod at 0.05 mm, every neutral at half a 25T tooth.
+    for k, t in zip(r["keys"], r["tolerance"]):
+        if k.endswith(".rod"):
+            assert t == pytest.approx(5e-5, rel=1e-15)
+        if k.endswith(".neutral"):
+            assert t == pytest.approx(0.5 * 2 * math.pi / 25, rel=1e-15)
+    # The RSS at each point from the sensitivities and sigma = t / sqrt(3).
+    sigma = r["tolerance"] / math.sqrt(3)
+    assert np.allclose(np.sqrt((r["sensitivity"] ** 2 * sigma ** 2).sum(axis=1)), r["rss"], rtol=1e-12)
+    assert r["rss_max"] == pytest.approx(r["rss"].max())
+    assert r["ranking"][0] == r["keys"][int(np.argmax(r["contribution"]))]
+    with pytest.raises(sp.InputError):
+        sp.tolerance({"servo9.rod": 1e-4}, samples=0, envelope=SMALL)
+    with pytest.raises(sp.InputError):
+        sp.tolerance({"rod": "1 deg"}, samples=0, envelope=SMALL)
+
+
+def readings(model, rng, n, gauge):
+    th0 = rng.uniform(-8, 8, n) * DEG
+    a, psi = rng.uniform(0, 6, n) * DEG, rng.uniform(-math.pi, math.pi, n)
+    phi = sp.mix(th0, th0 + a * np.cos(psi), th0 + a * np.sin(psi), model=sp.Params.template("table1"))
+    azimuth = rng.choice([0, math.pi / 2, math.pi, 3 * math.pi / 2], n)
+    pose = sp.direct_kinematics(phi, model=model)
+    pitch = sp.blade_pitch(pose, azimuth, model=model)[:, 0] + gauge + rng.normal(0, 0.05 * DEG, n)
+    return phi, azimuth, pitch
+
+
+def test_calibrate_a_batch_of_readings():
+    nominal = sp.Params.template("table1")
+    keys = [q["key"] for q in sp.measured_quantities(model=nominal)]
+    assert "servo1.rod" in keys and "rotor.link" in keys
+    # The truth: servo 2's rod 0.3 mm long, servo 3's arm 2 deg off, the gauge 0.4 deg off.
+    truth = sp.Params.template("table1")
+    truth.servos[1].rod += 3e-4
+    s = truth.servos[2]
+    c, si = math.cos(2 * DEG), math.sin(2 * DEG)
+    ax, arm = np.array(s.axis), np.array(s.arm)
+    s.arm = list(arm * c + np.cross(ax, arm) * si + ax * ax.dot(arm) * (1 - c))
+    rng = np.random.default_rng(3)
+    phi, azimuth, pitch = readings(truth, rng, 40, 0.4 * DEG)
+    r = sp.calibrate(phi, pitch, theta_t=azimuth, fit=["rod", "neutral"], noise=0.05 * DEG, model=nominal)
+    # A rod's length and its arm's neutral both move the arm's ball up and down:
+    # the readings see their combination only, and say so.
+    for i in (1, 2, 3):
+        assert any({f"servo{i}.rod", f"servo{i}.neutral"} <= set(g) for g in r["indistinguishable"]), r["indistinguishable"]
+    est = dict(zip(r["keys"], zip(r["delta"], r["sd"])))
+    # servo 3's 2 deg is far beyond what its rod's tolerance could explain.
+    d, sd = est["servo3.neutral"]
+    assert abs(d - 2 * DEG) < 4 * sd + 0.2 * DEG
+    assert abs(r["gauge_offset"] - 0.4 * DEG) < 4 * r["gauge_sd"]
+    assert not r["outlier"].any()
+    assert r["rms"] < 0.08 * DEG
+    # The calibrated description predicts new readings to the noise.
+    assert isinstance(r["calibrated"], sp.Params)
+    phi2, az2, pitch2 = readings(truth, rng, 20, 0.4 * DEG)
+    pred = sp.blade_pitch(sp.direct_kinematics(phi2, model=r["calibrated"]), az2, model=r["calibrated"])[:, 0]
+    assert np.sqrt(np.mean((pitch2 - pred - r["gauge_offset"]) ** 2)) < 0.1 * DEG
+    with pytest.raises(sp.InputError):
+        sp.calibrate(phi[:, :2], pitch, model=nominal)
