@@ -411,63 +411,66 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
   }
 
   // Monte Carlo: uniform draws within the tolerances, the core's kinematics.
+  // Draw s has its own generator (seed, s), and the draws are summed in their
+  // order, block by block: the same seed gives the same bits on any number of threads.
   if (o.samples > 0) {
-    const std::size_t np = out.points.size(), ns_ = std::size_t(o.samples);
-    const unsigned workers = pool_threads(o.threads, ns_);
-    std::vector<std::vector<double>> sum(workers, std::vector<double>(np, 0)), sum2 = sum, amax = sum;
-    std::vector<long> used(workers, 0), failed(workers, 0);
-    parallel_for_worker(ns_, o.threads, [&](std::size_t s, unsigned w) {
-      std::mt19937_64 rng(o.seed * 0x9E3779B97F4A7C15ull + std::uint64_t(s) * 0xD1B54A32D192ED03ull + 1);
-      std::vector<double> delta(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        std::uniform_real_distribution<double> u(-tol[i], tol[i]);
-        delta[i] = tol[i] > 0 ? u(rng) : 0.0;
-      }
-      const Model<double> mp(perturbed_params(p, q, delta));
-      std::vector<double> e(np);
-      bool ok = mp.valid;
-      for (std::size_t c = 0; ok && c < nc; ++c) {
-        const EnvelopeCommand& ec = out.commands[c];
-        PlatePose<double> x;
-        if (!track_pose(mp, ec.phi, ec.pose, x).ok() && !direct_kinematics(mp, ec.phi, x).ok()) {
-          ok = false;
-          break;
+    const std::size_t np = out.points.size(), total = std::size_t(o.samples), block = 256;
+    std::vector<double> sum(np, 0), sum2(np, 0), amax(np, 0), e(block * np);
+    std::vector<char> ok(block);
+    for (std::size_t b0 = 0; b0 < total; b0 += block) {
+      const std::size_t nb = std::min(block, total - b0);
+      parallel_for(nb, o.threads, [&](std::size_t k) {
+        const std::size_t s = b0 + k;
+        std::mt19937_64 rng(o.seed * 0x9E3779B97F4A7C15ull + std::uint64_t(s) * 0xD1B54A32D192ED03ull + 1);
+        std::vector<double> delta(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          std::uniform_real_distribution<double> u(-tol[i], tol[i]);
+          delta[i] = tol[i] > 0 ? u(rng) : 0.0;
         }
-        for (std::size_t j = 0; j < na; ++j) {
-          BladePitch<double> th;
-          const EnvelopePoint& pt = out.points[c * na + j];
-          if (!blade_pitch(mp, x, pt.theta_t, Closure::exact, th).ok()) {
-            ok = false;
+        const Model<double> mp(perturbed_params(p, q, delta));
+        double* ek = e.data() + k * np;
+        ok[k] = mp.valid;
+        for (std::size_t c = 0; ok[k] && c < nc; ++c) {
+          const EnvelopeCommand& ec = out.commands[c];
+          PlatePose<double> x;
+          if (!track_pose(mp, ec.phi, ec.pose, x).ok() && !direct_kinematics(mp, ec.phi, x).ok()) {
+            ok[k] = 0;
             break;
           }
-          double d = th[0] - pt.pitch;
-          d = std::remainder(d, Constants<double>::two_pi);
-          e[c * na + j] = d;
+          for (std::size_t j = 0; j < na; ++j) {
+            BladePitch<double> th;
+            const EnvelopePoint& pt = out.points[c * na + j];
+            if (!blade_pitch(mp, x, pt.theta_t, Closure::exact, th).ok()) {
+              ok[k] = 0;
+              break;
+            }
+            ek[c * na + j] = std::remainder(th[0] - pt.pitch, Constants<double>::two_pi);
+          }
+        }
+      });
+      for (std::size_t k = 0; k < nb; ++k) {
+        if (!ok[k]) {
+          ++out.failed;
+          continue;
+        }
+        ++out.samples;
+        const double* ek = e.data() + k * np;
+        for (std::size_t pnt = 0; pnt < np; ++pnt) {
+          sum[pnt] += ek[pnt];
+          sum2[pnt] += ek[pnt] * ek[pnt];
+          amax[pnt] = std::max(amax[pnt], std::fabs(ek[pnt]));
         }
       }
-      if (!ok) {
-        ++failed[w];
-        return;
-      }
-      ++used[w];
-      for (std::size_t pnt = 0; pnt < np; ++pnt) {
-        sum[w][pnt] += e[pnt];
-        sum2[w][pnt] += e[pnt] * e[pnt];
-        amax[w][pnt] = std::max(amax[w][pnt], std::fabs(e[pnt]));
-      }
-    });
-    for (unsigned w = 0; w < workers; ++w) out.samples += used[w], out.failed += failed[w];
+    }
     if (out.samples > 1) {
+      const double N = double(out.samples);
       for (std::size_t pnt = 0; pnt < np; ++pnt) {
-        double s1 = 0, s2 = 0, mx = 0;
-        for (unsigned w = 0; w < workers; ++w) s1 += sum[w][pnt], s2 += sum2[w][pnt], mx = std::max(mx, amax[w][pnt]);
-        const double N = double(out.samples);
         EnvelopePoint& pt = out.points[pnt];
-        pt.mc_mean = s1 / N;
-        pt.mc_sigma = std::sqrt(std::max(0.0, (s2 - s1 * s1 / N) / (N - 1)));
-        pt.mc_max = mx;
+        pt.mc_mean = sum[pnt] / N;
+        pt.mc_sigma = std::sqrt(std::max(0.0, (sum2[pnt] - sum[pnt] * sum[pnt] / N) / (N - 1)));
+        pt.mc_max = amax[pnt];
         if (pt.mc_sigma > out.mc_sigma || out.mc_point < 0) out.mc_sigma = pt.mc_sigma, out.mc_point = int(pnt);
-        out.mc_max = std::max(out.mc_max, mx);
+        out.mc_max = std::max(out.mc_max, amax[pnt]);
       }
     }
   }

@@ -248,11 +248,11 @@ TEST(ToleranceStatistics, MonteCarloAgreesWithRss) {
 TEST(ToleranceStatistics, MonteCarloIsReproducible) {
   const Params p = named("h3-120");
   ToleranceOptions o = small_options();
-  o.samples = 64;
+  o.samples = 600;  // three blocks of draws
   o.threads.threads = 1;
   ToleranceReport a, b;
   ASSERT_TRUE(analyse_tolerances(p, o, a).ok());
-  o.threads.threads = 2;
+  o.threads.threads = 3;
   ASSERT_TRUE(analyse_tolerances(p, o, b).ok());
   EXPECT_EQ(a.mc_sigma, b.mc_sigma);
   EXPECT_EQ(a.mc_max, b.mc_max);
