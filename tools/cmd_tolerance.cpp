@@ -213,7 +213,7 @@ std::string tolerance_json(const ToleranceCommand& c, const sw::ToleranceReport&
       w.numbers("servo_rss", r.servo_rss);
     });
     w.object("readings_needed", [&] {
-      w.field("target", r.target);
+      w.field("target", r.target).field("gauge", "zeroed exactly");
       w.key("count");
       if (plan.needed >= 0) w.value(plan.needed);
       else w.null();
@@ -278,12 +278,12 @@ std::string tolerance_table(const ToleranceCommand& c, const sw::ToleranceReport
   if (shown < r.ranking.size()) t += "(" + std::to_string(r.ranking.size() - shown) + " more in the JSON)\n";
   t += "\n" + std::to_string(r.dominant) + " quantities explain 90% of the variance; ";
   if (plan.needed > 0)
-    t += std::to_string(plan.needed) + " pitch-gauge readings (swash calibrate) bring the 2 sigma below " +
+    t += std::to_string(plan.needed) + " pitch-gauge readings (swash calibrate, a gauge zeroed exactly) bring the 2 sigma below " +
          fixed(r.target / kDeg, 3) + " deg";
   else if (plan.needed == 0)
     t += "the 2 sigma is already below " + fixed(r.target / kDeg, 3) + " deg";
   else
-    t += std::to_string(plan.readings.size()) + " planned readings leave " +
+    t += std::to_string(plan.readings.size()) + " planned readings (a gauge zeroed exactly) leave " +
          fixed((plan.envelope.empty() ? 0 : plan.envelope.back()) / kDeg, 4) + " deg (2 sigma)";
   return t;
 }
@@ -323,6 +323,7 @@ void add_tolerance(CLI::App& root, Registry& registry) {
     co.overrides = c->opt.overrides;
     co.envelope = c->opt.envelope;
     co.target = c->opt.target;
+    co.gauge_offset = false;  // the plan's best case: a gauge zeroed exactly
     sw::ReadingPlan plan;
     check(guarded([&] { return sw::plan_readings(params(), co, c->plan_max, plan); }));
     const std::string json = tolerance_json(*c, r, plan);
@@ -671,7 +672,7 @@ void add_calibrate(CLI::App& root, Registry& registry) {
   sub->add_flag("--no-gauge-offset", c->no_gauge, "do not estimate the gauge's zero offset (a gauge zeroed on the hub)");
   c->options.number("--noise-deg", c->opt.noise, "the gauge's standard deviation", "deg", {0, 90, true}, kDeg)
       .number("--servo-step-deg", c->servo_step, "the servos' angle step (quantisation; 0: none)", "deg", {0, 90}, kDeg)
-      .number("--gauge-prior-deg", c->opt.gauge_offset_prior, "standard deviation of the gauge's zero before the readings",
+      .number("--gauge-prior-deg", c->opt.gauge_offset_prior, "standard deviation of the gauge's zero before the readings (zeroed on the hub's flat)",
               "deg", {0, 90, true}, kDeg)
       .number("--outlier-sigma", c->opt.outlier_sigma, "a reading this many sigma off every geometry is an outlier", "",
               {0, 1e6, true})

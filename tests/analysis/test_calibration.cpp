@@ -46,7 +46,7 @@ struct Bench {
       std::uniform_real_distribution<double> u(-t[i], t[i]);
       delta.push_back(t[i] > 0 ? u(rng) : 0.0);
     }
-    std::normal_distribution<double> g(0, 0.5 * kDeg);
+    std::normal_distribution<double> g(0, 0.1 * kDeg);  // zeroed on the hub, as the default prior says
     gauge = g(rng);
     truth = perturbed_params(p, q, delta);
   }

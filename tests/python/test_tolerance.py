@@ -51,7 +51,7 @@ def test_calibrate_a_batch_of_readings():
     nominal = sp.Params.template("table1")
     keys = [q["key"] for q in sp.measured_quantities(model=nominal)]
     assert "servo1.rod" in keys and "rotor.link" in keys
-    # The truth: servo 2's rod 0.3 mm long, servo 3's arm 2 deg off, the gauge 0.4 deg off.
+    # The truth: servo 2's rod 0.3 mm long, servo 3's arm 2 deg off, the gauge 0.1 deg off.
     truth = sp.Params.template("table1")
     truth.servos[1].rod += 3e-4
     s = truth.servos[2]
@@ -59,7 +59,7 @@ def test_calibrate_a_batch_of_readings():
     ax, arm = np.array(s.axis), np.array(s.arm)
     s.arm = list(arm * c + np.cross(ax, arm) * si + ax * ax.dot(arm) * (1 - c))
     rng = np.random.default_rng(3)
-    phi, azimuth, pitch = readings(truth, rng, 40, 0.4 * DEG)
+    phi, azimuth, pitch = readings(truth, rng, 40, 0.1 * DEG)
     r = sp.calibrate(phi, pitch, theta_t=azimuth, fit=["rod", "neutral"], noise=0.05 * DEG, model=nominal)
     # A rod's length and its arm's neutral both move the arm's ball up and down:
     # the readings see their combination only, and say so.
@@ -69,12 +69,12 @@ def test_calibrate_a_batch_of_readings():
     # servo 3's 2 deg is far beyond what its rod's tolerance could explain.
     d, sd = est["servo3.neutral"]
     assert abs(d - 2 * DEG) < 4 * sd + 0.2 * DEG
-    assert abs(r["gauge_offset"] - 0.4 * DEG) < 4 * r["gauge_sd"]
+    assert abs(r["gauge_offset"] - 0.1 * DEG) < 4 * r["gauge_sd"]
     assert not r["outlier"].any()
     assert r["rms"] < 0.08 * DEG
     # The calibrated description predicts new readings to the noise.
     assert isinstance(r["calibrated"], sp.Params)
-    phi2, az2, pitch2 = readings(truth, rng, 20, 0.4 * DEG)
+    phi2, az2, pitch2 = readings(truth, rng, 20, 0.1 * DEG)
     pred = sp.blade_pitch(sp.direct_kinematics(phi2, model=r["calibrated"]), az2, model=r["calibrated"])[:, 0]
     assert np.sqrt(np.mean((pitch2 - pred - r["gauge_offset"]) ** 2)) < 0.1 * DEG
     with pytest.raises(sp.InputError):

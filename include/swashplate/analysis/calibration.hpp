@@ -66,7 +66,10 @@ struct CalibrationOptions {
   // matches them; empty: every quantity. The others stay nominal.
   std::vector<std::string> fit;
   bool gauge_offset = true;             // estimate the gauge's zero offset g
-  double gauge_offset_prior = 2 * kDeg; // s_g (rad)
+  // s_g (rad): a gauge zeroed on the hub's flat (docs/calibration.md). The
+  // zero's error passes for a collective offset (every neutral turned
+  // alike), which no reading separates: it is the floor of the collective's accuracy.
+  double gauge_offset_prior = 0.1 * kDeg;
   double noise = 0.1 * kDeg;            // the gauge's standard deviation (rad)
   double servo_noise = 0;               // each servo angle's standard deviation (rad): quantisation step / sqrt(12)
   double outlier_sigma = 5;             // |z| beyond this is an outlier
