@@ -99,9 +99,13 @@ std::string render_table(const Table& w, sw::Closure c, long n) {
     row("J^T tau on beta", w.pose_force[2], 1e3, "N mm");
   }
   row("shaft torque", w.tau_t, 1e3, "N mm");
-  if (w.servos == 3)
+  if (w.servos == 3) {
     for (int i = 0; i < 3; ++i)
       row("servo " + std::to_string(i + 1) + " torque, simplified", w.simplified[i], 1e3, "N mm");
+    // Not like with like: the reference has no simplified model.
+    s += "(the simplified rows compare our simplified model, the blade loads alone, with the reference's complete\n"
+         " torque: how far the simplification is from the whole mechanism, not an error of either)\n";
+  }
   return s;
 }
 

@@ -526,6 +526,11 @@ class DynamicsCli(unittest.TestCase):
         self.assertIn("deg", out)
         self.assertIn("N mm", out)
         lines = out.rstrip("\n").split("\n")
+        # The simplified rows are not like with like: the table says what they compare, under the rows.
+        self.assertTrue(lines[-2].startswith("(the simplified rows compare our simplified model"), lines[-2:])
+        self.assertIn("with the reference's complete", lines[-2])
+        self.assertTrue(lines[-3].startswith("servo 3 torque, simplified"), lines[-3])
+        lines = lines[:-2]
         # columns aligned: every row as long as the header
         self.assertEqual(len({len(line) for line in lines[1:]}), 1, lines)
         self.fails(2, "validate", "--dt", "-1")
