@@ -2,13 +2,19 @@
 """Instructions per call of each real-time operation, under callgrind.
 
 Usage: icount.py PATH/TO/swashplate_icount [--json FILE] [--ops a,b,...]
+                 [--templates table1,h3-120,...]
 
 Each operation runs N1 and N2 times in two callgrind runs; the difference of
 the instruction counts divided by N2 - N1 is the cost of one call, free of the
 shared set-up. Instruction counts do not depend on machine load (same binary,
 inputs and environment give the same count), unlike times.
+
+--templates measures on each named mechanism template (SWASHPLATE_BENCH_TEMPLATE,
+bench/icount.cpp) instead of Table 1 alone; the JSON then maps
+template -> operation -> {double, float}.
 """
 import json
+import os
 import re
 import subprocess
 import sys
@@ -35,10 +41,13 @@ OPS = {
 }
 
 
-def count(exe, op, scalar, n):
+def count(exe, op, scalar, n, template=None):
+    env = dict(os.environ)
+    if template:
+        env["SWASHPLATE_BENCH_TEMPLATE"] = template
     with tempfile.NamedTemporaryFile(suffix=".cg") as out:
         p = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=" + out.name, exe, op, scalar, str(n)],
-                           capture_output=True, text=True)
+                           capture_output=True, text=True, env=env)
         if p.returncode != 0:
             raise SystemExit("icount %s %s %d failed: %s" % (op, scalar, n, p.stderr[-500:]))
         m = re.search(r"refs:\s*([\d,]+)", p.stderr)
@@ -55,25 +64,42 @@ def main():
     exe = args.pop(0)
     out_json = None
     ops = list(OPS)
+    templates = None
     while args:
         a = args.pop(0)
         if a == "--json":
             out_json = args.pop(0)
         elif a == "--ops":
             ops = args.pop(0).split(",")
+        elif a == "--templates":
+            templates = args.pop(0).split(",")
         else:
             raise SystemExit("unknown argument " + a)
-    result = {}
-    print("| operation | double (instr/call) | float (instr/call) |")
-    print("|---|---:|---:|")
     for op in ops:
-        n1, n2 = OPS[op]
-        row = {}
-        for scalar in ("double", "float"):
-            c1, c2 = count(exe, op, scalar, n1), count(exe, op, scalar, n2)
-            row[scalar] = (c2 - c1) / (n2 - n1)
-        result[op] = row
-        print("| %s | %.0f | %.0f |" % (op, row["double"], row["float"]), flush=True)
+        if op not in OPS:
+            raise SystemExit("unknown operation " + op)
+
+    def measure(template):
+        table = {}
+        for op in ops:
+            n1, n2 = OPS[op]
+            row = {}
+            for scalar in ("double", "float"):
+                c1, c2 = count(exe, op, scalar, n1, template), count(exe, op, scalar, n2, template)
+                row[scalar] = (c2 - c1) / (n2 - n1)
+            table[op] = row
+            prefix = "| %s " % template if template else ""
+            print("%s| %s | %.0f | %.0f |" % (prefix, op, row["double"], row["float"]), flush=True)
+        return table
+
+    if templates:
+        print("| template | operation | double (instr/call) | float (instr/call) |")
+        print("|---|---|---:|---:|")
+        result = {t: measure(t) for t in templates}
+    else:
+        print("| operation | double (instr/call) | float (instr/call) |")
+        print("|---|---:|---:|")
+        result = measure(None)
     if out_json:
         with open(out_json, "w") as f:
             json.dump(result, f, indent=1)

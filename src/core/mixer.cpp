@@ -240,7 +240,7 @@ Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c,
   }
   // The fast path (eq. 4.7-4.9), else the general Newton (eq. 4.5).
   const T cth[2] = {ca0, ca9}, sth[2] = {sa0, sa9};
-  if (fast_path && detail::fastmix::in_domain(cmd) && detail::fastmix::three_point(m, h, cth, sth, x, coarse)) {
+  if (fast_path && detail::fastmix::in_domain(cmd) && detail::fast_three_point(m, h, cth, sth, x, coarse)) {
     if (path) *path = detail::MixerPath::fast;
     return Status<T>::success();
   }
@@ -422,7 +422,7 @@ Status<T> harmonic_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closur
   if (fast_path && c == Closure::exact && detail::fastmix::in_domain(three)) {
     // The fast path (eq. 4.11); where it fails, the general Newton below
     // from the general three-point start, exactly as without the fast paths.
-    if (detail::fastmix::harmonic(m, target, cb, sb, x, t)) {
+    if (detail::fast_harmonic(m, target, cb, sb, x, t)) {
       x.alpha = detail::wrap_angle(x.alpha);
       x.beta = detail::wrap_angle(x.beta);
       out = x;
