@@ -128,6 +128,19 @@ int main() {
     sh_write("m4bench: swp_init or linearize failed\n");
     return 2;
   }
+  {
+    static swashplate::Params p{swashplate::ParamsNoInit{}};
+    template_params(0, p);
+    static const TemplateContext t0(kTemplateInputs[0], p);
+    template_params(1, p);
+    static const TemplateContext t1(kTemplateInputs[1], p);
+    g_templates[0] = &t0;
+    g_templates[1] = &t1;
+    if (t0.init_status != 0 || t1.init_status != 0) {
+      sh_write("m4bench: a template's swp_init failed\n");
+      return 2;
+    }
+  }
 
   int mismatches = 0;
   int index = 0;

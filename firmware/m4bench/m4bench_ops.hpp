@@ -20,6 +20,9 @@
 //                          the previous pose (bench/ops.hpp)
 //   linear_mix(_asin)      swashplate::linear_mix, the flight stacks' linear law
 //                          linearized at neutral (baseline of bench/README.md)
+//   mix_harmonic           swp_mix_harmonic, exact, with the ring's commands' content
+//   NAME_h3_120, NAME_h4_90  mix_exact, mix_harmonic, track_pose and
+//                          inverse_dynamics on those templates (TemplateContext)
 //   loop                   no call: the cost of the measuring loop itself
 // The C++ functions use Model<float>() (the default Params, as bench/ops.hpp);
 // the C API its own model from swp_init(m, NULL) (built in float).
@@ -104,6 +107,96 @@ struct Context {
     }
   }
 };
+
+// The heads people fly besides Table 1 (io/templates.cpp): h3-120 (driver
+// ring) and h4-90 (four servos, four blades). Their inputs are those of
+// bench/ops.hpp's Inputs(template, false), written by the generator with
+// the templates' descriptions (template_params: the Params, for the C++
+// core and, through to_c_params, for swp_init).
+constexpr int kTemplates = 2;
+inline const char* const kTemplateNames[kTemplates] = {"h3-120", "h4-90"};
+struct TemplateInputs {
+  float cmd[kRing][3];        // collective, az0, az90 (rad)
+  float phi[kRing][4];        // servo angles of the pose (rad)
+  float prev_pose[kRing][3];  // the tracking seed
+  float prev_phi[kRing][4];
+  float q[kRing][5];          // phi_1..4 and the azimuth, with rates and accelerations
+  float qd[kRing][5];
+  float qdd[kRing][5];
+  float loads[kRing][4];      // blade moments (N m)
+};
+extern const TemplateInputs kTemplateInputs[kTemplates];
+void template_params(int t, swashplate::Params& p);
+
+// The kinematic description of p for swp_init (floats).
+inline void to_c_params(const swashplate::Params& p, swp_params& c) {
+  auto v3 = [](float* o, const swashplate::Vec3<double>& v) {
+    for (int i = 0; i < 3; ++i) o[i] = float(v[i]);
+  };
+  c.plate_height = float(p.plate.height);
+  c.guide_azimuth = float(p.plate.guide_azimuth);
+  c.servo_count = p.servo_count;
+  for (int i = 0; i < SWP_MAX_SERVOS; ++i) {
+    const swashplate::ServoDescription<double>& d = p.servo[i];
+    v3(c.servo[i].pivot, d.pivot);
+    v3(c.servo[i].axis, d.axis);
+    v3(c.servo[i].arm, d.arm);
+    v3(c.servo[i].ball, d.ball);
+    c.servo[i].rod = float(d.rod);
+    c.servo[i].travel_min = float(d.travel_min);
+    c.servo[i].travel_max = float(d.travel_max);
+  }
+  c.blades = p.rotor.blades;
+  c.hub_height = float(p.rotor.hub_height);
+  c.ring_yaw = int(p.rotor.ring_yaw);
+  c.driver_azimuth = float(p.rotor.driver_azimuth);
+  v3(c.feathering_axis, p.rotor.blade.feathering_axis);
+  v3(c.horn, p.rotor.blade.horn);
+  v3(c.ring_ball, p.rotor.blade.ring_ball);
+  c.link = float(p.rotor.blade.link);
+}
+
+struct TemplateContext {
+  swp_model c_model;
+  swashplate::Model<float> model;
+  int init_status = 0;
+  int servos = 3;
+  swp_command c_cmd[kRing];
+  swp_harmonic c_harmonic[kRing];
+  swp_pose c_prev_pose[kRing];
+  float c_phi[kRing][SWP_MAX_SERVOS];
+  swashplate::TrackingSeed<float> seed[kRing];
+  swashplate::MechanismState<float> state[kRing];
+  swashplate::BladeMoments<float> loads[kRing];
+
+  TemplateContext(const TemplateInputs& in, const swashplate::Params& p) : model(p) {
+    swp_params cp;
+    to_c_params(p, cp);
+    init_status = swp_init(&c_model, &cp);
+    if (!model.valid && init_status == 0) init_status = -1;
+    servos = model.servo_count;
+    for (int k = 0; k < kRing; ++k) {
+      c_cmd[k] = swp_command{in.cmd[k][0], in.cmd[k][1], in.cmd[k][2]};
+      c_harmonic[k] = swp_harmonic{in.cmd[k][0], in.cmd[k][1] - in.cmd[k][0], in.cmd[k][2] - in.cmd[k][0]};
+      c_prev_pose[k] = swp_pose{in.prev_pose[k][0], in.prev_pose[k][1], in.prev_pose[k][2]};
+      seed[k].pose = {in.prev_pose[k][0], in.prev_pose[k][1], in.prev_pose[k][2]};
+      seed[k].guess = seed[k].pose;
+      for (int i = 0; i < 4; ++i) {
+        c_phi[k][i] = in.phi[k][i];
+        seed[k].phi[i] = in.prev_phi[k][i];
+        state[k].phi[i] = in.q[k][i];
+        state[k].phi_dot[i] = in.qd[k][i];
+        state[k].phi_ddot[i] = in.qdd[k][i];
+        loads[k][i] = in.loads[k][i];
+      }
+      state[k].azimuth = in.q[k][4];
+      state[k].azimuth_rate = in.qd[k][4];
+      state[k].azimuth_accel = in.qdd[k][4];
+    }
+  }
+};
+// Set by the generator and the M4 program before any template operation runs.
+inline const TemplateContext* g_templates[kTemplates] = {nullptr, nullptr};
 
 #define M4BENCH_INLINE inline __attribute__((always_inline))
 
@@ -191,6 +284,53 @@ M4BENCH_INLINE float op_linear_mix(const Context& c, int k, Outcome& o) {
 }
 
 template <bool kCheck>
+M4BENCH_INLINE float op_mix_harmonic(const Context& c, int k, Outcome& o) {
+  float servo[SWP_MAX_SERVOS] = {0.0f, 0.0f, 0.0f, 0.0f};
+  const swp_harmonic h{c.c_cmd[k].collective, c.c_cmd[k].az0 - c.c_cmd[k].collective,
+                       c.c_cmd[k].az90 - c.c_cmd[k].collective};
+  const int s = swp_mix_harmonic(&c.c_model, &h, SWP_CLOSURE_EXACT, servo);
+  put<kCheck>(o, s, servo, 3);
+  return servo[1];
+}
+
+// The operations on template t.
+template <bool kCheck, int kT>
+M4BENCH_INLINE float op_t_mix_exact(const Context&, int k, Outcome& o) {
+  const TemplateContext& c = *g_templates[kT];
+  float servo[SWP_MAX_SERVOS] = {0.0f, 0.0f, 0.0f, 0.0f};
+  const int s = swp_mix(&c.c_model, &c.c_cmd[k], SWP_CLOSURE_EXACT, servo);
+  put<kCheck>(o, s, servo, c.servos);
+  return servo[1];
+}
+template <bool kCheck, int kT>
+M4BENCH_INLINE float op_t_mix_harmonic(const Context&, int k, Outcome& o) {
+  const TemplateContext& c = *g_templates[kT];
+  float servo[SWP_MAX_SERVOS] = {0.0f, 0.0f, 0.0f, 0.0f};
+  const int s = swp_mix_harmonic(&c.c_model, &c.c_harmonic[k], SWP_CLOSURE_EXACT, servo);
+  put<kCheck>(o, s, servo, c.servos);
+  return servo[1];
+}
+template <bool kCheck, int kT>
+M4BENCH_INLINE float op_t_track_pose(const Context&, int k, Outcome& o) {
+  const TemplateContext& c = *g_templates[kT];
+  swp_pose x = c.c_prev_pose[k];
+  const int s = swp_track_pose(&c.c_model, c.c_phi[k], 20, &x, nullptr);
+  const float v[3] = {x.h, x.alpha, x.beta};
+  put<kCheck>(o, s, v, 3);
+  return x.h;
+}
+template <bool kCheck, int kT>
+M4BENCH_INLINE float op_t_inverse_dynamics(const Context&, int k, Outcome& o) {
+  const TemplateContext& c = *g_templates[kT];
+  swashplate::InverseDynamics<float> r;
+  const swashplate::Status<float> s =
+      swashplate::inverse_dynamics(c.model, c.state[k], c.loads[k], swashplate::Closure::exact, r, &c.seed[k]);
+  const float v[5] = {r.total.tau[0], r.total.tau[1], r.total.tau[2], r.total.tau[3], r.total.tau_t};
+  put<kCheck>(o, int(s.error), v, 5);
+  return r.total.tau[0];
+}
+
+template <bool kCheck>
 M4BENCH_INLINE float op_loop(const Context&, int k, Outcome& o) {
   const float v[1] = {float(k)};
   put<kCheck>(o, 0, v, 1);
@@ -219,6 +359,23 @@ template <bool C> M4BENCH_INLINE float linear_mix(const Context& c, int k, Outco
 template <bool C> M4BENCH_INLINE float linear_mix_asin(const Context& c, int k, Outcome& o) {
   return op_linear_mix<C, swashplate::ArmCorrection::asin>(c, k, o);
 }
+template <bool C> M4BENCH_INLINE float mix_harmonic(const Context& c, int k, Outcome& o) { return op_mix_harmonic<C>(c, k, o); }
+#define M4BENCH_TEMPLATE_OPS(suffix, t)                                                                  \
+  template <bool C> M4BENCH_INLINE float mix_exact_##suffix(const Context& c, int k, Outcome& o) {      \
+    return op_t_mix_exact<C, t>(c, k, o);                                                                \
+  }                                                                                                      \
+  template <bool C> M4BENCH_INLINE float mix_harmonic_##suffix(const Context& c, int k, Outcome& o) {   \
+    return op_t_mix_harmonic<C, t>(c, k, o);                                                             \
+  }                                                                                                      \
+  template <bool C> M4BENCH_INLINE float track_pose_##suffix(const Context& c, int k, Outcome& o) {     \
+    return op_t_track_pose<C, t>(c, k, o);                                                               \
+  }                                                                                                      \
+  template <bool C> M4BENCH_INLINE float inverse_dynamics_##suffix(const Context& c, int k, Outcome& o) { \
+    return op_t_inverse_dynamics<C, t>(c, k, o);                                                         \
+  }
+M4BENCH_TEMPLATE_OPS(h3_120, 0)
+M4BENCH_TEMPLATE_OPS(h4_90, 1)
+#undef M4BENCH_TEMPLATE_OPS
 template <bool C> M4BENCH_INLINE float loop(const Context& c, int k, Outcome& o) { return op_loop<C>(c, k, o); }
 }  // namespace op
 
@@ -236,6 +393,15 @@ template <bool C> M4BENCH_INLINE float loop(const Context& c, int k, Outcome& o)
   X(inverse_dynamics_paper)   \
   X(linear_mix)               \
   X(linear_mix_asin)          \
+  X(mix_harmonic)             \
+  X(mix_exact_h3_120)         \
+  X(mix_harmonic_h3_120)      \
+  X(track_pose_h3_120)        \
+  X(inverse_dynamics_h3_120)  \
+  X(mix_exact_h4_90)          \
+  X(mix_harmonic_h4_90)       \
+  X(track_pose_h4_90)         \
+  X(inverse_dynamics_h4_90)   \
   X(loop)
 
 #define M4BENCH_COUNT_ONE(name) +1

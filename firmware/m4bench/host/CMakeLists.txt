@@ -19,5 +19,5 @@ add_subdirectory(${SWP_ROOT} swashplate EXCLUDE_FROM_ALL)
 
 add_executable(m4bench_generate ../generate_data.cpp)
 target_include_directories(m4bench_generate PRIVATE ${SWP_ROOT}/bench ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(m4bench_generate PRIVATE swashplate_core swashplate_analysis swashplate_c)
+target_link_libraries(m4bench_generate PRIVATE swashplate_core swashplate_analysis swashplate_io swashplate_c)
 target_compile_options(m4bench_generate PRIVATE -Wall -Wextra)
