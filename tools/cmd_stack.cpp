@@ -142,8 +142,9 @@ struct StackFitCommand {
   int threads = 0;
   bool table = false, rows = false;
   OutOption out;
-  std::string plot;
+  std::string plot, qgc;
   CLI::Option* plot_option = nullptr;
+  CLI::Option* qgc_option = nullptr;
   Options options;
 };
 
@@ -305,6 +306,10 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
                                    "also draw the blade-pitch error over the command grid, defaults beside best, into "
                                    "FILE (.png or .svg; needs python3-matplotlib)")
                        ->type_name("FILE.png|FILE.svg");
+  c->qgc_option = sub->add_option("--qgc", c->qgc,
+                                  "PX4: also write the best settings as a QGroundControl parameter file (Parameters, "
+                                  "Tools, Load from file) to FILE")
+                      ->type_name("FILE.params");
   registry.push_back({sub, [c] {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
@@ -318,9 +323,16 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
     if (!sw::stack_supports(stack, model(), &why)) throw Failure(exit_unreachable, why);
     c->fit.calibration = calibrations(c->calibration);
     c->fit.threads.threads = unsigned(c->threads);
+    const bool qgc = c->qgc_option->count() > 0;
+    if (qgc && sw::stack_qgc_text(sw::StackSetup{sw::stacks::default_params(stack)}).empty())
+      usage_error("--qgc: " + std::string(sw::stacks::label(stack)) + " has no QGroundControl parameter file (PX4 has)");
+    if (qgc && (c->qgc == "-" || c->qgc.empty())) usage_error("--qgc: expected a file name");
+    if (qgc && ((c->out.given() && !c->out.to_stdout() && c->out.path == c->qgc) || (plotting && c->plot == c->qgc)))
+      usage_error("--qgc: names the same file as --out or --plot");
     TextOut out(c->out);
-    std::unique_ptr<AtomicFile> plot;
+    std::unique_ptr<AtomicFile> plot, qgc_file;
     if (plotting) plot = std::make_unique<AtomicFile>(c->plot, "--plot");
+    if (qgc) qgc_file = std::make_unique<AtomicFile>(c->qgc, "--qgc");
     sw::StackFit f;
     check(guarded([&] { return sw::fit_stack(model(), stack, c->fit, f); }));
     const std::string text = settings_file(f);
@@ -329,6 +341,10 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
     if (out.file) {
       out.file->write(text);
       out.file->commit();
+    }
+    if (qgc_file) {
+      qgc_file->write(sw::stack_qgc_text(f.best));
+      qgc_file->commit();
     }
     if (plot) plot->commit();
     if (out.to_stdout()) return without_final_newline(text);
@@ -487,6 +503,11 @@ std::string correction_json(const CorrectionCommand& c, const sw::CorrectionMap&
     w.object("envelope", [&] { w.field("collective_max", m.collective_max).field("cyclic_max", m.cyclic_max); });
     w.field("degree", m.degree).field("terms", m.exponents.size());
     w.field("bound", m.bound_max + m.float_allowance).field("target", m.target).field("meets_target", m.meets_target);
+    w.object("integer_pulses", [&] {
+      w.field("placement", sw::stack_correction_placement(m.stack)).field("output", m.output_quantisation);
+      w.field("input_gain", m.input_gain).field("input", m.input_quantisation);
+      w.field("bound_at_placement", m.bound_at_placement).field("bound_fed_integer_pulses", m.bound_fed_integer_pulses);
+    });
     w.numbers("bound_per_output", m.bound.head(n)).numbers("grid_error", m.grid_error.head(n));
     w.numbers("interpolation", m.interpolation.head(n)).field("float_allowance", m.float_allowance);
     w.numbers("linear_error", m.linear_error.head(n)).field("affine_residual", m.affine_residual);

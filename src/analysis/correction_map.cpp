@@ -77,7 +77,8 @@ Status<double> fit_correction(const Model<double>& m, FlightStack stack, const C
   c.stack = stack;
   Status<double> st = fit_stack(m, stack, fo, c.fit);
   if (!st) return st;
-  const StackSetup& L = c.fit.best;
+  // The map reads the stack's output before the firmware's integer cast.
+  const StackSetup L = stack_before_output_cast(c.fit.best);
   const int n = L.servo_count;
   c.servo_count = n;
   c.target = o.target;
@@ -185,6 +186,32 @@ Status<double> fit_correction(const Model<double>& m, FlightStack stack, const C
   const int K = int(c.exponents.size());
   c.multiplications = 3 * n + std::max(0, K - 4) + n * (K - 1);
   c.additions = n + 3 * (n - 1) + n * (K - 1);
+
+  // The integer pulses: the output's quantum, and the input's through the
+  // map's largest row sum of |d phi / d x| over the proof grid.
+  const double q = stack_output_quantum_us(stack);
+  for (int j = 0; j < n; ++j)
+    c.output_quantisation = std::fmax(c.output_quantisation, q / std::abs(L.calibration[std::size_t(j)].us_per_rad));
+  const double h = 1e-6;
+  for (long idx = 0; idx < nodes; ++idx) {
+    // The node's x = M q + x0 (q from z: the linear law's own inputs).
+    const Vec3<double>& z = Z[std::size_t(idx)];
+    Vec4<double> x = c.x0;
+    x.head(n) += c.M.topRows(n) * Vec3<double>(z[0] * T, z[1] * A, z[2] * A);
+    std::array<double, 4> row{};
+    for (int k = 0; k < n; ++k) {
+      double xp[4], xm[4], pp[4], pm[4];
+      for (int j = 0; j < 4; ++j) xp[j] = xm[j] = x[j];
+      xp[k] += h, xm[k] -= h;
+      evaluate_correction(c, xp, pp);
+      evaluate_correction(c, xm, pm);
+      for (int j = 0; j < n; ++j) row[std::size_t(j)] += std::abs(pp[j] - pm[j]) / (2 * h);
+    }
+    for (int j = 0; j < n; ++j) c.input_gain = std::fmax(c.input_gain, row[std::size_t(j)]);
+  }
+  c.input_quantisation = c.input_gain * c.output_quantisation;
+  c.bound_at_placement = c.bound_max + c.float_allowance + c.output_quantisation;
+  c.bound_fed_integer_pulses = c.bound_at_placement + c.input_quantisation;
   out = std::move(c);
   return Status<double>::success();
 }
@@ -209,7 +236,7 @@ std::string correction_header(const CorrectionMap& c, std::string_view label, st
   const std::string N = std::to_string(n);
   std::string up(name);
   for (char& ch : up) ch = char(std::toupper(static_cast<unsigned char>(ch)));
-  const StackSetup& L = c.fit.best;
+  const StackSetup& L = c.fit.best;  // its settings and calibrations (the output cast changes neither)
   char buf[512];
   std::string h;
   h += "/* Correction map for " + std::string(to_string(c.stack)) + "'s linear swashplate mixer on " +
@@ -235,6 +262,15 @@ std::string correction_header(const CorrectionMap& c, std::string_view label, st
   h += buf;
   std::snprintf(buf, sizeof buf, " * Without the map the linear law errs by up to %.5f deg of arm angle.\n",
                 c.linear_error.head(n).maxCoeff() / kDeg);
+  h += buf;
+  h += " *\n * Where it runs: " + std::string(stack_correction_placement(c.stack)) + ".\n";
+  std::snprintf(buf, sizeof buf,
+                " * The firmware's integer pulses: the cast of its output to whole us adds up to %.3g rad\n"
+                " * (%.4f deg; 1 us through the calibration): %.3g rad (%.4f deg) in all there. Fed the\n"
+                " * integer pulses instead, their 1 us adds up to %.3g rad more (%.4f deg): %.3g rad (%.4f deg).\n",
+                c.output_quantisation, c.output_quantisation / kDeg, c.bound_at_placement, c.bound_at_placement / kDeg,
+                c.input_quantisation, c.input_quantisation / kDeg, c.bound_fed_integer_pulses,
+                c.bound_fed_integer_pulses / kDeg);
   h += buf;
   std::snprintf(buf, sizeof buf, " * Cost: %d multiplications and %d additions per call (degree %d, %zu terms per output).\n *\n",
                 c.multiplications, c.additions, c.degree, c.exponents.size());

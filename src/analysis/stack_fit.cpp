@@ -341,6 +341,24 @@ bool stack_has_cyclic_limit(FlightStack s) noexcept {
   return stack_trait(s, [](const auto& p) { return has_cyclic_limit(p); });
 }
 
+std::string stack_qgc_text(const StackSetup& s) {
+  return std::visit([](const auto& p) { return qgc_text(p); }, s.params);
+}
+
+StackSetup stack_before_output_cast(const StackSetup& s) {
+  StackSetup out = s;
+  std::visit([](auto& p) { before_output_cast(p); }, out.params);
+  return out;
+}
+
+std::string_view stack_correction_placement(FlightStack s) noexcept {
+  return stack_trait(s, [](const auto& p) { return correction_placement(p); });
+}
+
+double stack_output_quantum_us(FlightStack s) noexcept {
+  return stack_trait(s, [](const auto& p) { return output_quantum_us(p); });
+}
+
 bool stack_supports(FlightStack s, const Model<double>& m, std::string* why) {
   return stack_trait(s, [&](const auto& p) { return supports(p, m.servo_count, why); });
 }

@@ -3,6 +3,11 @@
 // and the stopping rule are stated there). What is particular to a stack
 // (its defaults, its variants and their tunable settings) is the stack's own
 // (stacks/registry.hpp); this file turns it into the fit's variables.
+// Levenberg-Marquardt works on the stack's continuous relaxation (stacks'
+// relax(): ArduPilot's pulse before its integer cast, Rotorflight's phase
+// in decidegrees); the rounding of the integer settings (to their
+// resolution) and every evaluation that is reported use the law as the
+// firmware computes it.
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -60,6 +65,7 @@ struct Var {
   bool integer = false, wrap = false;  // wrap: degrees taken modulo 360 when applied
   std::function<double(const StackSetup&)> get;
   std::function<void(StackSetup&, double)> set;
+  double quantum = 1;  // an integer's resolution: rounded to and stepped by it
 };
 
 struct Variant {
@@ -67,10 +73,13 @@ struct Variant {
   StackSetup start;
   std::vector<Var> vars;
   std::function<void(StackSetup&)> derive;
+  // The stack's continuous relaxation (an integer pulse, a whole-degree
+  // phase made continuous): what Levenberg-Marquardt differentiates.
+  std::function<void(StackSetup&)> relax;
 };
 
 Var field(std::string name, double lo, double hi, double scale, bool integer, std::function<double&(StackSetup&)> ref) {
-  Var v{std::move(name), lo, hi, scale, integer, false, nullptr, nullptr};
+  Var v{std::move(name), lo, hi, scale, integer, false, nullptr, nullptr, 1};
   v.get = [ref](const StackSetup& s) { return ref(const_cast<StackSetup&>(s)); };
   v.set = [ref](StackSetup& s, double x) { ref(s) = x; };
   return v;
@@ -91,6 +100,7 @@ struct Problem {
   Eigen::VectorXd v0;   // the starting values (the pull of the regularisation)
   double w;             // regularisation weight
   long& evaluations;
+  bool relaxed = false; // evaluate the stack's continuous relaxation
 
   int size() const { return int(variant.vars.size()); }
 
@@ -101,6 +111,7 @@ struct Problem {
       x.set(s, tidy(x.wrap ? stacks::wrap_360(v[j]) : v[j]));
     }
     if (variant.derive) variant.derive(s);
+    if (relaxed && variant.relax) variant.relax(s);
     return s;
   }
 
@@ -197,8 +208,10 @@ LmResult levenberg_marquardt(const Problem& P, Eigen::VectorXd v, int max_iterat
 // Integer settings rounded, then +-1 coordinate descent on the total cost.
 void round_integers(const Problem& P, Eigen::VectorXd& v) {
   bool any = false;
-  for (int j = 0; j < P.size(); ++j)
-    if (P.variant.vars[std::size_t(j)].integer) v[j] = std::round(v[j]), any = true;
+  for (int j = 0; j < P.size(); ++j) {
+    const Var& x = P.variant.vars[std::size_t(j)];
+    if (x.integer) v[j] = std::round(v[j] / x.quantum) * x.quantum, any = true;
+  }
   if (!any) return;
   P.project(v);
   Eigen::VectorXd r;
@@ -208,7 +221,7 @@ void round_integers(const Problem& P, Eigen::VectorXd& v) {
     for (int j = 0; j < P.size(); ++j) {
       const Var& x = P.variant.vars[std::size_t(j)];
       if (!x.integer) continue;
-      for (double d : {1.0, -1.0}) {
+      for (double d : {x.quantum, -x.quantum}) {
         Eigen::VectorXd vt = v;
         vt[j] += d;
         if (vt[j] < x.lo || vt[j] > x.hi) continue;
@@ -255,7 +268,7 @@ Var tunable_var(const stacks::Tunable& t) {
     throw std::logic_error("a stack's variant names a parameter its table lacks: " + std::string(t.param));
   const int i = t.instance;
   Var v{std::string(t.param), t.lo < t.hi ? t.lo : row->lo, t.lo < t.hi ? t.hi : row->hi, row->step,
-        row->kind != stacks::Kind::real, t.wrap, nullptr, nullptr};
+        row->kind != stacks::Kind::real, t.wrap, nullptr, nullptr, t.quantum};
   v.get = [row, i](const StackSetup& s) { return row->get(s.get<P>(), i); };
   v.set = [row, also, i](StackSetup& s, double x) {
     row->set(s.get<P>(), i, x);
@@ -274,13 +287,18 @@ Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& r
   long evaluations = 0;
 
   // The defaults' own cyclic gain (a stack whose inputs have no unit): least squares of k alone.
+  const auto relax_setup = [](StackSetup& s) { relax(s.get<P>()); };
   if (gain_fitted) {
-    d.cyclic_gain = response_gain(m, d);
+    StackSetup relaxed = d;
+    relax_setup(relaxed);
+    d.cyclic_gain = response_gain(m, relaxed);
     Variant k;
     k.start = d;
     k.vars.push_back(gain_var(d));
-    Problem P_{m, rows, o, k, values(k), 0.0, evaluations};
+    k.relax = relax_setup;
+    Problem P_{m, rows, o, k, values(k), 0.0, evaluations, true};
     const LmResult r = levenberg_marquardt(P_, values(k), o.max_iterations);
+    P_.relaxed = false;
     d = P_.apply(r.v);
   } else {
     d.cyclic_gain = fixed_gain(base);
@@ -301,6 +319,7 @@ Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& r
     if (gain_fitted) v.vars.push_back(gain_var(d));
     if (sv.derive)
       v.derive = [derive = sv.derive, mech](StackSetup& s) { derive(s.get<P>(), mech, s.cyclic_gain); };
+    v.relax = relax_setup;
     candidates.push_back(std::move(v));
   }
   double best_cost = fit.at_defaults.objective;
@@ -312,8 +331,9 @@ Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& r
   for (Variant& v : candidates) {
     if (v.derive) v.derive(v.start);
     const Eigen::VectorXd v0 = values(v);
-    Problem P_{m, rows, o, v, v0, o.regularisation, evaluations};
+    Problem P_{m, rows, o, v, v0, o.regularisation, evaluations, true};
     LmResult r = levenberg_marquardt(P_, v0, o.max_iterations);
+    P_.relaxed = false;
     round_integers(P_, r.v);
     const StackSetup s = P_.apply(r.v);
     evaluate_rows(m, rows, s, o.rod_stiffness, o.threads, res);

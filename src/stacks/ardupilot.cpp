@@ -175,7 +175,16 @@ Params from_settings(const Settings& s, const Params& base, bool ignore_unknown)
 
 std::string print_param_file(const Settings& s) {
   std::string out;
-  for (const Setting& x : s) out += x.name + "," + detail::value_text(x) + "\n";
+  bool generic = false;
+  for (const Setting& x : s) {
+    if (x.name == "H_SW_TYPE") generic = x.value == static_cast<double>(SwashType::h3);
+    // The firmware shows the H3 generic positions only once H_SW_TYPE = 0 is
+    // set: H_SW_TYPE comes first, and the positions need a second pass.
+    if (x.name == "H_SW_H3_SV1_POS" && generic)
+      out += "# H_SW_TYPE = 0 must be written, and the parameters refreshed, before H_SW_H3_SV1..3_POS appear:\n"
+             "# load this file, refresh, and load it again\n";
+    out += x.name + "," + detail::value_text(x) + "\n";
+  }
   return out;
 }
 
@@ -204,7 +213,9 @@ Settings parse_param_file(std::string_view text) {
 
 // ---------------------------------------------------------------- for the fit
 
-std::string settings_text(const Params& p) { return print_param_file(settings(p)); }
+std::string settings_text(const Params& p) {
+  return "# checked against " + std::string(kCheckedAgainst) + "\n" + print_param_file(settings(p));
+}
 
 std::vector<std::string> notes(const Params&) { return {}; }
 
@@ -233,10 +244,14 @@ int drive(const Params& p, const Factors& f, const StackInputs& in, const Calibr
     const double raw = 1500.0 + 500.0 * out.normalised[j];
     const double trimmed = ch.reversed ? 1500.0 - raw + ch.trim_us : raw - 1500.0 + ch.trim_us;
     if (trimmed < 1000.0 || trimmed > 2000.0) limited = true;
-    angle[j] = out.angle_rad[j];
+    angle[j] = p.continuous_pulse ? out.angle_rad[j] : pulse_to_angle(cal[j], out.pulse_firmware_us[j]);
   }
   return out.count;
 }
+
+void relax(Params& p) noexcept { p.continuous_pulse = true; }
+
+void before_output_cast(Params& p) noexcept { p.continuous_pulse = true; }
 
 double cyclic_limit(const Params& p, double gain) noexcept { return p.cyclic_max / 4500.0 * gain; }
 

@@ -26,7 +26,7 @@ constexpr Param<Params> kTable[] = {
                 "servo #'s trim, of the range [-1, 1] (a control-surface trim, reused)"),
     STACK_PARAM("CA_HELI_PITCH_C#", 5, real, p.pitch_curve[i], "", 0, -1, 1, 0.01, 0, i, 5,
                 (-0.05, 0.0725, 0.2, 0.325, 0.45), "collective at thrust #/4, of the range [-1, 1]"),
-    STACK_PARAM("CA_MAX_SVO_THROW", 1, real, p.max_servo_throw_deg, "deg", kDeg, 0, 90, 1, 0, i, 1, (0),
+    STACK_PARAM("CA_MAX_SVO_THROW", 1, real, p.max_servo_throw_deg, "deg", kDeg, 0, 75, 1, 0, i, 1, (0),
                 "servo linearisation: the arm's throw at full command (0: off; the default is unverified)"),
 };
 
@@ -115,7 +115,39 @@ Settings parse_param_set(std::string_view text) {
 
 // ---------------------------------------------------------------- for the fit
 
-std::string settings_text(const Params& p) { return print_param_set(settings(p)); }
+std::string print_qgc_params(const Settings& s, int vehicle, int component) {
+  std::string out = "# Onboard parameters for Vehicle " + std::to_string(vehicle) +
+                    "\n#\n# Stack: PX4 Pro\n# Vehicle: Helicopter\n#\n# Vehicle-Id Component-Id Name Value Type\n";
+  for (const Setting& x : s)
+    out += std::to_string(vehicle) + "\t" + std::to_string(component) + "\t" + x.name + "\t" + detail::value_text(x) +
+           "\t" + (x.integer ? "6" : "9") + "\n";
+  return out;
+}
+
+Settings parse_qgc_params(std::string_view text) {
+  using namespace detail;
+  Settings out;
+  for_each_line(text, [&](int number, std::string_view line) {
+    const auto w = words(line);
+    double vehicle = 0, component = 0, v = 0, type = 0;
+    if (w.size() != 5 || !parse_number(w[0], vehicle) || !parse_number(w[1], component) || !parse_number(w[4], type))
+      fail_line(number, "expected vehicle-id component-id NAME VALUE type", line);
+    if (!is_upper_name(w[2])) fail_line(number, "not a PX4 parameter name (A-Z, 0-9, _; at most 16)", line);
+    if (!parse_number(w[3], v)) fail_line(number, "expected a finite number after the name", line);
+    if (type != 6 && type != 9) fail_line(number, "type must be 6 (INT32) or 9 (REAL32)", line);
+    out.push_back({std::string(w[2]), v, type == 6});
+  });
+  return out;
+}
+
+std::string settings_text(const Params& p) {
+  return "# checked against " + std::string(kCheckedAgainst) + "\n" + print_param_set(settings(p));
+}
+
+std::string qgc_text(const Params& p) {
+  std::string s = print_qgc_params(settings(p));
+  return s.insert(s.find("#\n# Vehicle-Id"), "# checked against " + std::string(kCheckedAgainst) + "\n");
+}
 
 std::vector<std::string> notes(const Params& p) {
   std::vector<std::string> out;
@@ -196,7 +228,7 @@ std::vector<Variant<Params>> variants(const Defaults<Params>& d, const Mechanism
     } else {
       for (int i = 0; i < 5; ++i) v.tunables.push_back({"CA_HELI_PITCH_C#", i});
     }
-    if (throw_on) v.tunables.push_back({"CA_MAX_SVO_THROW", 0, 5, 89});
+    if (throw_on) v.tunables.push_back({"CA_MAX_SVO_THROW", 0, 5, 75});
     out.push_back(std::move(v));
   }
   return out;

@@ -194,7 +194,8 @@ void mix(const Params& p, const Inputs& in, const Calibrations& cal, Outputs& ou
   }
   out.limit_factor = factor;
   if (p.swash_phase != 0) {
-    const double ph = p.swash_phase * 0.1 * kDeg;
+    // DECIDEGREES_TO_RADIANS on an int16_t: (angle / 10) in integers, then degrees.
+    const double ph = (p.exact_phase ? p.swash_phase * 0.1 : double(static_cast<int>(p.swash_phase) / 10)) * kDeg;
     const double P = SP, R = SR;
     SP = P * std::cos(ph) - R * std::sin(ph);
     SR = P * std::sin(ph) + R * std::cos(ph);
@@ -379,7 +380,7 @@ std::string print_cli(const Settings& s) {
       }
     }
   }
-  return out;
+  return out + "save\n";
 }
 
 Settings parse_cli(std::string_view text) {
@@ -421,6 +422,8 @@ Settings parse_cli(std::string_view text) {
         integer(w[3 + k], v);
         out.push_back({"mixer." + input + "." + std::string(input_fields[k]), v, true});
       }
+    } else if (w[0] == "save" && w.size() == 1) {
+      // the CLI's own last line: nothing to read
     } else if (w[0] == "servo") {
       if (w.size() != 2 + servo_fields.size()) fail_line(number, "expected servo N mid min max rneg rpos rate speed flags", line);
       double index = 0;
@@ -441,7 +444,9 @@ Settings parse_cli(std::string_view text) {
 
 // ---------------------------------------------------------------- for the fit
 
-std::string settings_text(const Params& p) { return print_cli(settings(p)); }
+std::string settings_text(const Params& p) {
+  return "# checked against " + std::string(kCheckedAgainst) + "\n" + print_cli(settings(p));
+}
 
 std::vector<std::string> notes(const Params&) { return {}; }
 
@@ -555,7 +560,8 @@ std::vector<Variant<Params>> variants(const Defaults<Params>& d, const Mechanism
       for (int j = 0; j < m.servo_count; ++j) v.start.servo[j].geometry_correction = geo != 0;
       v.name = std::string("swash_type ") + kTypeNames[static_cast<int>(t)] +
                (geo ? ", servo GEO flags on" : ", servo GEO flags off");
-      v.tunables = {{"swash_phase"},   {"mixer.#.rate", 0}, {"mixer.#.rate", 1}, {"mixer.#.rate", 2},
+      // swash_phase in whole degrees (the firmware's resolution).
+      v.tunables = {{"swash_phase", 0, 0, 0, false, {}, 10}, {"mixer.#.rate", 0}, {"mixer.#.rate", 1}, {"mixer.#.rate", 2},
                     {"swash_#_trim", 0}, {"swash_#_trim", 1}, {"swash_#_trim", 2}};
       if (!m.linear_only) {
         v.tunables.push_back({"swash_geo_correction"});

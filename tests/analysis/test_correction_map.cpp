@@ -12,6 +12,7 @@
 #include "support/test_util.hpp"
 #include "swashplate/analysis/correction_map.hpp"
 #include "swashplate/core/mixer.hpp"
+#include "swashplate/stacks/registry.hpp"
 #include "swashplate/io/templates.hpp"
 
 namespace swashplate {
@@ -74,7 +75,7 @@ TEST(CorrectionMap, MeetsItsBoundOffTheGrid) {
       const PitchCommand<double> cmd{q[0], q[0] + q[1], q[0] + q[2]};
       ServoAngles<double> exact, linear;
       ASSERT_TRUE(mix(m, cmd, Closure::exact, exact)) << sweep.note(i);
-      stack_servo_angles(c.fit.best, cmd, linear);
+      stack_servo_angles(stack_before_output_cast(c.fit.best), cmd, linear);  // the map's input: before the integer cast
       double x[4], phi[4];
       for (int j = 0; j < n; ++j) x[j] = linear[c.fit.best.servo_of_output[std::size_t(j)]];
       evaluate_correction(c, x, phi);
@@ -155,6 +156,74 @@ TEST(CorrectionMap, HeaderOperationCount) {
   EXPECT_EQ(add, c.additions);
   EXPECT_NE(h.find("#define SWASH_CORRECTION_OUTPUTS 3"), std::string::npos);
   EXPECT_NE(h.find("set swash_type = "), std::string::npos);  // the linear settings in the comment
+}
+
+// The firmware's integer arithmetic through the map. ArduPilot on a 140 deg
+// plate: the map fed the stack's pulse before rc_write's cast (as a float),
+// its output truncated to whole us as the firmware writes it, stays within
+// bound_at_placement; fed the firmware's integer pulses instead, within
+// bound_fed_integer_pulses; and the integer pulses' share is not vacuous.
+// Rotorflight's whole-degree phase: the map goes on the law the firmware
+// computes, so its bound holds at that law's pulses.
+TEST(CorrectionMap, FirmwareIntegerPulsesThroughTheMap) {
+  const Case cases[] = {{"h3-140", FlightStack::ardupilot}, {"h3-120", FlightStack::rotorflight}};
+  for (const Case& k : cases) {
+    const Model<double> m(named(k.mechanism));
+    CorrectionMap c;
+    ASSERT_TRUE(fit_correction(m, k.stack, options(), c)) << k.mechanism;
+    const std::string what = std::string(k.mechanism) + " " + to_string(k.stack);
+    const int n = c.servo_count;
+    const StackSetup& L = c.fit.best;
+    EXPECT_NEAR(c.output_quantisation, 1.0 / L.calibration[0].us_per_rad, 1e-15) << what;
+    EXPECT_GT(c.input_gain, 0.5) << what;
+    EXPECT_LT(c.input_gain, 4.0) << what;
+    EXPECT_EQ(c.bound_at_placement, c.bound_max + c.float_allowance + c.output_quantisation);
+    test::Sweep sweep(4321);
+    double worst = 0, worst_fed_int = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const Vec3<double> q = random_point(sweep, c.collective_max, c.cyclic_max, i % 2 == 1);
+      const PitchCommand<double> cmd{q[0], q[0] + q[1], q[0] + q[2]};
+      ServoAngles<double> exact;
+      ASSERT_TRUE(mix(m, cmd, Closure::exact, exact)) << sweep.note(i);
+      const StackInputs in = stack_inputs(L, cmd);
+      double before_cast[4] = {0, 0, 0, 0}, integer[4] = {0, 0, 0, 0};
+      if (k.stack == FlightStack::ardupilot) {
+        // AP_MotorsHeli_Swash: the float pulse, and the firmware's uint16_t of it (trim added after).
+        const stacks::ardupilot::Outputs o = stacks::ardupilot::mix(L.get<stacks::ardupilot::Params>(), {in.roll, in.pitch, in.collective});
+        for (int j = 0; j < n; ++j) {
+          before_cast[j] = double(float(o.pulse_us[std::size_t(j)]));
+          integer[j] = o.pulse_firmware_us[std::size_t(j)];
+        }
+      } else {
+        const stacks::rotorflight::Outputs o = stacks::rotorflight::mix(L.get<stacks::rotorflight::Params>(), {in.roll, in.pitch, in.collective});
+        for (int j = 0; j < n; ++j) {
+          before_cast[j] = double(float(o.pulse_us[std::size_t(j)]));
+          integer[j] = std::trunc(o.pulse_us[std::size_t(j)]);
+        }
+      }
+      double x[4], xi[4], phi[4], phi_i[4];
+      for (int j = 0; j < n; ++j) {
+        x[j] = stacks::pulse_to_angle(L.calibration[std::size_t(j)], before_cast[j]);
+        xi[j] = stacks::pulse_to_angle(L.calibration[std::size_t(j)], integer[j]);
+      }
+      evaluate_correction(c, x, phi);
+      evaluate_correction(c, xi, phi_i);
+      for (int j = 0; j < n; ++j) {
+        const stacks::ServoCalibration& cal = L.calibration[std::size_t(j)];
+        // The map's pulse written as the firmware writes it: truncated to whole us.
+        const double written = stacks::pulse_to_angle(cal, std::trunc(stacks::angle_to_pulse(cal, phi[j])));
+        const double written_i = stacks::pulse_to_angle(cal, std::trunc(stacks::angle_to_pulse(cal, phi_i[j])));
+        const double want = exact[L.servo_of_output[std::size_t(j)]];
+        ASSERT_LE(std::abs(written - want), c.bound_at_placement) << what << " output " << j << " " << sweep.note(i);
+        ASSERT_LE(std::abs(written_i - want), c.bound_fed_integer_pulses) << what << " output " << j << " " << sweep.note(i);
+        worst = std::fmax(worst, std::abs(written - want));
+        worst_fed_int = std::fmax(worst_fed_int, std::abs(written_i - want));
+      }
+    }
+    // The integer pulses are what the bound must carry: the map's own bound alone is exceeded.
+    EXPECT_GT(worst, c.bound_max + c.float_allowance) << what;
+    EXPECT_GT(worst_fed_int, worst) << what;
+  }
 }
 
 TEST(CorrectionMap, BadOptionsAreRefused) {

@@ -1,14 +1,17 @@
 // The stack fit (analysis/stack_fit.hpp): the interpretation of a stack's
 // inputs against hand-worked values, the wiring, the evaluation against an
 // independent route through the mechanism (direct kinematics from the design
-// pose, the binding torque from GENERAL.md's geometry in {0}), the fitted
+// pose, the binding torque from the description's geometry in {0}), the fitted
 // settings never worse than the defaults on every template, the cyclic
 // limits inside the workspace, and the settings' text round trip.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <variant>
@@ -180,11 +183,11 @@ struct Independent {
 
 // Each grid row again: the stack's angles, the working mode by continuation
 // from the design pose, the delivered command; the 4-servo binding and its
-// torque from the description in {0} (GENERAL.md), not the model's loops.
+// torque from the description in {0} (docs/model.md), not the model's loops.
 // The stack's angles for a command written out here, not through the
 // fit's own interpretation and wiring: (pitch, roll) = R^T c / k, the
-// stack's mix(), output j's pulse through output j's calibration onto
-// servo servo_of_output[j].
+// stack's mix(), output j's pulse (ArduPilot's integer one) through output
+// j's calibration onto servo servo_of_output[j].
 ServoAngles<double> stack_angles_by_hand(const StackSetup& s, const PitchCommand<double>& cmd) {
   const double cz = cmd.az0 - cmd.collective, cx = cmd.az90 - cmd.collective;
   const Eigen::Matrix2d& R = s.cyclic_axes;
@@ -194,7 +197,8 @@ ServoAngles<double> stack_angles_by_hand(const StackSetup& s, const PitchCommand
   if (const auto* a = std::get_if<ap::Params>(&s.params)) {
     const double lo = a->collective_min_deg * kDeg, hi = a->collective_max_deg * kDeg;
     const ap::Outputs o = ap::mix(*a, {ur / s.cyclic_gain, up / s.cyclic_gain, (cmd.collective - lo) / (hi - lo)});
-    n = o.count, pulse = o.pulse_us;
+    n = o.count;
+    for (int j = 0; j < n; ++j) pulse[std::size_t(j)] = o.pulse_firmware_us[std::size_t(j)];  // the integer pulse it writes
   } else if (const auto* x = std::get_if<px::Params>(&s.params)) {
     const double t = (cmd.collective - s.collective_low) / (s.collective_high - s.collective_low);
     const px::Outputs o = px::mix(*x, {ur / s.cyclic_gain, up / s.cyclic_gain, t});
@@ -458,6 +462,166 @@ TEST(StackFitSettings, PrintedSettingsParseBack) {
       EXPECT_EQ(parsed[i].name, original[i].name);
       EXPECT_EQ(parsed[i].value, original[i].value) << parsed[i].name;
     }
+  }
+}
+
+// ---------------------------------------------------------------- as pasted into the firmware
+
+// The firmware's arithmetic, transcribed here from the stacks' sources in
+// their own types (float, int16_t settings, integer pulses), on settings
+// parsed back from the printed text; our laws must give the same pulses.
+namespace firmware {
+
+float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+// AP_MotorsHeli_Single::move_actuators, AP_MotorsHeli_Swash::calculate and
+// rc_write, SRV_Channels::set_output_pwm_trimmed: the pulse of each output.
+std::array<int, 4> ardupilot(const ap::Params& q, float roll, float pitch, float coll) {
+  const int16_t type = int16_t(q.swash_type), cyc_max = int16_t(q.cyclic_max), col_min = int16_t(q.collective_min_us),
+                col_max = int16_t(q.collective_max_us), phang = int16_t(q.phase_angle_deg);
+  float a[4] = {0, 0, 0, 0}, s[4] = {1, 1, 1, 1};
+  int n = 3;
+  if (type == 0) a[0] = float(q.h3_servo1_pos_deg), a[1] = float(q.h3_servo2_pos_deg), a[2] = float(q.h3_servo3_pos_deg);
+  if (type == 3) a[0] = -60, a[1] = 60, a[2] = 180;
+  if (type == 2) a[0] = -45, a[1] = 45, a[2] = 180, s[0] = s[1] = std::sqrt(2.0f);
+  if (type == 4) a[0] = -90, a[1] = 90, a[2] = 180, a[3] = 0, n = 4;
+  if (type == 5) a[0] = -45, a[1] = 45, a[2] = -135, a[3] = 135, n = 4;
+  const float radius = float(cyc_max) / 4500.0f, total = std::sqrt(roll * roll + pitch * pitch);
+  if (total > radius) roll *= radius / total, pitch *= radius / total;
+  float cs = clampf(coll, 0, 1) * float(col_max - col_min) * 0.001f + float(col_min - 1000) * 0.001f;
+  if (q.collective_reversed) cs = 1.0f - cs;
+  const float phase = clampf(float(phang), -30, 30), rad = 3.14159265358979f / 180.0f;
+  std::array<int, 4> out{};
+  for (int i = 0; i < n; ++i) {
+    const float rf = 0.45f * s[i] * std::cos((a[i] + 90.0f - phase) * rad), pf = 0.45f * s[i] * std::cos((a[i] - phase) * rad);
+    float u = 2.0f * (rf * roll + pf * pitch + cs) - 1.0f;
+    if (q.linear_servo) u = std::asin(0.766044f * clampf(u, -1, 1)) * 1.145916f;
+    const uint16_t pwm = uint16_t(1500.0f + 500.0f * u);
+    const int16_t trim = int16_t(q.servo[std::size_t(i)].trim_us);
+    int v = q.servo[std::size_t(i)].reversed ? 1500 - int(pwm) + trim : int(pwm) - 1500 + trim;
+    out[std::size_t(i)] = v < 1000 ? 1000 : (v > 2000 ? 2000 : v);
+  }
+  return out;
+}
+
+// ActuatorEffectivenessHelicopter::updateSetpoint (interpolateN, the
+// throw's arcsine, the clip) and a 1000..2000 us output.
+std::array<float, 4> px4(const px::Params& q, float roll, float pitch, float thrust) {
+  const int n = int(q.servo_count);
+  const float pos = thrust * 4.0f;
+  const int k = int(clampf(std::trunc(pos), 0, 3));
+  const float xl = float(k) / 4.0f, xh = float(k + 1) / 4.0f;
+  float c;
+  if (thrust <= xl) c = float(q.pitch_curve[std::size_t(k)]);
+  else if (thrust > xh) c = float(q.pitch_curve[std::size_t(k + 1)]);
+  else c = float(q.pitch_curve[std::size_t(k)]) + (float(q.pitch_curve[std::size_t(k + 1)]) - float(q.pitch_curve[std::size_t(k)])) / 0.25f * (thrust - xl);
+  const float theta = float(q.max_servo_throw_deg) * 3.14159265358979f / 180.0f;
+  std::array<float, 4> out{};
+  for (int i = 0; i < n; ++i) {
+    const float a = float(q.angle_deg[std::size_t(i)]) * 3.14159265358979f / 180.0f, L = float(q.arm_length[std::size_t(i)]);
+    float u = c + pitch * L * std::cos(a) - roll * L * std::sin(a) + float(q.trim[std::size_t(i)]);
+    if (theta > 0) u = std::asin(std::sin(theta) * clampf(u, -1, 1)) / theta;
+    u = clampf(u, -1, 1);
+    out[std::size_t(i)] = 1500.0f + (q.output[std::size_t(i)].reversed ? -1.0f : 1.0f) * 500.0f * u;
+  }
+  return out;
+}
+
+// mixer.c (input limits, ring, pitch limit, the int16_t phase / 10 in
+// whole degrees, rates, geometry and tilt corrections, trims, the swash
+// matrix) and servos.c (GEO, REV, scale and limits).
+std::array<float, 4> rotorflight(const rf::Params& q, float SR, float SP, float SC) {
+  const auto lim = [](float x, const rf::MixerInput& m) { return clampf(x, float(m.min) / 1000.0f, float(m.max) / 1000.0f); };
+  SR = lim(SR, q.roll), SP = lim(SP, q.pitch), SC = lim(SC, q.collective);
+  float f = 1.0f;
+  if (q.swash_ring > 0) {
+    const float R = 1.4142135623f - float(int16_t(q.swash_ring)) * 0.004142135623f;
+    const float mr = std::max(std::fabs(float(SR < 0 ? q.roll.min : q.roll.max)), 10.0f) / 1000.0f;
+    const float mp = std::max(std::fabs(float(SP < 0 ? q.pitch.min : q.pitch.max)), 10.0f) / 1000.0f;
+    const float d = std::sqrt((SR / (mr * R)) * (SR / (mr * R)) + (SP / (mp * R)) * (SP / (mp * R)));
+    if (d > 1) f = 1 / d;
+  }
+  if (q.swash_pitch_limit > 0) {
+    const float L = std::max({float(q.swash_pitch_limit), std::fabs(float(q.collective.max)) + 500.0f,
+                              std::fabs(float(q.collective.min)) + 500.0f}) / 1000.0f;
+    const float cl = std::max(L - std::fabs(SC), 0.0f), cyc = std::sqrt(SR * SR + SP * SP) * f;
+    if (cyc > cl) f *= cl / cyc;
+  }
+  SR *= f, SP *= f;
+  const int16_t phase = int16_t(q.swash_phase);
+  if (phase) {
+    const float ang = float(phase / 10) * 3.14159265358979f / 180.0f;  // DECIDEGREES_TO_RADIANS on an int16_t
+    const float P = SP, R = SR;
+    SP = P * std::cos(ang) - R * std::sin(ang);
+    SR = P * std::sin(ang) + R * std::cos(ang);
+  }
+  SR *= float(q.roll.rate) / 1000.0f, SP *= float(q.pitch.rate) / 1000.0f, SC *= float(q.collective.rate) / 1000.0f;
+  const float g = float(q.swash_geo_correction) / 1000.0f;
+  SC = SC > 0 ? SC + SC * g : SC - SC * g;
+  const float b = SC > 0 ? float(q.collective_tilt_correction_pos) / 100.0f : -float(q.collective_tilt_correction_neg) / 100.0f;
+  SC *= clampf(1 + b * (SR * SR + SP * SP), 0, 2);
+  SR += float(q.swash_roll_trim) / 1000.0f, SP += float(q.swash_pitch_trim) / 1000.0f, SC += float(q.swash_collective_trim) / 1000.0f;
+  const float k = q.swash_type == rf::SwashType::cp120 ? 0.8660254f : q.swash_type == rf::SwashType::cp135 ? 1.0f : 0.866025f;
+  const float pk = q.swash_type == rf::SwashType::cp120 ? 0.5f : 1.0f;
+  const float s[3] = {0.5f * SC - SP, 0.5f * SC + k * SR + pk * SP, 0.5f * SC - k * SR + pk * SP};
+  std::array<float, 4> out{};
+  for (int i = 0; i < 3; ++i) {
+    const rf::Servo& v = q.servo[std::size_t(i)];
+    float x = s[i];
+    if (v.geometry_correction) x = std::asin(clampf(x * 0.7660444431f, -1, 1)) * 1.14591559026f;
+    if (v.reversed) x = -x;
+    out[std::size_t(i)] = float(v.mid_us) + clampf((x > 0 ? float(v.rpos_us) : float(v.rneg_us)) * x, float(v.min_us), float(v.max_us));
+  }
+  return out;
+}
+
+}  // namespace firmware
+
+TEST(StackFitSettings, PastedSettingsTakeInTheFirmwaresArithmetic) {
+  const Params p = named("h3-140");
+  const Model<double> m(p);
+  for (FlightStack s : {FlightStack::ardupilot, FlightStack::px4, FlightStack::rotorflight}) {
+    StackFit f;
+    ASSERT_TRUE(fit_stack(m, s, small_options(), f)) << to_string(s);
+    const std::string text = stack_settings_text(f.best), what = to_string(s);
+    test::Sweep sweep(7);
+    int samples = 0, off_by_one = 0;
+    double worst = 0;
+    for (int i = 0; i < 500; ++i) {
+      const PitchCommand<double> cmd = cyclic_command(sweep.uniform(-12 * kDeg, 12 * kDeg), sweep.uniform(0, 10 * kDeg),
+                                                      sweep.uniform(0, 2 * kPi));
+      const StackInputs in = stack_inputs(f.best, cmd);
+      ++samples;
+      if (s == FlightStack::ardupilot) {
+        const ap::Params q = ap::from_settings(ap::parse_param_file(text));
+        const std::array<int, 4> fw = firmware::ardupilot(q, float(in.roll), float(in.pitch), float(in.collective));
+        const ap::Outputs o = ap::mix(f.best.get<ap::Params>(), {in.roll, in.pitch, in.collective});
+        for (int j = 0; j < o.count; ++j) {
+          const int d = std::abs(fw[std::size_t(j)] - o.pulse_firmware_us[std::size_t(j)]);
+          ASSERT_LE(d, 1) << what << " " << sweep.note(i);  // float against double at a whole us
+          off_by_one += d;
+        }
+      } else if (s == FlightStack::px4) {
+        for (const stacks::Settings& parsed : {px::parse_param_set(text), px::parse_qgc_params(stack_qgc_text(f.best))}) {
+          px::Params q = px::from_settings(parsed);
+          q.output = f.best.get<px::Params>().output;  // the PWM outputs' reversal: not a CA_ parameter
+          const std::array<float, 4> fw = firmware::px4(q, float(in.roll), float(in.pitch), float(in.collective));
+          const px::Outputs o = px::mix(f.best.get<px::Params>(), {in.roll, in.pitch, in.collective});
+          for (int j = 0; j < o.count; ++j) worst = std::fmax(worst, std::abs(fw[std::size_t(j)] - o.pulse_us[std::size_t(j)]));
+        }
+      } else {
+        const rf::Params q = rf::from_settings(rf::parse_cli(text));
+        const std::array<float, 4> fw = firmware::rotorflight(q, float(in.roll), float(in.pitch), float(in.collective));
+        const rf::Outputs o = rf::mix(f.best.get<rf::Params>(), {in.roll, in.pitch, in.collective});
+        for (int j = 0; j < o.count; ++j) worst = std::fmax(worst, std::abs(fw[std::size_t(j)] - o.pulse_us[std::size_t(j)]));
+      }
+    }
+    // Float against double: within 0.02 us (3e-6 of 1500 us plus the
+    // arcsine's conditioning); ArduPilot's integer pulses on whole us,
+    // off by one in under 2 % of the outputs (where float and double
+    // truncate on either side of an integer).
+    EXPECT_LT(worst, 0.02) << what;
+    EXPECT_LT(off_by_one, samples * 3 / 50) << what;
   }
 }
 

@@ -69,6 +69,8 @@ def parse_settings(stack, text):
             elif words[0] == "servo":
                 for field, v in zip(("mid", "min", "max", "rneg", "rpos", "rate", "speed", "flags"), words[2:]):
                     values["servo.%s.%s" % (words[1], field)] = float(v)
+            elif words == ["save"]:
+                pass  # the CLI's last line
             else:
                 raise AssertionError("not a Rotorflight line: %r" % line)
     return values
@@ -146,6 +148,27 @@ class StackFit(unittest.TestCase):
         text = ok("stack-fit", "--template", "h3-140", "--stack", "px4", *SMALL, "--out", "-")
         self.assertTrue(text.startswith("# swash stack-fit"))
         self.assertIn("param set CA_SP0_ANG0 ", text)
+        self.assertIn("\n# checked against PX4-Autopilot ", text)
+        rf = ok("stack-fit", "--template", "h3-140", "--stack", "rotorflight", *SMALL, "--out", "-")
+        self.assertTrue(rf.rstrip("\n").endswith("\nsave"), rf[-40:])  # the CLI keeps nothing until saved
+        self.assertIn("\n# checked against rotorflight-firmware ", rf)
+
+    def test_qgc_file(self):
+        # PX4's settings as QGroundControl loads them: tab-separated vehicle, component, name, value, type.
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "heli.params")
+            r = json.loads(ok("stack-fit", "--template", "h3-140", "--stack", "px4", *SMALL, "--qgc", path))
+            with open(path) as f:
+                lines = [l for l in f.read().split("\n") if l and not l.startswith("#")]
+            self.assertEqual(len(lines), len(r["best"]["settings"]))
+            for line, s in zip(lines, r["best"]["settings"]):
+                vehicle, component, name, value, kind = line.split("\t")
+                self.assertEqual((vehicle, component, name), ("1", "1", s["name"]))
+                self.assertEqual(float(value), s["value"])
+                self.assertEqual(kind, "6" if s["name"] == "CA_SP0_COUNT" else "9")
+            self.assertEqual(os.listdir(d), ["heli.params"])
+            refused(self, *run("stack-fit", "--stack", "ardupilot", *SMALL, "--qgc", path), 2, ["--qgc", "ArduPilot"])
+            refused(self, *run("stack-fit", "--stack", "px4", *SMALL, "--qgc", "-"), 2, ["--qgc"])
 
     def test_table(self):
         t = ok("stack-fit", "--template", "h4-90", "--stack", "ardupilot", *SMALL, "--table", "--rod-stiffness", "1e6")

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -25,7 +26,7 @@ constexpr double kUs = 1e-9;      // pulses (O(1500) us)
 
 // The plate tilt a set of servo commands makes, if each command is a ball
 // height: least squares of d_i = h + alpha cos psi_i + beta sin psi_i
-// (GENERAL.md: the height at azimuth psi of a plate tilted by (alpha, beta)).
+// (docs/model.md: the height at azimuth psi of a plate tilted by (alpha, beta)).
 struct Tilt {
   double heave, alpha, beta, residual;
 };
@@ -899,6 +900,125 @@ TEST(FlightStackTable, Registry) {
   for (const ParamInfo& x : l)
     if (x.name == "SERVO#_TRIM") trims = x.instances == 4 && x.defaults == std::vector<double>(4, 1500.0);
   EXPECT_TRUE(trims);
+}
+
+}  // namespace
+}  // namespace swashplate::stacks
+
+namespace swashplate::stacks {
+namespace {
+
+// ====================================================================== as the firmware computes
+
+// Rotorflight's phase acts in whole degrees (an integer division of the
+// int16_t decidegrees): 125 acts as 120, -29 as -20, -9..9 as 0; the exact
+// decidegrees only with exact_phase (the fit's relaxation).
+TEST(FlightStackRotorflight, PhaseInWholeDegrees) {
+  const auto pulses = [](double phase, bool exact) {
+    rotorflight::Params p;
+    p.swash_phase = phase;
+    p.exact_phase = exact;
+    return rotorflight::mix(p, {0.3, -0.4, 0.2}).pulse_us;
+  };
+  EXPECT_EQ(pulses(125, false), pulses(120, false));
+  EXPECT_EQ(pulses(-29, false), pulses(-20, false));
+  for (double ph = -9; ph <= 9; ++ph) EXPECT_EQ(pulses(ph, false), pulses(0, false)) << ph;
+  EXPECT_NE(pulses(125, true), pulses(120, true));
+  EXPECT_EQ(pulses(120, true), pulses(120, false));
+  // Hand: phase 905 acts as 90 deg: (P, R) = (0.2, 0) -> (0, 0.2), as 900 does.
+  rotorflight::Params q;
+  q.swash_phase = 905;
+  const auto o = rotorflight::mix(q, {0.0, 0.2, 0.0});
+  EXPECT_NEAR(o.pitch, 0.0, kTight);
+  EXPECT_NEAR(o.roll, 0.2, kTight);
+}
+
+// ArduPilot's drive() reads the integer pulse the firmware writes.
+TEST(FlightStackArduPilot, DriveReadsTheIntegerPulse) {
+  ardupilot::Params p;
+  StackInputs in{0.5, 0.0, 0.5};  // roll 0.5: 1694.8557, 1305.1443, 1500 us
+  PerServo<double> angle{};
+  bool limited = true;
+  ASSERT_EQ(ardupilot::drive(p, ardupilot::prepare(p), in, Calibrations{}, angle, limited), 3);
+  EXPECT_FALSE(limited);
+  const double k = 572.9577951308232;
+  EXPECT_NEAR(angle[0], 194.0 / k, kTight);  // 1694
+  EXPECT_NEAR(angle[1], -195.0 / k, kTight);  // 1305
+  ardupilot::relax(p);
+  ardupilot::drive(p, ardupilot::prepare(p), in, Calibrations{}, angle, limited);
+  EXPECT_NEAR(angle[0], 194.8557158515 / k, 1e-12);
+}
+
+TEST(FlightStackSettings, TextSaysWhatItWasCheckedAgainst) {
+  EXPECT_EQ(ardupilot::settings_text(ardupilot::Params{}).rfind("# checked against ArduPilot", 0), 0u);
+  EXPECT_EQ(px4::settings_text(px4::Params{}).rfind("# checked against PX4", 0), 0u);
+  EXPECT_EQ(rotorflight::settings_text(rotorflight::Params{}).rfind("# checked against rotorflight", 0), 0u);
+  EXPECT_NE(px4::qgc_text(px4::Params{}).find("# checked against PX4"), std::string::npos);
+}
+
+// ArduPilot: H_SW_TYPE first; for H3 generic, a comment that its positions
+// appear only once H_SW_TYPE = 0 is written and the parameters refreshed.
+TEST(FlightStackSettings, ArduPilotTypeBeforeWhatItReveals) {
+  ardupilot::Params p;
+  p.swash_type = ardupilot::SwashType::h3;
+  const std::string text = ardupilot::print_param_file(ardupilot::settings(p));
+  const std::size_t type = text.find("H_SW_TYPE,0\n"), note = text.find("# H_SW_TYPE = 0 must be written"),
+                    pos = text.find("H_SW_H3_SV1_POS,-60\n");
+  ASSERT_NE(type, std::string::npos);
+  ASSERT_NE(note, std::string::npos);
+  EXPECT_LT(type, note);
+  EXPECT_LT(note, pos);
+  EXPECT_EQ(ardupilot::from_settings(ardupilot::parse_param_file(text)), p);
+  EXPECT_EQ(ardupilot::print_param_file(ardupilot::settings(ardupilot::Params{})).find('#'), std::string::npos);
+}
+
+TEST(FlightStackSettings, RotorflightSaves) {
+  const std::string text = rotorflight::print_cli(rotorflight::settings(rotorflight_sample()));
+  ASSERT_GE(text.size(), 5u);
+  EXPECT_EQ(text.substr(text.size() - 5), "save\n");
+  EXPECT_EQ(text.find("save"), text.size() - 5);  // once, last
+  EXPECT_EQ(rotorflight::parse_cli(text), rotorflight::settings(rotorflight_sample()));
+  EXPECT_TRUE(throws_with([] { rotorflight::parse_cli("save all"); }, "expected a set"));
+}
+
+TEST(FlightStackSettings, PX4ThrowAtMost75) {
+  const auto from = [](const char* text) { return px4::from_settings(px4::parse_param_set(text)); };
+  EXPECT_EQ(from("param set CA_MAX_SVO_THROW 75").max_servo_throw_deg, 75.0);
+  EXPECT_TRUE(throws_with([&] { from("param set CA_MAX_SVO_THROW 75.5"); }, "outside [0, 75]"));
+  EXPECT_TRUE(throws_with([&] { from("param set CA_MAX_SVO_THROW -1"); }, "outside"));
+}
+
+// Calls f(line) for each line of text.
+template <class F>
+void for_each_line_of(const std::string& text, F&& f) {
+  std::size_t b = 0;
+  while (b < text.size()) {
+    const std::size_t e = text.find('\n', b);
+    f(text.substr(b, e - b));
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+}
+
+// QGroundControl's .params: tab-separated vehicle, component, name, value,
+// type (6 INT32, 9 REAL32), read back bit for bit.
+TEST(FlightStackSettings, PX4QGroundControlFile) {
+  const px4::Params p = px4_sample();
+  const std::string text = px4::print_qgc_params(px4::settings(p));
+  EXPECT_NE(text.find("\n1\t1\tCA_SP0_COUNT\t4\t6\n"), std::string::npos);
+  EXPECT_NE(text.find("\n1\t1\tCA_SV_CS0_TRIM\t0.30000000000000004\t9\n"), std::string::npos);
+  int lines = 0;
+  for_each_line_of(text, [&](const std::string& l) {
+    if (l.empty() || l[0] == '#') return;
+    ++lines;
+    EXPECT_EQ(std::count(l.begin(), l.end(), '\t'), 4) << l;
+  });
+  EXPECT_EQ(lines, int(px4::settings(p).size()));
+  const Settings back = px4::parse_qgc_params(text);
+  EXPECT_EQ(back, px4::settings(p));
+  EXPECT_EQ(px4::from_settings(back), p);
+  EXPECT_TRUE(throws_with([] { px4::parse_qgc_params("1\t1\tCA_SP0_COUNT\t3\n"); }, "line 1"));
+  EXPECT_TRUE(throws_with([] { px4::parse_qgc_params("1\t1\tCA_SP0_COUNT\t3\t4\n"); }, "type must be"));
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 // a chosen collective, and the pulse each servo needs for a chosen command.
 // Offline layer: double; no allocation beyond the results.
 //
-// At servo neutral the arm balls sit at C_i(0) = A_i + c_i (GENERAL.md); a
+// At servo neutral the arm balls sit at C_i(0) = A_i + c_i (docs/model.md); a
 // level plate at its design height (h = alpha = beta = 0) has its balls at
 // B_i = (0, H, 0) + B_i^p. The pushrod that joins them is
 //   l_i' = |B_i - C_i(0)|,  change dl_i = l_i' - l_i  (> 0: lengthen).

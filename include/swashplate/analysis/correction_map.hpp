@@ -34,6 +34,17 @@
 // factor 2 covers a second derivative that peaks between nodes; tests check
 // the bound at random points off the grid). The stated bound is the largest
 // over the outputs; the float header adds at most float_allowance.
+//
+// Where it runs. The map's input is the stack's output before the
+// firmware's integer cast (stack_correction_placement: for ArduPilot the
+// normalised output as a float pulse, before rc_write's cast), and its
+// output pulse is cast to an integer after it: that cast adds up to one
+// output quantum q (1 us, output_quantisation = q / us_per_rad of arm
+// angle: 0.1 deg at 10 us/deg). Fed the integer pulses instead (after the
+// cast), the input's quantum adds at most input_gain q / us_per_rad, with
+// input_gain = max over the proof grid of max_j sum_k |d phi_j / d x_k|
+// (central differences of the map). bound_at_placement and
+// bound_fed_integer_pulses are the stated bound with these added.
 #pragma once
 
 #include <array>
@@ -83,6 +94,12 @@ struct CorrectionMap {
   Vec4<double> linear_error = Vec4<double>::Zero();    // max |x_j - phi_exact,j| without the map (rad)
   // Operations of one call of the header's function (all outputs).
   int multiplications = 0, additions = 0;
+  // The firmware's integer pulses (above): rad of arm angle.
+  double output_quantisation = 0;   // q / us_per_rad, the largest over the outputs
+  double input_gain = 0;            // max_j sum_k |d phi_j / d x_k|
+  double input_quantisation = 0;    // input_gain q / us_per_rad
+  double bound_at_placement = 0;    // bound_max + float_allowance + output_quantisation
+  double bound_fed_integer_pulses = 0;  // ... + input_quantisation
 };
 
 // Fits the stack's linear law (fit_stack, linear_only) and the map. Throws
@@ -98,8 +115,9 @@ void evaluate_correction(const CorrectionMap& c, const double* x, double* phi) n
 
 // The C99 header: `static inline void <name>(const float x[N], float phi[N])`
 // (arm angles in rad, stack output order) and `<name>_pulses(in_us, out_us)`
-// through the fitted calibrations, with the envelope, the bound, the stack's
-// linear settings and the cost in its comment. `label` names the mechanism.
+// through the fitted calibrations, with where it runs in the firmware, the
+// envelope, the bound (with the integer pulses'), the stack's linear
+// settings and the cost in its comment. `label` names the mechanism.
 std::string correction_header(const CorrectionMap& c, std::string_view label, std::string_view name = "swash_correction");
 
 }  // namespace swashplate

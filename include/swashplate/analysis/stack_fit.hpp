@@ -164,6 +164,15 @@ std::vector<std::string> stack_notes(const StackSetup& s);
 // whether it has a cyclic limit of its own (StackEvaluation::cyclic_limit).
 bool stack_gain_fitted(FlightStack s) noexcept;
 bool stack_has_cyclic_limit(FlightStack s) noexcept;
+// The settings as QGroundControl's "Load from file" reads them (PX4's
+// .params file); "" for a stack that has none.
+std::string stack_qgc_text(const StackSetup& s);
+// The setup with its law as a correction map sees it: the stack's output
+// before its integer cast (ArduPilot's continuous pulse); where in the
+// firmware's chain that is; and the resolution of the pulse it writes (us).
+StackSetup stack_before_output_cast(const StackSetup& s);
+std::string_view stack_correction_placement(FlightStack s) noexcept;
+double stack_output_quantum_us(FlightStack s) noexcept;
 
 struct StackFitOptions {
   StackGrid grid;

@@ -53,6 +53,11 @@ struct Params {
   double collective_max_deg;    // H_COL_ANG_MAX (deg; the default is "not set")
   // SERVOn_TRIM, SERVOn_REVERSED; the channels n are not parameters of the swash.
   PerServo<ServoChannel> servo = {{{1, 1500.0, false}, {2, 1500.0, false}, {3, 1500.0, false}, {5, 1500.0, false}}};
+  // Not a parameter: drive() turns the continuous pulse 1500 + 500 n into an
+  // arm angle instead of the integer pulse the firmware writes (the fit's
+  // continuous relaxation, and the input of a correction map, which runs
+  // before the integer cast).
+  bool continuous_pulse = false;
   bool operator==(const Params&) const = default;
 };
 
@@ -135,8 +140,15 @@ std::string print_param_file(const Settings& s);
 Settings parse_param_file(std::string_view text);
 
 // ------------------------------------------------------------ for the fit (analysis/stack_fit.hpp)
-// The stack's text (print_param_file) and its comment lines ("" none).
+// The firmware this law, its parameters and its text were checked against.
+inline constexpr std::string_view kCheckedAgainst =
+    "ArduPilot master of December 2026 (Copter 4.8: H_SW_PHANG on every type; AP_MotorsHeli_Swash.cpp, "
+    "AP_MotorsHeli_Single.cpp, SRV_Channel_aux.cpp)";
+// The stack's text: a comment naming kCheckedAgainst, then print_param_file;
+// notes() the comment lines of a settings file ("" none).
 std::string settings_text(const Params& p);
+// No QGroundControl file here (the .param text is Mission Planner's): "".
+inline std::string qgc_text(const Params&) { return {}; }
 std::vector<std::string> notes(const Params& p);
 // Every mechanism of 3 or 4 servos.
 bool supports(const Params& p, int servo_count, std::string* why);
@@ -147,12 +159,25 @@ inline constexpr bool has_cyclic_limit(const Params&) noexcept { return true; }
 // cyclic, rad), collective = (theta_0 - H_COL_ANG_MIN) / (H_COL_ANG_MAX - H_COL_ANG_MIN).
 StackInputs interpret(const Params& p, const Interpretation& k, double collective, double pitch, double roll) noexcept;
 Factors prepare(const Params& p) noexcept;
-// The arm angle on each output (through cal) and whether a limit acted (the
-// cyclic circle, the arcsine's clamp, an endpoint); returns the output count.
+// The arm angle on each output (through cal) of the integer pulse the
+// firmware writes (the continuous one with continuous_pulse), and whether a
+// limit acted (the cyclic circle, the arcsine's clamp, an endpoint); returns
+// the output count.
 int drive(const Params& p, const Factors& f, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
           bool& limited) noexcept;
 // H_CYC_MAX/4500 k (rad of blade cyclic).
 double cyclic_limit(const Params& p, double gain) noexcept;
+// The fit's continuous relaxation (continuous_pulse), and the law as a
+// correction map sees it: the output before the integer cast (the same).
+void relax(Params& p) noexcept;
+void before_output_cast(Params& p) noexcept;
+// The pulse the firmware writes is an integer: truncated, 0..1 us low.
+inline constexpr double output_quantum_us(const Params&) noexcept { return 1.0; }
+// Where a correction map runs in the firmware's chain.
+inline constexpr std::string_view correction_placement(const Params&) noexcept {
+  return "on each swash servo's normalised output n, as the pulse 1500 + 500 n (+ trim) in float, before "
+         "rc_write's integer cast (AP_MotorsHeli_Swash::rc_write)";
+}
 // The named type nearest to the servos (H3_120, H3_140; H4_90, H4_45), or H3
 // generic at the measured azimuths when none is within 10 deg; H_SW_COL_DIR
 // and SERVOn_REVERSED made right; H_COL_ANG_MIN/MAX the grid's collective.

@@ -92,8 +92,25 @@ std::string print_param_set(const Settings& s);
 // throws std::invalid_argument("line N: ...") on anything else.
 Settings parse_param_set(std::string_view text);
 
+// QGroundControl's parameter file (Parameters, Tools, "Load from file..."):
+// comment lines, then one tab-separated line per setting,
+//   vehicle-id  component-id  name  value  type,
+// type 6 (MAV_PARAM_TYPE_INT32) for an integer parameter, 9 (REAL32) else.
+std::string print_qgc_params(const Settings& s, int vehicle = 1, int component = 1);
+// Reads such a file back (comment and blank lines skipped); throws
+// std::invalid_argument("line N: ...") on a line that is not five fields of
+// that form.
+Settings parse_qgc_params(std::string_view text);
+
 // ------------------------------------------------------------ for the fit (analysis/stack_fit.hpp)
+// The firmware this law, its parameters and its text were checked against.
+inline constexpr std::string_view kCheckedAgainst =
+    "PX4-Autopilot main of December 2026 (ActuatorEffectivenessHelicopter.cpp with CA_MAX_SVO_THROW, "
+    "module.yaml of control_allocator)";
+// A comment naming kCheckedAgainst, then print_param_set.
 std::string settings_text(const Params& p);
+// The QGroundControl file of the settings (print_qgc_params, its comments naming kCheckedAgainst).
+std::string qgc_text(const Params& p);
 // "reverse swash servo output j" for each reversed output channel (not a CA_ parameter).
 std::vector<std::string> notes(const Params& p);
 bool supports(const Params& p, int servo_count, std::string* why);
@@ -109,6 +126,15 @@ int drive(const Params& p, const Prepared&, const StackInputs& in, const Calibra
           bool& limited) noexcept;
 // None: 0.
 double cyclic_limit(const Params& p, double gain) noexcept;
+// The law is continuous: nothing to relax.
+inline void relax(Params&) noexcept {}
+inline void before_output_cast(Params&) noexcept {}
+// The output driver writes an integer pulse.
+inline constexpr double output_quantum_us(const Params&) noexcept { return 1.0; }
+inline constexpr std::string_view correction_placement(const Params&) noexcept {
+  return "on each swash servo's command u in [-1, 1] (float), in the control allocator after "
+         "getLinearServoOutput, before the output driver turns it into an integer pulse";
+}
 // CA_SP0_ANGn at the measured azimuths, the outputs reversed where needed,
 // the pitch curve negated for a head whose collective falls as the plate rises.
 Defaults<Params> defaults(const Params& base, const Mechanism& m);

@@ -69,6 +69,12 @@ struct Params {
   // Use the firmware's polynomial arcsine (Abramowitz & Stegun 4.4.45, error
   // below 7e-5 rad) in the servo geometry correction instead of asin.
   bool firmware_asin = false;
+  // Not a parameter: apply swash_phase in exact decidegrees. The firmware
+  // does not (mixerInitConfig: DECIDEGREES_TO_RADIANS on the int16_t, whose
+  // "/ 10" is an integer division, so the phase acts in whole degrees
+  // truncated toward zero: 125 as 12 deg, -9..9 as 0); this is the fit's
+  // continuous relaxation only.
+  bool exact_phase = false;
   bool operator==(const Params&) const = default;
 };
 
@@ -115,7 +121,8 @@ struct Outputs {
 //     m_R = max(|SR < 0 ? SR min : SR max|, 10)/1000 (same for SP),
 //     d = |(SR/(m_R R), SP/(m_P R))|, f = 1/d if d > 1;
 //   pitch limit: if f |(SR, SP)| > L - |SC|, f *= (L - |SC|)/(f |(SR, SP)|);
-//   (SR, SP) *= f; SP' = SP cos ph - SR sin ph, SR' = SP sin ph + SR cos ph;
+//   (SR, SP) *= f; SP' = SP cos ph - SR sin ph, SR' = SP sin ph + SR cos ph,
+//     ph = trunc(swash_phase / 10) deg (the firmware's integer division);
 //   x = x rate/1000 for SR, SP, SC; SC = SC (1 + g) if SC > 0 else SC (1 - g),
 //   g = swash_geo_correction/1000; SC *= clamp(1 + b (SR^2 + SP^2), 0, 2),
 //   b = pos/100 if SC > 0 else -neg/100; add the trims/1000;
@@ -151,15 +158,22 @@ Settings settings(const Params& p);
 // As the other stacks', and a mixer input with min > max is refused.
 Params from_settings(const Settings& s, const Params& base = {}, bool ignore_unknown = false);
 // CLI text: `set name = value` (swash_type by its name), `mixer input SR
-// min max rate`, `servo N mid min max rneg rpos rate speed flags`. Throws
+// min max rate`, `servo N mid min max rneg rpos rate speed flags`, and
+// `save` last (the CLI keeps nothing until it is saved). Throws
 // std::invalid_argument on an incomplete mixer/servo group or a non-integer.
 std::string print_cli(const Settings& s);
-// Reads those three kinds of lines (blank lines and `#` comments skipped);
+// Reads those kinds of lines (blank lines, `#` comments and `save` skipped);
 // throws std::invalid_argument("line N: ...") on anything else.
 Settings parse_cli(std::string_view text);
 
 // ------------------------------------------------------------ for the fit (analysis/stack_fit.hpp)
+// The firmware this law, its parameters and its text were checked against.
+inline constexpr std::string_view kCheckedAgainst =
+    "rotorflight-firmware master of December 2026 (Rotorflight 4.x: mixer.c, servos.c, cli/settings.c)";
+// A comment naming kCheckedAgainst, then print_cli.
 std::string settings_text(const Params& p);
+// No QGroundControl file: "".
+inline std::string qgc_text(const Params&) { return {}; }
 std::vector<std::string> notes(const Params& p);
 // 3 servos only (no 4-servo swash type).
 bool supports(const Params& p, int servo_count, std::string* why);
@@ -176,6 +190,16 @@ int drive(const Params& p, const Prepared&, const StackInputs& in, const Calibra
           bool& limited) noexcept;
 // The smaller SR/SP limit (times the ring's radius when on) as blade cyclic.
 double cyclic_limit(const Params& p, double gain) noexcept;
+// The fit's continuous relaxation: exact_phase. A correction map sees the
+// law as the firmware computes it (its pulse is not modelled as an integer).
+inline void relax(Params& p) noexcept { p.exact_phase = true; }
+inline void before_output_cast(Params&) noexcept {}
+// The servo driver writes an integer pulse.
+inline constexpr double output_quantum_us(const Params&) noexcept { return 1.0; }
+inline constexpr std::string_view correction_placement(const Params&) noexcept {
+  return "on each swash servo's mixer output (float), after the mixer's swash matrix and before servoUpdate "
+         "turns it into an integer pulse";
+}
 // CP120, CP135 or CP140 with the direction flips and the wiring nearest the
 // servos, the servos reversed where needed, the collective rate's sign made right.
 Defaults<Params> defaults(const Params& base, const Mechanism& m);

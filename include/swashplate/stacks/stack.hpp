@@ -201,13 +201,17 @@ struct Defaults {
 // to the same value. (The gain k, where a stack's is fitted, is the fit's own.)
 struct Tunable {
   constexpr Tunable(std::string_view param_, int instance_ = 0, double lo_ = 0, double hi_ = 0, bool wrap_ = false,
-                    std::string_view also_ = {})
-      : param(param_), instance(instance_), lo(lo_), hi(hi_), wrap(wrap_), also(also_) {}
+                    std::string_view also_ = {}, double quantum_ = 1)
+      : param(param_), instance(instance_), lo(lo_), hi(hi_), wrap(wrap_), also(also_), quantum(quantum_) {}
   std::string_view param;
   int instance = 0;
   double lo = 0, hi = 0;        // used when lo < hi; else the table's
   bool wrap = false;            // degrees taken modulo 360 when applied
   std::string_view also;
+  // An integer setting's resolution in the firmware's arithmetic: rounded to
+  // a multiple of it, stepped by it (Rotorflight's swash_phase acts in whole
+  // degrees: 10).
+  double quantum = 1;
 };
 
 // A discrete choice of the fit (a swash type, an arcsine on or off) with the
