@@ -17,6 +17,7 @@ stack or the mechanism cannot), nothing on stdout, one stderr line.
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -68,6 +69,8 @@ def parse_settings(stack, text):
             elif words[0] == "servo":
                 for field, v in zip(("mid", "min", "max", "rneg", "rpos", "rate", "speed", "flags"), words[2:]):
                     values["servo.%s.%s" % (words[1], field)] = float(v)
+            elif words == ["save"]:
+                pass  # the CLI's last line
             else:
                 raise AssertionError("not a Rotorflight line: %r" % line)
     return values
@@ -145,6 +148,27 @@ class StackFit(unittest.TestCase):
         text = ok("stack-fit", "--template", "h3-140", "--stack", "px4", *SMALL, "--out", "-")
         self.assertTrue(text.startswith("# swash stack-fit"))
         self.assertIn("param set CA_SP0_ANG0 ", text)
+        self.assertIn("\n# checked against PX4-Autopilot ", text)
+        rf = ok("stack-fit", "--template", "h3-140", "--stack", "rotorflight", *SMALL, "--out", "-")
+        self.assertTrue(rf.rstrip("\n").endswith("\nsave"), rf[-40:])  # the CLI keeps nothing until saved
+        self.assertIn("\n# checked against rotorflight-firmware ", rf)
+
+    def test_qgc_file(self):
+        # PX4's settings as QGroundControl loads them: tab-separated vehicle, component, name, value, type.
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "heli.params")
+            r = json.loads(ok("stack-fit", "--template", "h3-140", "--stack", "px4", *SMALL, "--qgc", path))
+            with open(path) as f:
+                lines = [l for l in f.read().split("\n") if l and not l.startswith("#")]
+            self.assertEqual(len(lines), len(r["best"]["settings"]))
+            for line, s in zip(lines, r["best"]["settings"]):
+                vehicle, component, name, value, kind = line.split("\t")
+                self.assertEqual((vehicle, component, name), ("1", "1", s["name"]))
+                self.assertEqual(float(value), s["value"])
+                self.assertEqual(kind, "6" if s["name"] == "CA_SP0_COUNT" else "9")
+            self.assertEqual(os.listdir(d), ["heli.params"])
+            refused(self, *run("stack-fit", "--stack", "ardupilot", *SMALL, "--qgc", path), 2, ["--qgc", "ArduPilot"])
+            refused(self, *run("stack-fit", "--stack", "px4", *SMALL, "--qgc", "-"), 2, ["--qgc"])
 
     def test_table(self):
         t = ok("stack-fit", "--template", "h4-90", "--stack", "ardupilot", *SMALL, "--table", "--rod-stiffness", "1e6")
@@ -252,6 +276,31 @@ class StackFit(unittest.TestCase):
             refused(self, *run(*args, "--plot", same, "--out", same), 2, ["--plot", "--out"])
             refused(self, *run(*args, "--plot", d), 2, ["--plot"])
             self.assertEqual(os.listdir(d), [])
+
+
+class StackParams(unittest.TestCase):
+    def test_table_names_every_setting(self):
+        for template, stack in [("h3-140", "ardupilot"), ("h4-90", "px4"), ("h3-120", "rotorflight")]:
+            r = json.loads(ok("stack-params", "--stack", stack))
+            self.assertEqual((r["command"], r["stack"]), ("stack-params", stack))
+            rows = r["parameters"]
+            for row in rows:
+                self.assertEqual(len(row["defaults"]), row["instances"])
+                self.assertLessEqual(row["min"], row["max"])
+                self.assertIn(row["kind"], ("real", "integer", "0/1"))
+            patterns = [re.compile("^" + re.escape(row["name"]).replace("\\#", "[A-Za-z0-9]+") + "$") for row in rows]
+            fit = json.loads(ok("stack-fit", "--template", template, "--stack", stack, *SMALL, "--max-iterations", "0"))
+            for s in fit["best"]["settings"]:
+                matched = [row for row, pat in zip(rows, patterns) if pat.match(s["name"])]
+                self.assertEqual(len(matched), 1, s["name"])
+                self.assertTrue(matched[0]["min"] <= s["value"] <= matched[0]["max"], s)
+        table = ok("stack-params", "--stack", "px4", "--table")
+        self.assertTrue(table.startswith("| name | kind | unit | range | default | member | meaning |\n|---|"))
+        self.assertIn("| `CA_SP0_ANG#` (4) | real | deg | 0..360 | 0, 140, 220, 0 | `angle_deg[i]` |", table)
+
+    def test_refusals(self):
+        refused(self, *run("stack-params"), 2, ["--stack"])
+        refused(self, *run("stack-params", "--stack", "betaflight"), 2, ["betaflight", "ardupilot, px4 or rotorflight"])
 
 
 class Setup(unittest.TestCase):
