@@ -140,6 +140,12 @@ def _scenario(**fields):
     return sc
 
 
+def _nan_params():
+    p = sp.Params.table1()
+    p.rotor.blade.link = float("nan")
+    return p
+
+
 # Functions whose inputs are objects or options: (args, kwargs).
 NON_FINITE_EXTRA = {
     "simulate": ((_scenario(rotor_speed=np.nan),), {}),
@@ -149,6 +155,9 @@ NON_FINITE_EXTRA = {
     "cyclic_workspace": ((sp.WorkspaceOptions(collective_max=np.inf),), {}),
     "size_servos": ((sp.SizingGrid(rpm_max=np.nan),), {}),
     "compare_mixers": ((sp.CompareOptions(cyclic_max=np.nan),), {}),
+    "tolerance": ((), {"target": np.nan, "samples": 0}),
+    "calibrate": (([[0.0, 0.0, np.nan]], [0.0]), {}),
+    "measured_quantities": ((), {"model": _nan_params()}),
 }
 
 

@@ -248,6 +248,9 @@ MODEL_CALLS = {
     "sizing_torques": ((CMD, 1500.0, 0.3), {}),
     "compare_mixers": ((sp.CompareOptions(collective_steps=1, cyclic_steps=2, directions=2),), {}),
     "mechanism_points": ((POSE, None, 0.3), {}),
+    "measured_quantities": ((), {}),
+    "tolerance": ((), {"samples": 0, "envelope": {"collective_steps": 1, "cyclic_steps": 1, "azimuths": 2}}),
+    "calibrate": (([[0.0, 0.0, 0.0], [0.05, 0.0, 0.0]], [0.0, 0.01]), {"fit": ["servo1.neutral"]}),
 }
 
 
@@ -293,6 +296,8 @@ def _plain(r):
         return _plain({"k": r.k, "about": r.about, "phi_about": r.phi_about, "arm": r.arm})
     if isinstance(r, (sp.WorkspaceOptions, sp.CompareOptions, sp.SizingGrid)):
         return repr(r)
+    if isinstance(r, sp.Params):
+        return r.to_toml()
     return r
 
 
