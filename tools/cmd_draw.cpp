@@ -108,7 +108,7 @@ struct Draw {
   double azimuth = 0, dpi = 100;
   sw::Closure closure = sw::Closure::exact;
   std::string view = "iso";
-  bool ignore_travel = false;
+  bool ignore_travel = false, dimensions = false;
   OutOption out;
   Options options;
 };
@@ -133,9 +133,12 @@ void add_draw(CLI::App& root, Registry& registry) {
                                      "right), top (default iso)")
       ->type_name("iso,front,side,top");
   sub->add_flag("--ignore-travel", c->ignore_travel, "draw servo angles outside the servos' travel too");
+  sub->add_flag("--dimensions", c->dimensions,
+                "draw the design pose with every quantity of the measured form labelled where it is measured "
+                "(docs/measuring.md; views iso and top); not with a state or --view");
   add_out_option(*sub, c->out, "the picture, FILE.png or FILE.svg (written atomically); a JSON summary goes to stdout",
                  false);
-  registry.push_back({sub, [c] {
+  registry.push_back({sub, [c, sub] {
     const sw::Model<double>& m = model();
     const int n = m.servo_count, nb = m.rotor.blades;
     c->phi.assign(std::size_t(n), 0.0);
@@ -143,6 +146,9 @@ void add_draw(CLI::App& root, Registry& registry) {
     const int given = int(c->options.given("--command")) + int(c->options.given("--phi")) +
                       int(c->options.given("--pose"));
     if (given > 1) usage_error("give one state: --command, --phi or --pose, not several");
+    if (c->dimensions && (given > 0 || c->options.given("--azimuth") || sub->get_option("--view")->count() > 0))
+      usage_error("--dimensions draws the design pose in the iso and top views: no --command, --phi, --pose, "
+                  "--azimuth or --view");
     const std::string views = views_of(c->view);
     const std::string format = picture_format(c->out, {"png", "svg"});
     check_closure(c->closure);
@@ -173,6 +179,7 @@ void add_draw(CLI::App& root, Registry& registry) {
                                   "--pose=" + numbers_arg(x.vec().data(), 3), "--phi=" + numbers_arg(phi.phi.data(), n),
                                   "--azimuth=" + format_number(c->azimuth), "--closure", sw::to_string(c->closure),
                                   "--dpi=" + format_number(c->dpi)};
+    if (c->dimensions) args.push_back("--dimensions");
     for (const std::string& a : mechanism_args()) args.push_back(a);
     const PythonResult p = run_python_module("draw", "drawing", args);
     if (p.status != 0) python_failed("draw", p, p.err);

@@ -39,6 +39,7 @@ struct Id {
   // Sized at parse time: n servos + the rotor azimuth, n_b blade moments.
   std::vector<double> q, qd, qdd, moments;
   sw::Closure closure = sw::Closure::exact;
+  bool table = false;
   Options options;
 };
 
@@ -55,6 +56,7 @@ void add_id(CLI::App& root, Registry& registry) {
       .list("--moments", c->moments, "blade pitching moments M_b1,...,M_bn about +theta_b (one per blade; default 0)",
             "N m")
       .closure("--closure", c->closure, "closure of the rotating side");
+  sub->add_flag("--table", c->table, "print a table for people (N mm, mm, degrees) instead of JSON");
   registry.push_back({sub, [c] {
     const sw::Model<double>& m = model();
     const int n = m.servo_count, nb = m.rotor.blades;
@@ -74,6 +76,46 @@ void add_id(CLI::App& root, Registry& registry) {
     sw::InverseDynamics<double> r;
     check(sw::inverse_dynamics(m, s, loads, c->closure, r));
     const sw::DependentMotion<double>& dm = r.motion;
+    if (c->table) {
+      // For people: torques in N mm (by body), the pose in mm and degrees, pitches in degrees.
+      std::string t = "Inverse dynamics on " + mechanism_label() + ", closure " + sw::to_string(c->closure) +
+                      (n == 4 ? " (4 servos: the least-norm torques)" : "") + ":\n";
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%-22s", "torque (N mm)");
+      t += buf;
+      for (int i = 0; i < n; ++i) {
+        std::snprintf(buf, sizeof buf, " %11s", ("servo " + std::to_string(i + 1)).c_str());
+        t += buf;
+      }
+      t += "       shaft\n";
+      auto row = [&](const std::string& name, const sw::Torques<double>& b) {
+        std::snprintf(buf, sizeof buf, "%-22s", name.c_str());
+        t += buf;
+        for (int i = 0; i < n; ++i) {
+          std::snprintf(buf, sizeof buf, " %11.4f", b.tau[i] * 1e3 + 0.0);
+          t += buf;
+        }
+        std::snprintf(buf, sizeof buf, " %11.4f\n", b.tau_t * 1e3 + 0.0);
+        t += buf;
+      };
+      row("total", r.total);
+      for (int p = 0; p < sw::kPartCount; ++p) row(std::string("  ") + sw::to_string(sw::Part(p)), r.part(sw::Part(p)));
+      row("simplified (loads)", r.simplified());
+      const double deg = 1 / sw::kDeg;
+      std::snprintf(buf, sizeof buf, "pose: h %.4f mm, alpha %.4f deg, beta %.4f deg\n", dm.pose.h * 1e3 + 0.0,
+                    dm.pose.alpha * deg + 0.0, dm.pose.beta * deg + 0.0);
+      t += buf;
+      t += "blade pitch (deg):";
+      for (int k = 0; k < nb; ++k) {
+        std::snprintf(buf, sizeof buf, " %.4f", dm.pitch.theta[k] * deg + 0.0);
+        t += buf;
+      }
+      if (n == 4) {
+        std::snprintf(buf, sizeof buf, "\nbinding: %.6f mm", dm.binding * 1e3);
+        t += buf;
+      }
+      return t;
+    }
     Json w;
     w.object([&] {
       w.field("closure", sw::to_string(c->closure));

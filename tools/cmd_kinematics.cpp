@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,8 +40,39 @@ void pose_and_tilt(Json& w, const sw::PlatePose<double>& x) {
   w.field("sigma_z", tilt.sigma_z).field("sigma_x", tilt.sigma_x);
 }
 
+// For people (--table): the pose and tilts in mm and degrees, labelled; then
+// the servo angles or the blade pitches in degrees. Rows "name value unit".
+std::string pose_table(const sw::PlatePose<double>& x) {
+  const sw::TiltAngles<double> tilt = sw::tilt_angles(model(), x);
+  const double deg = 1 / sw::kDeg;
+  char buf[160];
+  std::string s;
+  auto row = [&](const char* name, double v, const char* unit, const char* note) {
+    std::snprintf(buf, sizeof buf, "%-10s %12.4f %-4s %s\n", name, v + 0.0, unit, note);
+    s += buf;
+  };
+  row("h", x.h * 1e3, "mm", "plate centre above the design pose");
+  row("alpha", x.alpha * deg, "deg", "about the guide's normal axis (docs/model.md eq. 2.2)");
+  row("beta", x.beta * deg, "deg", "about the guide's radial axis");
+  row("sigma_z", tilt.sigma_z * deg, "deg", "slope toward the nose (> 0 nose high)");
+  row("sigma_x", tilt.sigma_x * deg, "deg", "slope toward the left (> 0 left high)");
+  return s;
+}
+
+std::string angle_rows(const char* name, const double* v, int n, const char* note) {
+  char buf[160];
+  std::string s;
+  for (int i = 0; i < n; ++i) {
+    const std::string label = std::string(name) + " " + std::to_string(i + 1);
+    std::snprintf(buf, sizeof buf, "%-10s %12.4f %-4s %s\n", label.c_str(), v[i] / sw::kDeg + 0.0, "deg", note);
+    s += buf;
+  }
+  return s;
+}
+
 struct Ik {
   explicit Ik(CLI::App& app) : options(app) {}
+  bool table = false;
   sw::PitchCommand<double> command;
   sw::HarmonicCommand<double> harmonic;
   sw::Closure closure = sw::Closure::exact;
@@ -56,10 +88,11 @@ void add_ik(CLI::App& root, Registry& registry) {
       .angle("az0", c->command.az0, "pitch of blade 1 at rotor azimuth 0 (three-point command)", Angle::pitch)
       .angle("az90", c->command.az90, "pitch of blade 1 at rotor azimuth 90 deg (three-point command)", Angle::pitch)
       .angle("cyclic-lat", c->harmonic.lateral,
-             "harmonic command: coefficient theta_1c of cos(theta_t) in blade 1's pitch", Angle::pitch)
+             "harmonic command: roll cyclic, > 0 right disc down (docs/model.md eq. 4.6)", Angle::pitch)
       .angle("cyclic-lon", c->harmonic.longitudinal,
-             "harmonic command: coefficient theta_1s of sin(theta_t) in blade 1's pitch", Angle::pitch)
+             "harmonic command: pitch cyclic, > 0 nose up (docs/model.md eq. 4.6)", Angle::pitch)
       .closure("--closure", c->closure, "closure of the rotating side");
+  sub->add_flag("--table", c->table, "print a table for people (mm, degrees) instead of JSON");
   registry.push_back({sub, [c] {
     c->options.parse();
     const bool three = c->options.given("--az0") || c->options.given("--az90");
@@ -77,6 +110,13 @@ void add_ik(CLI::App& root, Registry& registry) {
     } else {
       c->harmonic.collective = c->command.collective;
       check(sw::mix(m, c->harmonic, c->closure, phi, &x));
+    }
+    if (c->table) {
+      std::string t = "Mixer on " + mechanism_label() + ", closure " + sw::to_string(c->closure) + ", " +
+                      (three ? "three-point" : "harmonic") + " command:\n" + pose_table(x) +
+                      angle_rows("phi", phi.phi.data(), m.servo_count, "servo angle (> 0 right-handed about its axis)");
+      t.pop_back();  // main() adds the final newline
+      return t;
     }
     Json w;
     w.object([&] {
@@ -116,7 +156,7 @@ struct Fk {
   std::vector<double> phi;  // sized to the servo count at parse time
   double azimuth = 0;
   sw::Closure closure = sw::Closure::exact;
-  bool all = false, ignore_travel = false;
+  bool all = false, ignore_travel = false, table = false;
   Options options;
 };
 
@@ -164,6 +204,7 @@ void add_fk(CLI::App& root, Registry& registry) {
       sub->add_flag("--all", c->all, "list every real assembly mode {h, alpha, beta}, the working mode first (3 servos)");
   for (const char* blade_option : {"--azimuth", "--closure"})
     for (CLI::Option* o : c->options.cli(blade_option)) all->excludes(o);
+  all->excludes(sub->add_flag("--table", c->table, "print a table for people (mm, degrees) instead of JSON"));
   registry.push_back({sub, [c] {
     const sw::Model<double>& m = model();
     c->phi.assign(std::size_t(m.servo_count), 0.0);
@@ -184,6 +225,21 @@ void add_fk(CLI::App& root, Registry& registry) {
     }
     sw::BladePitch<double> pitch;
     check(sw::blade_pitch(m, x, c->azimuth, c->closure, pitch));
+    if (c->table) {
+      char head[160];
+      std::snprintf(head, sizeof head, "Direct kinematics on %s, rotor azimuth theta_t = %.2f deg, closure %s:\n",
+                    mechanism_label().c_str(), c->azimuth / sw::kDeg + 0.0, sw::to_string(c->closure));
+      std::string t = head + pose_table(x) +
+                      angle_rows("theta_b", pitch.theta.data(), m.rotor.blades, "blade pitch (> 0 leading edge up)");
+      if (m.servo_count == 4) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%-10s %12.4f %-4s %s\n", "binding", sw::binding(m, x, phi) * 1e3, "mm",
+                      "largest rod-length mismatch (4 servos)");
+        t += buf;
+      }
+      t.pop_back();
+      return t;
+    }
     Json w;
     w.object([&] {
       pose_and_tilt(w, x);

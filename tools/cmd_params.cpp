@@ -4,6 +4,10 @@
 //   swash params --check FILE      {"ok":true,"warnings":[...]}, or exit 2 naming file:line:col: key
 //                                  (--strict: a plausibility warning is an error)
 //   swash params --show [FILE]     the parsed values as JSON (SI); Table 1 without a file
+//   swash params --expand [FILE]   the file (or template) in the vector form, TOML
+//   swash params --measured [FILE] the file (or template) in the measured form, TOML, where it has one
+//   swash params --summary [FILE]  the mechanism for people: azimuths (ours and the stacks'), phi_ref, rod
+//                                  angles, travel margins, the plate's height range, the nearest template
 // FILE may also be given as --params FILE, the option every command has.
 #include <CLI/CLI.hpp>
 
@@ -15,6 +19,7 @@
 #include "output.hpp"
 #include "swashplate/io/params_file.hpp"
 #include "swashplate/io/params_schema.hpp"
+#include "swashplate/io/summary.hpp"
 #include "swashplate/io/templates.hpp"
 #include "swashplate/io/validate.hpp"
 
@@ -26,6 +31,7 @@ namespace {
 
 struct ParamsOptions {
   bool print_default = false, check = false, show = false, list = false, strict = false;
+  bool expand = false, measured = false, summary = false;
   std::string file;
 };
 
@@ -38,7 +44,10 @@ void table_json(Json& w, const sw::Params& p, std::string_view table, int servo 
       case sw::ParamKind::tables: continue;  // the [[servo]] array, written by the caller
       case sw::ParamKind::count: w.field(k.name, p.rotor.blades); continue;
       case sw::ParamKind::choice:
-        w.field(k.name, p.rotor.ring_yaw == sw::RingYaw::driver ? "driver" : "relative");
+        if (k.key == sw::ParamKey::rotor_rotation)
+          w.field(k.name, p.rotor.rotation == sw::Rotation::cw ? "cw" : "ccw");
+        else
+          w.field(k.name, p.rotor.ring_yaw == sw::RingYaw::driver ? "driver" : "relative");
         continue;
       case sw::ParamKind::number: w.field(k.name, sw::param_value(p, k.key, servo, 0)); continue;
       case sw::ParamKind::vector:
@@ -91,14 +100,31 @@ std::string templates_json() {
   return w.take();
 }
 
-// The commented TOML of a description, with a header naming where it came from.
-std::string toml_of(const sw::Params& p, const std::string& name) {
-  std::string header = "Mechanism: " + name + ". SI units unless a value is a string with its unit.";
-  if (const sw::MechanismTemplate* t = sw::find_mechanism_template(name.substr(name.find(' ') + 1)))
+// The commented TOML of a description, with a header naming where it came
+// from: the vector form, or the measured form when `measured` is given.
+std::string toml_of(const sw::Params& p, const std::string& name, const sw::MeasuredParams* measured = nullptr) {
+  std::string header = "Mechanism: " + name + ".";
+  if (!measured) header += " SI units unless a value is a string with its unit.";
+  std::string base = name.substr(name.find(' ') + 1);
+  base = base.substr(0, base.find(','));
+  if (const sw::MechanismTemplate* t = sw::find_mechanism_template(base))
     header += "\n" + std::string(t->summary) + "\nFlight stacks: " + std::string(t->stack_names);
-  std::string text = sw::params_to_toml(p, true, header);
+  std::string text = measured ? sw::measured_to_toml(*measured, true, header) : sw::params_to_toml(p, true, header);
   text.pop_back();  // main() adds the final newline
   return text;
+}
+
+// The mechanism in the measured form: a template's own, else measure() of
+// the vectors (exit 2 naming the vector that has none).
+sw::MeasuredParams measured_of(const sw::Params& p) {
+  if (params_file().empty()) {
+    const sw::MechanismTemplate* t = sw::find_mechanism_template(template_name().empty() ? "table1" : template_name());
+    if (t && t->written_measured) return t->measured();
+  }
+  sw::MeasuredParams m;
+  sw::MeasuredError e;
+  if (!sw::measure(p, m, e)) usage_error("--measured: " + e.key + ": " + e.message);
+  return m;
 }
 
 }  // namespace
@@ -118,9 +144,18 @@ void register_params(CLI::App& root, Registry& registry) {
                                                        "one) as JSON, SI units");
   CLI::Option* strict = sub->add_flag("--strict", o->strict, "with --check: implausible values (a length above 1 m, "
                                                              "a mass above 10 kg, ...) are errors, not warnings");
-  def->excludes(check)->excludes(show)->excludes(list);
-  check->excludes(show)->excludes(list);
-  show->excludes(list);
+  CLI::Option* expand = sub->add_flag("--expand", o->expand, "print FILE (or the template) in the vector form: "
+                                                             "the vectors its measured keys stand for, TOML");
+  CLI::Option* measured = sub->add_flag("--measured", o->measured, "print FILE (or the template) in the measured "
+                                                                   "form (mm, deg), TOML, where its vectors allow it");
+  CLI::Option* summary = sub->add_flag("--summary", o->summary, "describe FILE (or the template) for people: degrees "
+                                                               "and mm, text");
+  def->excludes(check)->excludes(show)->excludes(list)->excludes(expand)->excludes(measured)->excludes(summary);
+  check->excludes(show)->excludes(list)->excludes(expand)->excludes(measured)->excludes(summary);
+  show->excludes(list)->excludes(expand)->excludes(measured)->excludes(summary);
+  list->excludes(expand)->excludes(measured)->excludes(summary);
+  expand->excludes(measured)->excludes(summary);
+  measured->excludes(summary);
   strict->needs(check);
   sub->add_option("file", o->file, "the parameter file (for --check and --show; or give it as --params FILE)")
       ->type_name("FILE");
@@ -130,8 +165,9 @@ void register_params(CLI::App& root, Registry& registry) {
     const bool has_file = sub->get_option("file")->count() > 0;  // "" too: then it cannot be opened
     const bool has_params = sub->get_option("--params")->count() > 0;
     const bool has_template = sub->get_option("--template")->count() > 0;
-    if (!o->print_default && !o->check && !o->show && !o->list)
-      usage_error("expected one of --default, --list, --check FILE, --show [FILE]");
+    if (!o->print_default && !o->check && !o->show && !o->list && !o->expand && !o->measured && !o->summary)
+      usage_error("expected one of --default, --list, --check FILE, --show [FILE], --expand [FILE], --measured [FILE], "
+                  "--summary [FILE]");
     if ((o->print_default || o->list) && (has_file || has_params))
       usage_error(std::string(o->list ? "--list" : "--default") + " takes no file");
     if (o->list && has_template) usage_error("--list takes no --template");
@@ -141,15 +177,47 @@ void register_params(CLI::App& root, Registry& registry) {
   registry.push_back({sub,
                       [o, sub] {
                         if (o->list) return templates_json();
-                        if (o->print_default)
-                          return toml_of(params(), "template " + (template_name().empty() ? std::string("table1")
-                                                                                          : template_name()));
+                        if (o->print_default) {
+                          const std::string name = template_name().empty() ? std::string("table1") : template_name();
+                          const sw::MechanismTemplate* t = sw::find_mechanism_template(name);
+                          if (t && t->written_measured) {
+                            const sw::MeasuredParams m = t->measured();
+                            return toml_of(params(), "template " + name, &m);
+                          }
+                          return toml_of(params(), "template " + name);
+                        }
                         // main() has already read --params FILE into params(); a
                         // positional FILE is read the same way (strict).
                         if (sub->get_option("file")->count() > 0) load_params(o->file);
+                        if (o->summary) {
+                          sw::MechanismSummary s;
+                          std::string why;
+                          if (!sw::summarise(params(), s, why)) usage_error("--summary: " + why);
+                          std::string text = sw::summary_text(s, mechanism_label());
+                          text.pop_back();  // main() adds the final newline
+                          return text;
+                        }
+                        if (o->expand || o->measured) {
+                          const std::string name = params_file().empty()
+                                                       ? "template " + (template_name().empty() ? std::string("table1")
+                                                                                                : template_name())
+                                                       : params_file();
+                          if (o->expand) return toml_of(params(), name + ", in the vector form");
+                          const sw::MeasuredParams m = measured_of(params());
+                          return toml_of(params(), name + ", in the measured form", &m);
+                        }
                         if (!o->check) return params_json(params());
                         // Plausibility: the values are possible but look like a unit slip.
-                        const std::vector<sw::ParamMessage> warnings = sw::plausibility(params());
+                        // The reader's warnings (a near-unit axis normalised) and plausibility's.
+                        std::vector<sw::ParamMessage> warnings;
+                        {
+                          sw::Params again{sw::ParamsNoInit{}};
+                          std::vector<sw::ParamsFileError> errors, found;
+                          if (sw::read_params_file(params_file(), again, errors, &found))
+                            for (const sw::ParamsFileError& w : found) warnings.push_back({w.key, w.message});
+                          else
+                            warnings = sw::plausibility(params());
+                        }
                         if (o->strict && !warnings.empty())
                           usage_error(params_file() + ": " + warnings.front().key + ": " + warnings.front().message +
                                       (warnings.size() > 1 ? " (and " + std::to_string(warnings.size() - 1) +

@@ -434,8 +434,8 @@ void add_setup(CLI::App& root, Registry& registry) {
       .angle("command-collective", c->command_collective, "the pulses' command: collective (default: --collective)", Angle::pitch)
       .angle("az0", b.command.az0, "the pulses' command: pitch of blade 1 at azimuth 0 (with --az90)", Angle::pitch)
       .angle("az90", b.command.az90, "the pulses' command: pitch of blade 1 at azimuth 90 deg (with --az0)", Angle::pitch)
-      .angle("cyclic-lat", b.harmonic_command.lateral, "the pulses' command, harmonic: coefficient of cos(theta_t)", Angle::pitch)
-      .angle("cyclic-lon", b.harmonic_command.longitudinal, "the pulses' command, harmonic: coefficient of sin(theta_t)", Angle::pitch)
+      .angle("cyclic-lat", b.harmonic_command.lateral, "the pulses' command, harmonic: roll cyclic, > 0 right disc down", Angle::pitch)
+      .angle("cyclic-lon", b.harmonic_command.longitudinal, "the pulses' command, harmonic: pitch cyclic, > 0 nose up", Angle::pitch)
       .number("--thread-pitch", b.thread_pitch, "thread pitch of the rod ends, for turns", "mm", {0, 100, true}, 1e-3);
   add_calibration_options(c->options, c->calibration);
   sub->add_flag("--table", c->table, "print a table for people (deg, mm, turns, us) instead of the JSON report");

@@ -51,6 +51,11 @@ extern "C" {
 #define SWP_RING_RELATIVE 0 /* R_R = R_NR Ry(theta_t) */
 #define SWP_RING_DRIVER 1   /* a driver pin at driver_azimuth */
 
+/* Which way the rotor turns seen from above (swashplate::Rotation); pitch > 0
+ * is leading edge up for both: a CW rotor's blade 1 extends along -u. */
+#define SWP_ROTATION_CCW 0
+#define SWP_ROTATION_CW 1
+
 /* Limits a command can meet (swashplate::Constraint). */
 #define SWP_LIMIT_NONE 0
 #define SWP_LIMIT_SERVO_MIN 1 /* index: servo 1..n */
@@ -85,11 +90,12 @@ typedef struct swp_params {
   int blades;           /* 1..8 */
   float hub_height;     /* H_R */
   int ring_yaw;         /* SWP_RING_* */
-  float driver_azimuth; /* psi_d (rad), with SWP_RING_DRIVER */
+  float driver_azimuth; /* psi_d (rad, CCW from the nose seen from above, at theta_t = 0), with SWP_RING_DRIVER */
   float feathering_axis[3]; /* blade 1 at theta_t = 0: u (unit) */
   float horn[3];        /* E^0 - Q */
   float ring_ball[3];   /* D^R, ring frame from the plate centre */
   float link;           /* l_R */
+  int rotation;         /* SWP_ROTATION_* (swp_default_params: CCW) */
 } swp_params;
 
 /* The model: opaque storage for the float core's model, filled by swp_init.
@@ -107,9 +113,12 @@ typedef struct swp_command {
   float az90;
 } swp_command;
 
-/* The first-harmonic command (rad): blade 1's pitch over a revolution has
- * mean `collective` and first harmonic lateral cos(theta_t) + longitudinal
- * sin(theta_t) (theta_t from the nose). */
+/* The first-harmonic command (rad, docs/model.md eq. 4.6): blade 1's pitch
+ * over a revolution has mean `collective` and first harmonic
+ * s (lateral cos psi - longitudinal sin psi), psi blade 1's azimuth (CCW from
+ * the nose seen from above), s = +1 for a CCW rotor, -1 for a CW one:
+ * lateral > 0 rolls right (right disc down), longitudinal > 0 pitches the
+ * nose up, given the disc's 90 deg lag. */
 typedef struct swp_harmonic {
   float collective;
   float lateral;

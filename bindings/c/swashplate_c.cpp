@@ -29,6 +29,7 @@ using swashplate::Closure;
 static_assert(SWP_STATUS_COUNT == swashplate::kErrorCount, "swashplate.h: SWP_STATUS_COUNT differs from core/errors.def");
 static_assert(SWP_CLOSURE_EXACT == int(swashplate::Closure::exact) && SWP_CLOSURE_PAPER == int(swashplate::Closure::paper));
 static_assert(SWP_RING_RELATIVE == int(swashplate::RingYaw::relative) && SWP_RING_DRIVER == int(swashplate::RingYaw::driver));
+static_assert(SWP_ROTATION_CCW == int(swashplate::Rotation::ccw) && SWP_ROTATION_CW == int(swashplate::Rotation::cw));
 static_assert(SWP_MAX_SERVOS == swashplate::kMaxServos && SWP_MAX_BLADES == swashplate::kMaxBlades);
 static_assert(SWP_LIMIT_NONE == int(swashplate::Constraint::none));
 static_assert(SWP_LIMIT_SERVO_MIN == int(swashplate::Constraint::servo_min));
@@ -101,6 +102,7 @@ void swp_default_params(swp_params* p) {
   put(p->horn, d.rotor.blade.horn);
   put(p->ring_ball, d.rotor.blade.ring_ball);
   p->link = d.rotor.blade.link;
+  p->rotation = int(d.rotor.rotation);
 }
 
 int swp_init(swp_model* m, const swp_params* p) {
@@ -131,6 +133,7 @@ int swp_init(swp_model* m, const swp_params* p) {
   d.rotor.blade.horn = vec(p->horn);
   d.rotor.blade.ring_ball = vec(p->ring_ball);
   d.rotor.blade.link = p->link;
+  d.rotor.rotation = swashplate::Rotation(p->rotation < 0 ? 255 : p->rotation > 255 ? 255 : p->rotation);
   d.has_mass_data = false;
   Impl* impl = ::new (aligned_storage(m)) Impl;
   const int rc = code(swashplate::build_model(d, impl->model));

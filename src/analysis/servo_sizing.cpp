@@ -44,7 +44,8 @@ Status<double> torques(const Model<double>& m, const PlatePose<double>& pose, co
   ms.phi_dot = s.servo_rate;
   ms.phi_ddot = s.servo_accel;
   ms.azimuth = s.azimuth;
-  ms.azimuth_rate = s.rpm * Constants<double>::two_pi / 60;
+  // The rotor turns the file's way (docs/model.md 3.9): theta_t decreases on a cw rotor.
+  ms.azimuth_rate = m.rotor.rotation_sign * s.rpm * Constants<double>::two_pi / 60;
   InverseDynamics<double> id;
   TrackingSeed<double> seed{pose, s.phi, pose};
   const Status<double> st = inverse_dynamics(m, ms, s.loads, g.closure, id, &seed);

@@ -86,6 +86,7 @@ Status<T> mechanism_points(const Model<T>& m, const PlatePose<T>& x, const Servo
     p.azimuth = std::atan2(spsi, cpsi);
     p.pitch = pitch[k];
     p.axis = world(b.axis);
+    p.span = m.rotor.rotation_sign * p.axis;
     p.ring_ball = world(b.D);
     p.horn_ball = world(b.E);
     p.grip = G * geom::grip_rotation(m.rotor, b.cpsi, b.spsi, b.cth, b.sth);

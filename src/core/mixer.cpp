@@ -256,8 +256,8 @@ PlatePose<T> angles(const PoseTrig<T>& x) noexcept {
   return {x.h, fast::atan2(x.sa, x.ca), fast::atan2(x.sb, x.cb)};
 }
 
-// eq. 4.6: blade 1's pitch at N azimuths, its mean and first harmonic, and
-// their derivatives with respect to (h, alpha, beta).
+// eq. 4.6: blade 1's pitch at N rotor azimuths theta_t, its mean and first
+// harmonic in theta_t, and their derivatives with respect to (h, alpha, beta).
 template <class T>
 Status<T> harmonics(const Model<T>& m, const PoseTrig<T>& x, Closure c, Vec3<T>& f, Mat3<T>& J) noexcept {
   constexpr int N = kHarmonicSamples;
@@ -372,13 +372,18 @@ Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c
                      PoseTrig<T>* trig) noexcept {
   if (!std::isfinite(cmd.lateral)) return Status<T>::fail(Error::non_finite_input, 2);
   if (!std::isfinite(cmd.longitudinal)) return Status<T>::fail(Error::non_finite_input, 3);
+  // eq. 4.6 in rotor azimuth: theta_1(theta_t) = theta_0 + a cos theta_t + b sin theta_t with
+  // (a, b) = s (c lat - s' lon, -s' lat - c lon), (c, s') = (cos psi_1, sin psi_1).
+  const RotorModel<T>& r = m.rotor;
+  const T a1 = r.harmonic_c * cmd.lateral - r.harmonic_s * cmd.longitudinal;
+  const T b1 = -r.harmonic_s * cmd.lateral - r.harmonic_c * cmd.longitudinal;
   // Start: the three-point command with the same first-order content.
-  const PitchCommand<T> three{cmd.collective, cmd.collective + cmd.lateral, cmd.collective + cmd.longitudinal};
+  const PitchCommand<T> three{cmd.collective, cmd.collective + a1, cmd.collective + b1};
   PlatePose<T> x;
   PoseTrig<T> t;
   Status<T> s = plate_pose(m, three, c, x, &t);
   if (!s) return s;
-  const Vec3<T> target(cmd.collective, cmd.lateral, cmd.longitudinal);
+  const Vec3<T> target(cmd.collective, a1, b1);
   const T tol = sizeof(T) >= 8 ? T(1e-13) : T(2e-6);
   for (int it = 0; it < 20; ++it) {
     Vec3<T> f;

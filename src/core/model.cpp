@@ -301,6 +301,18 @@ Status<T> build_model(const BasicParams<T>& p, Model<T>& o, ParamIssues* issues)
   rotor_ok = c.finite(ParamKey::blade_horn, 0, bd.horn) && rotor_ok;
   rotor_ok = c.positive(ParamKey::blade_link, 0, bd.link) && rotor_ok;
   r.axis = u;
+  if (rd.rotation != Rotation::ccw && rd.rotation != Rotation::cw)
+    c.add(ParamKey::rotor_rotation, 0, -1, ParamProblem::count, double(int(rd.rotation)));
+  r.rotation_sign = rd.rotation == Rotation::cw ? T(-1) : T(1);
+  {
+    // Blade 1's azimuth at theta_t = 0: that of s u's horizontal part in {0},
+    // psi_1 = atan2(-s u_z, s u_x) (eq. 2.1; 0 for a vertical axis). The
+    // first-harmonic basis is s (cos psi_1, sin psi_1) (eq. 4.6).
+    const T s = r.rotation_sign;
+    const T psi1 = std::atan2(-s * u[2], s * u[0]);
+    r.harmonic_c = s * std::cos(psi1);
+    r.harmonic_s = s * std::sin(psi1);
+  }
   r.axis_cross << T(0), -u[2], u[1], u[2], T(0), -u[0], -u[1], u[0], T(0);
   r.axis_cross2 = r.axis_cross * r.axis_cross;
   split(u, bd.horn, r.horn_par, r.horn_u, r.horn_w);

@@ -241,7 +241,9 @@ Status<double> write_mjcf(const Params& p, const MjcfOptions& o, std::string& xm
     w.line("<joint name=\"blade" + id + "\" type=\"hinge\" axis=\"" + vec(b.axis) + "\" ref=\"" + num(theta) + "\"/>");
     const V E = b.horn_ball - Q, foot = E.dot(b.axis) * b.axis;
     const double length = std::max({1.6 * std::abs(E.dot(b.axis)), 1.2 * E.norm(), 0.8 * scale});
-    w.line(capsule(V::Zero(), length * b.axis, thin * 1.6, "0.2 0.4 0.8 1"));
+    // The grip's capsule along the blade's outward direction s u_k (a cw
+    // rotor's feathering axis points inward: docs/model.md 3.9).
+    w.line(capsule(V::Zero(), length * b.span, thin * 1.6, "0.2 0.4 0.8 1"));
     w.line(capsule(foot, E, thin, "0.2 0.4 0.8 1"));
     w.line(site("E" + id, E, ball));
     w.open("<body name=\"link" + id + "\" pos=\"" + vec(E) + "\">");

@@ -20,6 +20,7 @@
 #include <toml++/toml.h>
 
 #include "swashplate/core/constants.hpp"
+#include "swashplate/io/measured.hpp"
 #include "swashplate/io/params_schema.hpp"
 #include "swashplate/io/parse.hpp"
 #include "swashplate/io/validate.hpp"
@@ -94,6 +95,8 @@ std::vector<std::string> children(std::string_view table) {
   std::vector<std::string> out;
   for (const ParamKeyInfo& k : param_keys())
     if (k.table == table && k.kind != ParamKind::tables) out.emplace_back(k.name);
+  for (const MeasuredKeyInfo& k : measured_keys())
+    if (k.table == table) out.emplace_back(k.name);
   if (table.empty()) out.insert(out.end(), {"plate", "servo", "rotor"});
   if (table == "rotor") out.emplace_back("blade");
   return out;
@@ -139,11 +142,73 @@ class Reader {
   void read(const toml::table& root) {
     table_pos_[""] = pos_of(root.source());
     walk("", root, 0);
+    resolve_forms();
     check_missing();
+  }
+
+  // The measured servos and blade turned into vectors (io/measured.hpp), and
+  // near-unit axes of the vector form normalised, once every key is read
+  // and well typed.
+  void finish(std::vector<ParamsFileError>& warnings) {
+    const int n = std::clamp(work_.servo_count, 0, kMaxServos);
+    for (int i = 0; i < n; ++i) {
+      if (!measured_servo_[i]) {
+        unit_axis(ParamKey::servo_axis, i + 1, work_.servo[i].axis, warnings);
+        continue;
+      }
+      MeasuredServo& m = mservo_[i];
+      const ServoDescription<double>& d = work_.servo[i];
+      m.rod = d.rod, m.travel_min = d.travel_min, m.travel_max = d.travel_max;
+      m.mass = d.mass, m.inertia = d.inertia, m.rod_mass = d.rod_mass;
+      if (!work_.has_mass_data) m.arm_com = 0;
+      MeasuredError e;
+      if (!expand_servo(m, work_.plate.height, work_.servo[i], e, i + 1))
+        add(measured_pos(MeasuredKey::axis_orientation, i + 1), e.key, e.message);
+    }
+    if (measured_blade_)
+      expand_blade(mblade_, work_.rotor.rotation, work_.rotor.blade);
+    else
+      unit_axis(ParamKey::blade_feathering_axis, 0, work_.rotor.blade.feathering_axis, warnings);
+  }
+
+  // Whether vector key k of servo `servo` (or of the blade) comes from the
+  // measured form.
+  bool measured(ParamKey k, int servo) const {
+    const bool blade = k == ParamKey::blade_feathering_axis || k == ParamKey::blade_horn ||
+                       k == ParamKey::blade_ring_ball;
+    const bool servo_geometry = k == ParamKey::servo_pivot || k == ParamKey::servo_axis ||
+                                k == ParamKey::servo_arm || k == ParamKey::servo_ball || k == ParamKey::servo_com;
+    if (blade) return measured_blade_;
+    return servo_geometry && servo >= 1 && servo <= kMaxServos && measured_servo_[servo - 1];
+  }
+  // The measured key that defines vector key k (the first of them).
+  static MeasuredKey measured_source(ParamKey k) {
+    switch (k) {
+      case ParamKey::servo_pivot: return MeasuredKey::axis_distance;
+      case ParamKey::servo_axis: return MeasuredKey::axis_orientation;
+      case ParamKey::servo_arm: return MeasuredKey::arm_length;
+      case ParamKey::servo_com: return MeasuredKey::arm_com;
+      case ParamKey::blade_feathering_axis: return MeasuredKey::blade_azimuth;
+      case ParamKey::blade_horn: return MeasuredKey::horn_length;
+      case ParamKey::blade_ring_ball: return MeasuredKey::ring_ball_radius;
+      default: return MeasuredKey::ball_radius;
+    }
+  }
+  Pos measured_pos(MeasuredKey k, int servo) const {
+    const auto it = mpos_.find({int(k), servo});
+    if (it != mpos_.end()) return it->second;
+    const std::string table(measured_key(k).table);
+    if (table == "servo") {
+      const auto t = servo_table_pos_.find(servo);
+      return t != servo_table_pos_.end() ? t->second : Pos{};
+    }
+    const auto t = table_pos_.find(table);
+    return t != table_pos_.end() ? t->second : Pos{};
   }
 
   // Where each key was read, for validate()'s messages.
   Pos key_pos(ParamKey k, int servo, int component) const {
+    if (measured(k, servo)) return measured_pos(measured_source(k), servo);
     const auto it = pos_.find({int(k), servo, component});
     if (it != pos_.end()) return it->second;
     const auto it2 = pos_.find({int(k), servo, -1});
@@ -184,6 +249,10 @@ class Reader {
       }
       if (const ParamKeyInfo* info = find_param_key(path, key)) {
         read_key(*info, v, kp, servo);
+        continue;
+      }
+      if (const MeasuredKeyInfo* info = find_measured_key(path, key)) {
+        read_measured(*info, v, kp, servo);
         continue;
       }
       unknown(path, key, v.is_table(), kp, servo);
@@ -300,6 +369,16 @@ class Reader {
       }
       case ParamKind::choice: {
         const auto* s = v.as_string();
+        if (k.key == ParamKey::rotor_rotation) {
+          if (s && (s->get() == "ccw" || s->get() == "cw")) {
+            work_.rotor.rotation = s->get() == "cw" ? Rotation::cw : Rotation::ccw;
+          } else {
+            add(pos_of(v.source()), key,
+                std::string("must be \"ccw\" or \"cw\" (seen from above), got ") +
+                    (s ? "\"" + std::string(s->get()) + "\"" : std::string(type_name(v.type()))));
+          }
+          return;
+        }
         if (s && s->get() == "relative") {
           work_.rotor.ring_yaw = RingYaw::relative;
         } else if (s && s->get() == "driver") {
@@ -314,6 +393,126 @@ class Reader {
       case ParamKind::tables:
         return;
     }
+  }
+
+  // A key of the measured form (io/measured.hpp).
+  void read_measured(const MeasuredKeyInfo& k, const toml::node& v, Pos kp, int servo) {
+    const std::string key = measured_key_path(k.key, servo);
+    mseen_.insert({int(k.key), servo});
+    mpos_[{int(k.key), servo}] = kp;
+    MeasuredServo& m = mservo_[std::clamp(servo - 1, 0, kMaxServos - 1)];
+    MeasuredBlade& b = mblade_;
+    if (k.key == MeasuredKey::axis_orientation) {
+      const auto* s = v.as_string();
+      if (s && s->get() == "tangential") {
+        m.orientation = AxisOrientation::tangential;
+        return;
+      }
+      if (s && s->get() == "radial") {
+        m.orientation = AxisOrientation::radial;
+        return;
+      }
+      const std::string what = "must be \"tangential\", \"radial\" or an angle (rad, or e.g. \"30 deg\"): ";
+      if (s && s->get().find(' ') == std::string::npos) {
+        add(pos_of(v.source()), key, what + "got \"" + std::string(s->get()) + "\"");
+        return;
+      }
+      double x;
+      if (number(v, key, what, "rad", x)) {
+        m.orientation = AxisOrientation::angle;
+        m.axis_angle = x;
+      }
+      return;
+    }
+    if (k.key == MeasuredKey::horn_side) {
+      const auto* s = v.as_string();
+      if (s && (s->get() == "leading" || s->get() == "trailing")) {
+        b.horn_side = s->get() == "trailing" ? HornSide::trailing : HornSide::leading;
+      } else {
+        add(pos_of(v.source()), key,
+            std::string("must be \"leading\" or \"trailing\", got ") +
+                (s ? "\"" + std::string(s->get()) + "\"" : std::string(type_name(v.type()))));
+      }
+      return;
+    }
+    double x;
+    if (!number(v, key, "", k.unit, x)) return;
+    switch (k.key) {
+      case MeasuredKey::axis_azimuth: m.axis_azimuth = x; break;
+      case MeasuredKey::axis_distance: m.axis_distance = x; break;
+      case MeasuredKey::axis_height: m.axis_height = x; break;
+      case MeasuredKey::arm_length: m.arm_length = x; break;
+      case MeasuredKey::arm_angle: m.arm_angle = x; break;
+      case MeasuredKey::arm_com: m.arm_com = x; break;
+      case MeasuredKey::ball_radius: m.ball_radius = x; break;
+      case MeasuredKey::ball_azimuth: m.ball_azimuth = x; break;
+      case MeasuredKey::ball_height: m.ball_height = x; break;
+      case MeasuredKey::blade_azimuth: b.azimuth = x; break;
+      case MeasuredKey::horn_length: b.horn_length = x; break;
+      case MeasuredKey::horn_offset: b.horn_offset = x; break;
+      case MeasuredKey::horn_height: b.horn_height = x; break;
+      case MeasuredKey::ring_ball_radius: b.ring_ball_radius = x; break;
+      case MeasuredKey::ring_ball_azimuth: b.ring_ball_azimuth = x; break;
+      case MeasuredKey::ring_ball_height: b.ring_ball_height = x; break;
+      default: break;
+    }
+  }
+
+  // Which servos, and whether the blade, are in the measured form; a table
+  // holds one form.
+  void resolve_forms() {
+    for (const auto& [key, servo] : mseen_) {
+      const MeasuredKeyInfo& mk = measured_key(MeasuredKey(key));
+      if (mk.table == "servo" && servo >= 1 && servo <= kMaxServos) measured_servo_[servo - 1] = true;
+      if (mk.table == "rotor.blade") measured_blade_ = true;
+    }
+    static constexpr ParamKey servo_keys[] = {ParamKey::servo_pivot, ParamKey::servo_axis, ParamKey::servo_arm,
+                                              ParamKey::servo_ball, ParamKey::servo_com};
+    static constexpr ParamKey blade_keys[] = {ParamKey::blade_feathering_axis, ParamKey::blade_horn,
+                                              ParamKey::blade_ring_ball};
+    for (const auto& [key, servo] : mseen_) {
+      const MeasuredKeyInfo& mk = measured_key(MeasuredKey(key));
+      const bool per_servo = mk.table == "servo";
+      const std::span<const ParamKey> keys =
+          per_servo ? std::span<const ParamKey>(servo_keys) : std::span<const ParamKey>(blade_keys);
+      for (ParamKey vk : keys) {
+        const auto it = pos_.find({int(vk), per_servo ? servo : 0, -1});
+        if (it == pos_.end() || !reported_mix_.insert({int(vk), per_servo ? servo : 0}).second) continue;
+        add(it->second, param_key_path(vk, per_servo ? servo : 0),
+            "a table holds one form: '" + std::string(param_key(vk).name) + "' is the vector form's and '" +
+                std::string(mk.name) + "' (line " + std::to_string(mpos_[{key, servo}].line) +
+                ") the measured form's; write this " + (per_servo ? "servo" : "blade") + " in one of them");
+      }
+    }
+  }
+
+  // A vector-form axis (or feathering axis) within 1e-6 of unit length is
+  // normalised with a warning that gives the deviation; beyond, an error that
+  // gives the deviation and the tolerance. Within 1e-12 (the rounding of a
+  // typed decimal) it is left as written.
+  void unit_axis(ParamKey k, int servo, Vec3<double>& a, std::vector<ParamsFileError>& warnings) {
+    if (!a.allFinite()) return;
+    const double n = a.norm(), dev = n - 1.0;
+    if (std::abs(dev) <= 1e-12) return;
+    const std::string key = param_key_path(k, servo);
+    const Pos p = key_pos(k, servo, -1);
+    char buf[200];
+    if (std::abs(dev) <= kUnitNormaliseTolerance) {
+      a /= n;
+      std::snprintf(buf, sizeof buf, "its length %.17g differs from 1 by %.3g: normalised (tolerance %g)", n, dev,
+                    kUnitNormaliseTolerance);
+      warnings.push_back({name_, p.line, p.column, key, buf});
+      return;
+    }
+    std::snprintf(buf, sizeof buf,
+                  " must be a unit vector: its length %.9g differs from 1 by %.3g, beyond the tolerance %g within "
+                  "which it is normalised",
+                  n, dev, kUnitNormaliseTolerance);
+    std::string msg = (servo > 0 ? "servo " + std::to_string(servo) + ": " : std::string()) +
+                      std::string(param_key(k).name) + buf;
+    msg += k == ParamKey::servo_axis ? " (or write the servo in the measured form: axis_orientation)"
+                                     : " (or write the blade in the measured form: azimuth)";
+    add(p, key, msg);
   }
 
   void unknown(std::string_view table, std::string_view name, bool is_table, Pos p, int servo) {
@@ -332,6 +531,7 @@ class Reader {
     if (!best.empty() && best_d / 2 <= limit) {
       msg += "; did you mean '" + best + "'?";
       if (const ParamKeyInfo* k = find_param_key(table, best)) suggested_.insert({int(k->key), servo});
+      if (const MeasuredKeyInfo* k = find_measured_key(table, best)) msuggested_.insert({int(k->key), servo});
       if (is_table) suggested_tables_.insert(join(table, best));
     } else {
       // A key of another table: often a key written after the wrong header.
@@ -360,6 +560,8 @@ class Reader {
     bool any_mass = false;
     for (const auto& s : seen_)
       if (param_key(ParamKey(s.first)).mass_data) any_mass = true;
+    for (const auto& s : mseen_)
+      if (measured_key(MeasuredKey(s.first)).mass_data) any_mass = true;
     work_.has_mass_data = any_mass;
     if (!any_mass) clear_mass_data();
     std::set<std::string> reported_tables;
@@ -371,9 +573,12 @@ class Reader {
         continue;
       }
       if (k.mass_data && !any_mass) continue;
+      // Optional: a rotor without `rotation` turns counter-clockwise.
+      if (k.key == ParamKey::rotor_rotation) continue;
       const bool per_servo = k.table == "servo";
       for (int s = per_servo ? 1 : 0; s <= (per_servo ? n : 0); ++s) {
         if (seen_.count({int(k.key), s}) || suggested_.count({int(k.key), s})) continue;
+        if (measured(k.key, s)) continue;  // the measured keys define it
         const std::string table(k.table);
         if (bad_tables_.count(table) || (table == "rotor.blade" && bad_tables_.count("rotor"))) continue;
         const bool table_present = per_servo ? servo_table_pos_.count(s) > 0 : table_pos_.count(table) > 0;
@@ -392,6 +597,20 @@ class Reader {
                           std::string(k.meaning) + (k.unit.empty() ? "" : ", in " + std::string(k.unit));
         if (k.mass_data) msg += " (the mass data is all or nothing: leave every mass key out for a kinematic-only file)";
         add(p, param_key_path(k.key, s), msg);
+      }
+    }
+    // The measured tables' own keys.
+    for (const MeasuredKeyInfo& k : measured_keys()) {
+      if (k.optional || (k.mass_data && !any_mass)) continue;
+      const bool per_servo = k.table == "servo";
+      for (int s = per_servo ? 1 : 0; s <= (per_servo ? n : 0); ++s) {
+        if (per_servo ? !(s >= 1 && measured_servo_[s - 1]) : !measured_blade_) continue;
+        if (mseen_.count({int(k.key), s}) || msuggested_.count({int(k.key), s})) continue;
+        const Pos p = per_servo ? servo_table_pos_[s] : table_pos_[std::string(k.table)];
+        add(p, measured_key_path(k.key, s),
+            "missing key '" + std::string(k.name) + "' " + table_label(k.table, s) + " (the measured form): " +
+                std::string(k.meaning) + (k.unit.empty() ? "" : ", in " + std::string(k.unit)) +
+                (k.mass_data ? " (part of the mass data, all or nothing)" : ""));
       }
     }
   }
@@ -416,6 +635,13 @@ class Reader {
   Params& work_;
   std::vector<ParamsFileError>& errors_;
   std::set<std::pair<int, int>> seen_, suggested_;
+  // The measured form: its values, where each key was read, which tables use it.
+  MeasuredServo mservo_[kMaxServos]{};
+  MeasuredBlade mblade_{};
+  std::set<std::pair<int, int>> mseen_, msuggested_, reported_mix_;
+  std::map<std::pair<int, int>, Pos> mpos_;
+  bool measured_servo_[kMaxServos] = {};
+  bool measured_blade_ = false;
   std::set<std::string> bad_tables_, suggested_tables_;
   std::map<std::string, Pos, std::less<>> table_pos_;
   std::map<int, Pos> servo_table_pos_;
@@ -530,6 +756,8 @@ bool parse_impl(std::string_view original, const std::string& name, Params& out,
   work.rotor.blades = 0;
   Reader r(name, work, errors);
   r.read(res.table());
+  std::vector<ParamsFileError> found;  // the reader's warnings
+  if (errors.empty()) r.finish(found);
   // validate() only sees a complete, well-typed description: its messages
   // about a half-read file would only confuse.
   if (errors.empty()) {
@@ -538,12 +766,16 @@ bool parse_impl(std::string_view original, const std::string& name, Params& out,
     build_model(work, m, &issues);
     for (int k = 0; k < issues.count; ++k) {
       const ParamIssue& is = issues.issue[k];
-      const ParamMessage msg = describe_issue(is);
+      ParamMessage msg = describe_issue(is);
       const Pos p = r.key_pos(is.key, is.index, is.component);
+      if (r.measured(is.key, is.index))
+        msg.message += " (in the vector form of the measured keys, which `swash params --expand FILE` prints)";
       errors.push_back({name, p.line, p.column, msg.key, msg.message});
     }
-    if (warnings && issues.count == 0)
+    if (warnings && issues.count == 0) {
+      *warnings = found;
       for (const ParamMessage& w : plausibility(work)) warnings->push_back({name, 0, 0, w.key, w.message});
+    }
   }
   sort_errors(errors);
   if (!errors.empty()) return false;
@@ -589,7 +821,9 @@ std::string value_text(const Params& p, const ParamKeyInfo& k, int servo) {
       return s + "]";
     }
     case ParamKind::count: return std::to_string(p.rotor.blades);
-    case ParamKind::choice: return p.rotor.ring_yaw == RingYaw::driver ? "\"driver\"" : "\"relative\"";
+    case ParamKind::choice:
+      if (k.key == ParamKey::rotor_rotation) return p.rotor.rotation == Rotation::cw ? "\"cw\"" : "\"ccw\"";
+      return p.rotor.ring_yaw == RingYaw::driver ? "\"driver\"" : "\"relative\"";
     case ParamKind::tables: break;
   }
   return "";
@@ -615,6 +849,140 @@ void write_table(std::string& s, std::string_view table, const Params& p, int se
     }
     s += '\n';
   }
+}
+
+// A length in mm or an angle in degrees, as a string with its unit, in the
+// shortest form that reads back (value x factor, as the reader computes it)
+// as exactly v; the SI number where no such decimal exists.
+std::string human_number(double v, std::string_view si) {
+  const char* unit = si == "m" ? "mm" : si == "rad" ? "deg" : nullptr;
+  const double factor = si == "m" ? 1e-3 : kDeg;
+  if (!unit || !std::isfinite(v)) return format_number(v);
+  if (v == 0) return std::string("\"0 ") + unit + "\"";
+  auto reads_back = [&](const char* text) {
+    double x = 0;
+    return parse_number(text, x) && x * factor == v;
+  };
+  char buf[64];
+  // Fixed point with the fewest decimals ("88.61 deg"), then the shortest %g.
+  if (std::abs(v / factor) < 1e6)
+    for (int decimals = 0; decimals <= 12; ++decimals) {
+      std::snprintf(buf, sizeof buf, "%.*f", decimals, v / factor);
+      if (reads_back(buf)) return "\"" + std::string(buf) + " " + unit + "\"";
+    }
+  for (int prec = 1; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, v / factor);
+    if (reads_back(buf)) return "\"" + std::string(buf) + " " + unit + "\"";
+  }
+  return format_number(v);
+}
+
+struct Line {
+  std::string text;
+  std::string_view unit, meaning;
+};
+
+void emit(std::string& s, const std::vector<Line>& lines, bool comments) {
+  std::size_t width = 0;
+  for (const Line& l : lines) width = std::max(width, l.text.size());
+  for (const Line& l : lines) {
+    s += l.text;
+    if (comments) {
+      s.append(width - l.text.size() + 2, ' ');
+      s += "# ";
+      if (!l.unit.empty()) s.append(l.unit).append(": ");
+      s += l.meaning;
+    }
+    s += '\n';
+  }
+}
+
+// The vector keys a measured table replaces.
+bool replaced_by_measured(ParamKey k) {
+  switch (k) {
+    case ParamKey::servo_pivot:
+    case ParamKey::servo_axis:
+    case ParamKey::servo_arm:
+    case ParamKey::servo_ball:
+    case ParamKey::servo_com:
+    case ParamKey::blade_feathering_axis:
+    case ParamKey::blade_horn:
+    case ParamKey::blade_ring_ball:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// A key of a measured table or one of the vector keys it keeps, in person's
+// units (mm, deg) where the key is a length or an angle.
+std::string measured_value(const MeasuredParams& m, const MeasuredKeyInfo& k, int servo) {
+  const MeasuredServo& v = m.servo[servo];
+  const MeasuredBlade& b = m.blade;
+  double x = 0;
+  switch (k.key) {
+    case MeasuredKey::axis_orientation:
+      if (v.orientation == AxisOrientation::tangential) return "\"tangential\"";
+      if (v.orientation == AxisOrientation::radial) return "\"radial\"";
+      return human_number(v.axis_angle, "rad");
+    case MeasuredKey::horn_side: return b.horn_side == HornSide::trailing ? "\"trailing\"" : "\"leading\"";
+    case MeasuredKey::axis_azimuth: x = v.axis_azimuth; break;
+    case MeasuredKey::axis_distance: x = v.axis_distance; break;
+    case MeasuredKey::axis_height: x = v.axis_height; break;
+    case MeasuredKey::arm_length: x = v.arm_length; break;
+    case MeasuredKey::arm_angle: x = v.arm_angle; break;
+    case MeasuredKey::arm_com: x = v.arm_com; break;
+    case MeasuredKey::ball_radius: x = v.ball_radius; break;
+    case MeasuredKey::ball_azimuth: x = v.ball_azimuth; break;
+    case MeasuredKey::ball_height: x = v.ball_height; break;
+    case MeasuredKey::blade_azimuth: x = b.azimuth; break;
+    case MeasuredKey::horn_length: x = b.horn_length; break;
+    case MeasuredKey::horn_offset: x = b.horn_offset; break;
+    case MeasuredKey::horn_height: x = b.horn_height; break;
+    case MeasuredKey::ring_ball_radius: x = b.ring_ball_radius; break;
+    case MeasuredKey::ring_ball_azimuth: x = b.ring_ball_azimuth; break;
+    case MeasuredKey::ring_ball_height: x = b.ring_ball_height; break;
+  }
+  return human_number(x, k.unit);
+}
+
+std::string kept_value(const Params& p, const ParamKeyInfo& k, int servo) {
+  if (k.kind == ParamKind::number) return human_number(param_value(p, k.key, servo, 0), k.unit);
+  if (k.kind == ParamKind::range)
+    return "[" + human_number(param_value(p, k.key, servo, 0), k.unit) + ", " +
+           human_number(param_value(p, k.key, servo, 1), k.unit) + "]";
+  return value_text(p, k, servo);
+}
+
+// One table of the measured form: its measured keys first, then the vector
+// keys it keeps (arm_com after the arm's mass).
+void write_measured_table(std::string& s, std::string_view table, const MeasuredParams& m, int servo,
+                          bool comments) {
+  // A measured servo carries its rod, travel and mass data itself.
+  Params p = m.base;
+  if (table == "servo") {
+    const MeasuredServo& v = m.servo[servo];
+    ServoDescription<double>& d = p.servo[servo];
+    d.rod = v.rod, d.travel_min = v.travel_min, d.travel_max = v.travel_max;
+    d.mass = v.mass, d.inertia = v.inertia, d.rod_mass = v.rod_mass;
+  }
+  std::vector<Line> lines;
+  auto measured_line = [&](const MeasuredKeyInfo& k) {
+    lines.push_back({std::string(k.name) + " = " + measured_value(m, k, servo), {}, k.meaning});
+  };
+  for (const MeasuredKeyInfo& k : measured_keys())
+    if (k.table == table && !k.mass_data) measured_line(k);
+  for (const ParamKeyInfo& k : param_keys()) {
+    if (k.table != table || k.kind == ParamKind::tables || replaced_by_measured(k.key)) continue;
+    if (k.mass_data && !p.has_mass_data) continue;
+    const bool si = !(k.unit == "m" || k.unit == "rad") || k.kind == ParamKind::vector;
+    lines.push_back({std::string(k.name) + " = " + kept_value(p, k, servo), si ? k.unit : std::string_view{},
+                     k.meaning});
+    if (k.key == ParamKey::servo_mass)
+      for (const MeasuredKeyInfo& mk : measured_keys())
+        if (mk.table == table && mk.mass_data) measured_line(mk);
+  }
+  emit(s, lines, comments);
 }
 
 std::string comment_lines(std::string_view text) {
@@ -662,6 +1030,65 @@ bool read_params_file(const std::string& path, Params& out, std::vector<ParamsFi
 bool read_params_file(const std::string& path, Params& out, ParamsFileError& err) {
   std::vector<ParamsFileError> all;
   return first_error(read_params_file(path, out, all), all, err);
+}
+
+std::string measured_to_toml(const MeasuredParams& m, bool with_comments, std::string_view header) {
+  const Params& p = m.base;
+  std::string s;
+  if (with_comments) {
+    if (!header.empty()) s += comment_lines(header) + "#\n";
+    s += comment_lines(
+        "A swashplate mechanism in the measured form (docs/params.md, docs/measuring.md):\n"
+        "lengths in mm and angles in degrees as strings with their unit (a bare number\n"
+        "is SI: m, rad, kg, kg m^2). Every azimuth is counter-clockwise from the nose\n"
+        "seen from above (90 deg is the left side, -90 deg the right). Heights: the\n"
+        "servos' above the servo platform (the origin), the balls' above the plate's\n"
+        "centre. `swash params --expand FILE` prints the vector form it stands for.");
+    s += '\n';
+  }
+  write_table(s, "", p, 0, with_comments);
+  s += '\n';
+  if (with_comments) s += "# The non-rotating plate; the guide keeps it from turning about the shaft.\n";
+  s += "[plate]\n";
+  {
+    std::vector<Line> lines;
+    for (const ParamKeyInfo& k : param_keys()) {
+      if (k.table != "plate" || (k.mass_data && !p.has_mass_data)) continue;
+      const bool si = !(k.unit == "m" || k.unit == "rad") || k.kind == ParamKind::vector;
+      lines.push_back({std::string(k.name) + " = " + kept_value(p, k, 0), si ? k.unit : std::string_view{},
+                       k.meaning});
+    }
+    emit(s, lines, with_comments);
+  }
+  for (int i = 0; i < p.servo_count && i < kMaxServos; ++i) {
+    s += '\n';
+    if (with_comments) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "# Servo %d, at azimuth %.4g deg (its ball's).\n", i + 1,
+                    m.servo[i].ball_azimuth / kDeg + 0.0);
+      s += buf;
+    }
+    s += "[[servo]]\n";
+    write_measured_table(s, "servo", m, i, with_comments);
+  }
+  s += '\n';
+  if (with_comments) s += "# The rotating ring and the hub.\n";
+  s += "[rotor]\n";
+  {
+    std::vector<Line> lines;
+    for (const ParamKeyInfo& k : param_keys()) {
+      if (k.table != "rotor" || (k.mass_data && !p.has_mass_data)) continue;
+      const bool si = !(k.unit == "m" || k.unit == "rad") || k.kind == ParamKind::vector;
+      lines.push_back({std::string(k.name) + " = " + kept_value(p, k, 0), si ? k.unit : std::string_view{},
+                       k.meaning});
+    }
+    emit(s, lines, with_comments);
+  }
+  s += '\n';
+  if (with_comments) s += "# Blade 1 at theta_t = 0, zero pitch; the others are it turned about the shaft.\n";
+  s += "[rotor.blade]\n";
+  write_measured_table(s, "rotor.blade", m, 0, with_comments);
+  return s;
 }
 
 std::string params_to_toml(const Params& p, bool with_comments, std::string_view header) {

@@ -75,12 +75,77 @@ double* slot(Params& p, ParamKey k, int servo, int j) noexcept {
     case ParamKey::servo_tables:
     case ParamKey::rotor_blades:
     case ParamKey::rotor_ring_yaw:
+    case ParamKey::rotor_rotation:
       break;
   }
   return nullptr;
 }
 
+
+constexpr MeasuredKeyInfo kMeasured[] = {
+    {MeasuredKey::axis_azimuth, "servo", "axis_azimuth", ParamKind::number, "rad",
+     "azimuth of the output axis where the arm turns on it (the arm's hub), counter-clockwise from the nose seen "
+     "from above",
+     ParamKey::servo_pivot, false, false},
+    {MeasuredKey::axis_distance, "servo", "axis_distance", ParamKind::number, "m",
+     "distance of the arm's hub on the output axis from the main shaft's axis", ParamKey::servo_pivot, false, false},
+    {MeasuredKey::axis_height, "servo", "axis_height", ParamKind::number, "m",
+     "height of the arm's hub on the output axis above the origin (the servo platform)", ParamKey::servo_pivot, false,
+     false},
+    {MeasuredKey::axis_orientation, "servo", "axis_orientation", ParamKind::choice, "",
+     "the output axis, horizontal: \"tangential\" or \"radial\" to the servo's azimuth (its ball's), or its angle "
+     "from that radial, counter-clockwise seen from above",
+     ParamKey::servo_axis, false, false},
+    {MeasuredKey::arm_length, "servo", "arm_length", ParamKind::number, "m",
+     "from the output axis to the centre of the arm's ball", ParamKey::servo_arm, false, false},
+    {MeasuredKey::arm_angle, "servo", "arm_angle", ParamKind::number, "rad",
+     "the arm's angle above level at neutral (phi = 0), the arm pointing toward the plate's ball (default 0)",
+     ParamKey::servo_arm, false, true},
+    {MeasuredKey::arm_com, "servo", "arm_com", ParamKind::number, "m",
+     "the arm's centre of mass, from the output axis along the arm", ParamKey::servo_com, true, false},
+    {MeasuredKey::ball_radius, "servo", "ball_radius", ParamKind::number, "m",
+     "distance of the plate's ball centre from the shaft's axis", ParamKey::servo_ball, false, false},
+    {MeasuredKey::ball_azimuth, "servo", "ball_azimuth", ParamKind::number, "rad",
+     "azimuth of the plate's ball (the servo's azimuth), counter-clockwise from the nose seen from above",
+     ParamKey::servo_ball, false, false},
+    {MeasuredKey::ball_height, "servo", "ball_height", ParamKind::number, "m",
+     "height of the plate's ball centre above the plate's centre O' (default 0)", ParamKey::servo_ball, false, true},
+    {MeasuredKey::blade_azimuth, "rotor.blade", "azimuth", ParamKind::number, "rad",
+     "azimuth of blade 1 at theta_t = 0, counter-clockwise from the nose seen from above",
+     ParamKey::blade_feathering_axis, false, false},
+    {MeasuredKey::horn_length, "rotor.blade", "horn_length", ParamKind::number, "m",
+     "from the feathering axis across the blade to the horn's ball centre", ParamKey::blade_horn, false, false},
+    {MeasuredKey::horn_side, "rotor.blade", "horn_side", ParamKind::choice, "",
+     "which edge the horn's ball is on: \"leading\" or \"trailing\"", ParamKey::blade_horn, false, false},
+    {MeasuredKey::horn_offset, "rotor.blade", "horn_offset", ParamKind::number, "m",
+     "from the hub centre Q out along the grip to the horn's ball centre", ParamKey::blade_horn, false, false},
+    {MeasuredKey::horn_height, "rotor.blade", "horn_height", ParamKind::number, "m",
+     "height of the horn's ball centre above the feathering axis at zero pitch (default 0)", ParamKey::blade_horn,
+     false, true},
+    {MeasuredKey::ring_ball_radius, "rotor.blade", "ring_ball_radius", ParamKind::number, "m",
+     "distance of blade 1's ball on the ring from the shaft's axis", ParamKey::blade_ring_ball, false, false},
+    {MeasuredKey::ring_ball_azimuth, "rotor.blade", "ring_ball_azimuth", ParamKind::number, "rad",
+     "azimuth of blade 1's ball on the ring at theta_t = 0, counter-clockwise from the nose seen from above",
+     ParamKey::blade_ring_ball, false, false},
+    {MeasuredKey::ring_ball_height, "rotor.blade", "ring_ball_height", ParamKind::number, "m",
+     "height of blade 1's ball on the ring above the plate's centre O'", ParamKey::blade_ring_ball, false, false},
+};
+
 }  // namespace
+
+std::span<const MeasuredKeyInfo> measured_keys() noexcept { return kMeasured; }
+const MeasuredKeyInfo& measured_key(MeasuredKey k) noexcept { return kMeasured[int(k)]; }
+const MeasuredKeyInfo* find_measured_key(std::string_view table, std::string_view name) noexcept {
+  for (const MeasuredKeyInfo& k : kMeasured)
+    if (k.table == table && k.name == name) return &k;
+  return nullptr;
+}
+std::string measured_key_path(MeasuredKey k, int index) {
+  const MeasuredKeyInfo& i = measured_key(k);
+  if (i.table == "servo")
+    return "servo" + (index > 0 ? "[" + std::to_string(index) + "]" : std::string()) + "." + std::string(i.name);
+  return std::string(i.table) + "." + std::string(i.name);
+}
 
 std::string ParamKeyInfo::path() const {
   if (table.empty()) return std::string(name);

@@ -31,7 +31,13 @@ std::string what(const ParamIssue& i) {
     case ParamProblem::not_finite: return name + " must be a finite number";
     case ParamProblem::not_positive: return name + " must be positive, got " + num(i.amount) + " " + std::string(k.unit);
     case ParamProblem::negative: return name + " must not be negative, got " + num(i.amount) + " " + std::string(k.unit);
-    case ParamProblem::not_unit: return name + " must be a unit vector, its length is " + num(i.amount);
+    case ParamProblem::not_unit: {
+      // The core's own tolerance (a file's reader normalises within 1e-6 first).
+      char buf[160];
+      std::snprintf(buf, sizeof buf, " must be a unit vector: its length %.17g differs from 1 by %.3g (tolerance 1e-09)",
+                    i.amount, i.amount - 1.0);
+      return name + buf;
+    }
     case ParamProblem::parallel:
       return name + " lies along its own axis (its part normal to the axis is " + num(i.amount) +
              " of its length): it cannot swing";
@@ -39,6 +45,7 @@ std::string what(const ParamIssue& i) {
       if (i.key == ParamKey::servo_tables) return "there must be 3 or 4 [[servo]] tables, got " + num(i.amount);
       if (i.key == ParamKey::rotor_blades) return "blades must be 1 to 8, got " + num(i.amount);
       if (i.key == ParamKey::rotor_ring_yaw) return "ring_yaw must be \"relative\" or \"driver\"";
+      if (i.key == ParamKey::rotor_rotation) return "rotation must be \"ccw\" or \"cw\"";
       return name + " out of range: " + num(i.amount);
     case ParamProblem::unreachable: {
       const std::string part = i.key == ParamKey::blade_link ? "the pitch link" : "the pushrod";

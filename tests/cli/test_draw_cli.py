@@ -209,6 +209,34 @@ class Animate(Base):
 
 
 class Export(Base):
+    def test_mjcf_clockwise_rotor(self):
+        # rotation = "cw": the feathering axis points inward (positive pitch stays leading edge up),
+        # and each grip's capsule and mass still lie on its blade's side, where the ccw twin has them
+        _, text, _ = run("params", "--default", "--template", "h3-140")
+        self.assertIn('rotation = "ccw"', text)
+        with tempfile.TemporaryDirectory() as d:
+            grips = {}
+            for rotation in ("ccw", "cw"):
+                path = os.path.join(d, rotation + ".toml")
+                with open(path, "w") as f:
+                    f.write(text.replace('rotation = "ccw"', 'rotation = "%s"' % rotation))
+                c, out, err = run("export", "--params", path)
+                self.assertEqual((c, err), (0, ""), rotation)
+                root = ET.fromstring(out)
+                for b in root.iter("body"):
+                    if b.get("name") != "grip1":
+                        continue
+                    axis = [float(v) for v in b.find("joint").get("axis").split()]
+                    capsule = [float(v) for v in b.find("geom").get("fromto").split()]
+                    com = [float(v) for v in b.find("inertial").get("pos").split()]
+                    grips[rotation] = (axis, [capsule[3 + i] - capsule[i] for i in range(3)], com)
+            dot = lambda a, b: sum(x * y for x, y in zip(a, b))  # noqa: E731
+            (axis_ccw, span_ccw, com_ccw), (axis_cw, span_cw, com_cw) = grips["ccw"], grips["cw"]
+            self.assertLess(dot(axis_ccw, axis_cw), 0)  # the axis reversed
+            self.assertGreater(dot(span_ccw, span_cw), 0)  # the grip on the same side
+            self.assertGreater(dot(span_cw, com_cw), 0)  # with its mass
+            self.assertLess(dot(axis_cw, span_cw), 0)  # along -u
+
     def test_mjcf(self):
         for name, n, nb, driver in (("table1", 3, 2, False), ("h3-120", 3, 2, True), ("h4-90", 4, 4, False)):
             c, out, err = run("export", "--template", name)

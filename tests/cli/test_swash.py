@@ -64,7 +64,7 @@ COMMANDS = [
 HALF_PI = "1.5707963267948966"
 # The mass-data keys of a parameter file (docs/params.md): without all of them
 # the description is kinematic only.
-MASS_KEYS = re.compile(r"^(gravity|mass|inertia|com|rod_mass|ring_mass|ring_inertia|link_mass|grip_mass|grip_com|"
+MASS_KEYS = re.compile(r"^(gravity|mass|inertia|com|arm_com|rod_mass|ring_mass|ring_inertia|link_mass|grip_mass|grip_com|"
                        r"grip_inertia|blade_mass|blade_com|blade_inertia) =")
 
 
@@ -221,22 +221,29 @@ class SwashTest(unittest.TestCase):
 
     def test_harmonic_command_is_the_first_harmonic(self):
         # docs/model.md 4.6: blade 1's pitch over a revolution has mean theta_0 and first harmonic
-        # lat cos(theta_t) + lon sin(theta_t), in the discrete Fourier sense over 24 azimuths
+        # s (lat cos psi - lon sin psi), psi = theta_t + psi_1 blade 1's azimuth (psi_1 that of s u, the
+        # file's feathering axis, s = +1 ccw), in the discrete Fourier sense over 24 azimuths
         for t in ("table1", "h3-120", "h4-90"):
             h = self.ok("ik", "--collective", "0.1", "--cyclic-lat", "0.05", "--cyclic-lon", "-0.03", *mech(t),
                         keys=IK_KEYS)
             self.assertEqual((h["closure"], h["command"]), ("exact", "harmonic"))
+            rotor = json.loads(run("params", "--show", "--template", t)[1])["rotor"]
+            sign = -1.0 if rotor["rotation"] == "cw" else 1.0
+            u = rotor["blade"]["feathering_axis"]
+            psi1 = math.atan2(-sign * u[2], sign * u[0])
             pitch = []
             for k in range(24):
-                psi = 2 * math.pi * k / 24
-                pitch.append(self.fk(h["phi"], "--azimuth=%r" % psi, template=t)["theta_b"][0])
+                pitch.append(self.fk(h["phi"], "--azimuth=%r" % (2 * math.pi * k / 24), template=t)["theta_b"][0])
             mean = sum(pitch) / 24
-            a1 = sum(p * math.cos(2 * math.pi * k / 24) for k, p in enumerate(pitch)) / 12
-            b1 = sum(p * math.sin(2 * math.pi * k / 24) for k, p in enumerate(pitch)) / 12
-            for got, want in ((mean, 0.1), (a1, 0.05), (b1, -0.03)):
+            a1 = sum(p * math.cos(2 * math.pi * k / 24 + psi1) for k, p in enumerate(pitch)) / 12
+            b1 = sum(p * math.sin(2 * math.pi * k / 24 + psi1) for k, p in enumerate(pitch)) / 12
+            for got, want in ((mean, 0.1), (a1, sign * 0.05), (b1, sign * 0.03)):
                 self.assertTrue(close(got, want, 1e-12), "%s: %r, want %r" % (t, got, want))
-            # the three-point command (theta_0, theta_0 + lat, theta_0 + lon) differs at second order only
-            p = self.ik(0.1, 0.15, 0.07, template=t)
+            # the three-point command (theta_0, pitch at theta_t = 0, at 90 deg) with the same first
+            # harmonic differs at second order only
+            c, s_ = sign * math.cos(psi1), sign * math.sin(psi1)
+            a, b = c * 0.05 - s_ * -0.03, -s_ * 0.05 - c * -0.03
+            p = self.ik(0.1, 0.1 + a, 0.1 + b, template=t)
             self.assertGreater(abs(h["h"] - p["h"]), 1e-7, t)
             for a, b in zip(h["phi"], p["phi"]):
                 self.assertTrue(close(a, b, 0.01), t)
@@ -307,11 +314,13 @@ class SwashTest(unittest.TestCase):
 
     def test_fk_four_servos_bind(self):
         for t in ("h4-90", "h4-45"):
-            zero = self.fk([0, 0, 0, 0], template=t)
-            self.assertEqual(zero["binding"], 0)
+            # the design pose's angles phi_ref (not exactly 0: the servos are measured to 0.1 mm)
+            ref = self.ok("servo", "--h", "0", "--alpha", "0", "--beta", "0", "--template", t, keys=SERVO_KEYS)["phi"]
+            zero = self.fk(ref, template=t)
+            self.assertLess(zero["binding"], 1e-15, t)  # round-off (measured 0 to 2e-17 m)
             # servo 4 moved alone: no pose closes all four rods; the least-squares
             # pose is off the design pose, the largest rod mismatch is the binding
-            moved = self.fk([0, 0, 0, 0.01], template=t)
+            moved = self.fk(ref[:3] + [ref[3] + 0.01], template=t)
             self.assertGreater(moved["binding"], 1e-5, t)
             self.assertLess(moved["binding"], 1e-3, t)
             self.assertGreater(abs(moved["h"]), 1e-6, t)
@@ -420,6 +429,83 @@ class SwashTest(unittest.TestCase):
                 self.assertEqual(a, c, args)
             self.assertEqual(run("params", "--show", path), run("params", "--show"))
             self.assertEqual(run("params", "--default"), run("params", "--default", "--template", "table1"))
+
+    def test_measured_and_vector_forms(self):
+        # docs/params.md "The measured form": every template but table1 is written measured; --expand
+        # prints its vector form and --measured the measured one; either file gives the template's
+        # output exactly; a vector file with a tilted axis has no measured form (exit 2, naming it)
+        with tempfile.TemporaryDirectory() as d:
+            for t in TEMPLATES:
+                default = run("params", "--default", "--template", t)[1]
+                self.assertEqual("axis_orientation = " in default, t != "table1", t)
+                code, vec, err = run("params", "--expand", "--template", t)
+                self.assertEqual((code, err), (0, ""), t)
+                self.assertNotIn("axis_orientation", vec)
+                self.assertIn("pivot = [", vec)
+                code, meas, err = run("params", "--measured", "--template", t)
+                self.assertEqual((code, err), (0, ""), t)
+                self.assertIn('axis_orientation = "', meas)
+                self.assertIn('horn_side = "', meas)
+                pv, pm = self.toml_file(d, t + "-v.toml", vec), self.toml_file(d, t + "-m.toml", meas)
+                args = ["ik", "--collective", "0.1", "--cyclic-lat", "0.04", "--cyclic-lon", "-0.02"]
+                ref = run(*args, "--template", t)
+                self.assertEqual(run(*args, "--params", pv), ref, t)
+                if t != "table1":  # the paper's vectors: its measured form is theirs within round-off
+                    self.assertEqual(run(*args, "--params", pm), ref, t)
+                    self.assertEqual(run("params", "--show", pm), run("params", "--show", pv), t)
+                else:
+                    a, b = json.loads(ref[1])["phi"], json.loads(run(*args, "--params", pm)[1])["phi"]
+                    for x, y in zip(a, b):
+                        self.assertTrue(close(x, y, 1e-14), (x, y))
+                # --expand of the measured file is the vector file (but for the header's file name)
+                if t != "table1":
+                    self.assertEqual(run("params", "--expand", pm)[1].split("\n")[1:],
+                                     run("params", "--expand", pv)[1].split("\n")[1:], t)
+            # no measured form for a tilted servo axis
+            tilted = run("params", "--default")[1].replace("axis = [0.0, 0.0, -1.0]",
+                                                          "axis = [0.0, 0.6, -0.8]", 1)
+            path = self.toml_file(d, "tilted.toml", tilted)
+            self.fails(2, "params", "--measured", path, mentions=["--measured", "servo[1].axis", "not horizontal"])
+            # --summary: text for people, every azimuth with its sense
+            code, text, err = run("params", "--summary", "--template", "h3-140")
+            self.assertEqual((code, err), (0, ""))
+            for words in ("counter-clockwise from the nose seen from above", "ArduPilot", "PX4",
+                          "Design collective", "Level plate height range", "Resembles the template h3-140"):
+                self.assertIn(words, text)
+            # the modes exclude each other
+            self.fails(2, "params", "--expand", "--measured", mentions=["--expand", "--measured"])
+
+    def test_table_outputs(self):
+        # ik, fk and id --table: the JSON's numbers in mm, degrees and N mm, labelled
+        j = self.ok("ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03", keys=IK_KEYS)
+        code, text, err = run("ik", "--collective", "0.1", "--az0", "0.05", "--az90", "-0.03", "--table")
+        self.assertEqual((code, err), (0, ""))
+        rows = {line.split()[0] + (" " + line.split()[1] if line.startswith("phi") else ""): line.split()
+                for line in text.split("\n")[1:] if line}
+        self.assertAlmostEqual(float(rows["h"][1]), j["h"] * 1e3, places=4)
+        self.assertEqual(rows["h"][2], "mm")
+        self.assertAlmostEqual(float(rows["sigma_x"][1]), math.degrees(j["sigma_x"]), places=4)
+        for i, p in enumerate(j["phi"]):
+            r = rows["phi %d" % (i + 1)]
+            self.assertAlmostEqual(float(r[2]), math.degrees(p), places=4)
+            self.assertEqual(r[3], "deg")
+        phi = ",".join(repr(p) for p in j["phi"])
+        f = self.ok("fk", "--phi", phi, keys=FK_KEYS)
+        code, text, err = run("fk", "--phi", phi, "--table")
+        self.assertEqual((code, err), (0, ""))
+        self.assertIn("theta_b 2", text)
+        line = [l for l in text.split("\n") if l.startswith("theta_b 2")][0].split()
+        self.assertAlmostEqual(float(line[2]), math.degrees(f["theta_b"][1]), places=4)
+        q = ["--q", phi + ",0.3", "--qd", "0,0,0,157", "--qdd", "0,0,0,0", "--moments", "0.2,-0.2"]
+        i = self.ok("id", *q, keys=None)
+        code, text, err = run("id", *q, "--table")
+        self.assertEqual((code, err), (0, ""))
+        total = [l for l in text.split("\n") if l.startswith("total")][0].split()
+        for k, tau in enumerate(i["tau"]):
+            self.assertAlmostEqual(float(total[1 + k]), tau * 1e3, places=4)
+        self.assertAlmostEqual(float(total[4]), i["tau_t"] * 1e3, places=4)
+        self.assertIn("N mm", text)
+        self.fails(2, "fk", "--phi", "0,0,0", "--all", "--table", mentions=["--all", "--table"])
 
     def test_template_and_params_exclude_each_other(self):
         with tempfile.TemporaryDirectory() as d:

@@ -20,6 +20,7 @@
 #include "support/random_mechanism.hpp"
 #include "support/test_util.hpp"
 #include "swashplate/core/linear_mixer.hpp"
+#include "swashplate/core/mechanism_points.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
@@ -313,24 +314,55 @@ TEST(Mixer, LevelPitchAndItsDerivative) {
 
 namespace {
 
-// Blade 1's pitch over one revolution at N azimuths and its discrete Fourier
-// coefficients (mean, cos, sin of the first harmonic).
-Vec3<double> first_harmonic(const Model<double>& m, const PlatePose<double>& x, Closure c, int N = 360) {
+// Blade 1's azimuth from where mechanism_points puts it: its feathering axis
+// u_1 points outward for a ccw rotor and inward for a cw one, so the blade
+// lies along s u_1 (eq. 2.1: psi = atan2(-d_z, d_x)).
+double blade1_azimuth(const Params& p, const MechanismPoints<double>& pts) {
+  const double s = p.rotor.rotation == Rotation::cw ? -1.0 : 1.0;
+  const Vec3<double> d = s * pts.blade[0].axis;
+  return std::atan2(-d[2], d[0]);
+}
+
+// Blade 1's pitch over one revolution at N rotor azimuths, the blade's
+// azimuth psi taken from mechanism_points, and the discrete Fourier
+// coefficients of the pitch in psi (mean, cos psi, sin psi).
+Vec3<double> first_harmonic(const Params& p, const Model<double>& m, const PlatePose<double>& x, Closure c,
+                            int N = 360) {
+  ServoAngles<double> phi;
+  EXPECT_TRUE(servo_angles(m, x, phi).ok());
   Vec3<double> f = Vec3<double>::Zero();
   for (int k = 0; k < N; ++k) {
-    const double psi = 2 * kPi * k / N;
-    const double th = blade1(m, x, psi, c);
+    MechanismPoints<double> pts;
+    EXPECT_TRUE(mechanism_points(m, x, phi, 2 * kPi * k / N, c, pts).ok());
+    const double psi = blade1_azimuth(p, pts), th = pts.blade[0].pitch;
     f += Vec3<double>(1.0 / N, 2 * std::cos(psi) / N, 2 * std::sin(psi) / N) * th;
   }
   return f;
 }
 
+// docs/model.md eq. 4.6: the mean and first harmonic in blade 1's azimuth
+// that a harmonic command asks for, (theta_0, s lat, -s lon).
+Vec3<double> wanted_harmonic(const Params& p, const HarmonicCommand<double>& cmd) {
+  const double s = p.rotor.rotation == Rotation::cw ? -1.0 : 1.0;
+  return {cmd.collective, s * cmd.lateral, -s * cmd.longitudinal};
+}
+
+// The rig turned into a clockwise rotor with the blade on the same side: the
+// feathering axis reversed (so that theta_b > 0 stays leading edge up).
+Params clockwise(const Params& p) {
+  Params q = p;
+  q.rotor.rotation = Rotation::cw;
+  q.rotor.blade.feathering_axis = -p.rotor.blade.feathering_axis;
+  return q;
+}
+
 }  // namespace
 
 TEST(Mixer, HarmonicCommandIsTheFourierContentOfThePitch) {
-  // The first-harmonic command (collective, lateral cos, longitudinal sin):
-  // the DFT of blade 1's pitch over a revolution at 360 azimuths (the mixer
-  // itself uses 24) gives back its mean and first harmonic to 1e-12 rad, on
+  // The first-harmonic command (collective, lateral, longitudinal): the DFT
+  // of blade 1's pitch over a revolution at 360 azimuths (the mixer itself
+  // uses 24), in the blade's azimuth as mechanism_points places it, gives
+  // back its mean and first harmonic (theta_0, lat, -lon) to 1e-12 rad, on
   // every mechanism and closure, for cyclic up to 8 deg about the design
   // pitch. mix(harmonic) is plate_pose(harmonic) then servo_angles.
   double worst = 0;
@@ -348,8 +380,8 @@ TEST(Mixer, HarmonicCommandIsTheFourierContentOfThePitch) {
         ASSERT_TRUE(st.ok()) << st << " " << closure_name(v) << " " << s.note(i);
         EXPECT_NEAR(t.ca, std::cos(x.alpha), 1e-15);
         EXPECT_NEAR(t.sb, std::sin(x.beta), 1e-15);
-        const Vec3<double> f = first_harmonic(r.m, x, v);
-        const Vec3<double> e = f - Vec3<double>(cmd.collective, cmd.lateral, cmd.longitudinal);
+        const Vec3<double> f = first_harmonic(r.p, r.m, x, v);
+        const Vec3<double> e = f - wanted_harmonic(r.p, cmd);
         worst = std::max(worst, e.cwiseAbs().maxCoeff());
         EXPECT_LE(e.cwiseAbs().maxCoeff(), 1e-12) << closure_name(v) << " DFT " << f.transpose() << " " << s.note(i);
         ServoAngles<double> phi, p2;
@@ -367,6 +399,70 @@ TEST(Mixer, HarmonicCommandIsTheFourierContentOfThePitch) {
   }
   RecordProperty("harmonic_command_worst_rad", std::to_string(worst));
   std::cout << "[ measured ] harmonic command vs the 360-point DFT of the pitch: worst " << worst << " rad\n";
+}
+
+TEST(Mixer, HarmonicAxesAreThePilots) {
+  // docs/model.md eq. 4.6 in the flight stacks' terms. A pure lateral command
+  // (roll right) puts blade 1's pitch peak at the nose for a ccw rotor and at
+  // the tail for a cw one, its trough opposite: the disc, 90 deg behind in
+  // the direction of rotation, is then low on the right. A pure longitudinal
+  // command (nose up) puts the peak at the right (ccw) or the left (cw).
+  // Blade 1's azimuth comes from mechanism_points (its feathering axis, and
+  // on the templates the grip's centre of mass confirms the side), the pitch
+  // from the closure; on every template and random mechanism and on each
+  // one's clockwise twin. The mean and first harmonic in that azimuth: 1e-12;
+  // the sampled extremes (720 azimuths, 0.5 deg apart) exactly where the
+  // definition puts them on the templates, whose pitch curves are symmetric
+  // about them (measured 1.4e-14 deg; tolerance 1e-9 deg); on a random
+  // mechanism, whose second harmonic moves them, on the right side.
+  double worst_extreme = 0, worst_random = 0;
+  for (const Rig& r : rigs()) {
+    for (const bool cw : {false, true}) {
+      const Params p = cw ? clockwise(r.p) : r.p;
+      const Model<double> m(p);
+      ASSERT_TRUE(m.valid) << r.name;
+      SCOPED_TRACE(r.name + (cw ? " cw" : " ccw"));
+      const double d = design_command(m).collective, e = 0.5 * kDeg;
+      for (const int axis : {0, 1}) {
+        const HarmonicCommand<double> cmd{d, axis == 0 ? e : 0.0, axis == 1 ? e : 0.0};
+        PlatePose<double> x;
+        ASSERT_TRUE(plate_pose(m, cmd, Closure::exact, x).ok());
+        ServoAngles<double> phi;
+        ASSERT_TRUE(servo_angles(m, x, phi).ok());
+        const Vec3<double> f = first_harmonic(p, m, x, Closure::exact);
+        EXPECT_LE((f - wanted_harmonic(p, cmd)).cwiseAbs().maxCoeff(), 1e-12) << f.transpose();
+        constexpr int N = 720;
+        double hi = -1e9, lo = 1e9, psi_hi = 0, psi_lo = 0;
+        for (int k = 0; k < N; ++k) {
+          MechanismPoints<double> pts;
+          ASSERT_TRUE(mechanism_points(m, x, phi, 2 * kPi * k / N, Closure::exact, pts).ok());
+          const double psi = blade1_azimuth(p, pts), th = pts.blade[0].pitch;
+          if (!r.random) {
+            // The grip's mass sits on the blade's side of the hub.
+            const Vec3<double> g = pts.blade[0].grip * p.rotor.blade.grip_com;
+            EXPECT_GT(g[0] * std::cos(psi) - g[2] * std::sin(psi), 0.0) << k;
+          }
+          if (th > hi) hi = th, psi_hi = psi;
+          if (th < lo) lo = th, psi_lo = psi;
+        }
+        // Where the definition puts the peak: lateral at 0 (ccw) / 180 (cw),
+        // longitudinal at -90 (ccw) / +90 (cw).
+        const double want = axis == 0 ? (cw ? kPi : 0.0) : (cw ? kPi / 2 : -kPi / 2);
+        const double err_hi = std::abs(test::wrap(psi_hi - want)), err_lo = std::abs(test::wrap(psi_lo - want - kPi));
+        if (!r.random) {
+          worst_extreme = std::max({worst_extreme, err_hi, err_lo});
+          EXPECT_LE(err_hi, 1e-9 * kDeg) << "peak at " << psi_hi / kDeg << " deg, axis " << axis;
+          EXPECT_LE(err_lo, 1e-9 * kDeg) << "trough at " << psi_lo / kDeg << " deg, axis " << axis;
+        } else {
+          // A random mechanism's second harmonic is larger: the side only.
+          worst_random = std::max(worst_random, err_hi);
+          EXPECT_LE(err_hi, 30 * kDeg) << "peak at " << psi_hi / kDeg << " deg, axis " << axis;
+        }
+      }
+    }
+  }
+  std::cout << "[ measured ] harmonic axes: worst pitch-extreme offset on the templates " << worst_extreme / kDeg
+            << " deg, on the random mechanisms " << worst_random / kDeg << " deg\n";
 }
 
 TEST(Mixer, HarmonicCommandRejectsNonFiniteInput) {

@@ -242,6 +242,7 @@ std::vector<Bad> bad_descriptions() {
       {"9 blades", [](Params& p) { p.rotor.blades = 9; }, K::rotor_blades, 0, -1, P::count},
       {"H_R < 0", [](Params& p) { p.rotor.hub_height = -0.06; }, K::rotor_hub_height, 0, -1, P::not_positive},
       {"ring yaw", [](Params& p) { p.rotor.ring_yaw = RingYaw(3); }, K::rotor_ring_yaw, 0, -1, P::count},
+      {"rotation", [](Params& p) { p.rotor.rotation = Rotation(2); }, K::rotor_rotation, 0, -1, P::count},
       {"driver NaN", [](Params& p) { p.rotor.driver_azimuth = kNaN; }, K::rotor_driver_azimuth, 0, -1, P::not_finite},
       {"ring mass < 0", [](Params& p) { p.rotor.ring_mass = -1; }, K::rotor_ring_mass, 0, -1, P::negative},
       {"ring inertia", [](Params& p) { p.rotor.ring_inertia = {9e-6, 30e-6, 9e-6}; }, K::rotor_ring_inertia, 0, 1,

@@ -27,10 +27,11 @@ namespace swashplate {
 namespace {
 
 // Params is plain data: 122 doubles, the servo and blade counts, the ring
-// yaw and the mass-data flag (1008 bytes with padding). If this fails, a
-// field was added: give it a row in core/param_keys.def and params_schema.cpp,
-// and add it to fields() below.
-static_assert(sizeof(Params) == 1008);
+// yaw, the rotation and the mass-data flag (1016 bytes with padding). If this
+// fails, a field was added: give it a row in core/param_keys.def and
+// params_schema.cpp, and add it to fields() below (a choice like ring_yaw and
+// rotation: to the round-trip checks).
+static_assert(sizeof(Params) == 1016);
 
 // Every number of a description, written out by hand (independent of the
 // schema the reader and writer share).
@@ -829,7 +830,9 @@ TEST(ParamsFileErrors, ImpossibleDescriptionsAreNamedAtTheirKey) {
   EXPECT_CONTAINS(f.message, "breaks the triangle inequality");
   const auto g = only_error(edit(default_text(), "servo", 3, "axis", "axis = [0.0, 0.0, -2.0]"));
   EXPECT_EQ(g.key, "servo[3].axis");
-  EXPECT_EQ(g.message, "servo 3: axis must be a unit vector, its length is 2");
+  EXPECT_EQ(g.message,
+            "servo 3: axis must be a unit vector: its length 2 differs from 1 by 1, beyond the tolerance 1e-06 within "
+            "which it is normalised (or write the servo in the measured form: axis_orientation)");
   const auto h = only_error(edit(default_text(), "servo", 1, "travel", "travel = [0.1, 1.0]"));
   EXPECT_EQ(h.key, "servo[1].travel");
   EXPECT_CONTAINS(h.message, "servo 1: travel must contain the reference angle phi_ref = ");

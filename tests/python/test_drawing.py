@@ -225,3 +225,86 @@ def test_main_animate(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr("sys.stdin", io.StringIO("{}"))
     assert drawing.main(["animate", "-", str(tmp_path / "b.gif")]) == 2
     assert not (tmp_path / "b.gif").exists()
+
+
+def test_clockwise_rotor_draws_each_grip_on_its_blade_side():
+    # rotation = "cw": the feathering axis points inward (positive pitch stays leading edge up);
+    # 'blade_direction' is -u, and the drawn grip and blade stub extend along it, on the side of
+    # the grip's centre of mass, as on the ccw twin
+    p_ccw = sp.Params.template("h3-140")
+    p_cw = sp.Params.template("h3-140")
+    p_cw.rotor.rotation = "cw"
+    p_cw.rotor.blade.feathering_axis = -np.asarray(p_ccw.rotor.blade.feathering_axis)
+    tips = {}
+    for name, p in (("ccw", p_ccw), ("cw", p_cw)):
+        m = sp.Model(p)
+        pts = sp.mechanism_points(np.zeros(3), None, 0.4, model=m)
+        assert pts["rotation"] == name
+        sign = -1.0 if name == "cw" else 1.0
+        np.testing.assert_allclose(pts["blade_direction"], sign * pts["feathering_axis"], atol=0)
+        Q = pts["hub_centre"]
+        for k in range(m.blades):
+            tip, corners = drawing._grip_geometry(pts, k)
+            out = tip - Q
+            com = pts["grip"][k] @ np.asarray(p.rotor.blade.grip_com)
+            assert np.dot(out, com) > 0, (name, k)
+            assert np.dot(corners.mean(axis=0) - Q, pts["blade_direction"][k]) > 0, (name, k)
+        tips[name] = drawing._grip_geometry(pts, 0)[0]
+    np.testing.assert_allclose(tips["cw"], tips["ccw"], atol=1e-12)
+
+
+@pytest.mark.parametrize("name", [t for t in TEMPLATES if t != "table1"] + ["table1"])
+def test_dimensions_label_every_measured_quantity(name):
+    # draw_dimensions writes, in the figure's own text artists, every key of the measured form
+    # (docs/params.md) with its value, recomputed here from the vectors: per servo the hub's
+    # distance and azimuth, the ball's radius and azimuth, the arm's length, the rod; for blade 1
+    # its azimuth, the horn's length and offset, the ring ball's radius and the link
+    m = _model(name)
+    fig = drawing.draw_dimensions(m)
+    drawn = "\n".join(t.get_text() for ax in fig.axes for t in ax.texts)
+    pr = m.params
+    for i, s in enumerate(pr.servos):
+        A, a, c, b = (np.asarray(v) for v in (s.pivot, s.axis, s.arm, s.ball))
+        K = A + np.dot(a, c) * a
+        expected = {
+            "axis_distance": f"{math.hypot(K[0], K[2]) * 1e3:.4g} mm",
+            "axis_azimuth": f"{math.degrees(math.atan2(-K[2], K[0])) + 0.0:.4g}\u00b0",
+            "axis_height": f"{K[1] * 1e3:.4g} mm",
+            "arm_length": f"{np.linalg.norm(c) * 1e3:.4g} mm",
+            "ball_radius": f"{math.hypot(b[0], b[2]) * 1e3:.4g} mm",
+            "rod": f"{s.rod * 1e3:.4g} mm",
+        }
+        for key, value in expected.items():
+            assert f"{key} {value}" in drawn or f"{key} {value.replace('-0 ', '0 ')}" in drawn, (name, i, key, value)
+        for key in drawing.SERVO_DIMENSIONS:
+            assert sum(1 for line in drawn.split("\n") if line.startswith(key + " ")) >= pr.servo_count, (name, key)
+    u = np.asarray(pr.rotor.blade.feathering_axis)
+    E = np.asarray(pr.rotor.blade.horn)
+    D = np.asarray(pr.rotor.blade.ring_ball)
+    sign = -1.0 if pr.rotor.rotation == "cw" else 1.0
+    out = sign * u
+    expected = {
+        "azimuth": f"{math.degrees(math.atan2(-out[2], out[0])):.4g}\u00b0",
+        "horn_offset": f"{np.dot(E, out) * 1e3:.4g} mm",
+        "horn_length": f"{np.linalg.norm(E - np.dot(E, out) * out - E[1] * np.array([0, 1, 0])) * 1e3:.4g} mm",
+        "ring_ball_radius": f"{math.hypot(D[0], D[2]) * 1e3:.4g} mm",
+        "link": f"{pr.rotor.blade.link * 1e3:.4g} mm",
+        "hub_height": f"{pr.rotor.hub_height * 1e3:.4g} mm",
+        "height": f"{pr.plate.height * 1e3:.4g} mm",
+    }
+    for key, value in expected.items():
+        assert f"{key} {value}" in drawn, (name, key, value)
+    for key in drawing.MECHANISM_DIMENSIONS:
+        assert any(line.startswith(key + " ") or (" " + key + " ") in line for line in drawn.split("\n")), (name, key)
+    assert fig.swashplate_dimensions["mechanism"]["rotation"] == "rotation " + pr.rotor.rotation
+    buf = io.BytesIO()
+    drawing.save(fig, buf, fmt="png")
+    assert buf.getvalue()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_dimensions_need_a_measured_form():
+    p = sp.Params.template("h3-120")
+    s = p.servos[0]
+    s.axis = np.array([0.0, 0.6, -0.8])  # a tilted output axis has no measured form
+    with pytest.raises(sp.InputError, match="servo\\[1\\].axis: the output axis is not horizontal"):
+        p.measured()

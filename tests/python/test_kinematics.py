@@ -150,8 +150,9 @@ def test_mixer_commands_the_blade_pitches(rng, name, closure):
 
 @pytest.mark.parametrize("name", TEMPLATES)
 def test_harmonic_mixer_delivers_the_first_harmonic(rng, name):
-    # blade 1's pitch over a revolution, from blade_pitch and numpy's FFT: mean
-    # = collective, first harmonic lateral cos + longitudinal sin.
+    # blade 1's pitch over a revolution, from blade_pitch and numpy's FFT, in
+    # blade 1's azimuth psi = theta_t + psi_1 (psi_1 that of s u, s = +1 ccw,
+    # -1 cw): mean = collective, first harmonic s (lateral cos psi - longitudinal sin psi).
     m = MODELS[name]
     d = sp.design_command(model=m)[0]
     cmds = np.column_stack([d + rng.uniform(-0.1, 0.15, 30), rng.uniform(-0.12, 0.12, (30, 2))])
@@ -161,9 +162,12 @@ def test_harmonic_mixer_delivers_the_first_harmonic(rng, name):
     N = 360
     theta = sp.blade_pitch(pose[:, None, :], 2 * np.pi * np.arange(N) / N, model=m)[..., 0]
     F = np.fft.rfft(theta, axis=1) / N
+    sign = -1.0 if m.params.rotor.rotation == "cw" else 1.0
+    u = np.asarray(m.params.rotor.blade.feathering_axis)
+    G = F[:, 1] * np.exp(-1j * np.arctan2(-sign * u[2], sign * u[0]))  # the coefficient in psi
     np.testing.assert_allclose(F[:, 0].real, cmds[:, 0], rtol=0, atol=1e-13)
-    np.testing.assert_allclose(2 * F[:, 1].real, cmds[:, 1], rtol=0, atol=1e-13)
-    np.testing.assert_allclose(-2 * F[:, 1].imag, cmds[:, 2], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(2 * G.real, sign * cmds[:, 1], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(-2 * G.imag, -sign * cmds[:, 2], rtol=0, atol=1e-13)
     with pytest.raises(TypeError, match="collective, lateral, longitudinal"):
         sp.mix_harmonic(0.1, 0.02)
 

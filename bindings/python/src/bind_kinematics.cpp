@@ -94,10 +94,11 @@ const char* const kCommandDoc =
     "Either one array of commands (..., 3) = (theta_0, theta_az0, theta_az90) or three arrays\n"
     "collective, az0, az90 that broadcast (rad).";
 const char* const kHarmonicDoc =
-    "The first-harmonic command of flight controllers: blade 1's pitch over one revolution has\n"
-    "mean `collective` and first harmonic lateral cos(theta_t) + longitudinal sin(theta_t)\n"
-    "(theta_t from the nose). Either one array (..., 3) = (collective, lateral, longitudinal)\n"
-    "or three arrays that broadcast (rad).";
+    "The first-harmonic command of flight controllers (docs/model.md eq. 4.6): blade 1's pitch over\n"
+    "one revolution has mean `collective` and first harmonic s (lateral cos psi - longitudinal sin psi),\n"
+    "psi blade 1's azimuth (counter-clockwise from the nose seen from above), s = +1 for a ccw rotor,\n"
+    "-1 for a cw one (the file's rotation): lateral > 0 rolls right, longitudinal > 0 pitches nose up.\n"
+    "Either one array (..., 3) = (collective, lateral, longitudinal) or three arrays that broadcast (rad).";
 
 // plate_pose / mix for one kind of command (PitchCommand or HarmonicCommand).
 template <class Command>

@@ -64,6 +64,12 @@ RingYaw parse_ring_yaw(const std::string& y) {
   raise_input("ring_yaw must be 'relative' or 'driver', got '" + y + "'");
 }
 const char* ring_yaw_name(RingYaw y) { return y == RingYaw::driver ? "driver" : "relative"; }
+Rotation parse_rotation(const std::string& y) {
+  if (y == "ccw") return Rotation::ccw;
+  if (y == "cw") return Rotation::cw;
+  raise_input("rotation must be 'ccw' or 'cw' (seen from above), got '" + y + "'");
+}
+const char* rotation_name(Rotation r) { return r == Rotation::cw ? "cw" : "ccw"; }
 
 // A servo's azimuth (rad): that of its plate ball (docs/model.md, eq. 2.1).
 double azimuth_of(const ServoDescription<double>& s) {
@@ -184,8 +190,10 @@ void bind_parts(py::module_& m) {
                        "at driver_azimuth) and the ring's mass data.");
   rotor
       .def(py::init([](int blades, double hub_height, const std::string& ring_yaw, double driver_azimuth,
-                       double ring_mass, const py::object& ring_inertia, const py::object& blade_) {
+                       double ring_mass, const py::object& ring_inertia, const py::object& blade_,
+                       const std::string& rotation) {
              Rd r;
+             r.rotation = parse_rotation(rotation);
              r.blades = blades, r.hub_height = hub_height, r.ring_yaw = parse_ring_yaw(ring_yaw);
              r.driver_azimuth = driver_azimuth, r.ring_mass = ring_mass;
              r.ring_inertia = vec3_of(ring_inertia, "ring_inertia");
@@ -194,21 +202,28 @@ void bind_parts(py::module_& m) {
            }),
            py::kw_only(), arg("blades") = 0, arg("hub_height") = 0.0, arg("ring_yaw") = "relative",
            arg("driver_azimuth") = 0.0, arg("ring_mass") = 0.0, arg("ring_inertia") = zero3,
-           arg("blade") = py::none())
+           arg("blade") = py::none(), arg("rotation") = "ccw")
       .def_readwrite("blades", &Rd::blades, "n_b, 1 to 8")
       .def_readwrite("hub_height", &Rd::hub_height, "H_R: hub centre Q above O' at the design pose (m)")
       .def_property(
           "ring_yaw", [](const Rd& r) { return std::string(ring_yaw_name(r.ring_yaw)); },
           [](Rd& r, const std::string& y) { r.ring_yaw = parse_ring_yaw(y); },
           "'relative' (R_R = R_NR Ry(theta_t), the paper's eq. 23) or 'driver' (a driver pin at driver_azimuth)")
-      .def_readwrite("driver_azimuth", &Rd::driver_azimuth, "psi_d (rad), with ring_yaw = 'driver'")
+      .def_readwrite("driver_azimuth", &Rd::driver_azimuth,
+                     "psi_d (rad, counter-clockwise from the nose seen from above, at theta_t = 0), with "
+                     "ring_yaw = 'driver'")
+      .def_property(
+          "rotation", [](const Rd& r) { return std::string(rotation_name(r.rotation)); },
+          [](Rd& r, const std::string& y) { r.rotation = parse_rotation(y); },
+          "'ccw' or 'cw' seen from above: blade 1 extends along +u (ccw) or -u (cw); theta_b > 0 is leading "
+          "edge up for both")
       .def_readwrite("ring_mass", &Rd::ring_mass, "kg");
   def_vec3(rotor, "ring_inertia", &Rd::ring_inertia, "principal moments about O' in the ring frame (kg m^2)");
   rotor.def_readwrite("blade", &Rd::blade, "blade 1's description (a live reference)")
       .def("__repr__", [](py::object self) {
         const Rd& r = self.cast<const Rd&>();
         return "Rotor(blades=" + std::to_string(r.blades) + ", hub_height=" + num(r.hub_height) + ", ring_yaw='" +
-               ring_yaw_name(r.ring_yaw) + "', driver_azimuth=" + num(r.driver_azimuth) +
+               ring_yaw_name(r.ring_yaw) + "', driver_azimuth=" + num(r.driver_azimuth) + ", rotation='" + rotation_name(r.rotation) + "'" +
                ", ring_mass=" + num(r.ring_mass) + ", ring_inertia=" + vec_text(r.ring_inertia) +
                ", blade=" + std::string(py::repr(self.attr("blade"))) + ")";
       });
@@ -301,6 +316,45 @@ void bind_params(py::module_& m) {
           arg("comments") = true, arg("header") = "",
           "The description as a TOML file that from_toml reads back bit for bit (swash params); with\n"
           "comments every key carries its unit and meaning; header: comment lines written first.")
+      .def(
+          "measured",
+          [](const Params& p) {
+            MeasuredParams m;
+            MeasuredError e;
+            if (!measure(p, m, e)) raise_input(e.key + ": " + e.message);
+            py::list servos;
+            for (int i = 0; i < p.servo_count && i < kMaxServos; ++i) {
+              const MeasuredServo& v = m.servo[i];
+              py::dict d;
+              d["axis_azimuth"] = v.axis_azimuth, d["axis_distance"] = v.axis_distance;
+              d["axis_height"] = v.axis_height;
+              d["axis_orientation"] = v.orientation == AxisOrientation::tangential ? "tangential"
+                                      : v.orientation == AxisOrientation::radial   ? "radial"
+                                                                                   : "angle";
+              d["axis_angle"] = v.axis_angle;
+              d["arm_length"] = v.arm_length, d["arm_angle"] = v.arm_angle, d["arm_com"] = v.arm_com;
+              d["ball_radius"] = v.ball_radius, d["ball_azimuth"] = v.ball_azimuth, d["ball_height"] = v.ball_height;
+              d["rod"] = v.rod, d["travel"] = py::make_tuple(v.travel_min, v.travel_max);
+              servos.append(d);
+            }
+            const MeasuredBlade& b = m.blade;
+            py::dict blade;
+            blade["azimuth"] = b.azimuth, blade["horn_length"] = b.horn_length;
+            blade["horn_side"] = b.horn_side == HornSide::trailing ? "trailing" : "leading";
+            blade["horn_offset"] = b.horn_offset, blade["horn_height"] = b.horn_height;
+            blade["ring_ball_radius"] = b.ring_ball_radius, blade["ring_ball_azimuth"] = b.ring_ball_azimuth;
+            blade["ring_ball_height"] = b.ring_ball_height, blade["link"] = p.rotor.blade.link;
+            py::dict d;
+            d["servos"] = servos;
+            d["blade"] = blade;
+            return d;
+          },
+          "The description in the measured form (docs/params.md, io/measured.hpp): {'servos': [one dict\n"
+          "per servo: axis_azimuth, axis_distance, axis_height, axis_orientation ('tangential', 'radial'\n"
+          "or 'angle' with axis_angle), arm_length, arm_angle, arm_com, ball_radius, ball_azimuth,\n"
+          "ball_height, rod, travel], 'blade': {azimuth, horn_length, horn_side, horn_offset, horn_height,\n"
+          "ring_ball_radius, ring_ball_azimuth, ring_ball_height, link}}; SI units, azimuths\n"
+          "counter-clockwise from the nose seen from above. InputError naming the vector where it has none.")
       .def("__repr__", [](const Params& p) {
         return "<swashplate.Params " + params_summary(p) + (validate(p).empty() ? "" : ", INVALID") + ">";
       });

@@ -44,7 +44,7 @@ void bind_points(py::module_& m) {
               R_R = b.zeros({3, 3}), guide = b.zeros({3}), guide_radial = b.zeros({3}), driver = b.zeros({3}),
               driver_radial = b.zeros({3});
         Array psi = b.zeros({nb}), theta = b.zeros({nb}), u = b.zeros({nb, 3}), D = b.zeros({nb, 3}),
-              E = b.zeros({nb, 3}), grip = b.zeros({nb, 3, 3});
+              E = b.zeros({nb, 3}), grip = b.zeros({nb, 3, 3}), span = b.zeros({nb, 3});
         MechanismPoints<double> first;
         bool have_first = false;
         Mask ok;
@@ -91,6 +91,7 @@ void bind_points(py::module_& m) {
             psi.mutable_data()[r] = bp.azimuth;
             theta.mutable_data()[r] = bp.pitch;
             put3(u.mutable_data() + 3 * r, bp.axis);
+            put3(span.mutable_data() + 3 * r, bp.span);
             put3(D.mutable_data() + 3 * r, bp.ring_ball);
             put3(E.mutable_data() + 3 * r, bp.horn_ball);
             put33(grip.mutable_data() + 9 * r, bp.grip);
@@ -126,6 +127,8 @@ void bind_points(py::module_& m) {
         d["blade_azimuth"] = psi;
         d["theta_b"] = theta;
         d["feathering_axis"] = u;
+        d["blade_direction"] = span;
+        d["rotation"] = md.rotor.rotation_sign < 0 ? "cw" : "ccw";
         d["ring_ball"] = D;
         d["horn_ball"] = E;
         d["grip"] = grip;
@@ -143,7 +146,8 @@ void bind_points(py::module_& m) {
       "'driver_point', 'driver_radial' (zero without a driver) (..., 3); 'plate_rotation' R_NR,\n"
       "'ring_rotation' R_R (..., 3, 3); per blade (..., n_b) 'blade_azimuth' psi_k and\n"
       "'theta_b', (..., n_b, 3) 'feathering_axis' u_k, 'ring_ball' D_k, 'horn_ball' E_k and\n"
-      "(..., n_b, 3, 3) 'grip' R_bk; and 'closure', 'servo_count', 'blades', 'ring_yaw',\n"
+      "(..., n_b, 3) 'blade_direction' s u_k (outward along the blade: s = -1 for a cw rotor), "
+      "(..., n_b, 3, 3) 'grip' R_bk; and 'rotation' ('ccw' or 'cw'), 'closure', 'servo_count', 'blades', 'ring_yaw',\n"
       "'driver' (bool), 'plate_radius', 'ring_radius'. errors='mask' adds 'ok'.");
 }
 

@@ -25,7 +25,7 @@ plane of a view is true to scale against the axes' millimetres:
 As the command line uses it (``swash draw``, ``swash animate``)::
 
     python3 -m swashplate.drawing draw OUT.png --pose H,ALPHA,BETA --phi P1,..,PN
-        [--azimuth T] [--closure exact|paper] [--view iso,top] [--format png|svg]
+        [--azimuth T] [--closure exact|paper] [--view iso,top] [--format png|svg] [--dimensions]
         [--params FILE | --template NAME] [--mechanism TEXT]
     python3 -m swashplate.drawing animate IN.json OUT.gif [--fps 20] [--view iso]
         [--progress] [--params FILE | --template NAME]
@@ -127,9 +127,14 @@ def _unit(v):
 
 
 def _grip_geometry(p, k):
-    """Grip k's root Q, its tip, and the blade stub's corners (m, {0})."""
+    """Grip k's root Q, its tip, and the blade stub's corners (m, {0}).
+
+    The grip and blade extend along the blade's outward direction, s u_k
+    ('blade_direction': the feathering axis for a ccw rotor, its opposite for a
+    cw one, whose axis points inward so that positive pitch is leading edge up).
+    """
     Q = p["hub_centre"]
-    u = p["feathering_axis"][k]
+    u = p["blade_direction"][k] if "blade_direction" in p else p["feathering_axis"][k]
     E = p["horn_ball"][k]
     horn = np.linalg.norm(E - Q)
     length = max(1.6 * abs(np.dot(E - Q, u)), 1.2 * horn, 0.8 * p["plate_radius"])
@@ -373,6 +378,166 @@ def draw(points=None, *, model=None, views=("iso",), title=None, labels=True, dp
     return fig
 
 
+def _mm(v):
+    return f"{v * MM:.4g} mm"
+
+
+def _deg(v):
+    return f"{v * DEG:.4g}\u00b0"
+
+
+#: The measured form's keys a dimension drawing labels (docs/params.md, "The measured form"),
+#: per servo and for the rest of the mechanism; draw_dimensions() writes each as "key value".
+SERVO_DIMENSIONS = ("axis_azimuth", "axis_distance", "axis_height", "axis_orientation", "arm_length", "arm_angle",
+                    "arm_com", "ball_radius", "ball_azimuth", "ball_height", "rod", "travel")
+MECHANISM_DIMENSIONS = ("height", "guide_azimuth", "blades", "rotation", "hub_height", "ring_yaw", "driver_azimuth",
+                        "azimuth", "horn_length", "horn_side", "horn_offset", "horn_height", "ring_ball_radius",
+                        "ring_ball_azimuth", "ring_ball_height", "link")
+
+
+def dimension_labels(model):
+    """Every quantity of the measured form of `model`'s description, as the
+    lines draw_dimensions() writes: {'servo': [[line, ...] per servo],
+    'mechanism': {key: line}}; each line is "key value" in mm and degrees
+    (azimuths counter-clockwise from the nose seen from above). Raises
+    InputError where the description has no measured form."""
+    m = _model(model)
+    pr = m.params
+    meas = pr.measured()
+    servos = []
+    for i, v in enumerate(meas["servos"]):
+        orient = v["axis_orientation"] if v["axis_orientation"] != "angle" else _deg(v["axis_angle"])
+        lines = {
+            "axis_azimuth": f"axis_azimuth {_deg(v['axis_azimuth'])}",
+            "axis_distance": f"axis_distance {_mm(v['axis_distance'])}",
+            "axis_height": f"axis_height {_mm(v['axis_height'])}",
+            "axis_orientation": f"axis_orientation {orient}",
+            "arm_length": f"arm_length {_mm(v['arm_length'])}",
+            "arm_angle": f"arm_angle {_deg(v['arm_angle'])}",
+            "arm_com": f"arm_com {_mm(v['arm_com'])}" if pr.has_mass_data else "arm_com (no mass data)",
+            "ball_radius": f"ball_radius {_mm(v['ball_radius'])}",
+            "ball_azimuth": f"ball_azimuth {_deg(v['ball_azimuth'])}",
+            "ball_height": f"ball_height {_mm(v['ball_height'])}",
+            "rod": f"rod {_mm(v['rod'])}",
+            "travel": f"travel {_deg(v['travel'][0])} to {_deg(v['travel'][1])}",
+        }
+        servos.append(lines)
+    b, r = meas["blade"], pr.rotor
+    mech = {
+        "height": f"height {_mm(pr.plate.height)}",
+        "guide_azimuth": f"guide_azimuth {_deg(pr.plate.guide_azimuth)}",
+        "blades": f"blades {r.blades}",
+        "rotation": f"rotation {r.rotation}",
+        "hub_height": f"hub_height {_mm(r.hub_height)}",
+        "ring_yaw": f"ring_yaw {r.ring_yaw}",
+        "driver_azimuth": (f"driver_azimuth {_deg(r.driver_azimuth)}" if r.ring_yaw == "driver"
+                           else "driver_azimuth (relative ring: none)"),
+        "azimuth": f"azimuth {_deg(b['azimuth'])} (blade 1 at \u03b8t = 0)",
+        "horn_length": f"horn_length {_mm(b['horn_length'])}",
+        "horn_side": f"horn_side {b['horn_side']}",
+        "horn_offset": f"horn_offset {_mm(b['horn_offset'])}",
+        "horn_height": f"horn_height {_mm(b['horn_height'])}",
+        "ring_ball_radius": f"ring_ball_radius {_mm(b['ring_ball_radius'])}",
+        "ring_ball_azimuth": f"ring_ball_azimuth {_deg(b['ring_ball_azimuth'])}",
+        "ring_ball_height": f"ring_ball_height {_mm(b['ring_ball_height'])}",
+        "link": f"link {_mm(b['link'])}",
+    }
+    return {"servo": servos, "mechanism": mech}
+
+
+def draw_dimensions(model=None, *, title=None, dpi=None):
+    """The design pose of `model` (plate level at its height, every servo at
+    phi_ref, theta_t = 0) with every quantity of its measured form drawn and
+    labelled where it is measured (docs/measuring.md): for each servo the
+    arm's hub on its output axis (azimuth, distance from the shaft, height
+    above the servo platform), the axis's orientation, the arm's length,
+    angle and centre of mass, the plate ball's radius, azimuth and height, the
+    pushrod and the travel; for the plate its height and the guide's azimuth;
+    for the rotor the blade count, rotation, hub height, ring yaw and
+    driver's azimuth, blade 1's azimuth, its horn (length, side, offset,
+    height), its ring ball (radius, azimuth, height) and its link. Two views,
+    iso and top. The figure records the labels it wrote
+    (fig.swashplate_dimensions: {'servo': [...], 'mechanism': {...}}, as
+    dimension_labels())."""
+    from matplotlib.figure import Figure
+    import mpl_toolkits.mplot3d  # noqa: F401
+
+    m = _model(model)
+    labels = dimension_labels(m)
+    p = dict(state(m))
+    p["pose"] = np.zeros(3)
+    p["azimuth"] = 0.0
+    fig = Figure(figsize=(22, 11), dpi=dpi or 100)
+    limits = _limits(_extent(p))
+    O, Q = p["plate_centre"], p["hub_centre"]
+    ey = np.array([0.0, 1.0, 0.0])
+    texts = {"servo": [], "mechanism": {}}
+    for j, view in enumerate(("iso", "top")):
+        ax = fig.add_subplot(1, 2, j + 1, projection="3d")
+        _setup_axes(ax, view, limits)
+        draw_mechanism(ax, p, labels=False)
+        first = j == 0
+
+        def note(at, lines, color):
+            # The iso view carries every label; the top view the azimuths and radii again.
+            q = plot_coordinates(np.asarray(at))
+            ax.text(q[0], q[1], q[2], "\n".join(lines), fontsize=6.3, color=color,
+                    bbox=dict(boxstyle="round,pad=0.15", fc="w", ec=color, alpha=0.8, lw=0.5))
+
+        for i, lines in enumerate(labels["servo"]):
+            c = SERVO_COLORS[i % len(SERVO_COLORS)]
+            A, a, K, C, B = (p[key][i] for key in ("pivot", "axis", "centre", "arm_ball", "plate_ball"))
+            foot = np.array([0.0, K[1], 0.0])
+            _line(ax, foot, K, color=c, linewidth=0.8, linestyle="--")          # axis_distance at axis_azimuth
+            _line(ax, np.array([K[0], 0.0, K[2]]), K, color=c, linewidth=0.8, linestyle=":")  # axis_height
+            _line(ax, O, B, color=c, linewidth=0.8, linestyle="--")             # ball_radius at ball_azimuth
+            if first:
+                note(K, [f"servo {i + 1}", lines["axis_azimuth"], lines["axis_distance"], lines["axis_height"],
+                         lines["axis_orientation"]], c)
+                note((K + C) / 2 + 0.15 * (C - K), [lines["arm_length"], lines["arm_angle"], lines["arm_com"],
+                                                    lines["travel"]], c)
+                note(B + 0.12 * (B - O) + 0.01 * ey, [lines["ball_radius"], lines["ball_azimuth"], lines["ball_height"]],
+                     c)
+                note((C + B) / 2, [lines["rod"]], c)
+                texts["servo"].append([lines[k] for k in SERVO_DIMENSIONS])
+            else:
+                q = plot_coordinates(K)
+                ax.text(q[0], q[1], q[2], f" {i + 1}: {lines['axis_azimuth']}, {lines['axis_distance']}", fontsize=6.3,
+                        color=c)
+                q = plot_coordinates(B)
+                ax.text(q[0], q[1], q[2], f" {i + 1}: {lines['ball_azimuth']}, {lines['ball_radius']}", fontsize=6.3,
+                        color=c)
+        mech = labels["mechanism"]
+        if first:
+            # The plate's height above the servo platform and the hub's above the plate.
+            _line(ax, np.zeros(3), O, color="k", linewidth=0.8, linestyle=":")
+            note(0.5 * O + np.array([0.0, 0.0, 0.02 * max(p["plate_radius"], 1e-3)]), [mech["height"]], "k")
+            note(0.5 * (O + Q), [mech["hub_height"], mech["blades"], mech["rotation"]], "k")
+            note(p["guide_point"], [mech["guide_azimuth"]], "k")
+            driver_at = p["driver_point"] if p["driver"] else O + np.array([0.0, 0.0, -0.8 * p["ring_radius"]])
+            note(driver_at, [mech["ring_yaw"], mech["driver_azimuth"]], "k")
+            bc = BLADE_COLORS[0]
+            D, E = p["ring_ball"][0], p["horn_ball"][0]
+            tip, _ = _grip_geometry(p, 0)
+            note(tip, [f"blade 1: {mech['azimuth']}"], bc)
+            note(E + 0.02 * ey, [mech["horn_length"], mech["horn_side"], mech["horn_offset"], mech["horn_height"]], bc)
+            _line(ax, O, D, color=bc, linewidth=0.8, linestyle="--")
+            note(D - 0.03 * ey, [mech["ring_ball_radius"], mech["ring_ball_azimuth"], mech["ring_ball_height"]], bc)
+            note((D + E) / 2, [mech["link"]], bc)
+            texts["mechanism"] = dict(mech)
+        else:
+            q = plot_coordinates(p["horn_ball"][0])
+            ax.text(q[0], q[1], q[2], " " + mech["ring_ball_azimuth"], fontsize=6.3, color=BLADE_COLORS[0])
+        ax.set_title(VIEW_TITLES[view], fontsize=9)
+    name = title if title is not None else mechanism_text(m)
+    fig.suptitle(f"{name}: the measured form at the design pose (lengths in mm; azimuths counter-clockwise from the "
+                 f"nose seen from above, 90\u00b0 = left; heights of the servos above the servo platform, of the "
+                 f"balls above the plate's centre)", fontsize=10)
+    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.93, wspace=0.02)
+    fig.swashplate_dimensions = texts
+    return fig
+
+
 def _pose_of(p, m):
     """The pose behind points without one: O' gives h, R_NR gives alpha and beta."""
     H = m.params.plate.height
@@ -564,6 +729,9 @@ def main(argv=None) -> int:
     d.add_argument("--closure", choices=("exact", "paper"), default="exact")
     d.add_argument("--format", choices=("png", "svg"), default=None)
     d.add_argument("--dpi", type=float, default=None)
+    d.add_argument("--dimensions", action="store_true",
+                   help="the design pose with every quantity of the measured form labelled (the state options are "
+                        "ignored)")
     an = sub.add_parser("animate", help="a motion (JSON) into OUT.gif")
     an.add_argument("input", help="the motion's JSON, '-' for stdin")
     an.add_argument("out")
@@ -579,6 +747,9 @@ def main(argv=None) -> int:
     try:
         model = _load_model(a)
         views = _check_views([v for v in a.view.split(",") if v])
+        if a.what == "draw" and a.dimensions:
+            save(draw_dimensions(model, title=a.mechanism), a.out, fmt=a.format, dpi=a.dpi)
+            return 0
         if a.what == "draw":
             pose = _numbers(a.pose, "--pose")
             phi = None if a.phi is None else _numbers(a.phi, "--phi")

@@ -404,7 +404,7 @@ def workspace(result=None, *, options=None, model=None):
         ax.set_ylim(0, rmax)
         ax.set_rlabel_position(112.5)
         ax.tick_params(labelsize=8)
-        ax.set_xlabel("direction \u03c8 of the cyclic (azimuth of blade 1's pitch peak); radius: |c| (deg)",
+        ax.set_xlabel("direction of the cyclic: rotor azimuth \u03b8t of blade 1's pitch peak (blade 1 is then at \u03b8t + \u03c8\u2081); radius: |c| (deg)",
                       fontsize=9)
     cr = data["collective_range"]
     fig.suptitle(f"True cyclic limit of {mechanism}: the largest cyclic the servos and rods reach, by direction "
@@ -483,16 +483,16 @@ def pitch_curve(result=None, *, command=None, samples=72, mixer="exact", closure
         top.plot(wrap, np.append(theta[:, k], theta[0, k]) * DEG, color=blade_colors[k % len(blade_colors)],
                  lw=2.0 if k == 0 else 1.4, label=rf"$\theta_{{b{k + 1}}}$ (blade {k + 1})")
     top.plot(fine * DEG, commanded * DEG, color="0.3", lw=1.2, ls=":",
-             label=r"commanded: $\theta_0 + c_0\cos\psi + c_{90}\sin\psi$")
+             label=r"commanded: $\theta_0 + c_0\cos\theta_t + c_{90}\sin\theta_t$")
     top.plot(fine * DEG, delivered * DEG, color="tab:red", lw=1.0, ls="--",
-             label=r"delivered first harmonic: $a_0 + a_1\cos\psi + b_1\sin\psi$")
+             label=r"delivered first harmonic: $a_0 + a_1\cos\theta_t + b_1\sin\theta_t$")
     top.axhline(cmd["collective"] * DEG, color="0.3", lw=0.8, ls=":")
     top.axhline(h["collective"] * DEG, color="tab:red", lw=0.8, ls="--")
     top.plot([0, 90, 360], np.array([cmd["az0"], cmd["az90"], cmd["az0"]]) * DEG, "ko", mfc="w", ms=7,
              label=r"commanded $\theta_{az0}$, $\theta_{az90}$")
     top.set_xlim(0, 360)
     top.set_xticks(range(0, 361, 30))
-    top.set_xlabel("rotor azimuth \u03c8 of blade 1 (deg)")
+    top.set_xlabel("rotor azimuth \u03b8t (deg); blade 1 is at \u03b8t + \u03c8\u2081, counter-clockwise from the nose")
     top.set_ylabel("blade pitch (deg)")
     top.grid(alpha=0.3)
     lo, hi = top.get_ylim()
@@ -505,7 +505,7 @@ def pitch_curve(result=None, *, command=None, samples=72, mixer="exact", closure
              label=r"$\theta_{b1}$ $-$ its first harmonic (harmonics $\geq$ 2)")
     dev.set_xlim(0, 360)
     dev.set_xticks(range(0, 361, 60))
-    dev.set_xlabel("rotor azimuth \u03c8 (deg)")
+    dev.set_xlabel("rotor azimuth \u03b8t (deg)")
     dev.set_ylabel("difference (deg)")
     dev.set_title("what the mechanism adds to the command", fontsize=10)
     dev.grid(alpha=0.3)

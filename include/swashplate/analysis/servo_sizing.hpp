@@ -4,8 +4,9 @@
 // A state of the grid: a pitch command (collective x cyclic magnitude x
 // direction, analysis/command_grid.hpp), held by the exact mixer (servo
 // angles phi = mix(cmd), the plate still), the rotor turning at a constant
-// speed (rpm, either sign: negative for a rotor turning clockwise seen from
-// above) and seen at an azimuth theta_t, and the blade pitching moments: for
+// speed in the description's own direction (rpm; d theta_t / dt = s rpm 2 pi / 60
+// with s = -1 for rotation = "cw"; a negative rpm turns it backwards) and seen
+// at an azimuth theta_t, and the blade pitching moments: for
 // 1 or 2 blades each on a grid in [-M, M] (moment_steps values each); for
 // more blades, the patterns M_bk = m for m on that grid (every blade alike)
 // and M_bk = M cos(psi_k - 2 pi j / 8), j = 0..7 (a first-harmonic moment

@@ -26,9 +26,10 @@ struct ServoPoints {
 // Blade k (docs/model.md, section 3).
 template <class T>
 struct BladePoints {
-  T azimuth;           // psi_k = theta_t + 2 pi (k - 1) / n_b (rad)
+  T azimuth;           // psi_k = theta_t + 2 pi (k - 1) / n_b (rad): the hub's angle, not where the blade points
   T pitch;             // theta_k (rad), the working solution of eq. 3.4
   Vec3<T> axis;        // u_k = Ry(psi_k) u, the feathering axis through Q
+  Vec3<T> span;        // s u_k: outward along the blade (s = +1 ccw, -1 cw; docs/model.md 3.9)
   Vec3<T> ring_ball;   // D_k: the ring's ball (exact closure), or the paper's planar point (eq. 3.8)
   Vec3<T> horn_ball;   // E_k = Q + Ry(psi_k) Rot(u, theta_k) E^0
   Mat3<T> grip;        // R_bk = Ry(psi_k) Rot(u, theta_k): the grip frame (blade 1's description frame) in {0}

@@ -11,9 +11,9 @@
 //    otherwise a 2 x 2 Newton solve from the linearised solution (eq. 4.5);
 //    the paper closure: the slopes (sigma_z, sigma_x) in closed form (the
 //    paper's eq. 28), then the pose with those slopes (eq. 2.6).
-// First-harmonic command (theta_0, theta_1c, theta_1s): the pose whose blade-1
-// pitch over one revolution has exactly that mean and first harmonic (eq. 4.6),
-// by Newton on its discrete Fourier coefficients.
+// First-harmonic command (theta_0, lateral, longitudinal): the pose whose blade-1
+// pitch over one revolution has exactly that mean and first harmonic in blade
+// 1's azimuth (eq. 4.6), by Newton on its discrete Fourier coefficients.
 #pragma once
 
 #include "swashplate/core/model.hpp"
@@ -37,11 +37,13 @@ template <class T>
 Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, ServoAngles<T>& out,
               PlatePose<T>* pose = nullptr) noexcept;
 
-// The first-harmonic command: blade 1's pitch theta_b1(theta_t) over one
-// revolution, sampled at kHarmonicSamples azimuths, has mean `collective`
-// and first-harmonic coefficients (lateral, longitudinal) of
-// (cos theta_t, sin theta_t). Newton from the three-point command
-// (theta_0, theta_0 + theta_1c, theta_0 + theta_1s); not_converged if it fails.
+// The first-harmonic command (core/types.hpp): blade 1's pitch over one
+// revolution, sampled at kHarmonicSamples azimuths, has mean `collective` and
+// first harmonic s (lateral cos psi - longitudinal sin psi), psi = theta_t +
+// psi_1 blade 1's azimuth. In rotor azimuth that is a cos theta_t + b sin theta_t
+// with (a, b) = (hc lat - hs lon, -hs lat - hc lon), (hc, hs) = s (cos psi_1,
+// sin psi_1) (RotorModel::harmonic_c, harmonic_s). Newton from the three-point
+// command (theta_0, theta_0 + a, theta_0 + b); not_converged if it fails.
 template <class T>
 Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, PlatePose<T>& out,
                      PoseTrig<T>* trig = nullptr) noexcept;

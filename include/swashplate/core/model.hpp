@@ -76,6 +76,12 @@ struct RotorModel {
   // Blade 1 at the two command azimuths (theta_t = 0 and 90 deg) for the
   // mixer: Ry(psi_j) horn_par, Ry(psi_j) horn_u, Ry(psi_j) horn_w, Ry(psi_j) D^R.
   Vec3<T> cmd_horn_par[2], cmd_horn_u[2], cmd_horn_w[2], cmd_ring_ball[2];
+  // Which way the rotor turns: s = +1 ccw, -1 cw (blade 1 extends along s u).
+  T rotation_sign = T(1);
+  // The first-harmonic command's basis (docs/model.md, eq. 4.6): with psi_1
+  // blade 1's azimuth at theta_t = 0 in {0}, harmonic_c = s cos psi_1 and
+  // harmonic_s = s sin psi_1.
+  T harmonic_c = T(1), harmonic_s = T(0);
   // Mass data.
   BodyInertia<T> ring, grip, blade;
   T link_mass;
@@ -225,6 +231,9 @@ Model<U> Model<T>::cast() const noexcept {
     q.cmd_horn_w[j] = v(r.cmd_horn_w[j]);
     q.cmd_ring_ball[j] = v(r.cmd_ring_ball[j]);
   }
+  q.rotation_sign = U(r.rotation_sign);
+  q.harmonic_c = U(r.harmonic_c);
+  q.harmonic_s = U(r.harmonic_s);
   q.ring = body(r.ring);
   q.grip = body(r.grip);
   q.blade = body(r.blade);

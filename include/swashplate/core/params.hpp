@@ -28,6 +28,16 @@ enum class RingYaw : std::uint8_t {
   driver = 1,    // a driver pin at azimuth psi_d keeps the ring's radial(psi_d) in the shaft plane at theta_t + psi_d
 };
 
+// Which way the rotor turns, seen from above (docs/model.md, section 3). Both
+// keep theta_b > 0 leading edge up: a ccw rotor's blade 1 extends along +u
+// from the hub, a cw rotor's along -u (its feathering axis points inward).
+// theta_t is the hub's angle about +Y0 either way; a cw rotor turns with
+// d theta_t / dt < 0.
+enum class Rotation : std::uint8_t {
+  ccw = 0,  // counter-clockwise seen from above
+  cw = 1,   // clockwise seen from above
+};
+
 // One servo (docs/model.md, eq. 2.3). The arm's ball is
 // C_i(phi_i) = pivot + Rot(axis, phi_i) arm; phi_i > 0 turns right-handed about `axis`.
 template <class S>
@@ -79,6 +89,7 @@ struct RotorDescription {
   S ring_mass = S(0);
   Vec3<S> ring_inertia = Vec3<S>::Zero();  // principal moments about O' in the ring frame
   BladeDescription<S> blade;
+  Rotation rotation = Rotation::ccw;  // which way the rotor turns (the blade's side of its axis)
 };
 
 struct ParamsNoInit {};
@@ -130,6 +141,7 @@ BasicParams<U> BasicParams<S>::cast() const noexcept {
              v(rotor.ring_inertia),
              {v(b.feathering_axis), v(b.horn), v(b.ring_ball), U(b.link), U(b.link_mass), U(b.grip_mass),
               v(b.grip_com), v(b.grip_inertia), U(b.blade_mass), v(b.blade_com), v(b.blade_inertia)}};
+  o.rotor.rotation = rotor.rotation;
   o.has_mass_data = has_mass_data;
   return o;
 }

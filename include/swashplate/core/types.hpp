@@ -63,14 +63,19 @@ struct PitchCommand {
   T az90 = T(0);        // theta_az90: pitch of blade 1 at rotor azimuth 90 deg
 };
 
-// The first-harmonic command of flight controllers (docs/model.md, section 4.2):
-// blade 1's pitch over one revolution has mean `collective` and first
-// harmonic lateral cos(theta_t) + longitudinal sin(theta_t) (theta_t from the nose X0).
+// The first-harmonic command of flight controllers (docs/model.md, eq. 4.6):
+// blade 1's pitch over one revolution has mean `collective` and first harmonic
+//   s (lateral cos psi - longitudinal sin psi),
+// psi blade 1's own azimuth (its feathering axis's, counter-clockwise from the
+// nose seen from above: psi = theta_t + psi_1), s = +1 for a ccw rotor and -1
+// for a cw one. With the disc's 90 deg lag behind the pitch, lateral > 0 is a
+// right roll (right disc down) and longitudinal > 0 nose up, the flight
+// stacks' positive roll and (ArduPilot, PX4) pitch, whichever way the rotor turns.
 template <class T>
 struct HarmonicCommand {
   T collective = T(0);    // theta_0
-  T lateral = T(0);       // theta_1c: coefficient of cos(theta_t)
-  T longitudinal = T(0);  // theta_1s: coefficient of sin(theta_t)
+  T lateral = T(0);       // roll cyclic: pitch peak at the nose (ccw) or the tail (cw)
+  T longitudinal = T(0);  // pitch cyclic: pitch peak at the right (ccw) or the left (cw)
 };
 
 // Blade pitches theta_b1..theta_bn_b about the feathering axes (> 0 right-handed about u_k).

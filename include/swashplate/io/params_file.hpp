@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "swashplate/core/params.hpp"
+#include "swashplate/io/measured.hpp"
 
 namespace swashplate {
 
@@ -61,5 +62,17 @@ inline constexpr std::size_t kMaxParamsFileSize = 1 << 20;
 // as comment lines. A description without mass data is written without
 // the mass keys.
 std::string params_to_toml(const Params& p, bool with_comments = true, std::string_view header = {});
+
+// The description in the measured form (io/measured.hpp): servos and blade 1
+// in measured keys, lengths in mm and angles in degrees as strings with their
+// unit, each written so that parse_params reads back exactly the same doubles
+// (an SI number where no short decimal does), so it expands to expand(m) bit
+// for bit.
+std::string measured_to_toml(const MeasuredParams& m, bool with_comments = true, std::string_view header = {});
+
+// A vector-form axis (servo axis, feathering axis) whose length is within
+// this of 1 is normalised on reading, with a warning that gives its
+// deviation; beyond it, an error that gives the deviation and this tolerance.
+inline constexpr double kUnitNormaliseTolerance = 1e-6;
 
 }  // namespace swashplate

@@ -46,4 +46,35 @@ void set_param_value(Params& p, ParamKey k, int servo, int j, double v) noexcept
 // for servo keys; `component` 0..2 adds "[j]" for one element (-1: none).
 std::string param_key_path(ParamKey k, int index = 0, int component = -1);
 
+// The keys of the measured form (docs/params.md, "The measured form";
+// io/measured.hpp): a [[servo]] table or [rotor.blade] that holds one of them
+// is measured, and its vector keys `replaces` (pivot, axis, arm, ball, com;
+// feathering_axis, horn, ring_ball) are then not written. Lengths in m and
+// angles in rad like every key (a string with a unit is welcome: "31.3 mm",
+// "60 deg"); azimuths counter-clockwise from the nose seen from above.
+enum class MeasuredKey : unsigned char {
+  axis_azimuth, axis_distance, axis_height, axis_orientation, arm_length, arm_angle, arm_com,
+  ball_radius, ball_azimuth, ball_height,
+  blade_azimuth, horn_length, horn_side, horn_offset, horn_height,
+  ring_ball_radius, ring_ball_azimuth, ring_ball_height,
+};
+
+struct MeasuredKeyInfo {
+  MeasuredKey key;
+  std::string_view table;    // "servo" or "rotor.blade"
+  std::string_view name;     // "axis_azimuth"
+  ParamKind kind;            // number or choice
+  std::string_view unit;     // "m", "rad" or "" (a choice)
+  std::string_view meaning;
+  ParamKey replaces;         // the vector key it helps define
+  bool mass_data;            // arm_com: part of the mass data
+  bool optional;             // arm_angle, ball_height, horn_height: 0 when left out
+};
+
+std::span<const MeasuredKeyInfo> measured_keys() noexcept;
+const MeasuredKeyInfo& measured_key(MeasuredKey k) noexcept;
+const MeasuredKeyInfo* find_measured_key(std::string_view table, std::string_view name) noexcept;
+// "servo[2].axis_azimuth", "rotor.blade.horn_length".
+std::string measured_key_path(MeasuredKey k, int index = 0);
+
 }  // namespace swashplate

@@ -1,4 +1,5 @@
-// Named mechanism templates (docs/params.md, "Templates"): Table 1 and
+// Named mechanism templates (docs/params.md, "Templates"), in the measured
+// form (io/measured.hpp): Table 1 and
 // complete, plausible 450-700-class helicopters in the layouts flight stacks
 // name (H3-120, H3-135, H3-140, H3-90, H4-90, H4-45), for `swash params
 // --template NAME` and as test cases. Each states its servo azimuths and the
@@ -10,6 +11,7 @@
 #include <string_view>
 
 #include "swashplate/core/params.hpp"
+#include "swashplate/io/measured.hpp"
 
 namespace swashplate {
 
@@ -20,6 +22,14 @@ struct MechanismTemplate {
   // "ArduPilot H_SW_TYPE=3 (H3_120); PX4 CA_SP0_ANG0..2 = 0, 120, 240 ...".
   std::string_view stack_names;
   Params (*build)();
+  // The template in the measured form (io/measured.hpp). build() is exactly
+  // its expansion for every template but table1, whose vectors are the
+  // paper's (core/params.hpp) and whose measured form, measure() of them,
+  // expands to them within round-off.
+  MeasuredParams (*measured)();
+  // Whether `swash params --default` writes it in the measured form (table1:
+  // the vector form, as the paper states it).
+  bool written_measured;
 };
 
 // Every template, `table1` first.
