@@ -143,7 +143,8 @@ void register_params(CLI::App& root, Registry& registry) {
   CLI::Option* show = sub->add_flag("--show", o->show, "print the values of FILE (Table 1 or the template without "
                                                        "one) as JSON, SI units");
   CLI::Option* strict = sub->add_flag("--strict", o->strict, "with --check: implausible values (a length above 1 m, "
-                                                             "a mass above 10 kg, ...) are errors, not warnings");
+                                                             "a mass above 10 kg, an inertia far above m L^2, an angle "
+                                                             "beyond its plausible range, ...) are errors, not warnings");
   CLI::Option* expand = sub->add_flag("--expand", o->expand, "print FILE (or the template) in the vector form: "
                                                              "the vectors its measured keys stand for, TOML");
   CLI::Option* measured = sub->add_flag("--measured", o->measured, "print FILE (or the template) in the measured "
@@ -208,7 +209,9 @@ void register_params(CLI::App& root, Registry& registry) {
                         }
                         if (!o->check) return params_json(params());
                         // Plausibility: the values are possible but look like a unit slip.
-                        // The reader's warnings (a near-unit axis normalised) and plausibility's.
+                        // --check reports them in its output, not again on stderr: the
+                        // reader's (a near-unit axis normalised) and plausibility's.
+                        clear_params_warnings();
                         std::vector<sw::ParamMessage> warnings;
                         {
                           sw::Params again{sw::ParamsNoInit{}};
