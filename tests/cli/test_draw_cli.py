@@ -109,6 +109,22 @@ class Draw(Base):
                 head = f.read(24)
             self.assertEqual(int.from_bytes(head[16:20], "big"), 300)
 
+    def test_dimensions(self):
+        # --dimensions: the design pose, iso and top side by side (22 in wide at --dpi), every quantity
+        # of the measured form labelled (which ones: tests/python/test_drawing.py); no state options
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "dim.png")
+            o, _ = self.ok("draw", "--dimensions", "--template", "h3-140", "--dpi", "40", "--out", out, keys=DRAW_KEYS)
+            ref, _ = self.ok("servo", "--h", "0", "--alpha", "0", "--beta", "0", "--template", "h3-140")
+            self.assertEqual(o["phi"], ref["phi"])  # the design pose
+            with open(out, "rb") as f:
+                head = f.read(24)
+            self.assertEqual(head[:8], PNG)
+            self.assertEqual(int.from_bytes(head[16:20], "big"), 22 * 40)
+            for extra in (["--phi", "0,0,0"], ["--command", "0,0,0"], ["--view", "top"], ["--azimuth", "0.5"]):
+                self.fails(2, "draw", "--dimensions", *extra, "--out", out, mentions=["--dimensions"])
+            self.assertEqual(os.listdir(d), ["dim.png"])
+
     def test_phi_pose_svg_and_four_servos(self):
         with tempfile.TemporaryDirectory() as d:
             svg = os.path.join(d, "h4.svg")
