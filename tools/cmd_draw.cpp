@@ -149,7 +149,7 @@ void add_draw(CLI::App& root, Registry& registry) {
     if (c->dimensions && (given > 0 || c->options.given("--azimuth") || sub->get_option("--view")->count() > 0))
       usage_error("--dimensions draws the design pose in the iso and top views: no --command, --phi, --pose, "
                   "--azimuth or --view");
-    const std::string views = views_of(c->view);
+    const std::string views = c->dimensions ? std::string("iso,top") : views_of(c->view);
     const std::string format = picture_format(c->out, {"png", "svg"});
     check_closure(c->closure);
     sw::ServoAngles<double> phi = m.phi_ref;

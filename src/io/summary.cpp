@@ -148,8 +148,8 @@ std::string summary_text(const MechanismSummary& s, const std::string& name) {
                   v.arm_rod_angle * deg, travel);
     t += buf;
   }
-  std::snprintf(buf, sizeof buf, "Design collective (blade pitch at the design pose): %.3f deg\n",
-                s.design_collective * deg + 0.0);
+  const double collective = std::abs(s.design_collective * deg) < 5e-4 ? 0.0 : s.design_collective * deg;
+  std::snprintf(buf, sizeof buf, "Design collective (blade pitch at the design pose): %.3f deg\n", collective);
   t += buf;
   std::snprintf(buf, sizeof buf, "Blade 1 at theta_t = 0: azimuth %.2f deg (ours)\n", s.blade_azimuth * deg + 0.0);
   t += buf;

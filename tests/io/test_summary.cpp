@@ -40,7 +40,7 @@ TEST(Summary, NumbersRecomputedFromTheVectors) {
         const ServoDescription<double>& d = p.servo[i];
         const ServoSummary& v = s.servo[i];
         const double az = std::atan2(-d.ball[2], d.ball[0]);
-        EXPECT_NEAR(v.azimuth, az, 1e-15);
+        EXPECT_NEAR(std::remainder(v.azimuth - az, 2 * kPi), 0, 1e-15);  // 180 deg may read -180
         // Clockwise from the nose: ArduPilot in (-180, 180], PX4 in [0, 360).
         EXPECT_NEAR(std::remainder(v.ardupilot_pos + az, 2 * kPi), 0, 1e-14);
         EXPECT_GT(v.ardupilot_pos, -kPi);

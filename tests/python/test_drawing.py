@@ -268,7 +268,7 @@ def test_dimensions_label_every_measured_quantity(name):
         K = A + np.dot(a, c) * a
         expected = {
             "axis_distance": f"{math.hypot(K[0], K[2]) * 1e3:.4g} mm",
-            "axis_azimuth": f"{math.degrees(math.atan2(-K[2], K[0])) + 0.0:.4g}\u00b0",
+            "axis_azimuth": f"{math.degrees(math.atan2(0.0 - K[2], K[0])) + 0.0:.4g}\u00b0",  # 180, not -180
             "axis_height": f"{K[1] * 1e3:.4g} mm",
             "arm_length": f"{np.linalg.norm(c) * 1e3:.4g} mm",
             "ball_radius": f"{math.hypot(b[0], b[2]) * 1e3:.4g} mm",
@@ -284,7 +284,7 @@ def test_dimensions_label_every_measured_quantity(name):
     sign = -1.0 if pr.rotor.rotation == "cw" else 1.0
     out = sign * u
     expected = {
-        "azimuth": f"{math.degrees(math.atan2(-out[2], out[0])):.4g}\u00b0",
+        "azimuth": f"{math.degrees(math.atan2(0.0 - out[2], out[0])) + 0.0:.4g}\u00b0",
         "horn_offset": f"{np.dot(E, out) * 1e3:.4g} mm",
         "horn_length": f"{np.linalg.norm(E - np.dot(E, out) * out - E[1] * np.array([0, 1, 0])) * 1e3:.4g} mm",
         "ring_ball_radius": f"{math.hypot(D[0], D[2]) * 1e3:.4g} mm",

@@ -143,7 +143,8 @@ def test_validate_names_keys():
     assert msgs["rotor.blade.grip_mass"] == "grip_mass must not be negative, got -1 kg"
     q = sp.Params()
     q.servos[0].axis = [0, 0, 2]
-    assert q.validate() == [("servo[1].axis", "servo 1: axis must be a unit vector, its length is 2")]
+    assert q.validate() == [("servo[1].axis",
+                             "servo 1: axis must be a unit vector: its length 2 differs from 1 by 1 (tolerance 1e-09)")]
     q = sp.Params()
     q.servos[2].travel_min = 0.1  # excludes phi_ref
     assert q.validate() == [

@@ -492,10 +492,14 @@ def draw_dimensions(model=None, *, title=None, dpi=None):
             _line(ax, np.array([K[0], 0.0, K[2]]), K, color=c, linewidth=0.8, linestyle=":")  # axis_height
             _line(ax, O, B, color=c, linewidth=0.8, linestyle="--")             # ball_radius at ball_azimuth
             if first:
-                note(K, [f"servo {i + 1}", lines["axis_azimuth"], lines["axis_distance"], lines["axis_height"],
-                         lines["axis_orientation"]], c)
-                note((K + C) / 2 + 0.15 * (C - K), [lines["arm_length"], lines["arm_angle"], lines["arm_com"],
-                                                    lines["travel"]], c)
+                # Outward from the shaft, the hub's label further out than the arm's, so that they part.
+                out = np.array([K[0], 0.0, K[2]])
+                out = out / max(np.linalg.norm(out), 1e-9) * max(p["plate_radius"], 1e-3)
+                note(K + 1.1 * out - 0.35 * np.linalg.norm(out) * ey,
+                     [f"servo {i + 1}", lines["axis_azimuth"], lines["axis_distance"], lines["axis_height"],
+                      lines["axis_orientation"]], c)
+                note(C + 0.25 * out + 0.25 * np.linalg.norm(out) * ey,
+                     [lines["arm_length"], lines["arm_angle"], lines["arm_com"], lines["travel"]], c)
                 note(B + 0.12 * (B - O) + 0.01 * ey, [lines["ball_radius"], lines["ball_azimuth"], lines["ball_height"]],
                      c)
                 note((C + B) / 2, [lines["rod"]], c)
