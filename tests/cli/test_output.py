@@ -25,11 +25,15 @@ Standard library only.
 import json
 import os
 import resource
+import signal
 import subprocess
 import sys
 import tempfile
 import time
 import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+import no_skip  # noqa: E402  (SWASHPLATE_NO_SKIP=1: a skip is a failure)
 
 SWASH = None
 
@@ -92,10 +96,17 @@ class Output(unittest.TestCase):
             p = subprocess.Popen([SWASH, "simulate", "--t-end", "10", "--dt", "1e-4", "--out", path],
                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE)
             deadline = time.time() + 60
-            while time.time() < deadline and not temporaries(d):
-                time.sleep(0.01)
-            self.assertTrue(temporaries(d), "the run made no temporary")
-            os.symlink(other, path)  # the path becomes a link while the run writes
+            while time.time() < deadline and not temporaries(d) and p.poll() is None:
+                time.sleep(0.005)
+            # Stopped while its temporary exists, so the link is in place before the run can finish,
+            # however loaded the machine: no race with the ~2 s run.
+            p.send_signal(signal.SIGSTOP)
+            try:
+                self.assertIsNone(p.poll(), "the run ended before its temporary was seen")
+                self.assertTrue(temporaries(d), "the run made no temporary")
+                os.symlink(other, path)  # the path becomes a link while the run writes
+            finally:
+                p.send_signal(signal.SIGCONT)
             out, err = p.communicate(timeout=300)
             self.assertEqual(p.returncode, 4, err)
             self.assertEqual(out, b"")
@@ -215,6 +226,27 @@ class Output(unittest.TestCase):
             self.assertEqual(lines[-1], "swash simulate: 25000 of 25001 samples (100%)")
             self.assertEqual(json.loads(out)["samples"], 25001)
             self.ok("simulate", "--t-end", "0.01", "--quiet")
+        # The sweeps: servo-loads (its states, then the breakdown's runs) and workspace (its rays).
+        code, out, err = run("servo-loads", "--progress", "--breakdown", "--collective-steps", "3", "--cyclic-steps",
+                             "2", "--directions", "4", "--rpm-steps", "2", "--azimuths", "4", "--moment-steps", "1")
+        self.assertEqual(code, 0, err)
+        lines = err.splitlines()
+        states = [line for line in lines if line.endswith("%)") and " states " in line]
+        self.assertTrue(1 <= len(states) <= 10, err)
+        self.assertEqual(states[-1], "swash servo-loads: 120 of 120 states (100%)")
+        self.assertEqual([line for line in lines if "breakdown runs" in line][-1],
+                         "swash servo-loads: 7 of 7 breakdown runs (100%)")
+        self.assertEqual(len(lines), len(states) + 7, err)
+        code, out, err = run("workspace", "--progress", "--collective-steps", "3", "--directions", "10")
+        self.assertEqual(code, 0, err)
+        lines = err.splitlines()
+        self.assertEqual(len(lines), 10, err)  # one per direction: 4 rays each (3 collectives and zero)
+        self.assertEqual(lines[0], "swash workspace: 4 of 40 rays (10%)")
+        self.assertEqual(lines[-1], "swash workspace: 40 of 40 rays (100%)")
+        for cmd in (["servo-loads", "--collective-steps", "1", "--cyclic-steps", "1", "--rpm-steps", "1"],
+                    ["workspace", "--collective-steps", "1", "--directions", "4"]):
+            self.assertEqual(run(*cmd)[2], "", cmd)  # silent without --progress
+            self.assertEqual(run(*cmd, "--progress", "--quiet")[0], 2, cmd)
         code, out, err = run("validate", "--t-end", "0.01", "--progress")
         if not (code == 2 and "without the Simbody reference" in err):
             self.assertEqual(code, 0, err)
@@ -228,6 +260,7 @@ def main():
         sys.stderr.write("usage: test_output.py PATH/TO/swash\n")
         return 2
     SWASH = os.path.abspath(sys.argv.pop(1))
+    no_skip.install()
     prog = unittest.main(argv=sys.argv, exit=False, verbosity=2)
     return 0 if prog.result.wasSuccessful() else 1
 

@@ -17,10 +17,14 @@ stack or the mechanism cannot), nothing on stdout, one stderr line.
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
 import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "support"))
+import no_skip  # noqa: E402  (SWASHPLATE_NO_SKIP=1: a skip is a failure)
 
 SWASH = None
 DEG = math.pi / 180
@@ -193,9 +197,9 @@ class StackFit(unittest.TestCase):
         args = ["stack-fit", "--template", "h3-140", "--stack", "px4", *SMALL]
         with tempfile.TemporaryDirectory() as d:
             png = os.path.join(d, "fit.png")
+            if not no_skip.python_has("matplotlib"):
+                self.skipTest("matplotlib is not installed for swash's python3")
             code, out, err = run(*args, "--rows", "--plot", png)
-            if code == 2 and ("matplotlib" in err or "Python interpreter" in err or "swashplate" in err):
-                self.skipTest("swash cannot plot here: " + err.strip())
             self.assertEqual(code, 0, err)
             self.assertEqual(err, "")
             report = json.loads(out)
@@ -215,8 +219,6 @@ class StackFit(unittest.TestCase):
                     "                      'map': a[k]['map'].tolist()} for k in ('defaults', 'best')}))\n")
             p = subprocess.run([sys.executable, "-c", code], input=out, capture_output=True, text=True, env=env,
                                timeout=120)
-            if p.returncode != 0 and "No module named" in p.stderr:
-                self.skipTest("the swashplate package is not importable from " + build_python)
             self.assertEqual(p.returncode, 0, p.stderr)
             drawn = json.loads(p.stdout)
             for key in ("defaults", "best"):
@@ -251,6 +253,31 @@ class StackFit(unittest.TestCase):
             refused(self, *run(*args, "--plot", same, "--out", same), 2, ["--plot", "--out"])
             refused(self, *run(*args, "--plot", d), 2, ["--plot"])
             self.assertEqual(os.listdir(d), [])
+
+
+class StackParams(unittest.TestCase):
+    def test_table_names_every_setting(self):
+        for template, stack in [("h3-140", "ardupilot"), ("h4-90", "px4"), ("h3-120", "rotorflight")]:
+            r = json.loads(ok("stack-params", "--stack", stack))
+            self.assertEqual((r["command"], r["stack"]), ("stack-params", stack))
+            rows = r["parameters"]
+            for row in rows:
+                self.assertEqual(len(row["defaults"]), row["instances"])
+                self.assertLessEqual(row["min"], row["max"])
+                self.assertIn(row["kind"], ("real", "integer", "0/1"))
+            patterns = [re.compile("^" + re.escape(row["name"]).replace("\\#", "[A-Za-z0-9]+") + "$") for row in rows]
+            fit = json.loads(ok("stack-fit", "--template", template, "--stack", stack, *SMALL, "--max-iterations", "0"))
+            for s in fit["best"]["settings"]:
+                matched = [row for row, pat in zip(rows, patterns) if pat.match(s["name"])]
+                self.assertEqual(len(matched), 1, s["name"])
+                self.assertTrue(matched[0]["min"] <= s["value"] <= matched[0]["max"], s)
+        table = ok("stack-params", "--stack", "px4", "--table")
+        self.assertTrue(table.startswith("| name | kind | unit | range | default | member | meaning |\n|---|"))
+        self.assertIn("| `CA_SP0_ANG#` (4) | real | deg | 0..360 | 0, 140, 220, 0 | `angle_deg[i]` |", table)
+
+    def test_refusals(self):
+        refused(self, *run("stack-params"), 2, ["--stack"])
+        refused(self, *run("stack-params", "--stack", "betaflight"), 2, ["betaflight", "ardupilot, px4 or rotorflight"])
 
 
 class Setup(unittest.TestCase):
@@ -336,6 +363,7 @@ def main():
         sys.stderr.write("usage: test_stack_cli.py PATH/TO/swash\n")
         return 2
     SWASH = os.path.abspath(sys.argv.pop(1))
+    no_skip.install()
     return 0 if unittest.main(exit=False, verbosity=1).result.wasSuccessful() else 1
 
 
