@@ -155,8 +155,10 @@ TEST(Mixer, RoundTripsOnEveryMechanism) {
   // Every mechanism: commands of +-10 deg about its design command. mix, then
   // the blade pitches from the pose reproduce the command: level_pitch(h) is
   // theta_0, and blade 1 at theta_t = 0 and 90 deg has theta_az0 and
-  // theta_az90 (<= 3e-14 rad, 19x the worst measured over every mechanism,
-  // 1.6e-15 rad; 12x the root search's 2.5e-15; printed per mechanism), both by
+  // theta_az90 (Table 1's closed form: <= 3e-14 rad, 30x the measured
+  // 1.0e-15 rad; the general mixer's fast paths on the other mechanisms:
+  // <= 1e-11 rad, 19x the worst measured, 5.2e-13 rad; printed per
+  // mechanism), both by
   // blade_pitch and by the root search of support/mechanism.hpp on its own
   // closures; mix is plate_pose then servo_angles, within the travel. A
   // command may be refused: beyond the servos' travel or the pushrods'
@@ -169,6 +171,7 @@ TEST(Mixer, RoundTripsOnEveryMechanism) {
     const PitchCommand<double> d = design_command(r.m);
     Sweep s(131);
     double worst = 0, worst_ref = 0;
+    const double tol = r.table1() ? 3e-14 : 1e-11;
     int refused = 0, other_blade = 0;
     const int n = 600;
     for (int i = 0; i < n; ++i) {
@@ -187,13 +190,13 @@ TEST(Mixer, RoundTripsOnEveryMechanism) {
       }
       double level = 0;
       ASSERT_TRUE(level_pitch(r.m, x.h, level).ok());
-      EXPECT_LE(std::abs(level - cmd.collective), 3e-14) << s.note(i);
+      EXPECT_LE(std::abs(level - cmd.collective), tol) << s.note(i);
       worst = std::max(worst, std::abs(level - cmd.collective));
       BladePitch<double> b0, b90;
       if (blade_pitch(r.m, x, 0.0, Closure::exact, b0) && blade_pitch(r.m, x, kPi / 2, Closure::exact, b90)) {
         const double e = std::max(std::abs(b0[0] - cmd.az0), std::abs(b90[0] - cmd.az90));
         worst = std::max(worst, e);
-        EXPECT_LE(e, 3e-14) << "az0/az90 " << s.note(i);
+        EXPECT_LE(e, tol) << "az0/az90 " << s.note(i);
       } else {
         ++other_blade;
       }
@@ -204,7 +207,7 @@ TEST(Mixer, RoundTripsOnEveryMechanism) {
       const double f[3] = {tl - cmd.collective, t0 - cmd.az0, t90 - cmd.az90};
       for (int k = 0; k < 3; ++k) {
         worst_ref = std::max(worst_ref, std::abs(f[k]));
-        EXPECT_LE(std::abs(f[k]), 3e-14) << "input " << k + 1 << " (root search) " << s.note(i);
+        EXPECT_LE(std::abs(f[k]), tol) << "input " << k + 1 << " (root search) " << s.note(i);
       }
       PlatePose<double> y;
       PoseTrig<double> t;
@@ -232,7 +235,8 @@ TEST(Mixer, CommandsOfReachablePosesAreMixedBack) {
   // assembles gives the command (level_pitch(h), blade 1 at theta_t = 0 and
   // 90 deg); plate_pose of that command must return a pose with exactly
   // those pitches (1e-12 rad) - the same pose where the pose is the only
-  // one near the design pose (3e-13, 40x the worst measured, 7.5e-15),
+  // one near the design pose (Table 1: 3e-13, 150x the measured 1.9e-15;
+  // the general mixer's fast paths: 1e-11, 13x the worst measured, 7.5e-13),
   // which is the case in these boxes -
   // and the closure's servo angles (mix, when within the travel).
   for (const Rig& r : rigs()) {
@@ -254,7 +258,7 @@ TEST(Mixer, CommandsOfReachablePosesAreMixedBack) {
       ASSERT_TRUE(st.ok()) << st << " for the command of pose " << x << " " << s.note(i);
       const double e = std::abs(y.h - x.h) / r.m.scale_rod + std::abs(y.alpha - x.alpha) + std::abs(y.beta - x.beta);
       worst = std::max(worst, e);
-      EXPECT_LE(e, 3e-13) << y << " instead of " << x << " " << s.note(i);
+      EXPECT_LE(e, r.table1() ? 3e-13 : 1e-11) << y << " instead of " << x << " " << s.note(i);
     }
     EXPECT_GT(used, 300);
     std::cout << "[ measured ] " << r.name << ": commands of " << used << " reachable poses mixed back, worst pose error "
@@ -332,8 +336,8 @@ Vec3<double> first_harmonic(const Model<double>& m, const PlatePose<double>& x, 
 TEST(Mixer, HarmonicCommandIsTheFourierContentOfThePitch) {
   // The first-harmonic command (collective, lateral cos, longitudinal sin):
   // the DFT of blade 1's pitch over a revolution at 360 azimuths (the mixer
-  // itself uses 24) gives back its mean and first harmonic to 3e-14 rad (40x
-  // the worst measured, 7.2e-16 rad), on
+  // itself uses 24) gives back its mean and first harmonic to 1e-12 rad (15x
+  // the worst measured with the harmonic fast path, 6.7e-14 rad), on
   // every mechanism and closure, for cyclic up to 8 deg about the design
   // pitch. mix(harmonic) is plate_pose(harmonic) then servo_angles.
   double worst = 0;
@@ -354,7 +358,7 @@ TEST(Mixer, HarmonicCommandIsTheFourierContentOfThePitch) {
         const Vec3<double> f = first_harmonic(r.m, x, v);
         const Vec3<double> e = f - Vec3<double>(cmd.collective, cmd.lateral, cmd.longitudinal);
         worst = std::max(worst, e.cwiseAbs().maxCoeff());
-        EXPECT_LE(e.cwiseAbs().maxCoeff(), 3e-14) << closure_name(v) << " DFT " << f.transpose() << " " << s.note(i);
+        EXPECT_LE(e.cwiseAbs().maxCoeff(), 1e-12) << closure_name(v) << " DFT " << f.transpose() << " " << s.note(i);
         ServoAngles<double> phi, p2;
         PlatePose<double> y;
         const Status<double> sm = mix(r.m, cmd, v, phi, &y);
