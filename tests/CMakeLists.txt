@@ -49,6 +49,7 @@ endfunction()
 
 swashplate_add_tests(core)
 swashplate_add_tests(io)
+swashplate_add_tests(stacks swashplate_stacks)
 swashplate_add_tests(analysis swashplate_analysis)
 if(TARGET swashplate_reference)
   # (swashplate_io for the named templates that tests/support/mechanisms.hpp adds.)
