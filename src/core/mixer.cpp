@@ -270,12 +270,15 @@ PlatePose<T> angles(const PoseTrig<T>& x) noexcept {
 }
 
 // The phase b of the first-harmonic basis: the command's azimuth is
-// theta_t + b, its basis (1, cos(theta_t + b), sin(theta_t + b)) (eq. 4.6:
-// b = 0, the azimuth measured from the nose). The one place that fixes it.
+// theta_t + b, its basis (1, cos(theta_t + b), sin(theta_t + b)). The one
+// place that fixes it. eq. 4.6, theta_1(psi) = theta_0 + s (lat cos psi - lon
+// sin psi) with psi = theta_t + psi_1 blade 1's azimuth, is that basis with
+// b = psi_1 (s = +1) or psi_1 + pi (s = -1) and coefficients (lat, -lon):
+// (cos b, sin b) = s (cos psi_1, sin psi_1) = (harmonic_c, harmonic_s).
 template <class T>
-void harmonic_phase(const Model<T>&, T& cb, T& sb) noexcept {
-  cb = T(1);
-  sb = T(0);
+void harmonic_phase(const Model<T>& m, T& cb, T& sb) noexcept {
+  cb = m.rotor.harmonic_c;
+  sb = m.rotor.harmonic_s;
 }
 
 // The three-point command with the harmonic command's first-order content:
@@ -287,8 +290,8 @@ PitchCommand<T> harmonic_start(const HarmonicCommand<T>& cmd, T cb, T sb) noexce
           cmd.collective - cmd.lateral * sb + cmd.longitudinal * cb};
 }
 
-// eq. 4.6: blade 1's pitch at N azimuths, its mean and first harmonic, and
-// their derivatives with respect to (h, alpha, beta).
+// eq. 4.6: blade 1's pitch at N rotor azimuths theta_t, its mean and first
+// harmonic in theta_t + b, and their derivatives with respect to (h, alpha, beta).
 template <class T>
 Status<T> harmonics(const Model<T>& m, const PoseTrig<T>& x, Closure c, Vec3<T>& f, Mat3<T>& J) noexcept {
   constexpr int N = kHarmonicSamples;
@@ -409,16 +412,18 @@ Status<T> harmonic_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closur
   if (path) *path = detail::MixerPath::general;
   if (!std::isfinite(cmd.lateral)) return Status<T>::fail(Error::non_finite_input, 2);
   if (!std::isfinite(cmd.longitudinal)) return Status<T>::fail(Error::non_finite_input, 3);
+  // eq. 4.6 in the basis of harmonic_phase: coefficients (lat, -lon).
+  const HarmonicCommand<T> k{cmd.collective, cmd.lateral, -cmd.longitudinal};
   // Start: the three-point command with the same first-order content.
   T cb, sb;
   harmonic_phase(m, cb, sb);
-  const PitchCommand<T> three = harmonic_start(cmd, cb, sb);
+  const PitchCommand<T> three = harmonic_start(k, cb, sb);
   PoseTrig<T> t;
   // The fast path needs its start only to about 1e-4 rad (coarse).
   Status<T> s = command_pose(m, three, c, t, nullptr, fast_path, fast_path && c == Closure::exact);
   if (!s) return s;
   PlatePose<T> x = angles(t);
-  const Vec3<T> target(cmd.collective, cmd.lateral, cmd.longitudinal);
+  const Vec3<T> target(k.collective, k.lateral, k.longitudinal);
   if (fast_path && c == Closure::exact && detail::fastmix::in_domain(three)) {
     // The fast path (eq. 4.11); where it fails, the general Newton below
     // from the general three-point start, exactly as without the fast paths.
