@@ -71,6 +71,7 @@ void put_params(std::FILE* f, int t, const swashplate::Params& p) {
   const swashplate::RotorDescription<double>& r = p.rotor;
   std::fprintf(f, "  p.rotor.blades = %d;\n  p.rotor.hub_height = %a;\n  p.rotor.ring_yaw = swashplate::RingYaw(%d);\n",
                r.blades, r.hub_height, int(r.ring_yaw));
+  std::fprintf(f, "  p.rotor.rotation = swashplate::Rotation(%d);\n", int(r.rotation));
   std::fprintf(f, "  p.rotor.driver_azimuth = %a;\n  p.rotor.ring_mass = %a;\n", r.driver_azimuth, r.ring_mass);
   put_vec(f, "p.rotor.ring_inertia", r.ring_inertia);
   const swashplate::BladeDescription<double>& bl = r.blade;

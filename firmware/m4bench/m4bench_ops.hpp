@@ -149,6 +149,7 @@ inline void to_c_params(const swashplate::Params& p, swp_params& c) {
   c.blades = p.rotor.blades;
   c.hub_height = float(p.rotor.hub_height);
   c.ring_yaw = int(p.rotor.ring_yaw);
+  c.rotation = int(p.rotor.rotation);
   c.driver_azimuth = float(p.rotor.driver_azimuth);
   v3(c.feathering_axis, p.rotor.blade.feathering_axis);
   v3(c.horn, p.rotor.blade.horn);

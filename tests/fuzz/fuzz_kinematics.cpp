@@ -292,6 +292,11 @@ void run(const Model<T>& m, const Inputs& in) {
       // harmonic (its discrete Fourier coefficients at kHarmonicSamples azimuths).
       double f[3] = {0, 0, 0};
       bool all = true;
+      // docs/model.md eq. 4.6 in rotor azimuth: theta_0 + lat cos(theta_t + b) - lon sin(theta_t + b),
+      // (cos b, sin b) = (harmonic_c, harmonic_s), so the DFT over theta_t has these cos and sin parts.
+      const double cb = double(m.rotor.harmonic_c), sb = double(m.rotor.harmonic_s);
+      const double want_cos = double(hc.lateral) * cb - double(hc.longitudinal) * sb;
+      const double want_sin = -double(hc.lateral) * sb - double(hc.longitudinal) * cb;
       for (int j = 0; j < kHarmonicSamples && all; ++j) {
         const double psi = 2 * kPi * j / kHarmonicSamples;
         BladePitch<T> p;
@@ -301,8 +306,8 @@ void run(const Model<T>& m, const Inputs& in) {
         f[2] += 2 * p[0] * std::sin(psi) / kHarmonicSamples;
         if (!a.ok()) break;
         if (j + 1 == kHarmonicSamples &&
-            (std::abs(f[0] - hc.collective) > 1e-9 || std::abs(f[1] - hc.lateral) > 1e-9 ||
-             std::abs(f[2] - hc.longitudinal) > 1e-9)) {
+            (std::abs(f[0] - hc.collective) > 1e-9 || std::abs(f[1] - want_cos) > 1e-9 ||
+             std::abs(f[2] - want_sin) > 1e-9)) {
           std::fprintf(stderr, "closure %d: harmonics %.17g %.17g %.17g\n", int(c), f[0], f[1], f[2]);
           fail("the mixer's pose does not give the commanded harmonics", "plate_pose(harmonic)", ck.s());
         }
