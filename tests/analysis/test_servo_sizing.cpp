@@ -142,7 +142,7 @@ TEST(ServoSizing, ThreadsDoNotChangeTheResult) {
 }
 
 TEST(ServoSizing, StillRotorNoLoadsIsGravityAlone) {
-  // MODEL.md: at rest at phi = 0 gravity alone needs about 0.010 N m per actuator.
+  // docs/model.md: at rest at phi = 0 gravity alone needs about 0.010 N m per actuator.
   const Model<double> m;
   SizingGrid g;
   g.collective_steps = g.cyclic_steps = g.rpm_steps = g.azimuths = g.moment_steps = 1;

@@ -6,7 +6,7 @@ Usage: test_dynamics_cli.py PATH/TO/swash
 Checks, on Table 1 and on 3- and 4-servo templates: the JSON/CSV contracts
 (keys, header sized to the mechanism's servos and blades, one row per sample
 with both ends included, %.17g numbers), that the parts sum to tau, the static
-gravity torque of MODEL.md, that the 4-servo torques are the least-norm ones
+gravity torque of docs/model.md, that the 4-servo torques are the least-norm ones
 balancing the pose force (J^T tau = -pose_force, with J taken by finite
 differences of `swash servo`), command histories (--commands: rows, the
 mixer's servo angles, bad files named by file:line), the agreement with the
@@ -156,7 +156,7 @@ class DynamicsCli(unittest.TestCase):
             self.assertEqual([c[:-len("_tau_t")] for c in cols if c.endswith("_tau_t")], PARTS)
 
     def test_id_static_gravity(self):
-        # MODEL.md: at rest at phi = 0 gravity alone needs about 0.010 N m per actuator.
+        # docs/model.md: at rest at phi = 0 gravity alone needs about 0.010 N m per actuator.
         obj = self.id("0,0,0,0", "0,0,0,0", "0,0,0,0")
         for t in obj["tau"]:
             self.assertGreater(t, 0.0095)
@@ -517,7 +517,7 @@ class DynamicsCli(unittest.TestCase):
                 rows = f.read().rstrip("\n").split("\n")
             self.assertEqual(len(rows), 2002)
         worst_pitch_deg = max(w["abs"] for w in obj["theta_b"]) * 180 / 3.141592653589793
-        # MODEL.md: the planar closure differs by up to about 0.36 deg along this motion.
+        # docs/model.md: the planar closure differs by up to about 0.36 deg along this motion.
         self.assertGreater(worst_pitch_deg, 0.3)
         self.assertLess(worst_pitch_deg, 0.4)
 

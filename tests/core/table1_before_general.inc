@@ -1,5 +1,5 @@
 // Table 1's answers from the core before the generalisation (commit f95d546,
-// the flat Params of MODEL.md), one row per seeded input: inputs, then the
+// the flat Params of docs/model.md), one row per seeded input: inputs, then the
 // outputs of servo_angles, nr_jacobian, nr_bias, direct_kinematics,
 // blade_pitch, rotor_jacobian and rotor_bias (exact, paper), mix with its
 // pose (exact, paper) and inverse_dynamics (complete torques, exact and paper;

@@ -308,7 +308,7 @@ TEST(DirectKinematics, AssemblyModesAreComplete) {
   // (|A_i| + |c_i| + l_i + |B_i^p|) (the plate centre is never farther from
   // the origin), and alpha, beta in (-pi, pi], at each servo configuration.
   // With 4 servos the search solves servos 1-3 and keeps the solutions that
-  // close servo 4 to 1e-7 of its rod, as GENERAL.md defines the modes.
+  // close servo 4 to 1e-7 of its rod, as docs/model.md defines the modes.
   // Every distinct solution the search finds must be in the list of
   // assembly_modes (within 1e-8), and every listed mode must be found by the
   // search. Printed: the number of real modes at phi_ref per mechanism.

@@ -3,7 +3,7 @@
 // dynamics from finite differences of the bodies' positions, and the power
 // balance along a motion, on Table 1 and on every template and random
 // mechanism (3 and 4 servos, both ring yaws, 1-8 blades, the rotor turning
-// either way). Body positions come from tests/support/bodies.hpp (GENERAL.md
+// either way). Body positions come from tests/support/bodies.hpp (docs/model.md
 // written again, no library Jacobians).
 #include <gtest/gtest.h>
 
@@ -295,7 +295,7 @@ TEST(Dynamics, StaticsEqualPotentialGradientGeneral) {
   std::cout << "[ measured ] every mechanism: statics vs potential gradient, worst " << worst << " N m\n";
 }
 
-// The MODEL.md check: gravity alone needs about 0.010 N m per actuator at phi = 0.
+// The docs/model.md check: gravity alone needs about 0.010 N m per actuator at phi = 0.
 TEST(Dynamics, ReferenceGravityTorque) {
   const Model<double> m;
   InverseDynamics<double> r;
@@ -540,7 +540,7 @@ V3 sin_cos(double a, double b, double c, double t) {
   return {a * sb * cc, a * (b * cb * cc - c * sb * sc), a * (-(b * b + c * c) * sb * cc - 2 * b * c * cb * sc)};
 }
 
-// The paper's example (MODEL.md): servo angles, 150 rpm, blade moments
+// The paper's example (docs/model.md): servo angles, 150 rpm, blade moments
 // M_b1 = A sin(pi t) cos(pi t), M_b2 = A sin(pi t - pi) cos(pi t), A = 0.6 N m.
 Motion paper_motion() {
   Motion m;
@@ -614,7 +614,7 @@ TEST(Dynamics, PowerBalanceOnEveryMechanismEitherSense) {
 // ---------------------------------------------------------- structure
 
 TEST(Dynamics, FourServosBalanceThePoseWithTheLeastNorm) {
-  // GENERAL.md: with 4 servos every tau with J^T tau = -Q_x balances; the one
+  // docs/model.md: with 4 servos every tau with J^T tau = -Q_x balances; the one
   // reported is the least-norm, which lies in the range of J, i.e. is
   // orthogonal to the null space of J^T (a 1-D space here). Checked for the
   // total and for every part, with J from servo_jacobian at the solved pose:
@@ -665,7 +665,7 @@ TEST(Dynamics, FourServosBalanceThePoseWithTheLeastNorm) {
 
 TEST(Dynamics, FourServoTorquesAreTheLeastNormOnesAtRest) {
   // The minimal case of FourServosBalanceThePoseWithTheLeastNorm's failure:
-  // h4-90 at rest at the pose (2 mm, 0.1, -0.05), gravity alone. GENERAL.md
+  // h4-90 at rest at the pose (2 mm, 0.1, -0.05), gravity alone. docs/model.md
   // and dynamics.hpp: tau = -J (J^T J)^-1 Q_x, the least sum of squares. The
   // core's tau balances (J^T tau = -Q_x to 2e-18) but is not that one: it is
   // (4.249, 4.343, 4.364, 4.069) mN m against the least-norm (4.171, 4.264,
@@ -724,7 +724,7 @@ TEST(Dynamics, PartsSumToTotal) {
 
 TEST(Dynamics, BladeMassMovesOnlyTheShaftTorque) {
   // The blade's CoM on the feathering axis moves only the shaft torque: Table 1
-  // (u = e_z, CoM at (0, 0, c_b)), as MODEL.md states; and on any mechanism
+  // (u = e_z, CoM at (0, 0, c_b)), as docs/model.md states; and on any mechanism
   // whose blade CoM lies on its feathering axis.
   for (const Rig& r : rigs()) {
     SCOPED_TRACE(r.name);

@@ -504,7 +504,7 @@ TEST(Mixer, Table1ClosuresShareHeightAndAlpha) {
 }
 
 TEST(Mixer, Table1PaperMixerIsTheDriverRingAtZero) {
-  // GENERAL.md: on the paper's rotor topology the paper closure is the exact
+  // docs/model.md: on the paper's rotor topology the paper closure is the exact
   // closure with a driver ring at psi_d = 0. So the paper mixer (the closed
   // form of the paper's eq. 28) and the exact mixer of that driver ring (a
   // Newton solve: the driver ring is not separable) give the same pose and

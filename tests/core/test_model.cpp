@@ -166,7 +166,7 @@ TEST(BuildModel, ModelConstructorIsBuildModel) {
 
 TEST(BuildModel, EveryPointIsStoredInTheGuideFrame) {
   // model.hpp: {G} is {0} turned by -psi_g about Y0. Independently:
-  // Ry(-psi_g) of the description's vectors, with Ry as MODEL.md prints it.
+  // Ry(-psi_g) of the description's vectors, with Ry as docs/model.md prints it.
   for (const test::MechanismCase& c : test::mechanism_cases(6)) {
     SCOPED_TRACE(c.name);
     const Model<double> m(c.params);

@@ -1,7 +1,7 @@
 // Params: Table 1 of the paper in the general form (Params{}), validate()'s
 // findings named by their keys, and what an invalid model does.
 //
-// Reference values are typed here from MODEL.md ("Bodies and mass data",
+// Reference values are typed here from docs/model.md ("Bodies and mass data",
 // "Lengths") in the paper's units (mm, g, 1e-6 kg m^2) and converted in the
 // test, so a unit slip in table1_params() shows up as a factor of 1000.
 #include <gtest/gtest.h>
@@ -86,7 +86,7 @@ TEST(Params, Table1InSI) {
   EXPECT_SI(p.plate.height, 60 * mm);
   EXPECT_EQ(p.plate.guide_azimuth, 0.0);
   EXPECT_EQ(p.servo_count, 3);
-  // MODEL.md: B1 = (r, 0, 0), B2 = (-r sin30, 0, r cos30), B3 = (-r sin30, 0, -r cos30);
+  // docs/model.md: B1 = (r, 0, 0), B2 = (-r sin30, 0, r cos30), B3 = (-r sin30, 0, -r cos30);
   // A_i = B_i + (L, 0, 0); the rocker turns about -Z0 and its tip is A_i - L e_x at phi = 0.
   const double bx[3] = {r, -r / 2, -r / 2}, bz[3] = {0, r * c30, -r * c30};
   const double rm[3] = {1.776, 1.702, 1.702}, rc[3] = {12.02, 11.73, 11.73};
@@ -102,11 +102,11 @@ TEST(Params, Table1InSI) {
     EXPECT_SI(s.travel_max, 60 * kPi / 180);
     EXPECT_SI(s.mass, rm[i] * g);
     EXPECT_SI3(s.com, -rc[i] * mm, 0, 0);
-    // Not in Table 1: MODEL.md's default m L^2 / 12.
+    // Not in Table 1: docs/model.md's default m L^2 / 12.
     EXPECT_SI(s.inertia, rm[i] * g * L * L / 12);
     EXPECT_EQ(s.rod_mass, 0.0);  // rods neglected, as in the paper
   }
-  // GENERAL.md's file: servo 2's pivot is (0.0027500, 0, 0.0385381).
+  // docs/model.md's file: servo 2's pivot is (0.0027500, 0, 0.0385381).
   EXPECT_NEAR(p.servo[1].pivot[0], 0.0027500, 5e-11);
   EXPECT_NEAR(p.servo[1].pivot[2], 0.0385381, 5e-8);
   EXPECT_SI(p.plate.mass, 58.53 * g);
@@ -310,7 +310,7 @@ TEST(Params, RodsMustReachAtTheDesignPose) {
 }
 
 TEST(Params, RodsOfOtherLengthsGiveNonZeroReferenceAngles) {
-  // GENERAL.md: a pushrod that is not exactly the right length tilts or
+  // docs/model.md: a pushrod that is not exactly the right length tilts or
   // shifts the plate at phi = 0; the working solution at the design pose is
   // then phi_ref != 0, the one of smaller |phi| (checked against this test's
   // own root search). Same for the pitch link's design pitch.

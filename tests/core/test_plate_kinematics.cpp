@@ -3,7 +3,7 @@
 // and on every template and seeded random general mechanism.
 //
 // The references are independent of the core: rod closures and branches are
-// recomputed from GENERAL.md in support/mechanism.hpp (not geometry.hpp),
+// recomputed from docs/model.md in support/mechanism.hpp (not geometry.hpp),
 // servo angles by its own root search, the Jacobian and the bias against
 // five- and seven-point finite differences of servo_angles(), pose rates and
 // accelerations against finite differences of the direct kinematics (or,

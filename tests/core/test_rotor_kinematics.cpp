@@ -3,7 +3,7 @@
 // velocity, the symmetry of the blades, how the closures differ, and the
 // paper's motion; on Table 1 and on every template and random mechanism.
 //
-// References: support/mechanism.hpp restates GENERAL.md's D_k, E_k, ring
+// References: support/mechanism.hpp restates docs/model.md's D_k, E_k, ring
 // frames and the paper's planar closure without geometry.hpp (and finds the
 // pitch by its own root search); J_R and the bias are checked against finite
 // differences of blade_pitch(), the ring's angular velocity against finite
@@ -278,7 +278,7 @@ TEST(RotorKinematics, PaperClosureSatisfiesEq24) {
 
 TEST(RotorKinematics, BladeKIsBladeOneTurnedByItsSpacing) {
   // Relative ring (and the paper closure): theta_bk(theta_t) =
-  // theta_b1(theta_t + 2 pi (k - 1) / n_b) (GENERAL.md; the paper's eq. 35
+  // theta_b1(theta_t + 2 pi (k - 1) / n_b) (docs/model.md; the paper's eq. 35
   // for 2 blades). A driver ring is not turned uniformly with the rotor (its
   // yaw follows the pin, a Cardan-like motion on a tilted plate), so there
   // the symmetry moves the pin too: theta_bk(theta_t; psi_d) =
@@ -575,13 +575,13 @@ TEST(RotorKinematics, Table1ExactAndPaperAgreeNearNeutralAndDifferAtLargeTilt) {
 }
 
 TEST(RotorKinematics, Table1PaperMotionExactVersusPaper) {
-  // MODEL.md's numerical example: servo angles of the paper, poses by
+  // docs/model.md's numerical example: servo angles of the paper, poses by
   // track_pose from the previous sample (from x = 0 at t = 0), rotor at
-  // 5 pi rad/s, t in [0, 2] s at 1 ms. MODEL.md: the plate reaches
+  // 5 pi rad/s, t in [0, 2] s at 1 ms. docs/model.md: the plate reaches
   // |h| ~ 8.0 mm, |alpha| ~ 12.2 deg, |beta| ~ 14.5 deg, the blades ~20 deg,
-  // and exact and paper pitches differ by up to about 0.36 deg (GENERAL.md:
+  // and exact and paper pitches differ by up to about 0.36 deg (docs/model.md:
   // 0.35 for the relative ring). Asserted: every sample assembles, the
-  // extremes within 1.5 % of MODEL.md, the worst exact - paper difference in
+  // extremes within 1.5 % of docs/model.md, the worst exact - paper difference in
   // [0.30, 0.42] deg.
   const Model<double>& m = table1().m;
   PlatePose<double> x{};
@@ -616,7 +616,7 @@ TEST(RotorKinematics, Table1PaperMotionExactVersusPaper) {
 }
 
 TEST(RotorKinematics, Table1PaperClosureIsTheDriverRingAtZero) {
-  // GENERAL.md: for the paper's rotor topology the planar closure equals the
+  // docs/model.md: for the paper's rotor topology the planar closure equals the
   // exact closure with ring_yaw = driver at psi_d = 0 to round-off (the
   // driver keeps D_1 and D_2 in the blades' radial plane). Blade pitch,
   // rotor Jacobian and bias over random poses, azimuths and rates (either

@@ -1,4 +1,4 @@
-// Parameter files in the general format (GENERAL.md, "The file"): exact round
+// Parameter files in the general format (docs/model.md, "The file"): exact round
 // trips of Table 1, every template and random general descriptions, unit
 // strings, kinematic-only files, plausibility warnings, and every kind of
 // error with its file, line, column, key and reason.

@@ -1,6 +1,6 @@
 // An independent description of the mechanism's bodies for the dynamics tests:
 // every body's centre of mass, orientation and inertia as functions of four
-// coordinates, written again from GENERAL.md (rotation matrices and points of
+// coordinates, written again from docs/model.md (rotation matrices and points of
 // support/mechanism.hpp, in {0}), NOT through the library's geometry, frames
 // or Jacobians. Only the position-level constraint solution comes from the
 // library (the plate pose by track_pose or the servo angles by servo_angles,

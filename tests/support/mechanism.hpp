@@ -1,4 +1,4 @@
-// An independent statement of the general mechanism (GENERAL.md), for tests
+// An independent statement of the general mechanism (docs/model.md), for tests
 // only: every point, rotation and closure written again from the parameter
 // description in the base frame {0}, NOT through the core's geometry (which
 // works in the guide frame, with precomputed circles and branches). It
@@ -6,7 +6,7 @@
 // (core/params.hpp), so the tests compare the core against a second
 // derivation.
 //
-// Conventions, as GENERAL.md states them:
+// Conventions, as docs/model.md states them:
 //   radial(psi) = Ry(psi) e_x = (cos psi, 0, -sin psi), Rot(u, a) Rodrigues;
 //   R_NR = Ry(psi_g) Rz(alpha) Rx(beta) Ry(-psi_g), O' = (0, H + h, 0);
 //   B_i = O' + R_NR B_i^p, C_i(phi) = A_i + Rot(a_i, phi) c_i;
@@ -122,7 +122,7 @@ struct Mechanism {
   int n = 3, nb = 2;
   // Branch of each servo (sign of e . dC/dphi at the working solution) and of
   // the blades (sign of e . dE/dtheta), found at the design pose by this
-  // file's own root search (GENERAL.md: the solution with the smaller |angle|).
+  // file's own root search (docs/model.md: the solution with the smaller |angle|).
   int servo_branch[kMaxServos] = {1, 1, 1, 1};
   double phi_ref[kMaxServos] = {0, 0, 0, 0};
   int blade_branch = 1;
@@ -213,7 +213,7 @@ struct Mechanism {
     }
   }
 
-  // Slope of the plate along radial(psi) (GENERAL.md, MODEL.md eq. 17).
+  // Slope of the plate along radial(psi) (docs/model.md, docs/model.md eq. 17).
   double slope(double a, double b, double psi) const {
     const V3 nv = normal(a, b);
     return std::atan(-nv.dot(radial(psi)) / nv[1]);

@@ -1,4 +1,4 @@
-// The paper's numerical example (MODEL.md, last section): servo angles
+// The paper's numerical example (docs/model.md, last section): servo angles
 // phi1 = 0.4 sin(13t) cos(12t), phi2 = 0.5 sin(15t) cos(11t), phi3 = 0.3 sin(7t),
 // rotor azimuth theta_t = 5 pi t (150 rpm), t in [0, 2] s at 1 ms.
 #pragma once

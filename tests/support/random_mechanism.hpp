@@ -1,4 +1,4 @@
-// Seeded random general mechanisms (GENERAL.md) for the tests, and the list
+// Seeded random general mechanisms (docs/model.md) for the tests, and the list
 // of mechanisms every general test runs on: the templates of
 // io/templates.hpp plus random ones.
 //
