@@ -110,6 +110,22 @@ class Draw(Base):
                 head = f.read(24)
             self.assertEqual(int.from_bytes(head[16:20], "big"), 300)
 
+    def test_dimensions(self):
+        # --dimensions: the design pose, iso and top side by side (22 in wide at --dpi), every quantity
+        # of the measured form labelled (which ones: tests/python/test_drawing.py); no state options
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "dim.png")
+            o, _ = self.ok("draw", "--dimensions", "--template", "h3-140", "--dpi", "40", "--out", out, keys=DRAW_KEYS)
+            ref, _ = self.ok("servo", "--h", "0", "--alpha", "0", "--beta", "0", "--template", "h3-140")
+            self.assertEqual(o["phi"], ref["phi"])  # the design pose
+            with open(out, "rb") as f:
+                head = f.read(24)
+            self.assertEqual(head[:8], PNG)
+            self.assertEqual(int.from_bytes(head[16:20], "big"), 22 * 40)
+            for extra in (["--phi", "0,0,0"], ["--command", "0,0,0"], ["--view", "top"], ["--azimuth", "0.5"]):
+                self.fails(2, "draw", "--dimensions", *extra, "--out", out, mentions=["--dimensions"])
+            self.assertEqual(os.listdir(d), ["dim.png"])
+
     def test_phi_pose_svg_and_four_servos(self):
         with tempfile.TemporaryDirectory() as d:
             svg = os.path.join(d, "h4.svg")
@@ -210,6 +226,34 @@ class Animate(Base):
 
 
 class Export(Base):
+    def test_mjcf_clockwise_rotor(self):
+        # rotation = "cw": the feathering axis points inward (positive pitch stays leading edge up),
+        # and each grip's capsule and mass still lie on its blade's side, where the ccw twin has them
+        _, text, _ = run("params", "--default", "--template", "h3-140")
+        self.assertIn('rotation = "ccw"', text)
+        with tempfile.TemporaryDirectory() as d:
+            grips = {}
+            for rotation in ("ccw", "cw"):
+                path = os.path.join(d, rotation + ".toml")
+                with open(path, "w") as f:
+                    f.write(text.replace('rotation = "ccw"', 'rotation = "%s"' % rotation))
+                c, out, err = run("export", "--params", path)
+                self.assertEqual((c, err), (0, ""), rotation)
+                root = ET.fromstring(out)
+                for b in root.iter("body"):
+                    if b.get("name") != "grip1":
+                        continue
+                    axis = [float(v) for v in b.find("joint").get("axis").split()]
+                    capsule = [float(v) for v in b.find("geom").get("fromto").split()]
+                    com = [float(v) for v in b.find("inertial").get("pos").split()]
+                    grips[rotation] = (axis, [capsule[3 + i] - capsule[i] for i in range(3)], com)
+            dot = lambda a, b: sum(x * y for x, y in zip(a, b))  # noqa: E731
+            (axis_ccw, span_ccw, com_ccw), (axis_cw, span_cw, com_cw) = grips["ccw"], grips["cw"]
+            self.assertLess(dot(axis_ccw, axis_cw), 0)  # the axis reversed
+            self.assertGreater(dot(span_ccw, span_cw), 0)  # the grip on the same side
+            self.assertGreater(dot(span_cw, com_cw), 0)  # with its mass
+            self.assertLess(dot(axis_cw, span_cw), 0)  # along -u
+
     def test_mjcf(self):
         for name, n, nb, driver in (("table1", 3, 2, False), ("h3-120", 3, 2, True), ("h4-90", 4, 4, False)):
             c, out, err = run("export", "--template", name)

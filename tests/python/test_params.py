@@ -143,7 +143,8 @@ def test_validate_names_keys():
     assert msgs["rotor.blade.grip_mass"] == "grip_mass must not be negative, got -1 kg"
     q = sp.Params()
     q.servos[0].axis = [0, 0, 2]
-    assert q.validate() == [("servo[1].axis", "servo 1: axis must be a unit vector, its length is 2")]
+    assert q.validate() == [("servo[1].axis",
+                             "servo 1: axis must be a unit vector: its length 2 differs from 1 by 1 (tolerance 1e-09)")]
     q = sp.Params()
     q.servos[2].travel_min = 0.1  # excludes phi_ref
     assert q.validate() == [
@@ -248,6 +249,9 @@ MODEL_CALLS = {
     "sizing_torques": ((CMD, 1500.0, 0.3), {}),
     "compare_mixers": ((sp.CompareOptions(collective_steps=1, cyclic_steps=2, directions=2),), {}),
     "mechanism_points": ((POSE, None, 0.3), {}),
+    "measured_quantities": ((), {}),
+    "tolerance": ((), {"samples": 0, "envelope": {"collective_steps": 1, "cyclic_steps": 1, "azimuths": 2}}),
+    "calibrate": (([[0.0, 0.0, 0.0], [0.05, 0.0, 0.0]], [0.0, 0.01]), {"fit": ["servo1.neutral"]}),
 }
 
 
@@ -293,6 +297,8 @@ def _plain(r):
         return _plain({"k": r.k, "about": r.about, "phi_about": r.phi_about, "arm": r.arm})
     if isinstance(r, (sp.WorkspaceOptions, sp.CompareOptions, sp.SizingGrid)):
         return repr(r)
+    if isinstance(r, sp.Params):
+        return r.to_toml()
     return r
 
 

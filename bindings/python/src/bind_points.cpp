@@ -27,14 +27,14 @@ struct PointArrays {
   int n, nb;
   Array pivot, axis, centre, arm, ball, residual, phi;
   Array O, normal, Q, R_NR, R_R, guide, guide_radial, driver, driver_radial;
-  Array psi, theta, u, D, E, grip;
+  Array psi, theta, u, span, D, E, grip;
 
   PointArrays(const Batch& b, int n_, int nb_)
       : n(n_), nb(nb_), pivot(b.zeros({n, 3})), axis(b.zeros({n, 3})), centre(b.zeros({n, 3})),
         arm(b.zeros({n, 3})), ball(b.zeros({n, 3})), residual(b.zeros({n})), phi(b.zeros({n})), O(b.zeros({3})),
         normal(b.zeros({3})), Q(b.zeros({3})), R_NR(b.zeros({3, 3})), R_R(b.zeros({3, 3})), guide(b.zeros({3})),
         guide_radial(b.zeros({3})), driver(b.zeros({3})), driver_radial(b.zeros({3})), psi(b.zeros({nb})),
-        theta(b.zeros({nb})), u(b.zeros({nb, 3})), D(b.zeros({nb, 3})), E(b.zeros({nb, 3})),
+        theta(b.zeros({nb})), u(b.zeros({nb, 3})), span(b.zeros({nb, 3})), D(b.zeros({nb, 3})), E(b.zeros({nb, 3})),
         grip(b.zeros({nb, 3, 3})) {}
 
   void put(py::ssize_t k, const MechanismPoints<double>& p, const ServoAngles<double>& a) {
@@ -64,6 +64,7 @@ struct PointArrays {
       psi.mutable_data()[r] = bp.azimuth;
       theta.mutable_data()[r] = bp.pitch;
       put3(u.mutable_data() + 3 * r, bp.axis);
+      put3(span.mutable_data() + 3 * r, bp.span);
       put3(D.mutable_data() + 3 * r, bp.ring_ball);
       put3(E.mutable_data() + 3 * r, bp.horn_ball);
       put33(grip.mutable_data() + 9 * r, bp.grip);
@@ -90,6 +91,7 @@ struct PointArrays {
     d["blade_azimuth"] = psi;
     d["theta_b"] = theta;
     d["feathering_axis"] = u;
+    d["blade_direction"] = span;
     d["ring_ball"] = D;
     d["horn_ball"] = E;
     d["grip"] = grip;
@@ -145,6 +147,7 @@ void bind_points(py::module_& m) {
         d["plate_radius"] = have_first ? first.plate_radius : 0.0;
         d["ring_radius"] = have_first ? first.ring_radius : 0.0;
         out.into(d);
+        d["rotation"] = to_string(md.rotor.rotation_sign < 0 ? Rotation::cw : Rotation::ccw);
         if (call.mode() == ErrorMode::mask) d["ok"] = call.ok();
         return d;
       },
@@ -159,7 +162,8 @@ void bind_points(py::module_& m) {
       "'driver_point', 'driver_radial' (zero without a driver) (..., 3); 'plate_rotation' R_NR,\n"
       "'ring_rotation' R_R (..., 3, 3); per blade (..., n_b) 'blade_azimuth' psi_k and\n"
       "'theta_b', (..., n_b, 3) 'feathering_axis' u_k, 'ring_ball' D_k, 'horn_ball' E_k and\n"
-      "(..., n_b, 3, 3) 'grip' R_bk; and 'closure', 'servo_count', 'blades', 'ring_yaw',\n"
+      "(..., n_b, 3) 'blade_direction' s u_k (outward along the blade: s = -1 for a cw rotor), "
+      "(..., n_b, 3, 3) 'grip' R_bk; and 'rotation' ('ccw' or 'cw'), 'closure', 'servo_count', 'blades', 'ring_yaw',\n"
       "'driver' (bool), 'plate_radius', 'ring_radius'. errors='mask' adds 'ok'.");
 }
 

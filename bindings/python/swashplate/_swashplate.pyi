@@ -173,6 +173,8 @@ class Rotor:
     hub_height: float
     ring_yaw: RingYawName
     driver_azimuth: float
+    #: 'ccw' or 'cw' seen from above: blade 1 extends along +u (ccw) or -u (cw).
+    rotation: str
     ring_mass: float
     ring_inertia: FloatArray
     #: Blade 1's description (a live reference).
@@ -187,6 +189,7 @@ class Rotor:
         ring_mass: float = 0.0,
         ring_inertia: ArrayLike = (0.0, 0.0, 0.0),
         blade: Blade | None = None,
+        rotation: str = "ccw",
     ) -> None: ...
     def copy(self) -> Rotor: ...
     def __copy__(self) -> Rotor: ...
@@ -212,6 +215,7 @@ class Params:
     @staticmethod
     def from_toml(text: str, *, strict: bool = False) -> Params: ...
     def to_toml(self, comments: bool = True, header: str = "") -> str: ...
+    def measured(self) -> dict[str, Any]: ...
     def validate(self) -> list[tuple[str, str]]: ...
     def plausibility(self) -> list[tuple[str, str]]: ...
     def copy(self) -> Params: ...
@@ -1015,6 +1019,34 @@ def cyclic_limit(
 ) -> CyclicLimits: ...
 def collective_range(options: WorkspaceOptions | None = None, *, model: ModelLike = None) -> CollectiveRange: ...
 def cyclic_workspace(options: WorkspaceOptions | None = None, *, model: ModelLike = None) -> CyclicWorkspace: ...
+
+def measured_quantities(*, model: ModelLike = None) -> list[dict[str, Any]]: ...
+def tolerance(
+    tolerances: dict[str, float | str] | None = None,
+    *,
+    target: float = ...,
+    samples: int = 1000,
+    seed: int = 1,
+    spline_teeth: int = 25,
+    envelope: dict[str, float] = ...,
+    model: ModelLike = None,
+) -> dict[str, Any]: ...
+def calibrate(
+    phi: ArrayLike,
+    pitch: ArrayLike,
+    *,
+    blade: ArrayLike | None = None,
+    theta_t: ArrayLike | None = None,
+    tolerances: dict[str, float | str] | None = None,
+    fit: list[str] = ...,
+    noise: float = ...,
+    servo_noise: float = 0.0,
+    gauge_offset: bool = True,
+    outlier_sigma: float = 5.0,
+    suggestions: int = 3,
+    spline_teeth: int = 25,
+    model: ModelLike = None,
+) -> dict[str, Any]: ...
 
 class SizingStates(TypedDict):
     command: FloatArray

@@ -111,6 +111,12 @@ struct RotorModel {
   // mixer: Ry(psi_j) horn_par, Ry(psi_j) horn_u, Ry(psi_j) horn_w, Ry(psi_j) D^R.
   std::array<V, 2> cmd_horn_par = filled<V, 2>(V::Zero()), cmd_horn_u = filled<V, 2>(V::Zero()),
                    cmd_horn_w = filled<V, 2>(V::Zero()), cmd_ring_ball = filled<V, 2>(V::Zero());
+  // Which way the rotor turns: s = +1 ccw, -1 cw (blade 1 extends along s u).
+  T rotation_sign = T(1);
+  // The first-harmonic command's basis (docs/model.md, eq. 4.6): with psi_1
+  // blade 1's azimuth at theta_t = 0 in {0}, harmonic_c = s cos psi_1 and
+  // harmonic_s = s sin psi_1.
+  T harmonic_c = T(1), harmonic_s = T(0);
   // Mass data.
   BodyInertia<T> ring, grip, blade;
   T link_mass = T(0);
@@ -148,6 +154,9 @@ struct RotorModel {
     o.cmd_horn_u = cast_to<U>(cmd_horn_u);
     o.cmd_horn_w = cast_to<U>(cmd_horn_w);
     o.cmd_ring_ball = cast_to<U>(cmd_ring_ball);
+    o.rotation_sign = cast_to<U>(rotation_sign);
+    o.harmonic_c = cast_to<U>(harmonic_c);
+    o.harmonic_s = cast_to<U>(harmonic_s);
     o.ring = cast_to<U>(ring);
     o.grip = cast_to<U>(grip);
     o.blade = cast_to<U>(blade);

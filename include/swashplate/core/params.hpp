@@ -35,6 +35,21 @@ constexpr RingYaw placed_ring_yaw(Closure c, RingYaw described) noexcept {
   return c == Closure::paper ? RingYaw::relative : described;
 }
 
+// Which way the rotor turns, seen from above (docs/model.md, section 3). Both
+// keep theta_b > 0 leading edge up: a ccw rotor's blade 1 extends along +u
+// from the hub, a cw rotor's along -u (its feathering axis points inward).
+// theta_t is the hub's angle about +Y0 either way; a cw rotor turns with
+// d theta_t / dt < 0.
+enum class Rotation : std::uint8_t {
+  ccw = 0,  // counter-clockwise seen from above
+  cw = 1,   // clockwise seen from above
+};
+
+// The rotation's names (the file's rotor.rotation, CLI, Python; types.hpp).
+inline constexpr const char* kRotationNames[] = {"ccw", "cw"};
+constexpr const char* to_string(Rotation r) noexcept { return kRotationNames[std::size_t(r)]; }
+constexpr bool from_string(std::string_view name, Rotation& out) noexcept { return from_names(kRotationNames, name, out); }
+
 // One servo (docs/model.md, eq. 2.3). The arm's ball is
 // C_i(phi_i) = pivot + Rot(axis, phi_i) arm; phi_i > 0 turns right-handed about `axis`.
 template <class S>
@@ -133,6 +148,7 @@ struct RotorDescription {
   S ring_mass = S(0);
   Vec3<S> ring_inertia = Vec3<S>::Zero();  // principal moments about O' in the ring frame
   BladeDescription<S> blade;
+  Rotation rotation = Rotation::ccw;  // which way the rotor turns (the blade's side of its axis)
 
   template <class U>
   RotorDescription<U> cast() const noexcept {
@@ -144,6 +160,7 @@ struct RotorDescription {
     o.ring_mass = cast_to<U>(ring_mass);
     o.ring_inertia = cast_to<U>(ring_inertia);
     o.blade = cast_to<U>(blade);
+    o.rotation = rotation;
     return o;
   }
   SWASHPLATE_MEMBERWISE_EQUAL(RotorDescription)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "swashplate/core/params.hpp"
+#include "swashplate/io/measured.hpp"
 
 namespace swashplate {
 
@@ -61,5 +62,36 @@ inline constexpr std::size_t kMaxParamsFileSize = 1 << 20;
 // as comment lines. A description without mass data is written without
 // the mass keys.
 std::string params_to_toml(const Params& p, bool with_comments = true, std::string_view header = {});
+
+// The optional [tolerance] table of a parameter file: the measured
+// quantities' tolerances (analysis/tolerance.hpp, docs/calibration.md),
+// e.g.
+//   [tolerance]
+//   rod = "0.05 mm"            # every servo's rod
+//   "servo2.neutral" = "0.5 tooth"
+//   servo3.arm_length = 2e-4   # a dotted key: the same as "servo3.arm_length"
+// Each entry as its key (dotted keys joined) and its value's text (a number
+// in SI, or the string as written), in key order; `line` is 1-based.
+// parse_params ignores the table. An empty list when there is none; false
+// (with the first problem) for a TOML syntax error or a value that is
+// neither a number nor a string.
+struct ToleranceEntry {
+  std::string key, value;
+  int line = 0;
+};
+bool read_tolerance_table(std::string_view text, const std::string& name, std::vector<ToleranceEntry>& out,
+                          ParamsFileError& err);
+
+// The description in the measured form (io/measured.hpp): servos and blade 1
+// in measured keys, lengths in mm and angles in degrees as strings with their
+// unit, each written so that parse_params reads back exactly the same doubles
+// (an SI number where no short decimal does), so it expands to expand(m) bit
+// for bit.
+std::string measured_to_toml(const MeasuredParams& m, bool with_comments = true, std::string_view header = {});
+
+// A vector-form axis (servo axis, feathering axis) whose length is within
+// this of 1 is normalised on reading, with a warning that gives its
+// deviation; beyond it, an error that gives the deviation and this tolerance.
+inline constexpr double kUnitNormaliseTolerance = 1e-6;
 
 }  // namespace swashplate
