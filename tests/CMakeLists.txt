@@ -104,3 +104,6 @@ endif()
 add_test(NAME mutants.list
          COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutants --list --min-applying 25)
 set_tests_properties(mutants.list PROPERTIES LABELS unit)
+# Its parsers of ctest's and pytest's failure lines and its reading of the build's interpreter.
+add_test(NAME mutants.self_test COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutants --self-test)
+set_tests_properties(mutants.self_test PROPERTIES LABELS unit)

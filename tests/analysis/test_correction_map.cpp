@@ -226,6 +226,42 @@ TEST(CorrectionMap, FirmwareIntegerPulsesThroughTheMap) {
   }
 }
 
+// The proof grid is the one requested: collective_steps x cyclic_steps x
+// directions nodes, spaced 2 T / (steps - 1), A / (steps - 1) and 2 pi /
+// directions (both ends of the collective and cyclic ranges are nodes), and
+// the header states that grid. Hand-worked for 17 x 9 x 48 on the default
+// envelope: T = 12 deg, A = 10 deg: h = 1.5 deg, 1.25 deg, 7.5 deg.
+TEST(CorrectionMap, ProofGridIsTheRequestedGrid) {
+  const Model<double> m;
+  const CorrectionOptions o = options();
+  CorrectionMap c;
+  ASSERT_TRUE(fit_correction(m, FlightStack::ardupilot, o, c));
+  ASSERT_EQ(o.collective_steps, 17);
+  ASSERT_EQ(o.cyclic_steps, 9);
+  ASSERT_EQ(o.directions, 48);
+  ASSERT_NEAR(c.collective_max, 12 * kDeg, 1e-15);
+  ASSERT_NEAR(c.cyclic_max, 10 * kDeg, 1e-15);
+  EXPECT_EQ(c.grid_points, 17L * 9 * 48);
+  EXPECT_NEAR(c.step_collective, 1.5 * kDeg, 1e-16);
+  EXPECT_NEAR(c.step_cyclic, 1.25 * kDeg, 1e-16);
+  EXPECT_NEAR(c.step_direction, 7.5 * kDeg, 1e-16);
+  const std::string h = correction_header(c, "Table 1");
+  EXPECT_NE(h.find("the largest error on a 17 x 9 x 48 grid (collective x cyclic x direction)"), std::string::npos)
+      << h.substr(0, 1200);
+  // Another grid, another header: 5 x 3 x 12.
+  CorrectionOptions o2 = o;
+  o2.collective_steps = 5;
+  o2.cyclic_steps = 3;
+  o2.directions = 12;
+  o2.max_degree = 2;  // the grid, not the fit, is what is checked here
+  ASSERT_TRUE(fit_correction(m, FlightStack::ardupilot, o2, c));
+  EXPECT_EQ(c.grid_points, 5L * 3 * 12);
+  EXPECT_NEAR(c.step_collective, 6 * kDeg, 1e-16);
+  EXPECT_NEAR(c.step_cyclic, 5 * kDeg, 1e-16);
+  EXPECT_NEAR(c.step_direction, 30 * kDeg, 1e-16);
+  EXPECT_NE(correction_header(c, "Table 1").find("on a 5 x 3 x 12 grid"), std::string::npos);
+}
+
 TEST(CorrectionMap, BadOptionsAreRefused) {
   const Model<double> m;
   CorrectionMap c;

@@ -83,6 +83,40 @@ TEST(Workspace, TableAndCollectiveRange) {
   EXPECT_EQ(cyclic_limit(m, NAN, 0, o, lim).error, Error::invalid_argument);
 }
 
+// The table's grid: row i * directions + k is the collective
+// -max + 2 max i / (steps - 1) (both ends: the first row is -max, the last
+// +max exactly) at the direction 2 pi k / directions, and holds that ray's
+// own cyclic_limit. The grid is written out here by hand, not through
+// command_grid.hpp.
+TEST(Workspace, RowsAreTheRequestedGrid) {
+  const Model<double> m;
+  WorkspaceOptions o;
+  o.collective_max = 10 * kDeg;
+  o.collective_steps = 5;  // -10, -5, 0, 5, 10 deg
+  o.directions = 6;        // every 60 deg
+  CyclicWorkspace w;
+  ASSERT_TRUE(cyclic_workspace(m, o, w));
+  ASSERT_EQ(w.rows.size(), std::size_t(5 * 6));
+  const double want[5] = {-10 * kDeg, -5 * kDeg, 0.0, 5 * kDeg, 10 * kDeg};
+  for (int i = 0; i < 5; ++i)
+    for (int k = 0; k < 6; ++k) {
+      const CyclicLimit& r = w.rows[std::size_t(i) * 6 + std::size_t(k)];
+      EXPECT_NEAR(r.collective, want[i], 1e-16) << i << " " << k;  // a few ulps of 0.17 (2.8e-17 each)
+      EXPECT_NEAR(r.direction, k * kPi / 3, 1e-15) << i << " " << k;
+      CyclicLimit ref;
+      ASSERT_TRUE(cyclic_limit(m, want[i], k * kPi / 3, o, ref));
+      EXPECT_NEAR(r.max_cyclic, ref.max_cyclic, 2 * o.tolerance) << i << " " << k;
+    }
+  // The ends exactly: the top row is the top collective.
+  EXPECT_EQ(w.rows.front().collective, -o.collective_max);
+  EXPECT_EQ(w.rows.back().collective, o.collective_max);
+  // One collective: the row at -max (command_grid.hpp's n = 1 case).
+  o.collective_steps = 1;
+  ASSERT_TRUE(cyclic_workspace(m, o, w));
+  ASSERT_EQ(w.rows.size(), std::size_t(6));
+  for (const CyclicLimit& r : w.rows) EXPECT_EQ(r.collective, -o.collective_max);
+}
+
 // A tolerance below the double spacing must not hang the bisection.
 TEST(Workspace, TinyToleranceTerminates) {
   const Model<double> m;

@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "support/alloc_counter.hpp"
 #include "support/test_util.hpp"
 #include "swashplate/analysis/mixer_comparison.hpp"
+#include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/mixer.hpp"
+#include "swashplate/core/rotor_kinematics.hpp"
 
 namespace swashplate {
 namespace {
@@ -109,6 +112,69 @@ TEST(CompareMixers, DefaultGrid) {
   RecordProperty("linear_worst_deg", std::to_string(c.linear.error_max / kDeg));
   RecordProperty("linear_arm_worst_deg", std::to_string(c.linear_arm.error_max / kDeg));
   RecordProperty("linear_arm_horn_worst_deg", std::to_string(c.linear_arm_horn.error_max / kDeg));
+}
+
+// Each row's errors, recomputed by another route: the law's servo angles
+// through the direct kinematics, blade 1's pitch at azimuth 0 and pi/2 from
+// the pose (blade_pitch's azimuth form), the collective as the level plate's
+// pitch at the delivered h. error_max is the largest of the three |errors|,
+// and each law's summary is the largest over the rows it counts. The grid
+// has rows whose worst error is the 90-degree one (counted below), so a
+// maximum that forgot it would show.
+TEST(CompareMixers, RowErrorsAreTheDeliveredPitchMinusTheCommand) {
+  const Model<double> m;
+  CompareOptions o;
+  o.collective_steps = 3;
+  o.cyclic_steps = 3;
+  o.directions = 8;
+  MixerComparison c;
+  ASSERT_TRUE(compare_mixers(m, o, c));
+  ASSERT_EQ(c.rows.size(), std::size_t(3 * 3 * 8));
+  struct Law {
+    LawResult MixerComparisonRow::*result;
+    const LawSummary* summary;
+    const char* name;
+  };
+  const Law laws[] = {{&MixerComparisonRow::exact, &c.exact, "exact"},
+                      {&MixerComparisonRow::linear, &c.linear, "linear"},
+                      {&MixerComparisonRow::linear_arm, &c.linear_arm, "linear_arm"},
+                      {&MixerComparisonRow::linear_arm_horn, &c.linear_arm_horn, "linear_arm_horn"}};
+  double worst_diff = 0;
+  for (const Law& law : laws) {
+    double worst = 0;
+    long counted = 0, az90_worst = 0;
+    for (std::size_t n = 0; n < c.rows.size(); ++n) {
+      const MixerComparisonRow& row = c.rows[n];
+      const LawResult& r = row.*(law.result);
+      ASSERT_TRUE(r.status) << law.name << " row " << n;
+      PlatePose<double> x;
+      ASSERT_TRUE(direct_kinematics(m, r.phi, x));
+      BladePitch<double> b0, b90;
+      double level = 0;
+      ASSERT_TRUE(blade_pitch(m, x, 0.0, Closure::exact, b0));
+      ASSERT_TRUE(blade_pitch(m, x, kPi / 2, Closure::exact, b90));
+      ASSERT_TRUE(level_pitch(m, x.h, level));
+      const double e[3] = {level - row.command.collective, b0[0] - row.command.az0, b90[0] - row.command.az90};
+      const double got[3] = {r.error.collective, r.error.az0, r.error.az90};
+      for (int d = 0; d < 3; ++d) worst_diff = std::fmax(worst_diff, std::abs(got[d] - e[d]));
+      const double emax = std::fmax(std::abs(e[0]), std::fmax(std::abs(e[1]), std::abs(e[2])));
+      EXPECT_NEAR(r.error_max, emax, 1e-14) << law.name << " row " << n;  // as the components
+      if (std::abs(e[2]) > std::fmax(std::abs(e[0]), std::abs(e[1])) + 1e-6) ++az90_worst;
+      if (row.reachable && r.within_travel) worst = std::fmax(worst, emax), ++counted;
+    }
+    EXPECT_EQ(law.summary->rows, counted) << law.name;
+    EXPECT_NEAR(law.summary->error_max, worst, 1e-14) << law.name;
+    // The linear laws have rows whose worst error is at 90 degrees (by more
+    // than 1e-6 rad): measured 14, 16, 10 of the 72 rows.
+    if (law.summary != &c.exact) {
+      EXPECT_GE(az90_worst, 8) << law.name;
+    }
+    std::cout << "[ measured ] " << law.name << ": " << az90_worst << " of " << c.rows.size()
+              << " rows worst at 90 deg\n";
+  }
+  // The two routes agree to rounding (measured 4.4e-16 rad).
+  EXPECT_LE(worst_diff, 1e-14);
+  std::cout << "[ measured ] row errors vs direct kinematics + blade pitch: " << worst_diff << " rad\n";
 }
 
 TEST(CompareMixers, RejectsBadGrids) {

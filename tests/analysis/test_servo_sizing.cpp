@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "support/test_util.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/analysis/servo_sizing.hpp"
+#include "swashplate/io/templates.hpp"
 
 namespace swashplate {
 namespace {
@@ -76,6 +78,76 @@ TEST(ServoSizing, WorstCaseDominatesEverySampledStateAndIsAttained) {
     ServoVector<double> tau;
     ASSERT_TRUE(sizing_torques(m, r.servo[i].state, g, tau));
     EXPECT_NEAR(tau[i], r.servo[i].torque, 1e-12);
+  }
+}
+
+// More than 2 blades: the moment patterns are M_bk = m for m in
+// {-M, ..., +M} (moment_steps values, both ends) and the 8 first-harmonic
+// patterns M_bk = M cos(2 pi k / n_b - 2 pi j / 8) (servo_sizing.hpp),
+// written out again here. The worst case is the largest over exactly those
+// states, and its loads lie within +-M (a grid that ran past +M would give a
+// larger torque at a moment the grid does not state).
+TEST(ServoSizing, MultiBladeMomentPatternsAreTheStatedOnes) {
+  for (const char* name : {"h3-135", "h3-90"}) {  // 3 and 5 blades
+    Params p;
+    ASSERT_TRUE(mechanism_template(name, p)) << name;
+    const Model<double> m(p);
+    ASSERT_TRUE(m.valid && m.has_mass_data) << name;
+    const int nb = m.rotor.blades;
+    ASSERT_GT(nb, 2) << name;
+    SizingGrid g;
+    g.collective_steps = 2;
+    g.cyclic_steps = 2;
+    g.directions = 2;
+    g.rpm_steps = 1;
+    g.rpm_min = g.rpm_max = 1500;
+    g.azimuths = 3;
+    g.moment_steps = 3;  // -0.6, 0, +0.6 N m on every blade
+    ServoSizing r;
+    ASSERT_TRUE(size_servos(m, g, r)) << name;
+    ASSERT_EQ(r.unreachable_commands, 0) << name;
+    ASSERT_EQ(r.failed, 0) << name;
+    const double M = g.blade_moment_max;
+    std::vector<BladeMoments<double>> patterns;
+    for (double v : {-M, 0.0, M}) {
+      BladeMoments<double> l;
+      for (int k = 0; k < nb; ++k) l[k] = v;
+      patterns.push_back(l);
+    }
+    for (int j = 0; j < 8; ++j) {
+      BladeMoments<double> l;
+      for (int k = 0; k < nb; ++k) l[k] = M * std::cos(2 * kPi * k / nb - 2 * kPi * j / 8);
+      patterns.push_back(l);
+    }
+    ServoVector<double> seen = ServoVector<double>::Zero();
+    long n = 0;
+    for (int i = 0; i < 2; ++i)
+      for (int c = 0; c < 2; ++c)
+        for (int d = 0; d < (c == 0 ? 1 : 2); ++d)
+          for (int a = 0; a < 3; ++a)
+            for (const BladeMoments<double>& l : patterns) {
+              SizingState s;
+              const double t0 = i == 0 ? -g.collective_max : g.collective_max;
+              s.cyclic = c == 0 ? 0.0 : g.cyclic_max;
+              s.direction = d * kPi;
+              s.command = {t0, t0 + s.cyclic * std::cos(s.direction), t0 + s.cyclic * std::sin(s.direction)};
+              s.rpm = 1500;
+              s.azimuth = 2 * kPi * a / 3;
+              s.loads = l;
+              ServoVector<double> tau;
+              ASSERT_TRUE(sizing_torques(m, s, g, tau)) << name;
+              ++n;
+              for (int q = 0; q < m.servo_count; ++q) seen[q] = std::max(seen[q], std::abs(tau[q]));
+            }
+    EXPECT_EQ(n, 6 * 3 * 11) << name;
+    EXPECT_EQ(r.states, n) << name;
+    for (int q = 0; q < m.servo_count; ++q) {
+      ASSERT_TRUE(r.servo[q].found) << name << " servo " << q;
+      // The same states by the same dynamics: equal.
+      EXPECT_DOUBLE_EQ(std::abs(r.servo[q].torque), seen[q]) << name << " servo " << q;
+      for (int k = 0; k < nb; ++k)
+        EXPECT_LE(std::abs(r.servo[q].state.loads[k]), M * (1 + 1e-15)) << name << " servo " << q << " blade " << k;
+    }
   }
 }
 

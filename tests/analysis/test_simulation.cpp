@@ -103,6 +103,67 @@ TEST(Simulation, CoarseStepsStayOnTheWorkingMode) {
             << " complete, the rest stopped where the state itself cannot be solved\n";
 }
 
+// The paper's blade moments (docs/model.md, section 6): M_b1 = A_m sin(nu t)
+// cos(nu t), M_b2 = A_m sin(nu t - pi) cos(nu t), with A_m = 0.6 N m and
+// nu = pi rad/s; for n_b blades M_bk = A_m sin(nu t - 2 pi (k - 1) / n_b)
+// cos(nu t). Written here as (A_m / 2) (sin(2 nu t - 2 pi (k - 1) / n_b) -
+// sin(2 pi (k - 1) / n_b)) (the product formula), so on 2 blades
+// M_b1 = 0.3 sin(2 pi t) = -M_b2: +0.3 N m at t = 0.25 s, -0.3 at 0.75 s.
+// The runner's samples carry these loads, and its torques are the inverse
+// dynamics under them.
+TEST(Simulation, BladeMomentsFollowThePapersLaw) {
+  // Hand-worked values on Table 1.
+  const Scenario sc = Scenario::paper();
+  MechanismState<double> s;
+  BladeMoments<double> l;
+  sample(sc, 0.25, 2, s, l);
+  EXPECT_NEAR(l[0], 0.3, 1e-15);
+  EXPECT_NEAR(l[1], -0.3, 1e-15);
+  sample(sc, 0.75, 2, s, l);
+  EXPECT_NEAR(l[0], -0.3, 1e-15);
+  EXPECT_NEAR(l[1], 0.3, 1e-15);
+  sample(sc, 0.125, 2, s, l);
+  EXPECT_NEAR(l[0], 0.3 * std::sqrt(0.5), 1e-15);
+  for (const char* name : {"table1", "h3-135", "h3-90"}) {  // 2, 3 and 5 blades
+    Params p;
+    ASSERT_TRUE(mechanism_template(name, p)) << name;
+    const Model<double> m(p);
+    const int nb = m.rotor.blades;
+    Scenario run = Scenario::paper();
+    run.dt = 0.05;
+    long count = 0;
+    double worst_tau = 0;
+    const Status<double> st = run_scenario<double>(m, run, Closure::exact, [&](const SampleResult<double>& r) {
+      ++count;
+      for (int k = 0; k < nb; ++k) {
+        const double phase = 2 * kPi * k / nb;
+        const double want = 0.3 * (std::sin(2 * kPi * r.t - phase) - std::sin(phase));
+        EXPECT_NEAR(r.loads[k], want, 1e-15) << name << " t = " << r.t << " blade " << k + 1;
+      }
+      // The torques under these loads: the complete dynamics less the load-free one is
+      // the loads' share, which an unloaded inverse dynamics at the same state lacks.
+      BladeMoments<double> none{};
+      InverseDynamics<double> unloaded;
+      EXPECT_TRUE(inverse_dynamics<double>(m, r.state, none, Closure::exact, unloaded, nullptr));
+      const ServoVector<double> share = r.dynamics.total.tau - unloaded.total.tau;
+      InverseDynamics<double> loaded;
+      EXPECT_TRUE(inverse_dynamics<double>(m, r.state, r.loads, Closure::exact, loaded, nullptr));
+      worst_tau = std::fmax(worst_tau, (r.dynamics.total.tau - loaded.total.tau).cwiseAbs().maxCoeff());
+      if (std::abs(r.loads[0]) > 0.1) {
+        EXPECT_GT(share.cwiseAbs().maxCoeff(), 1e-3) << name << " t = " << r.t;
+      }
+      return true;
+    });
+    EXPECT_TRUE(st.ok()) << name << ": " << st;
+    EXPECT_EQ(count, 41) << name;
+    // The tracked run and the untracked dynamics agree to round-off: measured
+    // 1.4e-16, 2.2e-16, 5.6e-16 N m (table1, h3-135, h3-90).
+    EXPECT_LE(worst_tau, 3e-14) << name;
+    std::cout << "[ measured ] " << name << ": runner's torques vs inverse_dynamics under the law's loads "
+              << worst_tau << " N m\n";
+  }
+}
+
 TEST(Simulation, CoarseStepOnTable1Completes) {
   // The run that failed at t = 1 s ("upper rod of blade 1 ... too short"):
   // Table 1 at dt = 0.25 s, 9 samples, all solved.
