@@ -37,6 +37,22 @@ PARTS = ["arms", "plate", "ring", "grips", "blades", "lower_rods", "upper_rods",
 ID_KEYS = ["closure", "tau", "tau_t", "pose_force", "parts", "parts_tau_t", "simplified", "pose", "pose_rates",
            "pose_accelerations", "theta_b", "theta_b_rates", "theta_b_accelerations"]
 SHAPE = {None: (3, 2), "h3-120": (3, 2), "h3-90": (3, 5), "h4-90": (4, 4), "h4-45": (4, 2)}
+# Every template: (servos, blades) (docs/params.md, "Templates").
+SHAPE_ALL = {"table1": (3, 2), "h3-120": (3, 2), "h3-135": (3, 3), "h3-140": (3, 2), "h3-90": (3, 5),
+             "h4-90": (4, 4), "h4-45": (4, 2)}
+
+
+# `swash validate`'s agreement with Simbody (relative to each quantity's
+# peak), gated at 20-60x the worst measured over the runs of this file and
+# every template at --t-end 0.05 (measured beside each).
+VALIDATE_GATE = {
+    "phi_from_ik": 3e-12,   # worst 1.4e-13 (Table 1, the whole motion)
+    "pose": 1e-11,          # worst 2.6e-13 (Table 1, 0.05 s: h's peak is small)
+    "theta_b": 1e-11,       # worst 1.6e-13 (Table 1, 0.05 s)
+    "tau": 3e-13,           # worst 1.0e-14 (h3-90)
+    "pose_force": 3e-11,    # worst 6.8e-13 (h4-90)
+    "tau_t": 1e-11,         # worst 1.9e-13 (h3-140)
+}
 
 
 def run(*args, timeout=300):
@@ -451,12 +467,12 @@ class DynamicsCli(unittest.TestCase):
         self.assertEqual(list(obj), ["closure", "mechanism", "samples", "phi_from_ik", "pose", "theta_b", "tau",
                                      "tau_t", "tau_simplified"])
         self.assertEqual((obj["closure"], obj["mechanism"], obj["samples"]), ("exact", "Table 1", 501))
-        # The exact model against Simbody: near machine precision (1e-9 asked).
+        # The exact model against Simbody: to round-off (VALIDATE_GATE).
         for key in ("phi_from_ik", "pose", "theta_b", "tau"):
             for w in obj[key]:
                 self.assertEqual(list(w), ["abs", "rel", "peak", "t"])
-                self.assertLess(w["rel"], 1e-9, (key, w))
-        self.assertLess(obj["tau_t"]["rel"], 1e-9)
+                self.assertLess(w["rel"], VALIDATE_GATE[key], (key, w))
+        self.assertLess(obj["tau_t"]["rel"], VALIDATE_GATE["tau_t"])
         # The simplified model (blade loads only) is a few percent off.
         for w in obj["tau_simplified"]:
             self.assertGreater(w["rel"], 1e-3)
@@ -473,9 +489,9 @@ class DynamicsCli(unittest.TestCase):
             self.assertNotIn("tau" if n == 4 else "pose_force", obj)
             for key in ("phi_from_ik", "pose", "theta_b", forces):
                 for w in obj[key]:
-                    self.assertLess(w["rel"], 1e-9, (t, key, w))
+                    self.assertLess(w["rel"], VALIDATE_GATE[key], (t, key, w))
                     self.assertGreater(w["peak"], 0, (t, key, w))
-            self.assertLess(obj["tau_t"]["rel"], 1e-9)
+            self.assertLess(obj["tau_t"]["rel"], VALIDATE_GATE["tau_t"])
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "v.csv")
             self.validate("--t-end", "0.005", "--template", "h4-45", "--out", path)
@@ -488,6 +504,16 @@ class DynamicsCli(unittest.TestCase):
             self.assertIn("J^T tau on h", table)
             self.assertIn("template h4-45", table)
 
+    def test_validate_every_template_agrees_to_round_off(self):
+        for t in sorted(SHAPE_ALL):
+            obj = json.loads(self.validate("--t-end", "0.05", "--template", t))
+            n, nb = SHAPE_ALL[t]
+            self.assertEqual((len(obj["phi_from_ik"]), len(obj["theta_b"])), (n, nb), t)
+            for key in ("phi_from_ik", "pose", "theta_b", "pose_force" if n == 4 else "tau"):
+                for w in obj[key]:
+                    self.assertLess(w["rel"], VALIDATE_GATE[key], (t, key, w))
+            self.assertLess(obj["tau_t"]["rel"], VALIDATE_GATE["tau_t"], t)
+
     def test_validate_command_history(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "stick.csv")
@@ -498,15 +524,15 @@ class DynamicsCli(unittest.TestCase):
             self.assertEqual(obj["samples"], 5)
             for key in ("pose", "theta_b", "tau"):
                 for w in obj[key]:
-                    self.assertLess(w["rel"], 1e-9, (key, w))
+                    self.assertLess(w["rel"], VALIDATE_GATE[key], (key, w))
             # 4 servos: the poses agree to round-off; the servo rates come from one spline per servo, which
             # bind the plate at the rate level by O(dt^2) of the row spacing, and J^T tau shows it
             obj = json.loads(self.validate("--commands", path, "--template", "h4-90"))
             self.assertEqual((obj["samples"], len(obj["phi_from_ik"])), (5, 4))
             for w in obj["pose"]:
-                self.assertLess(w["rel"], 1e-9)
+                self.assertLess(w["rel"], VALIDATE_GATE["pose"])
             for w in obj["pose_force"]:
-                self.assertLess(w["rel"], 0.05)
+                self.assertLess(w["rel"], 0.05)  # measured 7.1e-3: the splines' binding, not round-off
             self.fails(2, "validate", "--commands", path, "--t-end", "1", mentions=["--commands", "--t-end"])
 
     def test_validate_paper_closure_error_is_reported(self):
