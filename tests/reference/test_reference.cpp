@@ -21,6 +21,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <regex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -49,29 +51,98 @@ constexpr double kPi = 3.14159265358979323846;
 // Angle difference folded into (-pi, pi].
 double angle_diff(double a, double b) { return std::remainder(a - b, 2 * kPi); }
 
-// The gates: each 20-70x the worst measured over every mechanism of
-// test_mechanisms() (Release build; docs/reference_simbody.md's tables), so
-// a difference a few dozen ulps above round-off fails.
+// The gates: 10-100x the worst measured over every mechanism of
+// test_mechanisms() (Release build), except where noted. The measured values
+// are docs/reference_simbody.md's tables, which the tests below compare with
+// what they measure, so the values stated here are those of that table.
 namespace gate {
-// Random states, kinematics (measured: pose 1.1e-15, pitch 2.2e-15 rad,
-// rates 2.7e-14, accelerations 1.1e-10 abs., the start pose 7.4e-16, the
-// model closures 4.2e-17 m).
+// Random states, kinematics (measured: pose 1.1e-15, pitch 2.8e-15 rad,
+// rates 3.8e-14, accelerations 2.9e-10 abs., the start pose 1.2e-15, the
+// model closures 5.6e-17 m).
 constexpr double pose = 3e-14, pitch = 1e-13, rate = 1e-12, accel = 3e-9, start = 3e-14, closure = 2e-15;
 // Table 1 along the paper's motion (measured: pose 2.2e-14, pitch 4.6e-14
-// rad, rates 3.2e-13, accelerations 7.4e-11).
+// rad, rates 3.2e-13, accelerations 8.3e-11).
 constexpr double paper_pose = 1e-12, paper_pitch = 1e-12, paper_rate = 1e-11, paper_accel = 3e-9;
 // Torques vs inverse_dynamics, relative (measured: random states servo
-// 4.2e-14, J^T tau 6.8e-13, shaft 1.5e-12; along motions servo 2.9e-14,
-// J^T tau 2.0e-14, shaft 2.3e-11).
+// 2.8e-13 (template h3-135; 3.6x: tighter than the rule, kept), J^T tau
+// 3.6e-13, shaft 3.2e-12; along motions servo 4.7e-14, J^T tau 3.3e-14,
+// shaft 3.1e-10 (template h3-135's swing, whose tau_t is small; 3.2x, kept)).
 constexpr double servo = 1e-12, pose_force = 3e-11, shaft = 1e-10;
 constexpr double along_servo = 1e-12, along_pose_force = 1e-12, along_shaft = 1e-9;
 // Pose and pitch along those motions (measured: pose 2.3e-14, pitch 4.8e-14 rad).
 constexpr double along_pose = 1e-12, along_pitch = 1e-12;
-// Pose-driven power vs the servos' (measured 6.4e-15 rel.).
+// Pose-driven power vs the servos' (measured 6.5e-15 rel.).
 constexpr double pose_power = 3e-13;
-// The paper closure vs the driver-0 reference (measured 8.2e-15 rad).
+// The paper closure vs the driver-0 reference (measured 7.9e-15 rad).
 constexpr double paper_closure = 3e-13;
 }  // namespace gate
+
+// docs/reference_simbody.md's tables state what these tests measure. Each
+// test compares the cells it measures with the document, so that a table
+// cannot go stale: on a mismatch the failure prints the row as it should
+// read. A cell matches when its text is the same but for its numbers, and
+// each number agrees within 25 %: the last digits of round-off differ with
+// what ran before in the same process (one binary against one ctest test:
+// up to 8 % measured, e.g. 8.7e-16 against 9.4e-16), a stale figure by more
+// (the table replaced here had 4.2e-14 for 2.8e-13).
+//
+// The cells of the table row of docs/reference_simbody.md whose first cell is
+// `first` (empty if there is none); `after`: the first row of the table
+// looked in (its header), "" for any.
+std::vector<std::string> doc_row(const std::string& first, const std::string& after = "") {
+  std::ifstream f(std::string(SWASHPLATE_SOURCE_DIR) + "/docs/reference_simbody.md");
+  const std::string key = "| " + first + " |";
+  std::string line;
+  bool in = after.empty();
+  while (std::getline(f, line)) {
+    in = in || line.rfind(after, 0) == 0;
+    if (!in || line.rfind(key, 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::size_t b = 2;
+    for (std::size_t e; (e = line.find(" |", b)) != std::string::npos; b = e + 3) cells.push_back(line.substr(b, e - b));
+    return cells;
+  }
+  return {};
+}
+
+// A measured cell against the document's: the same text with its numbers
+// replaced, and each number within 25 % (zero only as zero).
+bool same_cell(const std::string& measured, const std::string& doc) {
+  static const std::regex number("[0-9]+(\\.[0-9]+)?(e-?[0-9]+)?");
+  auto split = [](const std::string& c, std::vector<double>& values) {
+    values.clear();
+    std::string text;
+    std::size_t last = 0;
+    for (auto it = std::sregex_iterator(c.begin(), c.end(), number); it != std::sregex_iterator(); ++it) {
+      text += c.substr(last, std::size_t(it->position())) + "#";
+      values.push_back(std::stod(it->str()));
+      last = std::size_t(it->position() + it->length());
+    }
+    return text + c.substr(last);
+  };
+  std::vector<double> a, b;
+  if (split(measured, a) != split(doc, b) || a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!(a[i] == b[i] || (a[i] > 0 && b[i] > 0 && a[i] <= 1.25 * b[i] && b[i] <= 1.25 * a[i]))) return false;
+  return true;
+}
+
+// The row `first` reads `cells` ("" leaves a cell unchecked: another test measures it).
+constexpr const char* kPerMechanism = "| mechanism | pose | pitch (rad) |";
+void expect_doc_row(const std::string& first, const std::vector<std::string>& cells, const std::string& after = "") {
+  const std::vector<std::string> row = doc_row(first, after);
+  std::string want = "| " + first + " |";
+  bool same = row.size() == cells.size() + 1;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const std::string have = i + 1 < row.size() ? row[i + 1] : "?";
+    want += " " + (cells[i].empty() ? have : cells[i]) + " |";
+    if (!cells[i].empty() && !same_cell(cells[i], have)) same = false;
+  }
+  EXPECT_TRUE(same) << "docs/reference_simbody.md's row should read\n" << want;
+}
+
+std::string fig(double v) { return test::figure(v, 2); }
+std::string gate_fig(double v) { return test::figure(v, 1); }
 
 Model<double> model_of(const Params& P) {
   Model<double> m;
@@ -313,6 +384,7 @@ TEST(Reference, BladeMomentSign) {
 // The design pose: the reference's servo angles and pitch there are the
 // core's working solutions (phi_ref; blade 1's pitch at the design pose).
 TEST(Reference, DesignPoseMatchesOurs) {
+  double worst = 0;
   for (const TestMechanism& M : test::test_mechanisms()) {
     const Model<double> m = model_of(M.params);
     SimbodyMechanism ref(M.params);
@@ -330,6 +402,7 @@ TEST(Reference, DesignPoseMatchesOurs) {
                 M.name.c_str(), big, dphi, ref.reference_pitch(), dpitch);
     EXPECT_LT(dphi, 1e-13) << M.name;
     EXPECT_LT(dpitch, 1e-13) << M.name;
+    worst = std::max({worst, dphi, dpitch});
     // At the design pose every blade has the design pitch, at any azimuth.
     reference::State s;
     for (int i = 0; i < M.params.servo_count; ++i) s.phi[i] = phi_ref[i];
@@ -340,9 +413,13 @@ TEST(Reference, DesignPoseMatchesOurs) {
     EXPECT_LT(std::abs(r.h) + std::abs(r.alpha) + std::abs(r.beta), 1e-14) << M.name;
     for (int k = 0; k < M.params.rotor.blades; ++k) EXPECT_NEAR(r.pitch[k], ref.reference_pitch(), 1e-13) << M.name;
   }
+  expect_doc_row("design pose: φ_ref and pitch vs our `phi_ref` and design pitch",
+                 {"≤ " + fig(worst) + " rad", gate_fig(1e-13)});
 }
 
 TEST(Reference, KinematicsMatchOursAtRandomStates) {
+  Diff all;
+  double all_ik = 0;
   for (const TestMechanism& M : test::test_mechanisms()) {
     const Model<double> m = model_of(M.params);
     SimbodyMechanism ref(M.params);
@@ -373,7 +450,23 @@ TEST(Reference, KinematicsMatchOursAtRandomStates) {
     d.print(M.name + ", random states vs direct_kinematics/blade_pitch/dependent_motion");
     std::printf("[ reference ] %s: pose vs the one servo_angles started from %.2e; 4th rod's binding %.1e m\n",
                 M.name.c_str(), ik, binding);
+    expect_doc_row(M.name, {fig(d.pose), fig(d.pitch), fig(d.accel_rel), "", "", ""}, kPerMechanism);
+    all.pose = std::max(all.pose, d.pose), all.pitch = std::max(all.pitch, d.pitch);
+    all.rate = std::max(all.rate, d.rate), all.rate_rel = std::max(all.rate_rel, d.rate_rel);
+    all.accel = std::max(all.accel, d.accel), all.accel_rel = std::max(all.accel_rel, d.accel_rel);
+    all.closure = std::max(all.closure, d.closure);
+    all_ik = std::max(all_ik, ik);
   }
+  expect_doc_row("pose vs `direct_kinematics` (random states, 40 per mechanism)",
+                 {"≤ " + fig(all.pose) + " (m, rad)", gate_fig(gate::pose)});
+  expect_doc_row("pitch vs `blade_pitch(exact)`", {"≤ " + fig(all.pitch) + " rad", gate_fig(gate::pitch)});
+  expect_doc_row("pose and pitch rates vs `dependent_motion`",
+                 {"≤ " + fig(all.rate) + " (rel. ≤ " + fig(all.rate_rel) + ")", gate_fig(gate::rate) + " abs."});
+  expect_doc_row("pose and pitch accelerations vs `dependent_motion`",
+                 {"≤ " + fig(all.accel) + " abs. (rel. ≤ " + fig(all.accel_rel) + ")", gate_fig(gate::accel) + " abs."});
+  expect_doc_row("the pose our `servo_angles` started from", {"≤ " + fig(all_ik), gate_fig(gate::start)});
+  expect_doc_row("the reference's poses in docs/model.md's own closures (`tests/support/reference.hpp`, `ref::General`)",
+                 {"≤ " + fig(all.closure) + " m", gate_fig(gate::closure) + " m"});
 }
 
 TEST(Reference, KinematicsMatchOursAlongPaperMotion) {
@@ -404,6 +497,11 @@ TEST(Reference, KinematicsMatchOursAlongPaperMotion) {
     tbmax = std::max({tbmax, std::abs(smp.result.pitch[0]), std::abs(smp.result.pitch[1])});
   }
   d.print("Table 1, paper motion vs track_pose/blade_pitch/dependent_motion");
+  expect_doc_row("Table 1 along the paper's motion vs `track_pose` / `blade_pitch` / `dependent_motion`",
+                 {"pose " + fig(d.pose) + ", pitch " + fig(d.pitch) + " rad, rates " + fig(d.rate) + ", accelerations " +
+                      fig(d.accel) + " (rel. " + fig(d.accel_rel) + ")",
+                  gate_fig(gate::paper_pose) + ", " + gate_fig(gate::paper_pitch) + ", " + gate_fig(gate::paper_rate) +
+                      ", " + gate_fig(gate::paper_accel)});
   // docs/model.md: |h| ~ 8.0 mm, |alpha| ~ 12.2 deg, |beta| ~ 14.5 deg, |theta_b| ~ 20 deg.
   EXPECT_NEAR(hmax * 1e3, 8.0, 0.1);
   EXPECT_NEAR(amax * 180 / kPi, 12.2, 0.1);
@@ -441,6 +539,7 @@ double d4(F&& f, double h) {
 // following), and J^T tau = dV/dx (the pose force, with phi(x) from our
 // inverse kinematics: a position-level map the kinematics tests check).
 TEST(Reference, StaticsArePotentialGradient) {
+  double all = 0, all_pose = 0;
   for (const TestMechanism& M : test::test_mechanisms()) {
     const Params& P = M.params;
     const Model<double> m = model_of(P);
@@ -511,13 +610,18 @@ TEST(Reference, StaticsArePotentialGradient) {
     }
     std::printf("[ reference ] %s statics vs grad V: servo/shaft max rel %.2e, pose force max rel %.2e\n",
                 M.name.c_str(), worst, worst_pose);
+    all = std::max(all, worst), all_pose = std::max(all_pose, worst_pose);
   }
+  expect_doc_row("static τ and τt vs ∂V/∂q (V from Simbody's CoM heights, 4th-order differences)",
+                 {"≤ " + fig(all) + " rel.", gate_fig(1e-9)});
+  expect_doc_row("static Jᵀτ vs ∂V/∂x (φ(x) by our inverse kinematics)", {"≤ " + fig(all_pose) + " rel.", gate_fig(1e-8)});
 }
 
 // d(T + V)/dt = tau . phi_dot + tau_t theta_t_dot + M . theta_dot along a
 // motion, and the pose-driven system's power J^T tau . x_dot equals the
 // servos' tau . phi_dot: every torque does the work it should.
 TEST(Reference, PowerBalanceAlongMotion) {
+  double all = 0, all_pose = 0, all_tt = 0;
   for (const TestMechanism& M : test::test_mechanisms()) {
     const Params& P = M.params;
     SimbodyMechanism ref(P), probe(P);
@@ -560,18 +664,25 @@ TEST(Reference, PowerBalanceAlongMotion) {
       EXPECT_NEAR(P_pose, P_servo, gate::pose_power * scale) << M.name << " t = " << t;
       worst_pose = std::max(worst_pose, std::abs(P_pose - P_servo) / scale);
       // The pose-driven system's shaft torque: 3e-11 of |tau_t| (floored at
-      // 1e-6 N m), 23x the worst measured (1.3e-12, h3-120-tangential, whose
-      // tau_t is only 6.4e-4 N m).
-      EXPECT_NEAR(r.tau_t_pose_driven, r.tau_t, 3e-11 * std::max(1e-6, std::abs(r.tau_t))) << M.name;
+      // 1e-6 N m), 10-100x the worst measured (the table's row).
+      const double tt = std::abs(r.tau_t_pose_driven - r.tau_t) / std::max(1e-6, std::abs(r.tau_t));
+      EXPECT_LT(tt, 3e-11) << M.name;
+      all_tt = std::max(all_tt, tt);
     }
     std::printf("[ reference ] %s power balance: max rel %.2e; pose-driven power vs servos' %.2e\n", M.name.c_str(),
                 worst, worst_pose);
+    all = std::max(all, worst), all_pose = std::max(all_pose, worst_pose);
   }
+  expect_doc_row("power balance d(T+V)/dt = τ·φ̇ + τt θ̇t + Σ M_k u_k·ω_k (one rotor turning clockwise)",
+                 {"≤ " + fig(all) + " rel.", gate_fig(1e-8)});
+  expect_doc_row("pose-driven power Jᵀτ·ẋ vs τ·φ̇", {"≤ " + fig(all_pose) + " rel.", gate_fig(gate::pose_power)});
+  expect_doc_row("the pose-driven system's τt vs τt (relative to its size floored at 1e-6 N·m)",
+                 {"≤ " + fig(all_tt) + " rel.", gate_fig(3e-11)});
 }
 
 // ------------------------------------------------------------------ (d) dynamics
 
-void dynamics_at_random_states(const TestMechanism& M, bool moments) {
+TorqueDiff dynamics_at_random_states(const TestMechanism& M, bool moments) {
   const Params& P = M.params;
   const Model<double> m = model_of(P);
   SimbodyMechanism ref(P);
@@ -581,26 +692,46 @@ void dynamics_at_random_states(const TestMechanism& M, bool moments) {
     reference::State s = random_state(sw, m, moments);
     Result r;
     std::string why;
-    ASSERT_TRUE(ref.evaluate(s, r, &why, Guess::reference)) << M.name << ": " << why << " " << sw.note(k);
+    const bool ok = ref.evaluate(s, r, &why, Guess::reference);
+    EXPECT_TRUE(ok) << M.name << ": " << why << " " << sw.note(k);
+    if (!ok) return d;
     adopt_follower(s, r);
     InverseDynamics<double> id;
-    ASSERT_TRUE(inverse_dynamics(m, ours(s), loads_of(s), Closure::exact, id).ok()) << M.name << " " << sw.note(k);
+    const bool solved = inverse_dynamics(m, ours(s), loads_of(s), Closure::exact, id).ok();
+    EXPECT_TRUE(solved) << M.name << " " << sw.note(k);
+    if (!solved) return d;
     compare_torques(P, s, r, id.total, d);
-    ASSERT_LT(d.servo, gate::servo) << M.name << " " << sw.note(k);
-    ASSERT_LT(d.pose, gate::pose_force) << M.name << " " << sw.note(k);
-    ASSERT_LT(d.shaft, gate::shaft) << M.name << " " << sw.note(k);
+    EXPECT_LT(d.servo, gate::servo) << M.name << " " << sw.note(k);
+    EXPECT_LT(d.pose, gate::pose_force) << M.name << " " << sw.note(k);
+    EXPECT_LT(d.shaft, gate::shaft) << M.name << " " << sw.note(k);
   }
   std::printf("[ reference ] %s%s, random states: max rel servo %.2e, J^T tau %.2e, shaft %.2e "
               "(abs %.1e N m, %.1e, %.1e N m)\n",
               M.name.c_str(), moments ? " + M_b" : "", d.servo, d.pose, d.shaft, d.servo_abs, d.pose_abs,
               d.shaft_abs);
+  return d;
+}
+
+void worst_of(TorqueDiff& all, const TorqueDiff& d) {
+  all.servo = std::max(all.servo, d.servo), all.pose = std::max(all.pose, d.pose);
+  all.shaft = std::max(all.shaft, d.shaft);
+  all.servo_abs = std::max(all.servo_abs, d.servo_abs), all.pose_abs = std::max(all.pose_abs, d.pose_abs);
+  all.shaft_abs = std::max(all.shaft_abs, d.shaft_abs);
 }
 
 TEST(Reference, TorquesMatchInverseDynamicsAtRandomStates) {
+  TorqueDiff all;
   for (const TestMechanism& M : test::test_mechanisms()) {
-    dynamics_at_random_states(M, false);
-    dynamics_at_random_states(M, true);
+    worst_of(all, dynamics_at_random_states(M, false));
+    const TorqueDiff loaded = dynamics_at_random_states(M, true);
+    worst_of(all, loaded);
+    expect_doc_row(M.name,
+                   {"", "", "", M.params.servo_count == 3 ? fig(loaded.servo) : "—", fig(loaded.pose), fig(loaded.shaft)},
+                   kPerMechanism);
   }
+  expect_doc_row("τ (3 servos), Jᵀτ and τt vs `inverse_dynamics(exact)`, random states with and without M_b",
+                 {"servo ≤ " + fig(all.servo) + ", Jᵀτ ≤ " + fig(all.pose) + ", shaft ≤ " + fig(all.shaft) + " rel.",
+                  gate_fig(gate::servo) + ", " + gate_fig(gate::pose_force) + ", " + gate_fig(gate::shaft)});
 }
 
 // A blade moment is an external torque M_k u_k on the blade (the air's): with
@@ -635,7 +766,7 @@ TEST(Reference, ConedBladeMomentAboutTheShaft) {
 // Along a motion: the reference assembled sample after sample from the
 // previous one, the core tracking from its previous sample.
 void dynamics_along(const TestMechanism& M, const std::function<reference::State(double)>& motion, double t1,
-                    double dt, const char* label) {
+                    double dt, const char* label, TorqueDiff& all, Diff& all_kinematics) {
   const Params& P = M.params;
   const Model<double> m = model_of(P);
   SimbodyMechanism ref(P);
@@ -673,6 +804,18 @@ void dynamics_along(const TestMechanism& M, const std::function<reference::State
               "%.1e N m); pose %.1e, pitch %.1e rad\n",
               M.name.c_str(), label, run.size(), d.servo, d.pose, d.shaft, d.servo_abs, d.pose_abs, d.shaft_abs,
               kd.pose, kd.pitch);
+  worst_of(all, d);
+  all_kinematics.pose = std::max(all_kinematics.pose, kd.pose);
+  all_kinematics.pitch = std::max(all_kinematics.pitch, kd.pitch);
+}
+
+// The along-motion row of docs/reference_simbody.md's table.
+std::vector<std::string> along_cells(const TorqueDiff& d, const Diff& k, bool shaft_abs) {
+  return {"servo ≤ " + fig(d.servo) + ", Jᵀτ ≤ " + fig(d.pose) + ", shaft ≤ " + fig(d.shaft) + " rel." +
+              (shaft_abs ? " (≤ " + fig(d.shaft_abs) + " N·m)" : "") + "; pose " + fig(k.pose) + ", pitch " +
+              fig(k.pitch) + " rad",
+          gate_fig(gate::along_servo) + ", " + gate_fig(gate::along_pose_force) + ", " + gate_fig(gate::along_shaft) +
+              "; " + gate_fig(gate::along_pose) + ", " + gate_fig(gate::along_pitch)};
 }
 
 TEST(Reference, TorquesMatchInverseDynamicsAlongPaperMotion) {
@@ -680,18 +823,25 @@ TEST(Reference, TorquesMatchInverseDynamicsAlongPaperMotion) {
   auto paper = [](const reference::PaperMotion& pm) {
     return [pm](double t) { return pm.at(t); };
   };
-  dynamics_along({"table1", Params::table1()}, paper(with_loads), 2.0, 1e-3, "paper motion, A_m = 0.6");
-  dynamics_along({"table1", Params::table1()}, paper(inertia_only), 2.0, 1e-3, "paper motion, A_m = 0");
-  dynamics_along({"table1-heavy", test::table1_heavy()}, paper(with_loads), 2.0, 2e-3, "paper motion, A_m = 0.6");
+  TorqueDiff all;
+  Diff k;
+  dynamics_along({"table1", Params::table1()}, paper(with_loads), 2.0, 1e-3, "paper motion, A_m = 0.6", all, k);
+  dynamics_along({"table1", Params::table1()}, paper(inertia_only), 2.0, 1e-3, "paper motion, A_m = 0", all, k);
+  dynamics_along({"table1-heavy", test::table1_heavy()}, paper(with_loads), 2.0, 2e-3, "paper motion, A_m = 0.6", all,
+                 k);
+  expect_doc_row("the same along the paper's motion (Table 1 with and without M_b, heavy)", along_cells(all, k, true));
 }
 
 TEST(Reference, TorquesMatchInverseDynamicsAlongSwings) {
+  TorqueDiff all;
+  Diff k;
   for (const TestMechanism& M : test::test_mechanisms()) {
     SimbodyMechanism probe(M.params);
     const std::vector<double> phi_ref = probe.reference_servo_angles();
     const int nb = M.params.rotor.blades;
-    dynamics_along(M, [&](double t) { return swing(phi_ref, nb, t); }, 1.0, 5e-3, "swing");
+    dynamics_along(M, [&](double t) { return swing(phi_ref, nb, t); }, 1.0, 5e-3, "swing", all, k);
   }
+  expect_doc_row("the same along a swing of every mechanism (201 samples)", along_cells(all, k, false));
 }
 
 // ------------------------------------------------------------------ (e) the paper closure
@@ -834,6 +984,8 @@ TEST(Reference, PreviousGuessGivesTheSameAnswer) {
 // requested angle is its binding, which our closure_residual gives at the
 // same pose; a consistent angle binds by round-off only.
 TEST(Reference, FourthServoBinding) {
+  double all = 0;
+  int mechanisms = 0;
   for (const TestMechanism& M : test::test_mechanisms()) {
     if (M.params.servo_count != 4) continue;
     const Model<double> m = model_of(M.params);
@@ -855,7 +1007,12 @@ TEST(Reference, FourthServoBinding) {
       worst = std::max(worst, std::abs(r.binding - res[3]));
     }
     std::printf("[ reference ] %s binding vs closure_residual: max |d| %.2e m\n", M.name.c_str(), worst);
+    all = std::max(all, worst);
+    ++mechanisms;
   }
+  EXPECT_EQ(mechanisms, 4);  // h4-90-mixed, h4-45-tangential and the templates h4-90, h4-45
+  expect_doc_row("4 servos: `binding` vs our `closure_residual` at the same pose",
+                 {"≤ " + fig(all) + " m", gate_fig(1e-14) + " m"});
 }
 
 TEST(Reference, UnreachableStateFailsCleanly) {
