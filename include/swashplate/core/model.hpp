@@ -33,30 +33,9 @@ struct ServoModel {
   Vec3<T> centre_m = Vec3<T>::Zero(), u_m = Vec3<T>::Zero(), w_m = Vec3<T>::Zero();
   T rod_mass = T(0);
 
-  template <class U>
-  ServoModel<U> cast() const noexcept {
-    ServoModel<U> o;
-    o.pivot = cast_to<U>(pivot);
-    o.axis = cast_to<U>(axis);
-    o.centre = cast_to<U>(centre);
-    o.u = cast_to<U>(u);
-    o.w = cast_to<U>(w);
-    o.radius2 = cast_to<U>(radius2);
-    o.ball = cast_to<U>(ball);
-    o.rod = cast_to<U>(rod);
-    o.rod2 = cast_to<U>(rod2);
-    o.branch = cast_to<U>(branch);
-    o.travel_min = cast_to<U>(travel_min);
-    o.travel_max = cast_to<U>(travel_max);
-    o.phi_ref = cast_to<U>(phi_ref);
-    o.mass = cast_to<U>(mass);
-    o.inertia = cast_to<U>(inertia);
-    o.centre_m = cast_to<U>(centre_m);
-    o.u_m = cast_to<U>(u_m);
-    o.w_m = cast_to<U>(w_m);
-    o.rod_mass = cast_to<U>(rod_mass);
-    return o;
-  }
+  SWASHPLATE_CAST_MEMBERS(ServoModel, pivot, axis, centre, u, w, radius2, ball, rod, rod2, branch,
+                          travel_min, travel_max, phi_ref, mass, inertia, centre_m, u_m, w_m,
+                          rod_mass)
   bool operator==(const ServoModel&) const = default;
 };
 
@@ -70,10 +49,7 @@ struct BodyInertia {
   bool empty() const { return mass == T(0) && tensor.isZero(T(0)); }  // exactly (isZero() alone tolerates 1e-5 in float)
   bool diagonal() const { return tensor(0, 1) == T(0) && tensor(0, 2) == T(0) && tensor(1, 2) == T(0); }
 
-  template <class U>
-  BodyInertia<U> cast() const noexcept {
-    return {cast_to<U>(mass), cast_to<U>(com), cast_to<U>(tensor)};
-  }
+  SWASHPLATE_CAST_MEMBERS(BodyInertia, mass, com, tensor)
   bool operator==(const BodyInertia&) const = default;
 };
 
@@ -121,48 +97,12 @@ struct RotorModel {
   BodyInertia<T> ring, grip, blade;
   T link_mass = T(0);
 
-  template <class U>
-  RotorModel<U> cast() const noexcept {
-    RotorModel<U> o;
-    o.blades = blades;
-    o.hub_height = cast_to<U>(hub_height);
-    o.ring_yaw = ring_yaw;
-    cast_into<U>(offset_c, o.offset_c);
-    cast_into<U>(offset_s, o.offset_s);
-    o.ring_ball = cast_to<U>(ring_ball);
-    o.driver_ball = cast_to<U>(driver_ball);
-    o.driver_c = cast_to<U>(driver_c);
-    o.driver_s = cast_to<U>(driver_s);
-    o.axis = cast_to<U>(axis);
-    o.axis_cross = cast_to<U>(axis_cross);
-    o.axis_cross2 = cast_to<U>(axis_cross2);
-    o.horn_par = cast_to<U>(horn_par);
-    o.horn_u = cast_to<U>(horn_u);
-    o.horn_w = cast_to<U>(horn_w);
-    o.horn_radius2 = cast_to<U>(horn_radius2);
-    o.link = cast_to<U>(link);
-    o.link2 = cast_to<U>(link2);
-    o.branch = cast_to<U>(branch);
-    o.level_root = cast_to<U>(level_root);
-    o.paper_topology = paper_topology;
-    o.paper_horn = cast_to<U>(paper_horn);
-    o.paper_ring = cast_to<U>(paper_ring);
-    o.separable = separable;
-    o.az0_sign = cast_to<U>(az0_sign);
-    o.az90_sign = cast_to<U>(az90_sign);
-    o.cmd_horn_par = cast_to<U>(cmd_horn_par);
-    o.cmd_horn_u = cast_to<U>(cmd_horn_u);
-    o.cmd_horn_w = cast_to<U>(cmd_horn_w);
-    o.cmd_ring_ball = cast_to<U>(cmd_ring_ball);
-    o.rotation_sign = cast_to<U>(rotation_sign);
-    o.harmonic_c = cast_to<U>(harmonic_c);
-    o.harmonic_s = cast_to<U>(harmonic_s);
-    o.ring = cast_to<U>(ring);
-    o.grip = cast_to<U>(grip);
-    o.blade = cast_to<U>(blade);
-    o.link_mass = cast_to<U>(link_mass);
-    return o;
-  }
+  SWASHPLATE_CAST_MEMBERS(RotorModel, blades, hub_height, ring_yaw, offset_c, offset_s, ring_ball,
+                          driver_ball, driver_c, driver_s, axis, axis_cross, axis_cross2, horn_par,
+                          horn_u, horn_w, horn_radius2, link, link2, branch, level_root,
+                          paper_topology, paper_horn, paper_ring, separable, az0_sign, az90_sign,
+                          cmd_horn_par, cmd_horn_u, cmd_horn_w, cmd_ring_ball, rotation_sign,
+                          harmonic_c, harmonic_s, ring, grip, blade, link_mass)
   bool operator==(const RotorModel&) const = default;
 };
 
@@ -195,6 +135,8 @@ struct Model {
 
   // The same model in another scalar (no validation, no allocation), each
   // member by its own cast().
+  SWASHPLATE_MEMBERS(servo_count, servo, H, guide_c, guide_s, plate, rotor, gravity, scale_rod,
+                     scale_arm, scale_plate, phi_ref, has_mass_data, valid)
   template <class U>
   Model<U> cast() const noexcept;
   bool operator==(const Model&) const = default;
@@ -263,20 +205,7 @@ template <class T>
 template <class U>
 Model<U> Model<T>::cast() const noexcept {
   Model<U> o{ModelNoInit{}};
-  o.servo_count = servo_count;
-  cast_into<U>(servo, o.servo);
-  o.H = cast_to<U>(H);
-  o.guide_c = cast_to<U>(guide_c);
-  o.guide_s = cast_to<U>(guide_s);
-  o.plate = cast_to<U>(plate);
-  o.rotor = cast_to<U>(rotor);
-  o.gravity = cast_to<U>(gravity);
-  o.scale_rod = cast_to<U>(scale_rod);
-  o.scale_arm = cast_to<U>(scale_arm);
-  o.scale_plate = cast_to<U>(scale_plate);
-  o.phi_ref = cast_to<U>(phi_ref);
-  o.has_mass_data = has_mass_data;
-  o.valid = valid;
+  cast_members<U>(o.members(), members());
   return o;
 }
 

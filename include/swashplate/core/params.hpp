@@ -66,22 +66,8 @@ struct ServoDescription {
   S inertia = S(0);                 // arm moment of inertia about its CoM, parallel to a_i (kg m^2)
   S rod_mass = S(0);                // pushrod mass, a uniform slender bar (kg)
 
-  template <class U>
-  ServoDescription<U> cast() const noexcept {
-    ServoDescription<U> o;
-    o.pivot = cast_to<U>(pivot);
-    o.axis = cast_to<U>(axis);
-    o.arm = cast_to<U>(arm);
-    o.ball = cast_to<U>(ball);
-    o.rod = cast_to<U>(rod);
-    o.travel_min = cast_to<U>(travel_min);
-    o.travel_max = cast_to<U>(travel_max);
-    o.mass = cast_to<U>(mass);
-    o.com = cast_to<U>(com);
-    o.inertia = cast_to<U>(inertia);
-    o.rod_mass = cast_to<U>(rod_mass);
-    return o;
-  }
+  SWASHPLATE_CAST_MEMBERS(ServoDescription, pivot, axis, arm, ball, rod, travel_min, travel_max,
+                          mass, com, inertia, rod_mass)
   SWASHPLATE_MEMBERWISE_EQUAL(ServoDescription)
 };
 
@@ -92,15 +78,7 @@ struct PlateDescription {
   S mass = S(0);           // kg, at O'
   Vec3<S> inertia = Vec3<S>::Zero();  // principal moments about O' in the plate frame (kg m^2)
 
-  template <class U>
-  PlateDescription<U> cast() const noexcept {
-    PlateDescription<U> o;
-    o.height = cast_to<U>(height);
-    o.guide_azimuth = cast_to<U>(guide_azimuth);
-    o.mass = cast_to<U>(mass);
-    o.inertia = cast_to<U>(inertia);
-    return o;
-  }
+  SWASHPLATE_CAST_MEMBERS(PlateDescription, height, guide_azimuth, mass, inertia)
   SWASHPLATE_MEMBERWISE_EQUAL(PlateDescription)
 };
 
@@ -120,22 +98,8 @@ struct BladeDescription {
   Vec3<S> blade_com = Vec3<S>::Zero();
   Vec3<S> blade_inertia = Vec3<S>::Zero();
 
-  template <class U>
-  BladeDescription<U> cast() const noexcept {
-    BladeDescription<U> o;
-    o.feathering_axis = cast_to<U>(feathering_axis);
-    o.horn = cast_to<U>(horn);
-    o.ring_ball = cast_to<U>(ring_ball);
-    o.link = cast_to<U>(link);
-    o.link_mass = cast_to<U>(link_mass);
-    o.grip_mass = cast_to<U>(grip_mass);
-    o.grip_com = cast_to<U>(grip_com);
-    o.grip_inertia = cast_to<U>(grip_inertia);
-    o.blade_mass = cast_to<U>(blade_mass);
-    o.blade_com = cast_to<U>(blade_com);
-    o.blade_inertia = cast_to<U>(blade_inertia);
-    return o;
-  }
+  SWASHPLATE_CAST_MEMBERS(BladeDescription, feathering_axis, horn, ring_ball, link, link_mass,
+                          grip_mass, grip_com, grip_inertia, blade_mass, blade_com, blade_inertia)
   SWASHPLATE_MEMBERWISE_EQUAL(BladeDescription)
 };
 
@@ -150,19 +114,8 @@ struct RotorDescription {
   BladeDescription<S> blade;
   Rotation rotation = Rotation::ccw;  // which way the rotor turns (the blade's side of its axis)
 
-  template <class U>
-  RotorDescription<U> cast() const noexcept {
-    RotorDescription<U> o;
-    o.blades = blades;
-    o.hub_height = cast_to<U>(hub_height);
-    o.ring_yaw = ring_yaw;
-    o.driver_azimuth = cast_to<U>(driver_azimuth);
-    o.ring_mass = cast_to<U>(ring_mass);
-    o.ring_inertia = cast_to<U>(ring_inertia);
-    o.blade = cast_to<U>(blade);
-    o.rotation = rotation;
-    return o;
-  }
+  SWASHPLATE_CAST_MEMBERS(RotorDescription, blades, hub_height, ring_yaw, driver_azimuth, ring_mass,
+                          ring_inertia, blade, rotation)
   SWASHPLATE_MEMBERWISE_EQUAL(RotorDescription)
 };
 
@@ -185,6 +138,7 @@ struct BasicParams {
   static BasicParams table1() { return BasicParams(); }
 
   // The same description in another scalar, each member by its own cast().
+  SWASHPLATE_MEMBERS(gravity, plate, servo_count, servo, rotor, has_mass_data)
   template <class U>
   BasicParams<U> cast() const noexcept;
   SWASHPLATE_MEMBERWISE_EQUAL(BasicParams)
@@ -203,12 +157,7 @@ template <class S>
 template <class U>
 BasicParams<U> BasicParams<S>::cast() const noexcept {
   BasicParams<U> o{ParamsNoInit{}};
-  o.gravity = cast_to<U>(gravity);
-  o.plate = cast_to<U>(plate);
-  o.servo_count = servo_count;
-  cast_into<U>(servo, o.servo);
-  o.rotor = cast_to<U>(rotor);
-  o.has_mass_data = has_mass_data;
+  cast_members<U>(o.members(), members());
   return o;
 }
 

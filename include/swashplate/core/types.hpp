@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <string_view>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -34,9 +35,9 @@ template <class T> using BladeVector = Eigen::Matrix<T, kMaxBlades, 1>;
 // The one conversion of a member to the scalar U (pinocchio's
 // cast<NewScalar>()): a floating-point number, an Eigen matrix, a type with
 // its own cast<U>(), or a std::array of any of these, element by element
-// (cast_into: a C array). Every cast() of the core's types is written member
-// by member with it; integers, booleans and enumerations are copied as they
-// are.
+// (cast_into: a C array). Every cast() of the core's types goes member by
+// member through it, over the type's one member list (SWASHPLATE_MEMBERS);
+// integers, booleans and enumerations are copied as they are.
 // (Written without concepts: the Simbody reference compiles params.hpp, and
 // so this header, as C++17.)
 template <class U, class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
@@ -62,6 +63,45 @@ template <class U, class X, class Y, std::size_t N>
 void cast_into(const X (&from)[N], Y (&to)[N]) noexcept {
   for (std::size_t i = 0; i < N; ++i) to[i] = cast_to<U>(from[i]);
 }
+
+// Each member as it is: integers, booleans and enumerations copied, C
+// arrays element by element, everything else by cast_to.
+template <class U, class X, class Y>
+void cast_member(const X& from, Y& to) noexcept {
+  if constexpr (std::is_integral_v<X> || std::is_enum_v<X>)
+    to = from;
+  else if constexpr (std::is_array_v<X>)
+    cast_into<U>(from, to);
+  else
+    to = cast_to<U>(from);
+}
+// Every member of `from` (a std::tie of one object's members) into the same
+// member of `to` (the same list on the object in U).
+template <class U, class To, class From, std::size_t... I>
+void cast_members(To&& to, const From& from, std::index_sequence<I...>) noexcept {
+  (cast_member<U>(std::get<I>(from), std::get<I>(to)), ...);
+}
+template <class U, class To, class From>
+void cast_members(To&& to, const From& from) noexcept {
+  cast_members<U>(to, from, std::make_index_sequence<std::tuple_size_v<From>>{});
+}
+
+// A type's member list, written once: members() ties them in declaration
+// order, and the type's cast<U>() (below) converts each one with
+// cast_member. A member left out of the list keeps its default in the cast.
+#define SWASHPLATE_MEMBERS(...)                                      \
+  auto members() noexcept { return std::tie(__VA_ARGS__); }          \
+  auto members() const noexcept { return std::tie(__VA_ARGS__); }
+// The member list and cast<U>() of a class template Type<S> whose default
+// constructor is cheap.
+#define SWASHPLATE_CAST_MEMBERS(Type, ...)                                      \
+  SWASHPLATE_MEMBERS(__VA_ARGS__)                                               \
+  template <class U>                                                            \
+  Type<U> cast() const noexcept {                                               \
+    Type<U> o;                                                                  \
+    ::swashplate::cast_members<U>(o.members(), members());                      \
+    return o;                                                                   \
+  }
 
 // The member-wise operator== of a type (C++20's defaulted one). Empty under
 // C++17, the Simbody reference's standard, which compares no descriptions.
@@ -129,10 +169,7 @@ struct ServoAngles {
   ServoVector<T> phi = ServoVector<T>::Zero();
   T& operator[](int i) { return phi[i]; }
   const T& operator[](int i) const { return phi[i]; }
-  template <class U>
-  ServoAngles<U> cast() const noexcept {
-    return {cast_to<U>(phi)};
-  }
+  SWASHPLATE_CAST_MEMBERS(ServoAngles, phi)
   SWASHPLATE_MEMBERWISE_EQUAL(ServoAngles)
 };
 
