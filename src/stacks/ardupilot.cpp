@@ -168,10 +168,7 @@ ServoLayout layout(const Params& p) noexcept {
 }
 
 // The table's: settings() and from_settings().
-Settings settings(const Params& p) { return detail::settings(parameters(), p); }
-Params from_settings(const Settings& s, const Params& base, bool ignore_unknown) {
-  return detail::from_settings(parameters(), kLabel, s, base, ignore_unknown);
-}
+SWASHPLATE_STACK_TABLE_SETTINGS()
 
 std::string print_param_file(const Settings& s) {
   std::string out;

@@ -88,10 +88,7 @@ ServoLayout layout(const Params& p) noexcept {
 }
 
 // The table's: settings() and from_settings().
-Settings settings(const Params& p) { return detail::settings(parameters(), p); }
-Params from_settings(const Settings& s, const Params& base, bool ignore_unknown) {
-  return detail::from_settings(parameters(), kLabel, s, base, ignore_unknown);
-}
+SWASHPLATE_STACK_TABLE_SETTINGS()
 
 std::string print_param_set(const Settings& s) {
   std::string out;
@@ -99,18 +96,25 @@ std::string print_param_set(const Settings& s) {
   return out;
 }
 
-Settings parse_param_set(std::string_view text) {
+namespace {
+// A line's NAME and VALUE words: a PX4 parameter name and a finite number
+// (fail_line otherwise); returns the number.
+double named_value(int number, std::string_view line, std::string_view name, std::string_view value) {
   using namespace detail;
-  Settings out;
-  for_each_line(text, [&](int number, std::string_view line) {
-    const auto w = words(line);
-    if (w.size() != 4 || w[0] != "param" || w[1] != "set") fail_line(number, "expected param set NAME VALUE", line);
-    if (!is_upper_name(w[2])) fail_line(number, "not a PX4 parameter name (A-Z, 0-9, _; at most 16)", line);
-    double v = 0;
-    if (!parse_number(w[3], v)) fail_line(number, "expected a finite number after the name", line);
-    out.push_back({std::string(w[2]), v, is_integral(v)});
+  double v = 0;
+  if (!is_upper_name(name)) fail_line(number, "not a PX4 parameter name (A-Z, 0-9, _; at most 16)", line);
+  if (!parse_number(value, v)) fail_line(number, "expected a finite number after the name", line);
+  return v;
+}
+}  // namespace
+
+Settings parse_param_set(std::string_view text) {
+  return detail::parse_lines(text, [](int number, std::string_view line, const auto& w, Settings& out) {
+    if (w.size() != 4 || w[0] != "param" || w[1] != "set")
+      detail::fail_line(number, "expected param set NAME VALUE", line);
+    const double v = named_value(number, line, w[2], w[3]);
+    out.push_back({std::string(w[2]), v, detail::is_integral(v)});
   });
-  return out;
 }
 
 // ---------------------------------------------------------------- for the fit
@@ -126,18 +130,14 @@ std::string print_qgc_params(const Settings& s, int vehicle, int component) {
 
 Settings parse_qgc_params(std::string_view text) {
   using namespace detail;
-  Settings out;
-  for_each_line(text, [&](int number, std::string_view line) {
-    const auto w = words(line);
-    double vehicle = 0, component = 0, v = 0, type = 0;
+  return parse_lines(text, [](int number, std::string_view line, const auto& w, Settings& out) {
+    double vehicle = 0, component = 0, type = 0;
     if (w.size() != 5 || !parse_number(w[0], vehicle) || !parse_number(w[1], component) || !parse_number(w[4], type))
       fail_line(number, "expected vehicle-id component-id NAME VALUE type", line);
-    if (!is_upper_name(w[2])) fail_line(number, "not a PX4 parameter name (A-Z, 0-9, _; at most 16)", line);
-    if (!parse_number(w[3], v)) fail_line(number, "expected a finite number after the name", line);
+    const double v = named_value(number, line, w[2], w[3]);
     if (type != 6 && type != 9) fail_line(number, "type must be 6 (INT32) or 9 (REAL32)", line);
     out.push_back({std::string(w[2]), v, type == 6});
   });
-  return out;
 }
 
 std::string settings_text(const Params& p) {
@@ -167,9 +167,7 @@ StackInputs interpret(const Params&, const Interpretation& k, double collective,
   return in;
 }
 
-Prepared prepare(const Params&) noexcept { return {}; }
-
-int drive(const Params& p, const Prepared&, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
+int drive(const Params& p, const NothingPrepared&, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
           bool& limited) noexcept {
   Outputs out;
   mix(p, Inputs{in.roll, in.pitch, in.collective}, cal, out);
@@ -180,6 +178,8 @@ int drive(const Params& p, const Prepared&, const StackInputs& in, const Calibra
   }
   return out.count;
 }
+
+NothingPrepared prepare(const Params&) noexcept { return {}; }
 
 double cyclic_limit(const Params&, double) noexcept { return 0.0; }
 

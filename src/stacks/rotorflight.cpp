@@ -464,9 +464,9 @@ StackInputs interpret(const Params&, const Interpretation&, double collective, d
   return in;
 }
 
-Prepared prepare(const Params&) noexcept { return {}; }
+NothingPrepared prepare(const Params&) noexcept { return {}; }
 
-int drive(const Params& p, const Prepared&, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
+int drive(const Params& p, const NothingPrepared&, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
           bool& limited) noexcept {
   Outputs out;
   mix(p, Inputs{in.roll, in.pitch, in.collective}, cal, out);

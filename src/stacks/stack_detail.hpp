@@ -47,6 +47,14 @@ void for_each_line(std::string_view text, F&& f) {
   }
 }
 [[noreturn]] void fail_line(int number, const std::string& what, std::string_view line);
+// The settings f(line_number, line, words, out) appends to out for every
+// line of for_each_line, given the line's words.
+template <class F>
+Settings parse_lines(std::string_view text, F&& f) {
+  Settings out;
+  for_each_line(text, [&](int number, std::string_view line) { f(number, line, words(line), out); });
+  return out;
+}
 // A-Z, 0-9, _ and at most 16 characters (ArduPilot's and PX4's names).
 bool is_upper_name(std::string_view s);
 // The value text of a setting, refusing a non-integral value of an integer one.
@@ -159,5 +167,13 @@ ParamList describe(std::span<const Param<P>> table) {
   }
   return out;
 }
+
+// settings() and from_settings() of a stack whose names are its table's
+// rows (its parameters() and kLabel), defined in its namespace.
+#define SWASHPLATE_STACK_TABLE_SETTINGS()                                                   \
+  Settings settings(const Params& p) { return detail::settings(parameters(), p); }          \
+  Params from_settings(const Settings& s, const Params& base, bool ignore_unknown) {        \
+    return detail::from_settings(parameters(), kLabel, s, base, ignore_unknown);            \
+  }
 
 }  // namespace swashplate::stacks::detail

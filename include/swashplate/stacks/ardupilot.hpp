@@ -61,19 +61,10 @@ struct Params {
   bool operator==(const Params&) const = default;
 };
 
-// The table: H_SW_TYPE, H_SW_COL_DIR, H_SW_LIN_SVO, H_SW_H3_SV1_POS..SV3_POS,
-// H_SW_PHANG, H_CYC_MAX, H_COL_MIN, H_COL_MAX, H_COL_ANG_MIN, H_COL_ANG_MAX,
-// and SERVOn_TRIM, SERVOn_REVERSED of the type's servos.
-std::span<const Param<Params>> parameters();
-// The same, found by argument-dependent lookup from a Params (generic code).
-inline std::span<const Param<Params>> parameters(const Params&) { return parameters(); }
-
 // The stack's inputs to the swash: roll and pitch in [-1, 1] (positive:
 // right roll, nose up), collective in [0, 1] (0 = H_COL_MIN, 1 = H_COL_MAX).
 struct Inputs {
-  double roll = 0.0;
-  double pitch = 0.0;
-  double collective = 0.5;
+  double roll = 0.0, pitch = 0.0, collective = 0.5;
 };
 
 // The configure step: per servo, the roll, pitch and collective factors and
@@ -87,8 +78,9 @@ struct Factors {
 };
 Factors factors(const Params& p) noexcept;
 
-struct Outputs {
-  int count = 0;
+// The law's stages; StackOutputs adds count, pulse_us and angle_rad
+// (pulse_us: 1500 + 500 n with SERVOn_TRIM/REVERSED, clamped to [1000, 2000]).
+struct Outputs : StackOutputs {
   double roll = 0.0, pitch = 0.0;   // after the H_CYC_MAX circle
   bool cyclic_limited = false;      // the circle scaled them down
   double collective = 0.0;          // the input clamped to [0, 1]
@@ -96,9 +88,7 @@ struct Outputs {
   double blade_collective_rad = 0.0;  // H_COL_ANG_MIN + c (H_COL_ANG_MAX - H_COL_ANG_MIN), the stack's linear assumption
   PerServo<double> mixed{};         // roll_i r + pitch_i p + coll_i cs + offset_i (the 0..1 scale)
   PerServo<double> normalised{};    // 2 mixed - 1, then H_SW_LIN_SVO's asin law if on
-  PerServo<double> pulse_us{};      // 1500 + 500 n with SERVOn_TRIM/REVERSED, clamped to [1000, 2000]
   PerServo<int> pulse_firmware_us{};  // the same with the firmware's integer truncation of 1500 + 500 n
-  PerServo<double> angle_rad{};     // pulse_us through the calibration
 };
 
 // The law:
@@ -117,20 +107,6 @@ inline Outputs mix(const Params& p, const Inputs& in, const Calibrations& cal = 
   return out;
 }
 
-// Servo azimuths: H3 generic -SVn_POS; H3_120 (60, -60, 180) deg; H3_140
-// (45, -45, 180) deg as its factors imply (the nominal plate has its front
-// servos at 40 deg from the nose; not geometric: the front factors are
-// sqrt(2) larger); H4_90 (90, -90, 180, 0) deg; H4_45 (45, -45, 135, -135)
-// deg; H1: not a swashplate mix (geometric false). The phase angle is not a
-// layout: it turns the commanded tilt clockwise (seen from above) by phi.
-ServoLayout layout(const Params& p) noexcept;
-
-// Parameters in ArduPilot's names and units (the table's rows, the type's servos only).
-Settings settings(const Params& p);
-// Applies every known name to a copy of `base`; throws std::invalid_argument
-// on a known name with a value outside the table's range or a non-integer for
-// an integer parameter, and on an unknown name unless ignore_unknown.
-Params from_settings(const Settings& s, const Params& base = {}, bool ignore_unknown = false);
 // `.param` text: one `NAME,VALUE` line per setting (shortest exact decimal).
 // Throws std::invalid_argument on a non-integral value of an integer setting.
 std::string print_param_file(const Settings& s);
@@ -139,34 +115,46 @@ std::string print_param_file(const Settings& s);
 // std::invalid_argument("line N: ...") on a malformed line.
 Settings parse_param_file(std::string_view text);
 
+// ------------------------------------------------------------ the stacks' interface (stacks/stack.hpp)
+// parameters(): the table: H_SW_TYPE, H_SW_COL_DIR, H_SW_LIN_SVO, H_SW_H3_SV1_POS..SV3_POS,
+//   H_SW_PHANG, H_CYC_MAX, H_COL_MIN, H_COL_MAX, H_COL_ANG_MIN, H_COL_ANG_MAX, and SERVOn_TRIM,
+//   SERVOn_REVERSED of the type's servos.
+// layout(): servo azimuths: H3 generic -SVn_POS; H3_120 (60, -60, 180) deg; H3_140 (45, -45, 180)
+//   deg as its factors imply (the nominal plate has its front servos at 40 deg from the nose; not
+//   geometric: the front factors are sqrt(2) larger); H4_90 (90, -90, 180, 0) deg; H4_45 (45, -45,
+//   135, -135) deg; H1: not a swashplate mix (geometric false). The phase angle is not a layout: it
+//   turns the commanded tilt clockwise (seen from above) by phi.
+// settings(): parameters in ArduPilot's names and units (the table's rows, the type's servos only).
+// from_settings(): applies every known name to a copy of `base`; throws std::invalid_argument on a
+//   known name with a value outside the table's range or a non-integer for an integer parameter,
+//   and on an unknown name unless ignore_unknown.
+// settings_text(): the stack's text: a comment naming kCheckedAgainst, then print_param_file;
+//   notes() the comment lines of a settings file ("" none).
+// supports(): every mechanism of 3 or 4 servos.
+// interpret(): the inputs for a command: pitch = u_pitch / k, roll = u_roll / k (u: blade cyclic,
+//   rad), collective = (theta_0 - H_COL_ANG_MIN) / (H_COL_ANG_MAX - H_COL_ANG_MIN).
+// drive(): the arm angle on each output (through cal) of the integer pulse the firmware writes (the
+//   continuous one with continuous_pulse), and whether a limit acted (the cyclic circle, the
+//   arcsine's clamp, an endpoint); returns the output count.
+// cyclic_limit(): H_CYC_MAX/4500 k (rad of blade cyclic).
+// defaults(): the named type nearest to the servos (H3_120, H3_140; H4_90, H4_45), or H3 generic at
+//   the measured azimuths when none is within 10 deg; H_SW_COL_DIR and SERVOn_REVERSED made right;
+//   H_COL_ANG_MIN/MAX the grid's collective.
+// variants(): H_SW_LIN_SVO 0 and 1 (0 only with linear_only), each on the named type and (3 servos)
+//   as H3 generic: H_SW_PHANG or H_SW_H3_SVn_POS, H_COL_MIN, H_COL_MAX, SERVOn_TRIM; H_CYC_MAX
+//   derived from the workspace.
+SWASHPLATE_STACK_INTERFACE(Factors)
+
 // ------------------------------------------------------------ for the fit (analysis/stack_fit.hpp)
 // The firmware this law, its parameters and its text were checked against.
 inline constexpr std::string_view kCheckedAgainst =
     "ArduPilot master of December 2026 (Copter 4.8: H_SW_PHANG on every type; AP_MotorsHeli_Swash.cpp, "
     "AP_MotorsHeli_Single.cpp, SRV_Channel_aux.cpp)";
-// The stack's text: a comment naming kCheckedAgainst, then print_param_file;
-// notes() the comment lines of a settings file ("" none).
-std::string settings_text(const Params& p);
 // No QGroundControl file here (the .param text is Mission Planner's): "".
 inline std::string qgc_text(const Params&) { return {}; }
-std::vector<std::string> notes(const Params& p);
-// Every mechanism of 3 or 4 servos.
-bool supports(const Params& p, int servo_count, std::string* why);
 // The inputs have no unit: the gain k is fitted (fixed_gain 0).
 inline constexpr double fixed_gain(const Params&) noexcept { return 0; }
 inline constexpr bool has_cyclic_limit(const Params&) noexcept { return true; }
-// The inputs for a command: pitch = u_pitch / k, roll = u_roll / k (u: blade
-// cyclic, rad), collective = (theta_0 - H_COL_ANG_MIN) / (H_COL_ANG_MAX - H_COL_ANG_MIN).
-StackInputs interpret(const Params& p, const Interpretation& k, double collective, double pitch, double roll) noexcept;
-Factors prepare(const Params& p) noexcept;
-// The arm angle on each output (through cal) of the integer pulse the
-// firmware writes (the continuous one with continuous_pulse), and whether a
-// limit acted (the cyclic circle, the arcsine's clamp, an endpoint); returns
-// the output count.
-int drive(const Params& p, const Factors& f, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
-          bool& limited) noexcept;
-// H_CYC_MAX/4500 k (rad of blade cyclic).
-double cyclic_limit(const Params& p, double gain) noexcept;
 // The fit's continuous relaxation (continuous_pulse), and the law as a
 // correction map sees it: the output before the integer cast (the same).
 void relax(Params& p) noexcept;
@@ -178,13 +166,5 @@ inline constexpr std::string_view correction_placement(const Params&) noexcept {
   return "on each swash servo's normalised output n, as the pulse 1500 + 500 n (+ trim) in float, before "
          "rc_write's integer cast (AP_MotorsHeli_Swash::rc_write)";
 }
-// The named type nearest to the servos (H3_120, H3_140; H4_90, H4_45), or H3
-// generic at the measured azimuths when none is within 10 deg; H_SW_COL_DIR
-// and SERVOn_REVERSED made right; H_COL_ANG_MIN/MAX the grid's collective.
-Defaults<Params> defaults(const Params& base, const Mechanism& m);
-// H_SW_LIN_SVO 0 and 1 (0 only with linear_only), each on the named type and
-// (3 servos) as H3 generic: H_SW_PHANG or H_SW_H3_SVn_POS, H_COL_MIN,
-// H_COL_MAX, SERVOn_TRIM; H_CYC_MAX derived from the workspace.
-std::vector<Variant<Params>> variants(const Defaults<Params>& d, const Mechanism& m);
 
 }  // namespace swashplate::stacks::ardupilot

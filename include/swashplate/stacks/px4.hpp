@@ -42,29 +42,20 @@ struct Params {
   bool operator==(const Params&) const = default;
 };
 
-// CA_SP0_COUNT, CA_SP0_ANG0..3, CA_SP0_ARM_L0..3, CA_SV_CS0..3_TRIM,
-// CA_HELI_PITCH_C0..4, CA_MAX_SVO_THROW.
-std::span<const Param<Params>> parameters();
-// The same, found by argument-dependent lookup from a Params (generic code).
-inline std::span<const Param<Params>> parameters(const Params&) { return parameters(); }
-
 // roll, pitch: the torque setpoints in [-1, 1] (positive: right roll, nose
 // up); thrust: the collective thrust setpoint -THRUST_Z in [0, 1].
 struct Inputs {
-  double roll = 0.0;
-  double pitch = 0.0;
-  double thrust = 0.5;
+  double roll = 0.0, pitch = 0.0, thrust = 0.5;
 };
 
-struct Outputs {
-  int count = 0;
+// The law's stages; StackOutputs adds count, pulse_us and angle_rad
+// (pulse_us: through the output channel).
+struct Outputs : StackOutputs {
   double collective = 0.0;          // the pitch curve at the thrust
   PerServo<double> mixed{};         // collective + pitch L cos a - roll L sin a + trim
   PerServo<double> linearised{};    // after CA_MAX_SVO_THROW's asin law (= mixed when off)
   PerServo<double> normalised{};    // clipped to the servo range [-1, 1]
   PerServo<bool> saturated{};       // the clip was active
-  PerServo<double> pulse_us{};      // through the output channel
-  PerServo<double> angle_rad{};     // through the calibration
 };
 
 // The 5-point curve: y at x = 0, 1/4, 1/2, 3/4, 1, linear between, constant
@@ -81,11 +72,6 @@ inline Outputs mix(const Params& p, const Inputs& in, const Calibrations& cal = 
   return out;
 }
 
-// psi_i = -CA_SP0_ANGi; geometric when all CA_SP0_ARM_Li are equal.
-ServoLayout layout(const Params& p) noexcept;
-
-Settings settings(const Params& p);
-Params from_settings(const Settings& s, const Params& base = {}, bool ignore_unknown = false);
 // `param set NAME VALUE` lines.
 std::string print_param_set(const Settings& s);
 // Reads `param set NAME VALUE` lines (blank lines and `#` comments skipped);
@@ -102,45 +88,39 @@ std::string print_qgc_params(const Settings& s, int vehicle = 1, int component =
 // that form.
 Settings parse_qgc_params(std::string_view text);
 
+// ------------------------------------------------------------ the stacks' interface (stacks/stack.hpp)
+// parameters(): CA_SP0_COUNT, CA_SP0_ANG0..3, CA_SP0_ARM_L0..3, CA_SV_CS0..3_TRIM,
+//   CA_HELI_PITCH_C0..4, CA_MAX_SVO_THROW.
+// layout(): psi_i = -CA_SP0_ANGi; geometric when all CA_SP0_ARM_Li are equal.
+// settings_text(): a comment naming kCheckedAgainst, then print_param_set.
+// notes(): "reverse swash servo output j" for each reversed output channel (not a CA_ parameter).
+// interpret(): pitch = u_pitch / k, roll = u_roll / k, thrust = (theta_0 - low) / (high - low).
+// drive(): limited: a servo's clip acted.
+// cyclic_limit(): none: 0.
+// defaults(): CA_SP0_ANGn at the measured azimuths, the outputs reversed where needed, the pitch
+//   curve negated for a head whose collective falls as the plate rises.
+// variants(): CA_MAX_SVO_THROW off and on (off only with linear_only): every CA_SP0_ANGn,
+//   CA_SP0_ARM_Ln, CA_SV_CSn_TRIM, the pitch curve (straight with linear_only), the throw.
+SWASHPLATE_STACK_INTERFACE(NothingPrepared)
+
 // ------------------------------------------------------------ for the fit (analysis/stack_fit.hpp)
 // The firmware this law, its parameters and its text were checked against.
 inline constexpr std::string_view kCheckedAgainst =
     "PX4-Autopilot main of December 2026 (ActuatorEffectivenessHelicopter.cpp with CA_MAX_SVO_THROW, "
     "module.yaml of control_allocator)";
-// A comment naming kCheckedAgainst, then print_param_set.
-std::string settings_text(const Params& p);
 // The QGroundControl file of the settings (print_qgc_params, its comments naming kCheckedAgainst).
 std::string qgc_text(const Params& p);
-// "reverse swash servo output j" for each reversed output channel (not a CA_ parameter).
-std::vector<std::string> notes(const Params& p);
-bool supports(const Params& p, int servo_count, std::string* why);
 // The inputs have no unit: the gain k is fitted (fixed_gain 0).
 inline constexpr double fixed_gain(const Params&) noexcept { return 0; }
 inline constexpr bool has_cyclic_limit(const Params&) noexcept { return false; }
-// pitch = u_pitch / k, roll = u_roll / k, thrust = (theta_0 - low) / (high - low).
-StackInputs interpret(const Params& p, const Interpretation& k, double collective, double pitch, double roll) noexcept;
-struct Prepared {};
-Prepared prepare(const Params& p) noexcept;
-// limited: a servo's clip acted.
-int drive(const Params& p, const Prepared&, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
-          bool& limited) noexcept;
-// None: 0.
-double cyclic_limit(const Params& p, double gain) noexcept;
 // The law is continuous: nothing to relax.
 inline void relax(Params&) noexcept {}
-inline void before_output_cast(Params&) noexcept {}
 // The output driver writes an integer pulse.
 inline constexpr double output_quantum_us(const Params&) noexcept { return 1.0; }
+inline void before_output_cast(Params&) noexcept {}
 inline constexpr std::string_view correction_placement(const Params&) noexcept {
   return "on each swash servo's command u in [-1, 1] (float), in the control allocator after "
          "getLinearServoOutput, before the output driver turns it into an integer pulse";
 }
-// CA_SP0_ANGn at the measured azimuths, the outputs reversed where needed,
-// the pitch curve negated for a head whose collective falls as the plate rises.
-Defaults<Params> defaults(const Params& base, const Mechanism& m);
-// CA_MAX_SVO_THROW off and on (off only with linear_only): every CA_SP0_ANGn,
-// CA_SP0_ARM_Ln, CA_SV_CSn_TRIM, the pitch curve (straight with
-// linear_only), the throw.
-std::vector<Variant<Params>> variants(const Defaults<Params>& d, const Mechanism& m);
 
 }  // namespace swashplate::stacks::px4

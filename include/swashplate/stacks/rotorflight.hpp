@@ -78,28 +78,16 @@ struct Params {
   bool operator==(const Params&) const = default;
 };
 
-// The `set` variables swash_type (its value the enum index), swash_ring,
-// swash_phase, swash_roll_trim, swash_pitch_trim, swash_collective_trim,
-// swash_pitch_limit, swash_geo_correction, collective_tilt_correction_pos,
-// collective_tilt_correction_neg; the mixer inputs as mixer.SR.min,
-// mixer.SR.max, mixer.SR.rate (SR, SP, SC); the type's servos as
-// servo.N.mid, .min, .max, .rneg, .rpos, .rate, .speed, .flags (N from 1).
-// All are integers in the firmware.
-std::span<const Param<Params>> parameters();
-// The same, found by argument-dependent lookup from a Params (generic code).
-inline std::span<const Param<Params>> parameters(const Params&) { return parameters(); }
-
 // The stabilised inputs SR, SP, SC as the mixer receives them (1.0 = 1000
 // mixer units = 12 deg commanded): roll > 0 right, pitch > 0 nose down,
 // collective > 0 more pitch.
 struct Inputs {
-  double roll = 0.0;
-  double pitch = 0.0;
-  double collective = 0.0;
+  double roll = 0.0, pitch = 0.0, collective = 0.0;
 };
 
-struct Outputs {
-  int count = 0;
+// The law's stages; StackOutputs adds count, pulse_us and angle_rad
+// (pulse_us: mid + clamp(scale (+-)input, min, max)).
+struct Outputs : StackOutputs {
   double roll_limited = 0.0, pitch_limited = 0.0, collective_limited = 0.0;  // after the input limits
   double total_pitch_limit = 0.0;  // swash_pitch_limit/1000 as validated (>= |SC limit| + 0.5), 0 = off
   double cyclic_limit = 0.0;       // total_pitch_limit - |SC| (>= 0)
@@ -110,8 +98,6 @@ struct Outputs {
   double roll_mixer = 0.0, pitch_mixer = 0.0;  // SR, SP rate-scaled and trimmed (what the matrix sees)
   PerServo<double> mixer_output{};  // the matrix (1.0 = rpos/rneg us)
   PerServo<double> servo_input{};   // after the servo geometry correction
-  PerServo<double> pulse_us{};      // mid + clamp(scale (+-)input, min, max)
-  PerServo<double> angle_rad{};     // through the calibration
 };
 
 // The law (mixer.c then servos.c):
@@ -147,16 +133,6 @@ double geometry_correction(double x, bool firmware_asin = false) noexcept;
 // The firmware's arcsine approximation (Abramowitz & Stegun 4.4.45).
 double asin_approx(double x) noexcept;
 
-// With positive SR/SP rates, no servo reversal, SP > 0 nose down and SR > 0
-// right roll: CP120 (0, 120, -120) deg (S1, the elevator servo, at the nose),
-// CP135 (0, 135, -135), CP140 (0, 140, -140) (both not geometric), FP90L
-// (180, 90), FP90V (135, -135); a negative SP rate mirrors front and rear
-// (psi -> 180 deg - psi), a negative SR rate left and right (psi -> -psi).
-ServoLayout layout(const Params& p) noexcept;
-
-Settings settings(const Params& p);
-// As the other stacks', and a mixer input with min > max is refused.
-Params from_settings(const Settings& s, const Params& base = {}, bool ignore_unknown = false);
 // CLI text: `set name = value` (swash_type by its name), `mixer input SR
 // min max rate`, `servo N mid min max rneg rpos rate speed flags`, and
 // `save` last (the CLI keeps nothing until it is saved). Throws
@@ -166,30 +142,41 @@ std::string print_cli(const Settings& s);
 // throws std::invalid_argument("line N: ...") on anything else.
 Settings parse_cli(std::string_view text);
 
+// ------------------------------------------------------------ the stacks' interface (stacks/stack.hpp)
+// parameters(): the `set` variables swash_type (its value the enum index), swash_ring, swash_phase,
+//   swash_roll_trim, swash_pitch_trim, swash_collective_trim, swash_pitch_limit,
+//   swash_geo_correction, collective_tilt_correction_pos, collective_tilt_correction_neg; the mixer
+//   inputs as mixer.SR.min, mixer.SR.max, mixer.SR.rate (SR, SP, SC); the type's servos as
+//   servo.N.mid, .min, .max, .rneg, .rpos, .rate, .speed, .flags (N from 1). All are integers in
+//   the firmware.
+// layout(): with positive SR/SP rates, no servo reversal, SP > 0 nose down and SR > 0 right roll:
+//   CP120 (0, 120, -120) deg (S1, the elevator servo, at the nose), CP135 (0, 135, -135), CP140 (0,
+//   140, -140) (both not geometric), FP90L (180, 90), FP90V (135, -135); a negative SP rate mirrors
+//   front and rear (psi -> 180 deg - psi), a negative SR rate left and right (psi -> -psi).
+// from_settings(): as the other stacks', and a mixer input with min > max is refused.
+// settings_text(): a comment naming kCheckedAgainst, then print_cli.
+// supports(): 3 servos only (no 4-servo swash type).
+// interpret(): SP = -u_pitch / 12 deg (nose down positive), SR = u_roll / 12 deg, SC = theta_0 / 12
+//   deg.
+// drive(): limited: an input limit, the ring, the pitch limit or a servo limit acted.
+// cyclic_limit(): the smaller SR/SP limit (times the ring's radius when on) as blade cyclic.
+// defaults(): CP120, CP135 or CP140 with the direction flips and the wiring nearest the servos, the
+//   servos reversed where needed, the collective rate's sign made right.
+// variants(): every 3-servo type, GEO flags off and on (off only with linear_only): swash_phase,
+//   the rates, the trims, the collective corrections, each servo's mid, rneg, rpos (rneg = rpos
+//   with linear_only); the cyclic and collective limits derived from the workspace and the grid.
+SWASHPLATE_STACK_INTERFACE(NothingPrepared)
+
 // ------------------------------------------------------------ for the fit (analysis/stack_fit.hpp)
 // The firmware this law, its parameters and its text were checked against.
 inline constexpr std::string_view kCheckedAgainst =
     "rotorflight-firmware master of December 2026 (Rotorflight 4.x: mixer.c, servos.c, cli/settings.c)";
-// A comment naming kCheckedAgainst, then print_cli.
-std::string settings_text(const Params& p);
 // No QGroundControl file: "".
 inline std::string qgc_text(const Params&) { return {}; }
-std::vector<std::string> notes(const Params& p);
-// 3 servos only (no 4-servo swash type).
-bool supports(const Params& p, int servo_count, std::string* why);
 // The gain is the configurator's: 1000 mixer units = 12 deg (fixed_gain, rad per 1.0).
 inline constexpr double kUnit = 12.0 * kDeg;
 inline constexpr double fixed_gain(const Params&) noexcept { return kUnit; }
 inline constexpr bool has_cyclic_limit(const Params&) noexcept { return true; }
-// SP = -u_pitch / 12 deg (nose down positive), SR = u_roll / 12 deg, SC = theta_0 / 12 deg.
-StackInputs interpret(const Params& p, const Interpretation& k, double collective, double pitch, double roll) noexcept;
-struct Prepared {};
-Prepared prepare(const Params& p) noexcept;
-// limited: an input limit, the ring, the pitch limit or a servo limit acted.
-int drive(const Params& p, const Prepared&, const StackInputs& in, const Calibrations& cal, PerServo<double>& angle,
-          bool& limited) noexcept;
-// The smaller SR/SP limit (times the ring's radius when on) as blade cyclic.
-double cyclic_limit(const Params& p, double gain) noexcept;
 // The fit's continuous relaxation: exact_phase. A correction map sees the
 // law as the firmware computes it (its pulse is not modelled as an integer).
 inline void relax(Params& p) noexcept { p.exact_phase = true; }
@@ -200,13 +187,5 @@ inline constexpr std::string_view correction_placement(const Params&) noexcept {
   return "on each swash servo's mixer output (float), after the mixer's swash matrix and before servoUpdate "
          "turns it into an integer pulse";
 }
-// CP120, CP135 or CP140 with the direction flips and the wiring nearest the
-// servos, the servos reversed where needed, the collective rate's sign made right.
-Defaults<Params> defaults(const Params& base, const Mechanism& m);
-// Every 3-servo type, GEO flags off and on (off only with linear_only):
-// swash_phase, the rates, the trims, the collective corrections, each
-// servo's mid, rneg, rpos (rneg = rpos with linear_only); the cyclic and
-// collective limits derived from the workspace and the grid.
-std::vector<Variant<Params>> variants(const Defaults<Params>& d, const Mechanism& m);
 
 }  // namespace swashplate::stacks::rotorflight

@@ -53,6 +53,15 @@ struct ServoCalibration {
 };
 using Calibrations = PerServo<ServoCalibration>;
 
+// What every stack's mix() ends with: the outputs used (count), each one's
+// pulse (us, the stack's header says how it is formed) and that pulse's arm
+// angle through the calibration (rad).
+struct StackOutputs {
+  int count = 0;
+  PerServo<double> pulse_us{};
+  PerServo<double> angle_rad{};
+};
+
 double pulse_to_angle(const ServoCalibration& c, double pulse_us) noexcept;
 double angle_to_pulse(const ServoCalibration& c, double angle_rad) noexcept;
 // angle[i] = pulse_to_angle(cal[i], pulse[i]) for the first `count`, 0 beyond.
@@ -226,5 +235,49 @@ struct Variant {
   std::vector<Tunable> tunables;
   void (*derive)(P&, const Mechanism&, double gain) = nullptr;
 };
+
+// ------------------------------------------------------------ a stack's interface
+// What every stack's namespace declares over its own Params (Prepared: what
+// prepare() computes once for drive(); an empty struct where nothing is):
+//   parameters(): the one parameter table (name, member, unit, range,
+//     integer or real, default, scale), also found from a Params by
+//     argument-dependent lookup (generic code);
+//   layout(): the servo azimuths the law implies;
+//   settings(): the table's rows as (name, value), the type's servos only;
+//   from_settings(): every known name applied to a copy of `base`; throws
+//     std::invalid_argument on a known name with a value outside the table's
+//     range or a non-integer for an integer parameter, and on an unknown name
+//     unless ignore_unknown;
+//   settings_text(): a comment naming the stack's kCheckedAgainst, then the
+//     settings in the stack's own syntax; notes(): the comment lines of a
+//     settings file;
+//   supports(): whether the stack can drive this many servos (why not in
+//     *why);
+//   interpret(): the stack's inputs for a command (collective, blade pitch
+//     and roll cyclic, rad) under the interpretation k;
+//   prepare() and drive(): the arm angle on each output (through cal) and
+//     whether a limit acted; drive returns the output count;
+//   cyclic_limit(): the stack's cyclic limit as blade cyclic (rad) at gain;
+//   defaults(): the settings a setup procedure gives this mechanism;
+//   variants(): the fit's variants from those defaults.
+// Each stack's header says what its own are.
+struct NothingPrepared {};  // the Prepared of a stack whose drive() needs nothing computed beforehand
+#define SWASHPLATE_STACK_INTERFACE(Prepared)                                                           \
+  std::span<const Param<Params>> parameters();                                                         \
+  inline std::span<const Param<Params>> parameters(const Params&) { return parameters(); }            \
+  ServoLayout layout(const Params& p) noexcept;                                                        \
+  Settings settings(const Params& p);                                                                  \
+  Params from_settings(const Settings& s, const Params& base = {}, bool ignore_unknown = false);       \
+  std::string settings_text(const Params& p);                                                          \
+  std::vector<std::string> notes(const Params& p);                                                     \
+  bool supports(const Params& p, int servo_count, std::string* why);                                   \
+  StackInputs interpret(const Params& p, const Interpretation& k, double collective, double pitch,     \
+                        double roll) noexcept;                                                         \
+  Prepared prepare(const Params& p) noexcept;                                                          \
+  int drive(const Params& p, const Prepared& f, const StackInputs& in, const Calibrations& cal,        \
+            PerServo<double>& angle, bool& limited) noexcept;                                          \
+  double cyclic_limit(const Params& p, double gain) noexcept;                                          \
+  Defaults<Params> defaults(const Params& base, const Mechanism& m);                                   \
+  std::vector<Variant<Params>> variants(const Defaults<Params>& d, const Mechanism& m);
 
 }  // namespace swashplate::stacks
