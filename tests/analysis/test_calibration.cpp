@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -270,6 +271,130 @@ TEST(Calibration, SuggestsReadingsThatHelp) {
     EXPECT_GT(std::fabs(s.command.collective) + s.command.magnitude + std::fabs(s.theta_t), 0.0)
         << "a suggestion at the one setting already read";
   }
+}
+
+// The result's summaries by calibration.hpp's definitions, recomputed from
+// its readings and estimates: rms and chi2 over the fitted readings only (an
+// outlier left out), `determined` = sd < 0.9 of the prior's, `undetermined`
+// the others; a suggested reading's predicted sd includes its own noise
+// (sd^2 = the calibrated prediction's variance + sigma^2 >= noise^2).
+TEST(Calibration, SummariesAreTheirDefinitions) {
+  Bench b(named("table1"), 21);
+  std::vector<PitchReading> readings = b.grid();
+  readings[7].pitch += 3 * kDeg;  // an outlier, left out of rms and chi2
+  CalibrationOptions o = bench_options();
+  CalibrationResult c;
+  ASSERT_TRUE(calibrate(b.nominal, readings, o, c).ok());
+  ASSERT_EQ(c.outliers, 1);
+  double ss = 0, chi = 0;
+  long used = 0;
+  for (const ReadingFit& f : c.readings) {
+    EXPECT_NEAR(f.residual, 0.0, 1.0) << "residual in rad";
+    if (f.outlier) continue;
+    ss += f.residual * f.residual, chi += (f.residual / f.sigma) * (f.residual / f.sigma), ++used;
+  }
+  EXPECT_EQ(used, long(readings.size()) - 1);
+  EXPECT_NEAR(c.rms, std::sqrt(ss / double(used)), 1e-15);
+  EXPECT_NEAR(c.chi2, chi, 1e-12 * chi);
+  // The sigma of each reading: the gauge's noise and the servos' quantisation (> noise).
+  for (const ReadingFit& f : c.readings) EXPECT_GE(f.sigma, o.noise);
+  // After 59 good readings the well-determined prediction's variance is below
+  // the gauge's own: a suggestion's sd is that of a new reading, >= the noise.
+  ASSERT_FALSE(c.suggestions.empty());
+  for (const SuggestedReading& s : c.suggestions) {
+    EXPECT_GE(s.sd, o.noise);
+    EXPECT_LT(s.sd, 1.5 * o.noise);
+  }
+
+  // `determined`, on the first 6 readings of the grid.
+  // The neutrals at +-0.6 deg (not a tooth): the readings determine them partly.
+  std::vector<PitchReading> few(readings.begin(), readings.begin() + 6);
+  o.overrides = {{"neutral", 0.6 * kDeg}};
+  ASSERT_TRUE(calibrate(b.nominal, few, o, c).ok());
+  std::size_t undetermined = 0;
+  int between = 0;
+  for (std::size_t a = 0; a < c.estimates.size(); ++a) {
+    const CalibrationEstimate& e = c.estimates[a];
+    EXPECT_EQ(e.determined, e.sd < 0.9 * e.prior_sd) << e.quantity.key;
+    // Readings never add uncertainty (measured: within 1e-9 of the prior's; Ceres' covariance).
+    EXPECT_LE(e.sd, e.prior_sd * (1 + 1e-6)) << e.quantity.key;
+    if (!e.determined) {
+      ASSERT_LT(undetermined, c.undetermined.size());
+      EXPECT_EQ(c.undetermined[undetermined++], int(a));
+    }
+    between += e.sd >= 0.5 * e.prior_sd && e.sd < 0.9 * e.prior_sd;
+  }
+  EXPECT_EQ(undetermined, c.undetermined.size());
+  std::cout << "[ measured ] table1, 6 readings: " << between << " of " << c.estimates.size()
+            << " estimates with sd in [0.5, 0.9) of the prior's\n";
+  EXPECT_GE(between, 1);  // measured 2 (servo1 and servo3's neutrals: 0.73, 0.71)
+}
+
+// A fitted reading's z is its leave-one-out residual: fit without the
+// reading, predict it with the core's kinematics of that calibrated
+// description, and divide the miss by its predictive sd sqrt(sigma^2 +
+// j P' j^T) (P' the fit's covariance, j the reading's derivatives by central
+// differences of the core). Three quantities from 10 readings, no gauge
+// offset: the leverages are large (the refit moves by a third of the miss).
+TEST(Calibration, LeaveOneOutZIsTheRefitWithoutTheReading) {
+  const std::vector<ToleranceOverride> tol = {{"length", 0},         {"angle", 0},         {"neutral", 0},
+                                              {"servo1.rod", 2e-4},  {"servo2.rod", 2e-4}, {"servo3.neutral", kDeg}};
+  Bench b(named("table1"), 31, {}, tol);
+  b.gauge = 0;
+  const std::vector<PitchReading> grid = b.grid();
+  std::vector<PitchReading> readings;
+  for (std::size_t k = 0; k < grid.size(); k += 6) readings.push_back(grid[k]);
+  ASSERT_EQ(readings.size(), 10u);
+  CalibrationOptions o = bench_options();
+  o.overrides = tol;
+  o.fit = {"servo1.rod", "servo2.rod", "servo3.neutral"};
+  o.gauge_offset = false;
+  CalibrationResult all;
+  ASSERT_TRUE(calibrate(b.nominal, readings, o, all).ok());
+  ASSERT_EQ(all.outliers, 0);
+  const std::vector<MeasuredQuantity> q = measured_quantities(b.nominal);
+  std::vector<std::size_t> fitted;
+  for (const CalibrationEstimate& e : all.estimates)
+    for (std::size_t i = 0; i < q.size(); ++i)
+      if (q[i].key == e.quantity.key) fitted.push_back(i);
+  ASSERT_EQ(fitted.size(), 3u);
+  double worst = 0, shrink = 0;
+  for (std::size_t j = 0; j < readings.size(); ++j) {
+    std::vector<PitchReading> rest = readings;
+    rest.erase(rest.begin() + long(j));
+    CalibrationResult loo;
+    ASSERT_TRUE(calibrate(b.nominal, rest, o, loo).ok());
+    const PitchReading& r = readings[j];
+    const double miss = r.pitch - predict(loo, r);
+    // j: d pitch / d quantity, central differences of the core at the refit.
+    std::vector<double> delta(q.size(), 0.0);
+    for (std::size_t a = 0; a < 3; ++a) delta[fitted[a]] = loo.estimates[a].delta;
+    double jac[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double h = q[fitted[a]].kind == QuantityKind::length ? 1e-6 : 1e-5;
+      CalibrationResult at;
+      std::vector<double> dp = delta, dm = delta;
+      dp[fitted[a]] += h, dm[fitted[a]] -= h;
+      at.calibrated = perturbed_params(b.nominal, q, dp);
+      const double up = predict(at, r);
+      at.calibrated = perturbed_params(b.nominal, q, dm);
+      jac[a] = (up - predict(at, r)) / (2 * h);
+    }
+    double var = all.readings[j].sigma * all.readings[j].sigma;
+    for (std::size_t a = 0; a < 3; ++a)
+      for (std::size_t c = 0; c < 3; ++c)
+        var += jac[a] * jac[c] * loo.correlation[a * 3 + c] * loo.estimates[a].sd * loo.estimates[c].sd;
+    const double z = miss / std::sqrt(var);
+    worst = std::max(worst, std::fabs(all.readings[j].z - z) / std::max(1.0, std::fabs(z)));
+    shrink = std::max(shrink, 1 - std::fabs(all.readings[j].residual / miss));
+  }
+  // Measured: agreement 1.2e-4 (the refits' nonlinearity), 3e-3 allowed; the
+  // leverage is visible: a reading's own residual is up to 21 % smaller than
+  // its miss (a z without sqrt(1 - h) would be up to 12 % off).
+  EXPECT_LT(worst, 3e-3);
+  EXPECT_GT(shrink, 0.1);
+  std::cout << "[ measured ] leave-one-out z: worst difference " << worst << ", residual up to " << shrink
+            << " smaller than the miss\n";
 }
 
 TEST(Calibration, NonsenseIsRefused) {

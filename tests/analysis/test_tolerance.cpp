@@ -290,6 +290,91 @@ TEST(ToleranceRanking, RequiredPrecisionMeetsTheTarget) {
   }
 }
 
+// The report's summaries recomputed from its own per-point and per-command
+// numbers by tolerance.hpp's definitions: the envelope's commands (the cyclic
+// centre once per collective), each servo's RSS (max over commands of
+// sqrt(sum_i (dphi_j/d delta_i)^2 sigma_i^2)) and the command where each
+// |dphi_j/d delta_i| is largest, the dominant count (the fewest by rank whose
+// shares reach 90 %), and `alone`: quantity i at that tolerance contributes
+// exactly the target, re-analysed.
+TEST(ToleranceReport, SummariesAreTheirDefinitions) {
+  const Params p = named("h3-140");
+  ToleranceOptions o = small_options();
+  ToleranceReport r;
+  ASSERT_TRUE(analyse_tolerances(p, o, r).ok());
+  // 2 collectives x (the centre + 3 directions), every one reachable.
+  EXPECT_EQ(r.unreachable, 0);
+  ASSERT_EQ(r.commands.size(), 2u * (1 + 3));
+  int centres = 0;
+  for (const EnvelopeCommand& c : r.commands) centres += c.magnitude == 0;
+  EXPECT_EQ(centres, 2);
+  EXPECT_EQ(r.points.size(), r.commands.size() * 4);
+  const std::size_t n = r.quantities.size(), ns = std::size_t(p.servo_count);
+  for (std::size_t j = 0; j < ns; ++j) {
+    double rss = 0;
+    for (std::size_t c = 0; c < r.commands.size(); ++c) {
+      double v = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double d = r.servo_sensitivity[(c * ns + j) * n + i], sg = r.quantities[i].tolerance / std::sqrt(3.0);
+        v += d * d * sg * sg;
+      }
+      rss = std::max(rss, std::sqrt(v));
+    }
+    EXPECT_NEAR(r.servo_rss[j], rss, 1e-14 * rss) << "servo " << j + 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      const QuantitySensitivity& q = r.quantities[i];
+      const std::size_t c = std::size_t(q.servo_command[j]);
+      EXPECT_EQ(std::fabs(r.servo_sensitivity[(c * ns + j) * n + i]), q.servo[j]) << q.quantity.key << " servo " << j + 1;
+    }
+  }
+  // The dominant count, on every template.
+  for (const MechanismTemplate& t : mechanism_templates()) {
+    ToleranceReport d;
+    ASSERT_TRUE(analyse_tolerances(named(t.name), o, d).ok()) << t.name;
+    double before = 0;
+    for (int k = 0; k < d.dominant; ++k) {
+      if (k == d.dominant - 1) {
+        EXPECT_LT(before, 0.9) << t.name;
+      }
+      before += d.quantities[std::size_t(d.ranking[std::size_t(k)])].share;
+    }
+    EXPECT_GE(before, 0.9) << t.name;
+    EXPECT_GT(d.dominant, 1) << t.name;
+  }
+  // `alone`: the tolerance at which the quantity alone uses the whole target.
+  for (int k : {r.ranking[0], r.ranking[2]}) {
+    const QuantitySensitivity& q = r.quantities[std::size_t(k)];
+    ASSERT_GT(q.contribution, 0);
+    ToleranceOptions a = o;
+    a.overrides.push_back({q.quantity.key, q.alone});
+    ToleranceReport again;
+    ASSERT_TRUE(analyse_tolerances(p, a, again).ok());
+    EXPECT_NEAR(again.quantities[std::size_t(k)].contribution, o.target, 1e-12 * o.target) << q.quantity.key;
+  }
+}
+
+// Monte Carlo's summaries are those of its draws. With 2 draws e1, e2 at a
+// point: mean m = (e1 + e2) / 2, sd = |e1 - e2| / sqrt 2, so the largest
+// |e| is |m| + sd / sqrt 2 exactly; the report's mc_sigma and mc_max are the
+// largest over the points.
+TEST(ToleranceStatistics, MonteCarloSummariesAreThoseOfTheDraws) {
+  const Params p = named("table1");
+  ToleranceOptions o = small_options();
+  o.samples = 2;
+  o.seed = 5;
+  ToleranceReport r;
+  ASSERT_TRUE(analyse_tolerances(p, o, r).ok());
+  ASSERT_EQ(r.samples, 2);
+  double sigma = 0, largest = 0;
+  for (const EnvelopePoint& pt : r.points) {
+    EXPECT_NEAR(pt.mc_max, std::fabs(pt.mc_mean) + pt.mc_sigma / std::sqrt(2.0), 1e-15) << "theta_t " << pt.theta_t;
+    sigma = std::max(sigma, pt.mc_sigma), largest = std::max(largest, pt.mc_max);
+  }
+  EXPECT_EQ(r.mc_sigma, sigma);
+  EXPECT_EQ(r.mc_max, largest);
+  EXPECT_GT(largest, 0.0);
+}
+
 TEST(ToleranceOptions, NonsenseIsRefused) {
   const Params p = named("table1");
   ToleranceOptions o = small_options();

@@ -312,6 +312,49 @@ TEST(Measured, MeasureIsTheInverseOfExpand) {
   std::cout << "[ measured ] random mechanisms: " << measured << " with a measured form, " << refused << " without\n";
 }
 
+// measure() refuses the vectors the measured form cannot state, naming the
+// vector, and accepts the same description within round-off of it: a tilted
+// servo axis, an axis whose phi > 0 lowers an arm pointing toward its plate
+// ball, the arm's centre of mass 1 mm off the arm (1e-17 m off: accepted),
+// an arm not perpendicular to its axis that carries a centre of mass, a
+// tilted feathering axis.
+TEST(Measured, RefusalsNameTheVector) {
+  const Params base = Params::table1();
+  MeasuredParams m;
+  MeasuredError err;
+  ASSERT_TRUE(measure(base, m, err)) << err.key << ": " << err.message;
+  auto refused = [&](const Params& p, const std::string& key) {
+    MeasuredParams out;
+    MeasuredError e;
+    EXPECT_FALSE(measure(p, out, e)) << key;
+    EXPECT_EQ(e.key, key);
+    EXPECT_FALSE(e.message.empty());
+  };
+  Params p = base;
+  p.servo[1].axis = V(p.servo[1].axis[0], 0.05, p.servo[1].axis[2]).normalized();
+  refused(p, "servo[2].axis");
+  p = base;
+  p.servo[0].axis = -p.servo[0].axis;
+  refused(p, "servo[1].axis");
+  // The arm's centre of mass: 1 mm across the arm (along the axis).
+  p = base;
+  ASSERT_GT(p.servo[2].com.norm(), 0);
+  p.servo[2].com += 1e-3 * p.servo[2].axis;
+  refused(p, "servo[3].com");
+  p = base;
+  p.servo[2].com += 1e-17 * p.servo[2].axis;
+  EXPECT_TRUE(measure(p, m, err)) << err.key << ": " << err.message;
+  // An arm 10 deg out of the plane normal to its axis, with its centre of mass on it.
+  p = base;
+  const V a = p.servo[0].axis, c = p.servo[0].arm;
+  p.servo[0].arm = std::cos(10 * kPi / 180) * c + std::sin(10 * kPi / 180) * c.norm() * a;
+  p.servo[0].com = p.servo[0].arm * (base.servo[0].com.norm() / c.norm());
+  refused(p, "servo[1].arm");
+  p = base;
+  p.rotor.blade.feathering_axis = V(p.rotor.blade.feathering_axis[0], 0.1, p.rotor.blade.feathering_axis[2]).normalized();
+  refused(p, "rotor.blade.feathering_axis");
+}
+
 TEST(Measured, ClockwiseRotorExpandsWithItsAxisInward) {
   // rotation = "cw" with blade 1 on the right: u = -e_z; the leading edge is
   // aft (-X0), so a leading horn sits at -X0 and theta > 0 raises it.
