@@ -24,7 +24,7 @@
 #include "swashplate/analysis/tolerance.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/io/params_file.hpp"
-#include "swashplate/io/parse.hpp"
+#include "swashplate/io/numbers.hpp"
 #include "swashplate/io/read_file.hpp"
 
 namespace swash {

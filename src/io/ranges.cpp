@@ -1,9 +1,9 @@
 // The ranges of angles and speeds (ranges.hpp, ranges.def).
 #include "swashplate/io/ranges.hpp"
 
-#include <charconv>
 #include <cmath>
-#include <cstdio>
+
+#include "swashplate/io/numbers.hpp"
 
 namespace swashplate {
 
@@ -16,12 +16,8 @@ constexpr QuantityRange kRanges[] = {
 #undef SWASHPLATE_RANGE
 };
 
-// The shortest text that reads back as v ("1.5707963267948966", "0.1").
-std::string exact(double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v + 0.0).ptr;
-  return std::string(buf, end);
-}
+// The shortest text that reads back as v ("1.5707963267948966", "0.1"), -0 as 0.
+std::string exact(double v) { return format_shortest(v + 0.0); }
 
 }  // namespace
 
@@ -29,11 +25,7 @@ std::span<const QuantityRange> quantity_ranges() noexcept { return kRanges; }
 
 const QuantityRange& quantity_range(Quantity q) noexcept { return kRanges[static_cast<int>(q)]; }
 
-std::string range_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", v + 0.0);
-  return buf;
-}
+std::string range_number(double v) { return format_g(v + 0.0, 12); }
 
 bool within_limit(Quantity q, double si) noexcept { return std::abs(si) <= quantity_range(q).limit; }
 

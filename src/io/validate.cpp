@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
+#include "swashplate/io/numbers.hpp"
 #include "swashplate/io/params_schema.hpp"
 #include "swashplate/io/ranges.hpp"
 
@@ -13,11 +13,7 @@ namespace swashplate {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return format_g(v, 6); }
 
 std::string mm(double metres) { return num(std::abs(metres) * 1e3) + " mm"; }
 

@@ -17,16 +17,23 @@
 
 namespace swashplate {
 
-// Capacities of the fixed-size core (no heap): every array is this long and
-// the first servo_count / blades entries are used.
-inline constexpr int kMaxServos = 4;
-inline constexpr int kMaxBlades = 8;
-
 // How the rotating ring's yaw is set (docs/model.md, eq. 3.1 and 3.2).
 enum class RingYaw : std::uint8_t {
   relative = 0,  // R_R = R_NR Ry(theta_t): the ring turns by theta_t relative to the plate (the paper's eq. 23)
   driver = 1,    // a driver pin at azimuth psi_d keeps the ring's radial(psi_d) in the shaft plane at theta_t + psi_d
 };
+
+// The ring yaw's names (the file's rotor.ring_yaw, CLI, Python; types.hpp).
+inline constexpr const char* kRingYawNames[] = {"relative", "driver"};
+constexpr const char* to_string(RingYaw y) noexcept { return kRingYawNames[std::size_t(y)]; }
+constexpr bool from_string(std::string_view name, RingYaw& out) noexcept { return from_names(kRingYawNames, name, out); }
+
+// The ring yaw a closure places the ring with: the paper's planar closure
+// keeps eq. 3.1's frame (relative) whatever the description says (docs/model.md
+// eq. 3.8); the exact closure uses the described one.
+constexpr RingYaw placed_ring_yaw(Closure c, RingYaw described) noexcept {
+  return c == Closure::paper ? RingYaw::relative : described;
+}
 
 // Which way the rotor turns, seen from above (docs/model.md, section 3). Both
 // keep theta_b > 0 leading edge up: a ccw rotor's blade 1 extends along +u
@@ -37,6 +44,11 @@ enum class Rotation : std::uint8_t {
   ccw = 0,  // counter-clockwise seen from above
   cw = 1,   // clockwise seen from above
 };
+
+// The rotation's names (the file's rotor.rotation, CLI, Python; types.hpp).
+inline constexpr const char* kRotationNames[] = {"ccw", "cw"};
+constexpr const char* to_string(Rotation r) noexcept { return kRotationNames[std::size_t(r)]; }
+constexpr bool from_string(std::string_view name, Rotation& out) noexcept { return from_names(kRotationNames, name, out); }
 
 // One servo (docs/model.md, eq. 2.3). The arm's ball is
 // C_i(phi_i) = pivot + Rot(axis, phi_i) arm; phi_i > 0 turns right-handed about `axis`.
@@ -53,6 +65,24 @@ struct ServoDescription {
   Vec3<S> com = Vec3<S>::Zero();    // c_i^m: arm centre of mass from A_i at phi_i = 0 (m)
   S inertia = S(0);                 // arm moment of inertia about its CoM, parallel to a_i (kg m^2)
   S rod_mass = S(0);                // pushrod mass, a uniform slender bar (kg)
+
+  template <class U>
+  ServoDescription<U> cast() const noexcept {
+    ServoDescription<U> o;
+    o.pivot = cast_to<U>(pivot);
+    o.axis = cast_to<U>(axis);
+    o.arm = cast_to<U>(arm);
+    o.ball = cast_to<U>(ball);
+    o.rod = cast_to<U>(rod);
+    o.travel_min = cast_to<U>(travel_min);
+    o.travel_max = cast_to<U>(travel_max);
+    o.mass = cast_to<U>(mass);
+    o.com = cast_to<U>(com);
+    o.inertia = cast_to<U>(inertia);
+    o.rod_mass = cast_to<U>(rod_mass);
+    return o;
+  }
+  SWASHPLATE_MEMBERWISE_EQUAL(ServoDescription)
 };
 
 template <class S>
@@ -61,6 +91,17 @@ struct PlateDescription {
   S guide_azimuth = S(0);  // psi_g: azimuth of the anti-rotation guide (rad)
   S mass = S(0);           // kg, at O'
   Vec3<S> inertia = Vec3<S>::Zero();  // principal moments about O' in the plate frame (kg m^2)
+
+  template <class U>
+  PlateDescription<U> cast() const noexcept {
+    PlateDescription<U> o;
+    o.height = cast_to<U>(height);
+    o.guide_azimuth = cast_to<U>(guide_azimuth);
+    o.mass = cast_to<U>(mass);
+    o.inertia = cast_to<U>(inertia);
+    return o;
+  }
+  SWASHPLATE_MEMBERWISE_EQUAL(PlateDescription)
 };
 
 // Blade 1 at theta_t = 0, theta_b = 0; blade k is it turned by 2 pi (k - 1) / n_b about +Y0.
@@ -78,6 +119,24 @@ struct BladeDescription {
   S blade_mass = S(0);
   Vec3<S> blade_com = Vec3<S>::Zero();
   Vec3<S> blade_inertia = Vec3<S>::Zero();
+
+  template <class U>
+  BladeDescription<U> cast() const noexcept {
+    BladeDescription<U> o;
+    o.feathering_axis = cast_to<U>(feathering_axis);
+    o.horn = cast_to<U>(horn);
+    o.ring_ball = cast_to<U>(ring_ball);
+    o.link = cast_to<U>(link);
+    o.link_mass = cast_to<U>(link_mass);
+    o.grip_mass = cast_to<U>(grip_mass);
+    o.grip_com = cast_to<U>(grip_com);
+    o.grip_inertia = cast_to<U>(grip_inertia);
+    o.blade_mass = cast_to<U>(blade_mass);
+    o.blade_com = cast_to<U>(blade_com);
+    o.blade_inertia = cast_to<U>(blade_inertia);
+    return o;
+  }
+  SWASHPLATE_MEMBERWISE_EQUAL(BladeDescription)
 };
 
 template <class S>
@@ -90,6 +149,21 @@ struct RotorDescription {
   Vec3<S> ring_inertia = Vec3<S>::Zero();  // principal moments about O' in the ring frame
   BladeDescription<S> blade;
   Rotation rotation = Rotation::ccw;  // which way the rotor turns (the blade's side of its axis)
+
+  template <class U>
+  RotorDescription<U> cast() const noexcept {
+    RotorDescription<U> o;
+    o.blades = blades;
+    o.hub_height = cast_to<U>(hub_height);
+    o.ring_yaw = ring_yaw;
+    o.driver_azimuth = cast_to<U>(driver_azimuth);
+    o.ring_mass = cast_to<U>(ring_mass);
+    o.ring_inertia = cast_to<U>(ring_inertia);
+    o.blade = cast_to<U>(blade);
+    o.rotation = rotation;
+    return o;
+  }
+  SWASHPLATE_MEMBERWISE_EQUAL(RotorDescription)
 };
 
 struct ParamsNoInit {};
@@ -110,8 +184,10 @@ struct BasicParams {
   explicit BasicParams(ParamsNoInit) noexcept {}
   static BasicParams table1() { return BasicParams(); }
 
+  // The same description in another scalar, each member by its own cast().
   template <class U>
   BasicParams<U> cast() const noexcept;
+  SWASHPLATE_MEMBERWISE_EQUAL(BasicParams)
 };
 
 using Params = BasicParams<double>;
@@ -127,21 +203,11 @@ template <class S>
 template <class U>
 BasicParams<U> BasicParams<S>::cast() const noexcept {
   BasicParams<U> o{ParamsNoInit{}};
-  auto v = [](const Vec3<S>& x) { return x.template cast<U>(); };
-  o.gravity = U(gravity);
-  o.plate = {U(plate.height), U(plate.guide_azimuth), U(plate.mass), v(plate.inertia)};
+  o.gravity = cast_to<U>(gravity);
+  o.plate = cast_to<U>(plate);
   o.servo_count = servo_count;
-  for (int i = 0; i < kMaxServos; ++i) {
-    const ServoDescription<S>& s = servo[i];
-    o.servo[i] = {v(s.pivot), v(s.axis), v(s.arm), v(s.ball), U(s.rod), U(s.travel_min), U(s.travel_max),
-                  U(s.mass), v(s.com), U(s.inertia), U(s.rod_mass)};
-  }
-  const BladeDescription<S>& b = rotor.blade;
-  o.rotor = {rotor.blades, U(rotor.hub_height), rotor.ring_yaw, U(rotor.driver_azimuth), U(rotor.ring_mass),
-             v(rotor.ring_inertia),
-             {v(b.feathering_axis), v(b.horn), v(b.ring_ball), U(b.link), U(b.link_mass), U(b.grip_mass),
-              v(b.grip_com), v(b.grip_inertia), U(b.blade_mass), v(b.blade_com), v(b.blade_inertia)}};
-  o.rotor.rotation = rotor.rotation;
+  cast_into<U>(servo, o.servo);
+  o.rotor = cast_to<U>(rotor);
   o.has_mass_data = has_mass_data;
   return o;
 }
