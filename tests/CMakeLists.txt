@@ -59,6 +59,13 @@ elseif(NOT Simbody_FOUND)
   set_property(GLOBAL APPEND PROPERTY SWASHPLATE_LEFT_OUT "test_reference=Simbody not found (libsimbody-dev)")
 endif()
 
+# The listener above on a binary that really skips (docs/testing.md).
+add_executable(no_skip_probe support/no_skip_probe.cpp)
+target_link_libraries(no_skip_probe PRIVATE swashplate_no_skip GTest::gtest GTest::gtest_main)
+add_test(NAME build.no_skip
+         COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_no_skip.py $<TARGET_FILE:no_skip_probe>)
+set_tests_properties(build.no_skip PROPERTIES LABELS unit)
+
 # The measured numbers of docs/flight.md (not a check: prints JSON).
 add_executable(flight_report analysis/flight_report.cpp)
 target_link_libraries(flight_report PRIVATE swashplate::swashplate)
@@ -102,7 +109,7 @@ endif()
 # mutant whose old text moved is named); the mutation run itself is not part
 # of ctest (about an hour).
 add_test(NAME mutants.list
-         COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutants --list --min-applying 25)
+         COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutants --list --min-applying 40)
 set_tests_properties(mutants.list PROPERTIES LABELS unit)
 # Its parsers of ctest's and pytest's failure lines and its reading of the build's interpreter.
 add_test(NAME mutants.self_test COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/mutants --self-test)

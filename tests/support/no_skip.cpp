@@ -18,15 +18,20 @@ bool no_skip() {
   return v && std::strcmp(v, "1") == 0;
 }
 
+// The test's name is kept from OnTestStart: OnTestPartResult runs while
+// GoogleTest holds the UnitTest's (non-recursive) mutex, so asking it for
+// current_test_info() there deadlocks (tests/support/check_no_skip.py runs a
+// binary that really skips).
 class NoSkip : public ::testing::EmptyTestEventListener {
  public:
+  void OnTestStart(const ::testing::TestInfo& t) override {
+    name_ = std::string(t.test_suite_name()) + "." + t.name();
+  }
   void OnTestPartResult(const ::testing::TestPartResult& r) override {
     if (r.type() != ::testing::TestPartResult::kSkip || !no_skip()) return;
     const std::string why = r.message() ? r.message() : "";
     if (why.rfind("known case:", 0) == 0) return;
-    const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::fprintf(stderr, "SWASHPLATE_NO_SKIP=1: %s.%s was skipped (%s): a failure here\n",
-                 t ? t->test_suite_name() : "?", t ? t->name() : "?", why.c_str());
+    std::fprintf(stderr, "SWASHPLATE_NO_SKIP=1: %s was skipped (%s): a failure here\n", name_.c_str(), why.c_str());
     ++skipped_;
   }
   void OnTestProgramEnd(const ::testing::UnitTest&) override {
@@ -38,6 +43,7 @@ class NoSkip : public ::testing::EmptyTestEventListener {
 
  private:
   int skipped_ = 0;
+  std::string name_ = "?";
 };
 
 const bool registered = [] {
