@@ -18,6 +18,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -44,6 +45,16 @@ struct Failure : std::runtime_error {
 };
 
 [[noreturn]] void usage_error(const std::string& message);
+// f() with a library's option error (std::invalid_argument) made a usage
+// error (exit 2, its message).
+template <class F>
+auto guarded(F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    usage_error(e.what());
+  }
+}
 
 // A token as it may appear in a one-line message: control characters
 // replaced, long tokens shortened, so that the message stays one line.
@@ -110,6 +121,14 @@ struct Command {
   std::function<void()> before_params = nullptr;
 };
 using Registry = std::vector<Command>;
+
+// A new subcommand `name` of root (into sub) and the state its options write
+// into, C(*sub), shared by the closures the registry keeps.
+template <class C, class App>
+std::shared_ptr<C> new_command(App& root, App*& sub, const std::string& name, const std::string& help) {
+  sub = root.add_subcommand(name, help);
+  return std::make_shared<C>(*sub);
+}
 
 // Options every subcommand has, added by main() to each registered command
 // after all families are registered, so a new command gets them without a

@@ -192,11 +192,10 @@ std::string compare_csv(const sw::MixerComparison& c) {
 }
 
 void add_compare_mixers(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "compare-mixers",
+  CLI::App* sub = nullptr;
+  auto c = new_command<CompareMixers>(root, sub, "compare-mixers",
       "Linear mixing (with and without the arm corrections) against the exact mixer over the command grid: "
       "blade-pitch error, plate drop, collective-cyclic coupling");
-  auto c = std::make_shared<CompareMixers>(*sub);
   add_command_grid(c->options, c->grid, 10000, 10000);
   sub->add_flag("--rows", c->rows, "JSON: also every grid row with each law's servo angles, pose and error");
   c->options.closure("--closure", c->grid.closure, "closure of the exact mixer and of the linear law's coefficients");
@@ -289,10 +288,9 @@ std::string workspace_csv(const sw::CyclicWorkspace& w) {
 }
 
 void add_workspace(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "workspace",
+  CLI::App* sub = nullptr;
+  auto c = new_command<Workspace>(root, sub, "workspace",
       "The true cyclic limit: for each collective and direction the largest cyclic the servo travel and the rods allow");
-  auto c = std::make_shared<Workspace>(*sub);
   sw::WorkspaceOptions& g = c->grid;
   add_command_grid(c->options, g, 1000, 100000);
   c->options.number("--search-max-deg", g.search_max, "largest cyclic magnitude tried", "deg", {0, 180, true}, kDeg)
@@ -417,10 +415,9 @@ std::string pitch_curve_csv(const PitchCurveResult& r) {
 }
 
 void add_pitch_curve(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "pitch-curve",
+  CLI::App* sub = nullptr;
+  auto c = new_command<PitchCurve>(root, sub, "pitch-curve",
       "Blade pitch over one revolution for a command, and the collective and cyclic the mechanism delivers");
-  auto c = std::make_shared<PitchCurve>(*sub);
   c->options.angle("collective", c->command.collective, "collective theta_0", Angle::pitch)
       .angle("az0", c->command.az0, "pitch of blade 1 at azimuth 0 (with --az90)", Angle::pitch)
       .angle("az90", c->command.az90, "pitch of blade 1 at azimuth 90 deg (with --az0)", Angle::pitch)
@@ -592,11 +589,10 @@ std::string loads_csv(const sw::ServoSizing& r) {
 }
 
 void add_servo_loads(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "servo-loads",
+  CLI::App* sub = nullptr;
+  auto c = new_command<ServoLoads>(root, sub, "servo-loads",
       "Servo sizing: the worst torque of each servo over a grid of steady states (commands, rotor speeds, "
       "azimuths, blade moments), with the state where it occurs");
-  auto c = std::make_shared<ServoLoads>(*sub);
   sw::SizingGrid& g = c->grid;
   add_command_grid(c->options, g, 10000, 10000);
   // The range table's rotor speed (io/ranges.def), in rpm.

@@ -92,16 +92,6 @@ void grid_json(Json& w, const sw::StackGrid& g, long rows, long unreachable) {
   });
 }
 
-// Library option errors (std::invalid_argument) are usage errors.
-template <class F>
-auto guarded(F&& f) {
-  try {
-    return f();
-  } catch (const std::invalid_argument& e) {
-    usage_error(e.what());
-  }
-}
-
 // The wiring as servo numbers (1-based), per stack output.
 std::vector<double> wiring(const sw::StackSetup& s) {
   std::vector<double> v;
@@ -223,12 +213,6 @@ std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, cons
   return w.take();
 }
 
-std::string fixed(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v == 0 ? 0.0 : v);
-  return b;
-}
-
 // The human table: degrees, millimetres and N mm, labelled.
 std::string stack_fit_table(const StackFitCommand& c, const sw::StackFit& f, const std::string& settings_text) {
   const sw::StackGrid& g = c.fit.grid;
@@ -287,11 +271,10 @@ std::string settings_file(const sw::StackFit& f) {
 }
 
 void add_stack_fit(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "stack-fit",
+  CLI::App* sub = nullptr;
+  auto c = new_command<StackFitCommand>(root, sub, "stack-fit",
       "A flight stack's best settings for this helicopter, fitted over the command grid against the exact mixer, "
       "with the defaults' and the best settings' pitch error, swash drop and (4 servos) binding");
-  auto c = std::make_shared<StackFitCommand>(*sub);
   add_stack_option(*sub, c->stack);
   add_stack_grid(c->options, c->fit.grid);
   add_calibration_options(c->options, c->calibration);
@@ -302,10 +285,7 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
   sub->add_flag("--table", c->table, "print a table for people (deg, mm, N mm) instead of the JSON report");
   add_out_option(*sub, c->out, "write the best settings in the stack's syntax to FILE, instead of settings_text in the report");
   sub->add_flag("--rows", c->rows, "JSON: also every grid row with the defaults' and the best settings' error");
-  c->plot_option = sub->add_option("--plot", c->plot,
-                                   "also draw the blade-pitch error over the command grid, defaults beside best, into "
-                                   "FILE (.png or .svg; needs python3-matplotlib)")
-                       ->type_name("FILE.png|FILE.svg");
+  c->plot_option = add_plot_option(*sub, c->plot, "the blade-pitch error over the command grid, defaults beside best,");
   c->qgc_option = sub->add_option("--qgc", c->qgc,
                                   "PX4: also write the best settings as a QGroundControl parameter file (Parameters, "
                                   "Tools, Load from file) to FILE")
@@ -438,11 +418,10 @@ std::string setup_table(const SetupCommand& c, const sw::BenchSetup& s) {
 }
 
 void add_setup(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "setup",
+  CLI::App* sub = nullptr;
+  auto c = new_command<SetupCommand>(root, sub, "setup",
       "Bench setup: the servo angles at neutral, the pushrod and pitch-link changes that level the plate and give "
       "the collective at servo neutral, and each servo's pulse for a command");
-  auto c = std::make_shared<SetupCommand>(*sub);
   sw::BenchOptions& b = c->bench;
   c->options.angle("collective", b.collective, "collective theta_0 wanted at servo neutral", Angle::pitch)
       .angle("command-collective", c->command_collective, "the pulses' command: collective (default: --collective)", Angle::pitch)
@@ -536,11 +515,10 @@ std::string correction_json(const CorrectionCommand& c, const sw::CorrectionMap&
 }
 
 void add_correction(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "correction",
+  CLI::App* sub = nullptr;
+  auto c = new_command<CorrectionCommand>(root, sub, "correction",
       "A correction map for a flight stack that keeps its linear mixer: per servo output, a polynomial from the "
       "stack's linear outputs to the exact arm angle, with its proved bound, as a C header");
-  auto c = std::make_shared<CorrectionCommand>(*sub);
   add_stack_option(*sub, c->stack);
   sw::CorrectionOptions& o = c->correction;
   add_stack_grid(c->options, o.fit.grid);

@@ -34,22 +34,6 @@ using swashplate::kDeg;
 
 namespace {
 
-// Library option errors (std::invalid_argument) are usage errors.
-template <class F>
-auto guarded(F&& f) {
-  try {
-    return f();
-  } catch (const std::invalid_argument& e) {
-    usage_error(e.what());
-  }
-}
-
-std::string fixed(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v == 0 ? 0.0 : v);
-  return b;
-}
-
 std::string pad(std::string s, std::size_t w) {
   if (s.size() < w) s.resize(w, ' ');
   return s + " ";
@@ -289,21 +273,17 @@ std::string tolerance_table(const ToleranceCommand& c, const sw::ToleranceReport
 }
 
 void add_tolerance(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "tolerance",
+  CLI::App* sub = nullptr;
+  auto c = new_command<ToleranceCommand>(root, sub, "tolerance",
       "How far the exact mixer's blade pitch can be off because the description was measured: each measured "
       "quantity's sensitivity, the worst-case, RSS and Monte-Carlo pitch uncertainty, and what to measure better");
-  auto c = std::make_shared<ToleranceCommand>(*sub);
   add_tolerance_args(*sub, c->options, c->args);
   c->options.number("--target-deg", c->opt.target, "the 2-sigma pitch accuracy wanted", "deg", {0, 90, true}, kDeg)
       .count("--samples", c->opt.samples, "Monte-Carlo draws (0: none)", 0, 1000000)
       .count("--seed", c->seed, "Monte-Carlo seed", 0, 2147483647)
       .count("--max-readings", c->plan_max, "readings to plan at most for the target", 0, 1000)
       .count("--threads", c->threads, "worker threads (0: all cores)", 0, 64);
-  c->plot_option = sub->add_option("--plot", c->plot,
-                                   "also draw the contributions and the envelope's map into FILE (.png or .svg; needs "
-                                   "python3-matplotlib)")
-                       ->type_name("FILE.png|FILE.svg");
+  c->plot_option = add_plot_option(*sub, c->plot, "the contributions and the envelope's map");
   registry.push_back({sub, [c] {
     c->options.parse();
     const bool plotting = c->plot_option->count() > 0;
@@ -654,11 +634,10 @@ std::string plan_readings_file(const CalibrateCommand& c) {
 }
 
 void add_calibrate(CLI::App& root, Registry& registry) {
-  CLI::App* sub = root.add_subcommand(
-      "calibrate",
+  CLI::App* sub = nullptr;
+  auto c = new_command<CalibrateCommand>(root, sub, "calibrate",
       "Estimate the measured quantities, the servo neutrals and the gauge's zero from pitch-gauge readings (Ceres, "
       "the tolerances as priors), with their uncertainty, the outliers and the next readings to take");
-  auto c = std::make_shared<CalibrateCommand>(*sub);
   c->readings_option = sub->add_option("--readings", c->readings,
                                        "CSV: phi1..phiN (rad) or phi1_deg.., pitch (rad) or pitch_deg, optional blade "
                                        "(1-based) and theta_t or theta_t_deg")

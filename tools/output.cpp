@@ -397,9 +397,18 @@ void add_report_options(Options& options, CLI::App& sub, ReportOptions& o, const
                         std::vector<std::string> formats) {
   options.choice("--format", o.format, std::move(formats), "output format");
   add_out_option(sub, o.out, "write the output to FILE (atomically) and a JSON summary to stdout");
-  o.plot_option =
-      sub.add_option("--plot", o.plot, "also draw " + plot_what + " into FILE (.png or .svg; needs python3-matplotlib)")
-          ->type_name("FILE.png|FILE.svg");
+  o.plot_option = add_plot_option(sub, o.plot, plot_what);
+}
+
+CLI::Option* add_plot_option(CLI::App& sub, std::string& plot, const std::string& plot_what) {
+  return sub.add_option("--plot", plot, "also draw " + plot_what + " into FILE (.png or .svg; needs python3-matplotlib)")
+      ->type_name("FILE.png|FILE.svg");
+}
+
+std::string fixed(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v == 0 ? 0.0 : v);
+  return b;
 }
 
 std::string plot_extension(const std::string& plot, const OutOption& out) {

@@ -253,6 +253,12 @@ struct ReportOptions {
   CLI::Option* plot_option = nullptr;
 };
 
+// v with `digits` decimals ("%.*f", -0 as 0): a table's number for people.
+std::string fixed(double v, int digits);
+
+// --plot FILE.png|.svg, whose help says it draws `plot_what`.
+CLI::Option* add_plot_option(CLI::App& sub, std::string& plot, const std::string& plot_what);
+
 class Options;
 // Adds --format (one of `formats`, the first the default), --out FILE and
 // --plot FILE.png|.svg (the help says it draws `plot_what`).
