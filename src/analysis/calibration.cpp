@@ -10,6 +10,7 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -212,6 +213,20 @@ int pick(const Design& d, Eigen::MatrixXd& P, const std::vector<int>& fitted, do
   return best;
 }
 
+// The next reading to take (pick's: the one that lowers the envelope most),
+// its sd and the envelope's 2 sigma after it, P updated as if it were taken.
+// False when no candidate is left.
+bool next_reading(const Design& d, Eigen::MatrixXd& P, const std::vector<int>& fitted,
+                  const std::vector<double>& prior_all, SuggestedReading& r) {
+  double sd = 0;
+  const int c = pick(d, P, fitted, sd);
+  if (c < 0) return false;
+  r = d.candidate[std::size_t(c)];
+  r.sd = sd;
+  r.envelope = envelope_2sigma(d, P, fitted, prior_all);
+  return true;
+}
+
 void check_options(const CalibrationOptions& o) {
   if (!(o.noise > 0) || !std::isfinite(o.noise)) throw std::invalid_argument("noise must be > 0");
   if (!(o.servo_noise >= 0) || !std::isfinite(o.servo_noise)) throw std::invalid_argument("servo_noise must be >= 0");
@@ -229,12 +244,9 @@ Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readi
                          CalibrationResult& out) {
   check_options(o);
   out = CalibrationResult{};
-  const Model<double> m(p);
-  if (!m.valid) return Status<double>::fail(Error::invalid_model);
-  const std::vector<MeasuredQuantity> q = measured_quantities(p);
-  const Prepared prep(p, q);
-  if (!prep.ok) return Status<double>::fail(Error::invalid_model);
-  const std::vector<double> tol = tolerances_for(q, o.defaults, o.overrides);
+  std::optional<measured::MeasuredSetup> setup;
+  if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
+  const auto& [m, q, prep, tol] = *setup;
   const std::vector<int> fitted = select_fitted(q, tol, o.fit);
   if (fitted.empty()) throw std::invalid_argument("fit: no quantity with a tolerance above 0 to estimate");
   std::vector<double> prior_all(q.size());
@@ -458,12 +470,8 @@ Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readi
   out.envelope_posterior = envelope_2sigma(d, P, fitted, prior_all);
   Eigen::MatrixXd Pn = P;
   for (int k = 0; k < o.suggestions; ++k) {
-    double sd = 0;
-    const int c = pick(d, Pn, fitted, sd);
-    if (c < 0) break;
-    SuggestedReading r = d.candidate[std::size_t(c)];
-    r.sd = sd;
-    r.envelope = envelope_2sigma(d, Pn, fitted, prior_all);
+    SuggestedReading r;
+    if (!next_reading(d, Pn, fitted, prior_all, r)) break;
     out.suggestions.push_back(r);
   }
   return Status<double>::success();
@@ -473,12 +481,9 @@ Status<double> plan_readings(const Params& p, const CalibrationOptions& o, int m
   check_options(o);
   if (max_readings < 0) throw std::invalid_argument("max_readings must be >= 0");
   out = ReadingPlan{};
-  const Model<double> m(p);
-  if (!m.valid) return Status<double>::fail(Error::invalid_model);
-  const std::vector<MeasuredQuantity> q = measured_quantities(p);
-  const Prepared prep(p, q);
-  if (!prep.ok) return Status<double>::fail(Error::invalid_model);
-  const std::vector<double> tol = tolerances_for(q, o.defaults, o.overrides);
+  std::optional<measured::MeasuredSetup> setup;
+  if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
+  const auto& [m, q, prep, tol] = *setup;
   const std::vector<int> fitted = select_fitted(q, tol, o.fit);
   std::vector<double> prior_all(q.size());
   for (std::size_t i = 0; i < q.size(); ++i) prior_all[i] = tol[i] / std::sqrt(3.0);
@@ -494,12 +499,8 @@ Status<double> plan_readings(const Params& p, const CalibrationOptions& o, int m
   out.envelope.push_back(envelope_2sigma(d, P, fitted, prior_all));
   if (out.envelope.back() < o.target) out.needed = 0;
   for (int k = 0; k < max_readings && out.needed < 0; ++k) {
-    double sd = 0;
-    const int c = pick(d, P, fitted, sd);
-    if (c < 0) break;
-    SuggestedReading r = d.candidate[std::size_t(c)];
-    r.sd = sd;
-    r.envelope = envelope_2sigma(d, P, fitted, prior_all);
+    SuggestedReading r;
+    if (!next_reading(d, P, fitted, prior_all, r)) break;
     out.readings.push_back(r);
     out.envelope.push_back(r.envelope);
     if (r.envelope < o.target) out.needed = k + 1;

@@ -21,12 +21,14 @@
 #include <ceres/jet.h>
 
 #include <cmath>
+#include <optional>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "swashplate/analysis/tolerance.hpp"
 #include "swashplate/core/constants.hpp"
+#include "swashplate/core/model.hpp"
 #include "swashplate/core/params.hpp"
 
 namespace swashplate::measured {
@@ -584,5 +586,22 @@ struct Prepared {
     return g;
   }
 };
+
+// ------------------------------------------------------------ the analyses' set-up
+// What every analysis of a measured description starts from: its model,
+// its quantities, their prepared geometry and their tolerances (the kinds'
+// defaults, then the overrides; tolerances_for's std::invalid_argument on a
+// bad override).
+struct MeasuredSetup {
+  Model<double> m;
+  std::vector<MeasuredQuantity> q;
+  Prepared prep;
+  std::vector<double> tol;
+};
+// Fails with invalid_model (out left empty) when the description does not
+// build a valid model or its working branches are not found (or it has more
+// quantities than the derivative slots).
+Status<double> measured_setup(const Params& p, const ToleranceDefaults& defaults,
+                              const std::vector<ToleranceOverride>& overrides, std::optional<MeasuredSetup>& out);
 
 }  // namespace swashplate::measured

@@ -271,18 +271,29 @@ bool measured_mix(const Params& p, const std::vector<MeasuredQuantity>& q, const
   return true;
 }
 
+Status<double> measured::measured_setup(const Params& p, const ToleranceDefaults& defaults,
+                                        const std::vector<ToleranceOverride>& overrides,
+                                        std::optional<MeasuredSetup>& out) {
+  out.reset();
+  const Model<double> m(p);
+  if (!m.valid) return Status<double>::fail(Error::invalid_model);
+  std::vector<MeasuredQuantity> q = measured_quantities(p);
+  Prepared prep(p, q);
+  if (!prep.ok) return Status<double>::fail(Error::invalid_model);
+  std::vector<double> tol = tolerances_for(q, defaults, overrides);
+  out.emplace(MeasuredSetup{m, std::move(q), std::move(prep), std::move(tol)});
+  return Status<double>::success();
+}
+
 // ------------------------------------------------------------ the analysis
 
 Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, ToleranceReport& out) {
   if (o.samples < 0) throw std::invalid_argument("samples must be >= 0");
   if (!(o.target > 0) || !std::isfinite(o.target)) throw std::invalid_argument("the target must be > 0");
   out = ToleranceReport{};
-  const Model<double> m(p);
-  if (!m.valid) return Status<double>::fail(Error::invalid_model);
-  const std::vector<MeasuredQuantity> q = measured_quantities(p);
-  const Prepared prep(p, q);
-  if (!prep.ok) return Status<double>::fail(Error::invalid_model);
-  const std::vector<double> tol = tolerances_for(q, o.defaults, o.overrides);
+  std::optional<measured::MeasuredSetup> setup;
+  if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
+  const auto& [m, q, prep, tol] = *setup;
   const std::size_t n = q.size();
   const int ns = p.servo_count;
   out.target = o.target;
