@@ -401,13 +401,10 @@ void bind_scenario(py::module_& m) {
 
 }  // namespace
 
-void bind_dynamics(py::module_& m) {
+namespace {
+
+void def_inverse_dynamics(py::module_& m) {
   using py::arg;
-
-  py::tuple names(kPartCount);
-  for (int p = 0; p < kPartCount; ++p) names[p] = to_string(Part(p));
-  m.attr("PARTS") = names;
-
   m.def(
       "inverse_dynamics",
       [](const py::object& phi, const py::object& phi_dot, const py::object& phi_ddot, const py::object& azimuth,
@@ -445,7 +442,10 @@ void bind_dynamics(py::module_& m) {
            "x_ddot (..., 3), theta_b, theta_b_dot, theta_b_ddot (..., n_b), binding (...)).\n") +
        kSeedDoc)
           .c_str());
+}
 
+void def_dependent_motion(py::module_& m) {
+  using py::arg;
   m.def(
       "dependent_motion",
       [](const py::object& phi, const py::object& phi_dot, const py::object& phi_ddot, const py::object& azimuth,
@@ -471,9 +471,10 @@ void bind_dynamics(py::module_& m) {
       "The dependent motion alone at states as for inverse_dynamics: a dict with pose, x_dot,\n"
       "x_ddot (..., 3), theta_b, theta_b_dot, theta_b_ddot (..., n_b) and binding (...). seed\n"
       "and series as for inverse_dynamics.");
+}
 
-  bind_scenario(m);
-
+void def_simulate(py::module_& m) {
+  using py::arg;
   m.def(
       "simulate",
       [](const py::object& scenario, const std::string& closure, const py::object& model, const py::object& commands,
@@ -544,6 +545,19 @@ void bind_dynamics(py::module_& m) {
       "docs/cli.md) run instead of the scenario's servo motion, one sample per row; the\n"
       "scenario gives the rotor speed, phase and blade-moment law the file leaves out.\n"
       "loads=False: no blade moments (A_m = 0, moment columns ignored): inertia and gravity.");
+}
+
+}  // namespace
+
+void bind_dynamics(py::module_& m) {
+  py::tuple names(kPartCount);
+  for (int p = 0; p < kPartCount; ++p) names[p] = to_string(Part(p));
+  m.attr("PARTS") = names;
+
+  def_inverse_dynamics(m);
+  def_dependent_motion(m);
+  bind_scenario(m);
+  def_simulate(m);
 }
 
 }  // namespace swashplate::python
