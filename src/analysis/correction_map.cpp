@@ -61,6 +61,103 @@ std::string num(double v) {
   return s + "f";
 }
 
+// The proof grid's node (collective i, cyclic magnitude k, direction l).
+struct ProofGrid {
+  int nc, na, nd;
+  std::size_t at(int i, int k, int l) const {
+    return (std::size_t(i) * std::size_t(na) + std::size_t(k)) * std::size_t(nd) + std::size_t(l);
+  }
+};
+
+// The polynomial of the lowest degree (1..max_degree) whose bound meets the
+// target, fitted by least squares at every node (the cyclic centre once per
+// collective) of z -> the exact angles Y; per output its largest error over
+// the grid, and the interpolation between nodes: (1/8) h^2 M with
+// M = 2 |Delta^2 e| / h^2, i.e. (1/4) |Delta^2 e| per grid direction.
+void fit_polynomials(CorrectionMap& c, const CorrectionOptions& o, const ProofGrid& g, const std::vector<Vec3<double>>& Z,
+                     const std::vector<Vec4<double>>& Y, int n) {
+  // The fit points: every node once (the cyclic centre once per collective).
+  std::vector<std::size_t> fit_nodes;
+  for (int i = 0; i < g.nc; ++i)
+    for (int k = 0; k < g.na; ++k)
+      for (int l = 0; l < (k == 0 ? 1 : g.nd); ++l) fit_nodes.push_back(g.at(i, k, l));
+
+  const long nodes = long(g.nc) * g.na * g.nd;
+  std::vector<double> e(static_cast<std::size_t>(nodes));
+  for (int degree = 1; degree <= o.max_degree; ++degree) {
+    monomials(degree, c.exponents);
+    const Eigen::Index K = Eigen::Index(c.exponents.size());
+    Eigen::MatrixXd V(Eigen::Index(fit_nodes.size()), K);
+    for (std::size_t r = 0; r < fit_nodes.size(); ++r) {
+      Eigen::VectorXd row(K);
+      monomial_values(c.exponents, Z[fit_nodes[r]], row.data());
+      V.row(Eigen::Index(r)) = row.transpose();
+    }
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
+    c.degree = degree;
+    Eigen::VectorXd mono(K);
+    for (int j = 0; j < n; ++j) {
+      Eigen::VectorXd y(Eigen::Index(fit_nodes.size()));
+      for (std::size_t r = 0; r < fit_nodes.size(); ++r) y[Eigen::Index(r)] = Y[fit_nodes[r]][j];
+      const Eigen::VectorXd coef = qr.solve(y);
+      c.coefficients[std::size_t(j)].assign(coef.data(), coef.data() + K);
+      double worst = 0;
+      for (long idx = 0; idx < nodes; ++idx) {
+        monomial_values(c.exponents, Z[std::size_t(idx)], mono.data());
+        e[std::size_t(idx)] = mono.dot(coef) - Y[std::size_t(idx)][j];
+        worst = std::fmax(worst, std::abs(e[std::size_t(idx)]));
+      }
+      // Largest second differences along each grid direction.
+      double d2[3] = {0, 0, 0};
+      for (int i = 0; i < g.nc; ++i)
+        for (int k = 0; k < g.na; ++k)
+          for (int l = 0; l < g.nd; ++l) {
+            const double mid = e[g.at(i, k, l)];
+            if (i > 0 && i < g.nc - 1)
+              d2[0] = std::fmax(d2[0], std::abs(e[g.at(i + 1, k, l)] - 2 * mid + e[g.at(i - 1, k, l)]));
+            if (k > 0 && k < g.na - 1)
+              d2[1] = std::fmax(d2[1], std::abs(e[g.at(i, k + 1, l)] - 2 * mid + e[g.at(i, k - 1, l)]));
+            d2[2] = std::fmax(d2[2], std::abs(e[g.at(i, k, (l + 1) % g.nd)] - 2 * mid + e[g.at(i, k, (l + g.nd - 1) % g.nd)]));
+          }
+      // (1/8) h^2 M with M = 2 |Delta^2 e| / h^2: (1/4) |Delta^2 e| per direction.
+      c.grid_error[j] = worst;
+      c.interpolation[j] = 0.25 * (d2[0] + d2[1] + d2[2]);
+      c.bound[j] = c.grid_error[j] + c.interpolation[j];
+    }
+    c.bound_max = c.bound.head(n).maxCoeff();
+    c.meets_target = c.bound_max + c.float_allowance <= o.target;
+    if (c.meets_target) break;
+  }
+}
+
+// The integer pulses: the output's quantum, and the input's through the
+// map's largest row sum of |d phi / d x| over the proof grid (central
+// differences, h = 1e-6).
+void pulse_quantisation(CorrectionMap& c, const StackSetup& L, FlightStack stack, const std::vector<Vec3<double>>& Z,
+                        double T, double A) {
+  const int n = L.servo_count;
+  const double q = stack_output_quantum_us(stack);
+  for (int j = 0; j < n; ++j)
+    c.output_quantisation = std::fmax(c.output_quantisation, q / std::abs(L.calibration[std::size_t(j)].us_per_rad));
+  const double h = 1e-6;
+  for (std::size_t idx = 0; idx < Z.size(); ++idx) {
+    // The node's x = M q + x0 (q from z: the linear law's own inputs).
+    const Vec3<double>& z = Z[idx];
+    Vec4<double> x = c.x0;
+    x.head(n) += c.M.topRows(n) * Vec3<double>(z[0] * T, z[1] * A, z[2] * A);
+    std::array<double, 4> row{};
+    for (int k = 0; k < n; ++k) {
+      double xp[4], xm[4], pp[4], pm[4];
+      for (int j = 0; j < 4; ++j) xp[j] = xm[j] = x[j];
+      xp[k] += h, xm[k] -= h;
+      evaluate_correction(c, xp, pp);
+      evaluate_correction(c, xm, pm);
+      for (int j = 0; j < n; ++j) row[std::size_t(j)] += std::abs(pp[j] - pm[j]) / (2 * h);
+    }
+    for (int j = 0; j < n; ++j) c.input_gain = std::fmax(c.input_gain, row[std::size_t(j)]);
+  }
+}
+
 }  // namespace
 
 Status<double> fit_correction(const Model<double>& m, FlightStack stack, const CorrectionOptions& o,
@@ -110,7 +207,7 @@ Status<double> fit_correction(const Model<double>& m, FlightStack stack, const C
   c.step_direction = 2 * kPi / nd;
   std::vector<Vec3<double>> Z(static_cast<std::size_t>(nodes));
   std::vector<Vec4<double>> Y(static_cast<std::size_t>(nodes));
-  auto at = [&](int i, int k, int l) { return (std::size_t(i) * na + std::size_t(k)) * nd + std::size_t(l); };
+  const ProofGrid grid{nc, na, nd};
   for (int i = 0; i < nc; ++i)
     for (int k = 0; k < na; ++k)
       for (int l = 0; l < nd; ++l) {
@@ -123,7 +220,7 @@ Status<double> fit_correction(const Model<double>& m, FlightStack stack, const C
         const Vec4<double> x = outputs(L, cmd);
         const Vec4<double> affine = c.M * q + c.x0;
         for (int j = 0; j < n; ++j) c.affine_residual = std::fmax(c.affine_residual, std::abs(x[j] - affine[j]));
-        const std::size_t idx = at(i, k, l);
+        const std::size_t idx = grid.at(i, k, l);
         Z[idx] = c.W * (x - c.x0);
         for (int j = 0; j < n; ++j) {
           Y[idx][j] = phi[L.servo_of_output[std::size_t(j)]];
@@ -132,83 +229,12 @@ Status<double> fit_correction(const Model<double>& m, FlightStack stack, const C
       }
   if (c.affine_residual > 1e-9) return Status<double>::fail(Error::not_converged, 0, c.affine_residual);
 
-  // The fit points: every node once (the cyclic centre once per collective).
-  std::vector<std::size_t> fit_nodes;
-  for (int i = 0; i < nc; ++i)
-    for (int k = 0; k < na; ++k)
-      for (int l = 0; l < (k == 0 ? 1 : nd); ++l) fit_nodes.push_back(at(i, k, l));
-
-  std::vector<double> e(static_cast<std::size_t>(nodes));
-  for (int degree = 1; degree <= o.max_degree; ++degree) {
-    monomials(degree, c.exponents);
-    const Eigen::Index K = Eigen::Index(c.exponents.size());
-    Eigen::MatrixXd V(Eigen::Index(fit_nodes.size()), K);
-    for (std::size_t r = 0; r < fit_nodes.size(); ++r) {
-      Eigen::VectorXd row(K);
-      monomial_values(c.exponents, Z[fit_nodes[r]], row.data());
-      V.row(Eigen::Index(r)) = row.transpose();
-    }
-    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
-    c.degree = degree;
-    Eigen::VectorXd mono(K);
-    for (int j = 0; j < n; ++j) {
-      Eigen::VectorXd y(Eigen::Index(fit_nodes.size()));
-      for (std::size_t r = 0; r < fit_nodes.size(); ++r) y[Eigen::Index(r)] = Y[fit_nodes[r]][j];
-      const Eigen::VectorXd coef = qr.solve(y);
-      c.coefficients[std::size_t(j)].assign(coef.data(), coef.data() + K);
-      double worst = 0;
-      for (long idx = 0; idx < nodes; ++idx) {
-        monomial_values(c.exponents, Z[std::size_t(idx)], mono.data());
-        e[std::size_t(idx)] = mono.dot(coef) - Y[std::size_t(idx)][j];
-        worst = std::fmax(worst, std::abs(e[std::size_t(idx)]));
-      }
-      // Largest second differences along each grid direction.
-      double d2[3] = {0, 0, 0};
-      for (int i = 0; i < nc; ++i)
-        for (int k = 0; k < na; ++k)
-          for (int l = 0; l < nd; ++l) {
-            const double mid = e[at(i, k, l)];
-            if (i > 0 && i < nc - 1)
-              d2[0] = std::fmax(d2[0], std::abs(e[at(i + 1, k, l)] - 2 * mid + e[at(i - 1, k, l)]));
-            if (k > 0 && k < na - 1)
-              d2[1] = std::fmax(d2[1], std::abs(e[at(i, k + 1, l)] - 2 * mid + e[at(i, k - 1, l)]));
-            d2[2] = std::fmax(d2[2], std::abs(e[at(i, k, (l + 1) % nd)] - 2 * mid + e[at(i, k, (l + nd - 1) % nd)]));
-          }
-      // (1/8) h^2 M with M = 2 |Delta^2 e| / h^2: (1/4) |Delta^2 e| per direction.
-      c.grid_error[j] = worst;
-      c.interpolation[j] = 0.25 * (d2[0] + d2[1] + d2[2]);
-      c.bound[j] = c.grid_error[j] + c.interpolation[j];
-    }
-    c.bound_max = c.bound.head(n).maxCoeff();
-    c.meets_target = c.bound_max + c.float_allowance <= o.target;
-    if (c.meets_target) break;
-  }
+  fit_polynomials(c, o, ProofGrid{nc, na, nd}, Z, Y, n);
   const int K = int(c.exponents.size());
   c.multiplications = 3 * n + std::max(0, K - 4) + n * (K - 1);
   c.additions = n + 3 * (n - 1) + n * (K - 1);
 
-  // The integer pulses: the output's quantum, and the input's through the
-  // map's largest row sum of |d phi / d x| over the proof grid.
-  const double q = stack_output_quantum_us(stack);
-  for (int j = 0; j < n; ++j)
-    c.output_quantisation = std::fmax(c.output_quantisation, q / std::abs(L.calibration[std::size_t(j)].us_per_rad));
-  const double h = 1e-6;
-  for (long idx = 0; idx < nodes; ++idx) {
-    // The node's x = M q + x0 (q from z: the linear law's own inputs).
-    const Vec3<double>& z = Z[std::size_t(idx)];
-    Vec4<double> x = c.x0;
-    x.head(n) += c.M.topRows(n) * Vec3<double>(z[0] * T, z[1] * A, z[2] * A);
-    std::array<double, 4> row{};
-    for (int k = 0; k < n; ++k) {
-      double xp[4], xm[4], pp[4], pm[4];
-      for (int j = 0; j < 4; ++j) xp[j] = xm[j] = x[j];
-      xp[k] += h, xm[k] -= h;
-      evaluate_correction(c, xp, pp);
-      evaluate_correction(c, xm, pm);
-      for (int j = 0; j < n; ++j) row[std::size_t(j)] += std::abs(pp[j] - pm[j]) / (2 * h);
-    }
-    for (int j = 0; j < n; ++j) c.input_gain = std::fmax(c.input_gain, row[std::size_t(j)]);
-  }
+  pulse_quantisation(c, L, stack, Z, T, A);
   c.input_quantisation = c.input_gain * c.output_quantisation;
   c.bound_at_placement = c.bound_max + c.float_allowance + c.output_quantisation;
   c.bound_fed_integer_pulses = c.bound_at_placement + c.input_quantisation;
