@@ -76,6 +76,17 @@ TEST(FlightStackCalibration, HandValuesAndRoundTrip) {
 
 // ====================================================================== linearisations
 
+// Angles folded into [0, 360): a value a rounding below 0 is 0, not 360.
+TEST(FlightStackAngles, WrapTo360) {
+  EXPECT_EQ(wrap_360(0.0), 0.0);
+  EXPECT_EQ(wrap_360(-90.0), 270.0);
+  EXPECT_EQ(wrap_360(725.0), 5.0);
+  EXPECT_EQ(wrap_360(-360.0), 0.0);
+  EXPECT_EQ(wrap_360(-1e-14), 0.0);  // fmod gives -1e-14, + 360 rounds to 360
+  EXPECT_EQ(wrap_360(360.0), 0.0);
+  EXPECT_LT(wrap_360(-1e-12), 360.0);
+}
+
 TEST(FlightStackLinearisation, ClosedFormAndInverse) {
   // out = asin(sin(theta) u)/theta: sin(theta out) = sin(theta) u exactly.
   for (double theta_deg : {30.0, 50.0, 60.0})
@@ -187,6 +198,19 @@ TEST(FlightStackArduPilot, PhaseAngleTurnsTheTiltClockwise) {
   // Used clamped to +-30: 45 acts as 30.
   p.phase_angle_deg = 45.0;
   EXPECT_NEAR(ardupilot::mix(p, {0.0, 0.5, 0.5}).pulse_us[1], 1694.8557158515, 1e-9);
+  // Roll turns the same way: roll 0.5 with H_SW_PHANG 30: servo 1:
+  // 0.45 cos(-60 + 90 - 30) 0.5 = 0.225 -> 1725 us; servos 2 and 3:
+  // 0.45 cos(120) 0.5 = 0.45 cos(240) 0.5 = -0.1125 -> 1387.5 us.
+  p.phase_angle_deg = 30.0;
+  const auto r = ardupilot::mix(p, {0.5, 0.0, 0.5});
+  EXPECT_NEAR(r.pulse_us[0], 1725.0, kUs);
+  EXPECT_NEAR(r.pulse_us[1], 1387.5, kUs);
+  EXPECT_NEAR(r.pulse_us[2], 1387.5, kUs);
+  ardupilot::Params q;
+  const Tilt r0 = fit_tilt(ardupilot::layout(q), ardupilot::mix(q, {0.5, 0.0, 0.5}).mixed);
+  const Tilt r30 = fit_tilt(ardupilot::layout(p), r.mixed);
+  EXPECT_NEAR(std::remainder(std::atan2(r30.beta, r30.alpha) - std::atan2(r0.beta, r0.alpha), 2 * kPi), -30.0 * kDeg,
+              kTight);
 }
 
 TEST(FlightStackArduPilot, CyclicCircleAtAndBeyondItsEdge) {
@@ -537,6 +561,15 @@ TEST(FlightStackRotorflight, TotalPitchLimit) {
   o = rotorflight::mix(p, {1.0, 0.0, 1.25});
   EXPECT_NEAR(o.total_pitch_limit, 1.75, kTight);
   EXPECT_NEAR(o.roll, 0.5, kTight);
+  // The floor comes from each end of the collective: an asymmetric range
+  // (max 1400, min -1000) raises 1500 to 1400 + 500 = 1900 by its top alone.
+  p.collective.max = 1400;
+  p.collective.min = -1000;
+  EXPECT_NEAR(rotorflight::mix(p, {0.0, 0.0, 0.0}).total_pitch_limit, 1.9, kTight);
+  p.collective.max = 1000;
+  p.collective.min = -1450;  // and by its bottom alone: 1950
+  EXPECT_NEAR(rotorflight::mix(p, {0.0, 0.0, 0.0}).total_pitch_limit, 1.95, kTight);
+  p.collective = rotorflight::Params().collective;
   // With the ring as well, the pitch limit applies to the ring-limited cyclic.
   p.swash_ring = 100;
   p.swash_pitch_limit = 2000;
