@@ -18,6 +18,7 @@
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/io/params_file.hpp"
 #include "swashplate/io/templates.hpp"
 
 namespace swashplate {
@@ -395,6 +396,58 @@ TEST(Calibration, LeaveOneOutZIsTheRefitWithoutTheReading) {
   EXPECT_GT(shrink, 0.1);
   std::cout << "[ measured ] leave-one-out z: worst difference " << worst << ", residual up to " << shrink
             << " smaller than the miss\n";
+}
+
+// synthetic_bench is the helicopter calibration.hpp states: every quantity
+// within its tolerance and the truth that description, the readings' servo
+// angles the plan's rounded to the step, the true servos within half a step
+// of them, and each reading the truth's pitch there (the core's kinematics)
+// plus the gauge's offset and noise: with 1e-12 rad of noise and no step, the
+// reading is the truth's pitch at the plan's angles plus the offset; the same
+// seed gives the same bench.
+TEST(Calibration, SyntheticBenchIsTheStatedHelicopter) {
+  const Params p = named("h3-120");
+  CalibrationOptions o = bench_options();
+  ReadingPlan plan;
+  ASSERT_TRUE(plan_readings(p, o, 12, plan).ok());
+  ASSERT_EQ(plan.readings.size(), 12u);
+  const std::vector<MeasuredQuantity> q = measured_quantities(p);
+  const std::vector<double> tol = tolerances_for(q, o.defaults, o.overrides);
+  SyntheticBench a, b;
+  ASSERT_TRUE(synthetic_bench(p, plan.readings, o, kStep, 77, a).ok());
+  ASSERT_TRUE(synthetic_bench(p, plan.readings, o, kStep, 77, b).ok());
+  ASSERT_EQ(a.delta.size(), q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    EXPECT_LE(std::fabs(a.delta[i]), tol[i]) << q[i].key;
+    EXPECT_EQ(a.delta[i], b.delta[i]);
+  }
+  EXPECT_EQ(params_to_toml(a.truth), params_to_toml(perturbed_params(p, q, a.delta)));
+  EXPECT_NE(a.gauge_offset, 0.0);
+  ASSERT_EQ(a.readings.size(), plan.readings.size());
+  for (std::size_t k = 0; k < a.readings.size(); ++k) {
+    EXPECT_EQ(a.readings[k].pitch, b.readings[k].pitch);
+    for (int i = 0; i < p.servo_count; ++i) {
+      const double steps = a.readings[k].phi[i] / kStep;
+      EXPECT_NEAR(steps, std::round(steps), 1e-9) << "reading " << k << " servo " << i + 1;
+      EXPECT_LE(std::fabs(a.readings[k].phi[i] - plan.readings[k].phi[i]), 0.5 * kStep + 1e-15);
+    }
+  }
+  // Exact angles, (almost) no noise: the truth's pitch plus the offset.
+  o.noise = 1e-12;
+  ASSERT_TRUE(synthetic_bench(p, plan.readings, o, 0.0, 78, a).ok());
+  const Model<double> truth(a.truth);
+  for (std::size_t k = 0; k < a.readings.size(); ++k) {
+    const SuggestedReading& s = plan.readings[k];
+    const PitchReading& r = a.readings[k];
+    EXPECT_EQ(r.blade, s.blade);
+    EXPECT_EQ(r.theta_t, s.theta_t);
+    for (int i = 0; i < p.servo_count; ++i) EXPECT_EQ(r.phi[i], s.phi[i]);
+    PlatePose<double> x;
+    ASSERT_TRUE(direct_kinematics(truth, s.phi, x).ok());
+    BladePitch<double> th;
+    ASSERT_TRUE(blade_pitch(truth, x, s.theta_t, Closure::exact, th).ok());
+    EXPECT_NEAR(r.pitch, th[s.blade] + a.gauge_offset, 1e-11) << "reading " << k;
+  }
 }
 
 TEST(Calibration, NonsenseIsRefused) {
