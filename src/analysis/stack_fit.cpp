@@ -72,7 +72,23 @@ Status<double> mechanism_facts(const Model<double>& m, const StackGrid& g, Facts
   if (!s) return s;
   f.collective_sign = dtheta >= 0 ? 1 : -1;
 
-  // G = d c / d(tan sigma_z, tan sigma_x) at the design pose, central differences.
+  // The pilots' axes (docs/model.md eq. 4.6): c = (theta(0) - theta_0,
+  // theta(90 deg) - theta_0) of theta = theta_0 + s (lat cos psi - lon sin
+  // psi), psi = theta_t + psi_1, is c = R (lon, lat) with (hc, hs) =
+  // s (cos psi_1, sin psi_1):
+  //   R = [-hs  hc]
+  //       [-hc -hs]   (a rotation: det = hc^2 + hs^2 = 1).
+  const double hc = m.rotor.harmonic_c, hs = m.rotor.harmonic_s;
+  f.R << -hs, hc, -hc, -hs;
+
+  // The head's phase. G = d c / d(tan sigma_z, tan sigma_x) at the design
+  // pose (central differences) has the polar factor P: the cyclic of a
+  // plate tilted nose up (sigma_z > 0) and left up (sigma_x > 0), whose
+  // high point is at azimuth atan2(sigma_x, sigma_z). The pilots' input
+  // (pitch, roll) needs the tilt P^T R (pitch, roll), turned by
+  // delta' = angle(P^T R) from the plate's own axes; servos told they sit at
+  // azimuth + delta turn the tilt by -delta: delta = -delta'.
+  Eigen::Matrix2d G;
   const double step = 1e-6;
   for (int col = 0; col < 2; ++col) {
     Vec2<double> c[2];
@@ -86,10 +102,11 @@ Status<double> mechanism_facts(const Model<double>& m, const StackGrid& g, Facts
       if (!s) return s;
       c[k] = {cmd.az0 - cmd.collective, cmd.az90 - cmd.collective};
     }
-    f.G.col(col) = (c[0] - c[1]) / (2 * step);
+    G.col(col) = (c[0] - c[1]) / (2 * step);
   }
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(f.G, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  f.R = svd.matrixU() * svd.matrixV().transpose();
+  Eigen::JacobiSVD<Eigen::Matrix2d> svd(G, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Matrix2d turn = (svd.matrixU() * svd.matrixV().transpose()).transpose() * f.R;
+  f.head_phase = -std::atan2(turn(1, 0), turn(0, 0));
 
   // The largest cyclic circle inside the workspace at every grid collective.
   WorkspaceOptions wo;
@@ -179,6 +196,7 @@ stacks::Mechanism stack_mechanism(const Facts& f, const StackFitOptions& o) {
   m.collective_sign = f.collective_sign;
   m.collective_max = o.grid.collective_max;
   m.workspace_cyclic = f.workspace_cyclic;
+  m.head_phase = f.head_phase;
   m.linear_only = o.linear_only;
   return m;
 }
@@ -309,6 +327,10 @@ StackInputs stack_inputs(const StackSetup& s, const PitchCommand<double>& cmd) n
 void stack_servo_angles(const StackSetup& s, const PitchCommand<double>& cmd, ServoAngles<double>& phi,
                         bool* limited) noexcept {
   angles_of(s, inputs_of(s, cmd), phi, limited);
+}
+
+void stack_input_angles(const StackSetup& s, const StackInputs& in, ServoAngles<double>& phi, bool* limited) noexcept {
+  angles_of(s, in, phi, limited);
 }
 
 stacks::Settings stack_settings(const StackSetup& s) {

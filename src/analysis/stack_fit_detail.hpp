@@ -16,8 +16,8 @@ struct Facts {
   std::array<double, 4> azimuth{};    // psi of each servo's plate ball in {0} (rad)
   std::array<int, 4> raise_sign{};    // sign of d phi_i / d h at the design pose
   int collective_sign = 1;            // sign of d theta_0 / d h
-  Eigen::Matrix2d G = Eigen::Matrix2d::Identity();  // d c / d(tan sigma_z, tan sigma_x)
-  Eigen::Matrix2d R = Eigen::Matrix2d::Identity();  // its polar factor
+  Eigen::Matrix2d R = Eigen::Matrix2d::Identity();  // c = R (pitch, roll): the pilots' axes (docs/model.md eq. 4.6)
+  double head_phase = 0;              // stacks::Mechanism::head_phase
   double workspace_cyclic = 0;        // the largest cyclic circle inside the workspace at every grid collective
 };
 

@@ -302,12 +302,17 @@ std::vector<Variant<Params>> variants(const Defaults<Params>& d, const Mechanism
       v.wiring = d.wiring;
       v.start.linear_servo = lin != 0;
       std::string type = as_generic ? "H3 generic" : "";
-      if (as_generic && !generic) {
-        // From the named type's nominal azimuths, on the same wiring.
-        const ServoLayout l = layout(d.params);
+      if (as_generic) {
+        // From the measured azimuths of the wired servos turned by the head's
+        // phase (clockwise, integer degrees), on the same wiring.
         v.start.swash_type = SwashType::h3;
-        for (int j = 0; j < 3; ++j) h3_position(v.start, j) = std::round(-l.azimuth[j] / kDeg);
+        for (int j = 0; j < 3; ++j)
+          h3_position(v.start, j) =
+              std::round(std::remainder(-(m.azimuth[std::size_t(d.wiring[j])] + m.head_phase), 2 * kPi) / kDeg);
         v.start.phase_angle_deg = 0;
+      } else {
+        // H_SW_PHANG = delta turns the factors' angles as servos at azimuth + delta.
+        v.start.phase_angle_deg = clamp(std::round(m.head_phase / kDeg), -30.0, 30.0);
       }
       if (!as_generic) {
         switch (d.params.swash_type) {

@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <variant>
@@ -25,6 +26,7 @@
 #include "swashplate/core/limiter.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/core/tilt.hpp"
 #include "swashplate/io/templates.hpp"
 
 namespace swashplate {
@@ -158,22 +160,116 @@ TEST(StackFitInterpretation, RotorflightWiringHandWorked) {
   EXPECT_NEAR(phi[0], (31.25 - 500 * 0.86602540 * 0.025) / k, 1e-12);
 }
 
-// The head's phase: Table 1's horn sits 90 deg ahead of its blade, so a
-// nose-up plate gives blade 1 its peak at azimuth 0 (R = I); the templates'
-// horns 11.5-14 mm out along the grip turn it by about 30 deg.
-TEST(StackFitInterpretation, CyclicAxesAreTheHeadsPhase) {
-  StackFit f;
+// The cyclic axes are the pilots' (docs/model.md eq. 4.6), whatever the
+// head's phase: with blade 1 at psi_1 = atan2(-s u_z, s u_x) at theta_t = 0
+// (u its feathering axis, s = +1 ccw, -1 cw), the cyclic vector of a unit
+// pitch (roll) input is the three-point content of theta_0 - s sin psi
+// (theta_0 + s cos psi) at psi = psi_1 and psi_1 + 90 deg:
+//   R = s [-sin psi_1  cos psi_1; -cos psi_1  -sin psi_1].
+// Table 1 (blade 1 on the right, psi_1 = -90 deg): R = I. The templates'
+// horns, 11.5-14 mm out along the grip, turn the plate's phase by about 30
+// deg: that turn is the stack's phase setting to fit, not R.
+TEST(StackFitInterpretation, CyclicAxesAreThePilots) {
   StackFitOptions o = small_options();
   o.max_iterations = 0;
+  StackFit f;
   ASSERT_TRUE(fit_stack(Model<double>(Params{}), FlightStack::ardupilot, o, f));
-  EXPECT_NEAR((f.defaults.cyclic_axes - Eigen::Matrix2d::Identity()).norm(), 0, 1e-6);
-  ASSERT_TRUE(fit_stack(Model<double>(named("h3-120")), FlightStack::ardupilot, o, f));
-  const Eigen::Matrix2d& R = f.defaults.cyclic_axes;
-  EXPECT_NEAR(R.determinant(), 1, 1e-12);
-  // The horn at (20.5, 0, 11.5) mm leads the blade by atan2(20.5, 11.5) = 60.7 deg, not 90.
-  const double turn = std::atan2(R(1, 0), R(0, 0)) / kDeg;
-  EXPECT_GT(turn, 25);
-  EXPECT_LT(turn, 35);
+  EXPECT_NEAR((f.defaults.cyclic_axes - Eigen::Matrix2d::Identity()).norm(), 0, 1e-15);
+  for (const bool cw : {false, true}) {
+    Params p = named("h3-120");
+    if (cw) {
+      p.rotor.rotation = Rotation::cw;
+      p.rotor.blade.feathering_axis = -p.rotor.blade.feathering_axis;
+    }
+    const double sign = cw ? -1 : 1;
+    const Vec3<double> u = p.rotor.blade.feathering_axis.normalized();
+    const double psi1 = std::atan2(-sign * u[2], sign * u[0]);
+    Eigen::Matrix2d want;
+    want << -std::sin(psi1), std::cos(psi1), -std::cos(psi1), -std::sin(psi1);
+    want *= sign;
+    ASSERT_TRUE(fit_stack(Model<double>(p), FlightStack::px4, o, f));
+    EXPECT_NEAR((f.defaults.cyclic_axes - want).norm(), 0, 1e-15) << (cw ? "cw" : "ccw");
+    EXPECT_NEAR((f.best.cyclic_axes - want).norm(), 0, 1e-15) << (cw ? "cw" : "ccw");
+  }
+}
+
+// The pilots' axes (docs/model.md eq. 3.9 and 4.6): a lateral cyclic a is
+// blade 1's pitch theta_0 + s a cos psi in its own azimuth psi = theta_t +
+// psi_1 (right roll), a longitudinal one theta_0 - s a sin psi (nose up).
+// For every template and its clockwise twin (feathering axis reversed, so
+// that positive pitch stays leading edge up), on each stack's fitted
+// settings:
+//  1. the fit reads the command the exact mixer delivers for `--cyclic-lat
+//     a` (`--cyclic-lon a`) as a pure roll (pitch) input of a / k, with the
+//     firmware's signs: roll > 0 is right roll in all three stacks, pitch > 0
+//     nose up in ArduPilot and PX4, nose down in Rotorflight's SP (1.0 = 12 deg);
+//  2. that stick input alone, through the stack's law, wiring and
+//     calibration, tilts the plate as the exact mixer does for the harmonic
+//     command (direct kinematics, plate tilt angles).
+// A swapped axis turns the tilt by 90 deg, a swapped sign by 180 deg.
+TEST(StackFitInterpretation, RollAndPitchInputsAreThePilotsAxes) {
+  StackFitOptions o = small_options();
+  const double a = 3 * kDeg;
+  double worst_input = 0, worst_tilt = 0, worst_turn = 0;
+  for (const MechanismTemplate& t : mechanism_templates()) {
+    for (const bool cw : {false, true}) {
+      Params p = t.build();
+      if (cw) {
+        p.rotor.rotation = Rotation::cw;
+        p.rotor.blade.feathering_axis = -p.rotor.blade.feathering_axis;
+      }
+      const Model<double> m(p);
+      for (FlightStack st : {FlightStack::ardupilot, FlightStack::px4, FlightStack::rotorflight}) {
+        if (!stack_supports(st, m)) continue;
+        const std::string what = std::string(t.name) + (cw ? " cw " : " ccw ") + to_string(st);
+        StackFit f;
+        ASSERT_TRUE(fit_stack(m, st, o, f)) << what;
+        const StackSetup& s = f.best;
+        const bool rf = st == FlightStack::rotorflight;
+        const double unit = rf ? 12 * kDeg : s.cyclic_gain, pitch_sign = rf ? -1 : 1;
+        for (int axis = 0; axis < 2; ++axis) {
+          SCOPED_TRACE(what + (axis == 0 ? " lateral" : " longitudinal"));
+          const HarmonicCommand<double> h{0.0, axis == 0 ? a : 0.0, axis == 1 ? a : 0.0};
+          ServoAngles<double> phi_h;
+          PlatePose<double> x_h;
+          ASSERT_TRUE(mix(m, h, Closure::exact, phi_h, &x_h));
+          // 1. The three-point command that plate delivers, as the fit reads it.
+          BladePitch<double> b0, b90;
+          double level = 0;
+          ASSERT_TRUE(blade_pitch(m, x_h, 0.0, Closure::exact, b0));
+          ASSERT_TRUE(blade_pitch(m, x_h, kPi / 2, Closure::exact, b90));
+          ASSERT_TRUE(level_pitch(m, x_h.h, level));
+          const StackInputs in = stack_inputs(s, PitchCommand<double>{level, b0[0], b90[0]});
+          const double roll = axis == 0 ? a / unit : 0.0, pitch = axis == 1 ? pitch_sign * a / unit : 0.0;
+          // Measured at most 0.012 of a / unit (the three-point command of a
+          // first harmonic at 3 deg); a swapped axis or sign is off by 1.
+          EXPECT_NEAR(in.roll, roll, 0.05 * a / unit);
+          EXPECT_NEAR(in.pitch, pitch, 0.05 * a / unit);
+          worst_input = std::fmax(worst_input, std::fmax(std::abs(in.roll - roll), std::abs(in.pitch - pitch)) / (a / unit));
+          // 2. The stick alone through the stack's law.
+          ServoAngles<double> phi;
+          stack_input_angles(s, StackInputs{roll, pitch, in.collective}, phi);
+          PlatePose<double> x;
+          ASSERT_TRUE(follow_pose(m, phi_h, x_h, phi, x));
+          const TiltAngles<double> want = tilt_angles(m, x_h), got = tilt_angles(m, x);
+          const double size = std::hypot(want.sigma_z, want.sigma_x);
+          const double off = std::hypot(got.sigma_z - want.sigma_z, got.sigma_x - want.sigma_x) / size;
+          const double turn = std::abs(std::remainder(std::atan2(got.sigma_x, got.sigma_z) - std::atan2(want.sigma_x, want.sigma_z), 2 * kPi));
+          // Measured: the tilt within 0.18 of its size and 6.1 deg of its
+          // direction but on h3-90 with Rotorflight (0.31 and 14.8 deg: its CP
+          // types have no 90 deg layout, best error 2.6 deg); a swapped axis
+          // is off by 1.41 and 90 deg, a swapped sign by 2 and 180 deg.
+          EXPECT_LT(turn, 20 * kDeg);
+          EXPECT_LT(off, 0.5) << "tilt (" << got.sigma_z / kDeg << ", " << got.sigma_x / kDeg << ") deg, exact ("
+                              << want.sigma_z / kDeg << ", " << want.sigma_x / kDeg << ")";
+          worst_tilt = std::fmax(worst_tilt, off);
+          worst_turn = std::fmax(worst_turn, turn);
+        }
+      }
+    }
+  }
+  std::printf("worst: input %.3g of a / k, tilt %.3g of its size, %.3g deg of its direction\n", worst_input, worst_tilt,
+              worst_turn / kDeg);
 }
 
 // ---------------------------------------------------------------- the evaluation

@@ -12,11 +12,14 @@
 // The *interpretation* StackSetup says what the stack's inputs mean as a
 // pitch command:
 //   (pitch, roll) = R^T c / k,
-// R the rotation nearest to G = d c / d(tan sigma_z, tan sigma_x) at the
-// design pose (the head's own phase: the cyclic a plate tilted nose-up
-// (sigma_z > 0) and left-up (sigma_x > 0) gives; its polar factor), so that a
-// unit pitch input means the cyclic of a nose-up plate tilt, as every stack's
-// sign convention says (docs/flight_stacks.md, "Conventions"), and k the
+// R the pilots' axes of docs/model.md eq. 4.6: blade 1's pitch
+// theta_0 + s (lat cos psi - lon sin psi) in its azimuth psi = theta_t + psi_1
+// has the three-point content c = R (lon, lat), R = [-hs hc; -hc -hs] with
+// (hc, hs) = s (cos psi_1, sin psi_1) (RotorModel::harmonic_c, harmonic_s),
+// so that a unit roll input is a right roll (lateral) and a unit pitch input
+// nose up (longitudinal), as every stack's sign convention says
+// (docs/flight_stacks.md, "Conventions"), whatever the head's phase (which
+// the fit finds in the stack's phase or servo-angle settings), and k the
 // blade cyclic (rad) of a unit input: fitted for ArduPilot and PX4, whose
 // cyclic inputs have no unit (their attitude loops absorb the gain), fixed at
 // 12 deg per 1.0 (1000 mixer units) for Rotorflight; Rotorflight's pitch is
@@ -124,8 +127,9 @@ struct StackSetup {
   stacks::Calibrations calibration{};
   // k: blade cyclic (rad) of a unit roll or pitch input.
   double cyclic_gain = 1.0;
-  // R: column 0 the cyclic vector direction of a unit pitch input, column 1
-  // that of a unit roll input.
+  // R: column 0 the cyclic vector direction of a unit pitch input
+  // (longitudinal, nose up), column 1 that of a unit roll input (lateral,
+  // right roll), docs/model.md eq. 4.6.
   Eigen::Matrix2d cyclic_axes = Eigen::Matrix2d::Identity();
   // PX4: the blade collective at thrust 0 and at thrust 1 (ArduPilot uses
   // its own H_COL_ANG_MIN/MAX; Rotorflight 12 deg per 1.0).
@@ -151,6 +155,10 @@ StackInputs stack_inputs(const StackSetup& s, const PitchCommand<double>& cmd) n
 // servo limits). Failure modes: none (a setup whose calibration has
 // us_per_rad = 0 gives non-finite angles; fit_stack never builds one).
 void stack_servo_angles(const StackSetup& s, const PitchCommand<double>& cmd, ServoAngles<double>& phi,
+                        bool* limited = nullptr) noexcept;
+// ... and for the stack's own inputs `in` (a stick position in its units),
+// through its law, wiring and calibration alike.
+void stack_input_angles(const StackSetup& s, const StackInputs& in, ServoAngles<double>& phi,
                         bool* limited = nullptr) noexcept;
 
 // The stack's settings in its own names and units (stacks::*::settings).

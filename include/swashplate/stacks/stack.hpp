@@ -174,6 +174,10 @@ struct Interpretation {
 struct Mechanism {
   int servo_count = 3;
   PerServo<double> azimuth{};   // psi of each servo's ball (rad, ours)
+  // The head's phase delta (rad): a stack's law whose servos are at
+  // azimuth + delta gives the pilots' roll and pitch (docs/model.md eq. 4.6);
+  // at delta = 0 it tilts the plate about the roll and pitch axes instead.
+  double head_phase = 0;
   PerServo<bool> reverse{};     // the output driving our servo i must be reversed for a larger command to raise its ball
   int collective_sign = 1;      // sign of d theta_0 / d h
   double collective_max = 12.0 * kDeg;  // the grid's collective range +- (rad)
