@@ -24,6 +24,7 @@
 #include "swashplate/analysis/tolerance.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/io/params_file.hpp"
+#include "swashplate/io/measured.hpp"
 #include "swashplate/io/numbers.hpp"
 #include "swashplate/io/read_file.hpp"
 
@@ -69,7 +70,7 @@ struct ToleranceArgs {
 
 void add_tolerance_args(CLI::App& sub, Options& o, ToleranceArgs& a) {
   sub.add_option("--tol", a.tol,
-                 "a tolerance (half-width) by key, key name or kind: servo2.rod=0.05mm, rod=0.05mm, length=0.2mm, "
+                 "a tolerance (half-width) by key, key name or kind: servo[2].rod=0.05mm, rod=0.05mm, length=0.2mm, "
                  "angle=1deg, neutral=0.5tooth (units m, mm, um, rad, deg, tooth; none: SI)")
       ->type_name("KEY=VALUE");
   o.count("--spline-teeth", a.defaults.spline_teeth, "teeth of the servo output spline (a neutral's tooth is 360/N deg)",
@@ -84,7 +85,7 @@ void add_tolerance_args(CLI::App& sub, Options& o, ToleranceArgs& a) {
 }
 
 // One override: KEY's VALUE parsed with the unit of the quantities KEY names;
-// `where` starts the message ("--tol servo1.rod" or "FILE:LINE: tolerance.servo1.rod").
+// `where` starts the message ("--tol servo[1].rod" or "FILE:LINE: tolerance.servo[1].rod").
 sw::ToleranceOverride override_of(const std::vector<sw::MeasuredQuantity>& q, const sw::ToleranceDefaults& d,
                                   const std::string& key, const std::string& val, const std::string& where) {
   for (const sw::MeasuredQuantity& x : q) {
@@ -122,7 +123,7 @@ std::vector<sw::ToleranceOverride> overrides(const ToleranceArgs& a) {
   for (const std::string& t : a.tol) {
     const std::size_t eq = t.find('=');
     if (eq == std::string::npos || eq == 0)
-      usage_error("--tol: expected KEY=VALUE (e.g. servo1.rod=0.05mm), got '" + printable(t) + "'");
+      usage_error("--tol: expected KEY=VALUE (e.g. servo[1].rod=0.05mm), got '" + printable(t) + "'");
     const std::string key = t.substr(0, eq);
     out.push_back(override_of(q, a.defaults, key, t.substr(eq + 1), "--tol " + printable(key)));
   }
@@ -261,13 +262,13 @@ std::string tolerance_table(const ToleranceCommand& c, const sw::ToleranceReport
   for (double s : r.servo_rss) t += fixed(s / kDeg, 4) + " ";
   t.pop_back();
   t += "\n\n";
-  t += pad("rank", 5) + pad("quantity", 24) + pad("tolerance", 12) + pad("d pitch / d q", 16) + pad("2 sigma (deg)", 14) +
+  t += pad("rank", 5) + pad("quantity", 31) + pad("tolerance", 12) + pad("d pitch / d q", 16) + pad("2 sigma (deg)", 14) +
        pad("share", 7) + "for " + fixed(r.target / kDeg, 3) + " deg\n";
   const std::size_t shown = std::min<std::size_t>(r.ranking.size(), std::max<std::size_t>(10, std::size_t(r.to_improve)));
   for (std::size_t k = 0; k < shown; ++k) {
     const sw::QuantitySensitivity& q = r.quantities[std::size_t(r.ranking[k])];
     const bool len = q.quantity.kind == sw::QuantityKind::length;
-    t += pad(std::to_string(k + 1), 5) + pad(q.quantity.key, 24) +
+    t += pad(std::to_string(k + 1), 5) + pad(q.quantity.key, 31) +
          pad(fixed(human(q.quantity, q.tolerance), len ? 3 : 2) + " " + human_unit(q.quantity), 12) +
          pad(fixed(len ? q.pitch_signed / kDeg * 1e-3 : q.pitch_signed, 4) + (len ? " deg/mm" : " deg/deg"), 16) +
          pad(fixed(q.contribution / kDeg, 4), 14) + pad(fixed(100 * q.share, 1) + "%", 7) +
@@ -555,12 +556,12 @@ std::string calibrate_table(const CalibrateCommand& c, const sw::CalibrationResu
     t += "gauge zero offset " + fixed(r.gauge_offset / kDeg, 4) + " +- " + fixed(r.gauge_sd / kDeg, 4) + " deg\n";
   t += "blade-pitch uncertainty over the envelope (2 sigma): " + fixed(r.envelope_prior / kDeg, 4) + " deg before, " +
        fixed(r.envelope_posterior / kDeg, 4) + " deg after\n\n";
-  t += pad("quantity", 24) + pad("nominal", 12) + pad("estimate", 12) + pad("change", 12) + pad("sd", 10) + "tolerance\n";
+  t += pad("quantity", 31) + pad("nominal", 12) + pad("estimate", 12) + pad("change", 12) + pad("sd", 10) + "tolerance\n";
   for (const sw::CalibrationEstimate& e : r.estimates) {
     if (!e.determined) continue;
     const sw::MeasuredQuantity& q = e.quantity;
     const int d = q.kind == sw::QuantityKind::length ? 3 : 3;
-    t += pad(q.key, 24) + pad(fixed(human(q, q.nominal), d), 12) + pad(fixed(human(q, q.nominal + e.delta), d), 12) +
+    t += pad(q.key, 31) + pad(fixed(human(q, q.nominal), d), 12) + pad(fixed(human(q, q.nominal + e.delta), d), 12) +
          pad(fixed(human(q, e.delta), 4), 12) + pad(fixed(human(q, e.sd), 4), 10) + fixed(human(q, e.tolerance), 3) +
          " " + human_unit(q) + "\n";
   }
@@ -733,7 +734,12 @@ void add_calibrate(CLI::App& root, Registry& registry) {
         table += "\"" + q[i].key + "\" = " + format_number(t) + "\n";
       }
     }
-    file.write(sw::params_to_toml(r.calibrated, true, head) + table);
+    // In the measured form, whose keys the [tolerance] table names (the vector form where it has none).
+    sw::MeasuredParams measured;
+    sw::MeasuredError merr;
+    file.write((sw::measure(r.calibrated, measured, merr) ? sw::measured_to_toml(measured, true, head)
+                                                           : sw::params_to_toml(r.calibrated, true, head)) +
+               table);
     file.commit();
     return c->args.format == "table" ? calibrate_table(*c, r) : calibrate_json(*c, r);
   }});

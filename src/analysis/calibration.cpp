@@ -106,7 +106,11 @@ std::vector<int> select_fitted(const std::vector<MeasuredQuantity>& q, const std
     bool matched = false;
     for (std::size_t i = 0; i < q.size(); ++i)
       if (f == q[i].key || f == q[i].name || f == to_string(q[i].kind)) on[i] = 1, matched = true;
-    if (!matched) throw std::invalid_argument("fit: '" + f + "' matches no quantity of this description");
+    if (!matched) {
+      const std::string renamed = renamed_quantity_key(f);
+      throw std::invalid_argument("fit: '" + f + "' matches no quantity of this description" +
+                                  (renamed.empty() ? std::string() : "; did you mean '" + renamed + "'?"));
+    }
   }
   std::vector<int> idx;
   for (std::size_t i = 0; i < q.size(); ++i)

@@ -188,85 +188,175 @@ T wrap(T a) {
   return a;
 }
 
-// ------------------------------------------------------------ the quantities' effects
+// ------------------------------------------------------------ the quantities: the measured form
 
-// The unit horizontal direction of v (its radial), (v_x, 0, v_z)/|.|; zero when v is on the shaft.
-inline Vec3<double> horizontal_unit(const Vec3<double>& v) {
-  const double r = std::hypot(v[0], v[2]);
-  return r > 0 ? Vec3<double>(v[0] / r, 0, v[2] / r) : Vec3<double>::Zero();
-}
-
-// The part of v normal to the unit u, as a unit vector.
-inline Vec3<double> normal_unit(const Vec3<double>& u, const Vec3<double>& v) {
-  const Vec3<double> n = v - u.dot(v) * u;
-  const double r = n.norm();
-  return r > 0 ? Vec3<double>(n / r) : Vec3<double>::Zero();
-}
-
-// Changes g by `d` of quantity q, as measuring it `d` larger would (docs/calibration.md,
-// "The quantities"). Directions (radial, normal parts) are those of `nominal`,
-// so each quantity enters along a fixed direction, and the effects of several
-// quantities compose in the order they are applied.
+// The kinematic part of a description in the measured form (docs/params.md,
+// "The measured form"; io/measured.hpp), in T: the numbers a builder types,
+// each one quantity. The choices (which side the arm points to, the horn's
+// side, the rotation) are those of the nominal description and stay fixed.
 template <class T>
-void apply(Geometry<T>& g, const Geometry<double>& nominal, const MeasuredQuantity& q, const T& d) {
-  const int i = q.servo;
+struct MeasuredForm {
+  struct Servo {
+    T axis_azimuth, axis_distance, axis_height, axis_orientation, arm_length, arm_angle;
+    T ball_radius, ball_azimuth, ball_height, rod;
+    double side = 1;  // p = side (e_y x l): the arm's horizontal direction from the axis line l
+  };
+  Servo servo[kMaxServos];
+  T guide_azimuth, hub_height, driver_azimuth;
+  T blade_azimuth, horn_length, horn_offset, horn_height, ring_ball_radius, ring_ball_azimuth, ring_ball_height, link;
+  double horn_side = 1;  // +1 leading, -1 trailing
+  double rotation = 1;   // s: +1 ccw, -1 cw
+};
+
+// The number quantity q stands for.
+template <class T>
+T& field(MeasuredForm<T>& m, const MeasuredQuantity& q) {
+  auto& s = m.servo[q.servo < 0 ? 0 : q.servo];
   switch (q.effect) {
-    case QuantityEffect::servo_azimuth: {
-      auto& s = g.servo[i];
-      s.pivot = rot_y<T>(d, s.pivot);
-      s.axis = rot_y<T>(d, s.axis);
-      s.arm = rot_y<T>(d, s.arm);
-      return;
-    }
-    case QuantityEffect::servo_distance:
-      g.servo[i].pivot += lift<T>(horizontal_unit(nominal.servo[i].pivot)) * d;
-      return;
-    case QuantityEffect::servo_height:
-      g.servo[i].pivot[1] += d;
-      return;
-    case QuantityEffect::servo_neutral:
-      g.servo[i].arm = rot<T>(g.servo[i].axis, d, g.servo[i].arm);
-      return;
-    case QuantityEffect::arm_length:
-      g.servo[i].arm += lift<T>(normal_unit(nominal.servo[i].axis, nominal.servo[i].arm)) * d;
-      return;
-    case QuantityEffect::ball_radius:
-      g.servo[i].ball += lift<T>(horizontal_unit(nominal.servo[i].ball)) * d;
-      return;
-    case QuantityEffect::ball_azimuth:
-      g.servo[i].ball = rot_y<T>(d, g.servo[i].ball);
-      return;
-    case QuantityEffect::ball_height:
-      g.servo[i].ball[1] += d;
-      return;
-    case QuantityEffect::rod:
-      g.servo[i].rod += d;
-      return;
-    case QuantityEffect::horn_length:
-      g.horn += lift<T>(normal_unit(nominal.u, nominal.horn)) * d;
-      return;
-    case QuantityEffect::horn_offset:
-      g.horn += lift<T>(nominal.u) * d;
-      return;
-    case QuantityEffect::ring_ball_radius:
-      g.ring_ball += lift<T>(horizontal_unit(nominal.ring_ball)) * d;
-      return;
-    case QuantityEffect::ring_ball_azimuth:
-      g.ring_ball = rot_y<T>(d, g.ring_ball);
-      return;
-    case QuantityEffect::link:
-      g.link += d;
-      return;
-    case QuantityEffect::hub_height:
-      g.H_R += d;
-      return;
-    case QuantityEffect::guide_azimuth:
-      g.psi_g += d;
-      return;
-    case QuantityEffect::driver_azimuth:
-      g.psi_d += d;
-      return;
+    case QuantityEffect::axis_azimuth: return s.axis_azimuth;
+    case QuantityEffect::axis_distance: return s.axis_distance;
+    case QuantityEffect::axis_height: return s.axis_height;
+    case QuantityEffect::axis_orientation: return s.axis_orientation;
+    case QuantityEffect::arm_length: return s.arm_length;
+    case QuantityEffect::arm_angle: return s.arm_angle;
+    case QuantityEffect::ball_radius: return s.ball_radius;
+    case QuantityEffect::ball_azimuth: return s.ball_azimuth;
+    case QuantityEffect::ball_height: return s.ball_height;
+    case QuantityEffect::rod: return s.rod;
+    case QuantityEffect::guide_azimuth: return m.guide_azimuth;
+    case QuantityEffect::hub_height: return m.hub_height;
+    case QuantityEffect::driver_azimuth: return m.driver_azimuth;
+    case QuantityEffect::blade_azimuth: return m.blade_azimuth;
+    case QuantityEffect::horn_length: return m.horn_length;
+    case QuantityEffect::horn_offset: return m.horn_offset;
+    case QuantityEffect::horn_height: return m.horn_height;
+    case QuantityEffect::ring_ball_radius: return m.ring_ball_radius;
+    case QuantityEffect::ring_ball_azimuth: return m.ring_ball_azimuth;
+    case QuantityEffect::ring_ball_height: return m.ring_ball_height;
+    case QuantityEffect::link: return m.link;
   }
+  return m.link;
+}
+
+template <class J>
+MeasuredForm<J> lift_form(const MeasuredForm<double>& m) {
+  MeasuredForm<J> o;
+  for (int i = 0; i < kMaxServos; ++i) {
+    const auto& s = m.servo[i];
+    o.servo[i] = {J(s.axis_azimuth), J(s.axis_distance), J(s.axis_height), J(s.axis_orientation),
+                  J(s.arm_length),   J(s.arm_angle),     J(s.ball_radius), J(s.ball_azimuth),
+                  J(s.ball_height),  J(s.rod),           s.side};
+  }
+  o.guide_azimuth = J(m.guide_azimuth), o.hub_height = J(m.hub_height), o.driver_azimuth = J(m.driver_azimuth);
+  o.blade_azimuth = J(m.blade_azimuth), o.horn_length = J(m.horn_length), o.horn_offset = J(m.horn_offset);
+  o.horn_height = J(m.horn_height), o.ring_ball_radius = J(m.ring_ball_radius);
+  o.ring_ball_azimuth = J(m.ring_ball_azimuth), o.ring_ball_height = J(m.ring_ball_height), o.link = J(m.link);
+  o.horn_side = m.horn_side, o.rotation = m.rotation;
+  return o;
+}
+
+// The measured form of p: false where its vectors have none (a servo axis
+// or the feathering axis not horizontal, an arm not normal to its axis).
+//   K = pivot: axis_distance = |K_xz|, axis_azimuth = atan2(-K_z, K_x), axis_height = K_y;
+//   p = e_y x a (the arm's horizontal direction), l = +-a the axis line;
+//   axis_orientation g = atan2(a . t(psi_b), a . radial(psi_b)) folded to (-90, 90] deg, side = sign((e_y x l) . p);
+//   arm_length = |c|, arm_angle = atan2(c_y, c . p);
+//   ball: radius, azimuth psi_b, height;
+//   blade: b = s u, azimuth = atan2(-b_z, b_x), e = s (e_y x b),
+//   horn = horn_offset b + horn_side horn_length e + horn_height e_y; the ring's ball polar.
+inline bool measured_form_of(const Params& p, MeasuredForm<double>& m) {
+  using V = Vec3<double>;
+  const double tol = 1e-9;
+  // Azimuths in (-180, 180] deg, as the measured file writes them.
+  auto az = [](const V& v) {
+    if (!(std::hypot(v[0], v[2]) > 0)) return 0.0;
+    const double a = std::atan2(-v[2], v[0]);
+    return a <= -kPi + 1e-12 ? a + 2 * kPi : a;
+  };
+  for (int i = 0; i < p.servo_count; ++i) {
+    const ServoDescription<double>& d = p.servo[i];
+    auto& s = m.servo[i];
+    const V a = d.axis;
+    if (!(std::abs(a[1]) <= tol) || !(std::abs(a.dot(d.arm)) <= tol * std::max(d.arm.norm(), 1e-3))) return false;
+    const V pdir(a[2], 0, -a[0]);  // e_y x a
+    s.axis_distance = std::hypot(d.pivot[0], d.pivot[2]);
+    s.axis_azimuth = az(d.pivot);
+    s.axis_height = d.pivot[1];
+    s.ball_radius = std::hypot(d.ball[0], d.ball[2]);
+    s.ball_azimuth = az(d.ball);
+    s.ball_height = d.ball[1];
+    const double sb = std::sin(s.ball_azimuth), cb = std::cos(s.ball_azimuth);
+    const V rb(cb, 0, -sb), tb(-sb, 0, -cb);
+    double g = std::atan2(a.dot(tb), a.dot(rb));
+    if (g > kPi / 2 + 1e-12) g -= kPi;
+    if (g <= -kPi / 2 + 1e-12) g += kPi;
+    s.axis_orientation = g;
+    const V l = std::cos(g) * rb + std::sin(g) * tb;
+    const V q(l[2], 0, -l[0]);
+    s.side = q.dot(pdir) >= 0 ? 1.0 : -1.0;
+    s.arm_length = d.arm.norm();
+    s.arm_angle = std::atan2(d.arm[1], d.arm.dot(pdir));
+    s.rod = d.rod;
+  }
+  const BladeDescription<double>& b = p.rotor.blade;
+  if (!(std::abs(b.feathering_axis[1]) <= tol)) return false;
+  m.rotation = p.rotor.rotation == Rotation::cw ? -1.0 : 1.0;
+  const V bdir = m.rotation * b.feathering_axis;
+  const V e = m.rotation * V(bdir[2], 0, -bdir[0]);
+  m.blade_azimuth = az(bdir);
+  m.horn_offset = b.horn.dot(bdir);
+  const double across = b.horn.dot(e);
+  m.horn_side = across >= 0 ? 1.0 : -1.0;
+  m.horn_length = std::abs(across);
+  m.horn_height = b.horn[1];
+  m.ring_ball_radius = std::hypot(b.ring_ball[0], b.ring_ball[2]);
+  m.ring_ball_azimuth = az(b.ring_ball);
+  m.ring_ball_height = b.ring_ball[1];
+  m.link = b.link;
+  m.guide_azimuth = p.plate.guide_azimuth;
+  m.hub_height = p.rotor.hub_height;
+  m.driver_azimuth = p.rotor.driver_azimuth;
+  return true;
+}
+
+// The vector form of m into g (its servos, blade 1, hub height, guide and
+// driver azimuths), by the expansion of io/measured.hpp:
+//   K = (axis_distance cos axis_azimuth, axis_height, -axis_distance sin axis_azimuth) = pivot;
+//   l = cos g radial(psi_b) + sin g t(psi_b), p = side (e_y x l), axis = p x e_y;
+//   arm = arm_length (cos arm_angle p + sin arm_angle e_y);
+//   ball = (ball_radius cos psi_b, ball_height, -ball_radius sin psi_b);
+//   b = radial(blade_azimuth), u = s b, e = s (e_y x b),
+//   horn = horn_offset b + horn_side horn_length e + horn_height e_y,
+//   ring_ball = (R cos psi_R, ring_ball_height, -R sin psi_R).
+template <class T>
+void expand_form(const MeasuredForm<T>& m, Geometry<T>& g) {
+  using std::cos;
+  using std::sin;
+  for (int i = 0; i < g.servo_count; ++i) {
+    const auto& s = m.servo[i];
+    auto& o = g.servo[i];
+    const T sb = sin(s.ball_azimuth), cb = cos(s.ball_azimuth);
+    const Vec3<T> rb(cb, T(0), -sb), tb(-sb, T(0), -cb);
+    const Vec3<T> l = rb * cos(s.axis_orientation) + tb * sin(s.axis_orientation);
+    const Vec3<T> pd = Vec3<T>(l[2], T(0), -l[0]) * s.side;
+    o.pivot = Vec3<T>(s.axis_distance * cos(s.axis_azimuth), s.axis_height, -s.axis_distance * sin(s.axis_azimuth));
+    o.axis = Vec3<T>(-pd[2], T(0), pd[0]);
+    const T ca = cos(s.arm_angle), sa = sin(s.arm_angle);
+    o.arm = Vec3<T>(s.arm_length * ca * pd[0], s.arm_length * sa, s.arm_length * ca * pd[2]);
+    o.ball = Vec3<T>(s.ball_radius * cb, s.ball_height, -s.ball_radius * sb);
+    o.rod = s.rod;
+  }
+  const T sp = sin(m.blade_azimuth), cp = cos(m.blade_azimuth);
+  const Vec3<T> b(cp, T(0), -sp);
+  const Vec3<T> e = Vec3<T>(b[2], T(0), -b[0]) * m.rotation;
+  g.u = b * m.rotation;
+  g.horn = b * m.horn_offset + e * (m.horn_length * m.horn_side) + Vec3<T>(T(0), m.horn_height, T(0));
+  g.ring_ball = Vec3<T>(m.ring_ball_radius * cos(m.ring_ball_azimuth), m.ring_ball_height,
+                        -m.ring_ball_radius * sin(m.ring_ball_azimuth));
+  g.link = m.link;
+  g.H_R = m.hub_height;
+  g.psi_g = m.guide_azimuth;
+  g.psi_d = m.driver_azimuth;
 }
 
 // ------------------------------------------------------------ the non-rotating side
@@ -559,28 +649,36 @@ bool mix_angles(const Geometry<T>& g, const PitchCommand<double>& cmd, const Vec
 // geometry at any delta, in double or with each delta_i's derivative in slot i.
 struct Prepared {
   Geometry<double> nominal;
+  MeasuredForm<double> form;
   std::vector<MeasuredQuantity> q;
   bool ok = false;
 
   Prepared(const Params& p, std::vector<MeasuredQuantity> quantities)
       : nominal(geometry_of<double>(p)), q(std::move(quantities)) {
-    ok = set_branches(nominal) && int(q.size()) <= kQuantitySlots;
+    ok = measured_form_of(p, form) && set_branches(nominal) && int(q.size()) <= kQuantitySlots;
   }
 
+  // The geometry at delta (none: the nominal), re-expanded from the measured
+  // form with each quantity's number changed by delta_i.
   template <class T>
   Geometry<T> at(const double* delta, bool seeded) const {
     Geometry<T> g;
     if constexpr (std::is_same_v<T, double>) g = nominal;
     else g = as_dual<Dual>(nominal);
     copy_branches(g, nominal);
+    if (!delta && !seeded) return g;
+    MeasuredForm<T> m;
+    if constexpr (std::is_same_v<T, double>) m = form;
+    else m = lift_form<Dual>(form);
     for (std::size_t i = 0; i < q.size(); ++i) {
       const double d = delta ? delta[i] : 0.0;
       if constexpr (std::is_same_v<T, double>) {
-        if (d != 0) apply<double>(g, nominal, q[i], d);
+        field(m, q[i]) += d;
       } else {
-        apply<Dual>(g, nominal, q[i], seeded ? Dual(d, int(i)) : Dual(d));
+        field(m, q[i]) += seeded ? Dual(d, int(i)) : Dual(d);
       }
     }
+    expand_form(m, g);
     return g;
   }
 };

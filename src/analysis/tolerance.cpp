@@ -33,87 +33,111 @@ const char* to_string(QuantityKind k) noexcept {
   return "length";
 }
 
-namespace {
-
-double azimuth_of(const Vec3<double>& v) { return std::atan2(-v[2], v[0]); }
-
-}  // namespace
-
 std::vector<MeasuredQuantity> measured_quantities(const Params& p) {
   std::vector<MeasuredQuantity> out;
-  auto add = [&](std::string table, const char* name, QuantityEffect e, QuantityKind k, int servo, double nominal) {
+  measured::MeasuredForm<double> m;
+  if (!measured::measured_form_of(p, m)) return out;
+  auto add = [&](const std::string& table, const char* name, QuantityEffect e, QuantityKind k, int servo) {
     MeasuredQuantity q;
     q.key = table + "." + name;
     q.name = name;
     q.effect = e;
     q.kind = k;
     q.servo = servo;
-    q.nominal = nominal;
+    q.nominal = measured::field(m, q);
     q.unit = k == QuantityKind::length ? "m" : "rad";
     out.push_back(q);
   };
   const double eps = 1e-9;
+  using E = QuantityEffect;
+  using K = QuantityKind;
   for (int i = 0; i < p.servo_count; ++i) {
-    const ServoDescription<double>& s = p.servo[i];
-    const std::string t = "servo" + std::to_string(i + 1);
-    const double dist = std::hypot(s.pivot[0], s.pivot[2]);
-    const Vec3<double> normal = s.arm - s.axis.dot(s.arm) * s.axis;
-    const double ball_r = std::hypot(s.ball[0], s.ball[2]);
-    add(t, "azimuth", QuantityEffect::servo_azimuth, QuantityKind::angle, i, dist > eps ? azimuth_of(s.pivot) : 0);
-    if (dist > eps) add(t, "distance", QuantityEffect::servo_distance, QuantityKind::length, i, dist);
-    add(t, "height", QuantityEffect::servo_height, QuantityKind::length, i, s.pivot[1]);
-    add(t, "neutral", QuantityEffect::servo_neutral, QuantityKind::neutral, i, 0.0);
-    add(t, "arm_length", QuantityEffect::arm_length, QuantityKind::length, i, normal.norm());
-    if (ball_r > eps) {
-      add(t, "ball_radius", QuantityEffect::ball_radius, QuantityKind::length, i, ball_r);
-      add(t, "ball_azimuth", QuantityEffect::ball_azimuth, QuantityKind::angle, i, azimuth_of(s.ball));
-    }
-    add(t, "ball_height", QuantityEffect::ball_height, QuantityKind::length, i, s.ball[1]);
-    add(t, "rod", QuantityEffect::rod, QuantityKind::length, i, s.rod);
+    const std::string t = "servo[" + std::to_string(i + 1) + "]";
+    if (m.servo[i].axis_distance > eps) add(t, "axis_azimuth", E::axis_azimuth, K::angle, i);
+    add(t, "axis_distance", E::axis_distance, K::length, i);
+    add(t, "axis_height", E::axis_height, K::length, i);
+    add(t, "axis_orientation", E::axis_orientation, K::angle, i);
+    add(t, "arm_length", E::arm_length, K::length, i);
+    add(t, "arm_angle", E::arm_angle, K::neutral, i);
+    add(t, "ball_radius", E::ball_radius, K::length, i);
+    add(t, "ball_azimuth", E::ball_azimuth, K::angle, i);
+    add(t, "ball_height", E::ball_height, K::length, i);
+    add(t, "rod", E::rod, K::length, i);
   }
-  const BladeDescription<double>& b = p.rotor.blade;
-  const Vec3<double> horn_normal = b.horn - b.feathering_axis.dot(b.horn) * b.feathering_axis;
-  const double ring_r = std::hypot(b.ring_ball[0], b.ring_ball[2]);
-  add("rotor", "horn_length", QuantityEffect::horn_length, QuantityKind::length, -1, horn_normal.norm());
-  add("rotor", "horn_offset", QuantityEffect::horn_offset, QuantityKind::length, -1, b.feathering_axis.dot(b.horn));
-  if (ring_r > eps) {
-    add("rotor", "ring_ball_radius", QuantityEffect::ring_ball_radius, QuantityKind::length, -1, ring_r);
-    add("rotor", "ring_ball_azimuth", QuantityEffect::ring_ball_azimuth, QuantityKind::angle, -1,
-        azimuth_of(b.ring_ball));
-  }
-  add("rotor", "link", QuantityEffect::link, QuantityKind::length, -1, b.link);
-  add("rotor", "hub_height", QuantityEffect::hub_height, QuantityKind::length, -1, p.rotor.hub_height);
-  add("rotor", "guide_azimuth", QuantityEffect::guide_azimuth, QuantityKind::angle, -1, p.plate.guide_azimuth);
-  if (p.rotor.ring_yaw == RingYaw::driver)
-    add("rotor", "driver_azimuth", QuantityEffect::driver_azimuth, QuantityKind::angle, -1, p.rotor.driver_azimuth);
+  add("plate", "guide_azimuth", E::guide_azimuth, K::angle, -1);
+  add("rotor", "hub_height", E::hub_height, K::length, -1);
+  if (p.rotor.ring_yaw == RingYaw::driver) add("rotor", "driver_azimuth", E::driver_azimuth, K::angle, -1);
+  add("rotor.blade", "azimuth", E::blade_azimuth, K::angle, -1);
+  add("rotor.blade", "horn_length", E::horn_length, K::length, -1);
+  add("rotor.blade", "horn_offset", E::horn_offset, K::length, -1);
+  add("rotor.blade", "horn_height", E::horn_height, K::length, -1);
+  add("rotor.blade", "ring_ball_radius", E::ring_ball_radius, K::length, -1);
+  if (m.ring_ball_radius > eps) add("rotor.blade", "ring_ball_azimuth", E::ring_ball_azimuth, K::angle, -1);
+  add("rotor.blade", "ring_ball_height", E::ring_ball_height, K::length, -1);
+  add("rotor.blade", "link", E::link, K::length, -1);
   return out;
+}
+
+std::string renamed_quantity_key(std::string_view key) {
+  // Earlier names: "servoN.<name>", "rotor.<name>", or a bare name.
+  static const std::pair<const char*, const char*> servo_names[] = {
+      {"azimuth", "axis_azimuth"}, {"distance", "axis_distance"}, {"height", "axis_height"},
+      {"neutral", "arm_angle"},    {"arm_length", "arm_length"},  {"ball_radius", "ball_radius"},
+      {"ball_azimuth", "ball_azimuth"}, {"ball_height", "ball_height"}, {"rod", "rod"}};
+  static const std::pair<const char*, const char*> rotor_names[] = {
+      {"horn_length", "rotor.blade.horn_length"}, {"horn_offset", "rotor.blade.horn_offset"},
+      {"ring_ball_radius", "rotor.blade.ring_ball_radius"}, {"ring_ball_azimuth", "rotor.blade.ring_ball_azimuth"},
+      {"link", "rotor.blade.link"}, {"guide_azimuth", "plate.guide_azimuth"}};
+  if (key.substr(0, 5) == "servo" && key.size() > 5 && std::isdigit(static_cast<unsigned char>(key[5]))) {
+    std::size_t i = 5;
+    while (i < key.size() && std::isdigit(static_cast<unsigned char>(key[i]))) ++i;
+    if (i < key.size() && key[i] == '.') {
+      const std::string_view name = key.substr(i + 1);
+      for (const auto& [from, to] : servo_names)
+        if (name == from) return "servo[" + std::string(key.substr(5, i - 5)) + "]." + to;
+    }
+    return {};
+  }
+  if (key.substr(0, 6) == "rotor.") {
+    for (const auto& [from, to] : rotor_names)
+      if (key.substr(6) == from) return to;
+    return {};
+  }
+  for (const auto& [from, to] : servo_names)
+    if (key == from && std::string_view(from) != to) return to;
+  return {};
 }
 
 Params perturbed_params(const Params& p, const std::vector<MeasuredQuantity>& q, const std::vector<double>& delta) {
   if (q.size() != delta.size()) throw std::invalid_argument("perturbed_params: one delta per quantity");
-  const Geometry<double> nominal = measured::geometry_of<double>(p);
-  Geometry<double> g = nominal;
+  measured::MeasuredForm<double> m;
+  if (q.empty()) return p;
+  if (!measured::measured_form_of(p, m)) throw std::invalid_argument("perturbed_params: no measured form");
+  for (std::size_t i = 0; i < q.size(); ++i) measured::field(m, q[i]) += delta[i];
+  const measured::Geometry<double> nominal = measured::geometry_of<double>(p);
+  measured::Geometry<double> g = nominal;
+  measured::expand_form(m, g);
   Params o = p;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const double d = delta[i];
-    if (d == 0) continue;
-    const int s = q[i].servo;
-    // The arm's centre of mass turns with the servo and with the arm.
-    if (q[i].effect == QuantityEffect::servo_azimuth) o.servo[s].com = measured::rot_y<double>(d, o.servo[s].com);
-    if (q[i].effect == QuantityEffect::servo_neutral)
-      o.servo[s].com = measured::rot<double>(g.servo[s].axis, d, o.servo[s].com);
-    measured::apply<double>(g, nominal, q[i], d);
-  }
   for (int i = 0; i < p.servo_count; ++i) {
-    o.servo[i].pivot = g.servo[i].pivot;
-    o.servo[i].axis = g.servo[i].axis;
-    o.servo[i].arm = g.servo[i].arm;
-    o.servo[i].ball = g.servo[i].ball;
-    o.servo[i].rod = g.servo[i].rod;
+    // The arm's centre of mass keeps its coordinates in the arm's frame (arm, axis, axis x arm).
+    const ServoDescription<double>& s = p.servo[i];
+    const auto& n = g.servo[i];
+    const double L0 = s.arm.norm(), L = n.arm.norm();
+    if (L0 > 0 && L > 0) {
+      const Vec3<double> c0 = s.arm / L0, c = n.arm / L;
+      const Vec3<double> w0 = s.axis.cross(c0), w = n.axis.cross(c);
+      o.servo[i].com = s.com.dot(c0) * c + s.com.dot(s.axis) * n.axis + s.com.dot(w0) * w;
+    }
+    o.servo[i].pivot = n.pivot;
+    o.servo[i].axis = n.axis;
+    o.servo[i].arm = n.arm;
+    o.servo[i].ball = n.ball;
+    o.servo[i].rod = n.rod;
   }
   o.plate.guide_azimuth = g.psi_g;
   o.rotor.hub_height = g.H_R;
   o.rotor.driver_azimuth = g.psi_d;
+  o.rotor.blade.feathering_axis = g.u;
   o.rotor.blade.horn = g.horn;
   o.rotor.blade.ring_ball = g.ring_ball;
   o.rotor.blade.link = g.link;
@@ -174,11 +198,15 @@ std::vector<double> tolerances_for(const std::vector<MeasuredQuantity>& q, const
       if (r >= rank[i]) t[i] = o.value, rank[i] = r;
     }
     if (!matched) {
+      const std::string renamed = renamed_quantity_key(o.key);
+      if (!renamed.empty())
+        throw std::invalid_argument("tolerance for '" + o.key + "': no such quantity; did you mean '" + renamed +
+                                    "'? (the measured form's key)");
       std::string keys;
       for (const MeasuredQuantity& x : q) keys += (keys.empty() ? "" : ", ") + x.key;
       throw std::invalid_argument("tolerance for '" + o.key +
-                                  "': no such quantity (a key, a key's name after the dot, or length, angle, "
-                                  "neutral; this description has: " +
+                                  "': no such quantity (a key of the measured form, its last part for every "
+                                  "servo, or length, angle, neutral; this description has: " +
                                   keys + ")");
     }
   }

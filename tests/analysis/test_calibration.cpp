@@ -225,10 +225,10 @@ TEST(Calibration, FlagsAnOutlier) {
 TEST(Calibration, ReportsWhatTheReadingsCannotTellApart) {
   // The truth differs in those two quantities only.
   Bench b(named("table1"), 3, {},
-          {{"length", 0}, {"angle", 0}, {"neutral", 0}, {"servo1.rod", 1e-4}, {"servo1.height", 1e-4}});
+          {{"length", 0}, {"angle", 0}, {"neutral", 0}, {"servo[1].rod", 1e-4}, {"servo[1].axis_height", 1e-4}});
   const std::vector<PitchReading> readings = b.grid();
   CalibrationOptions o = bench_options();
-  o.fit = {"servo1.rod", "servo1.height"};
+  o.fit = {"servo[1].rod", "servo[1].axis_height"};
   CalibrationResult c;
   ASSERT_TRUE(calibrate(b.nominal, readings, o, c).ok());
   ASSERT_EQ(c.indistinguishable.size(), 1u);
@@ -239,7 +239,7 @@ TEST(Calibration, ReportsWhatTheReadingsCannotTellApart) {
   // is near rank-deficient.
   EXPECT_GT(c.condition, 100);
 
-  o.fit = {"servo1.rod", "servo2.rod"};
+  o.fit = {"servo[1].rod", "servo[2].rod"};
   ASSERT_TRUE(calibrate(b.nominal, readings, o, c).ok());
   EXPECT_TRUE(c.indistinguishable.empty());
   EXPECT_EQ(c.rank, 3);
@@ -280,7 +280,7 @@ TEST(Calibration, NonsenseIsRefused) {
   r.blade = 2;
   EXPECT_THROW(calibrate(p, {r}, o, c), std::invalid_argument);
   r.blade = 0;
-  o.fit = {"servo9.rod"};
+  o.fit = {"servo[9].rod"};
   EXPECT_THROW(calibrate(p, {r}, o, c), std::invalid_argument);
   o.fit = {};
   o.noise = 0;

@@ -18,6 +18,7 @@
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/rotor_kinematics.hpp"
+#include "swashplate/io/measured.hpp"
 #include "swashplate/io/templates.hpp"
 
 namespace swashplate {
@@ -55,37 +56,160 @@ double core_pitch(const Params& p, const std::vector<MeasuredQuantity>& q, const
 
 // ---------------------------------------------------------------- the quantities
 
-// Changing quantity i by d and measuring the description again gives
-// nominal_i + d, and leaves every other quantity as it was (the neutral,
-// whose nominal is 0 by definition, turns the arm by d about its axis).
-TEST(MeasuredQuantities, EachActsAsMeasuringItLarger) {
+// The number of the measured form (io/measured.hpp) a key names, as the io
+// layer's own measure() gives it: the reference the quantities are checked
+// against. axis_orientation as an angle from the ball's radial.
+double file_value(const MeasuredParams& m, const MeasuredQuantity& q) {
+  const MeasuredServo& s = m.servo[q.servo < 0 ? 0 : q.servo];
+  const MeasuredBlade& b = m.blade;
+  const std::string& k = q.key;
+  if (k.rfind("servo[", 0) == 0) {
+    if (q.name == "axis_azimuth") return s.axis_azimuth;
+    if (q.name == "axis_distance") return s.axis_distance;
+    if (q.name == "axis_height") return s.axis_height;
+    if (q.name == "axis_orientation")
+      return s.orientation == AxisOrientation::tangential ? kPi / 2
+             : s.orientation == AxisOrientation::radial   ? 0.0
+                                                          : s.axis_angle;
+    if (q.name == "arm_length") return s.arm_length;
+    if (q.name == "arm_angle") return s.arm_angle;
+    if (q.name == "ball_radius") return s.ball_radius;
+    if (q.name == "ball_azimuth") return s.ball_azimuth;
+    if (q.name == "ball_height") return s.ball_height;
+    if (q.name == "rod") return s.rod;
+  }
+  if (k == "plate.guide_azimuth") return m.base.plate.guide_azimuth;
+  if (k == "rotor.hub_height") return m.base.rotor.hub_height;
+  if (k == "rotor.driver_azimuth") return m.base.rotor.driver_azimuth;
+  if (k == "rotor.blade.azimuth") return b.azimuth;
+  if (k == "rotor.blade.horn_length") return b.horn_length;
+  if (k == "rotor.blade.horn_offset") return b.horn_offset;
+  if (k == "rotor.blade.horn_height") return b.horn_height;
+  if (k == "rotor.blade.ring_ball_radius") return b.ring_ball_radius;
+  if (k == "rotor.blade.ring_ball_azimuth") return b.ring_ball_azimuth;
+  if (k == "rotor.blade.ring_ball_height") return b.ring_ball_height;
+  if (k == "rotor.blade.link") return m.base.rotor.blade.link;
+  ADD_FAILURE() << "no measured key " << k;
+  return 0;
+}
+
+double& file_field(MeasuredParams& m, const MeasuredQuantity& q) {
+  MeasuredServo& s = m.servo[q.servo < 0 ? 0 : q.servo];
+  MeasuredBlade& b = m.blade;
+  const std::string& n = q.name;
+  if (q.servo >= 0) {
+    if (n == "axis_azimuth") return s.axis_azimuth;
+    if (n == "axis_distance") return s.axis_distance;
+    if (n == "axis_height") return s.axis_height;
+    if (n == "axis_orientation") {
+      if (s.orientation != AxisOrientation::angle)
+        s.axis_angle = s.orientation == AxisOrientation::tangential ? kPi / 2 : 0.0;
+      s.orientation = AxisOrientation::angle;
+      return s.axis_angle;
+    }
+    if (n == "arm_length") return s.arm_length;
+    if (n == "arm_angle") return s.arm_angle;
+    if (n == "ball_radius") return s.ball_radius;
+    if (n == "ball_azimuth") return s.ball_azimuth;
+    if (n == "ball_height") return s.ball_height;
+    return s.rod;
+  }
+  if (q.key == "plate.guide_azimuth") return m.base.plate.guide_azimuth;
+  if (q.key == "rotor.hub_height") return m.base.rotor.hub_height;
+  if (q.key == "rotor.driver_azimuth") return m.base.rotor.driver_azimuth;
+  if (n == "azimuth") return b.azimuth;
+  if (n == "horn_length") return b.horn_length;
+  if (n == "horn_offset") return b.horn_offset;
+  if (n == "horn_height") return b.horn_height;
+  if (n == "ring_ball_radius") return b.ring_ball_radius;
+  if (n == "ring_ball_azimuth") return b.ring_ball_azimuth;
+  if (n == "ring_ball_height") return b.ring_ball_height;
+  return m.base.rotor.blade.link;
+}
+
+// The quantities are the measured form's numbers: each nominal is what the
+// io layer's measure() reads off the description; changing quantity i by d
+// gives the description io's expand() makes of the measured form with that
+// number typed d larger (every vector within 1e-15), and measuring it again
+// gives nominal_i + d with every other quantity as it was.
+TEST(MeasuredQuantities, EachIsTheMeasuredFormsNumber) {
   for (const MechanismTemplate& t : mechanism_templates()) {
     const Params p = t.build();
     const std::vector<MeasuredQuantity> q = measured_quantities(p);
-    ASSERT_GE(q.size(), std::size_t(3 * 7 + 5)) << t.name;
+    ASSERT_GE(q.size(), std::size_t(3 * 9 + 9)) << t.name;
+    MeasuredParams m0;
+    MeasuredError err;
+    ASSERT_TRUE(measure(p, m0, err)) << t.name << ": " << err.message;
+    for (const MeasuredQuantity& x : q) {
+      // Angles modulo a turn; the axis's orientation is a line's, modulo a half turn.
+      const double raw = file_value(m0, x) - x.nominal;
+      const double diff = x.name == "axis_orientation"        ? std::remainder(raw, kPi)
+                          : x.kind != QuantityKind::length ? std::remainder(raw, 2 * kPi)
+                                                           : raw;
+      // 4e-16 measured; 1e-14 allowed.
+      EXPECT_NEAR(diff, 0.0, 1e-14) << t.name << " " << x.key;
+    }
     for (std::size_t i = 0; i < q.size(); ++i) {
       const double d = q[i].kind == QuantityKind::length ? 3e-4 : 2 * kDeg;
       std::vector<double> delta(q.size(), 0.0);
       delta[i] = d;
       const Params pp = perturbed_params(p, q, delta);
+      // io's expansion of the measured form with the number changed.
+      MeasuredParams mf = m0;
+      file_field(mf, q[i]) += d;
+      Params pe;
+      ASSERT_TRUE(expand(mf, pe, err)) << t.name << " " << q[i].key << ": " << err.message;
+      for (int j = 0; j < p.servo_count; ++j) {
+        const ServoDescription<double>&a = pp.servo[j], &b = pe.servo[j];
+        const double e = (a.pivot - b.pivot).norm() + (a.axis - b.axis).norm() + (a.arm - b.arm).norm() +
+                         (a.ball - b.ball).norm() + std::abs(a.rod - b.rod) + (a.com - b.com).norm();
+        // 3e-16 measured (round-off of two expansions); 1e-14 allowed.
+        EXPECT_LT(e, 1e-14) << t.name << " " << q[i].key << " servo " << j + 1;
+      }
+      const BladeDescription<double>&a = pp.rotor.blade, &b = pe.rotor.blade;
+      EXPECT_LT((a.feathering_axis - b.feathering_axis).norm() + (a.horn - b.horn).norm() +
+                    (a.ring_ball - b.ring_ball).norm() + std::abs(a.link - b.link) +
+                    std::abs(pp.rotor.hub_height - pe.rotor.hub_height) +
+                    std::abs(pp.plate.guide_azimuth - pe.plate.guide_azimuth) +
+                    std::abs(pp.rotor.driver_azimuth - pe.rotor.driver_azimuth),
+                1e-14)
+          << t.name << " " << q[i].key;
+      // Measured again: this number moved by d, no other.
       const std::vector<MeasuredQuantity> q2 = measured_quantities(pp);
       ASSERT_EQ(q2.size(), q.size());
       for (std::size_t j = 0; j < q.size(); ++j) {
         double diff = q2[j].nominal - q[j].nominal;
-        if (q[j].kind != QuantityKind::length) diff = std::remainder(diff, 2 * kPi);
-        const double want = (i == j && q[i].effect != QuantityEffect::servo_neutral) ? d : 0.0;
-        // 1e-15 m / 1e-15 rad of round-off measured; 1e-13 allowed.
-        EXPECT_NEAR(diff, want, 1e-13) << t.name << " " << q[i].key << " -> " << q[j].key;
-      }
-      if (q[i].effect == QuantityEffect::servo_neutral) {
-        const ServoDescription<double>&a = p.servo[q[i].servo], &b = pp.servo[q[i].servo];
-        const Vec3<double> u0 = a.arm - a.axis.dot(a.arm) * a.axis, u1 = b.arm - b.axis.dot(b.arm) * b.axis;
-        EXPECT_NEAR(std::atan2(a.axis.dot(u0.cross(u1)), u0.dot(u1)), d, 1e-13) << t.name << " " << q[i].key;
-        const Vec3<double> com = Eigen::AngleAxisd(d, a.axis) * a.com;
-        EXPECT_NEAR((b.com - com).norm(), 0.0, 1e-15) << "the arm's centre of mass turns with it";
+        if (q[j].kind != QuantityKind::length)
+          diff = std::remainder(diff, q[j].name == "axis_orientation" ? kPi : 2 * kPi);
+        // 4e-16 rad of round-off measured; 1e-14 allowed.
+        EXPECT_NEAR(diff, i == j ? d : 0.0, 1e-14) << t.name << " " << q[i].key << " -> " << q[j].key;
       }
     }
   }
+}
+
+// The earlier names are refused with the key that replaced them.
+TEST(MeasuredQuantities, EarlierNamesSuggestTheMeasuredKeys) {
+  EXPECT_EQ(renamed_quantity_key("servo2.rod"), "servo[2].rod");
+  EXPECT_EQ(renamed_quantity_key("servo1.neutral"), "servo[1].arm_angle");
+  EXPECT_EQ(renamed_quantity_key("servo3.azimuth"), "servo[3].axis_azimuth");
+  EXPECT_EQ(renamed_quantity_key("rotor.link"), "rotor.blade.link");
+  EXPECT_EQ(renamed_quantity_key("rotor.guide_azimuth"), "plate.guide_azimuth");
+  EXPECT_EQ(renamed_quantity_key("height"), "axis_height");
+  EXPECT_EQ(renamed_quantity_key("servo[2].rod"), "");
+  EXPECT_EQ(renamed_quantity_key("rod"), "");
+  const std::vector<MeasuredQuantity> q = measured_quantities(named("h3-120"));
+  try {
+    tolerances_for(q, ToleranceDefaults{}, {{"servo2.rod", 1e-4}});
+    ADD_FAILURE() << "an earlier name was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'servo[2].rod'?"), std::string::npos) << e.what();
+  }
+  // A description without a measured form (a tilted servo axis) has no quantities.
+  Params p = named("table1");
+  p.servo[0].axis = Vec3<double>(0, 0.6, 0.8);
+  p.servo[0].arm = Vec3<double>(0.025, 0, 0);
+  EXPECT_TRUE(measured_quantities(p).empty());
 }
 
 TEST(MeasuredQuantities, ToleranceValuesAndOverrides) {
@@ -106,15 +230,15 @@ TEST(MeasuredQuantities, ToleranceValuesAndOverrides) {
   const std::vector<MeasuredQuantity> q = measured_quantities(p);
   // Kind, then name, then key: the more specific wins whatever the order.
   const std::vector<double> t =
-      tolerances_for(q, d, {{"servo2.rod", 1e-6}, {"rod", 2e-6}, {"length", 3e-6}, {"neutral", 0.1}});
+      tolerances_for(q, d, {{"servo[2].rod", 1e-6}, {"rod", 2e-6}, {"length", 3e-6}, {"neutral", 0.1}});
   for (std::size_t i = 0; i < q.size(); ++i) {
-    if (q[i].key == "servo2.rod") EXPECT_EQ(t[i], 1e-6);
+    if (q[i].key == "servo[2].rod") EXPECT_EQ(t[i], 1e-6);
     else if (q[i].name == "rod") EXPECT_EQ(t[i], 2e-6);
     else if (q[i].kind == QuantityKind::length) EXPECT_EQ(t[i], 3e-6);
     else if (q[i].kind == QuantityKind::neutral) EXPECT_EQ(t[i], 0.1);
     else EXPECT_EQ(t[i], 0.5 * kDeg);
   }
-  EXPECT_THROW(tolerances_for(q, d, {{"servo5.rod", 1e-6}}), std::invalid_argument);
+  EXPECT_THROW(tolerances_for(q, d, {{"servo[5].rod", 1e-6}}), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------- kinematics
@@ -303,7 +427,7 @@ TEST(ToleranceOptions, NonsenseIsRefused) {
   o.target = 0;
   EXPECT_THROW(analyse_tolerances(p, o, r), std::invalid_argument);
   o = small_options();
-  o.overrides = {{"servo1.rodd", 1e-4}};
+  o.overrides = {{"servo[1].rodd", 1e-4}};
   EXPECT_THROW(analyse_tolerances(p, o, r), std::invalid_argument);
 }
 

@@ -65,17 +65,17 @@ def write_csv(path, rows):
 class Tolerance(unittest.TestCase):
     def test_report(self):
         r = json.loads(ok("tolerance", "--template", "h3-140", "--samples", "100", "--tol", "rod=0.05mm",
-                          "--tol", "servo2.neutral=0.5tooth", "--tol", "angle=1deg", *SMALL))
+                          "--tol", "servo[2].arm_angle=0.5tooth", "--tol", "angle=1deg", *SMALL))
         self.assertEqual(r["command"], "tolerance")
         keys = [q["key"] for q in r["quantities"]]
-        for k in ("servo1.rod", "servo3.neutral", "rotor.link", "rotor.hub_height", "servo2.ball_radius"):
+        for k in ("servo[1].rod", "servo[3].arm_angle", "rotor.blade.link", "rotor.hub_height", "servo[2].ball_radius"):
             self.assertIn(k, keys)
         self.assertEqual(sorted(r["ranking"]), sorted(keys))
         by = {q["key"]: q for q in r["quantities"]}
-        self.assertAlmostEqual(by["servo1.rod"]["tolerance"], 5e-5, delta=1e-18)
-        self.assertAlmostEqual(by["servo2.neutral"]["tolerance"], 0.5 * 2 * math.pi / 25, delta=1e-15)
-        self.assertAlmostEqual(by["servo1.neutral"]["tolerance"], 2 * math.pi / 25, delta=1e-15)
-        self.assertAlmostEqual(by["servo1.azimuth"]["tolerance"], DEG, delta=1e-15)
+        self.assertAlmostEqual(by["servo[1].rod"]["tolerance"], 5e-5, delta=1e-18)
+        self.assertAlmostEqual(by["servo[2].arm_angle"]["tolerance"], 0.5 * 2 * math.pi / 25, delta=1e-15)
+        self.assertAlmostEqual(by["servo[1].arm_angle"]["tolerance"], 2 * math.pi / 25, delta=1e-15)
+        self.assertAlmostEqual(by["servo[1].axis_azimuth"]["tolerance"], DEG, delta=1e-15)
         # Each contribution is 2 sigma = 2 t / sqrt(3) times the largest sensitivity.
         for q in r["quantities"]:
             self.assertAlmostEqual(q["contribution"], 2 * q["tolerance"] / math.sqrt(3) * abs(q["pitch_sensitivity"]),
@@ -93,7 +93,7 @@ class Tolerance(unittest.TestCase):
     def test_table_and_plot(self):
         t = ok("tolerance", "--template", "table1", "--samples", "0", "--format", "table", *SMALL)
         self.assertIn("2 sigma, RSS", t)
-        self.assertIn("servo1.neutral", t)
+        self.assertIn("servo[1].arm_angle", t)
         with tempfile.TemporaryDirectory() as d:
             png = os.path.join(d, "tol.png")
             code, out, err = run("tolerance", "--template", "table1", "--samples", "20", "--plot", png, *SMALL)
@@ -105,7 +105,9 @@ class Tolerance(unittest.TestCase):
 
     def test_refusals(self):
         refused(self, *run("tolerance", "--tol", "rod"), 2, ["--tol", "KEY=VALUE"])
-        refused(self, *run("tolerance", "--tol", "servo9.rod=1mm"), 2, ["servo9.rod", "no such quantity"])
+        refused(self, *run("tolerance", "--tol", "servo[9].rod=1mm"), 2, ["servo[9].rod", "no such quantity"])
+        # The earlier names are refused with the measured key that replaced them.
+        refused(self, *run("tolerance", "--tol", "servo2.rod=1mm"), 2, ["servo2.rod", "did you mean 'servo[2].rod'?"])
         refused(self, *run("tolerance", "--tol", "rod=1deg"), 2, ["rod", "deg"])
         refused(self, *run("tolerance", "--tol", "rod=-1mm"), 2, ["rod"])
         refused(self, *run("tolerance", "--format", "xml"), 2, ["--format"])
@@ -199,7 +201,7 @@ class Calibrate(unittest.TestCase):
         refused(self, *run("calibrate", "--readings", good), 2, ["--out"])
         refused(self, *run("calibrate", "--out", out), 2, ["--readings"])
         refused(self, *run("calibrate", "--readings", good, "--plan", "3", "--out", out), 2, ["--plan", "--readings"])
-        refused(self, *run("calibrate", "--readings", good, "--out", out, "--fit", "servo7.rod"), 2, ["servo7.rod"])
+        refused(self, *run("calibrate", "--readings", good, "--out", out, "--fit", "servo[7].rod"), 2, ["servo[7].rod"])
         refused(self, *run("calibrate", "--readings", self.path("missing.csv"), "--out", out), 2, ["missing.csv"])
         self.assertFalse(os.path.exists(out))
 

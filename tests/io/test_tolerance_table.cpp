@@ -18,8 +18,8 @@ TEST(ToleranceTable, IgnoredByTheReaderAndReadByItsOwn) {
   const std::string text = params_to_toml(p) +
                            "\n[tolerance]\n"
                            "rod = \"0.05 mm\"\n"
-                           "\"servo2.neutral\" = \"0.5 tooth\"\n"
-                           "servo3.arm_length = 2e-4\n"
+                           "\"servo[2].arm_angle\" = \"0.5 tooth\"\n"
+                           "rotor.blade.link = 2e-4\n"
                            "angle = 1\n";
   Params q;
   ParamsFileError err;
@@ -33,10 +33,10 @@ TEST(ToleranceTable, IgnoredByTheReaderAndReadByItsOwn) {
   EXPECT_EQ(e[0].value, "1");
   EXPECT_EQ(e[1].key, "rod");
   EXPECT_EQ(e[1].value, "0.05 mm");
-  EXPECT_EQ(e[2].key, "servo2.neutral");
-  EXPECT_EQ(e[2].value, "0.5 tooth");
-  EXPECT_EQ(e[3].key, "servo3.arm_length");
-  EXPECT_EQ(std::stod(e[3].value), 2e-4);
+  EXPECT_EQ(e[2].key, "rotor.blade.link");
+  EXPECT_EQ(std::stod(e[2].value), 2e-4);
+  EXPECT_EQ(e[3].key, "servo[2].arm_angle");
+  EXPECT_EQ(e[3].value, "0.5 tooth");
   // A file without the table has none.
   ASSERT_TRUE(read_tolerance_table(params_to_toml(p), "t.toml", e, err));
   EXPECT_TRUE(e.empty());

@@ -251,7 +251,7 @@ MODEL_CALLS = {
     "mechanism_points": ((POSE, None, 0.3), {}),
     "measured_quantities": ((), {}),
     "tolerance": ((), {"samples": 0, "envelope": {"collective_steps": 1, "cyclic_steps": 1, "azimuths": 2}}),
-    "calibrate": (([[0.0, 0.0, 0.0], [0.05, 0.0, 0.0]], [0.0, 0.01]), {"fit": ["servo1.neutral"]}),
+    "calibrate": (([[0.0, 0.0, 0.0], [0.05, 0.0, 0.0]], [0.0, 0.01]), {"fit": ["servo[1].arm_angle"]}),
 }
 
 

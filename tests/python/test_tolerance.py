@@ -15,7 +15,7 @@ SMALL = {"collective_steps": 2, "cyclic_steps": 2, "directions": 3, "azimuths": 
 
 
 def test_tolerance_report_is_consistent():
-    r = sp.tolerance({"rod": "0.05 mm", "neutral": "0.5 tooth"}, samples=200, envelope=SMALL,
+    r = sp.tolerance({"rod": "0.05 mm", "arm_angle": "0.5 tooth"}, samples=200, envelope=SMALL,
                      model=sp.Params.template("h3-120"))
     n = len(r["keys"])
     assert r["sensitivity"].shape == (len(r["rss"]), n)
@@ -24,7 +24,7 @@ def test_tolerance_report_is_consistent():
     for k, t in zip(r["keys"], r["tolerance"]):
         if k.endswith(".rod"):
             assert t == pytest.approx(5e-5, rel=1e-15)
-        if k.endswith(".neutral"):
+        if k.endswith(".arm_angle"):
             assert t == pytest.approx(0.5 * 2 * math.pi / 25, rel=1e-15)
     # The RSS at each point from the sensitivities and sigma = t / sqrt(3).
     sigma = r["tolerance"] / math.sqrt(3)
@@ -32,7 +32,7 @@ def test_tolerance_report_is_consistent():
     assert r["rss_max"] == pytest.approx(r["rss"].max())
     assert r["ranking"][0] == r["keys"][int(np.argmax(r["contribution"]))]
     with pytest.raises(sp.InputError):
-        sp.tolerance({"servo9.rod": 1e-4}, samples=0, envelope=SMALL)
+        sp.tolerance({"servo[9].rod": 1e-4}, samples=0, envelope=SMALL)
     with pytest.raises(sp.InputError):
         sp.tolerance({"rod": "1 deg"}, samples=0, envelope=SMALL)
 
@@ -50,7 +50,7 @@ def readings(model, rng, n, gauge):
 def test_calibrate_a_batch_of_readings():
     nominal = sp.Params.template("table1")
     keys = [q["key"] for q in sp.measured_quantities(model=nominal)]
-    assert "servo1.rod" in keys and "rotor.link" in keys
+    assert "servo[1].rod" in keys and "rotor.blade.link" in keys
     # The truth: servo 2's rod 0.3 mm long, servo 3's arm 2 deg off, the gauge 0.1 deg off.
     truth = sp.Params.template("table1")
     truth.servos[1].rod += 3e-4
@@ -60,14 +60,14 @@ def test_calibrate_a_batch_of_readings():
     s.arm = list(arm * c + np.cross(ax, arm) * si + ax * ax.dot(arm) * (1 - c))
     rng = np.random.default_rng(3)
     phi, azimuth, pitch = readings(truth, rng, 40, 0.1 * DEG)
-    r = sp.calibrate(phi, pitch, theta_t=azimuth, fit=["rod", "neutral"], noise=0.05 * DEG, model=nominal)
+    r = sp.calibrate(phi, pitch, theta_t=azimuth, fit=["rod", "arm_angle"], noise=0.05 * DEG, model=nominal)
     # A rod's length and its arm's neutral both move the arm's ball up and down:
     # the readings see their combination only, and say so.
     for i in (1, 2, 3):
-        assert any({f"servo{i}.rod", f"servo{i}.neutral"} <= set(g) for g in r["indistinguishable"]), r["indistinguishable"]
+        assert any({f"servo[{i}].rod", f"servo[{i}].arm_angle"} <= set(g) for g in r["indistinguishable"]), r["indistinguishable"]
     est = dict(zip(r["keys"], zip(r["delta"], r["sd"])))
     # servo 3's 2 deg is far beyond what its rod's tolerance could explain.
-    d, sd = est["servo3.neutral"]
+    d, sd = est["servo[3].arm_angle"]
     assert abs(d - 2 * DEG) < 4 * sd + 0.2 * DEG
     assert abs(r["gauge_offset"] - 0.1 * DEG) < 4 * r["gauge_sd"]
     assert not r["outlier"].any()

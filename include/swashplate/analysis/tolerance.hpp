@@ -5,28 +5,25 @@
 // std::invalid_argument for options that make no sense; failures of the
 // mechanism come back as a Status.
 //
-// The quantities. Each is one scalar a builder measures (a rod's length, a
-// servo's azimuth, the arm's neutral angle ...), named by a key
-// ("servo2.rod", "rotor.link"), and acts on the description exactly as
-// measuring it d larger would (measured_quantities() lists them, the table
-// is in docs/calibration.md):
-//   servoN.azimuth      the servo (pivot, axis, arm) turned by d about the shaft (+Y0)
-//   servoN.distance     the pivot moved d outward along its own radial
-//   servoN.height       the pivot moved d up
-//   servoN.neutral      the arm turned by d about the servo's axis (its angle at phi = 0:
-//                       where the spline and the servo's electrical neutral put it)
-//   servoN.arm_length   the arm's part normal to the axis made d longer
-//   servoN.ball_radius  the plate ball moved d outward along its radial
-//   servoN.ball_azimuth the plate ball turned by d about the shaft
-//   servoN.ball_height  the plate ball moved d up
-//   servoN.rod          the pushrod d longer
-//   rotor.horn_length   the horn's part normal to the feathering axis d longer
-//   rotor.horn_offset   the horn ball moved d along the feathering axis
-//   rotor.ring_ball_radius, rotor.ring_ball_azimuth   the ring's ball, as the plate's
-//   rotor.link          the pitch link d longer
-//   rotor.hub_height    the hub d higher above the plate
-//   rotor.guide_azimuth the anti-rotation guide turned by d
-//   rotor.driver_azimuth the ring driver turned by d (a driver ring only)
+// The quantities. Each is one number of the description's measured form
+// (docs/params.md, "The measured form"; io/measured.hpp), named by the key a
+// builder types there: "servo[2].rod", "servo[1].arm_angle",
+// "rotor.blade.link", "rotor.hub_height", "plate.guide_azimuth". Changing
+// quantity i by d is typing it d larger in the measured file: the
+// description is re-expanded from the changed numbers (measured_quantities()
+// lists them, the table is in docs/calibration.md):
+//   servo[N].axis_azimuth, axis_distance, axis_height   where the arm's hub is on the output axis
+//   servo[N].axis_orientation  the axis's angle from the ball's radial (tangential = 90 deg, radial = 0)
+//   servo[N].arm_length, arm_angle   the arm (arm_angle: its angle at phi = 0, where the spline and the
+//                              servo's electrical neutral put it; kind `neutral`)
+//   servo[N].ball_radius, ball_azimuth, ball_height   the plate's ball (its azimuth also sets the axis's)
+//   servo[N].rod               the pushrod
+//   plate.guide_azimuth, rotor.hub_height, rotor.driver_azimuth (a driver ring only)
+//   rotor.blade.azimuth, horn_length, horn_offset, horn_height, ring_ball_radius, ring_ball_azimuth,
+//   ring_ball_height, link     blade 1's grip, horn, ring ball and pitch link
+// Every description whose vectors have a measured form (horizontal servo and
+// feathering axes, arms normal to their axes) has these quantities; one
+// without has none (measured_quantities() is empty).
 //
 // The pitch error. The exact mixer of the nominal description turns a
 // command into servo angles phi(cmd); the real helicopter, whose quantities
@@ -80,15 +77,17 @@ enum class QuantityKind : std::uint8_t {
 };
 const char* to_string(QuantityKind k) noexcept;
 
+// Which number of the measured form a quantity is.
 enum class QuantityEffect : std::uint8_t {
-  servo_azimuth, servo_distance, servo_height, servo_neutral, arm_length,
+  axis_azimuth, axis_distance, axis_height, axis_orientation, arm_length, arm_angle,
   ball_radius, ball_azimuth, ball_height, rod,
-  horn_length, horn_offset, ring_ball_radius, ring_ball_azimuth, link, hub_height, guide_azimuth, driver_azimuth,
+  guide_azimuth, hub_height, driver_azimuth,
+  blade_azimuth, horn_length, horn_offset, horn_height, ring_ball_radius, ring_ball_azimuth, ring_ball_height, link,
 };
 
 struct MeasuredQuantity {
-  std::string key;      // "servo1.rod", "rotor.link"
-  std::string name;     // the key without its table: "rod", "link"
+  std::string key;      // the measured form's key: "servo[1].rod", "rotor.blade.link"
+  std::string name;     // the key's last part: "rod", "link"
   QuantityEffect effect = QuantityEffect::rod;
   QuantityKind kind = QuantityKind::length;
   int servo = -1;       // 0-based servo for servo quantities, else -1
@@ -97,13 +96,20 @@ struct MeasuredQuantity {
 };
 
 // The measured quantities of a description, servo 1's first, then the
-// rotor's (driver_azimuth only with a driver ring; distance only for a pivot
-// off the shaft, ball radius and azimuth only for a ball off it).
+// plate's and the rotor's (driver_azimuth only with a driver ring;
+// axis_azimuth only for a hub off the shaft, ring_ball_azimuth only for a
+// ring ball off it). Empty when the description has no measured form.
 std::vector<MeasuredQuantity> measured_quantities(const Params& p);
 
-// p with each quantity q[i] changed by delta[i] (the effects above, applied
-// in order; the servo's arm centre of mass turns with its arm). Throws
-// std::invalid_argument if the sizes differ.
+// The key of the quantities' earlier names ("servo2.rod" -> "servo[2].rod",
+// "servo1.neutral" -> "servo[1].arm_angle", "rotor.link" ->
+// "rotor.blade.link", "height" -> "axis_height"), or empty when `key` is not
+// one: what a refusal suggests instead.
+std::string renamed_quantity_key(std::string_view key);
+
+// p with each quantity q[i] changed by delta[i]: its measured form with the
+// numbers changed, expanded again (each arm's centre of mass keeps its place
+// on the arm). Throws std::invalid_argument if the sizes differ.
 Params perturbed_params(const Params& p, const std::vector<MeasuredQuantity>& q, const std::vector<double>& delta);
 
 // Default tolerances by kind, and the spline the neutral's is counted in.

@@ -67,9 +67,9 @@ std::string params_to_toml(const Params& p, bool with_comments = true, std::stri
 // quantities' tolerances (analysis/tolerance.hpp, docs/calibration.md),
 // e.g.
 //   [tolerance]
-//   rod = "0.05 mm"            # every servo's rod
-//   "servo2.neutral" = "0.5 tooth"
-//   servo3.arm_length = 2e-4   # a dotted key: the same as "servo3.arm_length"
+//   rod = "0.05 mm"                    # every servo's rod
+//   "servo[2].arm_angle" = "0.5 tooth" # one quantity, by its measured-form key (quoted)
+//   rotor.blade.link = 2e-4            # a dotted key: the same as "rotor.blade.link"
 // Each entry as its key (dotted keys joined) and its value's text (a number
 // in SI, or the string as written), in key order; `line` is 1-based.
 // parse_params ignores the table. An empty list when there is none; false
