@@ -338,7 +338,7 @@ TEST(Calibration, SummariesAreTheirDefinitions) {
 // offset: the leverages are large (the refit moves by a third of the miss).
 TEST(Calibration, LeaveOneOutZIsTheRefitWithoutTheReading) {
   const std::vector<ToleranceOverride> tol = {{"length", 0},         {"angle", 0},         {"neutral", 0},
-                                              {"servo1.rod", 2e-4},  {"servo2.rod", 2e-4}, {"servo3.neutral", kDeg}};
+                                              {"servo[1].rod", 2e-4},  {"servo[2].rod", 2e-4}, {"servo[3].arm_angle", kDeg}};
   Bench b(named("table1"), 31, {}, tol);
   b.gauge = 0;
   const std::vector<PitchReading> grid = b.grid();
@@ -347,7 +347,7 @@ TEST(Calibration, LeaveOneOutZIsTheRefitWithoutTheReading) {
   ASSERT_EQ(readings.size(), 10u);
   CalibrationOptions o = bench_options();
   o.overrides = tol;
-  o.fit = {"servo1.rod", "servo2.rod", "servo3.neutral"};
+  o.fit = {"servo[1].rod", "servo[2].rod", "servo[3].arm_angle"};
   o.gauge_offset = false;
   CalibrationResult all;
   ASSERT_TRUE(calibrate(b.nominal, readings, o, all).ok());
