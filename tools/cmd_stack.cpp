@@ -21,6 +21,7 @@
 #include "options.hpp"
 #include "output.hpp"
 #include "python_module.hpp"
+#include "tolerance_report.hpp"
 #include "swashplate/analysis/bench_setup.hpp"
 #include "swashplate/analysis/correction_map.hpp"
 #include "swashplate/analysis/stack_fit.hpp"
@@ -132,6 +133,38 @@ struct TextOut {
   bool to_stdout() const { return option.given() && option.to_stdout(); }
 };
 
+// ------------------------------------------------------------ the remaining uncertainty
+
+// --uncertainty, --samples, --seed: the blade pitch's uncertainty from the
+// measured quantities' tolerances (the --params file's [tolerance] table, as
+// swash calibrate leaves it, over the default tolerances), reported whenever
+// the file has that table or --uncertainty asks.
+struct Uncertainty {
+  bool asked = false;
+  int samples = 200, seed = 1;
+  bool on = false;
+  std::string source;
+  sw::ToleranceOptions options;
+  sw::ToleranceReport report;
+
+  void add(CLI::App& sub, Options& o) {
+    sub.add_flag("--uncertainty", asked,
+                 "also report the blade pitch's remaining uncertainty from the measured quantities' tolerances (the "
+                 "file's [tolerance] table over the defaults; on whenever the file has one)");
+    o.count("--samples", samples, "with the uncertainty: Monte-Carlo draws (0: RSS only)", 0, 100000)
+        .count("--seed", seed, "with the uncertainty: the Monte-Carlo seed", 0, 1 << 30);
+  }
+  // After parsing: whether to compute it, and the tolerances.
+  void prepare() {
+    bool table = false;
+    options.overrides = file_tolerance_overrides(options.defaults, table);
+    on = asked || table;
+    source = table ? "the [tolerance] table of " + params_file() : "the default tolerances";
+    options.samples = samples;
+    options.seed = std::uint64_t(seed);
+  }
+};
+
 // ------------------------------------------------------------ stack-fit
 
 struct StackFitCommand {
@@ -145,6 +178,7 @@ struct StackFitCommand {
   std::string plot, qgc;
   CLI::Option* plot_option = nullptr;
   CLI::Option* qgc_option = nullptr;
+  Uncertainty uncertainty;
   Options options;
 };
 
@@ -216,6 +250,7 @@ std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, cons
     });
     w.object("defaults", [&] { evaluation_json(w, f, f.at_defaults, f.defaults, stiffness); });
     w.object("best", [&] { evaluation_json(w, f, f.at_best, f.best, stiffness); });
+    if (c.uncertainty.on) uncertainty_json(w, c.uncertainty.report, c.uncertainty.source, f.at_best.error_max);
     if (c.out.given()) w.field("out", c.out.path);
     else w.field("settings_text", settings_text);
     if (with_rows) rows_json(w, f);
@@ -265,6 +300,10 @@ std::string stack_fit_table(const StackFitCommand& c, const sw::StackFit& f, con
   t += "wiring: stack output";
   for (int j = 0; j < f.best.servo_count; ++j)
     t += " " + std::to_string(j + 1) + "->servo " + std::to_string(f.best.servo_of_output[std::size_t(j)] + 1);
+  if (c.uncertainty.on) {
+    t += "\n" + uncertainty_lines(c.uncertainty.report, c.uncertainty.source, f.at_best.error_max);
+    t.pop_back();
+  }
   t += "\n\n" + settings_text;
   return without_final_newline(t);
 }
@@ -299,6 +338,7 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
       .count("--max-iterations", c->fit.max_iterations, "Levenberg-Marquardt iterations per variant", 0, 10000)
       .count("--threads", c->threads, "worker threads (0: all cores)", 0, 64);
   sub->add_flag("--linear-only", c->fit.linear_only, "fit the linear law only (the stack's arcsine and geometry corrections off)");
+  c->uncertainty.add(*sub, c->options);
   sub->add_flag("--table", c->table, "print a table for people (deg, mm, N mm) instead of the JSON report");
   add_out_option(*sub, c->out, "write the best settings in the stack's syntax to FILE, instead of settings_text in the report");
   sub->add_flag("--rows", c->rows, "JSON: also every grid row with the defaults' and the best settings' error");
@@ -334,7 +374,15 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
     if (plotting) plot = std::make_unique<AtomicFile>(c->plot, "--plot");
     if (qgc) qgc_file = std::make_unique<AtomicFile>(c->qgc, "--qgc");
     sw::StackFit f;
+    c->uncertainty.prepare();
     check(guarded([&] { return sw::fit_stack(model(), stack, c->fit, f); }));
+    if (c->uncertainty.on) {
+      // The best settings held fixed: the blade pitch at their servo angles.
+      c->uncertainty.options.threads = c->fit.threads;
+      check(guarded([&] {
+        return sw::stack_uncertainty(params(), f.best, f.commands, c->uncertainty.options, c->uncertainty.report);
+      }));
+    }
     const std::string text = settings_file(f);
     // The plot is drawn first: if the plotter fails, no file is written.
     if (plot) draw_flight_plot("stack-fit", stack_fit_json(*c, f, text, true), plot->temporary(), plot_ext);
@@ -483,6 +531,7 @@ struct CorrectionCommand {
   CalibrationOption calibration;
   std::string name = "swash_correction";
   OutOption out;
+  Uncertainty uncertainty;
   Options options;
 };
 
@@ -517,6 +566,7 @@ std::string correction_json(const CorrectionCommand& c, const sw::CorrectionMap&
       w.array("steps", [&] { w.value(m.step_collective).value(m.step_cyclic).value(m.step_direction); });
     });
     w.object("cost", [&] { w.field("multiplications", m.multiplications).field("additions", m.additions); });
+    if (c.uncertainty.on) uncertainty_json(w, c.uncertainty.report, c.uncertainty.source, -1);
     w.numbers("servo_of_output", wiring(m.fit.best));
     w.object("input_map", [&] {
       w.array("M", [&] {
@@ -550,6 +600,7 @@ void add_correction(CLI::App& root, Registry& registry) {
       .count("--proof-directions", o.directions, "proof grid: directions", 4, 3600)
       .number("--target-deg", o.target, "the bound the map must meet (arm angle)", "deg", {0, 90, true}, kDeg)
       .count("--max-degree", o.max_degree, "highest polynomial degree tried", 1, 12);
+  c->uncertainty.add(*sub, c->options);
   sub->add_option("--name", c->name, "the C function's name (a C identifier)");
   add_out_option(*sub, c->out, "write the C header to FILE, instead of header in the report");
   registry.push_back({sub, [c] {
@@ -561,7 +612,18 @@ void add_correction(CLI::App& root, Registry& registry) {
     c->correction.fit.calibration = calibrations(c->calibration);
     TextOut out(c->out);
     sw::CorrectionMap m;
+    c->uncertainty.prepare();
     check(guarded([&] { return sw::fit_correction(model(), stack, c->correction, m); }));
+    if (c->uncertainty.on) {
+      // The map delivers the exact mixer's angles (within its bound): their blade pitch over its envelope.
+      sw::ToleranceOptions& to = c->uncertainty.options;
+      to.envelope.collective_max = m.collective_max;
+      to.envelope.cyclic_max = m.cyclic_max;
+      to.envelope.collective_steps = c->correction.fit.grid.collective_steps;
+      to.envelope.cyclic_steps = c->correction.fit.grid.cyclic_steps;
+      to.envelope.directions = c->correction.fit.grid.directions;
+      check(guarded([&] { return sw::analyse_tolerances(params(), to, c->uncertainty.report); }));
+    }
     if (!m.meets_target) {
       char b[200];
       std::snprintf(b, sizeof b, "no polynomial of degree <= %d meets %.4g deg (degree %d: %.4g deg); raise --max-degree or --target-deg",

@@ -20,6 +20,7 @@
 #include "options.hpp"
 #include "output.hpp"
 #include "python_module.hpp"
+#include "tolerance_report.hpp"
 #include "swashplate/analysis/calibration.hpp"
 #include "swashplate/analysis/tolerance.hpp"
 #include "swashplate/core/constants.hpp"
@@ -746,6 +747,66 @@ void add_calibrate(CLI::App& root, Registry& registry) {
 }
 
 }  // namespace
+
+// ------------------------------------------------------------ the remaining uncertainty, for other commands
+
+std::vector<sw::ToleranceOverride> file_tolerance_overrides(const sw::ToleranceDefaults& d, bool& found) {
+  ToleranceArgs a;
+  a.defaults = d;
+  found = false;
+  if (params_file().empty()) return {};
+  std::string text, err;
+  if (!sw::read_regular_file(params_file(), sw::kMaxParamsFileSize, text, err))
+    usage_error(printable(params_file()) + ": " + err);
+  std::vector<sw::ToleranceEntry> entries;
+  sw::ParamsFileError perr;
+  if (!sw::read_tolerance_table(text, params_file(), entries, perr)) usage_error(perr.what());
+  found = !entries.empty();
+  return overrides(a);
+}
+
+namespace {
+
+double two_sigma(const sw::ToleranceReport& r) { return 2 * std::max(r.rss, r.mc_sigma); }
+
+}  // namespace
+
+void uncertainty_json(Json& w, const sw::ToleranceReport& r, const std::string& source, double error_max) {
+  w.object("uncertainty", [&] {
+    w.field("tolerances", source).field("points", r.points.size()).field("unreachable", r.unreachable);
+    w.field("worst_case", r.worst_case).field("rss_2sigma", 2 * r.rss);
+    w.field("samples", r.samples).field("failed", r.failed).field("mc_2sigma", 2 * r.mc_sigma);
+    if (error_max >= 0) w.field("error_max", error_max).field("bound", error_max + two_sigma(r));
+    std::vector<double> servo;
+    for (double v : r.servo_rss) servo.push_back(2 * v);
+    w.numbers("exact_mixer_servo_2sigma", servo);
+    w.array("dominant", [&] {
+      for (std::size_t k = 0; k < r.ranking.size() && k < 3; ++k) {
+        const sw::QuantitySensitivity& q = r.quantities[std::size_t(r.ranking[k])];
+        w.object([&] { w.field("key", q.quantity.key).field("contribution", q.contribution).field("share", q.share); });
+      }
+    });
+  });
+}
+
+std::string uncertainty_lines(const sw::ToleranceReport& r, const std::string& source, double error_max) {
+  std::string t = "remaining uncertainty (" + source + "), blade pitch over " +
+                  std::to_string(r.points.size()) + " points:\n";
+  t += "  2 sigma RSS " + fixed(2 * r.rss / kDeg, 4) + " deg, Monte Carlo " + fixed(2 * r.mc_sigma / kDeg, 4) +
+       " deg (" + std::to_string(r.samples) + " draws), worst case " + fixed(r.worst_case / kDeg, 4) + " deg\n";
+  if (error_max >= 0)
+    t += "  worst pitch error " + fixed(error_max / kDeg, 4) + " deg + 2 sigma = " +
+         fixed((error_max + two_sigma(r)) / kDeg, 4) + " deg\n";
+  t += "  the exact mixer's servo angles, 2 sigma:";
+  for (double v : r.servo_rss) t += " " + fixed(2 * v / kDeg, 4);
+  t += " deg\n";
+  t += "  dominated by";
+  for (std::size_t k = 0; k < r.ranking.size() && k < 3; ++k) {
+    const sw::QuantitySensitivity& q = r.quantities[std::size_t(r.ranking[k])];
+    t += std::string(k ? "," : "") + " " + q.quantity.key + " " + fixed(q.contribution / kDeg, 4) + " deg";
+  }
+  return t + "\n";
+}
 
 void register_tolerance(CLI::App& root, Registry& registry) {
   add_tolerance(root, registry);

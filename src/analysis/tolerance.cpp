@@ -13,6 +13,7 @@
 
 #include "measured_kinematics.hpp"
 #include "swashplate/analysis/command_grid.hpp"
+#include "swashplate/analysis/stack_fit.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/limiter.hpp"
 #include "swashplate/core/mixer.hpp"
@@ -314,7 +315,12 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
   const std::size_t n = q.size();
   const int ns = p.servo_count;
   out.target = o.target;
-  out.commands = envelope_commands(p, o.envelope, &out.unreachable);
+  if (o.commands.empty()) {
+    out.commands = envelope_commands(p, o.envelope, &out.unreachable);
+  } else {
+    if (o.envelope.azimuths < 1) throw std::invalid_argument("envelope: every step count must be at least 1");
+    out.commands = o.commands;
+  }
   if (out.commands.empty()) return Status<double>::fail(Error::command_unreachable);
   const std::size_t nc = out.commands.size(), na = std::size_t(o.envelope.azimuths);
   out.points.resize(nc * na);
@@ -503,6 +509,50 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
     }
   }
   return Status<double>::success();
+}
+
+// ------------------------------------------------------------ at given servo angles
+
+std::vector<EnvelopeCommand> servo_angle_commands(const Params& p, const std::vector<PitchCommand<double>>& commands,
+                                                  const std::vector<ServoAngles<double>>& phi, long* failed) {
+  const Model<double> m(p);
+  std::vector<EnvelopeCommand> out;
+  long left = 0;
+  if (!m.valid || commands.size() != phi.size()) {
+    if (failed) *failed = long(commands.size());
+    return out;
+  }
+  for (std::size_t k = 0; k < commands.size(); ++k) {
+    EnvelopeCommand ec;
+    ec.command = commands[k];
+    ec.collective = commands[k].collective;
+    ec.phi = phi[k];
+    // Continued from the exact mixer's pose of the command where it has one.
+    PlatePose<double> seed{};
+    ServoAngles<double> exact;
+    const bool mixed = mix(m, commands[k], Closure::exact, exact, &seed).ok();
+    PlatePose<double> x;
+    if (!(mixed && track_pose(m, phi[k], seed, x).ok()) && !direct_kinematics(m, phi[k], x).ok()) {
+      ++left;
+      continue;
+    }
+    ec.pose = x;
+    out.push_back(ec);
+  }
+  if (failed) *failed = left;
+  return out;
+}
+
+Status<double> stack_uncertainty(const Params& p, const StackSetup& s, const std::vector<PitchCommand<double>>& commands,
+                                 const ToleranceOptions& o, ToleranceReport& out) {
+  std::vector<ServoAngles<double>> phi(commands.size());
+  for (std::size_t k = 0; k < commands.size(); ++k) stack_servo_angles(s, commands[k], phi[k]);
+  ToleranceOptions a = o;
+  long failed = 0;
+  a.commands = servo_angle_commands(p, commands, phi, &failed);
+  const Status<double> st = analyse_tolerances(p, a, out);
+  out.unreachable = failed;
+  return st;
 }
 
 }  // namespace swashplate

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "swashplate/analysis/stack_fit.hpp"
 #include "swashplate/analysis/tolerance.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
 #include "swashplate/core/mixer.hpp"
@@ -514,6 +515,75 @@ TEST(ToleranceOptions, NonsenseIsRefused) {
   o = small_options();
   o.overrides = {{"servo[1].rodd", 1e-4}};
   EXPECT_THROW(analyse_tolerances(p, o, r), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------- a stack's servo angles
+
+// The uncertainty of a stack's fitted error: the fitted settings held fixed,
+// the points are the stack's own servo angles (not the exact mixer's), each
+// point's nominal pitch is the core's there, its sensitivities are central
+// differences of the core's direct kinematics and blade pitch at those
+// angles, and Monte Carlo through the core agrees with the RSS where the
+// tolerances are small.
+TEST(StackUncertainty, AtTheStacksAnglesAgainstTheCoreAndMonteCarlo) {
+  const Params p = named("h3-120");
+  const Model<double> m(p);
+  StackFitOptions fo;
+  fo.grid.collective_steps = 3;
+  fo.grid.cyclic_steps = 2;
+  fo.grid.directions = 4;
+  fo.max_iterations = 30;
+  StackFit f;
+  ASSERT_TRUE(fit_stack(m, FlightStack::ardupilot, fo, f).ok());
+  ToleranceOptions o = small_options();
+  o.samples = 4000;
+  o.seed = 5;
+  o.overrides = {{"length", 2e-5}, {"angle", 2e-4}, {"neutral", 2e-4}};
+  // The defaults, whose angles are furthest from the exact mixer's.
+  ToleranceReport r;
+  ASSERT_TRUE(stack_uncertainty(p, f.defaults, f.commands, o, r).ok());
+  ASSERT_EQ(r.commands.size(), f.commands.size());
+  EXPECT_EQ(r.unreachable, 0);
+  const std::vector<MeasuredQuantity> q = measured_quantities(p);
+  const std::size_t n = q.size(), na = std::size_t(o.envelope.azimuths);
+  double off_mixer = 0;
+  for (std::size_t c = 0; c < r.commands.size(); ++c) {
+    ServoAngles<double> phi;
+    stack_servo_angles(f.defaults, f.commands[c], phi);
+    ServoAngles<double> exact;
+    ASSERT_TRUE(mix(m, f.commands[c], Closure::exact, exact).ok());
+    for (int j = 0; j < p.servo_count; ++j) {
+      EXPECT_EQ(r.commands[c].phi[j], phi[j]);
+      off_mixer = std::max(off_mixer, std::fabs(phi[j] - exact[j]));
+    }
+    for (std::size_t a = 0; a < na; ++a) {
+      const EnvelopePoint& pt = r.points[c * na + a];
+      BladePitch<double> th;
+      ASSERT_TRUE(blade_pitch(m, r.commands[c].pose, pt.theta_t, Closure::exact, th).ok());
+      EXPECT_NEAR(pt.pitch, th[0], 1e-15);
+    }
+    if (c % 3 != 0) continue;  // central differences on every third command
+    for (std::size_t i = 0; i < n; ++i) {
+      const double h = 1e-6;
+      std::vector<double> dp(n, 0.0), dm(n, 0.0);
+      dp[i] = h, dm[i] = -h;
+      for (std::size_t a = 0; a < na; ++a) {
+        const EnvelopePoint& pt = r.points[c * na + a];
+        const double fd = (core_pitch(p, q, dp, phi, r.commands[c].pose, pt.theta_t, 0) -
+                           core_pitch(p, q, dm, phi, r.commands[c].pose, pt.theta_t, 0)) /
+                          (2 * h);
+        const double scale = q[i].kind == QuantityKind::length ? 1e3 : 1.0;
+        // Measured: 1.8e-7 rad/m (lengths, scale 1e3), 8.7e-10 rad/rad (angles): the differences'
+        // truncation and the core's Newton tolerance; 1e-8 x scale allowed.
+        EXPECT_NEAR(r.sensitivity[(c * na + a) * n + i], fd, 1e-8 * scale) << q[i].key << " command " << c;
+      }
+    }
+  }
+  // The defaults' angles differ from the exact mixer's (the point of holding them fixed).
+  EXPECT_GT(off_mixer, 0.1 * kDeg);
+  EXPECT_EQ(r.samples, 4000);
+  for (const EnvelopePoint& pt : r.points) EXPECT_NEAR(pt.mc_sigma / pt.rss, 1.0, 0.05) << "theta_t " << pt.theta_t;
+  EXPECT_NEAR(r.mc_sigma / r.rss, 1.0, 0.05);
 }
 
 }  // namespace

@@ -162,6 +162,29 @@ class Calibrate(unittest.TestCase):
             errs.append(float(row["pitch_deg"]) * DEG - pred)
         rms = math.sqrt(sum(e * e for e in errs) / len(errs))
         self.assertLess(rms, 0.2 * DEG, errs)
+        # stack-fit and correction read what the calibration left (CAL.toml's [tolerance] table) and report
+        # the blade pitch's remaining uncertainty at their servo angles; the defaults' is many times larger.
+        grid = ["--collective-steps", "3", "--cyclic-steps", "2", "--directions", "4"]
+        sf = json.loads(ok("stack-fit", "--stack", "ardupilot", "--params", self.path("cal.toml"), "--samples", "100",
+                           "--max-iterations", "20", *grid))
+        u = sf["uncertainty"]
+        self.assertIn("[tolerance] table", u["tolerances"])
+        self.assertEqual(u["samples"], 100)
+        self.assertEqual(u["points"], sf["best"]["rows"] * 12)
+        self.assertAlmostEqual(u["bound"], sf["best"]["error_max"] + max(u["rss_2sigma"], u["mc_2sigma"]),
+                               delta=1e-15)
+        self.assertLess(abs(u["mc_2sigma"] / u["rss_2sigma"] - 1), 0.35)  # 100 draws: sd of the ratio ~7 %
+        base = json.loads(ok("stack-fit", "--stack", "ardupilot", "--template", "h3-120", "--uncertainty",
+                             "--samples", "0", "--max-iterations", "20", *grid))
+        self.assertIn("default tolerances", base["uncertainty"]["tolerances"])
+        self.assertLess(u["rss_2sigma"], base["uncertainty"]["rss_2sigma"] / 5)
+        self.assertNotIn("uncertainty", json.loads(ok("stack-fit", "--stack", "ardupilot", "--template", "h3-120",
+                                                      "--max-iterations", "20", *grid)))
+        cr = json.loads(ok("correction", "--stack", "ardupilot", "--params", self.path("cal.toml"), "--samples", "0",
+                           "--max-degree", "2", "--target-deg", "2", *grid))
+        self.assertIn("[tolerance] table", cr["uncertainty"]["tolerances"])
+        self.assertNotIn("bound", cr["uncertainty"])
+        self.assertEqual(len(cr["uncertainty"]["exact_mixer_servo_2sigma"]), 3)
         t = ok("calibrate", "--template", "h3-120", "--readings", self.path("fit.csv"), "--servo-step-deg", "0.1",
                "--out", self.path("cal2.toml"), "--format", "table", *SMALL)
         self.assertIn("gauge zero offset", t)

@@ -156,6 +156,14 @@ struct ToleranceEnvelope {
   int azimuths = 12;
 };
 
+// One command of the envelope.
+struct EnvelopeCommand {
+  PitchCommand<double> command;
+  double collective = 0, magnitude = 0, direction = 0;  // rad
+  ServoAngles<double> phi;     // the nominal exact mixer's servo angles
+  PlatePose<double> pose;      // and its pose
+};
+
 struct ToleranceOptions {
   ToleranceEnvelope envelope;
   ToleranceDefaults defaults;
@@ -164,15 +172,14 @@ struct ToleranceOptions {
   int samples = 1000;          // Monte-Carlo draws (0: none)
   std::uint64_t seed = 1;
   ThreadOptions threads;
+  // When not empty, the points analysed instead of the envelope's: each its
+  // command, the servo angles phi that deliver it (a flight stack's, not
+  // necessarily the exact mixer's) and the nominal pose at phi
+  // (servo_angle_commands). The blade pitch error is then that of phi held
+  // fixed; the servo sensitivities stay those of the exact mixer at the command.
+  std::vector<EnvelopeCommand> commands;
 };
 
-// One command of the envelope.
-struct EnvelopeCommand {
-  PitchCommand<double> command;
-  double collective = 0, magnitude = 0, direction = 0;  // rad
-  ServoAngles<double> phi;     // the nominal exact mixer's servo angles
-  PlatePose<double> pose;      // and its pose
-};
 
 // One point: a command at a rotor azimuth.
 struct EnvelopePoint {
@@ -234,6 +241,25 @@ struct ToleranceReport {
 // command_unreachable). Throws std::invalid_argument for nonsense options
 // (steps < 1, azimuths < 1, negative samples, bad overrides).
 Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, ToleranceReport& out);
+
+// The points of `commands` driven by the servo angles `phi` (one each): the
+// nominal pose at phi (Newton from the exact mixer's pose of the command,
+// else the direct kinematics from the design pose; least squares with 4
+// servos). A command whose angles do not assemble is left out and counted in
+// `failed`.
+std::vector<EnvelopeCommand> servo_angle_commands(const Params& p, const std::vector<PitchCommand<double>>& commands,
+                                                  const std::vector<ServoAngles<double>>& phi, long* failed);
+
+// The uncertainty of a flight stack's delivered blade pitch on p: the
+// stack's settings `s` held fixed, the analysis at its servo angles
+// stack_servo_angles(s, cmd) for each of `commands` (a stack fit's rows) at
+// o.envelope.azimuths rotor azimuths: e_p(delta) = theta(phi_s(cmd),
+// theta_t; delta) - theta(phi_s(cmd), theta_t; 0), the sensitivities, RSS,
+// worst case and Monte Carlo as above. out.unreachable counts the commands
+// whose stack angles do not assemble. Fails as analyse_tolerances does.
+struct StackSetup;
+Status<double> stack_uncertainty(const Params& p, const StackSetup& s, const std::vector<PitchCommand<double>>& commands,
+                                 const ToleranceOptions& o, ToleranceReport& out);
 
 // The envelope's commands (reachable by the nominal exact mixer of m's
 // description p) and the count left out; used by calibration too.
