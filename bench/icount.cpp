@@ -54,6 +54,7 @@ int run(const std::string& op, long n) {
   if (op == "servo_bias") return repeat<T>(n, [&](int k) { return o.servo_bias_op(k); });
   if (op == "inverse_dynamics_exact") return repeat<T>(n, [&](int k) { return o.inverse_dynamics_op(k, Closure::exact); });
   if (op == "inverse_dynamics_paper") return repeat<T>(n, [&](int k) { return o.inverse_dynamics_op(k, Closure::paper); });
+  if (op == "inverse_torques") return repeat<T>(n, [&](int k) { return o.inverse_torques_op(k); });
   if (op == "paper_example") return repeat<T>(n, [&](int) { return o.paper_example_op(Closure::exact); });
   if (op == "none") return repeat<T>(n, [&](int k) { return T(k); });
   std::fprintf(stderr, "icount: unknown operation '%s'\n", op.c_str());

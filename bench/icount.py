@@ -36,6 +36,7 @@ OPS = {
     "servo_bias": (1000, 5000),
     "inverse_dynamics_exact": (500, 2500),
     "inverse_dynamics_paper": (500, 2500),
+    "inverse_torques": (500, 2500),
     "assembly_modes": (20, 100),
     "paper_example": (1, 3),
 }

@@ -164,6 +164,12 @@ struct Ops {
     swashplate::inverse_dynamics(in.model, in.state[k], in.loads[k], v, r, &in.seed[k]);
     return r.total.tau[0];
   }
+  // The torques alone (the firmware's inverse dynamics).
+  T inverse_torques_op(int k) const {
+    Torques<T> r;
+    swashplate::inverse_torques(in.model, in.state[k], in.loads[k], Closure::exact, r, &in.seed[k]);
+    return r.tau[0];
+  }
   // The whole paper example: 2001 samples, tracking + inverse dynamics each.
   T paper_example_op(Closure v) const {
     T acc = T(0);

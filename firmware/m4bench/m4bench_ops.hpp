@@ -18,11 +18,14 @@
 //   servo_angles           swashplate::servo_angles, the NR-SM inverse kinematics
 //   inverse_dynamics(_paper) swashplate::inverse_dynamics<float>, seeded with
 //                          the previous pose (bench/ops.hpp)
+//   inverse_torques        swashplate::inverse_torques<float>: the same torques
+//                          without the split by part (the firmware's call)
 //   linear_mix(_asin)      swashplate::linear_mix, the flight stacks' linear law
 //                          linearized at neutral (baseline of bench/README.md)
 //   mix_harmonic           swp_mix_harmonic, exact, with the ring's commands' content
-//   NAME_h3_120, NAME_h4_90  mix_exact, mix_harmonic, track_pose and
-//                          inverse_dynamics on those templates (TemplateContext)
+//   NAME_h3_120, NAME_h4_90  mix_exact, mix_harmonic, track_pose,
+//                          inverse_dynamics and inverse_torques on those
+//                          templates (TemplateContext)
 //   loop                   no call: the cost of the measuring loop itself
 // The C++ functions use Model<float>() (the default Params, as bench/ops.hpp);
 // the C API its own model from swp_init(m, NULL) (built in float).
@@ -276,6 +279,16 @@ M4BENCH_INLINE float op_inverse_dynamics(const Context& c, int k, Outcome& o) {
   return r.total.tau[0];
 }
 
+template <bool kCheck>
+M4BENCH_INLINE float op_inverse_torques(const Context& c, int k, Outcome& o) {
+  swashplate::Torques<float> r;
+  const swashplate::Status<float> s =
+      swashplate::inverse_torques(c.model, c.state[k], c.loads[k], swashplate::Closure::exact, r, &c.seed[k]);
+  const float v[4] = {r.tau[0], r.tau[1], r.tau[2], r.tau_t};
+  put<kCheck>(o, int(s.error), v, 4);
+  return r.tau[0];
+}
+
 template <bool kCheck, swashplate::ArmCorrection kArm>
 M4BENCH_INLINE float op_linear_mix(const Context& c, int k, Outcome& o) {
   swashplate::ServoAngles<float> out;
@@ -331,6 +344,17 @@ M4BENCH_INLINE float op_t_inverse_dynamics(const Context&, int k, Outcome& o) {
   return r.total.tau[0];
 }
 
+template <bool kCheck, int kT>
+M4BENCH_INLINE float op_t_inverse_torques(const Context&, int k, Outcome& o) {
+  const TemplateContext& c = *g_templates[kT];
+  swashplate::Torques<float> r;
+  const swashplate::Status<float> s =
+      swashplate::inverse_torques(c.model, c.state[k], c.loads[k], swashplate::Closure::exact, r, &c.seed[k]);
+  const float v[5] = {r.tau[0], r.tau[1], r.tau[2], r.tau[3], r.tau_t};
+  put<kCheck>(o, int(s.error), v, 5);
+  return r.tau[0];
+}
+
 template <bool kCheck>
 M4BENCH_INLINE float op_loop(const Context&, int k, Outcome& o) {
   const float v[1] = {float(k)};
@@ -354,6 +378,9 @@ template <bool C> M4BENCH_INLINE float inverse_dynamics(const Context& c, int k,
 template <bool C> M4BENCH_INLINE float inverse_dynamics_paper(const Context& c, int k, Outcome& o) {
   return op_inverse_dynamics<C, swashplate::Closure::paper>(c, k, o);
 }
+template <bool C> M4BENCH_INLINE float inverse_torques(const Context& c, int k, Outcome& o) {
+  return op_inverse_torques<C>(c, k, o);
+}
 template <bool C> M4BENCH_INLINE float linear_mix(const Context& c, int k, Outcome& o) {
   return op_linear_mix<C, swashplate::ArmCorrection::none>(c, k, o);
 }
@@ -373,6 +400,9 @@ template <bool C> M4BENCH_INLINE float mix_harmonic(const Context& c, int k, Out
   }                                                                                                      \
   template <bool C> M4BENCH_INLINE float inverse_dynamics_##suffix(const Context& c, int k, Outcome& o) { \
     return op_t_inverse_dynamics<C, t>(c, k, o);                                                         \
+  }                                                                                                      \
+  template <bool C> M4BENCH_INLINE float inverse_torques_##suffix(const Context& c, int k, Outcome& o) { \
+    return op_t_inverse_torques<C, t>(c, k, o);                                                          \
   }
 M4BENCH_TEMPLATE_OPS(h3_120, 0)
 M4BENCH_TEMPLATE_OPS(h4_90, 1)
@@ -392,6 +422,7 @@ template <bool C> M4BENCH_INLINE float loop(const Context& c, int k, Outcome& o)
   X(servo_angles)             \
   X(inverse_dynamics)         \
   X(inverse_dynamics_paper)   \
+  X(inverse_torques)          \
   X(linear_mix)               \
   X(linear_mix_asin)          \
   X(mix_harmonic)             \
@@ -399,10 +430,12 @@ template <bool C> M4BENCH_INLINE float loop(const Context& c, int k, Outcome& o)
   X(mix_harmonic_h3_120)      \
   X(track_pose_h3_120)        \
   X(inverse_dynamics_h3_120)  \
+  X(inverse_torques_h3_120)   \
   X(mix_exact_h4_90)          \
   X(mix_harmonic_h4_90)       \
   X(track_pose_h4_90)         \
   X(inverse_dynamics_h4_90)   \
+  X(inverse_torques_h4_90)    \
   X(loop)
 
 #define M4BENCH_COUNT_ONE(name) +1

@@ -29,9 +29,11 @@ REPORTED = [
     "mix_exact", "mix_paper", "servo_angles", "track_pose", "blade_pitch",
     "inverse_dynamics", "linear_mix",
     "plate_pose", "limit", "blade_pitch_paper", "inverse_dynamics_paper", "linear_mix_asin",
-    "mix_harmonic",
+    "mix_harmonic", "inverse_torques",
     "mix_exact_h3_120", "mix_harmonic_h3_120", "track_pose_h3_120", "inverse_dynamics_h3_120",
+    "inverse_torques_h3_120",
     "mix_exact_h4_90", "mix_harmonic_h4_90", "track_pose_h4_90", "inverse_dynamics_h4_90",
+    "inverse_torques_h4_90",
 ]
 REGRESSION = 0.10  # --check: fail when an operation costs more than 110 % of its baseline
 CALIBRATION_INSTRUCTIONS = 4.0

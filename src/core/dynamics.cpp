@@ -88,10 +88,22 @@ struct PartSinks {
   Sink<T> inertia, gravity;
 };
 
+// The torques alone: every body's generalised force on coordinate k is
+// summed into Q_y[k], and Q_y is mapped once (torques_of).
+template <class T>
+struct TotalSink {
+  VecY<T>& Q;
+  void add(Index k, T q) const { Q[k] += q; }
+};
+template <class T>
+struct TotalSinks {
+  TotalSink<T> inertia, gravity;
+};
+
 // Adds the virtual work of a rigid body whose CoM velocity is sum_k Jv_k y_dot_k
 // and angular velocity sum_k Jw_k y_dot_k over the listed coordinates k.
-template <class T, int N>
-void add_rigid(PartSinks<T> out, const Index (&k)[N], const Vec3<T> (&Jv)[N], const Vec3<T> (&Jw)[N], T mass,
+template <class T, class P, int N>
+void add_rigid(P out, const Index (&k)[N], const Vec3<T> (&Jv)[N], const Vec3<T> (&Jw)[N], T mass,
                const Vec3<T>& g, const Vec3<T>& a, const Vec3<T>& n) {
   const Vec3<T> fi = -mass * a, fg = mass * g;
   for (int j = 0; j < N; ++j) {
@@ -135,8 +147,8 @@ GripFrame<T> grip_frame(const RotorModel<T>& r, const BladeLoop<T>& b, int k, T 
 }
 
 // Grip or blade: CoM at Q + R_bk com, turning with the grip frame.
-template <class T>
-void add_blade_body(PartSinks<T> out, const BodyInertia<T>& body, const GripFrame<T>& f, const Vec3<T>& g) {
+template <class T, class P>
+void add_blade_body(P out, const BodyInertia<T>& body, const GripFrame<T>& f, const Vec3<T>& g) {
   if (body.empty()) return;
   const Vec3<T> rho = f.R * body.com;
   const Vec3<T> ey = geom::ey<T>();
@@ -159,12 +171,11 @@ void rod_end_forces(T mass, const Vec3<T>& g, const Vec3<T>& aP, const Vec3<T>& 
   fg = mass * g / T(2);
 }
 
-template <class T>
+// Every body's and the loads' generalised forces, into the sinks part(p)
+// gives for each part p (PartSinks: split by part and cause; TotalSinks: summed).
+template <class T, class Parts>
 void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentMotion<T>& dm,
-                const BladeMoments<T>& loads, const ActuatorMap<T>& G, InverseDynamics<T>& out) {
-  auto part = [&](Part p) {
-    return PartSinks<T>{Sink<T>{G, out.inertia[int(p)]}, Sink<T>{G, out.gravity[int(p)]}};
-  };
+                const BladeMoments<T>& loads, Parts part, const BodyInertia<T>* grip_and_blade = nullptr) {
   const PlateLoops<T>& pl = w.plate;
   const RotorLoops<T>& rl = w.rotor;
   const Vec3<T> g(T(0), -m.gravity, T(0));
@@ -211,10 +222,14 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
     add_rigid(part(Part::ring), k, Jv, Jw, m.rotor.ring.mass, g, a, nt);
   }
 
-  // Blade grips and blades.
+  // Blade grips and blades (or both as one body, grip_and_blade).
   if (!m.rotor.grip.empty() || !m.rotor.blade.empty()) {
     for (int k = 0; k < nb; ++k) {
       const GripFrame<T> f = grip_frame(m.rotor, rl.blade[k], k, w.td, w.tdd, dm.pitch_dot[k], dm.pitch_ddot[k]);
+      if (grip_and_blade) {
+        add_blade_body(part(Part::grips), *grip_and_blade, f, g);
+        continue;
+      }
       add_blade_body(part(Part::grips), m.rotor.grip, f, g);
       add_blade_body(part(Part::blades), m.rotor.blade, f, g);
     }
@@ -224,7 +239,7 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
   for (int i = 0; i < n; ++i) {
     const T mass = m.servo[i].rod_mass;
     if (!(mass > T(0))) continue;
-    const PartSinks<T> P = part(Part::lower_rods);
+    const auto P = part(Part::lower_rods);
     const Vec3<T> aB = pl.dB[i] * xdd + plate_point_bias(pl.pose, xd, pl.p[i]);
     const Vec3<T> aC = pl.dC[i] * w.phidd[i] + pl.d2C[i] * w.phid[i] * w.phid[i];
     Vec3<T> fB, fC, fg;
@@ -237,7 +252,7 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
 
   // Pitch links D_k E_k: ends on the ring ball (of the closure) and the horn.
   if (m.rotor.link_mass > T(0)) {
-    const PartSinks<T> P = part(Part::upper_rods);
+    const auto P = part(Part::upper_rods);
     Vec4<T> qdd;
     qdd << xdd, w.tdd;
     for (int k = 0; k < nb; ++k) {
@@ -259,7 +274,7 @@ void accumulate(const Model<T>& m, const StateEvaluation<T>& w, const DependentM
   // with the blade's rotation delta theta_t e_y + delta theta_k u_k their
   // virtual work is M_bk (delta theta_k + (u_k . e_y) delta theta_t); the
   // second term is zero for a feathering axis in the hub's plane (Table 1).
-  Sink<T> load{G, out.inertia[int(Part::loads)]};
+  const auto load = part(Part::loads).inertia;
   for (int k = 0; k < nb; ++k) {
     load.add(kB + k, loads[k]);
     load.add(kT, loads[k] * m.rotor.axis[1]);
@@ -296,7 +311,7 @@ Status<T> solve_pose(const Model<T>& m, const MechanismState<T>& s, const ServoV
 // Solve the dependent motion at a state and keep the evaluated loops.
 template <class T>
 Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Closure c, const TrackingSeed<T>* seed,
-                       StateEvaluation<T>& w, DependentMotion<T>& out) noexcept {
+                       StateEvaluation<T>& w, DependentMotion<T>& out, bool with_binding = true) noexcept {
   if (!m.valid) return Status<T>::fail(Error::invalid_model);
   const int n = m.servo_count;
   for (int i = 0; i < n; ++i) {
@@ -327,7 +342,7 @@ Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Closure c,
   evaluate_loops(m, x, cphi, sphi, w.plate);
   r = pose_accelerations(w.plate, m, w.phid, w.phidd, dm.x_dot, dm.x_ddot, &w.Minv);
   if (!r) return r;
-  if (n == 4) {
+  if (n == 4 && with_binding) {
     ServoAngles<T> phi;
     phi.phi = s.phi;
     dm.binding = binding(m, dm.pose, phi);
@@ -341,13 +356,19 @@ Status<T> solve_motion(const Model<T>& m, const MechanismState<T>& s, Closure c,
   Vec4<T> qd, qdd;
   qd << dm.x_dot, w.td;
   qdd << dm.x_ddot, w.tdd;
-  dm.pitch_dot = w.JR * qd;
+  // The model's blades only (the rest stay zero).
+  const int nb = m.rotor.blades;
+  for (int k = 0; k < nb; ++k) dm.pitch_dot[k] = w.JR.row(k).dot(qd);
   BladeVector<T> xi;
   r = rotor_bias(m, w.rotor, dm.x_dot, w.td, xi, &dm.pitch_dot);
   if (!r) return r;
-  dm.pitch_ddot = w.JR * qdd + xi;
+  bool finite = true;
+  for (int k = 0; k < nb; ++k) {
+    dm.pitch_ddot[k] = w.JR.row(k).dot(qdd) + xi[k];
+    finite = finite && std::isfinite(dm.pitch_dot[k]) && std::isfinite(dm.pitch_ddot[k]);
+  }
   // Finite inputs far beyond any physical range can still overflow.
-  if (!dm.pitch_dot.allFinite() || !dm.pitch_ddot.allFinite()) return Status<T>::fail(Error::non_finite_result);
+  if (!finite) return Status<T>::fail(Error::non_finite_result);
   out = dm;
   return Status<T>::success();
 }
@@ -382,6 +403,70 @@ void actuator_map(const Model<T>& m, const StateEvaluation<T>& w, ActuatorMap<T>
   for (int k = 0; k < nb; ++k) column(kB + k, w.JR.row(k).template head<3>().transpose(), -w.JR(k, 3));
 }
 
+// The total torques from the summed generalised forces Q_y, the columns of
+// actuator_map applied without forming it:
+//   q_x = Q_x + J_Rx^T Q_b,  Q_x(total) = J^T Q_phi + q_x,
+//   tau = -Q_phi - J^-T q_x (3 servos: A J^T = I), -A Q_x(total) (4),
+//   tau_t = -(Q_t + J_Rt^T Q_b).
+template <class T>
+Torques<T> torques_of(const Model<T>& m, const StateEvaluation<T>& w, const VecY<T>& Q) noexcept {
+  const int n = m.servo_count, nb = m.rotor.blades;
+  Vec3<T> qx = Q.template segment<3>(kX);
+  T tau_t = -Q[kT];
+  for (int k = 0; k < nb; ++k) {
+    qx += w.JR.row(k).template head<3>().transpose() * Q[kB + k];
+    tau_t -= w.JR(k, 3) * Q[kB + k];
+  }
+  Torques<T> t;
+  t.tau_t = tau_t;
+  Vec3<T> qt = qx;
+  for (int i = 0; i < n; ++i) qt += (w.plate.M.row(i) / w.plate.delta[i]).transpose() * Q[kPhi + i];
+  t.pose_force = qt;
+  if (n == 3) {
+    // A = J^-T = diag(delta) Minv^T.
+    for (int i = 0; i < 3; ++i) t.tau[i] = -Q[kPhi + i] - w.plate.delta[i] * w.Minv.col(i).dot(qx);
+  } else {
+    Eigen::Matrix<T, 4, 3> J;
+    for (int i = 0; i < 4; ++i) J.row(i) = w.plate.M.row(i) / w.plate.delta[i];
+    const Mat3<T> N = J.transpose() * J;
+    t.tau = -(J * (N.inverse() * qt));
+  }
+  return t;
+}
+
+// Two bodies turning with one frame as one: mass m_1 + m_2, CoM
+// c = (m_1 c_1 + m_2 c_2) / m, tensor about c by the parallel-axis theorem,
+// I = sum I_i + m_i (|d_i|^2 1 - d_i d_i^T), d_i = c_i - c. Their inertia
+// wrenches' virtual work is the sum of theirs (the moment about any point of
+// a rigid set's inertia and weight is the sum of its parts').
+template <class T>
+BodyInertia<T> combined_body(const BodyInertia<T>& a, const BodyInertia<T>& b) noexcept {
+  BodyInertia<T> c;
+  c.mass = a.mass + b.mass;
+  c.com = c.mass > T(0) ? Vec3<T>((a.mass * a.com + b.mass * b.com) / c.mass) : Vec3<T>::Zero();
+  c.tensor = a.tensor + b.tensor;
+  for (const BodyInertia<T>* p : {&a, &b}) {
+    const Vec3<T> d = p->com - c.com;
+    c.tensor += p->mass * (d.squaredNorm() * Mat3<T>::Identity() - d * d.transpose());
+  }
+  return c;
+}
+
+// The preconditions both entry points check first.
+template <class T>
+Status<T> check_dynamics_input(const Model<T>& m, const BladeMoments<T>& loads) noexcept {
+  if (!m.valid) return Status<T>::fail(Error::invalid_model);
+  if (!m.has_mass_data) return Status<T>::fail(Error::no_mass_data);
+  for (int k = 0; k < m.rotor.blades; ++k)
+    if (!std::isfinite(loads[k])) return Status<T>::fail(Error::non_finite_input, 2 + 3 * (m.servo_count + 1) + k);
+  return Status<T>::success();
+}
+
+template <class T>
+bool all_finite(const Torques<T>& t) noexcept {
+  return t.tau.allFinite() && std::isfinite(t.tau_t) && t.pose_force.allFinite();
+}
+
 }  // namespace
 
 template <class T>
@@ -394,27 +479,45 @@ Status<T> dependent_motion(const Model<T>& m, const MechanismState<T>& s, Closur
 template <class T>
 Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const BladeMoments<T>& loads, Closure c,
                            InverseDynamics<T>& out, const TrackingSeed<T>* seed) noexcept {
-  if (!m.valid) return Status<T>::fail(Error::invalid_model);
-  if (!m.has_mass_data) return Status<T>::fail(Error::no_mass_data);
-  for (int k = 0; k < m.rotor.blades; ++k)
-    if (!std::isfinite(loads[k])) return Status<T>::fail(Error::non_finite_input, 2 + 3 * (m.servo_count + 1) + k);
+  Status<T> st = check_dynamics_input(m, loads);
+  if (!st) return st;
   StateEvaluation<T> w;
   DependentMotion<T> dm;
-  const Status<T> st = solve_motion(m, s, c, seed, w, dm);
+  st = solve_motion(m, s, c, seed, w, dm);
   if (!st) return st;
 
   ActuatorMap<T> G;
   actuator_map(m, w, G);
   // The output is the only thing written; parts first, then their sum.
   for (int p = 0; p < kPartCount; ++p) out.inertia[p] = Torques<T>{}, out.gravity[p] = Torques<T>{};
-  accumulate(m, w, dm, loads, G, out);
+  accumulate(m, w, dm, loads, [&](Part p) {
+    return PartSinks<T>{Sink<T>{G, out.inertia[int(p)]}, Sink<T>{G, out.gravity[int(p)]}};
+  });
   Torques<T> total;
   for (int p = 0; p < kPartCount; ++p) total += out.inertia[p], total += out.gravity[p];
   // Finite inputs far beyond any physical range can overflow.
-  if (!total.tau.allFinite() || !std::isfinite(total.tau_t) || !total.pose_force.allFinite())
-    return Status<T>::fail(Error::non_finite_result);
+  if (!all_finite(total)) return Status<T>::fail(Error::non_finite_result);
   out.total = total;
   out.motion = dm;
+  return Status<T>::success();
+}
+
+template <class T>
+Status<T> inverse_torques(const Model<T>& m, const MechanismState<T>& s, const BladeMoments<T>& loads, Closure c,
+                          Torques<T>& out, const TrackingSeed<T>* seed) noexcept {
+  Status<T> st = check_dynamics_input(m, loads);
+  if (!st) return st;
+  StateEvaluation<T> w;
+  DependentMotion<T> dm;
+  st = solve_motion(m, s, c, seed, w, dm, false);
+  if (!st) return st;
+  VecY<T> Q = VecY<T>::Zero();
+  const TotalSink<T> sink{Q};
+  const BodyInertia<T> grip_and_blade = combined_body(m.rotor.grip, m.rotor.blade);
+  accumulate(m, w, dm, loads, [&](Part) { return TotalSinks<T>{sink, sink}; }, &grip_and_blade);
+  const Torques<T> total = torques_of(m, w, Q);
+  if (!all_finite(total)) return Status<T>::fail(Error::non_finite_result);
+  out = total;
   return Status<T>::success();
 }
 
@@ -422,7 +525,9 @@ Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const 
   template Status<T> dependent_motion(const Model<T>&, const MechanismState<T>&, Closure, DependentMotion<T>&,  \
                                       const TrackingSeed<T>*) noexcept;                                        \
   template Status<T> inverse_dynamics(const Model<T>&, const MechanismState<T>&, const BladeMoments<T>&, Closure, \
-                                      InverseDynamics<T>&, const TrackingSeed<T>*) noexcept;
+                                      InverseDynamics<T>&, const TrackingSeed<T>*) noexcept;             \
+  template Status<T> inverse_torques(const Model<T>&, const MechanismState<T>&, const BladeMoments<T>&, Closure,  \
+                                     Torques<T>&, const TrackingSeed<T>*) noexcept;
 
 SWASHPLATE_INSTANTIATE(double)
 SWASHPLATE_INSTANTIATE(float)

@@ -94,7 +94,15 @@ inline float atan_unit(float t) noexcept {
 // sin(x) and cos(x) together.
 template <class T>
 inline void sincos(T x, T& s, T& c) noexcept {
-  if (!(std::abs(x) <= kSincosRange<T>)) {
+  const T ax = std::abs(x);
+  // |x| < pi/4: k = 0 below, and x - 0 * (pi/2) = x, so the kernel alone
+  // gives the same bits (the pose, servo and command angles of the hot
+  // paths are mostly there).
+  if (ax < T(0.78539816339744828)) {
+    impl::sincos_reduced(x, s, c);
+    return;
+  }
+  if (!(ax <= kSincosRange<T>)) {
     s = std::sin(x);
     c = std::cos(x);
     return;

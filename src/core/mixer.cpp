@@ -17,6 +17,14 @@ namespace swashplate {
 
 namespace {
 
+// The closed forms' steps, inlined into the mixer's call: on a Cortex-M4
+// each call costs its register saves and a Status through memory.
+#if defined(__GNUC__)
+#define SWASHPLATE_MIX_INLINE inline __attribute__((always_inline))
+#else
+#define SWASHPLATE_MIX_INLINE inline
+#endif
+
 // The blade loop has two assembly modes for a given ring ball D; the direct
 // kinematics take the working branch (rotor_kinematics.cpp). A pose found
 // from a commanded pitch (c, s) at command azimuth j reproduces it only if
@@ -24,7 +32,7 @@ namespace {
 // a = w . Ry(psi) horn_u, b = w . Ry(psi) horn_w, the branch is
 // sign(a s - b c) (eq. 3.5).
 template <class T>
-bool on_working_branch(const Model<T>& m, const Vec3<T>& D, int j, T c, T s) noexcept {
+SWASHPLATE_MIX_INLINE bool on_working_branch(const Model<T>& m, const Vec3<T>& D, int j, T c, T s) noexcept {
   const RotorModel<T>& r = m.rotor;
   const Vec3<T> w = geom::hub_centre(m) - D + r.cmd_horn_par[j];
   return detail::on_branch(w.dot(r.cmd_horn_u[j]), w.dot(r.cmd_horn_w[j]), c, s, r.branch);
@@ -58,7 +66,7 @@ Status<T> collective_height(const Model<T>& m, T c0, T s0, T& h) noexcept {
 
 // Closed form for a separable mechanism (eq. 4.3-4.4). Returns (ca, sa, cb, sb).
 template <class T>
-Status<T> separable_tilt(const Model<T>& m, T h, T ca0, T sa0, T ca9, T sa9, T az0_sign, T az90_sign, T& ca, T& sa,
+SWASHPLATE_MIX_INLINE Status<T> separable_tilt(const Model<T>& m, T h, T ca0, T sa0, T ca9, T sa9, T az0_sign, T az90_sign, T& ca, T& sa,
                          T& cb, T& sb, bool check_branch) noexcept {
   const RotorModel<T>& r = m.rotor;
   const Vec3<T> O = geom::plate_centre(m, h);
@@ -248,19 +256,36 @@ Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c,
   return newton_tilt(m, h, cth, sth, x);
 }
 
-// servo_travel_exceeded for the servo furthest outside its travel (index
-// 1-based, amount the signed excess phi_i - phi_max > 0 or phi_i - phi_min < 0,
-// rad); the first of equal excesses. Success when every servo is within.
+// servo_angles (eq. 2.5) and the servos' travel in one pass, with their
+// statuses: the first servo whose rod cannot reach (lower_rod_unreachable),
+// else servo_travel_exceeded for the servo furthest outside its travel
+// (index 1-based, amount the signed excess phi_i - phi_max > 0 or
+// phi_i - phi_min < 0, rad; the first of equal excesses). `out` is written
+// on success only.
 template <class T>
-Status<T> check_travel(const Model<T>& m, const ServoAngles<T>& phi) noexcept {
+SWASHPLATE_MIX_INLINE Status<T> servos_within_travel(const Model<T>& m, const PoseTrig<T>& x,
+                                                     ServoAngles<T>& out) noexcept {
+  const Mat3<T> R = geom::plate_rotation(x);
+  const Vec3<T> O = geom::plate_centre(m, x.h);
+  ServoAngles<T> res;
   int worst = -1;
   T excess = T(0);
   for (int i = 0; i < m.servo_count; ++i) {
     const ServoModel<T>& s = m.servo[i];
-    const T e = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min : T(0);
+    const Vec3<T> d = O + R * s.ball - s.centre;
+    const T d2 = d.squaredNorm();
+    const T a = d.dot(s.u), b = d.dot(s.w);
+    const T k = (d2 + s.radius2 - s.rod2) * T(0.5);
+    T c, sn;
+    if (!(detail::solve_harmonic(a, b, k, s.branch, c, sn) >= T(0)))
+      return Status<T>::fail(Error::lower_rod_unreachable, i + 1, detail::circle_mismatch(s.rod, d2, s.radius2, a, b));
+    const T phi = fast::atan2(sn, c);
+    res.phi[i] = phi;
+    const T e = phi > s.travel_max ? phi - s.travel_max : phi < s.travel_min ? phi - s.travel_min : T(0);
     if (e != T(0) && (worst < 0 || std::abs(e) > std::abs(excess))) worst = i, excess = e;
   }
   if (worst >= 0) return Status<T>::fail(Error::servo_travel_exceeded, worst + 1, excess);
+  out = res;
   return Status<T>::success();
 }
 
@@ -392,13 +417,9 @@ Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, ServoAng
   PoseTrig<T> x;
   const Status<T> s = command_pose(m, cmd, c, x);
   if (!s) return s;
-  ServoAngles<T> phi;
-  const Status<T> s2 = servo_angles(m, x, phi);
+  // The servo angles; a command is reachable only within the servos' travel.
+  const Status<T> s2 = servos_within_travel(m, x, out);
   if (!s2) return s2;
-  // A command is reachable only within the servos' travel.
-  const Status<T> s3 = check_travel(m, phi);
-  if (!s3) return s3;
-  out = phi;
   // The pose's angles only when asked for (two atan2 fewer per mix).
   if (pose) *pose = angles(x);
   return s2;
@@ -493,12 +514,8 @@ Status<T> mix(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, Servo
   PoseTrig<T> t;
   const Status<T> s = plate_pose(m, cmd, c, x, &t);
   if (!s) return s;
-  ServoAngles<T> phi;
-  const Status<T> s2 = servo_angles(m, t, phi);
+  const Status<T> s2 = servos_within_travel(m, t, out);
   if (!s2) return s2;
-  const Status<T> s3 = check_travel(m, phi);
-  if (!s3) return s3;
-  out = phi;
   if (pose) *pose = x;
   return s2;
 }

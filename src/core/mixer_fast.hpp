@@ -97,14 +97,9 @@ inline bool in_domain(const PitchCommand<T>& c) noexcept {
   return std::abs(c.collective) <= kLimit && x * x + y * y <= kLimit * kLimit;
 }
 
-// sin and cos of a command angle: for |x| < pi/4 fast::sincos's kernel
-// without its reduction (k = 0 there, so the same bits), else fast::sincos.
+// sin and cos of a command angle (fast::sincos: its kernel alone for |x| < pi/4).
 template <class T>
 inline void command_sincos(T x, T& s, T& c) noexcept {
-  if (std::abs(x) < T(0.78539816339744828)) {
-    fast::impl::sincos_reduced(x, s, c);
-    return;
-  }
   fast::sincos(x, s, c);
 }
 

@@ -722,6 +722,132 @@ TEST(Dynamics, PartsSumToTotal) {
   }
 }
 
+TEST(Dynamics, InverseTorquesAreTheTotal) {
+  // inverse_torques sums every part's generalised forces per coordinate and
+  // maps them once; inverse_dynamics maps each part and sums the parts (its
+  // total is checked against the independent Lagrangian above). Both orders
+  // of summation give the same torques to rounding: 1e-13 of the torque
+  // scale in double (measured worst printed), 1e-5 in float against the
+  // float split (both round the same sums differently). Every rig, both
+  // senses, with and without a tracking seed, the paper closure where the
+  // mechanism has it.
+  double worst = 0, worst_f = 0;
+  int compared = 0;
+  for (const Rig& r : rigs()) {
+    SCOPED_TRACE(r.name);
+    const Params P = r.table1() ? heavy_params() : r.p;
+    const Lagrangian lag(P, Closure::exact, Coords::pose);
+    const Model<float> mf(P);
+    test::Sweep sw(23);
+    for (int n = 0; n < (r.table1() ? 60 : 12); ++n) {
+      RandomState st;
+      if (!random_state(lag, sw, n % 2 == 1, st)) continue;
+      BladeMoments<double> L;
+      for (int k = 0; k < r.blades(); ++k) L[k] = sw.uniform(-0.3, 0.3);
+      for (const Closure c : {Closure::exact, Closure::paper}) {
+        if (c == Closure::paper && !lag.m.rotor.paper_topology) continue;
+        // The seed: the solved pose itself, a millisecond's worth away.
+        TrackingSeed<double> seed;
+        InverseDynamics<double> full;
+        const Status<double> sf = inverse_dynamics(lag.m, st.s, L, c, full);
+        ASSERT_TRUE(sf) << sw.note(n);
+        seed.pose = full.motion.pose;
+        seed.pose.alpha += 1e-3;
+        seed.guess = seed.pose;
+        seed.phi.phi = st.s.phi;
+        for (const TrackingSeed<double>* sd : {(const TrackingSeed<double>*)nullptr, (const TrackingSeed<double>*)&seed}) {
+          InverseDynamics<double> split;
+          Torques<double> t;
+          const Status<double> a = inverse_dynamics(lag.m, st.s, L, c, split, sd);
+          const Status<double> b = inverse_torques(lag.m, st.s, L, c, t, sd);
+          ASSERT_EQ(a.error, b.error) << sw.note(n);
+          ASSERT_TRUE(b) << sw.note(n);
+          const double sc = split.total.tau.cwiseAbs().maxCoeff() + std::abs(split.total.tau_t);
+          const double e = std::max({(t.tau - split.total.tau).cwiseAbs().maxCoeff(),
+                                     std::abs(t.tau_t - split.total.tau_t)}) / sc;
+          worst = std::max(worst, e);
+          EXPECT_LT(e, 1e-13) << sw.note(n);
+          EXPECT_LT((t.pose_force - split.total.pose_force).cwiseAbs().maxCoeff(),
+                    1e-13 * split.total.pose_force.cwiseAbs().maxCoeff()) << sw.note(n);
+          for (int i = r.n(); i < kMaxServos; ++i) EXPECT_EQ(t.tau[i], 0.0);
+          ++compared;
+        }
+        // Float: the torques-only path against the float split.
+        MechanismState<float> s32;
+        s32.phi = st.s.phi.cast<float>(), s32.phi_dot = st.s.phi_dot.cast<float>();
+        s32.phi_ddot = st.s.phi_ddot.cast<float>();
+        s32.azimuth = float(st.s.azimuth), s32.azimuth_rate = float(st.s.azimuth_rate);
+        s32.azimuth_accel = float(st.s.azimuth_accel);
+        const BladeMoments<float> Lf{L.moment.cast<float>()};
+        InverseDynamics<float> split_f;
+        Torques<float> tf;
+        const Status<float> af = inverse_dynamics(mf, s32, Lf, c, split_f);
+        const Status<float> bf = inverse_torques(mf, s32, Lf, c, tf);
+        ASSERT_EQ(af.error, bf.error) << sw.note(n);
+        if (!bf) continue;
+        const double scf = split_f.total.tau.cwiseAbs().maxCoeff() + std::abs(split_f.total.tau_t);
+        const double ef = std::max((tf.tau - split_f.total.tau).cast<double>().cwiseAbs().maxCoeff(),
+                                   double(std::abs(tf.tau_t - split_f.total.tau_t))) / scf;
+        worst_f = std::max(worst_f, ef);
+        EXPECT_LT(ef, 1e-5) << sw.note(n);
+      }
+    }
+  }
+  std::cout << "[ measured ] inverse_torques vs inverse_dynamics' total: worst " << worst << " (double), " << worst_f
+            << " (float) of the torque scale, " << compared << " double comparisons\n";
+  EXPECT_GE(compared, 200);
+}
+
+TEST(Dynamics, InverseTorquesFailAsInverseDynamics) {
+  // The same statuses (cause, index, amount) on failing inputs of
+  // ErrorsAreStatusesNotNaN, an overflowing rate and a model without masses.
+  Params h4;
+  ASSERT_TRUE(mechanism_template("h4-90", h4));
+  Params nomass;
+  nomass.has_mass_data = false;
+  int cases = 0;
+  for (const Model<double>& m : {Model<double>(), Model<double>(h4), Model<double>(nomass)}) {
+    const int n = m.servo_count;
+    MechanismState<double> st;
+    st.phi = m.phi_ref.phi;
+    auto same = [&](const MechanismState<double>& s, const BladeMoments<double>& L, const TrackingSeed<double>* seed) {
+      SCOPED_TRACE(cases);
+      InverseDynamics<double> r;
+      Torques<double> t;
+      t.tau_t = 7;  // untouched on failure
+      const Status<double> a = inverse_dynamics(m, s, L, Closure::exact, r, seed);
+      const Status<double> b = inverse_torques(m, s, L, Closure::exact, t, seed);
+      EXPECT_FALSE(b) << int(b.error);
+      EXPECT_EQ(a.error, b.error);
+      EXPECT_EQ(a.index, b.index);
+      EXPECT_EQ(a.amount, b.amount);
+      EXPECT_EQ(t.tau_t, 7.0);
+      ++cases;
+    };
+    MechanismState<double> s = st;
+    s.phi_dot[2] = NAN;
+    same(s, {}, nullptr);
+    s = st, s.phi[n - 1] = INFINITY;
+    same(s, {}, nullptr);
+    s = st, s.azimuth_accel = NAN;
+    same(s, {}, nullptr);
+    BladeMoments<double> L;
+    L[1] = INFINITY;
+    same(st, L, nullptr);
+    TrackingSeed<double> seed{PlatePose<double>{NAN, 0, 0}, ServoAngles<double>{}, PlatePose<double>{}};
+    same(st, {}, &seed);
+    // Finite rates whose motion overflows.
+    s = st, s.phi_dot[0] = 1e200;
+    same(s, {}, nullptr);
+  }
+  Params bad;
+  bad.servo[0].rod = 0.2;
+  Torques<double> t;
+  EXPECT_EQ(inverse_torques(Model<double>(bad), MechanismState<double>{}, BladeMoments<double>{}, Closure::exact, t).error,
+            Error::invalid_model);
+  EXPECT_EQ(cases, 18);
+}
+
 TEST(Dynamics, BladeMassMovesOnlyTheShaftTorque) {
   // The blade's CoM on the feathering axis moves only the shaft torque: Table 1
   // (u = e_z, CoM at (0, 0, c_b)), as docs/model.md states; and on any mechanism

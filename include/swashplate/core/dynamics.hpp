@@ -131,6 +131,15 @@ template <class T>
 Status<T> inverse_dynamics(const Model<T>& m, const MechanismState<T>& s, const BladeMoments<T>& loads, Closure c,
                            InverseDynamics<T>& out, const TrackingSeed<T>* seed = nullptr) noexcept;
 
+// The total torques alone (the firmware's inverse dynamics): inverse_dynamics's
+// `total`, to rounding, without the split by part and cause, the dependent
+// motion or (4 servos) the binding; the same statuses. Every part's
+// generalised forces are summed per coordinate first and mapped onto the
+// actuators once (docs/model.md, section 5).
+template <class T>
+Status<T> inverse_torques(const Model<T>& m, const MechanismState<T>& s, const BladeMoments<T>& loads, Closure c,
+                          Torques<T>& out, const TrackingSeed<T>* seed = nullptr) noexcept;
+
 // The dependent motion alone (pose, pose rates and accelerations, blade
 // pitches, rates, accelerations) at a state.
 template <class T>
