@@ -51,13 +51,21 @@ void closure(const Model<T>& m, const PoseTrig<T>& x, const Vec3<T> C[kMaxServos
 
 // Rotate (c, s) = (cos a, sin a) to the angle a + d. Newton's late steps are
 // tiny, so a short Taylor series replaces sincos: for |d| < 1e-2 the omitted
-// terms are below d^7/5040 < 2e-18. Larger steps recompute from the angle.
+// terms are below d^7/5040 < 2e-18 (double); float keeps the series to d^3
+// and d^4, omitting less than d^5/120 < 1e-12. Larger steps recompute from
+// the angle.
 template <class T>
 inline bool rotate_small(T& c, T& s, T d) noexcept {
   if (!(std::abs(d) < T(1e-2))) return false;
   const T d2 = d * d;
-  const T sd = d * (T(1) - d2 / T(6) * (T(1) - d2 / T(20)));
-  const T cd = T(1) - d2 / T(2) * (T(1) - d2 / T(12) * (T(1) - d2 / T(30)));
+  T sd, cd;
+  if constexpr (sizeof(T) >= 8) {
+    sd = d * (T(1) - d2 / T(6) * (T(1) - d2 / T(20)));
+    cd = T(1) - d2 / T(2) * (T(1) - d2 / T(12) * (T(1) - d2 / T(30)));
+  } else {
+    sd = d * (T(1) - d2 * T(1.0 / 6.0));
+    cd = T(1) - d2 * (T(0.5) - d2 * T(1.0 / 24.0));
+  }
   const T c2 = c * cd - s * sd;
   s = s * cd + c * sd;
   c = c2;
@@ -81,7 +89,8 @@ Status<T> newton(const Model<T>& m, const Vec3<T> C[kMaxServos], PlatePose<T>& x
   const T tol = Tolerance<T>::newton * T(2) * l;
   const bool square = m.servo_count == 3;
   ServoVector<T> r = ServoVector<T>::Zero(), e2 = ServoVector<T>::Zero();
-  Eigen::Matrix<T, 4, 3> M = Eigen::Matrix<T, 4, 3>::Zero();
+  // Rows i < n are written by closure before any is read (3 servos: rows 0-2).
+  Eigen::Matrix<T, 4, 3> M;
   Mat3<T> Minv;
   T cond = 0;
   // Angles far from (-pi, pi] lose the steps of the iteration to rounding

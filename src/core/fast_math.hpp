@@ -123,10 +123,10 @@ inline void sincos(T x, T& s, T& c) noexcept {
   }
 }
 
-// atan2(y, x) in (-pi, pi].
+// atan2(y, x) in (-pi, pi] for finite x and y (the caller's guarantee:
+// e.g. a solution of a cos t + b sin t = k, detail::solve_harmonic).
 template <class T>
-inline T atan2(T y, T x) noexcept {
-  if (!(std::isfinite(x) && std::isfinite(y))) return std::atan2(y, x);
+inline T atan2_finite(T y, T x) noexcept {
   const T ay = std::abs(y), ax = std::abs(x);
   T a;
   if (ay <= ax) {
@@ -136,6 +136,13 @@ inline T atan2(T y, T x) noexcept {
   }
   if (std::signbit(x)) a = Constants<T>::pi - a;
   return std::signbit(y) ? -a : a;
+}
+
+// atan2(y, x) in (-pi, pi].
+template <class T>
+inline T atan2(T y, T x) noexcept {
+  if (!(std::isfinite(x) && std::isfinite(y))) return std::atan2(y, x);
+  return atan2_finite(y, x);
 }
 
 // The pose with the sines and cosines of its angles (geom::trig, fast).

@@ -279,7 +279,8 @@ SWASHPLATE_MIX_INLINE Status<T> servos_within_travel(const Model<T>& m, const Po
     T c, sn;
     if (!(detail::solve_harmonic(a, b, k, s.branch, c, sn) >= T(0)))
       return Status<T>::fail(Error::lower_rod_unreachable, i + 1, detail::circle_mismatch(s.rod, d2, s.radius2, a, b));
-    const T phi = fast::atan2(sn, c);
+    // (c, s) solve the closure with finite a, b, k: finite.
+    const T phi = fast::atan2_finite(sn, c);
     res.phi[i] = phi;
     const T e = phi > s.travel_max ? phi - s.travel_max : phi < s.travel_min ? phi - s.travel_min : T(0);
     if (e != T(0) && (worst < 0 || std::abs(e) > std::abs(excess))) worst = i, excess = e;

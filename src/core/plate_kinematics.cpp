@@ -84,7 +84,8 @@ Status<T> servo_angles(const Model<T>& m, const PoseTrig<T>& x, ServoAngles<T>& 
     T c, sn;
     if (!(detail::solve_harmonic(a, b, k, s.branch, c, sn) >= T(0)))
       return Status<T>::fail(Error::lower_rod_unreachable, i + 1, detail::circle_mismatch(s.rod, d2, s.radius2, a, b));
-    res.phi[i] = fast::atan2(sn, c);
+    // (c, s) solve the closure with finite a, b, k: finite.
+    res.phi[i] = fast::atan2_finite(sn, c);
   }
   out = res;
   return Status<T>::success();
