@@ -122,7 +122,7 @@ struct Mechanism {
   int n = 3, nb = 2;
   // Branch of each servo (sign of e . dC/dphi at the working solution) and of
   // the blades (sign of e . dE/dtheta), found at the design pose by this
-  // file's own root search (docs/model.md: the solution with the smaller |angle|).
+  // file's own root search (docs/model.md eq. 2.5: the solution with the smaller |angle|).
   int servo_branch[kMaxServos] = {1, 1, 1, 1};
   double phi_ref[kMaxServos] = {0, 0, 0, 0};
   int blade_branch = 1;
@@ -213,7 +213,7 @@ struct Mechanism {
     }
   }
 
-  // Slope of the plate along radial(psi) (docs/model.md, docs/model.md eq. 17).
+  // Slope of the plate along radial(psi) (docs/model.md eq. 2.6, the paper's eq. 17).
   double slope(double a, double b, double psi) const {
     const V3 nv = normal(a, b);
     return std::atan(-nv.dot(radial(psi)) / nv[1]);

@@ -125,18 +125,17 @@ void check(const S& s, const std::vector<std::string>& inputs = {}) {
 template <class T>
 void def_closure(py::class_<T>& cls, const char* doc) {
   cls.def_property(
-      "closure", [](const T& t) { return std::string(closure_name(t.closure)); },
+      "closure", [](const T& t) { return std::string(to_string(t.closure)); },
       [](T& t, const std::string& v) { t.closure = parse_closure(v); }, doc);
 }
 
 using Distribution = SizingGrid::Distribution;
 Distribution parse_distribution(const std::string& d) {
-  if (d == "minimum_norm") return Distribution::minimum_norm;
-  if (d == "first_three") return Distribution::first_three;
-  raise_input("distribution must be 'minimum_norm' or 'first_three', got '" + d + "'");
-}
-const char* distribution_name(Distribution d) {
-  return d == Distribution::first_three ? "first_three" : "minimum_norm";
+  Distribution out = Distribution::minimum_norm;
+  if (!from_string(d, out))
+    raise_input(std::string("distribution must be '") + kDistributionNames[0] + "' or '" + kDistributionNames[1] +
+                "', got '" + d + "'");
+  return out;
 }
 
 // repr listing the fields, as the constructor takes them.
@@ -154,145 +153,161 @@ void def_fields_repr(py::class_<T>& cls, std::vector<std::string> fields) {
 // Counts and steps must be whole and >= 1 where the C++ struct says so; the
 // library checks that (invalid_argument, an InputError).
 
-void bind_options(py::module_& m) {
+// The Python class of WorkspaceOptions.
+void bind_workspace_options(py::module_& m) {
   using py::arg;
-  {
-    const WorkspaceOptions d{};
-    py::class_<WorkspaceOptions> c(m, "WorkspaceOptions",
-                                   "Grid and search of cyclic_workspace / cyclic_limit / collective_range\n"
-                                   "(analysis/cyclic_workspace.hpp). Angles in rad; the defaults are the library's.");
-    c.def(py::init([](double collective_max, int collective_steps, int directions, double search_max,
-                      double scan_step, double tolerance, const std::string& closure) {
-            WorkspaceOptions o;
-            o.collective_max = collective_max, o.collective_steps = collective_steps, o.directions = directions;
-            o.search_max = search_max, o.scan_step = scan_step, o.tolerance = tolerance;
-            o.closure = parse_closure(closure);
-            return o;
-          }),
-          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
-          arg("directions") = d.directions, arg("search_max") = d.search_max, arg("scan_step") = d.scan_step,
-          arg("tolerance") = d.tolerance, arg("closure") = std::string(closure_name(d.closure)))
-        .def_readwrite("collective_max", &WorkspaceOptions::collective_max, "grid theta_0 in [-max, max] (rad)")
-        .def_readwrite("collective_steps", &WorkspaceOptions::collective_steps, "collective values, both ends")
-        .def_readwrite("directions", &WorkspaceOptions::directions, "cyclic directions psi = 2 pi k / directions")
-        .def_readwrite("search_max", &WorkspaceOptions::search_max, "largest cyclic magnitude tried (rad)")
-        .def_readwrite("scan_step", &WorkspaceOptions::scan_step, "coarse scan step before the bisection (rad)")
-        .def_readwrite("tolerance", &WorkspaceOptions::tolerance, "bisection width (rad of cyclic magnitude)");
-    def_closure(c, "closure of the exact mixer: 'exact' or 'paper'");
-    def_fields_repr(c, {"collective_max", "collective_steps", "directions", "search_max", "scan_step", "tolerance",
-                        "closure"});
-  }
-  {
-    const CompareOptions d{};
-    py::class_<CompareOptions> c(m, "CompareOptions",
-                                 "Command grid of compare_mixers (analysis/mixer_comparison.hpp): collective in\n"
-                                 "[-collective_max, collective_max], cyclic magnitude in [0, cyclic_max] (both ends),\n"
-                                 "directions 2 pi k / directions. Angles in rad; the defaults are the library's.");
-    c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
-                      int directions, const std::string& closure) {
-            CompareOptions o;
-            o.collective_max = collective_max, o.collective_steps = collective_steps;
-            o.cyclic_max = cyclic_max, o.cyclic_steps = cyclic_steps, o.directions = directions;
-            o.closure = parse_closure(closure);
-            return o;
-          }),
-          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
-          arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
-          arg("closure") = std::string(closure_name(d.closure)))
-        .def_readwrite("collective_max", &CompareOptions::collective_max, "rad")
-        .def_readwrite("collective_steps", &CompareOptions::collective_steps, "odd: includes theta_0 = 0")
-        .def_readwrite("cyclic_max", &CompareOptions::cyclic_max, "rad")
-        .def_readwrite("cyclic_steps", &CompareOptions::cyclic_steps, "cyclic magnitudes, both ends")
-        .def_readwrite("directions", &CompareOptions::directions, "cyclic directions");
-    def_closure(c, "closure of the exact mixer and of the coefficients: 'exact' or 'paper'");
-    def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "closure"});
-  }
-  {
-    const SizingGrid d{};
-    py::class_<SizingGrid> c(m, "SizingGrid",
-                             "Grid of steady states of size_servos (analysis/servo_sizing.hpp): commands\n"
-                             "(collective x cyclic x direction), rotor speeds (rpm), azimuths, blade moments\n"
-                             "each in [-blade_moment_max, blade_moment_max] (N m), optional servo rates (rad/s)\n"
-                             "and accelerations (rad/s^2). The defaults are the library's.");
-    c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
-                      int directions, double rpm_min, double rpm_max, int rpm_steps, int azimuths,
-                      double blade_moment_max, int moment_steps, double servo_rate_max, double servo_accel_max,
-                      const std::string& closure, const std::string& distribution, int threads) {
-            SizingGrid g;
-            g.collective_max = collective_max, g.collective_steps = collective_steps;
-            g.cyclic_max = cyclic_max, g.cyclic_steps = cyclic_steps, g.directions = directions;
-            g.rpm_min = rpm_min, g.rpm_max = rpm_max, g.rpm_steps = rpm_steps, g.azimuths = azimuths;
-            g.blade_moment_max = blade_moment_max, g.moment_steps = moment_steps;
-            g.servo_rate_max = servo_rate_max, g.servo_accel_max = servo_accel_max;
-            g.closure = parse_closure(closure);
-            g.distribution = parse_distribution(distribution);
-            g.threads = threads;
-            return g;
-          }),
-          py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
-          arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
-          arg("rpm_min") = d.rpm_min, arg("rpm_max") = d.rpm_max, arg("rpm_steps") = d.rpm_steps,
-          arg("azimuths") = d.azimuths, arg("blade_moment_max") = d.blade_moment_max,
-          arg("moment_steps") = d.moment_steps, arg("servo_rate_max") = d.servo_rate_max,
-          arg("servo_accel_max") = d.servo_accel_max, arg("closure") = std::string(closure_name(d.closure)),
-          arg("distribution") = std::string(distribution_name(d.distribution)), arg("threads") = d.threads)
-        .def_readwrite("collective_max", &SizingGrid::collective_max, "rad")
-        .def_readwrite("collective_steps", &SizingGrid::collective_steps)
-        .def_readwrite("cyclic_max", &SizingGrid::cyclic_max, "rad")
-        .def_readwrite("cyclic_steps", &SizingGrid::cyclic_steps)
-        .def_readwrite("directions", &SizingGrid::directions)
-        .def_readwrite("rpm_min", &SizingGrid::rpm_min, "rpm")
-        .def_readwrite("rpm_max", &SizingGrid::rpm_max, "rpm")
-        .def_readwrite("rpm_steps", &SizingGrid::rpm_steps)
-        .def_readwrite("azimuths", &SizingGrid::azimuths, "rotor azimuths, every 2 pi / azimuths")
-        .def_readwrite("blade_moment_max", &SizingGrid::blade_moment_max, "N m")
-        .def_readwrite("moment_steps", &SizingGrid::moment_steps, "values of each blade moment, both ends")
-        .def_readwrite("servo_rate_max", &SizingGrid::servo_rate_max, "rad/s (0: servos still)")
-        .def_readwrite("servo_accel_max", &SizingGrid::servo_accel_max, "rad/s^2 (0: no acceleration)")
-        .def_readwrite("threads", &SizingGrid::threads, "worker threads");
-    def_closure(c, "closure: 'exact' or 'paper'");
-    c.def_property(
-        "distribution", [](const SizingGrid& g) { return std::string(distribution_name(g.distribution)); },
-        [](SizingGrid& g, const std::string& v) { g.distribution = parse_distribution(v); },
-        "4 servos: 'minimum_norm' (the torques of inverse_dynamics) or 'first_three' (servos 1-3\n"
-        "carry the load alone, tau_4 = 0), for comparison");
-    def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "rpm_min",
-                        "rpm_max", "rpm_steps", "azimuths", "blade_moment_max", "moment_steps", "servo_rate_max",
-                        "servo_accel_max", "closure", "distribution", "threads"});
-  }
-  {
-    py::class_<LinearMixer<double>> c(m, "LinearMixer",
-                                      "The linear law at a command (linearize(), core/linear_mixer.hpp):\n"
-                                      "phi = phi_about + k (command - about).");
-    using L = LinearMixer<double>;
-    c.def_property_readonly("closure", [](const L& l) { return std::string(closure_name(l.closure)); },
-                            "closure the coefficients were taken from")
-        .def_property_readonly("about", [](const L& l) { return command_array(l.about); },
-                               "the linearisation command (collective, az0, az90), rad")
-        .def_property_readonly("phi_about", [](const L& l) { return vector_array(l.phi_about.phi, l.servo_count); },
-                               "phi* = mix(about) (n,), rad")
-        .def_readonly("servo_count", &L::servo_count, "n")
-        .def_property_readonly("k", [](const L& l) { return matrix(l.k, l.servo_count); },
-                               "(n, 3): columns d phi / d theta_0, d theta_az0, d theta_az90 (rad/rad)")
-        .def_property_readonly(
-            "flight_coefficients", [](const L& l) { return matrix(l.flight_coefficients(), l.servo_count); },
-            "(n, 3): the same law for (theta_0, c_0, c_90), columns k_c + k_0 + k_90, k_0, k_90")
-        .def_property_readonly("arm", [](const L& l) { return vector_array(l.arm, l.servo_count); },
-                               "the arm radii rho_i (n,), the arm correction's scale (m)")
-        .def("__repr__", [](const L& l) {
-          return "<swashplate.LinearMixer " + std::to_string(l.servo_count) + " servos, about (" +
-                 num(l.about.collective) + ", " + num(l.about.az0) + ", " + num(l.about.az90) + ") rad, " +
-                 closure_name(l.closure) + ">";
-        });
-    def_copy(c);
-  }
+  const WorkspaceOptions d{};
+  py::class_<WorkspaceOptions> c(m, "WorkspaceOptions",
+                                 "Grid and search of cyclic_workspace / cyclic_limit / collective_range\n"
+                                 "(analysis/cyclic_workspace.hpp). Angles in rad; the defaults are the library's.");
+  c.def(py::init([](double collective_max, int collective_steps, int directions, double search_max,
+                    double scan_step, double tolerance, const std::string& closure) {
+          WorkspaceOptions o;
+          o.collective_max = collective_max, o.collective_steps = collective_steps, o.directions = directions;
+          o.search_max = search_max, o.scan_step = scan_step, o.tolerance = tolerance;
+          o.closure = parse_closure(closure);
+          return o;
+        }),
+        py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+        arg("directions") = d.directions, arg("search_max") = d.search_max, arg("scan_step") = d.scan_step,
+        arg("tolerance") = d.tolerance, arg("closure") = std::string(to_string(d.closure)))
+      .def_readwrite("collective_max", &WorkspaceOptions::collective_max, "grid theta_0 in [-max, max] (rad)")
+      .def_readwrite("collective_steps", &WorkspaceOptions::collective_steps, "collective values, both ends")
+      .def_readwrite("directions", &WorkspaceOptions::directions, "cyclic directions psi = 2 pi k / directions")
+      .def_readwrite("search_max", &WorkspaceOptions::search_max, "largest cyclic magnitude tried (rad)")
+      .def_readwrite("scan_step", &WorkspaceOptions::scan_step, "coarse scan step before the bisection (rad)")
+      .def_readwrite("tolerance", &WorkspaceOptions::tolerance, "bisection width (rad of cyclic magnitude)");
+  def_closure(c, "closure of the exact mixer: 'exact' or 'paper'");
+  def_fields_repr(c, {"collective_max", "collective_steps", "directions", "search_max", "scan_step", "tolerance",
+                      "closure"});
+}
+
+// The Python class of CompareOptions.
+void bind_compare_options(py::module_& m) {
+  using py::arg;
+  const CompareOptions d{};
+  py::class_<CompareOptions> c(m, "CompareOptions",
+                               "Command grid of compare_mixers (analysis/mixer_comparison.hpp): collective in\n"
+                               "[-collective_max, collective_max], cyclic magnitude in [0, cyclic_max] (both ends),\n"
+                               "directions 2 pi k / directions. Angles in rad; the defaults are the library's.");
+  c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
+                    int directions, const std::string& closure) {
+          CompareOptions o;
+          o.collective_max = collective_max, o.collective_steps = collective_steps;
+          o.cyclic_max = cyclic_max, o.cyclic_steps = cyclic_steps, o.directions = directions;
+          o.closure = parse_closure(closure);
+          return o;
+        }),
+        py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+        arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
+        arg("closure") = std::string(to_string(d.closure)))
+      .def_readwrite("collective_max", &CompareOptions::collective_max, "rad")
+      .def_readwrite("collective_steps", &CompareOptions::collective_steps, "odd: includes theta_0 = 0")
+      .def_readwrite("cyclic_max", &CompareOptions::cyclic_max, "rad")
+      .def_readwrite("cyclic_steps", &CompareOptions::cyclic_steps, "cyclic magnitudes, both ends")
+      .def_readwrite("directions", &CompareOptions::directions, "cyclic directions");
+  def_closure(c, "closure of the exact mixer and of the coefficients: 'exact' or 'paper'");
+  def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "closure"});
+}
+
+// The Python class of SizingGrid.
+void bind_sizing_grid(py::module_& m) {
+  using py::arg;
+  const SizingGrid d{};
+  py::class_<SizingGrid> c(m, "SizingGrid",
+                           "Grid of steady states of size_servos (analysis/servo_sizing.hpp): commands\n"
+                           "(collective x cyclic x direction), rotor speeds (rpm), azimuths, blade moments\n"
+                           "each in [-blade_moment_max, blade_moment_max] (N m), optional servo rates (rad/s)\n"
+                           "and accelerations (rad/s^2). The defaults are the library's.");
+  c.def(py::init([](double collective_max, int collective_steps, double cyclic_max, int cyclic_steps,
+                    int directions, double rpm_min, double rpm_max, int rpm_steps, int azimuths,
+                    double blade_moment_max, int moment_steps, double servo_rate_max, double servo_accel_max,
+                    const std::string& closure, const std::string& distribution, int threads) {
+          SizingGrid g;
+          g.collective_max = collective_max, g.collective_steps = collective_steps;
+          g.cyclic_max = cyclic_max, g.cyclic_steps = cyclic_steps, g.directions = directions;
+          g.rpm_min = rpm_min, g.rpm_max = rpm_max, g.rpm_steps = rpm_steps, g.azimuths = azimuths;
+          g.blade_moment_max = blade_moment_max, g.moment_steps = moment_steps;
+          g.servo_rate_max = servo_rate_max, g.servo_accel_max = servo_accel_max;
+          g.closure = parse_closure(closure);
+          g.distribution = parse_distribution(distribution);
+          g.threads = threads;
+          return g;
+        }),
+        py::kw_only(), arg("collective_max") = d.collective_max, arg("collective_steps") = d.collective_steps,
+        arg("cyclic_max") = d.cyclic_max, arg("cyclic_steps") = d.cyclic_steps, arg("directions") = d.directions,
+        arg("rpm_min") = d.rpm_min, arg("rpm_max") = d.rpm_max, arg("rpm_steps") = d.rpm_steps,
+        arg("azimuths") = d.azimuths, arg("blade_moment_max") = d.blade_moment_max,
+        arg("moment_steps") = d.moment_steps, arg("servo_rate_max") = d.servo_rate_max,
+        arg("servo_accel_max") = d.servo_accel_max, arg("closure") = std::string(to_string(d.closure)),
+        arg("distribution") = std::string(to_string(d.distribution)), arg("threads") = d.threads)
+      .def_readwrite("collective_max", &SizingGrid::collective_max, "rad")
+      .def_readwrite("collective_steps", &SizingGrid::collective_steps)
+      .def_readwrite("cyclic_max", &SizingGrid::cyclic_max, "rad")
+      .def_readwrite("cyclic_steps", &SizingGrid::cyclic_steps)
+      .def_readwrite("directions", &SizingGrid::directions)
+      .def_readwrite("rpm_min", &SizingGrid::rpm_min, "rpm")
+      .def_readwrite("rpm_max", &SizingGrid::rpm_max, "rpm")
+      .def_readwrite("rpm_steps", &SizingGrid::rpm_steps)
+      .def_readwrite("azimuths", &SizingGrid::azimuths, "rotor azimuths, every 2 pi / azimuths")
+      .def_readwrite("blade_moment_max", &SizingGrid::blade_moment_max, "N m")
+      .def_readwrite("moment_steps", &SizingGrid::moment_steps, "values of each blade moment, both ends")
+      .def_readwrite("servo_rate_max", &SizingGrid::servo_rate_max, "rad/s (0: servos still)")
+      .def_readwrite("servo_accel_max", &SizingGrid::servo_accel_max, "rad/s^2 (0: no acceleration)")
+      .def_readwrite("threads", &SizingGrid::threads, "worker threads");
+  def_closure(c, "closure: 'exact' or 'paper'");
+  c.def_property(
+      "distribution", [](const SizingGrid& g) { return std::string(to_string(g.distribution)); },
+      [](SizingGrid& g, const std::string& v) { g.distribution = parse_distribution(v); },
+      "4 servos: 'minimum_norm' (the torques of inverse_dynamics) or 'first_three' (servos 1-3\n"
+      "carry the load alone, tau_4 = 0), for comparison");
+  def_fields_repr(c, {"collective_max", "collective_steps", "cyclic_max", "cyclic_steps", "directions", "rpm_min",
+                      "rpm_max", "rpm_steps", "azimuths", "blade_moment_max", "moment_steps", "servo_rate_max",
+                      "servo_accel_max", "closure", "distribution", "threads"});
+}
+
+// The Python class of LinearMixer<double>.
+void bind_linear_mixer_class(py::module_& m) {
+  using py::arg;
+  py::class_<LinearMixer<double>> c(m, "LinearMixer",
+                                    "The linear law at a command (linearize(), core/linear_mixer.hpp):\n"
+                                    "phi = phi_about + k (command - about).");
+  using L = LinearMixer<double>;
+  c.def_property_readonly("closure", [](const L& l) { return std::string(to_string(l.closure)); },
+                          "closure the coefficients were taken from")
+      .def_property_readonly("about", [](const L& l) { return command_array(l.about); },
+                             "the linearisation command (collective, az0, az90), rad")
+      .def_property_readonly("phi_about", [](const L& l) { return vector_array(l.phi_about.phi, l.servo_count); },
+                             "phi* = mix(about) (n,), rad")
+      .def_readonly("servo_count", &L::servo_count, "n")
+      .def_property_readonly("k", [](const L& l) { return matrix(l.k, l.servo_count); },
+                             "(n, 3): columns d phi / d theta_0, d theta_az0, d theta_az90 (rad/rad)")
+      .def_property_readonly(
+          "flight_coefficients", [](const L& l) { return matrix(l.flight_coefficients(), l.servo_count); },
+          "(n, 3): the same law for (theta_0, c_0, c_90), columns k_c + k_0 + k_90, k_0, k_90")
+      .def_property_readonly("arm", [](const L& l) { return vector_array(l.arm, l.servo_count); },
+                             "the arm radii rho_i (n,), the arm correction's scale (m)")
+      .def("__repr__", [](const L& l) {
+        return "<swashplate.LinearMixer " + std::to_string(l.servo_count) + " servos, about (" +
+               num(l.about.collective) + ", " + num(l.about.az0) + ", " + num(l.about.az90) + ") rad, " +
+               to_string(l.closure) + ">";
+      });
+  def_copy(c);
+}
+
+void bind_options(py::module_& m) {
+  bind_workspace_options(m);
+  bind_compare_options(m);
+  bind_sizing_grid(m);
+  bind_linear_mixer_class(m);
 }
 
 ArmCorrection parse_arm(const std::string& a) {
-  if (a == "none") return ArmCorrection::none;
-  if (a == "asin") return ArmCorrection::asin;
-  if (a == "asin_sin") return ArmCorrection::asin_sin;
-  raise_input("arm must be 'none', 'asin' or 'asin_sin', got '" + a + "'");
+  ArmCorrection out = ArmCorrection::none;
+  if (!from_string(a, out))
+    raise_input(std::string("arm must be '") + kArmCorrectionNames[0] + "', '" + kArmCorrectionNames[1] + "' or '" +
+                kArmCorrectionNames[2] + "', got '" + a + "'");
+  return out;
 }
 
 // ------------------------------------------------------------ result dicts
@@ -541,13 +556,9 @@ Out run_offline(const Model<double>& m, const py::object& options,
   return out;
 }
 
-}  // namespace
-
-void bind_flight(py::module_& m) {
+// core/limiter.hpp: whether a command is feasible, and the exact cyclic limit.
+void bind_limiter(py::module_& m) {
   using py::arg;
-  bind_options(m);
-
-  // ------------------------------------------------------------ limiter
   m.def(
       "command_feasible",
       [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& closure,
@@ -580,7 +591,7 @@ void bind_flight(py::module_& m) {
         d["index"] = b.shape.empty() ? py::object(py::int_(*index.data())) : py::object(index);
         return py::object(d);
       },
-      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = "exact",
+      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact),
       arg("model") = py::none(), arg("details") = false,
       "Whether the exact mixer reaches each command (core/limiter.hpp): a pose exists, the lower\n"
       "rods reach and every servo angle is inside its travel. Commands as for plate_pose.\n"
@@ -641,7 +652,7 @@ void bind_flight(py::module_& m) {
         d["collective_index"] = whole(cindex);
         return finish(d, mode, ok);
       },
-      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = "exact",
+      arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact),
       arg("model") = py::none(), arg("iterations") = kLimiterIterations<double>, arg("errors") = "raise",
       "The real-time limiter (core/limiter.hpp): each command brought into the reachable set,\n"
       "the collective scaled toward 0 if it alone is infeasible, then the cyclic along its ray,\n"
@@ -650,8 +661,11 @@ void bind_flight(py::module_& m) {
       "'collective_scale' and 'cyclic_scale' (out / in), 'limited', 'collective_clamped',\n"
       "'constraint' and 'index' (the constraint met at the returned boundary point), and\n"
       "'collective_constraint', 'collective_index' (the collective's, when it was clamped).");
+}
 
-  // ------------------------------------------------------------ linear law
+// core/linear_mixer.hpp: the linear law about a command, and its evaluation.
+void bind_linear_law(py::module_& m) {
+  using py::arg;
   m.def(
       "linearize",
       [](const std::string& closure, const py::object& about, const py::object& model) {
@@ -663,7 +677,7 @@ void bind_flight(py::module_& m) {
         check(linearize(model_arg.get(), v, law, at), kCommandInputs);
         return law;
       },
-      py::kw_only(), arg("closure") = "exact", arg("about") = py::none(), arg("model") = py::none(),
+      py::kw_only(), arg("closure") = to_string(Closure::exact), arg("about") = py::none(), arg("model") = py::none(),
       "The linear law flight stacks use, from the exact Jacobian d phi / d command at `about`\n"
       "(a command (3,); None: the design command, design_command(), where phi* = phi_ref)\n"
       "(core/linear_mixer.hpp). Returns a LinearMixer.");
@@ -689,13 +703,16 @@ void bind_flight(py::module_& m) {
         return finish(out, mode, ok);
       },
       arg("law"), arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(),
-      arg("arm") = "none", arg("errors") = "raise",
+      arg("arm") = to_string(ArmCorrection::none), arg("errors") = "raise",
       "Servo angles (..., n) of the linear law `law` (linearize()) for commands as for plate_pose.\n"
       "arm: 'none' (phi = the linear law), 'asin' (the arm correction: the law read as the arm\n"
       "ball's height y_i = rho_i sin(phi_i)) or 'asin_sin' (arm and horn correction). With a correction,\n"
       "an arm ball height beyond the arm (|y_i| > rho_i) fails with lower_rod_unreachable.");
+}
 
-  // ------------------------------------------------------------ pitch curve
+// core/pitch_curve.hpp: the pitch over a revolution and its harmonics.
+void bind_pitch_curve(py::module_& m) {
+  using py::arg;
   m.def(
       "pitch_curve",
       [](const py::object& command, const py::object& pose, int samples, const std::string& mixer,
@@ -729,7 +746,7 @@ void bind_flight(py::module_& m) {
         return d;
       },
       arg("command") = py::none(), py::kw_only(), arg("pose") = py::none(), arg("samples") = 72,
-      arg("mixer") = "exact", arg("closure") = "exact", arg("model") = py::none(),
+      arg("mixer") = "exact", arg("closure") = to_string(Closure::exact), arg("model") = py::none(),
       "Blade pitch over one revolution (core/pitch_curve.hpp) for a command (3,) (pose by the\n"
       "exact mixer in the closure `mixer`) or a plate pose (pose=, (3,)), at `samples` azimuths\n"
       "2 pi k / samples, through the rotating closure `closure`. Returns a dict: 'azimuth'\n"
@@ -737,8 +754,11 @@ void bind_flight(py::module_& m) {
       "blade 1's Fourier content: 'collective' (a_0),\n"
       "'cyclic_cos' (a_1), 'cyclic_sin' (b_1), 'cyclic_amplitude', 'cyclic_phase', 'amplitude'\n"
       "(harmonics + 1,), 'higher_rms', 'min', 'max', 'samples', 'harmonics'.");
+}
 
-  // ------------------------------------------------------------ workspace
+// analysis/cyclic_workspace.hpp: the cyclic limit, collective range and workspace.
+void bind_workspace(py::module_& m) {
+  using py::arg;
   m.def(
       "cyclic_limit",
       [](const py::object& collective, const py::object& direction, const py::object& options,
@@ -795,8 +815,11 @@ void bind_flight(py::module_& m) {
       "'rows' (the cyclic_limit arrays, shape (collective_steps, directions)), 'zero' (at\n"
       "theta_0 = 0 exactly, (directions,)) and 'zero_min', 'zero_max' (the smallest and largest\n"
       "limit over 'zero': 'max_cyclic', 'direction', 'constraint', 'index').");
+}
 
-  // ------------------------------------------------------------ servo sizing
+// analysis/servo_sizing.hpp: the worst servo torques and the torques at given states.
+void bind_servo_sizing(py::module_& m) {
+  using py::arg;
   m.def(
       "size_servos",
       [](const py::object& grid, const py::object& model) {
@@ -862,14 +885,17 @@ void bind_flight(py::module_& m) {
         return finish(out, mode, ok);
       },
       arg("command"), arg("rpm"), arg("azimuth"), arg("loads") = py::none(), arg("servo_rate") = py::none(),
-      arg("servo_accel") = py::none(), py::kw_only(), arg("closure") = "exact", arg("distribution") = "minimum_norm",
+      arg("servo_accel") = py::none(), py::kw_only(), arg("closure") = to_string(Closure::exact), arg("distribution") = to_string(Distribution::minimum_norm),
       arg("model") = py::none(), arg("errors") = "raise",
       "The servo torques (..., n) (N m) at steady states of size_servos: a command (..., 3) held\n"
       "by the exact mixer, the rotor at `rpm` seen at `azimuth` (rad), blade moments loads\n"
       "(..., n_b) (N m) and servo rates and accelerations (..., n) (None: zero). Inputs\n"
       "broadcast. distribution (4 servos): as SizingGrid.distribution.");
+}
 
-  // ------------------------------------------------------------ mixer comparison
+// analysis/mixer_comparison.hpp: the linear laws against the exact mixer.
+void bind_mixer_comparison(py::module_& m) {
+  using py::arg;
   m.def(
       "compare_mixers",
       [](const py::object& options, const py::object& model) {
@@ -889,6 +915,18 @@ void bind_flight(py::module_& m) {
       "'outside_travel', 'collective_from_cyclic', 'cyclic_from_collective', 'binding_max') and\n"
       "'plate_drop' ('cyclic', 'h_exact' (m,), 'h_linear', 'h_arm', 'h_arm_horn' (m, 2) = [min,\n"
       "max] over the directions at theta_0 = 0, 'samples').");
+}
+
+}  // namespace
+
+void bind_flight(py::module_& m) {
+  bind_options(m);
+  bind_limiter(m);
+  bind_linear_law(m);
+  bind_pitch_curve(m);
+  bind_workspace(m);
+  bind_servo_sizing(m);
+  bind_mixer_comparison(m);
 }
 
 }  // namespace swashplate::python

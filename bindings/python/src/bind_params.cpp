@@ -59,17 +59,18 @@ Vec3<double> vec3_of(const py::object& v, const char* name) {
 std::string vec_text(const Vec3<double>& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; }
 
 RingYaw parse_ring_yaw(const std::string& y) {
-  if (y == "relative") return RingYaw::relative;
-  if (y == "driver") return RingYaw::driver;
-  raise_input("ring_yaw must be 'relative' or 'driver', got '" + y + "'");
+  RingYaw out = RingYaw::relative;
+  if (!from_string(y, out))
+    raise_input(std::string("ring_yaw must be '") + kRingYawNames[0] + "' or '" + kRingYawNames[1] + "', got '" + y + "'");
+  return out;
 }
-const char* ring_yaw_name(RingYaw y) { return y == RingYaw::driver ? "driver" : "relative"; }
 Rotation parse_rotation(const std::string& y) {
-  if (y == "ccw") return Rotation::ccw;
-  if (y == "cw") return Rotation::cw;
-  raise_input("rotation must be 'ccw' or 'cw' (seen from above), got '" + y + "'");
+  Rotation out = Rotation::ccw;
+  if (!from_string(y, out))
+    raise_input(std::string("rotation must be '") + kRotationNames[0] + "' or '" + kRotationNames[1] +
+                "' (seen from above), got '" + y + "'");
+  return out;
 }
-const char* rotation_name(Rotation r) { return r == Rotation::cw ? "cw" : "ccw"; }
 
 // A servo's azimuth (rad): that of its plate ball (docs/model.md, eq. 2.1).
 double azimuth_of(const ServoDescription<double>& s) {
@@ -86,10 +87,10 @@ Array servo_column(const Model<double>& m, double ServoModel<double>::*field) {
 
 const char* const kVecDoc = " (m; a writable view: p.x[1] = v edits p)";
 
-void bind_parts(py::module_& m) {
+// The Python class Plate (PlateDescription).
+void bind_plate_class(py::module_& m) {
   using py::arg;
   const py::tuple zero3 = py::make_tuple(0.0, 0.0, 0.0);
-
   py::class_<PlateDescription<double>> plate(
       m, "Plate", "The non-rotating plate (core/params.hpp PlateDescription): its height, guide and mass data.");
   plate
@@ -109,8 +110,13 @@ void bind_parts(py::module_& m) {
            ", inertia=" + vec_text(p.inertia) + ")";
   });
   def_copy(plate);
+}
 
+// The Python class Servo (ServoDescription).
+void bind_servo_class(py::module_& m) {
+  using py::arg;
   using Sv = ServoDescription<double>;
+  const py::tuple zero3 = py::make_tuple(0.0, 0.0, 0.0);
   py::class_<Sv> servo(m, "Servo",
                        "One servo (core/params.hpp ServoDescription): its arm's ball is\n"
                        "C(phi) = pivot + Rot(axis, phi) arm; phi > 0 turns right-handed about `axis`.");
@@ -145,7 +151,13 @@ void bind_parts(py::module_& m) {
       });
   def_copy(servo);
 
+}
+
+// The Python class Blade (BladeDescription).
+void bind_blade_class(py::module_& m) {
+  using py::arg;
   using Bd = BladeDescription<double>;
+  const py::tuple zero3 = py::make_tuple(0.0, 0.0, 0.0);
   py::class_<Bd> blade(m, "Blade",
                        "Blade 1 at theta_t = 0, theta_b = 0 (core/params.hpp BladeDescription); blade k is it\n"
                        "turned by 2 pi (k - 1) / n_b about +Y0.");
@@ -183,7 +195,14 @@ void bind_parts(py::module_& m) {
   });
   def_copy(blade);
 
+}
+
+// The Python class Rotor (RotorDescription).
+void bind_rotor_class(py::module_& m) {
+  using py::arg;
   using Rd = RotorDescription<double>;
+  using Bd = BladeDescription<double>;
+  const py::tuple zero3 = py::make_tuple(0.0, 0.0, 0.0);
   py::class_<Rd> rotor(m, "Rotor",
                        "The rotating side (core/params.hpp RotorDescription): n_b equally spaced blades, the hub,\n"
                        "the ring's yaw ('relative': turned by theta_t with the plate; 'driver': a driver pin\n"
@@ -200,20 +219,20 @@ void bind_parts(py::module_& m) {
              if (!blade_.is_none()) r.blade = blade_.cast<Bd>();
              return r;
            }),
-           py::kw_only(), arg("blades") = 0, arg("hub_height") = 0.0, arg("ring_yaw") = "relative",
+           py::kw_only(), arg("blades") = 0, arg("hub_height") = 0.0, arg("ring_yaw") = to_string(RingYaw::relative),
            arg("driver_azimuth") = 0.0, arg("ring_mass") = 0.0, arg("ring_inertia") = zero3,
-           arg("blade") = py::none(), arg("rotation") = "ccw")
+           arg("blade") = py::none(), arg("rotation") = to_string(Rotation::ccw))
       .def_readwrite("blades", &Rd::blades, "n_b, 1 to 8")
       .def_readwrite("hub_height", &Rd::hub_height, "H_R: hub centre Q above O' at the design pose (m)")
       .def_property(
-          "ring_yaw", [](const Rd& r) { return std::string(ring_yaw_name(r.ring_yaw)); },
+          "ring_yaw", [](const Rd& r) { return std::string(to_string(r.ring_yaw)); },
           [](Rd& r, const std::string& y) { r.ring_yaw = parse_ring_yaw(y); },
           "'relative' (R_R = R_NR Ry(theta_t), the paper's eq. 23) or 'driver' (a driver pin at driver_azimuth)")
       .def_readwrite("driver_azimuth", &Rd::driver_azimuth,
                      "psi_d (rad, counter-clockwise from the nose seen from above, at theta_t = 0), with "
                      "ring_yaw = 'driver'")
       .def_property(
-          "rotation", [](const Rd& r) { return std::string(rotation_name(r.rotation)); },
+          "rotation", [](const Rd& r) { return std::string(to_string(r.rotation)); },
           [](Rd& r, const std::string& y) { r.rotation = parse_rotation(y); },
           "'ccw' or 'cw' seen from above: blade 1 extends along +u (ccw) or -u (cw); theta_b > 0 is leading "
           "edge up for both")
@@ -223,28 +242,32 @@ void bind_parts(py::module_& m) {
       .def("__repr__", [](py::object self) {
         const Rd& r = self.cast<const Rd&>();
         return "Rotor(blades=" + std::to_string(r.blades) + ", hub_height=" + num(r.hub_height) + ", ring_yaw='" +
-               ring_yaw_name(r.ring_yaw) + "', driver_azimuth=" + num(r.driver_azimuth) + ", rotation='" + rotation_name(r.rotation) + "'" +
+               to_string(r.ring_yaw) + "', driver_azimuth=" + num(r.driver_azimuth) + ", rotation='" +
+               to_string(r.rotation) + "'" +
                ", ring_mass=" + num(r.ring_mass) + ", ring_inertia=" + vec_text(r.ring_inertia) +
                ", blade=" + std::string(py::repr(self.attr("blade"))) + ")";
       });
   def_copy(rotor);
 }
 
+void bind_parts(py::module_& m) {
+  bind_plate_class(m);
+  bind_servo_class(m);
+  bind_blade_class(m);
+  bind_rotor_class(m);
+}
+
 std::string params_summary(const Params& p) {
   std::string s = std::to_string(p.servo_count) + " servos at";
   for (int i = 0; i < p.servo_count && i < kMaxServos; ++i)
     s += (i ? ", " : " ") + num(std::round(servo_azimuth(p, i) / kDeg * 100) / 100 + 0.0);
-  return s + " deg, " + std::to_string(p.rotor.blades) + " blades, " + ring_yaw_name(p.rotor.ring_yaw) + " ring" +
+  return s + " deg, " + std::to_string(p.rotor.blades) + " blades, " + to_string(p.rotor.ring_yaw) + " ring" +
          (p.has_mass_data ? "" : ", no mass data");
 }
 
-}  // namespace
-
-void bind_params(py::module_& m) {
+// The Python class Params (core/params.hpp BasicParams<double>).
+void bind_params_class(py::module_& m) {
   using py::arg;
-  register_errors(m);
-  bind_parts(m);
-
   py::class_<Params> params(m, "Params",
                             "A mechanism description in SI (core/params.hpp, docs/model.md section 2): gravity,\n"
                             "the plate, 3 or 4 servos and the rotor. Params() is Table 1 of the paper, as\n"
@@ -359,7 +382,12 @@ void bind_params(py::module_& m) {
         return "<swashplate.Params " + params_summary(p) + (validate(p).empty() ? "" : ", INVALID") + ">";
       });
   def_copy(params);
+}
 
+// The Python class Model (core/model.hpp Model<double>, with the Params it was built from)
+// and the parameter functions beside it.
+void bind_model_class(py::module_& m) {
+  using py::arg;
   m.def(
       "templates",
       []() {
@@ -404,10 +432,20 @@ void bind_params(py::module_& m) {
       .def_property_readonly(
           "closures",
           [](const PyModel& pm) {
-            return pm.model.rotor.paper_topology ? py::make_tuple("exact", "paper") : py::make_tuple("exact");
+            return pm.model.rotor.paper_topology ? py::make_tuple(to_string(Closure::exact), to_string(Closure::paper))
+                                               : py::make_tuple(to_string(Closure::exact));
           },
           "The closures this rotor takes: ('exact', 'paper') for the paper's rotor topology, else ('exact',)")
       .def("__repr__", [](const PyModel& pm) { return "<swashplate.Model " + params_summary(pm.params) + ">"; });
+}
+
+}  // namespace
+
+void bind_params(py::module_& m) {
+  register_errors(m);
+  bind_parts(m);
+  bind_params_class(m);
+  bind_model_class(m);
 }
 
 }  // namespace swashplate::python

@@ -51,9 +51,9 @@ class ModelArg {
 // ParamsError for parameters that fail validate(), with .issues.
 [[noreturn]] void raise_invalid_params(const Params& p);
 
-// closure= "exact" or "paper" (Closure); closure_name is its inverse.
+// closure= "exact" or "paper" (Closure, core/types.hpp: from_string, with an
+// InputError naming both); to_string(Closure) is its inverse.
 Closure parse_closure(const std::string& c);
-const char* closure_name(Closure c);
 
 // errors="raise" (default): the first failing row raises KinematicsError.
 // errors="mask": failing rows are left at zero and a boolean `ok` array is
@@ -188,6 +188,41 @@ void run_rows(const Batch& b, ErrorMode mode, const std::vector<std::string>& in
 // The value to return: `result`, or (result, ok) under errors="mask".
 // A single evaluation's 0-d array result becomes a Python float (bool for ok).
 py::object finish(py::object result, ErrorMode mode, const Mask& ok);
+
+// The set-up every batched function shares, in one place: the model=
+// argument, closure= (when it has one) and errors=, parsed in that order;
+// the rows' loop (run_rows) with its mask, and the value to return.
+class Call {
+ public:
+  Call(const py::object& model, const std::string& errors) : model_(model), mode_(parse_errors(errors)) {}
+  Call(const py::object& model, const std::string& closure, const std::string& errors)
+      : model_(model), closure_(parse_closure(closure)), mode_(parse_errors(errors)) {}
+  const Model<double>& model() const { return model_.get(); }
+  const ModelArg& model_arg() const { return model_; }
+  Closure closure() const { return closure_; }
+  ErrorMode mode() const { return mode_; }
+  // run_rows(b, mode, inputs, f) keeping the mask for finish().
+  template <class F>
+  void rows(const Batch& b, const std::vector<std::string>& inputs, F&& f) {
+    run_rows(b, mode_, inputs, std::forward<F>(f), &ok_);
+  }
+  py::object finish(py::object result) const { return python::finish(std::move(result), mode_, ok_); }
+  // errors="mask": the rows' mask as finish() returns it (a bool for a single evaluation).
+  py::object ok() const { return ok_.ndim() == 0 ? py::object(py::bool_(*ok_.data())) : py::object(ok_); }
+
+ private:
+  ModelArg model_;
+  Closure closure_ = Closure::exact;
+  ErrorMode mode_;
+  Mask ok_;
+};
+
+// A non-finite check for inputs the core does not check itself: `index` is
+// the 1-based position reported for p[0] (as the core numbers its inputs).
+Status<double> check_finite(const double* p, int n, int index);
+
+// The names of a pose's three inputs, as the core numbers them.
+const std::vector<std::string>& pose_inputs();
 py::object scalar_or_array(py::object a);
 
 // A view of `base` (shape lead + (..., inner)) selecting `count` consecutive

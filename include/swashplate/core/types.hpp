@@ -5,7 +5,18 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
+#include <cstddef>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+
 namespace swashplate {
+
+// Capacities of the fixed-size core (no heap): every array is this long and
+// the first servo_count / blades entries are used.
+inline constexpr int kMaxServos = 4;
+inline constexpr int kMaxBlades = 8;
 
 template <class T> using Vec2 = Eigen::Matrix<T, 2, 1>;
 template <class T> using Vec3 = Eigen::Matrix<T, 3, 1>;
@@ -13,10 +24,61 @@ template <class T> using Vec4 = Eigen::Matrix<T, 4, 1>;
 template <class T> using Mat2 = Eigen::Matrix<T, 2, 2>;
 template <class T> using Mat3 = Eigen::Matrix<T, 3, 3>;
 
-// One entry per servo (capacity 4; the model's servo_count are used, the
-// rest are zero) and one per blade (capacity 8; the model's blade count).
-template <class T> using ServoVector = Eigen::Matrix<T, 4, 1>;
-template <class T> using BladeVector = Eigen::Matrix<T, 8, 1>;
+// One entry per servo (capacity kMaxServos; the model's servo_count are
+// used, the rest are zero) and one per blade (capacity kMaxBlades; the
+// model's blade count).
+template <class T> using ServoVector = Eigen::Matrix<T, kMaxServos, 1>;
+template <class T> using BladeVector = Eigen::Matrix<T, kMaxBlades, 1>;
+
+// ---------------------------------------------------------------- casting
+// The one conversion of a member to the scalar U (pinocchio's
+// cast<NewScalar>()): a floating-point number, an Eigen matrix, a type with
+// its own cast<U>(), or a std::array of any of these, element by element
+// (cast_into: a C array). Every cast() of the core's types is written member
+// by member with it; integers, booleans and enumerations are copied as they
+// are.
+// (Written without concepts: the Simbody reference compiles params.hpp, and
+// so this header, as C++17.)
+template <class U, class T, std::enable_if_t<std::is_floating_point_v<T>, int> = 0>
+constexpr U cast_to(T x) noexcept {
+  return U(x);
+}
+template <class U, class D>
+auto cast_to(const Eigen::MatrixBase<D>& x) noexcept {
+  return x.template cast<U>().eval();
+}
+template <class U, class X, std::enable_if_t<!std::is_base_of_v<Eigen::EigenBase<X>, X>, int> = 0,
+          class = decltype(std::declval<const X&>().template cast<U>())>
+auto cast_to(const X& x) noexcept {
+  return x.template cast<U>();
+}
+template <class U, class X, std::size_t N>
+auto cast_to(const std::array<X, N>& a) noexcept {
+  std::array<decltype(cast_to<U>(a[0])), N> o;
+  for (std::size_t i = 0; i < N; ++i) o[i] = cast_to<U>(a[i]);
+  return o;
+}
+template <class U, class X, class Y, std::size_t N>
+void cast_into(const X (&from)[N], Y (&to)[N]) noexcept {
+  for (std::size_t i = 0; i < N; ++i) to[i] = cast_to<U>(from[i]);
+}
+
+// The member-wise operator== of a type (C++20's defaulted one). Empty under
+// C++17, the Simbody reference's standard, which compares no descriptions.
+#if __cplusplus >= 202002L
+#define SWASHPLATE_MEMBERWISE_EQUAL(Type) bool operator==(const Type&) const = default;
+#else
+#define SWASHPLATE_MEMBERWISE_EQUAL(Type)
+#endif
+
+// N copies of v: a fixed array member with a value in every element (an
+// Eigen matrix's own default constructor leaves it uninitialised).
+template <class V, std::size_t N>
+std::array<V, N> filled(const V& v) noexcept {
+  std::array<V, N> a;
+  a.fill(v);
+  return a;
+}
 
 // Which closure of the rotating side to use (docs/model.md, section 3.3).
 enum class Closure : unsigned char {
@@ -24,8 +86,22 @@ enum class Closure : unsigned char {
   paper = 1,  // the paper's planar closure (its eq. 24 and 34); only for the paper's rotor topology
 };
 
-// "exact" or "paper", the closure's name in every interface.
-constexpr const char* to_string(Closure c) noexcept { return c == Closure::paper ? "paper" : "exact"; }
+// An enumeration's names in every interface (CLI, Python, files) are one
+// table by value, k<Enum>Names; to_string(e) is names[e] and from_string its
+// inverse, so the names are spelled only there.
+template <class E, std::size_t N>
+constexpr bool from_names(const char* const (&names)[N], std::string_view name, E& out) noexcept {
+  for (std::size_t i = 0; i < N; ++i)
+    if (name == names[i]) {
+      out = E(i);
+      return true;
+    }
+  return false;  // `out` unchanged
+}
+
+inline constexpr const char* kClosureNames[] = {"exact", "paper"};
+constexpr const char* to_string(Closure c) noexcept { return kClosureNames[std::size_t(c)]; }
+constexpr bool from_string(std::string_view name, Closure& out) noexcept { return from_names(kClosureNames, name, out); }
 
 // Plate pose x = (h, alpha, beta): centre O' = (0, H + h, 0) and
 // R_NR = Ry(psi_g) Rz(alpha) Rx(beta) Ry(-psi_g) (psi_g: the guide's azimuth).
@@ -53,6 +129,11 @@ struct ServoAngles {
   ServoVector<T> phi = ServoVector<T>::Zero();
   T& operator[](int i) { return phi[i]; }
   const T& operator[](int i) const { return phi[i]; }
+  template <class U>
+  ServoAngles<U> cast() const noexcept {
+    return {cast_to<U>(phi)};
+  }
+  SWASHPLATE_MEMBERWISE_EQUAL(ServoAngles)
 };
 
 // The paper's three-point pitch command (docs/model.md, section 4.1).
