@@ -254,24 +254,15 @@ void add_fk(CLI::App& root, Registry& registry) {
 
 void check_travel(const sw::ServoAngles<double>& phi, const std::string& hint) {
   const sw::Model<double>& m = model();
-  // The servo furthest beyond its travel (as the mixer names it).
-  int worst = -1;
-  double worst_excess = 0.0;
-  for (int i = 0; i < m.servo_count; ++i) {
-    const sw::ServoModel<double>& s = m.servo[i];
-    const double excess = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min
-                                                                                                : 0.0;
-    if (excess != 0.0 && (worst < 0 || std::abs(excess) > std::abs(worst_excess))) worst = i, worst_excess = excess;
-  }
-  if (worst >= 0) {
-    const int i = worst;
-    const sw::ServoModel<double>& s = m.servo[i];
-    const double excess = worst_excess;
-    throw Failure(exit_unreachable,
-                  "servo " + std::to_string(i + 1) + ": phi = " + format_number(phi[i]) + " rad (" +
-                      help_number(phi[i] / sw::kDeg) + " deg) is beyond its travel [" + format_number(s.travel_min) +
-                      ", " + format_number(s.travel_max) + "] rad by " + format_number(excess) + " rad; " + hint);
-  }
+  // The servo furthest beyond its travel, as the mixer names it (sw::check_travel).
+  const sw::Status<double> st = sw::check_travel(m, phi);
+  if (st) return;
+  const int i = int(st.index) - 1;
+  const sw::ServoModel<double>& s = m.servo[i];
+  throw Failure(exit_unreachable,
+                "servo " + std::to_string(i + 1) + ": phi = " + format_number(phi[i]) + " rad (" +
+                    help_number(phi[i] / sw::kDeg) + " deg) is beyond its travel [" + format_number(s.travel_min) +
+                    ", " + format_number(s.travel_max) + "] rad by " + format_number(double(st.amount)) + " rad; " + hint);
 }
 
 void register_kinematics(CLI::App& root, Registry& registry) {

@@ -248,22 +248,6 @@ Status<T> command_pose(const Model<T>& m, const PitchCommand<T>& cmd, Closure c,
   return newton_tilt(m, h, cth, sth, x);
 }
 
-// servo_travel_exceeded for the servo furthest outside its travel (index
-// 1-based, amount the signed excess phi_i - phi_max > 0 or phi_i - phi_min < 0,
-// rad); the first of equal excesses. Success when every servo is within.
-template <class T>
-Status<T> check_travel(const Model<T>& m, const ServoAngles<T>& phi) noexcept {
-  int worst = -1;
-  T excess = T(0);
-  for (int i = 0; i < m.servo_count; ++i) {
-    const ServoModel<T>& s = m.servo[i];
-    const T e = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min : T(0);
-    if (e != T(0) && (worst < 0 || std::abs(e) > std::abs(excess))) worst = i, excess = e;
-  }
-  if (worst >= 0) return Status<T>::fail(Error::servo_travel_exceeded, worst + 1, excess);
-  return Status<T>::success();
-}
-
 template <class T>
 PlatePose<T> angles(const PoseTrig<T>& x) noexcept {
   return {x.h, fast::atan2(x.sa, x.ca), fast::atan2(x.sb, x.cb)};
@@ -466,6 +450,19 @@ Status<T> harmonic_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closur
 }  // namespace
 
 template <class T>
+Status<T> check_travel(const Model<T>& m, const ServoAngles<T>& phi) noexcept {
+  int worst = -1;
+  T excess = T(0);
+  for (int i = 0; i < m.servo_count; ++i) {
+    const ServoModel<T>& s = m.servo[i];
+    const T e = phi[i] > s.travel_max ? phi[i] - s.travel_max : phi[i] < s.travel_min ? phi[i] - s.travel_min : T(0);
+    if (e != T(0) && (worst < 0 || std::abs(e) > std::abs(excess))) worst = i, excess = e;
+  }
+  if (worst >= 0) return Status<T>::fail(Error::servo_travel_exceeded, worst + 1, excess);
+  return Status<T>::success();
+}
+
+template <class T>
 Status<T> plate_pose(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, PlatePose<T>& out,
                      PoseTrig<T>* trig) noexcept {
   return harmonic_pose<T>(m, cmd, c, out, trig, nullptr, true);
@@ -504,6 +501,7 @@ Status<T> mix(const Model<T>& m, const HarmonicCommand<T>& cmd, Closure c, Servo
 }
 
 #define SWASHPLATE_INSTANTIATE(T)                                                                                  \
+  template Status<T> check_travel(const Model<T>&, const ServoAngles<T>&) noexcept;                                \
   template void detail::choose_mixer_branches(Model<T>&) noexcept;                                                 \
   template Status<T> detail::mixer_pose(const Model<T>&, const PitchCommand<T>&, PlatePose<T>&, bool,             \
                                         detail::MixerPath*) noexcept;                                              \

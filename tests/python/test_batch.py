@@ -90,7 +90,7 @@ def test_batch_equals_loop_for_tuples_and_dicts(data):
         np.testing.assert_array_equal(xd[k], a)
         np.testing.assert_array_equal(xdd[k], b)
     s = data["state"]
-    seeds = sp.direct_kinematics(s["phi"], model=m)
+    seeds = sp.direct_kinematics(s["phi"], model=m, ignore_travel=True)  # random states, some beyond the travel
     r = sp.inverse_dynamics(**s, moments=data["mb"], seed=seeds, model=m)
     mo = sp.dependent_motion(**s, seed=seeds, model=m)
     for k in range(0, N, 7):

@@ -104,6 +104,13 @@ def test_state_solves_each_kind_of_input():
         drawing.state(command=(1.2, 1.2, 1.2))
     with pytest.raises(sp.InputError):
         drawing.state(pose=pose, phi=phi)
+    # angles beyond the travel (Table 1: +-60 deg) are refused as `swash draw --phi` refuses them,
+    # and drawn with ignore_travel=True (its plate is where servo_angles puts those angles)
+    with pytest.raises(sp.KinematicsError, match="servo 1 travel exceeded"):
+        drawing.state(phi=(1.1, 0, 0))
+    d = drawing.state(phi=(1.1, 0, 0), ignore_travel=True)
+    np.testing.assert_allclose(sp.servo_angles(sp.direct_kinematics((1.1, 0, 0), ignore_travel=True)), d["phi"],
+                               atol=1e-12)
 
 
 # ---------------------------------------------------------------- the drawing

@@ -281,3 +281,42 @@ def test_the_mixer_and_the_limiter_name_the_same_servo_beyond_its_travel():
         assert e.value.index == int(np.argmax(excess)) + 1 == feasible["index"], (cmd, excess)
         assert abs(e.value.amount) == pytest.approx(excess.max(), abs=1e-12)
     assert beyond_several > 50  # the case that matters: several servos beyond, one named
+
+
+def test_direct_kinematics_checks_the_servo_travel_as_fk_does():
+    # Table 1's travel is +-60 deg (1.0471975511965976 rad): servo 1 at 1.1 rad is 0.0528 rad above it,
+    # the number `swash fk --phi 1.1,0,0` prints.
+    m = sp.Model()
+    with pytest.raises(sp.KinematicsError, match=r"servo 1 travel exceeded: 0.0528 rad \(3.03 deg\) above") as e:
+        sp.direct_kinematics([1.1, 0, 0])
+    assert e.value.code == sp.Error.servo_travel_exceeded and e.value.index == 1 and e.value.row is None
+    assert e.value.amount == pytest.approx(1.1 - m.servo_max[0], abs=1e-15)
+    # several servos beyond: the one furthest beyond (servo 2, below its minimum), as mix() names it
+    with pytest.raises(sp.KinematicsError) as e:
+        sp.direct_kinematics([1.1, -1.2, 1.15])
+    assert e.value.index == 2 and e.value.amount == pytest.approx(-1.2 - m.servo_min[1], abs=1e-15)
+    # the travel's ends themselves are within it
+    sp.direct_kinematics(m.servo_max)
+    sp.direct_kinematics(m.servo_min)
+    # a batch names the row; errors="mask" masks only the rows beyond
+    phi = np.array([[0.1, 0.2, -0.05], [1.1, 0, 0], [0, 0, 0]])
+    with pytest.raises(sp.KinematicsError, match="^row 1: servo 1 travel exceeded"):
+        sp.direct_kinematics(phi)
+    pose, ok = sp.direct_kinematics(phi, errors="mask")
+    assert ok.tolist() == [True, False, True] and (pose[1] == 0).all()
+    # non-finite angles are still the core's non_finite_input, not a travel excess
+    with pytest.raises(sp.InputError) as e:
+        sp.direct_kinematics([np.inf, 0, 0])
+    assert e.value.code == sp.Error.non_finite_input
+    # ignore_travel=True computes the pose anyway: servo_angles gives the angles back there ...
+    x = sp.direct_kinematics([1.1, 0, 0], ignore_travel=True)
+    np.testing.assert_allclose(sp.servo_angles(x), [1.1, 0, 0], rtol=0, atol=1e-12)
+    # ... but far beyond the travel the continuation can land on another servo branch, which is
+    # why the default refuses: the first arm angle past which IK(DK(phi)) != phi on servo 1.
+    lost = None
+    for a in np.radians(np.arange(60.0, 180.0, 1.0)):
+        y, good = sp.direct_kinematics([a, 0, 0], ignore_travel=True, errors="mask")
+        if not good or np.abs(sp.servo_angles(y, errors="mask")[0] - [a, 0, 0]).max() > 1e-9:
+            lost = np.degrees(a)
+            break
+    assert lost is not None and 60 < lost < 90  # measured: 72 deg (IK gives 70.7 deg back)

@@ -43,7 +43,9 @@ def test_inverse_then_direct_kinematics_round_trip(rng, name):
     poses = reachable_poses(rng, 300, model=m)
     phi = sp.servo_angles(poses, model=m)
     assert phi.shape == (300, m.servo_count)
-    back, bind = sp.direct_kinematics(phi, model=m, return_binding=True)
+    # The round trip is the kinematics' own, over reachable poses some of which need
+    # a servo beyond its travel: the travel check is not what this test is about.
+    back, bind = sp.direct_kinematics(phi, model=m, return_binding=True, ignore_travel=True)
     np.testing.assert_allclose(back, poses, rtol=0, atol=1e-12)
     # Every rod closes at the recovered pose (4 servos: consistent angles do not bind).
     assert np.abs(sp.closure_residual(back, phi, model=m)).max() < 1e-15

@@ -9,6 +9,7 @@
 #include "bindings.hpp"
 #include "common.hpp"
 #include "swashplate/core/direct_kinematics.hpp"
+#include "swashplate/core/mixer.hpp"
 
 namespace swashplate::python {
 
@@ -38,7 +39,8 @@ void def_direct_kinematics(py::module_& m) {
   using py::arg;
   m.def(
       "direct_kinematics",
-      [](const py::object& phi, const py::object& model, const std::string& errors, bool return_binding) {
+      [](const py::object& phi, const py::object& model, const std::string& errors, bool return_binding,
+         bool ignore_travel) {
         Call call(model, errors);
         const Model<double>& md = call.model();
         const int n = md.servo_count;
@@ -47,7 +49,12 @@ void def_direct_kinematics(py::module_& m) {
         call.rows(b, per_servo("phi", n), [&](py::ssize_t k) {
           PlatePose<double> x;
           const ServoAngles<double> a = servo_at(b.row(0, k), n);
-          const S s = direct_kinematics(md, a, x);
+          // As `swash fk`: angles beyond the travel are refused before the
+          // continuation, which past ~80 deg of arm lands on the other branch
+          // (non-finite angles are the core's to report, non_finite_input).
+          S s = S::success();
+          if (!ignore_travel && check_finite(b.row(0, k), n, 1)) s = check_travel(md, a);
+          if (s) s = direct_kinematics(md, a, x);
           if (s) {
             put_pose(out.mutable_data() + 3 * k, x);
             bind.mutable_data()[k] = binding(md, x, a);
@@ -59,10 +66,15 @@ void def_direct_kinematics(py::module_& m) {
         return call.finish(result);
       },
       arg("phi"), py::kw_only(), arg("model") = py::none(), arg("errors") = "raise", arg("return_binding") = false,
+      arg("ignore_travel") = false,
       "Direct kinematics of the plate side, working assembly mode (continuation from the design\n"
       "pose): servo angles (..., n) -> pose (..., 3). With 4 servos the pose is over-determined:\n"
       "the least-squares pose (minimising sum (|B_i - C_i| - l_i)^2). return_binding=True also\n"
-      "returns the binding (...), the largest |rod-length mismatch| there (m; ~0 for 3 servos).");
+      "returns the binding (...), the largest |rod-length mismatch| there (m; ~0 for 3 servos).\n"
+      "Angles beyond a servo's travel raise KinematicsError servo_travel_exceeded (the servo\n"
+      "furthest beyond, as mix and `swash fk` name it); ignore_travel=True computes the pose\n"
+      "anyway (far beyond the travel the continuation may land on another assembly mode, so\n"
+      "servo_angles(pose) need not return phi).");
 }
 
 void def_track_pose(py::module_& m) {

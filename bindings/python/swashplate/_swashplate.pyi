@@ -269,6 +269,7 @@ def direct_kinematics(
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
     return_binding: Literal[False] = False,
+    ignore_travel: bool = False,
 ) -> FloatArray: ...
 @overload
 def direct_kinematics(
@@ -277,10 +278,16 @@ def direct_kinematics(
     model: ModelLike = None,
     errors: Literal["raise"] = "raise",
     return_binding: Literal[True],
+    ignore_travel: bool = False,
 ) -> tuple[FloatArray, FloatArray | float]: ...
 @overload
 def direct_kinematics(
-    phi: ArrayLike, *, model: ModelLike = None, errors: Literal["mask"], return_binding: bool = False
+    phi: ArrayLike,
+    *,
+    model: ModelLike = None,
+    errors: Literal["mask"],
+    return_binding: bool = False,
+    ignore_travel: bool = False,
 ) -> tuple[Any, BoolArray | bool]: ...
 @overload
 def track_pose(

@@ -93,13 +93,15 @@ def _model(model):
     return Model() if model is None else model if isinstance(model, Model) else Model(model)
 
 
-def state(model=None, *, pose=None, phi=None, command=None, azimuth=0.0, closure="exact"):
+def state(model=None, *, pose=None, phi=None, command=None, azimuth=0.0, closure="exact", ignore_travel=False):
     """The mechanism's points (:func:`swashplate.mechanism_points`) at one state,
     given by exactly one of: a plate pose (h, alpha, beta) (the servo angles by
     inverse kinematics), servo angles phi (the pose by direct kinematics, the
-    working assembly mode) or a three-point pitch command (theta_0, theta_az0,
-    theta_az90) (the exact mixer). Raises KinematicsError for a state the
-    mechanism cannot take, InputError for bad input."""
+    working assembly mode; angles beyond a servo's travel raise KinematicsError
+    unless ignore_travel=True, as ``swash draw --phi``) or a three-point pitch
+    command (theta_0, theta_az0, theta_az90) (the exact mixer). Raises
+    KinematicsError for a state the mechanism cannot take, InputError for bad
+    input."""
     m = _model(model)
     given = [v is not None for v in (pose, phi, command)]
     if sum(given) > 1:
@@ -108,7 +110,7 @@ def state(model=None, *, pose=None, phi=None, command=None, azimuth=0.0, closure
         phi, pose = mix(np.asarray(command, dtype=float), closure=closure, model=m, return_pose=True)
     elif phi is not None:
         phi = np.asarray(phi, dtype=float)
-        pose = direct_kinematics(phi, model=m)
+        pose = direct_kinematics(phi, model=m, ignore_travel=ignore_travel)
     elif pose is None:
         pose = np.zeros(3)
     return mechanism_points(np.asarray(pose, dtype=float), None if phi is None else np.asarray(phi, dtype=float),

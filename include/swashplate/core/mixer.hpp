@@ -37,6 +37,14 @@ template <class T>
 Status<T> mix(const Model<T>& m, const PitchCommand<T>& cmd, Closure c, ServoAngles<T>& out,
               PlatePose<T>* pose = nullptr) noexcept;
 
+// The travel check of mix() and of the direct kinematics' callers:
+// servo_travel_exceeded for the servo furthest outside its travel
+// [travel_min, travel_max] (index 1-based; amount the signed excess
+// phi_i - travel_max > 0 or phi_i - travel_min < 0, rad); the first of equal
+// excesses. Success when every servo is within.
+template <class T>
+Status<T> check_travel(const Model<T>& m, const ServoAngles<T>& phi) noexcept;
+
 // The first-harmonic command (core/types.hpp): blade 1's pitch over one
 // revolution, sampled at kHarmonicSamples azimuths, has mean `collective` and
 // first harmonic s (lateral cos psi - longitudinal sin psi), psi = theta_t +
