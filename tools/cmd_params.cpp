@@ -32,8 +32,45 @@ namespace {
 struct ParamsOptions {
   bool print_default = false, check = false, show = false, list = false, strict = false;
   bool expand = false, measured = false, summary = false;
-  std::string file;
+  std::string file, format = "text";
 };
+
+// --summary --format json: the summary's numbers in SI units and radians.
+std::string summary_json(const sw::MechanismSummary& s, const std::string& name) {
+  Json w;
+  w.object([&] {
+    w.field("command", "params").field("mechanism", name);
+    w.field("azimuth_sense", "azimuth and rotorflight_azimuth: counter-clockwise from the nose seen from above; "
+                             "ardupilot_pos and px4_angle: clockwise from the nose");
+    w.field("servo_count", s.servo_count).field("blades", s.blades).field("rotation", s.clockwise ? "cw" : "ccw");
+    w.array("servos", [&] {
+      for (int i = 0; i < s.servo_count; ++i) {
+        const sw::ServoSummary& v = s.servo[i];
+        w.object([&] {
+          w.field("azimuth", v.azimuth).field("ardupilot_pos", v.ardupilot_pos).field("px4_angle", v.px4_angle);
+          if (v.rotorflight_servo > 0)
+            w.field("rotorflight_servo", v.rotorflight_servo).field("rotorflight_azimuth", v.rotorflight_azimuth);
+          w.field("phi_ref", v.phi_ref).field("rod_tilt", v.rod_tilt).field("arm_rod_angle", v.arm_rod_angle);
+          w.field("travel_below", v.travel_below).field("travel_above", v.travel_above);
+        });
+      }
+    });
+    w.field("design_collective", s.design_collective).field("blade_azimuth", s.blade_azimuth);
+    w.field("height_min", s.height_min).field("height_max", s.height_max);
+    w.field("height_min_servo", s.height_min_servo).field("height_max_servo", s.height_max_servo);
+    w.field("nearest_template", s.nearest_template).field("nearest_rms", s.nearest_rms);
+    w.key("rotorflight");
+    if (s.rotorflight_type.empty()) {
+      w.null();
+    } else {
+      w.object([&] {
+        w.field("swash_type", s.rotorflight_type).field("mismatch", s.rotorflight_mismatch);
+        w.field("pitch_flip", s.rotorflight_pitch_flip).field("roll_flip", s.rotorflight_roll_flip);
+      });
+    }
+  });
+  return w.take();
+}
 
 // The values of the keys of one table ("", "plate", "servo", "rotor",
 // "rotor.blade") for servo `servo` (0-based, servo keys only).
@@ -147,7 +184,10 @@ void register_params(CLI::App& root, Registry& registry) {
   CLI::Option* measured = sub->add_flag("--measured", o->measured, "print FILE (or the template) in the measured "
                                                                    "form (mm, deg), TOML, where its vectors allow it");
   CLI::Option* summary = sub->add_flag("--summary", o->summary, "describe FILE (or the template) for people: degrees "
-                                                               "and mm, text");
+                                                               "and mm, text (or --format json: SI, radians)");
+  CLI::Option* format = sub->add_option("--format", o->format, "with --summary: text (default) or json")
+                            ->check(CLI::IsMember({"text", "json"}));
+  format->needs(summary);
   def->excludes(check)->excludes(show)->excludes(list)->excludes(expand)->excludes(measured)->excludes(summary);
   check->excludes(show)->excludes(list)->excludes(expand)->excludes(measured)->excludes(summary);
   show->excludes(list)->excludes(expand)->excludes(measured)->excludes(summary);
@@ -191,6 +231,7 @@ void register_params(CLI::App& root, Registry& registry) {
                           sw::MechanismSummary s;
                           std::string why;
                           if (!sw::summarise(params(), s, why)) usage_error("--summary: " + why);
+                          if (o->format == "json") return summary_json(s, mechanism_label());
                           std::string text = sw::summary_text(s, mechanism_label());
                           text.pop_back();  // main() adds the final newline
                           return text;

@@ -5,12 +5,15 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <utility>
 
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/mechanism_points.hpp"
 #include "swashplate/core/mixer.hpp"
 #include "swashplate/core/plate_kinematics.hpp"
 #include "swashplate/io/templates.hpp"
+#include "swashplate/stacks/rotorflight.hpp"
 
 namespace swashplate {
 
@@ -50,6 +53,40 @@ double height_limit(const Model<double>& m, double dir, int& servo) {
     else ok = mid;
   }
   return dir * ok;
+}
+
+// Rotorflight's nearest 3-servo swash type: each of CP120, CP135, CP140 with
+// and without each direction flip, its servos matched to ours by
+// stacks::nearest_wiring (the largest azimuth difference); the least wins.
+void nearest_rotorflight(MechanismSummary& s) {
+  namespace rf = stacks::rotorflight;
+  if (s.servo_count != 3) return;
+  stacks::Mechanism mech;
+  mech.servo_count = 3;
+  for (int i = 0; i < 3; ++i) mech.azimuth[std::size_t(i)] = s.servo[i].azimuth;
+  double best = std::numeric_limits<double>::infinity();
+  const std::pair<rf::SwashType, const char*> types[] = {
+      {rf::SwashType::cp120, "CP120"}, {rf::SwashType::cp135, "CP135"}, {rf::SwashType::cp140, "CP140"}};
+  for (const auto& [type, name] : types)
+    for (int flips = 0; flips < 4; ++flips) {
+      rf::Params q;
+      q.swash_type = type;
+      q.pitch.rate = (flips & 1) ? -std::fabs(q.pitch.rate) : std::fabs(q.pitch.rate);
+      q.roll.rate = (flips & 2) ? -std::fabs(q.roll.rate) : std::fabs(q.roll.rate);
+      const stacks::ServoLayout l = rf::layout(q);
+      stacks::Wiring w;
+      const double miss = stacks::nearest_wiring(l, mech, w);
+      if (!(miss < best - 1e-12)) continue;
+      best = miss;
+      s.rotorflight_type = name;
+      s.rotorflight_pitch_flip = (flips & 1) != 0;
+      s.rotorflight_roll_flip = (flips & 2) != 0;
+      s.rotorflight_mismatch = miss;
+      for (int j = 0; j < 3; ++j) {
+        s.servo[w[std::size_t(j)]].rotorflight_servo = j + 1;
+        s.servo[w[std::size_t(j)]].rotorflight_azimuth = l.azimuth[std::size_t(j)];
+      }
+    }
 }
 
 }  // namespace
@@ -120,6 +157,7 @@ bool summarise(const Params& p, MechanismSummary& out, std::string& why) {
     } while (std::next_permutation(perm.begin(), perm.begin() + n));
   }
   s.nearest_rms = best;
+  nearest_rotorflight(s);
   out = s;
   return true;
 }
@@ -133,20 +171,33 @@ std::string summary_text(const MechanismSummary& s, const std::string& name) {
   t += buf;
   t += "Azimuths: ours counter-clockwise from the nose seen from above (90 deg = left); ArduPilot H_SW_H3_SVn_POS and\n"
        "PX4 CA_SP0_ANGn clockwise from the nose. At the design pose (plate level at its height, phi = phi_ref):\n";
-  std::snprintf(buf, sizeof buf, "%-6s %10s %11s %9s %11s %14s %15s %20s\n", "servo", "azimuth", "ArduPilot", "PX4",
-                "phi_ref", "rod from", "arm to rod", "travel left");
+  std::snprintf(buf, sizeof buf, "%-6s %10s %11s %9s %12s %11s %14s %15s %20s\n", "servo", "azimuth", "ArduPilot",
+                "PX4", "Rotorflight", "phi_ref", "rod from", "arm to rod", "travel left");
   t += buf;
-  std::snprintf(buf, sizeof buf, "%-6s %10s %11s %9s %11s %14s %15s %20s\n", "", "(deg)", "POS (deg)", "ANG (deg)",
-                "(deg)", "vertical (deg)", "(deg; 90 square)", "below / above (deg)");
+  std::snprintf(buf, sizeof buf, "%-6s %10s %11s %9s %12s %11s %14s %15s %20s\n", "", "(deg)", "POS (deg)",
+                "ANG (deg)", "servo", "(deg)", "vertical (deg)", "(deg; 90 square)", "below / above (deg)");
   t += buf;
   for (int i = 0; i < s.servo_count; ++i) {
     const ServoSummary& v = s.servo[i];
     char travel[64];
     std::snprintf(travel, sizeof travel, "%.2f / %.2f", v.travel_below * deg, v.travel_above * deg);
-    std::snprintf(buf, sizeof buf, "%-6d %10.2f %11.2f %9.2f %11.4f %14.2f %15.2f %20s\n", i + 1, v.azimuth * deg + 0.0,
-                  v.ardupilot_pos * deg + 0.0, v.px4_angle * deg + 0.0, v.phi_ref * deg + 0.0, v.rod_tilt * deg,
-                  v.arm_rod_angle * deg, travel);
+    char rf[16] = "-";
+    if (v.rotorflight_servo > 0) std::snprintf(rf, sizeof rf, "%d", v.rotorflight_servo);
+    std::snprintf(buf, sizeof buf, "%-6d %10.2f %11.2f %9.2f %12s %11.4f %14.2f %15.2f %20s\n", i + 1,
+                  v.azimuth * deg + 0.0, v.ardupilot_pos * deg + 0.0, v.px4_angle * deg + 0.0, rf,
+                  v.phi_ref * deg + 0.0, v.rod_tilt * deg, v.arm_rod_angle * deg, travel);
     t += buf;
+  }
+  if (!s.rotorflight_type.empty()) {
+    std::snprintf(buf, sizeof buf,
+                  "Rotorflight: no servo angles; swash_type %s puts its servos within %.2f deg of ours (servo numbers "
+                  "above)%s%s\n",
+                  s.rotorflight_type.c_str(), s.rotorflight_mismatch * deg,
+                  s.rotorflight_pitch_flip ? ", pitch rate negative" : "",
+                  s.rotorflight_roll_flip ? ", roll rate negative" : "");
+    t += buf;
+  } else {
+    t += "Rotorflight: no swash type for this servo count\n";
   }
   const double collective = std::abs(s.design_collective * deg) < 5e-4 ? 0.0 : s.design_collective * deg;
   std::snprintf(buf, sizeof buf, "Design collective (blade pitch at the design pose): %.3f deg\n", collective);

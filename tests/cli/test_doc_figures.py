@@ -10,6 +10,10 @@ Usage: test_doc_figures.py PATH/TO/swash SOURCE_DIR
   exact and paper closures;
 - README.md's correction bound ("within 0.0354° of arm angle on Table 1"):
   `swash correction` on Table 1, each stack;
+- README.md's stack-fit figures ("On H3-120 the worst blade-pitch error goes
+  from ..."): `swash stack-fit` on h3-120 and h3-140 with each stack (the
+  default grid), the worst error of the defaults and of the fitted settings,
+  and the rods' binding on h4-90 with ArduPilot;
 - README.md's MuJoCo figure ("follows our direct kinematics to ... m"): the
   largest "pose h" of docs/drawing.md's table (which tests/io/mjcf_mujoco.cpp
   compares with MuJoCo's run).
@@ -117,6 +121,27 @@ class Figures(unittest.TestCase):
                 bounds.append(r["bound"])
         bound = "%.4f" % (max(bounds) * DEG)
         self.assertIn("(degree 5, within %s° of arm angle on Table 1)" % bound, doc("README.md"))
+
+    def test_readme_stack_fit_figures(self):
+        def fit(template, stack):
+            code, out, err = run("stack-fit", "--template", template, "--stack", stack)
+            self.assertEqual(code, 0, err)
+            r = json.loads(out)
+            self.assertEqual((r["grid"]["collective_steps"], r["grid"]["cyclic_steps"], r["grid"]["directions"]),
+                             (5, 6, 12))
+            return r
+
+        def worst(r):
+            return "%.2f°" % (r["defaults"]["error_max"] * DEG), "%.2f°" % (r["best"]["error_max"] * DEG)
+
+        text = doc("README.md")
+        for template in ("H3-120", "H3-140"):
+            ap, px, rf = (worst(fit(template.lower(), s)) for s in ("ardupilot", "px4", "rotorflight"))
+            self.assertIn("On %s the worst blade-pitch error goes from %s with ArduPilot's defaults to %s with the "
+                          "fitted settings (PX4 %s → %s, Rotorflight %s → %s" % ((template,) + ap + px + rf), text)
+        h4 = fit("h4-90", "ardupilot")
+        self.assertIn("on the 4-servo H4-90 the rods' binding drops from %.2f mm to %.2f mm" % (
+            h4["defaults"]["binding_max"] * 1e3, h4["best"]["binding_max"] * 1e3), text)
 
     def test_readme_mujoco_figure(self):
         rows = re.findall(r"^\| ([^|]+?) \| (\d) \| (\S+) m \| (\S+) m \| (\S+) rad \| (\S+) rad \|$",

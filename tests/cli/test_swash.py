@@ -473,8 +473,32 @@ class SwashTest(unittest.TestCase):
             code, text, err = run("params", "--summary", "--template", "h3-140")
             self.assertEqual((code, err), (0, ""))
             for words in ("counter-clockwise from the nose seen from above", "ArduPilot", "PX4",
-                          "Design collective", "Level plate height range", "Resembles the template h3-140"):
+                          "Design collective", "Level plate height range", "Resembles the template h3-140",
+                          "Rotorflight: no servo angles; swash_type CP140"):
                 self.assertIn(words, text)
+            # --format json: the same numbers in SI units and radians, the text's rows from them
+            code, out, err = run("params", "--summary", "--format", "json", "--template", "h3-140")
+            self.assertEqual((code, err), (0, ""))
+            j = json.loads(out)
+            self.assertEqual((j["servo_count"], j["rotation"], j["nearest_template"]), (3, "ccw", "h3-140"))
+            self.assertEqual(j["rotorflight"]["swash_type"], "CP140")
+            rows = [line.split() for line in text.split("\n") if re.match(r"^[1-4] ", line)]
+            self.assertEqual(len(rows), 3)
+            for row, sv in zip(rows, j["servos"]):
+                self.assertEqual(row[1:5], ["%.2f" % math.degrees(sv["azimuth"]), "%.2f" % math.degrees(sv["ardupilot_pos"]),
+                                            "%.2f" % math.degrees(sv["px4_angle"]), str(sv["rotorflight_servo"])])
+            self.assertIn("Level plate height range: %+.2f mm to %+.2f mm" % (j["height_min"] * 1e3, j["height_max"] * 1e3),
+                          text)
+            self.fails(2, "params", "--format", "json", "--default", mentions=["--format", "--summary"])
+            self.fails(2, "params", "--summary", "--format", "xml", mentions=["--format"])
+            # the fuzz dictionary holds every key of both forms
+            with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "fuzz",
+                                   "fuzz_params_file.dict")) as f:
+                words = set(re.findall(r'^"([^"]+)"', f.read(), re.M))
+            for t in ("table1", "h3-120", "h4-90"):
+                for form in ("--measured", "--expand"):
+                    keys = set(re.findall(r"^\s*([a-z_]+)\s*=", run("params", form, "--template", t)[1], re.M))
+                    self.assertEqual(keys - words, set(), (t, form))
             # the modes exclude each other
             self.fails(2, "params", "--expand", "--measured", mentions=["--expand", "--measured"])
 

@@ -120,5 +120,47 @@ TEST(Summary, DesignCollectiveIsTheBladePitchAtTheDesignPose) {
   EXPECT_NEAR(s.nearest_rms, 3 * kDeg / std::sqrt(3.0), 1e-12);
 }
 
+
+// Rotorflight's column: the swash type the templates' own descriptions name
+// (templates.cpp, written by hand), its elevator servo at the rear as a
+// negative pitch rate, each servo's number under it within the mismatch of
+// the type's azimuth, and none for 4 servos.
+TEST(Summary, RotorflightColumnIsTheTypeTheTemplatesName) {
+  for (const MechanismTemplate& t : mechanism_templates()) {
+    SCOPED_TRACE(std::string(t.name));
+    MechanismSummary s;
+    std::string why;
+    ASSERT_TRUE(summarise(t.build(), s, why)) << why;
+    if (s.servo_count != 3) {
+      EXPECT_EQ(s.rotorflight_type, "");
+      for (int i = 0; i < s.servo_count; ++i) EXPECT_EQ(s.servo[i].rotorflight_servo, 0);
+      continue;
+    }
+    const std::string names(t.stack_names);
+    const std::size_t at = names.find("Rotorflight swash type CP");
+    if (at != std::string::npos) {
+      EXPECT_EQ(s.rotorflight_type, names.substr(at + 23, 5));
+      EXPECT_EQ(s.rotorflight_pitch_flip, names.find("elevator servo at the rear") != std::string::npos);
+      EXPECT_FALSE(s.rotorflight_roll_flip);
+      EXPECT_LT(s.rotorflight_mismatch, 1 * kDeg);
+    } else if (names.find("Rotorflight CP120's azimuths") != std::string::npos) {
+      EXPECT_EQ(s.rotorflight_type, "CP120");
+      EXPECT_FALSE(s.rotorflight_pitch_flip);
+      EXPECT_LT(s.rotorflight_mismatch, 1e-12);
+    }
+    int seen = 0;
+    for (int i = 0; i < 3; ++i) {
+      const ServoSummary& v = s.servo[i];
+      ASSERT_GE(v.rotorflight_servo, 1);
+      ASSERT_LE(v.rotorflight_servo, 3);
+      seen |= 1 << (v.rotorflight_servo - 1);
+      EXPECT_LE(std::abs(std::remainder(v.rotorflight_azimuth - v.azimuth, 2 * kPi)), s.rotorflight_mismatch + 1e-12);
+    }
+    EXPECT_EQ(seen, 7);  // each of Rotorflight's servos once
+    const std::string text = summary_text(s, std::string(t.name));
+    EXPECT_NE(text.find("swash_type " + s.rotorflight_type), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace swashplate

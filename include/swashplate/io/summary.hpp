@@ -20,6 +20,10 @@ struct ServoSummary {
   double rod_tilt = 0;         // the pushrod's angle from vertical at the design pose (rad)
   double arm_rod_angle = 0;    // the angle between the arm (hub to ball) and the pushrod there (rad; pi/2 is square)
   double travel_below = 0, travel_above = 0;  // phi_ref - travel_min, travel_max - phi_ref (rad)
+  // Rotorflight has no servo angles, only swash types: the servo number
+  // (1-based) this servo is under the nearest one (MechanismSummary), 0 if none.
+  int rotorflight_servo = 0;
+  double rotorflight_azimuth = 0;  // that type's azimuth for it (ours, rad)
 };
 
 struct MechanismSummary {
@@ -36,6 +40,12 @@ struct MechanismSummary {
   // matching of the servos), and the RMS of the azimuth differences (rad).
   std::string nearest_template;
   double nearest_rms = 0;
+  // 3 servos: the Rotorflight swash type (CP120, CP135, CP140) whose servo
+  // azimuths, with the pitch and roll direction flips (negative rates) it
+  // needs, lie nearest ours (the largest difference, rad); "" otherwise.
+  std::string rotorflight_type;
+  bool rotorflight_pitch_flip = false, rotorflight_roll_flip = false;
+  double rotorflight_mismatch = 0;
 };
 
 // False (and `why`) for an invalid model.

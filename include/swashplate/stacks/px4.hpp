@@ -129,7 +129,7 @@ double cyclic_limit(const Params& p, double gain) noexcept;
 // The law is continuous: nothing to relax.
 inline void relax(Params&) noexcept {}
 inline void before_output_cast(Params&) noexcept {}
-// The output driver writes an integer pulse.
+// output_limit_calc_single casts the float pulse to uint16_t: truncated, 0..1 us low.
 inline constexpr double output_quantum_us(const Params&) noexcept { return 1.0; }
 inline constexpr std::string_view correction_placement(const Params&) noexcept {
   return "on each swash servo's command u in [-1, 1] (float), in the control allocator after "

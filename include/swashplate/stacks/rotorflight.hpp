@@ -194,7 +194,7 @@ double cyclic_limit(const Params& p, double gain) noexcept;
 // law as the firmware computes it (its pulse is not modelled as an integer).
 inline void relax(Params& p) noexcept { p.exact_phase = true; }
 inline void before_output_cast(Params&) noexcept {}
-// The servo driver writes an integer pulse.
+// servoSetOutput writes lrintf(pulse x ticks per us): nearest; 1 us at its coarsest (1 MHz) timebase.
 inline constexpr double output_quantum_us(const Params&) noexcept { return 1.0; }
 inline constexpr std::string_view correction_placement(const Params&) noexcept {
   return "on each swash servo's mixer output (float), after the mixer's swash matrix and before servoUpdate "
