@@ -23,6 +23,7 @@
 #include "python_module.hpp"
 #include "tolerance_report.hpp"
 #include "swashplate/analysis/bench_setup.hpp"
+#include "swashplate/analysis/calibration.hpp"
 #include "swashplate/analysis/correction_map.hpp"
 #include "swashplate/analysis/stack_fit.hpp"
 #include "swashplate/core/constants.hpp"
@@ -408,8 +409,18 @@ struct SetupCommand {
   double command_collective = 0;
   CalibrationOption calibration;
   bool table = false;
+  int readings = 0;              // --readings N: the pitch-gauge readings to take (0: none)
+  sw::ReadingPlan plan;
   Options options;
 };
+
+// A planned reading's servo pulses through the servos' calibration.
+std::vector<double> reading_pulses(const SetupCommand& c, const sw::SuggestedReading& r, int n) {
+  const sw::stacks::Calibrations cal = calibrations(c.calibration);
+  std::vector<double> p;
+  for (int i = 0; i < n; ++i) p.push_back(sw::stacks::angle_to_pulse(cal[std::size_t(i)], r.phi[i]));
+  return p;
+}
 
 std::string setup_json(const SetupCommand& c, const sw::BenchSetup& s) {
   const int n = s.servo_count;
@@ -445,6 +456,19 @@ std::string setup_json(const SetupCommand& c, const sw::BenchSetup& s) {
         if (s.described_ok) w.numbers("phi", s.phi_described.phi.head(n)).numbers("pulse", s.pulse_described.head(n));
       });
     });
+    if (c.readings > 0)
+      w.object("readings", [&] {
+        w.field("needed", c.plan.needed).field("envelope_before", c.plan.envelope.empty() ? 0.0 : c.plan.envelope[0]);
+        w.array("plan", [&] {
+          for (const sw::SuggestedReading& r : c.plan.readings)
+            w.object([&] {
+              w.numbers("phi", r.phi.phi.head(n)).numbers("pulse", reading_pulses(c, r, n));
+              const sw::PitchCommand<double>& k = r.command.command;
+              w.array("command", [&] { w.value(k.collective).value(k.az0).value(k.az90); });
+              w.field("blade", r.blade + 1).field("theta_t", r.theta_t).field("envelope", r.envelope);
+            });
+        });
+      });
   });
   return w.take();
 }
@@ -482,6 +506,20 @@ std::string setup_table(const SetupCommand& c, const sw::BenchSetup& s) {
   for (int i = 0; i < n; ++i)
     line({"servo " + std::to_string(i + 1), fixed(s.pulse_adjusted[i], 1),
           s.described_ok ? fixed(s.pulse_described[i], 1) : std::string(status_id(s.described_status.error))});
+  if (c.readings > 0 && !c.plan.envelope.empty()) {
+    t += "\npitch-gauge readings to calibrate (docs/calibration.md; swash calibrate --plan writes them as CSV):\n"
+         "set the pulses (as described), turn the blade to the rotor azimuth, read its pitch; the 2-sigma pitch\n"
+         "uncertainty over the envelope is " + fixed(c.plan.envelope[0] / kDeg, 4) + " deg before them\n\n";
+    for (std::size_t k = 0; k < c.plan.readings.size(); ++k) {
+      const sw::SuggestedReading& r = c.plan.readings[k];
+      std::string l = "  " + std::to_string(k + 1) + ". pulses";
+      const std::vector<double> p = reading_pulses(c, r, n);
+      for (int i = 0; i < n; ++i) l += std::string(i ? ", " : " ") + fixed(p[std::size_t(i)], 1);
+      l += " us, blade " + std::to_string(r.blade + 1) + " at rotor azimuth " + fixed(r.theta_t / kDeg, 1) +
+           " deg: 2 sigma left " + fixed(r.envelope / kDeg, 4) + " deg";
+      t += l + "\n";
+    }
+  }
   return without_final_newline(t);
 }
 
@@ -501,6 +539,9 @@ void add_setup(CLI::App& root, Registry& registry) {
       .number("--thread-pitch", b.thread_pitch, "thread pitch of the rod ends, for turns", "mm", {0, 100, true}, 1e-3);
   add_calibration_options(c->options, c->calibration);
   sub->add_flag("--table", c->table, "print a table for people (deg, mm, turns, us) instead of the JSON report");
+  c->options.count("--readings", c->readings,
+                   "also plan N pitch-gauge readings for swash calibrate (as calibrate --plan N), with their pulses", 0,
+                   200);
   registry.push_back({sub, [c] {
     c->options.parse();
     const bool three = c->options.given("--az0") || c->options.given("--az90");
@@ -518,6 +559,7 @@ void add_setup(CLI::App& root, Registry& registry) {
     c->bench = o;
     sw::BenchSetup s;
     check(sw::bench_setup(params(), o, s));
+    if (c->readings > 0) check(guarded([&] { return sw::plan_readings(params(), sw::CalibrationOptions{}, c->readings, c->plan); }));
     return c->table ? setup_table(*c, s) : setup_json(*c, s);
   }});
 }

@@ -126,6 +126,24 @@ class Calibrate(unittest.TestCase):
     def path(self, name):
         return os.path.join(self.d, name)
 
+    def test_setup_prints_the_planned_readings(self):
+        # swash setup --readings N plans what calibrate --plan N plans (the same servo angles, blades and
+        # azimuths), with each servo's pulse through the calibration: centre + us_per_rad x phi.
+        ok("calibrate", "--template", "h3-120", "--plan", "5", "--out", self.path("p.csv"))
+        rows = read_csv(self.path("p.csv"))
+        r = json.loads(ok("setup", "--template", "h3-120", "--readings", "5", "--us-per-rad", "600",
+                          "--center-us", "1520"))
+        plan = r["readings"]["plan"]
+        self.assertEqual(len(plan), len(rows))
+        for row, x in zip(rows, plan):
+            for i in range(3):
+                self.assertAlmostEqual(x["phi"][i] / DEG, float(row["phi%d_deg" % (i + 1)]), delta=5.1e-5)  # the CSV has 4 decimals
+                self.assertAlmostEqual(x["pulse"][i], 1520 + 600 * x["phi"][i], delta=1e-9)
+            self.assertEqual(x["blade"], int(row["blade"]))
+            self.assertAlmostEqual(x["theta_t"] / DEG, float(row["theta_t_deg"]), delta=5.1e-5)
+        self.assertNotIn("readings", json.loads(ok("setup", "--template", "h3-120")))
+        self.assertIn("pitch-gauge readings", ok("setup", "--template", "h3-120", "--readings", "2", "--table"))
+
     def test_plan_without_bench_leaves_the_pitch_to_fill_in(self):
         r = json.loads(ok("calibrate", "--template", "h4-90", "--plan", "6", "--out", self.path("r.csv"), *SMALL))
         rows = read_csv(self.path("r.csv"))
