@@ -247,12 +247,31 @@ Batch broadcast(const std::vector<Arg>& args) {
 }
 
 Batch command_batch(const py::object& a, const py::object& b, const py::object& c,
-                    const std::vector<std::string>& names) {
-  if (b.is_none() != c.is_none())
-    throw py::type_error("give either one (..., 3) array of commands or all of " + names[0] + ", " + names[1] + ", " +
-                         names[2]);
-  Batch out = b.is_none() ? broadcast({{a, 3, "command"}})
-                          : broadcast({{a, 0, names[0].c_str()}, {b, 0, names[1].c_str()}, {c, 0, names[2].c_str()}});
+                    const std::vector<std::string>& names, CommandKind kind) {
+  const bool harmonic = kind == CommandKind::harmonic;
+  py::object second = b, third = c;
+  const py::object zero = py::float_(0.0);
+  if (harmonic && second.is_none() != third.is_none()) (second.is_none() ? second : third) = zero;
+  if (second.is_none() != third.is_none())
+    throw py::type_error("give either one (..., 3) array of commands, the collective alone or all of " + names[0] +
+                         ", " + names[1] + ", " + names[2] + " (a three-point command needs both " + names[1] +
+                         " and " + names[2] + ")");
+  if (second.is_none()) {
+    const Array one = Array::ensure(a);
+    if (one && one.ndim() == 0) {
+      // A collective alone: zero cyclic (a level plate), as the command line's.
+      second = harmonic ? zero : a;
+      third = harmonic ? zero : a;
+    } else if (one && one.ndim() > 0 && one.shape(one.ndim() - 1) != 3) {
+      const std::string cyclic = harmonic ? "lateral=0" : names[1] + " and " + names[2] + " equal to them";
+      raise_input("command must be a number (the collective, with zero cyclic) or an array (..., 3) of commands, got "
+                  "shape " + shape_text(Shape(one.shape(), one.shape() + one.ndim())) +
+                  "; for an array of collectives with zero cyclic give " + cyclic);
+    }
+  }
+  Batch out = second.is_none() ? broadcast({{a, 3, "command"}})
+                               : broadcast({{a, 0, names[0].c_str()}, {second, 0, names[1].c_str()},
+                                            {third, 0, names[2].c_str()}});
   check_range(out, Quantity::pitch, names);
   return out;
 }

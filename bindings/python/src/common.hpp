@@ -117,11 +117,23 @@ struct Batch {
 Batch broadcast(const std::vector<Arg>& args);
 inline Batch broadcast(std::initializer_list<Arg> args) { return broadcast(std::vector<Arg>(args)); }
 
-// Commands as one (..., 3) argument (the other two None) or three broadcast
-// ones named `names` (collective, az0, az90 or collective, lateral,
-// longitudinal); command_values reads row k's three numbers.
+// The two kinds of pitch command (core/types.hpp): three-point (collective,
+// az0, az90: blade 1's pitch at azimuth 0 and 90 deg) and first-harmonic
+// (collective, lateral, longitudinal cyclic).
+enum class CommandKind { three_point, harmonic };
+
+// Commands as three broadcast arguments named `names` (collective, az0, az90
+// or collective, lateral, longitudinal), or as `a` alone (the other two None):
+//   - a number (a 0-d array): a collective with zero cyclic, as `swash ik
+//     --collective` alone: (a, a, a) three-point, (a, 0, 0) harmonic;
+//   - an array (..., 3): one command per row, (3,) being one command (not
+//     three collectives: give the cyclic arguments for a batch of collectives).
+// A harmonic command's missing lateral or longitudinal cyclic is 0; a
+// three-point command needs both az0 and az90 (TypeError otherwise).
+// command_values reads row k's three numbers.
 Batch command_batch(const py::object& a, const py::object& b, const py::object& c,
-                    const std::vector<std::string>& names = {"collective", "az0", "az90"});
+                    const std::vector<std::string>& names = {"collective", "az0", "az90"},
+                    CommandKind kind = CommandKind::three_point);
 // command_batch checks every value against the range of a blade pitch
 // (io/ranges.def): InputError "collective: 6 rad is beyond +-90 deg ...; did
 // you mean degrees?" naming the row of a batch, as the command line does.

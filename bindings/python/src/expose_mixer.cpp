@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "bindings.hpp"
 #include "common.hpp"
@@ -19,14 +20,26 @@ const std::vector<std::string> kCommand = {"collective", "az0", "az90"};
 const std::vector<std::string> kHarmonic = {"collective", "lateral", "longitudinal"};
 
 const char* const kCommandDoc =
-    "Either one array of commands (..., 3) = (theta_0, theta_az0, theta_az90) or three arrays\n"
-    "collective, az0, az90 that broadcast (rad).";
+    "Either three arrays collective, az0, az90 that broadcast, or the first argument alone: a\n"
+    "number is a collective with zero cyclic (az0 = az90 = collective, a level plate, as\n"
+    "`swash ik --collective` alone), an array (..., 3) one command (theta_0, theta_az0,\n"
+    "theta_az90) per row; a (3,) array is one command, so a batch of collectives with zero\n"
+    "cyclic is mix(c, c, c) (rad).";
 const char* const kHarmonicDoc =
     "The first-harmonic command of flight controllers (docs/model.md eq. 4.6): blade 1's pitch over\n"
     "one revolution has mean `collective` and first harmonic s (lateral cos psi - longitudinal sin psi),\n"
     "psi blade 1's azimuth (counter-clockwise from the nose seen from above), s = +1 for a ccw rotor,\n"
     "-1 for a cw one (the file's rotation): lateral > 0 rolls right, longitudinal > 0 pitches nose up.\n"
-    "Either one array (..., 3) = (collective, lateral, longitudinal) or three arrays that broadcast (rad).";
+    "Either three arrays that broadcast (a missing lateral or longitudinal is 0), or the first\n"
+    "argument alone: a number is a collective with zero cyclic (as `swash ik --collective`\n"
+    "alone), an array (..., 3) one command (collective, lateral, longitudinal) per row; a (3,)\n"
+    "array is one command, so a batch of collectives with zero cyclic is\n"
+    "mix_harmonic(c, lateral=0) (rad).";
+
+template <class Command>
+constexpr CommandKind kind_of() {
+  return std::is_same_v<Command, HarmonicCommand<double>> ? CommandKind::harmonic : CommandKind::three_point;
+}
 
 // plate_pose / mix for one kind of command (PitchCommand or HarmonicCommand).
 template <class Command>
@@ -35,7 +48,7 @@ py::object pose_of(const py::object& a, const py::object& b, const py::object& c
   Call call(model, closure, errors);
   const Model<double>& md = call.model();
   const Closure cl = call.closure();
-  const Batch bt = command_batch(a, b, c, inputs);
+  const Batch bt = command_batch(a, b, c, inputs, kind_of<Command>());
   Array out = bt.zeros({3});
   call.rows(bt, inputs, [&](py::ssize_t k) {
     PlatePose<double> x;
@@ -54,7 +67,7 @@ py::object mix_of(const py::object& a, const py::object& b, const py::object& c,
   Call call(model, closure, errors);
   const Model<double>& md = call.model();
   const Closure cl = call.closure();
-  const Batch bt = command_batch(a, b, c, inputs);
+  const Batch bt = command_batch(a, b, c, inputs, kind_of<Command>());
   const int n = md.servo_count;
   Array out = bt.zeros({n}), poses = bt.zeros({3});
   call.rows(bt, inputs, [&](py::ssize_t k) {
