@@ -14,6 +14,10 @@ Usage: test_doc_figures.py PATH/TO/swash SOURCE_DIR
   from ..."): `swash stack-fit` on h3-120 and h3-140 with each stack (the
   default grid), the worst error of the defaults and of the fitted settings,
   and the rods' binding on h4-90 with ArduPilot;
+- docs/calibration.md's "Figures" table: `swash tolerance` on every template
+  (its defaults: 1000 draws, seed 1), the 2-sigma RSS and Monte-Carlo
+  blade-pitch uncertainty, the readings needed and the three largest
+  quantities;
 - README.md's MuJoCo figure ("follows our direct kinematics to ... m"): the
   largest "pose h" of docs/drawing.md's table (which tests/io/mjcf_mujoco.cpp
   compares with MuJoCo's run).
@@ -142,6 +146,23 @@ class Figures(unittest.TestCase):
         h4 = fit("h4-90", "ardupilot")
         self.assertIn("on the 4-servo H4-90 the rods' binding drops from %.2f mm to %.2f mm" % (
             h4["defaults"]["binding_max"] * 1e3, h4["best"]["binding_max"] * 1e3), text)
+
+    def test_calibration_tolerance_table(self):
+        text = open(os.path.join(SOURCE, "docs", "calibration.md")).read()
+        rows = re.findall(r"^\| (table1|h3-\d+|h4-\d+) \| ([\d.]+) \| ([\d.]+) \| (\d+) \| ([^|]+) \|$", text, re.M)
+        templates = json.loads(run("params", "--list")[1])
+        names = [t["name"] for t in templates["templates"]] if isinstance(templates, dict) else templates
+        self.assertEqual(sorted(r[0] for r in rows), sorted(names))
+        for name, rss, mc, readings, largest in rows:
+            with self.subTest(template=name):
+                rc, out, err = run("tolerance", "--template", name)
+                self.assertEqual(rc, 0, err)
+                d = json.loads(out)
+                u = d["uncertainty"]
+                self.assertEqual("%.2f" % (u["rss_2sigma"] * DEG), rss)
+                self.assertEqual("%.2f" % (2 * u["monte_carlo"]["sigma"] * DEG), mc)
+                self.assertEqual(str(d["readings_needed"]["count"]), readings)
+                self.assertEqual(", ".join(d["ranking"][:3]), largest.strip())
 
     def test_readme_mujoco_figure(self):
         rows = re.findall(r"^\| ([^|]+?) \| (\d) \| (\S+) m \| (\S+) m \| (\S+) rad \| (\S+) rad \|$",
