@@ -170,8 +170,9 @@ def test_harmonic_mixer_delivers_the_first_harmonic(rng, name):
     np.testing.assert_allclose(F[:, 0].real, cmds[:, 0], rtol=0, atol=1e-13)
     np.testing.assert_allclose(2 * G.real, sign * cmds[:, 1], rtol=0, atol=1e-13)
     np.testing.assert_allclose(-2 * G.imag, -sign * cmds[:, 2], rtol=0, atol=1e-13)
-    with pytest.raises(TypeError, match="collective, lateral, longitudinal"):
-        sp.mix_harmonic(0.1, 0.02)
+    # A cyclic left out is zero (a collective alone, or a lateral alone).
+    np.testing.assert_array_equal(sp.mix_harmonic(0.1, 0.02, model=m), sp.mix_harmonic(0.1, 0.02, 0.0, model=m))
+    np.testing.assert_array_equal(sp.mix_harmonic(0.1, model=m), sp.mix_harmonic(0.1, 0.0, 0.0, model=m))
 
 
 @pytest.mark.parametrize("name,closure", CLOSED)
