@@ -106,21 +106,26 @@ sw::ToleranceOverride override_of(const std::vector<sw::MeasuredQuantity>& q, co
   return {key, 0};
 }
 
-// The overrides: the parameter file's [tolerance] table, then --tol KEY=VALUE (later ones win).
-std::vector<sw::ToleranceOverride> overrides(const ToleranceArgs& a) {
+// The parameter file's [tolerance] table (none without --params); a file
+// that cannot be read or a malformed table is a usage error.
+std::vector<sw::ToleranceEntry> file_tolerance_entries() {
+  std::vector<sw::ToleranceEntry> entries;
+  if (params_file().empty()) return entries;
+  std::string text, err;
+  if (!sw::read_regular_file(params_file(), sw::kMaxParamsFileSize, text, err))
+    usage_error(printable(params_file()) + ": " + err);
+  sw::ParamsFileError perr;
+  if (!sw::read_tolerance_table(text, params_file(), entries, perr)) usage_error(perr.what());
+  return entries;
+}
+
+// The overrides: the file's [tolerance] entries, then --tol KEY=VALUE (later ones win).
+std::vector<sw::ToleranceOverride> overrides(const ToleranceArgs& a, const std::vector<sw::ToleranceEntry>& entries) {
   const std::vector<sw::MeasuredQuantity> q = sw::measured_quantities(params());
   std::vector<sw::ToleranceOverride> out;
-  if (!params_file().empty()) {
-    std::string text, err;
-    if (!sw::read_regular_file(params_file(), sw::kMaxParamsFileSize, text, err))
-      usage_error(printable(params_file()) + ": " + err);
-    std::vector<sw::ToleranceEntry> entries;
-    sw::ParamsFileError perr;
-    if (!sw::read_tolerance_table(text, params_file(), entries, perr)) usage_error(perr.what());
-    for (const sw::ToleranceEntry& e : entries)
-      out.push_back(override_of(q, a.defaults, e.key, e.value,
-                                printable(params_file()) + ":" + std::to_string(e.line) + ": tolerance." + e.key));
-  }
+  for (const sw::ToleranceEntry& e : entries)
+    out.push_back(override_of(q, a.defaults, e.key, e.value,
+                              printable(params_file()) + ":" + std::to_string(e.line) + ": tolerance." + e.key));
   for (const std::string& t : a.tol) {
     const std::size_t eq = t.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -313,7 +318,7 @@ void add_tolerance(CLI::App& root, Registry& registry) {
     if (plotting) ext = plot_format(c->plot);
     c->opt.defaults = c->args.defaults;
     c->opt.envelope = c->args.envelope;
-    c->opt.overrides = overrides(c->args);
+    c->opt.overrides = overrides(c->args, file_tolerance_entries());
     c->opt.seed = std::uint64_t(c->seed);
     c->opt.threads.threads = unsigned(c->threads);
     std::unique_ptr<AtomicFile> plot;
@@ -698,7 +703,7 @@ void add_calibrate(CLI::App& root, Registry& registry) {
     if (c->options.given("--bench") && !planning) usage_error("--bench: only with --plan");
     c->opt.defaults = c->args.defaults;
     c->opt.envelope = c->args.envelope;
-    c->opt.overrides = overrides(c->args);
+    c->opt.overrides = overrides(c->args, file_tolerance_entries());
     c->opt.fit = c->fit;
     c->opt.gauge_offset = !c->no_gauge;
     c->opt.servo_noise = c->servo_step / std::sqrt(12.0);
@@ -751,18 +756,12 @@ void add_calibrate(CLI::App& root, Registry& registry) {
 // ------------------------------------------------------------ the remaining uncertainty, for other commands
 
 std::vector<sw::ToleranceOverride> file_tolerance_overrides(const sw::ToleranceDefaults& d, bool& found) {
+  const std::vector<sw::ToleranceEntry> entries = file_tolerance_entries();
+  found = !entries.empty();
+  if (!found) return {};
   ToleranceArgs a;
   a.defaults = d;
-  found = false;
-  if (params_file().empty()) return {};
-  std::string text, err;
-  if (!sw::read_regular_file(params_file(), sw::kMaxParamsFileSize, text, err))
-    usage_error(printable(params_file()) + ": " + err);
-  std::vector<sw::ToleranceEntry> entries;
-  sw::ParamsFileError perr;
-  if (!sw::read_tolerance_table(text, params_file(), entries, perr)) usage_error(perr.what());
-  found = !entries.empty();
-  return overrides(a);
+  return overrides(a, entries);
 }
 
 namespace {
