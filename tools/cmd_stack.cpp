@@ -21,7 +21,9 @@
 #include "options.hpp"
 #include "output.hpp"
 #include "python_module.hpp"
+#include "tolerance_report.hpp"
 #include "swashplate/analysis/bench_setup.hpp"
+#include "swashplate/analysis/calibration.hpp"
 #include "swashplate/analysis/correction_map.hpp"
 #include "swashplate/analysis/stack_fit.hpp"
 #include "swashplate/core/constants.hpp"
@@ -122,6 +124,38 @@ struct TextOut {
   bool to_stdout() const { return option.given() && option.to_stdout(); }
 };
 
+// ------------------------------------------------------------ the remaining uncertainty
+
+// --uncertainty, --samples, --seed: the blade pitch's uncertainty from the
+// measured quantities' tolerances (the --params file's [tolerance] table, as
+// swash calibrate leaves it, over the default tolerances), reported whenever
+// the file has that table or --uncertainty asks.
+struct Uncertainty {
+  bool asked = false;
+  int samples = 200, seed = 1;
+  bool on = false;
+  std::string source;
+  sw::ToleranceOptions options;
+  sw::ToleranceReport report;
+
+  void add(CLI::App& sub, Options& o) {
+    sub.add_flag("--uncertainty", asked,
+                 "also report the blade pitch's remaining uncertainty from the measured quantities' tolerances (the "
+                 "file's [tolerance] table over the defaults; on whenever the file has one)");
+    o.count("--samples", samples, "with the uncertainty: Monte-Carlo draws (0: RSS only)", 0, 100000)
+        .count("--seed", seed, "with the uncertainty: the Monte-Carlo seed", 0, 1 << 30);
+  }
+  // After parsing: whether to compute it, and the tolerances.
+  void prepare() {
+    bool table = false;
+    options.overrides = file_tolerance_overrides(options.defaults, table);
+    on = asked || table;
+    source = table ? "the [tolerance] table of " + params_file() : "the default tolerances";
+    options.samples = samples;
+    options.seed = std::uint64_t(seed);
+  }
+};
+
 // ------------------------------------------------------------ stack-fit
 
 struct StackFitCommand {
@@ -135,6 +169,7 @@ struct StackFitCommand {
   std::string plot, qgc;
   CLI::Option* plot_option = nullptr;
   CLI::Option* qgc_option = nullptr;
+  Uncertainty uncertainty;
   Options options;
 };
 
@@ -206,6 +241,7 @@ std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, cons
     });
     w.object("defaults", [&] { evaluation_json(w, f, f.at_defaults, f.defaults, stiffness); });
     w.object("best", [&] { evaluation_json(w, f, f.at_best, f.best, stiffness); });
+    if (c.uncertainty.on) uncertainty_json(w, c.uncertainty.report, c.uncertainty.source, f.at_best.error_max);
     if (c.out.given()) w.field("out", c.out.path);
     else w.field("settings_text", settings_text);
     if (with_rows) rows_json(w, f);
@@ -249,6 +285,10 @@ std::string stack_fit_table(const StackFitCommand& c, const sw::StackFit& f, con
   t += "wiring: stack output";
   for (int j = 0; j < f.best.servo_count; ++j)
     t += " " + std::to_string(j + 1) + "->servo " + std::to_string(f.best.servo_of_output[std::size_t(j)] + 1);
+  if (c.uncertainty.on) {
+    t += "\n" + uncertainty_lines(c.uncertainty.report, c.uncertainty.source, f.at_best.error_max);
+    t.pop_back();
+  }
   t += "\n\n" + settings_text;
   return without_final_newline(t);
 }
@@ -282,6 +322,7 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
       .count("--max-iterations", c->fit.max_iterations, "Levenberg-Marquardt iterations per variant", 0, 10000)
       .count("--threads", c->threads, "worker threads (0: all cores)", 0, 64);
   sub->add_flag("--linear-only", c->fit.linear_only, "fit the linear law only (the stack's arcsine and geometry corrections off)");
+  c->uncertainty.add(*sub, c->options);
   sub->add_flag("--table", c->table, "print a table for people (deg, mm, N mm) instead of the JSON report");
   add_out_option(*sub, c->out, "write the best settings in the stack's syntax to FILE, instead of settings_text in the report");
   sub->add_flag("--rows", c->rows, "JSON: also every grid row with the defaults' and the best settings' error");
@@ -314,7 +355,15 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
     if (plotting) plot = std::make_unique<AtomicFile>(c->plot, "--plot");
     if (qgc) qgc_file = std::make_unique<AtomicFile>(c->qgc, "--qgc");
     sw::StackFit f;
+    c->uncertainty.prepare();
     check(guarded([&] { return sw::fit_stack(model(), stack, c->fit, f); }));
+    if (c->uncertainty.on) {
+      // The best settings held fixed: the blade pitch at their servo angles.
+      c->uncertainty.options.threads = c->fit.threads;
+      check(guarded([&] {
+        return sw::stack_uncertainty(params(), f.best, f.commands, c->uncertainty.options, c->uncertainty.report);
+      }));
+    }
     const std::string text = settings_file(f);
     // The plot is drawn first: if the plotter fails, no file is written.
     if (plot) draw_flight_plot("stack-fit", stack_fit_json(*c, f, text, true), plot->temporary(), plot_ext);
@@ -340,8 +389,18 @@ struct SetupCommand {
   double command_collective = 0;
   CalibrationOption calibration;
   bool table = false;
+  int readings = 0;              // --readings N: the pitch-gauge readings to take (0: none)
+  sw::ReadingPlan plan;
   Options options;
 };
+
+// A planned reading's servo pulses through the servos' calibration.
+std::vector<double> reading_pulses(const SetupCommand& c, const sw::SuggestedReading& r, int n) {
+  const sw::stacks::Calibrations cal = calibrations(c.calibration);
+  std::vector<double> p;
+  for (int i = 0; i < n; ++i) p.push_back(sw::stacks::angle_to_pulse(cal[std::size_t(i)], r.phi[i]));
+  return p;
+}
 
 std::string setup_json(const SetupCommand& c, const sw::BenchSetup& s) {
   const int n = s.servo_count;
@@ -377,6 +436,19 @@ std::string setup_json(const SetupCommand& c, const sw::BenchSetup& s) {
         if (s.described_ok) w.numbers("phi", s.phi_described.phi.head(n)).numbers("pulse", s.pulse_described.head(n));
       });
     });
+    if (c.readings > 0)
+      w.object("readings", [&] {
+        w.field("needed", c.plan.needed).field("envelope_before", c.plan.envelope.empty() ? 0.0 : c.plan.envelope[0]);
+        w.array("plan", [&] {
+          for (const sw::SuggestedReading& r : c.plan.readings)
+            w.object([&] {
+              w.numbers("phi", r.phi.phi.head(n)).numbers("pulse", reading_pulses(c, r, n));
+              const sw::PitchCommand<double>& k = r.command.command;
+              w.array("command", [&] { w.value(k.collective).value(k.az0).value(k.az90); });
+              w.field("blade", r.blade + 1).field("theta_t", r.theta_t).field("envelope", r.envelope);
+            });
+        });
+      });
   });
   return w.take();
 }
@@ -414,6 +486,20 @@ std::string setup_table(const SetupCommand& c, const sw::BenchSetup& s) {
   for (int i = 0; i < n; ++i)
     line({"servo " + std::to_string(i + 1), fixed(s.pulse_adjusted[i], 1),
           s.described_ok ? fixed(s.pulse_described[i], 1) : std::string(status_id(s.described_status.error))});
+  if (c.readings > 0 && !c.plan.envelope.empty()) {
+    t += "\npitch-gauge readings to calibrate (docs/calibration.md; swash calibrate --plan writes them as CSV):\n"
+         "set the pulses (as described), turn the blade to the rotor azimuth, read its pitch; the 2-sigma pitch\n"
+         "uncertainty over the envelope is " + fixed(c.plan.envelope[0] / kDeg, 4) + " deg before them\n\n";
+    for (std::size_t k = 0; k < c.plan.readings.size(); ++k) {
+      const sw::SuggestedReading& r = c.plan.readings[k];
+      std::string l = "  " + std::to_string(k + 1) + ". pulses";
+      const std::vector<double> p = reading_pulses(c, r, n);
+      for (int i = 0; i < n; ++i) l += std::string(i ? ", " : " ") + fixed(p[std::size_t(i)], 1);
+      l += " us, blade " + std::to_string(r.blade + 1) + " at rotor azimuth " + fixed(r.theta_t / kDeg, 1) +
+           " deg: 2 sigma left " + fixed(r.envelope / kDeg, 4) + " deg";
+      t += l + "\n";
+    }
+  }
   return without_final_newline(t);
 }
 
@@ -432,6 +518,9 @@ void add_setup(CLI::App& root, Registry& registry) {
       .number("--thread-pitch", b.thread_pitch, "thread pitch of the rod ends, for turns", "mm", {0, 100, true}, 1e-3);
   add_calibration_options(c->options, c->calibration);
   sub->add_flag("--table", c->table, "print a table for people (deg, mm, turns, us) instead of the JSON report");
+  c->options.count("--readings", c->readings,
+                   "also plan N pitch-gauge readings for swash calibrate (as calibrate --plan N), with their pulses", 0,
+                   200);
   registry.push_back({sub, [c] {
     c->options.parse();
     const bool three = c->options.given("--az0") || c->options.given("--az90");
@@ -449,6 +538,7 @@ void add_setup(CLI::App& root, Registry& registry) {
     c->bench = o;
     sw::BenchSetup s;
     check(sw::bench_setup(params(), o, s));
+    if (c->readings > 0) check(guarded([&] { return sw::plan_readings(params(), sw::CalibrationOptions{}, c->readings, c->plan); }));
     return c->table ? setup_table(*c, s) : setup_json(*c, s);
   }});
 }
@@ -462,6 +552,7 @@ struct CorrectionCommand {
   CalibrationOption calibration;
   std::string name = "swash_correction";
   OutOption out;
+  Uncertainty uncertainty;
   Options options;
 };
 
@@ -496,6 +587,7 @@ std::string correction_json(const CorrectionCommand& c, const sw::CorrectionMap&
       w.array("steps", [&] { w.value(m.step_collective).value(m.step_cyclic).value(m.step_direction); });
     });
     w.object("cost", [&] { w.field("multiplications", m.multiplications).field("additions", m.additions); });
+    if (c.uncertainty.on) uncertainty_json(w, c.uncertainty.report, c.uncertainty.source, -1);
     w.numbers("servo_of_output", wiring(m.fit.best));
     w.object("input_map", [&] {
       w.array("M", [&] {
@@ -528,6 +620,7 @@ void add_correction(CLI::App& root, Registry& registry) {
       .count("--proof-directions", o.directions, "proof grid: directions", 4, 3600)
       .number("--target-deg", o.target, "the bound the map must meet (arm angle)", "deg", {0, 90, true}, kDeg)
       .count("--max-degree", o.max_degree, "highest polynomial degree tried", 1, 12);
+  c->uncertainty.add(*sub, c->options);
   sub->add_option("--name", c->name, "the C function's name (a C identifier)");
   add_out_option(*sub, c->out, "write the C header to FILE, instead of header in the report");
   registry.push_back({sub, [c] {
@@ -539,7 +632,18 @@ void add_correction(CLI::App& root, Registry& registry) {
     c->correction.fit.calibration = calibrations(c->calibration);
     TextOut out(c->out);
     sw::CorrectionMap m;
+    c->uncertainty.prepare();
     check(guarded([&] { return sw::fit_correction(model(), stack, c->correction, m); }));
+    if (c->uncertainty.on) {
+      // The map delivers the exact mixer's angles (within its bound): their blade pitch over its envelope.
+      sw::ToleranceOptions& to = c->uncertainty.options;
+      to.envelope.collective_max = m.collective_max;
+      to.envelope.cyclic_max = m.cyclic_max;
+      to.envelope.collective_steps = c->correction.fit.grid.collective_steps;
+      to.envelope.cyclic_steps = c->correction.fit.grid.cyclic_steps;
+      to.envelope.directions = c->correction.fit.grid.directions;
+      check(guarded([&] { return sw::analyse_tolerances(params(), to, c->uncertainty.report); }));
+    }
     if (!m.meets_target) {
       char b[200];
       std::snprintf(b, sizeof b, "no polynomial of degree <= %d meets %.4g deg (degree %d: %.4g deg); raise --max-degree or --target-deg",

@@ -20,10 +20,12 @@
 #include "options.hpp"
 #include "output.hpp"
 #include "python_module.hpp"
+#include "tolerance_report.hpp"
 #include "swashplate/analysis/calibration.hpp"
 #include "swashplate/analysis/tolerance.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/io/params_file.hpp"
+#include "swashplate/io/measured.hpp"
 #include "swashplate/io/numbers.hpp"
 #include "swashplate/io/read_file.hpp"
 
@@ -53,7 +55,7 @@ struct ToleranceArgs {
 
 void add_tolerance_args(CLI::App& sub, Options& o, ToleranceArgs& a) {
   sub.add_option("--tol", a.tol,
-                 "a tolerance (half-width) by key, key name or kind: servo2.rod=0.05mm, rod=0.05mm, length=0.2mm, "
+                 "a tolerance (half-width) by key, key name or kind: servo[2].rod=0.05mm, rod=0.05mm, length=0.2mm, "
                  "angle=1deg, neutral=0.5tooth (units m, mm, um, rad, deg, tooth; none: SI)")
       ->type_name("KEY=VALUE");
   o.count("--spline-teeth", a.defaults.spline_teeth, "teeth of the servo output spline (a neutral's tooth is 360/N deg)",
@@ -68,7 +70,7 @@ void add_tolerance_args(CLI::App& sub, Options& o, ToleranceArgs& a) {
 }
 
 // One override: KEY's VALUE parsed with the unit of the quantities KEY names;
-// `where` starts the message ("--tol servo1.rod" or "FILE:LINE: tolerance.servo1.rod").
+// `where` starts the message ("--tol servo[1].rod" or "FILE:LINE: tolerance.servo[1].rod").
 sw::ToleranceOverride override_of(const std::vector<sw::MeasuredQuantity>& q, const sw::ToleranceDefaults& d,
                                   const std::string& key, const std::string& val, const std::string& where) {
   for (const sw::MeasuredQuantity& x : q) {
@@ -88,25 +90,30 @@ sw::ToleranceOverride override_of(const std::vector<sw::MeasuredQuantity>& q, co
   return {key, 0};
 }
 
-// The overrides: the parameter file's [tolerance] table, then --tol KEY=VALUE (later ones win).
-std::vector<sw::ToleranceOverride> overrides(const ToleranceArgs& a) {
+// The parameter file's [tolerance] table (none without --params); a file
+// that cannot be read or a malformed table is a usage error.
+std::vector<sw::ToleranceEntry> file_tolerance_entries() {
+  std::vector<sw::ToleranceEntry> entries;
+  if (params_file().empty()) return entries;
+  std::string text, err;
+  if (!sw::read_regular_file(params_file(), sw::kMaxParamsFileSize, text, err))
+    usage_error(printable(params_file()) + ": " + err);
+  sw::ParamsFileError perr;
+  if (!sw::read_tolerance_table(text, params_file(), entries, perr)) usage_error(perr.what());
+  return entries;
+}
+
+// The overrides: the file's [tolerance] entries, then --tol KEY=VALUE (later ones win).
+std::vector<sw::ToleranceOverride> overrides(const ToleranceArgs& a, const std::vector<sw::ToleranceEntry>& entries) {
   const std::vector<sw::MeasuredQuantity> q = sw::measured_quantities(params());
   std::vector<sw::ToleranceOverride> out;
-  if (!params_file().empty()) {
-    std::string text, err;
-    if (!sw::read_regular_file(params_file(), sw::kMaxParamsFileSize, text, err))
-      usage_error(printable(params_file()) + ": " + err);
-    std::vector<sw::ToleranceEntry> entries;
-    sw::ParamsFileError perr;
-    if (!sw::read_tolerance_table(text, params_file(), entries, perr)) usage_error(perr.what());
-    for (const sw::ToleranceEntry& e : entries)
-      out.push_back(override_of(q, a.defaults, e.key, e.value,
-                                printable(params_file()) + ":" + std::to_string(e.line) + ": tolerance." + e.key));
-  }
+  for (const sw::ToleranceEntry& e : entries)
+    out.push_back(override_of(q, a.defaults, e.key, e.value,
+                              printable(params_file()) + ":" + std::to_string(e.line) + ": tolerance." + e.key));
   for (const std::string& t : a.tol) {
     const std::size_t eq = t.find('=');
     if (eq == std::string::npos || eq == 0)
-      usage_error("--tol: expected KEY=VALUE (e.g. servo1.rod=0.05mm), got '" + printable(t) + "'");
+      usage_error("--tol: expected KEY=VALUE (e.g. servo[1].rod=0.05mm), got '" + printable(t) + "'");
     const std::string key = t.substr(0, eq);
     out.push_back(override_of(q, a.defaults, key, t.substr(eq + 1), "--tol " + printable(key)));
   }
@@ -245,13 +252,13 @@ std::string tolerance_table(const ToleranceCommand& c, const sw::ToleranceReport
   for (double s : r.servo_rss) t += fixed(s / kDeg, 4) + " ";
   t.pop_back();
   t += "\n\n";
-  t += pad("rank", 5) + pad("quantity", 24) + pad("tolerance", 12) + pad("d pitch / d q", 16) + pad("2 sigma (deg)", 14) +
+  t += pad("rank", 5) + pad("quantity", 31) + pad("tolerance", 12) + pad("d pitch / d q", 16) + pad("2 sigma (deg)", 14) +
        pad("share", 7) + "for " + fixed(r.target / kDeg, 3) + " deg\n";
   const std::size_t shown = std::min<std::size_t>(r.ranking.size(), std::max<std::size_t>(10, std::size_t(r.to_improve)));
   for (std::size_t k = 0; k < shown; ++k) {
     const sw::QuantitySensitivity& q = r.quantities[std::size_t(r.ranking[k])];
     const bool len = q.quantity.kind == sw::QuantityKind::length;
-    t += pad(std::to_string(k + 1), 5) + pad(q.quantity.key, 24) +
+    t += pad(std::to_string(k + 1), 5) + pad(q.quantity.key, 31) +
          pad(fixed(human(q.quantity, q.tolerance), len ? 3 : 2) + " " + human_unit(q.quantity), 12) +
          pad(fixed(len ? q.pitch_signed / kDeg * 1e-3 : q.pitch_signed, 4) + (len ? " deg/mm" : " deg/deg"), 16) +
          pad(fixed(q.contribution / kDeg, 4), 14) + pad(fixed(100 * q.share, 1) + "%", 7) +
@@ -291,7 +298,7 @@ void add_tolerance(CLI::App& root, Registry& registry) {
     if (plotting) ext = plot_format(c->plot);
     c->opt.defaults = c->args.defaults;
     c->opt.envelope = c->args.envelope;
-    c->opt.overrides = overrides(c->args);
+    c->opt.overrides = overrides(c->args, file_tolerance_entries());
     c->opt.seed = std::uint64_t(c->seed);
     c->opt.threads.threads = unsigned(c->threads);
     std::unique_ptr<AtomicFile> plot;
@@ -535,12 +542,12 @@ std::string calibrate_table(const CalibrateCommand& c, const sw::CalibrationResu
     t += "gauge zero offset " + fixed(r.gauge_offset / kDeg, 4) + " +- " + fixed(r.gauge_sd / kDeg, 4) + " deg\n";
   t += "blade-pitch uncertainty over the envelope (2 sigma): " + fixed(r.envelope_prior / kDeg, 4) + " deg before, " +
        fixed(r.envelope_posterior / kDeg, 4) + " deg after\n\n";
-  t += pad("quantity", 24) + pad("nominal", 12) + pad("estimate", 12) + pad("change", 12) + pad("sd", 10) + "tolerance\n";
+  t += pad("quantity", 31) + pad("nominal", 12) + pad("estimate", 12) + pad("change", 12) + pad("sd", 10) + "tolerance\n";
   for (const sw::CalibrationEstimate& e : r.estimates) {
     if (!e.determined) continue;
     const sw::MeasuredQuantity& q = e.quantity;
     const int d = q.kind == sw::QuantityKind::length ? 3 : 3;
-    t += pad(q.key, 24) + pad(fixed(human(q, q.nominal), d), 12) + pad(fixed(human(q, q.nominal + e.delta), d), 12) +
+    t += pad(q.key, 31) + pad(fixed(human(q, q.nominal), d), 12) + pad(fixed(human(q, q.nominal + e.delta), d), 12) +
          pad(fixed(human(q, e.delta), 4), 12) + pad(fixed(human(q, e.sd), 4), 10) + fixed(human(q, e.tolerance), 3) +
          " " + human_unit(q) + "\n";
   }
@@ -675,7 +682,7 @@ void add_calibrate(CLI::App& root, Registry& registry) {
     if (c->options.given("--bench") && !planning) usage_error("--bench: only with --plan");
     c->opt.defaults = c->args.defaults;
     c->opt.envelope = c->args.envelope;
-    c->opt.overrides = overrides(c->args);
+    c->opt.overrides = overrides(c->args, file_tolerance_entries());
     c->opt.fit = c->fit;
     c->opt.gauge_offset = !c->no_gauge;
     c->opt.servo_noise = c->servo_step / std::sqrt(12.0);
@@ -712,13 +719,72 @@ void add_calibrate(CLI::App& root, Registry& registry) {
         table += "\"" + q[i].key + "\" = " + format_number(t) + "\n";
       }
     }
-    file.write(sw::params_to_toml(r.calibrated, true, head) + table);
+    // In the measured form, whose keys the [tolerance] table names (the vector form where it has none).
+    sw::MeasuredParams measured;
+    sw::MeasuredError merr;
+    file.write((sw::measure(r.calibrated, measured, merr) ? sw::measured_to_toml(measured, true, head)
+                                                           : sw::params_to_toml(r.calibrated, true, head)) +
+               table);
     file.commit();
     return c->args.format == "table" ? calibrate_table(*c, r) : calibrate_json(*c, r);
   }});
 }
 
 }  // namespace
+
+// ------------------------------------------------------------ the remaining uncertainty, for other commands
+
+std::vector<sw::ToleranceOverride> file_tolerance_overrides(const sw::ToleranceDefaults& d, bool& found) {
+  const std::vector<sw::ToleranceEntry> entries = file_tolerance_entries();
+  found = !entries.empty();
+  if (!found) return {};
+  ToleranceArgs a;
+  a.defaults = d;
+  return overrides(a, entries);
+}
+
+namespace {
+
+double two_sigma(const sw::ToleranceReport& r) { return 2 * std::max(r.rss, r.mc_sigma); }
+
+}  // namespace
+
+void uncertainty_json(Json& w, const sw::ToleranceReport& r, const std::string& source, double error_max) {
+  w.object("uncertainty", [&] {
+    w.field("tolerances", source).field("points", r.points.size()).field("unreachable", r.unreachable);
+    w.field("worst_case", r.worst_case).field("rss_2sigma", 2 * r.rss);
+    w.field("samples", r.samples).field("failed", r.failed).field("mc_2sigma", 2 * r.mc_sigma);
+    if (error_max >= 0) w.field("error_max", error_max).field("bound", error_max + two_sigma(r));
+    std::vector<double> servo;
+    for (double v : r.servo_rss) servo.push_back(2 * v);
+    w.numbers("exact_mixer_servo_2sigma", servo);
+    w.array("dominant", [&] {
+      for (std::size_t k = 0; k < r.ranking.size() && k < 3; ++k) {
+        const sw::QuantitySensitivity& q = r.quantities[std::size_t(r.ranking[k])];
+        w.object([&] { w.field("key", q.quantity.key).field("contribution", q.contribution).field("share", q.share); });
+      }
+    });
+  });
+}
+
+std::string uncertainty_lines(const sw::ToleranceReport& r, const std::string& source, double error_max) {
+  std::string t = "remaining uncertainty (" + source + "), blade pitch over " +
+                  std::to_string(r.points.size()) + " points:\n";
+  t += "  2 sigma RSS " + fixed(2 * r.rss / kDeg, 4) + " deg, Monte Carlo " + fixed(2 * r.mc_sigma / kDeg, 4) +
+       " deg (" + std::to_string(r.samples) + " draws), worst case " + fixed(r.worst_case / kDeg, 4) + " deg\n";
+  if (error_max >= 0)
+    t += "  worst pitch error " + fixed(error_max / kDeg, 4) + " deg + 2 sigma = " +
+         fixed((error_max + two_sigma(r)) / kDeg, 4) + " deg\n";
+  t += "  the exact mixer's servo angles, 2 sigma:";
+  for (double v : r.servo_rss) t += " " + fixed(2 * v / kDeg, 4);
+  t += " deg\n";
+  t += "  dominated by";
+  for (std::size_t k = 0; k < r.ranking.size() && k < 3; ++k) {
+    const sw::QuantitySensitivity& q = r.quantities[std::size_t(r.ranking[k])];
+    t += std::string(k ? "," : "") + " " + q.quantity.key + " " + fixed(q.contribution / kDeg, 4) + " deg";
+  }
+  return t + "\n";
+}
 
 void register_tolerance(CLI::App& root, Registry& registry) {
   add_tolerance(root, registry);

@@ -94,7 +94,15 @@ inline float atan_unit(float t) noexcept {
 // sin(x) and cos(x) together.
 template <class T>
 inline void sincos(T x, T& s, T& c) noexcept {
-  if (!(std::abs(x) <= kSincosRange<T>)) {
+  const T ax = std::abs(x);
+  // |x| < pi/4: k = 0 below, and x - 0 * (pi/2) = x, so the kernel alone
+  // gives the same bits (the pose, servo and command angles of the hot
+  // paths are mostly there).
+  if (ax < T(0.78539816339744828)) {
+    impl::sincos_reduced(x, s, c);
+    return;
+  }
+  if (!(ax <= kSincosRange<T>)) {
     s = std::sin(x);
     c = std::cos(x);
     return;
@@ -115,10 +123,10 @@ inline void sincos(T x, T& s, T& c) noexcept {
   }
 }
 
-// atan2(y, x) in (-pi, pi].
+// atan2(y, x) in (-pi, pi] for finite x and y (the caller's guarantee:
+// e.g. a solution of a cos t + b sin t = k, detail::solve_harmonic).
 template <class T>
-inline T atan2(T y, T x) noexcept {
-  if (!(std::isfinite(x) && std::isfinite(y))) return std::atan2(y, x);
+inline T atan2_finite(T y, T x) noexcept {
   const T ay = std::abs(y), ax = std::abs(x);
   T a;
   if (ay <= ax) {
@@ -128,6 +136,13 @@ inline T atan2(T y, T x) noexcept {
   }
   if (std::signbit(x)) a = Constants<T>::pi - a;
   return std::signbit(y) ? -a : a;
+}
+
+// atan2(y, x) in (-pi, pi].
+template <class T>
+inline T atan2(T y, T x) noexcept {
+  if (!(std::isfinite(x) && std::isfinite(y))) return std::atan2(y, x);
+  return atan2_finite(y, x);
 }
 
 // The pose with the sines and cosines of its angles (geom::trig, fast).

@@ -65,17 +65,17 @@ def write_csv(path, rows):
 class Tolerance(unittest.TestCase):
     def test_report(self):
         r = json.loads(ok("tolerance", "--template", "h3-140", "--samples", "100", "--tol", "rod=0.05mm",
-                          "--tol", "servo2.neutral=0.5tooth", "--tol", "angle=1deg", *SMALL))
+                          "--tol", "servo[2].arm_angle=0.5tooth", "--tol", "angle=1deg", *SMALL))
         self.assertEqual(r["command"], "tolerance")
         keys = [q["key"] for q in r["quantities"]]
-        for k in ("servo1.rod", "servo3.neutral", "rotor.link", "rotor.hub_height", "servo2.ball_radius"):
+        for k in ("servo[1].rod", "servo[3].arm_angle", "rotor.blade.link", "rotor.hub_height", "servo[2].ball_radius"):
             self.assertIn(k, keys)
         self.assertEqual(sorted(r["ranking"]), sorted(keys))
         by = {q["key"]: q for q in r["quantities"]}
-        self.assertAlmostEqual(by["servo1.rod"]["tolerance"], 5e-5, delta=1e-18)
-        self.assertAlmostEqual(by["servo2.neutral"]["tolerance"], 0.5 * 2 * math.pi / 25, delta=1e-15)
-        self.assertAlmostEqual(by["servo1.neutral"]["tolerance"], 2 * math.pi / 25, delta=1e-15)
-        self.assertAlmostEqual(by["servo1.azimuth"]["tolerance"], DEG, delta=1e-15)
+        self.assertAlmostEqual(by["servo[1].rod"]["tolerance"], 5e-5, delta=1e-18)
+        self.assertAlmostEqual(by["servo[2].arm_angle"]["tolerance"], 0.5 * 2 * math.pi / 25, delta=1e-15)
+        self.assertAlmostEqual(by["servo[1].arm_angle"]["tolerance"], 2 * math.pi / 25, delta=1e-15)
+        self.assertAlmostEqual(by["servo[1].axis_azimuth"]["tolerance"], DEG, delta=1e-15)
         # Each contribution is 2 sigma = 2 t / sqrt(3) times the largest sensitivity.
         for q in r["quantities"]:
             self.assertAlmostEqual(q["contribution"], 2 * q["tolerance"] / math.sqrt(3) * abs(q["pitch_sensitivity"]),
@@ -93,7 +93,7 @@ class Tolerance(unittest.TestCase):
     def test_table_and_plot(self):
         t = ok("tolerance", "--template", "table1", "--samples", "0", "--format", "table", *SMALL)
         self.assertIn("2 sigma, RSS", t)
-        self.assertIn("servo1.neutral", t)
+        self.assertIn("servo[1].arm_angle", t)
         with tempfile.TemporaryDirectory() as d:
             png = os.path.join(d, "tol.png")
             code, out, err = run("tolerance", "--template", "table1", "--samples", "20", "--plot", png, *SMALL)
@@ -105,7 +105,9 @@ class Tolerance(unittest.TestCase):
 
     def test_refusals(self):
         refused(self, *run("tolerance", "--tol", "rod"), 2, ["--tol", "KEY=VALUE"])
-        refused(self, *run("tolerance", "--tol", "servo9.rod=1mm"), 2, ["servo9.rod", "no such quantity"])
+        refused(self, *run("tolerance", "--tol", "servo[9].rod=1mm"), 2, ["servo[9].rod", "no such quantity"])
+        # The earlier names are refused with the measured key that replaced them.
+        refused(self, *run("tolerance", "--tol", "servo2.rod=1mm"), 2, ["servo2.rod", "did you mean 'servo[2].rod'?"])
         refused(self, *run("tolerance", "--tol", "rod=1deg"), 2, ["rod", "deg"])
         refused(self, *run("tolerance", "--tol", "rod=-1mm"), 2, ["rod"])
         refused(self, *run("tolerance", "--format", "xml"), 2, ["--format"])
@@ -123,6 +125,24 @@ class Calibrate(unittest.TestCase):
 
     def path(self, name):
         return os.path.join(self.d, name)
+
+    def test_setup_prints_the_planned_readings(self):
+        # swash setup --readings N plans what calibrate --plan N plans (the same servo angles, blades and
+        # azimuths), with each servo's pulse through the calibration: centre + us_per_rad x phi.
+        ok("calibrate", "--template", "h3-120", "--plan", "5", "--out", self.path("p.csv"))
+        rows = read_csv(self.path("p.csv"))
+        r = json.loads(ok("setup", "--template", "h3-120", "--readings", "5", "--us-per-rad", "600",
+                          "--center-us", "1520"))
+        plan = r["readings"]["plan"]
+        self.assertEqual(len(plan), len(rows))
+        for row, x in zip(rows, plan):
+            for i in range(3):
+                self.assertAlmostEqual(x["phi"][i] / DEG, float(row["phi%d_deg" % (i + 1)]), delta=5.1e-5)  # the CSV has 4 decimals
+                self.assertAlmostEqual(x["pulse"][i], 1520 + 600 * x["phi"][i], delta=1e-9)
+            self.assertEqual(x["blade"], int(row["blade"]))
+            self.assertAlmostEqual(x["theta_t"] / DEG, float(row["theta_t_deg"]), delta=5.1e-5)
+        self.assertNotIn("readings", json.loads(ok("setup", "--template", "h3-120")))
+        self.assertIn("pitch-gauge readings", ok("setup", "--template", "h3-120", "--readings", "2", "--table"))
 
     def test_plan_without_bench_leaves_the_pitch_to_fill_in(self):
         r = json.loads(ok("calibrate", "--template", "h4-90", "--plan", "6", "--out", self.path("r.csv"), *SMALL))
@@ -160,6 +180,29 @@ class Calibrate(unittest.TestCase):
             errs.append(float(row["pitch_deg"]) * DEG - pred)
         rms = math.sqrt(sum(e * e for e in errs) / len(errs))
         self.assertLess(rms, 0.2 * DEG, errs)
+        # stack-fit and correction read what the calibration left (CAL.toml's [tolerance] table) and report
+        # the blade pitch's remaining uncertainty at their servo angles; the defaults' is many times larger.
+        grid = ["--collective-steps", "3", "--cyclic-steps", "2", "--directions", "4"]
+        sf = json.loads(ok("stack-fit", "--stack", "ardupilot", "--params", self.path("cal.toml"), "--samples", "100",
+                           "--max-iterations", "20", *grid))
+        u = sf["uncertainty"]
+        self.assertIn("[tolerance] table", u["tolerances"])
+        self.assertEqual(u["samples"], 100)
+        self.assertEqual(u["points"], sf["best"]["rows"] * 12)
+        self.assertAlmostEqual(u["bound"], sf["best"]["error_max"] + max(u["rss_2sigma"], u["mc_2sigma"]),
+                               delta=1e-15)
+        self.assertLess(abs(u["mc_2sigma"] / u["rss_2sigma"] - 1), 0.35)  # 100 draws: sd of the ratio ~7 %
+        base = json.loads(ok("stack-fit", "--stack", "ardupilot", "--template", "h3-120", "--uncertainty",
+                             "--samples", "0", "--max-iterations", "20", *grid))
+        self.assertIn("default tolerances", base["uncertainty"]["tolerances"])
+        self.assertLess(u["rss_2sigma"], base["uncertainty"]["rss_2sigma"] / 5)
+        self.assertNotIn("uncertainty", json.loads(ok("stack-fit", "--stack", "ardupilot", "--template", "h3-120",
+                                                      "--max-iterations", "20", *grid)))
+        cr = json.loads(ok("correction", "--stack", "ardupilot", "--params", self.path("cal.toml"), "--samples", "0",
+                           "--max-degree", "2", "--target-deg", "2", *grid))
+        self.assertIn("[tolerance] table", cr["uncertainty"]["tolerances"])
+        self.assertNotIn("bound", cr["uncertainty"])
+        self.assertEqual(len(cr["uncertainty"]["exact_mixer_servo_2sigma"]), 3)
         t = ok("calibrate", "--template", "h3-120", "--readings", self.path("fit.csv"), "--servo-step-deg", "0.1",
                "--out", self.path("cal2.toml"), "--format", "table", *SMALL)
         self.assertIn("gauge zero offset", t)
@@ -199,7 +242,7 @@ class Calibrate(unittest.TestCase):
         refused(self, *run("calibrate", "--readings", good), 2, ["--out"])
         refused(self, *run("calibrate", "--out", out), 2, ["--readings"])
         refused(self, *run("calibrate", "--readings", good, "--plan", "3", "--out", out), 2, ["--plan", "--readings"])
-        refused(self, *run("calibrate", "--readings", good, "--out", out, "--fit", "servo7.rod"), 2, ["servo7.rod"])
+        refused(self, *run("calibrate", "--readings", good, "--out", out, "--fit", "servo[7].rod"), 2, ["servo[7].rod"])
         refused(self, *run("calibrate", "--readings", self.path("missing.csv"), "--out", out), 2, ["missing.csv"])
         self.assertFalse(os.path.exists(out))
 

@@ -115,7 +115,7 @@ inline constexpr double fixed_gain(const Params&) noexcept { return 0; }
 inline constexpr bool has_cyclic_limit(const Params&) noexcept { return false; }
 // The law is continuous: nothing to relax.
 inline void relax(Params&) noexcept {}
-// The output driver writes an integer pulse.
+// output_limit_calc_single casts the float pulse to uint16_t: truncated, 0..1 us low.
 inline constexpr double output_quantum_us(const Params&) noexcept { return 1.0; }
 inline void before_output_cast(Params&) noexcept {}
 inline constexpr std::string_view correction_placement(const Params&) noexcept {
