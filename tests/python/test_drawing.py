@@ -113,6 +113,17 @@ def test_state_solves_each_kind_of_input():
                                atol=1e-12)
 
 
+def test_state_takes_a_parameter_file(tmp_path):
+    """model= a path draws the file's mechanism (as Model(path)), bit for bit."""
+    p = sp.Params.template("h4-90")
+    (tmp_path / "h4.toml").write_text(p.to_toml())
+    a = drawing.state(tmp_path / "h4.toml", command=(0.1, 0.05, 0.02))
+    b = drawing.state(p, command=(0.1, 0.05, 0.02))
+    assert set(a) == set(b) and a["phi"].shape == (4,)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+
+
 # ---------------------------------------------------------------- the drawing
 
 def _projection_of(ax, q):

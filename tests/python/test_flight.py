@@ -528,6 +528,14 @@ def test_plots_of_any_mechanism_name_it(no_cli, tmp_path):
     fig = _drawn(fp.workspace(options=sp.WorkspaceOptions(collective_steps=1, directions=8), model=p), tmp_path,
                  "ws4.png")
     assert "4 servos at 45, -45, 135, -135 deg" in fig._suptitle.get_text()
+    # a parameter file's path: a template's description by its name, another by the file, as swash titles it
+    (tmp_path / "t.toml").write_text(sp.Params.template("h4-45").to_toml())
+    (tmp_path / "p.toml").write_text(p.to_toml())
+    assert fp.mechanism_text(tmp_path / "t.toml") == "template h4-45"
+    assert fp.mechanism_text(str(tmp_path / "p.toml")) == f"mechanism {tmp_path / 'p.toml'}"
+    fig = _drawn(fp.pitch_curve(command=[0.1, 0.15, 0.05], samples=36, model=tmp_path / "p.toml"), tmp_path,
+                 "pc6.png")
+    assert f"mechanism {tmp_path / 'p.toml'}" in fig._suptitle.get_text()
 
 
 def test_plots_of_the_cli_json_are_the_same_results(tmp_path):

@@ -4,7 +4,10 @@ round trip of every template, errors naming file:line:column: key)."""
 
 import copy
 import math
+import os
 import re
+import subprocess
+import warnings
 
 import numpy as np
 import pytest
@@ -202,8 +205,13 @@ def test_model_argument_changes_results():
     assert np.array_equal(sp.servo_angles(pose, model=sp.Model()), a)
     # a Params is as good as the Model built from it, bit for bit
     assert np.array_equal(sp.servo_angles(pose, model=p), b)
-    with pytest.raises(TypeError, match="swashplate.Model, a swashplate.Params or None"):
+    # a str is a parameter file's path (a template's name says how to name the template)
+    with pytest.raises(FileNotFoundError, match=r"no such parameter file \(for the template, give "
+                                               r"Params.template\('table1'\)\): 'table1'"):
         sp.servo_angles(pose, model="table1")
+    with pytest.raises(TypeError, match="swashplate.Model, a swashplate.Params, a parameter file's path "
+                                        r"\(str or os.PathLike\) or None, got int"):
+        sp.servo_angles(pose, model=3)
 
 
 POSE, PHI, CMD = [2e-3, 0.05, -0.04], [0.05, -0.02, 0.03], [0.05, 0.06, 0.04]
@@ -283,6 +291,91 @@ def test_every_model_argument_takes_params():
         with pytest.raises(sp.ParamsError, match=r"servo\[2\]\.rod"):
             f(*args, **kw, model=bad)
     assert sp.Scenario.paper().sample(0.1, model=p)["phi"].shape == (3,)
+
+
+def _files(tmp_path):
+    """A valid file (p of the test above), a file with a misspelt key and the
+    line of that key, and an implausible file (a 0.1 kg m^2 servo arm of 3 g)."""
+    p = sp.Params()
+    p.plate.height = 0.061
+    for s in p.servos:
+        s.rod = 0.061
+    good = tmp_path / "good.toml"
+    good.write_text(p.to_toml())
+    text = p.to_toml(comments=False)
+    typo = tmp_path / "typo.toml"
+    typo.write_text(text.replace("rod = 0.061", "rdo = 0.061", 1))
+    line = text.split("\n").index("rod = 0.061") + 1
+    q = sp.Params.template("h3-135")
+    q.servos[0].inertia = 0.1
+    odd = tmp_path / "odd.toml"
+    odd.write_text(q.to_toml())
+    return p, good, typo, line, odd
+
+
+def test_every_model_argument_takes_a_path(tmp_path):
+    """Every function with a model= argument takes a parameter file's path (a
+    str, a pathlib.Path, bytes) with the result of the Params the file holds,
+    bit for bit; a bad file is the ParamsError Params.from_file raises, naming
+    file:line:col: key; a missing file FileNotFoundError."""
+    p, good, typo, line, _ = _files(tmp_path)
+    assert sp.Params.from_file(good).to_toml() == p.to_toml()
+    for name, (args, kw) in MODEL_CALLS.items():
+        f = getattr(sp, name)
+        want = _plain(f(*args, **kw, model=p))
+        for path in (str(good), good, bytes(good)):
+            np.testing.assert_equal(_plain(f(*args, **kw, model=path)), want, err_msg=f"{name} {path!r}")
+        with pytest.raises(sp.ParamsError, match=rf"typo\.toml:{line}:1: servo\[1\]\.rdo: unknown key 'rdo'") as e:
+            f(*args, **kw, model=str(typo))
+        assert ("servo[1].rdo", f"{typo}:{line}:1: servo[1].rdo: unknown key 'rdo' in [[servo]] 1; "
+                "did you mean 'rod'?") in e.value.issues, name
+        with pytest.raises(FileNotFoundError):
+            f(*args, **kw, model=tmp_path / "missing.toml")
+    assert np.array_equal(sp.Scenario.paper().sample(0.1, model=good)["phi"],
+                          sp.Scenario.paper().sample(0.1, model=p)["phi"])
+    # Model(path): the Model of the file's Params
+    m = sp.Model(good)
+    assert m.params.to_toml() == p.to_toml()
+    np.testing.assert_array_equal(sp.mix(CMD, model=m), sp.mix(CMD, model=p))
+    with pytest.raises(sp.ParamsError, match=rf"typo\.toml:{line}:1: servo\[1\]\.rdo"):
+        sp.Model(str(typo))
+
+
+def test_a_model_path_warns_as_swash_does(tmp_path):
+    """The plausibility findings of a file read by model=, Model(path) or
+    Params.from_file are ParamsWarnings (UserWarnings) whose text is swash's
+    warning line after "swash ik: warning: "; strict=True makes them a
+    ParamsError; a warnings filter "error" raises the ParamsWarning."""
+    *_, odd = _files(tmp_path)
+    swash = os.environ.get("SWASHPLATE_SWASH")
+    if not swash or not os.path.exists(swash):
+        pytest.skip("SWASHPLATE_SWASH does not name a built swash (ctest sets it)")
+    run = subprocess.run([swash, "ik", "--params", str(odd), "--collective", "0.1"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    lines = run.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("swash ik: warning: ")
+    cli = lines[0][len("swash ik: warning: "):]
+    assert "servo[1].inertia" in cli and "times m L^2" in cli
+    for read in (lambda: sp.mix(0.1, model=str(odd)), lambda: sp.Model(odd), lambda: sp.Params.from_file(odd),
+                 lambda: sp.Scenario.paper().sample(0.1, model=odd)):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            read()
+        assert [(w.category, str(w.message)) for w in caught] == [(sp.ParamsWarning, cli)]
+        assert caught[0].filename == __file__  # points at the caller's line
+    assert issubclass(sp.ParamsWarning, UserWarning)
+    # the values computed are the file's (a warning is not an error)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        q = sp.Params.from_file(odd)
+        np.testing.assert_array_equal(sp.mix(0.1, model=odd), sp.mix(0.1, model=q))
+    with pytest.raises(sp.ParamsError, match=re.escape(cli)):
+        sp.Params.from_file(odd, strict=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", sp.ParamsWarning)
+        with pytest.raises(sp.ParamsWarning, match=re.escape(cli)):
+            sp.mix(0.1, model=odd)
+        sp.mix(0.1, model=sp.Params.template("h3-135"))  # a file without findings does not warn
 
 
 def _plain(r):

@@ -18,32 +18,6 @@ namespace swashplate::python {
 
 namespace {
 
-// ParamsError for a parameter file: .issues are (key, message) pairs, the
-// message lists every problem as file:line:col: key: message.
-[[noreturn]] void raise_params_file_error(const std::vector<ParamsFileError>& errs) {
-  std::string msg = "invalid parameter file:";
-  py::list list;
-  for (const ParamsFileError& e : errs) {
-    msg += "\n  " + e.what();
-    list.append(py::make_tuple(e.key, e.what()));
-  }
-  py::object cls = py::module_::import("swashplate._swashplate").attr("ParamsError");
-  py::object ex = cls(msg);
-  ex.attr("issues") = list;
-  PyErr_SetObject(cls.ptr(), ex.ptr());
-  throw py::error_already_set();
-}
-
-// A parameter file's text or file parsed; strict: plausibility warnings are errors too.
-template <class Read>
-Params read_params(Read&& read, bool strict) {
-  Params p;
-  std::vector<ParamsFileError> errs, warnings;
-  if (!read(p, errs, &warnings)) raise_params_file_error(errs);
-  if (strict && !warnings.empty()) raise_params_file_error(warnings);
-  return p;
-}
-
 std::vector<std::pair<std::string, std::string>> messages(const std::vector<ParamMessage>& list) {
   std::vector<std::pair<std::string, std::string>> out;
   for (const ParamMessage& m : list) out.emplace_back(m.key, m.message);
@@ -301,35 +275,18 @@ void bind_params_class(py::module_& m) {
            "(key, message) pairs: warnings, mostly millimetres or grams typed as SI.")
       .def_static(
           "from_file",
-          [](const py::object& file, bool strict) {
-            // str, bytes or any os.PathLike, as open() takes
-            const std::string path = py::str(py::module_::import("os").attr("fsdecode")(file));
-            std::error_code ec;
-            if (!std::filesystem::exists(path, ec)) {
-              py::object e = py::reinterpret_borrow<py::object>(PyExc_FileNotFoundError)(
-                  ENOENT, "no such parameter file", path);
-              PyErr_SetObject(PyExc_FileNotFoundError, e.ptr());
-              throw py::error_already_set();
-            }
-            return read_params(
-                [&](Params& p, std::vector<ParamsFileError>& e, std::vector<ParamsFileError>* w) {
-                  return read_params_file(path, p, e, w);
-                },
-                strict);
-          },
+          [](const py::object& file, bool strict) { return params_from_file(file, strict); },
           arg("path"), py::kw_only(), arg("strict") = false,
           "Read a TOML parameter file (docs/params.md), the file `swash --params FILE` takes. The\n"
           "mass data may be left out as a whole (has_mass_data is then False). strict=True also\n"
-          "refuses the plausibility warnings (swash --strict). path: a str or any os.PathLike.\n"
-          "Raises FileNotFoundError for a missing file, ParamsError naming file:line:column: key.")
+          "refuses the plausibility warnings (swash --strict); without it each is a\n"
+          "swashplate.ParamsWarning with swash's warning text. path: a str or any os.PathLike.\n"
+          "Raises FileNotFoundError for a missing file, ParamsError naming file:line:column: key.\n"
+          "Every model= argument and Model(path) read a path this way.")
       .def_static(
           "from_toml",
           [](const std::string& text, bool strict) {
-            return read_params(
-                [&](Params& p, std::vector<ParamsFileError>& e, std::vector<ParamsFileError>* w) {
-                  return parse_params(text, "<string>", p, e, w);
-                },
-                strict);
+            return params_from_text(text, strict);
           },
           arg("text"), py::kw_only(), arg("strict") = false, "Parse parameter-file text (see from_file).")
       .def(
@@ -406,10 +363,13 @@ void bind_model_class(py::module_& m) {
       "Rotorflight name the layout). Params.template(name) builds one.");
 
   py::class_<PyModel, std::shared_ptr<PyModel>>(m, "Model",
-                                                "The constant model built from Params (Table 1 when None). Raises\n"
+                                                "The constant model built from Params (Table 1 when None) or from the\n"
+                                                "parameter file at a path (read as Params.from_file reads it). Raises\n"
                                                 "swashplate.ParamsError when the parameters fail validate().")
       .def(py::init([](const py::object& p) {
-             auto pm = std::make_shared<PyModel>(p.is_none() ? Params::table1() : p.cast<Params>());
+             auto pm = std::make_shared<PyModel>(p.is_none() ? Params::table1()
+                                                 : is_path(p) ? params_from_file(p, false)
+                                                              : p.cast<Params>());
              if (!pm->model.valid) raise_invalid_params(pm->params);
              return pm;
            }),

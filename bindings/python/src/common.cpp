@@ -4,11 +4,14 @@
 #include "swashplate/io/describe.hpp"
 #include "swashplate/io/numbers.hpp"
 #include "swashplate/io/ranges.hpp"
+#include "swashplate/io/templates.hpp"
 #include "swashplate/io/validate.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 namespace swashplate::python {
 
@@ -19,6 +22,7 @@ namespace {
 PyObject* g_kinematics_error = nullptr;
 PyObject* g_input_error = nullptr;
 PyObject* g_params_error = nullptr;
+PyObject* g_params_warning = nullptr;
 
 const char* const kStatusAttributes =
     "Attributes: code (swashplate.Error, None when the error is not a core status), index\n"
@@ -69,14 +73,74 @@ ModelArg::ModelArg(const py::object& model) {
     held_ = model.cast<std::shared_ptr<PyModel>>();
     return;
   }
-  if (py::isinstance<Params>(model)) {
-    auto pm = std::make_shared<PyModel>(model.cast<const Params&>());
+  if (py::isinstance<Params>(model) || is_path(model)) {
+    auto pm = std::make_shared<PyModel>(is_path(model) ? params_from_file(model, false) : model.cast<const Params&>());
     if (!pm->model.valid) raise_invalid_params(pm->params);
     held_ = std::move(pm);
     return;
   }
-  throw py::type_error("model must be a swashplate.Model, a swashplate.Params or None, got " +
+  throw py::type_error("model must be a swashplate.Model, a swashplate.Params, a parameter file's path (str or "
+                       "os.PathLike) or None, got " +
                        std::string(py::str(py::type::handle_of(model).attr("__name__"))));
+}
+
+bool is_path(py::handle obj) {
+  if (PyUnicode_Check(obj.ptr()) || PyBytes_Check(obj.ptr())) return true;
+  static PyObject* path_like = py::object(py::module_::import("os").attr("PathLike")).release().ptr();  // kept
+  const int r = PyObject_IsInstance(obj.ptr(), path_like);
+  if (r < 0) throw py::error_already_set();
+  return r == 1;
+}
+
+void raise_params_file_error(const std::vector<ParamsFileError>& errs) {
+  std::string msg = "invalid parameter file:";
+  py::list list;
+  for (const ParamsFileError& e : errs) {
+    msg += "\n  " + e.what();
+    list.append(py::make_tuple(e.key, e.what()));
+  }
+  py::handle cls(g_params_error);
+  py::object ex = cls(msg);
+  ex.attr("issues") = list;
+  PyErr_SetObject(g_params_error, ex.ptr());
+  throw py::error_already_set();
+}
+
+namespace {
+// What a parameter reader found, as params_from_file reports it.
+Params checked_read(bool ok, const Params& p, const std::vector<ParamsFileError>& errs,
+                    const std::vector<ParamsFileError>& warnings, bool strict) {
+  if (!ok) raise_params_file_error(errs);
+  if (strict && !warnings.empty()) raise_params_file_error(warnings);
+  for (const ParamsFileError& w : warnings)
+    if (PyErr_WarnEx(g_params_warning, w.what().c_str(), 1) < 0) throw py::error_already_set();
+  return p;
+}
+}  // namespace
+
+Params params_from_file(py::handle file, bool strict) {
+  // str, bytes or any os.PathLike, as open() takes (TypeError otherwise)
+  const std::string path = py::str(py::module_::import("os").attr("fsdecode")(file));
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    // A template's name given where a path goes: say how to name a template.
+    Params unused{ParamsNoInit{}};
+    const std::string what = mechanism_template(path, unused)
+                                 ? "no such parameter file (for the template, give Params.template('" + path + "'))"
+                                 : "no such parameter file";
+    py::object e = py::reinterpret_borrow<py::object>(PyExc_FileNotFoundError)(ENOENT, what, path);
+    PyErr_SetObject(PyExc_FileNotFoundError, e.ptr());
+    throw py::error_already_set();
+  }
+  Params p;
+  std::vector<ParamsFileError> errs, warnings;
+  return checked_read(read_params_file(path, p, errs, &warnings), p, errs, warnings, strict);
+}
+
+Params params_from_text(const std::string& text, bool strict) {
+  Params p;
+  std::vector<ParamsFileError> errs, warnings;
+  return checked_read(parse_params(text, "<string>", p, errs, &warnings), p, errs, warnings, strict);
 }
 
 void raise_invalid_params(const Params& p) {
@@ -127,10 +191,19 @@ void register_errors(py::module_& m) {
                                "parameter file): .issues lists the (key, message) pairs. An InputError.",
                                g_input_error);
     py::handle(g_params_error).attr("issues") = py::list();
+    g_params_warning = PyErr_NewExceptionWithDoc(
+        "swashplate.ParamsWarning",
+        "A parameter file's value no real helicopter has (plausibility(): mostly millimetres or\n"
+        "grams typed as SI), warned when model= names the file, Model(path) or Params.from_file\n"
+        "reads it; the text is the one swash prints after \"swash <command>: warning: \"\n"
+        "(\"file:line:col: key: message\"). strict=True (Params.from_file) makes them errors.",
+        PyExc_UserWarning, nullptr);
+    if (!g_params_warning) throw py::error_already_set();
   }
   m.attr("KinematicsError") = py::handle(g_kinematics_error);
   m.attr("InputError") = py::handle(g_input_error);
   m.attr("ParamsError") = py::handle(g_params_error);
+  m.attr("ParamsWarning") = py::handle(g_params_warning);
 }
 
 void import_errors() {
@@ -140,6 +213,7 @@ void import_errors() {
   g_kinematics_error = core.attr("KinematicsError").cast<py::object>().release().ptr();
   g_input_error = core.attr("InputError").cast<py::object>().release().ptr();
   g_params_error = core.attr("ParamsError").cast<py::object>().release().ptr();
+  g_params_warning = core.attr("ParamsWarning").cast<py::object>().release().ptr();
 }
 
 void raise_input(const std::string& message) {

@@ -21,6 +21,7 @@
 #include "swashplate/core/params.hpp"
 #include "swashplate/core/status.hpp"
 #include "swashplate/core/types.hpp"
+#include "swashplate/io/params_file.hpp"
 #include "swashplate/io/ranges.hpp"
 
 namespace swashplate::python {
@@ -36,8 +37,10 @@ struct PyModel {
   explicit PyModel(const Params& p) : params(p), model(p) {}
 };
 
-// A `model=` argument: None (the Table 1 model, built once), a Model, or a
-// Params (a model built for this call; ParamsError when it fails validate()).
+// A `model=` argument: None (the Table 1 model, built once), a Model, a
+// Params (a model built for this call; ParamsError when it fails validate()),
+// or a parameter file's path (is_path; read by params_from_file, as
+// Params.from_file reads it, for this call).
 class ModelArg {
  public:
   explicit ModelArg(const py::object& model);
@@ -50,6 +53,29 @@ class ModelArg {
 
 // ParamsError for parameters that fail validate(), with .issues.
 [[noreturn]] void raise_invalid_params(const Params& p);
+
+// True for what names a file as open() takes it: a str, bytes or any
+// os.PathLike (an object with __fspath__).
+bool is_path(py::handle obj);
+
+// The parameter file `path` (a str, bytes or os.PathLike: os.fsdecode) read
+// as `swash --params FILE` reads it (io/params_file.hpp read_params_file);
+// the one reader of Params.from_file, Model(path) and every model= path.
+//   - FileNotFoundError when nothing is there; TypeError for another type;
+//   - ParamsError listing every problem as "file:line:col: key: message"
+//     (ParamsFileError::what(), the CLI's error text), .issues (key, text);
+//   - plausibility findings: with strict, a ParamsError as above; without,
+//     one swashplate.ParamsWarning each (a UserWarning) whose text is the
+//     CLI's warning line after its "swash <command>: warning: " prefix
+//     ("file:line:col: key: message"), raised instead when a warnings filter
+//     makes it an error.
+Params params_from_file(py::handle path, bool strict);
+// Parameter-file text read as params_from_file reads a file (Params.from_toml;
+// errors and warnings name the file "<string>").
+Params params_from_text(const std::string& text, bool strict);
+
+// ParamsError for a parameter file's problems (as params_from_file raises them).
+[[noreturn]] void raise_params_file_error(const std::vector<ParamsFileError>& errs);
 
 // closure= "exact" or "paper" (Closure, core/types.hpp: from_string, with an
 // InputError naming both); to_string(Closure) is its inverse.
@@ -68,6 +94,8 @@ ErrorMode parse_errors(const std::string& e);
 //   ParamsError(InputError): parameters that describe no mechanism;
 //   KinematicsError(ValueError): the mechanism cannot do it (a failed Status
 //     of exit class `mechanism`).
+// and one warning class:
+//   ParamsWarning(UserWarning): a parameter file's plausibility finding.
 void register_errors(py::module_& m);
 void import_errors();
 

@@ -4,8 +4,8 @@ Python interface of the swashplate C++ library: the flybar-less swashplate of
 Liu et al. (Symmetry 2020, 12, 1849) and any helicopter with 3 or 4 servos and
 1 to 8 blades (docs/model.md). A mechanism is a :class:`Params` (Table 1 of the
 paper by default, :meth:`Params.template` for the named helicopters, or a TOML
-file); every function takes ``model=`` (a :class:`Model`, a :class:`Params` or
-None for Table 1) and sizes its arrays from it: n servo angles, n_b blade
+file); every function takes ``model=`` (a :class:`Model`, a :class:`Params`, the
+path of a parameter file or None for Table 1) and sizes its arrays from it: n servo angles, n_b blade
 pitches. SI units and radians everywhere. Every function takes single values
 or whole batches: inputs broadcast over their leading dimensions (numpy rules)
 and the loop runs in C++. Failures of the mechanism raise
@@ -29,6 +29,7 @@ from ._swashplate import (
     PARTS,
     Params,
     ParamsError,
+    ParamsWarning,
     Plate,
     Rotor,
     Scenario,
@@ -143,6 +144,7 @@ __all__ = [
     "PARTS",
     "Params",
     "ParamsError",
+    "ParamsWarning",
     "Plate",
     "Rotor",
     "Scenario",

@@ -17,6 +17,7 @@ from ._swashplate import (
     PARTS as PARTS,
     Params as Params,
     ParamsError as ParamsError,
+    ParamsWarning as ParamsWarning,
     Plate as Plate,
     Rotor as Rotor,
     Scenario as Scenario,

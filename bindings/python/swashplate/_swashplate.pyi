@@ -86,6 +86,11 @@ class ParamsError(InputError):
 
     issues: list[tuple[str, str]]
 
+class ParamsWarning(UserWarning):
+    """A parameter file's implausible value (Params.plausibility()), warned when
+    Params.from_file, Model(path) or a model= path reads the file; its text is
+    what swash prints after "swash <command>: warning: "."""
+
 # ---------------------------------------------------------------- parameters
 # Vector fields read as writable (3,) views of the owner's storage and take any
 # sequence of 3 numbers.
@@ -230,7 +235,7 @@ class Template(TypedDict):
 def templates() -> list[Template]: ...
 
 class Model:
-    def __init__(self, params: Params | None = None) -> None: ...
+    def __init__(self, params: Params | str | bytes | os.PathLike[str] | os.PathLike[bytes] | None = None) -> None: ...
     @property
     def params(self) -> Params: ...
     @property
@@ -250,8 +255,10 @@ class Model:
     @property
     def closures(self) -> tuple[ClosureName, ...]: ...
 
-#: Every model= argument: a Model, a Params (a model built for the call) or None (Table 1).
-ModelLike = Model | Params | None
+#: Every model= argument: a Model, a Params (a model built for the call), the
+#: path of a parameter file (read as Params.from_file reads it, for the call) or
+#: None (Table 1).
+ModelLike = Model | Params | str | bytes | os.PathLike[str] | os.PathLike[bytes] | None
 
 # ---------------------------------------------------------------- plate side
 # n: the model's servo count.

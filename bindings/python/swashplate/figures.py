@@ -132,7 +132,7 @@ def compute(scenario: Scenario | None = None, model: Model | Params | None = Non
     m = Model() if model is None else model if isinstance(model, Model) else Model(model)
     sc = Scenario.paper() if scenario is None else scenario.copy()
     if mechanism is None:
-        mechanism = TABLE1 if m.params.to_toml() == Params.table1().to_toml() else mechanism_text(m)
+        mechanism = TABLE1 if m.params.to_toml() == Params.table1().to_toml() else mechanism_text(model)
     data = {
         "scenario": sc,
         "commands": None if commands is None else os.fspath(commands),

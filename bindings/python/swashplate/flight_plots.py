@@ -36,10 +36,11 @@ Each also accepts the JSON object of the matching swash command, which is how
 are in SI units and radians; the axes show degrees, mm and N mm. Exit status 2 for
 unusable input or a missing matplotlib, 0 on success.
 
-Any mechanism: the functions take model= (a Model, a Params or None for Table 1), as
-the bindings do; the titles name it (a template by its name) and the closure. A
-result computed elsewhere is titled with the model= passed beside it, and a JSON
-object with its "mechanism" entry when it has one.
+Any mechanism: the functions take model= (a Model, a Params, a parameter file's
+path or None for Table 1), as the bindings do; the titles name it (a template by
+its name, a file by its path) and the closure. A result computed elsewhere is
+titled with the model= passed beside it, and a JSON object with its "mechanism"
+entry when it has one.
 """
 
 from __future__ import annotations
@@ -47,6 +48,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import re
 import sys
 
@@ -105,14 +107,18 @@ def _edges(values):
 
 
 def mechanism_text(model=None):
-    """How a title names the mechanism of model= (a Model, a Params or None):
-    "template h4-90 (...)" when its description is a template's, else its
+    """How a title names the mechanism of model= (a Model, a Params, a parameter
+    file's path or None): "template h4-90" when its description is a template's,
+    else "mechanism FILE" for a path (as swash titles --params FILE), else its
     servo layout and rotor ("4 servos at 90, -90, 180, 0 deg, 4 blades, driver ring")."""
-    params = _sp.Params() if model is None else model.params if isinstance(model, _sp.Model) else model
+    path = isinstance(model, (str, bytes, os.PathLike))
+    params = model if isinstance(model, _sp.Params) else _sp.Model(model).params if path or model is None else model.params
     text = params.to_toml(False)
     for t in _sp.templates():
         if _sp.Params.template(t["name"]).to_toml(False) == text:
             return "Table 1 (the paper's machine)" if t["name"] == "table1" else f"template {t['name']}"
+    if path:
+        return "mechanism " + os.fsdecode(model)
     return repr(params)[len("<swashplate.Params "):-1]
 
 
