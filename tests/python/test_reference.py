@@ -99,3 +99,23 @@ def test_reference_bad_input_is_an_input_error():
     bad.servos[1].rod = -1.0
     with pytest.raises(sp.ParamsError, match=r"servo\[2\]\.rod"):
         reference.SimbodyMechanism(bad)
+
+
+def test_reference_takes_a_parameter_file(tmp_path):
+    """SimbodyMechanism(path) and simulate(params=path) are the file's
+    mechanism, as SimbodyMechanism(Params) (the same numbers, bit for bit)."""
+    p = sp.Params.template("h4-90")
+    path = tmp_path / "h4.toml"
+    path.write_text(p.to_toml())
+    a, b = reference.SimbodyMechanism(path), reference.SimbodyMechanism(p)
+    assert a.servo_count == 4
+    z = np.zeros(5)
+    for k, v in a.evaluate(z, z, z).items():
+        np.testing.assert_array_equal(v, b.evaluate(z, z, z)[k], err_msg=k)
+    sc = sp.Scenario.paper()
+    sc.t_end = 0.01
+    ra, rb = reference.simulate(sc, params=str(path)), reference.simulate(sc, params=p)
+    np.testing.assert_array_equal(ra["tau"], rb["tau"])
+    (tmp_path / "typo.toml").write_text(p.to_toml(comments=False).replace("rod =", "rdo =", 1))
+    with pytest.raises(sp.ParamsError, match=r"typo\.toml:\d+:1: servo\[1\]\.rdo: unknown key"):
+        reference.SimbodyMechanism(tmp_path / "typo.toml")

@@ -79,10 +79,11 @@ def runtime_signatures(f, name=None):
                 kw = True
                 continue
             head, _, default = part.partition(" = ")
-            pname = head.split(":")[0].strip()
+            pname, _, annotation = head.partition(":")
+            pname = pname.strip()
             if pname == "self":
                 continue
-            params.append(Param(pname, kw, default or None))
+            params.append(Param(pname, kw, default or None, annotation.strip()))
         sigs.append(params)
     assert sigs, f"no signature line in the docstring of {name}"
     return sigs
@@ -134,6 +135,39 @@ def stub_members(tree):
 
 NONE_ALIASES = {"ModelLike"}  # stub aliases that include None
 
+# Runtime annotations pybind11 writes for C++ scalars and containers (str for
+# a std::string such as errors=, which the stubs narrow to Literal[...]): not
+# compared with the stub. Every other runtime annotation (numpy.typing.ArrayLike,
+# a class, "X | None", the model= union, ...) must be the stub's.
+BUILTIN_ANNOTATIONS = {"str", "int", "float", "bool", "dict"}
+
+
+def stub_aliases(tree):
+    """{alias: its source text} of a stub's module-level `Name = ...` aliases."""
+    return {n.targets[0].id: ast.unparse(n.value) for n in tree.body
+            if isinstance(n, ast.Assign) and len(n.targets) == 1 and isinstance(n.targets[0], ast.Name)}
+
+
+ALIASES = stub_aliases(stub("_swashplate.pyi"))
+
+
+def normalised(annotation):
+    """An annotation with the module prefixes dropped and the stub aliases
+    expanded, so that the runtime's and the stub's text compare."""
+    text = re.sub(r"\b(?:swashplate\._swashplate|swashplate|numpy\.typing)\.", "", annotation)
+    for _ in range(3):
+        text = re.sub(r"\b[A-Za-z_]\w*\b", lambda m: ALIASES.get(m.group(0), m.group(0)), text)
+    return re.sub(r"\s+", " ", text).strip()
+
+
+def check_annotation(what, runtime, stubbed):
+    """help() shows a real type (no `object` unless the stub says object) and,
+    where it is not a C++ scalar's, the stub's type."""
+    assert runtime not in ("object", "handle") or stubbed == "object", f"{what}: `{runtime}` in the module's signature"
+    if runtime in BUILTIN_ANNOTATIONS or runtime.startswith("List[") or not runtime:
+        return
+    assert normalised(runtime) == normalised(stubbed), f"{what}: module `{runtime}`, stub `{stubbed}`"
+
 
 def check_function(where, runtime, stubs):
     """Every stub overload is one of the runtime signatures, param by param."""
@@ -148,6 +182,7 @@ def check_function(where, runtime, stubs):
         matched.add(shapes.index(mine))
         for s, r in zip(got, sig):
             what = f"{where}({s.name})"
+            check_annotation(what, r.annotation, s.annotation)
             if r.default is None:
                 assert s.default is None, f"{what}: the module has no default"
                 continue
@@ -211,9 +246,21 @@ def test_the_checks_catch_a_wrong_stub():
                 "def servo_angles(pose, *, model: Model = None, errors='raise'): ...",     # None not admitted
                 "def servo_angles(pose=None, *, model: ModelLike = None, errors='raise'): ...",  # extra default
                 "def servo_angles(pose, *, model: ModelLike = None): ...",          # a parameter missing
-                "def servo_angles(*args, **kwargs): ..."):
+                "def servo_angles(*args, **kwargs): ...",
+                "def servo_angles(pose: ArrayLike | None, *, model: ModelLike = None, errors='raise'): ...",  # type
+                "def servo_angles(pose: ArrayLike, *, model: Model | None = None, errors='raise'): ...",     # type
+                "def servo_angles(pose: FloatArray, *, model: ModelLike = None, errors='raise'): ..."):      # type
         with pytest.raises(AssertionError):
             check_function("servo_angles", runtime_signatures(sp.servo_angles), [ast.parse(bad).body[0]])
+    # a parameter the module shows as `object` (what help() showed for every array before)
+    class Untyped:
+        __doc__ = "f(pose: object, *, model: object = None) -> object"
+    with pytest.raises(AssertionError, match="`object` in the module's signature"):
+        check_function("f", runtime_signatures(Untyped, "f"), [ast.parse("def f(pose: ArrayLike, *, model: ModelLike = None): ...").body[0]])
+    assert normalised("swashplate._swashplate.Model | numpy.typing.ArrayLike | None") == "Model | ArrayLike | None"
+    assert normalised("ModelLike") == normalised(
+        "swashplate._swashplate.Model | swashplate._swashplate.Params | str | bytes | os.PathLike[str] | "
+        "os.PathLike[bytes] | None")
     with pytest.raises(AssertionError):  # a read-only property written as an attribute
         check_class("Model", sp.Model, {**stub_members(stub("_swashplate.pyi"))["Model"][1], "blades": ("attr", [])})
 

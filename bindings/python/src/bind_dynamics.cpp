@@ -130,8 +130,8 @@ struct StateBatch {
   int n;
   std::size_t moments = 0, seed = 0;  // argument positions (0: not given)
 
-  StateBatch(const Model<double>& m, const py::object& phi, const py::object& phi_dot, const py::object& phi_ddot,
-             const py::object& azimuth, const py::object& azimuth_rate, const py::object& azimuth_accel,
+  StateBatch(const Model<double>& m, const py::object& phi, const ArrayLike& phi_dot, const ArrayLike& phi_ddot,
+             const ArrayLike& azimuth, const ArrayLike& azimuth_rate, const ArrayLike& azimuth_accel,
              const py::object& moments_arg, const py::object& seed_arg)
       : n(m.servo_count) {
     std::vector<Arg> args{{phi, n, "phi"},         {phi_dot, n, "phi_dot"},           {phi_ddot, n, "phi_ddot"},
@@ -171,7 +171,7 @@ struct StateBatch {
 // continuation).
 enum class Seeding { independent, given, series };
 
-Seeding seeding(const py::object& seed, bool series) {
+Seeding seeding(const ArrayLikeOrNone& seed, bool series) {
   if (!seed.is_none() && series) raise_input("give either seed or series=True, not both");
   return !seed.is_none() ? Seeding::given : series ? Seeding::series : Seeding::independent;
 }
@@ -365,7 +365,7 @@ void bind_scenario(py::module_& m) {
            "Empty when the scenario makes sense; otherwise why not.")
       .def(
           "sample",
-          [](const Scenario& s, const py::object& t, const py::object& model) {
+          [](const Scenario& s, const ArrayLike& t, const ModelLike& model) {
             const ModelArg model_arg(model);
             const Model<double>& md = model_arg.get();
             check_scenario(s, md);
@@ -410,9 +410,9 @@ void bind_dynamics(py::module_& m) {
 
   m.def(
       "inverse_dynamics",
-      [](const py::object& phi, const py::object& phi_dot, const py::object& phi_ddot, const py::object& azimuth,
-         const py::object& azimuth_rate, const py::object& azimuth_accel, const py::object& moments,
-         const std::string& closure, const py::object& model, const py::object& seed, bool series,
+      [](const ArrayLike& phi, const ArrayLike& phi_dot, const ArrayLike& phi_ddot, const ArrayLike& azimuth,
+         const ArrayLike& azimuth_rate, const ArrayLike& azimuth_accel, const ArrayLikeOrNone& moments,
+         const std::string& closure, const ModelLike& model, const ArrayLikeOrNone& seed, bool series,
          const std::string& errors) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
@@ -448,9 +448,9 @@ void bind_dynamics(py::module_& m) {
 
   m.def(
       "dependent_motion",
-      [](const py::object& phi, const py::object& phi_dot, const py::object& phi_ddot, const py::object& azimuth,
-         const py::object& azimuth_rate, const py::object& azimuth_accel, const std::string& closure,
-         const py::object& model, const py::object& seed, bool series, const std::string& errors) {
+      [](const ArrayLike& phi, const ArrayLike& phi_dot, const ArrayLike& phi_ddot, const ArrayLike& azimuth,
+         const ArrayLike& azimuth_rate, const ArrayLike& azimuth_accel, const std::string& closure,
+         const ModelLike& model, const ArrayLikeOrNone& seed, bool series, const std::string& errors) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const Closure c = parse_closure(closure);
@@ -476,7 +476,7 @@ void bind_dynamics(py::module_& m) {
 
   m.def(
       "simulate",
-      [](const py::object& scenario, const std::string& closure, const py::object& model, const py::object& commands,
+      [](const OrNone<Scenario>& scenario, const std::string& closure, const ModelLike& model, const TextPathOrNone& commands,
          bool loads) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();

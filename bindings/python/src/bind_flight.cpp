@@ -561,8 +561,8 @@ void bind_limiter(py::module_& m) {
   using py::arg;
   m.def(
       "command_feasible",
-      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& closure,
-         const py::object& model, bool details) {
+      [](const ArrayLike& collective, const ArrayLikeOrNone& az0, const ArrayLikeOrNone& az90, const std::string& closure,
+         const ModelLike& model, bool details) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const Closure v = parse_closure(closure);
@@ -601,8 +601,8 @@ void bind_limiter(py::module_& m) {
 
   m.def(
       "limit_command",
-      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& closure,
-         const py::object& model, int iterations, const std::string& errors) {
+      [](const ArrayLike& collective, const ArrayLikeOrNone& az0, const ArrayLikeOrNone& az90, const std::string& closure,
+         const ModelLike& model, int iterations, const std::string& errors) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const Closure v = parse_closure(closure);
@@ -668,7 +668,7 @@ void bind_linear_law(py::module_& m) {
   using py::arg;
   m.def(
       "linearize",
-      [](const std::string& closure, const py::object& about, const py::object& model) {
+      [](const std::string& closure, const ArrayLikeOrNone& about, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Closure v = parse_closure(closure);
         const PitchCommand<double> at =
@@ -684,7 +684,7 @@ void bind_linear_law(py::module_& m) {
 
   m.def(
       "linear_mix",
-      [](const LinearMixer<double>& law, const py::object& collective, const py::object& az0, const py::object& az90,
+      [](const LinearMixer<double>& law, const ArrayLike& collective, const ArrayLikeOrNone& az0, const ArrayLikeOrNone& az90,
          const std::string& arm, const std::string& errors) {
         const ArmCorrection a = parse_arm(arm);
         const ErrorMode mode = parse_errors(errors);
@@ -715,8 +715,8 @@ void bind_pitch_curve(py::module_& m) {
   using py::arg;
   m.def(
       "pitch_curve",
-      [](const py::object& command, const py::object& pose, int samples, const std::string& mixer,
-         const std::string& closure, const py::object& model) {
+      [](const ArrayLikeOrNone& command, const ArrayLikeOrNone& pose, int samples, const std::string& mixer,
+         const std::string& closure, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const Closure vm = parse_closure(mixer), vc = parse_closure(closure);
@@ -761,8 +761,8 @@ void bind_workspace(py::module_& m) {
   using py::arg;
   m.def(
       "cyclic_limit",
-      [](const py::object& collective, const py::object& direction, const py::object& options,
-         const py::object& model) {
+      [](const ArrayLike& collective, const ArrayLike& direction, const OrNone<WorkspaceOptions>& options,
+         const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const WorkspaceOptions o = options_or_default<WorkspaceOptions>(options);
@@ -785,7 +785,7 @@ void bind_workspace(py::module_& m) {
 
   m.def(
       "collective_range",
-      [](const py::object& options, const py::object& model) {
+      [](const OrNone<WorkspaceOptions>& options, const ModelLike& model) {
         const ModelArg model_arg(model);
         return collective_range_dict(run_offline(model_arg.get(), options, &collective_range));
       },
@@ -795,7 +795,7 @@ void bind_workspace(py::module_& m) {
 
   m.def(
       "cyclic_workspace",
-      [](const py::object& options, const py::object& model) {
+      [](const OrNone<WorkspaceOptions>& options, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const CyclicWorkspace w = run_offline(md, options, &cyclic_workspace);
@@ -822,7 +822,7 @@ void bind_servo_sizing(py::module_& m) {
   using py::arg;
   m.def(
       "size_servos",
-      [](const py::object& grid, const py::object& model) {
+      [](const OrNone<SizingGrid>& grid, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         return sizing_dict(run_offline(md, grid, &size_servos), md);
@@ -837,9 +837,9 @@ void bind_servo_sizing(py::module_& m) {
 
   m.def(
       "sizing_torques",
-      [](const py::object& command, const py::object& rpm, const py::object& azimuth, const py::object& loads,
-         const py::object& servo_rate, const py::object& servo_accel, const std::string& closure,
-         const std::string& distribution, const py::object& model, const std::string& errors) {
+      [](const ArrayLike& command, const ArrayLike& rpm, const ArrayLike& azimuth, const ArrayLikeOrNone& loads,
+         const ArrayLikeOrNone& servo_rate, const ArrayLikeOrNone& servo_accel, const std::string& closure,
+         const std::string& distribution, const ModelLike& model, const std::string& errors) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         SizingGrid g;
@@ -898,7 +898,7 @@ void bind_mixer_comparison(py::module_& m) {
   using py::arg;
   m.def(
       "compare_mixers",
-      [](const py::object& options, const py::object& model) {
+      [](const OrNone<CompareOptions>& options, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         return comparison_dict(run_offline(md, options, &compare_mixers), md);

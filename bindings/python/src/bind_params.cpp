@@ -68,7 +68,7 @@ void bind_plate_class(py::module_& m) {
   py::class_<PlateDescription<double>> plate(
       m, "Plate", "The non-rotating plate (core/params.hpp PlateDescription): its height, guide and mass data.");
   plate
-      .def(py::init([](double height, double guide_azimuth, double mass, const py::object& inertia) {
+      .def(py::init([](double height, double guide_azimuth, double mass, const ArrayLike& inertia) {
              return PlateDescription<double>{height, guide_azimuth, mass, vec3_of(inertia, "inertia")};
            }),
            py::kw_only(), arg("height") = 0.0, arg("guide_azimuth") = 0.0, arg("mass") = 0.0,
@@ -95,8 +95,8 @@ void bind_servo_class(py::module_& m) {
                        "One servo (core/params.hpp ServoDescription): its arm's ball is\n"
                        "C(phi) = pivot + Rot(axis, phi) arm; phi > 0 turns right-handed about `axis`.");
   servo
-      .def(py::init([](const py::object& pivot, const py::object& axis, const py::object& arm_, const py::object& ball,
-                       double rod, double travel_min, double travel_max, double mass, const py::object& com,
+      .def(py::init([](const ArrayLike& pivot, const ArrayLike& axis, const ArrayLike& arm_, const ArrayLike& ball,
+                       double rod, double travel_min, double travel_max, double mass, const ArrayLike& com,
                        double inertia, double rod_mass) {
              return Sv{vec3_of(pivot, "pivot"), vec3_of(axis, "axis"), vec3_of(arm_, "arm"), vec3_of(ball, "ball"),
                        rod, travel_min, travel_max, mass, vec3_of(com, "com"), inertia, rod_mass};
@@ -135,10 +135,10 @@ void bind_blade_class(py::module_& m) {
   py::class_<Bd> blade(m, "Blade",
                        "Blade 1 at theta_t = 0, theta_b = 0 (core/params.hpp BladeDescription); blade k is it\n"
                        "turned by 2 pi (k - 1) / n_b about +Y0.");
-  blade.def(py::init([](const py::object& feathering_axis, const py::object& horn, const py::object& ring_ball,
-                        double link, double link_mass, double grip_mass, const py::object& grip_com,
-                        const py::object& grip_inertia, double blade_mass, const py::object& blade_com,
-                        const py::object& blade_inertia) {
+  blade.def(py::init([](const ArrayLike& feathering_axis, const ArrayLike& horn, const ArrayLike& ring_ball,
+                        double link, double link_mass, double grip_mass, const ArrayLike& grip_com,
+                        const ArrayLike& grip_inertia, double blade_mass, const ArrayLike& blade_com,
+                        const ArrayLike& blade_inertia) {
               return Bd{vec3_of(feathering_axis, "feathering_axis"), vec3_of(horn, "horn"),
                         vec3_of(ring_ball, "ring_ball"), link, link_mass, grip_mass, vec3_of(grip_com, "grip_com"),
                         vec3_of(grip_inertia, "grip_inertia"), blade_mass, vec3_of(blade_com, "blade_com"),
@@ -183,7 +183,7 @@ void bind_rotor_class(py::module_& m) {
                        "at driver_azimuth) and the ring's mass data.");
   rotor
       .def(py::init([](int blades, double hub_height, const std::string& ring_yaw, double driver_azimuth,
-                       double ring_mass, const py::object& ring_inertia, const py::object& blade_,
+                       double ring_mass, const ArrayLike& ring_inertia, const OrNone<Bd>& blade_,
                        const std::string& rotation) {
              Rd r;
              r.rotation = parse_rotation(rotation);
@@ -275,7 +275,7 @@ void bind_params_class(py::module_& m) {
            "(key, message) pairs: warnings, mostly millimetres or grams typed as SI.")
       .def_static(
           "from_file",
-          [](const py::object& file, bool strict) { return params_from_file(file, strict); },
+          [](const PathArg& file, bool strict) { return params_from_file(file, strict); },
           arg("path"), py::kw_only(), arg("strict") = false,
           "Read a TOML parameter file (docs/params.md), the file `swash --params FILE` takes. The\n"
           "mass data may be left out as a whole (has_mass_data is then False). strict=True also\n"
@@ -366,7 +366,7 @@ void bind_model_class(py::module_& m) {
                                                 "The constant model built from Params (Table 1 when None) or from the\n"
                                                 "parameter file at a path (read as Params.from_file reads it). Raises\n"
                                                 "swashplate.ParamsError when the parameters fail validate().")
-      .def(py::init([](const py::object& p) {
+      .def(py::init([](const ParamsLike& p) {
              auto pm = std::make_shared<PyModel>(p.is_none() ? Params::table1()
                                                  : is_path(p) ? params_from_file(p, false)
                                                               : p.cast<Params>());

@@ -104,8 +104,8 @@ void bind_points(py::module_& m) {
   using py::arg;
   m.def(
       "mechanism_points",
-      [](const py::object& pose, const py::object& phi, const py::object& azimuth, const std::string& closure,
-         const py::object& model, const std::string& errors) {
+      [](const ArrayLike& pose, const ArrayLikeOrNone& phi, const ArrayLike& azimuth, const std::string& closure,
+         const ModelLike& model, const std::string& errors) {
         Call call(model, closure, errors);
         const Model<double>& md = call.model();
         const Closure cl = call.closure();

@@ -110,9 +110,12 @@ PYBIND11_MODULE(_reference, m) {
   import_errors();
 
   py::class_<ref::SimbodyMechanism>(m, "SimbodyMechanism",
-                                    "The Simbody model of the mechanism built from Params (Table 1 when None).")
-      .def(py::init([](const py::object& p) {
-             const swashplate::Params params = p.is_none() ? swashplate::Params::table1() : p.cast<swashplate::Params>();
+                                    "The Simbody model of the mechanism built from Params (Table 1 when None) or\n"
+                                    "from the parameter file at a path (read as Params.from_file reads it).")
+      .def(py::init([](const ParamsLike& p) {
+             const swashplate::Params params = p.is_none()   ? swashplate::Params::table1()
+                                               : is_path(p) ? params_from_file(p, false)
+                                                            : p.cast<swashplate::Params>();
              // Parameters that describe no mechanism are a ParamsError, as everywhere in the package.
              if (!swashplate::Model<double>(params).valid) raise_invalid_params(params);
              return new ref::SimbodyMechanism(params);
@@ -120,8 +123,8 @@ PYBIND11_MODULE(_reference, m) {
            arg("params") = py::none())
       .def(
           "evaluate",
-          [](ref::SimbodyMechanism& mech, const py::object& q, const py::object& qd, const py::object& qdd,
-             const py::object& moments, const std::string& guess) {
+          [](ref::SimbodyMechanism& mech, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& qdd,
+             const ArrayLikeOrNone& moments, const std::string& guess) {
             const ref::Guess first = parse_guess(guess);
             const int n = mech.servo_count(), nb = mech.blades();
             py::object M = moments;

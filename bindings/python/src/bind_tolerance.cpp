@@ -121,7 +121,7 @@ void bind_tolerance(py::module_& m) {
   using py::arg;
   m.def(
       "measured_quantities",
-      [](const py::object& model) {
+      [](const ModelLike& model) {
         const ModelArg a(model);
         py::list l;
         for (const MeasuredQuantity& q : measured_quantities(a.params())) {
@@ -140,8 +140,8 @@ void bind_tolerance(py::module_& m) {
 
   m.def(
       "tolerance",
-      [](const py::object& tolerances, double target, int samples, unsigned long long seed, int spline_teeth,
-         const py::dict& envelope, const py::object& model) {
+      [](const TolerancesOrNone& tolerances, double target, int samples, unsigned long long seed, int spline_teeth,
+         const py::dict& envelope, const ModelLike& model) {
         const ModelArg a(model);
         ToleranceOptions o;
         o.defaults.spline_teeth = spline_teeth;
@@ -231,9 +231,9 @@ void bind_tolerance(py::module_& m) {
 
   m.def(
       "calibrate",
-      [](const py::object& phi, const py::object& pitch, const py::object& blade, const py::object& theta_t,
-         const py::object& tolerances, const std::vector<std::string>& fit, double noise, double servo_noise,
-         bool gauge_offset, double outlier_sigma, int suggestions, int spline_teeth, const py::object& model) {
+      [](const ArrayLike& phi, const ArrayLike& pitch, const ArrayLikeOrNone& blade, const ArrayLikeOrNone& theta_t,
+         const TolerancesOrNone& tolerances, const std::vector<std::string>& fit, double noise, double servo_noise,
+         bool gauge_offset, double outlier_sigma, int suggestions, int spline_teeth, const ModelLike& model) {
         const ModelArg a(model);
         const Params& p = a.params();
         const int ns = p.servo_count;

@@ -37,6 +37,57 @@ struct PyModel {
   explicit PyModel(const Params& p) : params(p), model(p) {}
 };
 
+// ---------------------------------------------------------------- annotations
+// An argument taken as any Python object (the body converts and checks it,
+// with the errors documented for it) and shown in help() and in the signature
+// line pybind11 writes as the types the body accepts: Typed<Tag> is a
+// py::object whose pybind11 name is Tag::name (a class's name comes from its
+// registration, "swashplate._swashplate.Model"). tests/python/test_stubs.py
+// checks that no argument shows `object` and that each is what the stubs say.
+template <class Tag>
+class Typed : public py::object {
+ public:
+  using py::object::object;
+  Typed() = default;
+  Typed(const py::object& o) : py::object(o) {}  // NOLINT: any object is one
+  static bool check_(py::handle) { return true; }
+};
+
+namespace tags {
+using py::detail::const_name;
+using py::detail::make_caster;
+struct ArrayLike {
+  static constexpr auto name = const_name("numpy.typing.ArrayLike");
+};
+struct ArrayLikeOrNone {
+  static constexpr auto name = const_name("numpy.typing.ArrayLike | None");
+};
+// A path as os.fsdecode takes it (Params.from_file), and a text file's path or None.
+struct Path {
+  static constexpr auto name = const_name("str | bytes | os.PathLike[str] | os.PathLike[bytes]");
+};
+struct TextPathOrNone {
+  static constexpr auto name = const_name("str | os.PathLike[str] | None");
+};
+// A class's instance or None.
+template <class T>
+struct OrNone {
+  static constexpr auto name = make_caster<T>::name + const_name(" | None");
+};
+// {name: standard deviation (a number, or a string with a unit)} or None.
+struct TolerancesOrNone {
+  static constexpr auto name = const_name("dict[str, float | str] | None");
+};
+}  // namespace tags
+
+using ArrayLike = Typed<tags::ArrayLike>;
+using ArrayLikeOrNone = Typed<tags::ArrayLikeOrNone>;
+using PathArg = Typed<tags::Path>;
+using TextPathOrNone = Typed<tags::TextPathOrNone>;
+template <class T>
+using OrNone = Typed<tags::OrNone<T>>;
+using TolerancesOrNone = Typed<tags::TolerancesOrNone>;
+
 // A `model=` argument: None (the Table 1 model, built once), a Model, a
 // Params (a model built for this call; ParamsError when it fails validate()),
 // or a parameter file's path (is_path; read by params_from_file, as
@@ -50,6 +101,20 @@ class ModelArg {
  private:
   std::shared_ptr<const PyModel> held_;
 };
+
+namespace tags {
+// What ModelArg takes (a Model, a Params, a path or None), and Model(...) (a Params, a path or None).
+struct ModelLike {
+  static constexpr auto name = make_caster<PyModel>::name + const_name(" | ") + make_caster<Params>::name +
+                               const_name(" | str | bytes | os.PathLike[str] | os.PathLike[bytes] | None");
+};
+struct ParamsLike {
+  static constexpr auto name =
+      make_caster<Params>::name + const_name(" | str | bytes | os.PathLike[str] | os.PathLike[bytes] | None");
+};
+}  // namespace tags
+using ModelLike = Typed<tags::ModelLike>;
+using ParamsLike = Typed<tags::ParamsLike>;
 
 // ParamsError for parameters that fail validate(), with .issues.
 [[noreturn]] void raise_invalid_params(const Params& p);
@@ -335,3 +400,10 @@ void def_copy(py::class_<T>& cls) {
 }
 
 }  // namespace swashplate::python
+
+namespace pybind11::detail {
+template <class Tag>
+struct handle_type_name<swashplate::python::Typed<Tag>> {
+  static constexpr auto name = Tag::name;
+};
+}  // namespace pybind11::detail

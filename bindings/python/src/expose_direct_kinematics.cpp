@@ -20,7 +20,7 @@ using S = Status<double>;
 // closure_residual and binding: f(model, pose, phi, out) per row, writing n
 // numbers (per_servo) or one (a scalar result).
 template <class F>
-py::object pose_phi(const py::object& pose, const py::object& phi, const py::object& model, bool per_row_servos, F&& f) {
+py::object pose_phi(const py::object& pose, const py::object& phi, const ModelLike& model, bool per_row_servos, F&& f) {
   const ModelArg model_arg(model);
   const Model<double>& md = model_arg.get();
   const int n = md.servo_count;
@@ -39,7 +39,7 @@ void def_direct_kinematics(py::module_& m) {
   using py::arg;
   m.def(
       "direct_kinematics",
-      [](const py::object& phi, const py::object& model, const std::string& errors, bool return_binding,
+      [](const ArrayLike& phi, const ModelLike& model, const std::string& errors, bool return_binding,
          bool ignore_travel) {
         Call call(model, errors);
         const Model<double>& md = call.model();
@@ -81,7 +81,7 @@ void def_track_pose(py::module_& m) {
   using py::arg;
   m.def(
       "track_pose",
-      [](const py::object& phi, const py::object& seed, const py::object& model, int max_iterations,
+      [](const ArrayLike& phi, const ArrayLikeOrNone& seed, const ModelLike& model, int max_iterations,
          const std::string& errors, bool return_iterations) {
         Call call(model, errors);
         const Model<double>& md = call.model();
@@ -121,7 +121,7 @@ void def_assembly_modes(py::module_& m) {
   using py::arg;
   m.def(
       "assembly_modes",
-      [](const py::object& phi, const py::object& model) {
+      [](const ArrayLike& phi, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const int n = md.servo_count;
@@ -153,7 +153,7 @@ void def_assembly_resultant(py::module_& m) {
   using py::arg;
   m.def(
       "assembly_resultant",
-      [](const py::object& phi, const py::object& alpha, const py::object& model) {
+      [](const ArrayLike& phi, const ArrayLike& alpha, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const int n = md.servo_count;
@@ -176,7 +176,7 @@ void def_closure_residual(py::module_& m) {
   using py::arg;
   m.def(
       "closure_residual",
-      [](const py::object& pose, const py::object& phi, const py::object& model) {
+      [](const ArrayLike& pose, const ArrayLike& phi, const ModelLike& model) {
         return pose_phi(pose, phi, model, true, [](const Model<double>& md, const PlatePose<double>& x,
                                                    const ServoAngles<double>& a, double* o) {
           put_n(o, closure_residual(md, x, a), md.servo_count);
@@ -191,7 +191,7 @@ void def_binding(py::module_& m) {
   using py::arg;
   m.def(
       "binding",
-      [](const py::object& pose, const py::object& phi, const py::object& model) {
+      [](const ArrayLike& pose, const ArrayLike& phi, const ModelLike& model) {
         return pose_phi(pose, phi, model, false, [](const Model<double>& md, const PlatePose<double>& x,
                                                 const ServoAngles<double>& a, double* o) { *o = binding(md, x, a); });
       },

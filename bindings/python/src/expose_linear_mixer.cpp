@@ -11,7 +11,7 @@ void expose_linear_mixer(py::module_& m) {
   using py::arg;
   m.def(
       "design_command",
-      [](const py::object& model) {
+      [](const ModelLike& model) {
         const ModelArg model_arg(model);
         const PitchCommand<double> c = design_command(model_arg.get());
         Array a(Shape{3});

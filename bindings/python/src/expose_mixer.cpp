@@ -44,7 +44,7 @@ constexpr CommandKind kind_of() {
 // plate_pose / mix for one kind of command (PitchCommand or HarmonicCommand).
 template <class Command>
 py::object pose_of(const py::object& a, const py::object& b, const py::object& c, const std::string& closure,
-                   const py::object& model, const std::string& errors, const std::vector<std::string>& inputs) {
+                   const ModelLike& model, const std::string& errors, const std::vector<std::string>& inputs) {
   Call call(model, closure, errors);
   const Model<double>& md = call.model();
   const Closure cl = call.closure();
@@ -62,7 +62,7 @@ py::object pose_of(const py::object& a, const py::object& b, const py::object& c
 
 template <class Command>
 py::object mix_of(const py::object& a, const py::object& b, const py::object& c, const std::string& closure,
-                  const py::object& model, const std::string& errors, bool return_pose,
+                  const ModelLike& model, const std::string& errors, bool return_pose,
                   const std::vector<std::string>& inputs) {
   Call call(model, closure, errors);
   const Model<double>& md = call.model();
@@ -90,8 +90,8 @@ void def_plate_pose(py::module_& m) {
   using py::arg;
   m.def(
       "plate_pose",
-      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& closure,
-         const py::object& model, const std::string& errors) {
+      [](const ArrayLike& collective, const ArrayLikeOrNone& az0, const ArrayLikeOrNone& az90, const std::string& closure,
+         const ModelLike& model, const std::string& errors) {
         return pose_of<PitchCommand<double>>(collective, az0, az90, closure, model, errors, kCommand);
       },
       arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(),
@@ -105,8 +105,8 @@ void def_mix(py::module_& m) {
   using py::arg;
   m.def(
       "mix",
-      [](const py::object& collective, const py::object& az0, const py::object& az90, const std::string& closure,
-         const py::object& model, const std::string& errors, bool return_pose) {
+      [](const ArrayLike& collective, const ArrayLikeOrNone& az0, const ArrayLikeOrNone& az90, const std::string& closure,
+         const ModelLike& model, const std::string& errors, bool return_pose) {
         return mix_of<PitchCommand<double>>(collective, az0, az90, closure, model, errors, return_pose, kCommand);
       },
       arg("collective"), arg("az0") = py::none(), arg("az90") = py::none(), py::kw_only(),
@@ -120,8 +120,8 @@ void def_plate_pose_harmonic(py::module_& m) {
   using py::arg;
   m.def(
       "plate_pose_harmonic",
-      [](const py::object& collective, const py::object& lateral, const py::object& longitudinal,
-         const std::string& closure, const py::object& model, const std::string& errors) {
+      [](const ArrayLike& collective, const ArrayLikeOrNone& lateral, const ArrayLikeOrNone& longitudinal,
+         const std::string& closure, const ModelLike& model, const std::string& errors) {
         return pose_of<HarmonicCommand<double>>(collective, lateral, longitudinal, closure, model, errors, kHarmonic);
       },
       arg("collective"), arg("lateral") = py::none(), arg("longitudinal") = py::none(), py::kw_only(),
@@ -134,8 +134,8 @@ void def_mix_harmonic(py::module_& m) {
   using py::arg;
   m.def(
       "mix_harmonic",
-      [](const py::object& collective, const py::object& lateral, const py::object& longitudinal,
-         const std::string& closure, const py::object& model, const std::string& errors, bool return_pose) {
+      [](const ArrayLike& collective, const ArrayLikeOrNone& lateral, const ArrayLikeOrNone& longitudinal,
+         const std::string& closure, const ModelLike& model, const std::string& errors, bool return_pose) {
         return mix_of<HarmonicCommand<double>>(collective, lateral, longitudinal, closure, model, errors, return_pose,
                                                kHarmonic);
       },

@@ -73,7 +73,7 @@ void def_servo_angles(py::module_& m) {
   using py::arg;
   m.def(
       "servo_angles",
-      [](const py::object& pose, const py::object& model, const std::string& errors) {
+      [](const ArrayLike& pose, const ModelLike& model, const std::string& errors) {
         Call call(model, errors);
         const Model<double>& md = call.model();
         const int n = md.servo_count;
@@ -96,7 +96,7 @@ void def_servo_jacobian(py::module_& m) {
   using py::arg;
   m.def(
       "servo_jacobian",
-      [](const py::object& pose, const py::object& phi, const py::object& model, const std::string& errors,
+      [](const ArrayLike& pose, const ArrayLikeOrNone& phi, const ModelLike& model, const std::string& errors,
          bool return_condition) {
         Call call(model, errors);
         const Model<double>& md = call.model();
@@ -133,7 +133,7 @@ void def_servo_bias(py::module_& m) {
   using py::arg;
   m.def(
       "servo_bias",
-      [](const py::object& pose, const py::object& x_dot, const py::object& phi, const py::object& model,
+      [](const ArrayLike& pose, const ArrayLike& x_dot, const ArrayLikeOrNone& phi, const ModelLike& model,
          const std::string& errors) {
         Call call(model, errors);
         const Model<double>& md = call.model();
@@ -160,7 +160,7 @@ void def_pose_rates(py::module_& m) {
   using py::arg;
   m.def(
       "pose_rates",
-      [](const py::object& pose, const py::object& phi_dot, const py::object& phi, const py::object& model,
+      [](const ArrayLike& pose, const ArrayLike& phi_dot, const ArrayLikeOrNone& phi, const ModelLike& model,
          const std::string& errors) {
         Call call(model, errors);
         const Model<double>& md = call.model();
@@ -187,8 +187,8 @@ void def_pose_accelerations(py::module_& m) {
   using py::arg;
   m.def(
       "pose_accelerations",
-      [](const py::object& pose, const py::object& phi_dot, const py::object& phi_ddot, const py::object& phi,
-         const py::object& model, const std::string& errors) {
+      [](const ArrayLike& pose, const ArrayLike& phi_dot, const ArrayLike& phi_ddot, const ArrayLikeOrNone& phi,
+         const ModelLike& model, const std::string& errors) {
         Call call(model, errors);
         const Model<double>& md = call.model();
         const int n = md.servo_count;

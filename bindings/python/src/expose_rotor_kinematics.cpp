@@ -20,8 +20,8 @@ void def_blade_pitch(py::module_& m) {
   const std::vector<std::string> pose_azimuth = join({pose_inputs(), {"azimuth"}});
   m.def(
       "blade_pitch",
-      [pose_azimuth](const py::object& pose, const py::object& azimuth, const std::string& closure,
-                     const py::object& model, const std::string& errors) {
+      [pose_azimuth](const ArrayLike& pose, const ArrayLike& azimuth, const std::string& closure,
+                     const ModelLike& model, const std::string& errors) {
         Call call(model, closure, errors);
         const Model<double>& md = call.model();
         const Closure c = call.closure();
@@ -49,8 +49,8 @@ void def_rotor_jacobian(py::module_& m) {
   const std::vector<std::string> pose_azimuth = join({pose_inputs(), {"azimuth"}});
   m.def(
       "rotor_jacobian",
-      [pose_azimuth](const py::object& pose, const py::object& azimuth, const std::string& closure,
-                     const py::object& model, const std::string& errors) {
+      [pose_azimuth](const ArrayLike& pose, const ArrayLike& azimuth, const std::string& closure,
+                     const ModelLike& model, const std::string& errors) {
         Call call(model, closure, errors);
         const Model<double>& md = call.model();
         const Closure c = call.closure();
@@ -78,8 +78,8 @@ void def_rotor_bias(py::module_& m) {
   const std::vector<std::string> pose_azimuth = join({pose_inputs(), {"azimuth"}});
   m.def(
       "rotor_bias",
-      [pose_azimuth](const py::object& pose, const py::object& azimuth, const py::object& x_dot,
-                     const py::object& azimuth_rate, const std::string& closure, const py::object& model,
+      [pose_azimuth](const ArrayLike& pose, const ArrayLike& azimuth, const ArrayLike& x_dot,
+                     const ArrayLike& azimuth_rate, const std::string& closure, const ModelLike& model,
                      const std::string& errors) {
         Call call(model, closure, errors);
         const Model<double>& md = call.model();

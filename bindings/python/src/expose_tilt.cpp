@@ -19,7 +19,7 @@ void def_tilt_angles(py::module_& m) {
   using py::arg;
   m.def(
       "tilt_angles",
-      [](const py::object& pose, const py::object& model) {
+      [](const ArrayLike& pose, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const Batch b = broadcast({{pose, 3, "pose"}});
@@ -43,7 +43,7 @@ void def_pose_from_tilt(py::module_& m) {
   using py::arg;
   m.def(
       "pose_from_tilt",
-      [](const py::object& tilt, const py::object& model) {
+      [](const ArrayLike& tilt, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const Batch b = broadcast({{tilt, 2, "tilt"}});
@@ -68,7 +68,7 @@ void def_slope(py::module_& m) {
   const std::vector<std::string> pose_azimuth = join({pose_inputs(), {"azimuth"}});
   m.def(
       "slope",
-      [pose_azimuth](const py::object& pose, const py::object& psi, const py::object& model) {
+      [pose_azimuth](const ArrayLike& pose, const ArrayLike& psi, const ModelLike& model) {
         const ModelArg model_arg(model);
         const Model<double>& md = model_arg.get();
         const Batch b = broadcast({{pose, 3, "pose"}, {psi, 0, "psi"}});

@@ -1,6 +1,7 @@
 # Type stubs of swashplate._reference, the compiled binding of the Simbody
 # reference (built only with the CMake target swashplate_reference).
 
+import os
 from typing import Literal, TypedDict
 
 import numpy as np
@@ -29,7 +30,7 @@ class ReferenceResult(TypedDict):
     acceleration_error: FloatArray | float
 
 class SimbodyMechanism:
-    def __init__(self, params: Params | None = None) -> None: ...
+    def __init__(self, params: Params | str | bytes | os.PathLike[str] | os.PathLike[bytes] | None = None) -> None: ...
     @property
     def servo_count(self) -> int: ...
     @property

@@ -13,6 +13,8 @@ reference_available()`` tells without raising.
 
 from __future__ import annotations
 
+import os
+
 try:
     from ._reference import SimbodyMechanism
 except ImportError as e:  # the build has no Simbody reference
@@ -24,10 +26,12 @@ except ImportError as e:  # the build has no Simbody reference
 from ._swashplate import Params, Scenario
 
 
-def simulate(scenario: Scenario | None = None, *, params: Params | None = None,
+def simulate(scenario: Scenario | None = None, *,
+             params: Params | str | bytes | os.PathLike[str] | os.PathLike[bytes] | None = None,
              mechanism: SimbodyMechanism | None = None) -> dict:
     """The reference along a scenario (``Scenario.paper()`` when None) on the
-    mechanism ``params`` describes (Table 1 when None; pass the same params
+    mechanism ``params`` describes (Table 1 when None, or a parameter file's
+    path, read once as ``Params.from_file`` reads it; pass the same params
     with a prebuilt ``mechanism``): the same samples as ``swashplate.simulate``
     (``Scenario.sample`` on that mechanism), each assembled from the previous
     one (the first from the design pose). Returns the dict of
@@ -38,6 +42,8 @@ def simulate(scenario: Scenario | None = None, *, params: Params | None = None,
     sc = Scenario.paper() if scenario is None else scenario
     if sc.check():
         raise ValueError("invalid scenario: " + sc.check())
+    if isinstance(params, (str, bytes, os.PathLike)):
+        params = Params.from_file(params)
     mech = SimbodyMechanism(params) if mechanism is None else mechanism
     t = sc.times()
     s = sc.sample(t, model=params)
