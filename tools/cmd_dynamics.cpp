@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,13 +41,19 @@ struct Id {
 
 // q = (phi_1 .. phi_n, theta_t): servo angles, then the rotor azimuth.
 Angle q_kind(std::size_t item, std::size_t count) { return item + 1 < count ? Angle::servo : Angle::azimuth; }
+// qd = (phi_dot_1 .. phi_dot_n, theta_t_dot): servo rates (no range in the
+// table), then the rotor speed (Quantity::rotor_speed).
+std::optional<Angle> qd_kind(std::size_t item, std::size_t count) {
+  return item + 1 < count ? std::nullopt : std::optional<Angle>(Angle::rotor_speed);
+}
 
 void add_id(CLI::App& root, Registry& registry) {
   CLI::App* sub = root.add_subcommand(
       "id", "Inverse dynamics of one state: servo and shaft torques, split by body (virtual work)");
   auto c = std::make_shared<Id>(*sub);
   c->options.angles("q", c->q, "servo angles and rotor azimuth phi_1,...,phi_n,theta_t (n servos + 1)", q_kind, true)
-      .list("--qd", c->qd, "their rates (n servos + 1)", "rad/s", true)
+      .list("--qd", c->qd, "their rates (n servos + 1; the last, the rotor speed, within its range)", "rad/s", true,
+            qd_kind)
       .list("--qdd", c->qdd, "their accelerations (n servos + 1)", "rad/s^2", true)
       .list("--moments", c->moments, "blade pitching moments M_b1,...,M_bn about +theta_b (one per blade; default 0)",
             "N m")

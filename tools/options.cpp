@@ -115,6 +115,23 @@ Options& Options::number(const std::string& flag, double& field, const std::stri
   return *this;
 }
 
+namespace {
+// A speed typed in SI checked against the range table (range_error): the
+// usage error "PREFIX1500 rad/s is beyond +-10000 rpm (...), the range of a
+// rotor speed; did you mean rpm? 1500 rpm is 157.079632679 rad/s" (the
+// question only when the value read in rpm is within the range).
+void check_speed(const std::string& prefix, double v, sw::Quantity kind) {
+  const std::string why = sw::range_error(kind, v, false);
+  if (why.empty()) return;
+  const sw::QuantityRange& q = sw::quantity_range(kind);
+  usage_error(prefix + why +
+              (sw::suggests_person_unit(kind, v, false)
+                   ? " " + help_number(v) + " " + std::string(q.person_unit) + " is " +
+                         help_number(v * q.person_unit_si) + " " + std::string(q.unit)
+                   : ""));
+}
+}  // namespace
+
 Options& Options::speed(const std::string& flag, double& field, const std::string& meaning, sw::Quantity kind) {
   const sw::QuantityRange& r = sw::quantity_range(kind);
   Item& it = add(flag, "", false);
@@ -123,15 +140,7 @@ Options& Options::speed(const std::string& flag, double& field, const std::strin
   double* f = &field;
   it.apply = [f, kind](const std::string& fl, const std::string& text, bool) {
     const double v = parse_number(fl, text);
-    const std::string why = sw::range_error(kind, v, false);
-    if (!why.empty()) {
-      const sw::QuantityRange& q = sw::quantity_range(kind);
-      usage_error(fl + ": " + why +
-                  (sw::suggests_person_unit(kind, v, false)
-                       ? " " + help_number(v) + " " + std::string(q.person_unit) + " is " +
-                             help_number(v * q.person_unit_si) + " " + std::string(q.unit)
-                       : ""));
-    }
+    check_speed(fl + ": ", v, kind);
     *f = v;
   };
   return *this;
@@ -202,7 +211,7 @@ Options& Options::angles(const std::string& name, std::vector<double>& field, co
 }
 
 Options& Options::list(const std::string& flag, std::vector<double>& field, const std::string& meaning,
-                       const std::string& unit, bool required) {
+                       const std::string& unit, bool required, ItemKinds kinds) {
   Item& it = add(flag, "", required);
   it.option = app_.add_option(flag, it.text,
                               describe(meaning + ", " + (field.empty() ? std::string() : std::to_string(field.size()) + " ") +
@@ -211,7 +220,13 @@ Options& Options::list(const std::string& flag, std::vector<double>& field, cons
                                        required, required ? "" : list_text(field, 1.0)))
                   ->type_name(type_name(unit) + ",...");
   std::vector<double>* f = &field;
-  it.apply = [f](const std::string& fl, const std::string& text, bool) { *f = parse_list(fl, text, f->size()); };
+  it.apply = [f, kinds](const std::string& fl, const std::string& text, bool) {
+    std::vector<double> v = parse_list(fl, text, f->size());
+    for (std::size_t i = 0; kinds && i < v.size(); ++i)
+      if (const std::optional<Angle> k = kinds(i, v.size()))
+        check_speed(fl + ": item " + std::to_string(i + 1) + " of " + std::to_string(v.size()) + ": ", v[i], *k);
+    *f = std::move(v);
+  };
   return *this;
 }
 

@@ -28,6 +28,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,9 +78,14 @@ class Options {
   using AngleKinds = std::function<Angle(std::size_t item, std::size_t count)>;
   Options& angles(const std::string& name, std::vector<double>& field, const std::string& meaning,
                   AngleKinds kind_of, bool required = false);
-  // A comma-separated list of exactly field.size() numbers in `unit`.
+  // A comma-separated list of exactly field.size() numbers in `unit`. With
+  // `kinds`, item i is also a quantity of the range table when
+  // kinds(i, n) names one (a rotor rate among servo rates), checked as
+  // speed() checks it: "--qd: item 4 of 4: 1500 rad/s is beyond +-10000 rpm
+  // ..., the range of a rotor speed; did you mean rpm? ...".
+  using ItemKinds = std::function<std::optional<Angle>(std::size_t item, std::size_t count)>;
   Options& list(const std::string& flag, std::vector<double>& field, const std::string& meaning,
-                const std::string& unit, bool required = false);
+                const std::string& unit, bool required = false, ItemKinds kinds = {});
   // One of `choices`; the default is field's value.
   Options& choice(const std::string& flag, std::string& field, std::vector<std::string> choices,
                   const std::string& meaning);
