@@ -21,6 +21,7 @@
 #include "swashplate/core/params.hpp"
 #include "swashplate/core/status.hpp"
 #include "swashplate/core/types.hpp"
+#include "swashplate/io/params_file.hpp"
 #include "swashplate/io/ranges.hpp"
 
 namespace swashplate::python {
@@ -36,8 +37,61 @@ struct PyModel {
   explicit PyModel(const Params& p) : params(p), model(p) {}
 };
 
-// A `model=` argument: None (the Table 1 model, built once), a Model, or a
-// Params (a model built for this call; ParamsError when it fails validate()).
+// ---------------------------------------------------------------- annotations
+// An argument taken as any Python object (the body converts and checks it,
+// with the errors documented for it) and shown in help() and in the signature
+// line pybind11 writes as the types the body accepts: Typed<Tag> is a
+// py::object whose pybind11 name is Tag::name (a class's name comes from its
+// registration, "swashplate._swashplate.Model"). tests/python/test_stubs.py
+// checks that no argument shows `object` and that each is what the stubs say.
+template <class Tag>
+class Typed : public py::object {
+ public:
+  using py::object::object;
+  Typed() = default;
+  Typed(const py::object& o) : py::object(o) {}  // NOLINT: any object is one
+  static bool check_(py::handle) { return true; }
+};
+
+namespace tags {
+using py::detail::const_name;
+using py::detail::make_caster;
+struct ArrayLike {
+  static constexpr auto name = const_name("numpy.typing.ArrayLike");
+};
+struct ArrayLikeOrNone {
+  static constexpr auto name = const_name("numpy.typing.ArrayLike | None");
+};
+// A path as os.fsdecode takes it (Params.from_file), and a text file's path or None.
+struct Path {
+  static constexpr auto name = const_name("str | bytes | os.PathLike[str] | os.PathLike[bytes]");
+};
+struct TextPathOrNone {
+  static constexpr auto name = const_name("str | os.PathLike[str] | None");
+};
+// A class's instance or None.
+template <class T>
+struct OrNone {
+  static constexpr auto name = make_caster<T>::name + const_name(" | None");
+};
+// {name: standard deviation (a number, or a string with a unit)} or None.
+struct TolerancesOrNone {
+  static constexpr auto name = const_name("dict[str, float | str] | None");
+};
+}  // namespace tags
+
+using ArrayLike = Typed<tags::ArrayLike>;
+using ArrayLikeOrNone = Typed<tags::ArrayLikeOrNone>;
+using PathArg = Typed<tags::Path>;
+using TextPathOrNone = Typed<tags::TextPathOrNone>;
+template <class T>
+using OrNone = Typed<tags::OrNone<T>>;
+using TolerancesOrNone = Typed<tags::TolerancesOrNone>;
+
+// A `model=` argument: None (the Table 1 model, built once), a Model, a
+// Params (a model built for this call; ParamsError when it fails validate()),
+// or a parameter file's path (is_path; read by params_from_file, as
+// Params.from_file reads it, for this call).
 class ModelArg {
  public:
   explicit ModelArg(const py::object& model);
@@ -48,8 +102,45 @@ class ModelArg {
   std::shared_ptr<const PyModel> held_;
 };
 
+namespace tags {
+// What ModelArg takes (a Model, a Params, a path or None), and Model(...) (a Params, a path or None).
+struct ModelLike {
+  static constexpr auto name = make_caster<PyModel>::name + const_name(" | ") + make_caster<Params>::name +
+                               const_name(" | str | bytes | os.PathLike[str] | os.PathLike[bytes] | None");
+};
+struct ParamsLike {
+  static constexpr auto name =
+      make_caster<Params>::name + const_name(" | str | bytes | os.PathLike[str] | os.PathLike[bytes] | None");
+};
+}  // namespace tags
+using ModelLike = Typed<tags::ModelLike>;
+using ParamsLike = Typed<tags::ParamsLike>;
+
 // ParamsError for parameters that fail validate(), with .issues.
 [[noreturn]] void raise_invalid_params(const Params& p);
+
+// True for what names a file as open() takes it: a str, bytes or any
+// os.PathLike (an object with __fspath__).
+bool is_path(py::handle obj);
+
+// The parameter file `path` (a str, bytes or os.PathLike: os.fsdecode) read
+// as `swash --params FILE` reads it (io/params_file.hpp read_params_file);
+// the one reader of Params.from_file, Model(path) and every model= path.
+//   - FileNotFoundError when nothing is there; TypeError for another type;
+//   - ParamsError listing every problem as "file:line:col: key: message"
+//     (ParamsFileError::what(), the CLI's error text), .issues (key, text);
+//   - plausibility findings: with strict, a ParamsError as above; without,
+//     one swashplate.ParamsWarning each (a UserWarning) whose text is the
+//     CLI's warning line after its "swash <command>: warning: " prefix
+//     ("file:line:col: key: message"), raised instead when a warnings filter
+//     makes it an error.
+Params params_from_file(py::handle path, bool strict);
+// Parameter-file text read as params_from_file reads a file (Params.from_toml;
+// errors and warnings name the file "<string>").
+Params params_from_text(const std::string& text, bool strict);
+
+// ParamsError for a parameter file's problems (as params_from_file raises them).
+[[noreturn]] void raise_params_file_error(const std::vector<ParamsFileError>& errs);
 
 // closure= "exact" or "paper" (Closure, core/types.hpp: from_string, with an
 // InputError naming both); to_string(Closure) is its inverse.
@@ -68,6 +159,8 @@ ErrorMode parse_errors(const std::string& e);
 //   ParamsError(InputError): parameters that describe no mechanism;
 //   KinematicsError(ValueError): the mechanism cannot do it (a failed Status
 //     of exit class `mechanism`).
+// and one warning class:
+//   ParamsWarning(UserWarning): a parameter file's plausibility finding.
 void register_errors(py::module_& m);
 void import_errors();
 
@@ -307,3 +400,10 @@ void def_copy(py::class_<T>& cls) {
 }
 
 }  // namespace swashplate::python
+
+namespace pybind11::detail {
+template <class Tag>
+struct handle_type_name<swashplate::python::Typed<Tag>> {
+  static constexpr auto name = Tag::name;
+};
+}  // namespace pybind11::detail
