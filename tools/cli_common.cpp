@@ -61,6 +61,12 @@ void check(const swashplate::Status<double>& s) {
   if (!s.ok()) throw Failure(exit_code(s.error), swashplate::describe(s));
 }
 
+void check(const swashplate::Outcome& o) {
+  if (o.ok()) return;
+  if (o.why.empty()) check(o.status);
+  throw Failure(exit_code(o.status.error), o.why);
+}
+
 namespace {
 
 // The mechanism of this run: Table 1 until load_params() or load_template() replaces it.

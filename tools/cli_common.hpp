@@ -24,6 +24,7 @@
 #include <string_view>
 #include <vector>
 
+#include "swashplate/analysis/outcome.hpp"
 #include "swashplate/core/model.hpp"
 #include "swashplate/core/status.hpp"
 
@@ -45,8 +46,9 @@ struct Failure : std::runtime_error {
 };
 
 [[noreturn]] void usage_error(const std::string& message);
-// f() with a library's option error (std::invalid_argument) made a usage
-// error (exit 2, its message).
+// f() with a library's option error (std::invalid_argument, thrown by the
+// stacks' text readers and by the analysis functions that do not yet return
+// an Outcome) made a usage error (exit 2, its message).
 template <class F>
 auto guarded(F&& f) {
   try {
@@ -74,6 +76,10 @@ std::vector<double> parse_list(std::string_view what, std::string_view token, st
 int exit_code(swashplate::Error e);
 // Throws the Failure for a failed Status; does nothing on success.
 void check(const swashplate::Status<double>& s);
+// The same for the analysis layer's Outcome (analysis/outcome.hpp): its
+// reason, when it has one, is the message as it is, with the exit status of
+// its code's class (2 for invalid_argument); else the Status's description.
+void check(const swashplate::Outcome& o);
 
 // The mechanism every command computes with: the file given with --params
 // (read strictly: every key of the general description, see docs/params.md),

@@ -356,7 +356,7 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
     if (qgc) qgc_file = std::make_unique<AtomicFile>(c->qgc, "--qgc");
     sw::StackFit f;
     c->uncertainty.prepare();
-    check(guarded([&] { return sw::fit_stack(model(), stack, c->fit, f); }));
+    check(sw::fit_stack(model(), stack, c->fit, f));
     if (c->uncertainty.on) {
       // The best settings held fixed: the blade pitch at their servo angles.
       c->uncertainty.options.threads = c->fit.threads;
@@ -633,7 +633,7 @@ void add_correction(CLI::App& root, Registry& registry) {
     TextOut out(c->out);
     sw::CorrectionMap m;
     c->uncertainty.prepare();
-    check(guarded([&] { return sw::fit_correction(model(), stack, c->correction, m); }));
+    check(sw::fit_correction(model(), stack, c->correction, m));
     if (c->uncertainty.on) {
       // The map delivers the exact mixer's angles (within its bound): their blade pitch over its envelope.
       sw::ToleranceOptions& to = c->uncertainty.options;

@@ -2,7 +2,9 @@
 # cyclic workspace, servo sizing, mixer comparison, scenarios, the stack fit
 # and correction maps over the stacks layer (swashplate::stacks), and the one
 # thread pool (include/swashplate/analysis/thread_pool.hpp). Double
-# precision, std::vector allowed; failures are a Status. Links the core only
+# precision, std::vector allowed; failures are a Status, or an Outcome (a
+# Status with its reason: include/swashplate/analysis/outcome.hpp) where
+# options can make no sense. Links the core and the stacks
 # (the layers' order: CMakeLists.txt).
 file(GLOB SWASHPLATE_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(swashplate_analysis ${SWASHPLATE_ANALYSIS_SOURCES})

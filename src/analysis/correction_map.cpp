@@ -7,7 +7,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
 
 #include "swashplate/analysis/command_grid.hpp"
 #include "swashplate/core/mixer.hpp"
@@ -160,20 +159,19 @@ void pulse_quantisation(CorrectionMap& c, const StackSetup& L, FlightStack stack
 
 }  // namespace
 
-Status<double> fit_correction(const Model<double>& m, FlightStack stack, const CorrectionOptions& o,
-                              CorrectionMap& out) {
+Outcome fit_correction(const Model<double>& m, FlightStack stack, const CorrectionOptions& o, CorrectionMap& out) {
   if (o.collective_steps < 2 || o.cyclic_steps < 2 || o.directions < 4)
-    throw std::invalid_argument("correction grid: at least 2 collectives, 2 cyclic magnitudes and 4 directions");
-  if (!(o.target > 0 && std::isfinite(o.target))) throw std::invalid_argument("correction target must be > 0");
-  if (o.max_degree < 1 || o.max_degree > 12) throw std::invalid_argument("correction max_degree must be in 1..12");
+    return Outcome::invalid("correction grid: at least 2 collectives, 2 cyclic magnitudes and 4 directions");
+  if (!(o.target > 0 && std::isfinite(o.target))) return Outcome::invalid("correction target must be > 0", 0, o.target);
+  if (o.max_degree < 1 || o.max_degree > 12)
+    return Outcome::invalid("correction max_degree must be in 1..12", 0, o.max_degree);
   StackFitOptions fo = o.fit;
   fo.linear_only = true;
   if (!(fo.grid.collective_max > 0 && fo.grid.cyclic_max > 0))
-    throw std::invalid_argument("correction envelope: collective_max and cyclic_max must be > 0");
+    return Outcome::invalid("correction envelope: collective_max and cyclic_max must be > 0");
   CorrectionMap c;
   c.stack = stack;
-  Status<double> st = fit_stack(m, stack, fo, c.fit);
-  if (!st) return st;
+  if (Outcome fitted = fit_stack(m, stack, fo, c.fit); !fitted) return fitted;
   // The map reads the stack's output before the firmware's integer cast.
   const StackSetup L = stack_before_output_cast(c.fit.best);
   const int n = L.servo_count;
@@ -215,7 +213,7 @@ Status<double> fit_correction(const Model<double>& m, FlightStack stack, const C
         const Vec3<double> q(grid_value(-T, T, nc, i), a * std::cos(psi), a * std::sin(psi));
         const PitchCommand<double> cmd = command_of(q);
         ServoAngles<double> phi;
-        st = mix(m, cmd, Closure::exact, phi);
+        const Status<double> st = mix(m, cmd, Closure::exact, phi);
         if (!st) return st;
         const Vec4<double> x = outputs(L, cmd);
         const Vec4<double> affine = c.M * q + c.x0;

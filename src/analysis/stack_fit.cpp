@@ -11,7 +11,6 @@
 #include <numeric>
 #include <optional>
 #include <variant>
-#include <stdexcept>
 
 #include "stack_fit_detail.hpp"
 #include "swashplate/analysis/command_grid.hpp"
@@ -387,29 +386,32 @@ bool stack_supports(FlightStack s, const Model<double>& m, std::string* why) {
 
 namespace {
 
-void check_options(const Model<double>& m, const StackFitOptions& o) {
+// The options' checks: the first that fails, as an invalid_argument Outcome
+// (index: the servo, for a calibration).
+Outcome check_options(const Model<double>& m, const StackFitOptions& o) {
   const StackGrid& g = o.grid;
   if (g.collective_steps < 1 || g.cyclic_steps < 1 || g.directions < 1)
-    throw std::invalid_argument("stack grid: every count must be at least 1");
+    return Outcome::invalid("stack grid: every count must be at least 1");
   if (!(std::isfinite(g.collective_max) && g.collective_max >= 0 && std::isfinite(g.cyclic_max) && g.cyclic_max >= 0))
-    throw std::invalid_argument("stack grid: the ranges must be finite and >= 0");
+    return Outcome::invalid("stack grid: the ranges must be finite and >= 0");
   for (int i = 0; i < m.servo_count; ++i)
     if (!(std::isfinite(o.calibration[i].us_per_rad) && o.calibration[i].us_per_rad != 0 &&
           std::isfinite(o.calibration[i].centre_us)))
-      throw std::invalid_argument("servo " + std::to_string(i + 1) +
-                                  " calibration: us_per_rad must be finite and non-zero, centre_us finite");
+      return Outcome::invalid(
+          "servo " + std::to_string(i + 1) + " calibration: us_per_rad must be finite and non-zero, centre_us finite",
+          i + 1);
   if (!(std::isfinite(o.rod_stiffness) && o.rod_stiffness >= 0))
-    throw std::invalid_argument("rod stiffness must be finite and >= 0");
-  if (o.max_iterations < 0) throw std::invalid_argument("max_iterations must be >= 0");
+    return Outcome::invalid("rod stiffness must be finite and >= 0", 0, o.rod_stiffness);
+  if (o.max_iterations < 0) return Outcome::invalid("max_iterations must be >= 0", 0, o.max_iterations);
   if (!(std::isfinite(o.regularisation) && o.regularisation >= 0))
-    throw std::invalid_argument("regularisation must be finite and >= 0");
+    return Outcome::invalid("regularisation must be finite and >= 0", 0, o.regularisation);
+  return {};
 }
 
 }  // namespace
 
-Status<double> evaluate_stack(const Model<double>& m, const StackSetup& s, const StackFitOptions& o,
-                              StackEvaluation& out) {
-  check_options(m, o);
+Outcome evaluate_stack(const Model<double>& m, const StackSetup& s, const StackFitOptions& o, StackEvaluation& out) {
+  if (Outcome bad = check_options(m, o); !bad) return bad;
   RowSet rows;
   build_rows(m, o.grid, rows);
   std::vector<RowResult> r;
@@ -418,10 +420,10 @@ Status<double> evaluate_stack(const Model<double>& m, const StackSetup& s, const
   return Status<double>::success();
 }
 
-Status<double> fit_stack(const Model<double>& m, FlightStack stack, const StackFitOptions& o, StackFit& out) {
-  check_options(m, o);
+Outcome fit_stack(const Model<double>& m, FlightStack stack, const StackFitOptions& o, StackFit& out) {
+  if (Outcome bad = check_options(m, o); !bad) return bad;
   std::string why;
-  if (!stack_supports(stack, m, &why)) throw std::invalid_argument(why);
+  if (!stack_supports(stack, m, &why)) return Outcome::invalid(why, 0, m.servo_count);
   if (!m.valid) return Status<double>::fail(Error::invalid_model);
   Facts f;
   Status<double> s = mechanism_facts(m, o.grid, f);

@@ -262,22 +262,55 @@ TEST(CorrectionMap, ProofGridIsTheRequestedGrid) {
   EXPECT_NE(correction_header(c, "Table 1").find("on a 5 x 3 x 12 grid"), std::string::npos);
 }
 
+// A refusal is an invalid_argument Outcome (analysis/outcome.hpp) with the
+// reason, index and amount stated in correction_map.hpp; `c` is left alone.
+void expect_refused(const Outcome& r, const char* why, double amount = 0) {
+  EXPECT_EQ(r.status.error, Error::invalid_argument) << why;
+  EXPECT_EQ(r.why, why);
+  EXPECT_EQ(r.status.index, 0) << why;
+  EXPECT_EQ(r.status.amount, amount) << why;
+}
+
 TEST(CorrectionMap, BadOptionsAreRefused) {
   const Model<double> m;
   CorrectionMap c;
+  c.degree = -7;  // a marker: a refusal leaves the output as it was
   CorrectionOptions o = options();
   o.directions = 3;
-  EXPECT_THROW(fit_correction(m, FlightStack::px4, o, c), std::invalid_argument);
+  expect_refused(fit_correction(m, FlightStack::px4, o, c),
+                 "correction grid: at least 2 collectives, 2 cyclic magnitudes and 4 directions");
+  o = options();
+  o.cyclic_steps = 1;
+  expect_refused(fit_correction(m, FlightStack::px4, o, c),
+                 "correction grid: at least 2 collectives, 2 cyclic magnitudes and 4 directions");
   o = options();
   o.target = 0;
-  EXPECT_THROW(fit_correction(m, FlightStack::px4, o, c), std::invalid_argument);
+  expect_refused(fit_correction(m, FlightStack::px4, o, c), "correction target must be > 0", 0);
+  o.target = -1e-3;
+  expect_refused(fit_correction(m, FlightStack::px4, o, c), "correction target must be > 0", -1e-3);
   o = options();
   o.max_degree = 13;
-  EXPECT_THROW(fit_correction(m, FlightStack::px4, o, c), std::invalid_argument);
-  // An envelope beyond the workspace: the mixer's failure.
+  expect_refused(fit_correction(m, FlightStack::px4, o, c), "correction max_degree must be in 1..12", 13);
+  o.max_degree = 0;
+  expect_refused(fit_correction(m, FlightStack::px4, o, c), "correction max_degree must be in 1..12", 0);
+  o = options();
+  o.fit.grid.cyclic_max = 0;
+  expect_refused(fit_correction(m, FlightStack::px4, o, c),
+                 "correction envelope: collective_max and cyclic_max must be > 0");
+  // What fit_stack refuses, refused with fit_stack's reason.
+  o = options();
+  o.fit.rod_stiffness = -2;
+  expect_refused(fit_correction(m, FlightStack::px4, o, c), "rod stiffness must be finite and >= 0", -2);
+  EXPECT_EQ(c.degree, -7);
+  // An envelope beyond the workspace: the mixer's failure, with no reason of its own.
   o = options();
   o.fit.grid.cyclic_max = 40 * kDeg;
-  EXPECT_FALSE(fit_correction(m, FlightStack::px4, o, c).ok());
+  const Outcome beyond = fit_correction(m, FlightStack::px4, o, c);
+  EXPECT_FALSE(beyond.ok());
+  EXPECT_NE(beyond.status.error, Error::invalid_argument);
+  EXPECT_EQ(error_class(beyond.status.error), ErrorClass::mechanism);
+  EXPECT_TRUE(beyond.why.empty());
+  EXPECT_EQ(c.degree, -7);
 }
 
 }  // namespace

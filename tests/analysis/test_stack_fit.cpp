@@ -507,24 +507,54 @@ TEST(StackFitSettings, RotorflightCannotDriveFourServos) {
   EXPECT_FALSE(stack_supports(FlightStack::rotorflight, m, &why));
   EXPECT_NE(why.find("4 servos"), std::string::npos);
   StackFit f;
-  EXPECT_THROW(fit_stack(m, FlightStack::rotorflight, small_options(), f), std::invalid_argument);
+  const Outcome r = fit_stack(m, FlightStack::rotorflight, small_options(), f);
+  EXPECT_EQ(r.status.error, Error::invalid_argument);
+  EXPECT_EQ(r.why, why);  // stack_supports's reason, as it is
+  EXPECT_EQ(r.status.amount, 4);
+  EXPECT_TRUE(f.commands.empty());
+}
+
+// A refusal is an invalid_argument Outcome (analysis/outcome.hpp) with the
+// reason, index and amount stated in stack_fit.hpp.
+void expect_refused(const Outcome& r, const char* why, int index = 0, double amount = 0) {
+  EXPECT_EQ(r.status.error, Error::invalid_argument) << why;
+  EXPECT_EQ(r.why, why);
+  EXPECT_EQ(r.status.index, index) << why;
+  EXPECT_EQ(r.status.amount, amount) << why;
 }
 
 TEST(StackFitSettings, BadOptionsAreRefused) {
   const Model<double> m;
   StackFit f;
+  StackEvaluation e;
+  e.rows = -3;  // a marker: a refusal leaves the output as it was
   StackFitOptions o = small_options();
   o.grid.directions = 0;
-  EXPECT_THROW(fit_stack(m, FlightStack::px4, o, f), std::invalid_argument);
+  expect_refused(fit_stack(m, FlightStack::px4, o, f), "stack grid: every count must be at least 1");
+  expect_refused(evaluate_stack(m, StackSetup{stacks::default_params(FlightStack::px4)}, o, e),
+                 "stack grid: every count must be at least 1");
+  EXPECT_EQ(e.rows, -3);
   o = small_options();
   o.calibration[1].us_per_rad = 0;
-  EXPECT_THROW(fit_stack(m, FlightStack::px4, o, f), std::invalid_argument);
+  expect_refused(fit_stack(m, FlightStack::px4, o, f),
+                 "servo 2 calibration: us_per_rad must be finite and non-zero, centre_us finite", 2);
+  o = small_options();
+  o.calibration[2].centre_us = std::nan("");
+  expect_refused(fit_stack(m, FlightStack::px4, o, f),
+                 "servo 3 calibration: us_per_rad must be finite and non-zero, centre_us finite", 3);
   o = small_options();
   o.rod_stiffness = -1;
-  EXPECT_THROW(fit_stack(m, FlightStack::px4, o, f), std::invalid_argument);
+  expect_refused(fit_stack(m, FlightStack::px4, o, f), "rod stiffness must be finite and >= 0", 0, -1);
   o = small_options();
   o.grid.cyclic_max = std::nan("");
-  EXPECT_THROW(fit_stack(m, FlightStack::px4, o, f), std::invalid_argument);
+  expect_refused(fit_stack(m, FlightStack::px4, o, f), "stack grid: the ranges must be finite and >= 0");
+  o = small_options();
+  o.max_iterations = -1;
+  expect_refused(fit_stack(m, FlightStack::px4, o, f), "max_iterations must be >= 0", 0, -1);
+  o = small_options();
+  o.regularisation = -0.5;
+  expect_refused(fit_stack(m, FlightStack::px4, o, f), "regularisation must be finite and >= 0", 0, -0.5);
+  EXPECT_TRUE(f.commands.empty());
 }
 
 // The fitted settings printed in the stack's syntax parse back to the same values.

@@ -249,6 +249,13 @@ void raise_status(const Status<double>& s, const std::vector<std::string>& input
   raise_error(s.error, describe(s, inputs), int(s.index), double(s.amount), row, shape);
 }
 
+void check_outcome(const Outcome& o) {
+  if (o.ok()) return;
+  if (o.why.empty()) raise_status(o.status, {});
+  if (error_class(o.status.error) == ErrorClass::input) raise_input(o.why);
+  raise_error(o.status.error, o.why, int(o.status.index), o.status.amount);
+}
+
 std::string num(double v) { return format_shortest(v); }
 
 // ---------------------------------------------------------------- batches

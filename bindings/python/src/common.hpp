@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "swashplate/analysis/outcome.hpp"
 #include "swashplate/core/model.hpp"
 #include "swashplate/core/params.hpp"
 #include "swashplate/core/status.hpp"
@@ -184,6 +185,24 @@ std::string describe(const Status<double>& s, const std::vector<std::string>& in
 // Raise the exception of a given code (as raise_status) with a message.
 [[noreturn]] void raise_error(Error code, const std::string& message, int index = 0, double amount = 0,
                               py::ssize_t row = -1, const Shape& shape = {});
+
+// The analysis layer's Outcome (analysis/outcome.hpp) as the Python
+// exception: nothing when ok; with a reason, InputError(why) (code None, as
+// the analysis layer's std::invalid_argument became) for a code of the input
+// class and the code's exception with the reason as its message otherwise;
+// without one, raise_status's.
+void check_outcome(const Outcome& o);
+// f() (returning an Outcome) without the GIL, checked once it is held again
+// (a Python exception needs it).
+template <class F>
+void run_outcome(F&& f) {
+  Outcome o;
+  {
+    py::gil_scoped_release release;
+    o = f();
+  }
+  check_outcome(o);
+}
 
 // ---------------------------------------------------------------- batches
 // One argument of a batched call: any array-like whose trailing dimension is

@@ -102,13 +102,15 @@ struct CorrectionMap {
   double bound_fed_integer_pulses = 0;  // ... + input_quantisation
 };
 
-// Fits the stack's linear law (fit_stack, linear_only) and the map. Throws
-// std::invalid_argument as fit_stack does, and for proof-grid counts below
-// 2 (collective, cyclic) or 4 (directions), a non-positive target or a
-// max_degree outside 1..12. Fails with the mixer's error at a proof-grid
-// point outside the reachable workspace, not_converged (amount: the
-// residual, rad) if the stack's linear law is not affine over the envelope.
-Status<double> fit_correction(const Model<double>& m, FlightStack s, const CorrectionOptions& o, CorrectionMap& out);
+// Fits the stack's linear law (fit_stack, linear_only) and the map. Refuses,
+// as an invalid_argument Outcome with the reason (analysis/outcome.hpp),
+// what fit_stack refuses, proof-grid counts below 2 (collective, cyclic) or
+// 4 (directions), a non-positive target or a max_degree outside 1..12
+// (amount: the value), and an envelope with a zero collective_max or
+// cyclic_max. Fails with the mixer's error at a proof-grid point outside the
+// reachable workspace, not_converged (amount: the residual, rad) if the
+// stack's linear law is not affine over the envelope.
+Outcome fit_correction(const Model<double>& m, FlightStack s, const CorrectionOptions& o, CorrectionMap& out);
 
 // The map in double: phi (stack output order) from x (stack output order).
 void evaluate_correction(const CorrectionMap& c, const double* x, double* phi) noexcept;

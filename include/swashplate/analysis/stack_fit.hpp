@@ -1,8 +1,8 @@
 // A flight stack's mixing law on this helicopter: how wrong it is against the
 // exact mixer, and the stack settings that make it least wrong
 // (docs/flight_stacks.md, "Fitting a stack to a helicopter"). Offline layer:
-// double precision, allocates, throws std::invalid_argument for options that
-// make no sense; failures of the mechanism come back as a Status.
+// double precision, allocates; options that make no sense and failures of the
+// mechanism both come back as an Outcome (analysis/outcome.hpp).
 //
 // The comparison. A flight stack receives normalised inputs (roll, pitch,
 // collective) and outputs servo pulses (analysis/flight_stacks.hpp). To
@@ -89,6 +89,7 @@
 #include <string_view>
 #include <vector>
 
+#include "swashplate/analysis/outcome.hpp"
 #include "swashplate/analysis/thread_pool.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/core/model.hpp"
@@ -266,16 +267,17 @@ struct StackFit {
 bool stack_supports(FlightStack s, const Model<double>& m, std::string* why = nullptr);
 
 // Evaluates one setup over o.grid (the exact mixer's state of every row is
-// computed first). Throws std::invalid_argument as fit_stack does for bad options.
-Status<double> evaluate_stack(const Model<double>& m, const StackSetup& s, const StackFitOptions& o,
-                              StackEvaluation& out);
+// computed first). Refuses bad options as fit_stack does.
+Outcome evaluate_stack(const Model<double>& m, const StackSetup& s, const StackFitOptions& o, StackEvaluation& out);
 
-// The defaults (above) and the best settings. Throws std::invalid_argument
-// for a grid with a count below 1 or a non-finite or negative range, a
-// calibration with us_per_rad = 0 or non-finite, a negative or non-finite
-// rod stiffness, and a stack that cannot drive the mechanism
-// (stack_supports). Returns the exact mixer's failure if the design
-// command or the workspace cannot be computed.
-Status<double> fit_stack(const Model<double>& m, FlightStack s, const StackFitOptions& o, StackFit& out);
+// The defaults (above) and the best settings. Refuses, as an invalid_argument
+// Outcome with the reason (analysis/outcome.hpp): a grid with a count below 1
+// or a non-finite or negative range, a calibration with us_per_rad = 0 or
+// non-finite (index: the servo), a negative or non-finite rod stiffness or
+// regularisation, max_iterations < 0 (amount: the value), and a stack that
+// cannot drive the mechanism (stack_supports's reason; amount: the servo
+// count). invalid_model for a model that is not valid; the exact mixer's
+// failure if the design command or the workspace cannot be computed.
+Outcome fit_stack(const Model<double>& m, FlightStack s, const StackFitOptions& o, StackFit& out);
 
 }  // namespace swashplate
