@@ -12,6 +12,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -84,6 +85,29 @@ void add_stack_grid(Options& o, sw::StackGrid& g) {
       .number("--cyclic-max-deg", g.cyclic_max, "cyclic magnitude grid 0..MAX", "deg", {0, 90}, kDeg)
       .count("--cyclic-steps", g.cyclic_steps, "cyclic magnitudes, both ends", 1, 1000)
       .count("--directions", g.directions, "cyclic directions, every 360/N deg", 1, 3600);
+}
+
+// --progress of a fit (stack-fit, correction's linear fit): one stderr line
+// at each stage's start, every 10th Levenberg-Marquardt iteration and each
+// stage's end (docs/cli.md "Progress"):
+//   swash stack-fit: stage 2 of 7 (VARIANT): start, RMS 1.2345 deg
+//   swash stack-fit: stage 2 of 7 (VARIANT): iteration 10 of at most 60, RMS 0.4123 deg
+//   swash stack-fit: stage 2 of 7 (VARIANT): done after 14 iterations (WHY), RMS 0.0123 deg, 5210 grid evaluations
+// Nothing on stdout: the report is byte for byte the same with and without it.
+sw::StackFitHook fit_progress(bool enabled, const std::string& command) {
+  if (!enabled) return nullptr;
+  return [command](const sw::StackFitProgress& p) {
+    if (!p.done && p.iteration != 0 && p.iteration % 10 != 0) return;
+    const std::string what = p.done ? "done after " + std::to_string(p.iteration) + " iteration" +
+                                    (p.iteration == 1 ? "" : "s") + " (" + std::string(p.stop) + ")"
+                       : p.iteration == 0 ? std::string("start")
+                                          : "iteration " + std::to_string(p.iteration) + " of at most " +
+                                                std::to_string(p.max_iterations);
+    std::fprintf(stderr, "swash %s: stage %d of %d (%.*s): %s, RMS %.4f deg", command.c_str(), p.stage, p.stages,
+                 int(p.name.size()), p.name.data(), what.c_str(), p.rms / kDeg);
+    if (p.done) std::fprintf(stderr, ", %ld grid evaluations", p.evaluations);
+    std::fputc('\n', stderr);
+  };
 }
 
 void grid_json(Json& w, const sw::StackGrid& g, long rows, long unreachable) {
@@ -174,7 +198,7 @@ struct StackFitCommand {
   sw::StackFitOptions fit;
   CalibrationOption calibration;
   int threads = 0;
-  bool table = false, rows = false;
+  bool table = false, rows = false, progress = false;
   OutOption out;
   std::string plot, qgc;
   CLI::Option* plot_option = nullptr;
@@ -351,9 +375,11 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
                                   "PX4: also write the best settings as a QGroundControl parameter file (Parameters, "
                                   "Tools, Load from file) to FILE")
                       ->type_name("FILE.params");
+  add_progress_options(*sub, c->progress);
   registry.push_back({sub, [c] {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
+    c->fit.on_progress = fit_progress(c->progress, "stack-fit");
     if (c->table && c->out.to_stdout() && c->out.given()) usage_error("--table and --out -: both would go to stdout");
     const bool plotting = c->plot_option->count() > 0;
     std::string plot_ext;
@@ -573,6 +599,7 @@ struct CorrectionCommand {
   CalibrationOption calibration;
   std::string name = "swash_correction";
   OutOption out;
+  bool progress = false;
   Uncertainty uncertainty;
   Options options;
 };
@@ -645,9 +672,11 @@ void add_correction(CLI::App& root, Registry& registry) {
   c->uncertainty.add(*sub, c->options);
   sub->add_option("--name", c->name, "the C function's name (a C identifier)");
   add_out_option(*sub, c->out, "write the C header to FILE, instead of header in the report");
+  add_progress_options(*sub, c->progress);
   registry.push_back({sub, [c] {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
+    c->correction.fit.on_progress = fit_progress(c->progress, "correction");
     if (!c_identifier(c->name)) usage_error("--name: expected a C identifier, got '" + printable(c->name) + "'");
     std::string why;
     if (!sw::stack_supports(stack, model(), &why)) throw Failure(exit_unreachable, why);

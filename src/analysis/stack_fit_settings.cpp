@@ -101,6 +101,18 @@ struct Problem {
   double w;             // regularisation weight
   long& evaluations;
   bool relaxed = false; // evaluate the stack's continuous relaxation
+  int stage = 0, stages = 0;  // for o.on_progress
+  std::string_view name;
+
+  // o.on_progress with this stage's state.
+  void report(int iteration, double data, bool done = false, std::string_view stop = {}) const {
+    if (!o.on_progress) return;
+    StackFitProgress p;
+    p.stage = stage, p.stages = stages, p.name = name, p.iteration = iteration;
+    p.max_iterations = o.max_iterations, p.done = done, p.stop = stop;
+    p.rms = std::sqrt(std::fmax(data, 0.0)), p.evaluations = evaluations;
+    o.on_progress(p);
+  }
 
   int size() const { return int(variant.vars.size()); }
 
@@ -148,15 +160,19 @@ struct Problem {
 struct LmResult {
   Eigen::VectorXd v;
   double cost = 0;
+  double data = 0;  // the data cost at v (Problem::residuals' `data`)
   int iterations = 0;
   std::string stop;
 };
 
+// P.report()s the start and each iteration (the accepted point's data cost).
 LmResult levenberg_marquardt(const Problem& P, Eigen::VectorXd v, int max_iterations) {
   LmResult out;
   const int p = P.size();
   Eigen::VectorXd r, rt;
-  double cost = P.residuals(v, r);
+  double data = 0, data_t = 0;
+  double cost = P.residuals(v, r, &data);
+  P.report(0, data);
   double mu = 1e-3;
   out.stop = "iteration limit";
   bool done = false;
@@ -180,13 +196,13 @@ LmResult levenberg_marquardt(const Problem& P, Eigen::VectorXd v, int max_iterat
       const Eigen::VectorXd step = D.ldlt().solve(-g);
       Eigen::VectorXd vt = v + step;
       P.project(vt);
-      const double ct = step.allFinite() ? P.residuals(vt, rt) : std::numeric_limits<double>::infinity();
+      const double ct = step.allFinite() ? P.residuals(vt, rt, &data_t) : std::numeric_limits<double>::infinity();
       if (ct < cost) {
         double scaled = 0;
         for (int j = 0; j < p; ++j)
           scaled = std::fmax(scaled, std::abs(vt[j] - v[j]) / P.variant.vars[std::size_t(j)].scale);
         const double decrease = (cost - ct) / cost;
-        v = vt, r = rt, cost = ct;
+        v = vt, r = rt, cost = ct, data = data_t;
         mu = std::fmax(mu / 3, 1e-12);
         if (decrease < 1e-10) out.stop = "relative decrease below 1e-10", done = true;
         else if (scaled < 1e-9) out.stop = "step below 1e-9 of the scales", done = true;
@@ -199,9 +215,11 @@ LmResult levenberg_marquardt(const Problem& P, Eigen::VectorXd v, int max_iterat
         break;
       }
     }
+    P.report(out.iterations, data);
   }
   out.v = v;
   out.cost = cost;
+  out.data = data;
   return out;
 }
 
@@ -285,6 +303,8 @@ Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& r
   StackSetup d = setup_of(dp.params, dp.wiring, f, o);
   const bool gain_fitted = fixed_gain(base) == 0;
   long evaluations = 0;
+  const std::vector<stacks::Variant<P>> svs = variants(dp, mech);
+  const int stages = int(svs.size()) + (gain_fitted ? 1 : 0);
 
   // The defaults' own cyclic gain (a stack whose inputs have no unit): least squares of k alone.
   const auto relax_setup = [](StackSetup& s) { relax(s.get<P>()); };
@@ -296,8 +316,9 @@ Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& r
     k.start = d;
     k.vars.push_back(gain_var(d));
     k.relax = relax_setup;
-    Problem P_{m, rows, o, k, values(k), 0.0, evaluations, true};
+    Problem P_{m, rows, o, k, values(k), 0.0, evaluations, true, 1, stages, "the defaults' cyclic gain"};
     const LmResult r = levenberg_marquardt(P_, values(k), o.max_iterations);
+    P_.report(r.iterations, r.data, true, r.stop);
     P_.relaxed = false;
     d = P_.apply(r.v);
   } else {
@@ -310,7 +331,7 @@ Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& r
   summarise(rows, res, d, fit.at_defaults);
 
   std::vector<Variant> candidates;
-  for (const stacks::Variant<P>& sv : variants(dp, mech)) {
+  for (const stacks::Variant<P>& sv : svs) {
     Variant v;
     v.name = sv.name;
     v.start = setup_of(sv.start, sv.wiring, f, o);
@@ -328,10 +349,11 @@ Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& r
   fit.variant = "the defaults (no variant did better)";
   fit.iterations = 0;
   fit.stop_reason = "defaults kept";
+  int stage = gain_fitted ? 1 : 0;
   for (Variant& v : candidates) {
     if (v.derive) v.derive(v.start);
     const Eigen::VectorXd v0 = values(v);
-    Problem P_{m, rows, o, v, v0, o.regularisation, evaluations, true};
+    Problem P_{m, rows, o, v, v0, o.regularisation, evaluations, true, ++stage, stages, v.name};
     LmResult r = levenberg_marquardt(P_, v0, o.max_iterations);
     P_.relaxed = false;
     round_integers(P_, r.v);
@@ -339,6 +361,7 @@ Status<double> fit_typed(const Model<double>& m, const Facts& f, const RowSet& r
     evaluate_rows(m, rows, s, o.rod_stiffness, o.threads, res);
     ++evaluations;
     const double cost = data_cost(res);
+    P_.report(r.iterations, cost, true, r.stop);
     if (cost < best_cost) {
       best_cost = cost;
       fit.best = s;

@@ -18,12 +18,16 @@ Checks, for the commands that write files:
   - --out /dev/null works (a character device is written in place), and
     --out /dev/full is exit 4;
   - a reader that stops early (| head) ends swash by SIGPIPE, silently;
-  - progress goes to stderr only with --progress, whatever the run's length.
+  - progress goes to stderr only with --progress, whatever the run's length;
+    the fits' progress (stack-fit, correction) in its documented line format,
+    with stdout byte for byte the same.
 Standard library only.
 """
 
 import json
+import math
 import os
+import re
 import resource
 import signal
 import subprocess
@@ -252,6 +256,71 @@ class Output(unittest.TestCase):
             self.assertEqual(code, 0, err)
             self.assertEqual(err.splitlines()[0], "swash validate: 1 of 11 samples (9%)")
             self.assertEqual(json.loads(out)["samples"], 11)
+
+    def test_progress_of_the_fits(self):
+        """stack-fit and correction --progress: stdout byte for byte the same
+        as without it, stderr silent without it; each line in the documented
+        format (docs/cli.md "Progress"); every stage starts, reports every 10th
+        iteration and ends once; the best stage's end line is the report's best
+        variant (name, iterations, stop reason, RMS pitch error) and the last
+        line's evaluations are the report's."""
+        line_re = re.compile(r"^swash (stack-fit|correction): stage (\d+) of (\d+) \((.+)\): "
+                             r"(start|iteration (\d+) of at most (\d+)|done after (\d+) iterations? \(([^)]+)\)), "
+                             r"RMS (\d+\.\d{4}) deg(?:, (\d+) grid evaluations)?$")
+        grid = ["--collective-steps", "3", "--cyclic-steps", "3", "--directions", "6"]
+        fit = grid + ["--max-iterations", "25"]
+        cases = [("stack-fit", ["--template", "h3-120", "--stack", "rotorflight"] + fit, "fit", 6, 25),
+                 ("stack-fit", ["--template", "h3-135", "--stack", "ardupilot"] + fit, "fit", None, 25),
+                 ("correction", ["--template", "h3-120", "--stack", "px4", "--proof-collective-steps", "3",
+                                 "--proof-cyclic-steps", "3", "--proof-directions", "8", "--target-deg", "0.5"] + grid, "linear_fit", 2, 60)]
+        for command, args, key, want_stages, most in cases:
+            quiet = run(command, *args)
+            code, out, err = run(command, *args, "--progress")
+            self.assertEqual((quiet[0], quiet[2]), (0, ""), quiet[2])
+            self.assertEqual(code, 0, err)
+            self.assertEqual(out, quiet[1], command)  # stdout byte for byte
+            report = json.loads(out)
+            stages, done = {}, []
+            for line in err.splitlines():
+                m = line_re.match(line)
+                self.assertIsNotNone(m, line)
+                self.assertEqual(m.group(1), command, line)
+                k, n = int(m.group(2)), int(m.group(3))
+                stages.setdefault(k, []).append(m)
+                self.assertTrue(1 <= k <= n, line)
+                if m.group(6):
+                    self.assertEqual(int(m.group(6)) % 10, 0, line)
+                    self.assertEqual(int(m.group(7)), most, line)
+                if m.group(8):
+                    done.append(m)
+            n = int(done[0].group(3))
+            if want_stages:
+                self.assertEqual(n, want_stages, err)
+            self.assertEqual(sorted(stages), list(range(1, n + 1)), err)  # the stages in order, none missing
+            for k, ms in stages.items():
+                self.assertEqual(ms[0].group(5), "start", k)
+                self.assertTrue(ms[-1].group(8), k)  # ends with its done line
+                self.assertEqual(sum(1 for m in ms if m.group(8)), 1, k)
+                its = [int(m.group(6)) for m in ms if m.group(6)]
+                self.assertEqual(its, sorted(its), k)
+                self.assertLessEqual(len(its), int(ms[-1].group(8)) // 10, k)
+            self.assertEqual([int(m.group(2)) for m in done], list(range(1, n + 1)), err)
+            fit = report[key] if key == "linear_fit" else report["fit"]
+            if key == "fit":
+                # the best variant is the stage whose end has the lowest cost; the report's numbers are its
+                best = [m for m in done if m.group(4) == fit["variant"]]
+                self.assertEqual(len(best), 1, (fit["variant"], err))
+                self.assertEqual(int(best[0].group(8)), fit["iterations"])
+                self.assertEqual(best[0].group(9), fit["stop"])
+                self.assertAlmostEqual(float(best[0].group(10)), report["best"]["error_rms"] * 180 / math.pi,
+                                       delta=6e-5)  # printed to 1e-4 deg
+                self.assertEqual(int(done[-1].group(11)), fit["evaluations"])
+            else:
+                best = [m for m in done if m.group(4) == fit["variant"]]
+                self.assertEqual(len(best), 1, (fit["variant"], err))
+                self.assertAlmostEqual(float(best[0].group(10)), fit["error_rms"] * 180 / math.pi, delta=6e-5)
+        for cmd in (["stack-fit", "--stack", "px4"], ["correction", "--stack", "px4"]):
+            self.assertEqual(run(*cmd, "--progress", "--quiet")[0], 2, cmd)
 
 
 def main():

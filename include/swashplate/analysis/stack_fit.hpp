@@ -85,6 +85,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -182,6 +183,27 @@ StackSetup stack_before_output_cast(const StackSetup& s);
 std::string_view stack_correction_placement(FlightStack s) noexcept;
 double stack_output_quantum_us(FlightStack s) noexcept;
 
+// How far a fit has come (StackFitOptions::on_progress). The fit runs in
+// stages: the defaults' cyclic gain (a stack whose gain is fitted), then one
+// Levenberg-Marquardt fit per variant (the discrete choices above).
+struct StackFitProgress {
+  int stage = 0, stages = 0;  // 1-based stage of `stages`
+  std::string_view name;      // "the defaults' cyclic gain" or the variant's name
+  int iteration = 0;          // LM iterations done in this stage (0: the stage starts)
+  int max_iterations = 0;     // StackFitOptions::max_iterations
+  bool done = false;          // the stage's last report (after the integers' rounding)
+  std::string_view stop;      // when done: why the LM stopped
+  // sqrt of the stage's data cost at its current point (rad): the RMS blade
+  // pitch error (4 servos: with the rods' mismatches over the arm radii; a
+  // row that does not assemble counts 0.1 rad per component).
+  double rms = 0;
+  long evaluations = 0;       // grid evaluations so far, over the whole fit
+};
+// Called on the calling thread at each stage's start, after each LM
+// iteration and at each stage's end; it must not throw. The fit itself
+// writes nothing anywhere.
+using StackFitHook = std::function<void(const StackFitProgress&)>;
+
 struct StackFitOptions {
   StackGrid grid;
   // The calibration of each of our servos (our order); the fit wires them.
@@ -196,6 +218,7 @@ struct StackFitOptions {
   // tilt corrections, rneg = rpos (the law a correction map goes on, below).
   bool linear_only = false;
   ThreadOptions threads;
+  StackFitHook on_progress = nullptr;  // nullptr: no reports
 };
 
 // The stack over the grid.
