@@ -655,6 +655,14 @@ void add_correction(CLI::App& root, Registry& registry) {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
     c->correction.fit.on_progress = fit_progress(c->progress, "correction");
+    // Then each polynomial degree tried: "swash correction: degree 3 of at most 8: bound 0.0412 deg, above the
+    // target 0.05 deg" (the last: "meets the target"), docs/cli.md "Progress".
+    if (c->progress)
+      c->correction.on_degree = [target = c->correction.target](int degree, int most, double bound) {
+        std::fprintf(stderr, "swash correction: degree %d of at most %d: bound %.4f deg, %s %s deg\n", degree, most,
+                     bound / kDeg, bound <= target ? "meets the target" : "above the target",
+                     help_number(target / kDeg).c_str());
+      };
     if (!c_identifier(c->name)) usage_error("--name: expected a C identifier, got '" + printable(c->name) + "'");
     std::string why;
     if (!sw::stack_supports(stack, model(), &why)) throw Failure(exit_unreachable, why);

@@ -126,6 +126,7 @@ void fit_polynomials(CorrectionMap& c, const CorrectionOptions& o, const ProofGr
     }
     c.bound_max = c.bound.head(n).maxCoeff();
     c.meets_target = c.bound_max + c.float_allowance <= o.target;
+    if (o.on_degree) o.on_degree(degree, o.max_degree, c.bound_max + c.float_allowance);
     if (c.meets_target) break;
   }
 }

@@ -263,10 +263,13 @@ class Output(unittest.TestCase):
         format (docs/cli.md "Progress"); every stage starts, reports every 10th
         iteration and ends once; the best stage's end line is the report's best
         variant (name, iterations, stop reason, RMS pitch error) and the last
-        line's evaluations are the report's."""
+        line's evaluations are the report's; correction's degree lines end at
+        the report's degree and bound."""
         line_re = re.compile(r"^swash (stack-fit|correction): stage (\d+) of (\d+) \((.+)\): "
                              r"(start|iteration (\d+) of at most (\d+)|done after (\d+) iterations? \(([^)]+)\)), "
                              r"RMS (\d+\.\d{4}) deg(?:, (\d+) grid evaluations)?$")
+        degree_re = re.compile(r"^swash correction: degree (\d+) of at most (\d+): bound (\d+\.\d{4}) deg, "
+                               r"(above the target|meets the target) ([0-9.]+) deg$")
         grid = ["--collective-steps", "3", "--cyclic-steps", "3", "--directions", "6"]
         fit = grid + ["--max-iterations", "25"]
         cases = [("stack-fit", ["--template", "h3-120", "--stack", "rotorflight"] + fit, "fit", 6, 25),
@@ -281,7 +284,19 @@ class Output(unittest.TestCase):
             self.assertEqual(out, quiet[1], command)  # stdout byte for byte
             report = json.loads(out)
             stages, done = {}, []
-            for line in err.splitlines():
+            lines = err.splitlines()
+            if command == "correction":
+                # after the fit, one line per degree tried: the last is the map's degree and bound
+                degrees = [degree_re.match(line) for line in lines if line.startswith("swash correction: degree ")]
+                self.assertTrue(degrees and all(degrees), err)
+                self.assertEqual([int(m.group(1)) for m in degrees], list(range(1, report["degree"] + 1)), err)
+                self.assertTrue(all(int(m.group(2)) == 8 and m.group(5) == "0.5" for m in degrees), err)
+                self.assertEqual([m.group(4) for m in degrees],
+                                 ["above the target"] * (len(degrees) - 1) + ["meets the target"], err)
+                self.assertAlmostEqual(float(degrees[-1].group(3)), report["bound"] * 180 / math.pi, delta=6e-5)
+                self.assertEqual(lines[-len(degrees):], [m.group(0) for m in degrees], err)  # after the fit's
+                lines = lines[:-len(degrees)]
+            for line in lines:
                 m = line_re.match(line)
                 self.assertIsNotNone(m, line)
                 self.assertEqual(m.group(1), command, line)

@@ -48,6 +48,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -66,6 +67,12 @@ struct CorrectionOptions {
   int directions = 96;
   double target = 0.05 * kDeg;  // rad of arm angle
   int max_degree = 8;
+  // Called on the calling thread after each polynomial degree is fitted (1,
+  // 2, ... up to the first that meets the target or max_degree) with that
+  // degree's bound over the proof grid, float allowance included (rad): the
+  // last call's degree and bound are the map's. The fit's own stages report
+  // through fit.on_progress. nullptr: no reports; the library writes nothing.
+  std::function<void(int degree, int max_degree, double bound)> on_degree = nullptr;
 };
 
 struct CorrectionMap {
