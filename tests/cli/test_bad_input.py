@@ -445,6 +445,26 @@ def build_cases(tmp):
              ["unknown option '--rotor-sped'; did you mean --rotor-speed?"], "misspelt option written with '='"),
         Case("fk", ["--phi", "0,0,0", "0.1"], 2, ["unexpected argument '0.1'"], "a stray value"),
     ]
+    # Unit slips in a file that only plausibility catches (kg mm^2 typed as kg m^2): refused by --strict,
+    # warned on stderr (exit 0) without it.
+    blade_mm = path_of(edit(edit(t, r"^blade_mass = 0\.0 ", "blade_mass = 0.16 "), r"^blade_inertia = \[[^\]]*\]",
+                            "blade_inertia = [6300, 6348, 48]"), "blade_inertia_kg_mm2")
+    arm_mm = path_of(edit(edit(t, r"^mass = 0\.001776 ", "mass = 0.003 "), r"^inertia = 9\.25\S* ", "inertia = 0.1 "),
+                     "arm_inertia_kg_mm2")
+    cases += [
+        Case("params", ["--check", blade_mm, "--strict"], 2,
+             [blade_mm, "rotor.blade.blade_inertia[0]", "6300 kg m^2 is 1.09375e+07 times m L^2", "160 g blade",
+              "kg mm^2 or g cm^2 typed as kg m^2?", "(and 2 more; without --strict they are warnings)"],
+             "--strict: blade_inertia = [6300, 6348, 48] kg m^2 of a 160 g blade (kg mm^2 typed as kg m^2)"),
+        Case("params", ["--check", arm_mm, "--strict"], 2,
+             [arm_mm, "servo[1].inertia", "0.1 kg m^2 is 13333.3 times m L^2", "3 g servo arm",
+              "(without --strict, a warning)"], "--strict: a 0.1 kg m^2 servo arm of 3 g"),
+        # A mechanism that cannot follow the figures' motion: exit 3 with the library's message (not exit 1,
+        # internal error), and no output directory made (main()'s check of WORKDIR finds one left behind).
+        Case("figures", ["--template", "h4-90", "--out", os.path.join("new", "figs"), "--no-reference"], 3,
+             ["at t = 0.546 s (sample 546): lower rod 4 (B4C4) cannot reach its rocker"],
+             "figures of H4-90 (its fourth rod cannot follow the paper's motion)"),
+    ]
     kin = path_of("\n".join(line for line in t.split("\n") if not MASS_KEYS.match(line)) + "\n", "kinematic_only")
     heavy = path_of(edit(t, r"^mass = 0\.05853 ", "mass = 58.53 "), "heavy_plate")
     # arms 8 times as long (0.2 m), their pivots moved out so that the design pose still closes
