@@ -17,6 +17,7 @@ add_executable(swash
   cmd_figures.cpp
   cmd_params.cpp
   cmd_stack.cpp
+  stack_options.cpp
   cmd_draw.cpp
   cmd_tolerance.cpp
   python_module.cpp

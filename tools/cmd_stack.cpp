@@ -21,6 +21,7 @@
 #include "options.hpp"
 #include "output.hpp"
 #include "python_module.hpp"
+#include "stack_options.hpp"
 #include "tolerance_report.hpp"
 #include "swashplate/analysis/bench_setup.hpp"
 #include "swashplate/analysis/calibration.hpp"
@@ -36,46 +37,6 @@ using swashplate::kDeg;
 namespace {
 
 // ------------------------------------------------------------ shared options
-
-// --stack NAME.
-struct StackOption {
-  std::string name;
-  sw::FlightStack stack{};
-};
-
-void add_stack_option(CLI::App& sub, StackOption& s) {
-  sub.add_option("--stack", s.name, "the flight stack: " + sw::stacks::stack_names())->required();
-}
-
-sw::FlightStack parse_stack(const StackOption& s) {
-  sw::FlightStack out;
-  if (!sw::parse_flight_stack(s.name, out))
-    usage_error("--stack: expected " + sw::stacks::stack_names() + ", got '" + printable(s.name) + "'");
-  return out;
-}
-
-// --us-per-rad and --center-us: one calibration for every servo.
-struct CalibrationOption {
-  sw::stacks::ServoCalibration calibration;
-};
-
-void add_calibration_options(Options& o, CalibrationOption& c) {
-  o.number("--us-per-rad", c.calibration.us_per_rad, "servo calibration: pulse change per radian of arm", "us/rad",
-           {0, 1e6, true})
-      .number("--center-us", c.calibration.centre_us, "servo calibration: the pulse at arm angle 0", "us", {0, 1e5});
-}
-
-sw::stacks::Calibrations calibrations(const CalibrationOption& c) {
-  sw::stacks::Calibrations cal;
-  cal.fill(c.calibration);
-  return cal;
-}
-
-void calibration_json(Json& w, const CalibrationOption& c) {
-  w.object("calibration", [&] {
-    w.field("center_us", c.calibration.centre_us).field("us_per_rad", c.calibration.us_per_rad);
-  });
-}
 
 // The stack-fit grid options (bound to StackGrid).
 void add_stack_grid(Options& o, sw::StackGrid& g) {
@@ -137,6 +98,7 @@ struct Uncertainty {
   std::string source;
   sw::ToleranceOptions options;
   sw::ToleranceReport report;
+  sw::ToleranceReport at_defaults;  // stack-fit: the same at the stack's default settings
 
   void add(CLI::App& sub, Options& o) {
     sub.add_flag("--uncertainty", asked,
@@ -241,7 +203,9 @@ std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, cons
     });
     w.object("defaults", [&] { evaluation_json(w, f, f.at_defaults, f.defaults, stiffness); });
     w.object("best", [&] { evaluation_json(w, f, f.at_best, f.best, stiffness); });
-    if (c.uncertainty.on) uncertainty_json(w, c.uncertainty.report, c.uncertainty.source, f.at_best.error_max);
+    if (c.uncertainty.on)
+      uncertainty_json(w, c.uncertainty.report, c.uncertainty.source, f.at_best.error_max,
+                       {&c.uncertainty.at_defaults, f.at_defaults.error_max});
     if (c.out.given()) w.field("out", c.out.path);
     else w.field("settings_text", settings_text);
     if (with_rows) rows_json(w, f);
@@ -286,7 +250,8 @@ std::string stack_fit_table(const StackFitCommand& c, const sw::StackFit& f, con
   for (int j = 0; j < f.best.servo_count; ++j)
     t += " " + std::to_string(j + 1) + "->servo " + std::to_string(f.best.servo_of_output[std::size_t(j)] + 1);
   if (c.uncertainty.on) {
-    t += "\n" + uncertainty_lines(c.uncertainty.report, c.uncertainty.source, f.at_best.error_max);
+    t += "\n" + uncertainty_lines(c.uncertainty.report, c.uncertainty.source, f.at_best.error_max,
+                                  {&c.uncertainty.at_defaults, f.at_defaults.error_max});
     t.pop_back();
   }
   t += "\n\n" + settings_text;
@@ -362,6 +327,11 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
       c->uncertainty.options.threads = c->fit.threads;
       check(guarded([&] {
         return sw::stack_uncertainty(params(), f.best, f.commands, c->uncertainty.options, c->uncertainty.report);
+      }));
+      // ... and the defaults' (their own servo angles, the same draws).
+      check(guarded([&] {
+        return sw::stack_uncertainty(params(), f.defaults, f.commands, c->uncertainty.options,
+                                     c->uncertainty.at_defaults);
       }));
     }
     const std::string text = settings_file(f);

@@ -20,8 +20,10 @@
 #include "options.hpp"
 #include "output.hpp"
 #include "python_module.hpp"
+#include "stack_options.hpp"
 #include "tolerance_report.hpp"
 #include "swashplate/analysis/calibration.hpp"
+#include "swashplate/analysis/stack_fit.hpp"
 #include "swashplate/analysis/tolerance.hpp"
 #include "swashplate/core/constants.hpp"
 #include "swashplate/io/params_file.hpp"
@@ -325,29 +327,69 @@ void add_tolerance(CLI::App& root, Registry& registry) {
 // ------------------------------------------------------------ calibrate
 
 // The readings file: CSV with a header; columns phi1..phiN (rad) or
-// phi1_deg..phiN_deg, pitch (rad) or pitch_deg, optional blade (1-based) and
-// theta_t (rad) or theta_t_deg. Blank lines and lines starting with '#' are skipped.
-std::vector<sw::PitchReading> read_readings(const std::string& path, int servos, int blades) {
-  std::string text, err;
-  if (!sw::read_regular_file(path, std::size_t(1) << 24, text, err)) usage_error("--readings: " + printable(path) + ": " + err);
-  std::vector<sw::PitchReading> out;
-  std::vector<int> col_phi(std::size_t(servos), -1);
-  std::vector<double> scale_phi(std::size_t(servos), 1.0);
-  int col_pitch = -1, col_blade = -1, col_tt = -1;
-  double scale_pitch = 1, scale_tt = 1;
-  std::size_t columns = 0;
-  bool header = false;
-  int line_no = 0;
-  std::size_t pos = 0;
-  auto fail = [&](const std::string& m) { usage_error(printable(path) + ":" + std::to_string(line_no) + ": " + m); };
-  while (pos <= text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    std::string line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
-    pos = nl == std::string::npos ? text.size() + 1 : nl + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::size_t first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
+// phi1_deg..phiN_deg, or with a stack (`stack`) the stack's inputs in its own
+// units (stack_input_columns), pitch (rad) or pitch_deg, optional blade
+// (1-based) and theta_t (rad) or theta_t_deg. Blank lines and lines starting
+// with '#' are skipped. A stack's inputs become servo angles by its law, as
+// the firmware computes them (stack_input_angles: ArduPilot's integer
+// pulses, the wiring, the servos' calibration).
+struct ReadingSource {
+  int servos = 3, blades = 2;
+  const sw::StackSetup* stack = nullptr;
+  long limited = 0;  // readings where one of the stack's limits acted
+};
+
+// The columns naming a stack's inputs (roll, pitch, collective or thrust;
+// "_in" keeps them apart from the gauge's pitch).
+std::array<std::string, 3> stack_input_columns(sw::FlightStack s) {
+  return {"roll_in", "pitch_in", s == sw::FlightStack::px4 ? "thrust_in" : "collective_in"};
+}
+
+// The units of those columns, for people.
+std::string stack_input_units(sw::FlightStack s) {
+  switch (s) {
+    case sw::FlightStack::ardupilot: return "roll and pitch in [-1, 1], collective in [0, 1]";
+    case sw::FlightStack::px4: return "roll and pitch in [-1, 1], thrust in [0, 1]";
+    case sw::FlightStack::rotorflight: return "SR, SP and SC, 1.0 = 1000 mixer units";
+  }
+  return {};
+}
+
+class ReadingsFile {
+ public:
+  ReadingsFile(const std::string& path, ReadingSource& src)
+      : path_(path), src_(src), col_phi_(std::size_t(src.servos), -1), scale_phi_(std::size_t(src.servos), 1.0) {}
+
+  std::vector<sw::PitchReading> read() {
+    std::string text, err;
+    if (!sw::read_regular_file(path_, std::size_t(1) << 24, text, err))
+      usage_error("--readings: " + printable(path_) + ": " + err);
+    std::vector<sw::PitchReading> out;
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+      const std::size_t nl = text.find('\n', pos);
+      std::string line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
+      pos = nl == std::string::npos ? text.size() + 1 : nl + 1;
+      ++line_no_;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      const std::size_t first = line.find_first_not_of(" \t");
+      if (first == std::string::npos || line[first] == '#') continue;
+      const std::vector<std::string> f = cells(line);
+      if (!header_) header(f);
+      else out.push_back(row(f));
+    }
+    if (!header_) usage_error("--readings: " + printable(path_) + " has no header line");
+    if (out.empty()) usage_error("--readings: " + printable(path_) + " has no readings");
+    return out;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& m) const {
+    usage_error(printable(path_) + ":" + std::to_string(line_no_) + ": " + m);
+  }
+
+  // The comma-separated cells of a line, blanks around each trimmed.
+  static std::vector<std::string> cells(const std::string& line) {
     std::vector<std::string> f;
     std::size_t s = 0;
     for (;;) {
@@ -355,73 +397,136 @@ std::vector<sw::PitchReading> read_readings(const std::string& path, int servos,
       std::string cell = line.substr(s, c == std::string::npos ? std::string::npos : c - s);
       const std::size_t a = cell.find_first_not_of(" \t"), b = cell.find_last_not_of(" \t");
       f.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-      if (c == std::string::npos) break;
+      if (c == std::string::npos) return f;
       s = c + 1;
     }
-    if (!header) {
-      header = true;
-      columns = f.size();
-      for (std::size_t k = 0; k < f.size(); ++k) {
-        const std::string& h = f[k];
-        bool known = false;
-        for (int i = 0; i < servos; ++i) {
-          const std::string n = "phi" + std::to_string(i + 1);
-          if (h == n || h == n + "_deg") {
-            if (col_phi[std::size_t(i)] >= 0) fail("column " + n + " given twice");
-            col_phi[std::size_t(i)] = int(k);
-            scale_phi[std::size_t(i)] = h == n ? 1.0 : kDeg;
-            known = true;
-          }
+  }
+
+  // The servo columns: phiN / phiN_deg, or a stack's inputs.
+  bool servo_column(const std::string& h, std::size_t k) {
+    if (src_.stack) {
+      const std::array<std::string, 3> names = stack_input_columns(src_.stack->stack());
+      for (std::size_t i = 0; i < 3; ++i)
+        if (h == names[i]) {
+          if (col_in_[i] >= 0) fail("column " + h + " given twice");
+          col_in_[i] = int(k);
+          return true;
         }
-        if (h == "pitch" || h == "pitch_deg") {
-          if (col_pitch >= 0) fail("column pitch given twice");
-          col_pitch = int(k), scale_pitch = h == "pitch" ? 1.0 : kDeg, known = true;
-        }
-        if (h == "theta_t" || h == "theta_t_deg") {
-          if (col_tt >= 0) fail("column theta_t given twice");
-          col_tt = int(k), scale_tt = h == "theta_t" ? 1.0 : kDeg, known = true;
-        }
-        if (h == "blade") col_blade = int(k), known = true;
-        if (!known)
-          fail("unknown column '" + printable(h) + "' (expected phi1..phi" + std::to_string(servos) +
-               " or phi1_deg.., pitch or pitch_deg, blade, theta_t or theta_t_deg)");
+      if (h.starts_with("phi"))
+        fail("column " + printable(h) + ": with --stack the readings give the stack's inputs " + names[0] + ", " +
+             names[1] + " and " + names[2] + ", not servo angles");
+      return false;
+    }
+    for (int i = 0; i < src_.servos; ++i) {
+      const std::string n = "phi" + std::to_string(i + 1);
+      if (h == n || h == n + "_deg") {
+        if (col_phi_[std::size_t(i)] >= 0) fail("column " + n + " given twice");
+        col_phi_[std::size_t(i)] = int(k);
+        scale_phi_[std::size_t(i)] = h == n ? 1.0 : kDeg;
+        return true;
       }
-      for (int i = 0; i < servos; ++i)
-        if (col_phi[std::size_t(i)] < 0)
-          fail("no column phi" + std::to_string(i + 1) + " (or phi" + std::to_string(i + 1) + "_deg): this mechanism has " +
-               std::to_string(servos) + " servos");
-      if (col_pitch < 0) fail("no column pitch (or pitch_deg)");
-      continue;
     }
-    if (f.size() != columns)
-      fail(std::to_string(f.size()) + " fields, the header has " + std::to_string(columns));
-    auto num = [&](int k, const char* what) {
-      double v;
-      if (!sw::parse_number(f[std::size_t(k)], v) || !std::isfinite(v))
-        fail(std::string(what) + ": expected a number, got '" + printable(f[std::size_t(k)]) + "'");
-      return v;
-    };
+    return false;
+  }
+
+  std::string expected_columns() const {
+    std::string servo = "phi1..phi" + std::to_string(src_.servos) + " or phi1_deg..";
+    if (src_.stack) {
+      const std::array<std::string, 3> names = stack_input_columns(src_.stack->stack());
+      servo = names[0] + ", " + names[1] + ", " + names[2];
+    }
+    return servo + ", pitch or pitch_deg, blade, theta_t or theta_t_deg";
+  }
+
+  void header(const std::vector<std::string>& f) {
+    header_ = true;
+    columns_ = f.size();
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      const std::string& h = f[k];
+      bool known = servo_column(h, k);
+      if (h == "pitch" || h == "pitch_deg") {
+        if (col_pitch_ >= 0) fail("column pitch given twice");
+        col_pitch_ = int(k), scale_pitch_ = h == "pitch" ? 1.0 : kDeg, known = true;
+      }
+      if (h == "theta_t" || h == "theta_t_deg") {
+        if (col_tt_ >= 0) fail("column theta_t given twice");
+        col_tt_ = int(k), scale_tt_ = h == "theta_t" ? 1.0 : kDeg, known = true;
+      }
+      if (h == "blade") col_blade_ = int(k), known = true;
+      if (!known) fail("unknown column '" + printable(h) + "' (expected " + expected_columns() + ")");
+    }
+    if (src_.stack) {
+      const std::array<std::string, 3> names = stack_input_columns(src_.stack->stack());
+      for (std::size_t i = 0; i < 3; ++i)
+        if (col_in_[i] < 0)
+          fail("no column " + names[i] + ": with --stack " + std::string(sw::to_string(src_.stack->stack())) +
+               " each reading gives the stack's inputs " + names[0] + ", " + names[1] + " and " + names[2] + " (" +
+               stack_input_units(src_.stack->stack()) + ")");
+    } else {
+      for (int i = 0; i < src_.servos; ++i)
+        if (col_phi_[std::size_t(i)] < 0)
+          fail("no column phi" + std::to_string(i + 1) + " (or phi" + std::to_string(i + 1) +
+               "_deg): this mechanism has " + std::to_string(src_.servos) + " servos");
+    }
+    if (col_pitch_ < 0) fail("no column pitch (or pitch_deg)");
+  }
+
+  double num(const std::vector<std::string>& f, int k, const char* what) const {
+    double v;
+    if (!sw::parse_number(f[std::size_t(k)], v) || !std::isfinite(v))
+      fail(std::string(what) + ": expected a number, got '" + printable(f[std::size_t(k)]) + "'");
+    return v;
+  }
+
+  // The servo angles of a row: its phi columns, or the stack's law on its inputs.
+  void servo_angles(const std::vector<std::string>& f, sw::PitchReading& r) {
+    if (!src_.stack) {
+      for (int i = 0; i < src_.servos; ++i) {
+        r.phi[i] = num(f, col_phi_[std::size_t(i)], "phi") * scale_phi_[std::size_t(i)];
+        if (std::fabs(r.phi[i]) > sw::kPi) fail("a servo angle beyond +-180 deg (degrees in a rad column? use phiN_deg)");
+      }
+      return;
+    }
+    const std::array<std::string, 3> names = stack_input_columns(src_.stack->stack());
+    const sw::StackInputs in{num(f, col_in_[0], names[0].c_str()), num(f, col_in_[1], names[1].c_str()),
+                             num(f, col_in_[2], names[2].c_str())};
+    bool limited = false;
+    sw::stack_input_angles(*src_.stack, in, r.phi, &limited);
+    if (limited) ++src_.limited;
+    for (int i = 0; i < src_.servos; ++i)
+      if (!std::isfinite(r.phi[i]) || std::fabs(r.phi[i]) > sw::kPi)
+        fail("the stack's law turns these inputs into servo " + std::to_string(i + 1) +
+             " angle beyond +-180 deg (check --us-per-rad and --center-us)");
+  }
+
+  sw::PitchReading row(const std::vector<std::string>& f) {
+    if (f.size() != columns_) fail(std::to_string(f.size()) + " fields, the header has " + std::to_string(columns_));
     sw::PitchReading r;
-    for (int i = 0; i < servos; ++i) {
-      r.phi[i] = num(col_phi[std::size_t(i)], "phi") * scale_phi[std::size_t(i)];
-      if (std::fabs(r.phi[i]) > sw::kPi) fail("a servo angle beyond +-180 deg (degrees in a rad column? use phiN_deg)");
-    }
-    r.pitch = num(col_pitch, "pitch") * scale_pitch;
+    servo_angles(f, r);
+    r.pitch = num(f, col_pitch_, "pitch") * scale_pitch_;
     if (std::fabs(r.pitch) > sw::kPi / 2) fail("a pitch beyond +-90 deg (degrees in a rad column? use pitch_deg)");
-    if (col_tt >= 0) r.theta_t = num(col_tt, "theta_t") * scale_tt;
-    if (col_blade >= 0) {
-      const double b = num(col_blade, "blade");
-      if (b != std::floor(b) || b < 1 || b > blades)
-        fail("blade: expected a whole number in [1, " + std::to_string(blades) + "], got '" +
-             printable(f[std::size_t(col_blade)]) + "'");
+    if (col_tt_ >= 0) r.theta_t = num(f, col_tt_, "theta_t") * scale_tt_;
+    if (col_blade_ >= 0) {
+      const double b = num(f, col_blade_, "blade");
+      if (b != std::floor(b) || b < 1 || b > src_.blades)
+        fail("blade: expected a whole number in [1, " + std::to_string(src_.blades) + "], got '" +
+             printable(f[std::size_t(col_blade_)]) + "'");
       r.blade = int(b) - 1;
     }
-    out.push_back(r);
+    return r;
   }
-  if (!header) usage_error("--readings: " + printable(path) + " has no header line");
-  if (out.empty()) usage_error("--readings: " + printable(path) + " has no readings");
-  return out;
-}
+
+  const std::string& path_;
+  ReadingSource& src_;
+  std::vector<int> col_phi_;
+  std::vector<double> scale_phi_;
+  std::array<int, 3> col_in_{-1, -1, -1};
+  int col_pitch_ = -1, col_blade_ = -1, col_tt_ = -1;
+  double scale_pitch_ = 1, scale_tt_ = 1;
+  std::size_t columns_ = 0;
+  bool header_ = false;
+  int line_no_ = 0;
+};
 
 struct CalibrateCommand {
   explicit CalibrateCommand(CLI::App& app) : options(app) {}
@@ -433,12 +538,55 @@ struct CalibrateCommand {
   bool no_gauge = false;
   int plan = 0, bench = -1;
   CLI::Option* readings_option = nullptr;
+  // --stack S [--settings FILE]: readings given as the stack's inputs.
+  StackOption stack;
+  std::string settings;
+  CalibrationOption calibration;
+  CLI::Option* settings_option = nullptr;
+  sw::StackSetup setup;
+  std::string setup_source;
+  ReadingSource source;
+  std::vector<sw::PitchReading> read;  // the readings as read (servo angles)
   OutOption out;
   Options options;
 };
 
-void suggestion_json(Json& w, const sw::SuggestedReading& s, int servos) {
+// The stack the readings' inputs go through: the settings of --settings FILE
+// on the stack's defaults for this helicopter (their wiring unless the file
+// has stack-fit's wiring comment), or stack-fit's best settings without it;
+// the servos' calibration of --us-per-rad and --center-us.
+void reading_stack(CalibrateCommand& c) {
+  const sw::FlightStack stack = parse_stack(c.stack);
+  std::string why;
+  if (!sw::stack_supports(stack, model(), &why)) throw Failure(exit_unreachable, why);
+  sw::StackFitOptions fo;
+  fo.calibration = calibrations(c.calibration);
+  sw::StackFit f;
+  check(guarded([&] { return sw::fit_stack(model(), stack, fo, f); }));
+  if (c.settings_option->count() == 0) {
+    c.setup = f.best;
+    c.setup_source = "stack-fit's best settings (" + f.variant + ")";
+    return;
+  }
+  c.setup = read_stack_settings("--settings", c.settings, f.defaults, params().servo_count);
+  c.setup_source = c.settings;
+}
+
+void stack_json(Json& w, const CalibrateCommand& c) {
+  w.object("stack", [&] {
+    w.field("name", sw::to_string(c.setup.stack())).field("settings", c.setup_source);
+    std::vector<double> wiring;
+    for (int j = 0; j < c.setup.servo_count; ++j) wiring.push_back(c.setup.servo_of_output[std::size_t(j)] + 1);
+    w.numbers("servo_of_output", wiring);
+    calibration_json(w, c.calibration);
+    w.field("limited", c.source.limited);
+  });
+}
+
+// A planned or suggested reading; through a stack, also its `inputs`.
+void suggestion_json(Json& w, const sw::SuggestedReading& s, int servos, const sw::StackInputs* in = nullptr) {
   w.object([&] {
+    if (in) w.array("inputs", [&] { w.value(in->roll).value(in->pitch).value(in->collective); });
     w.key("command");
     command_json(w, s.command.command);
     w.field("collective", s.command.collective).field("cyclic", s.command.magnitude);
@@ -470,6 +618,7 @@ std::string calibrate_json(const CalibrateCommand& c, const sw::CalibrationResul
   const int ns = params().servo_count;
   w.object([&] {
     w.field("command", "calibrate").field("mechanism", mechanism_label()).field("readings_file", c.readings);
+    if (c.source.stack) stack_json(w, c);
     w.field("servo_count", ns).field("readings", long(r.readings.size())).field("outliers", r.outliers);
     w.field("noise", c.opt.noise).field("servo_noise", c.opt.servo_noise);
     w.object("solver", [&] {
@@ -514,6 +663,12 @@ std::string calibrate_json(const CalibrateCommand& c, const sw::CalibrationResul
         w.object([&] {
           w.field("reading", long(j + 1)).field("nominal", f.nominal).field("predicted", f.predicted);
           w.field("residual", f.residual).field("sigma", f.sigma).field("z", f.z).field("outlier", f.outlier);
+          if (c.source.stack) {
+            // The servo angles the stack's law gave the reading's inputs.
+            std::vector<double> phi;
+            for (int i = 0; i < ns; ++i) phi.push_back(c.read[j].phi[i]);
+            w.numbers("phi", phi);
+          }
         });
       }
     });
@@ -582,22 +737,39 @@ std::string plan_readings_file(const CalibrateCommand& c) {
   AtomicFile file(c.out.path, "--out");
   sw::ReadingPlan plan;
   check(guarded([&] { return sw::plan_readings(params(), c.opt, c.plan, plan); }));
+  // Through a stack: each planned command as the stack's inputs (its
+  // interpretation of a pitch command), and the servo angles its law gives them.
+  const sw::StackSetup* stack = c.source.stack;
+  std::vector<sw::StackInputs> inputs;
+  if (stack)
+    for (sw::SuggestedReading& s : plan.readings) {
+      inputs.push_back(sw::stack_inputs(*stack, s.command.command));
+      sw::stack_input_angles(*stack, inputs.back(), s.phi);
+    }
   sw::SyntheticBench bench;
   const bool with_bench = c.bench >= 0;
   if (with_bench)
     check(guarded([&] {
       return sw::synthetic_bench(params(), plan.readings, c.opt, c.servo_step, std::uint64_t(c.bench), bench);
     }));
-  std::string csv = "# readings for swash calibrate on " + mechanism_label() + ": set the servo angles, turn blade "
-                    "`blade` to rotor azimuth theta_t_deg, read the gauge into pitch_deg\n";
+  std::string csv = "# readings for swash calibrate on " + mechanism_label() +
+                    (stack ? ": give the flight controller these inputs (" + c.setup_source + ")"
+                           : std::string(": set the servo angles")) +
+                    ", turn blade `blade` to rotor azimuth theta_t_deg, read the gauge into pitch_deg\n";
   if (with_bench) csv += "# synthetic bench, seed " + std::to_string(c.bench) + ": pitch_deg simulated\n";
-  for (int i = 0; i < ns; ++i) csv += "phi" + std::to_string(i + 1) + "_deg,";
+  if (stack)
+    for (const std::string& n : stack_input_columns(stack->stack())) csv += n + ",";
+  else
+    for (int i = 0; i < ns; ++i) csv += "phi" + std::to_string(i + 1) + "_deg,";
   csv += "blade,theta_t_deg,pitch_deg\n";
   for (std::size_t k = 0; k < plan.readings.size(); ++k) {
     const sw::SuggestedReading& s = plan.readings[k];
     const sw::ServoAngles<double>& phi = with_bench ? bench.readings[k].phi : s.phi;
-    // 1e-4 deg: far below the gauge's noise and any servo's step.
-    for (int i = 0; i < ns; ++i) csv += fixed(phi[i] / kDeg, 4) + ",";
+    if (stack)  // exactly: the law reads them back to the same pulses
+      csv += format_number(inputs[k].roll) + "," + format_number(inputs[k].pitch) + "," +
+             format_number(inputs[k].collective) + ",";
+    else  // 1e-4 deg: far below the gauge's noise and any servo's step.
+      for (int i = 0; i < ns; ++i) csv += fixed(phi[i] / kDeg, 4) + ",";
     csv += std::to_string(s.blade + 1) + "," + fixed(s.theta_t / kDeg, 4) + ",";
     if (with_bench) csv += fixed(bench.readings[k].pitch / kDeg, 4);
     csv += "\n";
@@ -606,13 +778,15 @@ std::string plan_readings_file(const CalibrateCommand& c) {
   Json w;
   w.object([&] {
     w.field("command", "calibrate").field("mechanism", mechanism_label()).field("plan", long(plan.readings.size()));
+    if (stack) stack_json(w, c);
     w.field("target", c.opt.target);
     w.key("needed");
     if (plan.needed >= 0) w.value(plan.needed);
     else w.null();
     w.numbers("envelope", plan.envelope);
     w.array("readings", [&] {
-      for (const sw::SuggestedReading& s : plan.readings) suggestion_json(w, s, ns);
+      for (std::size_t k = 0; k < plan.readings.size(); ++k)
+        suggestion_json(w, plan.readings[k], ns, stack ? &inputs[k] : nullptr);
     });
     if (with_bench)
       w.object("bench", [&] {
@@ -634,8 +808,16 @@ std::string plan_readings_file(const CalibrateCommand& c) {
   if (plan.needed >= 0) t += ", below " + fixed(c.opt.target / kDeg, 3) + " deg after " + std::to_string(plan.needed);
   else t += ", " + fixed(plan.envelope.back() / kDeg, 4) + " deg after all of them";
   t += "\n";
-  for (std::size_t k = 0; k < plan.readings.size(); ++k)
-    t += "  " + std::to_string(k + 1) + ". " + suggestion_text(plan.readings[k], ns) + "\n";
+  for (std::size_t k = 0; k < plan.readings.size(); ++k) {
+    t += "  " + std::to_string(k + 1) + ". ";
+    if (stack) {
+      const std::array<std::string, 3> n = stack_input_columns(stack->stack());
+      auto input = [](double v) { return fixed(std::fabs(v) < 5e-5 ? 0.0 : v, 4); };  // no "-0.0000"
+      t += n[0] + " " + input(inputs[k].roll) + ", " + n[1] + " " + input(inputs[k].pitch) + ", " + n[2] + " " +
+           input(inputs[k].collective) + ": ";
+    }
+    t += suggestion_text(plan.readings[k], ns) + "\n";
+  }
   t.pop_back();
   return t;
 }
@@ -646,9 +828,16 @@ void add_calibrate(CLI::App& root, Registry& registry) {
       "Estimate the measured quantities, the servo neutrals and the gauge's zero from pitch-gauge readings (Ceres, "
       "the tolerances as priors), with their uncertainty, the outliers and the next readings to take");
   c->readings_option = sub->add_option("--readings", c->readings,
-                                       "CSV: phi1..phiN (rad) or phi1_deg.., pitch (rad) or pitch_deg, optional blade "
-                                       "(1-based) and theta_t or theta_t_deg")
+                                       "CSV: phi1..phiN (rad) or phi1_deg.. (with --stack: the stack's inputs), pitch "
+                                       "(rad) or pitch_deg, optional blade (1-based) and theta_t or theta_t_deg")
                            ->type_name("FILE.csv");
+  add_stack_option(*sub, c->stack, false);
+  c->settings_option =
+      sub->add_option("--settings", c->settings,
+                      "with --stack: the stack's settings file (as stack-fit --out writes it; default: stack-fit's "
+                      "best settings)")
+          ->type_name("FILE");
+  add_calibration_options(c->options, c->calibration);
   add_out_option(*sub, c->out,
                  "the calibrated description (TOML); with --plan, the readings to take (CSV, pitch_deg to fill in)",
                  false);
@@ -680,15 +869,25 @@ void add_calibrate(CLI::App& root, Registry& registry) {
     if (planning && c->readings_option->count() > 0) usage_error("--plan and --readings: plan readings, or fit them");
     if (!planning && c->readings_option->count() == 0) usage_error("--readings FILE.csv is required (or --plan N)");
     if (c->options.given("--bench") && !planning) usage_error("--bench: only with --plan");
+    const bool stack = !c->stack.name.empty();
+    if (c->settings_option->count() > 0 && !stack) usage_error("--settings: only with --stack");
+    if (!stack && (c->options.given("--us-per-rad") || c->options.given("--center-us")))
+      usage_error("--us-per-rad and --center-us: only with --stack");
     c->opt.defaults = c->args.defaults;
     c->opt.envelope = c->args.envelope;
     c->opt.overrides = overrides(c->args, file_tolerance_entries());
     c->opt.fit = c->fit;
     c->opt.gauge_offset = !c->no_gauge;
     c->opt.servo_noise = c->servo_step / std::sqrt(12.0);
+    c->source.servos = params().servo_count;
+    c->source.blades = params().rotor.blades;
+    if (stack) {
+      reading_stack(*c);
+      c->source.stack = &c->setup;
+    }
     if (planning) return plan_readings_file(*c);
-    const std::vector<sw::PitchReading> readings =
-        read_readings(c->readings, params().servo_count, params().rotor.blades);
+    c->read = ReadingsFile(c->readings, c->source).read();
+    const std::vector<sw::PitchReading>& readings = c->read;
     AtomicFile file(c->out.path, "--out");
     sw::CalibrationResult r;
     const sw::Status<double> s = guarded([&] { return sw::calibrate(params(), readings, c->opt, r); });
@@ -749,29 +948,29 @@ double two_sigma(const sw::ToleranceReport& r) { return 2 * std::max(r.rss, r.mc
 
 }  // namespace
 
-void uncertainty_json(Json& w, const sw::ToleranceReport& r, const std::string& source, double error_max) {
-  w.object("uncertainty", [&] {
-    w.field("tolerances", source).field("points", r.points.size()).field("unreachable", r.unreachable);
-    w.field("worst_case", r.worst_case).field("rss_2sigma", 2 * r.rss);
-    w.field("samples", r.samples).field("failed", r.failed).field("mc_2sigma", 2 * r.mc_sigma);
-    if (error_max >= 0) w.field("error_max", error_max).field("bound", error_max + two_sigma(r));
-    std::vector<double> servo;
-    for (double v : r.servo_rss) servo.push_back(2 * v);
-    w.numbers("exact_mixer_servo_2sigma", servo);
-    w.array("dominant", [&] {
-      for (std::size_t k = 0; k < r.ranking.size() && k < 3; ++k) {
-        const sw::QuantitySensitivity& q = r.quantities[std::size_t(r.ranking[k])];
-        w.object([&] { w.field("key", q.quantity.key).field("contribution", q.contribution).field("share", q.share); });
-      }
-    });
+namespace {
+
+// The members of an uncertainty report (uncertainty_json), without its source.
+void uncertainty_members(Json& w, const sw::ToleranceReport& r, double error_max) {
+  w.field("points", r.points.size()).field("unreachable", r.unreachable);
+  w.field("worst_case", r.worst_case).field("rss_2sigma", 2 * r.rss);
+  w.field("samples", r.samples).field("failed", r.failed).field("mc_2sigma", 2 * r.mc_sigma);
+  if (error_max >= 0) w.field("error_max", error_max).field("bound", error_max + two_sigma(r));
+  std::vector<double> servo;
+  for (double v : r.servo_rss) servo.push_back(2 * v);
+  w.numbers("exact_mixer_servo_2sigma", servo);
+  w.array("dominant", [&] {
+    for (std::size_t k = 0; k < r.ranking.size() && k < 3; ++k) {
+      const sw::QuantitySensitivity& q = r.quantities[std::size_t(r.ranking[k])];
+      w.object([&] { w.field("key", q.quantity.key).field("contribution", q.contribution).field("share", q.share); });
+    }
   });
 }
 
-std::string uncertainty_lines(const sw::ToleranceReport& r, const std::string& source, double error_max) {
-  std::string t = "remaining uncertainty (" + source + "), blade pitch over " +
-                  std::to_string(r.points.size()) + " points:\n";
-  t += "  2 sigma RSS " + fixed(2 * r.rss / kDeg, 4) + " deg, Monte Carlo " + fixed(2 * r.mc_sigma / kDeg, 4) +
-       " deg (" + std::to_string(r.samples) + " draws), worst case " + fixed(r.worst_case / kDeg, 4) + " deg\n";
+// The lines of one report after its heading (uncertainty_lines).
+std::string uncertainty_body(const sw::ToleranceReport& r, double error_max) {
+  std::string t = "  2 sigma RSS " + fixed(2 * r.rss / kDeg, 4) + " deg, Monte Carlo " + fixed(2 * r.mc_sigma / kDeg, 4) +
+                  " deg (" + std::to_string(r.samples) + " draws), worst case " + fixed(r.worst_case / kDeg, 4) + " deg\n";
   if (error_max >= 0)
     t += "  worst pitch error " + fixed(error_max / kDeg, 4) + " deg + 2 sigma = " +
          fixed((error_max + two_sigma(r)) / kDeg, 4) + " deg\n";
@@ -784,6 +983,26 @@ std::string uncertainty_lines(const sw::ToleranceReport& r, const std::string& s
     t += std::string(k ? "," : "") + " " + q.quantity.key + " " + fixed(q.contribution / kDeg, 4) + " deg";
   }
   return t + "\n";
+}
+
+}  // namespace
+
+void uncertainty_json(Json& w, const sw::ToleranceReport& r, const std::string& source, double error_max,
+                      OtherUncertainty defaults) {
+  w.object("uncertainty", [&] {
+    w.field("tolerances", source);
+    uncertainty_members(w, r, error_max);
+    if (defaults.report) w.object("defaults", [&] { uncertainty_members(w, *defaults.report, defaults.error_max); });
+  });
+}
+
+std::string uncertainty_lines(const sw::ToleranceReport& r, const std::string& source, double error_max,
+                              OtherUncertainty defaults) {
+  std::string t = "remaining uncertainty (" + source + "), blade pitch over " + std::to_string(r.points.size()) +
+                  " points:\n";
+  if (!defaults.report) return t + uncertainty_body(r, error_max);
+  return t + " best settings:\n" + uncertainty_body(r, error_max) + " defaults:\n" +
+         uncertainty_body(*defaults.report, defaults.error_max);
 }
 
 void register_tolerance(CLI::App& root, Registry& registry) {

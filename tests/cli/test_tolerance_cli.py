@@ -18,6 +18,7 @@ import csv
 import json
 import math
 import os
+import random
 import subprocess
 import sys
 import tempfile
@@ -219,6 +220,218 @@ class Calibrate(unittest.TestCase):
         self.assertEqual(r["outliers"], 1)
         self.assertTrue(r["residuals"][4]["outlier"])
         self.assertFalse(any(x["outlier"] for k, x in enumerate(r["residuals"]) if k != 4))
+
+    # An ArduPilot H3_120 settings file written by hand (linear servos off, so the law below is the
+    # firmware's arithmetic in a few lines), with stack-fit's wiring comment.
+    AP_SETTINGS = """# hand-written H3_120
+# wiring: stack output 1->servo 1 2->servo 2 3->servo 3
+H_SW_TYPE,3
+H_SW_COL_DIR,0
+H_SW_LIN_SVO,0
+H_SW_PHANG,0
+H_CYC_MAX,2500
+H_COL_MIN,1250
+H_COL_MAX,1750
+SERVO1_TRIM,1503
+SERVO1_REVERSED,0
+SERVO2_TRIM,1497
+SERVO2_REVERSED,0
+SERVO3_TRIM,1500
+SERVO3_REVERSED,0
+"""
+
+    @staticmethod
+    def ardupilot_h3_120(roll, pitch, collective, trims=(1503, 1497, 1500), centre=1510.0, us_per_rad=600.0):
+        """AP_MotorsHeli_Swash for H3_120 with H_SW_LIN_SVO 0, H_SW_PHANG 0, H_COL_MIN/MAX 1250/1750 inside the
+        cyclic circle: each servo's factors 0.45 cos(a + 90 deg) (roll) and 0.45 cos(a) (pitch) at the servo
+        angles a = -60, 60, 180 deg (clockwise from the nose), the collective scaled to 0.25 + 0.5 c, the
+        pulse 1500 + 500 (2 m - 1) truncated to an integer and trimmed, then the pulse through the servo
+        calibration: (pulse - centre) / us_per_rad."""
+        phi = []
+        for a, trim in zip((-60.0, 60.0, 180.0), trims):
+            m = 0.45 * math.cos(math.radians(a + 90)) * roll + 0.45 * math.cos(math.radians(a)) * pitch
+            m += collective * 0.5 + 0.25
+            raw = 1500 + 500 * (2 * m - 1)
+            pulse = math.trunc(raw) - 1500 + trim
+            phi.append((pulse - centre) / us_per_rad)
+        return phi
+
+    def test_stack_readings_through_the_law_calibrate_back_to_the_truth(self):
+        # A truth: the template's measured form with its rods and neutrals changed (the measured keys'
+        # numbers, so the truth's deltas are known exactly), read by swash fk at the servo angles the
+        # hand-coded ArduPilot law gives each stick command, with the gauge's noise (0.1 deg).
+        measured = ok("params", "--template", "h3-120", "--measured")
+        drod = [0.08e-3, -0.07e-3, 0.05e-3]
+        darm = [0.6 * DEG, -0.4 * DEG, 0.3 * DEG]
+        lines, k_rod, k_arm = [], 0, 0
+        for line in measured.splitlines():
+            if line.startswith("rod = "):
+                mm = float(line.split('"')[1].split()[0])
+                line = 'rod = "%.17g mm"' % (mm + drod[k_rod] * 1e3)
+                k_rod += 1
+            elif line.startswith("arm_angle = "):
+                deg = float(line.split('"')[1].split()[0])
+                line = 'arm_angle = "%.17g deg"' % (deg + darm[k_arm] / DEG)
+                k_arm += 1
+            lines.append(line)
+        self.assertEqual((k_rod, k_arm), (3, 3))
+        with open(self.path("truth.toml"), "w") as fh:
+            fh.write("\n".join(lines) + "\n")
+        with open(self.path("h3_120.param"), "w") as fh:
+            fh.write(self.AP_SETTINGS)
+        rng = random.Random(11)
+        rows, phis = [], []
+        for j in range(40):
+            roll, pitch = rng.uniform(-0.38, 0.38), rng.uniform(-0.38, 0.38)  # inside H_CYC_MAX's circle
+            coll, blade, tt = rng.uniform(0.15, 0.85), 1 + j % 2, 30.0 * (j % 12)
+            phi = self.ardupilot_h3_120(roll, pitch, coll)
+            fk = json.loads(ok("fk", "--params", self.path("truth.toml"), "--phi", ",".join("%.17g" % v for v in phi),
+                               "--azimuth-deg", "%g" % tt, "--ignore-travel"))
+            pitch_read = fk["theta_b"][blade - 1] + rng.gauss(0, 0.1 * DEG)
+            rows.append({"roll_in": "%.17g" % roll, "pitch_in": "%.17g" % pitch, "collective_in": "%.17g" % coll,
+                         "blade": blade, "theta_t_deg": "%g" % tt, "pitch": "%.17g" % pitch_read})
+            phis.append(phi)
+        write_csv(self.path("stick.csv"), rows)
+        stack = ["--stack", "ardupilot", "--settings", self.path("h3_120.param"), "--us-per-rad", "600",
+                 "--center-us", "1510"]
+        r = json.loads(ok("calibrate", "--template", "h3-120", "--readings", self.path("stick.csv"), *stack,
+                          "--out", self.path("cal.toml"), *SMALL))
+        self.assertEqual(r["stack"]["name"], "ardupilot")
+        self.assertEqual(r["stack"]["servo_of_output"], [1, 2, 3])
+        self.assertEqual(r["stack"]["calibration"], {"center_us": 1510, "us_per_rad": 600})
+        self.assertEqual(r["stack"]["limited"], 0)
+        # Each row's servo angles are the firmware's (integer pulses): the hand-coded law, to round-off.
+        for x, phi in zip(r["residuals"], phis):
+            for a, b in zip(x["phi"], phi):
+                self.assertAlmostEqual(a, b, delta=1e-15)
+        # The estimates recover the truth within their standard deviations: every estimate within 4.5 sd,
+        # the neutrals (which the readings determine: their sd falls from 14.4 deg / sqrt 3 to about 0.5 deg)
+        # within 3 sd, and the RMS of (estimate - truth) / sd over the determined ones and the gauge near 1.
+        truth = {"servo[%d].rod" % (i + 1): drod[i] for i in range(3)}
+        truth.update({"servo[%d].arm_angle" % (i + 1): darm[i] for i in range(3)})
+        z = []
+        for e in r["estimates"]:
+            ze = (e["delta"] - truth.get(e["key"], 0.0)) / e["sd"]
+            self.assertLess(abs(ze), 4.5, e["key"])
+            if e["key"].endswith("arm_angle"):
+                self.assertLess(e["sd"], e["prior_sd"] / 10, e["key"])
+                self.assertLess(abs(ze), 3, e["key"])
+            if e["determined"]:
+                z.append(ze)
+        z.append(r["gauge_offset"]["value"] / r["gauge_offset"]["sd"])
+        rms_z = math.sqrt(sum(v * v for v in z) / len(z))
+        self.assertTrue(0.2 < rms_z < 1.6, rms_z)  # 0.44 measured: the unperturbed truths sit at the priors' centre
+        self.assertEqual(r["outliers"], 0)
+        self.assertLess(r["rms"], 0.15 * DEG)
+        # The same readings as the servo angles the stack gave: the same calibration, bit for bit.
+        phi_rows = [{"phi1": "%.17g" % x["phi"][0], "phi2": "%.17g" % x["phi"][1], "phi3": "%.17g" % x["phi"][2],
+                     "blade": row["blade"], "theta_t_deg": row["theta_t_deg"], "pitch": row["pitch"]}
+                    for x, row in zip(r["residuals"], rows)]
+        write_csv(self.path("phi.csv"), phi_rows)
+        q = json.loads(ok("calibrate", "--template", "h3-120", "--readings", self.path("phi.csv"), "--out",
+                          self.path("cal2.toml"), *SMALL))
+        self.assertEqual([e["delta"] for e in q["estimates"]], [e["delta"] for e in r["estimates"]])
+        # The wiring comment is read: outputs 1 and 2 swapped drive servos 2 and 1.
+        with open(self.path("swapped.param"), "w") as fh:
+            fh.write(self.AP_SETTINGS.replace("1->servo 1 2->servo 2", "1->servo 2 2->servo 1"))
+        s = json.loads(ok("calibrate", "--template", "h3-120", "--readings", self.path("stick.csv"), "--stack",
+                          "ardupilot", "--settings", self.path("swapped.param"), "--us-per-rad", "600", "--center-us",
+                          "1510", "--out", self.path("cal3.toml"), *SMALL))
+        self.assertEqual(s["stack"]["servo_of_output"], [2, 1, 3])
+        for x, phi in zip(s["residuals"], phis):
+            self.assertEqual(x["phi"], [phi[1], phi[0], phi[2]])
+
+    def test_stack_bench_recovered_within_uncertainty(self):
+        # calibrate --plan --stack writes the plan as each stack's inputs, and the synthetic bench reads the
+        # pitch at the servo angles the stack's law gives them; calibrate --readings --stack recovers the
+        # bench's truth (every quantity drawn within its tolerance, the gauge's zero, noise, a 0.1 deg step).
+        zs = []
+        for stack, tmpl, seed in (("ardupilot", "h3-120", 3), ("px4", "h3-140", 4), ("rotorflight", "h3-135", 5)):
+            plan = json.loads(ok("calibrate", "--template", tmpl, "--stack", stack, "--plan", "30", "--target-deg",
+                                 "0.01", "--bench", str(seed), "--servo-step-deg", "0.1", "--out",
+                                 self.path(stack + ".csv"), *SMALL))
+            self.assertEqual(plan["stack"]["name"], stack)
+            truth = {t["key"]: t["delta"] for t in plan["bench"]["truth"]}
+            rows = read_csv(self.path(stack + ".csv"))
+            names = ["roll_in", "pitch_in", "thrust_in" if stack == "px4" else "collective_in"]
+            self.assertEqual(list(rows[0].keys())[:3], names)
+            for row, x in zip(rows, plan["readings"]):
+                self.assertEqual([float(row[n]) for n in names], x["inputs"])
+            r = json.loads(ok("calibrate", "--template", tmpl, "--stack", stack, "--readings",
+                              self.path(stack + ".csv"), "--servo-step-deg", "0.1", "--out",
+                              self.path(stack + ".toml"), *SMALL))
+            # The readings' servo angles are the plan's: the same law on the same inputs.
+            for x, y in zip(r["residuals"], plan["readings"]):
+                self.assertEqual(x["phi"], y["phi"])
+            self.assertEqual(r["outliers"], 0)
+            for e in r["estimates"]:
+                z = (e["delta"] - truth[e["key"]]) / e["sd"]
+                self.assertLess(abs(z), 4.5, (stack, e["key"]))
+                if e["determined"]:
+                    zs.append(z)
+            g = r["gauge_offset"]
+            zs.append((g["value"] - plan["bench"]["gauge_offset"]) / g["sd"])
+        rms = math.sqrt(sum(z * z for z in zs) / len(zs))
+        self.assertTrue(0.5 < rms < 1.5, rms)
+
+    def test_stack_readings_with_stack_fit_best_settings(self):
+        # Without --settings: stack-fit's best settings, the same as --settings of the file stack-fit --out writes.
+        grid = ["--collective-steps", "3", "--cyclic-steps", "2", "--directions", "4"]
+        rows = [{"roll_in": "%g" % (0.1 * (k % 3 - 1)), "pitch_in": "%g" % (0.1 * (k % 5 - 2)),
+                 "thrust_in": "%g" % (0.3 + 0.05 * k), "theta_t_deg": "%d" % (40 * k), "pitch_deg": "%g" % (k - 3)}
+                for k in range(8)]
+        write_csv(self.path("px4.csv"), rows)
+        ok("stack-fit", "--stack", "px4", "--template", "h3-135", "--out", self.path("best.txt"))
+        a = json.loads(ok("calibrate", "--template", "h3-135", "--stack", "px4", "--readings", self.path("px4.csv"),
+                          "--out", self.path("a.toml"), *SMALL))
+        b = json.loads(ok("calibrate", "--template", "h3-135", "--stack", "px4", "--settings", self.path("best.txt"),
+                          "--readings", self.path("px4.csv"), "--out", self.path("b.toml"), *SMALL))
+        self.assertIn("stack-fit's best settings", a["stack"]["settings"])
+        self.assertEqual([x["phi"] for x in a["residuals"]], [x["phi"] for x in b["residuals"]])
+        self.assertEqual([e["delta"] for e in a["estimates"]], [e["delta"] for e in b["estimates"]])
+        del grid
+
+    def test_stack_refusals(self):
+        def f(name, text):
+            p = self.path(name)
+            with open(p, "w") as fh:
+                fh.write(text)
+            return p
+        out = self.path("cal.toml")
+        good = f("s.csv", "roll_in,pitch_in,collective_in,pitch_deg\n0,0,0.5,1\n")
+        ap = f("ok.param", self.AP_SETTINGS)
+        base = ["calibrate", "--template", "h3-120", "--out", out]
+        cases = [
+            (["--readings", f("a.csv", "phi1,phi2,phi3,pitch\n0,0,0,0\n"), "--stack", "ardupilot"],
+             ["a.csv:1:", "phi1", "roll_in"]),
+            (["--readings", f("b.csv", "roll_in,pitch_in,pitch\n0,0,0\n"), "--stack", "ardupilot"],
+             ["b.csv:1:", "collective_in"]),
+            (["--readings", good, "--stack", "px4"], ["s.csv:1:", "collective_in", "thrust_in"]),
+            (["--readings", f("c.csv", "roll_in,pitch_in,collective_in,pitch\n0,x,0.5,0\n"), "--stack", "ardupilot"],
+             ["c.csv:2:", "pitch_in", "'x'"]),
+            (["--readings", good, "--stack", "ardupilot", "--settings", f("u.param", "H_SW_TYP,3\n")],
+             ["--settings", "u.param", "H_SW_TYP"]),
+            (["--readings", good, "--stack", "ardupilot", "--settings", f("r.param", "H_CYC_MAX,9000\n")],
+             ["--settings", "r.param", "H_CYC_MAX"]),
+            (["--readings", good, "--stack", "ardupilot", "--settings", f("m.param", "H_SW_TYPE\n")],
+             ["--settings", "m.param", "line 1"]),
+            (["--readings", good, "--stack", "ardupilot", "--settings", f("n.param", "H_SW_TYPE,4\n")],
+             ["--settings", "n.param", "4 servos", "has 3"]),
+            (["--readings", good, "--stack", "ardupilot", "--settings", f("e.param", "# nothing\n")],
+             ["--settings", "e.param", "no ArduPilot settings"]),
+            (["--readings", good, "--stack", "ardupilot", "--settings",
+              f("w.param", self.AP_SETTINGS.replace("2->servo 2", "2->servo 1"))], ["w.param:2:", "wiring", "servo 1"]),
+            (["--readings", good, "--stack", "ardupilot", "--settings",
+              f("v.param", self.AP_SETTINGS.replace(" 3->servo 3", ""))], ["v.param:2:", "wiring", "3 outputs"]),
+            (["--readings", good, "--stack", "ardupilot", "--settings", self.path("missing.param")],
+             ["--settings", "missing.param"]),
+            (["--readings", good, "--stack", "betaflight"], ["--stack", "betaflight"]),
+            (["--readings", good, "--settings", ap], ["--settings", "--stack"]),
+            (["--readings", good, "--us-per-rad", "600"], ["--us-per-rad", "--stack"]),
+        ]
+        for args, mentions in cases:
+            refused(self, *run(*base, *args), 2, mentions)
+        self.assertFalse(os.path.exists(out))
 
     def test_refusals(self):
         def f(name, text):
