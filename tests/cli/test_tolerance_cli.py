@@ -193,6 +193,17 @@ class Calibrate(unittest.TestCase):
         self.assertAlmostEqual(u["bound"], sf["best"]["error_max"] + max(u["rss_2sigma"], u["mc_2sigma"]),
                                delta=1e-15)
         self.assertLess(abs(u["mc_2sigma"] / u["rss_2sigma"] - 1), 0.35)  # 100 draws: sd of the ratio ~7 %
+        # The stack's defaults held fixed too: their own servo angles, their own worst error.
+        d = u["defaults"]
+        self.assertEqual(d["error_max"], sf["defaults"]["error_max"])
+        self.assertEqual((d["points"], d["samples"]), (u["points"], u["samples"]))
+        self.assertAlmostEqual(d["bound"], d["error_max"] + max(d["rss_2sigma"], d["mc_2sigma"]), delta=1e-15)
+        self.assertNotEqual(d["rss_2sigma"], u["rss_2sigma"])
+        self.assertGreater(d["bound"], u["bound"])  # the defaults' error is the larger by far (18 deg here)
+        table = ok("stack-fit", "--stack", "ardupilot", "--params", self.path("cal.toml"), "--samples", "0",
+                   "--max-iterations", "20", "--table", *grid)
+        self.assertIn(" best settings:\n  2 sigma RSS %.4f deg" % (u["rss_2sigma"] / DEG), table)
+        self.assertIn(" defaults:\n  2 sigma RSS %.4f deg" % (d["rss_2sigma"] / DEG), table)
         base = json.loads(ok("stack-fit", "--stack", "ardupilot", "--template", "h3-120", "--uncertainty",
                              "--samples", "0", "--max-iterations", "20", *grid))
         self.assertIn("default tolerances", base["uncertainty"]["tolerances"])
