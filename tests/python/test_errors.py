@@ -158,6 +158,7 @@ NON_FINITE_EXTRA = {
     "tolerance": ((), {"target": np.nan, "samples": 0}),
     "calibrate": (([[0.0, 0.0, np.nan]], [0.0]), {}),
     "measured_quantities": ((), {"model": _nan_params()}),
+    "stack_uncertainty": (("ardupilot",), {"grid": {"cyclic_max": np.nan}}),
 }
 
 

@@ -252,6 +252,8 @@ MODEL_CALLS = {
     "measured_quantities": ((), {}),
     "tolerance": ((), {"samples": 0, "envelope": {"collective_steps": 1, "cyclic_steps": 1, "azimuths": 2}}),
     "calibrate": (([[0.0, 0.0, 0.0], [0.05, 0.0, 0.0]], [0.0, 0.01]), {"fit": ["servo[1].arm_angle"]}),
+    "stack_uncertainty": (("ardupilot",), {"samples": 0, "max_iterations": 2,
+                                           "grid": {"collective_steps": 2, "cyclic_steps": 1, "directions": 1}}),
 }
 
 

@@ -1,9 +1,13 @@
-"""tolerance() and calibrate() of the Python package (docs/calibration.md):
-shapes and consistency of the tolerance report, and a calibration of a batch
-of readings generated with the package's own kinematics (mix, direct
-kinematics, blade pitch) on a mechanism whose rods and neutrals are off."""
+"""tolerance(), calibrate() and stack_uncertainty() of the Python package
+(docs/calibration.md): shapes and consistency of the tolerance report, a
+calibration of a batch of readings generated with the package's own
+kinematics (mix, direct kinematics, blade pitch) on a mechanism whose rods and
+neutrals are off, and a stack's uncertainty against swash stack-fit's JSON."""
 
+import json
 import math
+import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -79,3 +83,40 @@ def test_calibrate_a_batch_of_readings():
     assert np.sqrt(np.mean((pitch2 - pred - r["gauge_offset"]) ** 2)) < 0.1 * DEG
     with pytest.raises(sp.InputError):
         sp.calibrate(phi[:, :2], pitch, model=nominal)
+
+
+def test_stack_uncertainty_is_the_command_lines():
+    """stack_uncertainty() reports what swash stack-fit --uncertainty reports, for the best settings and for
+    the stack's defaults (each held fixed, the blade pitch at its own servo angles), and its RSS is the
+    sensitivities' with sigma = t / sqrt(3) at every point."""
+    grid = {"collective_steps": 3, "cyclic_steps": 2, "directions": 4}
+    r = sp.stack_uncertainty("ardupilot", samples=50, seed=3, grid=grid, max_iterations=10,
+                             model=sp.Params.template("h3-120"))
+    out = subprocess.run([os.environ["SWASHPLATE_SWASH"], "stack-fit", "--stack", "ardupilot", "--template", "h3-120",
+                          "--uncertainty", "--samples", "50", "--seed", "3", "--collective-steps", "3",
+                          "--cyclic-steps", "2", "--directions", "4", "--max-iterations", "10"],
+                         capture_output=True, text=True, check=True).stdout
+    cli = json.loads(out)
+    u = cli["uncertainty"]
+    assert r["stack"] == "ardupilot" and r["variant"] == cli["fit"]["variant"]
+    assert r["commands"].shape == (cli["grid"]["rows"], 3)
+    for name, j, fit in (("best", u, cli["best"]), ("defaults", u["defaults"], cli["defaults"])):
+        x = r[name]
+        for k in ("points", "unreachable", "worst_case", "rss_2sigma", "samples", "failed", "mc_2sigma", "error_max",
+                  "bound", "exact_mixer_servo_2sigma"):
+            assert x[k] == j[k], (name, k)
+        assert x["error_max"] == fit["error_max"]
+        assert x["dominant"] == [d["key"] for d in j["dominant"]]
+        sigma = x["tolerance"] / math.sqrt(3)
+        assert np.allclose(np.sqrt((x["sensitivity"] ** 2 * sigma ** 2).sum(axis=1)), x["rss"], rtol=1e-12)
+        assert 2 * x["rss"].max() == pytest.approx(x["rss_2sigma"], rel=1e-15)
+        assert x["bound"] == pytest.approx(x["error_max"] + max(x["rss_2sigma"], x["mc_2sigma"]), rel=1e-15)
+        assert len(x["rss"]) == x["points"] == 12 * cli["grid"]["rows"]
+    # The two settings put the servos elsewhere: their uncertainties differ.
+    assert r["defaults"]["rss_2sigma"] != r["best"]["rss_2sigma"]
+    with pytest.raises(sp.InputError, match="stack"):
+        sp.stack_uncertainty("betaflight")
+    with pytest.raises(sp.InputError, match="grid"):
+        sp.stack_uncertainty("ardupilot", grid={"rows": 3})
+    with pytest.raises(sp.InputError, match="calibration"):
+        sp.stack_uncertainty("ardupilot", calibration={"us_per_rad": 0.0})

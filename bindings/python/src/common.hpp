@@ -13,6 +13,7 @@
 #include <array>
 #include <initializer_list>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -206,6 +207,8 @@ py::object finish(py::object result, ErrorMode mode, const Mask& ok);
 // the rows' loop (run_rows) with its mask, and the value to return.
 class Call {
  public:
+  // A function without errors= (one library call, not a batch): raises.
+  explicit Call(const py::object& model) : model_(model), mode_(ErrorMode::raise) {}
   Call(const py::object& model, const std::string& errors) : model_(model), mode_(parse_errors(errors)) {}
   Call(const py::object& model, const std::string& closure, const std::string& errors)
       : model_(model), closure_(parse_closure(closure)), mode_(parse_errors(errors)) {}
@@ -219,6 +222,25 @@ class Call {
     run_rows(b, mode_, inputs, std::forward<F>(f), &ok_);
   }
   py::object finish(py::object result) const { return python::finish(std::move(result), mode_, ok_); }
+  // One library call f() -> Status<double> without the GIL (an analysis over
+  // a whole envelope, not a batch of rows): its std::invalid_argument (an
+  // option that makes no sense) raised as InputError, its failure as
+  // raise_status raises it, once the GIL is held again.
+  template <class F>
+  void once(F&& f) const {
+    std::string error;
+    Status<double> s = Status<double>::success();
+    {
+      py::gil_scoped_release release;
+      try {
+        s = f();
+      } catch (const std::invalid_argument& e) {
+        error = e.what();
+      }
+    }
+    if (!error.empty()) raise_input(error);
+    if (!s.ok()) raise_status(s, {});
+  }
   // errors="mask": the rows' mask as finish() returns it (a bool for a single evaluation).
   py::object ok() const { return ok_.ndim() == 0 ? py::object(py::bool_(*ok_.data())) : py::object(ok_); }
 

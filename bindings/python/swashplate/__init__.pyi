@@ -64,6 +64,7 @@ from ._swashplate import (
     size_servos as size_servos,
     sizing_torques as sizing_torques,
     slope as slope,
+    stack_uncertainty as stack_uncertainty,
     templates as templates,
     tilt_angles as tilt_angles,
     track_pose as track_pose,

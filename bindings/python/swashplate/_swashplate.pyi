@@ -1054,6 +1054,19 @@ def calibrate(
     spline_teeth: int = 25,
     model: ModelLike = None,
 ) -> dict[str, Any]: ...
+def stack_uncertainty(
+    stack: str,
+    *,
+    tolerances: dict[str, float | str] | None = None,
+    samples: int = 200,
+    seed: int = 1,
+    spline_teeth: int = 25,
+    grid: dict[str, float] = ...,
+    calibration: dict[str, float] = ...,
+    max_iterations: int = 60,
+    linear_only: bool = False,
+    model: ModelLike = None,
+) -> dict[str, Any]: ...
 
 class SizingStates(TypedDict):
     command: FloatArray
