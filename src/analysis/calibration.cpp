@@ -244,29 +244,55 @@ void check_options(const CalibrationOptions& o) {
 
 }  // namespace
 
-Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readings, const CalibrationOptions& o,
-                         CalibrationResult& out) {
-  check_options(o);
-  out = CalibrationResult{};
-  std::optional<measured::MeasuredSetup> setup;
-  if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
-  const auto& [m, q, prep, tol] = *setup;
-  const std::vector<int> fitted = select_fitted(q, tol, o.fit);
-  if (fitted.empty()) throw std::invalid_argument("fit: no quantity with a tolerance above 0 to estimate");
-  std::vector<double> prior_all(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) prior_all[i] = tol[i] / std::sqrt(3.0);
-  const std::size_t nf = fitted.size();
-  const bool gauge = o.gauge_offset;
-  const Eigen::Index nu = Eigen::Index(nf + (gauge ? 1 : 0));
-  out.unknowns = int(nu);
-  out.gauge_fitted = gauge;
+namespace {
 
-  // Each reading at the nominal description: its pose (the seed), prediction and sigma.
-  const std::size_t nr = readings.size();
-  std::vector<Vec3<double>> seeds(nr);
-  std::vector<double> sigma(nr);
+// The state of one calibration: what the readings and options fix (the
+// fitted quantities, their priors, each reading's nominal pose and sigma) and
+// what the fit changes (the readings still in it, the estimates, the gauge
+// offset, their covariance P and the normalised data Jacobian J).
+struct Fit {
+  Fit(const Params& p_, const Prepared& prep_, const std::vector<PitchReading>& readings_, const CalibrationOptions& o_,
+      const std::vector<int>& fitted_, const std::vector<double>& tol)
+      : p(p_), prep(prep_), readings(readings_), o(o_), fitted(fitted_), nf(fitted_.size()), gauge(o_.gauge_offset),
+        nu(Eigen::Index(fitted_.size() + (o_.gauge_offset ? 1 : 0))), nr(readings_.size()), max_out(readings_.size() / 3) {
+    prior_all.resize(tol.size());
+    for (std::size_t i = 0; i < tol.size(); ++i) prior_all[i] = tol[i] / std::sqrt(3.0);
+  }
+  const Params& p;
+  const Prepared& prep;
+  const std::vector<PitchReading>& readings;
+  const CalibrationOptions& o;
+  const std::vector<int>& fitted;
+  const std::size_t nf;
+  const bool gauge;
+  const Eigen::Index nu;
+  const std::size_t nr, max_out;  // at most a third of the readings are flagged
+  std::vector<double> prior_all, prior_fit;  // s_i = t_i / sqrt 3: every quantity, the fitted ones
+  std::vector<Vec3<double>> seeds;           // each reading's nominal pose
+  std::vector<double> sigma;                 // sigma_j
+  std::vector<char> active;                  // the readings fitted (not flagged)
+  std::vector<double> delta_fit, delta_all;  // the estimates: fitted, every quantity
+  double g = 0;                              // the gauge offset
+  Eigen::MatrixXd P, J;
+};
+
+// Each reading at the nominal description: its pose (the seed of its
+// evaluations), prediction and sigma_j^2 = noise^2 + sum_i (d theta/d phi_i)^2
+// servo_noise^2. Throws std::invalid_argument for a blade outside the rotor;
+// fails with the direct kinematics' error (index: the reading) or
+// upper_rod_unreachable.
+Status<double> nominal_readings(const Model<double>& m, Fit& f, CalibrationResult& out) {
+  const Params& p = f.p;
+  const Prepared& prep = f.prep;
+  const std::vector<PitchReading>& readings = f.readings;
+  const CalibrationOptions& o = f.o;
+  const std::size_t nr = f.nr;
+  std::vector<Vec3<double>>& seeds = f.seeds;
+  std::vector<double>& sigma = f.sigma;
+  seeds.resize(nr);
+  sigma.resize(nr);
   out.readings.resize(nr);
-  const std::vector<double> zero(q.size(), 0.0);
+  const std::vector<double> zero(prep.q.size(), 0.0);
   for (std::size_t j = 0; j < nr; ++j) {
     const PitchReading& r = readings[j];
     if (r.blade < 0 || r.blade >= p.rotor.blades)
@@ -287,160 +313,215 @@ Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readi
     out.readings[j].sigma = sigma[j];
   }
 
-  std::vector<double> prior_fit(nf);
-  for (std::size_t a = 0; a < nf; ++a) prior_fit[a] = prior_all[std::size_t(fitted[a])];
-  std::vector<char> active(nr, 1);
-  std::vector<double> delta_fit(nf, 0.0);
-  double g = 0;
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(nu, nu);
-  std::vector<double> delta_all(q.size(), 0.0);
-  const std::size_t max_out = nr / 3;
+  return Status<double>::success();
+}
 
-  for (;;) {
-    // ---- the fit
-    std::fill(delta_fit.begin(), delta_fit.end(), 0.0);
-    g = 0;
-    ceres::Problem problem;
-    std::vector<double*> blocks{delta_fit.data()};
-    if (gauge) blocks.push_back(&g);
-    problem.AddResidualBlock(new PriorCost(prior_fit), nullptr, delta_fit.data());
-    if (gauge) problem.AddResidualBlock(new PriorCost({o.gauge_offset_prior}), nullptr, &g);
-    {
-      for (std::size_t j = 0; j < nr; ++j) {
-        if (!active[j]) continue;
-        auto* cost = new ReadingCost(prep, fitted, readings[j], sigma[j], seeds[j], gauge);
-        if (gauge) problem.AddResidualBlock(cost, nullptr, delta_fit.data(), &g);
-        else problem.AddResidualBlock(cost, nullptr, delta_fit.data());
-      }
-      ceres::Solver::Options so;
-      so.linear_solver_type = ceres::DENSE_QR;
-      so.max_num_iterations = o.max_iterations;
-      so.function_tolerance = 1e-14;
-      so.gradient_tolerance = 1e-14;
-      so.parameter_tolerance = 1e-14;
-      so.logging_type = ceres::SILENT;
-      so.minimizer_progress_to_stdout = false;
-      so.num_threads = 1;
-      ceres::Solver::Summary summary;
-      ceres::Solve(so, &problem, &summary);
-      out.iterations = int(summary.iterations.size());
-      out.termination = ceres::TerminationTypeToString(summary.termination_type);
-      if (!summary.IsSolutionUsable()) return Status<double>::fail(Error::not_converged, 0, summary.final_cost);
-
-      ceres::Covariance::Options co;
-      co.algorithm_type = ceres::DENSE_SVD;
-      co.null_space_rank = -1;
-      ceres::Covariance cov(co);
-      std::vector<std::pair<const double*, const double*>> pairs;
-      for (double* a : blocks)
-        for (double* b : blocks) pairs.emplace_back(a, b);
-      if (!cov.Compute(pairs, &problem)) return Status<double>::fail(Error::not_converged);
-      P.setZero();
-      const Eigen::Index nfi = Eigen::Index(nf);
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> B(nfi, nfi);
-      cov.GetCovarianceBlock(delta_fit.data(), delta_fit.data(), B.data());
-      P.topLeftCorner(nfi, nfi) = B;
-      if (gauge) {
-        double gg = 0;
-        cov.GetCovarianceBlock(&g, &g, &gg);
-        P(nu - 1, nu - 1) = gg;
-        std::vector<double> dg(nf);
-        cov.GetCovarianceBlock(delta_fit.data(), &g, dg.data());
-        for (std::size_t a = 0; a < nf; ++a) P(Eigen::Index(a), nu - 1) = P(nu - 1, Eigen::Index(a)) = dg[a];
-      }
-    }
-    std::fill(delta_all.begin(), delta_all.end(), 0.0);
-    for (std::size_t a = 0; a < nf; ++a) delta_all[std::size_t(fitted[a])] = delta_fit[a];
-
-    // ---- residuals, leverages and the leave-one-out test
-    Eigen::MatrixXd J(Eigen::Index(nr), nu);
+// The fit of the active readings from zero: Ceres' Levenberg-Marquardt on
+// the readings' residuals and the priors (dense QR), then the covariance of
+// the estimates and the gauge offset at the solution (dense SVD) into P, and
+// the estimates into delta_all. Fails with not_converged when the solution
+// or its covariance is not usable.
+Status<double> solve(Fit& f, CalibrationResult& out) {
+  const Prepared& prep = f.prep;
+  const std::vector<PitchReading>& readings = f.readings;
+  const CalibrationOptions& o = f.o;
+  const std::vector<int>& fitted = f.fitted;
+  const std::size_t nf = f.nf, nr = f.nr;
+  const bool gauge = f.gauge;
+  const Eigen::Index nu = f.nu;
+  std::vector<double>& delta_fit = f.delta_fit;
+  double& g = f.g;
+  Eigen::MatrixXd& P = f.P;
+  std::fill(delta_fit.begin(), delta_fit.end(), 0.0);
+  g = 0;
+  ceres::Problem problem;
+  std::vector<double*> blocks{delta_fit.data()};
+  if (gauge) blocks.push_back(&g);
+  problem.AddResidualBlock(new PriorCost(f.prior_fit), nullptr, delta_fit.data());
+  if (gauge) problem.AddResidualBlock(new PriorCost({o.gauge_offset_prior}), nullptr, &g);
+  {
     for (std::size_t j = 0; j < nr; ++j) {
-      Vec3<double> seed = seeds[j];
-      Dual th;
-      const PitchReading& r = readings[j];
-      if (!reading_pitch(prep, delta_all, r.phi, r.theta_t, r.blade, seed, th))
-        return Status<double>::fail(Error::not_converged, int(std::min<std::size_t>(j + 1, 127)));
-      ReadingFit& f = out.readings[j];
-      f.predicted = th.a + g;
-      f.residual = r.pitch - f.predicted;
-      for (std::size_t a = 0; a < nf; ++a) J(Eigen::Index(j), Eigen::Index(a)) = th.v[fitted[a]] / sigma[j];
-      if (gauge) J(Eigen::Index(j), nu - 1) = 1 / sigma[j];
-      const double h = J.row(Eigen::Index(j)).dot(P * J.row(Eigen::Index(j)).transpose());
-      f.outlier = !active[j];
-      f.z = active[j] ? f.residual / (sigma[j] * std::sqrt(std::max(1e-12, 1 - h)))
-                      : f.residual / (sigma[j] * std::sqrt(1 + h));
+      if (!f.active[j]) continue;
+      auto* cost = new ReadingCost(prep, fitted, readings[j], f.sigma[j], f.seeds[j], gauge);
+      if (gauge) problem.AddResidualBlock(cost, nullptr, delta_fit.data(), &g);
+      else problem.AddResidualBlock(cost, nullptr, delta_fit.data());
     }
-    long flagged = 0;
-    for (std::size_t j = 0; j < nr; ++j) flagged += !active[j];
-    int worst = -1;
-    for (std::size_t j = 0; j < nr; ++j)
-      if (active[j] && std::fabs(out.readings[j].z) > o.outlier_sigma &&
-          (worst < 0 || std::fabs(out.readings[j].z) > std::fabs(out.readings[std::size_t(worst)].z)))
-        worst = int(j);
-    if (worst >= 0 && std::size_t(flagged) < max_out) {
-      active[std::size_t(worst)] = 0;
-      continue;
-    }
-    out.outliers = flagged;
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = o.max_iterations;
+    so.function_tolerance = 1e-14;
+    so.gradient_tolerance = 1e-14;
+    so.parameter_tolerance = 1e-14;
+    so.logging_type = ceres::SILENT;
+    so.minimizer_progress_to_stdout = false;
+    so.num_threads = 1;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    out.iterations = int(summary.iterations.size());
+    out.termination = ceres::TerminationTypeToString(summary.termination_type);
+    if (!summary.IsSolutionUsable()) return Status<double>::fail(Error::not_converged, 0, summary.final_cost);
 
-    // ---- what the readings determine
-    double ss = 0, chi = 0;
-    long used = 0;
-    std::vector<Eigen::Index> rows;
-    for (std::size_t j = 0; j < nr; ++j)
-      if (active[j]) {
-        ss += out.readings[j].residual * out.readings[j].residual;
-        chi += std::pow(out.readings[j].residual / sigma[j], 2);
-        ++used;
-        rows.push_back(Eigen::Index(j));
-      }
-    out.rms = used ? std::sqrt(ss / double(used)) : 0;
-    out.chi2 = chi;
-    if (!rows.empty() && nu > 0) {
-      Eigen::MatrixXd Js(Eigen::Index(rows.size()), nu);
-      for (std::size_t k = 0; k < rows.size(); ++k) Js.row(Eigen::Index(k)) = J.row(rows[k]);
-      for (std::size_t a = 0; a < nf; ++a) Js.col(Eigen::Index(a)) *= prior_fit[a];
-      if (gauge) Js.col(nu - 1) *= o.gauge_offset_prior;
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js);
-      const Eigen::VectorXd sv = svd.singularValues();
-      for (Eigen::Index k = 0; k < sv.size(); ++k) {
-        out.singular_values.push_back(sv[k]);
-        if (sv[k] >= 1) ++out.rank;
-      }
-      // J_s has min(rows, unknowns) singular values; the rest are zero.
-      const double smin = sv.size() < nu ? 0.0 : sv[sv.size() - 1];
-      out.condition = smin > 0 ? sv[0] / smin : 1e300;
-      // Unknowns the readings cannot tell apart: columns of J_s that the
-      // readings see (norm >= 0.1: at least a tenth of the prior's effect) and
-      // that are parallel to within |cos| > 0.99 (union-find over the pairs).
-      const Eigen::VectorXd norm = Js.colwise().norm();
-      std::vector<int> parent(static_cast<std::size_t>(nu));
-      std::iota(parent.begin(), parent.end(), 0);
-      auto find = [&](int a) {
-        while (parent[std::size_t(a)] != a) a = parent[std::size_t(a)] = parent[std::size_t(parent[std::size_t(a)])];
-        return a;
-      };
-      std::vector<char> grouped(static_cast<std::size_t>(nu), 0);
-      for (Eigen::Index a = 0; a < nu; ++a)
-        for (Eigen::Index b = a + 1; b < nu; ++b) {
-          if (norm[a] < 0.1 || norm[b] < 0.1) continue;
-          if (std::fabs(Js.col(a).dot(Js.col(b))) > 0.99 * norm[a] * norm[b]) {
-            parent[std::size_t(find(int(a)))] = find(int(b));
-            grouped[std::size_t(a)] = grouped[std::size_t(b)] = 1;
-          }
-        }
-      for (Eigen::Index a = 0; a < nu; ++a) {
-        if (!grouped[std::size_t(a)] || find(int(a)) != int(a)) continue;
-        std::vector<int> grp;
-        for (Eigen::Index b = 0; b < nu; ++b)
-          if (grouped[std::size_t(b)] && find(int(b)) == int(a)) grp.push_back(int(b));
-        out.indistinguishable.push_back(grp);
-      }
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double*, const double*>> pairs;
+    for (double* a : blocks)
+      for (double* b : blocks) pairs.emplace_back(a, b);
+    if (!cov.Compute(pairs, &problem)) return Status<double>::fail(Error::not_converged);
+    P.setZero();
+    const Eigen::Index nfi = Eigen::Index(nf);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> B(nfi, nfi);
+    cov.GetCovarianceBlock(delta_fit.data(), delta_fit.data(), B.data());
+    P.topLeftCorner(nfi, nfi) = B;
+    if (gauge) {
+      double gg = 0;
+      cov.GetCovarianceBlock(&g, &g, &gg);
+      P(nu - 1, nu - 1) = gg;
+      std::vector<double> dg(nf);
+      cov.GetCovarianceBlock(delta_fit.data(), &g, dg.data());
+      for (std::size_t a = 0; a < nf; ++a) P(Eigen::Index(a), nu - 1) = P(nu - 1, Eigen::Index(a)) = dg[a];
     }
-    break;
   }
+  std::fill(f.delta_all.begin(), f.delta_all.end(), 0.0);
+  for (std::size_t a = 0; a < nf; ++a) f.delta_all[std::size_t(fitted[a])] = delta_fit[a];
+  return Status<double>::success();
+}
 
-  // ---- the estimates
+// Each reading's prediction, residual and leave-one-out z at the estimates:
+// J_j = d theta_j / d (delta, g) / sigma_j, leverage h = J_j P J_j^T, z =
+// r / (sigma sqrt(1 - h)) for a fitted reading, r / (sigma sqrt(1 + h)) for a
+// flagged one. Fails with not_converged where a reading's pose is lost.
+Status<double> residuals(Fit& st, CalibrationResult& out) {
+  const Prepared& prep = st.prep;
+  const std::vector<PitchReading>& readings = st.readings;
+  const std::vector<int>& fitted = st.fitted;
+  const std::size_t nf = st.nf, nr = st.nr;
+  const bool gauge = st.gauge;
+  const Eigen::Index nu = st.nu;
+  const std::vector<Vec3<double>>& seeds = st.seeds;
+  const std::vector<double>& sigma = st.sigma;
+  const std::vector<char>& active = st.active;
+  const std::vector<double>& delta_all = st.delta_all;
+  const double g = st.g;
+  const Eigen::MatrixXd& P = st.P;
+  Eigen::MatrixXd& J = st.J;
+  J.resize(Eigen::Index(nr), nu);
+  for (std::size_t j = 0; j < nr; ++j) {
+    Vec3<double> seed = seeds[j];
+    Dual th;
+    const PitchReading& r = readings[j];
+    if (!reading_pitch(prep, delta_all, r.phi, r.theta_t, r.blade, seed, th))
+      return Status<double>::fail(Error::not_converged, int(std::min<std::size_t>(j + 1, 127)));
+    ReadingFit& f = out.readings[j];
+    f.predicted = th.a + g;
+    f.residual = r.pitch - f.predicted;
+    for (std::size_t a = 0; a < nf; ++a) J(Eigen::Index(j), Eigen::Index(a)) = th.v[fitted[a]] / sigma[j];
+    if (gauge) J(Eigen::Index(j), nu - 1) = 1 / sigma[j];
+    const double h = J.row(Eigen::Index(j)).dot(P * J.row(Eigen::Index(j)).transpose());
+    f.outlier = !active[j];
+    f.z = active[j] ? f.residual / (sigma[j] * std::sqrt(std::max(1e-12, 1 - h)))
+                    : f.residual / (sigma[j] * std::sqrt(1 + h));
+  }
+  return Status<double>::success();
+}
+
+// The fitted reading with the largest |z| beyond outlier_sigma (-1: none),
+// and how many are flagged already.
+int worst_reading(const Fit& f, const CalibrationResult& out, long& flagged) {
+  const std::size_t nr = f.nr;
+  const std::vector<char>& active = f.active;
+  flagged = 0;
+  for (std::size_t j = 0; j < nr; ++j) flagged += !active[j];
+  int worst = -1;
+  for (std::size_t j = 0; j < nr; ++j)
+    if (active[j] && std::fabs(out.readings[j].z) > f.o.outlier_sigma &&
+        (worst < 0 || std::fabs(out.readings[j].z) > std::fabs(out.readings[std::size_t(worst)].z)))
+      worst = int(j);
+  return worst;
+}
+
+// What the readings determine: the residuals' RMS and chi^2 over the fitted
+// readings; the singular values of the data Jacobian scaled by the priors
+// (rank: those >= 1, the condition number); the unknowns the readings cannot
+// tell apart (columns of that Jacobian the readings see, norm >= 0.1, and
+// parallel within |cos| > 0.99, grouped by union-find).
+void identifiability(const Fit& f, CalibrationResult& out) {
+  const std::size_t nf = f.nf, nr = f.nr;
+  const bool gauge = f.gauge;
+  const Eigen::Index nu = f.nu;
+  const std::vector<double>& sigma = f.sigma;
+  const std::vector<double>& prior_fit = f.prior_fit;
+  const std::vector<char>& active = f.active;
+  const Eigen::MatrixXd& J = f.J;
+  const CalibrationOptions& o = f.o;
+  double ss = 0, chi = 0;
+  long used = 0;
+  std::vector<Eigen::Index> rows;
+  for (std::size_t j = 0; j < nr; ++j)
+    if (active[j]) {
+      ss += out.readings[j].residual * out.readings[j].residual;
+      chi += std::pow(out.readings[j].residual / sigma[j], 2);
+      ++used;
+      rows.push_back(Eigen::Index(j));
+    }
+  out.rms = used ? std::sqrt(ss / double(used)) : 0;
+  out.chi2 = chi;
+  if (!rows.empty() && nu > 0) {
+    Eigen::MatrixXd Js(Eigen::Index(rows.size()), nu);
+    for (std::size_t k = 0; k < rows.size(); ++k) Js.row(Eigen::Index(k)) = J.row(rows[k]);
+    for (std::size_t a = 0; a < nf; ++a) Js.col(Eigen::Index(a)) *= prior_fit[a];
+    if (gauge) Js.col(nu - 1) *= o.gauge_offset_prior;
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js);
+    const Eigen::VectorXd sv = svd.singularValues();
+    for (Eigen::Index k = 0; k < sv.size(); ++k) {
+      out.singular_values.push_back(sv[k]);
+      if (sv[k] >= 1) ++out.rank;
+    }
+    // J_s has min(rows, unknowns) singular values; the rest are zero.
+    const double smin = sv.size() < nu ? 0.0 : sv[sv.size() - 1];
+    out.condition = smin > 0 ? sv[0] / smin : 1e300;
+    // Unknowns the readings cannot tell apart: columns of J_s that the
+    // readings see (norm >= 0.1: at least a tenth of the prior's effect) and
+    // that are parallel to within |cos| > 0.99 (union-find over the pairs).
+    const Eigen::VectorXd norm = Js.colwise().norm();
+    std::vector<int> parent(static_cast<std::size_t>(nu));
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[std::size_t(a)] != a) a = parent[std::size_t(a)] = parent[std::size_t(parent[std::size_t(a)])];
+      return a;
+    };
+    std::vector<char> grouped(static_cast<std::size_t>(nu), 0);
+    for (Eigen::Index a = 0; a < nu; ++a)
+      for (Eigen::Index b = a + 1; b < nu; ++b) {
+        if (norm[a] < 0.1 || norm[b] < 0.1) continue;
+        if (std::fabs(Js.col(a).dot(Js.col(b))) > 0.99 * norm[a] * norm[b]) {
+          parent[std::size_t(find(int(a)))] = find(int(b));
+          grouped[std::size_t(a)] = grouped[std::size_t(b)] = 1;
+        }
+      }
+    for (Eigen::Index a = 0; a < nu; ++a) {
+      if (!grouped[std::size_t(a)] || find(int(a)) != int(a)) continue;
+      std::vector<int> grp;
+      for (Eigen::Index b = 0; b < nu; ++b)
+        if (grouped[std::size_t(b)] && find(int(b)) == int(a)) grp.push_back(int(b));
+      out.indistinguishable.push_back(grp);
+    }
+  }
+}
+
+// The estimates with their sd (sqrt of P's diagonal; determined: below 0.9
+// of the prior's), the correlations, the gauge offset and the calibrated
+// description (the estimates typed into the measured form).
+void estimates(const Fit& f, const std::vector<MeasuredQuantity>& q, const std::vector<double>& tol,
+               CalibrationResult& out) {
+  const std::vector<int>& fitted = f.fitted;
+  const std::size_t nf = f.nf;
+  const bool gauge = f.gauge;
+  const Eigen::Index nu = f.nu;
+  const std::vector<double>& prior_all = f.prior_all;
+  const std::vector<double>& delta_fit = f.delta_fit;
+  const Eigen::MatrixXd& P = f.P;
   for (std::size_t a = 0; a < nf; ++a) {
     CalibrationEstimate e;
     const std::size_t i = std::size_t(fitted[a]);
@@ -459,13 +540,24 @@ Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readi
       const double d = std::sqrt(P(Eigen::Index(a), Eigen::Index(a)) * P(Eigen::Index(b), Eigen::Index(b)));
       out.correlation[a * nf + b] = d > 0 ? P(Eigen::Index(a), Eigen::Index(b)) / d : (a == b ? 1.0 : 0.0);
     }
-  out.gauge_offset = g;
+  out.gauge_offset = f.g;
   out.gauge_sd = gauge ? std::sqrt(std::max(0.0, P(nu - 1, nu - 1))) : 0;
-  out.calibrated = perturbed_params(p, q, delta_all);
+  out.calibrated = perturbed_params(f.p, q, f.delta_all);
+}
 
-  // ---- the uncertainty left over the envelope, and the next readings
+// The envelope's 2-sigma pitch uncertainty before (the priors) and after
+// (P), and the next readings that lower it most, at the estimates.
+Status<double> uncertainty_left(const Fit& f, CalibrationResult& out) {
+  const std::vector<int>& fitted = f.fitted;
+  const std::size_t nf = f.nf;
+  const bool gauge = f.gauge;
+  const Eigen::Index nu = f.nu;
+  const std::vector<double>& prior_all = f.prior_all;
+  const std::vector<double>& prior_fit = f.prior_fit;
+  const CalibrationOptions& o = f.o;
+  const Eigen::MatrixXd& P = f.P;
   Design d;
-  const Status<double> ds = design(p, prep, delta_all, fitted, gauge, o, d);
+  const Status<double> ds = design(f.p, f.prep, f.delta_all, fitted, gauge, o, d);
   if (!ds.ok()) return ds;
   Eigen::MatrixXd P0 = Eigen::MatrixXd::Zero(nu, nu);
   for (std::size_t a = 0; a < nf; ++a) P0(Eigen::Index(a), Eigen::Index(a)) = prior_fit[a] * prior_fit[a];
@@ -479,6 +571,46 @@ Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readi
     out.suggestions.push_back(r);
   }
   return Status<double>::success();
+}
+
+}  // namespace
+
+Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readings, const CalibrationOptions& o,
+                         CalibrationResult& out) {
+  check_options(o);
+  out = CalibrationResult{};
+  std::optional<measured::MeasuredSetup> setup;
+  if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
+  const auto& [m, q, prep, tol] = *setup;
+  const std::vector<int> fitted = select_fitted(q, tol, o.fit);
+  if (fitted.empty()) throw std::invalid_argument("fit: no quantity with a tolerance above 0 to estimate");
+  Fit f(p, prep, readings, o, fitted, tol);
+  out.unknowns = int(f.nu);
+  out.gauge_fitted = f.gauge;
+  if (const Status<double> s = nominal_readings(m, f, out); !s.ok()) return s;
+
+  f.prior_fit.resize(f.nf);
+  for (std::size_t a = 0; a < f.nf; ++a) f.prior_fit[a] = f.prior_all[std::size_t(fitted[a])];
+  f.active.assign(f.nr, 1);
+  f.delta_fit.assign(f.nf, 0.0);
+  f.P = Eigen::MatrixXd::Zero(f.nu, f.nu);
+  f.delta_all.assign(q.size(), 0.0);
+  // Fit, flag the worst outlier and fit again, until none is left (or a third are flagged).
+  for (;;) {
+    if (const Status<double> s = solve(f, out); !s.ok()) return s;
+    if (const Status<double> s = residuals(f, out); !s.ok()) return s;
+    long flagged = 0;
+    const int worst = worst_reading(f, out, flagged);
+    if (worst >= 0 && std::size_t(flagged) < f.max_out) {
+      f.active[std::size_t(worst)] = 0;
+      continue;
+    }
+    out.outliers = flagged;
+    identifiability(f, out);
+    break;
+  }
+  estimates(f, q, tol, out);
+  return uncertainty_left(f, out);
 }
 
 Status<double> plan_readings(const Params& p, const CalibrationOptions& o, int max_readings, ReadingPlan& out) {

@@ -316,31 +316,20 @@ Status<double> measured::measured_setup(const Params& p, const ToleranceDefaults
 
 // ------------------------------------------------------------ the analysis
 
-Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, ToleranceReport& out) {
-  if (o.samples < 0) throw std::invalid_argument("samples must be >= 0");
-  if (!(o.target > 0) || !std::isfinite(o.target)) throw std::invalid_argument("the target must be > 0");
-  out = ToleranceReport{};
-  std::optional<measured::MeasuredSetup> setup;
-  if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
-  const auto& [m, q, prep, tol] = *setup;
-  const std::size_t n = q.size();
-  const int ns = p.servo_count;
-  out.target = o.target;
-  if (o.commands.empty()) {
-    out.commands = envelope_commands(p, o.envelope, &out.unreachable);
-  } else {
-    if (o.envelope.azimuths < 1) throw std::invalid_argument("envelope: every step count must be at least 1");
-    out.commands = o.commands;
-  }
-  if (out.commands.empty()) return Status<double>::fail(Error::command_unreachable);
-  const std::size_t nc = out.commands.size(), na = std::size_t(o.envelope.azimuths);
-  out.points.resize(nc * na);
-  out.sensitivity.assign(nc * na * n, 0);
-  out.servo_sensitivity.assign(nc * std::size_t(ns) * n, 0);
+namespace {
 
-  // Sensitivities, command by command.
+// d(blade 1's pitch)/d(q) at every point (command x rotor azimuth) and
+// d(phi)/d(q) of the exact mixer at every command, by dual numbers through
+// the measured kinematics: theta(phi_c, theta_t; delta) at delta = 0 (the
+// implicit function theorem at the nominal pose), phi(cmd; delta) likewise.
+// The points' nominal pitch is the core's. Fails (not_converged,
+// upper_rod_unreachable) where a command's pose or pitch cannot be solved.
+Status<double> sensitivities(const measured::MeasuredSetup& setup, int ns, std::size_t na, const ThreadOptions& threads,
+                             ToleranceReport& out) {
+  const auto& [m, q, prep, tol] = setup;
+  const std::size_t n = q.size(), nc = out.commands.size();
   std::vector<Status<double>> status(nc);
-  parallel_for(nc, o.threads, [&](std::size_t c) {
+  parallel_for(nc, threads, [&](std::size_t c) {
     const EnvelopeCommand& ec = out.commands[c];
     const Geometry<Dual> g = prep.at<Dual>(nullptr, true);
     Vec3<Dual> x;
@@ -373,8 +362,15 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
   });
   for (const Status<double>& s : status)
     if (!s.ok()) return s;
+  return Status<double>::success();
+}
 
-  // Per quantity: sensitivities and contributions.
+// Per quantity i: its largest |d pitch / d q_i| over the points (pitch, at
+// pitch_point), its largest |d phi_s / d q_i| per servo, the 2-sigma
+// contribution 2 (t_i / sqrt 3) pitch and the worst case t_i pitch.
+void quantity_summaries(const std::vector<MeasuredQuantity>& q, const std::vector<double>& tol, int ns,
+                        ToleranceReport& out) {
+  const std::size_t n = q.size(), nc = out.commands.size();
   out.quantities.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     QuantitySensitivity& r = out.quantities[i];
@@ -395,7 +391,13 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
     r.contribution = 2 * r.sigma * r.pitch;
     r.worst_case = r.tolerance * r.pitch;
   }
-  // Over the envelope.
+}
+
+// Over the envelope: each point's worst case sum_i |S_i| t_i and RSS
+// sqrt(sum_i S_i^2 sigma_i^2), their largest, and each servo's largest RSS
+// of the exact mixer's angles over the commands.
+void envelope_summaries(const std::vector<double>& tol, int ns, ToleranceReport& out) {
+  const std::size_t n = tol.size(), nc = out.commands.size();
   for (std::size_t pnt = 0; pnt < out.points.size(); ++pnt) {
     EnvelopePoint& pt = out.points[pnt];
     double w = 0, v = 0;
@@ -420,7 +422,15 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
       out.servo_rss[std::size_t(s)] = std::max(out.servo_rss[std::size_t(s)], std::sqrt(v));
     }
 
-  // Ranking, shares and the precision each must be measured to.
+}
+
+// The ranking by contribution, each quantity's share of the variance, how
+// many explain 90 % of it (dominant), the tolerance that meets `target` alone,
+// and the tolerances (required) that the fewest largest quantities need for
+// the whole to meet it: each of the first k brought to an equal share b of
+// what the rest leave, b = sqrt((T^2 - rest) / k).
+void rank_quantities(double target, ToleranceReport& out) {
+  const std::size_t n = out.quantities.size();
   double total = 0;
   for (const QuantitySensitivity& r : out.quantities) total += r.contribution * r.contribution;
   out.ranking.resize(n);
@@ -435,9 +445,9 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
     r.share = total > 0 ? r.contribution * r.contribution / total : 0;
     if (cum < 0.9) cum += r.share, ++out.dominant;
     r.required = r.tolerance;
-    r.alone = r.contribution > 0 ? r.tolerance * o.target / r.contribution : 0;
+    r.alone = r.contribution > 0 ? r.tolerance * target / r.contribution : 0;
   }
-  const double T2 = o.target * o.target;
+  const double T2 = target * target;
   double rest = total;
   int k = 0;
   // (A relative 1e-9 of slack: the required tolerances put back give rest = T^2 to rounding.)
@@ -455,9 +465,17 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
     }
   }
 
-  // Monte Carlo: uniform draws within the tolerances, the core's kinematics.
-  // Draw s has its own generator (seed, s), and the draws are summed in their
-  // order, block by block: the same seed gives the same bits on any number of threads.
+}
+
+// Monte Carlo: uniform draws within the tolerances, the core's kinematics
+// (track_pose from the nominal pose, else direct kinematics; the blade pitch's
+// error at every point, wrapped to (-pi, pi]); a draw whose description is not
+// valid or does not assemble counts as failed. Draw s has its own generator
+// (seed, s), and the draws are summed in their order, block by block: the
+// same seed gives the same bits on any number of threads.
+void monte_carlo(const Params& p, const std::vector<MeasuredQuantity>& q, const std::vector<double>& tol,
+                 const ToleranceOptions& o, std::size_t na, ToleranceReport& out) {
+  const std::size_t n = q.size(), nc = out.commands.size();
   if (o.samples > 0) {
     const std::size_t np = out.points.size(), total = std::size_t(o.samples), block = 256;
     std::vector<double> sum(np, 0), sum2(np, 0), amax(np, 0), e(block * np);
@@ -519,6 +537,37 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
       }
     }
   }
+}
+
+}  // namespace
+
+Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, ToleranceReport& out) {
+  if (o.samples < 0) throw std::invalid_argument("samples must be >= 0");
+  if (!(o.target > 0) || !std::isfinite(o.target)) throw std::invalid_argument("the target must be > 0");
+  out = ToleranceReport{};
+  std::optional<measured::MeasuredSetup> setup;
+  if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
+  const auto& [m, q, prep, tol] = *setup;
+  const std::size_t n = q.size();
+  const int ns = p.servo_count;
+  out.target = o.target;
+  if (o.commands.empty()) {
+    out.commands = envelope_commands(p, o.envelope, &out.unreachable);
+  } else {
+    if (o.envelope.azimuths < 1) throw std::invalid_argument("envelope: every step count must be at least 1");
+    out.commands = o.commands;
+  }
+  if (out.commands.empty()) return Status<double>::fail(Error::command_unreachable);
+  const std::size_t nc = out.commands.size(), na = std::size_t(o.envelope.azimuths);
+  out.points.resize(nc * na);
+  out.sensitivity.assign(nc * na * n, 0);
+  out.servo_sensitivity.assign(nc * std::size_t(ns) * n, 0);
+
+  if (const Status<double> s = sensitivities(*setup, ns, na, o.threads, out); !s.ok()) return s;
+  quantity_summaries(q, tol, ns, out);
+  envelope_summaries(tol, ns, out);
+  rank_quantities(o.target, out);
+  monte_carlo(p, q, tol, o, na, out);
   return Status<double>::success();
 }
 
