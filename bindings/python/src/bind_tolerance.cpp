@@ -341,7 +341,7 @@ void def_measured_quantities(py::module_& m) {
   using py::arg;
   m.def(
       "measured_quantities",
-      [](const py::object& model) {
+      [](const ModelLike& model) {
         const Call call(model);
         py::list l;
         for (const MeasuredQuantity& q : measured_quantities(call.model_arg().params())) {
@@ -363,8 +363,8 @@ void def_tolerance(py::module_& m) {
   using py::arg;
   m.def(
       "tolerance",
-      [](const py::object& tolerances, double target, int samples, unsigned long long seed, int spline_teeth,
-         const py::dict& envelope, const py::object& model) {
+      [](const TolerancesOrNone& tolerances, double target, int samples, unsigned long long seed, int spline_teeth,
+         const py::dict& envelope, const ModelLike& model) {
         const Call call(model);
         const Params& p = call.model_arg().params();
         ToleranceOptions o;
@@ -395,9 +395,9 @@ void def_calibrate(py::module_& m) {
   using py::arg;
   m.def(
       "calibrate",
-      [](const py::object& phi, const py::object& pitch, const py::object& blade, const py::object& theta_t,
-         const py::object& tolerances, const std::vector<std::string>& fit, double noise, double servo_noise,
-         bool gauge_offset, double outlier_sigma, int suggestions, int spline_teeth, const py::object& model) {
+      [](const ArrayLike& phi, const ArrayLike& pitch, const ArrayLikeOrNone& blade, const ArrayLikeOrNone& theta_t,
+         const TolerancesOrNone& tolerances, const std::vector<std::string>& fit, double noise, double servo_noise,
+         bool gauge_offset, double outlier_sigma, int suggestions, int spline_teeth, const ModelLike& model) {
         const Call call(model);
         const Params& p = call.model_arg().params();
         const std::vector<PitchReading> readings = readings_of(p, phi, pitch, blade, theta_t);
@@ -432,9 +432,9 @@ void def_stack_uncertainty(py::module_& m) {
   using py::arg;
   m.def(
       "stack_uncertainty",
-      [](const std::string& stack, const py::object& tolerances, int samples, unsigned long long seed,
+      [](const std::string& stack, const TolerancesOrNone& tolerances, int samples, unsigned long long seed,
          int spline_teeth, const py::dict& grid, const py::dict& calibration, int max_iterations, bool linear_only,
-         const py::object& model) {
+         const ModelLike& model) {
         const Call call(model);
         const Params& p = call.model_arg().params();
         FlightStack s;
