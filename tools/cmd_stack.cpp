@@ -12,6 +12,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,7 @@
 #include "options.hpp"
 #include "output.hpp"
 #include "python_module.hpp"
+#include "stack_options.hpp"
 #include "tolerance_report.hpp"
 #include "swashplate/analysis/bench_setup.hpp"
 #include "swashplate/analysis/calibration.hpp"
@@ -37,46 +39,6 @@ namespace {
 
 // ------------------------------------------------------------ shared options
 
-// --stack NAME.
-struct StackOption {
-  std::string name;
-  sw::FlightStack stack{};
-};
-
-void add_stack_option(CLI::App& sub, StackOption& s) {
-  sub.add_option("--stack", s.name, "the flight stack: " + sw::stacks::stack_names())->required();
-}
-
-sw::FlightStack parse_stack(const StackOption& s) {
-  sw::FlightStack out;
-  if (!sw::parse_flight_stack(s.name, out))
-    usage_error("--stack: expected " + sw::stacks::stack_names() + ", got '" + printable(s.name) + "'");
-  return out;
-}
-
-// --us-per-rad and --center-us: one calibration for every servo.
-struct CalibrationOption {
-  sw::stacks::ServoCalibration calibration;
-};
-
-void add_calibration_options(Options& o, CalibrationOption& c) {
-  o.number("--us-per-rad", c.calibration.us_per_rad, "servo calibration: pulse change per radian of arm", "us/rad",
-           {0, 1e6, true})
-      .number("--center-us", c.calibration.centre_us, "servo calibration: the pulse at arm angle 0", "us", {0, 1e5});
-}
-
-sw::stacks::Calibrations calibrations(const CalibrationOption& c) {
-  sw::stacks::Calibrations cal;
-  cal.fill(c.calibration);
-  return cal;
-}
-
-void calibration_json(Json& w, const CalibrationOption& c) {
-  w.object("calibration", [&] {
-    w.field("center_us", c.calibration.centre_us).field("us_per_rad", c.calibration.us_per_rad);
-  });
-}
-
 // The stack-fit grid options (bound to StackGrid).
 void add_stack_grid(Options& o, sw::StackGrid& g) {
   o.number("--collective-max-deg", g.collective_max, "collective grid +-MAX", "deg", {0, 90}, kDeg)
@@ -84,6 +46,29 @@ void add_stack_grid(Options& o, sw::StackGrid& g) {
       .number("--cyclic-max-deg", g.cyclic_max, "cyclic magnitude grid 0..MAX", "deg", {0, 90}, kDeg)
       .count("--cyclic-steps", g.cyclic_steps, "cyclic magnitudes, both ends", 1, 1000)
       .count("--directions", g.directions, "cyclic directions, every 360/N deg", 1, 3600);
+}
+
+// --progress of a fit (stack-fit, correction's linear fit): one stderr line
+// at each stage's start, every 10th Levenberg-Marquardt iteration and each
+// stage's end (docs/cli.md "Progress"):
+//   swash stack-fit: stage 2 of 7 (VARIANT): start, RMS 1.2345 deg
+//   swash stack-fit: stage 2 of 7 (VARIANT): iteration 10 of at most 60, RMS 0.4123 deg
+//   swash stack-fit: stage 2 of 7 (VARIANT): done after 14 iterations (WHY), RMS 0.0123 deg, 5210 grid evaluations
+// Nothing on stdout: the report is byte for byte the same with and without it.
+sw::StackFitHook fit_progress(bool enabled, const std::string& command) {
+  if (!enabled) return nullptr;
+  return [command](const sw::StackFitProgress& p) {
+    if (!p.done && p.iteration != 0 && p.iteration % 10 != 0) return;
+    const std::string what = p.done ? "done after " + std::to_string(p.iteration) + " iteration" +
+                                    (p.iteration == 1 ? "" : "s") + " (" + std::string(p.stop) + ")"
+                       : p.iteration == 0 ? std::string("start")
+                                          : "iteration " + std::to_string(p.iteration) + " of at most " +
+                                                std::to_string(p.max_iterations);
+    std::fprintf(stderr, "swash %s: stage %d of %d (%.*s): %s, RMS %.4f deg", command.c_str(), p.stage, p.stages,
+                 int(p.name.size()), p.name.data(), what.c_str(), p.rms / kDeg);
+    if (p.done) std::fprintf(stderr, ", %ld grid evaluations", p.evaluations);
+    std::fputc('\n', stderr);
+  };
 }
 
 void grid_json(Json& w, const sw::StackGrid& g, long rows, long unreachable) {
@@ -137,6 +122,7 @@ struct Uncertainty {
   std::string source;
   sw::ToleranceOptions options;
   sw::ToleranceReport report;
+  sw::ToleranceReport at_defaults;  // stack-fit: the same at the stack's default settings
 
   void add(CLI::App& sub, Options& o) {
     sub.add_flag("--uncertainty", asked,
@@ -164,7 +150,7 @@ struct StackFitCommand {
   sw::StackFitOptions fit;
   CalibrationOption calibration;
   int threads = 0;
-  bool table = false, rows = false;
+  bool table = false, rows = false, progress = false;
   OutOption out;
   std::string plot, qgc;
   CLI::Option* plot_option = nullptr;
@@ -241,7 +227,9 @@ std::string stack_fit_json(const StackFitCommand& c, const sw::StackFit& f, cons
     });
     w.object("defaults", [&] { evaluation_json(w, f, f.at_defaults, f.defaults, stiffness); });
     w.object("best", [&] { evaluation_json(w, f, f.at_best, f.best, stiffness); });
-    if (c.uncertainty.on) uncertainty_json(w, c.uncertainty.report, c.uncertainty.source, f.at_best.error_max);
+    if (c.uncertainty.on)
+      uncertainty_json(w, c.uncertainty.report, c.uncertainty.source, f.at_best.error_max,
+                       {&c.uncertainty.at_defaults, f.at_defaults.error_max});
     if (c.out.given()) w.field("out", c.out.path);
     else w.field("settings_text", settings_text);
     if (with_rows) rows_json(w, f);
@@ -286,7 +274,8 @@ std::string stack_fit_table(const StackFitCommand& c, const sw::StackFit& f, con
   for (int j = 0; j < f.best.servo_count; ++j)
     t += " " + std::to_string(j + 1) + "->servo " + std::to_string(f.best.servo_of_output[std::size_t(j)] + 1);
   if (c.uncertainty.on) {
-    t += "\n" + uncertainty_lines(c.uncertainty.report, c.uncertainty.source, f.at_best.error_max);
+    t += "\n" + uncertainty_lines(c.uncertainty.report, c.uncertainty.source, f.at_best.error_max,
+                                  {&c.uncertainty.at_defaults, f.at_defaults.error_max});
     t.pop_back();
   }
   t += "\n\n" + settings_text;
@@ -331,9 +320,11 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
                                   "PX4: also write the best settings as a QGroundControl parameter file (Parameters, "
                                   "Tools, Load from file) to FILE")
                       ->type_name("FILE.params");
+  add_progress_options(*sub, c->progress);
   registry.push_back({sub, [c] {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
+    c->fit.on_progress = fit_progress(c->progress, "stack-fit");
     if (c->table && c->out.to_stdout() && c->out.given()) usage_error("--table and --out -: both would go to stdout");
     const bool plotting = c->plot_option->count() > 0;
     std::string plot_ext;
@@ -362,6 +353,11 @@ void add_stack_fit(CLI::App& root, Registry& registry) {
       c->uncertainty.options.threads = c->fit.threads;
       check(guarded([&] {
         return sw::stack_uncertainty(params(), f.best, f.commands, c->uncertainty.options, c->uncertainty.report);
+      }));
+      // ... and the defaults' (their own servo angles, the same draws).
+      check(guarded([&] {
+        return sw::stack_uncertainty(params(), f.defaults, f.commands, c->uncertainty.options,
+                                     c->uncertainty.at_defaults);
       }));
     }
     const std::string text = settings_file(f);
@@ -552,6 +548,7 @@ struct CorrectionCommand {
   CalibrationOption calibration;
   std::string name = "swash_correction";
   OutOption out;
+  bool progress = false;
   Uncertainty uncertainty;
   Options options;
 };
@@ -623,9 +620,19 @@ void add_correction(CLI::App& root, Registry& registry) {
   c->uncertainty.add(*sub, c->options);
   sub->add_option("--name", c->name, "the C function's name (a C identifier)");
   add_out_option(*sub, c->out, "write the C header to FILE, instead of header in the report");
+  add_progress_options(*sub, c->progress);
   registry.push_back({sub, [c] {
     c->options.parse();
     const sw::FlightStack stack = parse_stack(c->stack);
+    c->correction.fit.on_progress = fit_progress(c->progress, "correction");
+    // Then each polynomial degree tried: "swash correction: degree 3 of at most 8: bound 0.0412 deg, above the
+    // target 0.05 deg" (the last: "meets the target"), docs/cli.md "Progress".
+    if (c->progress)
+      c->correction.on_degree = [target = c->correction.target](int degree, int most, double bound) {
+        std::fprintf(stderr, "swash correction: degree %d of at most %d: bound %.4f deg, %s %s deg\n", degree, most,
+                     bound / kDeg, bound <= target ? "meets the target" : "above the target",
+                     help_number(target / kDeg).c_str());
+      };
     if (!c_identifier(c->name)) usage_error("--name: expected a C identifier, got '" + printable(c->name) + "'");
     std::string why;
     if (!sw::stack_supports(stack, model(), &why)) throw Failure(exit_unreachable, why);
