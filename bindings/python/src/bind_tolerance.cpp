@@ -449,7 +449,7 @@ void def_stack_uncertainty(py::module_& m) {
         std::string why;
         if (!stack_supports(s, call.model(), &why)) raise_input(why);
         StackFit f;
-        call.once([&] { return fit_stack(call.model(), s, fo, f); });
+        run_outcome([&] { return fit_stack(call.model(), s, fo, f); });  // an Outcome: its reason as the message
         ToleranceOptions o;
         o.defaults.spline_teeth = spline_teeth;
         if (spline_teeth < 4) raise_input("spline_teeth must be at least 4");
