@@ -581,7 +581,11 @@ Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readi
   out = CalibrationResult{};
   std::optional<measured::MeasuredSetup> setup;
   if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
-  const auto& [m, q, prep, tol] = *setup;
+  // Named references, not a structured binding: clang before 16 cannot capture those in a lambda.
+  const auto& m = setup->m;
+  const auto& q = setup->q;
+  const auto& prep = setup->prep;
+  const auto& tol = setup->tol;
   const std::vector<int> fitted = select_fitted(q, tol, o.fit);
   if (fitted.empty()) throw std::invalid_argument("fit: no quantity with a tolerance above 0 to estimate");
   Fit f(p, prep, readings, o, fitted, tol);
@@ -619,7 +623,10 @@ Status<double> plan_readings(const Params& p, const CalibrationOptions& o, int m
   out = ReadingPlan{};
   std::optional<measured::MeasuredSetup> setup;
   if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
-  const auto& [m, q, prep, tol] = *setup;
+  // Named references, not a structured binding: clang before 16 cannot capture those in a lambda.
+  const auto& q = setup->q;
+  const auto& prep = setup->prep;
+  const auto& tol = setup->tol;
   const std::vector<int> fitted = select_fitted(q, tol, o.fit);
   std::vector<double> prior_all(q.size());
   for (std::size_t i = 0; i < q.size(); ++i) prior_all[i] = tol[i] / std::sqrt(3.0);

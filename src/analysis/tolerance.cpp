@@ -326,7 +326,10 @@ namespace {
 // upper_rod_unreachable) where a command's pose or pitch cannot be solved.
 Status<double> sensitivities(const measured::MeasuredSetup& setup, int ns, std::size_t na, const ThreadOptions& threads,
                              ToleranceReport& out) {
-  const auto& [m, q, prep, tol] = setup;
+  // Named references, not a structured binding: clang before 16 cannot capture those in a lambda.
+  const auto& m = setup.m;
+  const auto& q = setup.q;
+  const auto& prep = setup.prep;
   const std::size_t n = q.size(), nc = out.commands.size();
   std::vector<Status<double>> status(nc);
   parallel_for(nc, threads, [&](std::size_t c) {
@@ -547,7 +550,9 @@ Status<double> analyse_tolerances(const Params& p, const ToleranceOptions& o, To
   out = ToleranceReport{};
   std::optional<measured::MeasuredSetup> setup;
   if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
-  const auto& [m, q, prep, tol] = *setup;
+  // Named references, not a structured binding: clang before 16 cannot capture those in a lambda.
+  const auto& q = setup->q;
+  const auto& tol = setup->tol;
   const std::size_t n = q.size();
   const int ns = p.servo_count;
   out.target = o.target;
