@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <thread>
+#include <vector>
 #include <utility>
 #include <variant>
 
@@ -440,6 +442,80 @@ TEST(StackFitSettings, NeverWorseThanTheDefaults) {
         EXPECT_GT(f.at_best.cyclic_limit, f.workspace_cyclic - 12 * kDeg / 1000 * 1.001) << what;
       }
     }
+  }
+}
+
+// The progress hook: called on the calling thread, stage by stage (each
+// starts at iteration 0, counts up by one to its end, which comes once and
+// last), without changing the fit; the best stage's end is the result: its
+// name, iterations, stop reason and RMS (3 servos, no failed row: the RMS
+// pitch error), and the last report's evaluations are the fit's.
+TEST(StackFitSettings, ProgressHookReportsTheFitItDoesNotChange) {
+  const Model<double> m(named("h3-120"));
+  for (FlightStack s : {FlightStack::px4, FlightStack::rotorflight}) {
+    StackFitOptions o = small_options();
+    StackFit quiet, loud;
+    ASSERT_TRUE(fit_stack(m, s, o, quiet));
+    struct Seen {
+      int stage, stages, iteration;
+      bool done;
+      std::string name, stop;
+      double rms;
+      long evaluations;
+    };
+    std::vector<Seen> seen;
+    const std::thread::id caller = std::this_thread::get_id();
+    o.on_progress = [&](const StackFitProgress& p) {
+      EXPECT_EQ(std::this_thread::get_id(), caller);
+      EXPECT_EQ(p.max_iterations, o.max_iterations);
+      seen.push_back({p.stage, p.stages, p.iteration, p.done, std::string(p.name), std::string(p.stop), p.rms,
+                      p.evaluations});
+    };
+    ASSERT_TRUE(fit_stack(m, s, o, loud));
+    const std::string what = to_string(s);
+    // the same fit, bit for bit
+    EXPECT_EQ(loud.variant, quiet.variant) << what;
+    EXPECT_EQ(loud.iterations, quiet.iterations) << what;
+    EXPECT_EQ(loud.evaluations, quiet.evaluations) << what;
+    EXPECT_EQ(loud.at_best.error_rms, quiet.at_best.error_rms) << what;
+    EXPECT_EQ(stack_settings_text(loud.best), stack_settings_text(quiet.best)) << what;
+    ASSERT_FALSE(seen.empty());
+    const int stages = seen.front().stages;
+    EXPECT_EQ(stages, s == FlightStack::px4 ? 3 : 6) << what;  // PX4: its gain, then CA_MAX_SVO_THROW off, on; Rotorflight: 6 variants
+    int stage = 0, iteration = -1;
+    long evaluations = 0;
+    const Seen* best = nullptr;
+    for (const Seen& x : seen) {
+      EXPECT_EQ(x.stages, stages);
+      EXPECT_GE(x.evaluations, evaluations) << what;
+      evaluations = x.evaluations;
+      if (x.done) {
+        EXPECT_EQ(x.stage, stage) << what;
+        EXPECT_EQ(x.iteration, iteration) << what;
+        EXPECT_FALSE(x.stop.empty()) << what;
+        if (x.name == loud.variant) best = &x;
+        iteration = -1;  // the next report starts a stage
+        continue;
+      }
+      if (iteration < 0) {
+        EXPECT_EQ(x.stage, stage + 1) << what;
+        EXPECT_EQ(x.iteration, 0) << what;
+        stage = x.stage;
+      } else {
+        EXPECT_EQ(x.stage, stage) << what;
+        EXPECT_EQ(x.iteration, iteration + 1) << what;
+      }
+      iteration = x.iteration;
+      EXPECT_TRUE(std::isfinite(x.rms) && x.rms > 0) << what;
+    }
+    EXPECT_EQ(stage, stages) << what;
+    EXPECT_TRUE(seen.back().done) << what;
+    EXPECT_EQ(seen.back().evaluations, loud.evaluations) << what;
+    ASSERT_NE(best, nullptr) << what << ": no stage named " << loud.variant;
+    EXPECT_EQ(best->iteration, loud.iterations) << what;
+    EXPECT_EQ(best->stop, loud.stop_reason) << what;
+    ASSERT_EQ(loud.at_best.failed, 0) << what;
+    EXPECT_NEAR(best->rms, loud.at_best.error_rms, 1e-15) << what;  // the same mean square, one sqrt
   }
 }
 
