@@ -608,6 +608,14 @@ std::string suggestion_text(const sw::SuggestedReading& s, int servos) {
   return t;
 }
 
+// A reading's stack inputs for people: "roll_in R, pitch_in P, collective_in C: ".
+std::string inputs_text(const sw::StackSetup& stack, const sw::StackInputs& in) {
+  const std::array<std::string, 3> n = stack_input_columns(stack.stack());
+  auto input = [](double v) { return fixed(std::fabs(v) < 5e-5 ? 0.0 : v, 4); };  // no "-0.0000"
+  return n[0] + " " + input(in.roll) + ", " + n[1] + " " + input(in.pitch) + ", " + n[2] + " " + input(in.collective) +
+         ": ";
+}
+
 // An unknown of the fit by its index: an estimate's key, or the gauge offset after them.
 std::string unknown_key(const sw::CalibrationResult& r, int i) {
   return std::size_t(i) < r.estimates.size() ? r.estimates[std::size_t(i)].quantity.key : "gauge_offset";
@@ -676,7 +684,11 @@ std::string calibrate_json(const CalibrateCommand& c, const sw::CalibrationResul
       w.field("before", r.envelope_prior).field("after", r.envelope_posterior);
     });
     w.array("suggestions", [&] {
-      for (const sw::SuggestedReading& s : r.suggestions) suggestion_json(w, s, ns);
+      for (const sw::SuggestedReading& s : r.suggestions) {
+        // Through a stack: the inputs its interpretation gives the suggested command.
+        const sw::StackInputs in = c.source.stack ? sw::stack_inputs(*c.source.stack, s.command.command) : sw::StackInputs{};
+        suggestion_json(w, s, ns, c.source.stack ? &in : nullptr);
+      }
     });
     if (c.out.given()) w.field("out", c.out.path);
   });
@@ -723,7 +735,10 @@ std::string calibrate_table(const CalibrateCommand& c, const sw::CalibrationResu
   if (!r.suggestions.empty()) {
     t += "\nnext readings that would help most:\n";
     for (std::size_t k = 0; k < r.suggestions.size(); ++k)
-      t += "  " + std::to_string(k + 1) + ". " + suggestion_text(r.suggestions[k], ns) + "\n";
+      t += "  " + std::to_string(k + 1) + ". " +
+           (c.source.stack ? inputs_text(*c.source.stack, sw::stack_inputs(*c.source.stack, r.suggestions[k].command.command))
+                           : std::string()) +
+           suggestion_text(r.suggestions[k], ns) + "\n";
   }
   if (c.out.given()) t += "\ncalibrated description written to " + c.out.path + "\n";
   t.pop_back();
@@ -810,12 +825,7 @@ std::string plan_readings_file(const CalibrateCommand& c) {
   t += "\n";
   for (std::size_t k = 0; k < plan.readings.size(); ++k) {
     t += "  " + std::to_string(k + 1) + ". ";
-    if (stack) {
-      const std::array<std::string, 3> n = stack_input_columns(stack->stack());
-      auto input = [](double v) { return fixed(std::fabs(v) < 5e-5 ? 0.0 : v, 4); };  // no "-0.0000"
-      t += n[0] + " " + input(inputs[k].roll) + ", " + n[1] + " " + input(inputs[k].pitch) + ", " + n[2] + " " +
-           input(inputs[k].collective) + ": ";
-    }
+    if (stack) t += inputs_text(*stack, inputs[k]);
     t += suggestion_text(plan.readings[k], ns) + "\n";
   }
   t.pop_back();

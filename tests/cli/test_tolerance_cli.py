@@ -375,6 +375,15 @@ SERVO3_REVERSED,0
             for x, y in zip(r["residuals"], plan["readings"]):
                 self.assertEqual(x["phi"], y["phi"])
             self.assertEqual(r["outliers"], 0)
+            # The next readings as the stack's inputs too: its interpretation of the suggested command, as the
+            # plan gives it for the same command.
+            by_command = {tuple(x["command"]): x["inputs"] for x in plan["readings"]}
+            self.assertTrue(r["suggestions"])
+            for x in r["suggestions"]:
+                self.assertEqual(len(x["inputs"]), 3)
+                if tuple(x["command"]) in by_command:
+                    self.assertEqual(x["inputs"], by_command[tuple(x["command"])])
+            self.assertTrue(any(tuple(x["command"]) in by_command for x in r["suggestions"]), stack)
             for e in r["estimates"]:
                 z = (e["delta"] - truth[e["key"]]) / e["sd"]
                 self.assertLess(abs(z), 4.5, (stack, e["key"]))
