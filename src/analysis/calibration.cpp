@@ -581,7 +581,7 @@ Status<double> calibrate(const Params& p, const std::vector<PitchReading>& readi
   out = CalibrationResult{};
   std::optional<measured::MeasuredSetup> setup;
   if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
-  // Named references, not a structured binding: clang before 16 cannot capture those in a lambda.
+  // The set-up's members by name (tolerance.cpp does the same, where a lambda captures them).
   const auto& m = setup->m;
   const auto& q = setup->q;
   const auto& prep = setup->prep;
@@ -623,7 +623,7 @@ Status<double> plan_readings(const Params& p, const CalibrationOptions& o, int m
   out = ReadingPlan{};
   std::optional<measured::MeasuredSetup> setup;
   if (const Status<double> s = measured::measured_setup(p, o.defaults, o.overrides, setup); !s.ok()) return s;
-  // Named references, not a structured binding: clang before 16 cannot capture those in a lambda.
+  // The set-up's members by name (tolerance.cpp does the same, where a lambda captures them).
   const auto& q = setup->q;
   const auto& prep = setup->prep;
   const auto& tol = setup->tol;
